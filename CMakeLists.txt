@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.22)
+project(ugvr VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# ISO C++ (no GNU extensions): among other things this keeps GCC from contracting a*b+c into FMA, which the
+# projector relies on: two tetrahedra that share a face must compute bit-identical values on it.
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(UGVR_BUILD_TESTS "Build the tests" ON)
+option(UGVR_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
+option(UGVR_ENABLE_MPI "Build the distributed (MPI) renderer when MPI is found" ON)
+option(UGVR_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+set(UGVR_SANITIZE "" CACHE STRING "Sanitizers: address, thread or empty")
+
+find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CERF REQUIRED IMPORTED_TARGET libcerf)
+
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+if(UGVR_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(UGVR_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
+add_library(ugvr_core STATIC)
+target_include_directories(ugvr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ugvr_core
+  PUBLIC Threads::Threads nlohmann_json::nlohmann_json
+  PRIVATE ZLIB::ZLIB PNG::PNG pugixml::pugixml PkgConfig::CERF)
+
+add_subdirectory(src)
+
+find_package(MPI COMPONENTS CXX QUIET)
+set(UGVR_HAVE_MPI OFF)
+if(UGVR_ENABLE_MPI AND MPI_CXX_FOUND)
+  set(UGVR_HAVE_MPI ON)
+endif()
+
+add_subdirectory(apps)
+
+if(UGVR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(UGVR_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,61 @@
+#pragma once
+// The unstructured grid as a file holds it, before any conversion: every cell type, every array. The readers
+// (src/io) produce it; src/mesh turns it into the tetrahedral mesh the renderer works on.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ugvr {
+
+// VTK cell type ids (vtkCellType.h) that ugvr recognises by name.
+enum VtkCellType : std::uint8_t {
+    kVtkEmptyCell = 0,
+    kVtkVertex = 1,
+    kVtkPolyVertex = 2,
+    kVtkLine = 3,
+    kVtkPolyLine = 4,
+    kVtkTriangle = 5,
+    kVtkTriangleStrip = 6,
+    kVtkPolygon = 7,
+    kVtkPixel = 8,
+    kVtkQuad = 9,
+    kVtkTetra = 10,
+    kVtkVoxel = 11,
+    kVtkHexahedron = 12,
+    kVtkWedge = 13,
+    kVtkPyramid = 14,
+    kVtkPolyhedron = 42,
+};
+
+// Human-readable name of a VTK cell type id ("tetra", "hexahedron", "type 25").
+std::string cellTypeName(int type);
+
+// One named array of point or cell data, `components` values per tuple, stored as double whatever the file
+// held (Float32, Int32, ...).
+struct DataArray {
+    std::string name;
+    int components = 1;
+    std::vector<double> values;  // tuples * components
+    [[nodiscard]] std::size_t tuples() const { return components > 0 ? values.size() / components : 0; }
+};
+
+struct RawGrid {
+    std::string source;                   // file name, for messages
+    std::vector<double> points;           // 3 per point, interleaved x y z
+    std::vector<std::int64_t> connectivity;
+    std::vector<std::int64_t> offsets;    // cells + 1 entries, offsets[0] == 0, the end of cell i is offsets[i + 1]
+    std::vector<std::uint8_t> types;      // one VTK cell type per cell
+    std::vector<DataArray> pointData;
+    std::vector<DataArray> cellData;
+
+    // Added for the mesh input stage (src/io):
+    std::string activePointScalars;  // the file's active point scalars (VTK XML Scalars="p", legacy SCALARS), or ""
+    std::string activeCellScalars;   // the same for cell data
+    std::size_t pieces = 1;          // .vtu pieces joined into this grid (their indices offset)
+    std::vector<std::string> warnings;  // what the reader skipped (unsupported arrays...), one line each
+
+    [[nodiscard]] std::size_t pointCount() const { return points.size() / 3; }
+    [[nodiscard]] std::size_t cellCount() const { return types.size(); }
+};
+
+} // namespace ugvr

@@ -1,0 +1,47 @@
+#pragma once
+// A rendered image: premultiplied colour and opacity per pixel, before the background is added; row 0 is
+// the top row (SCENE.md image conventions).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "ugvr/integrate.h"
+
+namespace ugvr {
+
+struct Image {
+    int width = 0, height = 0;
+    std::vector<Rgba> pixels;  // row-major, premultiplied, opacity = 1 - transmittance
+
+    Image() = default;
+    Image(int w, int h) : width(w), height(h), pixels(static_cast<std::size_t>(w) * h) {}
+    Rgba& at(int i, int j) { return pixels[static_cast<std::size_t>(j) * width + i]; }
+    [[nodiscard]] const Rgba& at(int i, int j) const { return pixels[static_cast<std::size_t>(j) * width + i]; }
+};
+
+// Final colour of a pixel in 0..1: accumulated colour + transmittance x background.
+std::array<double, 3> finalColor(const Rgba& p, const std::array<double, 3>& background);
+
+// 8-bit RGB (or RGBA with un-premultiplied colour when `alpha`), rounded to nearest, row 0 on top.
+std::vector<unsigned char> toBytes(const Image& image, const std::array<double, 3>& background, bool alpha);
+
+// Writes a PNG through libpng to a temporary file in the same folder, then renames it over `path`, so that a
+// failed run never leaves a half-written file or destroys an existing one. Throws InputError on failure.
+void writePng(const std::string& path, const Image& image, const std::array<double, 3>& background, bool alpha = false);
+
+// Reads an 8-bit RGB or RGBA PNG (for tests and comparisons): returns width, height, channels and bytes.
+struct PngData {
+    int width = 0, height = 0, channels = 0;
+    std::vector<unsigned char> bytes;
+};
+PngData readPng(const std::string& path);
+
+// Image comparison in 8-bit final colour: root-mean-square and largest difference (in 1/255 units) and PSNR.
+struct ImageDifference {
+    double rmse = 0;      // in units of 1/255
+    double maxAbs = 0;    // in units of 1/255
+    double psnr = 0;      // dB, infinite when equal
+};
+ImageDifference compareImages(const Image& a, const Image& b, const std::array<double, 3>& background);
+
+} // namespace ugvr

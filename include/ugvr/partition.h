@@ -1,0 +1,78 @@
+#pragma once
+// Preprocessing (paper 3.3): a k-d tree over cell centroids whose leaves are cell blocks, the projectors' job
+// unit. Each block is self-contained: its own compact copy of the vertices it uses (positions, scalars) and
+// local vertex indices, structure-of-arrays, so that a projector touches only the block's memory.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "ugvr/tet_mesh.h"
+#include "ugvr/view.h"
+
+namespace ugvr {
+
+struct CellBlock {
+    // Vertices, in increasing order of their global id: so comparing local ids compares global ids, and every
+    // block orders a shared face's vertices the same way (the projector's canonical order relies on it).
+    std::vector<double> x, y, z;
+    std::vector<float> pointScalar;  // one per vertex (point data), empty for cell data
+    // Tetrahedra: four local vertex ids each, sorted ascending. 16-bit where the block has < 65536 vertices.
+    std::vector<std::uint16_t> tetVertices16;
+    std::vector<std::uint32_t> tetVertices32;
+    // 1 where the sorted order is negatively oriented (det(v1 - v0, v2 - v0, v3 - v0) < 0).
+    std::vector<std::uint8_t> negative;
+    std::vector<float> cellScalar;   // one per tetrahedron (cell data), empty for point data
+    Bounds bounds;
+    float scalarMin = 0, scalarMax = 0;
+
+    [[nodiscard]] bool wideIndices() const { return !tetVertices32.empty(); }
+    [[nodiscard]] std::size_t tetCount() const { return negative.size(); }
+    [[nodiscard]] std::size_t vertexCount() const { return x.size(); }
+    [[nodiscard]] std::size_t bytes() const;
+};
+
+struct KdNode {
+    int axis = -1;        // -1: leaf
+    double split = 0;
+    int child[2] = {-1, -1};
+    int block = -1;       // leaf: index into blocks (or -1 when empty)
+};
+
+struct PartitionStats {
+    std::size_t blocks = 0;            // non-empty blocks
+    std::size_t uniqueVertices = 0;    // vertices used by the mesh's tetrahedra
+    std::size_t blockVertices = 0;     // sum over blocks (shared vertices counted once per block)
+    double vertexDuplicationPct = 0;   // (blockVertices - uniqueVertices) / uniqueVertices
+    std::size_t globalBytes = 0;       // a global layout: vertex array + 4 x int32 per tetrahedron
+    std::size_t blockBytes = 0;        // sum of CellBlock::bytes()
+    double storageOverheadPct = 0;     // (blockBytes - globalBytes) / globalBytes
+    std::size_t minBlockTets = 0, maxBlockTets = 0;
+};
+
+class Partition {
+public:
+    [[nodiscard]] const std::vector<CellBlock>& blocks() const { return blocks_; }
+    [[nodiscard]] const std::vector<KdNode>& nodes() const { return nodes_; }
+    [[nodiscard]] int levels() const { return levels_; }
+    [[nodiscard]] bool cellData() const { return cellData_; }
+    [[nodiscard]] const PartitionStats& stats() const { return stats_; }
+
+    // Non-empty block indices in front-to-back order of the k-d tree for this view.
+    [[nodiscard]] std::vector<int> frontToBack(const View& view) const;
+
+private:
+    friend Partition buildPartition(const TetMesh& mesh, int levels);
+    std::vector<KdNode> nodes_;
+    std::vector<CellBlock> blocks_;
+    int levels_ = 0;
+    bool cellData_ = false;
+    PartitionStats stats_;
+};
+
+// About 4,000 cells per block, the paper's best: round(log2(tets / 4000)), at least 0.
+int defaultKdLevels(std::size_t tets);
+inline constexpr int kMaxKdLevels = 20;
+
+Partition buildPartition(const TetMesh& mesh, int levels);
+
+} // namespace ugvr

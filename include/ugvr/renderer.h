@@ -1,0 +1,83 @@
+#pragma once
+// The multi-threaded cell-projection renderer (paper 3 to 3.5). A Renderer starts its projector and merger
+// threads once; every renderFrame reuses them:
+//   main thread: sets up the view and the projector job queue, starts the frame, waits, returns the image;
+//   projectors:  take cell blocks from the job queue (an atomic index), scan-convert them into one segment
+//                buffer per merger, hand full buffers to that merger's bounded job queue;
+//   mergers:     each owns interleaved image tiles, integrates and merges arriving segments into per-pixel
+//                intervals, and composites its pixels when the frame's segments are all in.
+// All segment buffers come from one pool allocated up front (memory-on-demand, paper 3.4).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ugvr/image.h"
+#include "ugvr/partition.h"
+#include "ugvr/transfer_function.h"
+#include "ugvr/view.h"
+
+namespace ugvr {
+
+enum class QueueOrder {
+    View,       // front-to-back k-d order for each frame's view
+    Alternate,  // the paper's fixed queue, built once, consumed from alternate ends on consecutive frames
+};
+
+struct RenderOptions {
+    int projectors = 1;
+    int mergers = 1;
+    int bufferSize = 4096;         // segments per buffer
+    int mergerQueueSize = 1024;    // buffers per merger job queue
+    double poolMB = 0;             // 0: default (see defaultPoolBytes)
+    bool usePool = true;           // false: every buffer from the system allocator (the paper's ablation)
+    QueueOrder queueOrder = QueueOrder::View;
+    int tileSize = 16;             // pixels; tiles are interleaved across mergers
+    bool skipInvisibleBlocks = true;  // blocks whose scalar range maps to zero opacity are not projected
+};
+
+// --threads N: projector and merger thread counts for N hardware threads.
+void chooseThreads(int hardwareThreads, int& projectors, int& mergers);
+// The pool size used when RenderOptions::poolMB is 0.
+std::size_t defaultPoolBytes(const RenderOptions& options);
+
+struct ThreadStats {
+    std::string role;  // "projector" or "merger"
+    double busyMs = 0;
+    double waitMs = 0;
+};
+
+struct FrameStats {
+    double ms = 0;
+    std::uint64_t tets = 0;               // tetrahedra in the blocks projected
+    std::uint64_t blocksSkipped = 0;      // invisible or outside the image
+    std::uint64_t segments = 0;
+    std::uint64_t segmentsMergedOnArrival = 0;
+    std::uint64_t peakLiveIntervals = 0;  // summed over mergers
+    std::uint64_t peakPoolBuffers = 0;
+    std::uint64_t peakPoolBytes = 0;
+    std::uint64_t anomalies = 0;          // inconsistent pixel coverage (degenerate cells)
+    std::uint64_t overlaps = 0;           // overlapping segments (overlapping cells)
+    std::uint64_t poolWaits = 0;          // times a projector found the pool empty
+    std::vector<ThreadStats> threads;
+};
+
+class Renderer {
+public:
+    Renderer(const Partition& partition, const TransferFunction& tf, const RenderOptions& options);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    Image renderFrame(const View& view, FrameStats* stats = nullptr);
+
+    [[nodiscard]] const RenderOptions& options() const;
+    [[nodiscard]] std::size_t poolBytes() const;
+    [[nodiscard]] std::size_t segmentBytes() const { return sizeof(std::uint32_t) + 4 * sizeof(float); }
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace ugvr

@@ -1,0 +1,68 @@
+#pragma once
+// The scene file (../shared/SCENE.md): camera, transfer function, image size, orbit. Parsing validates every
+// key and reports errors by key name.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ugvr/vec3.h"
+
+namespace ugvr {
+
+struct CameraSpec {
+    Vec3 position;
+    Vec3 focalPoint;
+    Vec3 viewUp{0, 1, 0};
+    double viewAngleDeg = 30;
+    bool parallel = false;
+    double parallelScale = 1;
+};
+
+struct ColorPoint {
+    double s;
+    std::array<double, 3> rgb;
+};
+struct OpacityPoint {
+    double s;
+    double a;
+};
+
+struct TransferFunctionSpec {
+    std::vector<ColorPoint> color;      // sorted by s, at least one
+    std::vector<OpacityPoint> opacity;  // sorted by s, at least one, a >= 0
+    double unitDistance = 1;
+};
+
+struct OrbitSpec {
+    int frames = 1;
+    double azimuthDeg = 0;
+};
+
+struct Scene {
+    std::string field;            // may be empty when --field gives it
+    int component = -1;           // < 0: single component or magnitude
+    int width = 512, height = 512;
+    std::array<double, 3> background{0, 0, 0};
+    CameraSpec camera;
+    TransferFunctionSpec transferFunction;
+    OrbitSpec orbit;
+    std::vector<std::string> warnings;  // unknown keys and the like
+};
+
+// Largest image ugvr accepts (pixels per side and in total); bigger requests are errors that say so.
+inline constexpr int kMaxImageSide = 16384;
+inline constexpr long long kMaxImagePixels = 64LL * 1024 * 1024;
+
+// Parses scene JSON text; `name` is used in messages. Throws InputError ("scene.json: key camera.position: ...").
+Scene parseScene(const std::string& jsonText, const std::string& name);
+Scene loadScene(const std::string& path);
+
+// Checks the combination of values that only together can be wrong (eye at the focal point, view_up parallel
+// to the view direction, image too large). parseScene calls it; call it again after command-line overrides.
+void validateScene(const Scene& scene, const std::string& name);
+
+// The camera of frame k of the orbit: turned by k x azimuth about view_up through the focal point (VTK Azimuth).
+CameraSpec orbitCamera(const CameraSpec& camera, double azimuthDeg, int frame);
+
+} // namespace ugvr

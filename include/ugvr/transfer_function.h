@@ -1,0 +1,47 @@
+#pragma once
+// The transfer function in the form the integrator wants: the colour and extinction functions merged onto one
+// sorted list of breakpoints, so that between two breakpoints both are linear in the scalar.
+#include <array>
+#include <vector>
+
+#include "ugvr/scene.h"
+
+namespace ugvr {
+
+class TransferFunction {
+public:
+    TransferFunction() = default;
+    explicit TransferFunction(const TransferFunctionSpec& spec);
+
+    // Breakpoints s_0 < ... < s_{n-1}. Piece k (0 <= k <= n) is the scalar range between s_{k-1} and s_k:
+    // piece 0 lies below s_0 and piece n above s_{n-1}, where both functions are constant.
+    [[nodiscard]] int breakpointCount() const { return static_cast<int>(s_.size()); }
+    [[nodiscard]] double breakpoint(int k) const { return s_[k]; }
+
+    // Index of the piece holding s (a breakpoint itself belongs to the piece above it).
+    [[nodiscard]] int pieceOf(double s) const;
+
+    // Colour and extinction (opacity / unit_distance, per world unit) at s, evaluated with piece k's linear
+    // functions (so that a value exactly on a breakpoint can be taken from either side).
+    void evaluate(int piece, double s, std::array<double, 3>& rgb, double& tau) const {
+        const Linear& p = pieces_[piece];
+        const double d = s - p.s0;
+        rgb = {p.rgb0[0] + d * p.drgb[0], p.rgb0[1] + d * p.drgb[1], p.rgb0[2] + d * p.drgb[2]};
+        tau = p.tau0 + d * p.dtau;
+        if (tau < 0) tau = 0;  // rounding on a slope to zero must not create negative extinction
+    }
+
+    // Largest extinction over the scalar range [lo, hi] (for skipping blocks that would be invisible).
+    [[nodiscard]] double maxTau(double lo, double hi) const;
+
+private:
+    struct Linear {
+        double s0 = 0;
+        std::array<double, 3> rgb0{}, drgb{};
+        double tau0 = 0, dtau = 0;
+    };
+    std::vector<double> s_;
+    std::vector<Linear> pieces_;  // n + 1
+};
+
+} // namespace ugvr

@@ -1,0 +1,1 @@
+target_sources(ugvr_core PRIVATE integrate.cpp interval_merger.cpp)

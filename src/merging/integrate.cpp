@@ -1,0 +1,155 @@
+#include "ugvr/integrate.h"
+
+#include <cmath>
+
+extern "C" {
+// libcerf (Debian libcerf-dev). Declared here rather than through <cerf.h>, whose complex-valued C
+// declarations do not compile as C++.
+double erfcx(double x);
+double dawson(double x);
+}
+
+namespace ugvr {
+namespace {
+
+constexpr int kMaxOrder = 10;
+
+// c[n][k]: coefficient of a^(n-k) b^k in 1 - Psi = sum_{n>=1} (-1)^(n+1)/n! integral_0^1 (a u + b u^2)^n du,
+// where integral u^(n-k) u^(2k) du = 1/(n + k + 1).
+struct SeriesTable {
+    double c[kMaxOrder + 1][kMaxOrder + 1] = {};
+    SeriesTable() {
+        double factorial = 1;
+        for (int n = 1; n <= kMaxOrder; ++n) {
+            factorial *= n;
+            double binom = 1;
+            for (int k = 0; k <= n; ++k) {
+                const double sign = (n % 2 == 1) ? 1.0 : -1.0;
+                c[n][k] = sign * binom / (factorial * (n + k + 1));
+                binom = binom * (n - k) / (k + 1);
+            }
+        }
+    }
+};
+const SeriesTable kSeries;
+
+// Truncation error of the series after order N is below r^(N+1)/(N+1)! (r = a + |b| bounds the exponent);
+// these thresholds keep it under 3e-10.
+inline int seriesOrder(double r) {
+    if (r < 1e-3) return 2;
+    if (r < 0.03) return 4;
+    if (r < 0.12) return 6;
+    return 9;
+}
+constexpr double kSeriesLimit = 0.5;
+
+double oneMinusPsiSeries(double a, double b, int order) {
+    double pa[kMaxOrder + 1], pb[kMaxOrder + 1];
+    pa[0] = pb[0] = 1;
+    for (int i = 1; i <= order; ++i) {
+        pa[i] = pa[i - 1] * a;
+        pb[i] = pb[i - 1] * b;
+    }
+    double sum = 0;
+    for (int n = order; n >= 1; --n) {  // smallest terms first
+        double term = 0;
+        for (int k = 0; k <= n; ++k) term += kSeries.c[n][k] * pa[n - k] * pb[k];
+        sum += term;
+    }
+    return sum;
+}
+
+} // namespace
+
+PsiTerms psiTerms(double a, double b) {
+    const double depth = a + b;  // optical depth of the piece, >= a/2 >= 0
+    const double oneMinusZeta = -std::expm1(-depth);
+    const double r = a + std::fabs(b);
+    double oneMinusPsi;
+    if (r < kSeriesLimit) {
+        oneMinusPsi = oneMinusPsiSeries(a, b, seriesOrder(r));
+    } else {
+        const double zeta = std::exp(-depth);
+        double psi;
+        if (std::fabs(b) <= 1e-9 * a) {
+            // Constant extinction (to first order): Psi = (1 - e^-a)/a, plus the first-order term in b.
+            const double e = std::exp(-a);
+            const double base = -std::expm1(-a) / a;
+            // d Psi / d b at b = 0 = -integral u^2 e^{-a u} du = -(2 - e^{-a}(a^2 + 2a + 2)) / a^3
+            const double slope = -(2.0 - e * (a * a + 2 * a + 2)) / (a * a * a);
+            psi = base + slope * b;
+        } else if (b > 0) {
+            const double sb = std::sqrt(b);
+            const double x1 = a / (2 * sb);
+            psi = (0.88622692545275801365 / sb) * (erfcx(x1) - zeta * erfcx(x1 + sb));  // sqrt(pi)/2
+        } else {
+            const double sb = std::sqrt(-b);
+            const double x0 = a / (2 * sb);
+            psi = (dawson(x0) - zeta * dawson(x0 - sb)) / sb;
+        }
+        oneMinusPsi = 1.0 - psi;
+    }
+    return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
+}
+
+namespace {
+
+// One piece: colour = C_f (1 - Psi) + C_b (Psi - zeta), opacity 1 - zeta.
+inline void integratePiece(const TransferFunction& tf, int piece, double sf, double sb, double len, double out[4]) {
+    std::array<double, 3> cf, cb;
+    double tf_, tb_;
+    tf.evaluate(piece, sf, cf, tf_);
+    tf.evaluate(piece, sb, cb, tb_);
+    if (tf_ == 0 && tb_ == 0) {
+        out[0] = out[1] = out[2] = out[3] = 0;
+        return;
+    }
+    const PsiTerms t = psiTerms(tf_ * len, 0.5 * (tb_ - tf_) * len);
+    for (int c = 0; c < 3; ++c) out[c] = cf[c] * t.oneMinusPsi + cb[c] * t.psiMinusZeta;
+    out[3] = t.oneMinusZeta;
+}
+
+} // namespace
+
+std::array<double, 4> integrateSegmentDouble(const TransferFunction& tf, double s0, double s1, double length) {
+    std::array<double, 4> acc{0, 0, 0, 0};
+    if (!(length > 0)) return acc;
+    const int k0 = tf.pieceOf(s0);
+    const int k1 = tf.pieceOf(s1);
+    double piece[4];
+    if (k0 == k1) {
+        integratePiece(tf, k0, s0, s1, length, piece);
+        return {piece[0], piece[1], piece[2], piece[3]};
+    }
+    // The scalar crosses breakpoints: split there and composite the pieces front to back.
+    const double lengthPerScalar = length / std::fabs(s1 - s0);
+    double sFront = s0;
+    auto add = [&](int k, double sf, double sb) {
+        integratePiece(tf, k, sf, sb, std::fabs(sb - sf) * lengthPerScalar, piece);
+        const double t = 1.0 - acc[3];
+        for (int c = 0; c < 4; ++c) acc[c] += t * piece[c];
+    };
+    if (k1 > k0) {  // increasing scalar: breakpoints s_{k0} .. s_{k1-1}
+        for (int k = k0; k < k1; ++k) {
+            const double sb = tf.breakpoint(k);
+            add(k, sFront, sb);
+            sFront = sb;
+        }
+        add(k1, sFront, s1);
+    } else {  // decreasing scalar: breakpoints s_{k0-1} down to s_{k1}
+        for (int k = k0; k > k1; --k) {
+            const double sb = tf.breakpoint(k - 1);
+            add(k, sFront, sb);
+            sFront = sb;
+        }
+        add(k1, sFront, s1);
+    }
+    return acc;
+}
+
+Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, double length) {
+    const std::array<double, 4> c = integrateSegmentDouble(tf, s0, s1, length);
+    return {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]), static_cast<float>(c[3])};
+}
+
+} // namespace ugvr

@@ -1,0 +1,230 @@
+// k-d tree over cell centroids and the self-contained cell blocks at its leaves (paper 3.3).
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "ugvr/partition.h"
+
+namespace ugvr {
+
+std::size_t CellBlock::bytes() const {
+    return x.size() * 3 * sizeof(double) + pointScalar.size() * sizeof(float) +
+           tetVertices16.size() * sizeof(std::uint16_t) + tetVertices32.size() * sizeof(std::uint32_t) +
+           negative.size() + cellScalar.size() * sizeof(float);
+}
+
+int defaultKdLevels(std::size_t tets) {
+    if (tets <= 4000) return 0;
+    const int levels = static_cast<int>(std::lround(std::log2(static_cast<double>(tets) / 4000.0)));
+    return std::clamp(levels, 0, kMaxKdLevels);
+}
+
+namespace {
+
+class Builder {
+public:
+    Builder(const TetMesh& mesh, int levels);
+    std::vector<KdNode> nodes;
+    std::vector<CellBlock> blocks;
+
+private:
+    int build(std::size_t lo, std::size_t hi, int depth);
+    void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block);
+
+    const TetMesh& mesh_;
+    int levels_;
+    std::vector<float> cx_, cy_, cz_;
+    std::vector<std::int32_t> order_;
+    std::vector<std::int32_t> localOf_;
+    std::vector<std::int32_t> scratch_;
+};
+
+Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels) {
+    const std::size_t n = mesh.tetCount();
+    cx_.resize(n);
+    cy_.resize(n);
+    cz_.resize(n);
+    for (std::size_t t = 0; t < n; ++t) {
+        const auto& v = mesh.tets[t];
+        cx_[t] = static_cast<float>(0.25 * (mesh.x[v[0]] + mesh.x[v[1]] + mesh.x[v[2]] + mesh.x[v[3]]));
+        cy_[t] = static_cast<float>(0.25 * (mesh.y[v[0]] + mesh.y[v[1]] + mesh.y[v[2]] + mesh.y[v[3]]));
+        cz_[t] = static_cast<float>(0.25 * (mesh.z[v[0]] + mesh.z[v[1]] + mesh.z[v[2]] + mesh.z[v[3]]));
+    }
+    order_.resize(n);
+    std::iota(order_.begin(), order_.end(), 0);
+    localOf_.assign(mesh.pointCount(), -1);
+    build(0, n, 0);
+}
+
+int Builder::build(std::size_t lo, std::size_t hi, int depth) {
+    const int index = static_cast<int>(nodes.size());
+    nodes.emplace_back();
+    if (depth == levels_ || hi - lo < 2) {
+        if (hi > lo) {
+            nodes[index].block = static_cast<int>(blocks.size());
+            blocks.emplace_back();
+            makeBlock(lo, hi, blocks.back());
+        }
+        return index;
+    }
+    float lo3[3] = {INFINITY, INFINITY, INFINITY}, hi3[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (std::size_t i = lo; i < hi; ++i) {
+        const std::int32_t t = order_[i];
+        const float c[3] = {cx_[t], cy_[t], cz_[t]};
+        for (int a = 0; a < 3; ++a) {
+            lo3[a] = std::min(lo3[a], c[a]);
+            hi3[a] = std::max(hi3[a], c[a]);
+        }
+    }
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+        if (hi3[a] - lo3[a] > hi3[axis] - lo3[axis]) axis = a;
+    const float* key = axis == 0 ? cx_.data() : (axis == 1 ? cy_.data() : cz_.data());
+    const std::size_t mid = lo + (hi - lo) / 2;
+    std::nth_element(order_.begin() + lo, order_.begin() + mid, order_.begin() + hi,
+                     [key](std::int32_t a, std::int32_t b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
+    const double split = key[order_[mid]];
+    const int left = build(lo, mid, depth + 1);
+    const int right = build(mid, hi, depth + 1);
+    KdNode& node = nodes[index];
+    node.axis = axis;
+    node.split = split;
+    node.child[0] = left;
+    node.child[1] = right;
+    return index;
+}
+
+void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block) {
+    // Local vertices in increasing global order.
+    scratch_.clear();
+    for (std::size_t i = lo; i < hi; ++i)
+        for (std::int32_t v : mesh_.tets[order_[i]]) scratch_.push_back(v);
+    std::sort(scratch_.begin(), scratch_.end());
+    scratch_.erase(std::unique(scratch_.begin(), scratch_.end()), scratch_.end());
+    const std::size_t nv = scratch_.size();
+    const bool point = mesh_.association == FieldAssociation::Point;
+    block.x.resize(nv);
+    block.y.resize(nv);
+    block.z.resize(nv);
+    if (point) block.pointScalar.resize(nv);
+    Bounds b{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+    float smin = INFINITY, smax = -INFINITY;
+    for (std::size_t l = 0; l < nv; ++l) {
+        const std::int32_t g = scratch_[l];
+        localOf_[g] = static_cast<std::int32_t>(l);
+        block.x[l] = mesh_.x[g];
+        block.y[l] = mesh_.y[g];
+        block.z[l] = mesh_.z[g];
+        const double p[3] = {block.x[l], block.y[l], block.z[l]};
+        for (int a = 0; a < 3; ++a) {
+            b.lo[a] = std::min(b.lo[a], p[a]);
+            b.hi[a] = std::max(b.hi[a], p[a]);
+        }
+        if (point) {
+            block.pointScalar[l] = static_cast<float>(mesh_.scalars[g]);
+            smin = std::min(smin, block.pointScalar[l]);
+            smax = std::max(smax, block.pointScalar[l]);
+        }
+    }
+    block.bounds = b;
+
+    const std::size_t nt = hi - lo;
+    const bool wide = nv > 65535;
+    if (wide)
+        block.tetVertices32.resize(4 * nt);
+    else
+        block.tetVertices16.resize(4 * nt);
+    block.negative.resize(nt);
+    if (!point) block.cellScalar.resize(nt);
+    for (std::size_t i = 0; i < nt; ++i) {
+        const std::int32_t t = order_[lo + i];
+        std::uint32_t v[4];
+        for (int k = 0; k < 4; ++k) v[k] = static_cast<std::uint32_t>(localOf_[mesh_.tets[t][k]]);
+        // Sort the four ids, tracking the permutation's parity: the mesh's order is positively oriented.
+        bool odd = false;
+        for (int i1 = 1; i1 < 4; ++i1)
+            for (int j = i1; j > 0 && v[j - 1] > v[j]; --j) {
+                std::swap(v[j - 1], v[j]);
+                odd = !odd;
+            }
+        block.negative[i] = odd ? 1 : 0;
+        for (int k = 0; k < 4; ++k) {
+            if (wide)
+                block.tetVertices32[4 * i + k] = v[k];
+            else
+                block.tetVertices16[4 * i + k] = static_cast<std::uint16_t>(v[k]);
+        }
+        if (!point) {
+            block.cellScalar[i] = static_cast<float>(mesh_.scalars[t]);
+            smin = std::min(smin, block.cellScalar[i]);
+            smax = std::max(smax, block.cellScalar[i]);
+        }
+    }
+    block.scalarMin = smin;
+    block.scalarMax = smax;
+    for (std::int32_t g : scratch_) localOf_[g] = -1;
+}
+
+} // namespace
+
+Partition buildPartition(const TetMesh& mesh, int levels) {
+    Partition p;
+    p.levels_ = std::clamp(levels, 0, kMaxKdLevels);
+    p.cellData_ = mesh.association == FieldAssociation::Cell;
+    if (mesh.tetCount() > 0) {
+        Builder builder(mesh, p.levels_);
+        p.nodes_ = std::move(builder.nodes);
+        p.blocks_ = std::move(builder.blocks);
+    }
+
+    PartitionStats& s = p.stats_;
+    s.blocks = p.blocks_.size();
+    std::vector<char> used(mesh.pointCount(), 0);
+    for (const auto& t : mesh.tets)
+        for (std::int32_t v : t) used[v] = 1;
+    s.uniqueVertices = static_cast<std::size_t>(std::count(used.begin(), used.end(), 1));
+    s.minBlockTets = s.blocks ? SIZE_MAX : 0;
+    for (const CellBlock& b : p.blocks_) {
+        s.blockVertices += b.vertexCount();
+        s.blockBytes += b.bytes();
+        s.minBlockTets = std::min(s.minBlockTets, b.tetCount());
+        s.maxBlockTets = std::max(s.maxBlockTets, b.tetCount());
+    }
+    const std::size_t scalarBytes = sizeof(float);
+    s.globalBytes = s.uniqueVertices * (3 * sizeof(double) + (p.cellData_ ? 0 : scalarBytes)) +
+                    mesh.tetCount() * (4 * sizeof(std::int32_t) + (p.cellData_ ? scalarBytes : 0));
+    if (s.uniqueVertices)
+        s.vertexDuplicationPct = 100.0 * (double(s.blockVertices) - double(s.uniqueVertices)) / double(s.uniqueVertices);
+    if (s.globalBytes)
+        s.storageOverheadPct = 100.0 * (double(s.blockBytes) - double(s.globalBytes)) / double(s.globalBytes);
+    return p;
+}
+
+std::vector<int> Partition::frontToBack(const View& view) const {
+    std::vector<int> order;
+    order.reserve(blocks_.size());
+    if (nodes_.empty()) return order;
+    // Perspective: the child on the eye's side of the split plane is nearer. Parallel: the side the view
+    // direction comes from.
+    std::vector<int> stack{0};
+    while (!stack.empty()) {
+        const int n = stack.back();
+        stack.pop_back();
+        const KdNode& node = nodes_[n];
+        if (node.axis < 0) {
+            if (node.block >= 0) order.push_back(node.block);
+            continue;
+        }
+        bool lowerFirst;
+        if (view.parallel)
+            lowerFirst = view.forward[node.axis] > 0;
+        else
+            lowerFirst = view.eye[node.axis] < node.split;
+        // Push the far child first so the near one is visited first.
+        stack.push_back(node.child[lowerFirst ? 1 : 0]);
+        stack.push_back(node.child[lowerFirst ? 0 : 1]);
+    }
+    return order;
+}
+
+} // namespace ugvr

@@ -1,0 +1,1 @@
+target_sources(ugvr_core PRIVATE tet_projector.cpp)

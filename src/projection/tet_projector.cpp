@@ -1,0 +1,58 @@
+#include "projection/tet_projector.h"
+
+namespace ugvr {
+
+ProjectionSetup makeProjectionSetup(const View& view, double sceneDiagonal) {
+    ProjectionSetup s;
+    s.view = &view;
+    s.depthScale.resize(static_cast<std::size_t>(view.width) * view.height);
+    for (int j = 0; j < view.height; ++j)
+        for (int i = 0; i < view.width; ++i)
+            s.depthScale[static_cast<std::size_t>(j) * view.width + i] = static_cast<float>(view.depthScale(i, j));
+    // Anything nearer the eye than this is treated as behind it when bounding a tetrahedron's footprint; the
+    // part of the volume lost is a sliver of relative thickness 1e-9 at the eye.
+    s.zNear = view.parallel ? 0.0 : 1e-9 * std::max(sceneDiagonal, 1e-300);
+    s.uScale = view.width / (2.0 * view.tanX);
+    s.uOffset = view.width / 2.0 - 0.5;
+    s.vScale = -view.height / (2.0 * view.tanY);
+    s.vOffset = view.height / 2.0 - 0.5;
+    return s;
+}
+
+void TetProjector::transformBlock(const CellBlock& block, const ProjectionSetup& setup) {
+    const View& view = *setup.view;
+    const std::size_t n = block.vertexCount();
+    hx_.resize(n);
+    hy_.resize(n);
+    hw_.resize(n);
+    depth_.resize(n);
+    u_.resize(n);
+    v_.resize(n);
+    front_.resize(n);
+    const double ex = view.eye.x, ey = view.eye.y, ez = view.eye.z;
+    const Vec3 r = view.right, up = view.up, f = view.forward;
+    const bool parallel = view.parallel;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double dx = block.x[i] - ex, dy = block.y[i] - ey, dz = block.z[i] - ez;
+        const double cx = (dx * r.x + dy * r.y) + dz * r.z;
+        const double cy = (dx * up.x + dy * up.y) + dz * up.z;
+        const double cz = (dx * f.x + dy * f.y) + dz * f.z;
+        hx_[i] = cx;
+        hy_[i] = cy;
+        depth_[i] = cz;
+        if (parallel) {
+            hw_[i] = 1.0;
+            front_[i] = 1;
+            u_[i] = cx * setup.uScale + setup.uOffset;
+            v_[i] = cy * setup.vScale + setup.vOffset;
+        } else {
+            hw_[i] = cz;
+            front_[i] = cz > setup.zNear ? 1 : 0;
+            const double inv = 1.0 / cz;
+            u_[i] = (cx * inv) * setup.uScale + setup.uOffset;
+            v_[i] = (cy * inv) * setup.vScale + setup.vOffset;
+        }
+    }
+}
+
+} // namespace ugvr

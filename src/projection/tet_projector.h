@@ -1,0 +1,236 @@
+#pragma once
+// Scan conversion of tetrahedra into ray segments (paper 3.2), the projectors' kernel.
+//
+// Every pixel-centre ray that crosses a tetrahedron yields one segment from the face where it enters to the
+// face where it leaves. Coverage is decided by edge functions in homogeneous form, E_ab(X, Y) =
+// (h_a x h_b) . (X, Y, 1), with h the vertex in camera coordinates (perspective) or (x, y, 1) (parallel):
+//  * an edge's function is always computed from its two vertices in ascending id order, so every
+//    tetrahedron sharing the edge gets the same value at a pixel, and a face's depth and scalar are
+//    computed from its vertices in ascending order, so both tetrahedra sharing it get bit-identical numbers;
+//  * E == 0 (a pixel centre exactly on an edge's plane) is resolved by a fixed infinitesimal shift of the
+//    pixel centre (the rasteriser's top-left rule in another form), the same for every edge, so a ray through
+//    a shared face, edge or vertex is counted by exactly one of the tetrahedra around it: watertight;
+//  * the homogeneous form needs no division by depth, so tetrahedra that straddle the eye's plane are handled
+//    by the same code, their segments clipped at the eye.
+// The geometry here knows nothing of threads: the caller passes a Sink with
+// emit(row, column, depthIn, depthOut, scalarIn, scalarOut).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "ugvr/partition.h"
+#include "ugvr/ray_segment.h"
+#include "ugvr/view.h"
+
+namespace ugvr {
+
+// Per-frame constants every projector reads.
+struct ProjectionSetup {
+    const View* view = nullptr;
+    std::vector<float> depthScale;  // per pixel: view depth -> distance along the ray
+    double zNear = 0;               // perspective: vertices nearer than this count as behind for bounding boxes
+    double uScale = 0, vScale = 0;  // pixel coordinate u = X * uScale + uOffset, v = Y * vScale + vOffset
+    double uOffset = 0, vOffset = 0;
+};
+ProjectionSetup makeProjectionSetup(const View& view, double sceneDiagonal);
+
+struct ProjectorCounters {
+    std::uint64_t tets = 0;            // tetrahedra looked at
+    std::uint64_t tetsWithPixels = 0;  // whose bounding box held at least one pixel centre
+    std::uint64_t segments = 0;
+    std::uint64_t anomalies = 0;       // pixels where coverage was inconsistent (rounding on degenerate cells)
+};
+
+class TetProjector {
+public:
+    // Projects every tetrahedron of the block, calling sink.emit(row, column, depthIn, depthOut, scalarIn, scalarOut).
+    template <class Sink>
+    void projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink);
+
+    // Projects tetrahedra [first, last) of a block, with vertices already transformed (transformBlock).
+    template <class Sink, class Index>
+    void projectTets(const CellBlock& block, const Index* tetVertices, std::size_t first, std::size_t last,
+                     const ProjectionSetup& setup, Sink& sink);
+
+    void transformBlock(const CellBlock& block, const ProjectionSetup& setup);
+
+    ProjectorCounters counters;
+
+private:
+    // Camera-frame vertex data of the current block, structure-of-arrays.
+    std::vector<double> hx_, hy_, hw_, depth_, u_, v_;
+    std::vector<std::uint8_t> front_;  // perspective: depth > zNear; parallel: depth > 0
+};
+
+// ---- implementation -----------------------------------------------------------------------------------
+
+namespace detail {
+
+// Edge ids over the sorted vertices 0 < 1 < 2 < 3: 01, 02, 03, 12, 13, 23.
+inline constexpr int kEdgeA[6] = {0, 0, 0, 1, 1, 2};
+inline constexpr int kEdgeB[6] = {1, 2, 3, 2, 3, 3};
+// Face f is the one opposite vertex f; its vertices a < b < c and edges ab, bc, ac.
+inline constexpr int kFaceVertex[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+inline constexpr int kFaceEdge[4][3] = {{3, 5, 4}, {1, 5, 2}, {0, 4, 2}, {0, 3, 1}};
+// Sign of the ascending winding's normal relative to the outward normal, for a positively oriented tet.
+inline constexpr int kFaceOutward[4] = {+1, -1, +1, -1};
+
+struct Edge {
+    double wx, wy, wz;  // E = (wy * Y + wz) + wx * X
+    bool tiePositive;   // the side an exactly-zero E belongs to (fixed shift of the pixel centre)
+};
+
+inline Edge makeEdge(double ax, double ay, double aw, double bx, double by, double bw) {
+    Edge e;
+    e.wx = ay * bw - aw * by;
+    e.wy = aw * bx - ax * bw;
+    e.wz = ax * by - ay * bx;
+    // Shift the pixel centre by (eps, eps * delta), delta << 1: E changes by eps (wx + delta wy).
+    e.tiePositive = e.wx > 0 || (e.wx == 0 && (e.wy > 0 || (e.wy == 0 && e.wz > 0)));
+    return e;
+}
+
+} // namespace detail
+
+template <class Sink>
+void TetProjector::projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink) {
+    transformBlock(block, setup);
+    if (block.wideIndices())
+        projectTets(block, block.tetVertices32.data(), 0, block.tetCount(), setup, sink);
+    else
+        projectTets(block, block.tetVertices16.data(), 0, block.tetCount(), setup, sink);
+}
+
+template <class Sink, class Index>
+void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices, std::size_t first, std::size_t last,
+                               const ProjectionSetup& setup, Sink& sink) {
+    using namespace detail;
+    const View& view = *setup.view;
+    const int width = view.width, height = view.height;
+    const double* colX = view.columnX.data();
+    const double* rowY = view.rowY.data();
+    const bool parallel = view.parallel;
+    const bool cellData = !block.cellScalar.empty();
+    const float* pointScalar = block.pointScalar.data();
+    constexpr double kBoxSlack = 1e-7;  // pixels: the box must never cut off a centre the edge tests accept
+
+    for (std::size_t t = first; t < last; ++t) {
+        ++counters.tets;
+        const Index* tv = tetVertices + 4 * t;
+        const std::uint32_t vi[4] = {tv[0], tv[1], tv[2], tv[3]};
+        const int inFront = front_[vi[0]] + front_[vi[1]] + front_[vi[2]] + front_[vi[3]];
+        if (inFront == 0) continue;  // wholly behind the eye
+        if (parallel && std::max(std::max(depth_[vi[0]], depth_[vi[1]]), std::max(depth_[vi[2]], depth_[vi[3]])) <= 0)
+            continue;  // wholly behind the image plane
+
+        // Pixel bounding box.
+        double umin, umax, vmin, vmax;
+        if (inFront == 4) {
+            umin = umax = u_[vi[0]];
+            vmin = vmax = v_[vi[0]];
+            for (int k = 1; k < 4; ++k) {
+                umin = std::min(umin, u_[vi[k]]);
+                umax = std::max(umax, u_[vi[k]]);
+                vmin = std::min(vmin, v_[vi[k]]);
+                vmax = std::max(vmax, v_[vi[k]]);
+            }
+        } else {
+            // Straddles the near plane (perspective only): bound the part in front of it, the vertices in front
+            // and the points where edges cross the plane.
+            umin = vmin = INFINITY;
+            umax = vmax = -INFINITY;
+            auto addPoint = [&](double x, double y, double w) {
+                const double u = x / w * setup.uScale + setup.uOffset, v = y / w * setup.vScale + setup.vOffset;
+                umin = std::min(umin, u);
+                umax = std::max(umax, u);
+                vmin = std::min(vmin, v);
+                vmax = std::max(vmax, v);
+            };
+            for (int k = 0; k < 4; ++k)
+                if (front_[vi[k]]) addPoint(hx_[vi[k]], hy_[vi[k]], hw_[vi[k]]);
+            for (int e = 0; e < 6; ++e) {
+                const std::uint32_t a = vi[kEdgeA[e]], b = vi[kEdgeB[e]];
+                if (front_[a] == front_[b]) continue;
+                const double f = (setup.zNear - hw_[a]) / (hw_[b] - hw_[a]);
+                addPoint(hx_[a] + f * (hx_[b] - hx_[a]), hy_[a] + f * (hy_[b] - hy_[a]), setup.zNear);
+            }
+        }
+        const int c0 = std::max(0, static_cast<int>(std::ceil(std::max(umin - kBoxSlack, -1.0))));
+        const int c1 = std::min(width - 1, static_cast<int>(std::floor(std::min(umax + kBoxSlack, double(width)))));
+        if (c0 > c1) continue;
+        const int r0 = std::max(0, static_cast<int>(std::ceil(std::max(vmin - kBoxSlack, -1.0))));
+        const int r1 = std::min(height - 1, static_cast<int>(std::floor(std::min(vmax + kBoxSlack, double(height)))));
+        if (r0 > r1) continue;
+        ++counters.tetsWithPixels;
+
+        Edge edge[6];
+        for (int e = 0; e < 6; ++e) {
+            const std::uint32_t a = vi[kEdgeA[e]], b = vi[kEdgeB[e]];
+            edge[e] = makeEdge(hx_[a], hy_[a], hw_[a], hx_[b], hy_[b], hw_[b]);
+        }
+        const int outwardSign = block.negative[t] ? -1 : +1;
+        double vz[4], vs[4];
+        for (int k = 0; k < 4; ++k) {
+            vz[k] = depth_[vi[k]];
+            vs[k] = cellData ? double(block.cellScalar[t]) : double(pointScalar[vi[k]]);
+        }
+
+        for (int r = r0; r <= r1; ++r) {
+            const double Y = rowY[r];
+            double rowPart[6];
+            for (int e = 0; e < 6; ++e) rowPart[e] = edge[e].wy * Y + edge[e].wz;
+            for (int c = c0; c <= c1; ++c) {
+                const double X = colX[c];
+                double E[6];
+                bool pos[6];
+                for (int e = 0; e < 6; ++e) {
+                    E[e] = rowPart[e] + edge[e].wx * X;
+                    pos[e] = E[e] > 0 || (E[e] == 0 && edge[e].tiePositive);
+                }
+                int entryFace = -1, exitFace = -1, hits = 0;
+                for (int f = 0; f < 4; ++f) {
+                    const int ab = kFaceEdge[f][0], bc = kFaceEdge[f][1], ac = kFaceEdge[f][2];
+                    if (pos[ab] != pos[bc] || pos[bc] == pos[ac]) continue;
+                    ++hits;
+                    // The camera frame (right, up, forward) is left-handed, which flips every orientation.
+                    const int facing = -(pos[ab] ? 1 : -1) * kFaceOutward[f] * outwardSign;
+                    if (facing > 0)
+                        exitFace = f;
+                    else
+                        entryFace = f;
+                }
+                if (hits == 0) continue;
+                if (hits != 2 || entryFace < 0 || exitFace < 0) {
+                    ++counters.anomalies;
+                    continue;
+                }
+                // Depth and scalar where the ray meets a face, from the face's vertices in ascending order.
+                auto hit = [&](int f, double& depth, double& scalar) {
+                    const int a = kFaceVertex[f][0], b = kFaceVertex[f][1], cc = kFaceVertex[f][2];
+                    const double eab = E[kFaceEdge[f][0]], ebc = E[kFaceEdge[f][1]], eac = E[kFaceEdge[f][2]];
+                    const double inv = 1.0 / ((ebc - eac) + eab);
+                    depth = ((ebc * vz[a] - eac * vz[b]) + eab * vz[cc]) * inv;
+                    scalar = ((ebc * vs[a] - eac * vs[b]) + eab * vs[cc]) * inv;
+                };
+                double tIn, tOut, sIn, sOut;
+                hit(entryFace, tIn, sIn);
+                hit(exitFace, tOut, sOut);
+                if (cellData) sIn = sOut = vs[0];  // piecewise constant: exact, not interpolated
+                if (!(tOut > 0)) continue;  // behind the eye
+                if (tIn < 0) {              // the eye (or image plane) is inside: start the segment there
+                    sIn = sIn + (sOut - sIn) * (-tIn / (tOut - tIn));
+                    tIn = 0;
+                }
+                const std::uint32_t pixel = static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width) + c;
+                const double scale = parallel ? 1.0 : double(setup.depthScale[pixel]);
+                const float dIn = static_cast<float>(tIn * scale), dOut = static_cast<float>(tOut * scale);
+                if (!(dOut > dIn)) continue;  // thinner than float resolution: contributes nothing
+                ++counters.segments;
+                sink.emit(r, c, dIn, dOut, static_cast<float>(sIn), static_cast<float>(sOut));
+            }
+        }
+    }
+}
+
+} // namespace ugvr

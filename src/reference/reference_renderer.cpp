@@ -1,0 +1,187 @@
+#include "ugvr/reference.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include "ugvr/integrate.h"
+
+namespace ugvr {
+namespace {
+
+struct Crossing {
+    double tIn, tOut;
+    std::array<double, 4> rgba;
+};
+
+// Per tetrahedron: outward face planes and the scalar's gradient, in double precision.
+struct TetGeometry {
+    Vec3 normal[4];
+    double offset[4];  // plane: dot(normal, x) = offset; inside where dot(normal, x) <= offset
+    Vec3 v0;
+    double s0;
+    Vec3 grad;  // scalar = s0 + dot(grad, x - v0); zero for cell data
+    int rowLo, rowHi, colLo, colHi;
+};
+
+bool makeGeometry(const TetMesh& mesh, std::size_t t, TetGeometry& g) {
+    const auto& ids = mesh.tets[t];
+    Vec3 v[4];
+    for (int k = 0; k < 4; ++k) v[k] = {mesh.x[ids[k]], mesh.y[ids[k]], mesh.z[ids[k]]};
+    // Positively oriented: the face opposite vertex k, wound so its normal points away from vertex k.
+    static constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+    for (int f = 0; f < 4; ++f) {
+        const Vec3 a = v[kFace[f][0]], b = v[kFace[f][1]], c = v[kFace[f][2]];
+        Vec3 n = cross(b - a, c - a);
+        if (dot(n, v[f] - a) > 0) n = -n;  // whatever the orientation, point outward
+        g.normal[f] = n;
+        g.offset[f] = dot(n, a);
+    }
+    g.v0 = v[0];
+    if (mesh.association == FieldAssociation::Cell) {
+        g.s0 = mesh.scalars[t];
+        g.grad = {0, 0, 0};
+    } else {
+        const double s[4] = {mesh.scalars[ids[0]], mesh.scalars[ids[1]], mesh.scalars[ids[2]], mesh.scalars[ids[3]]};
+        const Vec3 e1 = v[1] - v[0], e2 = v[2] - v[0], e3 = v[3] - v[0];
+        const double det = dot(e1, cross(e2, e3));
+        if (det == 0) return false;
+        // grad = (ds1 (e2 x e3) + ds2 (e3 x e1) + ds3 (e1 x e2)) / det
+        g.grad = (1.0 / det) * ((s[1] - s[0]) * cross(e2, e3) + (s[2] - s[0]) * cross(e3, e1) + (s[3] - s[0]) * cross(e1, e2));
+        g.s0 = s[0];
+    }
+    return true;
+}
+
+} // namespace
+
+Image renderReference(const TetMesh& mesh, const TransferFunction& tf, const View& view, int threads,
+                      ReferenceStats* stats) {
+    const int W = view.width, H = view.height;
+    const std::size_t n = mesh.tetCount();
+    std::vector<TetGeometry> geo(n);
+    std::vector<char> valid(n, 0);
+
+    // Conservative pixel bounding boxes (one pixel of margin; the clipping decides).
+    const double uScale = W / (2.0 * view.tanX), uOffset = W / 2.0 - 0.5;
+    const double vScale = -H / (2.0 * view.tanY), vOffset = H / 2.0 - 0.5;
+    double diag = 0;
+    if (n) {
+        const Bounds& b = mesh.bounds;
+        diag = std::sqrt(std::pow(b.hi[0] - b.lo[0], 2) + std::pow(b.hi[1] - b.lo[1], 2) + std::pow(b.hi[2] - b.lo[2], 2));
+    }
+    const double zNear = 1e-9 * std::max(diag, 1e-300);
+    for (std::size_t t = 0; t < n; ++t) {
+        TetGeometry& g = geo[t];
+        if (!makeGeometry(mesh, t, g)) continue;
+        double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
+        Vec3 c[4];
+        bool anyFront = false;
+        for (int k = 0; k < 4; ++k) {
+            const auto id = mesh.tets[t][k];
+            c[k] = view.toCamera({mesh.x[id], mesh.y[id], mesh.z[id]});
+        }
+        auto add = [&](double x, double y, double w) {
+            const double u = x / w * uScale + uOffset, v = y / w * vScale + vOffset;
+            umin = std::min(umin, u);
+            umax = std::max(umax, u);
+            vmin = std::min(vmin, v);
+            vmax = std::max(vmax, v);
+        };
+        if (view.parallel) {
+            for (int k = 0; k < 4; ++k) {
+                add(c[k].x, c[k].y, 1.0);
+                anyFront = anyFront || c[k].z > 0;
+            }
+        } else {
+            for (int k = 0; k < 4; ++k)
+                if (c[k].z > zNear) {
+                    add(c[k].x, c[k].y, c[k].z);
+                    anyFront = true;
+                }
+            for (int a = 0; a < 4; ++a)
+                for (int b = a + 1; b < 4; ++b)
+                    if ((c[a].z > zNear) != (c[b].z > zNear)) {
+                        const double f = (zNear - c[a].z) / (c[b].z - c[a].z);
+                        add(c[a].x + f * (c[b].x - c[a].x), c[a].y + f * (c[b].y - c[a].y), zNear);
+                    }
+        }
+        if (!anyFront) continue;
+        g.colLo = static_cast<int>(std::max(0.0, std::floor(std::max(umin, -2.0)) - 1));
+        g.colHi = static_cast<int>(std::min(double(W - 1), std::ceil(std::min(umax, double(W) + 1)) + 1));
+        g.rowLo = static_cast<int>(std::max(0.0, std::floor(std::max(vmin, -2.0)) - 1));
+        g.rowHi = static_cast<int>(std::min(double(H - 1), std::ceil(std::min(vmax, double(H) + 1)) + 1));
+        if (g.colLo > g.colHi || g.rowLo > g.rowHi) continue;
+        valid[t] = 1;
+    }
+
+    Image image(W, H);
+    constexpr int kBand = 8;
+    std::atomic<int> nextBand{0};
+    std::atomic<std::uint64_t> segments{0};
+    auto worker = [&] {
+        std::vector<std::vector<Crossing>> lists(static_cast<std::size_t>(kBand) * W);
+        for (;;) {
+            const int band = nextBand.fetch_add(1);
+            const int r0 = band * kBand;
+            if (r0 >= H) break;
+            const int r1 = std::min(H, r0 + kBand);
+            for (auto& l : lists) l.clear();
+            std::uint64_t local = 0;
+            for (std::size_t t = 0; t < n; ++t) {
+                if (!valid[t]) continue;
+                const TetGeometry& g = geo[t];
+                if (g.rowHi < r0 || g.rowLo >= r1) continue;
+                for (int r = std::max(r0, g.rowLo); r <= std::min(r1 - 1, g.rowHi); ++r)
+                    for (int col = g.colLo; col <= g.colHi; ++col) {
+                        Vec3 o, d;
+                        view.pixelRay(col, r, o, d);
+                        double tIn = -INFINITY, tOut = INFINITY;
+                        bool miss = false;
+                        for (int f = 0; f < 4 && !miss; ++f) {
+                            const double denom = dot(g.normal[f], d);
+                            const double num = g.offset[f] - dot(g.normal[f], o);
+                            if (denom < 0)
+                                tIn = std::max(tIn, num / denom);
+                            else if (denom > 0)
+                                tOut = std::min(tOut, num / denom);
+                            else if (num < 0)
+                                miss = true;
+                        }
+                        if (miss) continue;
+                        tIn = std::max(tIn, 0.0);
+                        if (!(tOut > tIn)) continue;
+                        const Vec3 pIn = o + tIn * d, pOut = o + tOut * d;
+                        const double sIn = g.s0 + dot(g.grad, pIn - g.v0), sOut = g.s0 + dot(g.grad, pOut - g.v0);
+                        const double len = (tOut - tIn) * length(d);
+                        lists[static_cast<std::size_t>(r - r0) * W + col].push_back(
+                            {tIn, tOut, integrateSegmentDouble(tf, sIn, sOut, len)});
+                        ++local;
+                    }
+            }
+            segments += local;
+            for (int r = r0; r < r1; ++r)
+                for (int col = 0; col < W; ++col) {
+                    auto& l = lists[static_cast<std::size_t>(r - r0) * W + col];
+                    std::sort(l.begin(), l.end(), [](const Crossing& a, const Crossing& b) { return a.tIn < b.tIn; });
+                    double acc[4] = {0, 0, 0, 0};
+                    for (const Crossing& c : l) {
+                        const double tr = 1.0 - acc[3];
+                        for (int k = 0; k < 4; ++k) acc[k] += tr * c.rgba[k];
+                    }
+                    image.at(col, r) = {float(acc[0]), float(acc[1]), float(acc[2]), float(acc[3])};
+                }
+        }
+    };
+    const int nt = std::max(1, threads);
+    std::vector<std::thread> pool;
+    for (int i = 1; i < nt; ++i) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+    if (stats) stats->segments = segments.load();
+    return image;
+}
+
+} // namespace ugvr

@@ -1,0 +1,402 @@
+// The threads of the renderer and how they hand work to each other (paper 3, 3.4, 3.5). The geometry
+// (projection/) and the per-pixel merging (merging/) know nothing of threads; this file only moves buffers.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "merging/interval_merger.h"
+#include "projection/tet_projector.h"
+#include "runtime/merger_queue.h"
+#include "runtime/segment_pool.h"
+#include "runtime/tile_map.h"
+#include "ugvr/renderer.h"
+
+namespace ugvr {
+
+void chooseThreads(int hardwareThreads, int& projectors, int& mergers) {
+    const int n = std::max(1, hardwareThreads);
+    projectors = n;
+    mergers = n;
+}
+
+std::size_t defaultPoolBytes(const RenderOptions& o) {
+    const std::size_t bufferBytes = static_cast<std::size_t>(o.bufferSize) * sizeof(RaySegment);
+    const std::size_t minimum = (static_cast<std::size_t>(o.projectors) * o.mergers + 2 * o.mergers + 2) * bufferBytes;
+    return std::max<std::size_t>(16u << 20, minimum);
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+inline double msSince(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+constexpr long kWaitSliceUs = 200;
+
+} // namespace
+
+struct Renderer::Impl {
+    struct MergerState {
+        IntervalMerger merger;
+        std::mutex mutex;  // held by whoever merges into this state: the merger thread or a helping projector
+        std::unique_ptr<MergerQueue> queue;
+    };
+
+    // Routes a projector's segments into its per-merger buffers.
+    struct RoutingSink {
+        Impl* impl = nullptr;
+        std::vector<SegmentBuffer*> current;
+        double waitMs = 0;
+        std::uint64_t poolWaits = 0;
+
+        void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
+            const int m = impl->tiles.owner(row, col);
+            SegmentBuffer*& b = current[m];
+            if (!b) b = impl->acquireBuffer(*this);
+            b->segments[b->count++] = RaySegment{impl->tiles.local(row, col), dIn, dOut, sIn, sOut};
+            if (b->count == impl->bufferSize) {
+                impl->submit(m, b, *this);
+                b = nullptr;
+            }
+        }
+        void flush() {
+            for (std::size_t m = 0; m < current.size(); ++m)
+                if (current[m]) {
+                    if (current[m]->count > 0)
+                        impl->submit(static_cast<int>(m), current[m], *this);
+                    else
+                        impl->pool->release(current[m]);
+                    current[m] = nullptr;
+                }
+        }
+    };
+
+    struct ProjectorThread {
+        TetProjector projector;
+        RoutingSink sink;
+        double busyMs = 0, waitMs = 0;
+        std::uint64_t tets = 0, segments = 0, anomalies = 0, blocksSkipped = 0, poolWaits = 0;
+    };
+    struct MergerThread {
+        double busyMs = 0, waitMs = 0;
+    };
+
+    const Partition& partition;
+    TransferFunction tf;
+    RenderOptions options;
+    std::uint32_t bufferSize;
+    double sceneDiagonal = 1;
+    std::vector<double> blockMaxTau;  // per block: for skipping blocks that are invisible everywhere
+
+    std::unique_ptr<SegmentPool> pool;
+    std::vector<std::unique_ptr<MergerState>> mergers;
+    std::vector<std::unique_ptr<ProjectorThread>> projectorState;
+    std::vector<MergerThread> mergerState;
+    std::vector<std::thread> threads;
+
+    // Frame hand-off between the main thread and the workers.
+    std::mutex frameMutex;
+    std::condition_variable frameStart, frameDone;
+    std::uint64_t generation = 0;
+    bool stopping = false;
+    int finishedWorkers = 0;
+
+    // The current frame (written by the main thread before the generation changes).
+    TileMap tiles;
+    ProjectionSetup setup;
+    std::vector<int> jobs;          // block indices in queue order
+    std::vector<int> fixedOrder;    // QueueOrder::Alternate: built once
+    bool consumeFromBack = false;
+    std::uint64_t frameNumber = 0;
+    std::atomic<std::size_t> nextJob{0};
+    std::atomic<int> activeProjectors{0};
+    Image* image = nullptr;
+
+    Impl(const Partition& p, const TransferFunction& t, const RenderOptions& o)
+        : partition(p), tf(t), options(o), bufferSize(static_cast<std::uint32_t>(o.bufferSize)) {
+        const std::size_t poolBytes =
+            options.poolMB > 0 ? static_cast<std::size_t>(options.poolMB * 1024 * 1024) : defaultPoolBytes(options);
+        const std::size_t bufferBytes = bufferSize * sizeof(RaySegment);
+        const std::size_t count = std::max<std::size_t>(2, poolBytes / bufferBytes);
+        pool = std::make_unique<SegmentPool>(bufferSize, count, options.usePool);
+        for (int m = 0; m < options.mergers; ++m) {
+            auto s = std::make_unique<MergerState>();
+            s->queue = std::make_unique<MergerQueue>(static_cast<std::size_t>(options.mergerQueueSize));
+            mergers.push_back(std::move(s));
+        }
+        mergerState.resize(options.mergers);
+        for (int i = 0; i < options.projectors; ++i) {
+            auto s = std::make_unique<ProjectorThread>();
+            s->sink.impl = this;
+            s->sink.current.assign(options.mergers, nullptr);
+            projectorState.push_back(std::move(s));
+        }
+        Bounds all{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+        for (const CellBlock& b : partition.blocks()) {
+            for (int a = 0; a < 3; ++a) {
+                all.lo[a] = std::min(all.lo[a], b.bounds.lo[a]);
+                all.hi[a] = std::max(all.hi[a], b.bounds.hi[a]);
+            }
+            blockMaxTau.push_back(tf.maxTau(b.scalarMin, b.scalarMax));
+        }
+        if (!partition.blocks().empty()) {
+            const double dx = all.hi[0] - all.lo[0], dy = all.hi[1] - all.lo[1], dz = all.hi[2] - all.lo[2];
+            sceneDiagonal = std::sqrt(dx * dx + dy * dy + dz * dz);
+        }
+        for (int i = 0; i < options.projectors; ++i) threads.emplace_back([this, i] { projectorMain(i); });
+        for (int m = 0; m < options.mergers; ++m) threads.emplace_back([this, m] { mergerMain(m); });
+    }
+
+    ~Impl() {
+        {
+            std::lock_guard lock(frameMutex);
+            stopping = true;
+        }
+        frameStart.notify_all();
+        for (auto& t : threads) t.join();
+    }
+
+    // ---- buffer hand-off ---------------------------------------------------------------------------
+
+    // Merges one queued buffer of any merger whose state is free; true if it did.
+    bool helpMerge(int preferred) {
+        const int n = static_cast<int>(mergers.size());
+        for (int k = 0; k < n; ++k) {
+            MergerState& s = *mergers[(preferred + k) % n];
+            if (s.queue->empty() || !s.mutex.try_lock()) continue;
+            SegmentBuffer* b = s.queue->tryPop();
+            if (b) s.merger.addBuffer(b->segments, b->count);
+            s.mutex.unlock();
+            if (b) {
+                pool->release(b);
+                return true;
+            }
+        }
+        return false;
+    }
+
+    SegmentBuffer* acquireBuffer(RoutingSink& sink) {
+        if (SegmentBuffer* b = pool->tryAcquire()) return b;
+        // The pool is dry. Hand in this projector's partly filled buffers first, so that buffers held by
+        // waiting projectors can never starve the mergers (no deadlock however small the pool), then merge
+        // while waiting.
+        ++sink.poolWaits;
+        const auto t0 = Clock::now();
+        for (std::size_t m = 0; m < sink.current.size(); ++m)
+            if (sink.current[m] && sink.current[m]->count > 0) {
+                SegmentBuffer* partial = sink.current[m];
+                sink.current[m] = nullptr;
+                submit(static_cast<int>(m), partial, sink);
+            }
+        SegmentBuffer* b = nullptr;
+        int round = 0;
+        while (!(b = pool->tryAcquire())) {
+            if (helpMerge(round++)) continue;
+            b = pool->acquireFor(kWaitSliceUs);
+            if (b) break;
+        }
+        sink.waitMs += msSince(t0);
+        return b;
+    }
+
+    void submit(int m, SegmentBuffer* b, RoutingSink& sink) {
+        MergerQueue& q = *mergers[m]->queue;
+        if (q.tryPush(b)) return;
+        const auto t0 = Clock::now();
+        for (;;) {
+            if (helpMerge(m)) {
+                if (q.tryPush(b)) break;
+                continue;
+            }
+            if (q.pushFor(b, kWaitSliceUs)) break;
+        }
+        sink.waitMs += msSince(t0);
+    }
+
+    // ---- threads -----------------------------------------------------------------------------------
+
+    bool waitForFrame(std::uint64_t& seen) {
+        std::unique_lock lock(frameMutex);
+        frameStart.wait(lock, [&] { return stopping || generation != seen; });
+        seen = generation;
+        return !stopping;
+    }
+
+    void finishWork() {
+        {
+            std::lock_guard lock(frameMutex);
+            ++finishedWorkers;
+        }
+        frameDone.notify_all();
+    }
+
+    bool blockVisible(int index) const {
+        if (options.skipInvisibleBlocks && blockMaxTau[index] <= 0) return false;
+        // Cull blocks whose bounding box lies wholly outside the view.
+        const CellBlock& block = partition.blocks()[index];
+        const View& view = *setup.view;
+        double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY, zmax = -INFINITY;
+        bool allFront = true;
+        for (int corner = 0; corner < 8; ++corner) {
+            const Vec3 p{block.bounds.lo[0] + (corner & 1 ? block.bounds.hi[0] - block.bounds.lo[0] : 0),
+                         block.bounds.lo[1] + (corner & 2 ? block.bounds.hi[1] - block.bounds.lo[1] : 0),
+                         block.bounds.lo[2] + (corner & 4 ? block.bounds.hi[2] - block.bounds.lo[2] : 0)};
+            const Vec3 c = view.toCamera(p);
+            zmax = std::max(zmax, c.z);
+            if (!view.parallel && c.z <= setup.zNear) {
+                allFront = false;
+                continue;
+            }
+            const double w = view.parallel ? 1.0 : c.z;
+            const double u = c.x / w * setup.uScale + setup.uOffset, v = c.y / w * setup.vScale + setup.vOffset;
+            umin = std::min(umin, u);
+            umax = std::max(umax, u);
+            vmin = std::min(vmin, v);
+            vmax = std::max(vmax, v);
+        }
+        if (zmax <= 0) return false;
+        if (!allFront) return true;  // straddles the eye's plane: cannot bound it cheaply
+        return !(umax < -1 || vmax < -1 || umin > view.width || vmin > view.height);
+    }
+
+    void projectorMain(int index) {
+        ProjectorThread& me = *projectorState[index];
+        std::uint64_t seen = 0;
+        while (waitForFrame(seen)) {
+            me.projector.counters = ProjectorCounters{};
+            me.sink.waitMs = 0;
+            me.sink.poolWaits = 0;
+            me.blocksSkipped = 0;
+            const auto t0 = Clock::now();
+            const std::size_t n = jobs.size();
+            for (;;) {
+                const std::size_t j = nextJob.fetch_add(1, std::memory_order_relaxed);
+                if (j >= n) break;
+                const int blockIndex = jobs[consumeFromBack ? n - 1 - j : j];
+                if (!blockVisible(blockIndex)) {
+                    ++me.blocksSkipped;
+                    continue;
+                }
+                me.projector.projectBlock(partition.blocks()[blockIndex], setup, me.sink);
+            }
+            me.sink.flush();
+            if (activeProjectors.fetch_sub(1) == 1)
+                for (auto& m : mergers) m->queue->close();
+            // Out of blocks: help the mergers drain rather than sit idle.
+            while (helpMerge(index)) {
+            }
+            const double total = msSince(t0);
+            me.waitMs = me.sink.waitMs;
+            me.busyMs = total - me.waitMs;
+            me.tets = me.projector.counters.tets;
+            me.segments = me.projector.counters.segments;
+            me.anomalies = me.projector.counters.anomalies;
+            me.poolWaits = me.sink.poolWaits;
+            finishWork();
+        }
+    }
+
+    void mergerMain(int m) {
+        MergerState& s = *mergers[m];
+        MergerThread& me = mergerState[m];
+        std::uint64_t seen = 0;
+        while (waitForFrame(seen)) {
+            me.busyMs = me.waitMs = 0;
+            for (;;) {
+                const auto tw = Clock::now();
+                SegmentBuffer* b = s.queue->pop();
+                me.waitMs += msSince(tw);
+                if (!b) break;
+                const auto tb = Clock::now();
+                {
+                    std::lock_guard lock(s.mutex);
+                    s.merger.addBuffer(b->segments, b->count);
+                }
+                pool->release(b);
+                me.busyMs += msSince(tb);
+            }
+            const auto tc = Clock::now();
+            {
+                std::lock_guard lock(s.mutex);
+                Image& img = *image;
+                tiles.forEachPixel(m, [&](int row, int col, std::uint32_t local) { img.at(col, row) = s.merger.composite(local); });
+            }
+            me.busyMs += msSince(tc);
+            finishWork();
+        }
+    }
+
+    // ---- the main thread ---------------------------------------------------------------------------
+
+    Image render(const View& view, FrameStats* stats) {
+        const auto t0 = Clock::now();
+        Image out(view.width, view.height);
+        setup = makeProjectionSetup(view, sceneDiagonal);
+        tiles = TileMap(view.width, view.height, options.tileSize, options.mergers);
+        if (options.queueOrder == QueueOrder::View) {
+            jobs = partition.frontToBack(view);
+            consumeFromBack = false;
+        } else {
+            if (fixedOrder.empty()) fixedOrder = partition.frontToBack(view);
+            jobs = fixedOrder;
+            consumeFromBack = (frameNumber % 2) == 1;
+        }
+        for (int m = 0; m < options.mergers; ++m) {
+            mergers[m]->merger.beginFrame(tiles.localPixels(m), &tf);
+            mergers[m]->queue->reset();
+        }
+        pool->resetPeak();
+        nextJob.store(0);
+        activeProjectors.store(options.projectors);
+        image = &out;
+        {
+            std::lock_guard lock(frameMutex);
+            finishedWorkers = 0;
+            ++generation;
+        }
+        frameStart.notify_all();
+        {
+            std::unique_lock lock(frameMutex);
+            frameDone.wait(lock, [&] { return finishedWorkers == options.projectors + options.mergers; });
+        }
+        image = nullptr;
+        ++frameNumber;
+        if (stats) {
+            FrameStats& st = *stats;
+            st = FrameStats{};
+            st.ms = msSince(t0);
+            for (int i = 0; i < options.projectors; ++i) {
+                const ProjectorThread& p = *projectorState[i];
+                st.tets += p.tets;
+                st.segments += p.segments;
+                st.anomalies += p.anomalies;
+                st.blocksSkipped += p.blocksSkipped;
+                st.poolWaits += p.poolWaits;
+                st.threads.push_back({"projector", p.busyMs, p.waitMs});
+            }
+            for (int m = 0; m < options.mergers; ++m) {
+                const MergerCounters& c = mergers[m]->merger.counters;
+                st.segmentsMergedOnArrival += c.mergedOnArrival;
+                st.peakLiveIntervals += c.peakLiveIntervals;
+                st.overlaps += c.overlaps;
+                st.threads.push_back({"merger", mergerState[m].busyMs, mergerState[m].waitMs});
+            }
+            st.peakPoolBuffers = pool->peakInUse();
+            st.peakPoolBytes = st.peakPoolBuffers * bufferSize * sizeof(RaySegment);
+        }
+        return out;
+    }
+};
+
+Renderer::Renderer(const Partition& partition, const TransferFunction& tf, const RenderOptions& options)
+    : impl_(std::make_unique<Impl>(partition, tf, options)) {}
+Renderer::~Renderer() = default;
+Image Renderer::renderFrame(const View& view, FrameStats* stats) { return impl_->render(view, stats); }
+const RenderOptions& Renderer::options() const { return impl_->options; }
+std::size_t Renderer::poolBytes() const { return impl_->pool->bytes(); }
+
+} // namespace ugvr

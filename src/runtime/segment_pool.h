@@ -1,0 +1,55 @@
+#pragma once
+// Memory-on-demand (paper 3.4): every segment buffer of a frame comes from one block of memory allocated when
+// the renderer starts, and goes back to the pool's free list once a merger has consumed it, to be reused.
+// No allocation per buffer or per segment. With usePool = false each acquire/release goes to the system
+// allocator instead (the paper's ablation); the number of buffers in flight is bounded the same way.
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "ugvr/ray_segment.h"
+
+namespace ugvr {
+
+struct SegmentBuffer {
+    RaySegment* segments = nullptr;
+    std::uint32_t count = 0;
+    SegmentBuffer* nextFree = nullptr;
+};
+
+class SegmentPool {
+public:
+    SegmentPool(std::size_t bufferSegments, std::size_t bufferCount, bool usePool);
+    ~SegmentPool();
+    SegmentPool(const SegmentPool&) = delete;
+    SegmentPool& operator=(const SegmentPool&) = delete;
+
+    // A free buffer, or nullptr when all are in use.
+    SegmentBuffer* tryAcquire();
+    // Waits up to `timeoutUs` for a buffer; nullptr on timeout.
+    SegmentBuffer* acquireFor(long timeoutUs);
+    void release(SegmentBuffer* buffer);
+
+    [[nodiscard]] std::size_t bufferSegments() const { return bufferSegments_; }
+    [[nodiscard]] std::size_t bufferCount() const { return buffers_.size(); }
+    [[nodiscard]] std::size_t bytes() const { return buffers_.size() * bufferSegments_ * sizeof(RaySegment); }
+    // Most buffers in use at once since the last resetPeak.
+    [[nodiscard]] std::size_t peakInUse() const;
+    void resetPeak();
+
+private:
+    SegmentBuffer* popLocked();
+
+    std::size_t bufferSegments_;
+    bool usePool_;
+    std::unique_ptr<RaySegment[]> storage_;
+    std::vector<SegmentBuffer> buffers_;
+    mutable std::mutex mutex_;
+    std::condition_variable available_;
+    SegmentBuffer* free_ = nullptr;
+    std::size_t inUse_ = 0, peak_ = 0;
+};
+
+} // namespace ugvr

@@ -1,0 +1,279 @@
+// Scene file parsing (../shared/SCENE.md). Every value is checked for type and range, and an error names the
+// key, so that a user can find the mistake without reading the source.
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "ugvr/error.h"
+#include "ugvr/scene.h"
+
+namespace ugvr {
+namespace {
+
+using nlohmann::json;
+
+class SceneReader {
+public:
+    explicit SceneReader(std::string name) : name_(std::move(name)) {}
+
+    [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+        throw InputError(name_ + ": key " + key + ": " + what);
+    }
+
+    static std::string typeName(const json& v) {
+        if (v.is_null()) return "null";
+        if (v.is_boolean()) return "a boolean";
+        if (v.is_number()) return "a number";
+        if (v.is_string()) return "a string";
+        if (v.is_array()) return "an array";
+        return "an object";
+    }
+
+    double number(const json& v, const std::string& key) const {
+        if (!v.is_number()) fail(key, "expected a number, found " + typeName(v));
+        const double d = v.get<double>();
+        if (!std::isfinite(d)) fail(key, "expected a finite number");
+        return d;
+    }
+
+    int integer(const json& v, const std::string& key) const {
+        if (!v.is_number_integer() && !(v.is_number_float() && std::floor(v.get<double>()) == v.get<double>()))
+            fail(key, "expected an integer, found " + typeName(v));
+        const double d = v.get<double>();
+        if (d < -2147483648.0 || d > 2147483647.0) fail(key, "integer out of range");
+        return static_cast<int>(d);
+    }
+
+    Vec3 vec3(const json& v, const std::string& key) const {
+        if (!v.is_array() || v.size() != 3) fail(key, "expected an array of 3 numbers");
+        return {number(v[0], key + "[0]"), number(v[1], key + "[1]"), number(v[2], key + "[2]")};
+    }
+
+    void checkKeys(const json& obj, const std::string& prefix, const std::set<std::string>& known,
+                   std::vector<std::string>& warnings) const {
+        for (auto it = obj.begin(); it != obj.end(); ++it) {
+            if (!known.count(it.key()))
+                warnings.push_back(name_ + ": unknown key " + prefix + it.key() + " (ignored)");
+        }
+    }
+
+    const json& object(const json& parent, const char* key, const std::string& path) const {
+        const json& v = parent.at(key);
+        if (!v.is_object()) fail(path, "expected an object, found " + typeName(v));
+        return v;
+    }
+
+    const std::string& name() const { return name_; }
+
+private:
+    std::string name_;
+};
+
+void parseCamera(const SceneReader& r, const json& cam, CameraSpec& out, std::vector<std::string>& warnings) {
+    r.checkKeys(cam, "camera.", {"position", "focal_point", "view_up", "view_angle_deg", "parallel", "parallel_scale"},
+                warnings);
+    if (!cam.contains("position")) r.fail("camera.position", "missing (required)");
+    if (!cam.contains("focal_point")) r.fail("camera.focal_point", "missing (required)");
+    out.position = r.vec3(cam["position"], "camera.position");
+    out.focalPoint = r.vec3(cam["focal_point"], "camera.focal_point");
+    if (cam.contains("view_up")) out.viewUp = r.vec3(cam["view_up"], "camera.view_up");
+    if (cam.contains("view_angle_deg")) {
+        out.viewAngleDeg = r.number(cam["view_angle_deg"], "camera.view_angle_deg");
+        if (!(out.viewAngleDeg > 0 && out.viewAngleDeg < 180))
+            r.fail("camera.view_angle_deg", "must lie in (0, 180) degrees");
+    }
+    if (cam.contains("parallel")) {
+        if (!cam["parallel"].is_boolean()) r.fail("camera.parallel", "expected true or false");
+        out.parallel = cam["parallel"].get<bool>();
+    }
+    if (cam.contains("parallel_scale")) {
+        out.parallelScale = r.number(cam["parallel_scale"], "camera.parallel_scale");
+        if (!(out.parallelScale > 0)) r.fail("camera.parallel_scale", "must be > 0");
+    }
+}
+
+template <class Point>
+void checkSorted(const SceneReader& r, const std::vector<Point>& pts, const std::string& key) {
+    for (std::size_t i = 1; i < pts.size(); ++i)
+        if (pts[i].s < pts[i - 1].s)
+            r.fail(key + "[" + std::to_string(i) + "]", "control points must be sorted by scalar value");
+}
+
+void parseTransferFunction(const SceneReader& r, const json& tf, TransferFunctionSpec& out,
+                           std::vector<std::string>& warnings) {
+    r.checkKeys(tf, "transfer_function.", {"color_points", "opacity_points", "points", "unit_distance"}, warnings);
+    auto array = [&](const char* key) -> const json& {
+        const json& v = tf[key];
+        const std::string path = std::string("transfer_function.") + key;
+        if (!v.is_array()) r.fail(path, "expected an array of control points, found " + SceneReader::typeName(v));
+        if (v.empty()) r.fail(path, "must hold at least one control point");
+        return v;
+    };
+    auto rgb = [&](const json& p, std::size_t first, const std::string& key) {
+        std::array<double, 3> c{};
+        for (int k = 0; k < 3; ++k) {
+            c[k] = r.number(p[first + k], key);
+            if (c[k] < 0 || c[k] > 1) r.fail(key, "colour components must lie in [0, 1]");
+        }
+        return c;
+    };
+    auto alpha = [&](const json& p, std::size_t index, const std::string& key) {
+        const double a = r.number(p[index], key);
+        if (a < 0) r.fail(key, "opacity must be >= 0");
+        return a;
+    };
+    if (tf.contains("points")) {
+        if (tf.contains("color_points") || tf.contains("opacity_points"))
+            r.fail("transfer_function.points", "give either points or color_points/opacity_points, not both");
+        const json& pts = array("points");
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            const std::string key = "transfer_function.points[" + std::to_string(i) + "]";
+            const json& p = pts[i];
+            if (!p.is_array() || p.size() != 5) r.fail(key, "expected [s, r, g, b, a]");
+            const double s = r.number(p[0], key);
+            out.color.push_back({s, rgb(p, 1, key)});
+            out.opacity.push_back({s, alpha(p, 4, key)});
+        }
+        checkSorted(r, out.color, "transfer_function.points");
+    } else {
+        if (!tf.contains("color_points")) r.fail("transfer_function.color_points", "missing (required)");
+        if (!tf.contains("opacity_points")) r.fail("transfer_function.opacity_points", "missing (required)");
+        const json& cps = array("color_points");
+        for (std::size_t i = 0; i < cps.size(); ++i) {
+            const std::string key = "transfer_function.color_points[" + std::to_string(i) + "]";
+            const json& p = cps[i];
+            if (!p.is_array() || p.size() != 4) r.fail(key, "expected [s, r, g, b]");
+            out.color.push_back({r.number(p[0], key), rgb(p, 1, key)});
+        }
+        const json& ops = array("opacity_points");
+        for (std::size_t i = 0; i < ops.size(); ++i) {
+            const std::string key = "transfer_function.opacity_points[" + std::to_string(i) + "]";
+            const json& p = ops[i];
+            if (!p.is_array() || p.size() != 2) r.fail(key, "expected [s, a]");
+            out.opacity.push_back({r.number(p[0], key), alpha(p, 1, key)});
+        }
+        checkSorted(r, out.color, "transfer_function.color_points");
+        checkSorted(r, out.opacity, "transfer_function.opacity_points");
+    }
+    if (tf.contains("unit_distance")) {
+        out.unitDistance = r.number(tf["unit_distance"], "transfer_function.unit_distance");
+        if (!(out.unitDistance > 0)) r.fail("transfer_function.unit_distance", "must be > 0");
+    }
+}
+
+} // namespace
+
+Scene parseScene(const std::string& text, const std::string& name) {
+    SceneReader r(name);
+    json doc;
+    try {
+        doc = json::parse(text);
+    } catch (const json::parse_error& e) {
+        std::string what = e.what();
+        // nlohmann's text starts with "[json.exception.parse_error.101] "; the rest is the useful part.
+        if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+        throw InputError(name + ": byte " + std::to_string(e.byte) + ": not valid JSON: " + what);
+    }
+    if (!doc.is_object()) throw InputError(name + ": expected a JSON object at the top level");
+
+    Scene scene;
+    try {
+        r.checkKeys(doc, "", {"field", "component", "width", "height", "background", "camera", "transfer_function", "orbit"},
+                    scene.warnings);
+        if (doc.contains("field")) {
+            if (!doc["field"].is_string()) r.fail("field", "expected a string, found " + SceneReader::typeName(doc["field"]));
+            scene.field = doc["field"].get<std::string>();
+        }
+        if (doc.contains("component")) {
+            const json& c = doc["component"];
+            if (c.is_null() || (c.is_string() && c.get<std::string>() == "magnitude")) {
+                scene.component = -1;
+            } else if (c.is_number()) {
+                scene.component = r.integer(c, "component");
+                if (scene.component < 0) r.fail("component", "must be >= 0, \"magnitude\" or null");
+            } else {
+                r.fail("component", "expected an integer, \"magnitude\" or null");
+            }
+        }
+        if (doc.contains("width")) scene.width = r.integer(doc["width"], "width");
+        if (doc.contains("height")) scene.height = r.integer(doc["height"], "height");
+        if (doc.contains("background")) {
+            const Vec3 b = r.vec3(doc["background"], "background");
+            scene.background = {b.x, b.y, b.z};
+            for (double c : scene.background)
+                if (c < 0 || c > 1) r.fail("background", "colour components must lie in [0, 1]");
+        }
+        if (!doc.contains("camera")) r.fail("camera", "missing (required)");
+        parseCamera(r, r.object(doc, "camera", "camera"), scene.camera, scene.warnings);
+        if (!doc.contains("transfer_function")) r.fail("transfer_function", "missing (required)");
+        parseTransferFunction(r, r.object(doc, "transfer_function", "transfer_function"), scene.transferFunction,
+                              scene.warnings);
+        if (doc.contains("orbit")) {
+            const json& orbit = r.object(doc, "orbit", "orbit");
+            r.checkKeys(orbit, "orbit.", {"frames", "azimuth_deg"}, scene.warnings);
+            if (orbit.contains("frames")) {
+                scene.orbit.frames = r.integer(orbit["frames"], "orbit.frames");
+                if (scene.orbit.frames < 1) r.fail("orbit.frames", "must be >= 1");
+            }
+            if (orbit.contains("azimuth_deg")) scene.orbit.azimuthDeg = r.number(orbit["azimuth_deg"], "orbit.azimuth_deg");
+        }
+    } catch (const json::exception& e) {
+        // Type errors that slipped past the explicit checks; still name the file.
+        throw InputError(name + ": " + e.what());
+    }
+    validateScene(scene, name);
+    return scene;
+}
+
+void validateScene(const Scene& scene, const std::string& name) {
+    auto fail = [&](const std::string& key, const std::string& what) { throw InputError(name + ": key " + key + ": " + what); };
+    if (scene.width < 1) fail("width", "must be >= 1");
+    if (scene.height < 1) fail("height", "must be >= 1");
+    if (scene.width > kMaxImageSide || scene.height > kMaxImageSide ||
+        static_cast<long long>(scene.width) * scene.height > kMaxImagePixels)
+        fail("width", "image " + std::to_string(scene.width) + "x" + std::to_string(scene.height) +
+                          " is larger than ugvr accepts (at most " + std::to_string(kMaxImageSide) + " pixels a side and " +
+                          std::to_string(kMaxImagePixels) + " pixels in all)");
+    const CameraSpec& c = scene.camera;
+    const Vec3 view = c.focalPoint - c.position;
+    const double dist = length(view);
+    const double scale = std::max({1.0, length(c.position), length(c.focalPoint)});
+    if (!(dist > 1e-12 * scale)) fail("camera.focal_point", "the eye (camera.position) is at the focal point");
+    const double upLen = length(c.viewUp);
+    if (!(upLen > 0)) fail("camera.view_up", "must not be the zero vector");
+    const double sinAngle = length(cross(view, c.viewUp)) / (dist * upLen);
+    if (!(sinAngle > 1e-9)) fail("camera.view_up", "is parallel to the view direction");
+    if (!(c.viewAngleDeg > 0 && c.viewAngleDeg < 180)) fail("camera.view_angle_deg", "must lie in (0, 180) degrees");
+    if (!(c.parallelScale > 0)) fail("camera.parallel_scale", "must be > 0");
+    if (scene.transferFunction.color.empty()) fail("transfer_function.color_points", "must hold at least one control point");
+    if (scene.transferFunction.opacity.empty()) fail("transfer_function.opacity_points", "must hold at least one control point");
+    if (!(scene.transferFunction.unitDistance > 0)) fail("transfer_function.unit_distance", "must be > 0");
+    if (scene.orbit.frames < 1) fail("orbit.frames", "must be >= 1");
+}
+
+Scene loadScene(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path + ": cannot open the scene file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw InputError(path + ": cannot read the scene file");
+    return parseScene(text.str(), path);
+}
+
+CameraSpec orbitCamera(const CameraSpec& camera, double azimuthDeg, int frame) {
+    CameraSpec out = camera;
+    const double angle = azimuthDeg * frame * (3.14159265358979323846 / 180.0);
+    if (angle == 0) return out;
+    // Rodrigues' rotation of (position - focal point) about view_up (right-handed), as vtkCamera::Azimuth.
+    const Vec3 k = normalize(camera.viewUp);
+    const Vec3 v = camera.position - camera.focalPoint;
+    const double c = std::cos(angle), s = std::sin(angle);
+    const Vec3 rotated = c * v + s * cross(k, v) + (dot(k, v) * (1 - c)) * k;
+    out.position = camera.focalPoint + rotated;
+    return out;
+}
+
+} // namespace ugvr

@@ -1,0 +1,1 @@
+ugvr_add_gtest(ugvr_integration_tests integrate_test.cpp)

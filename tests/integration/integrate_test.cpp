@@ -1,0 +1,143 @@
+// The segment integrator against high-resolution numerical quadrature of the optical model itself.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "ugvr/integrate.h"
+#include "ugvr/transfer_function.h"
+
+namespace ugvr {
+namespace {
+
+// Composite-Simpson evaluation of the emission-absorption integral along a segment, straight from SCENE.md:
+// colour = int C(s(t)) tau(s(t)) exp(-int_0^t tau) dt, opacity = 1 - exp(-int tau).
+std::array<double, 4> quadrature(const TransferFunction& tf, double s0, double s1, double L, int steps = 200000) {
+    auto at = [&](double t, std::array<double, 3>& c, double& tau) {
+        const double s = s0 + (s1 - s0) * (t / L);
+        tf.evaluate(tf.pieceOf(s), s, c, tau);
+    };
+    const double h = L / steps;
+    double optical = 0;  // running integral of tau (trapezoid on the fine grid, refined by Simpson below)
+    std::array<double, 3> col{0, 0, 0};
+    std::array<double, 3> cPrev;
+    double tauPrev;
+    at(0, cPrev, tauPrev);
+    for (int i = 0; i < steps; ++i) {
+        // Simpson on [t, t + h] for both the emission and the optical depth.
+        std::array<double, 3> cMid, cEnd;
+        double tauMid, tauEnd;
+        at((i + 0.5) * h, cMid, tauMid);
+        at((i + 1) * h, cEnd, tauEnd);
+        const double depthMid = optical + h / 2 * (tauPrev + tauMid) / 2;  // trapezoid to the midpoint
+        const double depthEnd = optical + h / 6 * (tauPrev + 4 * tauMid + tauEnd);
+        for (int c = 0; c < 3; ++c)
+            col[c] += h / 6 *
+                      (cPrev[c] * tauPrev * std::exp(-optical) + 4 * cMid[c] * tauMid * std::exp(-depthMid) +
+                       cEnd[c] * tauEnd * std::exp(-depthEnd));
+        optical = depthEnd;
+        cPrev = cEnd;
+        tauPrev = tauEnd;
+    }
+    return {col[0], col[1], col[2], 1 - std::exp(-optical)};
+}
+
+double psiQuadrature(double a, double b) {
+    const int n = 200000;
+    double sum = 0;
+    for (int i = 0; i <= n; ++i) {
+        const double u = double(i) / n;
+        const double w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+        sum += w * std::exp(-a * u - b * u * u);
+    }
+    return sum / (3.0 * n);
+}
+
+TEST(PsiTerms, MatchesQuadratureAcrossRegimes) {
+    // Series (small depth), erfcx (increasing extinction), Dawson (decreasing), near-constant.
+    const double as[] = {0, 1e-6, 1e-3, 0.02, 0.1, 0.3, 0.49, 0.6, 1, 3, 10, 40};
+    for (double a : as)
+        for (double ratio : {-0.5, -0.3, -1e-10, 0.0, 1e-10, 0.2, 1.0, 5.0}) {
+            double b = ratio * a;
+            if (a == 0) b = ratio > 0 ? ratio : 0;  // a = 0 needs b >= 0 (extinction >= 0)
+            const PsiTerms t = psiTerms(a, b);
+            const double psi = psiQuadrature(a, b);
+            EXPECT_NEAR(1 - t.oneMinusPsi, psi, 2e-9 + 1e-9 * psi) << "a=" << a << " b=" << b;
+            EXPECT_NEAR(t.oneMinusZeta, 1 - std::exp(-(a + b)), 1e-12) << "a=" << a << " b=" << b;
+            EXPECT_NEAR(t.psiMinusZeta, psi - std::exp(-(a + b)), 2e-9) << "a=" << a << " b=" << b;
+        }
+}
+
+TEST(PsiTerms, ContinuousAcrossTheSeriesLimit) {
+    // The series and the closed forms must agree where the integrator switches between them.
+    for (double ratio : {-0.4, 0.0, 0.7}) {
+        const double a = 0.5 / (1 + std::fabs(ratio));
+        const PsiTerms lo = psiTerms(a * (1 - 1e-9), ratio * a * (1 - 1e-9));
+        const PsiTerms hi = psiTerms(a * (1 + 1e-9), ratio * a * (1 + 1e-9));
+        EXPECT_NEAR(lo.oneMinusPsi, hi.oneMinusPsi, 1e-8);
+    }
+}
+
+TransferFunction manyPointTf() {
+    TransferFunctionSpec spec;
+    spec.color = {{-1.0, {0.2, 0.3, 0.8}}, {-0.4, {0.5, 0.7, 1.0}}, {0.0, {0.9, 0.9, 0.9}}, {0.4, {1.0, 0.6, 0.5}},
+                  {1.0, {0.7, 0.0, 0.1}}};
+    spec.opacity = {{-1.0, 1.0}, {-0.5, 0.35}, {-0.15, 0.002}, {0.15, 0.002}, {0.5, 0.35}, {0.97, 1.0}};
+    spec.unitDistance = 0.05;
+    return TransferFunction(spec);
+}
+
+TEST(IntegrateSegment, MatchesQuadratureWithManyControlPoints) {
+    const TransferFunction tf = manyPointTf();
+    struct Case {
+        double s0, s1, L;
+    } cases[] = {{-1.2, 1.2, 0.05},  {1.2, -1.2, 0.05},  {-0.3, -0.2, 0.01}, {0.1, 0.12, 2.0},
+                 {-0.9, 0.8, 0.002}, {0.6, -0.6, 0.4},   {-1.5, -1.3, 0.1},  {0.97, 0.3, 0.03},
+                 {0.0, 0.0, 1.0},    {-0.45, -0.45, 0.2}};
+    for (const Case& c : cases) {
+        const auto exact = integrateSegmentDouble(tf, c.s0, c.s1, c.L);
+        const auto q = quadrature(tf, c.s0, c.s1, c.L);
+        for (int k = 0; k < 4; ++k)
+            EXPECT_NEAR(exact[k], q[k], 1e-7) << "s0=" << c.s0 << " s1=" << c.s1 << " L=" << c.L << " channel " << k;
+    }
+}
+
+TEST(IntegrateSegment, ConstantOpacityHasTheClosedForm) {
+    TransferFunctionSpec spec;
+    spec.color = {{0, {0.25, 0.5, 1.0}}};
+    spec.opacity = {{0, 0.8}};
+    spec.unitDistance = 0.5;
+    const TransferFunction tf(spec);
+    const double L = 0.37;
+    const auto c = integrateSegmentDouble(tf, -3, 5, L);
+    const double alpha = 1 - std::exp(-0.8 * L / 0.5);
+    EXPECT_NEAR(c[3], alpha, 1e-14);
+    EXPECT_NEAR(c[0], 0.25 * alpha, 1e-14);
+    EXPECT_NEAR(c[2], 1.0 * alpha, 1e-14);
+}
+
+TEST(IntegrateSegment, SplittingIsAssociative) {
+    // Integrating a segment whole equals compositing its two halves (the merger relies on it).
+    const TransferFunction tf = manyPointTf();
+    const double s0 = -0.8, s1 = 0.9, L = 0.3;
+    const auto whole = integrateSegmentDouble(tf, s0, s1, L);
+    const double sm = 0.5 * (s0 + s1);
+    const auto f = integrateSegmentDouble(tf, s0, sm, L / 2);
+    const auto b = integrateSegmentDouble(tf, sm, s1, L / 2);
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(whole[k], f[k] + (1 - f[3]) * b[k], 1e-12);
+}
+
+TEST(TransferFunction, MergesBreakpointsAndHoldsEnds) {
+    const TransferFunction tf = manyPointTf();
+    EXPECT_EQ(tf.breakpointCount(), 10);  // -1, -0.5, -0.4, -0.15, 0, 0.15, 0.4, 0.5, 0.97, 1.0
+    std::array<double, 3> c;
+    double tau;
+    tf.evaluate(tf.pieceOf(-5), -5, c, tau);
+    EXPECT_DOUBLE_EQ(tau, 1.0 / 0.05);
+    EXPECT_DOUBLE_EQ(c[0], 0.2);
+    tf.evaluate(tf.pieceOf(0.0), 0.0, c, tau);
+    EXPECT_NEAR(tau, 0.002 / 0.05, 1e-12);
+    EXPECT_NEAR(c[1], 0.9, 1e-12);
+}
+
+} // namespace
+} // namespace ugvr

@@ -1,0 +1,1 @@
+ugvr_add_gtest(ugvr_projection_tests projector_test.cpp)

@@ -1,0 +1,128 @@
+// The scan-conversion kernel on its own: every pixel ray through a conforming tetrahedral box must be cut
+// into segments that meet exactly (bit-identical depths on shared faces), cover the box's depth range with
+// no gap or overlap (watertight), including rays through shared faces, edges and vertices.
+#include <algorithm>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "projection/tet_projector.h"
+#include "test_meshes.h"
+#include "ugvr/partition.h"
+
+namespace ugvr {
+namespace {
+
+struct CollectingSink {
+    int width;
+    std::map<std::uint32_t, std::vector<RaySegment>> byPixel;
+    void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
+        const std::uint32_t p = static_cast<std::uint32_t>(row) * width + col;
+        byPixel[p].push_back({p, dIn, dOut, sIn, sOut});
+    }
+};
+
+CollectingSink projectAll(const TetMesh& mesh, const View& view, int levels) {
+    const Partition partition = buildPartition(mesh, levels);
+    const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
+    TetProjector projector;
+    CollectingSink sink{view.width, {}};
+    for (const CellBlock& b : partition.blocks()) projector.projectBlock(b, setup, sink);
+    EXPECT_EQ(projector.counters.anomalies, 0u);
+    return sink;
+}
+
+// Checks that each pixel's segments chain exactly: sorted by entry, each one's exit is the next one's entry.
+// Returns the number of pixels with a gap or overlap.
+int brokenChains(const CollectingSink& sink, int* pixelsWithSegments = nullptr) {
+    int broken = 0, covered = 0;
+    for (const auto& [pixel, segs] : sink.byPixel) {
+        auto s = segs;
+        std::sort(s.begin(), s.end(), [](const RaySegment& a, const RaySegment& b) { return a.depthIn < b.depthIn; });
+        ++covered;
+        for (std::size_t i = 1; i < s.size(); ++i)
+            if (s[i].depthIn != s[i - 1].depthOut || s[i].scalarIn != s[i - 1].scalarOut) {
+                if (broken < 3) {
+                    std::string text;
+                    for (const auto& x : s)
+                        text += "[" + std::to_string(x.depthIn) + "," + std::to_string(x.depthOut) + " s " +
+                                std::to_string(x.scalarIn) + "," + std::to_string(x.scalarOut) + "] ";
+                    ADD_FAILURE() << "pixel " << pixel << ": " << text;
+                }
+                ++broken;
+                break;
+            }
+    }
+    if (pixelsWithSegments) *pixelsWithSegments = covered;
+    return broken;
+}
+
+TEST(TetProjector, SegmentsChainExactlyThroughAJitteredBox) {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 7;
+    spec.jitter = 0.15;
+    spec.shuffle = true;
+    const TetMesh mesh = test::boxGridMesh(spec, [](double x, double y, double z) { return x + 2 * y - z; });
+    const View view = makeView(test::lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 96, 80);
+    for (int levels : {0, 3}) {
+        int covered = 0;
+        const CollectingSink sink = projectAll(mesh, view, levels);
+        EXPECT_EQ(brokenChains(sink, &covered), 0) << "levels " << levels;
+        EXPECT_GT(covered, 96 * 80 / 4);
+    }
+}
+
+TEST(TetProjector, PixelCentresOnSharedFacesEdgesAndVerticesAreCountedOnce) {
+    // An unjittered grid seen along an axis in parallel projection, shifted so pixel centres fall exactly on
+    // grid lines and on the cubes' diagonal faces: every tie rule is exercised.
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 4;
+    spec.shuffle = true;  // random vertex numbering: edges' canonical directions point every way
+    const TetMesh mesh = test::boxGridMesh(spec, [](double, double, double) { return 1.0; });
+    for (int axis = 0; axis < 3; ++axis) {
+        Vec3 eye{0.03125, 0.03125, 0.03125}, up{0, 0, 1};
+        if (axis == 0) eye.x = 5;
+        if (axis == 1) eye.y = -5;
+        if (axis == 2) {
+            eye.z = 5;
+            up = {0, 1, 0};
+        }
+        Vec3 focal = eye;
+        if (axis == 0) focal.x = 0;
+        if (axis == 1) focal.y = 0;
+        if (axis == 2) focal.z = 0;
+        // 32 pixels over [-1, 1] shifted by half a pixel: centres every 1/16 on the grid lines (1/2 apart) and diagonals.
+        const View view = makeView(test::lookAt(eye, focal, up, 30, 1.0), 32, 32);
+        const CollectingSink sink = projectAll(mesh, view, 2);
+        int covered = 0;
+        EXPECT_EQ(brokenChains(sink, &covered), 0) << "axis " << axis;
+        // Each covered pixel: the chain spans the full depth of the box, exactly once.
+        for (const auto& [pixel, segs] : sink.byPixel) {
+            double total = 0;
+            for (const auto& s : segs) total += double(s.depthOut) - double(s.depthIn);
+            EXPECT_NEAR(total, 2.0, 1e-5) << "axis " << axis << " pixel " << pixel;
+        }
+        // Pixels strictly inside the box's silhouette must all be covered; here 30 x 30 at least.
+        EXPECT_GE(covered, 31 * 31) << "axis " << axis;
+    }
+}
+
+TEST(TetProjector, EyeInsideTheMeshStartsSegmentsAtTheEye) {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 5;
+    spec.jitter = 0.15;
+    const TetMesh mesh = test::boxGridMesh(spec, [](double x, double, double) { return x; });
+    const View view = makeView(test::lookAt({0.13, -0.21, 0.07}, {1, 0.3, 0.2}, {0, 0, 1}, 60), 64, 48);
+    const CollectingSink sink = projectAll(mesh, view, 2);
+    EXPECT_EQ(brokenChains(sink), 0);
+    // Every pixel sees the volume from the eye: its chain starts at depth 0.
+    EXPECT_EQ(sink.byPixel.size(), 64u * 48u);
+    for (const auto& [pixel, segs] : sink.byPixel) {
+        float first = INFINITY;
+        for (const auto& s : segs) first = std::min(first, s.depthIn);
+        EXPECT_EQ(first, 0.0f) << "pixel " << pixel;
+    }
+}
+
+} // namespace
+} // namespace ugvr

@@ -1,0 +1,1 @@
+ugvr_add_gtest(ugvr_runtime_tests pipeline_test.cpp)

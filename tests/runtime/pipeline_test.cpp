@@ -1,0 +1,223 @@
+// The whole threaded pipeline (k-d blocks, projectors, segment buffers, pool, mergers) against analytic
+// answers, and its independence from the thread/buffer configuration.
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "test_meshes.h"
+#include "ugvr/partition.h"
+#include "ugvr/renderer.h"
+#include "ugvr/view.h"
+
+namespace ugvr {
+namespace {
+
+using test::AnalyticBox;
+using test::LinearField;
+
+const std::array<double, 3> kBackground{0.1, 0.15, 0.2};
+
+// Differences on pixels whose ray does not graze a box edge (there the answer jumps).
+ImageDifference compareAwayFromEdges(const Image& a, const Image& b, const View& view, const std::vector<AnalyticBox>& boxes,
+                                     int* compared = nullptr) {
+    Image ma = a, mb = b;
+    int n = 0;
+    for (int j = 0; j < view.height; ++j)
+        for (int i = 0; i < view.width; ++i) {
+            if (test::rayGrazesBox(boxes, view, i, j, 1e-6)) {
+                ma.at(i, j) = mb.at(i, j) = Rgba{};
+                continue;
+            }
+            ++n;
+        }
+    if (compared) *compared = n;
+    return compareImages(ma, mb, kBackground);
+}
+
+struct Scenario {
+    TetMesh mesh;
+    TransferFunction tf;
+    LinearField field;
+    std::vector<AnalyticBox> boxes, holes;
+};
+
+Scenario jitteredCube(int n, std::function<bool(int, int, int)> omit = {}) {
+    Scenario s;
+    s.field.gradient = {0.4, -0.3, 0.25};
+    s.field.offset = 0.1;
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = n;
+    spec.jitter = 0.15;
+    spec.shuffle = true;
+    spec.omitCell = std::move(omit);
+    s.mesh = test::boxGridMesh(spec, s.field);
+    // Several opacity nodes that are not colour nodes, on purpose (VTK gets those wrong; we must not).
+    TransferFunctionSpec tf;
+    tf.color = {{-1, {0.1, 0.3, 0.9}}, {0.2, {0.9, 0.9, 0.8}}, {1, {0.9, 0.2, 0.1}}};
+    tf.opacity = {{-1, 0.9}, {-0.4, 0.1}, {0.0, 0.02}, {0.35, 0.5}, {1, 1.0}};
+    tf.unitDistance = 0.6;
+    s.tf = TransferFunction(tf);
+    s.boxes = {{{-1, -1, -1}, {1, 1, 1}}};
+    return s;
+}
+
+RenderOptions options(int p, int m, int b = 256) {
+    RenderOptions o;
+    o.projectors = p;
+    o.mergers = m;
+    o.bufferSize = b;
+    o.mergerQueueSize = 8;
+    return o;
+}
+
+void expectAnalytic(const Scenario& s, const View& view, const RenderOptions& o, int levels) {
+    FrameStats stats;
+    const Image got = test::renderPipeline(s.mesh, s.tf, view, o, levels, &stats);
+    const Image want = test::analyticBoxesImage(s.boxes, s.field, s.tf, view, s.holes);
+    int compared = 0;
+    const ImageDifference d = compareAwayFromEdges(got, want, view, s.boxes, &compared);
+    EXPECT_LE(d.rmse, 0.5) << "rmse in 1/255";
+    std::printf("rmse %.4f max %.4f compared %d\n", d.rmse, d.maxAbs, compared);
+    EXPECT_LE(d.maxAbs, 3.0) << "max in 1/255";
+    EXPECT_GT(compared, view.width * view.height / 2);
+    EXPECT_EQ(stats.anomalies, 0u);
+    EXPECT_EQ(stats.overlaps, 0u);
+    EXPECT_GT(stats.segments, 0u);
+}
+
+TEST(Pipeline, JitteredCubePerspectiveMatchesTheAnalyticImage) {
+    const Scenario s = jitteredCube(8);
+    const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 120, 100);
+    expectAnalytic(s, view, options(2, 3), 4);
+}
+
+TEST(Pipeline, JitteredCubeParallelMatchesTheAnalyticImage) {
+    const Scenario s = jitteredCube(6);
+    const View view = makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70);
+    expectAnalytic(s, view, options(2, 2), 3);
+}
+
+TEST(Pipeline, CavityIsEmpty) {
+    // A 6^3 grid with the central 2^3 cells left out: a cavity with no cells in it.
+    Scenario s = jitteredCube(6, [](int i, int j, int k) { return i >= 2 && i < 4 && j >= 2 && j < 4 && k >= 2 && k < 4; });
+    s.holes = {{{-1.0 / 3, -1.0 / 3, -1.0 / 3}, {1.0 / 3, 1.0 / 3, 1.0 / 3}}};
+    // The jitter moves the cavity's walls; regenerate without jitter so the hole is an exact box.
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 6;
+    spec.shuffle = true;
+    spec.omitCell = [](int i, int j, int k) { return i >= 2 && i < 4 && j >= 2 && j < 4 && k >= 2 && k < 4; };
+    s.mesh = test::boxGridMesh(spec, s.field);
+    s.boxes.push_back(s.holes[0]);  // its edges are edges too, for the grazing test
+    Scenario analytic = s;
+    analytic.boxes = {{{-1, -1, -1}, {1, 1, 1}}};
+    const View view = makeView(test::lookAt({2.2, -2.9, 1.7}, {0, 0, 0}, {0, 0, 1}, 40), 100, 90);
+    FrameStats stats;
+    const Image got = test::renderPipeline(s.mesh, s.tf, view, options(2, 2), 3, &stats);
+    const Image want = test::analyticBoxesImage(analytic.boxes, s.field, s.tf, view, s.holes);
+    const ImageDifference d = compareAwayFromEdges(got, want, view, s.boxes);
+    EXPECT_LE(d.rmse, 0.5);
+    EXPECT_LE(d.maxAbs, 3.0);
+    // And the cavity matters: without the hole the image is clearly different.
+    const Image solid = test::analyticBoxesImage(analytic.boxes, s.field, s.tf, view);
+    EXPECT_GT(compareAwayFromEdges(got, solid, view, s.boxes).maxAbs, 10.0);
+}
+
+TEST(Pipeline, NonConvexLShape) {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 6;
+    spec.shuffle = true;
+    spec.omitCell = [](int i, int j, int) { return i >= 3 && j >= 3; };
+    Scenario s = jitteredCube(6);
+    s.mesh = test::boxGridMesh(spec, s.field);
+    s.holes = {{{0, 0, -1}, {1, 1, 1}}};
+    std::vector<AnalyticBox> edges = {{{-1, -1, -1}, {1, 1, 1}}, {{0, 0, -1}, {1, 1, 1}}};
+    for (const Vec3 eye : {Vec3{3, 2.5, 1.2}, Vec3{-2.5, -3, -1}}) {
+        const View view = makeView(test::lookAt(eye, {0, 0, 0}, {0, 0, 1}, 40), 90, 80);
+        const Image got = test::renderPipeline(s.mesh, s.tf, view, options(2, 2), 3);
+        const Image want = test::analyticBoxesImage(s.boxes, s.field, s.tf, view, s.holes);
+        const ImageDifference d = compareAwayFromEdges(got, want, view, edges);
+        EXPECT_LE(d.rmse, 0.5);
+        EXPECT_LE(d.maxAbs, 3.0);
+    }
+}
+
+TEST(Pipeline, EyeInsideTheMeshIntegratesTheVolumeInFront) {
+    const Scenario s = jitteredCube(8);
+    for (const Vec3 eye : {Vec3{0.31, -0.42, 0.17}, Vec3{-0.8, 0.75, -0.6}}) {
+        const View view = makeView(test::lookAt(eye, {0.5, 0.4, 0.3}, {0, 0, 1}, 70), 80, 64);
+        expectAnalytic(s, view, options(2, 2), 4);
+    }
+    // Parallel projection with the image plane through the volume.
+    const View view = makeView(test::lookAt({0.1, 0.2, 0.05}, {1, 0.5, 0.2}, {0, 0, 1}, 30, 1.3), 64, 64);
+    expectAnalytic(s, view, options(1, 2), 4);
+}
+
+TEST(Pipeline, ImageDoesNotDependOnThreadsBuffersOrQueueOrder) {
+    const Scenario s = jitteredCube(8);
+    const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80);
+    const Image base = test::renderPipeline(s.mesh, s.tf, view, options(1, 1, 4096), 4);
+    struct Config {
+        int p, m, b, levels;
+        QueueOrder order;
+        int tile;
+    } configs[] = {{2, 2, 16, 4, QueueOrder::View, 16},     {3, 1, 1, 2, QueueOrder::View, 8},
+                   {1, 4, 333, 6, QueueOrder::Alternate, 32}, {4, 3, 64, 0, QueueOrder::View, 4},
+                   {2, 5, 7, 5, QueueOrder::Alternate, 16}};
+    for (const Config& c : configs) {
+        RenderOptions o = options(c.p, c.m, c.b);
+        o.queueOrder = c.order;
+        o.tileSize = c.tile;
+        const Partition partition = buildPartition(s.mesh, c.levels);
+        Renderer renderer(partition, s.tf, o);
+        for (int frame = 0; frame < 2; ++frame) {  // the alternate order runs backwards on odd frames
+            const Image img = renderer.renderFrame(view);
+            const ImageDifference d = compareImages(img, base, kBackground);
+            EXPECT_LE(d.maxAbs, 1.0) << "P" << c.p << " M" << c.m << " B" << c.b << " L" << c.levels << " frame " << frame;
+        }
+    }
+}
+
+TEST(Pipeline, TinyPoolIsSlowButRight) {
+    const Scenario s = jitteredCube(6);
+    const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 80, 64);
+    const Image base = test::renderPipeline(s.mesh, s.tf, view, options(1, 1), 3);
+    for (bool pool : {true, false}) {
+        RenderOptions o = options(3, 3, 8);
+        o.poolMB = 1e-6;  // rounds up to the minimum of two buffers
+        o.usePool = pool;
+        o.mergerQueueSize = 1;
+        FrameStats stats;
+        const Image img = test::renderPipeline(s.mesh, s.tf, view, o, 3, &stats);
+        EXPECT_LE(compareImages(img, base, kBackground).maxAbs, 1.0);
+        EXPECT_GT(stats.poolWaits, 0u);
+        EXPECT_LE(stats.peakPoolBuffers, 2u);
+    }
+}
+
+TEST(Pipeline, ThreadsAreReusedAcrossFrames) {
+    const Scenario s = jitteredCube(6);
+    const Partition partition = buildPartition(s.mesh, 3);
+    Renderer renderer(partition, s.tf, options(2, 2, 128));
+    CameraSpec cam = test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45);
+    for (int k = 0; k < 4; ++k) {
+        const View view = makeView(orbitCamera(cam, 36, k), 72, 60);
+        const Image img = renderer.renderFrame(view);
+        const Image fresh = test::renderPipeline(s.mesh, s.tf, view, options(1, 1), 3);
+        EXPECT_LE(compareImages(img, fresh, kBackground).maxAbs, 1.0) << "frame " << k;
+    }
+}
+
+TEST(Pipeline, MergingKeepsFewIntervals) {
+    // Front-to-back blocks and merging on arrival keep the live intervals far below the segment count.
+    const Scenario s = jitteredCube(10);
+    const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80);
+    FrameStats stats;
+    test::renderPipeline(s.mesh, s.tf, view, options(1, 1), 5, &stats);
+    EXPECT_GT(stats.segmentsMergedOnArrival, stats.segments * 6 / 10);
+    std::printf("segments %llu merged %llu peak live %llu\n", (unsigned long long)stats.segments, (unsigned long long)stats.segmentsMergedOnArrival, (unsigned long long)stats.peakLiveIntervals);
+    EXPECT_LT(stats.peakLiveIntervals, stats.segments / 5);
+}
+
+} // namespace
+} // namespace ugvr

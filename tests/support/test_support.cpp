@@ -1,0 +1,35 @@
+#include "test_support.h"
+
+#include <atomic>
+#include <random>
+#include <system_error>
+#include <unistd.h>
+
+namespace ugvr::test {
+
+std::filesystem::path bundledDataDir() { return UGVR_TEST_DATA_DIR; }
+std::filesystem::path sharedDataDir() { return UGVR_SHARED_DATA_DIR; }
+std::filesystem::path sharedScenesDir() { return UGVR_SHARED_SCENES_DIR; }
+std::filesystem::path testsSourceDir() { return UGVR_TESTS_SOURCE_DIR; }
+
+TempDir::TempDir() {
+    static std::atomic<int> counter{0};
+    std::random_device rd;
+    const auto base = std::filesystem::temp_directory_path();
+    for (;;) {
+        auto candidate = base / ("ugvr-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
+                                 std::to_string(rd() % 100000));
+        std::error_code ec;
+        if (std::filesystem::create_directory(candidate, ec)) {
+            path_ = candidate;
+            return;
+        }
+    }
+}
+
+TempDir::~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+}
+
+} // namespace ugvr::test
