@@ -3,6 +3,7 @@
 // along the segment, the transfer function piecewise linear; the segment is split where the scalar crosses a
 // breakpoint and each piece has a closed form. Exact up to ~1e-10 (see psiTerms).
 #include <array>
+#include <cmath>
 
 #include "ugvr/transfer_function.h"
 
@@ -28,11 +29,44 @@ inline Rgba over(const Rgba& front, const Rgba& back) {
 struct PsiTerms {
     double oneMinusPsi, psiMinusZeta, oneMinusZeta;
 };
-PsiTerms psiTerms(double a, double b);
+PsiTerms psiTermsGeneral(double a, double b);
 
-// Integrates the segment of length `length` along which the scalar goes linearly from s0 (front) to s1 (back).
-Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, double length);
-// The same in double precision throughout (premultiplied r, g, b and opacity), for the reference renderer.
+// Below this bound on the exponent (a + |b|) the third-order series is exact to 1e-11.
+inline constexpr double kThinPiece = 4e-3;
+
+inline PsiTerms psiTerms(double a, double b) {
+    if (a + std::fabs(b) >= kThinPiece) return psiTermsGeneral(a, b);
+    // 1 - Psi = sum_n (-1)^(n+1)/n! integral_0^1 (a u + b u^2)^n du, to third order (error < r^4/24).
+    const double oneMinusPsi = a * (1.0 / 2) + b * (1.0 / 3) -
+                               (a * a * (1.0 / 6) + a * b * (1.0 / 4) + b * b * (1.0 / 10)) +
+                               (a * a * a * (1.0 / 24) + a * a * b * (1.0 / 10) + a * b * b * (1.0 / 12) +
+                                b * b * b * (1.0 / 42));
+    const double d = a + b;  // 1 - exp(-d), error < d^5/120
+    const double oneMinusZeta = d * (1.0 - d * (1.0 / 2 - d * (1.0 / 6 - d * (1.0 / 24))));
+    return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
+}
+
+// Integrates the segment of length `length` along which the scalar goes linearly from s0 (front) to s1 (back),
+// in double precision (premultiplied r, g, b and opacity).
 std::array<double, 4> integrateSegmentDouble(const TransferFunction& tf, double s0, double s1, double length);
+
+// The merger's version: the same, with the common case (no breakpoint crossed) inline, rounded to float.
+inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, double length) {
+    if (!(length > 0)) return {};
+    const int k = tf.pieceOf(s0);
+    if (k != tf.pieceOf(s1)) {
+        const std::array<double, 4> c = integrateSegmentDouble(tf, s0, s1, length);
+        return {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]), static_cast<float>(c[3])};
+    }
+    std::array<double, 3> cf, cb;
+    double tauF, tauB;
+    tf.evaluate(k, s0, cf, tauF);
+    tf.evaluate(k, s1, cb, tauB);
+    if (tauF == 0 && tauB == 0) return {};
+    const PsiTerms t = psiTerms(tauF * length, 0.5 * (tauB - tauF) * length);
+    return {static_cast<float>(cf[0] * t.oneMinusPsi + cb[0] * t.psiMinusZeta),
+            static_cast<float>(cf[1] * t.oneMinusPsi + cb[1] * t.psiMinusZeta),
+            static_cast<float>(cf[2] * t.oneMinusPsi + cb[2] * t.psiMinusZeta), static_cast<float>(t.oneMinusZeta)};
+}
 
 } // namespace ugvr

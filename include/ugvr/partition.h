@@ -11,6 +11,16 @@
 
 namespace ugvr {
 
+// A node of a block's own small k-d tree over its tetrahedra (stored in that tree's order), so that a projector
+// can visit them front to back: segments then reach the mergers mostly in depth order along every ray and
+// join the interval at the back at once.
+struct BlockNode {
+    float split = 0;
+    std::int8_t axis = -1;      // -1: leaf
+    std::uint32_t begin = 0, end = 0;  // tetrahedra [begin, end) of the block
+    std::int32_t child[2] = {-1, -1};
+};
+
 struct CellBlock {
     // Vertices, in increasing order of their global id: so comparing local ids compares global ids, and every
     // block orders a shared face's vertices the same way (the projector's canonical order relies on it).
@@ -22,6 +32,7 @@ struct CellBlock {
     // 1 where the sorted order is negatively oriented (det(v1 - v0, v2 - v0, v3 - v0) < 0).
     std::vector<std::uint8_t> negative;
     std::vector<float> cellScalar;   // one per tetrahedron (cell data), empty for point data
+    std::vector<BlockNode> tree;     // tree[0] is the root
     Bounds bounds;
     float scalarMin = 0, scalarMax = 0;
 
@@ -71,6 +82,27 @@ private:
 
 // About 4,000 cells per block, the paper's best: round(log2(tets / 4000)), at least 0.
 int defaultKdLevels(std::size_t tets);
+// Tetrahedra per leaf of a block's own tree.
+inline constexpr std::size_t kBlockLeafTets = 8;
+
+// Calls visit(begin, end) for the leaves of the block's tree, nearest first.
+template <class Visit>
+void visitFrontToBack(const CellBlock& block, const View& view, Visit&& visit) {
+    if (block.tree.empty()) return;
+    std::int32_t stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const BlockNode& n = block.tree[stack[--top]];
+        if (n.axis < 0) {
+            visit(n.begin, n.end);
+            continue;
+        }
+        const bool lowerFirst = view.parallel ? view.forward[n.axis] > 0 : view.eye[n.axis] < n.split;
+        stack[top++] = n.child[lowerFirst ? 1 : 0];
+        stack[top++] = n.child[lowerFirst ? 0 : 1];
+    }
+}
 inline constexpr int kMaxKdLevels = 20;
 
 Partition buildPartition(const TetMesh& mesh, int levels);

@@ -69,6 +69,9 @@ public:
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
+    // Renders one frame into `out` (resized as needed; reusing the same Image across frames avoids
+    // allocating and touching fresh memory every frame).
+    void renderFrame(const View& view, Image& out, FrameStats* stats = nullptr);
     Image renderFrame(const View& view, FrameStats* stats = nullptr);
 
     [[nodiscard]] const RenderOptions& options() const;

@@ -1,6 +1,7 @@
 #pragma once
 // The transfer function in the form the integrator wants: the colour and extinction functions merged onto one
 // sorted list of breakpoints, so that between two breakpoints both are linear in the scalar.
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -19,7 +20,15 @@ public:
     [[nodiscard]] double breakpoint(int k) const { return s_[k]; }
 
     // Index of the piece holding s (a breakpoint itself belongs to the piece above it).
-    [[nodiscard]] int pieceOf(double s) const;
+    [[nodiscard]] int pieceOf(double s) const {
+        if (!(s >= s_.front())) return 0;  // also NaN
+        if (s >= s_.back()) return static_cast<int>(s_.size());
+        // A uniform grid over the breakpoints' range gives a piece at or below the answer; step up from it.
+        const double f = (s - s_.front()) * gridScale_;
+        int k = gridStart_[std::min(static_cast<std::size_t>(f), gridStart_.size() - 1)];
+        while (s >= s_[k]) ++k;
+        return k;
+    }
 
     // Colour and extinction (opacity / unit_distance, per world unit) at s, evaluated with piece k's linear
     // functions (so that a value exactly on a breakpoint can be taken from either side).
@@ -42,6 +51,8 @@ private:
     };
     std::vector<double> s_;
     std::vector<Linear> pieces_;  // n + 1
+    std::vector<int> gridStart_;  // per grid cell: the piece at (a little left of) its left end
+    double gridScale_ = 0;
 };
 
 } // namespace ugvr

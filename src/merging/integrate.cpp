@@ -61,7 +61,7 @@ double oneMinusPsiSeries(double a, double b, int order) {
 
 } // namespace
 
-PsiTerms psiTerms(double a, double b) {
+PsiTerms psiTermsGeneral(double a, double b) {
     const double depth = a + b;  // optical depth of the piece, >= a/2 >= 0
     const double oneMinusZeta = -std::expm1(-depth);
     const double r = a + std::fabs(b);
@@ -145,11 +145,6 @@ std::array<double, 4> integrateSegmentDouble(const TransferFunction& tf, double 
         add(k1, sFront, s1);
     }
     return acc;
-}
-
-Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, double length) {
-    const std::array<double, 4> c = integrateSegmentDouble(tf, s0, s1, length);
-    return {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]), static_cast<float>(c[3])};
 }
 
 } // namespace ugvr

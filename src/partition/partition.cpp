@@ -30,6 +30,10 @@ public:
 private:
     int build(std::size_t lo, std::size_t hi, int depth);
     void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block);
+    // Median split of order_[lo, hi) along the longest axis of the centroids' box; returns the axis and
+    // the split value, and leaves order_ partitioned at the middle.
+    int splitRange(std::size_t lo, std::size_t hi, double& split);
+    std::int32_t buildBlockTree(std::size_t lo, std::size_t hi, std::size_t base, std::vector<BlockNode>& tree);
 
     const TetMesh& mesh_;
     int levels_;
@@ -63,10 +67,45 @@ int Builder::build(std::size_t lo, std::size_t hi, int depth) {
         if (hi > lo) {
             nodes[index].block = static_cast<int>(blocks.size());
             blocks.emplace_back();
-            makeBlock(lo, hi, blocks.back());
+            CellBlock& block = blocks.back();
+            buildBlockTree(lo, hi, lo, block.tree);  // orders the block's tetrahedra
+            makeBlock(lo, hi, block);
         }
         return index;
     }
+    double split;
+    const int axis = splitRange(lo, hi, split);
+    const std::size_t mid = lo + (hi - lo) / 2;
+    const int left = build(lo, mid, depth + 1);
+    const int right = build(mid, hi, depth + 1);
+    KdNode& node = nodes[index];
+    node.axis = axis;
+    node.split = split;
+    node.child[0] = left;
+    node.child[1] = right;
+    return index;
+}
+
+std::int32_t Builder::buildBlockTree(std::size_t lo, std::size_t hi, std::size_t base, std::vector<BlockNode>& tree) {
+    const auto index = static_cast<std::int32_t>(tree.size());
+    tree.emplace_back();
+    tree[index].begin = static_cast<std::uint32_t>(lo - base);
+    tree[index].end = static_cast<std::uint32_t>(hi - base);
+    if (hi - lo <= kBlockLeafTets) return index;
+    double split;
+    const int axis = splitRange(lo, hi, split);
+    const std::size_t mid = lo + (hi - lo) / 2;
+    const std::int32_t left = buildBlockTree(lo, mid, base, tree);
+    const std::int32_t right = buildBlockTree(mid, hi, base, tree);
+    BlockNode& node = tree[index];
+    node.axis = static_cast<std::int8_t>(axis);
+    node.split = static_cast<float>(split);
+    node.child[0] = left;
+    node.child[1] = right;
+    return index;
+}
+
+int Builder::splitRange(std::size_t lo, std::size_t hi, double& split) {
     float lo3[3] = {INFINITY, INFINITY, INFINITY}, hi3[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (std::size_t i = lo; i < hi; ++i) {
         const std::int32_t t = order_[i];
@@ -83,15 +122,8 @@ int Builder::build(std::size_t lo, std::size_t hi, int depth) {
     const std::size_t mid = lo + (hi - lo) / 2;
     std::nth_element(order_.begin() + lo, order_.begin() + mid, order_.begin() + hi,
                      [key](std::int32_t a, std::int32_t b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
-    const double split = key[order_[mid]];
-    const int left = build(lo, mid, depth + 1);
-    const int right = build(mid, hi, depth + 1);
-    KdNode& node = nodes[index];
-    node.axis = axis;
-    node.split = split;
-    node.child[0] = left;
-    node.child[1] = right;
-    return index;
+    split = key[order_[mid]];
+    return axis;
 }
 
 void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block) {

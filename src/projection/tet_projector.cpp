@@ -4,11 +4,27 @@ namespace ugvr {
 
 ProjectionSetup makeProjectionSetup(const View& view, double sceneDiagonal) {
     ProjectionSetup s;
+    updateProjectionSetup(s, view, sceneDiagonal);
+    return s;
+}
+
+void updateProjectionSetup(ProjectionSetup& s, const View& view, double sceneDiagonal) {
+    // The depth scale depends only on the pixel's camera-frame direction: reuse it when nothing changed.
+    const bool sameTable = s.view && s.depthScaleWidth == view.width && s.depthScaleHeight == view.height &&
+                           s.depthScaleTanX == view.tanX && s.depthScaleTanY == view.tanY &&
+                           s.depthScaleParallel == view.parallel;
     s.view = &view;
-    s.depthScale.resize(static_cast<std::size_t>(view.width) * view.height);
-    for (int j = 0; j < view.height; ++j)
-        for (int i = 0; i < view.width; ++i)
-            s.depthScale[static_cast<std::size_t>(j) * view.width + i] = static_cast<float>(view.depthScale(i, j));
+    if (!sameTable) {
+        s.depthScale.resize(static_cast<std::size_t>(view.width) * view.height);
+        for (int j = 0; j < view.height; ++j)
+            for (int i = 0; i < view.width; ++i)
+                s.depthScale[static_cast<std::size_t>(j) * view.width + i] = static_cast<float>(view.depthScale(i, j));
+        s.depthScaleWidth = view.width;
+        s.depthScaleHeight = view.height;
+        s.depthScaleTanX = view.tanX;
+        s.depthScaleTanY = view.tanY;
+        s.depthScaleParallel = view.parallel;
+    }
     // Anything nearer the eye than this is treated as behind it when bounding a tetrahedron's footprint; the
     // part of the volume lost is a sliver of relative thickness 1e-9 at the eye.
     s.zNear = view.parallel ? 0.0 : 1e-9 * std::max(sceneDiagonal, 1e-300);
@@ -16,7 +32,6 @@ ProjectionSetup makeProjectionSetup(const View& view, double sceneDiagonal) {
     s.uOffset = view.width / 2.0 - 0.5;
     s.vScale = -view.height / (2.0 * view.tanY);
     s.vOffset = view.height / 2.0 - 0.5;
-    return s;
 }
 
 void TetProjector::transformBlock(const CellBlock& block, const ProjectionSetup& setup) {

@@ -29,11 +29,16 @@ namespace ugvr {
 struct ProjectionSetup {
     const View* view = nullptr;
     std::vector<float> depthScale;  // per pixel: view depth -> distance along the ray
+    int depthScaleWidth = -1, depthScaleHeight = -1;  // what depthScale was computed for
+    double depthScaleTanX = 0, depthScaleTanY = 0;
+    bool depthScaleParallel = false;
     double zNear = 0;               // perspective: vertices nearer than this count as behind for bounding boxes
     double uScale = 0, vScale = 0;  // pixel coordinate u = X * uScale + uOffset, v = Y * vScale + vOffset
     double uOffset = 0, vOffset = 0;
 };
 ProjectionSetup makeProjectionSetup(const View& view, double sceneDiagonal);
+// The same, reusing `setup`'s memory (and its per-pixel table when the image size and projection are unchanged).
+void updateProjectionSetup(ProjectionSetup& setup, const View& view, double sceneDiagonal);
 
 struct ProjectorCounters {
     std::uint64_t tets = 0;            // tetrahedra looked at
@@ -76,6 +81,36 @@ inline constexpr int kFaceEdge[4][3] = {{3, 5, 4}, {1, 5, 2}, {0, 4, 2}, {0, 3, 
 // Sign of the ascending winding's normal relative to the outward normal, for a positively oriented tet.
 inline constexpr int kFaceOutward[4] = {+1, -1, +1, -1};
 
+// For every pattern of the six edges' sides (bit e set: the pixel centre is on the positive side of edge e) and
+// both orientations of the sorted vertex order: which face the ray enters and which it leaves by.
+// code = 0x80 | entry | exit << 2, 0 for a miss, kAnomaly when the pattern is inconsistent.
+struct FaceTable {
+    static constexpr unsigned char kAnomaly = 0x40;
+    unsigned char code[2][64];
+    FaceTable() {
+        for (int negative = 0; negative < 2; ++negative)
+            for (int mask = 0; mask < 64; ++mask) {
+                int entry = -1, exit = -1, hits = 0;
+                for (int f = 0; f < 4; ++f) {
+                    const bool ab = (mask >> kFaceEdge[f][0]) & 1, bc = (mask >> kFaceEdge[f][1]) & 1,
+                               ac = (mask >> kFaceEdge[f][2]) & 1;
+                    if (ab != bc || bc == ac) continue;
+                    ++hits;
+                    // The camera frame (right, up, forward) is left-handed, which flips every orientation.
+                    const int facing = -(ab ? 1 : -1) * kFaceOutward[f] * (negative ? -1 : 1);
+                    (facing > 0 ? exit : entry) = f;
+                }
+                unsigned char c = 0;
+                if (hits == 2 && entry >= 0 && exit >= 0)
+                    c = static_cast<unsigned char>(0x80 | entry | (exit << 2));
+                else if (hits != 0)
+                    c = kAnomaly;
+                code[negative][mask] = c;
+            }
+    }
+};
+inline const FaceTable kFaceTable;
+
 struct Edge {
     double wx, wy, wz;  // E = (wy * Y + wz) + wx * X
     bool tiePositive;   // the side an exactly-zero E belongs to (fixed shift of the pixel centre)
@@ -96,10 +131,13 @@ inline Edge makeEdge(double ax, double ay, double aw, double bx, double by, doub
 template <class Sink>
 void TetProjector::projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink) {
     transformBlock(block, setup);
-    if (block.wideIndices())
-        projectTets(block, block.tetVertices32.data(), 0, block.tetCount(), setup, sink);
-    else
-        projectTets(block, block.tetVertices16.data(), 0, block.tetCount(), setup, sink);
+    // Nearest tetrahedra first, so that along each ray segments arrive roughly in depth order.
+    visitFrontToBack(block, *setup.view, [&](std::size_t begin, std::size_t end) {
+        if (block.wideIndices())
+            projectTets(block, block.tetVertices32.data(), begin, end, setup, sink);
+        else
+            projectTets(block, block.tetVertices16.data(), begin, end, setup, sink);
+    });
 }
 
 template <class Sink, class Index>
@@ -169,39 +207,37 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
             const std::uint32_t a = vi[kEdgeA[e]], b = vi[kEdgeB[e]];
             edge[e] = makeEdge(hx_[a], hy_[a], hw_[a], hx_[b], hy_[b], hw_[b]);
         }
-        const int outwardSign = block.negative[t] ? -1 : +1;
         double vz[4], vs[4];
         for (int k = 0; k < 4; ++k) {
             vz[k] = depth_[vi[k]];
             vs[k] = cellData ? double(block.cellScalar[t]) : double(pointScalar[vi[k]]);
         }
 
+        const unsigned char* faceTable = kFaceTable.code[block.negative[t] ? 1 : 0];
+        double wx[6], wy[6], wz[6];
+        unsigned ties = 0;
+        for (int e = 0; e < 6; ++e) {
+            wx[e] = edge[e].wx;
+            wy[e] = edge[e].wy;
+            wz[e] = edge[e].wz;
+            ties |= (edge[e].tiePositive ? 1u : 0u) << e;
+        }
         for (int r = r0; r <= r1; ++r) {
             const double Y = rowY[r];
             double rowPart[6];
-            for (int e = 0; e < 6; ++e) rowPart[e] = edge[e].wy * Y + edge[e].wz;
+            for (int e = 0; e < 6; ++e) rowPart[e] = wy[e] * Y + wz[e];
             for (int c = c0; c <= c1; ++c) {
                 const double X = colX[c];
                 double E[6];
-                bool pos[6];
+                unsigned positive = 0, zero = 0;
                 for (int e = 0; e < 6; ++e) {
-                    E[e] = rowPart[e] + edge[e].wx * X;
-                    pos[e] = E[e] > 0 || (E[e] == 0 && edge[e].tiePositive);
+                    E[e] = rowPart[e] + wx[e] * X;
+                    positive |= static_cast<unsigned>(E[e] > 0) << e;
+                    zero |= static_cast<unsigned>(E[e] == 0) << e;
                 }
-                int entryFace = -1, exitFace = -1, hits = 0;
-                for (int f = 0; f < 4; ++f) {
-                    const int ab = kFaceEdge[f][0], bc = kFaceEdge[f][1], ac = kFaceEdge[f][2];
-                    if (pos[ab] != pos[bc] || pos[bc] == pos[ac]) continue;
-                    ++hits;
-                    // The camera frame (right, up, forward) is left-handed, which flips every orientation.
-                    const int facing = -(pos[ab] ? 1 : -1) * kFaceOutward[f] * outwardSign;
-                    if (facing > 0)
-                        exitFace = f;
-                    else
-                        entryFace = f;
-                }
-                if (hits == 0) continue;
-                if (hits != 2 || entryFace < 0 || exitFace < 0) {
+                const unsigned code = faceTable[positive | (zero & ties)];
+                if (code == 0) continue;  // the ray misses the tetrahedron
+                if (code == FaceTable::kAnomaly) {
                     ++counters.anomalies;
                     continue;
                 }
@@ -214,8 +250,8 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                     scalar = ((ebc * vs[a] - eac * vs[b]) + eab * vs[cc]) * inv;
                 };
                 double tIn, tOut, sIn, sOut;
-                hit(entryFace, tIn, sIn);
-                hit(exitFace, tOut, sOut);
+                hit(static_cast<int>(code & 3), tIn, sIn);
+                hit(static_cast<int>((code >> 2) & 3), tOut, sOut);
                 if (cellData) sIn = sOut = vs[0];  // piecewise constant: exact, not interpolated
                 if (!(tOut > 0)) continue;  // behind the eye
                 if (tIn < 0) {              // the eye (or image plane) is inside: start the segment there

@@ -107,6 +107,7 @@ struct Renderer::Impl {
 
     // The current frame (written by the main thread before the generation changes).
     TileMap tiles;
+    int tilesWidth = -1, tilesHeight = -1;
     ProjectionSetup setup;
     std::vector<int> jobs;          // block indices in queue order
     std::vector<int> fixedOrder;    // QueueOrder::Alternate: built once
@@ -332,11 +333,15 @@ struct Renderer::Impl {
 
     // ---- the main thread ---------------------------------------------------------------------------
 
-    Image render(const View& view, FrameStats* stats) {
+    void render(const View& view, Image& out, FrameStats* stats) {
         const auto t0 = Clock::now();
-        Image out(view.width, view.height);
-        setup = makeProjectionSetup(view, sceneDiagonal);
-        tiles = TileMap(view.width, view.height, options.tileSize, options.mergers);
+        if (out.width != view.width || out.height != view.height) out = Image(view.width, view.height);
+        updateProjectionSetup(setup, view, sceneDiagonal);
+        if (view.width != tilesWidth || view.height != tilesHeight) {
+            tiles = TileMap(view.width, view.height, options.tileSize, options.mergers);
+            tilesWidth = view.width;
+            tilesHeight = view.height;
+        }
         if (options.queueOrder == QueueOrder::View) {
             jobs = partition.frontToBack(view);
             consumeFromBack = false;
@@ -388,14 +393,18 @@ struct Renderer::Impl {
             st.peakPoolBuffers = pool->peakInUse();
             st.peakPoolBytes = st.peakPoolBuffers * bufferSize * sizeof(RaySegment);
         }
-        return out;
     }
 };
 
 Renderer::Renderer(const Partition& partition, const TransferFunction& tf, const RenderOptions& options)
     : impl_(std::make_unique<Impl>(partition, tf, options)) {}
 Renderer::~Renderer() = default;
-Image Renderer::renderFrame(const View& view, FrameStats* stats) { return impl_->render(view, stats); }
+void Renderer::renderFrame(const View& view, Image& out, FrameStats* stats) { impl_->render(view, out, stats); }
+Image Renderer::renderFrame(const View& view, FrameStats* stats) {
+    Image out;
+    impl_->render(view, out, stats);
+    return out;
+}
 const RenderOptions& Renderer::options() const { return impl_->options; }
 std::size_t Renderer::poolBytes() const { return impl_->pool->bytes(); }
 

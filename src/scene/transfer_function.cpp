@@ -68,11 +68,18 @@ TransferFunction::TransferFunction(const TransferFunctionSpec& spec) {
         for (int c = 0; c < 3; ++c) p.drgb[c] = (rgbHi[c] - p.rgb0[c]) * inv;
         p.dtau = (tauHi - p.tau0) * inv;
     }
+    // Lookup grid: fine enough that most cells hold at most one breakpoint.
+    const std::size_t cells = std::clamp<std::size_t>(16 * s_.size(), 16, 4096);
+    const double range = s_.back() - s_.front();
+    gridScale_ = range > 0 ? cells / range : 0;
+    gridStart_.resize(cells);
+    for (std::size_t c = 0; c < cells; ++c) {
+        // Half a cell to the left of the cell's left end, so that rounding in pieceOf never starts too high.
+        const double left = s_.front() + (static_cast<double>(c) - 0.5) * (range / cells);
+        gridStart_[c] = static_cast<int>(std::upper_bound(s_.begin(), s_.end(), left) - s_.begin());
+    }
 }
 
-int TransferFunction::pieceOf(double s) const {
-    return static_cast<int>(std::upper_bound(s_.begin(), s_.end(), s) - s_.begin());
-}
 
 double TransferFunction::maxTau(double lo, double hi) const {
     if (lo > hi) std::swap(lo, hi);
