@@ -1,0 +1,32 @@
+#pragma once
+// The ugvr subcommands. Each registers its options on a CLI11 app and runs after parsing; errors are thrown
+// as InputError / UsageError and turned into exit status 1 by main.
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace ugvr::cli {
+
+struct RenderArgs {
+    std::string input, scene, output, field, stats;
+    int width = 0, height = 0;  // 0: from the scene
+    int threads = 0, projectors = 0, mergers = 0;
+    int bufferSize = 4096, mergerQueueSize = 1024;
+    int kdLevels = -1;          // -1: from the cell count
+    double poolMB = 0;
+    bool noPool = false;
+    std::string queueOrder = "view";
+    int frames = 0;             // 0: from the scene's orbit
+    int tileSize = 16;
+    bool quiet = false, reference = false, alpha = false;
+};
+void addRenderCommand(CLI::App& app, RenderArgs& args);
+int runRender(const RenderArgs& args);
+
+struct InfoArgs {
+    std::string input;
+};
+void addInfoCommand(CLI::App& app, InfoArgs& args);
+int runInfo(const InfoArgs& args);
+
+} // namespace ugvr::cli

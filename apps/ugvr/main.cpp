@@ -1,0 +1,47 @@
+// ugvr: direct volume rendering of unstructured (tetrahedral and mixed-cell) grids.
+#include <cstdio>
+#include <exception>
+#include <new>
+
+#include "commands.h"
+#include "ugvr/error.h"
+
+int main(int argc, char** argv) {
+    using namespace ugvr;
+    CLI::App app{"ugvr " UGVR_VERSION " (" UGVR_GIT_REVISION "): direct volume renderer for unstructured grids"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "ugvr " UGVR_VERSION " (" UGVR_GIT_REVISION ")");
+    cli::RenderArgs render;
+    cli::InfoArgs info;
+    cli::addRenderCommand(app, render);
+    cli::addInfoCommand(app, info);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "ugvr: %s\nRun 'ugvr --help' or 'ugvr render --help' for the options.\n", e.what());
+        return 1;
+    }
+    try {
+        if (app.got_subcommand("render")) return cli::runRender(render);
+        if (app.got_subcommand("info")) return cli::runInfo(info);
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "ugvr: error: %s\n", e.what());
+        return 1;
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "ugvr: %s\n", e.what());
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "ugvr: error: out of memory\n");
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ugvr: error: %s\n", e.what());
+        return 1;
+    }
+    return 1;
+}

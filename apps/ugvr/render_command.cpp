@@ -1,0 +1,253 @@
+// ugvr render: load, preprocess, render one or more frames, write PNGs and statistics.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "progress.h"
+#include "ugvr/error.h"
+#include "ugvr/mesh_io.h"
+#include "ugvr/partition.h"
+#include "ugvr/ray_segment.h"
+#include "ugvr/reference.h"
+#include "ugvr/renderer.h"
+#include "ugvr/scene.h"
+#include "ugvr/transfer_function.h"
+#include "ugvr/view.h"
+
+namespace ugvr::cli {
+namespace fs = std::filesystem;
+
+void addRenderCommand(CLI::App& app, RenderArgs& a) {
+    CLI::App* cmd = app.add_subcommand("render", "Render a mesh with a scene file to PNG");
+    cmd->add_option("INPUT", a.input, "mesh file (.vtu or .vtk)")->required();
+    cmd->add_option("--scene", a.scene, "scene file (JSON: camera, transfer function, image; see SCENE.md)")->required();
+    cmd->add_option("-o,--output", a.output, "output PNG; with several frames name-0000.png, name-0001.png, ...")
+        ->required();
+    cmd->add_option("--field", a.field, "point or cell array to render (overrides the scene's field)");
+    cmd->add_option("--width", a.width, "image width in pixels (overrides the scene)")->check(CLI::Range(1, kMaxImageSide));
+    cmd->add_option("--height", a.height, "image height in pixels (overrides the scene)")->check(CLI::Range(1, kMaxImageSide));
+    auto* threads = cmd->add_option("--threads", a.threads, "hardware threads to use (default: all); picks projectors and mergers")
+                        ->check(CLI::Range(1, 1024));
+    auto* projectors = cmd->add_option("--projectors", a.projectors, "projector threads")->check(CLI::Range(1, 1024));
+    auto* mergers = cmd->add_option("--mergers", a.mergers, "merger threads")->check(CLI::Range(1, 1024));
+    projectors->needs(mergers);
+    mergers->needs(projectors);
+    threads->excludes(projectors);
+    threads->excludes(mergers);
+    cmd->add_option("--buffer-size", a.bufferSize, "segments per segment buffer (default 4096)")->check(CLI::Range(1, 1 << 24));
+    cmd->add_option("--merger-queue-size", a.mergerQueueSize, "buffers per merger job queue (default 1024)")
+        ->check(CLI::Range(1, 1 << 24));
+    cmd->add_option("--kd-levels", a.kdLevels, "k-d tree depth (default: about 4,000 cells per block)")
+        ->check(CLI::Range(0, kMaxKdLevels));
+    cmd->add_option("--pool-mb", a.poolMB, "segment buffer pool size in MiB (default: 16, or enough for every buffer held)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_flag("--no-pool", a.noPool, "allocate every segment buffer with the system allocator (ablation)");
+    cmd->add_option("--queue-order", a.queueOrder, "projector job queue: view (front to back per frame) or alternate")
+        ->check(CLI::IsMember({"view", "alternate"}));
+    cmd->add_option("--frames", a.frames, "frames to render (overrides the scene's orbit.frames)")->check(CLI::Range(1, 100000));
+    cmd->add_option("--tile-size", a.tileSize, "merger tile size in pixels (power of two, default 16)")
+        ->check(CLI::IsMember({1, 2, 4, 8, 16, 32, 64, 128}));
+    cmd->add_option("--stats", a.stats, "write per-frame statistics as JSON");
+    cmd->add_flag("--quiet", a.quiet, "no summary on stdout");
+    cmd->add_flag("--reference", a.reference, "render with the simple double-precision reference ray caster instead");
+    cmd->add_flag("--alpha", a.alpha, "write RGBA (A = 1 - transmittance, colour un-premultiplied)");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+std::string framePath(const std::string& output, int frame, int frames) {
+    if (frames <= 1) return output;
+    const fs::path p(output);
+    char suffix[32];
+    std::snprintf(suffix, sizeof suffix, "-%04d", frame);
+    return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
+}
+
+void checkOutputFolder(const std::string& output, const std::string& what) {
+    const fs::path p(output);
+    fs::path folder = p.parent_path();
+    if (folder.empty()) folder = ".";
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec)) throw UsageError(what + " " + output + ": the folder " + folder.string() + " does not exist");
+    if (fs::is_directory(p, ec)) throw UsageError(what + " " + output + ": is a directory, expected a file name");
+}
+
+void writeTextAtomically(const std::string& path, const std::string& text) {
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        out << text;
+        out.flush();
+        if (!out) {
+            std::error_code ec;
+            fs::remove(tmp, ec);
+            throw InputError(path + ": cannot write");
+        }
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) throw InputError(path + ": cannot write: " + ec.message());
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+} // namespace
+
+int runRender(const RenderArgs& a) {
+    std::error_code ec;
+    if (fs::is_directory(a.input, ec)) throw UsageError(a.input + ": is a directory, expected a mesh file");
+    if (!fs::exists(a.input, ec)) throw UsageError(a.input + ": no such file");
+    if (a.output.empty()) throw UsageError("missing output file (-o)");
+    checkOutputFolder(a.output, "output");
+    if (!a.stats.empty()) checkOutputFolder(a.stats, "--stats");
+
+    Scene scene = loadScene(a.scene);
+    for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
+    if (!a.field.empty()) scene.field = a.field;
+    if (a.width) scene.width = a.width;
+    if (a.height) scene.height = a.height;
+    if (a.frames) scene.orbit.frames = a.frames;
+    validateScene(scene, a.scene);
+    if (scene.field.empty()) throw UsageError("no field to render: give --field NAME or the scene's \"field\"");
+
+    Progress progress(!a.quiet && stderrIsTerminal());
+    const auto tLoad = Clock::now();
+    progress.phase("loading " + a.input);
+    const RawGrid grid = readGrid(a.input);
+    TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+    const double loadMs = msSince(tLoad);
+    progress.done();
+    for (const std::string& w : mesh.report.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
+    if (mesh.tetCount() == 0) std::fprintf(stderr, "ugvr: warning: %s: no cells left to render; the image is the background\n", a.input.c_str());
+
+    RenderOptions opt;
+    if (a.projectors) {
+        opt.projectors = a.projectors;
+        opt.mergers = a.mergers;
+    } else {
+        const int hw = a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency());
+        chooseThreads(hw, opt.projectors, opt.mergers);
+    }
+    opt.bufferSize = a.bufferSize;
+    opt.mergerQueueSize = a.mergerQueueSize;
+    opt.poolMB = a.poolMB;
+    opt.usePool = !a.noPool;
+    opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
+    opt.tileSize = a.tileSize;
+    const int levels = a.kdLevels >= 0 ? a.kdLevels : defaultKdLevels(mesh.tetCount());
+
+    const auto tPre = Clock::now();
+    progress.phase("building the k-d tree and cell blocks");
+    const Partition partition = buildPartition(mesh, levels);
+    const TransferFunction tf(scene.transferFunction);
+    const double preprocessMs = msSince(tPre);
+    progress.done();
+
+    std::unique_ptr<Renderer> renderer;
+    if (!a.reference) renderer = std::make_unique<Renderer>(partition, tf, opt);
+
+    nlohmann::json framesJson = nlohmann::json::array();
+    std::vector<double> frameMs;
+    const int frames = scene.orbit.frames;
+    Image image;  // reused frame after frame
+    for (int k = 0; k < frames; ++k) {
+        progress.bar("rendering", k, frames);
+        const View view = makeView(orbitCamera(scene.camera, scene.orbit.azimuthDeg, k), scene.width, scene.height);
+        nlohmann::json fj;
+        if (a.reference) {
+            const auto t0 = Clock::now();
+            ReferenceStats rs;
+            image = renderReference(mesh, tf, view, a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency()), &rs);
+            const double ms = msSince(t0);
+            frameMs.push_back(ms);
+            fj = {{"ms", ms}, {"segments", rs.segments}};
+        } else {
+            FrameStats st;
+            renderer->renderFrame(view, image, &st);
+            frameMs.push_back(st.ms);
+            nlohmann::json threads = nlohmann::json::array();
+            for (const ThreadStats& t : st.threads) threads.push_back({{"role", t.role}, {"busy_ms", t.busyMs}, {"wait_ms", t.waitMs}});
+            fj = {{"ms", st.ms},
+                  {"segments", st.segments},
+                  {"segments_merged_on_arrival", st.segmentsMergedOnArrival},
+                  {"peak_live_intervals", st.peakLiveIntervals},
+                  {"peak_interval_bytes", st.peakLiveIntervals * 32},
+                  {"peak_pool_buffers", st.peakPoolBuffers},
+                  {"peak_pool_bytes", st.peakPoolBytes},
+                  {"pool_waits", st.poolWaits},
+                  {"blocks_skipped", st.blocksSkipped},
+                  {"anomalies", st.anomalies},
+                  {"overlaps", st.overlaps},
+                  {"threads", threads}};
+        }
+        writePng(framePath(a.output, k, frames), image, scene.background, a.alpha);
+        framesJson.push_back(fj);
+    }
+    progress.bar("rendering", frames, frames);
+    progress.finishBar();
+
+    const double med = median(frameMs);
+    const double tetsPerSecond = med > 0 ? mesh.tetCount() / (med / 1000.0) : 0;
+    if (!a.stats.empty()) {
+        const PartitionStats& ps = partition.stats();
+        nlohmann::json j = {
+            {"input", a.input},
+            {"scene", a.scene},
+            {"field", scene.field},
+            {"width", scene.width},
+            {"height", scene.height},
+            {"renderer", a.reference ? "reference" : "pipeline"},
+            {"tets", mesh.tetCount()},
+            {"points", mesh.pointCount()},
+            {"cells_in", mesh.report.cellsIn},
+            {"dropped_cells", mesh.report.skippedCells + mesh.report.degenerateDropped},
+            {"skipped_cells", mesh.report.skippedCells},
+            {"degenerate_dropped", mesh.report.degenerateDropped},
+            {"inverted_fixed", mesh.report.invertedFixed},
+            {"blocks", ps.blocks},
+            {"kd_levels", partition.levels()},
+            {"storage_overhead_pct", ps.storageOverheadPct},
+            {"vertex_duplication_pct", ps.vertexDuplicationPct},
+            {"projectors", opt.projectors},
+            {"mergers", opt.mergers},
+            {"buffer_size", opt.bufferSize},
+            {"merger_queue_size", opt.mergerQueueSize},
+            {"pool", opt.usePool},
+            {"pool_bytes", renderer ? renderer->poolBytes() : std::size_t{0}},
+            {"queue_order", a.queueOrder},
+            {"segment_bytes", sizeof(RaySegment)},
+            {"load_ms", loadMs},
+            {"preprocess_ms", preprocessMs},
+            {"frames", framesJson},
+            {"frame_ms_median", med},
+            {"tets_per_second", tetsPerSecond},
+        };
+        writeTextAtomically(a.stats, j.dump(2) + "\n");
+    }
+    if (!a.quiet) {
+        std::printf("ugvr: %s: %zu tets, %zu blocks (k-d %d), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, %s -> %s\n",
+                    a.input.c_str(), mesh.tetCount(), partition.stats().blocks, partition.levels(), scene.width,
+                    scene.height, frames, frames == 1 ? "" : "s", med, tetsPerSecond / 1e6,
+                    a.reference ? "reference renderer"
+                                : (std::to_string(opt.projectors) + " projectors + " + std::to_string(opt.mergers) + " mergers").c_str(),
+                    frames == 1 ? a.output.c_str() : framePath(a.output, 0, frames).c_str());
+    }
+    return 0;
+}
+
+} // namespace ugvr::cli

@@ -1,0 +1,142 @@
+// Microbenchmarks of the renderer's hot kernels: tet scan conversion, segment integration, interval merging,
+// and the buffer hand-off between threads. Run: build/bench/ugvr_bench_kernels [--benchmark_filter=...]
+#include <random>
+#include <thread>
+
+#include <benchmark/benchmark.h>
+
+#include "merging/interval_merger.h"
+#include "projection/tet_projector.h"
+#include "runtime/merger_queue.h"
+#include "runtime/segment_pool.h"
+#include "test_meshes.h"
+#include "ugvr/integrate.h"
+#include "ugvr/partition.h"
+
+namespace ugvr {
+namespace {
+
+struct CountingSink {
+    std::uint64_t n = 0;
+    float sum = 0;
+    void emit(int, int, float dIn, float dOut, float, float) {
+        ++n;
+        sum += dOut - dIn;
+    }
+};
+
+// A jittered box of 30^3 x 6 tetrahedra seen so that each covers about `pixels` pixels.
+void BM_ScanConversion(benchmark::State& state) {
+    static const TetMesh mesh = [] {
+        test::BoxGridSpec spec;
+        spec.nx = spec.ny = spec.nz = 30;
+        spec.jitter = 0.15;
+        return test::boxGridMesh(spec, [](double x, double y, double z) { return x + y + z; });
+    }();
+    static const Partition partition = buildPartition(mesh, 6);
+    const int size = static_cast<int>(state.range(0));
+    const View view = makeView(test::lookAt({2.5, -3.2, 2.0}, {0, 0, 0}, {0, 0, 1}, 40), size, size);
+    const ProjectionSetup setup = makeProjectionSetup(view, 4);
+    TetProjector projector;
+    CountingSink sink;
+    for (auto _ : state) {
+        for (const CellBlock& b : partition.blocks()) projector.projectBlock(b, setup, sink);
+    }
+    benchmark::DoNotOptimize(sink.sum);
+    state.counters["segments/s"] = benchmark::Counter(double(sink.n), benchmark::Counter::kIsRate);
+    state.counters["tets/s"] = benchmark::Counter(double(mesh.tetCount()) * state.iterations(), benchmark::Counter::kIsRate);
+    state.counters["segments/tet"] = double(sink.n) / (double(mesh.tetCount()) * state.iterations());
+}
+BENCHMARK(BM_ScanConversion)->Arg(32)->Arg(128)->Arg(400)->Arg(1024)->Unit(benchmark::kMillisecond);
+
+TransferFunction benchTf(int kind) {
+    TransferFunctionSpec s;
+    if (kind == 0) {  // constant
+        s.color = {{0, {0.5, 0.6, 0.7}}};
+        s.opacity = {{0, 0.3}};
+    } else if (kind == 1) {  // linear
+        s.color = {{-1, {0.1, 0.2, 0.9}}, {1, {0.9, 0.3, 0.1}}};
+        s.opacity = {{-1, 0.05}, {1, 0.8}};
+    } else {  // many control points
+        for (int i = 0; i <= 32; ++i) {
+            const double x = -1 + i / 16.0;
+            s.color.push_back({x, {0.5 + 0.4 * std::sin(3 * x), 0.5, 0.5 - 0.4 * std::cos(5 * x)}});
+            s.opacity.push_back({x + 0.01, 0.5 + 0.45 * std::sin(7 * x)});
+        }
+    }
+    s.unitDistance = 0.05;
+    return TransferFunction(s);
+}
+
+void BM_Integrate(benchmark::State& state) {
+    const TransferFunction tf = benchTf(static_cast<int>(state.range(0)));
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> s(-1, 1), len(0, 0.02);
+    std::vector<RaySegment> segs(1 << 16);
+    for (auto& g : segs) {
+        g.scalarIn = s(rng);
+        g.scalarOut = g.scalarIn + 0.05f * s(rng);
+        g.depthIn = 0;
+        g.depthOut = len(rng);
+    }
+    float acc = 0;
+    for (auto _ : state)
+        for (const auto& g : segs) acc += integrateSegment(tf, g.scalarIn, g.scalarOut, g.depthOut - g.depthIn).a;
+    benchmark::DoNotOptimize(acc);
+    state.counters["segments/s"] = benchmark::Counter(double(segs.size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Integrate)->Arg(0)->Arg(1)->Arg(2)->ArgNames({"tf(0=const,1=linear,2=33pts)"});
+
+// Interval merging: pixels receive contiguous chains of segments, in order or shuffled.
+void BM_IntervalMerge(benchmark::State& state) {
+    const bool shuffled = state.range(0) != 0;
+    const int pixels = 1 << 14, chain = 32;
+    std::vector<RaySegment> segs;
+    for (int p = 0; p < pixels; ++p)
+        for (int k = 0; k < chain; ++k)
+            segs.push_back({static_cast<std::uint32_t>(p), float(k), float(k + 1), 0.1f, 0.2f});
+    std::mt19937 rng(3);
+    if (shuffled) std::shuffle(segs.begin(), segs.end(), rng);
+    TransferFunction tf = benchTf(1);
+    IntervalMerger merger;
+    for (auto _ : state) {
+        merger.beginFrame(pixels, &tf);
+        merger.addBuffer(segs.data(), segs.size());
+        benchmark::DoNotOptimize(merger.composite(17));
+    }
+    state.counters["segments/s"] = benchmark::Counter(double(segs.size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_IntervalMerge)->Arg(0)->Arg(1)->ArgNames({"shuffled"})->Unit(benchmark::kMillisecond);
+
+// Buffers from a pool through a merger queue to a consumer thread and back.
+void BM_QueuePoolHandoff(benchmark::State& state) {
+    const std::size_t bufferSize = static_cast<std::size_t>(state.range(0));
+    SegmentPool pool(bufferSize, 64, true);
+    MergerQueue queue(16);
+    std::uint64_t handed = 0;
+    for (auto _ : state) {
+        queue.reset();
+        const int n = 20000;
+        std::thread consumer([&] {
+            while (SegmentBuffer* b = queue.pop()) pool.release(b);
+        });
+        for (int i = 0; i < n; ++i) {
+            SegmentBuffer* b;
+            while (!(b = pool.acquireFor(100))) {
+            }
+            b->count = 1;
+            while (!queue.pushFor(b, 100)) {
+            }
+        }
+        queue.close();
+        consumer.join();
+        handed += n;
+    }
+    state.counters["buffers/s"] = benchmark::Counter(double(handed), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_QueuePoolHandoff)->Arg(256)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+} // namespace
+} // namespace ugvr
+
+BENCHMARK_MAIN();

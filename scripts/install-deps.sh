@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages ugvr needs to build, test and benchmark. Idempotent: does nothing when all
+# are present (so it also works offline once installed). Run as root or with sudo available.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libpugixml-dev        # XML (.vtu)
+  zlib1g-dev            # inflate (zlib-compressed .vtu)
+  libpng-dev            # PNG output
+  libcli11-dev          # command line
+  nlohmann-json3-dev    # scene files, --stats
+  libcerf-dev           # erfcx and Dawson's function for the exact integrator
+  libgtest-dev libgmock-dev  # tests
+  libbenchmark-dev      # microbenchmarks
+  python3-vtk9 python3-numpy  # test fixtures written by VTK's own writers; VTK comparison benchmark
+)
+if [[ "${UGVR_WITH_MPI:-1}" == 1 ]]; then
+  packages+=(libopenmpi-dev openmpi-bin)  # distributed renderer
+fi
+if [[ "${UGVR_WITH_BENCH_TOOLS:-0}" == 1 ]]; then
+  packages+=(xvfb gnuplot-nox hyperfine python3-matplotlib)  # bench/ scripts
+fi
+if [[ "${UGVR_WITH_FUZZ:-0}" == 1 ]]; then
+  packages+=(clang libclang-rt-14-dev)  # libFuzzer and sanitizer runtimes
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+sudo_cmd=()
+if [[ $(id -u) != 0 ]]; then sudo_cmd=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

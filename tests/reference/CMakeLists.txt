@@ -1,0 +1,1 @@
+ugvr_add_gtest(ugvr_reference_tests reference_test.cpp)
