@@ -34,6 +34,10 @@ struct RenderOptions {
     QueueOrder queueOrder = QueueOrder::View;
     int tileSize = 16;             // pixels; tiles are interleaved across mergers
     bool skipInvisibleBlocks = true;  // blocks whose scalar range maps to zero opacity are not projected
+    // Sort-last compositing of convex regions: when set, every segment is clipped to the part of its ray
+    // inside this axis-aligned box, so that each region's image can be composited in visibility order.
+    bool clipToBox = false;
+    Bounds clipBox;
 };
 
 // --threads N: projector and merger thread counts for N hardware threads.

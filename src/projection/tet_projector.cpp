@@ -34,6 +34,32 @@ void updateProjectionSetup(ProjectionSetup& s, const View& view, double sceneDia
     s.vOffset = view.height / 2.0 - 0.5;
 }
 
+void setClipBox(ProjectionSetup& s, const View& view, const Bounds& box) {
+    s.clip = true;
+    const std::size_t n = static_cast<std::size_t>(view.width) * view.height;
+    s.clipIn.assign(n, 0.0);
+    s.clipOut.assign(n, 0.0);
+    for (int j = 0; j < view.height; ++j)
+        for (int i = 0; i < view.width; ++i) {
+            Vec3 o, d;
+            view.pixelRay(i, j, o, d);  // d's forward component is 1: t is view depth
+            double t0 = -INFINITY, t1 = INFINITY;
+            for (int a = 0; a < 3; ++a) {
+                if (d[a] == 0) {
+                    if (o[a] < box.lo[a] || o[a] > box.hi[a]) t1 = -INFINITY;
+                    continue;
+                }
+                double u0 = (box.lo[a] - o[a]) / d[a], u1 = (box.hi[a] - o[a]) / d[a];
+                if (u0 > u1) std::swap(u0, u1);
+                t0 = std::max(t0, u0);
+                t1 = std::min(t1, u1);
+            }
+            const std::size_t p = static_cast<std::size_t>(j) * view.width + i;
+            s.clipIn[p] = t0;
+            s.clipOut[p] = t1 > t0 ? t1 : t0;
+        }
+}
+
 void TetProjector::transformBlock(const CellBlock& block, const ProjectionSetup& setup) {
     const View& view = *setup.view;
     const std::size_t n = block.vertexCount();

@@ -35,7 +35,12 @@ struct ProjectionSetup {
     double zNear = 0;               // perspective: vertices nearer than this count as behind for bounding boxes
     double uScale = 0, vScale = 0;  // pixel coordinate u = X * uScale + uOffset, v = Y * vScale + vOffset
     double uOffset = 0, vOffset = 0;
+    // Optional clip range per pixel, in view depth along the ray (see RenderOptions::clipToBox).
+    bool clip = false;
+    std::vector<double> clipIn, clipOut;
 };
+// Per-pixel entry and exit of the rays through an axis-aligned box (sort-last region clipping).
+void setClipBox(ProjectionSetup& setup, const View& view, const Bounds& box);
 ProjectionSetup makeProjectionSetup(const View& view, double sceneDiagonal);
 // The same, reusing `setup`'s memory (and its per-pixel table when the image size and projection are unchanged).
 void updateProjectionSetup(ProjectionSetup& setup, const View& view, double sceneDiagonal);
@@ -259,6 +264,19 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                     tIn = 0;
                 }
                 const std::uint32_t pixel = static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width) + c;
+                if (setup.clip) {  // keep the part inside this region's box
+                    const double lo = setup.clipIn[pixel], hi = setup.clipOut[pixel];
+                    if (!(tOut > lo && tIn < hi)) continue;
+                    const double t0 = tIn, t1 = tOut, s0 = sIn, s1 = sOut;
+                    if (t0 < lo) {
+                        sIn = s0 + (s1 - s0) * ((lo - t0) / (t1 - t0));
+                        tIn = lo;
+                    }
+                    if (t1 > hi) {
+                        sOut = s0 + (s1 - s0) * ((hi - t0) / (t1 - t0));
+                        tOut = hi;
+                    }
+                }
                 const double scale = parallel ? 1.0 : double(setup.depthScale[pixel]);
                 const float dIn = static_cast<float>(tIn * scale), dOut = static_cast<float>(tOut * scale);
                 if (!(dOut > dIn)) continue;  // thinner than float resolution: contributes nothing

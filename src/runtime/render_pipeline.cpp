@@ -337,6 +337,7 @@ struct Renderer::Impl {
         const auto t0 = Clock::now();
         if (out.width != view.width || out.height != view.height) out = Image(view.width, view.height);
         updateProjectionSetup(setup, view, sceneDiagonal);
+        if (options.clipToBox) setClipBox(setup, view, options.clipBox);
         if (view.width != tilesWidth || view.height != tilesHeight) {
             tiles = TileMap(view.width, view.height, options.tileSize, options.mergers);
             tilesWidth = view.width;

@@ -221,3 +221,31 @@ TEST(Pipeline, MergingKeepsFewIntervals) {
 
 } // namespace
 } // namespace ugvr
+
+namespace ugvr {
+namespace {
+
+TEST(Pipeline, ClippedRegionsCompositeToTheWholeImage) {
+    // Sort-last: two renderers each clip to one half of the box (split at x = 0.1, through cells); compositing
+    // the halves front to back gives the whole image.
+    const Scenario s = jitteredCube(6);
+    const Vec3 eye{2.6, -3.1, 2.2};
+    const View view = makeView(test::lookAt(eye, {0, 0, 0}, {0, 0, 1}, 45), 90, 72);
+    const Image whole = test::renderPipeline(s.mesh, s.tf, view, options(2, 2), 3);
+    RenderOptions lo = options(1, 2), hi = options(2, 1);
+    lo.clipToBox = hi.clipToBox = true;
+    lo.clipBox = {{-2, -2, -2}, {0.1, 2, 2}};
+    hi.clipBox = {{0.1, -2, -2}, {2, 2, 2}};
+    const Image a = test::renderPipeline(s.mesh, s.tf, view, lo, 3);
+    const Image b = test::renderPipeline(s.mesh, s.tf, view, hi, 3);
+    Image composed(view.width, view.height);
+    for (std::size_t i = 0; i < composed.pixels.size(); ++i)
+        composed.pixels[i] = over(b.pixels[i], a.pixels[i]);  // the eye is at x > 0.1: the high half is in front
+    EXPECT_LE(compareImages(composed, whole, kBackground).maxAbs, 1.0);
+    // Each half alone is clearly not the whole.
+    EXPECT_GT(compareImages(a, whole, kBackground).maxAbs, 10.0);
+    EXPECT_GT(compareImages(b, whole, kBackground).maxAbs, 10.0);
+}
+
+} // namespace
+} // namespace ugvr
