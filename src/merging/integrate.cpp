@@ -62,6 +62,12 @@ double oneMinusPsiSeries(double a, double b, int order) {
 } // namespace
 
 PsiTerms psiTermsGeneral(double a, double b) {
+    if (b == 0) {
+        // Constant extinction (common: both ends on one plateau of the opacity function): Psi = (1 - e^-a)/a.
+        const double oneMinusZeta = -std::expm1(-a);
+        const double oneMinusPsi = 1.0 - oneMinusZeta / a;
+        return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
+    }
     const double depth = a + b;  // optical depth of the piece, >= a/2 >= 0
     const double oneMinusZeta = -std::expm1(-depth);
     const double r = a + std::fabs(b);

@@ -227,11 +227,41 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
             wz[e] = edge[e].wz;
             ties |= (edge[e].tiePositive ? 1u : 0u) << e;
         }
+        // For a tetrahedron wholly in front of the eye, each row's covered columns lie between where the row
+        // crosses the projected vertices' convex hull: test only those (the edge tests stay the judge).
+        const bool spans = inFront == 4 && (c1 - c0 + 1) * (r1 - r0 + 1) >= 16;
+        double eu0[6], ev0[6], dudv[6], evLo[6], evHi[6];
+        if (spans) {
+            for (int e = 0; e < 6; ++e) {
+                const std::uint32_t a = vi[kEdgeA[e]], b = vi[kEdgeB[e]];
+                eu0[e] = u_[a];
+                ev0[e] = v_[a];
+                const double dv = v_[b] - v_[a];
+                dudv[e] = dv != 0 ? (u_[b] - u_[a]) / dv : 0;
+                evLo[e] = std::min(v_[a], v_[b]);
+                evHi[e] = std::max(v_[a], v_[b]);
+            }
+        }
         for (int r = r0; r <= r1; ++r) {
             const double Y = rowY[r];
             double rowPart[6];
             for (int e = 0; e < 6; ++e) rowPart[e] = wy[e] * Y + wz[e];
-            for (int c = c0; c <= c1; ++c) {
+            int cFirst = c0, cLast = c1;
+            if (spans) {
+                const double rv = r;
+                double lo = INFINITY, hi = -INFINITY;
+                for (int e = 0; e < 6; ++e) {
+                    if (rv < evLo[e] - kBoxSlack || rv > evHi[e] + kBoxSlack) continue;
+                    const double u = eu0[e] + (std::clamp(rv, evLo[e], evHi[e]) - ev0[e]) * dudv[e];
+                    lo = std::min(lo, u);
+                    hi = std::max(hi, u);
+                }
+                if (!(lo <= hi)) continue;
+                // A little more slack than the box: the hull crossing is computed another way than the tests.
+                cFirst = std::max(c0, static_cast<int>(std::ceil(lo - 1e-6)));
+                cLast = std::min(c1, static_cast<int>(std::floor(hi + 1e-6)));
+            }
+            for (int c = cFirst; c <= cLast; ++c) {
                 const double X = colX[c];
                 double E[6];
                 unsigned positive = 0, zero = 0;

@@ -1,0 +1,1 @@
+ugvr_add_gtest(ugvr_merging_tests interval_merger_test.cpp)
