@@ -1,5 +1,8 @@
 // Microbenchmarks of the renderer's hot kernels: tet scan conversion, segment integration, interval merging,
 // and the buffer hand-off between threads. Run: build/bench/ugvr_bench_kernels [--benchmark_filter=...]
+#include <fstream>
+#include <map>
+#include <memory>
 #include <random>
 #include <thread>
 
@@ -10,8 +13,11 @@
 #include "runtime/merger_queue.h"
 #include "runtime/segment_pool.h"
 #include "test_meshes.h"
+#include "runtime/tile_map.h"
 #include "ugvr/integrate.h"
+#include "ugvr/mesh_io.h"
 #include "ugvr/partition.h"
+#include "ugvr/scene.h"
 
 namespace ugvr {
 namespace {
@@ -135,6 +141,95 @@ void BM_QueuePoolHandoff(benchmark::State& state) {
     state.counters["buffers/s"] = benchmark::Counter(double(handed), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_QueuePoolHandoff)->Arg(256)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The real thing: ONERA M6 (604,674 tetrahedra) and the shared wing close-up / full scenes at 200x200.
+struct OneraCase {
+    TetMesh mesh;
+    Partition partition;
+    Scene scene;
+    TransferFunction tf;
+    View view;
+    std::vector<RaySegment> segments;  // in the order one projector produces them, merger-local pixels (M = 1)
+};
+
+const OneraCase* onera(const std::string& sceneName) {
+    static std::map<std::string, std::unique_ptr<OneraCase>> cache;
+    auto& slot = cache[sceneName];
+    if (slot) return slot.get();
+    const std::string dir = UGVR_SHARED_DIR;
+    if (!std::ifstream(dir + "/data/onera-m6/onera-m6.vtu")) return nullptr;
+    auto c = std::make_unique<OneraCase>();
+    c->scene = loadScene(dir + "/scenes/" + sceneName);
+    c->mesh = buildTetMesh(readGrid(dir + "/data/onera-m6/onera-m6.vtu"), FieldSelection{c->scene.field, -1});
+    c->partition = buildPartition(c->mesh, defaultKdLevels(c->mesh.tetCount()));
+    c->tf = TransferFunction(c->scene.transferFunction);
+    c->view = makeView(c->scene.camera, 200, 200);
+    const ProjectionSetup setup = makeProjectionSetup(c->view, 20);
+    const TileMap tiles(200, 200, 16, 1);
+    struct Recorder {
+        const TileMap* tiles;
+        std::vector<RaySegment>* out;
+        void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
+            out->push_back({tiles->local(row, col), dIn, dOut, sIn, sOut});
+        }
+    } rec{&tiles, &c->segments};
+    TetProjector projector;
+    for (int b : c->partition.frontToBack(c->view)) projector.projectBlock(c->partition.blocks()[b], setup, rec);
+    slot = std::move(c);
+    return slot.get();
+}
+
+void BM_OneraProjection(benchmark::State& state, const char* sceneName) {
+    const OneraCase* c = onera(sceneName);
+    if (!c) {
+        state.SkipWithError("../shared/data/onera-m6 not found");
+        return;
+    }
+    const ProjectionSetup setup = makeProjectionSetup(c->view, 20);
+    TetProjector projector;
+    CountingSink sink;
+    for (auto _ : state)
+        for (int b : c->partition.frontToBack(c->view)) projector.projectBlock(c->partition.blocks()[b], setup, sink);
+    benchmark::DoNotOptimize(sink.sum);
+    state.counters["segments/s"] = benchmark::Counter(double(sink.n), benchmark::Counter::kIsRate);
+    state.counters["tets/s"] = benchmark::Counter(double(c->mesh.tetCount()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_OneraProjection, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraProjection, full, "onera-full.json")->Unit(benchmark::kMillisecond);
+
+void BM_OneraMerging(benchmark::State& state, const char* sceneName) {
+    const OneraCase* c = onera(sceneName);
+    if (!c) {
+        state.SkipWithError("../shared/data/onera-m6 not found");
+        return;
+    }
+    IntervalMerger merger;
+    for (auto _ : state) {
+        merger.beginFrame(TileMap(200, 200, 16, 1).localPixels(0), &c->tf);
+        merger.addBuffer(c->segments.data(), c->segments.size());
+        benchmark::DoNotOptimize(merger.composite(1234));
+    }
+    state.counters["segments/s"] = benchmark::Counter(double(c->segments.size()) * state.iterations(), benchmark::Counter::kIsRate);
+    state.counters["merged"] = double(merger.counters.mergedOnArrival) / double(merger.counters.segments);
+    state.counters["peak_live/seg"] = double(merger.counters.peakLiveIntervals) / double(merger.counters.segments);
+}
+BENCHMARK_CAPTURE(BM_OneraMerging, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraMerging, full, "onera-full.json")->Unit(benchmark::kMillisecond);
+
+void BM_OneraIntegration(benchmark::State& state, const char* sceneName) {
+    const OneraCase* c = onera(sceneName);
+    if (!c) {
+        state.SkipWithError("../shared/data/onera-m6 not found");
+        return;
+    }
+    float acc = 0;
+    for (auto _ : state)
+        for (const RaySegment& g : c->segments) acc += integrateSegment(c->tf, g.scalarIn, g.scalarOut, g.depthOut - g.depthIn).a;
+    benchmark::DoNotOptimize(acc);
+    state.counters["segments/s"] = benchmark::Counter(double(c->segments.size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_OneraIntegration, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegration, full, "onera-full.json")->Unit(benchmark::kMillisecond);
 
 } // namespace
 } // namespace ugvr
