@@ -7,19 +7,21 @@ namespace ugvr {
 namespace {
 constexpr float kEmptyIn = std::numeric_limits<float>::infinity();
 constexpr float kEmptyOut = -std::numeric_limits<float>::infinity();
+inline bool empty(float in, float out) { return in > out; }
 } // namespace
 
 void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf) {
     tf_ = tf;
-    open_.assign(pixels, Open{kEmptyIn, kEmptyOut, Rgba{}, -1, -1});
+    out1_.assign(pixels, kEmptyOut);
+    color1_.assign(pixels, Rgba{});
+    pixels_.assign(pixels, Pixel{kEmptyIn, kEmptyIn, kEmptyOut, Rgba{}, -1, -1});
     freeList_ = -1;
     used_ = 0;
     counters = MergerCounters{};
 }
 
 std::int32_t IntervalMerger::allocate() {
-    ++counters.liveIntervals;
-    notePeak();
+    ++counters.listNodes;
     if (freeList_ >= 0) {
         const std::int32_t n = freeList_;
         freeList_ = nodes_[n].next;
@@ -30,66 +32,130 @@ std::int32_t IntervalMerger::allocate() {
 }
 
 void IntervalMerger::release(std::int32_t n) {
-    --counters.liveIntervals;
+    --counters.listNodes;
     nodes_[n].next = freeList_;
     freeList_ = n;
 }
 
-void IntervalMerger::addSlow(Open& o, float depthIn, float depthOut, const Rgba& c) {
-    if (o.depthIn > o.depthOut) {  // the pixel's first interval
-        o.depthIn = depthIn;
-        o.depthOut = depthOut;
-        o.color = c;
-        ++counters.openIntervals;
-        notePeak();
+void IntervalMerger::pushListTail(Pixel& p, float depthIn, float depthOut, const Rgba& c) {
+    const std::int32_t n = allocate();
+    Node& node = nodes_[n];
+    node.depthIn = depthIn;
+    node.depthOut = depthOut;
+    node.color = c;
+    node.prev = p.tail;
+    node.next = -1;
+    if (p.tail >= 0)
+        nodes_[p.tail].next = n;
+    else
+        p.head = n;
+    p.tail = n;
+}
+
+void IntervalMerger::refillSlot0(Pixel& p) {
+    if (p.tail < 0) {
+        p.in0 = kEmptyIn;
+        p.out0 = kEmptyOut;
         return;
     }
-    if (depthIn > o.depthOut) {
-        // Behind the open interval, with a gap: the open interval is closed and the segment opens a new one.
-        const std::int32_t n = allocate();
-        Node& node = nodes_[n];
-        node.depthIn = o.depthIn;
-        node.depthOut = o.depthOut;
-        node.color = o.color;
-        node.prev = o.tail;
-        node.next = -1;
-        if (o.tail >= 0)
-            nodes_[o.tail].next = n;
-        else
-            o.head = n;
-        o.tail = n;
-        o.depthIn = depthIn;
-        o.depthOut = depthOut;
-        o.color = c;
+    const std::int32_t n = p.tail;
+    p.in0 = nodes_[n].depthIn;
+    p.out0 = nodes_[n].depthOut;
+    p.color0 = nodes_[n].color;
+    p.tail = nodes_[n].prev;
+    if (p.tail >= 0)
+        nodes_[p.tail].next = -1;
+    else
+        p.head = -1;
+    release(n);
+}
+
+void IntervalMerger::addSlow(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
+    Pixel& p = pixels_[pixel];
+    float& out1 = out1_[pixel];
+    Rgba& color1 = color1_[pixel];
+    if (empty(p.in1, out1)) {  // the pixel's first interval
+        p.in1 = depthIn;
+        out1 = depthOut;
+        color1 = c;
+        gained();
         return;
     }
-    if (depthOut == o.depthIn) {
-        // Just in front of the open interval: prepend, and absorb the closed interval it may now touch.
-        o.color = over(c, o.color);
-        o.depthIn = depthIn;
+    if (depthIn > out1) {
+        // Behind the deepest interval, with a gap: everything moves one place to the front.
+        if (!empty(p.in0, p.out0)) pushListTail(p, p.in0, p.out0, p.color0);
+        p.in0 = p.in1;
+        p.out0 = out1;
+        p.color0 = color1;
+        p.in1 = depthIn;
+        out1 = depthOut;
+        color1 = c;
+        gained();
+        return;
+    }
+    if (depthOut == p.in1) {
+        // Just in front of the deepest interval: prepend, and absorb slot 0 if the gap is now closed.
+        color1 = over(c, color1);
+        p.in1 = depthIn;
         ++counters.mergedOnArrival;
-        if (o.tail >= 0 && nodes_[o.tail].depthOut == depthIn) {
-            const std::int32_t n = o.tail;
-            o.color = over(nodes_[n].color, o.color);
-            o.depthIn = nodes_[n].depthIn;
-            o.tail = nodes_[n].prev;
-            if (o.tail >= 0)
-                nodes_[o.tail].next = -1;
-            else
-                o.head = -1;
-            release(n);
+        if (p.out0 == depthIn) {
+            color1 = over(p.color0, color1);
+            p.in1 = p.in0;
+            --counters.liveIntervals;
+            refillSlot0(p);
         }
         return;
     }
-    if (depthOut > o.depthIn) ++counters.overlaps;  // overlapping cells: kept in order of entry depth
-    insertClosed(o, depthIn, depthOut, c);
+    if (depthOut > p.in1) ++counters.overlaps;  // overlapping cells: kept in order of entry depth
+    // In front of the deepest interval, not touching it: the same game one place further front.
+    if (empty(p.in0, p.out0)) {
+        p.in0 = depthIn;
+        p.out0 = depthOut;
+        p.color0 = c;
+        gained();
+        return;
+    }
+    if (p.out0 == depthIn) {
+        p.color0 = over(p.color0, c);
+        p.out0 = depthOut;
+        ++counters.mergedOnArrival;
+        return;
+    }
+    if (depthIn > p.out0) {  // between slot 0 and slot 1, touching neither
+        pushListTail(p, p.in0, p.out0, p.color0);
+        p.in0 = depthIn;
+        p.out0 = depthOut;
+        p.color0 = c;
+        gained();
+        return;
+    }
+    if (depthOut == p.in0) {
+        p.color0 = over(c, p.color0);
+        p.in0 = depthIn;
+        ++counters.mergedOnArrival;
+        if (p.tail >= 0 && nodes_[p.tail].depthOut == depthIn) {
+            const std::int32_t n = p.tail;
+            p.color0 = over(nodes_[n].color, p.color0);
+            p.in0 = nodes_[n].depthIn;
+            p.tail = nodes_[n].prev;
+            if (p.tail >= 0)
+                nodes_[p.tail].next = -1;
+            else
+                p.head = -1;
+            release(n);
+            --counters.liveIntervals;
+        }
+        return;
+    }
+    if (depthOut > p.in0) ++counters.overlaps;
+    insertInList(p, depthIn, depthOut, c);
 }
 
-void IntervalMerger::insertClosed(Open& o, float depthIn, float depthOut, const Rgba& c) {
-    // In front of the open interval: among the closed ones, searching from the back.
-    std::int32_t before = o.tail;
+void IntervalMerger::insertInList(Pixel& p, float depthIn, float depthOut, const Rgba& c) {
+    // In front of slot 0: among the listed intervals, searching from the back.
+    std::int32_t before = p.tail;
     while (before >= 0 && nodes_[before].depthIn > depthIn) before = nodes_[before].prev;
-    const std::int32_t after = before >= 0 ? nodes_[before].next : o.head;
+    const std::int32_t after = before >= 0 ? nodes_[before].next : p.head;
     const bool joinFront = before >= 0 && nodes_[before].depthOut == depthIn;
     const bool joinBack = after >= 0 && nodes_[after].depthIn == depthOut;
     if (joinFront && joinBack) {
@@ -101,8 +167,9 @@ void IntervalMerger::insertClosed(Open& o, float depthIn, float depthOut, const 
         if (b.next >= 0)
             nodes_[b.next].prev = before;
         else
-            o.tail = before;
+            p.tail = before;
         release(after);
+        --counters.liveIntervals;
         ++counters.mergedOnArrival;
         return;
     }
@@ -123,6 +190,7 @@ void IntervalMerger::insertClosed(Open& o, float depthIn, float depthOut, const 
     if ((before >= 0 && nodes_[before].depthOut > depthIn) || (after >= 0 && nodes_[after].depthIn < depthOut))
         ++counters.overlaps;
     const std::int32_t n = allocate();
+    gained();
     Node& node = nodes_[n];
     node.depthIn = depthIn;
     node.depthOut = depthOut;
@@ -132,25 +200,28 @@ void IntervalMerger::insertClosed(Open& o, float depthIn, float depthOut, const 
     if (before >= 0)
         nodes_[before].next = n;
     else
-        o.head = n;
+        p.head = n;
     if (after >= 0)
         nodes_[after].prev = n;
     else
-        o.tail = n;
+        p.tail = n;
 }
 
 Rgba IntervalMerger::composite(std::uint32_t pixel) const {
-    const Open& o = open_[pixel];
+    const Pixel& p = pixels_[pixel];
     Rgba acc;
-    for (std::int32_t n = o.head; n >= 0; n = nodes_[n].next) acc = over(acc, nodes_[n].color);
-    if (o.depthIn <= o.depthOut) acc = over(acc, o.color);
+    for (std::int32_t n = p.head; n >= 0; n = nodes_[n].next) acc = over(acc, nodes_[n].color);
+    if (!empty(p.in0, p.out0)) acc = over(acc, p.color0);
+    if (!empty(p.in1, out1_[pixel])) acc = over(acc, color1_[pixel]);
     return acc;
 }
 
 std::size_t IntervalMerger::intervalCount(std::uint32_t pixel) const {
-    const Open& o = open_[pixel];
-    std::size_t k = o.depthIn <= o.depthOut ? 1 : 0;
-    for (std::int32_t n = o.head; n >= 0; n = nodes_[n].next) ++k;
+    const Pixel& p = pixels_[pixel];
+    std::size_t k = 0;
+    if (!empty(p.in0, p.out0)) ++k;
+    if (!empty(p.in1, out1_[pixel])) ++k;
+    for (std::int32_t n = p.head; n >= 0; n = nodes_[n].next) ++k;
     return k;
 }
 

@@ -4,10 +4,12 @@
 // integrated and joined to the intervals it touches (bit-identical depths, see the projector), so contiguous
 // runs collapse into one interval as they arrive and memory follows the live intervals, not the segments.
 //
-// Layout: segments mostly arrive front to back, so the deepest interval of each pixel (the "open" one, where
-// the next segment usually attaches) lives inline in a dense per-pixel array; the intervals in front of it,
-// if any, sit in a doubly linked list in a node pool. The common case touches 32 bytes of the pixel's own
-// record and nothing else.
+// Layout: segments mostly arrive front to back, and when not, usually one step out of order (the ray's next
+// tetrahedron but one arrives before the next). So each pixel keeps its two deepest intervals inline; only
+// intervals in front of those go to a doubly linked list in a node pool. The merger is bound by memory
+// access to this per-pixel state, so the deepest interval's exit depth and colour, all the common case
+// needs, live in dense arrays of their own (20 bytes a pixel, neighbours sharing cache lines) and the rest
+// of the record in a third array touched only on the slower paths.
 // Single-threaded by design: one merger owns each image area; the runtime serialises access.
 #include <cstdint>
 #include <vector>
@@ -21,11 +23,11 @@ namespace ugvr {
 
 struct MergerCounters {
     std::uint64_t segments = 0;
-    std::uint64_t mergedOnArrival = 0;  // segments that joined an existing interval at once
-    std::uint64_t overlaps = 0;         // segments overlapping an interval (overlapping cells in the mesh)
-    std::uint64_t liveIntervals = 0;    // intervals besides the open ones
-    std::uint64_t openIntervals = 0;    // pixels with at least one interval
-    std::uint64_t peakLiveIntervals = 0;  // peak of liveIntervals + openIntervals
+    std::uint64_t mergedOnArrival = 0;    // segments that joined an existing interval at once
+    std::uint64_t overlaps = 0;           // segments overlapping an interval (overlapping cells in the mesh)
+    std::uint64_t liveIntervals = 0;      // intervals now, inline or in the list
+    std::uint64_t peakLiveIntervals = 0;
+    std::uint64_t listNodes = 0;          // of which in the overflow list
 };
 
 class IntervalMerger {
@@ -45,14 +47,13 @@ public:
     // Inserts an already integrated interval.
     void addIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
         ++counters.segments;
-        Open& o = open_[pixel];
-        if (o.depthOut == depthIn) {  // the common case: the segment continues the deepest interval
-            o.color = over(o.color, c);
-            o.depthOut = depthOut;
+        if (out1_[pixel] == depthIn) {  // the common case: the segment continues the deepest interval
+            color1_[pixel] = over(color1_[pixel], c);
+            out1_[pixel] = depthOut;
             ++counters.mergedOnArrival;
             return;
         }
-        addSlow(o, depthIn, depthOut, c);
+        addSlow(pixel, depthIn, depthOut, c);
     }
 
     // Front-to-back composite of one local pixel's intervals.
@@ -62,31 +63,37 @@ public:
     MergerCounters counters;
 
 private:
-    // depthIn > depthOut marks a pixel with no interval yet (no segment can match its depthOut).
-    struct Open {
-        float depthIn, depthOut;
-        Rgba color;
-        std::int32_t head, tail;  // the closed intervals in front, or -1
+    // Slot 1 is the deepest interval (its exit depth and colour in out1_ and color1_), slot 0 the one in
+    // front of it, the list holds the rest (in front of slot 0). An empty slot has in = +inf, out = -inf,
+    // which no depth can touch. Slot 0 is empty only when the list is, and slot 1 only when slot 0 is.
+    struct Pixel {
+        float in1;
+        float in0, out0;
+        Rgba color0;
+        std::int32_t head, tail;
     };
     struct Node {
         float depthIn, depthOut;
         Rgba color;
         std::int32_t prev, next;
     };
-    static_assert(sizeof(Open) == 32 && sizeof(Node) == 32);
+    static_assert(sizeof(Pixel) == 36 && sizeof(Node) == 32);
 
-    void addSlow(Open& o, float depthIn, float depthOut, const Rgba& c);
-    void insertClosed(Open& o, float depthIn, float depthOut, const Rgba& c);
+    void addSlow(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c);
+    void insertInList(Pixel& p, float depthIn, float depthOut, const Rgba& c);
+    void pushListTail(Pixel& p, float depthIn, float depthOut, const Rgba& c);
+    void refillSlot0(Pixel& p);  // slot 0 emptied: take the list's last interval, if any
     std::int32_t allocate();
     void release(std::int32_t n);
-    void notePeak() {
-        const std::uint64_t live = counters.liveIntervals + counters.openIntervals;
-        if (live > counters.peakLiveIntervals) counters.peakLiveIntervals = live;
+    void gained() {
+        if (++counters.liveIntervals > counters.peakLiveIntervals) counters.peakLiveIntervals = counters.liveIntervals;
     }
 
     const TransferFunction* tf_ = nullptr;
-    std::vector<Open> open_;
-    std::vector<Node> nodes_;  // grows to the peak of live intervals once, then is reused frame after frame
+    std::vector<float> out1_;
+    std::vector<Rgba> color1_;
+    std::vector<Pixel> pixels_;
+    std::vector<Node> nodes_;  // grows to the peak of listed intervals once, then is reused frame after frame
     std::int32_t freeList_ = -1;
     std::size_t used_ = 0;
 };
