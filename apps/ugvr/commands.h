@@ -2,6 +2,7 @@
 // The ugvr subcommands. Each registers its options on a CLI11 app and runs after parsing; errors are thrown
 // as InputError / UsageError and turned into exit status 1 by main.
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -28,5 +29,14 @@ struct InfoArgs {
 };
 void addInfoCommand(CLI::App& app, InfoArgs& args);
 int runInfo(const InfoArgs& args);
+
+struct BenchArgs {
+    std::string input, scene, csv, plot, field, label;
+    std::vector<std::string> sweeps;
+    int views = 0, repeat = 1;
+    bool quiet = false;
+};
+void addBenchCommand(CLI::App& app, BenchArgs& args);
+int runBench(const BenchArgs& args);
 
 } // namespace ugvr::cli

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <string>
 
 #include "commands.h"
 #include "ugvr/error.h"
@@ -13,8 +14,24 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", "ugvr " UGVR_VERSION " (" UGVR_GIT_REVISION ")");
     cli::RenderArgs render;
     cli::InfoArgs info;
+    cli::BenchArgs bench;
     cli::addRenderCommand(app, render);
     cli::addInfoCommand(app, info);
+    cli::addBenchCommand(app, bench);
+    // CLI11 reports "ugvr draw" as "A subcommand is required"; name the word instead.
+    if (argc > 1 && argv[1][0] != '-') {
+        std::string names;
+        bool known = false;
+        for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+            known = known || sub->check_name(argv[1]);
+            names += (names.empty() ? "" : ", ") + sub->get_name();
+        }
+        if (!known) {
+            std::fprintf(stderr, "ugvr: unknown command '%s': expected one of %s\nRun 'ugvr --help' for the commands.\n",
+                         argv[1], names.c_str());
+            return 1;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -30,6 +47,7 @@ int main(int argc, char** argv) {
     try {
         if (app.got_subcommand("render")) return cli::runRender(render);
         if (app.got_subcommand("info")) return cli::runInfo(info);
+        if (app.got_subcommand("bench")) return cli::runBench(bench);
     } catch (const InputError& e) {
         std::fprintf(stderr, "ugvr: error: %s\n", e.what());
         return 1;

@@ -1,0 +1,306 @@
+// ugvr bench: the paper's experiments (section 3.6) in one process: the cross product of parameter sweeps,
+// each configuration over N views after a warm-up frame, one CSV row per configuration.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "commands.h"
+#include "progress.h"
+#include "ugvr/error.h"
+#include "ugvr/mesh_io.h"
+#include "ugvr/partition.h"
+#include "ugvr/renderer.h"
+#include "ugvr/scene.h"
+#include "ugvr/transfer_function.h"
+#include "ugvr/view.h"
+
+namespace ugvr::cli {
+namespace fs = std::filesystem;
+
+void addBenchCommand(CLI::App& app, BenchArgs& a) {
+    CLI::App* cmd = app.add_subcommand("bench", "Time the renderer over parameter sweeps (the paper's experiments) into CSV");
+    cmd->add_option("INPUT", a.input, "mesh file (.vtu or .vtk)")->required();
+    cmd->add_option("--scene", a.scene, "scene file")->required();
+    cmd->add_option("--sweep", a.sweeps,
+                    "NAME=V1,V2,... (repeatable; cross product). Names: projectors, mergers, threads, buffer-size, "
+                    "merger-queue-size, kd-levels, pool (on/off), queue-order (view/alternate), width, height, size (WxH)");
+    cmd->add_option("--views", a.views, "views per configuration, turning by the scene's orbit azimuth (default: the orbit's frames)")
+        ->check(CLI::Range(1, 10000));
+    cmd->add_option("--repeat", a.repeat, "frames per view (default 1)")->check(CLI::Range(1, 1000));
+    cmd->add_option("--csv", a.csv, "output CSV")->required();
+    cmd->add_option("--plot", a.plot, "also plot median frame time against the first sweep (PNG, needs gnuplot)");
+    cmd->add_option("--field", a.field, "array to render (overrides the scene)");
+    cmd->add_option("--label", a.label, "free text copied into every row (e.g. the scene's name)");
+    cmd->add_flag("--quiet", a.quiet, "no progress on stderr");
+}
+
+namespace {
+
+struct Config {
+    std::map<std::string, std::string> swept;  // name -> value, as given
+    int projectors = 1, mergers = 1, threads = 0;
+    int bufferSize = 4096, queueSize = 1024, kdLevels = -1;
+    bool pool = true;
+    QueueOrder order = QueueOrder::View;
+    int width = 0, height = 0;
+};
+
+const std::vector<std::string> kSweepable = {"projectors", "mergers",    "threads",    "buffer-size", "merger-queue-size",
+                                             "kd-levels",  "pool",       "queue-order", "width",      "height",
+                                             "size"};
+
+int parseInt(const std::string& name, const std::string& v, int lo, int hi) {
+    try {
+        std::size_t used = 0;
+        const long x = std::stol(v, &used);
+        if (used != v.size() || x < lo || x > hi) throw std::invalid_argument(v);
+        return static_cast<int>(x);
+    } catch (const std::exception&) {
+        throw UsageError("--sweep " + name + ": '" + v + "' is not an integer in [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "]");
+    }
+}
+
+void apply(Config& c, const std::string& name, const std::string& v) {
+    c.swept[name] = v;
+    if (name == "projectors") c.projectors = parseInt(name, v, 1, 1024);
+    else if (name == "mergers") c.mergers = parseInt(name, v, 1, 1024);
+    else if (name == "threads") c.threads = parseInt(name, v, 1, 1024);
+    else if (name == "buffer-size") c.bufferSize = parseInt(name, v, 1, 1 << 24);
+    else if (name == "merger-queue-size") c.queueSize = parseInt(name, v, 1, 1 << 24);
+    else if (name == "kd-levels") c.kdLevels = parseInt(name, v, 0, kMaxKdLevels);
+    else if (name == "width") c.width = parseInt(name, v, 1, kMaxImageSide);
+    else if (name == "height") c.height = parseInt(name, v, 1, kMaxImageSide);
+    else if (name == "size") {
+        const auto x = v.find('x');
+        if (x == std::string::npos) throw UsageError("--sweep size: '" + v + "' is not WxH");
+        c.width = parseInt(name, v.substr(0, x), 1, kMaxImageSide);
+        c.height = parseInt(name, v.substr(x + 1), 1, kMaxImageSide);
+    } else if (name == "pool") {
+        if (v != "on" && v != "off") throw UsageError("--sweep pool: expected on or off, got '" + v + "'");
+        c.pool = v == "on";
+    } else if (name == "queue-order") {
+        if (v != "view" && v != "alternate") throw UsageError("--sweep queue-order: expected view or alternate, got '" + v + "'");
+        c.order = v == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
+    }
+}
+
+std::string machineModel() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0) {
+            const auto colon = line.find(':');
+            std::string m = colon == std::string::npos ? line : line.substr(colon + 1);
+            m.erase(0, m.find_first_not_of(' '));
+            return m;
+        }
+    return "unknown";
+}
+
+std::string gitRevision() {
+    std::string rev;
+    if (FILE* p = ::popen("git -C \"" UGVR_SOURCE_DIR "\" rev-parse --short HEAD 2>/dev/null", "r")) {
+        char buf[64];
+        if (std::fgets(buf, sizeof buf, p)) rev = buf;
+        ::pclose(p);
+    }
+    while (!rev.empty() && (rev.back() == '\n' || rev.back() == ' ')) rev.pop_back();
+    return rev.empty() ? UGVR_GIT_REVISION : rev;
+}
+
+std::string csvQuote(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string out = "\"";
+    for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n == 0 ? 0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+} // namespace
+
+int runBench(const BenchArgs& a) {
+    std::error_code ec;
+    if (fs::is_directory(a.input, ec)) throw UsageError(a.input + ": is a directory, expected a mesh file");
+    for (const std::string* out : {&a.csv, &a.plot}) {
+        if (out->empty()) continue;
+        fs::path folder = fs::path(*out).parent_path();
+        if (folder.empty()) folder = ".";
+        if (!fs::is_directory(folder, ec)) throw UsageError(*out + ": the folder " + folder.string() + " does not exist");
+    }
+    // Parse the sweeps into (name, values) and build the cross product, first sweep varying slowest.
+    std::vector<std::pair<std::string, std::vector<std::string>>> sweeps;
+    for (const std::string& s : a.sweeps) {
+        const auto eq = s.find('=');
+        if (eq == std::string::npos) throw UsageError("--sweep '" + s + "': expected NAME=V1,V2,...");
+        const std::string name = s.substr(0, eq);
+        if (std::find(kSweepable.begin(), kSweepable.end(), name) == kSweepable.end())
+            throw UsageError("--sweep: unknown parameter '" + name + "'");
+        std::vector<std::string> values;
+        std::stringstream list(s.substr(eq + 1));
+        for (std::string v; std::getline(list, v, ',');)
+            if (!v.empty()) values.push_back(v);
+        if (values.empty()) throw UsageError("--sweep " + name + ": no values");
+        sweeps.push_back({name, values});
+    }
+    std::vector<Config> configs{Config{}};
+    for (const auto& [name, values] : sweeps) {
+        std::vector<Config> next;
+        for (const Config& c : configs)
+            for (const std::string& v : values) {
+                Config d = c;
+                apply(d, name, v);
+                next.push_back(d);
+            }
+        configs = next;
+    }
+
+    Scene scene = loadScene(a.scene);
+    if (!a.field.empty()) scene.field = a.field;
+    if (scene.field.empty()) throw UsageError("no field to render: give --field NAME or the scene's \"field\"");
+    Progress progress(!a.quiet && stderrIsTerminal());
+    progress.phase("loading " + a.input);
+    const TetMesh mesh = buildTetMesh(readGrid(a.input), FieldSelection{scene.field, scene.component});
+    progress.done();
+    const TransferFunction tf(scene.transferFunction);
+    const int views = a.views > 0 ? a.views : scene.orbit.frames;
+    const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const std::string model = machineModel(), revision = gitRevision();
+
+    std::map<int, std::unique_ptr<Partition>> partitions;  // by k-d levels, built once each
+    struct Row {
+        Config config;
+        int levels;
+        std::vector<double> ms;
+        double segments = 0, merged = 0, peakLive = 0, peakPool = 0;
+        std::vector<double> busyPct;
+    };
+    std::vector<Row> rows;
+    int done = 0;
+    for (const Config& c0 : configs) {
+        Config c = c0;
+        if (c.threads > 0) chooseThreads(c.threads, c.projectors, c.mergers);
+        const int levels = c.kdLevels >= 0 ? c.kdLevels : defaultKdLevels(mesh.tetCount());
+        auto& part = partitions[levels];
+        if (!part) part = std::make_unique<Partition>(buildPartition(mesh, levels));
+        RenderOptions o;
+        o.projectors = c.projectors;
+        o.mergers = c.mergers;
+        o.bufferSize = c.bufferSize;
+        o.mergerQueueSize = c.queueSize;
+        o.usePool = c.pool;
+        o.queueOrder = c.order;
+        Renderer renderer(*part, tf, o);
+        const int w = c.width ? c.width : scene.width, h = c.height ? c.height : scene.height;
+        Row row{c, levels, {}, 0, 0, 0, 0, {}};
+        Image image;
+        FrameStats st;
+        renderer.renderFrame(makeView(scene.camera, w, h), image, &st);  // warm-up
+        std::vector<double> busy(st.threads.size(), 0.0), wall(st.threads.size(), 0.0);
+        for (int v = 0; v < views; ++v) {
+            const View view = makeView(orbitCamera(scene.camera, scene.orbit.azimuthDeg, v), w, h);
+            for (int r = 0; r < std::max(1, a.repeat); ++r) {
+                renderer.renderFrame(view, image, &st);
+                row.ms.push_back(st.ms);
+                row.segments += double(st.segments);
+                row.merged += double(st.segmentsMergedOnArrival);
+                row.peakLive = std::max(row.peakLive, double(st.peakLiveIntervals));
+                row.peakPool = std::max(row.peakPool, double(st.peakPoolBytes));
+                for (std::size_t t = 0; t < st.threads.size(); ++t) {
+                    busy[t] += st.threads[t].busyMs;
+                    wall[t] += st.ms;
+                }
+            }
+        }
+        const double n = double(row.ms.size());
+        row.segments /= n;
+        row.merged /= n;
+        for (std::size_t t = 0; t < busy.size(); ++t) row.busyPct.push_back(wall[t] > 0 ? 100.0 * busy[t] / wall[t] : 0);
+        rows.push_back(row);
+        progress.bar("benchmarking", ++done, static_cast<int>(configs.size()));
+    }
+    progress.finishBar();
+
+    // Speedup and efficiency against the smallest configuration (fewest threads; the paper: 1 projector and
+    // 1 merger), with threads counted as P + M, or N for --threads N.
+    auto threadsOf = [](const Config& c) { return c.threads > 0 ? c.threads : c.projectors + c.mergers; };
+    std::size_t base = 0;
+    for (std::size_t i = 1; i < rows.size(); ++i)
+        if (threadsOf(rows[i].config) < threadsOf(rows[base].config)) base = i;
+    const double baseMs = median(rows[base].ms);
+    const int baseThreads = threadsOf(rows[base].config);
+
+    std::ostringstream csv;
+    for (const auto& [name, values] : sweeps) csv << "sweep_" << name << ",";
+    csv << "label,projectors,mergers,threads,buffer_size,merger_queue_size,kd_levels,pool,queue_order,width,height,views,"
+           "frames,frame_ms_median,frame_ms_min,frame_ms_max,tets,tets_per_second,segments_per_frame,"
+           "segments_merged_on_arrival,peak_live_intervals,peak_pool_bytes,busy_pct,speedup,parallel_efficiency,"
+           "base_config,cores,cpu_model,git_revision\n";
+    for (const Row& r : rows) {
+        const Config& c = r.config;
+        const double med = median(r.ms);
+        const double mn = *std::min_element(r.ms.begin(), r.ms.end()), mx = *std::max_element(r.ms.begin(), r.ms.end());
+        const double speedup = med > 0 ? baseMs / med : 0;
+        const double eff = speedup * baseThreads / threadsOf(c);
+        std::ostringstream busy;
+        for (std::size_t t = 0; t < r.busyPct.size(); ++t) busy << (t ? " " : "") << std::lround(r.busyPct[t]);
+        for (const auto& [name, values] : sweeps) csv << csvQuote(c.swept.at(name)) << ",";
+        char line[1024];
+        std::snprintf(line, sizeof line,
+                      "%s,%d,%d,%d,%d,%d,%d,%s,%s,%d,%d,%d,%zu,%.3f,%.3f,%.3f,%zu,%.0f,%.0f,%.0f,%.0f,%.0f,%s,%.4f,%.4f,%s,%d,%s,%s\n",
+                      csvQuote(a.label).c_str(), c.projectors, c.mergers, threadsOf(c), c.bufferSize, c.queueSize, r.levels,
+                      c.pool ? "on" : "off", c.order == QueueOrder::View ? "view" : "alternate",
+                      c.width ? c.width : scene.width, c.height ? c.height : scene.height, views, r.ms.size(), med, mn, mx,
+                      mesh.tetCount(), med > 0 ? mesh.tetCount() / (med / 1000) : 0.0, r.segments, r.merged, r.peakLive,
+                      r.peakPool, busy.str().c_str(), speedup, eff,
+                      csvQuote("P" + std::to_string(rows[base].config.projectors) + "M" +
+                               std::to_string(rows[base].config.mergers))
+                          .c_str(),
+                      hardware, csvQuote(model).c_str(), csvQuote(revision).c_str());
+        csv << line;
+    }
+    {
+        const std::string tmp = a.csv + ".tmp";
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        out << csv.str();
+        out.close();
+        if (!out) throw InputError(a.csv + ": cannot write");
+        fs::rename(tmp, a.csv, ec);
+        if (ec) throw InputError(a.csv + ": cannot write: " + ec.message());
+    }
+    if (!a.plot.empty()) {
+        if (sweeps.empty()) throw UsageError("--plot needs at least one --sweep");
+        const std::string x = sweeps.front().first;
+        const int column = 1;  // the first sweep's column
+        const int yColumn = static_cast<int>(sweeps.size()) + 14;  // frame_ms_median
+        std::ostringstream gp;
+        gp << "set terminal pngcairo size 800,500\nset output '" << a.plot << "'\nset datafile separator ','\n"
+           << "set key off\nset grid\nset xlabel '" << x << "'\nset ylabel 'median frame time (ms)'\n"
+           << "set title '" << (a.label.empty() ? a.input : a.label) << "'\n"
+           << "plot '" << a.csv << "' every ::1 using " << column << ":" << yColumn << " with linespoints pt 7\n";
+        const std::string script = a.plot + ".gp";
+        std::ofstream(script) << gp.str();
+        const std::string cmd = "gnuplot '" + script + "'";
+        const int rc = std::system(cmd.c_str());
+        fs::remove(script, ec);
+        if (rc != 0) throw InputError(a.plot + ": gnuplot failed (is gnuplot installed? scripts/install-deps.sh with UGVR_WITH_BENCH_TOOLS=1)");
+    }
+    if (!a.quiet)
+        std::printf("ugvr bench: %zu configurations x %d views -> %s (base %s: %.1f ms)\n", rows.size(), views, a.csv.c_str(),
+                    ("P" + std::to_string(rows[base].config.projectors) + "M" + std::to_string(rows[base].config.mergers)).c_str(),
+                    baseMs);
+    return 0;
+}
+
+} // namespace ugvr::cli
