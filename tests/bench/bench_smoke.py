@@ -1,0 +1,41 @@
+#!/usr/bin/python3
+"""Smoke test of `ugvr bench`: a tiny sweep on the bundled mesh; every expected column is there and every
+number is positive (or zero where zero is meaningful) and finite."""
+import csv
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+ugvr, mesh, scene = sys.argv[1:4]
+with tempfile.TemporaryDirectory() as tmp:
+    out = os.path.join(tmp, "b.csv")
+    subprocess.run([ugvr, "bench", mesh, "--scene", scene, "--sweep", "projectors=1,2", "--sweep", "mergers=1,2",
+                    "--sweep", "size=48x32", "--views", "2", "--csv", out, "--label", "smoke", "--quiet"], check=True)
+    with open(out) as f:
+        rows = list(csv.DictReader(f))
+expected = ["sweep_projectors", "sweep_mergers", "sweep_size", "projectors", "mergers", "threads", "buffer_size",
+            "merger_queue_size", "kd_levels", "pool", "queue_order", "frame_ms_median", "frame_ms_min", "frame_ms_max",
+            "tets_per_second", "segments_per_frame", "segments_merged_on_arrival", "peak_live_intervals",
+            "peak_pool_bytes", "busy_pct", "speedup", "parallel_efficiency", "cores", "cpu_model", "git_revision"]
+assert len(rows) == 4, f"expected 4 configurations, got {len(rows)}"
+missing = [c for c in expected if c not in rows[0]]
+assert not missing, f"missing columns {missing}"
+positive = ["projectors", "mergers", "threads", "buffer_size", "merger_queue_size", "frame_ms_median", "frame_ms_min",
+            "frame_ms_max", "tets_per_second", "segments_per_frame", "peak_live_intervals", "peak_pool_bytes",
+            "speedup", "parallel_efficiency", "cores"]
+for r in rows:
+    for c in positive:
+        v = float(r[c])
+        assert math.isfinite(v) and v > 0, f"{c} = {r[c]} in {r}"
+    assert float(r["frame_ms_min"]) <= float(r["frame_ms_median"]) <= float(r["frame_ms_max"])
+    assert 0 <= float(r["segments_merged_on_arrival"]) <= float(r["segments_per_frame"])
+    assert r["width"] == "48" and r["height"] == "32"
+    busy = [float(x) for x in r["busy_pct"].split()]
+    assert len(busy) == int(r["projectors"]) + int(r["mergers"]) and all(0 <= b <= 100.5 for b in busy), r["busy_pct"]
+base = [r for r in rows if r["projectors"] == "1" and r["mergers"] == "1"][0]
+assert abs(float(base["speedup"]) - 1) < 1e-9 and abs(float(base["parallel_efficiency"]) - 1) < 1e-9
+# The segments do not depend on the thread configuration.
+assert len({r["segments_per_frame"] for r in rows}) == 1, [r["segments_per_frame"] for r in rows]
+print("bench smoke test: ok")
