@@ -249,3 +249,28 @@ TEST(Pipeline, ClippedRegionsCompositeToTheWholeImage) {
 
 } // namespace
 } // namespace ugvr
+
+namespace ugvr {
+namespace {
+
+TEST(Pipeline, SkippingInvisibleBlocksLeavesTheImageUnchanged) {
+    // Opacity zero for s < 0.2: the blocks on that side of the linear field are skipped, the image is the same.
+    Scenario s = jitteredCube(8);
+    TransferFunctionSpec spec;
+    spec.color = {{-1, {0.2, 0.4, 0.9}}, {1, {0.9, 0.3, 0.2}}};
+    spec.opacity = {{0.2, 0.0}, {1.0, 0.9}};
+    spec.unitDistance = 0.5;
+    s.tf = TransferFunction(spec);
+    const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 80, 64);
+    RenderOptions on = options(2, 2), off = options(2, 2);
+    off.skipInvisibleBlocks = false;
+    FrameStats a, b;
+    const Image skipped = test::renderPipeline(s.mesh, s.tf, view, on, 5, &a);
+    const Image full = test::renderPipeline(s.mesh, s.tf, view, off, 5, &b);
+    EXPECT_GT(a.blocksSkipped, 0u);
+    EXPECT_LT(a.segments, b.segments);
+    EXPECT_LE(compareImages(skipped, full, kBackground).maxAbs, 1.0);
+}
+
+} // namespace
+} // namespace ugvr
