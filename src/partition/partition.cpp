@@ -1,7 +1,9 @@
 // k-d tree over cell centroids and the self-contained cell blocks at its leaves (paper 3.3).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
+#include <thread>
 
 #include "ugvr/partition.h"
 
@@ -28,8 +30,12 @@ public:
     std::vector<CellBlock> blocks;
 
 private:
+    struct Scratch {
+        std::vector<std::int32_t> localOf;  // global vertex -> local id, -1 elsewhere
+        std::vector<std::int32_t> vertices;
+    };
     int build(std::size_t lo, std::size_t hi, int depth);
-    void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block);
+    void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch) const;
     // Median split of order_[lo, hi) along the longest axis of the centroids' box; returns the axis and
     // the split value, and leaves order_ partitioned at the middle.
     int splitRange(std::size_t lo, std::size_t hi, double& split);
@@ -39,8 +45,10 @@ private:
     int levels_;
     std::vector<float> cx_, cy_, cz_;
     std::vector<std::int32_t> order_;
-    std::vector<std::int32_t> localOf_;
-    std::vector<std::int32_t> scratch_;
+    struct Leaf {
+        std::size_t lo, hi;
+    };
+    std::vector<Leaf> leaves_;  // one per block, in block order
 };
 
 Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels) {
@@ -56,8 +64,26 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
     }
     order_.resize(n);
     std::iota(order_.begin(), order_.end(), 0);
-    localOf_.assign(mesh.pointCount(), -1);
     build(0, n, 0);
+
+    // The blocks are independent: build them on all cores, each worker with its own scratch.
+    blocks.resize(leaves_.size());
+    const unsigned workers =
+        static_cast<unsigned>(std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), leaves_.size()));
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+        Scratch scratch;
+        scratch.localOf.assign(mesh_.pointCount(), -1);
+        for (std::size_t b; (b = next.fetch_add(1)) < leaves_.size();) {
+            // The block's own tree orders its tetrahedra within order_[lo, hi), a range no other worker touches.
+            buildBlockTree(leaves_[b].lo, leaves_[b].hi, leaves_[b].lo, blocks[b].tree);
+            makeBlock(leaves_[b].lo, leaves_[b].hi, blocks[b], scratch);
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
 }
 
 int Builder::build(std::size_t lo, std::size_t hi, int depth) {
@@ -65,11 +91,8 @@ int Builder::build(std::size_t lo, std::size_t hi, int depth) {
     nodes.emplace_back();
     if (depth == levels_ || hi - lo < 2) {
         if (hi > lo) {
-            nodes[index].block = static_cast<int>(blocks.size());
-            blocks.emplace_back();
-            CellBlock& block = blocks.back();
-            buildBlockTree(lo, hi, lo, block.tree);  // orders the block's tetrahedra
-            makeBlock(lo, hi, block);
+            nodes[index].block = static_cast<int>(leaves_.size());
+            leaves_.push_back({lo, hi});
         }
         return index;
     }
@@ -126,14 +149,16 @@ int Builder::splitRange(std::size_t lo, std::size_t hi, double& split) {
     return axis;
 }
 
-void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block) {
+void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch) const {
     // Local vertices in increasing global order.
-    scratch_.clear();
+    std::vector<std::int32_t>& verts = scratch.vertices;
+    std::vector<std::int32_t>& localOf = scratch.localOf;
+    verts.clear();
     for (std::size_t i = lo; i < hi; ++i)
-        for (std::int32_t v : mesh_.tets[order_[i]]) scratch_.push_back(v);
-    std::sort(scratch_.begin(), scratch_.end());
-    scratch_.erase(std::unique(scratch_.begin(), scratch_.end()), scratch_.end());
-    const std::size_t nv = scratch_.size();
+        for (std::int32_t v : mesh_.tets[order_[i]]) verts.push_back(v);
+    std::sort(verts.begin(), verts.end());
+    verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+    const std::size_t nv = verts.size();
     const bool point = mesh_.association == FieldAssociation::Point;
     block.x.resize(nv);
     block.y.resize(nv);
@@ -142,8 +167,8 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block) {
     Bounds b{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
     float smin = INFINITY, smax = -INFINITY;
     for (std::size_t l = 0; l < nv; ++l) {
-        const std::int32_t g = scratch_[l];
-        localOf_[g] = static_cast<std::int32_t>(l);
+        const std::int32_t g = verts[l];
+        localOf[g] = static_cast<std::int32_t>(l);
         block.x[l] = mesh_.x[g];
         block.y[l] = mesh_.y[g];
         block.z[l] = mesh_.z[g];
@@ -171,7 +196,7 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block) {
     for (std::size_t i = 0; i < nt; ++i) {
         const std::int32_t t = order_[lo + i];
         std::uint32_t v[4];
-        for (int k = 0; k < 4; ++k) v[k] = static_cast<std::uint32_t>(localOf_[mesh_.tets[t][k]]);
+        for (int k = 0; k < 4; ++k) v[k] = static_cast<std::uint32_t>(localOf[mesh_.tets[t][k]]);
         // Sort the four ids, tracking the permutation's parity: the mesh's order is positively oriented.
         bool odd = false;
         for (int i1 = 1; i1 < 4; ++i1)
@@ -194,7 +219,7 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block) {
     }
     block.scalarMin = smin;
     block.scalarMax = smax;
-    for (std::int32_t g : scratch_) localOf_[g] = -1;
+    for (std::int32_t g : verts) localOf[g] = -1;
 }
 
 } // namespace
