@@ -1,5 +1,8 @@
 #include "projection/tet_projector.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace ugvr {
 
 ProjectionSetup makeProjectionSetup(const View& view, double sceneDiagonal) {
@@ -70,6 +73,17 @@ void TetProjector::transformBlock(const CellBlock& block, const ProjectionSetup&
     u_.resize(n);
     v_.resize(n);
     front_.resize(n);
+    colLo_.resize(n);
+    colHi_.resize(n);
+    rowLo_.resize(n);
+    rowHi_.resize(n);
+    const double maxCol = view.width, maxRow = view.height;
+    auto toPixels = [&](std::size_t i) {
+        colLo_[i] = static_cast<std::int32_t>(std::ceil(std::clamp(u_[i] - kPixelBoxSlack, -1.0, maxCol)));
+        colHi_[i] = static_cast<std::int32_t>(std::floor(std::clamp(u_[i] + kPixelBoxSlack, -1.0, maxCol)));
+        rowLo_[i] = static_cast<std::int32_t>(std::ceil(std::clamp(v_[i] - kPixelBoxSlack, -1.0, maxRow)));
+        rowHi_[i] = static_cast<std::int32_t>(std::floor(std::clamp(v_[i] + kPixelBoxSlack, -1.0, maxRow)));
+    };
     const double ex = view.eye.x, ey = view.eye.y, ez = view.eye.z;
     const Vec3 r = view.right, up = view.up, f = view.forward;
     const bool parallel = view.parallel;
@@ -86,12 +100,14 @@ void TetProjector::transformBlock(const CellBlock& block, const ProjectionSetup&
             front_[i] = 1;
             u_[i] = cx * setup.uScale + setup.uOffset;
             v_[i] = cy * setup.vScale + setup.vOffset;
+            toPixels(i);
         } else {
             hw_[i] = cz;
             front_[i] = cz > setup.zNear ? 1 : 0;
             const double inv = 1.0 / cz;
             u_[i] = (cx * inv) * setup.uScale + setup.uOffset;
             v_[i] = (cy * inv) * setup.vScale + setup.vOffset;
+            if (front_[i]) toPixels(i);
         }
     }
 }

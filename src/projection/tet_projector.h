@@ -71,9 +71,14 @@ private:
     // Camera-frame vertex data of the current block, structure-of-arrays.
     std::vector<double> hx_, hy_, hw_, depth_, u_, v_;
     std::vector<std::uint8_t> front_;  // perspective: depth > zNear; parallel: depth > 0
+    // Per vertex in front: ceil(u - slack), floor(u + slack), likewise for v, clamped to [-1, size].
+    std::vector<std::int32_t> colLo_, colHi_, rowLo_, rowHi_;
 };
 
 // ---- implementation -----------------------------------------------------------------------------------
+
+// Pixels: a bounding box must never cut off a pixel centre that the edge tests accept.
+inline constexpr double kPixelBoxSlack = 1e-7;
 
 namespace detail {
 
@@ -156,7 +161,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
     const bool parallel = view.parallel;
     const bool cellData = !block.cellScalar.empty();
     const float* pointScalar = block.pointScalar.data();
-    constexpr double kBoxSlack = 1e-7;  // pixels: the box must never cut off a centre the edge tests accept
+    constexpr double kBoxSlack = kPixelBoxSlack;
 
     for (std::size_t t = first; t < last; ++t) {
         ++counters.tets;
@@ -167,18 +172,18 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
         if (parallel && std::max(std::max(depth_[vi[0]], depth_[vi[1]]), std::max(depth_[vi[2]], depth_[vi[3]])) <= 0)
             continue;  // wholly behind the image plane
 
-        // Pixel bounding box.
-        double umin, umax, vmin, vmax;
+        // Pixel bounding box: most tetrahedra hold no pixel centre, so this test is the common path. The
+        // rounding to pixel indices is done per vertex (transformBlock): ceil and floor commute with min/max.
+        int c0, c1, r0, r1;
         if (inFront == 4) {
-            umin = umax = u_[vi[0]];
-            vmin = vmax = v_[vi[0]];
-            for (int k = 1; k < 4; ++k) {
-                umin = std::min(umin, u_[vi[k]]);
-                umax = std::max(umax, u_[vi[k]]);
-                vmin = std::min(vmin, v_[vi[k]]);
-                vmax = std::max(vmax, v_[vi[k]]);
-            }
+            c0 = std::max(0, std::min(std::min(colLo_[vi[0]], colLo_[vi[1]]), std::min(colLo_[vi[2]], colLo_[vi[3]])));
+            c1 = std::min(width - 1, std::max(std::max(colHi_[vi[0]], colHi_[vi[1]]), std::max(colHi_[vi[2]], colHi_[vi[3]])));
+            if (c0 > c1) continue;
+            r0 = std::max(0, std::min(std::min(rowLo_[vi[0]], rowLo_[vi[1]]), std::min(rowLo_[vi[2]], rowLo_[vi[3]])));
+            r1 = std::min(height - 1, std::max(std::max(rowHi_[vi[0]], rowHi_[vi[1]]), std::max(rowHi_[vi[2]], rowHi_[vi[3]])));
+            if (r0 > r1) continue;
         } else {
+            double umin, umax, vmin, vmax;
             // Straddles the near plane (perspective only): bound the part in front of it, the vertices in front
             // and the points where edges cross the plane.
             umin = vmin = INFINITY;
@@ -198,13 +203,13 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 const double f = (setup.zNear - hw_[a]) / (hw_[b] - hw_[a]);
                 addPoint(hx_[a] + f * (hx_[b] - hx_[a]), hy_[a] + f * (hy_[b] - hy_[a]), setup.zNear);
             }
+            c0 = std::max(0, static_cast<int>(std::ceil(std::max(umin - kBoxSlack, -1.0))));
+            c1 = std::min(width - 1, static_cast<int>(std::floor(std::min(umax + kBoxSlack, double(width)))));
+            if (c0 > c1) continue;
+            r0 = std::max(0, static_cast<int>(std::ceil(std::max(vmin - kBoxSlack, -1.0))));
+            r1 = std::min(height - 1, static_cast<int>(std::floor(std::min(vmax + kBoxSlack, double(height)))));
+            if (r0 > r1) continue;
         }
-        const int c0 = std::max(0, static_cast<int>(std::ceil(std::max(umin - kBoxSlack, -1.0))));
-        const int c1 = std::min(width - 1, static_cast<int>(std::floor(std::min(umax + kBoxSlack, double(width)))));
-        if (c0 > c1) continue;
-        const int r0 = std::max(0, static_cast<int>(std::ceil(std::max(vmin - kBoxSlack, -1.0))));
-        const int r1 = std::min(height - 1, static_cast<int>(std::floor(std::min(vmax + kBoxSlack, double(height)))));
-        if (r0 > r1) continue;
         ++counters.tetsWithPixels;
 
         Edge edge[6];
