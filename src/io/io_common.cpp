@@ -1,0 +1,283 @@
+#include "io/io_common.h"
+
+#include <sys/mman.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "mesh/cell_types.h"
+
+namespace ugvr::io {
+
+void adviseHugePages(void* p, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+    constexpr std::uintptr_t kPage = 4096;
+    const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kPage - 1) & ~(kPage - 1);
+    const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kPage - 1);
+    if (end > begin + (std::uintptr_t{2} << 20)) {
+        (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only: errors ignored
+    }
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
+const char* scalarTypeName(ScalarType t) {
+    switch (t) {
+    case ScalarType::Int8: return "Int8";
+    case ScalarType::UInt8: return "UInt8";
+    case ScalarType::Int16: return "Int16";
+    case ScalarType::UInt16: return "UInt16";
+    case ScalarType::Int32: return "Int32";
+    case ScalarType::UInt32: return "UInt32";
+    case ScalarType::Int64: return "Int64";
+    case ScalarType::UInt64: return "UInt64";
+    case ScalarType::Float32: return "Float32";
+    case ScalarType::Float64: return "Float64";
+    }
+    return "?";
+}
+
+std::optional<ScalarType> scalarTypeFromXml(std::string_view name) {
+    static constexpr std::pair<std::string_view, ScalarType> kNames[] = {
+        {"Int8", ScalarType::Int8},       {"UInt8", ScalarType::UInt8},     {"Int16", ScalarType::Int16},
+        {"UInt16", ScalarType::UInt16},   {"Int32", ScalarType::Int32},     {"UInt32", ScalarType::UInt32},
+        {"Int64", ScalarType::Int64},     {"UInt64", ScalarType::UInt64},   {"Float32", ScalarType::Float32},
+        {"Float64", ScalarType::Float64},
+    };
+    for (const auto& [n, t] : kNames) {
+        if (n == name) return t;
+    }
+    return std::nullopt;
+}
+
+namespace {
+
+template <typename U>
+inline U loadSwapped(const std::uint8_t* p, bool swap) {
+    U u;
+    std::memcpy(&u, p, sizeof(U));
+    if (swap) {
+        if constexpr (sizeof(U) == 2) u = __builtin_bswap16(u);
+        if constexpr (sizeof(U) == 4) u = __builtin_bswap32(u);
+        if constexpr (sizeof(U) == 8) u = __builtin_bswap64(u);
+    }
+    return u;
+}
+
+template <typename T>
+inline T load(const std::uint8_t* p, bool swap) {
+    if constexpr (sizeof(T) == 1) {
+        T v;
+        std::memcpy(&v, p, 1);
+        return v;
+    } else {
+        using U = std::conditional_t<sizeof(T) == 2, std::uint16_t,
+                                     std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>;
+        const U u = loadSwapped<U>(p, swap);
+        T v;
+        std::memcpy(&v, &u, sizeof(T));
+        return v;
+    }
+}
+
+template <typename T, typename Out>
+void convertLoop(const std::uint8_t* src, std::size_t count, bool swap, Out* out) {
+    if (swap) {
+        for (std::size_t i = 0; i < count; ++i) out[i] = static_cast<Out>(load<T>(src + i * sizeof(T), true));
+    } else {
+        for (std::size_t i = 0; i < count; ++i) out[i] = static_cast<Out>(load<T>(src + i * sizeof(T), false));
+    }
+}
+
+} // namespace
+
+void convertToDouble(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, double* out) {
+    switch (type) {
+    case ScalarType::Int8: convertLoop<std::int8_t>(src, count, swap, out); break;
+    case ScalarType::UInt8: convertLoop<std::uint8_t>(src, count, swap, out); break;
+    case ScalarType::Int16: convertLoop<std::int16_t>(src, count, swap, out); break;
+    case ScalarType::UInt16: convertLoop<std::uint16_t>(src, count, swap, out); break;
+    case ScalarType::Int32: convertLoop<std::int32_t>(src, count, swap, out); break;
+    case ScalarType::UInt32: convertLoop<std::uint32_t>(src, count, swap, out); break;
+    case ScalarType::Int64: convertLoop<std::int64_t>(src, count, swap, out); break;
+    case ScalarType::UInt64: convertLoop<std::uint64_t>(src, count, swap, out); break;
+    case ScalarType::Float32: convertLoop<float>(src, count, swap, out); break;
+    case ScalarType::Float64:
+        if (!swap) {
+            if (count) std::memcpy(out, src, count * sizeof(double));
+        } else {
+            convertLoop<double>(src, count, true, out);
+        }
+        break;
+    }
+}
+
+std::size_t convertToInt64(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, std::int64_t* out) {
+    switch (type) {
+    case ScalarType::Int8: convertLoop<std::int8_t>(src, count, swap, out); break;
+    case ScalarType::UInt8: convertLoop<std::uint8_t>(src, count, swap, out); break;
+    case ScalarType::Int16: convertLoop<std::int16_t>(src, count, swap, out); break;
+    case ScalarType::UInt16: convertLoop<std::uint16_t>(src, count, swap, out); break;
+    case ScalarType::Int32: convertLoop<std::int32_t>(src, count, swap, out); break;
+    case ScalarType::UInt32: convertLoop<std::uint32_t>(src, count, swap, out); break;
+    case ScalarType::Int64:
+        if (!swap) {
+            if (count) std::memcpy(out, src, count * sizeof(std::int64_t));
+        } else {
+            convertLoop<std::int64_t>(src, count, true, out);
+        }
+        break;
+    case ScalarType::UInt64:
+        for (std::size_t i = 0; i < count; ++i) {
+            const auto v = load<std::uint64_t>(src + i * 8, swap);
+            if (v > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) return i;
+            out[i] = static_cast<std::int64_t>(v);
+        }
+        break;
+    case ScalarType::Float32:
+    case ScalarType::Float64: return 0;
+    }
+    return count;
+}
+
+bool parseDouble(std::string_view token, double& out) {
+    if (!token.empty() && token.front() == '+') token.remove_prefix(1);
+    if (token.empty()) return false;
+    const char* end = token.data() + token.size();
+    auto [p, ec] = std::from_chars(token.data(), end, out);
+    if (p != end) return false;
+    if (ec == std::errc::result_out_of_range) {
+        // from_chars leaves `out` unchanged; give the value its limit, as strtod does: tiny values underflow to
+        // zero (a negative exponent), huge ones become infinite (and are then rejected where finite is required).
+        const auto e = token.find_first_of("eE");
+        const bool negExp = e != std::string_view::npos && e + 1 < token.size() && token[e + 1] == '-';
+        const bool neg = token.front() == '-';
+        const double inf = std::numeric_limits<double>::infinity();
+        out = negExp ? (neg ? -0.0 : 0.0) : (neg ? -inf : inf);
+        return true;
+    }
+    return ec == std::errc();
+}
+
+bool parseInt64(std::string_view token, std::int64_t& out) {
+    if (!token.empty() && token.front() == '+') token.remove_prefix(1);
+    if (token.empty()) return false;
+    const char* end = token.data() + token.size();
+    auto [p, ec] = std::from_chars(token.data(), end, out);
+    return ec == std::errc() && p == end;
+}
+
+bool parseUInt64(std::string_view token, std::uint64_t& out) {
+    if (!token.empty() && token.front() == '+') token.remove_prefix(1);
+    if (token.empty()) return false;
+    const char* end = token.data() + token.size();
+    auto [p, ec] = std::from_chars(token.data(), end, out);
+    return ec == std::errc() && p == end;
+}
+
+std::string withCommas(std::uint64_t n) {
+    std::string digits = std::to_string(n);
+    std::string out;
+    const std::size_t lead = digits.size() % 3;
+    for (std::size_t i = 0; i < digits.size(); ++i) {
+        if (i != 0 && i >= lead && (i - lead) % 3 == 0) out.push_back(',');
+        out.push_back(digits[i]);
+    }
+    return out;
+}
+
+std::string formatNumber(double v) {
+    char buf[64];
+    auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    if (ec != std::errc()) return "?";
+    return std::string(buf, p);
+}
+
+void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where) {
+    const std::string& file = grid.source;
+    const std::size_t cells = grid.types.size();
+    const auto& off = grid.offsets;
+    const auto& conn = grid.connectivity;
+    if (off.size() != cells + 1) {
+        throw errorAt(file, where.offsets(off.empty() ? 0 : off.size() - 1),
+                      "the offsets array has " + withCommas(off.empty() ? 0 : off.size() - 1) + " entries, expected " +
+                          withCommas(cells) + " (one per cell)");
+    }
+    for (std::size_t i = 1; i <= cells; ++i) {
+        if (off[i] < off[i - 1]) {
+            throw errorAt(file, where.offsets(i),
+                          "offsets decrease at cell " + std::to_string(i - 1) + " (" + std::to_string(off[i - 1]) +
+                              " then " + std::to_string(off[i]) + "): expected non-decreasing offsets");
+        }
+    }
+    if (static_cast<std::uint64_t>(off[cells]) != conn.size()) {
+        throw errorAt(file, where.offsets(cells),
+                      "the offsets end at " + std::to_string(off[cells]) + " but the connectivity has " +
+                          std::to_string(conn.size()) + " entries");
+    }
+    for (std::size_t c = 0; c < cells; ++c) {
+        const int type = grid.types[c];
+        const auto info = detail::cellTypeInfo(type);
+        if (!info.defined) {
+            throw errorAt(file, where.types(c),
+                          "cell " + std::to_string(c) + " has cell type " + std::to_string(type) +
+                              ", which is not a VTK cell type (see vtkCellType.h)");
+        }
+        const std::int64_t n = off[c + 1] - off[c];
+        if (info.fixedVertices >= 0 ? n != info.fixedVertices : n < info.minVertices) {
+            throw errorAt(file, where.offsets(c + 1),
+                          "cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " + std::to_string(n) +
+                              " vertices, expected " + (info.fixedVertices >= 0 ? "" : "at least ") +
+                              std::to_string(info.fixedVertices >= 0 ? info.fixedVertices : info.minVertices));
+        }
+    }
+    const auto np = static_cast<std::int64_t>(pointCount);
+    std::int64_t lo = 0, hi = -1;
+    if (!conn.empty()) {
+        lo = hi = conn[0];
+        for (const std::int64_t v : conn) {
+            lo = v < lo ? v : lo;
+            hi = v > hi ? v : hi;
+        }
+    }
+    if (!conn.empty() && (lo < 0 || hi >= np)) {
+        for (std::size_t i = 0; i < conn.size(); ++i) {
+            if (conn[i] >= 0 && conn[i] < np) continue;
+            // The cell holding connectivity entry i.
+            std::size_t c = 0;
+            {
+                std::size_t a = 0, b = cells;  // first cell whose end is > i
+                while (a < b) {
+                    const std::size_t m = (a + b) / 2;
+                    if (static_cast<std::uint64_t>(off[m + 1]) > i) b = m; else a = m + 1;
+                }
+                c = a;
+            }
+            throw errorAt(file, where.connectivity(i),
+                          "connectivity index " + std::to_string(conn[i]) + " is out of range (" + withCommas(pointCount) +
+                              " points) in cell " + std::to_string(c) + " (" +
+                              cellTypeName(c < cells ? grid.types[c] : -1) + ")");
+        }
+    }
+}
+
+void checkFinitePoints(const RawGrid& grid, const Locator& where) {
+    const auto& p = grid.points;
+    bool ok = true;
+    for (const double v : p) ok &= std::isfinite(v);
+    if (ok) return;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!std::isfinite(p[i])) {
+            static const char* kAxis[] = {"x", "y", "z"};
+            throw errorAt(grid.source, where(i),
+                          "point " + std::to_string(i / 3) + " has a non-finite " + kAxis[i % 3] + " coordinate (" +
+                              formatNumber(p[i]) + "): coordinates must be finite numbers");
+        }
+    }
+}
+
+} // namespace ugvr::io

@@ -1,0 +1,116 @@
+#pragma once
+// Pieces shared by the .vtu and legacy .vtk readers: scalar types and their bulk conversion (memcpy + byte swap,
+// no per-value virtual calls), ASCII number scanning with std::from_chars, file positions for messages, and
+// the check of a grid's cell structure (offsets, types, vertex counts, index ranges).
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ugvr/error.h"
+#include "ugvr/grid.h"
+
+namespace ugvr::io {
+
+enum class ScalarType : std::uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64 };
+
+[[nodiscard]] constexpr std::size_t scalarSize(ScalarType t) {
+    switch (t) {
+    case ScalarType::Int8:
+    case ScalarType::UInt8: return 1;
+    case ScalarType::Int16:
+    case ScalarType::UInt16: return 2;
+    case ScalarType::Int32:
+    case ScalarType::UInt32:
+    case ScalarType::Float32: return 4;
+    case ScalarType::Int64:
+    case ScalarType::UInt64:
+    case ScalarType::Float64: return 8;
+    }
+    return 1;
+}
+[[nodiscard]] constexpr bool isIntegerType(ScalarType t) { return t != ScalarType::Float32 && t != ScalarType::Float64; }
+[[nodiscard]] const char* scalarTypeName(ScalarType t);  // the VTK XML name: "Float32"
+// VTK XML type names ("Int32", "Float64"; also the old "Int" aliases are not accepted).
+[[nodiscard]] std::optional<ScalarType> scalarTypeFromXml(std::string_view name);
+
+// Converts `count` values stored at `src` (swapped byte order when `swap`) to doubles.
+void convertToDouble(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, double* out);
+// Converts to int64. Floating-point sources are not accepted (the caller checks); returns the index of the first
+// value that does not fit (a UInt64 above INT64_MAX), or `count` when all fit.
+std::size_t convertToInt64(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, std::int64_t* out);
+
+// Asks the kernel to back [p, p + bytes) with transparent huge pages (Linux, THP in "madvise" mode): the first
+// touch of a big fresh array then costs one fault per 2 MB instead of one per 4 KB (in a VM, where a fault can
+// cost 10 us, that is most of the time spent reading a file). A no-op elsewhere or for small ranges.
+void adviseHugePages(void* p, std::size_t bytes);
+
+// v.resize(n) for a big output array, with huge pages advised before the memory is first touched.
+template <typename T>
+void resizeLarge(std::vector<T>& v, std::size_t n) {
+    if (n > v.capacity() && n * sizeof(T) >= (std::size_t{4} << 20)) {
+        v.reserve(n);
+        adviseHugePages(v.data(), v.capacity() * sizeof(T));
+    }
+    v.resize(n);
+}
+
+// a * b without overflow, or nullopt.
+[[nodiscard]] inline std::optional<std::uint64_t> checkedMul(std::uint64_t a, std::uint64_t b) {
+    std::uint64_t r;
+    if (__builtin_mul_overflow(a, b, &r)) return std::nullopt;
+    return r;
+}
+[[nodiscard]] inline std::optional<std::uint64_t> checkedAdd(std::uint64_t a, std::uint64_t b) {
+    std::uint64_t r;
+    if (__builtin_add_overflow(a, b, &r)) return std::nullopt;
+    return r;
+}
+
+// Where something is in the file: a byte offset (binary and XML files) or a line (legacy ASCII files).
+struct Position {
+    bool isLine = false;
+    std::uint64_t value = 0;
+    static Position byte(std::uint64_t b) { return {false, b}; }
+    static Position line(std::uint64_t l) { return {true, l}; }
+};
+[[nodiscard]] inline InputError errorAt(const std::string& file, Position p, const std::string& what) {
+    return p.isLine ? errorAtLine(file, p.value, what) : errorAtByte(file, p.value, what);
+}
+
+[[nodiscard]] inline bool isSpace(unsigned char c) {
+    return c == ' ' || c == '\n' || c == '\r' || c == '\t' || c == '\f' || c == '\v';
+}
+
+// Parses one number token ("-1.5e3", "nan", "+2"); false when the whole token is not a number.
+bool parseDouble(std::string_view token, double& out);
+bool parseInt64(std::string_view token, std::int64_t& out);
+bool parseUInt64(std::string_view token, std::uint64_t& out);
+
+// Formats a count with thousands separators: 604674 -> "604,674".
+[[nodiscard]] std::string withCommas(std::uint64_t n);
+// Shortest round-trip text of a double.
+[[nodiscard]] std::string formatNumber(double v);
+
+// How to find the file position of value i of an array (only called to build an error message).
+using Locator = std::function<Position(std::size_t index)>;
+
+// Checks one grid (or one piece) read from a file: `grid.offsets` (cells + 1 entries, starting at 0),
+// `grid.types` and `grid.connectivity` for `grid.pointCount()` points. The locators give the position of
+// value i of the offsets (index i is the end of cell i - 1, as VTK files store them, so pass the locator of
+// the value that ends cell i at index i + 1), types and connectivity arrays.
+struct CellLocators {
+    Locator offsets;       // position of offsets[i] (i >= 1)
+    Locator types;         // position of types[i]
+    Locator connectivity;  // position of connectivity[i]
+};
+void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where);
+
+// Checks that every coordinate is finite; `where` gives the position of coordinate value i (3 per point).
+void checkFinitePoints(const RawGrid& grid, const Locator& where);
+
+} // namespace ugvr::io

@@ -1,0 +1,6 @@
+# Mesh conversion: cell splitting, validation, field extraction, describeGrid.
+target_sources(ugvr_core PRIVATE
+  build_tet_mesh.cpp
+  cell_split.cpp
+  cell_types.cpp
+  describe_grid.cpp)
