@@ -39,9 +39,18 @@ public:
                 return;
             }
         }
+        // A pipe or device has no size to check against: cap what is read at a quarter of the machine's
+        // memory (an endless stream such as /dev/zero must end in an error, not in swapping).
+        const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
+        const std::size_t cap = pages > 0 && pageSize > 0 ? static_cast<std::size_t>(pages) * pageSize / 4 : (std::size_t{4} << 30);
         try {
             std::uint8_t chunk[1 << 16];
             for (;;) {
+                if (buffer_.size() > cap) {
+                    ::close(fd);
+                    throw errorInFile(path, "the stream is longer than " + std::to_string(cap >> 20) +
+                                                " MiB (a quarter of this machine's memory): not a mesh file");
+                }
                 const ssize_t n = ::read(fd, chunk, sizeof chunk);
                 if (n < 0) {
                     if (errno == EINTR) continue;
