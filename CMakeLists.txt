@@ -34,6 +34,14 @@ elseif(UGVR_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
 endif()
+if(UGVR_FUZZ)
+  # libFuzzer: every object is instrumented for coverage and built with ASan + UBSan; fuzz/ links the fuzzers.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "UGVR_FUZZ=ON needs clang: -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_library(ugvr_core STATIC)
 target_include_directories(ugvr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -41,13 +49,14 @@ target_link_libraries(ugvr_core
   PUBLIC Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE ZLIB::ZLIB PNG::PNG pugixml::pugixml PkgConfig::CERF)
 
-add_subdirectory(src)
-
+# Before src/: src/distributed is built only with MPI.
 find_package(MPI COMPONENTS CXX QUIET)
 set(UGVR_HAVE_MPI OFF)
 if(UGVR_ENABLE_MPI AND MPI_CXX_FOUND)
   set(UGVR_HAVE_MPI ON)
 endif()
+
+add_subdirectory(src)
 
 add_subdirectory(apps)
 
@@ -57,4 +66,8 @@ if(UGVR_BUILD_TESTS)
 endif()
 if(UGVR_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(UGVR_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()

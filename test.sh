@@ -1,9 +1,17 @@
 #!/usr/bin/env bash
-# Sets up a fresh Debian 12 machine, builds ugvr with its tests (Release) and runs every test.
+# Sets up a fresh Debian 12 machine, builds ugvr with its tests (Release) and runs every test; then the
+# sanitizer and fuzzing runs (scripts/ci-sanitizers.sh: ASan+UBSan over every test, TSan over the threaded
+# renderer, 60 s per fuzz target; docs/robustness.md). UGVR_SANITIZERS="" skips those, UGVR_SANITIZERS="asan"
+# (or "tsan", "fuzz", in any combination) picks some.
 set -euo pipefail
 cd "$(dirname "$0")"
+sanitizers=${UGVR_SANITIZERS-asan tsan fuzz}
+if [[ -n "$sanitizers" ]]; then export UGVR_WITH_FUZZ=1; fi  # clang and its libFuzzer runtime
 ./scripts/install-deps.sh
 jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DUGVR_BUILD_TESTS=ON
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900
+if [[ -n "$sanitizers" ]]; then
+  UGVR_SANITIZERS="$sanitizers" ./scripts/ci-sanitizers.sh
+fi

@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "input_checks.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 
@@ -13,8 +14,7 @@ void addInfoCommand(CLI::App& app, InfoArgs& args) {
 }
 
 int runInfo(const InfoArgs& args) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(args.input, ec)) throw UsageError(args.input + ": is a directory, expected a mesh file");
+    checkInputFile(args.input, "a mesh file");
     const RawGrid grid = readGrid(args.input);
     std::fputs(describeGrid(grid).c_str(), stdout);
     return 0;

@@ -61,6 +61,10 @@ void writePng(const std::string& path, const Image& image, const std::array<doub
     std::error_code ec;
     if (!fs::is_directory(folder, ec)) throw InputError(path + ": the output folder " + folder.string() + " does not exist");
     if (fs::is_directory(target, ec)) throw InputError(path + ": is a directory, expected a file name");
+    // The finished file is renamed over the target: never over a device, a pipe or a socket (as root, renaming
+    // over /dev/null would replace the device node).
+    if (const fs::file_status st = fs::status(target, ec); fs::exists(st) && !fs::is_regular_file(st))
+        throw InputError(path + ": is not a regular file (a device, a pipe or a socket), expected a file name");
 
     const std::vector<unsigned char> bytes = toBytes(image, background, alpha);
     std::string tmp = (folder / ("." + target.filename().string() + ".tmp-XXXXXX")).string();

@@ -1,6 +1,9 @@
 // Scene file parsing (../shared/SCENE.md). Every value is checked for type and range, and an error names the
 // key, so that a user can find the mistake without reading the source.
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -14,6 +17,8 @@ namespace ugvr {
 namespace {
 
 using nlohmann::json;
+
+constexpr std::size_t kMaxSceneBytes = 16u << 20;
 
 class SceneReader {
 public:
@@ -168,14 +173,27 @@ void parseTransferFunction(const SceneReader& r, const json& tf, TransferFunctio
 
 Scene parseScene(const std::string& text, const std::string& name) {
     SceneReader r(name);
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+        throw InputError(name + ": the scene file is empty: expected a JSON object (see SCENE.md)");
     json doc;
+    // nlohmann's messages start with "[json.exception.parse_error.101] "; the rest is the useful part.
+    auto strip = [](std::string what) {
+        if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+        return what;
+    };
     try {
         doc = json::parse(text);
     } catch (const json::parse_error& e) {
-        std::string what = e.what();
-        // nlohmann's text starts with "[json.exception.parse_error.101] "; the rest is the useful part.
-        if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
-        throw InputError(name + ": byte " + std::to_string(e.byte) + ": not valid JSON: " + what);
+        throw InputError(name + ": byte " + std::to_string(e.byte) + ": not valid JSON: " + strip(e.what()));
+    } catch (const json::exception& e) {
+        // A number too large for a double ("number overflow parsing '1e999'") carries no position: find the token.
+        std::string what = strip(e.what());
+        std::string where;
+        if (auto q0 = what.find('\''), q1 = what.rfind('\''); q0 != std::string::npos && q1 > q0) {
+            if (auto at = text.find(what.substr(q0 + 1, q1 - q0 - 1)); at != std::string::npos)
+                where = "byte " + std::to_string(at + 1) + ": ";
+        }
+        throw InputError(name + ": " + where + "not valid JSON: " + what);
     }
     if (!doc.is_object()) throw InputError(name + ": expected a JSON object at the top level");
 
@@ -238,13 +256,21 @@ void validateScene(const Scene& scene, const std::string& name) {
                           " is larger than ugvr accepts (at most " + std::to_string(kMaxImageSide) + " pixels a side and " +
                           std::to_string(kMaxImagePixels) + " pixels in all)");
     const CameraSpec& c = scene.camera;
+    // Beyond this the lengths below overflow a double (and no mesh is that large).
+    auto bounded = [&](const Vec3& v, const char* key) {
+        for (int k = 0; k < 3; ++k)
+            if (!(std::fabs(v[k]) <= 1e150)) fail(key, "coordinates must lie within +-1e150");
+    };
+    bounded(c.position, "camera.position");
+    bounded(c.focalPoint, "camera.focal_point");
+    bounded(c.viewUp, "camera.view_up");
     const Vec3 view = c.focalPoint - c.position;
     const double dist = length(view);
     const double scale = std::max({1.0, length(c.position), length(c.focalPoint)});
     if (!(dist > 1e-12 * scale)) fail("camera.focal_point", "the eye (camera.position) is at the focal point");
     const double upLen = length(c.viewUp);
     if (!(upLen > 0)) fail("camera.view_up", "must not be the zero vector");
-    const double sinAngle = length(cross(view, c.viewUp)) / (dist * upLen);
+    const double sinAngle = length(cross((1.0 / dist) * view, (1.0 / upLen) * c.viewUp));
     if (!(sinAngle > 1e-9)) fail("camera.view_up", "is parallel to the view direction");
     if (!(c.viewAngleDeg > 0 && c.viewAngleDeg < 180)) fail("camera.view_angle_deg", "must lie in (0, 180) degrees");
     if (!(c.parallelScale > 0)) fail("camera.parallel_scale", "must be > 0");
@@ -255,12 +281,24 @@ void validateScene(const Scene& scene, const std::string& name) {
 }
 
 Scene loadScene(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, expected a scene file (JSON)");
+    errno = 0;
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot open the scene file");
-    std::ostringstream text;
-    text << in.rdbuf();
+    if (!in)
+        throw InputError(path + ": cannot open the scene file" + (errno ? std::string(": ") + std::strerror(errno) : ""));
+    // Read at most kMaxSceneBytes (+1 to notice more): a scene is a small JSON object, and a device or a pipe
+    // that never ends must not fill the memory.
+    std::string text;
+    char chunk[1 << 16];
+    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+        text.append(chunk, static_cast<std::size_t>(in.gcount()));
+        if (text.size() > kMaxSceneBytes)
+            throw InputError(path + ": the scene file is larger than " + std::to_string(kMaxSceneBytes >> 20) +
+                             " MiB; a scene is a small JSON object (see SCENE.md)");
+    }
     if (in.bad()) throw InputError(path + ": cannot read the scene file");
-    return parseScene(text.str(), path);
+    return parseScene(text, path);
 }
 
 CameraSpec orbitCamera(const CameraSpec& camera, double azimuthDeg, int frame) {

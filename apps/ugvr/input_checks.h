@@ -1,0 +1,82 @@
+#pragma once
+// Checks of the paths and numbers given on the command line, made before anything is read, allocated or
+// written. Each failure is a UsageError (exit status 1) that names the option or the path.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "ugvr/error.h"
+#include "ugvr/renderer.h"
+
+namespace ugvr::cli {
+
+// An input file: it must exist and be a regular file or a pipe (a directory or a device such as /dev/zero
+// is refused: it has no end to read to).
+inline void checkInputFile(const std::string& path, const std::string& expected) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (st.type() == fs::file_type::not_found || st.type() == fs::file_type::none)
+        throw UsageError(path + ": no such file" + (ec && ec != std::errc::no_such_file_or_directory ? " (" + ec.message() + ")" : ""));
+    if (fs::is_directory(st)) throw UsageError(path + ": is a directory, expected " + expected);
+    if (!fs::is_regular_file(st) && !fs::is_fifo(st))
+        throw UsageError(path + ": is not a regular file (a device or a socket), expected " + expected);
+}
+
+// An output must not be one of the inputs: a typo such as `-o mesh.vtu` must not replace the mesh.
+inline void checkNotAnInput(const std::string& output, const std::string& input, const std::string& what) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(output, input, ec) && !ec)
+        throw UsageError(what + " " + output + ": is the input file " + input + "; it would be overwritten");
+}
+
+// An output is written to a temporary file and renamed over the target: the target must be a regular file or
+// not exist yet (renaming over /dev/null or /dev/stdout would replace the device node itself).
+inline void checkReplaceable(const std::string& output, const std::string& what) {
+    std::error_code ec;
+    const std::filesystem::file_status st = std::filesystem::status(output, ec);
+    if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) && !std::filesystem::is_directory(st))
+        throw UsageError(what + " " + output + ": is not a regular file (a device, a pipe or a socket): ugvr writes a new file " +
+                         "and renames it into place");
+}
+
+// --pool-mb: a finite number of MiB > 0 (CLI11's PositiveNumber lets "nan" through and prints 300 digits for "inf").
+inline CLI::Validator positiveMiB() {
+    return CLI::Validator(
+        [](std::string& s) -> std::string {
+            double v = 0;
+            std::size_t used = 0;
+            try {
+                v = std::stod(s, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used != s.size() || !std::isfinite(v) || !(v > 0)) return "expected a number of MiB > 0, got \"" + s + "\"";
+            return {};
+        },
+        "MiB > 0", "MiB");
+}
+
+// What the renderer allocates up front (the segment pool and the merger queues) must fit in memory: a
+// request for more than half of this machine's memory is refused before anything is allocated.
+inline void checkRendererMemory(const RenderOptions& o) {
+    const double mib = 1024.0 * 1024.0;
+    const double pool = o.poolMB > 0 ? o.poolMB * mib : static_cast<double>(defaultPoolBytes(o));
+    const double queues = static_cast<double>(o.mergers) * o.mergerQueueSize * sizeof(void*);
+    const double physical = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+    if (!(physical > 0) || pool + queues <= physical / 2) return;
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "the renderer would need %.0f MiB up front (segment pool %.0f MiB for %d projectors x %d mergers with "
+                  "--buffer-size %d, merger queues %.0f MiB), more than half of this machine's memory (%.0f MiB): give a smaller "
+                  "--pool-mb, --buffer-size, --merger-queue-size or fewer threads",
+                  (pool + queues) / mib, pool / mib, o.projectors, o.mergers, o.bufferSize, queues / mib, physical / mib);
+    throw UsageError(text);
+}
+
+} // namespace ugvr::cli

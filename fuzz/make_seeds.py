@@ -1,0 +1,72 @@
+#!/usr/bin/python3
+"""Writes the part of the fuzz seed corpora that is generated: small pieces of the real ONERA M6 file
+(data/onera-m6-small.vtu), written by VTK's own writers in the formats users meet most. The rest of the seeds
+are copies of tests/fixtures/mesh-io files and hand-written scenes, committed as they are.
+
+Usage: /usr/bin/python3 fuzz/make_seeds.py   (deterministic for a given VTK version; output committed)
+"""
+import os
+
+import vtk
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def onera_piece(first, count):
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(os.path.join(ROOT, "data", "onera-m6-small.vtu"))
+    r.Update()
+    ids = vtk.vtkIdList()
+    for c in range(first, first + count):
+        ids.InsertNextId(c)
+    ex = vtk.vtkExtractCells()
+    ex.SetInputConnection(r.GetOutputPort())
+    ex.SetCellList(ids)
+    ex.Update()
+    g = ex.GetOutput()
+    # Keep two arrays (a scalar and a vector) so the files stay small.
+    pd = g.GetPointData()
+    for name in [pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())]:
+        if name not in ("Cp", "U"):
+            pd.RemoveArray(name)
+    return g
+
+
+def write_vtu(g, path, mode, compress):
+    w = vtk.vtkXMLUnstructuredGridWriter()
+    w.SetFileName(path)
+    w.SetInputData(g)
+    {"appended": w.SetDataModeToAppended, "binary": w.SetDataModeToBinary, "ascii": w.SetDataModeToAscii}[mode]()
+    if mode == "appended":
+        w.EncodeAppendedDataOff()
+    if compress:
+        w.SetCompressorTypeToZLib()
+    else:
+        w.SetCompressorTypeToNone()
+    w.Write()
+
+
+def write_vtk(g, path, binary, version42):
+    w = vtk.vtkUnstructuredGridWriter()
+    w.SetFileName(path)
+    w.SetInputData(g)
+    if binary:
+        w.SetFileTypeToBinary()
+    else:
+        w.SetFileTypeToASCII()
+    if version42:
+        w.SetFileVersion(42)
+    w.Write()
+
+
+g = onera_piece(1000, 24)
+vtu = os.path.join(HERE, "corpus", "vtu")
+vtk_dir = os.path.join(HERE, "corpus", "vtk")
+os.makedirs(vtu, exist_ok=True)
+os.makedirs(vtk_dir, exist_ok=True)
+write_vtu(g, os.path.join(vtu, "onera-piece-appended-raw-zlib.vtu"), "appended", True)
+write_vtu(g, os.path.join(vtu, "onera-piece-binary-none.vtu"), "binary", False)
+write_vtu(g, os.path.join(vtu, "onera-piece-ascii.vtu"), "ascii", False)
+write_vtk(g, os.path.join(vtk_dir, "onera-piece-binary-51.vtk"), True, False)
+write_vtk(g, os.path.join(vtk_dir, "onera-piece-ascii-42.vtk"), False, True)

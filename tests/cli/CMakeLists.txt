@@ -1,0 +1,6 @@
+# The command line against hostile input: runs the built ugvr binary on the corpus of bad inputs (cases.json).
+ugvr_add_gtest(ugvr_cli_tests cli_test.cpp)
+target_compile_definitions(ugvr_cli_tests PRIVATE
+  UGVR_BINARY="$<TARGET_FILE:ugvr>"
+  UGVR_CLI_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+add_dependencies(ugvr_cli_tests ugvr)
