@@ -8,6 +8,12 @@
 
 namespace ugvr::cli {
 
+// Options that matter only under mpirun (apps/ugvr/mpi_render.cpp, docs/distributed.md).
+struct DistributedArgs {
+    std::string strategy = "segments", partition, load = "root";
+    int blockCells = 64, receiveBuffers = 0;
+};
+
 struct RenderArgs {
     std::string input, scene, output, field, stats;
     int width = 0, height = 0;  // 0: from the scene
@@ -20,6 +26,7 @@ struct RenderArgs {
     int frames = 0;             // 0: from the scene's orbit
     int tileSize = 16;
     bool quiet = false, reference = false, alpha = false;
+    DistributedArgs mpi;
 };
 void addRenderCommand(CLI::App& app, RenderArgs& args);
 int runRender(const RenderArgs& args);

@@ -5,10 +5,12 @@
 #include <string>
 
 #include "commands.h"
+#include "mpi_render.h"
 #include "ugvr/error.h"
 
 int main(int argc, char** argv) {
     using namespace ugvr;
+    const cli::MpiSession mpi(argc, argv);  // MPI only when started by mpirun
     CLI::App app{"ugvr " UGVR_VERSION " (" UGVR_GIT_REVISION "): direct volume renderer for unstructured grids"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "ugvr " UGVR_VERSION " (" UGVR_GIT_REVISION ")");

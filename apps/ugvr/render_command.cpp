@@ -10,6 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "input_checks.h"
+#include "output_files.h"
+#include "mpi_render.h"
 #include "progress.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
@@ -47,7 +50,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_option("--kd-levels", a.kdLevels, "k-d tree depth (default: about 4,000 cells per block)")
         ->check(CLI::Range(0, kMaxKdLevels));
     cmd->add_option("--pool-mb", a.poolMB, "segment buffer pool size in MiB (default: 16, or enough for every buffer held)")
-        ->check(CLI::PositiveNumber);
+        ->check(positiveMiB());
     cmd->add_flag("--no-pool", a.noPool, "allocate every segment buffer with the system allocator (ablation)");
     cmd->add_option("--queue-order", a.queueOrder, "projector job queue: view (front to back per frame) or alternate")
         ->check(CLI::IsMember({"view", "alternate"}));
@@ -58,63 +61,21 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_flag("--quiet", a.quiet, "no summary on stdout");
     cmd->add_flag("--reference", a.reference, "render with the simple double-precision reference ray caster instead");
     cmd->add_flag("--alpha", a.alpha, "write RGBA (A = 1 - transmittance, colour un-premultiplied)");
+    addDistributedOptions(*cmd, a);
 }
-
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-std::string framePath(const std::string& output, int frame, int frames) {
-    if (frames <= 1) return output;
-    const fs::path p(output);
-    char suffix[32];
-    std::snprintf(suffix, sizeof suffix, "-%04d", frame);
-    return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
-}
-
-void checkOutputFolder(const std::string& output, const std::string& what) {
-    const fs::path p(output);
-    fs::path folder = p.parent_path();
-    if (folder.empty()) folder = ".";
-    std::error_code ec;
-    if (!fs::is_directory(folder, ec)) throw UsageError(what + " " + output + ": the folder " + folder.string() + " does not exist");
-    if (fs::is_directory(p, ec)) throw UsageError(what + " " + output + ": is a directory, expected a file name");
-}
-
-void writeTextAtomically(const std::string& path, const std::string& text) {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << text;
-        out.flush();
-        if (!out) {
-            std::error_code ec;
-            fs::remove(tmp, ec);
-            throw InputError(path + ": cannot write");
-        }
-    }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) throw InputError(path + ": cannot write: " + ec.message());
-}
-
-double median(std::vector<double> v) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-} // namespace
 
 int runRender(const RenderArgs& a) {
-    std::error_code ec;
-    if (fs::is_directory(a.input, ec)) throw UsageError(a.input + ": is a directory, expected a mesh file");
-    if (!fs::exists(a.input, ec)) throw UsageError(a.input + ": no such file");
+    if (distributedRender(a)) return runRenderDistributed(a);
+    checkInputFile(a.input, "a mesh file");
+    checkInputFile(a.scene, "a scene file (JSON)");
     if (a.output.empty()) throw UsageError("missing output file (-o)");
     checkOutputFolder(a.output, "output");
     if (!a.stats.empty()) checkOutputFolder(a.stats, "--stats");
+    for (const std::string* out : {&a.output, &a.stats}) {
+        if (out->empty()) continue;
+        checkNotAnInput(*out, a.input, out == &a.output ? "output" : "--stats");
+        checkNotAnInput(*out, a.scene, out == &a.output ? "output" : "--stats");
+    }
 
     Scene scene = loadScene(a.scene);
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
@@ -124,16 +85,6 @@ int runRender(const RenderArgs& a) {
     if (a.frames) scene.orbit.frames = a.frames;
     validateScene(scene, a.scene);
     if (scene.field.empty()) throw UsageError("no field to render: give --field NAME or the scene's \"field\"");
-
-    Progress progress(!a.quiet && stderrIsTerminal());
-    const auto tLoad = Clock::now();
-    progress.phase("loading " + a.input);
-    const RawGrid grid = readGrid(a.input);
-    TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
-    const double loadMs = msSince(tLoad);
-    progress.done();
-    for (const std::string& w : mesh.report.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
-    if (mesh.tetCount() == 0) std::fprintf(stderr, "ugvr: warning: %s: no cells left to render; the image is the background\n", a.input.c_str());
 
     RenderOptions opt;
     if (a.projectors) {
@@ -149,6 +100,19 @@ int runRender(const RenderArgs& a) {
     opt.usePool = !a.noPool;
     opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
     opt.tileSize = a.tileSize;
+    // Before the mesh is read: a configuration that cannot run should fail in a second, not after the load.
+    if (!a.reference) checkRendererMemory(opt);
+
+    Progress progress(!a.quiet && stderrIsTerminal());
+    const auto tLoad = Clock::now();
+    progress.phase("loading " + a.input);
+    const RawGrid grid = readGrid(a.input);
+    TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+    const double loadMs = msSince(tLoad);
+    progress.done();
+    for (const std::string& w : mesh.report.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
+    if (mesh.tetCount() == 0) std::fprintf(stderr, "ugvr: warning: %s: no cells left to render; the image is the background\n", a.input.c_str());
+
     const int levels = a.kdLevels >= 0 ? a.kdLevels : defaultKdLevels(mesh.tetCount());
 
     const auto tPre = Clock::now();

@@ -1,0 +1,295 @@
+// `ugvr render` under mpirun: the same command, every rank running it, rank 0 speaking to the user and
+// writing the files (docs/distributed.md). Every step that can fail on one rank runs inside
+// dist::collectively, so that a bad file or an allocation failure anywhere ends every rank with status 1 and
+// one message from rank 0, instead of leaving the others waiting.
+#include "mpi_render.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "input_checks.h"
+#include "output_files.h"
+#include "ugvr/error.h"
+#include "ugvr/mesh_io.h"
+#include "ugvr/ray_segment.h"
+#include "ugvr/scene.h"
+#include "ugvr/transfer_function.h"
+#include "ugvr/view.h"
+#ifdef UGVR_HAVE_MPI
+#include "ugvr/distributed.h"
+#endif
+
+namespace ugvr::cli {
+
+namespace {
+std::vector<CLI::Option*> gDistributedOptions;
+}
+
+struct MpiSession::Impl {
+#ifdef UGVR_HAVE_MPI
+    std::unique_ptr<dist::Session> session;
+#endif
+};
+
+MpiSession::MpiSession(int& argc, char**& argv) : impl_(std::make_unique<Impl>()) {
+#ifdef UGVR_HAVE_MPI
+    try {
+        impl_->session = std::make_unique<dist::Session>(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ugvr: error: %s\n", e.what());
+        std::exit(1);
+    }
+#else
+    (void)argc;
+    (void)argv;
+#endif
+}
+MpiSession::~MpiSession() = default;
+
+void addDistributedOptions(CLI::App& cmd, RenderArgs& a) {
+    const std::string group = "Distributed rendering (under mpirun)";
+    gDistributedOptions = {
+        cmd.add_option("--mpi-strategy", a.mpi.strategy,
+                       "segments: every rank projects its cells and sends the segments to the pixels' owner (Ma & "
+                       "Crockett; default); composite: every rank renders one region, region images composited by radix-k")
+            ->check(CLI::IsMember({"segments", "composite"}))
+            ->group(group),
+        cmd.add_option("--mpi-partition", a.mpi.partition,
+                       "round-robin: small k-d blocks dealt to the ranks in turn (default for segments); spatial: one "
+                       "k-d region per rank (needed by composite)")
+            ->check(CLI::IsMember({"round-robin", "spatial"}))
+            ->group(group),
+        cmd.add_option("--mpi-load", a.mpi.load,
+                       "root: rank 0 reads the file and sends every rank its share (default); every: each rank reads "
+                       "the file itself (shared file system) and keeps its share")
+            ->check(CLI::IsMember({"root", "every"}))
+            ->group(group),
+        cmd.add_option("--mpi-block-cells", a.mpi.blockCells, "most cells per round-robin block (default 64; fewer where the cells are large)")
+            ->check(CLI::Range(1, 1 << 30))
+            ->group(group),
+        cmd.add_option("--mpi-recv-buffers", a.mpi.receiveBuffers,
+                       "segments: receive buffers posted per rank (default 2 per other rank, 4 to 32)")
+            ->check(CLI::Range(1, 4096))
+            ->group(group),
+    };
+}
+
+bool distributedRender(const RenderArgs&) {
+#ifdef UGVR_HAVE_MPI
+    if (dist::launchedByMpi()) return true;
+    const char* why = "without mpirun";
+#else
+    const char* why = "in a ugvr built without MPI";
+    if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE"))
+        std::fprintf(stderr, "ugvr: warning: this ugvr was built without MPI: every process renders the whole image alone\n");
+#endif
+    for (const CLI::Option* o : gDistributedOptions)
+        if (o->count() > 0) std::fprintf(stderr, "ugvr: warning: %s has no effect %s\n", o->get_name().c_str(), why);
+    return false;
+}
+
+#ifndef UGVR_HAVE_MPI
+
+int runRenderDistributed(const RenderArgs&) { throw UsageError("this ugvr was built without MPI"); }
+
+#else
+
+namespace {
+
+namespace fs = std::filesystem;
+// Threads per rank when --threads is not given: this node's cores shared among the ranks on it.
+int defaultThreadsPerRank() {
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    int local = 1;
+    for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS"})
+        if (const char* v = std::getenv(name)) local = std::max(1, std::atoi(v));
+    return std::max(1, cores / local);
+}
+
+nlohmann::json rankJson(int rank, const dist::RankFrameStats& r) {
+    return {{"rank", rank},
+            {"frame_ms", r.frameMs},
+            {"project_ms", r.projectMs},
+            {"merge_ms", r.mergeMs},
+            {"comm_ms", r.commMs},
+            {"wait_ms", r.waitMs},
+            {"composite_ms", r.compositeMs},
+            {"tets", r.tets},
+            {"segments", r.segments},
+            {"segments_sent", r.segmentsSent},
+            {"segments_received", r.segmentsReceived},
+            {"bytes_sent", r.bytesSent},
+            {"messages_sent", r.messagesSent},
+            {"segments_merged", r.segmentsMerged},
+            {"merged_on_arrival", r.mergedOnArrival},
+            {"peak_live_intervals", r.peakLiveIntervals}};
+}
+
+int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
+    using namespace dist;
+    const bool root = comm.rank() == 0;
+    Scene scene;
+    ShareOptions share;
+    DistributedOptions options;
+    collectively(comm, [&] {
+        if (a.reference) throw UsageError("--reference is a single-process check: run it without mpirun");
+        share.loading = a.mpi.load == "every" ? Loading::Every : Loading::Root;
+        share.strategy = a.mpi.strategy == "composite" ? Strategy::Composite : Strategy::Segments;
+        if (a.mpi.partition.empty())
+            share.partitioning = share.strategy == Strategy::Composite ? Partitioning::Spatial : Partitioning::RoundRobin;
+        else
+            share.partitioning = a.mpi.partition == "spatial" ? Partitioning::Spatial : Partitioning::RoundRobin;
+        if (share.strategy == Strategy::Composite && share.partitioning != Partitioning::Spatial)
+            throw UsageError("--mpi-strategy composite needs --mpi-partition spatial: only convex regions composite in order");
+        share.blockCells = a.mpi.blockCells;
+
+        if (root || share.loading == Loading::Every) checkInputFile(a.input, "a mesh file");
+        checkInputFile(a.scene, "a scene file (JSON)");
+        if (root) {
+            if (a.output.empty()) throw UsageError("missing output file (-o)");
+            checkOutputFolder(a.output, "output");
+            if (!a.stats.empty()) checkOutputFolder(a.stats, "--stats");
+            for (const std::string* out : {&a.output, &a.stats}) {
+                if (out->empty()) continue;
+                checkNotAnInput(*out, a.input, out == &a.output ? "output" : "--stats");
+                checkNotAnInput(*out, a.scene, out == &a.output ? "output" : "--stats");
+            }
+        }
+        scene = loadScene(a.scene);
+        if (root)
+            for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
+        if (!a.field.empty()) scene.field = a.field;
+        if (a.width) scene.width = a.width;
+        if (a.height) scene.height = a.height;
+        if (a.frames) scene.orbit.frames = a.frames;
+        validateScene(scene, a.scene);
+        if (scene.field.empty()) throw UsageError("no field to render: give --field NAME or the scene's \"field\"");
+
+        RenderOptions& opt = options.render;
+        if (a.projectors) {
+            opt.projectors = a.projectors;
+            opt.mergers = a.mergers;
+        } else {
+            chooseThreads(a.threads ? a.threads : defaultThreadsPerRank(), opt.projectors, opt.mergers);
+        }
+        opt.bufferSize = a.bufferSize;
+        opt.mergerQueueSize = a.mergerQueueSize;
+        opt.poolMB = a.poolMB;
+        opt.usePool = !a.noPool;
+        opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
+        opt.tileSize = a.tileSize;
+        checkRendererMemory(opt);
+        options.strategy = share.strategy;
+        options.kdLevels = a.kdLevels;
+        options.receiveBuffers = a.mpi.receiveBuffers;
+    });
+
+    const auto tLoad = Clock::now();
+    const LocalShare local = distributeMesh(comm, share, [&] {
+        const RawGrid grid = readGrid(a.input);
+        return buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+    });
+    const double loadMs = msSince(tLoad);
+    if (root) {
+        for (const std::string& w : local.globalReport.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
+        if (local.globalTets == 0)
+            std::fprintf(stderr, "ugvr: warning: %s: no cells left to render; the image is the background\n", a.input.c_str());
+    }
+
+    const auto tPre = Clock::now();
+    const TransferFunction tf(scene.transferFunction);
+    DistributedRenderer renderer(comm, local, tf, options);
+    const double preprocessMs = msSince(tPre);
+
+    nlohmann::json framesJson = nlohmann::json::array();
+    std::vector<double> frameMs;
+    const int frames = scene.orbit.frames;
+    Image image;
+    for (int k = 0; k < frames; ++k) {
+        const View view = makeView(orbitCamera(scene.camera, scene.orbit.azimuthDeg, k), scene.width, scene.height);
+        DistributedFrameStats st;
+        renderer.renderFrame(view, image, &st);
+        collectively(comm, [&] {
+            if (root) writePng(framePath(a.output, k, frames), image, scene.background, a.alpha);
+        });
+        if (!root) continue;
+        frameMs.push_back(st.ms);
+        nlohmann::json perRank = nlohmann::json::array();
+        for (std::size_t r = 0; r < st.ranks.size(); ++r) perRank.push_back(rankJson(static_cast<int>(r), st.ranks[r]));
+        framesJson.push_back({{"ms", st.ms},
+                              {"bytes_sent", st.bytesSent},
+                              {"project_imbalance", st.projectImbalance},
+                              {"segment_imbalance", st.segmentImbalance},
+                              {"ranks", perRank}});
+    }
+
+    const double med = median(frameMs);
+    const double tetsPerSecond = med > 0 ? double(local.globalTets) / (med / 1000.0) : 0;
+    collectively(comm, [&] {
+        if (!root || a.stats.empty()) return;
+        const MeshReport& rep = local.globalReport;
+        nlohmann::json j = {
+            {"input", a.input},
+            {"scene", a.scene},
+            {"field", scene.field},
+            {"width", scene.width},
+            {"height", scene.height},
+            {"renderer", "distributed"},
+            {"ranks", comm.size()},
+            {"strategy", a.mpi.strategy},
+            {"partition", share.partitioning == Partitioning::Spatial ? "spatial" : "round-robin"},
+            {"load", a.mpi.load},
+            {"block_cells", share.blockCells},
+            {"tets", local.globalTets},
+            {"points", local.globalPoints},
+            {"cells_in", rep.cellsIn},
+            {"dropped_cells", rep.skippedCells + rep.degenerateDropped},
+            {"tets_per_rank", local.tetsPerRank},
+            {"rank0_blocks", renderer.localBlocks()},
+            {"rank0_kd_levels", renderer.localKdLevels()},
+            {"projectors", renderer.projectors()},
+            {"mergers", renderer.mergers()},
+            {"buffer_size", options.render.bufferSize},
+            {"segment_bytes", sizeof(RaySegment)},
+            {"load_ms", loadMs},
+            {"preprocess_ms", preprocessMs},
+            {"frames", framesJson},
+            {"frame_ms_median", med},
+            {"tets_per_second", tetsPerSecond},
+        };
+        writeTextAtomically(a.stats, j.dump(2) + "\n");
+    });
+    if (root && !a.quiet) {
+        std::printf("ugvr: %s: %zu tets on %d ranks (%s, %s), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, "
+                    "%d projectors + %d mergers per rank -> %s\n",
+                    a.input.c_str(), local.globalTets, comm.size(), a.mpi.strategy.c_str(),
+                    share.partitioning == Partitioning::Spatial ? "spatial" : "round-robin", scene.width, scene.height,
+                    frames, frames == 1 ? "" : "s", med, tetsPerSecond / 1e6, renderer.projectors(), renderer.mergers(),
+                    frames == 1 ? a.output.c_str() : framePath(a.output, 0, frames).c_str());
+    }
+    return 0;
+}
+
+} // namespace
+
+int runRenderDistributed(const RenderArgs& a) {
+    const dist::Communicator comm = dist::Communicator::world();
+    try {
+        return renderOnRanks(comm, a);
+    } catch (const dist::RankFailure& e) {
+        if (comm.rank() == 0) std::fprintf(stderr, "ugvr: error: %s\n", e.what());
+        return 1;
+    }
+}
+
+#endif
+
+} // namespace ugvr::cli

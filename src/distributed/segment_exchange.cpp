@@ -1,0 +1,808 @@
+// The `segments` strategy: Ma & Crockett's asynchronous segment exchange, with the threaded pipeline's
+// projectors and mergers inside each rank (docs/distributed.md, "segments").
+//
+// Memory is bounded: projectors draw every buffer from one pool of fixed size (a full pool makes them wait,
+// handing in their partly filled buffers first, as in the threaded pipeline); buffers for other ranks are
+// sent with MPI_Issend, whose completion means the receiver has taken the message, so no rank can run ahead
+// and pile messages up in another's memory; each rank receives into a fixed number of posted buffers.
+//
+// No cycle of waits: mergers depend on nothing but their queues; a receive buffer is posted again as soon as
+// every merger has read it; a send completes once its receiver has posted a buffer; a projector's pool
+// buffer comes back when its send completes or a merger has merged it. The communicating thread never
+// blocks in MPI: it polls with MPI_Testsome and naps briefly when nothing moved.
+//
+// Termination (per frame): when a rank's projectors are done and every buffer is posted for sending, it tells
+// every other rank how many buffers it sent it ("done" message, a count). A rank's exchange is over when it
+// has every rank's count, has received that many buffers from each, and its own sends have completed.
+#include "distributed/segment_exchange.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "distributed/mpi_comm.h"
+#include "merging/interval_merger.h"
+#include "projection/tet_projector.h"
+#include "runtime/segment_pool.h"
+#include "runtime/tile_map.h"
+
+namespace ugvr::dist {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+constexpr long kWaitSliceUs = 200;
+// How long the communicating thread naps when a round of polling moved nothing: from short against a
+// buffer's worth of projection (a millisecond or so), doubling while nothing moves, so that a rank waiting
+// long for others does not steal a core from projectors (its own, or other ranks' on the same node).
+constexpr long kIdleNapMinUs = 20, kIdleNapMaxUs = 1000;
+
+// A merger's work: a pool buffer of this merger's own segments, or a received buffer (slot >= 0) that every
+// merger of the rank reads, each taking the segments of its pixels.
+struct WorkItem {
+    SegmentBuffer* buffer = nullptr;
+    int slot = -1;
+};
+
+// A bounded FIFO to one merger (like runtime/merger_queue.h, for WorkItems).
+class WorkQueue {
+public:
+    explicit WorkQueue(std::size_t capacity) : ring_(capacity) {}
+    void reset() {
+        std::lock_guard lock(mutex_);
+        head_ = size_ = 0;
+        closed_ = false;
+    }
+    bool tryPush(const WorkItem& w) {
+        {
+            std::lock_guard lock(mutex_);
+            if (size_ == ring_.size()) return false;
+            ring_[(head_ + size_++) % ring_.size()] = w;
+        }
+        notEmpty_.notify_one();
+        return true;
+    }
+    bool pushFor(const WorkItem& w, long timeoutUs) {
+        {
+            std::unique_lock lock(mutex_);
+            if (!notFull_.wait_for(lock, std::chrono::microseconds(timeoutUs), [&] { return size_ < ring_.size(); }))
+                return false;
+            ring_[(head_ + size_++) % ring_.size()] = w;
+        }
+        notEmpty_.notify_one();
+        return true;
+    }
+    // Waits while empty and open; false once closed and drained.
+    bool pop(WorkItem& w) {
+        {
+            std::unique_lock lock(mutex_);
+            notEmpty_.wait(lock, [&] { return size_ > 0 || closed_; });
+            if (size_ == 0) return false;
+            takeLocked(w);
+        }
+        notFull_.notify_one();
+        return true;
+    }
+    bool tryPop(WorkItem& w) {
+        {
+            std::lock_guard lock(mutex_);
+            if (size_ == 0) return false;
+            takeLocked(w);
+        }
+        notFull_.notify_one();
+        return true;
+    }
+    void close() {
+        {
+            std::lock_guard lock(mutex_);
+            closed_ = true;
+        }
+        notEmpty_.notify_all();
+    }
+    [[nodiscard]] bool empty() const {
+        std::lock_guard lock(mutex_);
+        return size_ == 0;
+    }
+
+private:
+    void takeLocked(WorkItem& w) {
+        w = ring_[head_];
+        head_ = (head_ + 1) % ring_.size();
+        --size_;
+    }
+    std::vector<WorkItem> ring_;
+    std::size_t head_ = 0, size_ = 0;
+    bool closed_ = false;
+    mutable std::mutex mutex_;
+    std::condition_variable notEmpty_, notFull_;
+};
+
+} // namespace
+
+struct SegmentExchange::Impl {
+    struct MergerState {
+        IntervalMerger merger;
+        std::mutex mutex;  // held by whoever merges into this state: its merger thread or a helping projector
+        std::unique_ptr<WorkQueue> queue;
+        double mergeMs = 0, compositeMs = 0;
+    };
+
+    // A posted receive buffer. Only the communicating thread touches `posted`, `queuedTo` and `request`;
+    // `pending` is how many mergers have yet to read the buffer.
+    struct ReceiveSlot {
+        std::unique_ptr<RaySegment[]> data;
+        std::uint32_t count = 0;
+        std::atomic<int> pending{0};
+        bool posted = false;
+        bool inUse = false;  // received, being merged
+        int queuedTo = 0;    // mergers it has been queued to so far
+    };
+
+    // Routes a projector's segments into one buffer per destination: another rank, or a merger of this rank.
+    struct Sink {
+        Impl* impl = nullptr;
+        std::vector<SegmentBuffer*> current;  // [0, ranks): ranks (own entry unused); then this rank's mergers
+        double waitMs = 0;
+
+        void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
+            Impl& x = *impl;
+            const int owner = x.tiles.owner(row, col);
+            std::uint32_t pixel = x.tiles.local(row, col);
+            int dest = owner;
+            if (owner == x.me) {
+                dest = x.ranks + x.mergerOf(pixel);
+                pixel = x.mergerLocal(pixel);
+            }
+            SegmentBuffer*& b = current[static_cast<std::size_t>(dest)];
+            if (!b) b = x.acquireBuffer(*this);
+            b->segments[b->count++] = RaySegment{pixel, dIn, dOut, sIn, sOut};
+            if (b->count == x.bufferSize) {
+                x.submit(dest, b, *this);
+                b = nullptr;
+            }
+        }
+        void flush() {
+            for (std::size_t d = 0; d < current.size(); ++d) {
+                if (!current[d]) continue;
+                if (current[d]->count > 0)
+                    impl->submit(static_cast<int>(d), current[d], *this);
+                else
+                    impl->pool->release(current[d]);
+                current[d] = nullptr;
+            }
+        }
+    };
+
+    struct ProjectorThread {
+        TetProjector projector;
+        Sink sink;
+        std::uint64_t tets = 0, segments = 0;
+    };
+
+    MPI_Comm comm;
+    int me = 0, ranks = 1;
+    const Partition& partition;
+    TransferFunction tf;
+    RenderOptions options;
+    std::uint32_t bufferSize;
+    int projectorCount, mergerCount;
+    int tileBits = 0;            // 2 x log2(tile size): the low bits of a local index, the pixel in its tile
+    std::uint32_t tileMask = 0;
+    double sceneDiagonal = 1;
+    std::vector<double> blockMaxTau;
+
+    std::unique_ptr<SegmentPool> pool;
+    std::vector<std::unique_ptr<MergerState>> mergers;
+    std::vector<std::unique_ptr<ProjectorThread>> projectorState;
+    std::unique_ptr<ReceiveSlot[]> slots;
+    int slotCount = 0;
+    std::vector<MPI_Request> slotRequests;
+    std::vector<std::thread> threads;
+
+    // Projectors -> communicating thread.
+    std::mutex outboxMutex;
+    std::condition_variable outboxSignal;
+    bool signalled = false;
+    std::deque<std::pair<int, SegmentBuffer*>> outbox;
+    int projectorsDone = 0;
+    Clock::time_point projectionEnd;
+
+    // Frame hand-off between the communicating thread and the workers.
+    std::mutex frameMutex;
+    std::condition_variable frameStart, frameDone;
+    std::uint64_t generation = 0;
+    bool stopping = false;
+    int finishedWorkers = 0;
+
+    // The current frame (written before the generation changes).
+    TileMap tiles;  // image tiles dealt to the ranks
+    int tilesWidth = -1, tilesHeight = -1;
+    ProjectionSetup setup;
+    std::vector<int> jobs;
+    std::atomic<std::size_t> nextJob{0};
+    std::vector<Rgba> owned;  // this rank's pixels by rank-local index, composited by the mergers
+    std::vector<Rgba> gathered;
+    std::uint64_t frameNumber = 0;
+
+    // The communicating thread's per-frame bookkeeping.
+    std::vector<MPI_Request> sendRequests, doneSendRequests, doneRecvRequests;
+    std::vector<SegmentBuffer*> sendBuffers;
+    std::vector<std::int64_t> sentTo, receivedFrom, doneIn, doneOut;
+    std::vector<int> indices;
+    std::vector<MPI_Status> statuses;
+
+    // Within a rank, tile slot s (the s-th tile the rank owns) belongs to merger s mod mergers.
+    [[nodiscard]] int mergerOf(std::uint32_t local) const {
+        return static_cast<int>((local >> tileBits) % static_cast<std::uint32_t>(mergerCount));
+    }
+    [[nodiscard]] std::uint32_t mergerLocal(std::uint32_t local) const {
+        const std::uint32_t slot = local >> tileBits;
+        return ((slot / static_cast<std::uint32_t>(mergerCount)) << tileBits) | (local & tileMask);
+    }
+
+    Impl(MPI_Comm c, const Partition& p, const TransferFunction& t, const RenderOptions& o, int receiveBuffers)
+        : comm(c), partition(p), tf(t), options(o), bufferSize(static_cast<std::uint32_t>(o.bufferSize)),
+          projectorCount(std::max(1, o.projectors)), mergerCount(std::max(1, o.mergers)) {
+        MPI_Comm_rank(comm, &me);
+        MPI_Comm_size(comm, &ranks);
+        int shift = 0;
+        while ((1 << shift) < options.tileSize) ++shift;
+        tileBits = 2 * shift;
+        tileMask = (1u << tileBits) - 1;
+
+        // The pool as the threaded pipeline sizes it, counting every destination (other ranks and own mergers).
+        RenderOptions sizing = options;
+        sizing.projectors = projectorCount;
+        sizing.mergers = ranks - 1 + mergerCount;
+        const std::size_t poolBytes =
+            options.poolMB > 0 ? static_cast<std::size_t>(options.poolMB * 1024 * 1024) : defaultPoolBytes(sizing);
+        const std::size_t bufferBytes = bufferSize * sizeof(RaySegment);
+        pool = std::make_unique<SegmentPool>(bufferSize, std::max<std::size_t>(2, poolBytes / bufferBytes), options.usePool);
+        for (int m = 0; m < mergerCount; ++m) {
+            auto s = std::make_unique<MergerState>();
+            s->queue = std::make_unique<WorkQueue>(static_cast<std::size_t>(options.mergerQueueSize));
+            mergers.push_back(std::move(s));
+        }
+        if (ranks > 1) slotCount = receiveBuffers > 0 ? receiveBuffers : std::clamp(2 * (ranks - 1), 4, 32);
+        slots = std::make_unique<ReceiveSlot[]>(static_cast<std::size_t>(slotCount));
+        for (int i = 0; i < slotCount; ++i) slots[i].data = std::make_unique<RaySegment[]>(bufferSize);
+        slotRequests.assign(static_cast<std::size_t>(slotCount), MPI_REQUEST_NULL);
+        indices.resize(static_cast<std::size_t>(std::max({slotCount, ranks, 1})));
+        statuses.resize(indices.size());
+        for (int i = 0; i < projectorCount; ++i) {
+            auto s = std::make_unique<ProjectorThread>();
+            s->sink.impl = this;
+            s->sink.current.assign(static_cast<std::size_t>(ranks + mergerCount), nullptr);
+            projectorState.push_back(std::move(s));
+        }
+        Bounds all{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+        for (const CellBlock& b : partition.blocks()) {
+            for (int a = 0; a < 3; ++a) {
+                all.lo[a] = std::min(all.lo[a], b.bounds.lo[a]);
+                all.hi[a] = std::max(all.hi[a], b.bounds.hi[a]);
+            }
+            blockMaxTau.push_back(tf.maxTau(b.scalarMin, b.scalarMax));
+        }
+        if (!partition.blocks().empty()) {
+            const double dx = all.hi[0] - all.lo[0], dy = all.hi[1] - all.lo[1], dz = all.hi[2] - all.lo[2];
+            sceneDiagonal = std::sqrt(dx * dx + dy * dy + dz * dz);
+        }
+        try {
+            for (int i = 0; i < projectorCount; ++i) threads.emplace_back([this, i] { projectorMain(i); });
+            for (int m = 0; m < mergerCount; ++m) threads.emplace_back([this, m] { mergerMain(m); });
+        } catch (...) {
+            stopThreads();
+            throw;
+        }
+    }
+
+    ~Impl() { stopThreads(); }
+
+    void stopThreads() {
+        {
+            std::lock_guard lock(frameMutex);
+            stopping = true;
+        }
+        frameStart.notify_all();
+        for (auto& t : threads) t.join();
+        threads.clear();
+    }
+
+    void signalComm() {
+        {
+            std::lock_guard lock(outboxMutex);
+            signalled = true;
+        }
+        outboxSignal.notify_one();
+    }
+
+    // ---- merging (merger threads, and projectors while they wait) --------------------------------------
+
+    void merge(int m, MergerState& s, const WorkItem& w) {
+        if (w.slot < 0) {
+            s.merger.addBuffer(w.buffer->segments, w.buffer->count);
+            return;
+        }
+        const ReceiveSlot& r = slots[w.slot];
+        for (std::uint32_t i = 0; i < r.count; ++i) {
+            RaySegment g = r.data[i];
+            if (mergerOf(g.pixel) != m) continue;
+            g.pixel = mergerLocal(g.pixel);
+            s.merger.add(g);
+        }
+    }
+
+    void done(const WorkItem& w) {
+        if (w.slot < 0)
+            pool->release(w.buffer);
+        else if (slots[w.slot].pending.fetch_sub(1, std::memory_order_acq_rel) == 1)
+            signalComm();  // every merger has read it: the buffer can be posted again
+    }
+
+    bool helpMerge(int preferred) {
+        for (int k = 0; k < mergerCount; ++k) {
+            const int m = (preferred + k) % mergerCount;
+            MergerState& s = *mergers[m];
+            if (s.queue->empty() || !s.mutex.try_lock()) continue;
+            WorkItem w;
+            const bool got = s.queue->tryPop(w);
+            if (got) merge(m, s, w);
+            s.mutex.unlock();
+            if (got) {
+                done(w);
+                return true;
+            }
+        }
+        return false;
+    }
+
+    SegmentBuffer* acquireBuffer(Sink& sink) {
+        if (SegmentBuffer* b = pool->tryAcquire()) return b;
+        // As in the threaded pipeline: hand in partly filled buffers first so that buffers held by waiting
+        // projectors can never starve the rest, then merge while waiting.
+        const auto t0 = Clock::now();
+        for (std::size_t d = 0; d < sink.current.size(); ++d)
+            if (sink.current[d] && sink.current[d]->count > 0) {
+                SegmentBuffer* partial = sink.current[d];
+                sink.current[d] = nullptr;
+                submit(static_cast<int>(d), partial, sink);
+            }
+        SegmentBuffer* b = nullptr;
+        int round = 0;
+        while (!(b = pool->tryAcquire())) {
+            if (helpMerge(round++)) continue;
+            if ((b = pool->acquireFor(kWaitSliceUs))) break;
+        }
+        sink.waitMs += msSince(t0);
+        return b;
+    }
+
+    void submit(int dest, SegmentBuffer* b, Sink& sink) {
+        if (dest < ranks) {
+            {
+                std::lock_guard lock(outboxMutex);
+                outbox.emplace_back(dest, b);
+                signalled = true;
+            }
+            outboxSignal.notify_one();
+            return;
+        }
+        const int m = dest - ranks;
+        WorkQueue& q = *mergers[m]->queue;
+        const WorkItem w{b, -1};
+        if (q.tryPush(w)) return;
+        const auto t0 = Clock::now();
+        for (;;) {
+            if (helpMerge(m)) {
+                if (q.tryPush(w)) break;
+                continue;
+            }
+            if (q.pushFor(w, kWaitSliceUs)) break;
+        }
+        sink.waitMs += msSince(t0);
+    }
+
+    // ---- worker threads --------------------------------------------------------------------------------
+
+    bool waitForFrame(std::uint64_t& seen) {
+        std::unique_lock lock(frameMutex);
+        frameStart.wait(lock, [&] { return stopping || generation != seen; });
+        seen = generation;
+        return !stopping;
+    }
+
+    void finishWork() {
+        {
+            std::lock_guard lock(frameMutex);
+            ++finishedWorkers;
+        }
+        frameDone.notify_all();
+    }
+
+    // The threaded pipeline's culling: blocks invisible everywhere, or wholly outside the view.
+    [[nodiscard]] bool blockVisible(int index) const {
+        if (options.skipInvisibleBlocks && blockMaxTau[static_cast<std::size_t>(index)] <= 0) return false;
+        const CellBlock& block = partition.blocks()[static_cast<std::size_t>(index)];
+        const View& view = *setup.view;
+        double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY, zmax = -INFINITY;
+        bool allFront = true;
+        for (int corner = 0; corner < 8; ++corner) {
+            const Vec3 p{corner & 1 ? block.bounds.hi[0] : block.bounds.lo[0], corner & 2 ? block.bounds.hi[1] : block.bounds.lo[1],
+                         corner & 4 ? block.bounds.hi[2] : block.bounds.lo[2]};
+            const Vec3 c = view.toCamera(p);
+            zmax = std::max(zmax, c.z);
+            if (!view.parallel && c.z <= setup.zNear) {
+                allFront = false;
+                continue;
+            }
+            const double w = view.parallel ? 1.0 : c.z;
+            const double u = c.x / w * setup.uScale + setup.uOffset, v = c.y / w * setup.vScale + setup.vOffset;
+            umin = std::min(umin, u);
+            umax = std::max(umax, u);
+            vmin = std::min(vmin, v);
+            vmax = std::max(vmax, v);
+        }
+        if (zmax <= 0) return false;
+        if (!allFront) return true;
+        return !(umax < -1 || vmax < -1 || umin > view.width || vmin > view.height);
+    }
+
+    void projectorMain(int index) {
+        ProjectorThread& self = *projectorState[static_cast<std::size_t>(index)];
+        std::uint64_t seen = 0;
+        while (waitForFrame(seen)) {
+            self.projector.counters = ProjectorCounters{};
+            self.sink.waitMs = 0;
+            const std::size_t n = jobs.size();
+            for (;;) {
+                const std::size_t j = nextJob.fetch_add(1, std::memory_order_relaxed);
+                if (j >= n) break;
+                if (!blockVisible(jobs[j])) continue;
+                self.projector.projectBlock(partition.blocks()[static_cast<std::size_t>(jobs[j])], setup, self.sink);
+            }
+            self.sink.flush();
+            self.tets = self.projector.counters.tets;
+            self.segments = self.projector.counters.segments;
+            {
+                std::lock_guard lock(outboxMutex);
+                if (++projectorsDone == projectorCount) projectionEnd = Clock::now();
+                signalled = true;
+            }
+            outboxSignal.notify_one();
+            while (helpMerge(index)) {
+            }
+            finishWork();
+        }
+    }
+
+    void mergerMain(int m) {
+        MergerState& s = *mergers[static_cast<std::size_t>(m)];
+        std::uint64_t seen = 0;
+        while (waitForFrame(seen)) {
+            s.mergeMs = s.compositeMs = 0;
+            WorkItem w;
+            for (;;) {
+                if (!s.queue->pop(w)) break;
+                const auto t0 = Clock::now();
+                {
+                    std::lock_guard lock(s.mutex);
+                    merge(m, s, w);
+                }
+                done(w);
+                s.mergeMs += msSince(t0);
+            }
+            const auto t0 = Clock::now();
+            {
+                std::lock_guard lock(s.mutex);
+                const std::size_t slotCountOwned = tiles.tilesOf(me).size();
+                const std::uint32_t area = tileMask + 1;
+                for (std::size_t slot = static_cast<std::size_t>(m); slot < slotCountOwned; slot += static_cast<std::size_t>(mergerCount)) {
+                    const std::uint32_t base = static_cast<std::uint32_t>(slot) << tileBits;
+                    const std::uint32_t mbase = static_cast<std::uint32_t>(slot / static_cast<std::size_t>(mergerCount)) << tileBits;
+                    for (std::uint32_t p = 0; p < area; ++p) owned[base | p] = s.merger.composite(mbase | p);
+                }
+            }
+            s.compositeMs = msSince(t0);
+            finishWork();
+        }
+    }
+
+    // ---- the communicating thread ----------------------------------------------------------------------
+
+    void post(int i, int tag, double& mpiMs) {
+        const auto t0 = Clock::now();
+        MPI_Irecv(slots[i].data.get(), static_cast<int>(bufferSize * sizeof(RaySegment)), MPI_BYTE, MPI_ANY_SOURCE, tag,
+                  comm, &slotRequests[static_cast<std::size_t>(i)]);
+        slots[i].posted = true;
+        mpiMs += msSince(t0);
+    }
+
+    [[nodiscard]] bool allArrived(int doneReceived) const {
+        if (doneReceived < ranks - 1) return false;
+        for (int r = 0; r < ranks; ++r)
+            if (r != me && receivedFrom[static_cast<std::size_t>(r)] != doneIn[static_cast<std::size_t>(r)]) return false;
+        return true;
+    }
+
+    // Runs while the projectors work; returns when this rank has sent and received everything of the frame.
+    void exchange(RankFrameStats& st, double& mpiMs, Clock::time_point& projectedAt) {
+        const int parity = static_cast<int>(frameNumber & 1);
+        const int tagSegments = kTagSegments + parity, tagDone = kTagDone + parity;
+        const auto nr = static_cast<std::size_t>(ranks);
+        sentTo.assign(nr, 0);
+        receivedFrom.assign(nr, 0);
+        doneIn.assign(nr, -1);
+        doneOut.assign(nr, 0);
+        doneSendRequests.assign(nr, MPI_REQUEST_NULL);
+        doneRecvRequests.assign(nr, MPI_REQUEST_NULL);
+        sendRequests.clear();
+        sendBuffers.clear();
+        int doneReceived = 0;
+        bool doneSent = false;
+        auto timed = [&](auto&& f) {
+            const auto t0 = Clock::now();
+            f();
+            mpiMs += msSince(t0);
+        };
+
+        // The last frame's buffers have all been read (its workers have finished).
+        for (int i = 0; i < slotCount; ++i) {
+            slots[i].inUse = false;
+            slots[i].queuedTo = 0;
+        }
+        if (ranks > 1) {
+            timed([&] {
+                for (int r = 0; r < ranks; ++r)
+                    if (r != me) MPI_Irecv(&doneIn[static_cast<std::size_t>(r)], 1, MPI_INT64_T, r, tagDone, comm, &doneRecvRequests[static_cast<std::size_t>(r)]);
+            });
+            for (int i = 0; i < slotCount; ++i) post(i, tagSegments, mpiMs);
+        }
+
+        std::vector<std::pair<int, SegmentBuffer*>> batch;
+        long nap = kIdleNapMinUs;
+        for (;;) {
+            bool progress = false, projectionOver;
+            {
+                std::lock_guard lock(outboxMutex);
+                batch.assign(outbox.begin(), outbox.end());
+                outbox.clear();
+                projectionOver = projectorsDone == projectorCount;  // and with that, `batch` holds the last buffers
+                if (projectionOver) projectedAt = projectionEnd;
+                signalled = false;
+            }
+            // The projectors' full buffers for other ranks go out at once; synchronous mode so that a send only
+            // completes once the receiver has taken it (no unbounded buffering at the receiver).
+            for (const auto& item : batch) {
+                // Named copies, not structured bindings: lambdas may not capture bindings before C++20 in clang.
+                const int dest = item.first;
+                SegmentBuffer* const b = item.second;
+                MPI_Request request;
+                const int bytes = static_cast<int>(b->count * sizeof(RaySegment));
+                timed([&] { MPI_Issend(b->segments, bytes, MPI_BYTE, dest, tagSegments, comm, &request); });
+                sendRequests.push_back(request);
+                sendBuffers.push_back(b);
+                ++sentTo[static_cast<std::size_t>(dest)];
+                st.bytesSent += static_cast<std::uint64_t>(bytes);
+                st.segmentsSent += b->count;
+                ++st.messagesSent;
+                progress = true;
+            }
+            // Completed sends give their buffers back to the pool.
+            if (!sendRequests.empty()) {
+                int outcount = 0;
+                if (indices.size() < sendRequests.size()) indices.resize(sendRequests.size());
+                timed([&] {
+                    MPI_Testsome(static_cast<int>(sendRequests.size()), sendRequests.data(), &outcount, indices.data(),
+                                 MPI_STATUSES_IGNORE);
+                });
+                if (outcount > 0 && outcount != MPI_UNDEFINED) {
+                    for (int k = 0; k < outcount; ++k) pool->release(sendBuffers[static_cast<std::size_t>(indices[static_cast<std::size_t>(k)])]);
+                    std::size_t keep = 0;
+                    for (std::size_t i = 0; i < sendRequests.size(); ++i)
+                        if (sendRequests[i] != MPI_REQUEST_NULL) {
+                            sendRequests[keep] = sendRequests[i];
+                            sendBuffers[keep] = sendBuffers[i];
+                            ++keep;
+                        }
+                    sendRequests.resize(keep);
+                    sendBuffers.resize(keep);
+                    progress = true;
+                }
+            }
+            // Arrived buffers go to every merger of this rank.
+            if (slotCount > 0) {
+                int outcount = 0;
+                timed([&] { MPI_Testsome(slotCount, slotRequests.data(), &outcount, indices.data(), statuses.data()); });
+                if (outcount != MPI_UNDEFINED)
+                    for (int k = 0; k < outcount; ++k) {
+                        ReceiveSlot& s = slots[indices[static_cast<std::size_t>(k)]];
+                        int bytes = 0;
+                        MPI_Get_count(&statuses[static_cast<std::size_t>(k)], MPI_BYTE, &bytes);
+                        s.count = static_cast<std::uint32_t>(bytes / static_cast<int>(sizeof(RaySegment)));
+                        s.posted = false;
+                        s.inUse = true;
+                        s.queuedTo = 0;
+                        s.pending.store(mergerCount, std::memory_order_relaxed);  // published by the queue's lock
+                        ++receivedFrom[static_cast<std::size_t>(statuses[static_cast<std::size_t>(k)].MPI_SOURCE)];
+                        st.segmentsReceived += s.count;
+                        progress = true;
+                    }
+            }
+            for (int i = 0; i < slotCount; ++i) {
+                ReceiveSlot& s = slots[i];
+                if (!s.inUse) continue;
+                while (s.queuedTo < mergerCount && mergers[static_cast<std::size_t>(s.queuedTo)]->queue->tryPush(WorkItem{nullptr, i})) {
+                    ++s.queuedTo;
+                    progress = true;
+                }
+                if (s.queuedTo == mergerCount && s.pending.load(std::memory_order_acquire) == 0) {
+                    s.inUse = false;
+                    if (!allArrived(doneReceived)) post(i, tagSegments, mpiMs);
+                    progress = true;
+                }
+            }
+            // Counts announced by the other ranks.
+            if (doneReceived < ranks - 1) {
+                int outcount = 0;
+                timed([&] { MPI_Testsome(ranks, doneRecvRequests.data(), &outcount, indices.data(), MPI_STATUSES_IGNORE); });
+                if (outcount > 0 && outcount != MPI_UNDEFINED) {
+                    doneReceived += outcount;
+                    progress = true;
+                }
+            }
+            // Everything of ours is on its way: announce the counts.
+            if (!doneSent && projectionOver) {
+                timed([&] {
+                    for (int r = 0; r < ranks; ++r) {
+                        if (r == me) continue;
+                        doneOut[static_cast<std::size_t>(r)] = sentTo[static_cast<std::size_t>(r)];
+                        MPI_Isend(&doneOut[static_cast<std::size_t>(r)], 1, MPI_INT64_T, r, tagDone, comm,
+                                  &doneSendRequests[static_cast<std::size_t>(r)]);
+                        st.bytesSent += sizeof(std::int64_t);
+                        ++st.messagesSent;
+                    }
+                });
+                doneSent = true;
+                progress = true;
+            }
+            if (doneSent && sendRequests.empty() && allArrived(doneReceived)) {
+                bool queued = true;
+                for (int i = 0; i < slotCount; ++i) queued = queued && (!slots[i].inUse || slots[i].queuedTo == mergerCount);
+                int sent = 1;
+                if (queued && ranks > 1) timed([&] { MPI_Testall(ranks, doneSendRequests.data(), &sent, MPI_STATUSES_IGNORE); });
+                if (queued && sent) break;
+            }
+            if (progress) {
+                nap = kIdleNapMinUs;
+            } else {
+                std::unique_lock lock(outboxMutex);
+                if (ranks == 1)  // nothing to poll: only the workers can move things
+                    outboxSignal.wait(lock, [&] { return signalled; });
+                else
+                    outboxSignal.wait_for(lock, std::chrono::microseconds(nap), [&] { return signalled; });
+                nap = std::min(2 * nap, kIdleNapMaxUs);
+            }
+        }
+        // Every buffer of this frame has arrived, so what is still posted can only be cancelled.
+        timed([&] {
+            for (int i = 0; i < slotCount; ++i) {
+                if (!slots[i].posted) continue;
+                MPI_Cancel(&slotRequests[static_cast<std::size_t>(i)]);
+                MPI_Status status;
+                MPI_Wait(&slotRequests[static_cast<std::size_t>(i)], &status);
+                slots[i].posted = false;
+                int cancelled = 0;
+                MPI_Test_cancelled(&status, &cancelled);
+                if (!cancelled) throw std::logic_error("segment exchange: a buffer arrived after its sender's count");
+            }
+        });
+    }
+
+    void gather(Image& out, RankFrameStats& st, double& mpiMs) {
+        const auto t0 = Clock::now();
+        const int mine = static_cast<int>(tiles.localPixels(me) * sizeof(Rgba));
+        std::vector<int> counts, displs;
+        if (me == 0) {
+            counts.resize(static_cast<std::size_t>(ranks));
+            displs.resize(static_cast<std::size_t>(ranks));
+            std::size_t total = 0;
+            for (int r = 0; r < ranks; ++r) {
+                displs[static_cast<std::size_t>(r)] = static_cast<int>(total * sizeof(Rgba));
+                counts[static_cast<std::size_t>(r)] = static_cast<int>(tiles.localPixels(r) * sizeof(Rgba));
+                total += tiles.localPixels(r);
+            }
+            gathered.resize(total);
+        }
+        MPI_Gatherv(owned.data(), mine, MPI_BYTE, gathered.data(), counts.data(), displs.data(), MPI_BYTE, 0, comm);
+        mpiMs += msSince(t0);
+        if (me != 0) {
+            st.bytesSent += static_cast<std::uint64_t>(mine);
+            ++st.messagesSent;
+            return;
+        }
+        const auto tu = Clock::now();
+        for (int r = 0; r < ranks; ++r) {
+            const Rgba* src = gathered.data() + displs[static_cast<std::size_t>(r)] / static_cast<int>(sizeof(Rgba));
+            tiles.forEachPixel(r, [&](int row, int col, std::uint32_t local) { out.at(col, row) = src[local]; });
+        }
+        st.compositeMs += msSince(tu);
+    }
+
+    void render(const View& view, Image& out, RankFrameStats& st) {
+        const auto t0 = Clock::now();
+        st = RankFrameStats{};
+        if (me == 0 && (out.width != view.width || out.height != view.height)) out = Image(view.width, view.height);
+        updateProjectionSetup(setup, view, sceneDiagonal);
+        if (view.width != tilesWidth || view.height != tilesHeight) {
+            tiles = TileMap(view.width, view.height, options.tileSize, ranks);
+            tilesWidth = view.width;
+            tilesHeight = view.height;
+            owned.assign(tiles.localPixels(me), Rgba{});
+        }
+        jobs = partition.frontToBack(view);
+        const std::size_t ownedTiles = tiles.tilesOf(me).size();
+        for (int m = 0; m < mergerCount; ++m) {
+            const auto mm = static_cast<std::size_t>(m), mc = static_cast<std::size_t>(mergerCount);
+            const std::size_t mergerTiles = ownedTiles > mm ? (ownedTiles - mm + mc - 1) / mc : 0;
+            mergers[mm]->merger.beginFrame(mergerTiles << tileBits, &tf);
+            mergers[mm]->queue->reset();
+        }
+        nextJob.store(0);
+        {
+            std::lock_guard lock(outboxMutex);
+            projectorsDone = 0;
+            signalled = false;
+        }
+        {
+            std::lock_guard lock(frameMutex);
+            finishedWorkers = 0;
+            ++generation;
+        }
+        frameStart.notify_all();
+
+        double mpiMs = 0;
+        Clock::time_point projectedAt = t0;
+        exchange(st, mpiMs, projectedAt);
+        const auto exchanged = Clock::now();
+        for (auto& m : mergers) m->queue->close();
+        {
+            std::unique_lock lock(frameMutex);
+            frameDone.wait(lock, [&] { return finishedWorkers == projectorCount + mergerCount; });
+        }
+        gather(out, st, mpiMs);
+        ++frameNumber;
+
+        st.frameMs = msSince(t0);
+        st.projectMs = std::chrono::duration<double, std::milli>(projectedAt - t0).count();
+        st.waitMs = std::max(0.0, std::chrono::duration<double, std::milli>(exchanged - projectedAt).count());
+        st.commMs = mpiMs;
+        double compositeMs = 0;
+        for (const auto& m : mergers) {
+            st.mergeMs = std::max(st.mergeMs, m->mergeMs);
+            compositeMs = std::max(compositeMs, m->compositeMs);
+            st.segmentsMerged += m->merger.counters.segments;
+            st.mergedOnArrival += m->merger.counters.mergedOnArrival;
+            st.peakLiveIntervals += m->merger.counters.peakLiveIntervals;
+        }
+        st.compositeMs += compositeMs;
+        for (const auto& p : projectorState) {
+            st.tets += p->tets;
+            st.segments += p->segments;
+        }
+    }
+};
+
+SegmentExchange::SegmentExchange(MPI_Comm comm, const Partition& partition, const TransferFunction& tf,
+                                 const RenderOptions& options, int receiveBuffers)
+    : impl_(std::make_unique<Impl>(comm, partition, tf, options, receiveBuffers)) {}
+SegmentExchange::~SegmentExchange() = default;
+void SegmentExchange::render(const View& view, Image& out, RankFrameStats& stats) { impl_->render(view, out, stats); }
+
+} // namespace ugvr::dist

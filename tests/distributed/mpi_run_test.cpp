@@ -1,0 +1,356 @@
+// `ugvr render` under mpirun against the single-process renderer: both strategies, 1 to 8 ranks, 1 or 2
+// threads per rank, several frames, ranks without cells, and ranks that fail. Every run is wrapped in
+// `timeout`, so a hang fails the test instead of the test run.
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "test_meshes.h"
+#include "test_support.h"
+#include "ugvr/image.h"
+
+namespace ugvr {
+namespace {
+
+namespace fs = std::filesystem;
+
+// CI runs as root; Open MPI refuses that unless told twice.
+const bool kRootAllowed = [] {
+    setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    return true;
+}();
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+struct Result {
+    int status = -1;
+    std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& command, const fs::path& log) {
+    Result r;
+    const std::string full = command + " > " + quote(log.string()) + " 2>&1";
+    const int raw = std::system(full.c_str());
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+    std::ifstream in(log);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    r.output = ss.str();
+    return r;
+}
+
+// Long enough for an oversubscribed 8-rank run on a busy 2-core machine; short against a hang.
+constexpr int kTimeoutSeconds = 120;
+
+std::string mpirun(int ranks) {
+    return "timeout -k 5 " + std::to_string(kTimeoutSeconds) + " " + UGVR_MPIEXEC + " --oversubscribe --bind-to none -np " +
+           std::to_string(ranks) + " ";
+}
+std::string ugvr() { return quote(UGVR_BINARY); }
+
+void writeCubeVtu(const fs::path& path, const TetMesh& m) {
+    std::ofstream out(path);
+    char num[96];
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+        << "<UnstructuredGrid><Piece NumberOfPoints=\"" << m.pointCount() << "\" NumberOfCells=\"" << m.tetCount() << "\">\n"
+        << "<PointData Scalars=\"f\"><DataArray type=\"Float64\" Name=\"f\" format=\"ascii\">\n";
+    for (double s : m.scalars) {
+        std::snprintf(num, sizeof num, "%.17g ", s);
+        out << num;
+    }
+    out << "\n</DataArray></PointData>\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < m.pointCount(); ++i) {
+        std::snprintf(num, sizeof num, "%.17g %.17g %.17g\n", m.x[i], m.y[i], m.z[i]);
+        out << num;
+    }
+    out << "</DataArray></Points>\n<Cells><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (const auto& t : m.tets) out << t[0] << ' ' << t[1] << ' ' << t[2] << ' ' << t[3] << '\n';
+    out << "</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < m.tetCount(); ++i) out << 4 * (i + 1) << ' ';
+    out << "\n</DataArray><DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < m.tetCount(); ++i) out << "10 ";
+    out << "\n</DataArray></Cells></Piece></UnstructuredGrid></VTKFile>\n";
+}
+
+// An oracle-style cube: jittered and shuffled Kuhn tetrahedra, scalar linear in position, opacity nodes that
+// are not colour nodes.
+fs::path writeCube(const test::TempDir& dir, int n, const std::string& name = "cube.vtu") {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = n;
+    spec.jitter = n > 1 ? 0.15 : 0;
+    spec.shuffle = true;
+    const TetMesh mesh = test::boxGridMesh(spec, [](double x, double y, double z) { return 0.4 * x - 0.3 * y + 0.25 * z + 0.1; });
+    const fs::path p = dir / name;
+    writeCubeVtu(p, mesh);
+    return p;
+}
+
+struct Camera {
+    std::array<double, 3> eye{2.6, -3.1, 2.2}, focal{0, 0, 0};
+    double angle = 40;
+};
+
+fs::path writeScene(const test::TempDir& dir, const std::string& name, int w, int h, const Camera& c, int frames = 1) {
+    nlohmann::json j = {
+        {"field", "f"},
+        {"width", w},
+        {"height", h},
+        {"background", {0.1, 0.15, 0.2}},
+        {"camera", {{"position", c.eye}, {"focal_point", c.focal}, {"view_up", {0, 0, 1}}, {"view_angle_deg", c.angle}}},
+        {"transfer_function",
+         {{"color_points", {{-1, 0.1, 0.3, 0.9}, {0.2, 0.9, 0.9, 0.8}, {1, 0.9, 0.2, 0.1}}},
+          {"opacity_points", {{-1, 0.9}, {-0.4, 0.1}, {0.0, 0.02}, {0.35, 0.5}, {1, 1.0}}},
+          {"unit_distance", 0.6}}},
+        {"orbit", {{"frames", frames}, {"azimuth_deg", 50}}},
+    };
+    const fs::path p = dir / name;
+    std::ofstream(p) << j.dump(1);
+    return p;
+}
+
+std::string framePath(const fs::path& base, int k, int frames) {
+    if (frames <= 1) return base.string();
+    char suffix[32];
+    std::snprintf(suffix, sizeof suffix, "-%04d", k);
+    return (base.parent_path() / (base.stem().string() + suffix + base.extension().string())).string();
+}
+
+// Largest difference of two 8-bit images, in 1/255 units.
+int maxDifference(const std::string& a, const std::string& b) {
+    const PngData x = readPng(a), y = readPng(b);
+    if (x.width != y.width || x.height != y.height || x.channels != y.channels) return 256;
+    int d = 0;
+    for (std::size_t i = 0; i < x.bytes.size(); ++i) d = std::max(d, std::abs(int(x.bytes[i]) - int(y.bytes[i])));
+    return d;
+}
+
+// Not just the background: the comparison must have something to compare (a tenth of the pixels at least).
+bool hasContent(const std::string& path, const fs::path& scene) {
+    std::ifstream in(scene);
+    const auto background = nlohmann::json::parse(in).value("background", std::array<double, 3>{0, 0, 0});
+    const PngData x = readPng(path);
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i + 2 < x.bytes.size(); i += 3)
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(int(x.bytes[i + c]) - int(std::lround(background[c] * 255))) > 8) {
+                ++changed;
+                break;
+            }
+    return changed > x.bytes.size() / 3 / 10;
+}
+
+struct Render {
+    fs::path mesh, scene;
+    int frames = 1;
+};
+
+// Renders single-process once, then under mpirun, and compares every frame.
+void expectSameAsSingleProcess(const test::TempDir& dir, const Render& r, int ranks, int threads, const std::string& extra,
+                               const std::string& tag, nlohmann::json* stats = nullptr) {
+    const fs::path reference = dir / ("single-" + tag + ".png");
+    const Result single = run(ugvr() + " render " + quote(r.mesh.string()) + " --scene " + quote(r.scene.string()) + " -o " +
+                                  quote(reference.string()) + " --threads 2 --quiet",
+                              dir / ("single-" + tag + ".log"));
+    ASSERT_EQ(single.status, 0) << single.output;
+    const fs::path out = dir / ("mpi-" + tag + ".png");
+    const fs::path statsPath = dir / ("mpi-" + tag + ".json");
+    const Result mpi = run(mpirun(ranks) + ugvr() + " render " + quote(r.mesh.string()) + " --scene " + quote(r.scene.string()) +
+                               " -o " + quote(out.string()) + " --threads " + std::to_string(threads) + " --stats " +
+                               quote(statsPath.string()) + " --quiet " + extra,
+                           dir / ("mpi-" + tag + ".log"));
+    ASSERT_EQ(mpi.status, 0) << mpi.output;
+    for (int k = 0; k < r.frames; ++k) {
+        const std::string a = framePath(reference, k, r.frames), b = framePath(out, k, r.frames);
+        EXPECT_TRUE(hasContent(a, r.scene)) << a;
+        EXPECT_LE(maxDifference(a, b), 1) << tag << " frame " << k << ": " << ranks << " ranks x " << threads << " threads " << extra;
+    }
+    std::ifstream in(statsPath);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["ranks"], ranks);
+    ASSERT_EQ(j["frames"].size(), std::size_t(r.frames));
+    EXPECT_EQ(j["frames"][0]["ranks"].size(), std::size_t(ranks));
+    if (stats) *stats = j;
+}
+
+class DistributedRender : public ::testing::Test {
+protected:
+    void SetUp() override {
+        cube_.mesh = writeCube(dir_, 10);
+        cube_.scene = writeScene(dir_, "cube.json", 72, 60, Camera{});
+    }
+    test::TempDir dir_;
+    Render cube_;
+};
+
+TEST_F(DistributedRender, SegmentsRoundRobinMatchesSingleProcess) {
+    expectSameAsSingleProcess(dir_, cube_, 1, 1, "", "np1");
+    expectSameAsSingleProcess(dir_, cube_, 2, 1, "--mpi-block-cells 300", "np2");
+    expectSameAsSingleProcess(dir_, cube_, 3, 2, "--mpi-block-cells 300 --tile-size 8", "np3t2");
+    // Tiny buffers and pools: many messages, receivers and pools running dry all the time.
+    expectSameAsSingleProcess(dir_, cube_, 4, 1, "--mpi-block-cells 200 --buffer-size 16 --pool-mb 0.01 --mpi-recv-buffers 1", "np4");
+}
+
+TEST_F(DistributedRender, SegmentsSpatialMatchesSingleProcess) {
+    nlohmann::json stats;
+    expectSameAsSingleProcess(dir_, cube_, 3, 1, "--mpi-partition spatial --mpi-load every", "np3", &stats);
+    EXPECT_GT(stats["frames"][0]["ranks"][1]["segments_sent"].get<double>(), 0);
+}
+
+TEST_F(DistributedRender, CompositeMatchesSingleProcess) {
+    expectSameAsSingleProcess(dir_, cube_, 1, 2, "--mpi-strategy composite", "np1");
+    expectSameAsSingleProcess(dir_, cube_, 2, 2, "--mpi-strategy composite", "np2t2");
+    expectSameAsSingleProcess(dir_, cube_, 3, 1, "--mpi-strategy composite --mpi-load every", "np3");
+    expectSameAsSingleProcess(dir_, cube_, 4, 1, "--mpi-strategy composite", "np4");
+}
+
+// (3 ranks above: a prime, one direct-send round.)
+TEST_F(DistributedRender, CompositeWithMixedRadixRounds) {
+    expectSameAsSingleProcess(dir_, cube_, 6, 1, "--mpi-strategy composite", "np6");  // 2 x 3
+}
+
+TEST_F(DistributedRender, CompositeBinarySwapOnEightRanks) {
+    expectSameAsSingleProcess(dir_, cube_, 8, 1, "--mpi-strategy composite", "np8");  // 2 x 2 x 2
+}
+
+TEST_F(DistributedRender, SeveralFramesWithTheEyeInsideTheMesh) {
+    // Frames alternate the exchange's tag sets; an eye inside the cube sees regions on both sides of it.
+    Camera inside;
+    inside.eye = {0.3, -0.45, 0.2};
+    inside.focal = {-0.2, 0.4, -0.1};
+    inside.angle = 70;
+    const Render r{cube_.mesh, writeScene(dir_, "inside.json", 48, 40, inside, 3), 3};
+    expectSameAsSingleProcess(dir_, r, 3, 1, "--mpi-block-cells 300", "seg");
+    expectSameAsSingleProcess(dir_, r, 4, 1, "--mpi-strategy composite", "comp");
+}
+
+TEST_F(DistributedRender, RanksWithoutCellsTerminate) {
+    // One cube of six cells: a single round-robin block, so every rank but rank 0 has nothing at all.
+    const Render tiny{writeCube(dir_, 1, "tiny.vtu"), writeScene(dir_, "tiny.json", 40, 32, Camera{})};
+    nlohmann::json stats;
+    expectSameAsSingleProcess(dir_, tiny, 4, 1, "", "seg", &stats);
+    EXPECT_EQ(stats["tets_per_rank"][3], 0);
+    EXPECT_EQ(stats["frames"][0]["ranks"][3]["segments"], 0);
+}
+
+TEST_F(DistributedRender, RanksWithNoCellsInViewTerminate) {
+    // A narrow look along x near one edge of the cube: with one region per rank (quarters of the cube, cut
+    // across x first), the regions on the far side of the other cut are wholly outside the view.
+    Camera corner;
+    corner.eye = {4, 0.7, 0.7};
+    corner.focal = {0, 0.7, 0.7};
+    corner.angle = 8;
+    const Render r{cube_.mesh, writeScene(dir_, "corner.json", 40, 40, corner)};
+    nlohmann::json stats;
+    expectSameAsSingleProcess(dir_, r, 4, 1, "--mpi-partition spatial", "seg", &stats);
+    int idle = 0;
+    for (const auto& rank : stats["frames"][0]["ranks"]) idle += rank["segments"] == 0;
+    EXPECT_EQ(idle, 2) << stats["frames"][0].dump();
+    expectSameAsSingleProcess(dir_, r, 4, 1, "--mpi-strategy composite", "comp");
+}
+
+TEST_F(DistributedRender, BadFileOnRankZeroEndsTheJob) {
+    const fs::path bad = dir_ / "bad.vtu";
+    std::ofstream(bad) << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\"><Unstructured";
+    const Result r = run(mpirun(3) + ugvr() + " render " + quote(bad.string()) + " --scene " + quote(cube_.scene.string()) +
+                             " -o " + quote((dir_ / "x.png").string()) + " --threads 1",
+                         dir_ / "bad.log");
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.status, 124) << "timed out: " << r.output;
+    EXPECT_NE(r.output.find("ugvr: error: rank 0: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("bad.vtu"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+}
+
+TEST_F(DistributedRender, RankThatCannotReadItsInputEndsTheJob) {
+    // Every rank reads the file itself; ranks 1 and 2 are given one that is not there (MPMD launch).
+    const fs::path missing = dir_ / "missing.vtu";
+    const std::string common = " --scene " + quote(cube_.scene.string()) + " -o " + quote((dir_ / "x.png").string()) +
+                               " --threads 1 --mpi-load every";
+    const std::string cmd = mpirun(1) + ugvr() + " render " + quote(cube_.mesh.string()) + common + " : -np 2 " + ugvr() +
+                            " render " + quote(missing.string()) + common;
+    const Result r = run(cmd, dir_ / "missing.log");
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.status, 124) << "timed out: " << r.output;
+    EXPECT_NE(r.output.find("ugvr: error: rank 1: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("missing.vtu: no such file"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("2 of 3 ranks failed"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+}
+
+TEST_F(DistributedRender, RankOutOfMemoryEndsTheJob) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    GTEST_SKIP() << "sanitizers reserve address space; a ulimit -v of their own breaks them";
+#endif
+    // Rank 1 runs under an address-space limit smaller than the segment pool it is asked for.
+    const std::string common = quote(cube_.mesh.string()) + " --scene " + quote(cube_.scene.string()) + " -o " +
+                               quote((dir_ / "x.png").string()) + " --threads 1";
+    const std::string cmd = mpirun(1) + ugvr() + " render " + common + " : -np 1 sh -c " +
+                            quote("ulimit -v 1500000; exec \"$0\" \"$@\"") + " " + ugvr() + " render " + common +
+                            " --pool-mb 3000";
+    const Result r = run(cmd, dir_ / "oom.log");
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.status, 124) << "timed out: " << r.output;
+    // On a machine with less than 6 GB the pool is refused before it is allocated, also by rank 1.
+    EXPECT_TRUE(r.output.find("ugvr: error: rank 1: out of memory") != std::string::npos ||
+                r.output.find("ugvr: error: rank 1: the renderer would need") != std::string::npos)
+        << r.output;
+}
+
+TEST_F(DistributedRender, OptionsWithoutMpirunOnlyWarn) {
+    const fs::path out = dir_ / "plain.png";
+    const Result r = run(ugvr() + " render " + quote(cube_.mesh.string()) + " --scene " + quote(cube_.scene.string()) + " -o " +
+                             quote(out.string()) + " --quiet --mpi-strategy composite",
+                         dir_ / "plain.log");
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("--mpi-strategy has no effect without mpirun"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(out));
+}
+
+TEST_F(DistributedRender, CompositeNeedsTheSpatialPartition) {
+    const Result r = run(mpirun(1) + ugvr() + " render " + quote(cube_.mesh.string()) + " --scene " + quote(cube_.scene.string()) +
+                             " -o " + quote((dir_ / "x.png").string()) + " --mpi-strategy composite --mpi-partition round-robin",
+                         dir_ / "usage.log");
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.output.find("needs --mpi-partition spatial"), std::string::npos) << r.output;
+}
+
+class DistributedOnera : public ::testing::Test {
+protected:
+    void SetUp() override {
+        mesh_ = test::sharedDataDir() / "onera-m6" / "onera-m6.vtu";
+        if (!fs::exists(mesh_)) GTEST_SKIP() << mesh_ << " is missing";
+    }
+    // The shared scene at a reduced size, its first frame (loading dominates: one frame keeps the test short).
+    Render scene(const std::string& name, int size) {
+        std::ifstream in(test::sharedScenesDir() / name);
+        nlohmann::json j = nlohmann::json::parse(in);
+        j["width"] = size;
+        j["height"] = size;
+        j["orbit"]["frames"] = 1;
+        const fs::path p = dir_ / name;
+        std::ofstream(p) << j.dump();
+        return {mesh_, p, 1};
+    }
+    test::TempDir dir_;
+    fs::path mesh_;
+};
+
+TEST_F(DistributedOnera, SegmentsMatchSingleProcess) {
+    expectSameAsSingleProcess(dir_, scene("onera-full.json", 96), 3, 1, "", "full");
+}
+
+TEST_F(DistributedOnera, CompositeMatchesSingleProcess) {
+    expectSameAsSingleProcess(dir_, scene("onera-wing.json", 96), 4, 1, "--mpi-strategy composite", "wing");
+}
+
+} // namespace
+} // namespace ugvr
