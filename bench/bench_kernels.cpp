@@ -10,7 +10,7 @@
 
 #include "merging/interval_merger.h"
 #include "projection/tet_projector.h"
-#include "runtime/merger_queue.h"
+#include "runtime/bounded_queue.h"
 #include "runtime/segment_pool.h"
 #include "test_meshes.h"
 #include "runtime/tile_map.h"
@@ -124,7 +124,8 @@ void BM_QueuePoolHandoff(benchmark::State& state) {
         queue.reset();
         const int n = 20000;
         std::thread consumer([&] {
-            while (SegmentBuffer* b = queue.pop()) pool.release(b);
+            SegmentBuffer* b = nullptr;
+            while (queue.pop(b)) pool.release(b);
         });
         for (int i = 0; i < n; ++i) {
             SegmentBuffer* b;

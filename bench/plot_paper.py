@@ -68,6 +68,36 @@ plot("fig11", "projectors", "parallel_efficiency", "projectors", "parallel effic
      "Fig 11: parallel efficiency with several mergers", group="mergers")
 plot("threads", "threads", "frame_ms_median", "--threads", "median frame time (ms)", "Frame time vs threads")
 
+
+
+def bars(exp, key, title, label=None):
+    """One bar per configuration (swept value x view): for the on/off and categorical experiments."""
+    names, values = [], []
+    for view in ("wing", "full"):
+        for r in rows(f"{exp}-{view}"):
+            names.append(f"{view}\n{label(r) if label else r[key]}")
+            values.append(num(r, "frame_ms_median"))
+    if not values:
+        return
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    colours = ["tab:blue" if n.startswith("wing") else "tab:orange" for n in names]
+    ax.bar(range(len(values)), values, color=colours)
+    ax.set_xticks(range(len(values)), names, fontsize=8)
+    for i, v in enumerate(values):
+        ax.annotate(f"{v:.0f}", (i, v), ha="center", va="bottom", fontsize=8)
+    ax.set_ylabel("median frame time (ms)")
+    ax.set_title(title)
+    ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(OUT, exp + ".png"), dpi=100)
+    plt.close(fig)
+
+
+bars("pool", "pool", "Memory-on-demand pool vs the system allocator (--no-pool)", lambda r: "pool " + r["pool"])
+bars("order", "queue_order", "Projector job queue order")
+bars("size", "width", "Image size", lambda r: f"{r['width']}x{r['height']}")
+bars("large", "width", "onera-m6-large (3.3M tets)", lambda r: f"{r['width']}x{r['height']}")
+
 cols = ["label", "projectors", "mergers", "threads", "buffer_size", "kd_levels", "pool", "queue_order", "width",
         "height", "frame_ms_median", "frame_ms_min", "frame_ms_max", "segments_per_frame",
         "segments_merged_on_arrival", "peak_live_intervals", "peak_pool_bytes", "busy_pct", "speedup",

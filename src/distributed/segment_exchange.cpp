@@ -29,6 +29,7 @@
 #include "distributed/mpi_comm.h"
 #include "merging/interval_merger.h"
 #include "projection/tet_projector.h"
+#include "runtime/bounded_queue.h"
 #include "runtime/segment_pool.h"
 #include "runtime/tile_map.h"
 
@@ -51,78 +52,8 @@ struct WorkItem {
     int slot = -1;
 };
 
-// A bounded FIFO to one merger (like runtime/merger_queue.h, for WorkItems).
-class WorkQueue {
-public:
-    explicit WorkQueue(std::size_t capacity) : ring_(capacity) {}
-    void reset() {
-        std::lock_guard lock(mutex_);
-        head_ = size_ = 0;
-        closed_ = false;
-    }
-    bool tryPush(const WorkItem& w) {
-        {
-            std::lock_guard lock(mutex_);
-            if (size_ == ring_.size()) return false;
-            ring_[(head_ + size_++) % ring_.size()] = w;
-        }
-        notEmpty_.notify_one();
-        return true;
-    }
-    bool pushFor(const WorkItem& w, long timeoutUs) {
-        {
-            std::unique_lock lock(mutex_);
-            if (!notFull_.wait_for(lock, std::chrono::microseconds(timeoutUs), [&] { return size_ < ring_.size(); }))
-                return false;
-            ring_[(head_ + size_++) % ring_.size()] = w;
-        }
-        notEmpty_.notify_one();
-        return true;
-    }
-    // Waits while empty and open; false once closed and drained.
-    bool pop(WorkItem& w) {
-        {
-            std::unique_lock lock(mutex_);
-            notEmpty_.wait(lock, [&] { return size_ > 0 || closed_; });
-            if (size_ == 0) return false;
-            takeLocked(w);
-        }
-        notFull_.notify_one();
-        return true;
-    }
-    bool tryPop(WorkItem& w) {
-        {
-            std::lock_guard lock(mutex_);
-            if (size_ == 0) return false;
-            takeLocked(w);
-        }
-        notFull_.notify_one();
-        return true;
-    }
-    void close() {
-        {
-            std::lock_guard lock(mutex_);
-            closed_ = true;
-        }
-        notEmpty_.notify_all();
-    }
-    [[nodiscard]] bool empty() const {
-        std::lock_guard lock(mutex_);
-        return size_ == 0;
-    }
-
-private:
-    void takeLocked(WorkItem& w) {
-        w = ring_[head_];
-        head_ = (head_ + 1) % ring_.size();
-        --size_;
-    }
-    std::vector<WorkItem> ring_;
-    std::size_t head_ = 0, size_ = 0;
-    bool closed_ = false;
-    mutable std::mutex mutex_;
-    std::condition_variable notEmpty_, notFull_;
-};
+// A bounded FIFO to one merger.
+using WorkQueue = BoundedQueue<WorkItem>;
 
 } // namespace
 

@@ -10,7 +10,7 @@
 
 #include "merging/interval_merger.h"
 #include "projection/tet_projector.h"
-#include "runtime/merger_queue.h"
+#include "runtime/bounded_queue.h"
 #include "runtime/segment_pool.h"
 #include "runtime/tile_map.h"
 #include "ugvr/renderer.h"
@@ -169,8 +169,8 @@ struct Renderer::Impl {
         for (int k = 0; k < n; ++k) {
             MergerState& s = *mergers[(preferred + k) % n];
             if (s.queue->empty() || !s.mutex.try_lock()) continue;
-            SegmentBuffer* b = s.queue->tryPop();
-            if (b) s.merger.addBuffer(b->segments, b->count);
+            SegmentBuffer* b = nullptr;
+            if (s.queue->tryPop(b)) s.merger.addBuffer(b->segments, b->count);
             s.mutex.unlock();
             if (b) {
                 pool->release(b);
@@ -309,9 +309,10 @@ struct Renderer::Impl {
             me.busyMs = me.waitMs = 0;
             for (;;) {
                 const auto tw = Clock::now();
-                SegmentBuffer* b = s.queue->pop();
+                SegmentBuffer* b = nullptr;
+                const bool got = s.queue->pop(b);
                 me.waitMs += msSince(tw);
-                if (!b) break;
+                if (!got) break;
                 const auto tb = Clock::now();
                 {
                     std::lock_guard lock(s.mutex);
