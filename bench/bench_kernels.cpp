@@ -194,6 +194,10 @@ void BM_OneraProjection(benchmark::State& state, const char* sceneName) {
     benchmark::DoNotOptimize(sink.sum);
     state.counters["segments/s"] = benchmark::Counter(double(sink.n), benchmark::Counter::kIsRate);
     state.counters["tets/s"] = benchmark::Counter(double(c->mesh.tetCount()) * state.iterations(), benchmark::Counter::kIsRate);
+    const double frames = double(state.iterations());
+    state.counters["tets_with_pixels"] = double(projector.counters.tetsWithPixels) / frames;
+    state.counters["pixel_tests"] = double(projector.counters.pixelTests) / frames;
+    state.counters["segments"] = double(projector.counters.segments) / frames;
 }
 BENCHMARK_CAPTURE(BM_OneraProjection, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OneraProjection, full, "onera-full.json")->Unit(benchmark::kMillisecond);

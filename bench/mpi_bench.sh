@@ -6,7 +6,7 @@
 #
 #   bench/mpi_bench.sh                 # the full matrix: 1,2,4 ranks x 1,2 threads, 400 and 1024 px, both scenes
 #   bench/mpi_bench.sh --reduced       # a quick check: onera-full, 400 px, 2 frames
-#   options: --build DIR (default build-mpi)  --frames N (default 10, the paper's ten views)
+#   options: --build DIR (default build, the Release build of ./run.sh)  --frames N (default 10, the paper's ten views)
 #            --sizes "400 1024"  --ranks "1 2 4"  --threads "1 2"  --scenes "onera-full onera-wing"
 #            --strategies "segments composite"  --md FILE  --csv FILE  --keep DIR (keep stats JSON there)
 #            --from DIR (no runs: the tables from stats JSON kept by an earlier --keep)
@@ -17,7 +17,7 @@
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="$here/build-mpi"
+build="$here/build"
 frames=10
 sizes="400 1024"
 ranks="1 2 4"

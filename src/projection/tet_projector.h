@@ -48,6 +48,7 @@ void updateProjectionSetup(ProjectionSetup& setup, const View& view, double scen
 struct ProjectorCounters {
     std::uint64_t tets = 0;            // tetrahedra looked at
     std::uint64_t tetsWithPixels = 0;  // whose bounding box held at least one pixel centre
+    std::uint64_t pixelTests = 0;      // pixel centres tested against the edges
     std::uint64_t segments = 0;
     std::uint64_t anomalies = 0;       // pixels where coverage was inconsistent (rounding on degenerate cells)
 };
@@ -266,6 +267,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 cFirst = std::max(c0, static_cast<int>(std::ceil(lo - 1e-6)));
                 cLast = std::min(c1, static_cast<int>(std::floor(hi + 1e-6)));
             }
+            counters.pixelTests += static_cast<std::uint64_t>(std::max(0, cLast - cFirst + 1));
             for (int c = cFirst; c <= cLast; ++c) {
                 const double X = colX[c];
                 double E[6];
