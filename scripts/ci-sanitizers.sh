@@ -47,7 +47,8 @@ for run in $runs; do
     cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DCMAKE_C_FLAGS_DEBUG="-g -O1" \
       -DUGVR_SANITIZE=thread -DUGVR_BUILD_TESTS=ON -DUGVR_BUILD_BENCH=OFF >/dev/null
     targets=(ugvr_runtime_tests ugvr_stress_tests ugvr_io_tests)
-    if cmake --build build-tsan --target help | grep -q ugvr_distributed_tests; then  # built with MPI
+    # (Not `| grep -q`: grep's early exit fails the pipeline under pipefail.)
+    if [[ "$(cmake --build build-tsan --target help)" == *ugvr_distributed_tests* ]]; then  # built with MPI
       targets+=(ugvr ugvr_distributed_tests)
     fi
     cmake --build build-tsan -j"$jobs" --target "${targets[@]}"
