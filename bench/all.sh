@@ -4,7 +4,7 @@
 #   (bench/vtk_compare.py, both scenes), the kernel microbenchmarks (Google Benchmark) and the distributed
 #   renderer (bench/mpi_bench.sh). Results go to docs/benchmarks/; docs/benchmarks.md shows them.
 #
-#   bench/all.sh [--quick]     (--quick: 3 views per configuration in the paper's set, 3 MPI frames)
+#   bench/all.sh [--quick]     (--quick: 3 views per configuration in the paper's set, 2 MPI frames; otherwise 10 and 4)
 #
 # Needs the Release build (./run.sh builds it, the microbenchmarks included) and the benchmark tools:
 #   UGVR_WITH_BENCH_TOOLS=1 scripts/install-deps.sh     (xvfb, matplotlib, gnuplot, hyperfine)
@@ -12,8 +12,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 quick=""
-mpi_frames=10
-if [[ "${1:-}" == "--quick" ]]; then quick="--quick"; mpi_frames=3; fi
+mpi_frames=4
+if [[ "${1:-}" == "--quick" ]]; then quick="--quick"; mpi_frames=2; fi
 OUT=docs/benchmarks
 mkdir -p "$OUT"
 step() { printf '\n== bench/all.sh: %s (%s)\n' "$1" "$(date +%T)" >&2; }

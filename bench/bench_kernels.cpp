@@ -143,7 +143,8 @@ void BM_QueuePoolHandoff(benchmark::State& state) {
 }
 BENCHMARK(BM_QueuePoolHandoff)->Arg(256)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The real thing: ONERA M6 (604,674 tetrahedra) and the shared wing close-up / full scenes at 200x200.
+// The real thing: ONERA M6 (604,674 tetrahedra) and the shared wing close-up / full scenes at the scenes' 400x400.
+constexpr int kOneraSize = 400;
 struct OneraCase {
     TetMesh mesh;
     Partition partition;
@@ -164,9 +165,9 @@ const OneraCase* onera(const std::string& sceneName) {
     c->mesh = buildTetMesh(readGrid(dir + "/data/onera-m6/onera-m6.vtu"), FieldSelection{c->scene.field, -1});
     c->partition = buildPartition(c->mesh, defaultKdLevels(c->mesh.tetCount()));
     c->tf = TransferFunction(c->scene.transferFunction);
-    c->view = makeView(c->scene.camera, 200, 200);
+    c->view = makeView(c->scene.camera, kOneraSize, kOneraSize);
     const ProjectionSetup setup = makeProjectionSetup(c->view, 20);
-    const TileMap tiles(200, 200, 16, 1);
+    const TileMap tiles(kOneraSize, kOneraSize, 16, 1);
     struct Recorder {
         const TileMap* tiles;
         std::vector<RaySegment>* out;
@@ -210,7 +211,7 @@ void BM_OneraMerging(benchmark::State& state, const char* sceneName) {
     }
     IntervalMerger merger;
     for (auto _ : state) {
-        merger.beginFrame(TileMap(200, 200, 16, 1).localPixels(0), &c->tf);
+        merger.beginFrame(TileMap(kOneraSize, kOneraSize, 16, 1).localPixels(0), &c->tf);
         merger.addBuffer(c->segments.data(), c->segments.size());
         benchmark::DoNotOptimize(merger.composite(1234));
     }
