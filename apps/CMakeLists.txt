@@ -7,5 +7,9 @@ execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD
 if(NOT UGVR_GIT_REVISION)
   set(UGVR_GIT_REVISION unknown)
 endif()
+# Configure again after every commit or checkout, so that --version names the revision that was built.
+if(EXISTS ${PROJECT_SOURCE_DIR}/.git/logs/HEAD)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/.git/logs/HEAD)
+endif()
 target_compile_definitions(ugvr PRIVATE UGVR_VERSION="${PROJECT_VERSION}" UGVR_GIT_REVISION="${UGVR_GIT_REVISION}"
                                          UGVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -70,7 +70,7 @@ int parseInt(const std::string& name, const std::string& v, int lo, int hi) {
 void apply(Config& c, const std::string& name, const std::string& v) {
     c.swept[name] = v;
     if (name == "projectors") c.projectors = parseInt(name, v, 1, 1024);
-    else if (name == "mergers") c.mergers = parseInt(name, v, 1, 1024);
+    else if (name == "mergers") c.mergers = parseInt(name, v, 0, 1024);
     else if (name == "threads") c.threads = parseInt(name, v, 1, 1024);
     else if (name == "buffer-size") c.bufferSize = parseInt(name, v, 1, 1 << 24);
     else if (name == "merger-queue-size") c.queueSize = parseInt(name, v, 1, 1 << 24);

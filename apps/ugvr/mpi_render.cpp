@@ -179,6 +179,8 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             opt.mergers = a.mergers;
         } else {
             chooseThreads(a.threads ? a.threads : defaultThreadsPerRank(), opt.projectors, opt.mergers);
+            // The segment exchange's mergers also take received buffers: it keeps a merger thread per projector.
+            if (share.strategy == Strategy::Segments && opt.mergers == 0) opt.mergers = opt.projectors;
         }
         opt.bufferSize = a.bufferSize;
         opt.mergerQueueSize = a.mergerQueueSize;

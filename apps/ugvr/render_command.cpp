@@ -39,7 +39,8 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     auto* threads = cmd->add_option("--threads", a.threads, "hardware threads to use (default: all); picks projectors and mergers")
                         ->check(CLI::Range(1, 1024));
     auto* projectors = cmd->add_option("--projectors", a.projectors, "projector threads")->check(CLI::Range(1, 1024));
-    auto* mergers = cmd->add_option("--mergers", a.mergers, "merger threads")->check(CLI::Range(1, 1024));
+    auto* mergers = cmd->add_option("--mergers", a.mergers, "merger threads; 0: the projectors merge (what --threads 1 picks)")
+                        ->check(CLI::Range(0, 1024));
     projectors->needs(mergers);
     mergers->needs(projectors);
     threads->excludes(projectors);
@@ -208,7 +209,8 @@ int runRender(const RenderArgs& a) {
                     a.input.c_str(), mesh.tetCount(), partition.stats().blocks, partition.levels(), scene.width,
                     scene.height, frames, frames == 1 ? "" : "s", med, tetsPerSecond / 1e6,
                     a.reference ? "reference renderer"
-                                : (std::to_string(opt.projectors) + " projectors + " + std::to_string(opt.mergers) + " mergers").c_str(),
+                                : (std::to_string(opt.projectors) + " projectors + " +
+                                   (opt.mergers > 0 ? std::to_string(opt.mergers) + " mergers" : std::string("merging"))).c_str(),
                     frames == 1 ? a.output.c_str() : framePath(a.output, 0, frames).c_str());
     }
     return 0;

@@ -6,6 +6,8 @@
 //                buffer per merger, hand full buffers to that merger's bounded job queue;
 //   mergers:     each owns interleaved image tiles, integrates and merges arriving segments into per-pixel
 //                intervals, and composites its pixels when the frame's segments are all in.
+// With mergers = 0 there are no merger threads: the image has one area per projector and the projectors
+// merge full buffers themselves (a free area at once, a busy one later): --threads 1 is one thread.
 // All segment buffers come from one pool allocated up front (memory-on-demand, paper 3.4).
 #include <cstdint>
 #include <memory>
@@ -26,7 +28,7 @@ enum class QueueOrder {
 
 struct RenderOptions {
     int projectors = 1;
-    int mergers = 1;
+    int mergers = 1;               // merger threads; 0: the projectors merge (one image area per projector)
     int bufferSize = 4096;         // segments per buffer
     int mergerQueueSize = 1024;    // buffers per merger job queue
     double poolMB = 0;             // 0: default (see defaultPoolBytes)
@@ -42,6 +44,8 @@ struct RenderOptions {
 
 // --threads N: projector and merger thread counts for N hardware threads.
 void chooseThreads(int hardwareThreads, int& projectors, int& mergers);
+// Image areas, each with its own merger state and job queue: the merger threads, or one per projector.
+int mergerAreas(const RenderOptions& options);
 // The pool size used when RenderOptions::poolMB is 0.
 std::size_t defaultPoolBytes(const RenderOptions& options);
 

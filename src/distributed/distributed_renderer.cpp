@@ -104,6 +104,11 @@ void DistributedRenderer::renderFrame(const View& view, Image& out, DistributedF
 std::size_t DistributedRenderer::localBlocks() const { return impl_->partition.blocks().size(); }
 int DistributedRenderer::localKdLevels() const { return impl_->partition.levels(); }
 int DistributedRenderer::projectors() const { return std::max(1, impl_->options.render.projectors); }
-int DistributedRenderer::mergers() const { return std::max(1, impl_->options.render.mergers); }
+// Merger threads per rank: the segment exchange always has them; the composite strategy's threaded
+// renderer may have none (the projectors merge, RenderOptions::mergers = 0).
+int DistributedRenderer::mergers() const {
+    const int m = impl_->options.render.mergers;
+    return impl_->options.strategy == Strategy::Segments ? std::max(1, m) : std::max(0, m);
+}
 
 } // namespace ugvr::dist

@@ -18,14 +18,20 @@
 namespace ugvr {
 
 void chooseThreads(int hardwareThreads, int& projectors, int& mergers) {
+    // One thread: it projects and merges (no merger threads), so that one hardware thread is used. More: as
+    // many projectors as mergers as hardware threads, the fastest measured on 2 cores, ahead of P1M1 and of
+    // projectors that merge for themselves (whose cores then share both working sets; docs/benchmarks.md).
     const int n = std::max(1, hardwareThreads);
     projectors = n;
-    mergers = n;
+    mergers = n == 1 ? 0 : n;
 }
+
+int mergerAreas(const RenderOptions& o) { return o.mergers > 0 ? o.mergers : std::max(1, o.projectors); }
 
 std::size_t defaultPoolBytes(const RenderOptions& o) {
     const std::size_t bufferBytes = static_cast<std::size_t>(o.bufferSize) * sizeof(RaySegment);
-    const std::size_t minimum = (static_cast<std::size_t>(o.projectors) * o.mergers + 2 * o.mergers + 2) * bufferBytes;
+    const std::size_t areas = static_cast<std::size_t>(mergerAreas(o));
+    const std::size_t minimum = (static_cast<std::size_t>(o.projectors) * areas + 2 * areas + 2) * bufferBytes;
     return std::max<std::size_t>(16u << 20, minimum);
 }
 
@@ -88,6 +94,8 @@ struct Renderer::Impl {
     const Partition& partition;
     TransferFunction tf;
     RenderOptions options;
+    int areas;           // merger states (image areas)
+    bool mergerThreads;  // false: the projectors merge
     std::uint32_t bufferSize;
     double sceneDiagonal = 1;
     std::vector<double> blockMaxTau;  // per block: for skipping blocks that are invisible everywhere
@@ -115,16 +123,18 @@ struct Renderer::Impl {
     std::uint64_t frameNumber = 0;
     std::atomic<std::size_t> nextJob{0};
     std::atomic<int> activeProjectors{0};
+    std::atomic<int> nextArea{0};  // no merger threads: the next area to composite
     Image* image = nullptr;
 
     Impl(const Partition& p, const TransferFunction& t, const RenderOptions& o)
-        : partition(p), tf(t), options(o), bufferSize(static_cast<std::uint32_t>(o.bufferSize)) {
+        : partition(p), tf(t), options(o), areas(mergerAreas(o)), mergerThreads(o.mergers > 0),
+          bufferSize(static_cast<std::uint32_t>(o.bufferSize)) {
         const std::size_t poolBytes =
             options.poolMB > 0 ? static_cast<std::size_t>(options.poolMB * 1024 * 1024) : defaultPoolBytes(options);
         const std::size_t bufferBytes = bufferSize * sizeof(RaySegment);
         const std::size_t count = std::max<std::size_t>(2, poolBytes / bufferBytes);
         pool = std::make_unique<SegmentPool>(bufferSize, count, options.usePool);
-        for (int m = 0; m < options.mergers; ++m) {
+        for (int m = 0; m < areas; ++m) {
             auto s = std::make_unique<MergerState>();
             s->queue = std::make_unique<MergerQueue>(static_cast<std::size_t>(options.mergerQueueSize));
             mergers.push_back(std::move(s));
@@ -133,7 +143,7 @@ struct Renderer::Impl {
         for (int i = 0; i < options.projectors; ++i) {
             auto s = std::make_unique<ProjectorThread>();
             s->sink.impl = this;
-            s->sink.current.assign(options.mergers, nullptr);
+            s->sink.current.assign(static_cast<std::size_t>(areas), nullptr);
             projectorState.push_back(std::move(s));
         }
         Bounds all{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
@@ -205,6 +215,7 @@ struct Renderer::Impl {
     }
 
     void submit(int m, SegmentBuffer* b, RoutingSink& sink) {
+        if (!mergerThreads && mergeNow(m, b)) return;
         MergerQueue& q = *mergers[m]->queue;
         if (q.tryPush(b)) return;
         const auto t0 = Clock::now();
@@ -216,6 +227,47 @@ struct Renderer::Impl {
             if (q.pushFor(b, kWaitSliceUs)) break;
         }
         sink.waitMs += msSince(t0);
+    }
+
+    // No merger threads: merge a full buffer at once if its area is free, with what was queued for it
+    // while another projector held it; false if the area is busy (the buffer is then queued).
+    bool mergeNow(int m, SegmentBuffer* b) {
+        MergerState& s = *mergers[m];
+        if (!s.mutex.try_lock()) return false;
+        s.merger.addBuffer(b->segments, b->count);
+        pool->release(b);
+        SegmentBuffer* queued = nullptr;
+        while (s.queue->tryPop(queued)) {
+            s.merger.addBuffer(queued->segments, queued->count);
+            pool->release(queued);
+        }
+        s.mutex.unlock();
+        return true;
+    }
+
+    // No merger threads: once every projector is done (nothing more will be queued), the projectors share
+    // out the areas, each draining its queue and compositing its pixels.
+    void compositeAreas() {
+        while (activeProjectors.load(std::memory_order_acquire) > 0)
+            if (!helpMerge(0)) std::this_thread::sleep_for(std::chrono::microseconds(20));
+        for (;;) {
+            const int m = nextArea.fetch_add(1, std::memory_order_relaxed);
+            if (m >= areas) break;
+            MergerState& s = *mergers[m];
+            std::lock_guard lock(s.mutex);
+            SegmentBuffer* b = nullptr;
+            while (s.queue->tryPop(b)) {
+                s.merger.addBuffer(b->segments, b->count);
+                pool->release(b);
+            }
+            compositeArea(m);
+        }
+    }
+
+    void compositeArea(int m) {
+        Image& img = *image;
+        const IntervalMerger& merger = mergers[m]->merger;
+        tiles.forEachPixel(m, [&](int row, int col, std::uint32_t local) { img.at(col, row) = merger.composite(local); });
     }
 
     // ---- threads -----------------------------------------------------------------------------------
@@ -290,6 +342,7 @@ struct Renderer::Impl {
             // Out of blocks: help the mergers drain rather than sit idle.
             while (helpMerge(index)) {
             }
+            if (!mergerThreads) compositeAreas();
             const double total = msSince(t0);
             me.waitMs = me.sink.waitMs;
             me.busyMs = total - me.waitMs;
@@ -324,8 +377,7 @@ struct Renderer::Impl {
             const auto tc = Clock::now();
             {
                 std::lock_guard lock(s.mutex);
-                Image& img = *image;
-                tiles.forEachPixel(m, [&](int row, int col, std::uint32_t local) { img.at(col, row) = s.merger.composite(local); });
+                compositeArea(m);
             }
             me.busyMs += msSince(tc);
             finishWork();
@@ -340,7 +392,7 @@ struct Renderer::Impl {
         updateProjectionSetup(setup, view, sceneDiagonal);
         if (options.clipToBox) setClipBox(setup, view, options.clipBox);
         if (view.width != tilesWidth || view.height != tilesHeight) {
-            tiles = TileMap(view.width, view.height, options.tileSize, options.mergers);
+            tiles = TileMap(view.width, view.height, options.tileSize, areas);
             tilesWidth = view.width;
             tilesHeight = view.height;
         }
@@ -352,12 +404,13 @@ struct Renderer::Impl {
             jobs = fixedOrder;
             consumeFromBack = (frameNumber % 2) == 1;
         }
-        for (int m = 0; m < options.mergers; ++m) {
+        for (int m = 0; m < areas; ++m) {
             mergers[m]->merger.beginFrame(tiles.localPixels(m), &tf);
             mergers[m]->queue->reset();
         }
         pool->resetPeak();
         nextJob.store(0);
+        nextArea.store(0);
         activeProjectors.store(options.projectors);
         image = &out;
         {
@@ -385,13 +438,14 @@ struct Renderer::Impl {
                 st.poolWaits += p.poolWaits;
                 st.threads.push_back({"projector", p.busyMs, p.waitMs});
             }
-            for (int m = 0; m < options.mergers; ++m) {
+            for (int m = 0; m < areas; ++m) {
                 const MergerCounters& c = mergers[m]->merger.counters;
                 st.segmentsMergedOnArrival += c.mergedOnArrival;
                 st.peakLiveIntervals += c.peakLiveIntervals;
                 st.overlaps += c.overlaps;
-                st.threads.push_back({"merger", mergerState[m].busyMs, mergerState[m].waitMs});
             }
+            for (int m = 0; m < options.mergers; ++m)
+                st.threads.push_back({"merger", mergerState[m].busyMs, mergerState[m].waitMs});
             st.peakPoolBuffers = pool->peakInUse();
             st.peakPoolBytes = st.peakPoolBuffers * bufferSize * sizeof(RaySegment);
         }

@@ -163,7 +163,10 @@ TEST(Pipeline, ImageDoesNotDependOnThreadsBuffersOrQueueOrder) {
         int tile;
     } configs[] = {{2, 2, 16, 4, QueueOrder::View, 16},     {3, 1, 1, 2, QueueOrder::View, 8},
                    {1, 4, 333, 6, QueueOrder::Alternate, 32}, {4, 3, 64, 0, QueueOrder::View, 4},
-                   {2, 5, 7, 5, QueueOrder::Alternate, 16}};
+                   {2, 5, 7, 5, QueueOrder::Alternate, 16},
+                   // No merger threads: the projectors merge (what --threads 1 picks).
+                   {1, 0, 4096, 4, QueueOrder::View, 16},     {2, 0, 16, 4, QueueOrder::View, 16},
+                   {3, 0, 5, 3, QueueOrder::Alternate, 8}};
     for (const Config& c : configs) {
         RenderOptions o = options(c.p, c.m, c.b);
         o.queueOrder = c.order;
@@ -182,17 +185,18 @@ TEST(Pipeline, TinyPoolIsSlowButRight) {
     const Scenario s = jitteredCube(6);
     const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 80, 64);
     const Image base = test::renderPipeline(s.mesh, s.tf, view, options(1, 1), 3);
-    for (bool pool : {true, false}) {
-        RenderOptions o = options(3, 3, 8);
-        o.poolMB = 1e-6;  // rounds up to the minimum of two buffers
-        o.usePool = pool;
-        o.mergerQueueSize = 1;
-        FrameStats stats;
-        const Image img = test::renderPipeline(s.mesh, s.tf, view, o, 3, &stats);
-        EXPECT_LE(compareImages(img, base, kBackground).maxAbs, 1.0);
-        EXPECT_GT(stats.poolWaits, 0u);
-        EXPECT_LE(stats.peakPoolBuffers, 2u);
-    }
+    for (int mergers : {3, 0})
+        for (bool pool : {true, false}) {
+            RenderOptions o = options(3, mergers, 8);
+            o.poolMB = 1e-6;  // rounds up to the minimum of two buffers
+            o.usePool = pool;
+            o.mergerQueueSize = 1;
+            FrameStats stats;
+            const Image img = test::renderPipeline(s.mesh, s.tf, view, o, 3, &stats);
+            EXPECT_LE(compareImages(img, base, kBackground).maxAbs, 1.0) << "M" << mergers;
+            EXPECT_GT(stats.poolWaits, 0u);
+            EXPECT_LE(stats.peakPoolBuffers, 2u);
+        }
 }
 
 TEST(Pipeline, ThreadsAreReusedAcrossFrames) {

@@ -56,7 +56,7 @@ TEST(Stress, RandomConfigurationsAndTinyPoolGiveTheSameImage) {
     while (frame < frames) {
         RenderOptions o;
         o.projectors = pick(1, 4);
-        o.mergers = pick(1, 4);
+        o.mergers = pick(0, 4);  // 0: no merger threads, the projectors merge
         const int bufferChoice[] = {1, 2, 3, 7, 16, 64, 200, 1024};
         o.bufferSize = bufferChoice[pick(0, 7)];
         o.mergerQueueSize = pick(1, 6);
