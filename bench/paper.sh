@@ -3,7 +3,10 @@
 # names but does not measure: memory-on-demand on/off, queue order, image size, a larger mesh.
 # Writes CSVs and PNG plots into docs/benchmarks/ and regenerates docs/benchmarks.md's generated part.
 #
-#   bench/paper.sh [--quick]      (--quick: 3 views instead of 10, for trying it out)
+#   bench/paper.sh [--quick]      (--quick: 3 views once instead of 10 views twice, for trying it out)
+#
+# Every sweep runs twice over its configurations, interleaved (ugvr bench --rounds 2), so that a shared
+# machine slowing down for a minute slows all of a figure's points alike instead of a few of them.
 #
 # Needs the Release build (./run.sh or cmake --build build) and ../shared/data/onera-m6.
 set -euo pipefail
@@ -13,7 +16,8 @@ DATA=../shared/data/onera-m6
 SCENES=../shared/scenes
 OUT=docs/benchmarks
 VIEWS=10
-[[ "${1:-}" == "--quick" ]] && VIEWS=3
+ROUNDS=2
+if [[ "${1:-}" == "--quick" ]]; then VIEWS=3; ROUNDS=1; fi
 mkdir -p "$OUT"
 [[ -x "$UGVR" ]] || { echo "paper.sh: $UGVR not built (run ./run.sh first)" >&2; exit 1; }
 [[ -f "$DATA/onera-m6.vtu" ]] || { echo "paper.sh: $DATA/onera-m6.vtu not found" >&2; exit 1; }
@@ -25,7 +29,7 @@ bench() {  # name scene extra-args...
   local name=$1 scene=$2
   shift 2
   echo "== $name ($scene)" >&2
-  "$UGVR" bench "$DATA/onera-m6.vtu" --scene "$SCENES/$scene" --views "$VIEWS" --label "$name" \
+  "$UGVR" bench "$DATA/onera-m6.vtu" --scene "$SCENES/$scene" --views "$VIEWS" --rounds "$ROUNDS" --label "$name" \
     --csv "$OUT/$name.csv" --quiet "$@"
 }
 
@@ -53,7 +57,7 @@ done
 if [[ -f "$DATA/onera-m6-large.vtu" ]]; then
   for view in wing full; do
     echo "== large-$view" >&2
-    "$UGVR" bench "$DATA/onera-m6-large.vtu" --scene "$SCENES/onera-$view.json" --views "$VIEWS" --label large-$view \
+    "$UGVR" bench "$DATA/onera-m6-large.vtu" --scene "$SCENES/onera-$view.json" --views "$VIEWS" --rounds "$ROUNDS" --label large-$view \
       --sweep size=1024x1024 --sweep threads=$N --csv "$OUT/large-$view.csv" --quiet
   done
 fi

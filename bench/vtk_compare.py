@@ -118,7 +118,7 @@ def tight_clipping(camera, bounds):
     camera.SetClippingRange(near, far)
 
 
-def vtk_render(grid, scene, mapper_name, threads, views, azimuth):
+def vtk_render(grid, scene, mapper_name, threads, views, azimuth, max_setup=None):
     w, h = scene.get("width", 512), scene.get("height", 512)
     color, opacity = transfer_functions(scene["transfer_function"])
     prop = vtk.vtkVolumeProperty()
@@ -165,6 +165,8 @@ def vtk_render(grid, scene, mapper_name, threads, views, azimuth):
     setup = time.perf_counter() - t0
     first = image_of(win)
     times = []
+    if max_setup is not None and setup > max_setup:
+        views = 0  # the set-up frame was slow enough: it stands for the frame time too
     for k in range(1, views + 1):
         cam.Azimuth(azimuth)
         tight_clipping(cam, bounds)
@@ -235,8 +237,9 @@ def main():
             v = views
             if name == "zsweep":
                 v = 1
-            setup, times, img = vtk_render(grid, scene, name, t, v, azimuth)
-            if name == "zsweep" and setup > args.skip_zsweep_over:
+            setup, times, img = vtk_render(grid, scene, name, t, v, azimuth,
+                                           args.skip_zsweep_over if name == "zsweep" else None)
+            if not times:
                 times = [setup]
             rows.append(dict(renderer=f"VTK {name}", threads=t, setup_s=setup, frame_s=statistics.median(times),
                              frames=len(times), psnr=psnr(img, reference)))

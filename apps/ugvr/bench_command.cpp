@@ -29,10 +29,14 @@ void addBenchCommand(CLI::App& app, BenchArgs& a) {
     cmd->add_option("--scene", a.scene, "scene file")->required();
     cmd->add_option("--sweep", a.sweeps,
                     "NAME=V1,V2,... (repeatable; cross product). Names: projectors, mergers, threads, buffer-size, "
-                    "merger-queue-size, kd-levels, pool (on/off), queue-order (view/alternate), width, height, size (WxH)");
+                    "merger-queue-size, kd-levels, pool (on/off), pool-mb, queue-order (view/alternate), width, height, size (WxH)");
     cmd->add_option("--views", a.views, "views per configuration, turning by the scene's orbit azimuth (default: the orbit's frames)")
         ->check(CLI::Range(1, 10000));
     cmd->add_option("--repeat", a.repeat, "frames per view (default 1)")->check(CLI::Range(1, 1000));
+    cmd->add_option("--rounds", a.rounds,
+                    "run the whole sweep this many times, configurations interleaved, so that a machine that slows down "
+                    "for a while slows every configuration alike (default 1)")
+        ->check(CLI::Range(1, 1000));
     cmd->add_option("--csv", a.csv, "output CSV")->required();
     cmd->add_option("--plot", a.plot, "also plot median frame time against the first sweep (PNG, needs gnuplot)");
     cmd->add_option("--field", a.field, "array to render (overrides the scene)");
@@ -47,13 +51,14 @@ struct Config {
     int projectors = 1, mergers = 1, threads = 0;
     int bufferSize = 4096, queueSize = 1024, kdLevels = -1;
     bool pool = true;
+    double poolMB = 0;  // 0: the default
     QueueOrder order = QueueOrder::View;
     int width = 0, height = 0;
 };
 
 const std::vector<std::string> kSweepable = {"projectors", "mergers",    "threads",    "buffer-size", "merger-queue-size",
                                              "kd-levels",  "pool",       "queue-order", "width",      "height",
-                                             "size"};
+                                             "size",       "pool-mb"};
 
 int parseInt(const std::string& name, const std::string& v, int lo, int hi) {
     try {
@@ -82,6 +87,16 @@ void apply(Config& c, const std::string& name, const std::string& v) {
         if (x == std::string::npos) throw UsageError("--sweep size: '" + v + "' is not WxH");
         c.width = parseInt(name, v.substr(0, x), 1, kMaxImageSide);
         c.height = parseInt(name, v.substr(x + 1), 1, kMaxImageSide);
+    } else if (name == "pool-mb") {
+        double x = 0;
+        std::size_t used = 0;
+        try {
+            x = std::stod(v, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used != v.size() || !(x > 0) || !(x < 1e6)) throw UsageError("--sweep pool-mb: '" + v + "' is not a size in MiB > 0");
+        c.poolMB = x;
     } else if (name == "pool") {
         if (v != "on" && v != "off") throw UsageError("--sweep pool: expected on or off, got '" + v + "'");
         c.pool = v == "on";
@@ -181,54 +196,62 @@ int runBench(const BenchArgs& a) {
     std::map<int, std::unique_ptr<Partition>> partitions;  // by k-d levels, built once each
     struct Row {
         Config config;
-        int levels;
+        int levels = 0;
         std::vector<double> ms;
         double segments = 0, merged = 0, peakLive = 0, peakPool = 0;
         std::vector<double> busyPct;
     };
-    std::vector<Row> rows;
+    std::vector<Row> rows(configs.size());
     int done = 0;
-    for (const Config& c0 : configs) {
-        Config c = c0;
-        if (c.threads > 0) chooseThreads(c.threads, c.projectors, c.mergers);
-        const int levels = c.kdLevels >= 0 ? c.kdLevels : defaultKdLevels(mesh.tetCount());
-        auto& part = partitions[levels];
-        if (!part) part = std::make_unique<Partition>(buildPartition(mesh, levels));
-        RenderOptions o;
-        o.projectors = c.projectors;
-        o.mergers = c.mergers;
-        o.bufferSize = c.bufferSize;
-        o.mergerQueueSize = c.queueSize;
-        o.usePool = c.pool;
-        o.queueOrder = c.order;
-        Renderer renderer(*part, tf, o);
-        const int w = c.width ? c.width : scene.width, h = c.height ? c.height : scene.height;
-        Row row{c, levels, {}, 0, 0, 0, 0, {}};
-        Image image;
-        FrameStats st;
-        renderer.renderFrame(makeView(scene.camera, w, h), image, &st);  // warm-up
-        std::vector<double> busy(st.threads.size(), 0.0), wall(st.threads.size(), 0.0);
-        for (int v = 0; v < views; ++v) {
-            const View view = makeView(orbitCamera(scene.camera, scene.orbit.azimuthDeg, v), w, h);
-            for (int r = 0; r < std::max(1, a.repeat); ++r) {
-                renderer.renderFrame(view, image, &st);
-                row.ms.push_back(st.ms);
-                row.segments += double(st.segments);
-                row.merged += double(st.segmentsMergedOnArrival);
-                row.peakLive = std::max(row.peakLive, double(st.peakLiveIntervals));
-                row.peakPool = std::max(row.peakPool, double(st.peakPoolBytes));
-                for (std::size_t t = 0; t < st.threads.size(); ++t) {
-                    busy[t] += st.threads[t].busyMs;
-                    wall[t] += st.ms;
+    const int rounds = std::max(1, a.rounds);
+    for (int round = 0; round < rounds; ++round) {
+        for (std::size_t ci = 0; ci < configs.size(); ++ci) {
+            Config c = configs[ci];
+            if (c.threads > 0) chooseThreads(c.threads, c.projectors, c.mergers);
+            const int levels = c.kdLevels >= 0 ? c.kdLevels : defaultKdLevels(mesh.tetCount());
+            auto& part = partitions[levels];
+            if (!part) part = std::make_unique<Partition>(buildPartition(mesh, levels));
+            RenderOptions o;
+            o.projectors = c.projectors;
+            o.mergers = c.mergers;
+            o.bufferSize = c.bufferSize;
+            o.mergerQueueSize = c.queueSize;
+            o.usePool = c.pool;
+            o.poolMB = c.poolMB;
+            o.queueOrder = c.order;
+            Renderer renderer(*part, tf, o);
+            const int w = c.width ? c.width : scene.width, h = c.height ? c.height : scene.height;
+            Row& row = rows[ci];
+            row.config = c;
+            row.levels = levels;
+            Image image;
+            FrameStats st;
+            renderer.renderFrame(makeView(scene.camera, w, h), image, &st);  // warm-up
+            std::vector<double> busy(st.threads.size(), 0.0), wall(st.threads.size(), 0.0);
+            for (int v = 0; v < views; ++v) {
+                const View view = makeView(orbitCamera(scene.camera, scene.orbit.azimuthDeg, v), w, h);
+                for (int r = 0; r < std::max(1, a.repeat); ++r) {
+                    renderer.renderFrame(view, image, &st);
+                    row.ms.push_back(st.ms);
+                    row.segments += double(st.segments);
+                    row.merged += double(st.segmentsMergedOnArrival);
+                    row.peakLive = std::max(row.peakLive, double(st.peakLiveIntervals));
+                    row.peakPool = std::max(row.peakPool, double(st.peakPoolBytes));
+                    for (std::size_t t = 0; t < st.threads.size(); ++t) {
+                        busy[t] += st.threads[t].busyMs;
+                        wall[t] += st.ms;
+                    }
                 }
             }
+            if (row.busyPct.empty()) row.busyPct.assign(busy.size(), 0.0);
+            for (std::size_t t = 0; t < busy.size(); ++t) row.busyPct[t] += (wall[t] > 0 ? 100.0 * busy[t] / wall[t] : 0) / rounds;
+            progress.bar("benchmarking", ++done, static_cast<int>(configs.size()) * rounds);
         }
+    }
+    for (Row& row : rows) {  // per-frame means over every view of every round
         const double n = double(row.ms.size());
         row.segments /= n;
         row.merged /= n;
-        for (std::size_t t = 0; t < busy.size(); ++t) row.busyPct.push_back(wall[t] > 0 ? 100.0 * busy[t] / wall[t] : 0);
-        rows.push_back(row);
-        progress.bar("benchmarking", ++done, static_cast<int>(configs.size()));
     }
     progress.finishBar();
 

@@ -40,7 +40,7 @@ int runInfo(const InfoArgs& args);
 struct BenchArgs {
     std::string input, scene, csv, plot, field, label;
     std::vector<std::string> sweeps;
-    int views = 0, repeat = 1;
+    int views = 0, repeat = 1, rounds = 1;
     bool quiet = false;
 };
 void addBenchCommand(CLI::App& app, BenchArgs& args);

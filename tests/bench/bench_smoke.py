@@ -12,7 +12,8 @@ ugvr, mesh, scene = sys.argv[1:4]
 with tempfile.TemporaryDirectory() as tmp:
     out = os.path.join(tmp, "b.csv")
     subprocess.run([ugvr, "bench", mesh, "--scene", scene, "--sweep", "projectors=1,2", "--sweep", "mergers=1,2",
-                    "--sweep", "size=48x32", "--views", "2", "--csv", out, "--label", "smoke", "--quiet"], check=True)
+                    "--sweep", "size=48x32", "--views", "2", "--rounds", "2", "--csv", out, "--label", "smoke", "--quiet"],
+                   check=True)
     with open(out) as f:
         rows = list(csv.DictReader(f))
 expected = ["sweep_projectors", "sweep_mergers", "sweep_size", "projectors", "mergers", "threads", "buffer_size",
@@ -20,6 +21,8 @@ expected = ["sweep_projectors", "sweep_mergers", "sweep_size", "projectors", "me
             "tets_per_second", "segments_per_frame", "segments_merged_on_arrival", "peak_live_intervals",
             "peak_pool_bytes", "busy_pct", "speedup", "parallel_efficiency", "cores", "cpu_model", "git_revision"]
 assert len(rows) == 4, f"expected 4 configurations, got {len(rows)}"
+# Two rounds of two views: every configuration's medians are over four frames.
+assert all(r["frames"] == "4" for r in rows), [r["frames"] for r in rows]
 missing = [c for c in expected if c not in rows[0]]
 assert not missing, f"missing columns {missing}"
 positive = ["projectors", "mergers", "threads", "buffer_size", "merger_queue_size", "frame_ms_median", "frame_ms_min",
