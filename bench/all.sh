@@ -8,7 +8,8 @@
 #
 # Needs the Release build (./run.sh builds it, the microbenchmarks included) and the benchmark tools:
 #   UGVR_WITH_BENCH_TOOLS=1 scripts/install-deps.sh     (xvfb, matplotlib, gnuplot, hyperfine)
-# Takes about an hour on a 2-core machine (--quick: about 25 minutes).
+# Takes about 75 minutes on a 2-core machine (--quick: about 30 minutes); ZSweep on the close-up alone can take
+# a quarter of an hour (bench/vtk_compare.py --mappers without zsweep skips it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 quick=""
