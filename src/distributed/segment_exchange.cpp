@@ -360,29 +360,7 @@ struct SegmentExchange::Impl {
     // The threaded pipeline's culling: blocks invisible everywhere, or wholly outside the view.
     [[nodiscard]] bool blockVisible(int index) const {
         if (options.skipInvisibleBlocks && blockMaxTau[static_cast<std::size_t>(index)] <= 0) return false;
-        const CellBlock& block = partition.blocks()[static_cast<std::size_t>(index)];
-        const View& view = *setup.view;
-        double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY, zmax = -INFINITY;
-        bool allFront = true;
-        for (int corner = 0; corner < 8; ++corner) {
-            const Vec3 p{corner & 1 ? block.bounds.hi[0] : block.bounds.lo[0], corner & 2 ? block.bounds.hi[1] : block.bounds.lo[1],
-                         corner & 4 ? block.bounds.hi[2] : block.bounds.lo[2]};
-            const Vec3 c = view.toCamera(p);
-            zmax = std::max(zmax, c.z);
-            if (!view.parallel && c.z <= setup.zNear) {
-                allFront = false;
-                continue;
-            }
-            const double w = view.parallel ? 1.0 : c.z;
-            const double u = c.x / w * setup.uScale + setup.uOffset, v = c.y / w * setup.vScale + setup.vOffset;
-            umin = std::min(umin, u);
-            umax = std::max(umax, u);
-            vmin = std::min(vmin, v);
-            vmax = std::max(vmax, v);
-        }
-        if (zmax <= 0) return false;
-        if (!allFront) return true;
-        return !(umax < -1 || vmax < -1 || umin > view.width || vmin > view.height);
+        return boxMayBeVisible(partition.blocks()[static_cast<std::size_t>(index)].bounds, setup);
     }
 
     void projectorMain(int index) {

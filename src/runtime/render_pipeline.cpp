@@ -289,31 +289,7 @@ struct Renderer::Impl {
 
     bool blockVisible(int index) const {
         if (options.skipInvisibleBlocks && blockMaxTau[index] <= 0) return false;
-        // Cull blocks whose bounding box lies wholly outside the view.
-        const CellBlock& block = partition.blocks()[index];
-        const View& view = *setup.view;
-        double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY, zmax = -INFINITY;
-        bool allFront = true;
-        for (int corner = 0; corner < 8; ++corner) {
-            const Vec3 p{block.bounds.lo[0] + (corner & 1 ? block.bounds.hi[0] - block.bounds.lo[0] : 0),
-                         block.bounds.lo[1] + (corner & 2 ? block.bounds.hi[1] - block.bounds.lo[1] : 0),
-                         block.bounds.lo[2] + (corner & 4 ? block.bounds.hi[2] - block.bounds.lo[2] : 0)};
-            const Vec3 c = view.toCamera(p);
-            zmax = std::max(zmax, c.z);
-            if (!view.parallel && c.z <= setup.zNear) {
-                allFront = false;
-                continue;
-            }
-            const double w = view.parallel ? 1.0 : c.z;
-            const double u = c.x / w * setup.uScale + setup.uOffset, v = c.y / w * setup.vScale + setup.vOffset;
-            umin = std::min(umin, u);
-            umax = std::max(umax, u);
-            vmin = std::min(vmin, v);
-            vmax = std::max(vmax, v);
-        }
-        if (zmax <= 0) return false;
-        if (!allFront) return true;  // straddles the eye's plane: cannot bound it cheaply
-        return !(umax < -1 || vmax < -1 || umin > view.width || vmin > view.height);
+        return boxMayBeVisible(partition.blocks()[index].bounds, setup);
     }
 
     void projectorMain(int index) {
