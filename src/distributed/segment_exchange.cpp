@@ -28,6 +28,7 @@
 
 #include "distributed/mpi_comm.h"
 #include "merging/interval_merger.h"
+#include "projection/block_culling.h"
 #include "projection/tet_projector.h"
 #include "runtime/bounded_queue.h"
 #include "runtime/segment_pool.h"
@@ -126,8 +127,7 @@ struct SegmentExchange::Impl {
     int projectorCount, mergerCount;
     int tileBits = 0;            // 2 x log2(tile size): the low bits of a local index, the pixel in its tile
     std::uint32_t tileMask = 0;
-    double sceneDiagonal = 1;
-    std::vector<double> blockMaxTau;
+    BlockCulling culling;
 
     std::unique_ptr<SegmentPool> pool;
     std::vector<std::unique_ptr<MergerState>> mergers;
@@ -180,7 +180,8 @@ struct SegmentExchange::Impl {
 
     Impl(MPI_Comm c, const Partition& p, const TransferFunction& t, const RenderOptions& o, int receiveBuffers)
         : comm(c), partition(p), tf(t), options(o), bufferSize(static_cast<std::uint32_t>(o.bufferSize)),
-          projectorCount(std::max(1, o.projectors)), mergerCount(std::max(1, o.mergers)) {
+          projectorCount(std::max(1, o.projectors)), mergerCount(std::max(1, o.mergers)),
+          culling(p, tf, o.skipInvisibleBlocks) {
         MPI_Comm_rank(comm, &me);
         MPI_Comm_size(comm, &ranks);
         int shift = 0;
@@ -212,18 +213,6 @@ struct SegmentExchange::Impl {
             s->sink.impl = this;
             s->sink.current.assign(static_cast<std::size_t>(ranks + mergerCount), nullptr);
             projectorState.push_back(std::move(s));
-        }
-        Bounds all{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
-        for (const CellBlock& b : partition.blocks()) {
-            for (int a = 0; a < 3; ++a) {
-                all.lo[a] = std::min(all.lo[a], b.bounds.lo[a]);
-                all.hi[a] = std::max(all.hi[a], b.bounds.hi[a]);
-            }
-            blockMaxTau.push_back(tf.maxTau(b.scalarMin, b.scalarMax));
-        }
-        if (!partition.blocks().empty()) {
-            const double dx = all.hi[0] - all.lo[0], dy = all.hi[1] - all.lo[1], dz = all.hi[2] - all.lo[2];
-            sceneDiagonal = std::sqrt(dx * dx + dy * dy + dz * dz);
         }
         try {
             for (int i = 0; i < projectorCount; ++i) threads.emplace_back([this, i] { projectorMain(i); });
@@ -357,12 +346,6 @@ struct SegmentExchange::Impl {
         frameDone.notify_all();
     }
 
-    // The threaded pipeline's culling: blocks invisible everywhere, or wholly outside the view.
-    [[nodiscard]] bool blockVisible(int index) const {
-        if (options.skipInvisibleBlocks && blockMaxTau[static_cast<std::size_t>(index)] <= 0) return false;
-        return boxMayBeVisible(partition.blocks()[static_cast<std::size_t>(index)].bounds, setup);
-    }
-
     void projectorMain(int index) {
         ProjectorThread& self = *projectorState[static_cast<std::size_t>(index)];
         std::uint64_t seen = 0;
@@ -373,7 +356,7 @@ struct SegmentExchange::Impl {
             for (;;) {
                 const std::size_t j = nextJob.fetch_add(1, std::memory_order_relaxed);
                 if (j >= n) break;
-                if (!blockVisible(jobs[j])) continue;
+                if (!culling.visible(jobs[j], setup)) continue;
                 self.projector.projectBlock(partition.blocks()[static_cast<std::size_t>(jobs[j])], setup, self.sink);
             }
             self.sink.flush();
@@ -648,7 +631,7 @@ struct SegmentExchange::Impl {
         const auto t0 = Clock::now();
         st = RankFrameStats{};
         if (me == 0 && (out.width != view.width || out.height != view.height)) out = Image(view.width, view.height);
-        updateProjectionSetup(setup, view, sceneDiagonal);
+        updateProjectionSetup(setup, view, culling.sceneDiagonal());
         if (view.width != tilesWidth || view.height != tilesHeight) {
             tiles = TileMap(view.width, view.height, options.tileSize, ranks);
             tilesWidth = view.width;

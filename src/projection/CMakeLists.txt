@@ -1,1 +1,1 @@
-target_sources(ugvr_core PRIVATE tet_projector.cpp)
+target_sources(ugvr_core PRIVATE tet_projector.cpp block_culling.cpp)

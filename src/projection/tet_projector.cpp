@@ -112,28 +112,4 @@ void TetProjector::transformBlock(const CellBlock& block, const ProjectionSetup&
     }
 }
 
-bool boxMayBeVisible(const Bounds& box, const ProjectionSetup& setup) {
-    const View& view = *setup.view;
-    double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY, zmax = -INFINITY;
-    bool allFront = true;
-    for (int corner = 0; corner < 8; ++corner) {
-        const Vec3 p{corner & 1 ? box.hi[0] : box.lo[0], corner & 2 ? box.hi[1] : box.lo[1], corner & 4 ? box.hi[2] : box.lo[2]};
-        const Vec3 c = view.toCamera(p);
-        zmax = std::max(zmax, c.z);
-        if (!view.parallel && c.z <= setup.zNear) {
-            allFront = false;
-            continue;
-        }
-        const double w = view.parallel ? 1.0 : c.z;
-        const double u = c.x / w * setup.uScale + setup.uOffset, v = c.y / w * setup.vScale + setup.vOffset;
-        umin = std::min(umin, u);
-        umax = std::max(umax, u);
-        vmin = std::min(vmin, v);
-        vmax = std::max(vmax, v);
-    }
-    if (zmax <= 0) return false;
-    if (!allFront) return true;  // straddles the eye's plane: cannot bound it cheaply
-    return !(umax < -1 || vmax < -1 || umin > view.width || vmin > view.height);
-}
-
 } // namespace ugvr

@@ -44,9 +44,6 @@ void setClipBox(ProjectionSetup& setup, const View& view, const Bounds& box);
 ProjectionSetup makeProjectionSetup(const View& view, double sceneDiagonal);
 // The same, reusing `setup`'s memory (and its per-pixel table when the image size and projection are unchanged).
 void updateProjectionSetup(ProjectionSetup& setup, const View& view, double sceneDiagonal);
-// False when a box (a cell block's bounds) lies wholly behind the eye or outside the image: its cells need
-// not be projected. Conservative: a box straddling the eye's plane counts as visible.
-bool boxMayBeVisible(const Bounds& box, const ProjectionSetup& setup);
 
 struct ProjectorCounters {
     std::uint64_t tets = 0;            // tetrahedra looked at

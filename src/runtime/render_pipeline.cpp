@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "merging/interval_merger.h"
+#include "projection/block_culling.h"
 #include "projection/tet_projector.h"
 #include "runtime/bounded_queue.h"
 #include "runtime/segment_pool.h"
@@ -97,8 +98,7 @@ struct Renderer::Impl {
     int areas;           // merger states (image areas)
     bool mergerThreads;  // false: the projectors merge
     std::uint32_t bufferSize;
-    double sceneDiagonal = 1;
-    std::vector<double> blockMaxTau;  // per block: for skipping blocks that are invisible everywhere
+    BlockCulling culling;
 
     std::unique_ptr<SegmentPool> pool;
     std::vector<std::unique_ptr<MergerState>> mergers;
@@ -128,7 +128,7 @@ struct Renderer::Impl {
 
     Impl(const Partition& p, const TransferFunction& t, const RenderOptions& o)
         : partition(p), tf(t), options(o), areas(mergerAreas(o)), mergerThreads(o.mergers > 0),
-          bufferSize(static_cast<std::uint32_t>(o.bufferSize)) {
+          bufferSize(static_cast<std::uint32_t>(o.bufferSize)), culling(p, tf, o.skipInvisibleBlocks) {
         const std::size_t poolBytes =
             options.poolMB > 0 ? static_cast<std::size_t>(options.poolMB * 1024 * 1024) : defaultPoolBytes(options);
         const std::size_t bufferBytes = bufferSize * sizeof(RaySegment);
@@ -145,18 +145,6 @@ struct Renderer::Impl {
             s->sink.impl = this;
             s->sink.current.assign(static_cast<std::size_t>(areas), nullptr);
             projectorState.push_back(std::move(s));
-        }
-        Bounds all{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
-        for (const CellBlock& b : partition.blocks()) {
-            for (int a = 0; a < 3; ++a) {
-                all.lo[a] = std::min(all.lo[a], b.bounds.lo[a]);
-                all.hi[a] = std::max(all.hi[a], b.bounds.hi[a]);
-            }
-            blockMaxTau.push_back(tf.maxTau(b.scalarMin, b.scalarMax));
-        }
-        if (!partition.blocks().empty()) {
-            const double dx = all.hi[0] - all.lo[0], dy = all.hi[1] - all.lo[1], dz = all.hi[2] - all.lo[2];
-            sceneDiagonal = std::sqrt(dx * dx + dy * dy + dz * dz);
         }
         for (int i = 0; i < options.projectors; ++i) threads.emplace_back([this, i] { projectorMain(i); });
         for (int m = 0; m < options.mergers; ++m) threads.emplace_back([this, m] { mergerMain(m); });
@@ -287,11 +275,6 @@ struct Renderer::Impl {
         frameDone.notify_all();
     }
 
-    bool blockVisible(int index) const {
-        if (options.skipInvisibleBlocks && blockMaxTau[index] <= 0) return false;
-        return boxMayBeVisible(partition.blocks()[index].bounds, setup);
-    }
-
     void projectorMain(int index) {
         ProjectorThread& me = *projectorState[index];
         std::uint64_t seen = 0;
@@ -306,7 +289,7 @@ struct Renderer::Impl {
                 const std::size_t j = nextJob.fetch_add(1, std::memory_order_relaxed);
                 if (j >= n) break;
                 const int blockIndex = jobs[consumeFromBack ? n - 1 - j : j];
-                if (!blockVisible(blockIndex)) {
+                if (!culling.visible(blockIndex, setup)) {
                     ++me.blocksSkipped;
                     continue;
                 }
@@ -365,7 +348,7 @@ struct Renderer::Impl {
     void render(const View& view, Image& out, FrameStats* stats) {
         const auto t0 = Clock::now();
         if (out.width != view.width || out.height != view.height) out = Image(view.width, view.height);
-        updateProjectionSetup(setup, view, sceneDiagonal);
+        updateProjectionSetup(setup, view, culling.sceneDiagonal());
         if (options.clipToBox) setClipBox(setup, view, options.clipBox);
         if (view.width != tilesWidth || view.height != tilesHeight) {
             tiles = TileMap(view.width, view.height, options.tileSize, areas);

@@ -1,0 +1,54 @@
+#include "projection/block_culling.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ugvr {
+
+bool boxMayBeVisible(const Bounds& box, const ProjectionSetup& setup) {
+    const View& view = *setup.view;
+    double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY, zmax = -INFINITY;
+    bool allFront = true;
+    for (int corner = 0; corner < 8; ++corner) {
+        const Vec3 p{corner & 1 ? box.hi[0] : box.lo[0], corner & 2 ? box.hi[1] : box.lo[1], corner & 4 ? box.hi[2] : box.lo[2]};
+        const Vec3 c = view.toCamera(p);
+        zmax = std::max(zmax, c.z);
+        if (!view.parallel && c.z <= setup.zNear) {
+            allFront = false;
+            continue;
+        }
+        const double w = view.parallel ? 1.0 : c.z;
+        const double u = c.x / w * setup.uScale + setup.uOffset, v = c.y / w * setup.vScale + setup.vOffset;
+        umin = std::min(umin, u);
+        umax = std::max(umax, u);
+        vmin = std::min(vmin, v);
+        vmax = std::max(vmax, v);
+    }
+    if (zmax <= 0) return false;
+    if (!allFront) return true;  // straddles the eye's plane: cannot bound it cheaply
+    return !(umax < -1 || vmax < -1 || umin > view.width || vmin > view.height);
+}
+
+BlockCulling::BlockCulling(const Partition& partition, const TransferFunction& tf, bool skipInvisible)
+    : partition_(partition), skipInvisible_(skipInvisible) {
+    Bounds all{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+    for (const CellBlock& b : partition.blocks()) {
+        for (int a = 0; a < 3; ++a) {
+            all.lo[a] = std::min(all.lo[a], b.bounds.lo[a]);
+            all.hi[a] = std::max(all.hi[a], b.bounds.hi[a]);
+        }
+        maxTau_.push_back(tf.maxTau(b.scalarMin, b.scalarMax));
+    }
+    if (!partition.blocks().empty()) {
+        const double dx = all.hi[0] - all.lo[0], dy = all.hi[1] - all.lo[1], dz = all.hi[2] - all.lo[2];
+        sceneDiagonal_ = std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+}
+
+bool BlockCulling::visible(int index, const ProjectionSetup& setup) const {
+    const auto i = static_cast<std::size_t>(index);
+    if (skipInvisible_ && maxTau_[i] <= 0) return false;
+    return boxMayBeVisible(partition_.blocks()[i].bounds, setup);
+}
+
+} // namespace ugvr

@@ -1,0 +1,33 @@
+#pragma once
+// Which cell blocks a frame need not project: those whose scalar range maps to zero opacity everywhere
+// (the transfer function's business, known once), and those wholly behind the eye or outside the image
+// (the view's, per frame). Shared by the threaded pipeline and the distributed segment exchange.
+#include <vector>
+
+#include "projection/tet_projector.h"
+#include "ugvr/partition.h"
+#include "ugvr/transfer_function.h"
+
+namespace ugvr {
+
+// False when a box lies wholly behind the eye or outside the image. Conservative: a box straddling the
+// eye's plane counts as visible.
+bool boxMayBeVisible(const Bounds& box, const ProjectionSetup& setup);
+
+class BlockCulling {
+public:
+    BlockCulling(const Partition& partition, const TransferFunction& tf, bool skipInvisible);
+
+    // Whether block `index` may contribute to the frame set up in `setup`.
+    [[nodiscard]] bool visible(int index, const ProjectionSetup& setup) const;
+    // The diagonal of all blocks' bounds (1 without blocks): the scale of the projection setup's near plane.
+    [[nodiscard]] double sceneDiagonal() const { return sceneDiagonal_; }
+
+private:
+    const Partition& partition_;
+    bool skipInvisible_;
+    std::vector<double> maxTau_;  // per block: the largest extinction its scalar range reaches
+    double sceneDiagonal_ = 1;
+};
+
+} // namespace ugvr
