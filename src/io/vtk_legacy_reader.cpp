@@ -116,6 +116,30 @@ private:
     LegacyType readType(const std::string& what);
     Segment readValues(const LegacyType& t, std::uint64_t count, std::vector<double>& out, const std::string& what);
     Segment readInts(const LegacyType& t, std::uint64_t count, std::vector<std::int64_t>& out, const std::string& what);
+    // ASCII: `count` whitespace-separated values, each through `parse` (a `noun` in messages), into `out`.
+    template <class T, class Parse>
+    void readAscii(std::uint64_t count, std::vector<T>& out, const std::string& what, Segment& seg, Parse parse,
+                   const char* noun) {
+        checkCount(count, 1, what);
+        skipSpace();
+        seg.pos = pos_;
+        seg.line = line_;
+        resizeLarge(out, static_cast<std::size_t>(count));
+        for (std::size_t k = 0; k < out.size(); ++k) {
+            skipSpace();
+            const Position p = here();
+            const std::string_view tok = token();
+            if (tok.empty()) {
+                throw errorAt(name_, p, "the file is truncated: " + what + " ends after " + std::to_string(k) +
+                                            " of " + std::to_string(count) + " values");
+            }
+            if (!parse(tok, out[k])) {
+                throw errorAt(name_, p, what + ": invalid " + noun + " \"" + std::string(tok.substr(0, 40)) +
+                                            "\" (value " + std::to_string(k) + " of " + std::to_string(count) + ")");
+            }
+            checkNotCut(p, what, k, count);
+        }
+    }
     void skipStrings(std::uint64_t count, const std::string& what);
     Locator locator(const Segment& s, std::function<std::size_t(std::size_t)> tokenIndex = {}) const;
     void checkCount(std::uint64_t count, std::size_t valueSize, const std::string& what);
@@ -260,25 +284,7 @@ Segment LegacyReader::readValues(const LegacyType& t, std::uint64_t count, std::
         pos_ += out.size() * size;
         return seg;
     }
-    checkCount(count, 1, what);
-    skipSpace();
-    seg.pos = pos_;
-    seg.line = line_;
-    resizeLarge(out, static_cast<std::size_t>(count));
-    for (std::size_t k = 0; k < out.size(); ++k) {
-        skipSpace();
-        const Position p = here();
-        const std::string_view tok = token();
-        if (tok.empty()) {
-            throw errorAt(name_, p, "the file is truncated: " + what + " ends after " + std::to_string(k) +
-                                        " of " + std::to_string(count) + " values");
-        }
-        if (!parseDouble(tok, out[k])) {
-            throw errorAt(name_, p, what + ": invalid number \"" + std::string(tok.substr(0, 40)) + "\" (value " +
-                                        std::to_string(k) + " of " + std::to_string(count) + ")");
-        }
-        checkNotCut(p, what, k, count);
-    }
+    readAscii(count, out, what, seg, parseDouble, "number");
     return seg;
 }
 
@@ -301,25 +307,7 @@ Segment LegacyReader::readInts(const LegacyType& t, std::uint64_t count, std::ve
         pos_ += out.size() * size;
         return seg;
     }
-    checkCount(count, 1, what);
-    skipSpace();
-    seg.pos = pos_;
-    seg.line = line_;
-    resizeLarge(out, static_cast<std::size_t>(count));
-    for (std::size_t k = 0; k < out.size(); ++k) {
-        skipSpace();
-        const Position p = here();
-        const std::string_view tok = token();
-        if (tok.empty()) {
-            throw errorAt(name_, p, "the file is truncated: " + what + " ends after " + std::to_string(k) +
-                                        " of " + std::to_string(count) + " values");
-        }
-        if (!parseInt64(tok, out[k])) {
-            throw errorAt(name_, p, what + ": invalid integer \"" + std::string(tok.substr(0, 40)) + "\" (value " +
-                                        std::to_string(k) + " of " + std::to_string(count) + ")");
-        }
-        checkNotCut(p, what, k, count);
-    }
+    readAscii(count, out, what, seg, parseInt64, "integer");
     return seg;
 }
 
