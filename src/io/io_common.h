@@ -5,8 +5,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <new>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -112,5 +114,19 @@ void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellL
 
 // Checks that every coordinate is finite; `where` gives the position of coordinate value i (3 per point).
 void checkFinitePoints(const RawGrid& grid, const Locator& where);
+
+// Runs a reader, turning running out of memory into an InputError that names the file.
+template <class Read>
+RawGrid readReportingMemory(const std::string& name, Read read) {
+    try {
+        return read();
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        throw errorInFile(name, "out of memory while reading the file (it needs more memory than is available)");
+    } catch (const std::length_error&) {
+        throw errorInFile(name, "out of memory while reading the file (an array is too large)");
+    }
+}
 
 } // namespace ugvr::io

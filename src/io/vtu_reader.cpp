@@ -952,16 +952,10 @@ RawGrid VtuReader::read() {
 } // namespace
 
 RawGrid readVtu(std::span<const std::uint8_t> bytes, const std::string& name) {
-    try {
+    return io::readReportingMemory(name, [&] {
         VtuReader reader(bytes, name);
         return reader.read();
-    } catch (const InputError&) {
-        throw;
-    } catch (const std::bad_alloc&) {
-        throw errorInFile(name, "out of memory while reading the file (it needs more memory than is available)");
-    } catch (const std::length_error&) {
-        throw errorInFile(name, "out of memory while reading the file (an array is too large)");
-    }
+    });
 }
 
 } // namespace ugvr
