@@ -228,9 +228,14 @@ void BM_OneraIntegration(benchmark::State& state, const char* sceneName) {
         state.SkipWithError("../shared/data/onera-m6 not found");
         return;
     }
+    // Every channel is summed: summing one would let the compiler drop the colour arithmetic.
     float acc = 0;
+    int piece = 0;
     for (auto _ : state)
-        for (const RaySegment& g : c->segments) acc += integrateSegment(c->tf, g.scalarIn, g.scalarOut, g.depthOut - g.depthIn).a;
+        for (const RaySegment& g : c->segments) {
+            const Rgba v = integrateSegment(c->tf, g.scalarIn, g.scalarOut, g.depthOut - g.depthIn, piece);
+            acc += (v.r + v.g) + (v.b + v.a);
+        }
     benchmark::DoNotOptimize(acc);
     state.counters["segments/s"] = benchmark::Counter(double(c->segments.size()) * state.iterations(), benchmark::Counter::kIsRate);
 }

@@ -51,12 +51,19 @@ inline PsiTerms psiTerms(double a, double b) {
 std::array<double, 4> integrateSegmentDouble(const TransferFunction& tf, double s0, double s1, double length);
 
 // The merger's version: the same, with the common case (no breakpoint crossed) inline, rounded to float.
-inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, double length) {
+// `piece` is a hint carried from one call to the next (any valid piece index to start with): the piece of the
+// previous segment, checked first because neighbouring segments mostly share it; it is updated.
+inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, double length, int& piece) {
     if (!(length > 0)) return {};
-    const int k = tf.pieceOf(s0);
-    if (k != tf.pieceOf(s1)) {
-        const std::array<double, 4> c = integrateSegmentDouble(tf, s0, s1, length);
-        return {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]), static_cast<float>(c[3])};
+    int k = piece;
+    if (!(tf.inPiece(k, s0) && tf.inPiece(k, s1))) {
+        k = tf.pieceOf(s0);
+        if (k != tf.pieceOf(s1)) {
+            const std::array<double, 4> c = integrateSegmentDouble(tf, s0, s1, length);
+            return {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]),
+                    static_cast<float>(c[3])};
+        }
+        piece = k;
     }
     std::array<double, 3> cf, cb;
     double tauF, tauB;
@@ -67,6 +74,10 @@ inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, d
     return {static_cast<float>(cf[0] * t.oneMinusPsi + cb[0] * t.psiMinusZeta),
             static_cast<float>(cf[1] * t.oneMinusPsi + cb[1] * t.psiMinusZeta),
             static_cast<float>(cf[2] * t.oneMinusPsi + cb[2] * t.psiMinusZeta), static_cast<float>(t.oneMinusZeta)};
+}
+inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, double length) {
+    int piece = 0;
+    return integrateSegment(tf, s0, s1, length, piece);
 }
 
 } // namespace ugvr

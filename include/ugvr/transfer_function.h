@@ -30,6 +30,11 @@ public:
         return k;
     }
 
+    // Whether s lies in piece k: for finite s the same answer as pieceOf(s) == k, in two predictable comparisons
+    // (false for NaN and +inf, which the caller then looks up). Consecutive segments usually stay in one piece,
+    // so the integrator checks the last piece before searching.
+    [[nodiscard]] bool inPiece(int piece, double s) const { return s >= pieceLo_[piece] && s < pieceHi_[piece]; }
+
     // Colour and extinction (opacity / unit_distance, per world unit) at s, evaluated with piece k's linear
     // functions (so that a value exactly on a breakpoint can be taken from either side).
     void evaluate(int piece, double s, std::array<double, 3>& rgb, double& tau) const {
@@ -51,6 +56,7 @@ private:
     };
     std::vector<double> s_;
     std::vector<Linear> pieces_;  // n + 1
+    std::vector<double> pieceLo_, pieceHi_;  // piece k is [pieceLo_[k], pieceHi_[k]), -inf and +inf at the ends
     std::vector<int> gridStart_;  // per grid cell: the piece at (a little left of) its left end
     double gridScale_ = 0;
 };

@@ -12,6 +12,7 @@ inline bool empty(float in, float out) { return in > out; }
 
 void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf) {
     tf_ = tf;
+    pieceHint_ = 0;
     out1_.assign(pixels, kEmptyOut);
     color1_.assign(pixels, Rgba{});
     pixels_.assign(pixels, Pixel{kEmptyIn, kEmptyIn, kEmptyOut, Rgba{}, -1, -1});

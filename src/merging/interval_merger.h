@@ -37,7 +37,7 @@ public:
 
     void add(const RaySegment& segment) {
         const float length = segment.depthOut - segment.depthIn;
-        const Rgba c = integrateSegment(*tf_, segment.scalarIn, segment.scalarOut, length);
+        const Rgba c = integrateSegment(*tf_, segment.scalarIn, segment.scalarOut, length, pieceHint_);
         addIntegrated(segment.pixel, segment.depthIn, segment.depthOut, c);
     }
     void addBuffer(const RaySegment* segments, std::size_t count) {
@@ -90,6 +90,7 @@ private:
     }
 
     const TransferFunction* tf_ = nullptr;
+    int pieceHint_ = 0;  // the last segment's transfer-function piece (see integrateSegment)
     std::vector<float> out1_;
     std::vector<Rgba> color1_;
     std::vector<Pixel> pixels_;

@@ -1,6 +1,7 @@
 #include "ugvr/transfer_function.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace ugvr {
 namespace {
@@ -67,6 +68,12 @@ TransferFunction::TransferFunction(const TransferFunctionSpec& spec) {
         const double inv = 1.0 / (hi - lo);
         for (int c = 0; c < 3; ++c) p.drgb[c] = (rgbHi[c] - p.rgb0[c]) * inv;
         p.dtau = (tauHi - p.tau0) * inv;
+    }
+    pieceLo_.assign(n + 1, -std::numeric_limits<double>::infinity());
+    pieceHi_.assign(n + 1, std::numeric_limits<double>::infinity());
+    for (int k = 0; k < n; ++k) {
+        pieceHi_[k] = s_[k];
+        pieceLo_[k + 1] = s_[k];
     }
     // Lookup grid: fine enough that most cells hold at most one breakpoint.
     const std::size_t cells = std::clamp<std::size_t>(16 * s_.size(), 16, 4096);

@@ -1,5 +1,7 @@
 // The segment integrator against high-resolution numerical quadrature of the optical model itself.
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -137,6 +139,44 @@ TEST(TransferFunction, MergesBreakpointsAndHoldsEnds) {
     tf.evaluate(tf.pieceOf(0.0), 0.0, c, tau);
     EXPECT_NEAR(tau, 0.002 / 0.05, 1e-12);
     EXPECT_NEAR(c[1], 0.9, 1e-12);
+}
+
+TEST(TransferFunction, InPieceAgreesWithPieceOf) {
+    // The integrator's piece hint trusts inPiece(k, s) to mean pieceOf(s) == k, breakpoints and ends included.
+    const TransferFunction tf = manyPointTf();
+    std::vector<double> probes = {-INFINITY, INFINITY, NAN, -1e300, 1e300, 0.0, -0.0};
+    for (int k = 0; k < tf.breakpointCount(); ++k) {
+        const double b = tf.breakpoint(k);
+        probes.insert(probes.end(), {b, std::nextafter(b, -INFINITY), std::nextafter(b, INFINITY)});
+    }
+    for (int i = 0; i <= 1000; ++i) probes.push_back(-1.5 + 3.0 * i / 1000);
+    for (double s : probes)
+        for (int k = 0; k <= tf.breakpointCount(); ++k) {
+            if (tf.inPiece(k, s)) EXPECT_EQ(tf.pieceOf(s), k) << "s=" << s;
+            if (std::isfinite(s)) EXPECT_EQ(tf.inPiece(k, s), tf.pieceOf(s) == k) << "s=" << s << " piece " << k;
+        }
+}
+
+TEST(IntegrateSegment, PieceHintNeverChangesTheResult) {
+    // A stale hint (any piece) must give bit-identical colours to a fresh search.
+    const TransferFunction tf = manyPointTf();
+    int hint = 0;
+    std::uint64_t state = 12345;
+    auto uniform = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return double(state >> 11) * 0x1.0p-53;
+    };
+    for (int i = 0; i < 20000; ++i) {
+        const double s0 = -1.3 + 2.6 * uniform(), s1 = (i % 3 == 0) ? s0 : s0 + 0.2 * (uniform() - 0.5);
+        const double L = 0.001 + 0.5 * uniform() * uniform();
+        const Rgba withHint = integrateSegment(tf, s0, s1, L, hint);
+        const Rgba fresh = integrateSegment(tf, s0, s1, L);
+        ASSERT_EQ(withHint.r, fresh.r);
+        ASSERT_EQ(withHint.g, fresh.g);
+        ASSERT_EQ(withHint.b, fresh.b);
+        ASSERT_EQ(withHint.a, fresh.a);
+        ASSERT_TRUE(tf.inPiece(hint, s0) || tf.pieceOf(s0) != tf.pieceOf(s1)) << "the hint follows the segments";
+    }
 }
 
 } // namespace
