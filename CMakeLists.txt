@@ -16,6 +16,10 @@ option(UGVR_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
 option(UGVR_ENABLE_MPI "Build the distributed (MPI) renderer when MPI is found" ON)
 option(UGVR_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 set(UGVR_SANITIZE "" CACHE STRING "Sanitizers: address, thread or empty")
+# ugvr is built on the machine that runs it (./run.sh, ./test.sh, a cluster's own build), so by default the
+# compiler may use every instruction that machine has: about 10-15 % on the projector (docs/benchmarks.md).
+# Turn it off for a binary that must run on other (older) processors, e.g. a package.
+option(UGVR_NATIVE_ARCH "Compile for the building machine's processor (-march=native)" ON)
 
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -27,6 +31,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CERF REQUIRED IMPORTED_TARGET libcerf)
 
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+if(UGVR_NATIVE_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native UGVR_HAVE_MARCH_NATIVE)
+  if(UGVR_HAVE_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 if(UGVR_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -152,8 +152,12 @@ TEST(TransferFunction, InPieceAgreesWithPieceOf) {
     for (int i = 0; i <= 1000; ++i) probes.push_back(-1.5 + 3.0 * i / 1000);
     for (double s : probes)
         for (int k = 0; k <= tf.breakpointCount(); ++k) {
-            if (tf.inPiece(k, s)) EXPECT_EQ(tf.pieceOf(s), k) << "s=" << s;
-            if (std::isfinite(s)) EXPECT_EQ(tf.inPiece(k, s), tf.pieceOf(s) == k) << "s=" << s << " piece " << k;
+            if (tf.inPiece(k, s)) {
+                EXPECT_EQ(tf.pieceOf(s), k) << "s=" << s;
+            }
+            if (std::isfinite(s)) {
+                EXPECT_EQ(tf.inPiece(k, s), tf.pieceOf(s) == k) << "s=" << s << " piece " << k;
+            }
         }
 }
 
