@@ -240,6 +240,28 @@ void BM_OneraIntegration(benchmark::State& state, const char* sceneName) {
     state.counters["segments/s"] = benchmark::Counter(double(c->segments.size()) * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK_CAPTURE(BM_OneraIntegration, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
+
+// The merger's way: a buffer's segments integrated in one batch (integrateSegments), colours to an array.
+void BM_OneraIntegrationBatched(benchmark::State& state, const char* sceneName) {
+    const OneraCase* c = onera(sceneName);
+    if (!c) {
+        state.SkipWithError("../shared/data/onera-m6 not found");
+        return;
+    }
+    constexpr std::size_t kBuffer = 4096;
+    std::vector<Rgba> colors(kBuffer);
+    int piece = 0;
+    for (auto _ : state)
+        for (std::size_t base = 0; base < c->segments.size(); base += kBuffer) {
+            integrateSegments(c->tf, c->segments.data() + base, std::min(kBuffer, c->segments.size() - base),
+                              colors.data(), piece);
+            benchmark::DoNotOptimize(colors.data());
+            benchmark::ClobberMemory();
+        }
+    state.counters["segments/s"] = benchmark::Counter(double(c->segments.size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, full, "onera-full.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OneraIntegration, full, "onera-full.json")->Unit(benchmark::kMillisecond);
 
 } // namespace

@@ -4,7 +4,9 @@
 // breakpoint and each piece has a closed form. Exact up to ~1e-10 (see psiTerms).
 #include <array>
 #include <cmath>
+#include <cstddef>
 
+#include "ugvr/ray_segment.h"
 #include "ugvr/transfer_function.h"
 
 namespace ugvr {
@@ -31,19 +33,32 @@ struct PsiTerms {
 };
 PsiTerms psiTermsGeneral(double a, double b);
 
-// Below this bound on the exponent (a + |b|) the third-order series is exact to 1e-11.
-inline constexpr double kThinPiece = 4e-3;
+// Below this bound on the exponent r = a + |b| the fifth-order series is exact to r^6/720 < 1.1e-12. It covers
+// nearly every segment of real meshes (ONERA M6: 99.9 % of those within one piece), so the common case needs no
+// exp, erfcx or Dawson call and vectorises.
+inline constexpr double kThinPiece = 0.03;
+
+// The series, shared by the one-segment and the batched integrators so that both give the same bits.
+inline PsiTerms psiTermsThin(double a, double b) {
+    // 1 - Psi = sum_n (-1)^(n+1)/n! integral_0^1 (a u + b u^2)^n du = sum_n (-1)^(n+1) sum_k C(n,k)/(n! (n+k+1))
+    // a^(n-k) b^k, here to fifth order, the smallest terms first.
+    const double a2 = a * a, ab = a * b, b2 = b * b;
+    const double t1 = a * (1.0 / 2) + b * (1.0 / 3);
+    const double t2 = a2 * (1.0 / 6) + ab * (1.0 / 4) + b2 * (1.0 / 10);
+    const double t3 = a * (a2 * (1.0 / 24) + ab * (1.0 / 10)) + b * (ab * (1.0 / 12) + b2 * (1.0 / 42));
+    const double t4 = a2 * (a2 * (1.0 / 120) + ab * (1.0 / 36) + b2 * (1.0 / 28)) + b2 * (ab * (1.0 / 48) + b2 * (1.0 / 216));
+    const double t5 = a * (a2 * (a2 * (1.0 / 720) + ab * (1.0 / 168) + b2 * (1.0 / 96))) +
+                      b * (b2 * (a2 * (1.0 / 108) + ab * (1.0 / 240) + b2 * (1.0 / 1320)));
+    const double oneMinusPsi = (((t5 - t4) + t3) - t2) + t1;
+    const double d = a + b;  // 1 - exp(-d) to sixth order, error < d^7/5040
+    const double oneMinusZeta =
+        d * (1.0 - d * (1.0 / 2 - d * (1.0 / 6 - d * (1.0 / 24 - d * (1.0 / 120 - d * (1.0 / 720))))));
+    return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
+}
 
 inline PsiTerms psiTerms(double a, double b) {
     if (a + std::fabs(b) >= kThinPiece) return psiTermsGeneral(a, b);
-    // 1 - Psi = sum_n (-1)^(n+1)/n! integral_0^1 (a u + b u^2)^n du, to third order (error < r^4/24).
-    const double oneMinusPsi = a * (1.0 / 2) + b * (1.0 / 3) -
-                               (a * a * (1.0 / 6) + a * b * (1.0 / 4) + b * b * (1.0 / 10)) +
-                               (a * a * a * (1.0 / 24) + a * a * b * (1.0 / 10) + a * b * b * (1.0 / 12) +
-                                b * b * b * (1.0 / 42));
-    const double d = a + b;  // 1 - exp(-d), error < d^5/120
-    const double oneMinusZeta = d * (1.0 - d * (1.0 / 2 - d * (1.0 / 6 - d * (1.0 / 24))));
-    return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
+    return psiTermsThin(a, b);
 }
 
 // Integrates the segment of length `length` along which the scalar goes linearly from s0 (front) to s1 (back),
@@ -79,5 +94,11 @@ inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, d
     int piece = 0;
     return integrateSegment(tf, s0, s1, length, piece);
 }
+
+// Integrates `count` segments into out[0 .. count), each exactly as integrateSegment would (the same bits): the
+// common case (one piece, thin) runs over arrays so that the compiler vectorises it, the rest one by one.
+// `piece` is the hint as for integrateSegment.
+void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
+                       int& piece);
 
 } // namespace ugvr

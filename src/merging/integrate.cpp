@@ -1,5 +1,6 @@
 #include "ugvr/integrate.h"
 
+#include <algorithm>
 #include <cmath>
 
 extern "C" {
@@ -151,6 +152,56 @@ std::array<double, 4> integrateSegmentDouble(const TransferFunction& tf, double 
         add(k1, sFront, s1);
     }
     return acc;
+}
+
+void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
+                       int& piece) {
+    constexpr std::size_t kBatch = 256;
+    const TransferFunction::PieceArrays& p = tf.pieceArrays();
+    int pieces[kBatch];
+    double s0[kBatch], s1[kBatch], length[kBatch];
+    unsigned char general[kBatch];
+    for (std::size_t base = 0; base < count; base += kBatch) {
+        const std::size_t n = std::min(kBatch, count - base);
+        const RaySegment* seg = segments + base;
+        Rgba* o = out + base;
+        // 1. Each segment's piece (the hint first), -1 where it crosses a breakpoint.
+        for (std::size_t i = 0; i < n; ++i) {
+            s0[i] = seg[i].scalarIn;
+            s1[i] = seg[i].scalarOut;
+            length[i] = seg[i].depthOut - seg[i].depthIn;
+            int k = piece;
+            if (!(tf.inPiece(k, s0[i]) && tf.inPiece(k, s1[i]))) {
+                k = tf.pieceOf(s0[i]);
+                if (k == tf.pieceOf(s1[i]))
+                    piece = k;
+                else
+                    k = -1;
+            }
+            pieces[i] = k;
+        }
+        // 2. Every segment as if it were one thin piece: integrateSegment's arithmetic, branch-free.
+        for (std::size_t i = 0; i < n; ++i) {
+            const int k = pieces[i] < 0 ? 0 : pieces[i];
+            const double d0 = s0[i] - p.s0[k], d1 = s1[i] - p.s0[k];
+            double tauF = p.tau0[k] + d0 * p.dtau[k], tauB = p.tau0[k] + d1 * p.dtau[k];
+            tauF = tauF < 0 ? 0.0 : tauF;
+            tauB = tauB < 0 ? 0.0 : tauB;
+            const double a = tauF * length[i], b = 0.5 * (tauB - tauF) * length[i];
+            const PsiTerms t = psiTermsThin(a, b);
+            const double rf = p.r0[k] + d0 * p.dr[k], gf = p.g0[k] + d0 * p.dg[k], bf = p.b0[k] + d0 * p.db[k];
+            const double rb = p.r0[k] + d1 * p.dr[k], gb = p.g0[k] + d1 * p.dg[k], bb = p.b0[k] + d1 * p.db[k];
+            o[i] = Rgba{static_cast<float>(rf * t.oneMinusPsi + rb * t.psiMinusZeta),
+                        static_cast<float>(gf * t.oneMinusPsi + gb * t.psiMinusZeta),
+                        static_cast<float>(bf * t.oneMinusPsi + bb * t.psiMinusZeta),
+                        static_cast<float>(t.oneMinusZeta)};
+            general[i] = static_cast<unsigned char>((pieces[i] < 0) | !(length[i] > 0) |
+                                                    (a + std::fabs(b) >= kThinPiece));
+        }
+        // 3. The others: breakpoints crossed, thick pieces, empty segments.
+        for (std::size_t i = 0; i < n; ++i)
+            if (general[i]) o[i] = integrateSegment(tf, s0[i], s1[i], length[i]);
+    }
 }
 
 } // namespace ugvr

@@ -1,5 +1,6 @@
 #include "merging/interval_merger.h"
 
+#include <algorithm>
 #include <limits>
 
 namespace ugvr {
@@ -19,6 +20,19 @@ void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf) 
     freeList_ = -1;
     used_ = 0;
     counters = MergerCounters{};
+}
+
+void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
+    constexpr std::size_t kBatch = 512;
+    Rgba colors[kBatch];
+    for (std::size_t base = 0; base < count; base += kBatch) {
+        const std::size_t n = std::min(kBatch, count - base);
+        integrateSegments(*tf_, segments + base, n, colors, pieceHint_);
+        for (std::size_t i = 0; i < n; ++i) {
+            const RaySegment& g = segments[base + i];
+            addIntegrated(g.pixel, g.depthIn, g.depthOut, colors[i]);
+        }
+    }
 }
 
 std::int32_t IntervalMerger::allocate() {

@@ -40,9 +40,8 @@ public:
         const Rgba c = integrateSegment(*tf_, segment.scalarIn, segment.scalarOut, length, pieceHint_);
         addIntegrated(segment.pixel, segment.depthIn, segment.depthOut, c);
     }
-    void addBuffer(const RaySegment* segments, std::size_t count) {
-        for (std::size_t i = 0; i < count; ++i) add(segments[i]);
-    }
+    // A buffer's segments: integrated in batches (integrateSegments), then merged one by one.
+    void addBuffer(const RaySegment* segments, std::size_t count);
 
     // Inserts an already integrated interval.
     void addIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {

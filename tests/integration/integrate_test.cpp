@@ -183,5 +183,55 @@ TEST(IntegrateSegment, PieceHintNeverChangesTheResult) {
     }
 }
 
+TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
+    // integrateSegments (the merger's path) against integrateSegment over segments of every kind: thin, thick,
+    // crossing breakpoints, constant scalar, beyond the ends, zero and negative length, more than one batch.
+    const TransferFunction tf = manyPointTf();
+    std::uint64_t state = 99;
+    auto uniform = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return double(state >> 11) * 0x1.0p-53;
+    };
+    std::vector<RaySegment> segments;
+    for (int i = 0; i < 3000; ++i) {
+        const float s0 = static_cast<float>(-1.6 + 3.2 * uniform());
+        const float s1 = i % 4 == 0 ? s0 : static_cast<float>(s0 + (i % 7 == 0 ? 1.0 : 0.05) * (uniform() - 0.5));
+        const float in = static_cast<float>(uniform());
+        const double scale = i % 5 == 0 ? 1.0 : (i % 5 == 1 ? 1e-4 : 1e-2);
+        float out = static_cast<float>(in + scale * uniform());
+        if (i % 97 == 0) out = in;
+        if (i % 89 == 0) out = in - 0.1f;
+        segments.push_back({static_cast<std::uint32_t>(i), in, out, s0, s1});
+    }
+    std::vector<Rgba> batched(segments.size());
+    int hint = 0;
+    integrateSegments(tf, segments.data(), segments.size(), batched.data(), hint);
+    int thin = 0;
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+        const RaySegment& g = segments[i];
+        const Rgba one = integrateSegment(tf, g.scalarIn, g.scalarOut, g.depthOut - g.depthIn);
+        ASSERT_EQ(batched[i].r, one.r) << i;
+        ASSERT_EQ(batched[i].g, one.g) << i;
+        ASSERT_EQ(batched[i].b, one.b) << i;
+        ASSERT_EQ(batched[i].a, one.a) << i;
+        thin += one.a > 0 && one.a < kThinPiece / 2;
+    }
+    EXPECT_GT(thin, 500);  // the fast path was exercised
+}
+
+TEST(PsiTerms, SeriesIsExactUpToItsLimit) {
+    // Just below kThinPiece the series must match quadrature to its error bound (r^6/720 ~ 1e-12), and the
+    // erfcx / Dawson / exp forms used just above it to theirs (3e-10): no step in the image at the switch.
+    for (double ratio : {-0.45, -0.2, 0.0, 0.3, 1.0, 4.0}) {
+        const double r = kThinPiece * (1 - 1e-9);
+        const double a = r / (1 + std::fabs(ratio)), b = ratio * a;
+        const PsiTerms series = psiTermsThin(a, b), closed = psiTermsGeneral(a, b);
+        EXPECT_NEAR(series.oneMinusPsi, 1 - psiQuadrature(a, b), 1.2e-12) << ratio;
+        EXPECT_NEAR(series.oneMinusZeta, -std::expm1(-(a + b)), 5e-15) << ratio;  // d^7/5040
+        EXPECT_NEAR(series.oneMinusPsi, closed.oneMinusPsi, 3e-10) << ratio;
+        EXPECT_NEAR(series.psiMinusZeta, closed.psiMinusZeta, 3e-10) << ratio;
+    }
+}
+
 } // namespace
 } // namespace ugvr
