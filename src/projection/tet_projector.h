@@ -19,6 +19,13 @@
 #include <cstdint>
 #include <vector>
 
+#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(UGVR_PROJECTOR_SCALAR)
+#include <immintrin.h>
+#define UGVR_PROJECTOR_AVX512 1
+#else
+#define UGVR_PROJECTOR_AVX512 0
+#endif
+
 #include "ugvr/partition.h"
 #include "ugvr/ray_segment.h"
 #include "ugvr/view.h"
@@ -86,7 +93,8 @@ namespace detail {
 // Edge ids over the sorted vertices 0 < 1 < 2 < 3: 01, 02, 03, 12, 13, 23.
 inline constexpr int kEdgeA[6] = {0, 0, 0, 1, 1, 2};
 inline constexpr int kEdgeB[6] = {1, 2, 3, 2, 3, 3};
-// Face f is the one opposite vertex f; its vertices a < b < c and edges ab, bc, ac.
+// Face f is the one opposite vertex f; its vertices a < b < c and edges ab, bc, ac (the vector path in
+// projectTets spells these tables out as lane constants).
 inline constexpr int kFaceVertex[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
 inline constexpr int kFaceEdge[4][3] = {{3, 5, 4}, {1, 5, 2}, {0, 4, 2}, {0, 3, 1}};
 // Sign of the ascending winding's normal relative to the outward normal, for a positively oriented tet.
@@ -233,6 +241,20 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
             wz[e] = edge[e].wz;
             ties |= (edge[e].tiePositive ? 1u : 0u) << e;
         }
+#if UGVR_PROJECTOR_AVX512
+        const __m512d wxV = _mm512_setr_pd(wx[0], wx[1], wx[2], wx[3], wx[4], wx[5], 0, 0);
+        // Per face (lane f), its vertices' depth and scalar in ascending order and its three edges (the face's
+        // edges ab, bc, ac; kFaceEdge).
+        const __m256d faceZa = _mm256_setr_pd(vz[1], vz[0], vz[0], vz[0]);
+        const __m256d faceZb = _mm256_setr_pd(vz[2], vz[2], vz[1], vz[1]);
+        const __m256d faceZc = _mm256_setr_pd(vz[3], vz[3], vz[3], vz[2]);
+        const __m256d faceSa = _mm256_setr_pd(vs[1], vs[0], vs[0], vs[0]);
+        const __m256d faceSb = _mm256_setr_pd(vs[2], vs[2], vs[1], vs[1]);
+        const __m256d faceSc = _mm256_setr_pd(vs[3], vs[3], vs[3], vs[2]);
+        const __m512i faceEdgeAB = _mm512_setr_epi64(3, 1, 0, 0, 0, 0, 0, 0);
+        const __m512i faceEdgeBC = _mm512_setr_epi64(5, 5, 4, 3, 0, 0, 0, 0);
+        const __m512i faceEdgeAC = _mm512_setr_epi64(4, 2, 2, 1, 0, 0, 0, 0);
+#endif
         // For a tetrahedron wholly in front of the eye, each row's covered columns lie between where the row
         // crosses the projected vertices' convex hull: test only those (the edge tests stay the judge).
         const bool spans = inFront == 4 && (c1 - c0 + 1) * (r1 - r0 + 1) >= 16;
@@ -252,6 +274,9 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
             const double Y = rowY[r];
             double rowPart[6];
             for (int e = 0; e < 6; ++e) rowPart[e] = wy[e] * Y + wz[e];
+#if UGVR_PROJECTOR_AVX512
+            const __m512d rowV = _mm512_setr_pd(rowPart[0], rowPart[1], rowPart[2], rowPart[3], rowPart[4], rowPart[5], 0, 0);
+#endif
             int cFirst = c0, cLast = c1;
             if (spans) {
                 const double rv = r;
@@ -270,6 +295,37 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
             counters.pixelTests += static_cast<std::uint64_t>(std::max(0, cLast - cFirst + 1));
             for (int c = cFirst; c <= cLast; ++c) {
                 const double X = colX[c];
+                double tIn, tOut, sIn, sOut;
+#if UGVR_PROJECTOR_AVX512
+                // The six edge functions in one vector, all four faces' hits in another (the same expressions,
+                // lane by lane, as the scalar code below: the same bits).
+                const __m512d e8 = _mm512_add_pd(rowV, _mm512_mul_pd(wxV, _mm512_set1_pd(X)));
+                const unsigned sides = (_mm512_cmp_pd_mask(e8, _mm512_setzero_pd(), _CMP_GT_OQ) |
+                                        (_mm512_cmp_pd_mask(e8, _mm512_setzero_pd(), _CMP_EQ_OQ) & ties)) & 63u;
+                const unsigned code = faceTable[sides];
+                if (code == 0) continue;  // the ray misses the tetrahedron
+                if (code == FaceTable::kAnomaly) {
+                    ++counters.anomalies;
+                    continue;
+                }
+                const __m256d eab = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeAB, e8));
+                const __m256d ebc = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeBC, e8));
+                const __m256d eac = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeAC, e8));
+                const __m256d inv = _mm256_div_pd(_mm256_set1_pd(1.0), _mm256_add_pd(_mm256_sub_pd(ebc, eac), eab));
+                const __m256d depth = _mm256_mul_pd(
+                    _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, faceZa), _mm256_mul_pd(eac, faceZb)),
+                                  _mm256_mul_pd(eab, faceZc)), inv);
+                const __m256d scalar = _mm256_mul_pd(
+                    _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, faceSa), _mm256_mul_pd(eac, faceSb)),
+                                  _mm256_mul_pd(eab, faceSc)), inv);
+                alignas(32) double depthAt[4], scalarAt[4];
+                _mm256_store_pd(depthAt, depth);
+                _mm256_store_pd(scalarAt, scalar);
+                tIn = depthAt[code & 3];
+                tOut = depthAt[(code >> 2) & 3];
+                sIn = scalarAt[code & 3];
+                sOut = scalarAt[(code >> 2) & 3];
+#else
                 double E[6];
                 unsigned positive = 0, zero = 0;
                 for (int e = 0; e < 6; ++e) {
@@ -291,9 +347,9 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                     depth = ((ebc * vz[a] - eac * vz[b]) + eab * vz[cc]) * inv;
                     scalar = ((ebc * vs[a] - eac * vs[b]) + eab * vs[cc]) * inv;
                 };
-                double tIn, tOut, sIn, sOut;
                 hit(static_cast<int>(code & 3), tIn, sIn);
                 hit(static_cast<int>((code >> 2) & 3), tOut, sOut);
+#endif
                 if (cellData) sIn = sOut = vs[0];  // piecewise constant: exact, not interpolated
                 if (!(tOut > 0)) continue;  // behind the eye
                 if (tIn < 0) {              // the eye (or image plane) is inside: start the segment there

@@ -1,0 +1,80 @@
+// The vector projection kernel (AVX-512, where the build has it) must give the scalar kernel's segments bit for
+// bit: the same pixels, faces and float depths and scalars. (A change of association in double would mostly
+// vanish in the rounding to float; this catches wrong lanes, faces, masks and tie rules.)
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "scalar_kernel.h"
+#include "test_meshes.h"
+#include "test_support.h"
+#include "ugvr/mesh_io.h"
+#include "ugvr/scene.h"
+
+namespace ugvr::test {
+
+namespace {
+struct BuildSink {
+    int width;
+    std::vector<RaySegment>* out;
+    void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
+        out->push_back({static_cast<std::uint32_t>(row * width + col), dIn, dOut, sIn, sOut});
+    }
+};
+} // namespace
+
+ProjectedSegments projectWithBuildKernel(const Partition& partition, const ProjectionSetup& setup) {
+    ProjectedSegments result;
+    BuildSink sink{setup.view->width, &result.segments};
+    TetProjector projector;
+    for (const CellBlock& b : partition.blocks()) projector.projectBlock(b, setup, sink);
+    result.anomalies = projector.counters.anomalies;
+    return result;
+}
+
+bool buildKernelIsVector() { return UGVR_PROJECTOR_AVX512; }
+
+namespace {
+
+void expectSameSegments(const TetMesh& mesh, const View& view, const char* what) {
+    const Partition partition = buildPartition(mesh, 3);
+    const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
+    const ProjectedSegments scalar = projectWithScalarKernel(partition, setup);
+    const ProjectedSegments build = projectWithBuildKernel(partition, setup);
+    ASSERT_GT(scalar.segments.size(), 1000u) << what;
+    ASSERT_EQ(build.segments.size(), scalar.segments.size()) << what;
+    EXPECT_EQ(build.anomalies, scalar.anomalies) << what;
+    for (std::size_t i = 0; i < scalar.segments.size(); ++i) {
+        const RaySegment &a = scalar.segments[i], &b = build.segments[i];
+        ASSERT_TRUE(a.pixel == b.pixel && a.depthIn == b.depthIn && a.depthOut == b.depthOut &&
+                    a.scalarIn == b.scalarIn && a.scalarOut == b.scalarOut)
+            << what << ": segment " << i << " pixel " << a.pixel << " vs " << b.pixel << ", depth " << a.depthIn
+            << ".." << a.depthOut << " vs " << b.depthIn << ".." << b.depthOut;
+    }
+}
+
+TEST(ProjectorKernels, VectorKernelGivesTheScalarKernelsBits) {
+    if (!buildKernelIsVector()) GTEST_SKIP() << "this build has only the scalar kernel";
+    BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 6;
+    spec.jitter = 0.15;
+    spec.shuffle = true;
+    const TetMesh box = boxGridMesh(spec, [](double x, double y, double z) { return x + 2 * y - z; });
+    expectSameSegments(box, makeView(lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 96, 80), "outside");
+    expectSameSegments(box, makeView(lookAt({0.13, -0.21, 0.07}, {1, 0.3, 0.2}, {0, 0, 1}, 60), 64, 48), "eye inside");
+    BoxGridSpec grid;
+    grid.nx = grid.ny = grid.nz = 4;
+    grid.shuffle = true;
+    const TetMesh aligned = boxGridMesh(grid, [](double, double, double) { return 1.0; });
+    expectSameSegments(aligned, makeView(lookAt({0.03125, 0.03125, 5}, {0.03125, 0.03125, 0}, {0, 1, 0}, 30, 1.0), 32, 32),
+                       "parallel, pixel centres on faces and edges");
+
+    const auto onera = bundledDataDir() / "onera-m6-small.vtu";
+    if (!std::filesystem::exists(onera)) return;
+    const TetMesh wing = buildTetMesh(readGrid(onera.string()), {"U", -1});
+    const Scene scene = loadScene((bundledDataDir() / "onera-small-default.json").string());
+    expectSameSegments(wing, makeView(scene.camera, 160, 120), "onera-m6-small");
+}
+
+} // namespace
+} // namespace ugvr::test
