@@ -28,8 +28,10 @@ void addBenchCommand(CLI::App& app, BenchArgs& a) {
     cmd->add_option("INPUT", a.input, "mesh file (.vtu or .vtk)")->required();
     cmd->add_option("--scene", a.scene, "scene file")->required();
     cmd->add_option("--sweep", a.sweeps,
-                    "NAME=V1,V2,... (repeatable; cross product). Names: projectors, mergers, threads, buffer-size, "
-                    "merger-queue-size, kd-levels, pool (on/off), pool-mb, queue-order (view/alternate), width, height, size (WxH)");
+                    "NAME=V1,V2,... (repeatable; cross product). Names: projectors, mergers, threads (as render --threads: "
+                    "image-space bands unless parallelism or a pipeline knob is swept too), buffer-size, "
+                    "merger-queue-size, kd-levels, pool (on/off), pool-mb, queue-order (view/alternate), parallelism "
+                    "(object/image), band-rows, width, height, size (WxH)");
     cmd->add_option("--views", a.views, "views per configuration, turning by the scene's orbit azimuth (default: the orbit's frames)")
         ->check(CLI::Range(1, 10000));
     cmd->add_option("--repeat", a.repeat, "frames per view (default 1)")->check(CLI::Range(1, 1000));
@@ -53,12 +55,14 @@ struct Config {
     bool pool = true;
     double poolMB = 0;  // 0: the default
     QueueOrder order = QueueOrder::View;
+    bool imageSpace = false, parallelismSwept = false, pipelineSwept = false;
+    int bandRows = 0;
     int width = 0, height = 0;
 };
 
 const std::vector<std::string> kSweepable = {"projectors", "mergers",    "threads",    "buffer-size", "merger-queue-size",
                                              "kd-levels",  "pool",       "queue-order", "width",      "height",
-                                             "size",       "pool-mb"};
+                                             "size",       "pool-mb",    "parallelism", "band-rows"};
 
 int parseInt(const std::string& name, const std::string& v, int lo, int hi) {
     try {
@@ -74,6 +78,8 @@ int parseInt(const std::string& name, const std::string& v, int lo, int hi) {
 
 void apply(Config& c, const std::string& name, const std::string& v) {
     c.swept[name] = v;
+    for (const char* knob : {"projectors", "mergers", "buffer-size", "merger-queue-size", "pool", "pool-mb"})
+        if (name == knob) c.pipelineSwept = true;
     if (name == "projectors") c.projectors = parseInt(name, v, 1, 1024);
     else if (name == "mergers") c.mergers = parseInt(name, v, 0, 1024);
     else if (name == "threads") c.threads = parseInt(name, v, 1, 1024);
@@ -100,6 +106,12 @@ void apply(Config& c, const std::string& name, const std::string& v) {
     } else if (name == "pool") {
         if (v != "on" && v != "off") throw UsageError("--sweep pool: expected on or off, got '" + v + "'");
         c.pool = v == "on";
+    } else if (name == "parallelism") {
+        if (v != "object" && v != "image") throw UsageError("--sweep parallelism: expected object or image, got '" + v + "'");
+        c.imageSpace = v == "image";
+        c.parallelismSwept = true;
+    } else if (name == "band-rows") {
+        c.bandRows = parseInt(name, v, 1, kMaxImageSide);
     } else if (name == "queue-order") {
         if (v != "view" && v != "alternate") throw UsageError("--sweep queue-order: expected view or alternate, got '" + v + "'");
         c.order = v == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
@@ -208,6 +220,9 @@ int runBench(const BenchArgs& a) {
         for (std::size_t ci = 0; ci < configs.size(); ++ci) {
             Config c = configs[ci];
             if (c.threads > 0) chooseThreads(c.threads, c.projectors, c.mergers);
+            // As ugvr render: with threads and none of the projector/merger pipeline's own knobs, image-space bands.
+            if (!c.parallelismSwept && !c.pipelineSwept && c.threads > 0) c.imageSpace = true;
+            if (c.imageSpace) c.mergers = 0;  // the threads project and merge
             const int levels = c.kdLevels >= 0 ? c.kdLevels : defaultKdLevels(mesh.tetCount());
             auto& part = partitions[levels];
             if (!part) part = std::make_unique<Partition>(buildPartition(mesh, levels));
@@ -219,6 +234,8 @@ int runBench(const BenchArgs& a) {
             o.usePool = c.pool;
             o.poolMB = c.poolMB;
             o.queueOrder = c.order;
+            o.imageSpace = c.imageSpace;
+            o.bandRows = c.bandRows;
             Renderer renderer(*part, tf, o);
             const int w = c.width ? c.width : scene.width, h = c.height ? c.height : scene.height;
             Row& row = rows[ci];
@@ -269,7 +286,7 @@ int runBench(const BenchArgs& a) {
     csv << "label,projectors,mergers,threads,buffer_size,merger_queue_size,kd_levels,pool,queue_order,width,height,views,"
            "frames,frame_ms_median,frame_ms_min,frame_ms_max,tets,tets_per_second,segments_per_frame,"
            "segments_merged_on_arrival,peak_live_intervals,peak_pool_bytes,busy_pct,speedup,parallel_efficiency,"
-           "base_config,cores,cpu_model,git_revision\n";
+           "base_config,cores,cpu_model,git_revision,parallelism,band_rows\n";
     for (const Row& r : rows) {
         const Config& c = r.config;
         const double med = median(r.ms);
@@ -281,7 +298,7 @@ int runBench(const BenchArgs& a) {
         for (const auto& [name, values] : sweeps) csv << csvQuote(c.swept.at(name)) << ",";
         char line[1024];
         std::snprintf(line, sizeof line,
-                      "%s,%d,%d,%d,%d,%d,%d,%s,%s,%d,%d,%d,%zu,%.3f,%.3f,%.3f,%zu,%.0f,%.0f,%.0f,%.0f,%.0f,%s,%.4f,%.4f,%s,%d,%s,%s\n",
+                      "%s,%d,%d,%d,%d,%d,%d,%s,%s,%d,%d,%d,%zu,%.3f,%.3f,%.3f,%zu,%.0f,%.0f,%.0f,%.0f,%.0f,%s,%.4f,%.4f,%s,%d,%s,%s,%s,%d\n",
                       csvQuote(a.label).c_str(), c.projectors, c.mergers, threadsOf(c), c.bufferSize, c.queueSize, r.levels,
                       c.pool ? "on" : "off", c.order == QueueOrder::View ? "view" : "alternate",
                       c.width ? c.width : scene.width, c.height ? c.height : scene.height, views, r.ms.size(), med, mn, mx,
@@ -290,7 +307,8 @@ int runBench(const BenchArgs& a) {
                       csvQuote("P" + std::to_string(rows[base].config.projectors) + "M" +
                                std::to_string(rows[base].config.mergers))
                           .c_str(),
-                      hardware, csvQuote(model).c_str(), csvQuote(revision).c_str());
+                      hardware, csvQuote(model).c_str(), csvQuote(revision).c_str(), c.imageSpace ? "image" : "object",
+                      c.bandRows);
         csv << line;
     }
     {

@@ -25,6 +25,9 @@ struct RenderArgs {
     std::string queueOrder = "view";
     int frames = 0;             // 0: from the scene's orbit
     int tileSize = 16;
+    std::string parallelism = "auto";
+    bool pipelineOptionGiven = false;  // --buffer-size, --merger-queue-size, --pool-mb, --no-pool or --tile-size
+    int bandRows = 0;
     bool quiet = false, reference = false, alpha = false;
     DistributedArgs mpi;
 };

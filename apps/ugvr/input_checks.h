@@ -62,9 +62,10 @@ inline CLI::Validator positiveMiB() {
         "MiB > 0", "MiB");
 }
 
-// What the renderer allocates up front (the segment pool and the merger queues) must fit in memory: a
+// What the projector/merger pipeline allocates up front (the segment pool and the merger queues) must fit in memory: a
 // request for more than half of this machine's memory is refused before anything is allocated.
 inline void checkRendererMemory(const RenderOptions& o) {
+    if (o.imageSpace) return;  // no pool, no queues: each thread holds one small buffer
     const double mib = 1024.0 * 1024.0;
     const double pool = o.poolMB > 0 ? o.poolMB * mib : static_cast<double>(defaultPoolBytes(o));
     const double queues = static_cast<double>(mergerAreas(o)) * o.mergerQueueSize * sizeof(void*);

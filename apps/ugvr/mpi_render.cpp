@@ -188,6 +188,15 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         opt.usePool = !a.noPool;
         opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
         opt.tileSize = a.tileSize;
+        // Each rank's own renderer: image-space bands suit the composite strategy (a rank renders its region's
+        // image); the segment exchange needs the projector/merger pipeline (other ranks' segments arrive in buffers).
+        if (share.strategy == Strategy::Segments && a.parallelism == "image")
+            throw UsageError("--parallelism image works with --mpi-strategy composite; the segment exchange uses the "
+                             "projector/merger pipeline");
+        opt.imageSpace = share.strategy == Strategy::Composite &&
+                         (a.parallelism == "image" || (a.parallelism == "auto" && !a.projectors && !a.pipelineOptionGiven));
+        if (opt.imageSpace) opt.mergers = 0;
+        opt.bandRows = a.bandRows;
         checkRendererMemory(opt);
         options.strategy = share.strategy;
         options.kdLevels = a.kdLevels;
@@ -259,6 +268,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             {"rank0_kd_levels", renderer.localKdLevels()},
             {"projectors", renderer.projectors()},
             {"mergers", renderer.mergers()},
+            {"parallelism", options.render.imageSpace ? "image" : "object"},
             {"buffer_size", options.render.bufferSize},
             {"segment_bytes", sizeof(RaySegment)},
             {"load_ms", loadMs},
@@ -271,10 +281,14 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     });
     if (root && !a.quiet) {
         std::printf("ugvr: %s: %zu tets on %d ranks (%s, %s), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, "
-                    "%d projectors + %d mergers per rank -> %s\n",
+                    "%s per rank -> %s\n",
                     a.input.c_str(), local.globalTets, comm.size(), a.mpi.strategy.c_str(),
                     share.partitioning == Partitioning::Spatial ? "spatial" : "round-robin", scene.width, scene.height,
-                    frames, frames == 1 ? "" : "s", med, tetsPerSecond / 1e6, renderer.projectors(), renderer.mergers(),
+                    frames, frames == 1 ? "" : "s", med, tetsPerSecond / 1e6,
+                    (options.render.imageSpace
+                         ? std::to_string(renderer.projectors()) + " threads on image bands"
+                         : std::to_string(renderer.projectors()) + " projectors + " + std::to_string(renderer.mergers()) + " mergers")
+                        .c_str(),
                     frames == 1 ? a.output.c_str() : framePath(a.output, 0, frames).c_str());
     }
     return 0;

@@ -58,6 +58,16 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_option("--frames", a.frames, "frames to render (overrides the scene's orbit.frames)")->check(CLI::Range(1, 100000));
     cmd->add_option("--tile-size", a.tileSize, "merger tile size in pixels (power of two, default 16)")
         ->check(CLI::IsMember({1, 2, 4, 8, 16, 32, 64, 128}));
+    cmd->add_option("--parallelism", a.parallelism,
+                    "object: projector and merger threads with segment buffers (the paper); image: the threads take "
+                    "bands of rows and project and merge their own; auto (default): object when --projectors/--mergers "
+                    "or an option of the pipeline (buffers, queues, pool, tiles) is given, image otherwise")
+        ->check(CLI::IsMember({"auto", "object", "image"}));
+    cmd->add_option("--band-rows", a.bandRows, "--parallelism image: rows per band (default: about six bands per thread)")
+        ->check(CLI::Range(1, kMaxImageSide));
+    // Options of the projector/merger pipeline only: giving one picks it under --parallelism auto.
+    for (const char* name : {"--buffer-size", "--merger-queue-size", "--pool-mb", "--no-pool", "--tile-size"})
+        cmd->get_option(name)->each([&a](const std::string&) { a.pipelineOptionGiven = true; });
     cmd->add_option("--stats", a.stats, "write per-frame statistics as JSON");
     cmd->add_flag("--quiet", a.quiet, "no summary on stdout");
     cmd->add_flag("--reference", a.reference, "render with the simple double-precision reference ray caster instead");
@@ -101,6 +111,10 @@ int runRender(const RenderArgs& a) {
     opt.usePool = !a.noPool;
     opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
     opt.tileSize = a.tileSize;
+    opt.imageSpace = a.parallelism == "image" || (a.parallelism == "auto" && !a.projectors && !a.pipelineOptionGiven);
+    if (opt.imageSpace && a.projectors) opt.projectors = a.projectors;  // --projectors P --mergers M --parallelism image: P threads
+    if (opt.imageSpace) opt.mergers = 0;
+    opt.bandRows = a.bandRows;
     // Before the mesh is read: a configuration that cannot run should fail in a second, not after the load.
     if (!a.reference) checkRendererMemory(opt);
 
@@ -190,6 +204,7 @@ int runRender(const RenderArgs& a) {
             {"vertex_duplication_pct", ps.vertexDuplicationPct},
             {"projectors", opt.projectors},
             {"mergers", opt.mergers},
+            {"parallelism", opt.imageSpace ? "image" : "object"},
             {"buffer_size", opt.bufferSize},
             {"merger_queue_size", opt.mergerQueueSize},
             {"pool", opt.usePool},
@@ -208,9 +223,11 @@ int runRender(const RenderArgs& a) {
         std::printf("ugvr: %s: %zu tets, %zu blocks (k-d %d), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, %s -> %s\n",
                     a.input.c_str(), mesh.tetCount(), partition.stats().blocks, partition.levels(), scene.width,
                     scene.height, frames, frames == 1 ? "" : "s", med, tetsPerSecond / 1e6,
-                    a.reference ? "reference renderer"
-                                : (std::to_string(opt.projectors) + " projectors + " +
-                                   (opt.mergers > 0 ? std::to_string(opt.mergers) + " mergers" : std::string("merging"))).c_str(),
+                    a.reference        ? "reference renderer"
+                    : opt.imageSpace ? (std::to_string(opt.projectors) + " threads on image bands").c_str()
+                                     : (std::to_string(opt.projectors) + " projectors + " +
+                                        (opt.mergers > 0 ? std::to_string(opt.mergers) + " mergers" : std::string("merging")))
+                                           .c_str(),
                     frames == 1 ? a.output.c_str() : framePath(a.output, 0, frames).c_str());
     }
     return 0;

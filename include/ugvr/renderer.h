@@ -6,6 +6,7 @@
 //                buffer per merger, hand full buffers to that merger's bounded job queue;
 //   mergers:     each owns interleaved image tiles, integrates and merges arriving segments into per-pixel
 //                intervals, and composites its pixels when the frame's segments are all in.
+// With imageSpace the threads instead take bands of image rows and do both jobs for their band.
 // With mergers = 0 there are no merger threads: the image has one area per projector and the projectors
 // merge full buffers themselves (a free area at once, a busy one later): --threads 1 is one thread.
 // All segment buffers come from one pool allocated up front (memory-on-demand, paper 3.4).
@@ -40,6 +41,12 @@ struct RenderOptions {
     // inside this axis-aligned box, so that each region's image can be composited in visibility order.
     bool clipToBox = false;
     Bounds clipBox;
+    // Image-space parallelism (the paper's future work) instead of the projector/merger pipeline: the image is
+    // cut into bands of `bandRows` rows that the `projectors` threads take in turn; a thread projects every block
+    // over its band, keeps only the band's pixels and merges them itself, so no segment crosses threads and no
+    // pool or queue is needed (mergers, the pool and the queue sizes are then unused).
+    bool imageSpace = false;
+    int bandRows = 0;  // 0: about six bands per thread (measured best on ONERA M6, docs/benchmarks.md)
 };
 
 // --threads N: projector and merger thread counts for N hardware threads.

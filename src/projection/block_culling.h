@@ -14,6 +14,10 @@ namespace ugvr {
 // eye's plane counts as visible.
 bool boxMayBeVisible(const Bounds& box, const ProjectionSetup& setup);
 
+// The rows and columns of the image that a box's projection may cover, with a margin of two pixels; the
+// whole image when the box straddles the eye's plane; empty (row0 > row1) when it is behind the eye or outside.
+PixelWindow boxFootprint(const Bounds& box, const ProjectionSetup& setup);
+
 class BlockCulling {
 public:
     BlockCulling(const Partition& partition, const TransferFunction& tf, bool skipInvisible);

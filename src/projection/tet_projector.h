@@ -60,6 +60,12 @@ struct ProjectorCounters {
     std::uint64_t anomalies = 0;       // pixels where coverage was inconsistent (rounding on degenerate cells)
 };
 
+// Pixels a projector may emit: rows [row0, row1] and columns [col0, col1] (clamped to the image). Which pixels a
+// tetrahedron covers never depends on the window: a window only leaves some out (image-space parallelism).
+struct PixelWindow {
+    int row0 = 0, row1 = 1 << 30, col0 = 0, col1 = 1 << 30;
+};
+
 class TetProjector {
 public:
     // Projects every tetrahedron of the block, calling sink.emit(row, column, depthIn, depthOut, scalarIn, scalarOut).
@@ -74,6 +80,7 @@ public:
     void transformBlock(const CellBlock& block, const ProjectionSetup& setup);
 
     ProjectorCounters counters;
+    PixelWindow window;
 
 private:
     // Camera-frame vertex data of the current block, structure-of-arrays.
@@ -164,7 +171,9 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                                const ProjectionSetup& setup, Sink& sink) {
     using namespace detail;
     const View& view = *setup.view;
-    const int width = view.width, height = view.height;
+    const int width = view.width;
+    const int colMin = std::max(0, window.col0), colMax = std::min(view.width - 1, window.col1);
+    const int rowMin = std::max(0, window.row0), rowMax = std::min(view.height - 1, window.row1);
     const double* colX = view.columnX.data();
     const double* rowY = view.rowY.data();
     const bool parallel = view.parallel;
@@ -185,12 +194,12 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
         // rounding to pixel indices is done per vertex (transformBlock): ceil and floor commute with min/max.
         int c0, c1, r0, r1;
         if (inFront == 4) {
-            c0 = std::max(0, std::min(std::min(colLo_[vi[0]], colLo_[vi[1]]), std::min(colLo_[vi[2]], colLo_[vi[3]])));
-            c1 = std::min(width - 1, std::max(std::max(colHi_[vi[0]], colHi_[vi[1]]), std::max(colHi_[vi[2]], colHi_[vi[3]])));
-            if (c0 > c1) continue;
-            r0 = std::max(0, std::min(std::min(rowLo_[vi[0]], rowLo_[vi[1]]), std::min(rowLo_[vi[2]], rowLo_[vi[3]])));
-            r1 = std::min(height - 1, std::max(std::max(rowHi_[vi[0]], rowHi_[vi[1]]), std::max(rowHi_[vi[2]], rowHi_[vi[3]])));
+            r0 = std::max(rowMin, std::min(std::min(rowLo_[vi[0]], rowLo_[vi[1]]), std::min(rowLo_[vi[2]], rowLo_[vi[3]])));
+            r1 = std::min(rowMax, std::max(std::max(rowHi_[vi[0]], rowHi_[vi[1]]), std::max(rowHi_[vi[2]], rowHi_[vi[3]])));
             if (r0 > r1) continue;
+            c0 = std::max(colMin, std::min(std::min(colLo_[vi[0]], colLo_[vi[1]]), std::min(colLo_[vi[2]], colLo_[vi[3]])));
+            c1 = std::min(colMax, std::max(std::max(colHi_[vi[0]], colHi_[vi[1]]), std::max(colHi_[vi[2]], colHi_[vi[3]])));
+            if (c0 > c1) continue;
         } else {
             double umin, umax, vmin, vmax;
             // Straddles the near plane (perspective only): bound the part in front of it, the vertices in front
@@ -212,11 +221,11 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 const double f = (setup.zNear - hw_[a]) / (hw_[b] - hw_[a]);
                 addPoint(hx_[a] + f * (hx_[b] - hx_[a]), hy_[a] + f * (hy_[b] - hy_[a]), setup.zNear);
             }
-            c0 = std::max(0, static_cast<int>(std::ceil(std::max(umin - kBoxSlack, -1.0))));
-            c1 = std::min(width - 1, static_cast<int>(std::floor(std::min(umax + kBoxSlack, double(width)))));
+            c0 = std::max(colMin, static_cast<int>(std::ceil(std::max(umin - kBoxSlack, -1.0))));
+            c1 = std::min(colMax, static_cast<int>(std::floor(std::min(umax + kBoxSlack, double(width)))));
             if (c0 > c1) continue;
-            r0 = std::max(0, static_cast<int>(std::ceil(std::max(vmin - kBoxSlack, -1.0))));
-            r1 = std::min(height - 1, static_cast<int>(std::floor(std::min(vmax + kBoxSlack, double(height)))));
+            r0 = std::max(rowMin, static_cast<int>(std::ceil(std::max(vmin - kBoxSlack, -1.0))));
+            r1 = std::min(rowMax, static_cast<int>(std::floor(std::min(vmax + kBoxSlack, double(view.height)))));
             if (r0 > r1) continue;
         }
         ++counters.tetsWithPixels;

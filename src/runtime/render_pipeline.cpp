@@ -126,14 +126,29 @@ struct Renderer::Impl {
     std::atomic<int> nextArea{0};  // no merger threads: the next area to composite
     Image* image = nullptr;
 
+    // Image-space parallelism: per band of rows its own merger state; per block this frame's visibility and
+    // the rows its bounds may cover.
+    std::vector<std::unique_ptr<IntervalMerger>> bandMergers;
+    int bandRows = 0, bandCount = 0;
+    std::atomic<int> nextBand{0};
+    std::vector<std::uint8_t> blockVisible;
+    std::vector<PixelWindow> blockFootprint;
+    static constexpr std::size_t kBandBufferSegments = 1024;  // a thread's segments between merges (L1-sized)
+
     Impl(const Partition& p, const TransferFunction& t, const RenderOptions& o)
-        : partition(p), tf(t), options(o), areas(mergerAreas(o)), mergerThreads(o.mergers > 0),
+        : partition(p), tf(t), options(o), areas(o.imageSpace ? 0 : mergerAreas(o)), mergerThreads(o.mergers > 0),
           bufferSize(static_cast<std::uint32_t>(o.bufferSize)), culling(p, tf, o.skipInvisibleBlocks) {
-        const std::size_t poolBytes =
-            options.poolMB > 0 ? static_cast<std::size_t>(options.poolMB * 1024 * 1024) : defaultPoolBytes(options);
+        if (options.imageSpace) {  // no segment hand-off: nothing for merger threads, the pool or the queues
+            options.mergers = 0;
+            mergerThreads = false;
+        }
+        const std::size_t poolBytes = options.imageSpace ? 0
+                                      : options.poolMB > 0 ? static_cast<std::size_t>(options.poolMB * 1024 * 1024)
+                                                           : defaultPoolBytes(options);
         const std::size_t bufferBytes = bufferSize * sizeof(RaySegment);
         const std::size_t count = std::max<std::size_t>(2, poolBytes / bufferBytes);
-        pool = std::make_unique<SegmentPool>(bufferSize, count, options.usePool);
+        pool = options.imageSpace ? std::make_unique<SegmentPool>(1, 2, true)  // unused: nothing to hand off
+                                  : std::make_unique<SegmentPool>(bufferSize, count, options.usePool);
         for (int m = 0; m < areas; ++m) {
             auto s = std::make_unique<MergerState>();
             s->queue = std::make_unique<MergerQueue>(static_cast<std::size_t>(options.mergerQueueSize));
@@ -146,7 +161,8 @@ struct Renderer::Impl {
             s->sink.current.assign(static_cast<std::size_t>(areas), nullptr);
             projectorState.push_back(std::move(s));
         }
-        for (int i = 0; i < options.projectors; ++i) threads.emplace_back([this, i] { projectorMain(i); });
+        for (int i = 0; i < options.projectors; ++i)
+            threads.emplace_back([this, i] { options.imageSpace ? bandWorkerMain(i) : projectorMain(i); });
         for (int m = 0; m < options.mergers; ++m) threads.emplace_back([this, m] { mergerMain(m); });
     }
 
@@ -313,6 +329,62 @@ struct Renderer::Impl {
         }
     }
 
+    // Collects a band's segments into a small thread-local buffer and merges them when it is full.
+    struct BandSink {
+        IntervalMerger* merger;
+        int row0, width;
+        RaySegment* buffer;
+        std::size_t count = 0;
+        void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
+            buffer[count++] = RaySegment{static_cast<std::uint32_t>((row - row0) * width + col), dIn, dOut, sIn, sOut};
+            if (count == kBandBufferSegments) flush();
+        }
+        void flush() {
+            merger->addBuffer(buffer, count);
+            count = 0;
+        }
+    };
+
+    void bandWorkerMain(int index) {
+        ProjectorThread& me = *projectorState[index];
+        std::vector<RaySegment> buffer(kBandBufferSegments);
+        std::uint64_t seen = 0;
+        while (waitForFrame(seen)) {
+            me.projector.counters = ProjectorCounters{};
+            const auto t0 = Clock::now();
+            const View& view = *setup.view;
+            const std::size_t n = jobs.size();
+            for (;;) {
+                const int band = nextBand.fetch_add(1, std::memory_order_relaxed);
+                if (band >= bandCount) break;
+                const int row0 = band * bandRows, row1 = std::min(view.height, row0 + bandRows) - 1;
+                IntervalMerger& merger = *bandMergers[band];
+                merger.beginFrame(static_cast<std::size_t>(row1 - row0 + 1) * view.width, &tf);
+                BandSink sink{&merger, row0, view.width, buffer.data()};
+                me.projector.window = PixelWindow{row0, row1, 0, view.width - 1};
+                for (std::size_t j = 0; j < n; ++j) {
+                    const int b = jobs[consumeFromBack ? n - 1 - j : j];
+                    const PixelWindow& f = blockFootprint[b];
+                    if (!blockVisible[b] || f.row1 < row0 || f.row0 > row1) continue;
+                    me.projector.projectBlock(partition.blocks()[b], setup, sink);
+                }
+                sink.flush();
+                Image& img = *image;
+                for (int row = row0; row <= row1; ++row)
+                    for (int col = 0; col < view.width; ++col)
+                        img.at(col, row) = merger.composite(static_cast<std::uint32_t>((row - row0) * view.width + col));
+            }
+            me.busyMs = msSince(t0);
+            me.waitMs = 0;
+            me.tets = 0;  // counted per block by the main thread (a block over several bands is looked at more than once)
+            me.segments = me.projector.counters.segments;
+            me.anomalies = me.projector.counters.anomalies;
+            me.poolWaits = 0;
+            me.blocksSkipped = 0;
+            finishWork();
+        }
+    }
+
     void mergerMain(int m) {
         MergerState& s = *mergers[m];
         MergerThread& me = mergerState[m];
@@ -350,7 +422,7 @@ struct Renderer::Impl {
         if (out.width != view.width || out.height != view.height) out = Image(view.width, view.height);
         updateProjectionSetup(setup, view, culling.sceneDiagonal());
         if (options.clipToBox) setClipBox(setup, view, options.clipBox);
-        if (view.width != tilesWidth || view.height != tilesHeight) {
+        if (!options.imageSpace && (view.width != tilesWidth || view.height != tilesHeight)) {
             tiles = TileMap(view.width, view.height, options.tileSize, areas);
             tilesWidth = view.width;
             tilesHeight = view.height;
@@ -363,7 +435,26 @@ struct Renderer::Impl {
             jobs = fixedOrder;
             consumeFromBack = (frameNumber % 2) == 1;
         }
-        for (int m = 0; m < areas; ++m) {
+        std::uint64_t imageSpaceTets = 0, imageSpaceSkipped = 0;
+        if (options.imageSpace) {
+            bandRows = options.bandRows > 0 ? options.bandRows
+                                            : std::max(4, (view.height + 6 * options.projectors - 1) / (6 * options.projectors));
+            bandCount = (view.height + bandRows - 1) / bandRows;
+            while (static_cast<int>(bandMergers.size()) < bandCount) bandMergers.push_back(std::make_unique<IntervalMerger>());
+            const std::size_t blocks = partition.blocks().size();
+            blockVisible.assign(blocks, 0);
+            blockFootprint.resize(blocks);
+            for (std::size_t b = 0; b < blocks; ++b) {
+                blockVisible[b] = culling.visible(static_cast<int>(b), setup);
+                blockFootprint[b] = boxFootprint(partition.blocks()[b].bounds, setup);
+                if (blockVisible[b])
+                    imageSpaceTets += partition.blocks()[b].tetCount();
+                else
+                    ++imageSpaceSkipped;
+            }
+            nextBand.store(0);
+        }
+        for (int m = 0; m < areas && !options.imageSpace; ++m) {
             mergers[m]->merger.beginFrame(tiles.localPixels(m), &tf);
             mergers[m]->queue->reset();
         }
@@ -395,9 +486,19 @@ struct Renderer::Impl {
                 st.anomalies += p.anomalies;
                 st.blocksSkipped += p.blocksSkipped;
                 st.poolWaits += p.poolWaits;
-                st.threads.push_back({"projector", p.busyMs, p.waitMs});
+                st.threads.push_back({options.imageSpace ? "band worker" : "projector", p.busyMs, p.waitMs});
             }
-            for (int m = 0; m < areas; ++m) {
+            if (options.imageSpace) {
+                st.tets = imageSpaceTets;
+                st.blocksSkipped = imageSpaceSkipped;
+                for (int b = 0; b < bandCount; ++b) {
+                    const MergerCounters& c = bandMergers[b]->counters;
+                    st.segmentsMergedOnArrival += c.mergedOnArrival;
+                    st.peakLiveIntervals += c.peakLiveIntervals;
+                    st.overlaps += c.overlaps;
+                }
+            }
+            for (int m = 0; m < areas && !options.imageSpace; ++m) {
                 const MergerCounters& c = mergers[m]->merger.counters;
                 st.segmentsMergedOnArrival += c.mergedOnArrival;
                 st.peakLiveIntervals += c.peakLiveIntervals;
@@ -405,8 +506,13 @@ struct Renderer::Impl {
             }
             for (int m = 0; m < options.mergers; ++m)
                 st.threads.push_back({"merger", mergerState[m].busyMs, mergerState[m].waitMs});
-            st.peakPoolBuffers = pool->peakInUse();
-            st.peakPoolBytes = st.peakPoolBuffers * bufferSize * sizeof(RaySegment);
+            if (options.imageSpace) {  // the threads' own small buffers
+                st.peakPoolBuffers = static_cast<std::uint64_t>(options.projectors);
+                st.peakPoolBytes = st.peakPoolBuffers * kBandBufferSegments * sizeof(RaySegment);
+            } else {
+                st.peakPoolBuffers = pool->peakInUse();
+                st.peakPoolBytes = st.peakPoolBuffers * bufferSize * sizeof(RaySegment);
+            }
         }
     }
 };

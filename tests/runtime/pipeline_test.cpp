@@ -278,3 +278,75 @@ TEST(Pipeline, SkippingInvisibleBlocksLeavesTheImageUnchanged) {
 
 } // namespace
 } // namespace ugvr
+
+namespace ugvr {
+namespace {
+
+// Image-space parallelism: threads take bands of rows, project every block over their band and merge their own.
+RenderOptions imageSpace(int threads, int bandRows) {
+    RenderOptions o;
+    o.projectors = threads;
+    o.mergers = 0;
+    o.imageSpace = true;
+    o.bandRows = bandRows;
+    return o;
+}
+
+TEST(PipelineImageSpace, MatchesTheAnalyticImages) {
+    const Scenario s = jitteredCube(8);
+    expectAnalytic(s, makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 120, 100), imageSpace(2, 7), 4);
+    expectAnalytic(s, makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70), imageSpace(3, 0), 3);
+    // The eye inside the mesh: every block straddles or surrounds the eye, so every band projects them.
+    expectAnalytic(s, makeView(test::lookAt({0.31, -0.42, 0.17}, {0.5, 0.4, 0.3}, {0, 0, 1}, 70), 80, 64), imageSpace(2, 5), 4);
+}
+
+TEST(PipelineImageSpace, SameSegmentsAndImageAsTheProjectorMergerPipeline) {
+    // A band only leaves pixels out, it never changes which pixels a tetrahedron covers: the same segments,
+    // none lost or doubled at band edges, whatever the band height and thread count.
+    const Scenario s = jitteredCube(8);
+    const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80);
+    FrameStats objectStats;
+    const Image base = test::renderPipeline(s.mesh, s.tf, view, options(1, 1, 4096), 4, &objectStats);
+    for (int threads : {1, 2, 4})
+        for (int rows : {1, 3, 16, 80, 200, 0}) {
+            const Partition partition = buildPartition(s.mesh, 4);
+            RenderOptions o = imageSpace(threads, rows);
+            o.queueOrder = rows == 3 ? QueueOrder::Alternate : QueueOrder::View;
+            Renderer renderer(partition, s.tf, o);
+            for (int frame = 0; frame < 2; ++frame) {
+                FrameStats st;
+                const Image img = renderer.renderFrame(view, &st);
+                EXPECT_EQ(st.segments, objectStats.segments) << threads << " threads, " << rows << " rows";
+                EXPECT_EQ(st.tets, objectStats.tets);
+                EXPECT_LE(compareImages(img, base, kBackground).maxAbs, 1.0) << threads << " threads, " << rows << " rows";
+                EXPECT_EQ(st.anomalies, 0u);
+                EXPECT_LE(st.peakPoolBuffers, static_cast<std::uint64_t>(threads));  // no shared pool, one buffer each
+            }
+        }
+}
+
+TEST(PipelineImageSpace, ClipsAndSkipsLikeTheProjectorMergerPipeline) {
+    const Scenario s = jitteredCube(6);
+    const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 90, 72);
+    RenderOptions object = options(2, 2), image = imageSpace(2, 9);
+    object.clipToBox = image.clipToBox = true;
+    object.clipBox = image.clipBox = {{-2, -2, -2}, {0.1, 2, 2}};
+    EXPECT_LE(compareImages(test::renderPipeline(s.mesh, s.tf, view, image, 3),
+                            test::renderPipeline(s.mesh, s.tf, view, object, 3), kBackground).maxAbs, 1.0);
+
+    Scenario t = jitteredCube(8);
+    TransferFunctionSpec spec;
+    spec.color = {{-1, {0.2, 0.4, 0.9}}, {1, {0.9, 0.3, 0.2}}};
+    spec.opacity = {{0.2, 0.0}, {1.0, 0.9}};
+    spec.unitDistance = 0.5;
+    t.tf = TransferFunction(spec);
+    FrameStats a, b;
+    const Image skipped = test::renderPipeline(t.mesh, t.tf, view, imageSpace(2, 0), 5, &a);
+    const Image full = test::renderPipeline(t.mesh, t.tf, view, options(2, 2), 5, &b);
+    EXPECT_GT(a.blocksSkipped, 0u);
+    EXPECT_EQ(a.blocksSkipped, b.blocksSkipped);
+    EXPECT_LE(compareImages(skipped, full, kBackground).maxAbs, 1.0);
+}
+
+} // namespace
+} // namespace ugvr

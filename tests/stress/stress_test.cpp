@@ -66,7 +66,9 @@ TEST(Stress, RandomConfigurationsAndTinyPoolGiveTheSameImage) {
         // Two to five buffers in all: far fewer than projectors x mergers, so the pool keeps running dry.
         o.poolMB = pick(2, 5) * o.bufferSize * double(sizeof(RaySegment)) / (1024.0 * 1024.0);
         const int p = pick(0, 3);
-        const std::string config = "P" + std::to_string(o.projectors) + " M" + std::to_string(o.mergers) + " B" +
+        o.imageSpace = pick(0, 4) == 0;  // image-space bands: the threads project and merge their own rows
+        o.bandRows = pick(0, 40);
+        const std::string config = std::string(o.imageSpace ? "image bands " + std::to_string(o.bandRows) + " " : "") + "P" + std::to_string(o.projectors) + " M" + std::to_string(o.mergers) + " B" +
                                    std::to_string(o.bufferSize) + " Q" + std::to_string(o.mergerQueueSize) + " T" +
                                    std::to_string(o.tileSize) + (o.queueOrder == QueueOrder::Alternate ? " alt" : " view") +
                                    (o.usePool ? "" : " nopool") + " L" + std::to_string(levelsChoice[p]);
