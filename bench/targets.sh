@@ -13,7 +13,7 @@ OUT=docs/benchmarks
 mkdir -p "$OUT"
 N=$(nproc)
 for view in full wing; do
-  "$UGVR" bench "$DATA/onera-m6.vtu" --scene "$SCENES/onera-$view.json" --views 10 --sweep threads=1,$N \
+  "$UGVR" bench "$DATA/onera-m6.vtu" --scene "$SCENES/onera-$view.json" --views 10 --rounds 3 --sweep threads=1,$N \
     --label "targets-$view" --csv "$OUT/targets-$view.csv" --quiet
   "$UGVR" render "$DATA/onera-m6.vtu" --scene "$SCENES/onera-$view.json" --frames 10 --threads "$N" \
     -o "/tmp/ugvr-targets-$view.png" --stats "$OUT/targets-$view-stats.json" --quiet

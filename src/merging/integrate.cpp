@@ -180,23 +180,32 @@ void integrateSegments(const TransferFunction& tf, const RaySegment* segments, s
             }
             pieces[i] = k;
         }
-        // 2. Every segment as if it were one thin piece: integrateSegment's arithmetic, branch-free.
-        for (std::size_t i = 0; i < n; ++i) {
-            const int k = pieces[i] < 0 ? 0 : pieces[i];
-            const double d0 = s0[i] - p.s0[k], d1 = s1[i] - p.s0[k];
-            double tauF = p.tau0[k] + d0 * p.dtau[k], tauB = p.tau0[k] + d1 * p.dtau[k];
-            tauF = tauF < 0 ? 0.0 : tauF;
-            tauB = tauB < 0 ? 0.0 : tauB;
-            const double a = tauF * length[i], b = 0.5 * (tauB - tauF) * length[i];
-            const PsiTerms t = psiTermsThin(a, b);
-            const double rf = p.r0[k] + d0 * p.dr[k], gf = p.g0[k] + d0 * p.dg[k], bf = p.b0[k] + d0 * p.db[k];
-            const double rb = p.r0[k] + d1 * p.dr[k], gb = p.g0[k] + d1 * p.dg[k], bb = p.b0[k] + d1 * p.db[k];
-            o[i] = Rgba{static_cast<float>(rf * t.oneMinusPsi + rb * t.psiMinusZeta),
-                        static_cast<float>(gf * t.oneMinusPsi + gb * t.psiMinusZeta),
-                        static_cast<float>(bf * t.oneMinusPsi + bb * t.psiMinusZeta),
-                        static_cast<float>(t.oneMinusZeta)};
-            general[i] = static_cast<unsigned char>((pieces[i] < 0) | !(length[i] > 0) |
-                                                    (a + std::fabs(b) >= kThinPiece));
+        // 2. Every segment as if it were one thin piece: integrateSegment's arithmetic, branch-free. Runs of
+        // segments in one piece (most segments share their neighbour's) take the piece's coefficients as
+        // constants, which vectorises without gathers.
+        for (std::size_t runBegin = 0; runBegin < n;) {
+            std::size_t runEnd = runBegin + 1;
+            while (runEnd < n && pieces[runEnd] == pieces[runBegin]) ++runEnd;
+            const int k = pieces[runBegin] < 0 ? 0 : pieces[runBegin];
+            const double ps0 = p.s0[k], tau0 = p.tau0[k], dtau = p.dtau[k];
+            const double r0 = p.r0[k], g0 = p.g0[k], b0 = p.b0[k], dr = p.dr[k], dg = p.dg[k], db = p.db[k];
+            const bool crossing = pieces[runBegin] < 0;
+            for (std::size_t i = runBegin; i < runEnd; ++i) {
+                const double d0 = s0[i] - ps0, d1 = s1[i] - ps0;
+                double tauF = tau0 + d0 * dtau, tauB = tau0 + d1 * dtau;
+                tauF = tauF < 0 ? 0.0 : tauF;
+                tauB = tauB < 0 ? 0.0 : tauB;
+                const double a = tauF * length[i], b = 0.5 * (tauB - tauF) * length[i];
+                const PsiTerms t = psiTermsThin(a, b);
+                const double rf = r0 + d0 * dr, gf = g0 + d0 * dg, bf = b0 + d0 * db;
+                const double rb = r0 + d1 * dr, gb = g0 + d1 * dg, bb = b0 + d1 * db;
+                o[i] = Rgba{static_cast<float>(rf * t.oneMinusPsi + rb * t.psiMinusZeta),
+                            static_cast<float>(gf * t.oneMinusPsi + gb * t.psiMinusZeta),
+                            static_cast<float>(bf * t.oneMinusPsi + bb * t.psiMinusZeta),
+                            static_cast<float>(t.oneMinusZeta)};
+                general[i] = static_cast<unsigned char>(crossing | !(length[i] > 0) | (a + std::fabs(b) >= kThinPiece));
+            }
+            runBegin = runEnd;
         }
         // 3. The others: breakpoints crossed, thick pieces, empty segments.
         for (std::size_t i = 0; i < n; ++i)
