@@ -131,6 +131,10 @@ struct Renderer::Impl {
     std::vector<std::unique_ptr<IntervalMerger>> bandMergers;
     int bandRows = 0, bandCount = 0;
     std::atomic<int> nextBand{0};
+    // Bands are handed out costliest first, by their time in the previous frame (views change little from frame
+    // to frame), so that the threads finish together (longest-processing-time-first scheduling).
+    std::vector<int> bandOrder;
+    std::vector<double> bandMs;
     std::vector<std::uint8_t> blockVisible;
     std::vector<PixelWindow> blockFootprint;
     static constexpr std::size_t kBandBufferSegments = 1024;  // a thread's segments between merges (L1-sized)
@@ -355,8 +359,10 @@ struct Renderer::Impl {
             const View& view = *setup.view;
             const std::size_t n = jobs.size();
             for (;;) {
-                const int band = nextBand.fetch_add(1, std::memory_order_relaxed);
-                if (band >= bandCount) break;
+                const int slot = nextBand.fetch_add(1, std::memory_order_relaxed);
+                if (slot >= bandCount) break;
+                const int band = bandOrder[slot];
+                const auto tBand = Clock::now();
                 const int row0 = band * bandRows, row1 = std::min(view.height, row0 + bandRows) - 1;
                 IntervalMerger& merger = *bandMergers[band];
                 merger.beginFrame(static_cast<std::size_t>(row1 - row0 + 1) * view.width, &tf);
@@ -373,6 +379,7 @@ struct Renderer::Impl {
                 for (int row = row0; row <= row1; ++row)
                     for (int col = 0; col < view.width; ++col)
                         img.at(col, row) = merger.composite(static_cast<std::uint32_t>((row - row0) * view.width + col));
+                bandMs[band] = msSince(tBand);
             }
             me.busyMs = msSince(t0);
             me.waitMs = 0;
@@ -439,7 +446,14 @@ struct Renderer::Impl {
         if (options.imageSpace) {
             bandRows = options.bandRows > 0 ? options.bandRows
                                             : std::max(4, (view.height + 6 * options.projectors - 1) / (6 * options.projectors));
-            bandCount = (view.height + bandRows - 1) / bandRows;
+            const int count = (view.height + bandRows - 1) / bandRows;
+            if (count != bandCount) {  // new geometry: no costs yet, natural order
+                bandCount = count;
+                bandMs.assign(count, 0.0);
+            }
+            bandOrder.resize(count);
+            for (int b = 0; b < count; ++b) bandOrder[b] = b;
+            std::stable_sort(bandOrder.begin(), bandOrder.end(), [&](int x, int y) { return bandMs[x] > bandMs[y]; });
             while (static_cast<int>(bandMergers.size()) < bandCount) bandMergers.push_back(std::make_unique<IntervalMerger>());
             const std::size_t blocks = partition.blocks().size();
             blockVisible.assign(blocks, 0);
