@@ -279,6 +279,32 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 evHi[e] = std::max(v_[a], v_[b]);
             }
         }
+#if UGVR_PROJECTOR_AVX512
+        // The same hull crossing for the six edges at once (lanes 6 and 7 never take part).
+        __m512d spanLo8 = _mm512_set1_pd(INFINITY), spanHi8 = _mm512_set1_pd(-INFINITY), evLo8 = _mm512_setzero_pd(),
+                evHi8 = evLo8, eu08 = evLo8, ev08 = evLo8, dudv8 = evLo8;
+        if (spans) {
+            alignas(64) double lanes[7][8] = {};
+            for (int e = 0; e < 6; ++e) {
+                lanes[0][e] = evLo[e] - kBoxSlack;
+                lanes[1][e] = evHi[e] + kBoxSlack;
+                lanes[2][e] = evLo[e];
+                lanes[3][e] = evHi[e];
+                lanes[4][e] = eu0[e];
+                lanes[5][e] = ev0[e];
+                lanes[6][e] = dudv[e];
+            }
+            lanes[0][6] = lanes[0][7] = INFINITY;
+            lanes[1][6] = lanes[1][7] = -INFINITY;
+            spanLo8 = _mm512_load_pd(lanes[0]);
+            spanHi8 = _mm512_load_pd(lanes[1]);
+            evLo8 = _mm512_load_pd(lanes[2]);
+            evHi8 = _mm512_load_pd(lanes[3]);
+            eu08 = _mm512_load_pd(lanes[4]);
+            ev08 = _mm512_load_pd(lanes[5]);
+            dudv8 = _mm512_load_pd(lanes[6]);
+        }
+#endif
         for (int r = r0; r <= r1; ++r) {
             const double Y = rowY[r];
             double rowPart[6];
@@ -289,6 +315,14 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
             int cFirst = c0, cLast = c1;
             if (spans) {
                 const double rv = r;
+#if UGVR_PROJECTOR_AVX512
+                const __m512d rv8 = _mm512_set1_pd(rv);
+                const __mmask8 crossing =
+                    _mm512_cmp_pd_mask(rv8, spanLo8, _CMP_GE_OQ) & _mm512_cmp_pd_mask(rv8, spanHi8, _CMP_LE_OQ);
+                const __m512d u8 = _mm512_add_pd(
+                    eu08, _mm512_mul_pd(_mm512_sub_pd(_mm512_min_pd(_mm512_max_pd(rv8, evLo8), evHi8), ev08), dudv8));
+                const double lo = _mm512_mask_reduce_min_pd(crossing, u8), hi = _mm512_mask_reduce_max_pd(crossing, u8);
+#else
                 double lo = INFINITY, hi = -INFINITY;
                 for (int e = 0; e < 6; ++e) {
                     if (rv < evLo[e] - kBoxSlack || rv > evHi[e] + kBoxSlack) continue;
@@ -296,6 +330,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                     lo = std::min(lo, u);
                     hi = std::max(hi, u);
                 }
+#endif
                 if (!(lo <= hi)) continue;
                 // A little more slack than the box: the hull crossing is computed another way than the tests.
                 cFirst = std::max(c0, static_cast<int>(std::ceil(lo - 1e-6)));
