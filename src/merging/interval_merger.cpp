@@ -14,9 +14,8 @@ inline bool empty(float in, float out) { return in > out; }
 void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf) {
     tf_ = tf;
     pieceHint_ = 0;
-    out1_.assign(pixels, kEmptyOut);
-    color1_.assign(pixels, Rgba{});
-    pixels_.assign(pixels, Pixel{kEmptyIn, kEmptyIn, kEmptyOut, Rgba{}, -1, -1});
+    hot_.assign(pixels, Hot{kEmptyIn, kEmptyOut, kEmptyOut, 0, Rgba{}});
+    cold_.assign(pixels, Cold{kEmptyIn, Rgba{}, -1, -1});
     freeList_ = -1;
     used_ = 0;
     counters = MergerCounters{};
@@ -52,7 +51,7 @@ void IntervalMerger::release(std::int32_t n) {
     freeList_ = n;
 }
 
-void IntervalMerger::pushListTail(Pixel& p, float depthIn, float depthOut, const Rgba& c) {
+void IntervalMerger::pushListTail(Cold& p, float depthIn, float depthOut, const Rgba& c) {
     const std::int32_t n = allocate();
     Node& node = nodes_[n];
     node.depthIn = depthIn;
@@ -67,15 +66,15 @@ void IntervalMerger::pushListTail(Pixel& p, float depthIn, float depthOut, const
     p.tail = n;
 }
 
-void IntervalMerger::refillSlot0(Pixel& p) {
+void IntervalMerger::refillSlot0(Hot& h, Cold& p) {
     if (p.tail < 0) {
         p.in0 = kEmptyIn;
-        p.out0 = kEmptyOut;
+        h.out0 = kEmptyOut;
         return;
     }
     const std::int32_t n = p.tail;
     p.in0 = nodes_[n].depthIn;
-    p.out0 = nodes_[n].depthOut;
+    h.out0 = nodes_[n].depthOut;
     p.color0 = nodes_[n].color;
     p.tail = nodes_[n].prev;
     if (p.tail >= 0)
@@ -85,61 +84,57 @@ void IntervalMerger::refillSlot0(Pixel& p) {
     release(n);
 }
 
+void IntervalMerger::absorbSlot0(std::uint32_t pixel) {
+    Hot& h = hot_[pixel];
+    Cold& p = cold_[pixel];
+    h.color1 = over(p.color0, h.color1);
+    h.in1 = p.in0;
+    --counters.liveIntervals;
+    refillSlot0(h, p);
+}
+
 void IntervalMerger::addSlow(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
-    Pixel& p = pixels_[pixel];
-    float& out1 = out1_[pixel];
-    Rgba& color1 = color1_[pixel];
-    if (empty(p.in1, out1)) {  // the pixel's first interval
-        p.in1 = depthIn;
-        out1 = depthOut;
-        color1 = c;
+    Hot& h = hot_[pixel];
+    Cold& p = cold_[pixel];
+    if (empty(h.in1, h.out1)) {  // the pixel's first interval
+        h.in1 = depthIn;
+        h.out1 = depthOut;
+        h.color1 = c;
         gained();
         return;
     }
-    if (depthIn > out1) {
+    if (depthIn > h.out1) {
         // Behind the deepest interval, with a gap: everything moves one place to the front.
-        if (!empty(p.in0, p.out0)) pushListTail(p, p.in0, p.out0, p.color0);
-        p.in0 = p.in1;
-        p.out0 = out1;
-        p.color0 = color1;
-        p.in1 = depthIn;
-        out1 = depthOut;
-        color1 = c;
+        if (!empty(p.in0, h.out0)) pushListTail(p, p.in0, h.out0, p.color0);
+        p.in0 = h.in1;
+        h.out0 = h.out1;
+        p.color0 = h.color1;
+        h.in1 = depthIn;
+        h.out1 = depthOut;
+        h.color1 = c;
         gained();
         return;
     }
-    if (depthOut == p.in1) {
-        // Just in front of the deepest interval: prepend, and absorb slot 0 if the gap is now closed.
-        color1 = over(c, color1);
-        p.in1 = depthIn;
-        ++counters.mergedOnArrival;
-        if (p.out0 == depthIn) {
-            color1 = over(p.color0, color1);
-            p.in1 = p.in0;
-            --counters.liveIntervals;
-            refillSlot0(p);
-        }
-        return;
-    }
-    if (depthOut > p.in1) ++counters.overlaps;  // overlapping cells: kept in order of entry depth
+    // (Ending exactly where the deepest interval begins is addIntegrated's second case.)
+    if (depthOut > h.in1) ++counters.overlaps;  // overlapping cells: kept in order of entry depth
     // In front of the deepest interval, not touching it: the same game one place further front.
-    if (empty(p.in0, p.out0)) {
+    if (empty(p.in0, h.out0)) {
         p.in0 = depthIn;
-        p.out0 = depthOut;
+        h.out0 = depthOut;
         p.color0 = c;
         gained();
         return;
     }
-    if (p.out0 == depthIn) {
+    if (h.out0 == depthIn) {
         p.color0 = over(p.color0, c);
-        p.out0 = depthOut;
+        h.out0 = depthOut;
         ++counters.mergedOnArrival;
         return;
     }
-    if (depthIn > p.out0) {  // between slot 0 and slot 1, touching neither
-        pushListTail(p, p.in0, p.out0, p.color0);
+    if (depthIn > h.out0) {  // between slot 0 and slot 1, touching neither
+        pushListTail(p, p.in0, h.out0, p.color0);
         p.in0 = depthIn;
-        p.out0 = depthOut;
+        h.out0 = depthOut;
         p.color0 = c;
         gained();
         return;
@@ -166,7 +161,7 @@ void IntervalMerger::addSlow(std::uint32_t pixel, float depthIn, float depthOut,
     insertInList(p, depthIn, depthOut, c);
 }
 
-void IntervalMerger::insertInList(Pixel& p, float depthIn, float depthOut, const Rgba& c) {
+void IntervalMerger::insertInList(Cold& p, float depthIn, float depthOut, const Rgba& c) {
     // In front of slot 0: among the listed intervals, searching from the back.
     std::int32_t before = p.tail;
     while (before >= 0 && nodes_[before].depthIn > depthIn) before = nodes_[before].prev;
@@ -223,19 +218,21 @@ void IntervalMerger::insertInList(Pixel& p, float depthIn, float depthOut, const
 }
 
 Rgba IntervalMerger::composite(std::uint32_t pixel) const {
-    const Pixel& p = pixels_[pixel];
+    const Hot& h = hot_[pixel];
+    const Cold& p = cold_[pixel];
     Rgba acc;
     for (std::int32_t n = p.head; n >= 0; n = nodes_[n].next) acc = over(acc, nodes_[n].color);
-    if (!empty(p.in0, p.out0)) acc = over(acc, p.color0);
-    if (!empty(p.in1, out1_[pixel])) acc = over(acc, color1_[pixel]);
+    if (!empty(p.in0, h.out0)) acc = over(acc, p.color0);
+    if (!empty(h.in1, h.out1)) acc = over(acc, h.color1);
     return acc;
 }
 
 std::size_t IntervalMerger::intervalCount(std::uint32_t pixel) const {
-    const Pixel& p = pixels_[pixel];
+    const Hot& h = hot_[pixel];
+    const Cold& p = cold_[pixel];
     std::size_t k = 0;
-    if (!empty(p.in0, p.out0)) ++k;
-    if (!empty(p.in1, out1_[pixel])) ++k;
+    if (!empty(p.in0, h.out0)) ++k;
+    if (!empty(h.in1, h.out1)) ++k;
     for (std::int32_t n = p.head; n >= 0; n = nodes_[n].next) ++k;
     return k;
 }

@@ -7,9 +7,10 @@
 // Layout: segments mostly arrive front to back, and when not, usually one step out of order (the ray's next
 // tetrahedron but one arrives before the next). So each pixel keeps its two deepest intervals inline; only
 // intervals in front of those go to a doubly linked list in a node pool. The merger is bound by memory
-// access to this per-pixel state, so the deepest interval's exit depth and colour, all the common case
-// needs, live in dense arrays of their own (20 bytes a pixel, neighbours sharing cache lines) and the rest
-// of the record in a third array touched only on the slower paths.
+// access to this per-pixel state, so what the common cases need lives in one dense 32-byte record per pixel
+// (the deepest interval's depths and colour and the exit depth of the one in front of it: a segment that
+// continues the deepest interval, or ends where it begins, touches only that), the rest in a second array
+// touched on the slower paths. On ONERA M6's close-up those two cases are 60 % of all segments.
 // Single-threaded by design: one merger owns each image area; the runtime serialises access.
 #include <cstdint>
 #include <vector>
@@ -46,10 +47,18 @@ public:
     // Inserts an already integrated interval.
     void addIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
         ++counters.segments;
-        if (out1_[pixel] == depthIn) {  // the common case: the segment continues the deepest interval
-            color1_[pixel] = over(color1_[pixel], c);
-            out1_[pixel] = depthOut;
+        Hot& h = hot_[pixel];
+        if (h.out1 == depthIn) {  // the common case: the segment continues the deepest interval
+            h.color1 = over(h.color1, c);
+            h.out1 = depthOut;
             ++counters.mergedOnArrival;
+            return;
+        }
+        if (h.in1 == depthOut) {  // it ends where the deepest interval begins (arrived one step early)
+            h.color1 = over(c, h.color1);
+            h.in1 = depthIn;
+            ++counters.mergedOnArrival;
+            if (h.out0 == depthIn) absorbSlot0(pixel);  // and closes the gap to the interval in front
             return;
         }
         addSlow(pixel, depthIn, depthOut, c);
@@ -62,12 +71,15 @@ public:
     MergerCounters counters;
 
 private:
-    // Slot 1 is the deepest interval (its exit depth and colour in out1_ and color1_), slot 0 the one in
-    // front of it, the list holds the rest (in front of slot 0). An empty slot has in = +inf, out = -inf,
-    // which no depth can touch. Slot 0 is empty only when the list is, and slot 1 only when slot 0 is.
-    struct Pixel {
-        float in1;
-        float in0, out0;
+    // Slot 1 is the deepest interval (in Hot), slot 0 the one in front of it (its exit depth in Hot, the rest in
+    // Cold), the list holds the rest (in front of slot 0). An empty slot has in = +inf, out = -inf, which no
+    // depth can touch. Slot 0 is empty only when the list is, and slot 1 only when slot 0 is.
+    struct Hot {
+        float in1, out1, out0, unused;
+        Rgba color1;
+    };
+    struct Cold {
+        float in0;
         Rgba color0;
         std::int32_t head, tail;
     };
@@ -76,12 +88,13 @@ private:
         Rgba color;
         std::int32_t prev, next;
     };
-    static_assert(sizeof(Pixel) == 36 && sizeof(Node) == 32);
+    static_assert(sizeof(Hot) == 32 && sizeof(Cold) == 28 && sizeof(Node) == 32);
 
+    void absorbSlot0(std::uint32_t pixel);  // slot 1 now begins where slot 0 ends: join them
     void addSlow(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c);
-    void insertInList(Pixel& p, float depthIn, float depthOut, const Rgba& c);
-    void pushListTail(Pixel& p, float depthIn, float depthOut, const Rgba& c);
-    void refillSlot0(Pixel& p);  // slot 0 emptied: take the list's last interval, if any
+    void insertInList(Cold& p, float depthIn, float depthOut, const Rgba& c);
+    void pushListTail(Cold& p, float depthIn, float depthOut, const Rgba& c);
+    void refillSlot0(Hot& h, Cold& p);  // slot 0 emptied: take the list's last interval, if any
     std::int32_t allocate();
     void release(std::int32_t n);
     void gained() {
@@ -90,9 +103,8 @@ private:
 
     const TransferFunction* tf_ = nullptr;
     int pieceHint_ = 0;  // the last segment's transfer-function piece (see integrateSegment)
-    std::vector<float> out1_;
-    std::vector<Rgba> color1_;
-    std::vector<Pixel> pixels_;
+    std::vector<Hot> hot_;
+    std::vector<Cold> cold_;
     std::vector<Node> nodes_;  // grows to the peak of listed intervals once, then is reused frame after frame
     std::int32_t freeList_ = -1;
     std::size_t used_ = 0;
