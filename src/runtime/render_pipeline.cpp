@@ -445,7 +445,7 @@ struct Renderer::Impl {
         std::uint64_t imageSpaceTets = 0, imageSpaceSkipped = 0;
         if (options.imageSpace) {
             bandRows = options.bandRows > 0 ? options.bandRows
-                                            : std::max(4, (view.height + 6 * options.projectors - 1) / (6 * options.projectors));
+                                            : std::max(4, (view.height + 3 * options.projectors - 1) / (3 * options.projectors));
             const int count = (view.height + bandRows - 1) / bandRows;
             if (count != bandCount) {  // new geometry: no costs yet, natural order
                 bandCount = count;
