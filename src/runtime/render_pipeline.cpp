@@ -1,5 +1,6 @@
-// The threads of the renderer and how they hand work to each other (paper 3, 3.4, 3.5). The geometry
-// (projection/) and the per-pixel merging (merging/) know nothing of threads; this file only moves buffers.
+// The threads of the renderer and how they hand work to each other (paper 3, 3.4, 3.5), and the image-space
+// alternative (bands of rows, each thread projecting and merging its own). The geometry (projection/) and the
+// per-pixel merging (merging/) know nothing of threads; this file only moves buffers and hands out work.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
