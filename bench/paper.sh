@@ -45,11 +45,12 @@ for view in wing full; do
   bench fig10-$view $scene --sweep kd-levels=4,5,6,7,8,9,10,11,12,13,14 --sweep projectors=$N --sweep mergers=1
   # Fig 11: parallel efficiency with several mergers, against P1M1.
   bench fig11-$view $scene --sweep projectors=$P2N --sweep mergers=1,2,4
-  # Threads: --threads 1..N (what a user gets by default), the 1 -> N efficiency.
-  bench threads-$view $scene --sweep threads=$(seq -s, 1 "$N")
+  # Threads: --threads 1..N (what a user gets by default: image-space bands), the 1 -> N efficiency, and the
+  # paper's projector/merger pipeline beside it.
+  bench threads-$view $scene --sweep threads=$(seq -s, 1 "$N") --sweep parallelism=image,object
   # Memory-on-demand against the system allocator, and the job queue's order.
   bench pool-$view $scene --sweep pool=on,off --sweep threads=$N
-  bench order-$view $scene --sweep queue-order=view,alternate --sweep threads=$N
+  bench order-$view $scene --sweep queue-order=view,alternate --sweep threads=$N --sweep parallelism=object
   # Image sizes.
   bench size-$view $scene --sweep size=400x400,1024x1024 --sweep threads=$N
 done

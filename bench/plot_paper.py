@@ -32,9 +32,16 @@ def plot(exp, x, y, xlabel, ylabel, title, group=None, ideal=None, logx=False):
         data = rows(f"{exp}-{view}")
         if not data:
             continue
-        groups = sorted({r[group] for r in data}, key=float) if group else [None]
+        def order(v):  # numbers by value, words (e.g. parallelism) after them
+            try:
+                return (0, float(v), "")
+            except ValueError:
+                return (1, 0.0, v)
+        # CSVs from before the parallelism column were all the projector/merger pipeline ("object").
+        value = lambda r: r.get(group) or "object"
+        groups = sorted({value(r) for r in data}, key=order) if group else [None]
         for g in groups:
-            sel = [r for r in data if g is None or r[group] == g]
+            sel = [r for r in data if g is None or value(r) == g]
             sel.sort(key=lambda r: num(r, x))
             label = f"{view}" + (f", {group}={g}" if g is not None else "")
             ax.plot([num(r, x) for r in sel], [num(r, y) for r in sel], style, label=label)
@@ -66,7 +73,8 @@ plot("fig10", "kd_levels", "frame_ms_median", "k-d tree levels", "median frame t
      "Fig 10: frame time vs k-d levels")
 plot("fig11", "projectors", "parallel_efficiency", "projectors", "parallel efficiency vs P1M1",
      "Fig 11: parallel efficiency with several mergers", group="mergers")
-plot("threads", "threads", "frame_ms_median", "--threads", "median frame time (ms)", "Frame time vs threads")
+plot("threads", "threads", "frame_ms_median", "--threads", "median frame time (ms)", "Frame time vs threads",
+     group="parallelism")
 
 
 
@@ -98,7 +106,7 @@ bars("order", "queue_order", "Projector job queue order")
 bars("size", "width", "Image size", lambda r: f"{r['width']}x{r['height']}")
 bars("large", "width", "onera-m6-large (3.3M tets)", lambda r: f"{r['width']}x{r['height']}")
 
-cols = ["label", "projectors", "mergers", "threads", "buffer_size", "kd_levels", "pool", "queue_order", "width",
+cols = ["label", "parallelism", "projectors", "mergers", "threads", "buffer_size", "kd_levels", "pool", "queue_order", "width",
         "height", "frame_ms_median", "frame_ms_min", "frame_ms_max", "segments_per_frame",
         "segments_merged_on_arrival", "peak_live_intervals", "peak_pool_bytes", "busy_pct", "speedup",
         "parallel_efficiency"]
@@ -114,5 +122,5 @@ with open(os.path.join(OUT, "paper-tables.md"), "w") as f:
                     f"{data[0]['views']} views\n\n")
             f.write("| " + " | ".join(cols[1:]) + " |\n|" + "---|" * (len(cols) - 1) + "\n")
             for r in data:
-                f.write("| " + " | ".join(r[c] for c in cols[1:]) + " |\n")
+                f.write("| " + " | ".join(r.get(c) or ("object" if c == "parallelism" else "") for c in cols[1:]) + " |\n")
 print(f"plot_paper: plots and paper-tables.md in {OUT}")
