@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "input_checks.h"
 #include "progress.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
@@ -55,7 +56,8 @@ struct Config {
     bool pool = true;
     double poolMB = 0;  // 0: the default
     QueueOrder order = QueueOrder::View;
-    bool imageSpace = false, parallelismSwept = false, pipelineSwept = false;
+    std::string parallelism = "auto";  // swept: object or image
+    bool imageSpace = false, pipelineSwept = false;
     int bandRows = 0;
     int width = 0, height = 0;
 };
@@ -94,22 +96,14 @@ void apply(Config& c, const std::string& name, const std::string& v) {
         c.width = parseInt(name, v.substr(0, x), 1, kMaxImageSide);
         c.height = parseInt(name, v.substr(x + 1), 1, kMaxImageSide);
     } else if (name == "pool-mb") {
-        double x = 0;
-        std::size_t used = 0;
-        try {
-            x = std::stod(v, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        if (used != v.size() || !(x > 0) || !(x < 1e6)) throw UsageError("--sweep pool-mb: '" + v + "' is not a size in MiB > 0");
-        c.poolMB = x;
+        if (!parsePositiveMiB(v, c.poolMB) || !(c.poolMB < 1e6))
+            throw UsageError("--sweep pool-mb: '" + v + "' is not a size in MiB > 0");
     } else if (name == "pool") {
         if (v != "on" && v != "off") throw UsageError("--sweep pool: expected on or off, got '" + v + "'");
         c.pool = v == "on";
     } else if (name == "parallelism") {
         if (v != "object" && v != "image") throw UsageError("--sweep parallelism: expected object or image, got '" + v + "'");
-        c.imageSpace = v == "image";
-        c.parallelismSwept = true;
+        c.parallelism = v;
     } else if (name == "band-rows") {
         c.bandRows = parseInt(name, v, 1, kMaxImageSide);
     } else if (name == "queue-order") {
@@ -220,8 +214,8 @@ int runBench(const BenchArgs& a) {
         for (std::size_t ci = 0; ci < configs.size(); ++ci) {
             Config c = configs[ci];
             if (c.threads > 0) chooseThreads(c.threads, c.projectors, c.mergers);
-            // As ugvr render: with threads and none of the projector/merger pipeline's own knobs, image-space bands.
-            if (!c.parallelismSwept && !c.pipelineSwept && c.threads > 0) c.imageSpace = true;
+            // As ugvr render: threads and none of the projector/merger pipeline's own knobs give image-space bands.
+            c.imageSpace = chooseImageSpace(c.parallelism, c.pipelineSwept || c.threads == 0);
             if (c.imageSpace) c.mergers = 0;  // the threads project and merge
             const int levels = c.kdLevels >= 0 ? c.kdLevels : defaultKdLevels(mesh.tetCount());
             auto& part = partitions[levels];

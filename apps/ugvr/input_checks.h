@@ -45,21 +45,32 @@ inline void checkReplaceable(const std::string& output, const std::string& what)
                          "and renames it into place");
 }
 
+// A finite number of MiB > 0, the whole string; false otherwise.
+inline bool parsePositiveMiB(const std::string& s, double& mib) {
+    std::size_t used = 0;
+    try {
+        mib = std::stod(s, &used);
+    } catch (const std::exception&) {
+        return false;
+    }
+    return used == s.size() && std::isfinite(mib) && mib > 0;
+}
+
 // --pool-mb: a finite number of MiB > 0 (CLI11's PositiveNumber lets "nan" through and prints 300 digits for "inf").
 inline CLI::Validator positiveMiB() {
     return CLI::Validator(
         [](std::string& s) -> std::string {
             double v = 0;
-            std::size_t used = 0;
-            try {
-                v = std::stod(s, &used);
-            } catch (const std::exception&) {
-                used = 0;
-            }
-            if (used != s.size() || !std::isfinite(v) || !(v > 0)) return "expected a number of MiB > 0, got \"" + s + "\"";
+            if (!parsePositiveMiB(s, v)) return "expected a number of MiB > 0, got \"" + s + "\"";
             return {};
         },
         "MiB > 0", "MiB");
+}
+
+// --parallelism: image-space bands for "image", and for "auto" unless the projector/merger pipeline was asked for
+// (its thread counts or one of its own options).
+inline bool chooseImageSpace(const std::string& parallelism, bool pipelineRequested) {
+    return parallelism == "image" || (parallelism == "auto" && !pipelineRequested);
 }
 
 // What the projector/merger pipeline allocates up front (the segment pool and the merger queues) must fit in memory: a

@@ -193,8 +193,8 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         if (share.strategy == Strategy::Segments && a.parallelism == "image")
             throw UsageError("--parallelism image works with --mpi-strategy composite; the segment exchange uses the "
                              "projector/merger pipeline");
-        opt.imageSpace = share.strategy == Strategy::Composite &&
-                         (a.parallelism == "image" || (a.parallelism == "auto" && !a.projectors && !a.pipelineOptionGiven));
+        opt.imageSpace =
+            share.strategy == Strategy::Composite && chooseImageSpace(a.parallelism, a.projectors || a.pipelineOptionGiven);
         if (opt.imageSpace) opt.mergers = 0;
         opt.bandRows = a.bandRows;
         checkRendererMemory(opt);

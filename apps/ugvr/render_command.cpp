@@ -111,7 +111,7 @@ int runRender(const RenderArgs& a) {
     opt.usePool = !a.noPool;
     opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
     opt.tileSize = a.tileSize;
-    opt.imageSpace = a.parallelism == "image" || (a.parallelism == "auto" && !a.projectors && !a.pipelineOptionGiven);
+    opt.imageSpace = chooseImageSpace(a.parallelism, a.projectors || a.pipelineOptionGiven);
     if (opt.imageSpace && a.projectors) opt.projectors = a.projectors;  // --projectors P --mergers M --parallelism image: P threads
     if (opt.imageSpace) opt.mergers = 0;
     opt.bandRows = a.bandRows;

@@ -68,17 +68,22 @@ std::array<double, 4> integrateSegmentDouble(const TransferFunction& tf, double 
 // The merger's version: the same, with the common case (no breakpoint crossed) inline, rounded to float.
 // `piece` is a hint carried from one call to the next (any valid piece index to start with): the piece of the
 // previous segment, checked first because neighbouring segments mostly share it; it is updated.
+// The one piece holding both s0 and s1, or -1 when a breakpoint lies between them; `hint` (any valid piece
+// index to start with) is checked first and follows the answer.
+inline int pieceOfSegment(const TransferFunction& tf, double s0, double s1, int& hint) {
+    if (tf.inPiece(hint, s0) && tf.inPiece(hint, s1)) return hint;
+    const int k = tf.pieceOf(s0);
+    if (k != tf.pieceOf(s1)) return -1;
+    hint = k;
+    return k;
+}
+
 inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, double length, int& piece) {
     if (!(length > 0)) return {};
-    int k = piece;
-    if (!(tf.inPiece(k, s0) && tf.inPiece(k, s1))) {
-        k = tf.pieceOf(s0);
-        if (k != tf.pieceOf(s1)) {
-            const std::array<double, 4> c = integrateSegmentDouble(tf, s0, s1, length);
-            return {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]),
-                    static_cast<float>(c[3])};
-        }
-        piece = k;
+    const int k = pieceOfSegment(tf, s0, s1, piece);
+    if (k < 0) {
+        const std::array<double, 4> c = integrateSegmentDouble(tf, s0, s1, length);
+        return {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]), static_cast<float>(c[3])};
     }
     std::array<double, 3> cf, cb;
     double tauF, tauB;

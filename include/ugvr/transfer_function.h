@@ -45,25 +45,21 @@ public:
         if (tau < 0) tau = 0;  // rounding on a slope to zero must not create negative extinction
     }
 
-    // The pieces' linear functions as structure-of-arrays (index: piece), for integrating many segments at once:
-    // value(s) = value0[k] + (s - s0[k]) * slope[k], as evaluate() computes it.
-    struct PieceArrays {
-        std::vector<double> s0, r0, g0, b0, dr, dg, db, tau0, dtau;
-    };
-    [[nodiscard]] const PieceArrays& pieceArrays() const { return soa_; }
-
-    // Largest extinction over the scalar range [lo, hi] (for skipping blocks that would be invisible).
-    [[nodiscard]] double maxTau(double lo, double hi) const;
-
-private:
+    // Piece k's linear functions, value(s) = value0 + (s - s0) * slope as evaluate() computes them, for the
+    // batched integrator, which takes one piece's coefficients as constants over a run of segments.
     struct Linear {
         double s0 = 0;
         std::array<double, 3> rgb0{}, drgb{};
         double tau0 = 0, dtau = 0;
     };
+    [[nodiscard]] const Linear& piece(int k) const { return pieces_[k]; }
+
+    // Largest extinction over the scalar range [lo, hi] (for skipping blocks that would be invisible).
+    [[nodiscard]] double maxTau(double lo, double hi) const;
+
+private:
     std::vector<double> s_;
     std::vector<Linear> pieces_;  // n + 1
-    PieceArrays soa_;
     std::vector<double> pieceLo_, pieceHi_;  // piece k is [pieceLo_[k], pieceHi_[k]), -inf and +inf at the ends
     std::vector<int> gridStart_;  // per grid cell: the piece at (a little left of) its left end
     double gridScale_ = 0;

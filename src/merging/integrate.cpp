@@ -157,7 +157,6 @@ std::array<double, 4> integrateSegmentDouble(const TransferFunction& tf, double 
 void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
                        int& piece) {
     constexpr std::size_t kBatch = 256;
-    const TransferFunction::PieceArrays& p = tf.pieceArrays();
     int pieces[kBatch];
     double s0[kBatch], s1[kBatch], length[kBatch];
     unsigned char general[kBatch];
@@ -170,15 +169,7 @@ void integrateSegments(const TransferFunction& tf, const RaySegment* segments, s
             s0[i] = seg[i].scalarIn;
             s1[i] = seg[i].scalarOut;
             length[i] = seg[i].depthOut - seg[i].depthIn;
-            int k = piece;
-            if (!(tf.inPiece(k, s0[i]) && tf.inPiece(k, s1[i]))) {
-                k = tf.pieceOf(s0[i]);
-                if (k == tf.pieceOf(s1[i]))
-                    piece = k;
-                else
-                    k = -1;
-            }
-            pieces[i] = k;
+            pieces[i] = pieceOfSegment(tf, s0[i], s1[i], piece);
         }
         // 2. Every segment as if it were one thin piece: integrateSegment's arithmetic, branch-free. Runs of
         // segments in one piece (most segments share their neighbour's) take the piece's coefficients as
@@ -186,9 +177,9 @@ void integrateSegments(const TransferFunction& tf, const RaySegment* segments, s
         for (std::size_t runBegin = 0; runBegin < n;) {
             std::size_t runEnd = runBegin + 1;
             while (runEnd < n && pieces[runEnd] == pieces[runBegin]) ++runEnd;
-            const int k = pieces[runBegin] < 0 ? 0 : pieces[runBegin];
-            const double ps0 = p.s0[k], tau0 = p.tau0[k], dtau = p.dtau[k];
-            const double r0 = p.r0[k], g0 = p.g0[k], b0 = p.b0[k], dr = p.dr[k], dg = p.dg[k], db = p.db[k];
+            const TransferFunction::Linear& p = tf.piece(pieces[runBegin] < 0 ? 0 : pieces[runBegin]);
+            const double ps0 = p.s0, tau0 = p.tau0, dtau = p.dtau;
+            const double r0 = p.rgb0[0], g0 = p.rgb0[1], b0 = p.rgb0[2], dr = p.drgb[0], dg = p.drgb[1], db = p.drgb[2];
             const bool crossing = pieces[runBegin] < 0;
             for (std::size_t i = runBegin; i < runEnd; ++i) {
                 const double d0 = s0[i] - ps0, d1 = s1[i] - ps0;

@@ -5,57 +5,55 @@
 
 namespace ugvr {
 
-bool boxMayBeVisible(const Bounds& box, const ProjectionSetup& setup) {
-    const View& view = *setup.view;
+namespace {
+
+// A box's eight corners in pixel coordinates: their bounds, the largest view depth, and whether all are in
+// front of the near plane (perspective; in parallel projection always).
+struct BoxImage {
     double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY, zmax = -INFINITY;
     bool allFront = true;
+};
+
+BoxImage projectBox(const Bounds& box, const ProjectionSetup& setup) {
+    const View& view = *setup.view;
+    BoxImage b;
     for (int corner = 0; corner < 8; ++corner) {
         const Vec3 p{corner & 1 ? box.hi[0] : box.lo[0], corner & 2 ? box.hi[1] : box.lo[1], corner & 4 ? box.hi[2] : box.lo[2]};
         const Vec3 c = view.toCamera(p);
-        zmax = std::max(zmax, c.z);
+        b.zmax = std::max(b.zmax, c.z);
         if (!view.parallel && c.z <= setup.zNear) {
-            allFront = false;
+            b.allFront = false;
             continue;
         }
         const double w = view.parallel ? 1.0 : c.z;
         const double u = c.x / w * setup.uScale + setup.uOffset, v = c.y / w * setup.vScale + setup.vOffset;
-        umin = std::min(umin, u);
-        umax = std::max(umax, u);
-        vmin = std::min(vmin, v);
-        vmax = std::max(vmax, v);
+        b.umin = std::min(b.umin, u);
+        b.umax = std::max(b.umax, u);
+        b.vmin = std::min(b.vmin, v);
+        b.vmax = std::max(b.vmax, v);
     }
-    if (zmax <= 0) return false;
-    if (!allFront) return true;  // straddles the eye's plane: cannot bound it cheaply
-    return !(umax < -1 || vmax < -1 || umin > view.width || vmin > view.height);
+    return b;
+}
+
+} // namespace
+
+bool boxMayBeVisible(const Bounds& box, const ProjectionSetup& setup) {
+    const View& view = *setup.view;
+    const BoxImage b = projectBox(box, setup);
+    if (b.zmax <= 0) return false;
+    if (!b.allFront) return true;  // straddles the eye's plane: cannot bound it cheaply
+    return !(b.umax < -1 || b.vmax < -1 || b.umin > view.width || b.vmin > view.height);
 }
 
 PixelWindow boxFootprint(const Bounds& box, const ProjectionSetup& setup) {
     const View& view = *setup.view;
-    const PixelWindow whole{0, view.height - 1, 0, view.width - 1};
-    const PixelWindow none{0, -1, 0, -1};
-    double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY, zmax = -INFINITY;
-    bool allFront = true;
-    for (int corner = 0; corner < 8; ++corner) {
-        const Vec3 p{corner & 1 ? box.hi[0] : box.lo[0], corner & 2 ? box.hi[1] : box.lo[1], corner & 4 ? box.hi[2] : box.lo[2]};
-        const Vec3 c = view.toCamera(p);
-        zmax = std::max(zmax, c.z);
-        if (!view.parallel && c.z <= setup.zNear) {
-            allFront = false;
-            continue;
-        }
-        const double w = view.parallel ? 1.0 : c.z;
-        const double u = c.x / w * setup.uScale + setup.uOffset, v = c.y / w * setup.vScale + setup.vOffset;
-        umin = std::min(umin, u);
-        umax = std::max(umax, u);
-        vmin = std::min(vmin, v);
-        vmax = std::max(vmax, v);
-    }
-    if (zmax <= 0) return none;
-    if (!allFront) return whole;
-    if (umax < -2 || vmax < -2 || umin > view.width + 1 || vmin > view.height + 1) return none;
+    const BoxImage b = projectBox(box, setup);
+    if (b.zmax <= 0) return {0, -1, 0, -1};
+    if (!b.allFront) return {0, view.height - 1, 0, view.width - 1};
+    if (b.umax < -2 || b.vmax < -2 || b.umin > view.width + 1 || b.vmin > view.height + 1) return {0, -1, 0, -1};
     auto clampTo = [](double x, int hi) { return static_cast<int>(std::clamp(x, 0.0, double(hi))); };
-    return {clampTo(std::floor(vmin) - 2, view.height - 1), clampTo(std::ceil(vmax) + 2, view.height - 1),
-            clampTo(std::floor(umin) - 2, view.width - 1), clampTo(std::ceil(umax) + 2, view.width - 1)};
+    return {clampTo(std::floor(b.vmin) - 2, view.height - 1), clampTo(std::ceil(b.vmax) + 2, view.height - 1),
+            clampTo(std::floor(b.umin) - 2, view.width - 1), clampTo(std::ceil(b.umax) + 2, view.width - 1)};
 }
 
 BlockCulling::BlockCulling(const Partition& partition, const TransferFunction& tf, bool skipInvisible)

@@ -469,7 +469,7 @@ struct Renderer::Impl {
             }
             nextBand.store(0);
         }
-        for (int m = 0; m < areas && !options.imageSpace; ++m) {
+        for (int m = 0; m < areas; ++m) {  // none with image-space bands
             mergers[m]->merger.beginFrame(tiles.localPixels(m), &tf);
             mergers[m]->queue->reset();
         }
@@ -506,19 +506,14 @@ struct Renderer::Impl {
             if (options.imageSpace) {
                 st.tets = imageSpaceTets;
                 st.blocksSkipped = imageSpaceSkipped;
-                for (int b = 0; b < bandCount; ++b) {
-                    const MergerCounters& c = bandMergers[b]->counters;
-                    st.segmentsMergedOnArrival += c.mergedOnArrival;
-                    st.peakLiveIntervals += c.peakLiveIntervals;
-                    st.overlaps += c.overlaps;
-                }
             }
-            for (int m = 0; m < areas && !options.imageSpace; ++m) {
-                const MergerCounters& c = mergers[m]->merger.counters;
+            auto addMerger = [&](const MergerCounters& c) {
                 st.segmentsMergedOnArrival += c.mergedOnArrival;
                 st.peakLiveIntervals += c.peakLiveIntervals;
                 st.overlaps += c.overlaps;
-            }
+            };
+            for (int b = 0; b < bandCount; ++b) addMerger(bandMergers[b]->counters);  // image-space bands
+            for (int m = 0; m < areas; ++m) addMerger(mergers[m]->merger.counters);   // the pipeline's areas
             for (int m = 0; m < options.mergers; ++m)
                 st.threads.push_back({"merger", mergerState[m].busyMs, mergerState[m].waitMs});
             if (options.imageSpace) {  // the threads' own small buffers

@@ -69,17 +69,6 @@ TransferFunction::TransferFunction(const TransferFunctionSpec& spec) {
         for (int c = 0; c < 3; ++c) p.drgb[c] = (rgbHi[c] - p.rgb0[c]) * inv;
         p.dtau = (tauHi - p.tau0) * inv;
     }
-    for (const Linear& p : pieces_) {
-        soa_.s0.push_back(p.s0);
-        soa_.r0.push_back(p.rgb0[0]);
-        soa_.g0.push_back(p.rgb0[1]);
-        soa_.b0.push_back(p.rgb0[2]);
-        soa_.dr.push_back(p.drgb[0]);
-        soa_.dg.push_back(p.drgb[1]);
-        soa_.db.push_back(p.drgb[2]);
-        soa_.tau0.push_back(p.tau0);
-        soa_.dtau.push_back(p.dtau);
-    }
     pieceLo_.assign(n + 1, -std::numeric_limits<double>::infinity());
     pieceHi_.assign(n + 1, std::numeric_limits<double>::infinity());
     for (int k = 0; k < n; ++k) {

@@ -14,22 +14,11 @@
 namespace ugvr::test {
 
 namespace {
-struct BuildSink {
-    int width;
-    std::vector<RaySegment>* out;
-    void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
-        out->push_back({static_cast<std::uint32_t>(row * width + col), dIn, dOut, sIn, sOut});
-    }
-};
+struct BuildUnit {};
 } // namespace
 
 ProjectedSegments projectWithBuildKernel(const Partition& partition, const ProjectionSetup& setup) {
-    ProjectedSegments result;
-    BuildSink sink{setup.view->width, &result.segments};
-    TetProjector projector;
-    for (const CellBlock& b : partition.blocks()) projector.projectBlock(b, setup, sink);
-    result.anomalies = projector.counters.anomalies;
-    return result;
+    return projectEveryBlock<BuildUnit>(partition, setup);
 }
 
 bool buildKernelIsVector() { return UGVR_PROJECTOR_AVX512; }

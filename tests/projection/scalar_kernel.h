@@ -16,4 +16,23 @@ ProjectedSegments projectWithScalarKernel(const Partition& partition, const Proj
 ProjectedSegments projectWithBuildKernel(const Partition& partition, const ProjectionSetup& setup);
 bool buildKernelIsVector();
 
+// The collecting loop both translation units instantiate. `Unit` is a type local to the calling translation
+// unit, so that each unit gets its own instantiation of the projector (compiled with its own kernel).
+template <class Unit>
+ProjectedSegments projectEveryBlock(const Partition& partition, const ProjectionSetup& setup) {
+    struct Sink {
+        int width;
+        std::vector<RaySegment>* out;
+        void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
+            out->push_back({static_cast<std::uint32_t>(row * width + col), dIn, dOut, sIn, sOut});
+        }
+    };
+    ProjectedSegments result;
+    Sink sink{setup.view->width, &result.segments};
+    TetProjector projector;
+    for (const CellBlock& b : partition.blocks()) projector.projectBlock(b, setup, sink);
+    result.anomalies = projector.counters.anomalies;
+    return result;
+}
+
 } // namespace ugvr::test
