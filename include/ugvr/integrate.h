@@ -38,22 +38,33 @@ PsiTerms psiTermsGeneral(double a, double b);
 // exp, erfcx or Dawson call and vectorises.
 inline constexpr double kThinPiece = 0.03;
 
-// The series, shared by the one-segment and the batched integrators so that both give the same bits.
-inline PsiTerms psiTermsThin(double a, double b) {
+// The series, shared by the one-segment and the batched integrators so that both give the same bits: written
+// once for any T with +, -, * and construction from double (double here, a vector of doubles in the batched
+// integrator), so that every lane evaluates the very same expression.
+template <class T>
+struct PsiTermsOf {
+    T oneMinusPsi, psiMinusZeta, oneMinusZeta;
+};
+template <class T>
+inline PsiTermsOf<T> psiTermsThinOf(T a, T b) {
     // 1 - Psi = sum_n (-1)^(n+1)/n! integral_0^1 (a u + b u^2)^n du = sum_n (-1)^(n+1) sum_k C(n,k)/(n! (n+k+1))
     // a^(n-k) b^k, here to fifth order, the smallest terms first.
-    const double a2 = a * a, ab = a * b, b2 = b * b;
-    const double t1 = a * (1.0 / 2) + b * (1.0 / 3);
-    const double t2 = a2 * (1.0 / 6) + ab * (1.0 / 4) + b2 * (1.0 / 10);
-    const double t3 = a * (a2 * (1.0 / 24) + ab * (1.0 / 10)) + b * (ab * (1.0 / 12) + b2 * (1.0 / 42));
-    const double t4 = a2 * (a2 * (1.0 / 120) + ab * (1.0 / 36) + b2 * (1.0 / 28)) + b2 * (ab * (1.0 / 48) + b2 * (1.0 / 216));
-    const double t5 = a * (a2 * (a2 * (1.0 / 720) + ab * (1.0 / 168) + b2 * (1.0 / 96))) +
-                      b * (b2 * (a2 * (1.0 / 108) + ab * (1.0 / 240) + b2 * (1.0 / 1320)));
-    const double oneMinusPsi = (((t5 - t4) + t3) - t2) + t1;
-    const double d = a + b;  // 1 - exp(-d) to sixth order, error < d^7/5040
-    const double oneMinusZeta =
-        d * (1.0 - d * (1.0 / 2 - d * (1.0 / 6 - d * (1.0 / 24 - d * (1.0 / 120 - d * (1.0 / 720))))));
+    const T a2 = a * a, ab = a * b, b2 = b * b;
+    const T t1 = a * T(1.0 / 2) + b * T(1.0 / 3);
+    const T t2 = a2 * T(1.0 / 6) + ab * T(1.0 / 4) + b2 * T(1.0 / 10);
+    const T t3 = a * (a2 * T(1.0 / 24) + ab * T(1.0 / 10)) + b * (ab * T(1.0 / 12) + b2 * T(1.0 / 42));
+    const T t4 = a2 * (a2 * T(1.0 / 120) + ab * T(1.0 / 36) + b2 * T(1.0 / 28)) + b2 * (ab * T(1.0 / 48) + b2 * T(1.0 / 216));
+    const T t5 = a * (a2 * (a2 * T(1.0 / 720) + ab * T(1.0 / 168) + b2 * T(1.0 / 96))) +
+                 b * (b2 * (a2 * T(1.0 / 108) + ab * T(1.0 / 240) + b2 * T(1.0 / 1320)));
+    const T oneMinusPsi = (((t5 - t4) + t3) - t2) + t1;
+    const T d = a + b;  // 1 - exp(-d) to sixth order, error < d^7/5040
+    const T oneMinusZeta =
+        d * (T(1.0) - d * (T(1.0 / 2) - d * (T(1.0 / 6) - d * (T(1.0 / 24) - d * (T(1.0 / 120) - d * T(1.0 / 720))))));
     return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
+}
+inline PsiTerms psiTermsThin(double a, double b) {
+    const PsiTermsOf<double> t = psiTermsThinOf(a, b);
+    return {t.oneMinusPsi, t.psiMinusZeta, t.oneMinusZeta};
 }
 
 inline PsiTerms psiTerms(double a, double b) {

@@ -3,6 +3,18 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && !defined(UGVR_INTEGRATE_SCALAR)
+// GCC 12 warns that the intrinsics' internal _mm512_undefined_* values "may be used uninitialized": a known
+// false positive inside the header (GCC 13 no longer gives it).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+#define UGVR_INTEGRATE_AVX512 1
+#else
+#define UGVR_INTEGRATE_AVX512 0
+#endif
+
 extern "C" {
 // libcerf (Debian libcerf-dev). Declared here rather than through <cerf.h>, whose complex-valued C
 // declarations do not compile as C++.
@@ -154,9 +166,125 @@ std::array<double, 4> integrateSegmentDouble(const TransferFunction& tf, double 
     return acc;
 }
 
+#if UGVR_INTEGRATE_AVX512
+namespace {
+
+// Eight doubles with the scalar operators, so that psiTermsThinOf and the expressions below are lane by lane
+// the scalar code's (no fused multiply-add: every product rounded as in the scalar path).
+struct Double8 {
+    __m512d v;
+    Double8() = default;
+    Double8(__m512d x) : v(x) {}
+    explicit Double8(double x) : v(_mm512_set1_pd(x)) {}
+};
+inline Double8 operator+(Double8 a, Double8 b) { return _mm512_add_pd(a.v, b.v); }
+inline Double8 operator-(Double8 a, Double8 b) { return _mm512_sub_pd(a.v, b.v); }
+inline Double8 operator*(Double8 a, Double8 b) { return _mm512_mul_pd(a.v, b.v); }
+
+// The transfer function's pieces as lane tables: up to 16 pieces, looked up with one permute per coefficient
+// (no gathers). Transfer functions with more pieces take the portable path.
+struct PieceTables {
+    static constexpr int kMaxPieces = 16;
+    int breakpoints = 0;
+    double breakpoint[kMaxPieces - 1];
+    // s0, tau0, dtau, rgb0[3], drgb[3], each as two 8-lane halves.
+    alignas(64) double coefficient[9][kMaxPieces];
+    explicit PieceTables(const TransferFunction& tf) : breakpoints(tf.breakpointCount()) {
+        for (int k = 0; k < breakpoints; ++k) breakpoint[k] = tf.breakpoint(k);
+        for (int k = 0; k < kMaxPieces; ++k) {
+            const TransferFunction::Linear& p = tf.piece(std::min(k, breakpoints));
+            const double c[9] = {p.s0, p.tau0, p.dtau, p.rgb0[0], p.rgb0[1], p.rgb0[2], p.drgb[0], p.drgb[1], p.drgb[2]};
+            for (int j = 0; j < 9; ++j) coefficient[j][k] = c[j];
+        }
+    }
+    [[nodiscard]] Double8 lookup(int j, __m512i piece) const {
+        return _mm512_permutex2var_pd(_mm512_load_pd(coefficient[j]), piece, _mm512_load_pd(coefficient[j] + 8));
+    }
+};
+
+// Eight segments' integrateSegment, for those in one piece and thin; `general` marks the others. The piece of
+// a scalar is the number of breakpoints at or below it, which is pieceOf's answer (NaN counts none).
+inline unsigned integrateEight(const PieceTables& tables, const double* s0p, const double* s1p, const double* lengthp,
+                               Rgba* out) {
+    const Double8 s0 = _mm512_loadu_pd(s0p), s1 = _mm512_loadu_pd(s1p), length = _mm512_loadu_pd(lengthp);
+    __m512i k0 = _mm512_setzero_si512(), k1 = k0;
+    const __m512i one = _mm512_set1_epi64(1);
+    for (int j = 0; j < tables.breakpoints; ++j) {
+        const __m512d bp = _mm512_set1_pd(tables.breakpoint[j]);
+        k0 = _mm512_mask_add_epi64(k0, _mm512_cmp_pd_mask(s0.v, bp, _CMP_GE_OQ), k0, one);
+        k1 = _mm512_mask_add_epi64(k1, _mm512_cmp_pd_mask(s1.v, bp, _CMP_GE_OQ), k1, one);
+    }
+    const __mmask8 crossing = _mm512_cmp_epi64_mask(k0, k1, _MM_CMPINT_NE);
+    const Double8 ps0 = tables.lookup(0, k0), tau0 = tables.lookup(1, k0), dtau = tables.lookup(2, k0);
+    const Double8 d0 = s0 - ps0, d1 = s1 - ps0;
+    const __m512d zero = _mm512_setzero_pd();
+    Double8 tauF = tau0 + d0 * dtau, tauB = tau0 + d1 * dtau;
+    tauF = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(tauF.v, zero, _CMP_LT_OQ), tauF.v, zero);
+    tauB = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(tauB.v, zero, _CMP_LT_OQ), tauB.v, zero);
+    const Double8 a = tauF * length, b = Double8(0.5) * (tauB - tauF) * length;
+    const PsiTermsOf<Double8> t = psiTermsThinOf(a, b);
+    __m256 channel[4];
+    for (int c = 0; c < 3; ++c) {
+        const Double8 base = tables.lookup(3 + c, k0), slope = tables.lookup(6 + c, k0);
+        const Double8 front = base + d0 * slope, back = base + d1 * slope;
+        channel[c] = _mm512_cvtpd_ps((front * t.oneMinusPsi + back * t.psiMinusZeta).v);
+    }
+    channel[3] = _mm512_cvtpd_ps(t.oneMinusZeta.v);
+    // Eight (r, g, b, a) from four channel vectors.
+    const __m256 rg0 = _mm256_unpacklo_ps(channel[0], channel[1]), rg1 = _mm256_unpackhi_ps(channel[0], channel[1]);
+    const __m256 ba0 = _mm256_unpacklo_ps(channel[2], channel[3]), ba1 = _mm256_unpackhi_ps(channel[2], channel[3]);
+    const __m256 p0 = _mm256_shuffle_ps(rg0, ba0, 0x44), p1 = _mm256_shuffle_ps(rg0, ba0, 0xEE);
+    const __m256 p2 = _mm256_shuffle_ps(rg1, ba1, 0x44), p3 = _mm256_shuffle_ps(rg1, ba1, 0xEE);
+    float* o = &out[0].r;
+    _mm256_storeu_ps(o, _mm256_permute2f128_ps(p0, p1, 0x20));
+    _mm256_storeu_ps(o + 8, _mm256_permute2f128_ps(p2, p3, 0x20));
+    _mm256_storeu_ps(o + 16, _mm256_permute2f128_ps(p0, p1, 0x31));
+    _mm256_storeu_ps(o + 24, _mm256_permute2f128_ps(p2, p3, 0x31));
+    const __m512d absB = _mm512_abs_pd(b.v);
+    const __mmask8 thick = _mm512_cmp_pd_mask(_mm512_add_pd(a.v, absB), _mm512_set1_pd(kThinPiece), _CMP_GE_OQ);
+    const __mmask8 empty = _mm512_cmp_pd_mask(length.v, zero, _CMP_NGT_UQ);
+    return static_cast<unsigned>(crossing | thick | empty);
+}
+
+} // namespace
+#endif
+
 void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
                        int& piece) {
     constexpr std::size_t kBatch = 256;
+#if UGVR_INTEGRATE_AVX512
+    if (tf.breakpointCount() < PieceTables::kMaxPieces) {
+        const PieceTables tables(tf);
+        alignas(64) double s0[kBatch], s1[kBatch], length[kBatch];
+        for (std::size_t base = 0; base < count; base += kBatch) {
+            const std::size_t n = std::min(kBatch, count - base);
+            const RaySegment* seg = segments + base;
+            Rgba* o = out + base;
+            for (std::size_t i = 0; i < n; ++i) {
+                s0[i] = seg[i].scalarIn;
+                s1[i] = seg[i].scalarOut;
+                length[i] = seg[i].depthOut - seg[i].depthIn;
+            }
+            const std::size_t whole = n & ~std::size_t(7);
+            for (std::size_t i = 0; i < n; i += 8) {
+                unsigned general;
+                if (i < whole) {
+                    general = integrateEight(tables, s0 + i, s1 + i, length + i, o + i);
+                } else {  // the last, partial eight: padded, only the real ones kept
+                    for (std::size_t j = n; j < i + 8; ++j) s0[j] = s1[j] = length[j] = 0;
+                    Rgba rest[8];
+                    general = integrateEight(tables, s0 + i, s1 + i, length + i, rest) & ((1u << (n - i)) - 1);
+                    std::copy(rest, rest + (n - i), o + i);
+                }
+                for (; general; general &= general - 1) {
+                    const std::size_t j = i + static_cast<std::size_t>(__builtin_ctz(general));
+                    o[j] = integrateSegment(tf, s0[j], s1[j], length[j], piece);
+                }
+            }
+        }
+        return;
+    }
+#endif
     int pieces[kBatch];
     double s0[kBatch], s1[kBatch], length[kBatch];
     unsigned char general[kBatch];

@@ -20,7 +20,12 @@
 #include <vector>
 
 #if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(UGVR_PROJECTOR_SCALAR)
+// GCC 12 warns that the intrinsics' internal _mm512_undefined_* values "may be used uninitialized": a known
+// false positive inside the header (GCC 13 no longer gives it).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
+#pragma GCC diagnostic pop
 #define UGVR_PROJECTOR_AVX512 1
 #else
 #define UGVR_PROJECTOR_AVX512 0

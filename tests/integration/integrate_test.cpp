@@ -183,40 +183,63 @@ TEST(IntegrateSegment, PieceHintNeverChangesTheResult) {
     }
 }
 
+// A transfer function with `points` opacity control points (and a few colour ones): up to 15 breakpoints the
+// AVX-512 batch looks pieces up in registers, beyond that it takes the portable path.
+TransferFunction wavyTf(int points) {
+    TransferFunctionSpec spec;
+    spec.color = {{-1.0, {0.2, 0.3, 0.8}}, {0.0, {0.9, 0.9, 0.9}}, {1.0, {0.7, 0.0, 0.1}}};
+    for (int i = 0; i < points; ++i) {
+        const double s = points == 1 ? 0.0 : -1.2 + 2.4 * i / (points - 1);
+        spec.opacity.push_back({s, 0.5 + 0.45 * std::sin(3.0 * i)});
+    }
+    spec.unitDistance = 0.05;
+    return TransferFunction(spec);
+}
+
 TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
     // integrateSegments (the merger's path) against integrateSegment over segments of every kind: thin, thick,
-    // crossing breakpoints, constant scalar, beyond the ends, zero and negative length, more than one batch.
-    const TransferFunction tf = manyPointTf();
-    std::uint64_t state = 99;
-    auto uniform = [&] {
-        state = state * 6364136223846793005ull + 1442695040888963407ull;
-        return double(state >> 11) * 0x1.0p-53;
-    };
-    std::vector<RaySegment> segments;
-    for (int i = 0; i < 3000; ++i) {
-        const float s0 = static_cast<float>(-1.6 + 3.2 * uniform());
-        const float s1 = i % 4 == 0 ? s0 : static_cast<float>(s0 + (i % 7 == 0 ? 1.0 : 0.05) * (uniform() - 0.5));
-        const float in = static_cast<float>(uniform());
-        const double scale = i % 5 == 0 ? 1.0 : (i % 5 == 1 ? 1e-4 : 1e-2);
-        float out = static_cast<float>(in + scale * uniform());
-        if (i % 97 == 0) out = in;
-        if (i % 89 == 0) out = in - 0.1f;
-        segments.push_back({static_cast<std::uint32_t>(i), in, out, s0, s1});
+    // crossing breakpoints, constant scalar, beyond the ends, zero and negative length, more than one batch and
+    // a last partial group of eight; for transfer functions with 1 to 33 breakpoints.
+    const TransferFunction tfs[] = {manyPointTf(), wavyTf(1), wavyTf(13), wavyTf(15), wavyTf(16), wavyTf(33)};
+    for (const TransferFunction& tf : tfs) {
+        std::uint64_t state = 99;
+        auto uniform = [&] {
+            state = state * 6364136223846793005ull + 1442695040888963407ull;
+            return double(state >> 11) * 0x1.0p-53;
+        };
+        std::vector<RaySegment> segments;
+        for (int i = 0; i < 3003; ++i) {
+            const float s0 = static_cast<float>(-1.6 + 3.2 * uniform());
+            const float s1 = i % 4 == 0 ? s0 : static_cast<float>(s0 + (i % 7 == 0 ? 1.0 : 0.05) * (uniform() - 0.5));
+            const float in = static_cast<float>(uniform());
+            const double scale = i % 5 == 0 ? 1.0 : (i % 5 == 1 ? 1e-4 : 1e-2);
+            float out = static_cast<float>(in + scale * uniform());
+            if (i % 97 == 0) out = in;
+            if (i % 89 == 0) out = in - 0.1f;
+            segments.push_back({static_cast<std::uint32_t>(i), in, out, s0, s1});
+        }
+        // Scalars exactly on every breakpoint, from both sides.
+        for (int k = 0; k < tf.breakpointCount(); ++k) {
+            const float bp = static_cast<float>(tf.breakpoint(k));
+            segments.push_back({0, 0.5f, 0.51f, bp, bp});
+            segments.push_back({0, 0.5f, 0.5001f, bp, std::nextafter(bp, 2.0f)});
+            segments.push_back({0, 0.5f, 0.5001f, std::nextafter(bp, -2.0f), bp});
+        }
+        std::vector<Rgba> batched(segments.size());
+        int hint = 0;
+        integrateSegments(tf, segments.data(), segments.size(), batched.data(), hint);
+        int thin = 0;
+        for (std::size_t i = 0; i < segments.size(); ++i) {
+            const RaySegment& g = segments[i];
+            const Rgba one = integrateSegment(tf, g.scalarIn, g.scalarOut, g.depthOut - g.depthIn);
+            ASSERT_EQ(batched[i].r, one.r) << i << " with " << tf.breakpointCount() << " breakpoints";
+            ASSERT_EQ(batched[i].g, one.g) << i << " with " << tf.breakpointCount() << " breakpoints";
+            ASSERT_EQ(batched[i].b, one.b) << i << " with " << tf.breakpointCount() << " breakpoints";
+            ASSERT_EQ(batched[i].a, one.a) << i << " with " << tf.breakpointCount() << " breakpoints";
+            thin += one.a > 0 && one.a < kThinPiece / 2;
+        }
+        EXPECT_GT(thin, 500) << "the fast path was exercised, " << tf.breakpointCount() << " breakpoints";
     }
-    std::vector<Rgba> batched(segments.size());
-    int hint = 0;
-    integrateSegments(tf, segments.data(), segments.size(), batched.data(), hint);
-    int thin = 0;
-    for (std::size_t i = 0; i < segments.size(); ++i) {
-        const RaySegment& g = segments[i];
-        const Rgba one = integrateSegment(tf, g.scalarIn, g.scalarOut, g.depthOut - g.depthIn);
-        ASSERT_EQ(batched[i].r, one.r) << i;
-        ASSERT_EQ(batched[i].g, one.g) << i;
-        ASSERT_EQ(batched[i].b, one.b) << i;
-        ASSERT_EQ(batched[i].a, one.a) << i;
-        thin += one.a > 0 && one.a < kThinPiece / 2;
-    }
-    EXPECT_GT(thin, 500);  // the fast path was exercised
 }
 
 TEST(PsiTerms, SeriesIsExactUpToItsLimit) {
