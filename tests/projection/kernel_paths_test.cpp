@@ -3,6 +3,7 @@
 // vanish in the rounding to float; this catches wrong lanes, faces, masks and tie rules.)
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "scalar_kernel.h"
@@ -25,9 +26,10 @@ bool buildKernelIsVector() { return UGVR_PROJECTOR_AVX512; }
 
 namespace {
 
-void expectSameSegments(const TetMesh& mesh, const View& view, const char* what) {
+void expectSameSegments(const TetMesh& mesh, const View& view, const char* what, const Bounds* clipBox = nullptr) {
     const Partition partition = buildPartition(mesh, 3);
-    const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
+    ProjectionSetup setup = makeProjectionSetup(view, 10.0);
+    if (clipBox) setClipBox(setup, view, *clipBox);
     const ProjectedSegments scalar = projectWithScalarKernel(partition, setup);
     const ProjectedSegments build = projectWithBuildKernel(partition, setup);
     ASSERT_GT(scalar.segments.size(), 1000u) << what;
@@ -51,6 +53,19 @@ TEST(ProjectorKernels, VectorKernelGivesTheScalarKernelsBits) {
     const TetMesh box = boxGridMesh(spec, [](double x, double y, double z) { return x + 2 * y - z; });
     expectSameSegments(box, makeView(lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 96, 80), "outside");
     expectSameSegments(box, makeView(lookAt({0.13, -0.21, 0.07}, {1, 0.3, 0.2}, {0, 0, 1}, 60), 64, 48), "eye inside");
+    // A sort-last region's box cuts segments at both ends (the eye outside and inside it).
+    Bounds region;
+    region.lo = {-0.35, -1.0, -0.2};
+    region.hi = {0.4, 0.3, 1.0};
+    expectSameSegments(box, makeView(lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 96, 80), "region clip", &region);
+    expectSameSegments(box, makeView(lookAt({0.13, -0.21, 0.07}, {1, 0.3, 0.2}, {0, 0, 1}, 60), 64, 48),
+                       "region clip, eye inside", &region);
+    // Cell data: one constant per tetrahedron.
+    TetMesh cells = box;
+    cells.association = FieldAssociation::Cell;
+    cells.scalars.resize(cells.tetCount());
+    for (std::size_t t = 0; t < cells.tetCount(); ++t) cells.scalars[t] = std::sin(0.37 * double(t));
+    expectSameSegments(cells, makeView(lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 96, 80), "cell data");
     BoxGridSpec grid;
     grid.nx = grid.ny = grid.nz = 4;
     grid.shuffle = true;
