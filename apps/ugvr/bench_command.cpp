@@ -56,6 +56,7 @@ struct Config {
     bool pool = true;
     double poolMB = 0;  // 0: the default
     QueueOrder order = QueueOrder::View;
+    CellOrder cellOrder = CellOrder::Auto;
     std::string parallelism = "auto";  // swept: object or image
     bool imageSpace = false, pipelineSwept = false;
     int bandRows = 0;
@@ -64,7 +65,8 @@ struct Config {
 
 const std::vector<std::string> kSweepable = {"projectors", "mergers",    "threads",    "buffer-size", "merger-queue-size",
                                              "kd-levels",  "pool",       "queue-order", "width",      "height",
-                                             "size",       "pool-mb",    "parallelism", "band-rows"};
+                                             "size",       "pool-mb",    "parallelism", "band-rows",
+                                             "cell-order"};
 
 int parseInt(const std::string& name, const std::string& v, int lo, int hi) {
     try {
@@ -106,6 +108,10 @@ void apply(Config& c, const std::string& name, const std::string& v) {
         c.parallelism = v;
     } else if (name == "band-rows") {
         c.bandRows = parseInt(name, v, 1, kMaxImageSide);
+    } else if (name == "cell-order") {
+        if (v != "auto" && v != "visibility" && v != "kd")
+            throw UsageError("--sweep cell-order: expected auto, visibility or kd, got '" + v + "'");
+        c.cellOrder = parseCellOrder(v);
     } else if (name == "queue-order") {
         if (v != "view" && v != "alternate") throw UsageError("--sweep queue-order: expected view or alternate, got '" + v + "'");
         c.order = v == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
@@ -228,6 +234,7 @@ int runBench(const BenchArgs& a) {
             o.usePool = c.pool;
             o.poolMB = c.poolMB;
             o.queueOrder = c.order;
+            o.cellOrder = c.cellOrder;
             o.imageSpace = c.imageSpace;
             o.bandRows = c.bandRows;
             Renderer renderer(*part, tf, o);
@@ -280,7 +287,7 @@ int runBench(const BenchArgs& a) {
     csv << "label,projectors,mergers,threads,buffer_size,merger_queue_size,kd_levels,pool,queue_order,width,height,views,"
            "frames,frame_ms_median,frame_ms_min,frame_ms_max,tets,tets_per_second,segments_per_frame,"
            "segments_merged_on_arrival,peak_live_intervals,peak_pool_bytes,busy_pct,speedup,parallel_efficiency,"
-           "base_config,cores,cpu_model,git_revision,parallelism,band_rows\n";
+           "base_config,cores,cpu_model,git_revision,parallelism,band_rows,cell_order\n";
     for (const Row& r : rows) {
         const Config& c = r.config;
         const double med = median(r.ms);
@@ -292,7 +299,7 @@ int runBench(const BenchArgs& a) {
         for (const auto& [name, values] : sweeps) csv << csvQuote(c.swept.at(name)) << ",";
         char line[1024];
         std::snprintf(line, sizeof line,
-                      "%s,%d,%d,%d,%d,%d,%d,%s,%s,%d,%d,%d,%zu,%.3f,%.3f,%.3f,%zu,%.0f,%.0f,%.0f,%.0f,%.0f,%s,%.4f,%.4f,%s,%d,%s,%s,%s,%d\n",
+                      "%s,%d,%d,%d,%d,%d,%d,%s,%s,%d,%d,%d,%zu,%.3f,%.3f,%.3f,%zu,%.0f,%.0f,%.0f,%.0f,%.0f,%s,%.4f,%.4f,%s,%d,%s,%s,%s,%d,%s\n",
                       csvQuote(a.label).c_str(), c.projectors, c.mergers, threadsOf(c), c.bufferSize, c.queueSize, r.levels,
                       c.pool ? "on" : "off", c.order == QueueOrder::View ? "view" : "alternate",
                       c.width ? c.width : scene.width, c.height ? c.height : scene.height, views, r.ms.size(), med, mn, mx,
@@ -302,7 +309,7 @@ int runBench(const BenchArgs& a) {
                                std::to_string(rows[base].config.mergers))
                           .c_str(),
                       hardware, csvQuote(model).c_str(), csvQuote(revision).c_str(), c.imageSpace ? "image" : "object",
-                      c.bandRows);
+                      c.bandRows, cellOrderName(c.cellOrder));
         csv << line;
     }
     {

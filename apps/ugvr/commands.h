@@ -23,6 +23,7 @@ struct RenderArgs {
     double poolMB = 0;
     bool noPool = false;
     std::string queueOrder = "view";
+    std::string cellOrder = "auto";
     int frames = 0;             // 0: from the scene's orbit
     int tileSize = 16;
     std::string parallelism = "auto";

@@ -73,6 +73,14 @@ inline bool chooseImageSpace(const std::string& parallelism, bool pipelineReques
     return parallelism == "image" || (parallelism == "auto" && !pipelineRequested);
 }
 
+// --cell-order auto|visibility|kd (the value already checked by CLI11 or the bench sweep).
+inline CellOrder parseCellOrder(const std::string& v) {
+    return v == "kd" ? CellOrder::KdTree : v == "visibility" ? CellOrder::Visibility : CellOrder::Auto;
+}
+inline const char* cellOrderName(CellOrder o) {
+    return o == CellOrder::KdTree ? "kd" : o == CellOrder::Visibility ? "visibility" : "auto";
+}
+
 // What the projector/merger pipeline allocates up front (the segment pool and the merger queues) must fit in memory: a
 // request for more than half of this machine's memory is refused before anything is allocated.
 inline void checkRendererMemory(const RenderOptions& o) {

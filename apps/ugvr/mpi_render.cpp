@@ -187,6 +187,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         opt.poolMB = a.poolMB;
         opt.usePool = !a.noPool;
         opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
+        opt.cellOrder = parseCellOrder(a.cellOrder);
         opt.tileSize = a.tileSize;
         // Each rank's own renderer: image-space bands suit the composite strategy (a rank renders its region's
         // image); the segment exchange needs the projector/merger pipeline (other ranks' segments arrive in buffers).

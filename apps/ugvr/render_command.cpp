@@ -55,6 +55,11 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_flag("--no-pool", a.noPool, "allocate every segment buffer with the system allocator (ablation)");
     cmd->add_option("--queue-order", a.queueOrder, "projector job queue: view (front to back per frame) or alternate")
         ->check(CLI::IsMember({"view", "alternate"}));
+    cmd->add_option("--cell-order", a.cellOrder,
+                    "order of the tetrahedra inside a block: visibility (sorted per view, so that segments arrive in "
+                    "depth order), kd (the block's k-d tree, front to back) or auto (default: visibility where a "
+                    "block's tetrahedra cover many pixels)")
+        ->check(CLI::IsMember({"auto", "visibility", "kd"}));
     cmd->add_option("--frames", a.frames, "frames to render (overrides the scene's orbit.frames)")->check(CLI::Range(1, 100000));
     cmd->add_option("--tile-size", a.tileSize, "merger tile size in pixels (power of two, default 16)")
         ->check(CLI::IsMember({1, 2, 4, 8, 16, 32, 64, 128}));
@@ -110,6 +115,7 @@ int runRender(const RenderArgs& a) {
     opt.poolMB = a.poolMB;
     opt.usePool = !a.noPool;
     opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
+    opt.cellOrder = parseCellOrder(a.cellOrder);
     opt.tileSize = a.tileSize;
     opt.imageSpace = chooseImageSpace(a.parallelism, a.projectors || a.pipelineOptionGiven);
     if (opt.imageSpace && a.projectors) opt.projectors = a.projectors;  // --projectors P --mergers M --parallelism image: P threads
@@ -210,6 +216,7 @@ int runRender(const RenderArgs& a) {
             {"pool", opt.usePool},
             {"pool_bytes", renderer ? renderer->poolBytes() : std::size_t{0}},
             {"queue_order", a.queueOrder},
+            {"cell_order", a.cellOrder},
             {"segment_bytes", sizeof(RaySegment)},
             {"load_ms", loadMs},
             {"preprocess_ms", preprocessMs},

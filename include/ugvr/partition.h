@@ -32,6 +32,10 @@ struct CellBlock {
     // 1 where the sorted order is negatively oriented (det(v1 - v0, v2 - v0, v3 - v0) < 0).
     std::vector<std::uint8_t> negative;
     std::vector<float> cellScalar;   // one per tetrahedron (cell data), empty for point data
+    // Face adjacency inside the block, for the per-view visibility order (VisibilitySorter): per tetrahedron
+    // and face f (the face opposite its vertex f), 4 x the neighbour's index + the neighbour's face, or -1 where
+    // the face lies on the block's boundary.
+    std::vector<std::int32_t> faceNeighbor;
     std::vector<BlockNode> tree;     // tree[0] is the root
     Bounds bounds;
     float scalarMin = 0, scalarMax = 0;
@@ -54,7 +58,8 @@ struct PartitionStats {
     std::size_t uniqueVertices = 0;    // vertices used by the mesh's tetrahedra
     std::size_t blockVertices = 0;     // sum over blocks (shared vertices counted once per block)
     double vertexDuplicationPct = 0;   // (blockVertices - uniqueVertices) / uniqueVertices
-    std::size_t globalBytes = 0;       // a global layout: vertex array + 4 x int32 per tetrahedron
+    std::size_t globalBytes = 0;       // a global layout: vertex array, 4 x int32 vertices and 4 x int32
+                                       // face neighbours per tetrahedron
     std::size_t blockBytes = 0;        // sum of CellBlock::bytes()
     double storageOverheadPct = 0;     // (blockBytes - globalBytes) / globalBytes
     std::size_t minBlockTets = 0, maxBlockTets = 0;
@@ -104,6 +109,23 @@ void visitFrontToBack(const CellBlock& block, const View& view, Visit&& visit) {
     }
 }
 inline constexpr int kMaxKdLevels = 20;
+
+// A per-view visibility order of a block's tetrahedra (Williams' MPVO over the block's face adjacency): a
+// tetrahedron comes after every neighbour that lies between it and the eye across a shared face, so that along
+// every ray through the block segments are generated front to back, and reach the merger already in order
+// (each one continuing the interval at the back). Where a ray leaves the block and enters it again, or the
+// mesh has visibility cycles, the order falls back to the block's k-d tree order for what is left: any order
+// is correct, this one only makes merging cheaper. Scratch memory is kept from block to block.
+class VisibilitySorter {
+public:
+    // The block's tetrahedron indices in visibility order, into `order` (resized to the block's count).
+    void sort(const CellBlock& block, const View& view, std::vector<std::uint32_t>& order);
+
+private:
+    std::vector<std::int32_t> pending_;      // per tetrahedron: neighbours still to come before it, -1 once queued
+    std::vector<std::uint8_t> successors_;   // per tetrahedron: bit f set when the neighbour across f comes after
+    std::vector<std::uint32_t> treeOrder_;   // the k-d tree order, for the sources and the fallback
+};
 
 Partition buildPartition(const TetMesh& mesh, int levels);
 

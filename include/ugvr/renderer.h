@@ -27,6 +27,13 @@ enum class QueueOrder {
     Alternate,  // the paper's fixed queue, built once, consumed from alternate ends on consecutive frames
 };
 
+enum class CellOrder {
+    Auto,        // Visibility for blocks where it pays this frame (visibilityOrderPays), KdTree for the others
+    Visibility,  // per block and view, a visibility order of its tetrahedra (VisibilitySorter): segments reach
+                 // the mergers in depth order along each ray inside a block
+    KdTree,      // the block's own k-d tree, front to back (centroid order: free, but often out of order)
+};
+
 struct RenderOptions {
     int projectors = 1;
     int mergers = 1;               // merger threads; 0: the projectors merge (one image area per projector)
@@ -35,6 +42,7 @@ struct RenderOptions {
     double poolMB = 0;             // 0: default (see defaultPoolBytes)
     bool usePool = true;           // false: every buffer from the system allocator (the paper's ablation)
     QueueOrder queueOrder = QueueOrder::View;
+    CellOrder cellOrder = CellOrder::Auto;
     int tileSize = 16;             // pixels; tiles are interleaved across mergers
     bool skipInvisibleBlocks = true;  // blocks whose scalar range maps to zero opacity are not projected
     // Sort-last compositing of convex regions: when set, every segment is clipped to the part of its ray

@@ -357,7 +357,11 @@ struct SegmentExchange::Impl {
                 const std::size_t j = nextJob.fetch_add(1, std::memory_order_relaxed);
                 if (j >= n) break;
                 if (!culling.visible(jobs[j], setup)) continue;
-                self.projector.projectBlock(partition.blocks()[static_cast<std::size_t>(jobs[j])], setup, self.sink);
+                const CellBlock& block = partition.blocks()[static_cast<std::size_t>(jobs[j])];
+                const std::uint32_t* order = useVisibilityOrder(options.cellOrder, block, boxFootprint(block.bounds, setup))
+                                                 ? self.projector.sortBlock(block, *setup.view)
+                                                 : nullptr;
+                self.projector.projectBlock(block, setup, self.sink, order);
             }
             self.sink.flush();
             self.tets = self.projector.counters.tets;

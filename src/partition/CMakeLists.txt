@@ -1,1 +1,1 @@
-target_sources(ugvr_core PRIVATE partition.cpp)
+target_sources(ugvr_core PRIVATE partition.cpp visibility_order.cpp)

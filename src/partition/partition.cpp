@@ -12,7 +12,7 @@ namespace ugvr {
 std::size_t CellBlock::bytes() const {
     return x.size() * 3 * sizeof(double) + pointScalar.size() * sizeof(float) +
            tetVertices16.size() * sizeof(std::uint16_t) + tetVertices32.size() * sizeof(std::uint32_t) +
-           negative.size() + cellScalar.size() * sizeof(float);
+           negative.size() + cellScalar.size() * sizeof(float) + faceNeighbor.size() * sizeof(std::int32_t);
 }
 
 int defaultKdLevels(std::size_t tets) {
@@ -30,10 +30,17 @@ public:
     std::vector<CellBlock> blocks;
 
 private:
+    struct FaceKey {
+        std::uint64_t ab;   // the face's two smaller local vertex ids, ascending (a << 32 | b)
+        std::uint32_t c;    // and the largest
+        std::int32_t slot;  // 4 x tetrahedron + face
+    };
     struct Scratch {
         std::vector<std::int32_t> localOf;  // global vertex -> local id, -1 elsewhere
         std::vector<std::int32_t> vertices;
+        std::vector<FaceKey> faces;
     };
+    static void linkFaces(CellBlock& block, std::vector<FaceKey>& faces);
     int build(std::size_t lo, std::size_t hi, int depth);
     void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch) const;
     // Median split of order_[lo, hi) along the longest axis of the centroids' box; returns the axis and
@@ -220,6 +227,40 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratc
     block.scalarMin = smin;
     block.scalarMax = smax;
     for (std::int32_t g : verts) localOf[g] = -1;
+    linkFaces(block, scratch.faces);
+}
+
+void Builder::linkFaces(CellBlock& block, std::vector<FaceKey>& faces) {
+    // Two tetrahedra share a face when they have the same three (sorted, local) vertex ids: sort all faces by
+    // their ids and pair equal neighbours. A face held by more than two (overlapping cells) links none.
+    const std::size_t nt = block.tetCount();
+    faces.clear();
+    faces.reserve(4 * nt);
+    for (std::size_t t = 0; t < nt; ++t) {
+        std::uint32_t v[4];
+        for (int k = 0; k < 4; ++k)
+            v[k] = block.wideIndices() ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
+        for (int f = 0; f < 4; ++f) {
+            std::uint32_t w[3];
+            for (int k = 0, j = 0; k < 4; ++k)
+                if (k != f) w[j++] = v[k];
+            faces.push_back({std::uint64_t{w[0]} << 32 | w[1], w[2], static_cast<std::int32_t>(4 * t + f)});
+        }
+    }
+    // (The order among equal faces does not matter: a pair links either way.)
+    std::sort(faces.begin(), faces.end(),
+              [](const FaceKey& x, const FaceKey& y) { return x.ab != y.ab ? x.ab < y.ab : x.c < y.c; });
+    block.faceNeighbor.assign(4 * nt, -1);
+    auto same = [&](std::size_t i, std::size_t j) { return faces[i].ab == faces[j].ab && faces[i].c == faces[j].c; };
+    for (std::size_t i = 0; i < faces.size();) {
+        std::size_t j = i + 1;
+        while (j < faces.size() && same(i, j)) ++j;
+        if (j - i == 2) {
+            block.faceNeighbor[static_cast<std::size_t>(faces[i].slot)] = faces[i + 1].slot;
+            block.faceNeighbor[static_cast<std::size_t>(faces[i + 1].slot)] = faces[i].slot;
+        }
+        i = j;
+    }
 }
 
 } // namespace
@@ -249,7 +290,7 @@ Partition buildPartition(const TetMesh& mesh, int levels) {
     }
     const std::size_t scalarBytes = sizeof(float);
     s.globalBytes = s.uniqueVertices * (3 * sizeof(double) + (p.cellData_ ? 0 : scalarBytes)) +
-                    mesh.tetCount() * (4 * sizeof(std::int32_t) + (p.cellData_ ? scalarBytes : 0));
+                    mesh.tetCount() * (8 * sizeof(std::int32_t) + (p.cellData_ ? scalarBytes : 0));
     if (s.uniqueVertices)
         s.vertexDuplicationPct = 100.0 * (double(s.blockVertices) - double(s.uniqueVertices)) / double(s.uniqueVertices);
     if (s.globalBytes)

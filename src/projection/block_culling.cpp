@@ -56,6 +56,12 @@ PixelWindow boxFootprint(const Bounds& box, const ProjectionSetup& setup) {
             clampTo(std::floor(b.umin) - 2, view.width - 1), clampTo(std::ceil(b.umax) + 2, view.width - 1)};
 }
 
+bool visibilityOrderPays(const CellBlock& block, const PixelWindow& footprint) {
+    if (footprint.row0 > footprint.row1 || footprint.col0 > footprint.col1 || block.tetCount() == 0) return false;
+    const double pixels = double(footprint.row1 - footprint.row0 + 1) * double(footprint.col1 - footprint.col0 + 1);
+    return pixels > kVisibilityOrderThreshold * std::cbrt(double(block.tetCount()) * double(block.tetCount()));
+}
+
 BlockCulling::BlockCulling(const Partition& partition, const TransferFunction& tf, bool skipInvisible)
     : partition_(partition), skipInvisible_(skipInvisible) {
     Bounds all{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};

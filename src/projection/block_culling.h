@@ -6,6 +6,7 @@
 
 #include "projection/tet_projector.h"
 #include "ugvr/partition.h"
+#include "ugvr/renderer.h"
 #include "ugvr/transfer_function.h"
 
 namespace ugvr {
@@ -17,6 +18,20 @@ bool boxMayBeVisible(const Bounds& box, const ProjectionSetup& setup);
 // The rows and columns of the image that a box's projection may cover, with a margin of two pixels; the
 // whole image when the box straddles the eye's plane; empty (row0 > row1) when it is behind the eye or outside.
 PixelWindow boxFootprint(const Bounds& box, const ProjectionSetup& setup);
+
+// Whether sorting a block's tetrahedra into visibility order (VisibilitySorter) is likely to pay for itself
+// this frame, given its footprint. Sorting costs a fixed amount per tetrahedron; it saves merging work per
+// segment that would otherwise arrive out of order, so it pays where tetrahedra cover many pixels (close-ups)
+// and not where they cover few (a whole mesh in view). The measure is footprint pixels / tets^(2/3) (about
+// the segments per tetrahedron for a block as deep as it is wide, over-estimated by its bounding box); the
+// threshold was measured on ONERA M6 (docs/benchmarks.md): at 128 the full view sorts almost no block and
+// the close-up almost all.
+inline constexpr double kVisibilityOrderThreshold = 128;
+bool visibilityOrderPays(const CellBlock& block, const PixelWindow& footprint);
+// The choice of RenderOptions::cellOrder for one block this frame.
+inline bool useVisibilityOrder(CellOrder order, const CellBlock& block, const PixelWindow& footprint) {
+    return order == CellOrder::Visibility || (order == CellOrder::Auto && visibilityOrderPays(block, footprint));
+}
 
 class BlockCulling {
 public:

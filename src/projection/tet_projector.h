@@ -73,16 +73,26 @@ struct PixelWindow {
 
 class TetProjector {
 public:
-    // Projects every tetrahedron of the block, calling sink.emit(row, column, depthIn, depthOut, scalarIn, scalarOut).
+    // Projects every tetrahedron of the block, calling sink.emit(row, column, depthIn, depthOut, scalarIn, scalarOut),
+    // in `order` (all the block's tetrahedron indices, e.g. from sortBlock) where given, else in the block tree's
+    // front-to-back order.
     template <class Sink>
-    void projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink);
+    void projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink,
+                      const std::uint32_t* order = nullptr);
 
-    // Projects tetrahedra [first, last) of a block, with vertices already transformed (transformBlock).
+    // Projects tetrahedra [first, last) of a block (or order[first, last) where `order` is given), with vertices
+    // already transformed (transformBlock).
     template <class Sink, class Index>
     void projectTets(const CellBlock& block, const Index* tetVertices, std::size_t first, std::size_t last,
-                     const ProjectionSetup& setup, Sink& sink);
+                     const ProjectionSetup& setup, Sink& sink, const std::uint32_t* order = nullptr);
 
     void transformBlock(const CellBlock& block, const ProjectionSetup& setup);
+
+    // The block's visibility order for this view (VisibilitySorter), valid until the next call.
+    const std::uint32_t* sortBlock(const CellBlock& block, const View& view) {
+        sorter_.sort(block, view, order_);
+        return order_.data();
+    }
 
     ProjectorCounters counters;
     PixelWindow window;
@@ -93,6 +103,8 @@ private:
     std::vector<std::uint8_t> front_;  // perspective: depth > zNear; parallel: depth > 0
     // Per vertex in front: ceil(u - slack), floor(u + slack), likewise for v, clamped to [-1, size].
     std::vector<std::int32_t> colLo_, colHi_, rowLo_, rowHi_;
+    VisibilitySorter sorter_;
+    std::vector<std::uint32_t> order_;
 };
 
 // ---- implementation -----------------------------------------------------------------------------------
@@ -160,8 +172,16 @@ inline Edge makeEdge(double ax, double ay, double aw, double bx, double by, doub
 } // namespace detail
 
 template <class Sink>
-void TetProjector::projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink) {
+void TetProjector::projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink,
+                                const std::uint32_t* order) {
     transformBlock(block, setup);
+    if (order) {
+        if (block.wideIndices())
+            projectTets(block, block.tetVertices32.data(), 0, block.tetCount(), setup, sink, order);
+        else
+            projectTets(block, block.tetVertices16.data(), 0, block.tetCount(), setup, sink, order);
+        return;
+    }
     // Nearest tetrahedra first, so that along each ray segments arrive roughly in depth order.
     visitFrontToBack(block, *setup.view, [&](std::size_t begin, std::size_t end) {
         if (block.wideIndices())
@@ -173,7 +193,7 @@ void TetProjector::projectBlock(const CellBlock& block, const ProjectionSetup& s
 
 template <class Sink, class Index>
 void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices, std::size_t first, std::size_t last,
-                               const ProjectionSetup& setup, Sink& sink) {
+                               const ProjectionSetup& setup, Sink& sink, const std::uint32_t* order) {
     using namespace detail;
     const View& view = *setup.view;
     const int width = view.width;
@@ -186,7 +206,8 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
     const float* pointScalar = block.pointScalar.data();
     constexpr double kBoxSlack = kPixelBoxSlack;
 
-    for (std::size_t t = first; t < last; ++t) {
+    for (std::size_t i = first; i < last; ++i) {
+        const std::size_t t = order ? order[i] : i;
         ++counters.tets;
         const Index* tv = tetVertices + 4 * t;
         const std::uint32_t vi[4] = {tv[0], tv[1], tv[2], tv[3]};

@@ -3,6 +3,7 @@
 // per-pixel merging (merging/) know nothing of threads; this file only moves buffers and hands out work.
 #include <algorithm>
 #include <atomic>
+#include <barrier>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -85,6 +86,7 @@ struct Renderer::Impl {
 
     struct ProjectorThread {
         TetProjector projector;
+        VisibilitySorter sorter;  // image-space bands: this thread's share of the frame's block orders
         RoutingSink sink;
         double busyMs = 0, waitMs = 0;
         std::uint64_t tets = 0, segments = 0, anomalies = 0, blocksSkipped = 0, poolWaits = 0;
@@ -138,6 +140,12 @@ struct Renderer::Impl {
     std::vector<double> bandMs;
     std::vector<std::uint8_t> blockVisible;
     std::vector<PixelWindow> blockFootprint;
+    // Per block this frame's visibility order of its tetrahedra (CellOrder::Visibility), found once by whichever
+    // thread takes the block before any band is projected: a block under several bands is sorted once.
+    std::vector<std::vector<std::uint32_t>> blockOrders;
+    std::vector<std::uint8_t> blockSorted;
+    std::atomic<std::size_t> nextSort{0};
+    std::unique_ptr<std::barrier<>> sortsDone;
     static constexpr std::size_t kBandBufferSegments = 1024;  // a thread's segments between merges (L1-sized)
 
     Impl(const Partition& p, const TransferFunction& t, const RenderOptions& o)
@@ -166,6 +174,7 @@ struct Renderer::Impl {
             s->sink.current.assign(static_cast<std::size_t>(areas), nullptr);
             projectorState.push_back(std::move(s));
         }
+        if (options.imageSpace) sortsDone = std::make_unique<std::barrier<>>(options.projectors);
         for (int i = 0; i < options.projectors; ++i)
             threads.emplace_back([this, i] { options.imageSpace ? bandWorkerMain(i) : projectorMain(i); });
         for (int m = 0; m < options.mergers; ++m) threads.emplace_back([this, m] { mergerMain(m); });
@@ -314,7 +323,11 @@ struct Renderer::Impl {
                     ++me.blocksSkipped;
                     continue;
                 }
-                me.projector.projectBlock(partition.blocks()[blockIndex], setup, me.sink);
+                const CellBlock& block = partition.blocks()[blockIndex];
+                const std::uint32_t* order = useVisibilityOrder(options.cellOrder, block, boxFootprint(block.bounds, setup))
+                                                 ? me.projector.sortBlock(block, *setup.view)
+                                                 : nullptr;
+                me.projector.projectBlock(block, setup, me.sink, order);
             }
             me.sink.flush();
             if (activeProjectors.fetch_sub(1) == 1)
@@ -359,6 +372,14 @@ struct Renderer::Impl {
             const auto t0 = Clock::now();
             const View& view = *setup.view;
             const std::size_t n = jobs.size();
+            if (options.cellOrder != CellOrder::KdTree) {
+                for (std::size_t j; (j = nextSort.fetch_add(1, std::memory_order_relaxed)) < n;) {
+                    const int b = jobs[j];
+                    blockSorted[b] = blockVisible[b] && useVisibilityOrder(options.cellOrder, partition.blocks()[b], blockFootprint[b]);
+                    if (blockSorted[b]) me.sorter.sort(partition.blocks()[b], view, blockOrders[b]);
+                }
+                sortsDone->arrive_and_wait();
+            }
             for (;;) {
                 const int slot = nextBand.fetch_add(1, std::memory_order_relaxed);
                 if (slot >= bandCount) break;
@@ -373,7 +394,8 @@ struct Renderer::Impl {
                     const int b = jobs[consumeFromBack ? n - 1 - j : j];
                     const PixelWindow& f = blockFootprint[b];
                     if (!blockVisible[b] || f.row1 < row0 || f.row0 > row1) continue;
-                    me.projector.projectBlock(partition.blocks()[b], setup, sink);
+                    me.projector.projectBlock(partition.blocks()[b], setup, sink,
+                                              blockSorted[b] ? blockOrders[b].data() : nullptr);
                 }
                 sink.flush();
                 Image& img = *image;
@@ -459,6 +481,9 @@ struct Renderer::Impl {
             const std::size_t blocks = partition.blocks().size();
             blockVisible.assign(blocks, 0);
             blockFootprint.resize(blocks);
+            blockOrders.resize(blocks);
+            blockSorted.assign(blocks, 0);
+            nextSort.store(0);
             for (std::size_t b = 0; b < blocks; ++b) {
                 blockVisible[b] = culling.visible(static_cast<int>(b), setup);
                 blockFootprint[b] = boxFootprint(partition.blocks()[b].bounds, setup);

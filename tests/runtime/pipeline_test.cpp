@@ -86,16 +86,23 @@ void expectAnalytic(const Scenario& s, const View& view, const RenderOptions& o,
     EXPECT_GT(stats.segments, 0u);
 }
 
+RenderOptions withCellOrder(RenderOptions o, CellOrder order) {
+    o.cellOrder = order;
+    return o;
+}
+
 TEST(Pipeline, JitteredCubePerspectiveMatchesTheAnalyticImage) {
     const Scenario s = jitteredCube(8);
     const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 120, 100);
-    expectAnalytic(s, view, options(2, 3), 4);
+    for (CellOrder order : {CellOrder::Auto, CellOrder::Visibility, CellOrder::KdTree})
+        expectAnalytic(s, view, withCellOrder(options(2, 3), order), 4);
 }
 
 TEST(Pipeline, JitteredCubeParallelMatchesTheAnalyticImage) {
     const Scenario s = jitteredCube(6);
     const View view = makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70);
-    expectAnalytic(s, view, options(2, 2), 3);
+    for (CellOrder order : {CellOrder::Visibility, CellOrder::KdTree})
+        expectAnalytic(s, view, withCellOrder(options(2, 2), order), 3);
 }
 
 TEST(Pipeline, CavityIsEmpty) {
@@ -147,10 +154,12 @@ TEST(Pipeline, EyeInsideTheMeshIntegratesTheVolumeInFront) {
     for (const Vec3 eye : {Vec3{0.31, -0.42, 0.17}, Vec3{-0.8, 0.75, -0.6}}) {
         const View view = makeView(test::lookAt(eye, {0.5, 0.4, 0.3}, {0, 0, 1}, 70), 80, 64);
         expectAnalytic(s, view, options(2, 2), 4);
+        expectAnalytic(s, view, withCellOrder(options(2, 2), CellOrder::Visibility), 4);
     }
     // Parallel projection with the image plane through the volume.
     const View view = makeView(test::lookAt({0.1, 0.2, 0.05}, {1, 0.5, 0.2}, {0, 0, 1}, 30, 1.3), 64, 64);
     expectAnalytic(s, view, options(1, 2), 4);
+    expectAnalytic(s, view, withCellOrder(options(1, 2), CellOrder::Visibility), 4);
 }
 
 TEST(Pipeline, ImageDoesNotDependOnThreadsBuffersOrQueueOrder) {
@@ -161,16 +170,21 @@ TEST(Pipeline, ImageDoesNotDependOnThreadsBuffersOrQueueOrder) {
         int p, m, b, levels;
         QueueOrder order;
         int tile;
-    } configs[] = {{2, 2, 16, 4, QueueOrder::View, 16},     {3, 1, 1, 2, QueueOrder::View, 8},
-                   {1, 4, 333, 6, QueueOrder::Alternate, 32}, {4, 3, 64, 0, QueueOrder::View, 4},
-                   {2, 5, 7, 5, QueueOrder::Alternate, 16},
+        CellOrder cells;
+    } configs[] = {{2, 2, 16, 4, QueueOrder::View, 16, CellOrder::Visibility},
+                   {3, 1, 1, 2, QueueOrder::View, 8, CellOrder::KdTree},
+                   {1, 4, 333, 6, QueueOrder::Alternate, 32, CellOrder::Auto},
+                   {4, 3, 64, 0, QueueOrder::View, 4, CellOrder::Visibility},
+                   {2, 5, 7, 5, QueueOrder::Alternate, 16, CellOrder::Visibility},
                    // No merger threads: the projectors merge (what --threads 1 picks).
-                   {1, 0, 4096, 4, QueueOrder::View, 16},     {2, 0, 16, 4, QueueOrder::View, 16},
-                   {3, 0, 5, 3, QueueOrder::Alternate, 8}};
+                   {1, 0, 4096, 4, QueueOrder::View, 16, CellOrder::KdTree},
+                   {2, 0, 16, 4, QueueOrder::View, 16, CellOrder::Visibility},
+                   {3, 0, 5, 3, QueueOrder::Alternate, 8, CellOrder::Auto}};
     for (const Config& c : configs) {
         RenderOptions o = options(c.p, c.m, c.b);
         o.queueOrder = c.order;
         o.tileSize = c.tile;
+        o.cellOrder = c.cells;
         const Partition partition = buildPartition(s.mesh, c.levels);
         Renderer renderer(partition, s.tf, o);
         for (int frame = 0; frame < 2; ++frame) {  // the alternate order runs backwards on odd frames
@@ -216,11 +230,18 @@ TEST(Pipeline, MergingKeepsFewIntervals) {
     // Front-to-back blocks and merging on arrival keep the live intervals far below the segment count.
     const Scenario s = jitteredCube(10);
     const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80);
-    FrameStats stats;
-    test::renderPipeline(s.mesh, s.tf, view, options(1, 1), 5, &stats);
+    FrameStats stats, kd;
+    test::renderPipeline(s.mesh, s.tf, view, withCellOrder(options(1, 1), CellOrder::Visibility), 5, &stats);
+    test::renderPipeline(s.mesh, s.tf, view, withCellOrder(options(1, 1), CellOrder::KdTree), 5, &kd);
     EXPECT_GT(stats.segmentsMergedOnArrival, stats.segments * 6 / 10);
-    std::printf("segments %llu merged %llu peak live %llu\n", (unsigned long long)stats.segments, (unsigned long long)stats.segmentsMergedOnArrival, (unsigned long long)stats.peakLiveIntervals);
+    std::printf("segments %llu merged %llu (kd order %llu) peak live %llu\n", (unsigned long long)stats.segments,
+                (unsigned long long)stats.segmentsMergedOnArrival, (unsigned long long)kd.segmentsMergedOnArrival,
+                (unsigned long long)stats.peakLiveIntervals);
     EXPECT_LT(stats.peakLiveIntervals, stats.segments / 5);
+    // Inside a block a visibility order brings every ray's segments front to back: more of them join the
+    // interval at the back at once than in the blocks' centroid order.
+    EXPECT_EQ(kd.segments, stats.segments);
+    EXPECT_GT(stats.segmentsMergedOnArrival, kd.segmentsMergedOnArrival);
 }
 
 } // namespace
@@ -298,6 +319,8 @@ TEST(PipelineImageSpace, MatchesTheAnalyticImages) {
     expectAnalytic(s, makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70), imageSpace(3, 0), 3);
     // The eye inside the mesh: every block straddles or surrounds the eye, so every band projects them.
     expectAnalytic(s, makeView(test::lookAt({0.31, -0.42, 0.17}, {0.5, 0.4, 0.3}, {0, 0, 1}, 70), 80, 64), imageSpace(2, 5), 4);
+    expectAnalytic(s, makeView(test::lookAt({0.31, -0.42, 0.17}, {0.5, 0.4, 0.3}, {0, 0, 1}, 70), 80, 64),
+                   withCellOrder(imageSpace(2, 5), CellOrder::Visibility), 4);
 }
 
 TEST(PipelineImageSpace, SameSegmentsAndImageAsTheProjectorMergerPipeline) {
@@ -312,6 +335,7 @@ TEST(PipelineImageSpace, SameSegmentsAndImageAsTheProjectorMergerPipeline) {
             const Partition partition = buildPartition(s.mesh, 4);
             RenderOptions o = imageSpace(threads, rows);
             o.queueOrder = rows == 3 ? QueueOrder::Alternate : QueueOrder::View;
+            o.cellOrder = rows == 16 ? CellOrder::KdTree : (rows % 2 ? CellOrder::Visibility : CellOrder::Auto);
             Renderer renderer(partition, s.tf, o);
             for (int frame = 0; frame < 2; ++frame) {
                 FrameStats st;

@@ -68,10 +68,13 @@ TEST(Stress, RandomConfigurationsAndTinyPoolGiveTheSameImage) {
         const int p = pick(0, 3);
         o.imageSpace = pick(0, 4) == 0;  // image-space bands: the threads project and merge their own rows
         o.bandRows = pick(0, 40);
+        const CellOrder cellOrders[] = {CellOrder::Auto, CellOrder::Visibility, CellOrder::KdTree};
+        o.cellOrder = cellOrders[pick(0, 2)];
         const std::string config = std::string(o.imageSpace ? "image bands " + std::to_string(o.bandRows) + " " : "") + "P" + std::to_string(o.projectors) + " M" + std::to_string(o.mergers) + " B" +
                                    std::to_string(o.bufferSize) + " Q" + std::to_string(o.mergerQueueSize) + " T" +
                                    std::to_string(o.tileSize) + (o.queueOrder == QueueOrder::Alternate ? " alt" : " view") +
-                                   (o.usePool ? "" : " nopool") + " L" + std::to_string(levelsChoice[p]);
+                                   (o.usePool ? "" : " nopool") + " L" + std::to_string(levelsChoice[p]) +
+                                   (o.cellOrder == CellOrder::KdTree ? " kd" : o.cellOrder == CellOrder::Visibility ? " sorted" : " auto");
         Renderer renderer(partitions[p], tf, o);
         ++renderers;
         const int runs = pick(1, 3);  // several frames per renderer: threads reused, the alternate order reversed

@@ -1,0 +1,133 @@
+// The per-view visibility order of a block's tetrahedra (VisibilitySorter, MPVO over the block's face
+// adjacency): in a convex mesh every ray must then meet the tetrahedra front to back, so that each segment
+// begins exactly where the ray's previous one ended. The block tree's centroid order, for contrast, does not.
+#include <algorithm>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "projection/tet_projector.h"
+#include "test_meshes.h"
+#include "ugvr/partition.h"
+
+namespace ugvr {
+namespace {
+
+TetMesh jitteredBox(int n, std::function<bool(int, int, int)> omit = {}) {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = n;
+    spec.jitter = 0.15;
+    spec.shuffle = true;
+    spec.omitCell = std::move(omit);
+    return test::boxGridMesh(spec, [](double x, double y, double z) { return x - y + 0.5 * z; });
+}
+
+TEST(BlockAdjacency, LinksEverySharedFaceBothWays) {
+    const int n = 5;
+    const TetMesh mesh = jitteredBox(n);
+    for (int levels : {0, 3}) {
+        const Partition partition = buildPartition(mesh, levels);
+        std::size_t boundary = 0;
+        for (const CellBlock& b : partition.blocks()) {
+            ASSERT_EQ(b.faceNeighbor.size(), 4 * b.tetCount());
+            auto vertex = [&](std::size_t t, int k) { return b.tetVertices16[4 * t + static_cast<std::size_t>(k)]; };
+            for (std::size_t slot = 0; slot < b.faceNeighbor.size(); ++slot) {
+                const std::int32_t across = b.faceNeighbor[slot];
+                if (across < 0) {
+                    ++boundary;
+                    continue;
+                }
+                ASSERT_EQ(b.faceNeighbor[static_cast<std::size_t>(across)], static_cast<std::int32_t>(slot));
+                const std::size_t t = slot / 4, u = static_cast<std::size_t>(across) / 4;
+                const int f = static_cast<int>(slot % 4), g = across % 4;
+                ASSERT_NE(t, u);
+                std::vector<int> a, c;
+                for (int k = 0; k < 4; ++k) {
+                    if (k != f) a.push_back(vertex(t, k));
+                    if (k != g) c.push_back(vertex(u, k));
+                }
+                EXPECT_EQ(a, c) << "slot " << slot;  // the same three vertices, in the same (ascending) order
+            }
+        }
+        // One block: only the box's 6 n^2 squares, two triangles each, lie on the boundary. More blocks: more.
+        if (levels == 0)
+            EXPECT_EQ(boundary, static_cast<std::size_t>(12 * n * n));
+        else
+            EXPECT_GT(boundary, static_cast<std::size_t>(12 * n * n));
+    }
+}
+
+struct ChainSink {
+    int width;
+    std::map<std::uint32_t, std::vector<RaySegment>> byPixel;  // in arrival order
+    void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
+        const std::uint32_t p = static_cast<std::uint32_t>(row * width + col);
+        byPixel[p].push_back({p, dIn, dOut, sIn, sOut});
+    }
+    // Pixels where some segment does not begin where the one before it (in arrival order) ended.
+    [[nodiscard]] int outOfOrder() const {
+        int bad = 0;
+        for (const auto& [pixel, segs] : byPixel)
+            for (std::size_t i = 1; i < segs.size(); ++i)
+                if (segs[i].depthIn != segs[i - 1].depthOut) {
+                    ++bad;
+                    break;
+                }
+        return bad;
+    }
+};
+
+// Projects one block holding the whole mesh in visibility order (sorted) or in its tree's order.
+ChainSink project(const TetMesh& mesh, const View& view, bool sorted) {
+    const Partition partition = buildPartition(mesh, 0);
+    const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
+    const CellBlock& block = partition.blocks().at(0);
+    TetProjector projector;
+    ChainSink sink{view.width, {}};
+    const std::uint32_t* order = sorted ? projector.sortBlock(block, view) : nullptr;
+    if (order) {  // a permutation of the block's tetrahedra
+        std::vector<std::uint32_t> seen(order, order + block.tetCount());
+        std::sort(seen.begin(), seen.end());
+        for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], i);
+    }
+    projector.projectBlock(block, setup, sink, order);
+    EXPECT_EQ(projector.counters.anomalies, 0u);
+    return sink;
+}
+
+TEST(VisibilitySorter, RaysMeetTheTetrahedraOfAConvexMeshFrontToBack) {
+    const TetMesh mesh = jitteredBox(7);
+    const struct {
+        const char* what;
+        View view;
+    } views[] = {
+        {"perspective", makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80)},
+        {"parallel", makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70)},
+        {"eye inside", makeView(test::lookAt({0.31, -0.42, 0.17}, {0.5, 0.4, 0.3}, {0, 0, 1}, 70), 80, 64)},
+    };
+    for (const auto& v : views) {
+        const ChainSink sorted = project(mesh, v.view, true);
+        EXPECT_GT(sorted.byPixel.size(), 1000u) << v.what;
+        EXPECT_EQ(sorted.outOfOrder(), 0) << v.what;
+        // The same segments as in the tree's order, which is not front to back along every ray.
+        const ChainSink tree = project(mesh, v.view, false);
+        EXPECT_EQ(tree.byPixel.size(), sorted.byPixel.size()) << v.what;
+        EXPECT_GT(tree.outOfOrder(), 0) << v.what;
+    }
+}
+
+TEST(VisibilitySorter, NonConvexMeshKeepsEveryTetrahedron) {
+    // A cavity: rays leave the mesh and enter it again, where the order may not follow them (only cost, no
+    // error), but every tetrahedron is still projected exactly once.
+    const TetMesh mesh = jitteredBox(7, [](int i, int j, int k) { return i >= 2 && i <= 4 && j >= 2 && j <= 4 && k >= 1; });
+    const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80);
+    const ChainSink sorted = project(mesh, view, true), tree = project(mesh, view, false);
+    std::size_t a = 0, b = 0;
+    for (const auto& [p, s] : sorted.byPixel) a += s.size();
+    for (const auto& [p, s] : tree.byPixel) b += s.size();
+    EXPECT_EQ(a, b);
+    EXPECT_LT(sorted.outOfOrder(), tree.outOfOrder());
+}
+
+} // namespace
+} // namespace ugvr
