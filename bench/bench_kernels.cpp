@@ -203,6 +203,25 @@ void BM_OneraProjection(benchmark::State& state, const char* sceneName) {
 BENCHMARK_CAPTURE(BM_OneraProjection, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OneraProjection, full, "onera-full.json")->Unit(benchmark::kMillisecond);
 
+// The per-view visibility order (VisibilitySorter) of every block, and how much of the merging it saves: the
+// segments of the close-up in that order (BM_OneraMerging is the same in the blocks' tree order).
+void BM_OneraVisibilitySort(benchmark::State& state, const char* sceneName) {
+    const OneraCase* c = onera(sceneName);
+    if (!c) {
+        state.SkipWithError("../shared/data/onera-m6 not found");
+        return;
+    }
+    VisibilitySorter sorter;
+    std::vector<std::uint32_t> order;
+    for (auto _ : state)
+        for (const CellBlock& b : c->partition.blocks()) {
+            sorter.sort(b, c->view, order);
+            benchmark::DoNotOptimize(order.data());
+        }
+    state.counters["tets/s"] = benchmark::Counter(double(c->mesh.tetCount()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_OneraVisibilitySort, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
+
 void BM_OneraMerging(benchmark::State& state, const char* sceneName) {
     const OneraCase* c = onera(sceneName);
     if (!c) {

@@ -41,13 +41,13 @@ void VisibilitySorter::sort(const CellBlock& block, const View& view, std::vecto
             const double eyeSide = parallel ? -(nx * fx + ny * fy + nz * fz) : nx * (ex - ax) + ny * (ey - ay) + nz * (ez - az);
             const double ownSide = nx * (X[d] - ax) + ny * (Y[d] - ay) + nz * (Z[d] - az);
             const std::uint32_t u = static_cast<std::uint32_t>(across) >> 2;
-            if ((eyeSide > 0) == (ownSide > 0)) {  // the eye is on t's side: t first
-                successors_[t] |= static_cast<std::uint8_t>(1u << f);
-                ++pending_[u];
-            } else {
-                successors_[u] |= static_cast<std::uint8_t>(1u << (across & 3));
-                ++pending_[t];
-            }
+            // The eye on t's side: t first. (Selects rather than branches: the answer is a coin toss.)
+            const bool tFirst = (eyeSide > 0) == (ownSide > 0);
+            const std::uint32_t first = tFirst ? static_cast<std::uint32_t>(t) : u;
+            const std::uint32_t second = tFirst ? u : static_cast<std::uint32_t>(t);
+            const int firstFace = tFirst ? f : (across & 3);
+            successors_[first] |= static_cast<std::uint8_t>(1u << firstFace);
+            ++pending_[second];
         }
     }
     // Kahn's algorithm, `order` doubling as the queue; sources in tree order.
