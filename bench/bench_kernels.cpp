@@ -152,6 +152,7 @@ struct OneraCase {
     TransferFunction tf;
     View view;
     std::vector<RaySegment> segments;  // in the order one projector produces them, merger-local pixels (M = 1)
+    std::vector<RaySegment> sortedSegments;  // the same with every block in visibility order (--cell-order visibility)
 };
 
 const OneraCase* onera(const std::string& sceneName) {
@@ -177,6 +178,11 @@ const OneraCase* onera(const std::string& sceneName) {
     } rec{&tiles, &c->segments};
     TetProjector projector;
     for (int b : c->partition.frontToBack(c->view)) projector.projectBlock(c->partition.blocks()[b], setup, rec);
+    Recorder sortedRec{&tiles, &c->sortedSegments};
+    for (int b : c->partition.frontToBack(c->view)) {
+        const CellBlock& block = c->partition.blocks()[b];
+        projector.projectBlock(block, setup, sortedRec, projector.sortBlock(block, c->view));
+    }
     slot = std::move(c);
     return slot.get();
 }
@@ -222,24 +228,26 @@ void BM_OneraVisibilitySort(benchmark::State& state, const char* sceneName) {
 }
 BENCHMARK_CAPTURE(BM_OneraVisibilitySort, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
 
-void BM_OneraMerging(benchmark::State& state, const char* sceneName) {
+void BM_OneraMerging(benchmark::State& state, const char* sceneName, bool visibilityOrder) {
     const OneraCase* c = onera(sceneName);
     if (!c) {
         state.SkipWithError("../shared/data/onera-m6 not found");
         return;
     }
+    const std::vector<RaySegment>& segments = visibilityOrder ? c->sortedSegments : c->segments;
     IntervalMerger merger;
     for (auto _ : state) {
         merger.beginFrame(TileMap(kOneraSize, kOneraSize, 16, 1).localPixels(0), &c->tf);
-        merger.addBuffer(c->segments.data(), c->segments.size());
+        merger.addBuffer(segments.data(), segments.size());
         benchmark::DoNotOptimize(merger.composite(1234));
     }
     state.counters["segments/s"] = benchmark::Counter(double(c->segments.size()) * state.iterations(), benchmark::Counter::kIsRate);
     state.counters["merged"] = double(merger.counters.mergedOnArrival) / double(merger.counters.segments);
     state.counters["peak_live/seg"] = double(merger.counters.peakLiveIntervals) / double(merger.counters.segments);
 }
-BENCHMARK_CAPTURE(BM_OneraMerging, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_OneraMerging, full, "onera-full.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraMerging, wing, "onera-wing.json", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraMerging, full, "onera-full.json", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraMerging, wing_visibility_order, "onera-wing.json", true)->Unit(benchmark::kMillisecond);
 
 void BM_OneraIntegration(benchmark::State& state, const char* sceneName) {
     const OneraCase* c = onera(sceneName);
