@@ -116,6 +116,16 @@ TEST(VisibilitySorter, RaysMeetTheTetrahedraOfAConvexMeshFrontToBack) {
     }
 }
 
+TEST(VisibilitySorter, BlockWithWideIndices) {
+    // More than 65,535 vertices in one block: 32-bit local indices, the same adjacency and order.
+    const TetMesh mesh = jitteredBox(41);
+    const Partition partition = buildPartition(mesh, 0);
+    ASSERT_TRUE(partition.blocks().at(0).wideIndices());
+    const ChainSink sorted = project(mesh, makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 48, 40), true);
+    EXPECT_GT(sorted.byPixel.size(), 500u);
+    EXPECT_EQ(sorted.outOfOrder(), 0);
+}
+
 TEST(VisibilitySorter, NonConvexMeshKeepsEveryTetrahedron) {
     // A cavity: rays leave the mesh and enter it again, where the order may not follow them (only cost, no
     // error), but every tetrahedron is still projected exactly once.
