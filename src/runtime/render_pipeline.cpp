@@ -140,8 +140,8 @@ struct Renderer::Impl {
     std::vector<double> bandMs;
     std::vector<std::uint8_t> blockVisible;
     std::vector<PixelWindow> blockFootprint;
-    // Per block this frame's visibility order of its tetrahedra (CellOrder::Visibility), found once by whichever
-    // thread takes the block before any band is projected: a block under several bands is sorted once.
+    // Per block this frame's visibility order of its tetrahedra where useVisibilityOrder picks it, found once by
+    // whichever thread takes the block before any band is projected: a block under several bands is sorted once.
     std::vector<std::vector<std::uint32_t>> blockOrders;
     std::vector<std::uint8_t> blockSorted;
     std::atomic<std::size_t> nextSort{0};
