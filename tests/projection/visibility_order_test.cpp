@@ -139,5 +139,45 @@ TEST(VisibilitySorter, NonConvexMeshKeepsEveryTetrahedron) {
     EXPECT_LT(sorted.outOfOrder(), tree.outOfOrder());
 }
 
+TEST(VisibilitySorter, BreaksACycleInTreeOrder) {
+    // Three tetrahedra in a row along x, seen from far down -x, linked (by hand) so that each must come after
+    // another: A before B (A's face x + y + z = 1, the eye on A's side), B before C (likewise), and C before A
+    // (A's face x = 0, the eye on the far side). No tetrahedron is free to go first; the sorter must still
+    // return all three, starting with the first in tree order, then following the constraints.
+    CellBlock block;
+    for (int k = 0; k < 3; ++k) {
+        const double dx = 3.0 * k;
+        const double px[4] = {0, 1, 0, 0}, py[4] = {0, 0, 1, 0}, pz[4] = {0, 0, 0, 1};
+        for (int v = 0; v < 4; ++v) {
+            block.x.push_back(px[v] + dx);
+            block.y.push_back(py[v]);
+            block.z.push_back(pz[v]);
+            block.tetVertices16.push_back(static_cast<std::uint16_t>(4 * k + v));
+        }
+        block.negative.push_back(0);
+    }
+    BlockNode leaf;
+    leaf.begin = 0;
+    leaf.end = 3;
+    block.tree.push_back(leaf);
+    block.faceNeighbor.assign(12, -1);
+    auto link = [&](int a, int b) {
+        block.faceNeighbor[static_cast<std::size_t>(a)] = b;
+        block.faceNeighbor[static_cast<std::size_t>(b)] = a;
+    };
+    link(0, 6);   // A face 0 - B face 2: A first
+    link(1, 11);  // A face 1 - C face 3: C first
+    link(4, 10);  // B face 0 - C face 2: B first
+    const View view = makeView(test::lookAt({-10, 0.2, 0.2}, {0, 0.2, 0.2}, {0, 0, 1}, 30), 16, 16);
+    VisibilitySorter sorter;
+    std::vector<std::uint32_t> order;
+    sorter.sort(block, view, order);
+    EXPECT_EQ(order, (std::vector<std::uint32_t>{0, 1, 2}));
+    // Without adjacency: the tree's order.
+    block.faceNeighbor.clear();
+    sorter.sort(block, view, order);
+    EXPECT_EQ(order, (std::vector<std::uint32_t>{0, 1, 2}));
+}
+
 } // namespace
 } // namespace ugvr
