@@ -358,10 +358,7 @@ struct SegmentExchange::Impl {
                 if (j >= n) break;
                 if (!culling.visible(jobs[j], setup)) continue;
                 const CellBlock& block = partition.blocks()[static_cast<std::size_t>(jobs[j])];
-                const std::uint32_t* order = useVisibilityOrder(options.cellOrder, block, boxFootprint(block.bounds, setup))
-                                                 ? self.projector.sortBlock(block, *setup.view)
-                                                 : nullptr;
-                self.projector.projectBlock(block, setup, self.sink, order);
+                self.projector.projectBlock(block, setup, self.sink, cellOrderFor(options.cellOrder, self.projector, block, setup));
             }
             self.sink.flush();
             self.tets = self.projector.counters.tets;

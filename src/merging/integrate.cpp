@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && !defined(UGVR_INTEGRATE_SCALAR)
 // GCC 12 warns that the intrinsics' internal _mm512_undefined_* values "may be used uninitialized": a known
@@ -249,86 +250,97 @@ inline unsigned integrateEight(const PieceTables& tables, const double* s0p, con
 } // namespace
 #endif
 
+namespace {
+
+constexpr std::size_t kBatch = 256;
+
+#if UGVR_INTEGRATE_AVX512
+// One batch, eight segments at a time; the general ones one by one.
+void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf, double* s0, double* s1,
+                          double* length, std::size_t n, Rgba* o, int& piece) {
+    const std::size_t whole = n & ~std::size_t(7);
+    for (std::size_t i = 0; i < n; i += 8) {
+        unsigned general;
+        if (i < whole) {
+            general = integrateEight(tables, s0 + i, s1 + i, length + i, o + i);
+        } else {  // the last, partial eight: padded, only the real ones kept
+            for (std::size_t j = n; j < i + 8; ++j) s0[j] = s1[j] = length[j] = 0;
+            Rgba rest[8];
+            general = integrateEight(tables, s0 + i, s1 + i, length + i, rest) & ((1u << (n - i)) - 1);
+            std::copy(rest, rest + (n - i), o + i);
+        }
+        for (; general; general &= general - 1) {
+            const std::size_t j = i + static_cast<std::size_t>(__builtin_ctz(general));
+            o[j] = integrateSegment(tf, s0[j], s1[j], length[j], piece);
+        }
+    }
+}
+#endif
+
+// One batch, portably.
+void integrateBatchPortable(const TransferFunction& tf, const double* s0, const double* s1, const double* length,
+                            std::size_t n, Rgba* o, int& piece) {
+    int pieces[kBatch];
+    unsigned char general[kBatch];
+    // 1. Each segment's piece (the hint first), -1 where it crosses a breakpoint.
+    for (std::size_t i = 0; i < n; ++i) pieces[i] = pieceOfSegment(tf, s0[i], s1[i], piece);
+    // 2. Every segment as if it were one thin piece: integrateSegment's arithmetic, branch-free. Runs of
+    // segments in one piece (most segments share their neighbour's) take the piece's coefficients as
+    // constants, which vectorises without gathers.
+    for (std::size_t runBegin = 0; runBegin < n;) {
+        std::size_t runEnd = runBegin + 1;
+        while (runEnd < n && pieces[runEnd] == pieces[runBegin]) ++runEnd;
+        const TransferFunction::Linear& p = tf.piece(pieces[runBegin] < 0 ? 0 : pieces[runBegin]);
+        const double ps0 = p.s0, tau0 = p.tau0, dtau = p.dtau;
+        const double r0 = p.rgb0[0], g0 = p.rgb0[1], b0 = p.rgb0[2], dr = p.drgb[0], dg = p.drgb[1], db = p.drgb[2];
+        const bool crossing = pieces[runBegin] < 0;
+        for (std::size_t i = runBegin; i < runEnd; ++i) {
+            const double d0 = s0[i] - ps0, d1 = s1[i] - ps0;
+            double tauF = tau0 + d0 * dtau, tauB = tau0 + d1 * dtau;
+            tauF = tauF < 0 ? 0.0 : tauF;
+            tauB = tauB < 0 ? 0.0 : tauB;
+            const double a = tauF * length[i], b = 0.5 * (tauB - tauF) * length[i];
+            const PsiTerms t = psiTermsThin(a, b);
+            const double rf = r0 + d0 * dr, gf = g0 + d0 * dg, bf = b0 + d0 * db;
+            const double rb = r0 + d1 * dr, gb = g0 + d1 * dg, bb = b0 + d1 * db;
+            o[i] = Rgba{static_cast<float>(rf * t.oneMinusPsi + rb * t.psiMinusZeta),
+                        static_cast<float>(gf * t.oneMinusPsi + gb * t.psiMinusZeta),
+                        static_cast<float>(bf * t.oneMinusPsi + bb * t.psiMinusZeta),
+                        static_cast<float>(t.oneMinusZeta)};
+            general[i] = static_cast<unsigned char>(crossing | !(length[i] > 0) | (a + std::fabs(b) >= kThinPiece));
+        }
+        runBegin = runEnd;
+    }
+    // 3. The others: breakpoints crossed, thick pieces, empty segments.
+    for (std::size_t i = 0; i < n; ++i)
+        if (general[i]) o[i] = integrateSegment(tf, s0[i], s1[i], length[i]);
+}
+
+} // namespace
+
 void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
                        int& piece) {
-    constexpr std::size_t kBatch = 256;
 #if UGVR_INTEGRATE_AVX512
-    if (tf.breakpointCount() < PieceTables::kMaxPieces) {
-        const PieceTables tables(tf);
-        alignas(64) double s0[kBatch], s1[kBatch], length[kBatch];
-        for (std::size_t base = 0; base < count; base += kBatch) {
-            const std::size_t n = std::min(kBatch, count - base);
-            const RaySegment* seg = segments + base;
-            Rgba* o = out + base;
-            for (std::size_t i = 0; i < n; ++i) {
-                s0[i] = seg[i].scalarIn;
-                s1[i] = seg[i].scalarOut;
-                length[i] = seg[i].depthOut - seg[i].depthIn;
-            }
-            const std::size_t whole = n & ~std::size_t(7);
-            for (std::size_t i = 0; i < n; i += 8) {
-                unsigned general;
-                if (i < whole) {
-                    general = integrateEight(tables, s0 + i, s1 + i, length + i, o + i);
-                } else {  // the last, partial eight: padded, only the real ones kept
-                    for (std::size_t j = n; j < i + 8; ++j) s0[j] = s1[j] = length[j] = 0;
-                    Rgba rest[8];
-                    general = integrateEight(tables, s0 + i, s1 + i, length + i, rest) & ((1u << (n - i)) - 1);
-                    std::copy(rest, rest + (n - i), o + i);
-                }
-                for (; general; general &= general - 1) {
-                    const std::size_t j = i + static_cast<std::size_t>(__builtin_ctz(general));
-                    o[j] = integrateSegment(tf, s0[j], s1[j], length[j], piece);
-                }
-            }
-        }
-        return;
-    }
+    const bool vector = tf.breakpointCount() < PieceTables::kMaxPieces;
+    std::optional<PieceTables> tables;
+    if (vector) tables.emplace(tf);
 #endif
-    int pieces[kBatch];
-    double s0[kBatch], s1[kBatch], length[kBatch];
-    unsigned char general[kBatch];
+    alignas(64) double s0[kBatch], s1[kBatch], length[kBatch];
     for (std::size_t base = 0; base < count; base += kBatch) {
         const std::size_t n = std::min(kBatch, count - base);
         const RaySegment* seg = segments + base;
-        Rgba* o = out + base;
-        // 1. Each segment's piece (the hint first), -1 where it crosses a breakpoint.
         for (std::size_t i = 0; i < n; ++i) {
             s0[i] = seg[i].scalarIn;
             s1[i] = seg[i].scalarOut;
             length[i] = seg[i].depthOut - seg[i].depthIn;
-            pieces[i] = pieceOfSegment(tf, s0[i], s1[i], piece);
         }
-        // 2. Every segment as if it were one thin piece: integrateSegment's arithmetic, branch-free. Runs of
-        // segments in one piece (most segments share their neighbour's) take the piece's coefficients as
-        // constants, which vectorises without gathers.
-        for (std::size_t runBegin = 0; runBegin < n;) {
-            std::size_t runEnd = runBegin + 1;
-            while (runEnd < n && pieces[runEnd] == pieces[runBegin]) ++runEnd;
-            const TransferFunction::Linear& p = tf.piece(pieces[runBegin] < 0 ? 0 : pieces[runBegin]);
-            const double ps0 = p.s0, tau0 = p.tau0, dtau = p.dtau;
-            const double r0 = p.rgb0[0], g0 = p.rgb0[1], b0 = p.rgb0[2], dr = p.drgb[0], dg = p.drgb[1], db = p.drgb[2];
-            const bool crossing = pieces[runBegin] < 0;
-            for (std::size_t i = runBegin; i < runEnd; ++i) {
-                const double d0 = s0[i] - ps0, d1 = s1[i] - ps0;
-                double tauF = tau0 + d0 * dtau, tauB = tau0 + d1 * dtau;
-                tauF = tauF < 0 ? 0.0 : tauF;
-                tauB = tauB < 0 ? 0.0 : tauB;
-                const double a = tauF * length[i], b = 0.5 * (tauB - tauF) * length[i];
-                const PsiTerms t = psiTermsThin(a, b);
-                const double rf = r0 + d0 * dr, gf = g0 + d0 * dg, bf = b0 + d0 * db;
-                const double rb = r0 + d1 * dr, gb = g0 + d1 * dg, bb = b0 + d1 * db;
-                o[i] = Rgba{static_cast<float>(rf * t.oneMinusPsi + rb * t.psiMinusZeta),
-                            static_cast<float>(gf * t.oneMinusPsi + gb * t.psiMinusZeta),
-                            static_cast<float>(bf * t.oneMinusPsi + bb * t.psiMinusZeta),
-                            static_cast<float>(t.oneMinusZeta)};
-                general[i] = static_cast<unsigned char>(crossing | !(length[i] > 0) | (a + std::fabs(b) >= kThinPiece));
-            }
-            runBegin = runEnd;
+#if UGVR_INTEGRATE_AVX512
+        if (vector) {
+            integrateBatchVector(*tables, tf, s0, s1, length, n, out + base, piece);
+            continue;
         }
-        // 3. The others: breakpoints crossed, thick pieces, empty segments.
-        for (std::size_t i = 0; i < n; ++i)
-            if (general[i]) o[i] = integrateSegment(tf, s0[i], s1[i], length[i]);
+#endif
+        integrateBatchPortable(tf, s0, s1, length, n, out + base, piece);
     }
 }
 

@@ -32,6 +32,13 @@ bool visibilityOrderPays(const CellBlock& block, const PixelWindow& footprint);
 inline bool useVisibilityOrder(CellOrder order, const CellBlock& block, const PixelWindow& footprint) {
     return order == CellOrder::Visibility || (order == CellOrder::Auto && visibilityOrderPays(block, footprint));
 }
+// The order `projector` should project `block` in this frame: its visibility order (sorted by the projector,
+// valid until its next sort) where useVisibilityOrder picks it, else null (the block tree's order).
+inline const std::uint32_t* cellOrderFor(CellOrder order, TetProjector& projector, const CellBlock& block,
+                                         const ProjectionSetup& setup) {
+    return useVisibilityOrder(order, block, boxFootprint(block.bounds, setup)) ? projector.sortBlock(block, *setup.view)
+                                                                                : nullptr;
+}
 
 class BlockCulling {
 public:

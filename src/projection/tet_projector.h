@@ -175,20 +175,16 @@ template <class Sink>
 void TetProjector::projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink,
                                 const std::uint32_t* order) {
     transformBlock(block, setup);
-    if (order) {
+    auto project = [&](std::size_t begin, std::size_t end) {
         if (block.wideIndices())
-            projectTets(block, block.tetVertices32.data(), 0, block.tetCount(), setup, sink, order);
+            projectTets(block, block.tetVertices32.data(), begin, end, setup, sink, order);
         else
-            projectTets(block, block.tetVertices16.data(), 0, block.tetCount(), setup, sink, order);
-        return;
-    }
-    // Nearest tetrahedra first, so that along each ray segments arrive roughly in depth order.
-    visitFrontToBack(block, *setup.view, [&](std::size_t begin, std::size_t end) {
-        if (block.wideIndices())
-            projectTets(block, block.tetVertices32.data(), begin, end, setup, sink);
-        else
-            projectTets(block, block.tetVertices16.data(), begin, end, setup, sink);
-    });
+            projectTets(block, block.tetVertices16.data(), begin, end, setup, sink, order);
+    };
+    if (order)
+        project(0, block.tetCount());
+    else  // nearest tetrahedra first, so that along each ray segments arrive roughly in depth order
+        visitFrontToBack(block, *setup.view, project);
 }
 
 template <class Sink, class Index>

@@ -324,10 +324,7 @@ struct Renderer::Impl {
                     continue;
                 }
                 const CellBlock& block = partition.blocks()[blockIndex];
-                const std::uint32_t* order = useVisibilityOrder(options.cellOrder, block, boxFootprint(block.bounds, setup))
-                                                 ? me.projector.sortBlock(block, *setup.view)
-                                                 : nullptr;
-                me.projector.projectBlock(block, setup, me.sink, order);
+                me.projector.projectBlock(block, setup, me.sink, cellOrderFor(options.cellOrder, me.projector, block, setup));
             }
             me.sink.flush();
             if (activeProjectors.fetch_sub(1) == 1)
