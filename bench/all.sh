@@ -32,6 +32,8 @@ step "machine"
 
 step "targets"
 bench/targets.sh
+step "early ray termination"
+bench/early_termination.sh $([[ -n "$quick" ]] && echo 3 || echo 10)
 step "paper's experiments"
 bench/paper.sh $quick
 step "VTK side by side"

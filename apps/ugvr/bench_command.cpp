@@ -32,7 +32,8 @@ void addBenchCommand(CLI::App& app, BenchArgs& a) {
                     "NAME=V1,V2,... (repeatable; cross product). Names: projectors, mergers, threads (as render --threads: "
                     "image-space bands unless parallelism or a pipeline knob is swept too), buffer-size, "
                     "merger-queue-size, kd-levels, pool (on/off), pool-mb, queue-order (view/alternate), parallelism "
-                    "(object/image), band-rows, width, height, size (WxH)");
+                    "(object/image), band-rows, cell-order (auto/visibility/kd), early-termination (on/off), width, height, "
+                    "size (WxH)");
     cmd->add_option("--views", a.views, "views per configuration, turning by the scene's orbit azimuth (default: the orbit's frames)")
         ->check(CLI::Range(1, 10000));
     cmd->add_option("--repeat", a.repeat, "frames per view (default 1)")->check(CLI::Range(1, 1000));
@@ -54,6 +55,7 @@ struct Config {
     int projectors = 1, mergers = 1, threads = 0;
     int bufferSize = 4096, queueSize = 1024, kdLevels = -1;
     bool pool = true;
+    bool earlyTermination = true;
     double poolMB = 0;  // 0: the default
     QueueOrder order = QueueOrder::View;
     CellOrder cellOrder = CellOrder::Auto;
@@ -66,7 +68,7 @@ struct Config {
 const std::vector<std::string> kSweepable = {"projectors", "mergers",    "threads",    "buffer-size", "merger-queue-size",
                                              "kd-levels",  "pool",       "queue-order", "width",      "height",
                                              "size",       "pool-mb",    "parallelism", "band-rows",
-                                             "cell-order"};
+                                             "cell-order", "early-termination"};
 
 int parseInt(const std::string& name, const std::string& v, int lo, int hi) {
     try {
@@ -112,6 +114,9 @@ void apply(Config& c, const std::string& name, const std::string& v) {
         if (v != "auto" && v != "visibility" && v != "kd")
             throw UsageError("--sweep cell-order: expected auto, visibility or kd, got '" + v + "'");
         c.cellOrder = parseCellOrder(v);
+    } else if (name == "early-termination") {
+        if (v != "on" && v != "off") throw UsageError("--sweep early-termination: expected on or off, got '" + v + "'");
+        c.earlyTermination = v == "on";
     } else if (name == "queue-order") {
         if (v != "view" && v != "alternate") throw UsageError("--sweep queue-order: expected view or alternate, got '" + v + "'");
         c.order = v == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
@@ -210,7 +215,7 @@ int runBench(const BenchArgs& a) {
         Config config;
         int levels = 0;
         std::vector<double> ms;
-        double segments = 0, merged = 0, peakLive = 0, peakPool = 0;
+        double segments = 0, merged = 0, terminated = 0, peakLive = 0, peakPool = 0;
         std::vector<double> busyPct;
     };
     std::vector<Row> rows(configs.size());
@@ -235,6 +240,7 @@ int runBench(const BenchArgs& a) {
             o.poolMB = c.poolMB;
             o.queueOrder = c.order;
             o.cellOrder = c.cellOrder;
+            o.earlyTermination = c.earlyTermination;
             o.imageSpace = c.imageSpace;
             o.bandRows = c.bandRows;
             Renderer renderer(*part, tf, o);
@@ -253,6 +259,7 @@ int runBench(const BenchArgs& a) {
                     row.ms.push_back(st.ms);
                     row.segments += double(st.segments);
                     row.merged += double(st.segmentsMergedOnArrival);
+                    row.terminated += double(st.segmentsTerminated);
                     row.peakLive = std::max(row.peakLive, double(st.peakLiveIntervals));
                     row.peakPool = std::max(row.peakPool, double(st.peakPoolBytes));
                     for (std::size_t t = 0; t < st.threads.size(); ++t) {
@@ -270,6 +277,7 @@ int runBench(const BenchArgs& a) {
         const double n = double(row.ms.size());
         row.segments /= n;
         row.merged /= n;
+        row.terminated /= n;
     }
     progress.finishBar();
 
@@ -287,7 +295,8 @@ int runBench(const BenchArgs& a) {
     csv << "label,projectors,mergers,threads,buffer_size,merger_queue_size,kd_levels,pool,queue_order,width,height,views,"
            "frames,frame_ms_median,frame_ms_min,frame_ms_max,tets,tets_per_second,segments_per_frame,"
            "segments_merged_on_arrival,peak_live_intervals,peak_pool_bytes,busy_pct,speedup,parallel_efficiency,"
-           "base_config,cores,cpu_model,git_revision,parallelism,band_rows,cell_order\n";
+           "base_config,cores,cpu_model,git_revision,parallelism,band_rows,cell_order,early_termination,"
+           "segments_terminated\n";
     for (const Row& r : rows) {
         const Config& c = r.config;
         const double med = median(r.ms);
@@ -299,7 +308,7 @@ int runBench(const BenchArgs& a) {
         for (const auto& [name, values] : sweeps) csv << csvQuote(c.swept.at(name)) << ",";
         char line[1024];
         std::snprintf(line, sizeof line,
-                      "%s,%d,%d,%d,%d,%d,%d,%s,%s,%d,%d,%d,%zu,%.3f,%.3f,%.3f,%zu,%.0f,%.0f,%.0f,%.0f,%.0f,%s,%.4f,%.4f,%s,%d,%s,%s,%s,%d,%s\n",
+                      "%s,%d,%d,%d,%d,%d,%d,%s,%s,%d,%d,%d,%zu,%.3f,%.3f,%.3f,%zu,%.0f,%.0f,%.0f,%.0f,%.0f,%s,%.4f,%.4f,%s,%d,%s,%s,%s,%d,%s,%s,%.0f\n",
                       csvQuote(a.label).c_str(), c.projectors, c.mergers, threadsOf(c), c.bufferSize, c.queueSize, r.levels,
                       c.pool ? "on" : "off", c.order == QueueOrder::View ? "view" : "alternate",
                       c.width ? c.width : scene.width, c.height ? c.height : scene.height, views, r.ms.size(), med, mn, mx,
@@ -309,7 +318,7 @@ int runBench(const BenchArgs& a) {
                                std::to_string(rows[base].config.mergers))
                           .c_str(),
                       hardware, csvQuote(model).c_str(), csvQuote(revision).c_str(), c.imageSpace ? "image" : "object",
-                      c.bandRows, cellOrderName(c.cellOrder));
+                      c.bandRows, cellOrderName(c.cellOrder), c.earlyTermination ? "on" : "off", r.terminated);
         csv << line;
     }
     {

@@ -22,6 +22,7 @@ struct RenderArgs {
     int kdLevels = -1;          // -1: from the cell count
     double poolMB = 0;
     bool noPool = false;
+    bool noEarlyTermination = false;
     std::string queueOrder = "view";
     std::string cellOrder = "auto";
     int frames = 0;             // 0: from the scene's orbit

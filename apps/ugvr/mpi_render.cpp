@@ -186,6 +186,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         opt.mergerQueueSize = a.mergerQueueSize;
         opt.poolMB = a.poolMB;
         opt.usePool = !a.noPool;
+        opt.earlyTermination = !a.noEarlyTermination;
         opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
         opt.cellOrder = parseCellOrder(a.cellOrder);
         opt.tileSize = a.tileSize;

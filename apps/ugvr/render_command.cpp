@@ -53,6 +53,9 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_option("--pool-mb", a.poolMB, "segment buffer pool size in MiB (default: 16, or enough for every buffer held)")
         ->check(positiveMiB());
     cmd->add_flag("--no-pool", a.noPool, "allocate every segment buffer with the system allocator (ablation)");
+    cmd->add_flag("--no-early-termination", a.noEarlyTermination,
+                  "integrate what lies behind opaque intervals too (default: drop it; it changes a pixel by less than "
+                  "1/1024)");
     cmd->add_option("--queue-order", a.queueOrder, "projector job queue: view (front to back per frame) or alternate")
         ->check(CLI::IsMember({"view", "alternate"}));
     cmd->add_option("--cell-order", a.cellOrder,
@@ -114,6 +117,7 @@ int runRender(const RenderArgs& a) {
     opt.mergerQueueSize = a.mergerQueueSize;
     opt.poolMB = a.poolMB;
     opt.usePool = !a.noPool;
+    opt.earlyTermination = !a.noEarlyTermination;
     opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
     opt.cellOrder = parseCellOrder(a.cellOrder);
     opt.tileSize = a.tileSize;
@@ -175,6 +179,9 @@ int runRender(const RenderArgs& a) {
                   {"peak_pool_buffers", st.peakPoolBuffers},
                   {"peak_pool_bytes", st.peakPoolBytes},
                   {"pool_waits", st.poolWaits},
+                  {"segments_terminated", st.segmentsTerminated},
+                  {"blocks_occluded", st.blocksOccluded},
+                  {"tets_hidden", st.tetsHidden},
                   {"blocks_skipped", st.blocksSkipped},
                   {"anomalies", st.anomalies},
                   {"overlaps", st.overlaps},
@@ -217,6 +224,7 @@ int runRender(const RenderArgs& a) {
             {"pool_bytes", renderer ? renderer->poolBytes() : std::size_t{0}},
             {"queue_order", a.queueOrder},
             {"cell_order", a.cellOrder},
+            {"early_termination", opt.earlyTermination},
             {"segment_bytes", sizeof(RaySegment)},
             {"load_ms", loadMs},
             {"preprocess_ms", preprocessMs},

@@ -45,6 +45,10 @@ struct RenderOptions {
     CellOrder cellOrder = CellOrder::Auto;
     int tileSize = 16;             // pixels; tiles are interleaved across mergers
     bool skipInvisibleBlocks = true;  // blocks whose scalar range maps to zero opacity are not projected
+    // Early ray termination: segments behind an interval of opacity >= kOpaqueAlpha (transmittance < 1/1024)
+    // are dropped before integration, and with image-space bands a block is not projected where every pixel
+    // it may cover is already opaque in front of it. Changes a pixel by less than 1/1024 in any channel.
+    bool earlyTermination = true;
     // Sort-last compositing of convex regions: when set, every segment is clipped to the part of its ray
     // inside this axis-aligned box, so that each region's image can be composited in visibility order.
     bool clipToBox = false;
@@ -82,6 +86,9 @@ struct FrameStats {
     std::uint64_t anomalies = 0;          // inconsistent pixel coverage (degenerate cells)
     std::uint64_t overlaps = 0;           // overlapping segments (overlapping cells)
     std::uint64_t poolWaits = 0;          // times a projector found the pool empty
+    std::uint64_t segmentsTerminated = 0; // early ray termination: segments dropped behind opaque intervals
+    std::uint64_t blocksOccluded = 0;     // early ray termination: block projections skipped (per band)
+    std::uint64_t tetsHidden = 0;         // early ray termination: tetrahedron projections skipped (per band)
     std::vector<ThreadStats> threads;
 };
 

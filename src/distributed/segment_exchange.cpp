@@ -644,7 +644,7 @@ struct SegmentExchange::Impl {
         for (int m = 0; m < mergerCount; ++m) {
             const auto mm = static_cast<std::size_t>(m), mc = static_cast<std::size_t>(mergerCount);
             const std::size_t mergerTiles = ownedTiles > mm ? (ownedTiles - mm + mc - 1) / mc : 0;
-            mergers[mm]->merger.beginFrame(mergerTiles << tileBits, &tf);
+            mergers[mm]->merger.beginFrame(mergerTiles << tileBits, &tf, options.earlyTermination);
             mergers[mm]->queue->reset();
         }
         nextJob.store(0);

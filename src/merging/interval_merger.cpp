@@ -11,10 +11,12 @@ constexpr float kEmptyOut = -std::numeric_limits<float>::infinity();
 inline bool empty(float in, float out) { return in > out; }
 } // namespace
 
-void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf) {
+void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf, bool earlyTermination) {
     tf_ = tf;
     pieceHint_ = 0;
-    hot_.assign(pixels, Hot{kEmptyIn, kEmptyOut, kEmptyOut, 0, Rgba{}});
+    opaqueAlpha_ = earlyTermination ? kOpaqueAlpha : 2.0f;
+    anyOpaque_ = false;
+    hot_.assign(pixels, Hot{kEmptyIn, kEmptyOut, kEmptyOut, kEmptyIn, Rgba{}});
     cold_.assign(pixels, Cold{kEmptyIn, Rgba{}, -1, -1});
     freeList_ = -1;
     used_ = 0;
@@ -24,11 +26,23 @@ void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf) 
 void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
     constexpr std::size_t kBatch = 512;
     Rgba colors[kBatch];
+    RaySegment kept[kBatch];
     for (std::size_t base = 0; base < count; base += kBatch) {
-        const std::size_t n = std::min(kBatch, count - base);
-        integrateSegments(*tf_, segments + base, n, colors, pieceHint_);
+        std::size_t n = std::min(kBatch, count - base);
+        const RaySegment* batch = segments + base;
+        if (anyOpaque_) {  // early ray termination: what lies behind an opaque interval is not integrated
+            std::size_t k = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                kept[k] = batch[i];
+                k += batch[i].depthIn < hot_[batch[i].pixel].opaqueFrom;
+            }
+            counters.terminated += n - k;
+            n = k;
+            batch = kept;
+        }
+        integrateSegments(*tf_, batch, n, colors, pieceHint_);
         for (std::size_t i = 0; i < n; ++i) {
-            const RaySegment& g = segments[base + i];
+            const RaySegment& g = batch[i];
             addIntegrated(g.pixel, g.depthIn, g.depthOut, colors[i]);
         }
     }
@@ -96,6 +110,7 @@ void IntervalMerger::absorbSlot0(std::uint32_t pixel) {
 void IntervalMerger::addSlow(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
     Hot& h = hot_[pixel];
     Cold& p = cold_[pixel];
+    noteOpacity(h, c.a, depthOut);  // a single segment may be opaque on its own
     if (empty(h.in1, h.out1)) {  // the pixel's first interval
         h.in1 = depthIn;
         h.out1 = depthOut;
@@ -129,6 +144,7 @@ void IntervalMerger::addSlow(std::uint32_t pixel, float depthIn, float depthOut,
         p.color0 = over(p.color0, c);
         h.out0 = depthOut;
         ++counters.mergedOnArrival;
+        noteOpacity(h, p.color0.a, h.out0);
         return;
     }
     if (depthIn > h.out0) {  // between slot 0 and slot 1, touching neither
@@ -155,6 +171,7 @@ void IntervalMerger::addSlow(std::uint32_t pixel, float depthIn, float depthOut,
             release(n);
             --counters.liveIntervals;
         }
+        noteOpacity(h, p.color0.a, h.out0);
         return;
     }
     if (depthOut > p.in0) ++counters.overlaps;

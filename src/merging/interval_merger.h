@@ -29,14 +29,25 @@ struct MergerCounters {
     std::uint64_t liveIntervals = 0;      // intervals now, inline or in the list
     std::uint64_t peakLiveIntervals = 0;
     std::uint64_t listNodes = 0;          // of which in the overflow list
+    std::uint64_t terminated = 0;         // segments dropped behind an opaque interval (early ray termination)
 };
+
+// Early ray termination: an interval whose opacity reaches this leaves a transmittance below 1/1024 to everything
+// behind it, whatever else arrives in front later (more in front only attenuates more). So all that lies behind
+// it can change the pixel by less than 1/1024 in any channel, and is dropped unseen.
+inline constexpr float kOpaqueAlpha = 1.0f - 1.0f / 1024.0f;
 
 class IntervalMerger {
 public:
-    // `pixels`: number of local pixel slots this merger owns (segments carry local indices).
-    void beginFrame(std::size_t pixels, const TransferFunction* tf);
+    // `pixels`: number of local pixel slots this merger owns (segments carry local indices). With
+    // `earlyTermination`, segments behind an opaque interval (kOpaqueAlpha) are dropped.
+    void beginFrame(std::size_t pixels, const TransferFunction* tf, bool earlyTermination = false);
 
     void add(const RaySegment& segment) {
+        if (behindOpaque(segment.pixel, segment.depthIn)) {
+            ++counters.terminated;
+            return;
+        }
         const float length = segment.depthOut - segment.depthIn;
         const Rgba c = integrateSegment(*tf_, segment.scalarIn, segment.scalarOut, length, pieceHint_);
         addIntegrated(segment.pixel, segment.depthIn, segment.depthOut, c);
@@ -52,6 +63,7 @@ public:
             h.color1 = over(h.color1, c);
             h.out1 = depthOut;
             ++counters.mergedOnArrival;
+            noteOpacity(h, h.color1.a, h.out1);
             return;
         }
         if (h.in1 == depthOut) {  // it ends where the deepest interval begins (arrived one step early)
@@ -59,6 +71,7 @@ public:
             h.in1 = depthIn;
             ++counters.mergedOnArrival;
             if (h.out0 == depthIn) absorbSlot0(pixel);  // and closes the gap to the interval in front
+            noteOpacity(h, h.color1.a, h.out1);
             return;
         }
         addSlow(pixel, depthIn, depthOut, c);
@@ -68,6 +81,14 @@ public:
     [[nodiscard]] Rgba composite(std::uint32_t pixel) const;
     [[nodiscard]] std::size_t intervalCount(std::uint32_t pixel) const;
 
+    // Early ray termination: whether anything at or beyond `depth` along the pixel's ray lies behind an opaque
+    // interval (always false without earlyTermination or before any interval became opaque).
+    [[nodiscard]] bool behindOpaque(std::uint32_t pixel, float depth) const {
+        return anyOpaque_ && depth >= hot_[pixel].opaqueFrom;
+    }
+    // Whether some pixel has an opaque interval this frame (behindOpaque can be true).
+    [[nodiscard]] bool anyOpaque() const { return anyOpaque_; }
+
     MergerCounters counters;
 
 private:
@@ -75,7 +96,8 @@ private:
     // Cold), the list holds the rest (in front of slot 0). An empty slot has in = +inf, out = -inf, which no
     // depth can touch. Slot 0 is empty only when the list is, and slot 1 only when slot 0 is.
     struct Hot {
-        float in1, out1, out0, unused;
+        float in1, out1, out0;
+        float opaqueFrom;  // the exit depth of the nearest interval known to be opaque, +inf while none is
         Rgba color1;
     };
     struct Cold {
@@ -97,12 +119,21 @@ private:
     void refillSlot0(Hot& h, Cold& p);  // slot 0 emptied: take the list's last interval, if any
     std::int32_t allocate();
     void release(std::int32_t n);
+    // An interval ending at `out` has reached opacity `alpha`.
+    void noteOpacity(Hot& h, float alpha, float out) {
+        if (alpha >= opaqueAlpha_ && out < h.opaqueFrom) {
+            h.opaqueFrom = out;
+            anyOpaque_ = true;
+        }
+    }
     void gained() {
         if (++counters.liveIntervals > counters.peakLiveIntervals) counters.peakLiveIntervals = counters.liveIntervals;
     }
 
     const TransferFunction* tf_ = nullptr;
     int pieceHint_ = 0;  // the last segment's transfer-function piece (see integrateSegment)
+    float opaqueAlpha_ = 2;  // kOpaqueAlpha with early ray termination, else beyond reach
+    bool anyOpaque_ = false;
     std::vector<Hot> hot_;
     std::vector<Cold> cold_;
     std::vector<Node> nodes_;  // grows to the peak of listed intervals once, then is reused frame after frame

@@ -56,6 +56,28 @@ PixelWindow boxFootprint(const Bounds& box, const ProjectionSetup& setup) {
             clampTo(std::floor(b.umin) - 2, view.width - 1), clampTo(std::ceil(b.umax) + 2, view.width - 1)};
 }
 
+float nearestRayDepth(const Bounds& box, const View& view) {
+    double d = 0;
+    if (view.parallel) {
+        d = INFINITY;
+        for (int corner = 0; corner < 8; ++corner) {
+            const Vec3 p{corner & 1 ? box.hi[0] : box.lo[0], corner & 2 ? box.hi[1] : box.lo[1], corner & 4 ? box.hi[2] : box.lo[2]};
+            d = std::min(d, view.toCamera(p).z);
+        }
+    } else {
+        const double e[3] = {view.eye.x, view.eye.y, view.eye.z};
+        double s = 0;
+        for (int a = 0; a < 3; ++a) {
+            const double gap = std::max({box.lo[a] - e[a], 0.0, e[a] - box.hi[a]});
+            s += gap * gap;
+        }
+        d = std::sqrt(s);
+    }
+    // A segment's depth comes through a float per-pixel scale and a float rounding of its own: keep a margin
+    // well above both.
+    return static_cast<float>(std::max(0.0, d * (1 - 1e-5)));
+}
+
 bool visibilityOrderPays(const CellBlock& block, const PixelWindow& footprint) {
     if (footprint.row0 > footprint.row1 || footprint.col0 > footprint.col1 || block.tetCount() == 0) return false;
     const double pixels = double(footprint.row1 - footprint.row0 + 1) * double(footprint.col1 - footprint.col0 + 1);

@@ -19,6 +19,12 @@ bool boxMayBeVisible(const Bounds& box, const ProjectionSetup& setup);
 // whole image when the box straddles the eye's plane; empty (row0 > row1) when it is behind the eye or outside.
 PixelWindow boxFootprint(const Bounds& box, const ProjectionSetup& setup);
 
+// A lower bound on the depth (distance along the ray, as segments carry it) at which any pixel's ray can meet
+// a box: the distance from the eye to the box in perspective, the nearest corner's view depth in parallel
+// projection; 0 when the eye (or image plane) is inside. Early ray termination skips a block whose footprint
+// is opaque in front of it.
+float nearestRayDepth(const Bounds& box, const View& view);
+
 // Whether sorting a block's tetrahedra into visibility order (VisibilitySorter) is likely to pay for itself
 // this frame, given its footprint. Sorting costs a fixed amount per tetrahedron; it saves merging work per
 // segment that would otherwise arrive out of order, so it pays where tetrahedra cover many pixels (close-ups)

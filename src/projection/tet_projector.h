@@ -13,7 +13,9 @@
 //  * the homogeneous form needs no division by depth, so tetrahedra that straddle the eye's plane are handled
 //    by the same code, their segments clipped at the eye.
 // The geometry here knows nothing of threads: the caller passes a Sink with
-// emit(row, column, depthIn, depthOut, scalarIn, scalarOut).
+// emit(row, column, depthIn, depthOut, scalarIn, scalarOut), and optionally, for early ray termination,
+// mayHide() (whether anything can be hidden yet) and hidden(row0, row1, col0, col1, depth): true when every pixel
+// of that window is already opaque in front of `depth`, so that a tetrahedron lying behind is not scan-converted.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -63,6 +65,7 @@ struct ProjectorCounters {
     std::uint64_t pixelTests = 0;      // pixel centres tested against the edges
     std::uint64_t segments = 0;
     std::uint64_t anomalies = 0;       // pixels where coverage was inconsistent (rounding on degenerate cells)
+    std::uint64_t tetsHidden = 0;      // skipped by early ray termination (Sink::hidden)
 };
 
 // Pixels a projector may emit: rows [row0, row1] and columns [col0, col1] (clamped to the image). Which pixels a
@@ -249,6 +252,25 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
             r0 = std::max(rowMin, static_cast<int>(std::ceil(std::max(vmin - kBoxSlack, -1.0))));
             r1 = std::min(rowMax, static_cast<int>(std::floor(std::min(vmax + kBoxSlack, double(view.height)))));
             if (r0 > r1) continue;
+        }
+        // Early ray termination (a sink that can tell): the tetrahedron is hidden where every pixel of its box is
+        // already opaque in front of it. A segment's depth is view depth times the pixel's ray length per unit
+        // view depth, so the nearest vertex's view depth times the smallest such factor over the box (at the
+        // box's point nearest the image centre) bounds them from below; a margin covers the float rounding.
+        if constexpr (requires { sink.hidden(r0, r1, c0, c1, 0.0f); }) {
+            if (inFront == 4 && sink.mayHide()) {
+                const double zmin = std::min(std::min(depth_[vi[0]], depth_[vi[1]]), std::min(depth_[vi[2]], depth_[vi[3]]));
+                double scale = 1;
+                if (!parallel) {
+                    const double x = std::clamp(0.0, std::min(colX[c0], colX[c1]), std::max(colX[c0], colX[c1]));
+                    const double y = std::clamp(0.0, std::min(rowY[r0], rowY[r1]), std::max(rowY[r0], rowY[r1]));
+                    scale = std::sqrt(1 + x * x + y * y);
+                }
+                if (sink.hidden(r0, r1, c0, c1, static_cast<float>(std::max(0.0, zmin * scale * (1 - 1e-5))))) {
+                    ++counters.tetsHidden;
+                    continue;
+                }
+            }
         }
         ++counters.tetsWithPixels;
 

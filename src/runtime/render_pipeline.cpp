@@ -89,7 +89,7 @@ struct Renderer::Impl {
         VisibilitySorter sorter;  // image-space bands: this thread's share of the frame's block orders
         RoutingSink sink;
         double busyMs = 0, waitMs = 0;
-        std::uint64_t tets = 0, segments = 0, anomalies = 0, blocksSkipped = 0, poolWaits = 0;
+        std::uint64_t tets = 0, segments = 0, anomalies = 0, blocksSkipped = 0, poolWaits = 0, blocksOccluded = 0, tetsHidden = 0;
     };
     struct MergerThread {
         double busyMs = 0, waitMs = 0;
@@ -140,6 +140,7 @@ struct Renderer::Impl {
     std::vector<double> bandMs;
     std::vector<std::uint8_t> blockVisible;
     std::vector<PixelWindow> blockFootprint;
+    std::vector<float> blockNearDepth;  // early ray termination: nearestRayDepth of each block's bounds
     // Per block this frame's visibility order of its tetrahedra where useVisibilityOrder picks it, found once by
     // whichever thread takes the block before any band is projected: a block under several bands is sorted once.
     std::vector<std::vector<std::uint32_t>> blockOrders;
@@ -344,6 +345,14 @@ struct Renderer::Impl {
         }
     }
 
+    // Whether every pixel of window `w` (inside the band that starts at row0) is opaque in front of `depth`.
+    static bool windowHidden(const IntervalMerger& merger, int row0, int width, const PixelWindow& w, float depth) {
+        for (int row = w.row0; row <= w.row1; ++row)
+            for (int col = w.col0; col <= w.col1; ++col)
+                if (!merger.behindOpaque(static_cast<std::uint32_t>((row - row0) * width + col), depth)) return false;
+        return true;
+    }
+
     // Collects a band's segments into a small thread-local buffer and merges them when it is full.
     struct BandSink {
         IntervalMerger* merger;
@@ -354,11 +363,16 @@ struct Renderer::Impl {
             buffer[count++] = RaySegment{static_cast<std::uint32_t>((row - row0) * width + col), dIn, dOut, sIn, sOut};
             if (count == kBandBufferSegments) flush();
         }
+        bool mayHide() const { return merger->anyOpaque(); }
+        bool hidden(int r0, int r1, int c0, int c1, float depth) const {
+            return windowHidden(*merger, row0, width, PixelWindow{r0, r1, c0, c1}, depth);
+        }
         void flush() {
             merger->addBuffer(buffer, count);
             count = 0;
         }
     };
+
 
     void bandWorkerMain(int index) {
         ProjectorThread& me = *projectorState[index];
@@ -366,6 +380,7 @@ struct Renderer::Impl {
         std::uint64_t seen = 0;
         while (waitForFrame(seen)) {
             me.projector.counters = ProjectorCounters{};
+            me.blocksOccluded = 0;
             const auto t0 = Clock::now();
             const View& view = *setup.view;
             const std::size_t n = jobs.size();
@@ -384,13 +399,21 @@ struct Renderer::Impl {
                 const auto tBand = Clock::now();
                 const int row0 = band * bandRows, row1 = std::min(view.height, row0 + bandRows) - 1;
                 IntervalMerger& merger = *bandMergers[band];
-                merger.beginFrame(static_cast<std::size_t>(row1 - row0 + 1) * view.width, &tf);
+                merger.beginFrame(static_cast<std::size_t>(row1 - row0 + 1) * view.width, &tf, options.earlyTermination);
                 BandSink sink{&merger, row0, view.width, buffer.data()};
                 me.projector.window = PixelWindow{row0, row1, 0, view.width - 1};
                 for (std::size_t j = 0; j < n; ++j) {
                     const int b = jobs[consumeFromBack ? n - 1 - j : j];
                     const PixelWindow& f = blockFootprint[b];
                     if (!blockVisible[b] || f.row1 < row0 || f.row0 > row1) continue;
+                    if (merger.anyOpaque()) {  // early ray termination: skip a block hidden in this band
+                        sink.flush();
+                        const PixelWindow inBand{std::max(row0, f.row0), std::min(row1, f.row1), f.col0, f.col1};
+                        if (windowHidden(merger, row0, view.width, inBand, blockNearDepth[b])) {
+                            ++me.blocksOccluded;
+                            continue;
+                        }
+                    }
                     me.projector.projectBlock(partition.blocks()[b], setup, sink,
                                               blockSorted[b] ? blockOrders[b].data() : nullptr);
                 }
@@ -406,6 +429,7 @@ struct Renderer::Impl {
             me.tets = 0;  // counted per block by the main thread (a block over several bands is looked at more than once)
             me.segments = me.projector.counters.segments;
             me.anomalies = me.projector.counters.anomalies;
+            me.tetsHidden = me.projector.counters.tetsHidden;
             me.poolWaits = 0;
             me.blocksSkipped = 0;
             finishWork();
@@ -478,12 +502,14 @@ struct Renderer::Impl {
             const std::size_t blocks = partition.blocks().size();
             blockVisible.assign(blocks, 0);
             blockFootprint.resize(blocks);
+            blockNearDepth.resize(blocks);
             blockOrders.resize(blocks);
             blockSorted.assign(blocks, 0);
             nextSort.store(0);
             for (std::size_t b = 0; b < blocks; ++b) {
                 blockVisible[b] = culling.visible(static_cast<int>(b), setup);
                 blockFootprint[b] = boxFootprint(partition.blocks()[b].bounds, setup);
+                blockNearDepth[b] = nearestRayDepth(partition.blocks()[b].bounds, view);
                 if (blockVisible[b])
                     imageSpaceTets += partition.blocks()[b].tetCount();
                 else
@@ -492,7 +518,7 @@ struct Renderer::Impl {
             nextBand.store(0);
         }
         for (int m = 0; m < areas; ++m) {  // none with image-space bands
-            mergers[m]->merger.beginFrame(tiles.localPixels(m), &tf);
+            mergers[m]->merger.beginFrame(tiles.localPixels(m), &tf, options.earlyTermination);
             mergers[m]->queue->reset();
         }
         pool->resetPeak();
@@ -523,6 +549,8 @@ struct Renderer::Impl {
                 st.anomalies += p.anomalies;
                 st.blocksSkipped += p.blocksSkipped;
                 st.poolWaits += p.poolWaits;
+                st.blocksOccluded += p.blocksOccluded;
+                st.tetsHidden += p.tetsHidden;
                 st.threads.push_back({options.imageSpace ? "band worker" : "projector", p.busyMs, p.waitMs});
             }
             if (options.imageSpace) {
@@ -533,6 +561,7 @@ struct Renderer::Impl {
                 st.segmentsMergedOnArrival += c.mergedOnArrival;
                 st.peakLiveIntervals += c.peakLiveIntervals;
                 st.overlaps += c.overlaps;
+                st.segmentsTerminated += c.terminated;
             };
             for (int b = 0; b < bandCount; ++b) addMerger(bandMergers[b]->counters);  // image-space bands
             for (int m = 0; m < areas; ++m) addMerger(mergers[m]->merger.counters);   // the pipeline's areas

@@ -2,6 +2,7 @@
 """Smoke test of `ugvr bench`: a tiny sweep on the bundled mesh; every expected column is there and every
 number is positive (or zero where zero is meaningful) and finite."""
 import csv
+import json
 import math
 import os
 import subprocess
@@ -41,4 +42,32 @@ base = [r for r in rows if r["projectors"] == "1" and r["mergers"] == "1"][0]
 assert abs(float(base["speedup"]) - 1) < 1e-9 and abs(float(base["parallel_efficiency"]) - 1) < 1e-9
 # The segments do not depend on the thread configuration.
 assert len({r["segments_per_frame"] for r in rows}) == 1, [r["segments_per_frame"] for r in rows]
+
+# Early ray termination through the command line, on a dense version of the scene (most rays turn opaque):
+# the bench sweep's columns, and render's flag and statistics.
+with tempfile.TemporaryDirectory() as tmp:
+    dense = json.load(open(scene))
+    tf = dense["transfer_function"]
+    lo, hi = tf["opacity_points"][0][0], tf["opacity_points"][-1][0]
+    tf["opacity_points"] = [[lo, 1.0], [hi, 1.0]]
+    tf["unit_distance"] = 0.01
+    dense_scene = os.path.join(tmp, "dense.json")
+    json.dump(dense, open(dense_scene, "w"))
+    out = os.path.join(tmp, "e.csv")
+    subprocess.run([ugvr, "bench", mesh, "--scene", dense_scene, "--sweep", "early-termination=on,off", "--sweep",
+                    "size=64x48", "--views", "1", "--csv", out, "--quiet"], check=True)
+    rows = {r["early_termination"]: r for r in csv.DictReader(open(out))}
+    assert set(rows) == {"on", "off"}, rows.keys()
+    assert float(rows["off"]["segments_terminated"]) == 0, rows["off"]
+    assert 0 < float(rows["on"]["segments_terminated"]) <= float(rows["on"]["segments_per_frame"]), rows["on"]
+    stats = {}
+    for flag in ([], ["--no-early-termination"]):
+        path = os.path.join(tmp, f"s{len(flag)}.json")
+        subprocess.run([ugvr, "render", mesh, "--scene", dense_scene, "--width", "64", "--height", "48", "--frames", "1",
+                        "-o", os.path.join(tmp, "e.png"), "--stats", path, "--quiet"] + flag, check=True)
+        stats[bool(flag)] = json.load(open(path))
+    assert stats[False]["early_termination"] is True and stats[True]["early_termination"] is False
+    assert stats[False]["frames"][0]["segments_terminated"] > 0
+    assert stats[True]["frames"][0]["segments_terminated"] == 0
+    assert stats[True]["frames"][0]["tets_hidden"] == 0 and stats[True]["frames"][0]["blocks_occluded"] == 0
 print("bench smoke test: ok")

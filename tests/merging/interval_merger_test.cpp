@@ -94,5 +94,70 @@ TEST(IntervalMerger, OverlapsAreCountedNotCrashed) {
     EXPECT_NEAR(m.composite(0).a, 1 - 0.9 * 0.9 * 0.9, 1e-6);
 }
 
+TEST(IntervalMerger, EarlyTerminationMarksOnlyWhatLiesBehindAnOpaqueInterval) {
+    for (bool on : {false, true}) {
+        IntervalMerger m;
+        m.beginFrame(2, nullptr, on);
+        m.addIntegrated(0, 1.0f, 2.0f, Rgba{0.5f, 0.5f, 0.5f, 0.9f});
+        EXPECT_FALSE(m.behindOpaque(0, 2.0f)) << "0.9 is not opaque";
+        m.addIntegrated(0, 2.0f, 3.0f, Rgba{0.5f, 0.5f, 0.5f, 0.9999f});  // continues it: 1 - 0.1 * 0.0001
+        EXPECT_EQ(m.behindOpaque(0, 3.0f), on);
+        EXPECT_EQ(m.behindOpaque(0, 7.0f), on);
+        EXPECT_FALSE(m.behindOpaque(0, 2.999f)) << "in front of the opaque interval's end";
+        EXPECT_FALSE(m.behindOpaque(1, 100.0f)) << "another pixel";
+        EXPECT_EQ(m.anyOpaque(), on);
+        // What arrives in front is still merged.
+        m.addIntegrated(0, 0.5f, 1.0f, Rgba{0.1f, 0.1f, 0.1f, 0.2f});
+        EXPECT_EQ(m.intervalCount(0), 1u);
+    }
+    // A single opaque segment behind a gap, and one in the slot in front of the deepest interval.
+    IntervalMerger m;
+    m.beginFrame(1, nullptr, true);
+    m.addIntegrated(0, 5.0f, 6.0f, Rgba{0.1f, 0.1f, 0.1f, 0.1f});
+    m.addIntegrated(0, 1.0f, 2.0f, Rgba{0.1f, 0.1f, 0.1f, 0.1f});
+    EXPECT_FALSE(m.behindOpaque(0, 5.5f));
+    m.addIntegrated(0, 2.0f, 3.0f, Rgba{0.9f, 0.9f, 0.9f, 0.9995f});  // joins the interval in front: opaque
+    EXPECT_TRUE(m.behindOpaque(0, 3.0f));
+    EXPECT_FALSE(m.behindOpaque(0, 2.5f));
+}
+
+TEST(IntervalMerger, EarlyTerminationChangesTheCompositeByLessThanItsBound) {
+    // Dense, nearly opaque pieces in every arrival order: dropping what behindOpaque marks (as addBuffer does)
+    // must stay within 1/1024 of the composite of everything, in every channel.
+    std::mt19937 rng(23);
+    const int pixels = 40;
+    std::vector<Piece> pieces;
+    std::uniform_real_distribution<float> u(0.05f, 0.3f), alpha(0.05f, 0.6f);
+    for (int p = 0; p < pixels; ++p) {
+        float d = u(rng);
+        for (int k = 0; k < 60; ++k) {
+            const float d1 = d + u(rng);
+            const float a = alpha(rng);
+            pieces.push_back({static_cast<std::uint32_t>(p), d, d1, Rgba{a * 0.7f, a * 0.2f, a, a}});
+            d = k % 25 == 24 ? d1 + u(rng) : d1;  // gaps now and then
+        }
+    }
+    std::uint64_t dropped = 0;
+    for (int trial = 0; trial < 4; ++trial) {
+        if (trial == 1) std::reverse(pieces.begin(), pieces.end());
+        if (trial >= 2) std::shuffle(pieces.begin(), pieces.end(), rng);
+        IntervalMerger m;
+        m.beginFrame(pixels, nullptr, true);
+        for (const auto& p : pieces)
+            if (m.behindOpaque(p.pixel, p.d0))
+                ++dropped;
+            else
+                m.addIntegrated(p.pixel, p.d0, p.d1, p.c);
+        for (int p = 0; p < pixels; ++p) {
+            const Rgba got = m.composite(p), want = sequential(pieces, p);
+            EXPECT_NEAR(got.r, want.r, 1.0 / 1024 + 1e-5) << "trial " << trial << " pixel " << p;
+            EXPECT_NEAR(got.g, want.g, 1.0 / 1024 + 1e-5);
+            EXPECT_NEAR(got.b, want.b, 1.0 / 1024 + 1e-5);
+            EXPECT_NEAR(got.a, want.a, 1.0 / 1024 + 1e-5);
+        }
+    }
+    EXPECT_GT(dropped, pieces.size() / 2) << "arriving front to back, most of each ray lies behind its opaque front";
+}
+
 } // namespace
 } // namespace ugvr

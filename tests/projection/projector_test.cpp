@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "projection/block_culling.h"
 #include "projection/tet_projector.h"
 #include "test_meshes.h"
 #include "ugvr/partition.h"
@@ -70,6 +71,65 @@ TEST(TetProjector, SegmentsChainExactlyThroughAJitteredBox) {
         EXPECT_EQ(brokenChains(sink, &covered), 0) << "levels " << levels;
         EXPECT_GT(covered, 96 * 80 / 4);
     }
+}
+
+// Early ray termination rests on two lower bounds of segment depth: the projector's per tetrahedron (asked
+// through Sink::hidden just before the tetrahedron's pixels) and nearestRayDepth per block. Every segment must
+// lie at or beyond both, and inside the window the projector asked about.
+struct BoundCheckingSink {
+    int width;
+    PixelWindow window{0, -1, 0, -1};
+    float tetBound = 0, blockBound = 0;
+    int asked = 0, segments = 0, belowTet = 0, belowBlock = 0, outsideWindow = 0;
+    double slackSum = 0;  // how far the first segment of each tetrahedron lies behind its bound (tightness)
+    bool firstOfTet = false;
+    bool mayHide() const { return true; }
+    bool hidden(int r0, int r1, int c0, int c1, float depth) {
+        window = {r0, r1, c0, c1};
+        tetBound = depth;
+        ++asked;
+        firstOfTet = true;
+        return false;
+    }
+    void emit(int row, int col, float dIn, float, float, float) {
+        ++segments;
+        belowTet += dIn < tetBound;
+        belowBlock += dIn < blockBound;
+        outsideWindow += row < window.row0 || row > window.row1 || col < window.col0 || col > window.col1;
+        if (firstOfTet) slackSum += (dIn - tetBound) / dIn;
+        firstOfTet = false;
+    }
+};
+
+TEST(TetProjector, SegmentsLieBehindTheEarlyTerminationBounds) {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 6;
+    spec.jitter = 0.15;
+    spec.shuffle = true;
+    const TetMesh mesh = test::boxGridMesh(spec, [](double x, double y, double z) { return x + y + z; });
+    const Partition partition = buildPartition(mesh, 3);
+    for (const View& view : {makeView(test::lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 96, 80),
+                             makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70),
+                             makeView(test::lookAt({0.05, -1.6, 0.1}, {0, 0, 0}, {0, 0, 1}, 60), 64, 64)}) {
+        const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
+        TetProjector projector;
+        BoundCheckingSink sink{view.width};
+        for (const CellBlock& b : partition.blocks()) {
+            sink.blockBound = nearestRayDepth(b.bounds, view);
+            projector.projectBlock(b, setup, sink);
+        }
+        EXPECT_GT(sink.segments, 1000);
+        EXPECT_EQ(projector.counters.tetsHidden, 0u);
+        EXPECT_EQ(sink.belowTet, 0);
+        EXPECT_EQ(sink.belowBlock, 0);
+        EXPECT_EQ(sink.outsideWindow, 0);
+        EXPECT_EQ(static_cast<std::uint64_t>(sink.asked), projector.counters.tetsWithPixels + projector.counters.tetsHidden);
+        EXPECT_LT(sink.slackSum / sink.asked, 0.25) << "a bound far in front of the tetrahedra would hide nothing";
+    }
+    // The eye inside a box: no bound at all.
+    const View inside = makeView(test::lookAt({0, 0, 0}, {1, 0, 0}, {0, 0, 1}, 60), 8, 8);
+    EXPECT_EQ(nearestRayDepth(Bounds{{-1, -1, -1}, {1, 1, 1}}, inside), 0.0f);
+    EXPECT_NEAR(nearestRayDepth(Bounds{{3, -1, -1}, {4, 1, 1}}, inside), 3.0f, 1e-4);
 }
 
 TEST(TetProjector, PixelCentresOnSharedFacesEdgesAndVerticesAreCountedOnce) {

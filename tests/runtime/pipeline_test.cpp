@@ -349,6 +349,48 @@ TEST(PipelineImageSpace, SameSegmentsAndImageAsTheProjectorMergerPipeline) {
         }
 }
 
+TEST(PipelineImageSpace, EarlyTerminationLeavesTheImageUnchanged) {
+    // A dense medium: most of every ray lies behind a nearly opaque front. Dropping it (segments in the
+    // mergers, whole tetrahedra and blocks in the bands) must keep the analytic image and stay within 1/255 of
+    // the image without early termination, in every mode; and it must actually drop something.
+    Scenario s = jitteredCube(10);
+    TransferFunctionSpec spec;
+    spec.color = {{-1, {0.1, 0.3, 0.9}}, {0.2, {0.9, 0.9, 0.8}}, {1, {0.9, 0.2, 0.1}}};
+    spec.opacity = {{-1, 1.0}, {0.0, 0.6}, {1, 1.0}};
+    spec.unitDistance = 0.05;
+    s.tf = TransferFunction(spec);
+    const View outside = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80);
+    const View inside = makeView(test::lookAt({0.31, -0.42, 0.17}, {0.5, 0.4, 0.3}, {0, 0, 1}, 70), 80, 64);
+    const View parallel = makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70);
+    // Close to a face: the cube fills the image, so whole blocks' footprints turn opaque and blocks are skipped.
+    const View close = makeView(test::lookAt({0.05, -1.6, 0.1}, {0, 0, 0}, {0, 0, 1}, 60), 64, 64);
+    for (const View* view : {&outside, &inside, &parallel, &close}) {
+        RenderOptions exactOptions = options(2, 2);
+        exactOptions.earlyTermination = false;
+        FrameStats exactStats;
+        const Image exact = test::renderPipeline(s.mesh, s.tf, *view, exactOptions, 5, &exactStats);
+        EXPECT_EQ(exactStats.segmentsTerminated, 0u);
+        for (RenderOptions o : {options(2, 2), options(3, 0), imageSpace(2, 7), withCellOrder(imageSpace(1, 0), CellOrder::KdTree)}) {
+            ASSERT_TRUE(o.earlyTermination) << "the default";
+            FrameStats st;
+            expectAnalytic(s, *view, o, 5);
+            const Image img = test::renderPipeline(s.mesh, s.tf, *view, o, 5, &st);
+            EXPECT_LE(compareImages(img, exact, kBackground).maxAbs, 1.0);
+            EXPECT_GT(st.segmentsTerminated, exactStats.segments / 10) << (o.imageSpace ? "image" : "object");
+            if (o.imageSpace && view != &inside)  // hidden tetrahedra are not even projected
+                EXPECT_GT(st.tetsHidden, 0u);
+            if (o.imageSpace && view == &close) EXPECT_GT(st.blocksOccluded, 0u);
+            // The paper's alternating queue: every other frame takes the blocks back to front, so the far side
+            // turns opaque first and what arrives in front of it later must not be taken as hidden.
+            o.queueOrder = QueueOrder::Alternate;
+            const Partition partition = buildPartition(s.mesh, 5);
+            Renderer renderer(partition, s.tf, o);
+            for (int frame = 0; frame < 2; ++frame)
+                EXPECT_LE(compareImages(renderer.renderFrame(*view), exact, kBackground).maxAbs, 1.0) << "frame " << frame;
+        }
+    }
+}
+
 TEST(PipelineImageSpace, ClipsAndSkipsLikeTheProjectorMergerPipeline) {
     const Scenario s = jitteredCube(6);
     const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 90, 72);
