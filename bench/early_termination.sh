@@ -20,14 +20,15 @@ done
 /usr/bin/python3 - "$OUT" <<'PY'
 import csv, sys
 out = sys.argv[1]
-print("| scene | threads | on: ms | off: ms | on / off | segments dropped |")
-print("|---|---|---|---|---|---|")
+print("| scene | threads | on: ms | off: ms | on / off | segments scan-converted, on / off | of those dropped by the mergers |")
+print("|---|---|---|---|---|---|---|")
 for name in ("wing", "full", "wing-dense", "full-dense"):
     rows = list(csv.DictReader(open(f"{out}/early-termination-{name}.csv")))
     for t in ("1", "2"):
         on = [r for r in rows if r["threads"] == t and r["early_termination"] == "on"][0]
         off = [r for r in rows if r["threads"] == t and r["early_termination"] == "off"][0]
         a, b = float(on["frame_ms_median"]), float(off["frame_ms_median"])
-        dropped = 100 * float(on["segments_terminated"]) / max(1.0, float(off["segments_per_frame"]))
-        print(f"| {name} | {t} | {a:.0f} | {b:.0f} | {a / b:.2f} | {dropped:.0f} % |")
+        son, soff = float(on["segments_per_frame"]), max(1.0, float(off["segments_per_frame"]))
+        dropped = 100 * float(on["segments_terminated"]) / max(1.0, son)
+        print(f"| {name} | {t} | {a:.0f} | {b:.0f} | {a / b:.2f} | {100 * son / soff:.0f} % | {dropped:.0f} % |")
 PY
