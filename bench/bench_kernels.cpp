@@ -162,7 +162,9 @@ const OneraCase* onera(const std::string& sceneName) {
     const std::string dir = UGVR_SHARED_DIR;
     if (!std::ifstream(dir + "/data/onera-m6/onera-m6.vtu")) return nullptr;
     auto c = std::make_unique<OneraCase>();
-    c->scene = loadScene(dir + "/scenes/" + sceneName);
+    // The shared benchmark scenes, or ours (bench/scenes/: the same views with a dense transfer function).
+    const bool ours = sceneName.find("-dense") != std::string::npos;
+    c->scene = loadScene((ours ? std::string(UGVR_BENCH_SCENES_DIR) : dir + "/scenes") + "/" + sceneName);
     c->mesh = buildTetMesh(readGrid(dir + "/data/onera-m6/onera-m6.vtu"), FieldSelection{c->scene.field, -1});
     c->partition = buildPartition(c->mesh, defaultKdLevels(c->mesh.tetCount()));
     c->tf = TransferFunction(c->scene.transferFunction);
@@ -290,6 +292,9 @@ void BM_OneraIntegrationBatched(benchmark::State& state, const char* sceneName) 
 BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, full, "onera-full.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OneraIntegration, full, "onera-full.json")->Unit(benchmark::kMillisecond);
+// A dense transfer function: most segments are thick (quadrature), some beyond (erfcx / Dawson).
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_dense, "onera-wing-dense.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegration, wing_dense, "onera-wing-dense.json")->Unit(benchmark::kMillisecond);
 
 } // namespace
 } // namespace ugvr

@@ -27,7 +27,8 @@ inline Rgba over(const Rgba& front, const Rgba& back) {
 // expressed through a = tau_f L and b = (tau_b - tau_f) L / 2 (so that the optical depth is a + b):
 //   oneMinusPsi = 1 - Psi, psiMinusZeta = Psi - zeta, oneMinusZeta = 1 - zeta,
 // with zeta = exp(-(a + b)) and Psi = integral_0^1 exp(-a u - b u^2) du. Small optical depths use a power
-// series (no cancellation), larger ones erfcx (b > 0) or Dawson's function (b < 0) from libcerf.
+// series (no cancellation), middling ones quadrature (psiTermsQuadratureOf), larger ones erfcx (b > 0) or
+// Dawson's function (b < 0) from libcerf.
 struct PsiTerms {
     double oneMinusPsi, psiMinusZeta, oneMinusZeta;
 };
@@ -65,6 +66,59 @@ inline PsiTermsOf<T> psiTermsThinOf(T a, T b) {
 inline PsiTerms psiTermsThin(double a, double b) {
     const PsiTermsOf<double> t = psiTermsThinOf(a, b);
     return {t.oneMinusPsi, t.psiMinusZeta, t.oneMinusZeta};
+}
+
+// Above kThinPiece and below this bound on r = a + |b|, Psi comes from 8-point Gauss-Legendre quadrature of
+// exp(-a u - b u^2) over [0, 1] and zeta from a polynomial exp: both written once for any T (as the series),
+// so that the batched integrator evaluates them eight lanes at a time with the same bits. The rule is exact
+// for polynomials of degree 15; against fine quadrature its error stays below 1e-12 over the range (worst, 5e-13,
+// where b dominates near r = 2; tested), where the series it replaces was good to 3e-10. ONERA M6's close-up
+// with a dense transfer function has two thirds of its segments here.
+inline constexpr double kQuadPiece = 2.0;
+
+inline double roundToInteger(double x) { return std::nearbyint(x); }
+inline double timesPowerOfTwo(double x, double n) { return std::ldexp(x, static_cast<int>(n)); }
+
+// exp(x[i]) for N values in [-3, 0]: x = n ln2 + r (Cody-Waite, |r| <= ln2 / 2), Taylor to r^11 (truncation
+// below 7e-15 relative, ample for the 1e-12 the quadrature aims at), times 2^n (exact). The N evaluations advance together, step by step, so that their
+// Horner chains overlap instead of waiting on each other.
+template <class T, int N>
+inline void expSmallNegative(T (&x)[N]) {
+    constexpr double c[12] = {1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0, 1.0 / 40320.0,
+                              1.0 / 5040.0,     1.0 / 720.0,     1.0 / 120.0,    1.0 / 24.0,
+                              1.0 / 6.0,        0.5,             1.0,            1.0};
+    T n[N], r[N], p[N];
+    for (int i = 0; i < N; ++i) {
+        n[i] = roundToInteger(x[i] * T(1.4426950408889634));
+        r[i] = (x[i] - n[i] * T(0.693145751953125)) - n[i] * T(1.42860682030941723212e-6);
+        p[i] = T(c[0]);
+    }
+    for (int k = 1; k < 12; ++k)
+        for (int i = 0; i < N; ++i) p[i] = p[i] * r[i] + T(c[k]);
+    for (int i = 0; i < N; ++i) x[i] = timesPowerOfTwo(p[i], n[i]);
+}
+inline double expSmallNegative(double x) {
+    double v[1] = {x};
+    expSmallNegative(v);
+    return v[0];
+}
+
+template <class T>
+inline PsiTermsOf<T> psiTermsQuadratureOf(T a, T b) {
+    // Nodes (1 + x_i) / 2 and weights w_i / 2 of the 8-point Gauss-Legendre rule on [-1, 1], moved to [0, 1].
+    constexpr double u[8] = {0.01985507175123188416, 0.1016667612931866302, 0.23723379504183550709,
+                             0.40828267875217509753, 0.59171732124782490247, 0.76276620495816449291,
+                             0.8983332387068133698,  0.98014492824876811584};
+    constexpr double w[8] = {0.050614268145188129576, 0.11119051722668723527, 0.15685332293894364367,
+                             0.18134189168918099148,  0.18134189168918099148, 0.15685332293894364367,
+                             0.11119051722668723527,  0.050614268145188129576};
+    T e[9];  // exp(-(a u_i + b u_i^2)) at the nodes, and zeta = exp(-(a + b))
+    for (int i = 0; i < 8; ++i) e[i] = T(0.0) - (a * T(u[i]) + b * T(u[i] * u[i]));
+    e[8] = T(0.0) - (a + b);
+    expSmallNegative(e);
+    T psi = T(0.0);
+    for (int i = 0; i < 8; ++i) psi = psi + T(w[i]) * e[i];
+    return {T(1.0) - psi, psi - e[8], T(1.0) - e[8]};
 }
 
 inline PsiTerms psiTerms(double a, double b) {

@@ -24,58 +24,12 @@ double dawson(double x);
 }
 
 namespace ugvr {
-namespace {
-
-constexpr int kMaxOrder = 10;
-
-// c[n][k]: coefficient of a^(n-k) b^k in 1 - Psi = sum_{n>=1} (-1)^(n+1)/n! integral_0^1 (a u + b u^2)^n du,
-// where integral u^(n-k) u^(2k) du = 1/(n + k + 1).
-struct SeriesTable {
-    double c[kMaxOrder + 1][kMaxOrder + 1] = {};
-    SeriesTable() {
-        double factorial = 1;
-        for (int n = 1; n <= kMaxOrder; ++n) {
-            factorial *= n;
-            double binom = 1;
-            for (int k = 0; k <= n; ++k) {
-                const double sign = (n % 2 == 1) ? 1.0 : -1.0;
-                c[n][k] = sign * binom / (factorial * (n + k + 1));
-                binom = binom * (n - k) / (k + 1);
-            }
-        }
-    }
-};
-const SeriesTable kSeries;
-
-// Truncation error of the series after order N is below r^(N+1)/(N+1)! (r = a + |b| bounds the exponent);
-// these thresholds keep it under 3e-10.
-inline int seriesOrder(double r) {
-    if (r < 1e-3) return 2;
-    if (r < 0.03) return 4;
-    if (r < 0.12) return 6;
-    return 9;
-}
-constexpr double kSeriesLimit = 0.5;
-
-double oneMinusPsiSeries(double a, double b, int order) {
-    double pa[kMaxOrder + 1], pb[kMaxOrder + 1];
-    pa[0] = pb[0] = 1;
-    for (int i = 1; i <= order; ++i) {
-        pa[i] = pa[i - 1] * a;
-        pb[i] = pb[i - 1] * b;
-    }
-    double sum = 0;
-    for (int n = order; n >= 1; --n) {  // smallest terms first
-        double term = 0;
-        for (int k = 0; k <= n; ++k) term += kSeries.c[n][k] * pa[n - k] * pb[k];
-        sum += term;
-    }
-    return sum;
-}
-
-} // namespace
 
 PsiTerms psiTermsGeneral(double a, double b) {
+    if (a + std::fabs(b) < kQuadPiece) {
+        const PsiTermsOf<double> t = psiTermsQuadratureOf(a, b);
+        return {t.oneMinusPsi, t.psiMinusZeta, t.oneMinusZeta};
+    }
     if (b == 0) {
         // Constant extinction (common: both ends on one plateau of the opacity function): Psi = (1 - e^-a)/a.
         const double oneMinusZeta = -std::expm1(-a);
@@ -84,31 +38,25 @@ PsiTerms psiTermsGeneral(double a, double b) {
     }
     const double depth = a + b;  // optical depth of the piece, >= a/2 >= 0
     const double oneMinusZeta = -std::expm1(-depth);
-    const double r = a + std::fabs(b);
-    double oneMinusPsi;
-    if (r < kSeriesLimit) {
-        oneMinusPsi = oneMinusPsiSeries(a, b, seriesOrder(r));
+    const double zeta = std::exp(-depth);
+    double psi;
+    if (std::fabs(b) <= 1e-9 * a) {
+        // Constant extinction (to first order): Psi = (1 - e^-a)/a, plus the first-order term in b.
+        const double e = std::exp(-a);
+        const double base = -std::expm1(-a) / a;
+        // d Psi / d b at b = 0 = -integral u^2 e^{-a u} du = -(2 - e^{-a}(a^2 + 2a + 2)) / a^3
+        const double slope = -(2.0 - e * (a * a + 2 * a + 2)) / (a * a * a);
+        psi = base + slope * b;
+    } else if (b > 0) {
+        const double sb = std::sqrt(b);
+        const double x1 = a / (2 * sb);
+        psi = (0.88622692545275801365 / sb) * (erfcx(x1) - zeta * erfcx(x1 + sb));  // sqrt(pi)/2
     } else {
-        const double zeta = std::exp(-depth);
-        double psi;
-        if (std::fabs(b) <= 1e-9 * a) {
-            // Constant extinction (to first order): Psi = (1 - e^-a)/a, plus the first-order term in b.
-            const double e = std::exp(-a);
-            const double base = -std::expm1(-a) / a;
-            // d Psi / d b at b = 0 = -integral u^2 e^{-a u} du = -(2 - e^{-a}(a^2 + 2a + 2)) / a^3
-            const double slope = -(2.0 - e * (a * a + 2 * a + 2)) / (a * a * a);
-            psi = base + slope * b;
-        } else if (b > 0) {
-            const double sb = std::sqrt(b);
-            const double x1 = a / (2 * sb);
-            psi = (0.88622692545275801365 / sb) * (erfcx(x1) - zeta * erfcx(x1 + sb));  // sqrt(pi)/2
-        } else {
-            const double sb = std::sqrt(-b);
-            const double x0 = a / (2 * sb);
-            psi = (dawson(x0) - zeta * dawson(x0 - sb)) / sb;
-        }
-        oneMinusPsi = 1.0 - psi;
+        const double sb = std::sqrt(-b);
+        const double x0 = a / (2 * sb);
+        psi = (dawson(x0) - zeta * dawson(x0 - sb)) / sb;
     }
+    const double oneMinusPsi = 1.0 - psi;
     return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
 }
 
@@ -181,6 +129,9 @@ struct Double8 {
 inline Double8 operator+(Double8 a, Double8 b) { return _mm512_add_pd(a.v, b.v); }
 inline Double8 operator-(Double8 a, Double8 b) { return _mm512_sub_pd(a.v, b.v); }
 inline Double8 operator*(Double8 a, Double8 b) { return _mm512_mul_pd(a.v, b.v); }
+// What expSmallNegative needs, lane by lane as the scalar std::nearbyint and std::ldexp (both exact here).
+inline Double8 roundToInteger(Double8 x) { return _mm512_roundscale_pd(x.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC); }
+inline Double8 timesPowerOfTwo(Double8 x, Double8 n) { return _mm512_scalef_pd(x.v, n.v); }
 
 // The transfer function's pieces as lane tables: up to 16 pieces, looked up with one permute per coefficient
 // (no gathers). Transfer functions with more pieces take the portable path.
@@ -203,11 +154,17 @@ struct PieceTables {
     }
 };
 
-// Eight segments' integrateSegment, for those in one piece and thin; `general` marks the others. The piece of
-// a scalar is the number of breakpoints at or below it, which is pieceOf's answer (NaN counts none).
-inline unsigned integrateEight(const PieceTables& tables, const double* s0p, const double* s1p, const double* lengthp,
-                               Rgba* out) {
-    const Double8 s0 = _mm512_loadu_pd(s0p), s1 = _mm512_loadu_pd(s1p), length = _mm512_loadu_pd(lengthp);
+// Which of eight segments integrateEight could not do: `general` marks those for the one-by-one integrator,
+// `quadrature` those among them that integrateEightQuadrature can do (one piece, thick but below kQuadPiece).
+struct EightMasks {
+    unsigned general, quadrature;
+};
+
+// Eight segments' integrateSegment with the Psi terms of `Terms` (psiTermsThinOf or psiTermsQuadratureOf), right
+// for those in one piece whose r = a + |b| the terms cover. The piece of a scalar is the number of breakpoints at
+// or below it, which is pieceOf's answer (NaN counts none).
+template <bool Quadrature>
+inline EightMasks integrateEightWith(const PieceTables& tables, Double8 s0, Double8 s1, Double8 length, Rgba* out) {
     __m512i k0 = _mm512_setzero_si512(), k1 = k0;
     const __m512i one = _mm512_set1_epi64(1);
     for (int j = 0; j < tables.breakpoints; ++j) {
@@ -223,7 +180,7 @@ inline unsigned integrateEight(const PieceTables& tables, const double* s0p, con
     tauF = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(tauF.v, zero, _CMP_LT_OQ), tauF.v, zero);
     tauB = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(tauB.v, zero, _CMP_LT_OQ), tauB.v, zero);
     const Double8 a = tauF * length, b = Double8(0.5) * (tauB - tauF) * length;
-    const PsiTermsOf<Double8> t = psiTermsThinOf(a, b);
+    const PsiTermsOf<Double8> t = Quadrature ? psiTermsQuadratureOf(a, b) : psiTermsThinOf(a, b);
     __m256 channel[4];
     for (int c = 0; c < 3; ++c) {
         const Double8 base = tables.lookup(3 + c, k0), slope = tables.lookup(6 + c, k0);
@@ -241,10 +198,29 @@ inline unsigned integrateEight(const PieceTables& tables, const double* s0p, con
     _mm256_storeu_ps(o + 8, _mm256_permute2f128_ps(p2, p3, 0x20));
     _mm256_storeu_ps(o + 16, _mm256_permute2f128_ps(p0, p1, 0x31));
     _mm256_storeu_ps(o + 24, _mm256_permute2f128_ps(p2, p3, 0x31));
-    const __m512d absB = _mm512_abs_pd(b.v);
-    const __mmask8 thick = _mm512_cmp_pd_mask(_mm512_add_pd(a.v, absB), _mm512_set1_pd(kThinPiece), _CMP_GE_OQ);
+    const __m512d r = _mm512_add_pd(a.v, _mm512_abs_pd(b.v));
+    const __mmask8 thick = _mm512_cmp_pd_mask(r, _mm512_set1_pd(kThinPiece), _CMP_GE_OQ);
+    const __mmask8 beyondQuadrature = _mm512_cmp_pd_mask(r, _mm512_set1_pd(kQuadPiece), _CMP_NLT_UQ);
     const __mmask8 empty = _mm512_cmp_pd_mask(length.v, zero, _CMP_NGT_UQ);
-    return static_cast<unsigned>(crossing | thick | empty);
+    const unsigned general = crossing | thick | empty;
+    return {general, general & ~static_cast<unsigned>(crossing | empty | beyondQuadrature)};
+}
+
+inline EightMasks integrateEight(const PieceTables& tables, const double* s0, const double* s1, const double* length,
+                                 Rgba* out) {
+    return integrateEightWith<false>(tables, _mm512_loadu_pd(s0), _mm512_loadu_pd(s1), _mm512_loadu_pd(length), out);
+}
+
+// Up to eight segments given by index (count of them; the rest of the lanes repeat the first), by quadrature.
+inline void integrateEightQuadrature(const PieceTables& tables, const double* s0, const double* s1,
+                                     const double* length, const std::uint32_t* index, std::size_t count, Rgba* o) {
+    alignas(32) std::int32_t lanes[8];
+    for (std::size_t j = 0; j < 8; ++j) lanes[j] = static_cast<std::int32_t>(index[j < count ? j : 0]);
+    const __m256i at = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes));
+    Rgba result[8];
+    integrateEightWith<true>(tables, _mm512_i32gather_pd(at, s0, 8), _mm512_i32gather_pd(at, s1, 8),
+                             _mm512_i32gather_pd(at, length, 8), result);
+    for (std::size_t j = 0; j < count; ++j) o[index[j]] = result[j];
 }
 
 } // namespace
@@ -259,21 +235,30 @@ constexpr std::size_t kBatch = 256;
 void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf, double* s0, double* s1,
                           double* length, std::size_t n, Rgba* o, int& piece) {
     const std::size_t whole = n & ~std::size_t(7);
+    std::uint32_t quadrature[kBatch];  // thick segments in one piece, for the second pass
+    std::size_t quadratureCount = 0;
     for (std::size_t i = 0; i < n; i += 8) {
-        unsigned general;
+        EightMasks m;
         if (i < whole) {
-            general = integrateEight(tables, s0 + i, s1 + i, length + i, o + i);
+            m = integrateEight(tables, s0 + i, s1 + i, length + i, o + i);
         } else {  // the last, partial eight: padded, only the real ones kept
             for (std::size_t j = n; j < i + 8; ++j) s0[j] = s1[j] = length[j] = 0;
             Rgba rest[8];
-            general = integrateEight(tables, s0 + i, s1 + i, length + i, rest) & ((1u << (n - i)) - 1);
+            m = integrateEight(tables, s0 + i, s1 + i, length + i, rest);
+            const unsigned real = (1u << (n - i)) - 1;
+            m.general &= real;
+            m.quadrature &= real;
             std::copy(rest, rest + (n - i), o + i);
         }
-        for (; general; general &= general - 1) {
-            const std::size_t j = i + static_cast<std::size_t>(__builtin_ctz(general));
+        for (unsigned q = m.quadrature; q; q &= q - 1)
+            quadrature[quadratureCount++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(q)));
+        for (unsigned g = m.general & ~m.quadrature; g; g &= g - 1) {
+            const std::size_t j = i + static_cast<std::size_t>(__builtin_ctz(g));
             o[j] = integrateSegment(tf, s0[j], s1[j], length[j], piece);
         }
     }
+    for (std::size_t q = 0; q < quadratureCount; q += 8)
+        integrateEightQuadrature(tables, s0, s1, length, quadrature + q, std::min<std::size_t>(8, quadratureCount - q), o);
 }
 #endif
 
