@@ -295,6 +295,7 @@ BENCHMARK_CAPTURE(BM_OneraIntegration, full, "onera-full.json")->Unit(benchmark:
 // A dense transfer function: most segments are thick (quadrature), some beyond (erfcx / Dawson).
 BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_dense, "onera-wing-dense.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OneraIntegration, wing_dense, "onera-wing-dense.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, full_dense, "onera-full-dense.json")->Unit(benchmark::kMillisecond);
 
 } // namespace
 } // namespace ugvr

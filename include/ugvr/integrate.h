@@ -68,18 +68,22 @@ inline PsiTerms psiTermsThin(double a, double b) {
     return {t.oneMinusPsi, t.psiMinusZeta, t.oneMinusZeta};
 }
 
-// Above kThinPiece and below this bound on r = a + |b|, Psi comes from 8-point Gauss-Legendre quadrature of
-// exp(-a u - b u^2) over [0, 1] and zeta from a polynomial exp: both written once for any T (as the series),
-// so that the batched integrator evaluates them eight lanes at a time with the same bits. The rule is exact
-// for polynomials of degree 15; against fine quadrature its error stays below 1e-12 over the range (worst, 5e-13,
-// where b dominates near r = 2; tested), where the series it replaces was good to 3e-10. ONERA M6's close-up
-// with a dense transfer function has two thirds of its segments here.
-inline constexpr double kQuadPiece = 2.0;
+// Above kThinPiece and below this bound on r = a + |b|, Psi comes from Gauss-Legendre quadrature of
+// exp(-a u - b u^2) over [0, 1] (8 points on each of 1, 2 or 4 equal panels: quadraturePanels) and zeta from a
+// polynomial exp: both written once for any T (as the series), so that the batched integrator evaluates them
+// eight lanes at a time with the same bits. The rule is exact for polynomials of degree 15 on each panel; its
+// error, worst where b dominates, stays below 1e-12 (measured 5e-13) up to r = 2 on one panel, and halving the
+// panel divides the error's bound by about 2^17 while doubling r multiplies it by 2^8: two panels to r = 4, four
+// to r = 8 (tested). Where the series it replaces applied it was good to 3e-10; beyond r = 2 it replaces erfcx
+// and Dawson's function, one segment at a time. ONERA M6's close-up with a dense transfer function has two
+// thirds of its segments here, its full view a half.
+inline constexpr double kQuadPiece = 8.0;
+inline int quadraturePanels(double r) { return r < 2 ? 1 : (r < 4 ? 2 : 4); }
 
 inline double roundToInteger(double x) { return std::nearbyint(x); }
 inline double timesPowerOfTwo(double x, double n) { return std::ldexp(x, static_cast<int>(n)); }
 
-// exp(x[i]) for N values in [-3, 0]: x = n ln2 + r (Cody-Waite, |r| <= ln2 / 2), Taylor to r^11 (truncation
+// exp(x[i]) for N values in [-12, 0]: x = n ln2 + r (Cody-Waite, |r| <= ln2 / 2), Taylor to r^11 (truncation
 // below 7e-15 relative, ample for the 1e-12 the quadrature aims at), times 2^n (exact). The N evaluations advance together, step by step, so that their
 // Horner chains overlap instead of waiting on each other.
 template <class T, int N>
@@ -103,22 +107,29 @@ inline double expSmallNegative(double x) {
     return v[0];
 }
 
-template <class T>
+// Nodes (1 + x_i) / 2 and weights w_i / 2 of the 8-point Gauss-Legendre rule on [-1, 1], moved to [0, 1].
+inline constexpr double kGaussNode[8] = {0.01985507175123188416, 0.1016667612931866302, 0.23723379504183550709,
+                                         0.40828267875217509753, 0.59171732124782490247, 0.76276620495816449291,
+                                         0.8983332387068133698,  0.98014492824876811584};
+inline constexpr double kGaussWeight[8] = {0.050614268145188129576, 0.11119051722668723527, 0.15685332293894364367,
+                                           0.18134189168918099148,  0.18134189168918099148, 0.15685332293894364367,
+                                           0.11119051722668723527,  0.050614268145188129576};
+
+template <int Panels, class T>
 inline PsiTermsOf<T> psiTermsQuadratureOf(T a, T b) {
-    // Nodes (1 + x_i) / 2 and weights w_i / 2 of the 8-point Gauss-Legendre rule on [-1, 1], moved to [0, 1].
-    constexpr double u[8] = {0.01985507175123188416, 0.1016667612931866302, 0.23723379504183550709,
-                             0.40828267875217509753, 0.59171732124782490247, 0.76276620495816449291,
-                             0.8983332387068133698,  0.98014492824876811584};
-    constexpr double w[8] = {0.050614268145188129576, 0.11119051722668723527, 0.15685332293894364367,
-                             0.18134189168918099148,  0.18134189168918099148, 0.15685332293894364367,
-                             0.11119051722668723527,  0.050614268145188129576};
-    T e[9];  // exp(-(a u_i + b u_i^2)) at the nodes, and zeta = exp(-(a + b))
-    for (int i = 0; i < 8; ++i) e[i] = T(0.0) - (a * T(u[i]) + b * T(u[i] * u[i]));
-    e[8] = T(0.0) - (a + b);
-    expSmallNegative(e);
-    T psi = T(0.0);
-    for (int i = 0; i < 8; ++i) psi = psi + T(w[i]) * e[i];
-    return {T(1.0) - psi, psi - e[8], T(1.0) - e[8]};
+    T psi = T(0.0), zeta = T(0.0);
+    for (int p = 0; p < Panels; ++p) {
+        T e[9];  // exp(-(a u + b u^2)) at the panel's nodes, and zeta = exp(-(a + b)) with the first
+        for (int i = 0; i < 8; ++i) {
+            const double u = (p + kGaussNode[i]) / Panels;
+            e[i] = T(0.0) - (a * T(u) + b * T(u * u));
+        }
+        e[8] = T(0.0) - (a + b);
+        expSmallNegative(e);
+        for (int i = 0; i < 8; ++i) psi = psi + T(kGaussWeight[i] / Panels) * e[i];
+        if (p == 0) zeta = e[8];
+    }
+    return {T(1.0) - psi, psi - zeta, T(1.0) - zeta};
 }
 
 inline PsiTerms psiTerms(double a, double b) {

@@ -26,8 +26,12 @@ double dawson(double x);
 namespace ugvr {
 
 PsiTerms psiTermsGeneral(double a, double b) {
-    if (a + std::fabs(b) < kQuadPiece) {
-        const PsiTermsOf<double> t = psiTermsQuadratureOf(a, b);
+    const double r = a + std::fabs(b);
+    if (r < kQuadPiece) {
+        const int panels = quadraturePanels(r);
+        const PsiTermsOf<double> t = panels == 1   ? psiTermsQuadratureOf<1>(a, b)
+                                     : panels == 2 ? psiTermsQuadratureOf<2>(a, b)
+                                                   : psiTermsQuadratureOf<4>(a, b);
         return {t.oneMinusPsi, t.psiMinusZeta, t.oneMinusZeta};
     }
     if (b == 0) {
@@ -155,15 +159,13 @@ struct PieceTables {
 };
 
 // Which of eight segments integrateEight could not do: `general` marks those for the one-by-one integrator,
-// `quadrature` those among them that integrateEightQuadrature can do (one piece, thick but below kQuadPiece).
+// quadrature[q] those among them that integrateEightQuadrature<1 << q> can do (one piece, thick, below kQuadPiece,
+// with 1 << q panels).
 struct EightMasks {
-    unsigned general, quadrature;
+    unsigned general, quadrature[3];
 };
 
-// Eight segments' integrateSegment with the Psi terms of `Terms` (psiTermsThinOf or psiTermsQuadratureOf), right
-// for those in one piece whose r = a + |b| the terms cover. The piece of a scalar is the number of breakpoints at
-// or below it, which is pieceOf's answer (NaN counts none).
-template <bool Quadrature>
+template <int Panels>
 inline EightMasks integrateEightWith(const PieceTables& tables, Double8 s0, Double8 s1, Double8 length, Rgba* out) {
     __m512i k0 = _mm512_setzero_si512(), k1 = k0;
     const __m512i one = _mm512_set1_epi64(1);
@@ -180,7 +182,11 @@ inline EightMasks integrateEightWith(const PieceTables& tables, Double8 s0, Doub
     tauF = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(tauF.v, zero, _CMP_LT_OQ), tauF.v, zero);
     tauB = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(tauB.v, zero, _CMP_LT_OQ), tauB.v, zero);
     const Double8 a = tauF * length, b = Double8(0.5) * (tauB - tauF) * length;
-    const PsiTermsOf<Double8> t = Quadrature ? psiTermsQuadratureOf(a, b) : psiTermsThinOf(a, b);
+    PsiTermsOf<Double8> t;
+    if constexpr (Panels == 0)
+        t = psiTermsThinOf(a, b);
+    else
+        t = psiTermsQuadratureOf<Panels>(a, b);
     __m256 channel[4];
     for (int c = 0; c < 3; ++c) {
         const Double8 base = tables.lookup(3 + c, k0), slope = tables.lookup(6 + c, k0);
@@ -199,26 +205,29 @@ inline EightMasks integrateEightWith(const PieceTables& tables, Double8 s0, Doub
     _mm256_storeu_ps(o + 16, _mm256_permute2f128_ps(p0, p1, 0x31));
     _mm256_storeu_ps(o + 24, _mm256_permute2f128_ps(p2, p3, 0x31));
     const __m512d r = _mm512_add_pd(a.v, _mm512_abs_pd(b.v));
-    const __mmask8 thick = _mm512_cmp_pd_mask(r, _mm512_set1_pd(kThinPiece), _CMP_GE_OQ);
-    const __mmask8 beyondQuadrature = _mm512_cmp_pd_mask(r, _mm512_set1_pd(kQuadPiece), _CMP_NLT_UQ);
-    const __mmask8 empty = _mm512_cmp_pd_mask(length.v, zero, _CMP_NGT_UQ);
+    auto below = [&](double limit) { return static_cast<unsigned>(_mm512_cmp_pd_mask(r, _mm512_set1_pd(limit), _CMP_LT_OQ)); };
+    const unsigned thick = _mm512_cmp_pd_mask(r, _mm512_set1_pd(kThinPiece), _CMP_GE_OQ);
+    const unsigned empty = _mm512_cmp_pd_mask(length.v, zero, _CMP_NGT_UQ);
     const unsigned general = crossing | thick | empty;
-    return {general, general & ~static_cast<unsigned>(crossing | empty | beyondQuadrature)};
+    const unsigned quadrature = thick & ~static_cast<unsigned>(crossing | empty) & below(kQuadPiece);
+    const unsigned onePanel = below(2), twoPanels = below(4);  // quadraturePanels, lane by lane
+    return {general, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
 }
 
 inline EightMasks integrateEight(const PieceTables& tables, const double* s0, const double* s1, const double* length,
                                  Rgba* out) {
-    return integrateEightWith<false>(tables, _mm512_loadu_pd(s0), _mm512_loadu_pd(s1), _mm512_loadu_pd(length), out);
+    return integrateEightWith<0>(tables, _mm512_loadu_pd(s0), _mm512_loadu_pd(s1), _mm512_loadu_pd(length), out);
 }
 
 // Up to eight segments given by index (count of them; the rest of the lanes repeat the first), by quadrature.
+template <int Panels>
 inline void integrateEightQuadrature(const PieceTables& tables, const double* s0, const double* s1,
                                      const double* length, const std::uint32_t* index, std::size_t count, Rgba* o) {
     alignas(32) std::int32_t lanes[8];
     for (std::size_t j = 0; j < 8; ++j) lanes[j] = static_cast<std::int32_t>(index[j < count ? j : 0]);
     const __m256i at = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes));
     Rgba result[8];
-    integrateEightWith<true>(tables, _mm512_i32gather_pd(at, s0, 8), _mm512_i32gather_pd(at, s1, 8),
+    integrateEightWith<Panels>(tables, _mm512_i32gather_pd(at, s0, 8), _mm512_i32gather_pd(at, s1, 8),
                              _mm512_i32gather_pd(at, length, 8), result);
     for (std::size_t j = 0; j < count; ++j) o[index[j]] = result[j];
 }
@@ -235,8 +244,8 @@ constexpr std::size_t kBatch = 256;
 void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf, double* s0, double* s1,
                           double* length, std::size_t n, Rgba* o, int& piece) {
     const std::size_t whole = n & ~std::size_t(7);
-    std::uint32_t quadrature[kBatch];  // thick segments in one piece, for the second pass
-    std::size_t quadratureCount = 0;
+    std::uint32_t quadrature[3][kBatch];  // thick segments in one piece by panel count, for the second pass
+    std::size_t quadratureCount[3] = {0, 0, 0};
     for (std::size_t i = 0; i < n; i += 8) {
         EightMasks m;
         if (i < whole) {
@@ -247,18 +256,24 @@ void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf,
             m = integrateEight(tables, s0 + i, s1 + i, length + i, rest);
             const unsigned real = (1u << (n - i)) - 1;
             m.general &= real;
-            m.quadrature &= real;
+            for (unsigned& q : m.quadrature) q &= real;
             std::copy(rest, rest + (n - i), o + i);
         }
-        for (unsigned q = m.quadrature; q; q &= q - 1)
-            quadrature[quadratureCount++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(q)));
-        for (unsigned g = m.general & ~m.quadrature; g; g &= g - 1) {
+        for (int p = 0; p < 3; ++p)
+            for (unsigned q = m.quadrature[p]; q; q &= q - 1)
+                quadrature[p][quadratureCount[p]++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(q)));
+        for (unsigned g = m.general & ~(m.quadrature[0] | m.quadrature[1] | m.quadrature[2]); g; g &= g - 1) {
             const std::size_t j = i + static_cast<std::size_t>(__builtin_ctz(g));
             o[j] = integrateSegment(tf, s0[j], s1[j], length[j], piece);
         }
     }
-    for (std::size_t q = 0; q < quadratureCount; q += 8)
-        integrateEightQuadrature(tables, s0, s1, length, quadrature + q, std::min<std::size_t>(8, quadratureCount - q), o);
+    auto pass = [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
+        for (std::size_t q = 0; q < count; q += 8)
+            integrateEightQuadrature<Panels>(tables, s0, s1, length, index + q, std::min<std::size_t>(8, count - q), o);
+    };
+    pass.template operator()<1>(quadrature[0], quadratureCount[0]);
+    pass.template operator()<2>(quadrature[1], quadratureCount[1]);
+    pass.template operator()<4>(quadrature[2], quadratureCount[2]);
 }
 #endif
 

@@ -70,10 +70,10 @@ TEST(PsiTerms, MatchesQuadratureAcrossRegimes) {
 }
 
 TEST(PsiTerms, ContinuousWhereTheMethodsChange) {
-    // Quadrature and the closed forms (erfcx, Dawson, constant extinction) must agree at kQuadPiece, where the
-    // integrator switches between them, and the series and quadrature at kThinPiece.
-    for (double limit : {kThinPiece, kQuadPiece})
-        for (double ratio : {-0.45, -0.2, -1e-12, 0.0, 1e-12, 0.7, 3.0}) {
+    // Where the integrator switches method (series -> quadrature at kThinPiece, more panels at 2 and 4, closed
+    // forms at kQuadPiece) both sides must agree.
+    for (double limit : {kThinPiece, 2.0, 4.0, kQuadPiece})
+        for (double ratio : {-0.45, -0.2, -1e-12, 0.0, 1e-12, 0.7, 3.0, 100.0}) {
             const double a = limit / (1 + std::fabs(ratio));
             const PsiTerms lo = psiTerms(a * (1 - 1e-12), ratio * a * (1 - 1e-12));
             const PsiTerms hi = psiTerms(a * (1 + 1e-12), ratio * a * (1 + 1e-12));
@@ -85,17 +85,17 @@ TEST(PsiTerms, ContinuousWhereTheMethodsChange) {
 
 TEST(PsiTerms, QuadratureIsExactOverItsRange) {
     // Across [kThinPiece, kQuadPiece) and every slope of the extinction, against Simpson's rule on 200,000
-    // intervals and the library's expm1: to 1e-12 (the worst, 5e-13, where b dominates near r = 2).
-    for (double r = kThinPiece; r < kQuadPiece; r *= 1.37)
+    // intervals and the library's expm1: to 1e-12 (the worst, 5e-13, where b dominates near the panel limits).
+    for (double r = kThinPiece; r < kQuadPiece; r *= 1.29)
         for (double ratio : {-0.5, -0.3, -0.05, 0.0, 0.05, 0.4, 2.0, 30.0, 1e3, 1e6}) {
             const double a = r / (1 + std::fabs(ratio)), b = ratio * a;
-            const PsiTermsOf<double> t = psiTermsQuadratureOf(a, b);
+            const PsiTerms t = psiTerms(a, b);
             const double psi = psiQuadrature(a, b), zeta = std::exp(-(a + b));
             EXPECT_NEAR(t.oneMinusPsi, 1 - psi, 1e-12) << "a=" << a << " b=" << b;
             EXPECT_NEAR(t.psiMinusZeta, psi - zeta, 1e-12) << "a=" << a << " b=" << b;
             EXPECT_NEAR(t.oneMinusZeta, -std::expm1(-(a + b)), 1e-14) << "a=" << a << " b=" << b;
         }
-    for (double x = -3; x <= 0; x += 0.0137) EXPECT_NEAR(expSmallNegative(x), std::exp(x), 1e-14 * std::exp(x)) << x;
+    for (double x = -12; x <= 0; x += 0.0137) EXPECT_NEAR(expSmallNegative(x), std::exp(x), 1e-14 * std::exp(x)) << x;
 }
 
 TransferFunction manyPointTf() {
@@ -247,7 +247,7 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
         std::vector<Rgba> batched(segments.size());
         int hint = 0;
         integrateSegments(tf, segments.data(), segments.size(), batched.data(), hint);
-        int thin = 0, quadrature = 0, beyond = 0;
+        int thin = 0, ranges[5] = {0, 0, 0, 0, 0};
         for (std::size_t i = 0; i < segments.size(); ++i) {
             const RaySegment& g = segments[i];
             const Rgba one = integrateSegment(tf, g.scalarIn, g.scalarOut, g.depthOut - g.depthIn);
@@ -263,13 +263,12 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
                 tf.evaluate(k, g.scalarIn, c, tauF);
                 tf.evaluate(k, g.scalarOut, c, tauB);
                 const double L = g.depthOut - g.depthIn, r = tauF * L + 0.5 * std::fabs(tauB - tauF) * L;
-                quadrature += r >= kThinPiece && r < kQuadPiece;
-                beyond += r >= kQuadPiece;
+                ++ranges[r < kThinPiece ? 0 : r < 2 ? 1 : r < 4 ? 2 : r < kQuadPiece ? 3 : 4];
             }
         }
         EXPECT_GT(thin, 500) << "the fast path was exercised, " << tf.breakpointCount() << " breakpoints";
-        EXPECT_GT(quadrature, 200) << "the quadrature path was exercised, " << tf.breakpointCount() << " breakpoints";
-        EXPECT_GT(beyond, 50) << "the closed forms were exercised, " << tf.breakpointCount() << " breakpoints";
+        for (int k = 1; k < 5; ++k)  // quadrature on 1, 2 and 4 panels, the closed forms
+            EXPECT_GT(ranges[k], 40) << "range " << k << " exercised, " << tf.breakpointCount() << " breakpoints";
     }
 }
 
