@@ -99,7 +99,8 @@ struct Camera {
     double angle = 40;
 };
 
-fs::path writeScene(const test::TempDir& dir, const std::string& name, int w, int h, const Camera& c, int frames = 1) {
+fs::path writeScene(const test::TempDir& dir, const std::string& name, int w, int h, const Camera& c, int frames = 1,
+                    bool dense = false) {
     nlohmann::json j = {
         {"field", "f"},
         {"width", w},
@@ -112,6 +113,10 @@ fs::path writeScene(const test::TempDir& dir, const std::string& name, int w, in
           {"unit_distance", 0.6}}},
         {"orbit", {{"frames", frames}, {"azimuth_deg", 50}}},
     };
+    if (dense) {  // most of every ray lies behind an opaque front: early ray termination drops it
+        j["transfer_function"]["opacity_points"] = {{-1, 1.0}, {0.0, 0.6}, {1, 1.0}};
+        j["transfer_function"]["unit_distance"] = 0.05;
+    }
     const fs::path p = dir / name;
     std::ofstream(p) << j.dump(1);
     return p;
@@ -155,10 +160,10 @@ struct Render {
 
 // Renders single-process once, then under mpirun, and compares every frame.
 void expectSameAsSingleProcess(const test::TempDir& dir, const Render& r, int ranks, int threads, const std::string& extra,
-                               const std::string& tag, nlohmann::json* stats = nullptr) {
+                               const std::string& tag, nlohmann::json* stats = nullptr, const std::string& singleExtra = "") {
     const fs::path reference = dir / ("single-" + tag + ".png");
     const Result single = run(ugvr() + " render " + quote(r.mesh.string()) + " --scene " + quote(r.scene.string()) + " -o " +
-                                  quote(reference.string()) + " --threads 2 --quiet",
+                                  quote(reference.string()) + " --threads 2 --quiet " + singleExtra,
                               dir / ("single-" + tag + ".log"));
     ASSERT_EQ(single.status, 0) << single.output;
     const fs::path out = dir / ("mpi-" + tag + ".png");
@@ -230,6 +235,15 @@ TEST_F(DistributedRender, SeveralFramesWithTheEyeInsideTheMesh) {
     const Render r{cube_.mesh, writeScene(dir_, "inside.json", 48, 40, inside, 3), 3};
     expectSameAsSingleProcess(dir_, r, 3, 1, "--mpi-block-cells 300", "seg");
     expectSameAsSingleProcess(dir_, r, 4, 1, "--mpi-strategy composite", "comp");
+}
+
+TEST_F(DistributedRender, EarlyTerminationKeepsTheExactImage) {
+    // A dense medium: each rank drops what lies behind opaque intervals (the segment exchange's owners whatever
+    // rank the segments come from, the composite's ranks inside their regions); the image stays within 1/255 of
+    // the single-process image rendered without early termination.
+    const Render dense{cube_.mesh, writeScene(dir_, "dense.json", 72, 60, Camera{}, 1, true), 1};
+    expectSameAsSingleProcess(dir_, dense, 3, 1, "--mpi-block-cells 300", "dense-seg", nullptr, "--no-early-termination");
+    expectSameAsSingleProcess(dir_, dense, 4, 1, "--mpi-strategy composite", "dense-comp", nullptr, "--no-early-termination");
 }
 
 TEST_F(DistributedRender, RanksWithoutCellsTerminate) {
