@@ -78,14 +78,15 @@ inline PsiTerms psiTermsThin(double a, double b) {
 // and Dawson's function, one segment at a time. ONERA M6's close-up with a dense transfer function has two
 // thirds of its segments here, its full view a half.
 inline constexpr double kQuadPiece = 8.0;
-inline int quadraturePanels(double r) { return r < 2 ? 1 : (r < 4 ? 2 : 4); }
+inline constexpr double kOnePanelBelow = 2.0, kTwoPanelsBelow = 4.0;  // four panels from there to kQuadPiece
+inline int quadraturePanels(double r) { return r < kOnePanelBelow ? 1 : (r < kTwoPanelsBelow ? 2 : 4); }
 
 inline double roundToInteger(double x) { return std::nearbyint(x); }
 inline double timesPowerOfTwo(double x, double n) { return std::ldexp(x, static_cast<int>(n)); }
 
 // exp(x[i]) for N values in [-12, 0]: x = n ln2 + r (Cody-Waite, |r| <= ln2 / 2), Taylor to r^11 (truncation
-// below 7e-15 relative, ample for the 1e-12 the quadrature aims at), times 2^n (exact). The N evaluations advance together, step by step, so that their
-// Horner chains overlap instead of waiting on each other.
+// below 7e-15 relative, ample for the 1e-12 the quadrature aims at), times 2^n (exact). The N evaluations
+// advance together, step by step, so that their Horner chains overlap instead of waiting on each other.
 template <class T, int N>
 inline void expSmallNegative(T (&x)[N]) {
     constexpr double c[12] = {1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0, 1.0 / 40320.0,
@@ -118,17 +119,20 @@ inline constexpr double kGaussWeight[8] = {0.050614268145188129576, 0.1111905172
 template <int Panels, class T>
 inline PsiTermsOf<T> psiTermsQuadratureOf(T a, T b) {
     T psi = T(0.0), zeta = T(0.0);
-    for (int p = 0; p < Panels; ++p) {
-        T e[9];  // exp(-(a u + b u^2)) at the panel's nodes, and zeta = exp(-(a + b)) with the first
+    // exp(-(a u + b u^2)) at panel p's nodes, and with the first panel (N = 9) zeta = exp(-(a + b)).
+    auto panel = [&]<int N>(int p) {
+        T e[N];
         for (int i = 0; i < 8; ++i) {
             const double u = (p + kGaussNode[i]) / Panels;
             e[i] = T(0.0) - (a * T(u) + b * T(u * u));
         }
-        e[8] = T(0.0) - (a + b);
+        if constexpr (N == 9) e[8] = T(0.0) - (a + b);
         expSmallNegative(e);
         for (int i = 0; i < 8; ++i) psi = psi + T(kGaussWeight[i] / Panels) * e[i];
-        if (p == 0) zeta = e[8];
-    }
+        if constexpr (N == 9) zeta = e[8];
+    };
+    panel.template operator()<9>(0);
+    for (int p = 1; p < Panels; ++p) panel.template operator()<8>(p);
     return {T(1.0) - psi, psi - zeta, T(1.0) - zeta};
 }
 

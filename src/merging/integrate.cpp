@@ -210,7 +210,7 @@ inline EightMasks integrateEightWith(const PieceTables& tables, Double8 s0, Doub
     const unsigned empty = _mm512_cmp_pd_mask(length.v, zero, _CMP_NGT_UQ);
     const unsigned general = crossing | thick | empty;
     const unsigned quadrature = thick & ~static_cast<unsigned>(crossing | empty) & below(kQuadPiece);
-    const unsigned onePanel = below(2), twoPanels = below(4);  // quadraturePanels, lane by lane
+    const unsigned onePanel = below(kOnePanelBelow), twoPanels = below(kTwoPanelsBelow);  // quadraturePanels
     return {general, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
 }
 

@@ -34,7 +34,7 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
             std::size_t k = 0;
             for (std::size_t i = 0; i < n; ++i) {
                 kept[k] = batch[i];
-                k += batch[i].depthIn < hot_[batch[i].pixel].opaqueFrom;
+                k += !behindOpaque(batch[i].pixel, batch[i].depthIn);
             }
             counters.terminated += n - k;
             n = k;

@@ -73,9 +73,7 @@ float nearestRayDepth(const Bounds& box, const View& view) {
         }
         d = std::sqrt(s);
     }
-    // A segment's depth comes through a float per-pixel scale and a float rounding of its own: keep a margin
-    // well above both.
-    return static_cast<float>(std::max(0.0, d * (1 - 1e-5)));
+    return static_cast<float>(std::max(0.0, d * (1 - kDepthBoundMargin)));
 }
 
 bool visibilityOrderPays(const CellBlock& block, const PixelWindow& footprint) {

@@ -114,6 +114,10 @@ private:
 
 // Pixels: a bounding box must never cut off a pixel centre that the edge tests accept.
 inline constexpr double kPixelBoxSlack = 1e-7;
+// Early ray termination's lower bounds of segment depth (per tetrahedron here, per block in block_culling) are
+// pulled nearer by this relative margin: a segment's depth comes through a float per-pixel scale and a float
+// rounding of its own, both far smaller.
+inline constexpr double kDepthBoundMargin = 1e-5;
 
 namespace detail {
 
@@ -256,7 +260,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
         // Early ray termination (a sink that can tell): the tetrahedron is hidden where every pixel of its box is
         // already opaque in front of it. A segment's depth is view depth times the pixel's ray length per unit
         // view depth, so the nearest vertex's view depth times the smallest such factor over the box (at the
-        // box's point nearest the image centre) bounds them from below; a margin covers the float rounding.
+        // box's point nearest the image centre) bounds them from below (less kDepthBoundMargin).
         if constexpr (requires { sink.hidden(r0, r1, c0, c1, 0.0f); }) {
             if (inFront == 4 && sink.mayHide()) {
                 const double zmin = std::min(std::min(depth_[vi[0]], depth_[vi[1]]), std::min(depth_[vi[2]], depth_[vi[3]]));
@@ -266,7 +270,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                     const double y = std::clamp(0.0, std::min(rowY[r0], rowY[r1]), std::max(rowY[r0], rowY[r1]));
                     scale = std::sqrt(1 + x * x + y * y);
                 }
-                if (sink.hidden(r0, r1, c0, c1, static_cast<float>(std::max(0.0, zmin * scale * (1 - 1e-5))))) {
+                if (sink.hidden(r0, r1, c0, c1, static_cast<float>(std::max(0.0, zmin * scale * (1 - kDepthBoundMargin))))) {
                     ++counters.tetsHidden;
                     continue;
                 }

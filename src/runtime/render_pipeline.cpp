@@ -345,14 +345,6 @@ struct Renderer::Impl {
         }
     }
 
-    // Whether every pixel of window `w` (inside the band that starts at row0) is opaque in front of `depth`.
-    static bool windowHidden(const IntervalMerger& merger, int row0, int width, const PixelWindow& w, float depth) {
-        for (int row = w.row0; row <= w.row1; ++row)
-            for (int col = w.col0; col <= w.col1; ++col)
-                if (!merger.behindOpaque(static_cast<std::uint32_t>((row - row0) * width + col), depth)) return false;
-        return true;
-    }
-
     // Collects a band's segments into a small thread-local buffer and merges them when it is full.
     struct BandSink {
         IntervalMerger* merger;
@@ -364,15 +356,18 @@ struct Renderer::Impl {
             if (count == kBandBufferSegments) flush();
         }
         bool mayHide() const { return merger->anyOpaque(); }
+        // Whether every pixel of rows r0..r1, columns c0..c1 (inside the band) is opaque in front of `depth`.
         bool hidden(int r0, int r1, int c0, int c1, float depth) const {
-            return windowHidden(*merger, row0, width, PixelWindow{r0, r1, c0, c1}, depth);
+            for (int row = r0; row <= r1; ++row)
+                for (int col = c0; col <= c1; ++col)
+                    if (!merger->behindOpaque(static_cast<std::uint32_t>((row - row0) * width + col), depth)) return false;
+            return true;
         }
         void flush() {
             merger->addBuffer(buffer, count);
             count = 0;
         }
     };
-
 
     void bandWorkerMain(int index) {
         ProjectorThread& me = *projectorState[index];
@@ -406,10 +401,9 @@ struct Renderer::Impl {
                     const int b = jobs[consumeFromBack ? n - 1 - j : j];
                     const PixelWindow& f = blockFootprint[b];
                     if (!blockVisible[b] || f.row1 < row0 || f.row0 > row1) continue;
-                    if (merger.anyOpaque()) {  // early ray termination: skip a block hidden in this band
-                        sink.flush();
-                        const PixelWindow inBand{std::max(row0, f.row0), std::min(row1, f.row1), f.col0, f.col1};
-                        if (windowHidden(merger, row0, view.width, inBand, blockNearDepth[b])) {
+                    if (sink.mayHide()) {  // early ray termination: skip a block hidden in this band
+                        sink.flush();  // so that the merger's state is current
+                        if (sink.hidden(std::max(row0, f.row0), std::min(row1, f.row1), f.col0, f.col1, blockNearDepth[b])) {
                             ++me.blocksOccluded;
                             continue;
                         }
