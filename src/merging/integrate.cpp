@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <optional>
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && !defined(UGVR_INTEGRATE_SCALAR)
@@ -316,6 +317,32 @@ void integrateBatchPortable(const TransferFunction& tf, const double* s0, const 
         if (general[i]) o[i] = integrateSegment(tf, s0[i], s1[i], length[i]);
 }
 
+#if UGVR_INTEGRATE_AVX512
+// Eight segments' scalars and lengths from their 20-byte records into the batch's arrays (the scalar loop's
+// values): three loads and two permutes per field, where one by one it took a dozen instructions a segment.
+inline void unpackEight(const RaySegment* seg, double* s0, double* s1, double* length) {
+    static_assert(sizeof(RaySegment) == 5 * sizeof(float) && offsetof(RaySegment, depthIn) == 4 &&
+                  offsetof(RaySegment, depthOut) == 8 && offsetof(RaySegment, scalarIn) == 12 &&
+                  offsetof(RaySegment, scalarOut) == 16);
+    const float* p = reinterpret_cast<const float*>(seg);
+    const __m512 lo = _mm512_loadu_ps(p), mid = _mm512_loadu_ps(p + 16);
+    const __m256 hi = _mm256_loadu_ps(p + 32);
+    // Field `offset` of record j is float 5 j + offset: records 0 to 5 (or 6) lie in the first 32 floats.
+    auto field = [&](int offset) {
+        const __m512i index = _mm512_setr_epi32(offset, offset + 5, offset + 10, offset + 15, offset + 20, offset + 25,
+                                                offset + 30, offset + 35, 0, 0, 0, 0, 0, 0, 0, 0);
+        const __m256 first = _mm512_castps512_ps256(_mm512_permutex2var_ps(lo, index, mid));
+        const __mmask8 beyond = offset >= 2 ? 0xC0 : 0x80;
+        const __m256i last = _mm256_setr_epi32(0, 0, 0, 0, 0, 0, offset - 2, offset + 3);
+        return _mm256_mask_permutexvar_ps(first, beyond, last, hi);
+    };
+    const __m256 depthIn = field(1), depthOut = field(2);
+    _mm512_storeu_pd(length, _mm512_cvtps_pd(_mm256_sub_ps(depthOut, depthIn)));
+    _mm512_storeu_pd(s0, _mm512_cvtps_pd(field(3)));
+    _mm512_storeu_pd(s1, _mm512_cvtps_pd(field(4)));
+}
+#endif
+
 } // namespace
 
 void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
@@ -329,7 +356,12 @@ void integrateSegments(const TransferFunction& tf, const RaySegment* segments, s
     for (std::size_t base = 0; base < count; base += kBatch) {
         const std::size_t n = std::min(kBatch, count - base);
         const RaySegment* seg = segments + base;
-        for (std::size_t i = 0; i < n; ++i) {
+        std::size_t unpacked = 0;
+#if UGVR_INTEGRATE_AVX512
+        for (; unpacked + 8 <= n; unpacked += 8)
+            unpackEight(seg + unpacked, s0 + unpacked, s1 + unpacked, length + unpacked);
+#endif
+        for (std::size_t i = unpacked; i < n; ++i) {
             s0[i] = seg[i].scalarIn;
             s1[i] = seg[i].scalarOut;
             length[i] = seg[i].depthOut - seg[i].depthIn;
