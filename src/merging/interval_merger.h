@@ -10,7 +10,9 @@
 // access to this per-pixel state, so what the common cases need lives in one dense 32-byte record per pixel
 // (the deepest interval's depths and colour and the exit depth of the one in front of it: a segment that
 // continues the deepest interval, or ends where it begins, touches only that), the rest in a second array
-// touched on the slower paths. On ONERA M6's close-up those two cases are 60 % of all segments.
+// touched on the slower paths. On ONERA M6's close-up (blocks in visibility order) 72 % of the segments take
+// those two cases; another 13 % continue the interval in front while a gap behind it is still open (blocks'
+// jagged boundaries), which is the third inline case, touching the second array's colour.
 // Single-threaded by design: one merger owns each image area; the runtime serialises access.
 #include <cstdint>
 #include <vector>
@@ -72,6 +74,15 @@ public:
             ++counters.mergedOnArrival;
             if (h.out0 == depthIn) absorbSlot0(pixel);  // and closes the gap to the interval in front
             noteOpacity(h, h.color1.a, h.out1);
+            return;
+        }
+        if (h.out0 == depthIn) {  // it continues the interval in front (a gap behind it still open)
+            if (depthOut > h.in1) ++counters.overlaps;  // overlapping cells, as addSlow counts them
+            Cold& p = cold_[pixel];
+            p.color0 = over(p.color0, c);
+            h.out0 = depthOut;
+            ++counters.mergedOnArrival;
+            noteOpacity(h, p.color0.a, h.out0);
             return;
         }
         addSlow(pixel, depthIn, depthOut, c);
