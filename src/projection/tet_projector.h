@@ -278,28 +278,35 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
         }
         ++counters.tetsWithPixels;
 
-        Edge edge[6];
-        for (int e = 0; e < 6; ++e) {
-            const std::uint32_t a = vi[kEdgeA[e]], b = vi[kEdgeB[e]];
-            edge[e] = makeEdge(hx_[a], hy_[a], hw_[a], hx_[b], hy_[b], hw_[b]);
-        }
         double vz[4], vs[4];
         for (int k = 0; k < 4; ++k) {
             vz[k] = depth_[vi[k]];
             vs[k] = cellData ? double(block.cellScalar[t]) : double(pointScalar[vi[k]]);
         }
-
         const unsigned char* faceTable = kFaceTable.code[block.negative[t] ? 1 : 0];
-        double wx[6], wy[6], wz[6];
-        unsigned ties = 0;
-        for (int e = 0; e < 6; ++e) {
-            wx[e] = edge[e].wx;
-            wy[e] = edge[e].wy;
-            wz[e] = edge[e].wz;
-            ties |= (edge[e].tiePositive ? 1u : 0u) << e;
-        }
+        // For a tetrahedron wholly in front of the eye, each row's covered columns lie between where the row
+        // crosses the projected vertices' convex hull: test only those (the edge tests stay the judge).
+        const bool spans = inFront == 4 && (c1 - c0 + 1) * (r1 - r0 + 1) >= 16;
 #if UGVR_PROJECTOR_AVX512
-        const __m512d wxV = _mm512_setr_pd(wx[0], wx[1], wx[2], wx[3], wx[4], wx[5], 0, 0);
+        // The six edges (lane e: vertices kEdgeA[e] < kEdgeB[e]; lanes 6 and 7 repeat edge 01 and never take
+        // part), built from the four vertices by permutes: makeEdge's expressions lane by lane, the same bits.
+        const __m512i edgeA = _mm512_setr_epi64(0, 0, 0, 1, 1, 2, 0, 0), edgeB = _mm512_setr_epi64(1, 2, 3, 2, 3, 3, 1, 1);
+        auto vertices = [&](const std::vector<double>& q) {
+            return _mm512_castpd256_pd512(_mm256_setr_pd(q[vi[0]], q[vi[1]], q[vi[2]], q[vi[3]]));
+        };
+        const __m512d hx4 = vertices(hx_), hy4 = vertices(hy_), hw4 = vertices(hw_);
+        const __m512d ax = _mm512_permutexvar_pd(edgeA, hx4), ay = _mm512_permutexvar_pd(edgeA, hy4),
+                      aw = _mm512_permutexvar_pd(edgeA, hw4), bx = _mm512_permutexvar_pd(edgeB, hx4),
+                      by = _mm512_permutexvar_pd(edgeB, hy4), bw = _mm512_permutexvar_pd(edgeB, hw4);
+        const __m512d wxV = _mm512_sub_pd(_mm512_mul_pd(ay, bw), _mm512_mul_pd(aw, by));
+        const __m512d wyV = _mm512_sub_pd(_mm512_mul_pd(aw, bx), _mm512_mul_pd(ax, bw));
+        const __m512d wzV = _mm512_sub_pd(_mm512_mul_pd(ax, by), _mm512_mul_pd(ay, bx));
+        const __m512d zero8 = _mm512_setzero_pd();
+        const unsigned ties =
+            (_mm512_cmp_pd_mask(wxV, zero8, _CMP_GT_OQ) |
+             (_mm512_cmp_pd_mask(wxV, zero8, _CMP_EQ_OQ) &
+              (_mm512_cmp_pd_mask(wyV, zero8, _CMP_GT_OQ) |
+               (_mm512_cmp_pd_mask(wyV, zero8, _CMP_EQ_OQ) & _mm512_cmp_pd_mask(wzV, zero8, _CMP_GT_OQ))))) & 63u;
         // Per face (lane f), its vertices' depth and scalar in ascending order and its three edges (the face's
         // edges ab, bc, ac; kFaceEdge).
         const __m256d faceZa = _mm256_setr_pd(vz[1], vz[0], vz[0], vz[0]);
@@ -311,10 +318,33 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
         const __m512i faceEdgeAB = _mm512_setr_epi64(3, 1, 0, 0, 0, 0, 0, 0);
         const __m512i faceEdgeBC = _mm512_setr_epi64(5, 5, 4, 3, 0, 0, 0, 0);
         const __m512i faceEdgeAC = _mm512_setr_epi64(4, 2, 2, 1, 0, 0, 0, 0);
-#endif
-        // For a tetrahedron wholly in front of the eye, each row's covered columns lie between where the row
-        // crosses the projected vertices' convex hull: test only those (the edge tests stay the judge).
-        const bool spans = inFront == 4 && (c1 - c0 + 1) * (r1 - r0 + 1) >= 16;
+        // The hull crossing for the six edges at once (the scalar kernel's expressions lane by lane).
+        __m512d spanLo8 = _mm512_set1_pd(INFINITY), spanHi8 = _mm512_set1_pd(-INFINITY), evLo8 = zero8, evHi8 = zero8,
+                eu08 = zero8, ev08 = zero8, dudv8 = zero8;
+        if (spans) {
+            const __m512d u4 = vertices(u_), v4 = vertices(v_);
+            const __m512d ua = _mm512_permutexvar_pd(edgeA, u4), ub = _mm512_permutexvar_pd(edgeB, u4);
+            const __m512d va = _mm512_permutexvar_pd(edgeA, v4), vb = _mm512_permutexvar_pd(edgeB, v4);
+            const __m512d dv = _mm512_sub_pd(vb, va);
+            dudv8 = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(dv, zero8, _CMP_NEQ_UQ), _mm512_sub_pd(ub, ua), dv);
+            evLo8 = _mm512_min_pd(va, vb);
+            evHi8 = _mm512_max_pd(va, vb);
+            eu08 = ua;
+            ev08 = va;
+            spanLo8 = _mm512_mask_mov_pd(_mm512_sub_pd(evLo8, _mm512_set1_pd(kBoxSlack)), 0xC0, _mm512_set1_pd(INFINITY));
+            spanHi8 = _mm512_mask_mov_pd(_mm512_add_pd(evHi8, _mm512_set1_pd(kBoxSlack)), 0xC0, _mm512_set1_pd(-INFINITY));
+        }
+#else
+        double wx[6], wy[6], wz[6];
+        unsigned ties = 0;
+        for (int e = 0; e < 6; ++e) {
+            const std::uint32_t a = vi[kEdgeA[e]], b = vi[kEdgeB[e]];
+            const Edge edge = makeEdge(hx_[a], hy_[a], hw_[a], hx_[b], hy_[b], hw_[b]);
+            wx[e] = edge.wx;
+            wy[e] = edge.wy;
+            wz[e] = edge.wz;
+            ties |= (edge.tiePositive ? 1u : 0u) << e;
+        }
         double eu0[6], ev0[6], dudv[6], evLo[6], evHi[6];
         if (spans) {
             for (int e = 0; e < 6; ++e) {
@@ -327,38 +357,14 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 evHi[e] = std::max(v_[a], v_[b]);
             }
         }
-#if UGVR_PROJECTOR_AVX512
-        // The same hull crossing for the six edges at once (lanes 6 and 7 never take part).
-        __m512d spanLo8 = _mm512_set1_pd(INFINITY), spanHi8 = _mm512_set1_pd(-INFINITY), evLo8 = _mm512_setzero_pd(),
-                evHi8 = evLo8, eu08 = evLo8, ev08 = evLo8, dudv8 = evLo8;
-        if (spans) {
-            alignas(64) double lanes[7][8] = {};
-            for (int e = 0; e < 6; ++e) {
-                lanes[0][e] = evLo[e] - kBoxSlack;
-                lanes[1][e] = evHi[e] + kBoxSlack;
-                lanes[2][e] = evLo[e];
-                lanes[3][e] = evHi[e];
-                lanes[4][e] = eu0[e];
-                lanes[5][e] = ev0[e];
-                lanes[6][e] = dudv[e];
-            }
-            lanes[0][6] = lanes[0][7] = INFINITY;
-            lanes[1][6] = lanes[1][7] = -INFINITY;
-            spanLo8 = _mm512_load_pd(lanes[0]);
-            spanHi8 = _mm512_load_pd(lanes[1]);
-            evLo8 = _mm512_load_pd(lanes[2]);
-            evHi8 = _mm512_load_pd(lanes[3]);
-            eu08 = _mm512_load_pd(lanes[4]);
-            ev08 = _mm512_load_pd(lanes[5]);
-            dudv8 = _mm512_load_pd(lanes[6]);
-        }
 #endif
         for (int r = r0; r <= r1; ++r) {
             const double Y = rowY[r];
+#if UGVR_PROJECTOR_AVX512
+            const __m512d rowV = _mm512_add_pd(_mm512_mul_pd(wyV, _mm512_set1_pd(Y)), wzV);
+#else
             double rowPart[6];
             for (int e = 0; e < 6; ++e) rowPart[e] = wy[e] * Y + wz[e];
-#if UGVR_PROJECTOR_AVX512
-            const __m512d rowV = _mm512_setr_pd(rowPart[0], rowPart[1], rowPart[2], rowPart[3], rowPart[4], rowPart[5], 0, 0);
 #endif
             int cFirst = c0, cLast = c1;
             if (spans) {
