@@ -208,10 +208,13 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
     const bool cellData = !block.cellScalar.empty();
     const float* pointScalar = block.pointScalar.data();
     constexpr double kBoxSlack = kPixelBoxSlack;
+    // Counted in a local copy: through the member every increment is a load and a store the compiler must keep
+    // (the sink might alias it).
+    ProjectorCounters count = counters;
 
     for (std::size_t i = first; i < last; ++i) {
         const std::size_t t = order ? order[i] : i;
-        ++counters.tets;
+        ++count.tets;
         const Index* tv = tetVertices + 4 * t;
         const std::uint32_t vi[4] = {tv[0], tv[1], tv[2], tv[3]};
         const int inFront = front_[vi[0]] + front_[vi[1]] + front_[vi[2]] + front_[vi[3]];
@@ -271,12 +274,12 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                     scale = std::sqrt(1 + x * x + y * y);
                 }
                 if (sink.hidden(r0, r1, c0, c1, static_cast<float>(std::max(0.0, zmin * scale * (1 - kDepthBoundMargin))))) {
-                    ++counters.tetsHidden;
+                    ++count.tetsHidden;
                     continue;
                 }
             }
         }
-        ++counters.tetsWithPixels;
+        ++count.tetsWithPixels;
 
         double vz[4], vs[4];
         for (int k = 0; k < 4; ++k) {
@@ -390,7 +393,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 cFirst = std::max(c0, static_cast<int>(std::ceil(lo - 1e-6)));
                 cLast = std::min(c1, static_cast<int>(std::floor(hi + 1e-6)));
             }
-            counters.pixelTests += static_cast<std::uint64_t>(std::max(0, cLast - cFirst + 1));
+            count.pixelTests += static_cast<std::uint64_t>(std::max(0, cLast - cFirst + 1));
             for (int c = cFirst; c <= cLast; ++c) {
                 const double X = colX[c];
                 double tIn, tOut, sIn, sOut;
@@ -403,7 +406,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 const unsigned code = faceTable[sides];
                 if (code == 0) continue;  // the ray misses the tetrahedron
                 if (code == FaceTable::kAnomaly) {
-                    ++counters.anomalies;
+                    ++count.anomalies;
                     continue;
                 }
                 const __m256d eab = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeAB, e8));
@@ -434,7 +437,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 const unsigned code = faceTable[positive | (zero & ties)];
                 if (code == 0) continue;  // the ray misses the tetrahedron
                 if (code == FaceTable::kAnomaly) {
-                    ++counters.anomalies;
+                    ++count.anomalies;
                     continue;
                 }
                 // Depth and scalar where the ray meets a face, from the face's vertices in ascending order.
@@ -471,11 +474,12 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 const double scale = parallel ? 1.0 : double(setup.depthScale[pixel]);
                 const float dIn = static_cast<float>(tIn * scale), dOut = static_cast<float>(tOut * scale);
                 if (!(dOut > dIn)) continue;  // thinner than float resolution: contributes nothing
-                ++counters.segments;
+                ++count.segments;
                 sink.emit(r, c, dIn, dOut, static_cast<float>(sIn), static_cast<float>(sOut));
             }
         }
     }
+    counters = count;
 }
 
 } // namespace ugvr
