@@ -108,6 +108,13 @@ void visitFrontToBack(const CellBlock& block, const View& view, Visit&& visit) {
         stack[top++] = n.child[lowerFirst ? 0 : 1];
     }
 }
+// The same order as a list of the block's tetrahedron indices, into `order` (resized to the block's count).
+inline void frontToBackOrder(const CellBlock& block, const View& view, std::vector<std::uint32_t>& order) {
+    order.clear();
+    visitFrontToBack(block, view, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t t = begin; t < end; ++t) order.push_back(static_cast<std::uint32_t>(t));
+    });
+}
 inline constexpr int kMaxKdLevels = 20;
 
 // A per-view visibility order of a block's tetrahedra (Williams' MPVO over the block's face adjacency): a

@@ -7,10 +7,7 @@ namespace ugvr {
 
 void VisibilitySorter::sort(const CellBlock& block, const View& view, std::vector<std::uint32_t>& order) {
     const std::size_t nt = block.tetCount();
-    treeOrder_.clear();
-    visitFrontToBack(block, view, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t t = begin; t < end; ++t) treeOrder_.push_back(static_cast<std::uint32_t>(t));
-    });
+    frontToBackOrder(block, view, treeOrder_);
     if (block.faceNeighbor.size() != 4 * nt) {  // no adjacency: the tree order
         order = treeOrder_;
         return;

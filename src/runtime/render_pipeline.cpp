@@ -141,10 +141,9 @@ struct Renderer::Impl {
     std::vector<std::uint8_t> blockVisible;
     std::vector<PixelWindow> blockFootprint;
     std::vector<float> blockNearDepth;  // early ray termination: nearestRayDepth of each block's bounds
-    // Per block this frame's visibility order of its tetrahedra where useVisibilityOrder picks it, found once by
-    // whichever thread takes the block before any band is projected: a block under several bands is sorted once.
+    // Per visible block this frame's order of its tetrahedra (visibility order where useVisibilityOrder picks it,
+    // else the block tree's), found once by whichever thread takes the block before any band is projected.
     std::vector<std::vector<std::uint32_t>> blockOrders;
-    std::vector<std::uint8_t> blockSorted;
     std::atomic<std::size_t> nextSort{0};
     std::unique_ptr<std::barrier<>> sortsDone;
     static constexpr std::size_t kBandBufferSegments = 1024;  // a thread's segments between merges (L1-sized)
@@ -379,14 +378,19 @@ struct Renderer::Impl {
             const auto t0 = Clock::now();
             const View& view = *setup.view;
             const std::size_t n = jobs.size();
-            if (options.cellOrder != CellOrder::KdTree) {
-                for (std::size_t j; (j = nextSort.fetch_add(1, std::memory_order_relaxed)) < n;) {
-                    const int b = jobs[j];
-                    blockSorted[b] = blockVisible[b] && useVisibilityOrder(options.cellOrder, partition.blocks()[b], blockFootprint[b]);
-                    if (blockSorted[b]) me.sorter.sort(partition.blocks()[b], view, blockOrders[b]);
-                }
-                sortsDone->arrive_and_wait();
+            // Each visible block's order for this frame, once for all the bands it spans: its visibility order, or
+            // its tree's order as a list (walking the tree of 8-tetrahedron leaves again in every band cost more
+            // than projecting from the list).
+            for (std::size_t j; (j = nextSort.fetch_add(1, std::memory_order_relaxed)) < n;) {
+                const int b = jobs[j];
+                if (!blockVisible[b]) continue;
+                const CellBlock& block = partition.blocks()[b];
+                if (useVisibilityOrder(options.cellOrder, block, blockFootprint[b]))
+                    me.sorter.sort(block, view, blockOrders[b]);
+                else
+                    frontToBackOrder(block, view, blockOrders[b]);
             }
+            sortsDone->arrive_and_wait();
             for (;;) {
                 const int slot = nextBand.fetch_add(1, std::memory_order_relaxed);
                 if (slot >= bandCount) break;
@@ -408,8 +412,7 @@ struct Renderer::Impl {
                             continue;
                         }
                     }
-                    me.projector.projectBlock(partition.blocks()[b], setup, sink,
-                                              blockSorted[b] ? blockOrders[b].data() : nullptr);
+                    me.projector.projectBlock(partition.blocks()[b], setup, sink, blockOrders[b].data());
                 }
                 sink.flush();
                 Image& img = *image;
@@ -498,7 +501,6 @@ struct Renderer::Impl {
             blockFootprint.resize(blocks);
             blockNearDepth.resize(blocks);
             blockOrders.resize(blocks);
-            blockSorted.assign(blocks, 0);
             nextSort.store(0);
             for (std::size_t b = 0; b < blocks; ++b) {
                 blockVisible[b] = culling.visible(static_cast<int>(b), setup);
