@@ -188,10 +188,12 @@ void TetProjector::projectBlock(const CellBlock& block, const ProjectionSetup& s
         else
             projectTets(block, block.tetVertices16.data(), begin, end, setup, sink, order);
     };
-    if (order)
-        project(0, block.tetCount());
-    else  // nearest tetrahedra first, so that along each ray segments arrive roughly in depth order
-        visitFrontToBack(block, *setup.view, project);
+    if (!order) {  // nearest tetrahedra first, so that along each ray segments arrive roughly in depth order
+        // Listed first, then projected in one call: a call per leaf of 8 tetrahedra cost more than the list.
+        frontToBackOrder(block, *setup.view, order_);
+        order = order_.data();
+    }
+    project(0, block.tetCount());
 }
 
 template <class Sink, class Index>
