@@ -146,8 +146,14 @@ struct PieceTables {
     double breakpoint[kMaxPieces - 1];
     // s0, tau0, dtau, rgb0[3], drgb[3], each as two 8-lane halves.
     alignas(64) double coefficient[9][kMaxPieces];
+    // Piece k holds the scalars in [lower[k], upper[k]).
+    double lower[kMaxPieces], upper[kMaxPieces];
     explicit PieceTables(const TransferFunction& tf) : breakpoints(tf.breakpointCount()) {
         for (int k = 0; k < breakpoints; ++k) breakpoint[k] = tf.breakpoint(k);
+        for (int k = 0; k <= breakpoints; ++k) {
+            lower[k] = k > 0 ? breakpoint[k - 1] : -INFINITY;
+            upper[k] = k < breakpoints ? breakpoint[k] : INFINITY;
+        }
         for (int k = 0; k < kMaxPieces; ++k) {
             const TransferFunction::Linear& p = tf.piece(std::min(k, breakpoints));
             const double c[9] = {p.s0, p.tau0, p.dtau, p.rgb0[0], p.rgb0[1], p.rgb0[2], p.drgb[0], p.drgb[1], p.drgb[2]};
@@ -166,16 +172,29 @@ struct EightMasks {
     unsigned general, quadrature[3];
 };
 
+// `hint`: a piece index, checked first for all eight at once (neighbouring segments mostly share their piece, as
+// in integrateSegment); where some lie elsewhere, each lane's piece is counted, and the hint follows the last lane.
 template <int Panels>
-inline EightMasks integrateEightWith(const PieceTables& tables, Double8 s0, Double8 s1, Double8 length, Rgba* out) {
-    __m512i k0 = _mm512_setzero_si512(), k1 = k0;
-    const __m512i one = _mm512_set1_epi64(1);
-    for (int j = 0; j < tables.breakpoints; ++j) {
-        const __m512d bp = _mm512_set1_pd(tables.breakpoint[j]);
-        k0 = _mm512_mask_add_epi64(k0, _mm512_cmp_pd_mask(s0.v, bp, _CMP_GE_OQ), k0, one);
-        k1 = _mm512_mask_add_epi64(k1, _mm512_cmp_pd_mask(s1.v, bp, _CMP_GE_OQ), k1, one);
+inline EightMasks integrateEightWith(const PieceTables& tables, Double8 s0, Double8 s1, Double8 length, Rgba* out,
+                                     int& hint) {
+    __m512i k0, k1;
+    __mmask8 crossing = 0;
+    const __m512d lower = _mm512_set1_pd(tables.lower[hint]), upper = _mm512_set1_pd(tables.upper[hint]);
+    const __mmask8 inHint = _mm512_cmp_pd_mask(s0.v, lower, _CMP_GE_OQ) & _mm512_cmp_pd_mask(s0.v, upper, _CMP_LT_OQ) &
+                            _mm512_cmp_pd_mask(s1.v, lower, _CMP_GE_OQ) & _mm512_cmp_pd_mask(s1.v, upper, _CMP_LT_OQ);
+    if (inHint == 0xFF) {
+        k0 = k1 = _mm512_set1_epi64(hint);
+    } else {
+        k0 = k1 = _mm512_setzero_si512();
+        const __m512i one = _mm512_set1_epi64(1);
+        for (int j = 0; j < tables.breakpoints; ++j) {
+            const __m512d bp = _mm512_set1_pd(tables.breakpoint[j]);
+            k0 = _mm512_mask_add_epi64(k0, _mm512_cmp_pd_mask(s0.v, bp, _CMP_GE_OQ), k0, one);
+            k1 = _mm512_mask_add_epi64(k1, _mm512_cmp_pd_mask(s1.v, bp, _CMP_GE_OQ), k1, one);
+        }
+        crossing = _mm512_cmp_epi64_mask(k0, k1, _MM_CMPINT_NE);
+        hint = static_cast<int>(_mm256_extract_epi64(_mm512_extracti64x4_epi64(k0, 1), 3));
     }
-    const __mmask8 crossing = _mm512_cmp_epi64_mask(k0, k1, _MM_CMPINT_NE);
     const Double8 ps0 = tables.lookup(0, k0), tau0 = tables.lookup(1, k0), dtau = tables.lookup(2, k0);
     const Double8 d0 = s0 - ps0, d1 = s1 - ps0;
     const __m512d zero = _mm512_setzero_pd();
@@ -216,20 +235,21 @@ inline EightMasks integrateEightWith(const PieceTables& tables, Double8 s0, Doub
 }
 
 inline EightMasks integrateEight(const PieceTables& tables, const double* s0, const double* s1, const double* length,
-                                 Rgba* out) {
-    return integrateEightWith<0>(tables, _mm512_loadu_pd(s0), _mm512_loadu_pd(s1), _mm512_loadu_pd(length), out);
+                                 Rgba* out, int& hint) {
+    return integrateEightWith<0>(tables, _mm512_loadu_pd(s0), _mm512_loadu_pd(s1), _mm512_loadu_pd(length), out, hint);
 }
 
 // Up to eight segments given by index (count of them; the rest of the lanes repeat the first), by quadrature.
 template <int Panels>
 inline void integrateEightQuadrature(const PieceTables& tables, const double* s0, const double* s1,
-                                     const double* length, const std::uint32_t* index, std::size_t count, Rgba* o) {
+                                     const double* length, const std::uint32_t* index, std::size_t count, Rgba* o,
+                                     int& hint) {
     alignas(32) std::int32_t lanes[8];
     for (std::size_t j = 0; j < 8; ++j) lanes[j] = static_cast<std::int32_t>(index[j < count ? j : 0]);
     const __m256i at = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes));
     Rgba result[8];
     integrateEightWith<Panels>(tables, _mm512_i32gather_pd(at, s0, 8), _mm512_i32gather_pd(at, s1, 8),
-                             _mm512_i32gather_pd(at, length, 8), result);
+                             _mm512_i32gather_pd(at, length, 8), result, hint);
     for (std::size_t j = 0; j < count; ++j) o[index[j]] = result[j];
 }
 
@@ -247,14 +267,15 @@ void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf,
     const std::size_t whole = n & ~std::size_t(7);
     std::uint32_t quadrature[3][kBatch];  // thick segments in one piece by panel count, for the second pass
     std::size_t quadratureCount[3] = {0, 0, 0};
+    int hint = std::clamp(piece, 0, tables.breakpoints);  // the vector path's piece hint
     for (std::size_t i = 0; i < n; i += 8) {
         EightMasks m;
         if (i < whole) {
-            m = integrateEight(tables, s0 + i, s1 + i, length + i, o + i);
+            m = integrateEight(tables, s0 + i, s1 + i, length + i, o + i, hint);
         } else {  // the last, partial eight: padded, only the real ones kept
             for (std::size_t j = n; j < i + 8; ++j) s0[j] = s1[j] = length[j] = 0;
             Rgba rest[8];
-            m = integrateEight(tables, s0 + i, s1 + i, length + i, rest);
+            m = integrateEight(tables, s0 + i, s1 + i, length + i, rest, hint);
             const unsigned real = (1u << (n - i)) - 1;
             m.general &= real;
             for (unsigned& q : m.quadrature) q &= real;
@@ -270,7 +291,7 @@ void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf,
     }
     auto pass = [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
         for (std::size_t q = 0; q < count; q += 8)
-            integrateEightQuadrature<Panels>(tables, s0, s1, length, index + q, std::min<std::size_t>(8, count - q), o);
+            integrateEightQuadrature<Panels>(tables, s0, s1, length, index + q, std::min<std::size_t>(8, count - q), o, hint);
     };
     pass.template operator()<1>(quadrature[0], quadratureCount[0]);
     pass.template operator()<2>(quadrature[1], quadratureCount[1]);

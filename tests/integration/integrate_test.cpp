@@ -217,8 +217,8 @@ TransferFunction wavyTf(int points) {
 
 TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
     // integrateSegments (the merger's path) against integrateSegment over segments of every kind: thin, thick,
-    // crossing breakpoints, constant scalar, beyond the ends, zero and negative length, more than one batch and
-    // a last partial group of eight; for transfer functions with 1 to 33 breakpoints.
+    // crossing breakpoints, constant scalar, beyond the ends, zero and negative length, runs within one piece,
+    // more than one batch and a last partial group of eight; for transfer functions with 1 to 33 breakpoints.
     const TransferFunction tfs[] = {manyPointTf(), wavyTf(1), wavyTf(13), wavyTf(15), wavyTf(16), wavyTf(33)};
     for (const TransferFunction& tf : tfs) {
         std::uint64_t state = 99;
@@ -236,6 +236,18 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
             if (i % 97 == 0) out = in;
             if (i % 89 == 0) out = in - 0.1f;
             segments.push_back({static_cast<std::uint32_t>(i), in, out, s0, s1});
+        }
+        // Runs of segments within one piece, as neighbouring pixels give (the vector path's piece hint), for
+        // every piece, thin and thick.
+        for (int k = 0; k <= tf.breakpointCount(); ++k) {
+            const double lo = k > 0 ? tf.breakpoint(k - 1) : tf.breakpoint(0) - 1.0;
+            const double hi = k < tf.breakpointCount() ? tf.breakpoint(k) : tf.breakpoint(k - 1) + 1.0;
+            for (int i = 0; i < 40; ++i) {
+                const float s0 = static_cast<float>(lo + (hi - lo) * (0.05 + 0.9 * uniform()));
+                const float s1 = static_cast<float>(lo + (hi - lo) * (0.05 + 0.9 * uniform()));
+                const float in = static_cast<float>(uniform());
+                segments.push_back({0, in, static_cast<float>(in + (i % 3 == 0 ? 0.5 : 1e-3) * uniform()), s0, s1});
+            }
         }
         // Scalars exactly on every breakpoint, from both sides.
         for (int k = 0; k < tf.breakpointCount(); ++k) {
