@@ -210,6 +210,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
     const bool cellData = !block.cellScalar.empty();
     const float* pointScalar = block.pointScalar.data();
     constexpr double kBoxSlack = kPixelBoxSlack;
+    constexpr std::size_t kPrefetchTets = 16;
     // Counted in a local copy: through the member every increment is a load and a store the compiler must keep
     // (the sink might alias it).
     ProjectorCounters count = counters;
@@ -217,6 +218,8 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
     for (std::size_t i = first; i < last; ++i) {
         const std::size_t t = order ? order[i] : i;
         ++count.tets;
+        // In a visibility order the tetrahedra's vertex indices are read in no pattern the hardware can follow.
+        if (order && i + kPrefetchTets < last) __builtin_prefetch(tetVertices + 4 * order[i + kPrefetchTets]);
         const Index* tv = tetVertices + 4 * t;
         const std::uint32_t vi[4] = {tv[0], tv[1], tv[2], tv[3]};
         const int inFront = front_[vi[0]] + front_[vi[1]] + front_[vi[2]] + front_[vi[3]];
