@@ -46,8 +46,10 @@ struct RenderOptions {
     int tileSize = 16;             // pixels; tiles are interleaved across mergers
     bool skipInvisibleBlocks = true;  // blocks whose scalar range maps to zero opacity are not projected
     // Early ray termination: segments behind an interval of opacity >= kOpaqueAlpha (transmittance < 1/1024)
-    // are dropped before integration, and with image-space bands a block is not projected where every pixel
-    // it may cover is already opaque in front of it. Changes a pixel by less than 1/1024 in any channel.
+    // are dropped before integration, and neither a block nor a tetrahedron is projected where every pixel it
+    // may cover is already opaque in front of it (image-space bands: the band's own merger; the projector /
+    // merger pipeline: what the mergers have published so far). Changes a pixel by less than 1/1024 in any
+    // channel.
     bool earlyTermination = true;
     // Sort-last compositing of convex regions: when set, every segment is clipped to the part of its ray
     // inside this axis-aligned box, so that each region's image can be composited in visibility order.

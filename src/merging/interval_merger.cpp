@@ -20,6 +20,8 @@ void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf, 
     cold_.assign(pixels, Cold{kEmptyIn, Rgba{}, -1, -1});
     freeList_ = -1;
     used_ = 0;
+    published_ = nullptr;
+    publishedAny_ = nullptr;
     counters = MergerCounters{};
 }
 

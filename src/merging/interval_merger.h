@@ -14,6 +14,7 @@
 // those two cases; another 13 % continue the interval in front while a gap behind it is still open (blocks'
 // jagged boundaries), which is the third inline case, touching the second array's colour.
 // Single-threaded by design: one merger owns each image area; the runtime serialises access.
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -100,6 +101,14 @@ public:
     // Whether some pixel has an opaque interval this frame (behindOpaque can be true).
     [[nodiscard]] bool anyOpaque() const { return anyOpaque_; }
 
+    // Early ray termination seen from other threads: from now until the next beginFrame, every pixel's
+    // opaqueFrom is also stored (relaxed) into depths[pixel] when it moves nearer, and `any` set, so that
+    // projector threads can skip what lies behind (OpaqueDepths). The caller sets them to +inf and false first.
+    void publishOpacity(std::atomic<float>* depths, std::atomic<bool>* any) {
+        published_ = depths;
+        publishedAny_ = any;
+    }
+
     MergerCounters counters;
 
 private:
@@ -135,6 +144,10 @@ private:
         if (alpha >= opaqueAlpha_ && out < h.opaqueFrom) {
             h.opaqueFrom = out;
             anyOpaque_ = true;
+            if (published_) {
+                published_[&h - hot_.data()].store(out, std::memory_order_relaxed);
+                publishedAny_->store(true, std::memory_order_relaxed);
+            }
         }
     }
     void gained() {
@@ -150,6 +163,8 @@ private:
     std::vector<Node> nodes_;  // grows to the peak of listed intervals once, then is reused frame after frame
     std::int32_t freeList_ = -1;
     std::size_t used_ = 0;
+    std::atomic<float>* published_ = nullptr;  // publishOpacity
+    std::atomic<bool>* publishedAny_ = nullptr;
 };
 
 } // namespace ugvr

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -53,7 +54,12 @@ struct Renderer::Impl {
         IntervalMerger merger;
         std::mutex mutex;  // held by whoever merges into this state: the merger thread or a helping projector
         std::unique_ptr<MergerQueue> queue;
+        // Early ray termination for the projector threads: per local pixel the depth from which it is opaque
+        // (+inf while it is not), published by the merger as it finds out (IntervalMerger::publishOpacity).
+        std::unique_ptr<std::atomic<float>[]> opaqueDepth;
+        std::size_t opaqueDepthSize = 0;
     };
+    std::atomic<bool> anyOpaquePublished{false};
 
     // Routes a projector's segments into its per-merger buffers.
     struct RoutingSink {
@@ -71,6 +77,17 @@ struct Renderer::Impl {
                 impl->submit(m, b, *this);
                 b = nullptr;
             }
+        }
+        // Early ray termination (TetProjector and projectorMain ask): what the mergers have published so far. A
+        // value read late only skips less; the mergers drop whatever lies behind an opaque interval anyway.
+        bool mayHide() const { return impl->anyOpaquePublished.load(std::memory_order_relaxed); }
+        bool hidden(int r0, int r1, int c0, int c1, float depth) const {
+            for (int row = r0; row <= r1; ++row)
+                for (int col = c0; col <= c1; ++col) {
+                    const MergerState& m = *impl->mergers[impl->tiles.owner(row, col)];
+                    if (!(depth >= m.opaqueDepth[impl->tiles.local(row, col)].load(std::memory_order_relaxed))) return false;
+                }
+            return true;
         }
         void flush() {
             for (std::size_t m = 0; m < current.size(); ++m)
@@ -313,6 +330,7 @@ struct Renderer::Impl {
             me.sink.waitMs = 0;
             me.sink.poolWaits = 0;
             me.blocksSkipped = 0;
+            me.blocksOccluded = 0;
             const auto t0 = Clock::now();
             const std::size_t n = jobs.size();
             for (;;) {
@@ -324,6 +342,15 @@ struct Renderer::Impl {
                     continue;
                 }
                 const CellBlock& block = partition.blocks()[blockIndex];
+                if (me.sink.mayHide()) {  // early ray termination: skip a block whose footprint is opaque in front of it
+                    const PixelWindow f = boxFootprint(block.bounds, setup);
+                    const int r0 = std::max(0, f.row0), r1 = std::min(setup.view->height - 1, f.row1);
+                    const int c0 = std::max(0, f.col0), c1 = std::min(setup.view->width - 1, f.col1);
+                    if (r0 <= r1 && c0 <= c1 && me.sink.hidden(r0, r1, c0, c1, nearestRayDepth(block.bounds, *setup.view))) {
+                        ++me.blocksOccluded;
+                        continue;
+                    }
+                }
                 me.projector.projectBlock(block, setup, me.sink, cellOrderFor(options.cellOrder, me.projector, block, setup));
             }
             me.sink.flush();
@@ -339,6 +366,7 @@ struct Renderer::Impl {
             me.tets = me.projector.counters.tets;
             me.segments = me.projector.counters.segments;
             me.anomalies = me.projector.counters.anomalies;
+            me.tetsHidden = me.projector.counters.tetsHidden;
             me.poolWaits = me.sink.poolWaits;
             finishWork();
         }
@@ -513,9 +541,21 @@ struct Renderer::Impl {
             }
             nextBand.store(0);
         }
+        anyOpaquePublished.store(false, std::memory_order_relaxed);
         for (int m = 0; m < areas; ++m) {  // none with image-space bands
-            mergers[m]->merger.beginFrame(tiles.localPixels(m), &tf, options.earlyTermination);
-            mergers[m]->queue->reset();
+            MergerState& state = *mergers[m];
+            state.merger.beginFrame(tiles.localPixels(m), &tf, options.earlyTermination);
+            state.queue->reset();
+            if (options.earlyTermination) {
+                const std::size_t pixels = tiles.localPixels(m);
+                if (state.opaqueDepthSize != pixels) {
+                    state.opaqueDepth = std::make_unique<std::atomic<float>[]>(pixels);
+                    state.opaqueDepthSize = pixels;
+                }
+                for (std::size_t i = 0; i < pixels; ++i)
+                    state.opaqueDepth[i].store(std::numeric_limits<float>::infinity(), std::memory_order_relaxed);
+                state.merger.publishOpacity(state.opaqueDepth.get(), &anyOpaquePublished);
+            }
         }
         pool->resetPeak();
         nextJob.store(0);

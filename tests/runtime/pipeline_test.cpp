@@ -391,6 +391,41 @@ TEST(PipelineImageSpace, EarlyTerminationLeavesTheImageUnchanged) {
     }
 }
 
+TEST(PipelineObjectSpace, ProjectorsSkipWhatTheMergersFoundOpaque) {
+    // The projector / merger pipeline: merger threads publish each pixel's opaque depth as they find it, and
+    // projectors skip blocks and tetrahedra behind it. A pool of a few small buffers keeps the projector from
+    // running far ahead of the merging (it helps merge when the pool is dry), so that the dense cube's front
+    // is known opaque before its back is projected, whatever the scheduling. The image stays within 1/255 of
+    // the one without early termination, in every frame (the alternating queue included).
+    Scenario s = jitteredCube(10);
+    TransferFunctionSpec spec;
+    spec.color = {{-1, {0.1, 0.3, 0.9}}, {0.2, {0.9, 0.9, 0.8}}, {1, {0.9, 0.2, 0.1}}};
+    spec.opacity = {{-1, 1.0}, {0.0, 0.6}, {1, 1.0}};
+    spec.unitDistance = 0.05;
+    s.tf = TransferFunction(spec);
+    const View close = makeView(test::lookAt({0.05, -1.6, 0.1}, {0, 0, 0}, {0, 0, 1}, 60), 64, 64);
+    RenderOptions exactOptions = options(1, 1);
+    exactOptions.earlyTermination = false;
+    const Image exact = test::renderPipeline(s.mesh, s.tf, close, exactOptions, 5);
+    for (const QueueOrder order : {QueueOrder::View, QueueOrder::Alternate}) {
+        RenderOptions o = options(1, 1, 64);
+        o.mergerQueueSize = 1;
+        o.poolMB = 4.0 * 64 * sizeof(RaySegment) / (1024.0 * 1024.0);  // four buffers
+        o.queueOrder = order;
+        const Partition partition = buildPartition(s.mesh, 5);
+        Renderer renderer(partition, s.tf, o);
+        for (int frame = 0; frame < 2; ++frame) {
+            FrameStats st;
+            const Image img = renderer.renderFrame(close, &st);
+            EXPECT_LE(compareImages(img, exact, kBackground).maxAbs, 1.0) << "frame " << frame;
+            if (order == QueueOrder::View) {  // front to back: the front turns opaque first
+                EXPECT_GT(st.tetsHidden + st.blocksOccluded, 0u) << "frame " << frame;
+                EXPECT_GT(st.blocksOccluded, 0u) << "frame " << frame;
+            }
+        }
+    }
+}
+
 TEST(PipelineImageSpace, ClipsAndSkipsLikeTheProjectorMergerPipeline) {
     const Scenario s = jitteredCube(6);
     const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 90, 72);
