@@ -349,21 +349,28 @@ TEST(PipelineImageSpace, SameSegmentsAndImageAsTheProjectorMergerPipeline) {
         }
 }
 
-TEST(PipelineImageSpace, EarlyTerminationLeavesTheImageUnchanged) {
-    // A dense medium: most of every ray lies behind a nearly opaque front. Dropping it (segments in the
-    // mergers, whole tetrahedra and blocks in the bands) must keep the analytic image and stay within 1/255 of
-    // the image without early termination, in every mode; and it must actually drop something.
+// A dense medium for early ray termination: most of every ray lies behind a nearly opaque front.
+Scenario denseCube() {
     Scenario s = jitteredCube(10);
     TransferFunctionSpec spec;
     spec.color = {{-1, {0.1, 0.3, 0.9}}, {0.2, {0.9, 0.9, 0.8}}, {1, {0.9, 0.2, 0.1}}};
     spec.opacity = {{-1, 1.0}, {0.0, 0.6}, {1, 1.0}};
     spec.unitDistance = 0.05;
     s.tf = TransferFunction(spec);
+    return s;
+}
+View closeToAFace() { return makeView(test::lookAt({0.05, -1.6, 0.1}, {0, 0, 0}, {0, 0, 1}, 60), 64, 64); }
+
+TEST(PipelineImageSpace, EarlyTerminationLeavesTheImageUnchanged) {
+    // A dense medium: most of every ray lies behind a nearly opaque front. Dropping it (segments in the
+    // mergers, whole tetrahedra and blocks in the bands) must keep the analytic image and stay within 1/255 of
+    // the image without early termination, in every mode; and it must actually drop something.
+    const Scenario s = denseCube();
     const View outside = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80);
     const View inside = makeView(test::lookAt({0.31, -0.42, 0.17}, {0.5, 0.4, 0.3}, {0, 0, 1}, 70), 80, 64);
     const View parallel = makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70);
     // Close to a face: the cube fills the image, so whole blocks' footprints turn opaque and blocks are skipped.
-    const View close = makeView(test::lookAt({0.05, -1.6, 0.1}, {0, 0, 0}, {0, 0, 1}, 60), 64, 64);
+    const View close = closeToAFace();
     for (const View* view : {&outside, &inside, &parallel, &close}) {
         RenderOptions exactOptions = options(2, 2);
         exactOptions.earlyTermination = false;
@@ -397,13 +404,8 @@ TEST(PipelineObjectSpace, ProjectorsSkipWhatTheMergersFoundOpaque) {
     // running far ahead of the merging (it helps merge when the pool is dry), so that the dense cube's front
     // is known opaque before its back is projected, whatever the scheduling. The image stays within 1/255 of
     // the one without early termination, in every frame (the alternating queue included).
-    Scenario s = jitteredCube(10);
-    TransferFunctionSpec spec;
-    spec.color = {{-1, {0.1, 0.3, 0.9}}, {0.2, {0.9, 0.9, 0.8}}, {1, {0.9, 0.2, 0.1}}};
-    spec.opacity = {{-1, 1.0}, {0.0, 0.6}, {1, 1.0}};
-    spec.unitDistance = 0.05;
-    s.tf = TransferFunction(spec);
-    const View close = makeView(test::lookAt({0.05, -1.6, 0.1}, {0, 0, 0}, {0, 0, 1}, 60), 64, 64);
+    const Scenario s = denseCube();
+    const View close = closeToAFace();
     RenderOptions exactOptions = options(1, 1);
     exactOptions.earlyTermination = false;
     const Image exact = test::renderPipeline(s.mesh, s.tf, close, exactOptions, 5);
