@@ -142,13 +142,7 @@ void IntervalMerger::addSlow(std::uint32_t pixel, float depthIn, float depthOut,
         gained();
         return;
     }
-    if (h.out0 == depthIn) {
-        p.color0 = over(p.color0, c);
-        h.out0 = depthOut;
-        ++counters.mergedOnArrival;
-        noteOpacity(h, p.color0.a, h.out0);
-        return;
-    }
+    // (Continuing slot 0, h.out0 == depthIn, is addIntegrated's third case.)
     if (depthIn > h.out0) {  // between slot 0 and slot 1, touching neither
         pushListTail(p, p.in0, h.out0, p.color0);
         p.in0 = depthIn;

@@ -103,7 +103,8 @@ public:
 
     // Early ray termination seen from other threads: from now until the next beginFrame, every pixel's
     // opaqueFrom is also stored (relaxed) into depths[pixel] when it moves nearer, and `any` set, so that
-    // projector threads can skip what lies behind (OpaqueDepths). The caller sets them to +inf and false first.
+    // projector threads can skip what lies behind (the runtime's RoutingSink). The caller sets them to +inf and
+    // false first.
     void publishOpacity(std::atomic<float>* depths, std::atomic<bool>* any) {
         published_ = depths;
         publishedAny_ = any;

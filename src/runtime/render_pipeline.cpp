@@ -343,10 +343,9 @@ struct Renderer::Impl {
                 }
                 const CellBlock& block = partition.blocks()[blockIndex];
                 if (me.sink.mayHide()) {  // early ray termination: skip a block whose footprint is opaque in front of it
-                    const PixelWindow f = boxFootprint(block.bounds, setup);
-                    const int r0 = std::max(0, f.row0), r1 = std::min(setup.view->height - 1, f.row1);
-                    const int c0 = std::max(0, f.col0), c1 = std::min(setup.view->width - 1, f.col1);
-                    if (r0 <= r1 && c0 <= c1 && me.sink.hidden(r0, r1, c0, c1, nearestRayDepth(block.bounds, *setup.view))) {
+                    const PixelWindow f = boxFootprint(block.bounds, setup);  // clamped to the image, or empty
+                    if (f.row0 <= f.row1 && f.col0 <= f.col1 &&
+                        me.sink.hidden(f.row0, f.row1, f.col0, f.col1, nearestRayDepth(block.bounds, *setup.view))) {
                         ++me.blocksOccluded;
                         continue;
                     }
