@@ -19,6 +19,7 @@ struct BlockNode {
     std::int8_t axis = -1;      // -1: leaf
     std::uint32_t begin = 0, end = 0;  // tetrahedra [begin, end) of the block
     std::int32_t child[2] = {-1, -1};
+    std::int32_t chunk = -1;  // a chunk's root (see kChunkTets): its index in CellBlock::chunkBounds
 };
 
 struct CellBlock {
@@ -37,6 +38,9 @@ struct CellBlock {
     // the face lies on the block's boundary.
     std::vector<std::int32_t> faceNeighbor;
     std::vector<BlockNode> tree;     // tree[0] is the root
+    // Per chunk of the tree (a largest subtree of at most kChunkTets tetrahedra), its tetrahedra's bounds: what
+    // image-space bands use to skip the parts of a block outside their rows.
+    std::vector<Bounds> chunkBounds;
     Bounds bounds;
     float scalarMin = 0, scalarMax = 0;
 
@@ -89,6 +93,9 @@ private:
 int defaultKdLevels(std::size_t tets);
 // Tetrahedra per leaf of a block's own tree.
 inline constexpr std::size_t kBlockLeafTets = 8;
+// At most this many tetrahedra per chunk (BlockNode::chunk): small enough that a chunk's footprint is tight,
+// large enough that testing it costs little against projecting its tetrahedra.
+inline constexpr std::size_t kChunkTets = 128;
 
 // Calls visit(begin, end) for the leaves of the block's tree, nearest first.
 template <class Visit>
@@ -110,11 +117,22 @@ void visitFrontToBack(const CellBlock& block, const View& view, Visit&& visit) {
 }
 // The same order as a list of the block's tetrahedron indices, into `order` (resized to the block's count).
 inline void frontToBackOrder(const CellBlock& block, const View& view, std::vector<std::uint32_t>& order) {
-    order.clear();
+    // Written through a pointer, not push_back: per tetrahedron a capacity check and a store of the size
+    // cost more than the store itself (5 ns a tetrahedron, 4 % of a full-view frame).
+    order.resize(block.tree.empty() ? 0 : block.tetCount());
+    std::uint32_t* out = order.data();
     visitFrontToBack(block, view, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t t = begin; t < end; ++t) order.push_back(static_cast<std::uint32_t>(t));
+        for (std::size_t t = begin; t < end; ++t) *out++ = static_cast<std::uint32_t>(t);
     });
 }
+// Where each chunk lies in that order: order[begin, end) are the tetrahedra of chunkBounds[chunk].
+struct OrderChunk {
+    std::uint32_t begin, end;
+    std::int32_t chunk;
+};
+// frontToBackOrder's order, and its chunks in that order (they cover it: the root's subtree is cut into chunks).
+void frontToBackChunks(const CellBlock& block, const View& view, std::vector<std::uint32_t>& order,
+                       std::vector<OrderChunk>& chunks);
 inline constexpr int kMaxKdLevels = 20;
 
 // A per-view visibility order of a block's tetrahedra (Williams' MPVO over the block's face adjacency): a

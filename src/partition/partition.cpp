@@ -41,6 +41,7 @@ private:
         std::vector<FaceKey> faces;
     };
     static void linkFaces(CellBlock& block, std::vector<FaceKey>& faces);
+    static void boundChunks(CellBlock& block, std::int32_t node);
     int build(std::size_t lo, std::size_t hi, int depth);
     void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch) const;
     // Median split of order_[lo, hi) along the longest axis of the centroids' box; returns the axis and
@@ -85,6 +86,7 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
             // The block's own tree orders its tetrahedra within order_[lo, hi), a range no other worker touches.
             buildBlockTree(leaves_[b].lo, leaves_[b].hi, leaves_[b].lo, blocks[b].tree);
             makeBlock(leaves_[b].lo, leaves_[b].hi, blocks[b], scratch);
+            boundChunks(blocks[b], 0);
         }
     };
     std::vector<std::thread> pool;
@@ -133,6 +135,30 @@ std::int32_t Builder::buildBlockTree(std::size_t lo, std::size_t hi, std::size_t
     node.child[0] = left;
     node.child[1] = right;
     return index;
+}
+
+void Builder::boundChunks(CellBlock& block, std::int32_t node) {
+    BlockNode& n = block.tree[node];
+    if (n.end - n.begin > kChunkTets && n.axis >= 0) {
+        const std::int32_t left = n.child[0], right = n.child[1];
+        boundChunks(block, left);
+        boundChunks(block, right);
+        return;
+    }
+    Bounds b;
+    b.lo = {INFINITY, INFINITY, INFINITY};
+    b.hi = {-INFINITY, -INFINITY, -INFINITY};
+    for (std::uint32_t t = n.begin; t < n.end; ++t)
+        for (int k = 0; k < 4; ++k) {
+            const std::size_t v = block.wideIndices() ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
+            const double p[3] = {block.x[v], block.y[v], block.z[v]};
+            for (int a = 0; a < 3; ++a) {
+                b.lo[a] = std::min(b.lo[a], p[a]);
+                b.hi[a] = std::max(b.hi[a], p[a]);
+            }
+        }
+    n.chunk = static_cast<std::int32_t>(block.chunkBounds.size());
+    block.chunkBounds.push_back(b);
 }
 
 int Builder::splitRange(std::size_t lo, std::size_t hi, double& split) {
@@ -323,6 +349,38 @@ std::vector<int> Partition::frontToBack(const View& view) const {
         stack.push_back(node.child[lowerFirst ? 0 : 1]);
     }
     return order;
+}
+
+void frontToBackChunks(const CellBlock& block, const View& view, std::vector<std::uint32_t>& order,
+                       std::vector<OrderChunk>& chunks) {
+    order.resize(block.tree.empty() ? 0 : block.tetCount());
+    chunks.clear();
+    if (block.tree.empty()) return;
+    // visitFrontToBack's walk, noting where each chunk's subtree begins and ends in the order.
+    std::uint32_t* const first = order.data();
+    std::uint32_t* out = first;
+    std::int32_t stack[2 * 64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const std::int32_t index = stack[--top];
+        if (index < 0) {  // the end of the last chunk's subtree
+            chunks.back().end = static_cast<std::uint32_t>(out - first);
+            continue;
+        }
+        const BlockNode& n = block.tree[index];
+        if (n.chunk >= 0) {
+            chunks.push_back({static_cast<std::uint32_t>(out - first), 0, n.chunk});
+            stack[top++] = -1;
+        }
+        if (n.axis < 0) {
+            for (std::uint32_t t = n.begin; t < n.end; ++t) *out++ = t;
+            continue;
+        }
+        const bool lowerFirst = view.parallel ? view.forward[n.axis] > 0 : view.eye[n.axis] < n.split;
+        stack[top++] = n.child[lowerFirst ? 1 : 0];
+        stack[top++] = n.child[lowerFirst ? 0 : 1];
+    }
 }
 
 } // namespace ugvr

@@ -63,26 +63,26 @@ void setClipBox(ProjectionSetup& s, const View& view, const Bounds& box) {
         }
 }
 
-void TetProjector::transformBlock(const CellBlock& block, const ProjectionSetup& setup) {
+void transformBlock(const CellBlock& block, const ProjectionSetup& setup, ProjectedVertices& out) {
     const View& view = *setup.view;
     const std::size_t n = block.vertexCount();
-    hx_.resize(n);
-    hy_.resize(n);
-    hw_.resize(n);
-    depth_.resize(n);
-    u_.resize(n);
-    v_.resize(n);
-    front_.resize(n);
-    colLo_.resize(n);
-    colHi_.resize(n);
-    rowLo_.resize(n);
-    rowHi_.resize(n);
+    out.hx.resize(n);
+    out.hy.resize(n);
+    out.hw.resize(n);
+    out.depth.resize(n);
+    out.u.resize(n);
+    out.v.resize(n);
+    out.front.resize(n);
+    out.colLo.resize(n);
+    out.colHi.resize(n);
+    out.rowLo.resize(n);
+    out.rowHi.resize(n);
     const double maxCol = view.width, maxRow = view.height;
     auto toPixels = [&](std::size_t i) {
-        colLo_[i] = static_cast<std::int32_t>(std::ceil(std::clamp(u_[i] - kPixelBoxSlack, -1.0, maxCol)));
-        colHi_[i] = static_cast<std::int32_t>(std::floor(std::clamp(u_[i] + kPixelBoxSlack, -1.0, maxCol)));
-        rowLo_[i] = static_cast<std::int32_t>(std::ceil(std::clamp(v_[i] - kPixelBoxSlack, -1.0, maxRow)));
-        rowHi_[i] = static_cast<std::int32_t>(std::floor(std::clamp(v_[i] + kPixelBoxSlack, -1.0, maxRow)));
+        out.colLo[i] = static_cast<std::int32_t>(std::ceil(std::clamp(out.u[i] - kPixelBoxSlack, -1.0, maxCol)));
+        out.colHi[i] = static_cast<std::int32_t>(std::floor(std::clamp(out.u[i] + kPixelBoxSlack, -1.0, maxCol)));
+        out.rowLo[i] = static_cast<std::int32_t>(std::ceil(std::clamp(out.v[i] - kPixelBoxSlack, -1.0, maxRow)));
+        out.rowHi[i] = static_cast<std::int32_t>(std::floor(std::clamp(out.v[i] + kPixelBoxSlack, -1.0, maxRow)));
     };
     const double ex = view.eye.x, ey = view.eye.y, ez = view.eye.z;
     const Vec3 r = view.right, up = view.up, f = view.forward;
@@ -92,22 +92,22 @@ void TetProjector::transformBlock(const CellBlock& block, const ProjectionSetup&
         const double cx = (dx * r.x + dy * r.y) + dz * r.z;
         const double cy = (dx * up.x + dy * up.y) + dz * up.z;
         const double cz = (dx * f.x + dy * f.y) + dz * f.z;
-        hx_[i] = cx;
-        hy_[i] = cy;
-        depth_[i] = cz;
+        out.hx[i] = cx;
+        out.hy[i] = cy;
+        out.depth[i] = cz;
         if (parallel) {
-            hw_[i] = 1.0;
-            front_[i] = 1;
-            u_[i] = cx * setup.uScale + setup.uOffset;
-            v_[i] = cy * setup.vScale + setup.vOffset;
+            out.hw[i] = 1.0;
+            out.front[i] = 1;
+            out.u[i] = cx * setup.uScale + setup.uOffset;
+            out.v[i] = cy * setup.vScale + setup.vOffset;
             toPixels(i);
         } else {
-            hw_[i] = cz;
-            front_[i] = cz > setup.zNear ? 1 : 0;
+            out.hw[i] = cz;
+            out.front[i] = cz > setup.zNear ? 1 : 0;
             const double inv = 1.0 / cz;
-            u_[i] = (cx * inv) * setup.uScale + setup.uOffset;
-            v_[i] = (cy * inv) * setup.vScale + setup.vOffset;
-            if (front_[i]) toPixels(i);
+            out.u[i] = (cx * inv) * setup.uScale + setup.uOffset;
+            out.v[i] = (cy * inv) * setup.vScale + setup.vOffset;
+            if (out.front[i]) toPixels(i);
         }
     }
 }

@@ -74,6 +74,15 @@ struct PixelWindow {
     int row0 = 0, row1 = 1 << 30, col0 = 0, col1 = 1 << 30;
 };
 
+// A block's vertices in the camera frame of one view, structure-of-arrays (transformBlock).
+struct ProjectedVertices {
+    std::vector<double> hx, hy, hw, depth, u, v;
+    std::vector<std::uint8_t> front;  // perspective: depth > zNear; parallel: depth > 0
+    // Per vertex in front: ceil(u - slack), floor(u + slack), likewise for v, clamped to [-1, size].
+    std::vector<std::int32_t> colLo, colHi, rowLo, rowHi;
+};
+void transformBlock(const CellBlock& block, const ProjectionSetup& setup, ProjectedVertices& out);
+
 class TetProjector {
 public:
     // Projects every tetrahedron of the block, calling sink.emit(row, column, depthIn, depthOut, scalarIn, scalarOut),
@@ -83,13 +92,11 @@ public:
     void projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink,
                       const std::uint32_t* order = nullptr);
 
-    // Projects tetrahedra [first, last) of a block (or order[first, last) where `order` is given), with vertices
-    // already transformed (transformBlock).
-    template <class Sink, class Index>
-    void projectTets(const CellBlock& block, const Index* tetVertices, std::size_t first, std::size_t last,
-                     const ProjectionSetup& setup, Sink& sink, const std::uint32_t* order = nullptr);
-
-    void transformBlock(const CellBlock& block, const ProjectionSetup& setup);
+    // Projects the tetrahedra list[0, count) of a block whose vertices are already transformed (transformBlock):
+    // for callers that share one transform among several projectors (image bands).
+    template <class Sink>
+    void projectList(const CellBlock& block, const ProjectedVertices& vertices, const std::uint32_t* list,
+                     std::size_t count, const ProjectionSetup& setup, Sink& sink);
 
     // The block's visibility order for this view (VisibilitySorter), valid until the next call.
     const std::uint32_t* sortBlock(const CellBlock& block, const View& view) {
@@ -101,11 +108,11 @@ public:
     PixelWindow window;
 
 private:
-    // Camera-frame vertex data of the current block, structure-of-arrays.
-    std::vector<double> hx_, hy_, hw_, depth_, u_, v_;
-    std::vector<std::uint8_t> front_;  // perspective: depth > zNear; parallel: depth > 0
-    // Per vertex in front: ceil(u - slack), floor(u + slack), likewise for v, clamped to [-1, size].
-    std::vector<std::int32_t> colLo_, colHi_, rowLo_, rowHi_;
+    template <class Sink, class Index>
+    void projectTets(const CellBlock& block, const ProjectedVertices& vertices, const Index* tetVertices,
+                     const std::uint32_t* list, std::size_t count, const ProjectionSetup& setup, Sink& sink);
+
+    ProjectedVertices vertices_;  // projectBlock's transform of the current block
     VisibilitySorter sorter_;
     std::vector<std::uint32_t> order_;
 };
@@ -181,24 +188,27 @@ inline Edge makeEdge(double ax, double ay, double aw, double bx, double by, doub
 template <class Sink>
 void TetProjector::projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink,
                                 const std::uint32_t* order) {
-    transformBlock(block, setup);
-    auto project = [&](std::size_t begin, std::size_t end) {
-        if (block.wideIndices())
-            projectTets(block, block.tetVertices32.data(), begin, end, setup, sink, order);
-        else
-            projectTets(block, block.tetVertices16.data(), begin, end, setup, sink, order);
-    };
+    transformBlock(block, setup, vertices_);
     if (!order) {  // nearest tetrahedra first, so that along each ray segments arrive roughly in depth order
         // Listed first, then projected in one call: a call per leaf of 8 tetrahedra cost more than the list.
         frontToBackOrder(block, *setup.view, order_);
         order = order_.data();
     }
-    project(0, block.tetCount());
+    projectList(block, vertices_, order, block.tetCount(), setup, sink);
+}
+
+template <class Sink>
+void TetProjector::projectList(const CellBlock& block, const ProjectedVertices& vertices, const std::uint32_t* list,
+                               std::size_t count, const ProjectionSetup& setup, Sink& sink) {
+    if (block.wideIndices())
+        projectTets(block, vertices, block.tetVertices32.data(), list, count, setup, sink);
+    else
+        projectTets(block, vertices, block.tetVertices16.data(), list, count, setup, sink);
 }
 
 template <class Sink, class Index>
-void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices, std::size_t first, std::size_t last,
-                               const ProjectionSetup& setup, Sink& sink, const std::uint32_t* order) {
+void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& vertices, const Index* tetVertices,
+                               const std::uint32_t* list, std::size_t count, const ProjectionSetup& setup, Sink& sink) {
     using namespace detail;
     const View& view = *setup.view;
     const int width = view.width;
@@ -213,29 +223,35 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
     constexpr std::size_t kPrefetchTets = 16;
     // Counted in a local copy: through the member every increment is a load and a store the compiler must keep
     // (the sink might alias it).
-    ProjectorCounters count = counters;
+    ProjectorCounters tally = counters;
+    // The transformed vertices through local pointers: the sink's stores might alias the vectors' own fields.
+    const double *const hx = vertices.hx.data(), *const hy = vertices.hy.data(), *const hw = vertices.hw.data();
+    const double *const vdepth = vertices.depth.data(), *const pu = vertices.u.data(), *const pv = vertices.v.data();
+    const std::uint8_t* const front = vertices.front.data();
+    const std::int32_t *const colLo = vertices.colLo.data(), *const colHi = vertices.colHi.data();
+    const std::int32_t *const rowLo = vertices.rowLo.data(), *const rowHi = vertices.rowHi.data();
 
-    for (std::size_t i = first; i < last; ++i) {
-        const std::size_t t = order ? order[i] : i;
-        ++count.tets;
+    for (std::size_t i = 0; i < count; ++i) {
+        const std::size_t t = list[i];
+        ++tally.tets;
         // In a visibility order the tetrahedra's vertex indices are read in no pattern the hardware can follow.
-        if (order && i + kPrefetchTets < last) __builtin_prefetch(tetVertices + 4 * order[i + kPrefetchTets]);
+        if (i + kPrefetchTets < count) __builtin_prefetch(tetVertices + 4 * list[i + kPrefetchTets]);
         const Index* tv = tetVertices + 4 * t;
         const std::uint32_t vi[4] = {tv[0], tv[1], tv[2], tv[3]};
-        const int inFront = front_[vi[0]] + front_[vi[1]] + front_[vi[2]] + front_[vi[3]];
+        const int inFront = front[vi[0]] + front[vi[1]] + front[vi[2]] + front[vi[3]];
         if (inFront == 0) continue;  // wholly behind the eye
-        if (parallel && std::max(std::max(depth_[vi[0]], depth_[vi[1]]), std::max(depth_[vi[2]], depth_[vi[3]])) <= 0)
+        if (parallel && std::max(std::max(vdepth[vi[0]], vdepth[vi[1]]), std::max(vdepth[vi[2]], vdepth[vi[3]])) <= 0)
             continue;  // wholly behind the image plane
 
         // Pixel bounding box: most tetrahedra hold no pixel centre, so this test is the common path. The
         // rounding to pixel indices is done per vertex (transformBlock): ceil and floor commute with min/max.
         int c0, c1, r0, r1;
         if (inFront == 4) {
-            r0 = std::max(rowMin, std::min(std::min(rowLo_[vi[0]], rowLo_[vi[1]]), std::min(rowLo_[vi[2]], rowLo_[vi[3]])));
-            r1 = std::min(rowMax, std::max(std::max(rowHi_[vi[0]], rowHi_[vi[1]]), std::max(rowHi_[vi[2]], rowHi_[vi[3]])));
+            r0 = std::max(rowMin, std::min(std::min(rowLo[vi[0]], rowLo[vi[1]]), std::min(rowLo[vi[2]], rowLo[vi[3]])));
+            r1 = std::min(rowMax, std::max(std::max(rowHi[vi[0]], rowHi[vi[1]]), std::max(rowHi[vi[2]], rowHi[vi[3]])));
             if (r0 > r1) continue;
-            c0 = std::max(colMin, std::min(std::min(colLo_[vi[0]], colLo_[vi[1]]), std::min(colLo_[vi[2]], colLo_[vi[3]])));
-            c1 = std::min(colMax, std::max(std::max(colHi_[vi[0]], colHi_[vi[1]]), std::max(colHi_[vi[2]], colHi_[vi[3]])));
+            c0 = std::max(colMin, std::min(std::min(colLo[vi[0]], colLo[vi[1]]), std::min(colLo[vi[2]], colLo[vi[3]])));
+            c1 = std::min(colMax, std::max(std::max(colHi[vi[0]], colHi[vi[1]]), std::max(colHi[vi[2]], colHi[vi[3]])));
             if (c0 > c1) continue;
         } else {
             double umin, umax, vmin, vmax;
@@ -251,12 +267,12 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 vmax = std::max(vmax, v);
             };
             for (int k = 0; k < 4; ++k)
-                if (front_[vi[k]]) addPoint(hx_[vi[k]], hy_[vi[k]], hw_[vi[k]]);
+                if (front[vi[k]]) addPoint(hx[vi[k]], hy[vi[k]], hw[vi[k]]);
             for (int e = 0; e < 6; ++e) {
                 const std::uint32_t a = vi[kEdgeA[e]], b = vi[kEdgeB[e]];
-                if (front_[a] == front_[b]) continue;
-                const double f = (setup.zNear - hw_[a]) / (hw_[b] - hw_[a]);
-                addPoint(hx_[a] + f * (hx_[b] - hx_[a]), hy_[a] + f * (hy_[b] - hy_[a]), setup.zNear);
+                if (front[a] == front[b]) continue;
+                const double f = (setup.zNear - hw[a]) / (hw[b] - hw[a]);
+                addPoint(hx[a] + f * (hx[b] - hx[a]), hy[a] + f * (hy[b] - hy[a]), setup.zNear);
             }
             c0 = std::max(colMin, static_cast<int>(std::ceil(std::max(umin - kBoxSlack, -1.0))));
             c1 = std::min(colMax, static_cast<int>(std::floor(std::min(umax + kBoxSlack, double(width)))));
@@ -271,7 +287,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
         // box's point nearest the image centre) bounds them from below (less kDepthBoundMargin).
         if constexpr (requires { sink.hidden(r0, r1, c0, c1, 0.0f); }) {
             if (inFront == 4 && sink.mayHide()) {
-                const double zmin = std::min(std::min(depth_[vi[0]], depth_[vi[1]]), std::min(depth_[vi[2]], depth_[vi[3]]));
+                const double zmin = std::min(std::min(vdepth[vi[0]], vdepth[vi[1]]), std::min(vdepth[vi[2]], vdepth[vi[3]]));
                 double scale = 1;
                 if (!parallel) {
                     const double x = std::clamp(0.0, std::min(colX[c0], colX[c1]), std::max(colX[c0], colX[c1]));
@@ -279,16 +295,16 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                     scale = std::sqrt(1 + x * x + y * y);
                 }
                 if (sink.hidden(r0, r1, c0, c1, static_cast<float>(std::max(0.0, zmin * scale * (1 - kDepthBoundMargin))))) {
-                    ++count.tetsHidden;
+                    ++tally.tetsHidden;
                     continue;
                 }
             }
         }
-        ++count.tetsWithPixels;
+        ++tally.tetsWithPixels;
 
         double vz[4], vs[4];
         for (int k = 0; k < 4; ++k) {
-            vz[k] = depth_[vi[k]];
+            vz[k] = vdepth[vi[k]];
             vs[k] = cellData ? double(block.cellScalar[t]) : double(pointScalar[vi[k]]);
         }
         const unsigned char* faceTable = kFaceTable.code[block.negative[t] ? 1 : 0];
@@ -299,10 +315,10 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
         // The six edges (lane e: vertices kEdgeA[e] < kEdgeB[e]; lanes 6 and 7 repeat edge 01 and never take
         // part), built from the four vertices by permutes: makeEdge's expressions lane by lane, the same bits.
         const __m512i edgeA = _mm512_setr_epi64(0, 0, 0, 1, 1, 2, 0, 0), edgeB = _mm512_setr_epi64(1, 2, 3, 2, 3, 3, 1, 1);
-        auto vertices = [&](const std::vector<double>& q) {
+        auto lanes = [&](const double* q) {
             return _mm512_castpd256_pd512(_mm256_setr_pd(q[vi[0]], q[vi[1]], q[vi[2]], q[vi[3]]));
         };
-        const __m512d hx4 = vertices(hx_), hy4 = vertices(hy_), hw4 = vertices(hw_);
+        const __m512d hx4 = lanes(hx), hy4 = lanes(hy), hw4 = lanes(hw);
         const __m512d ax = _mm512_permutexvar_pd(edgeA, hx4), ay = _mm512_permutexvar_pd(edgeA, hy4),
                       aw = _mm512_permutexvar_pd(edgeA, hw4), bx = _mm512_permutexvar_pd(edgeB, hx4),
                       by = _mm512_permutexvar_pd(edgeB, hy4), bw = _mm512_permutexvar_pd(edgeB, hw4);
@@ -330,7 +346,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
         __m512d spanLo8 = _mm512_set1_pd(INFINITY), spanHi8 = _mm512_set1_pd(-INFINITY), evLo8 = zero8, evHi8 = zero8,
                 eu08 = zero8, ev08 = zero8, dudv8 = zero8;
         if (spans) {
-            const __m512d u4 = vertices(u_), v4 = vertices(v_);
+            const __m512d u4 = lanes(pu), v4 = lanes(pv);
             const __m512d ua = _mm512_permutexvar_pd(edgeA, u4), ub = _mm512_permutexvar_pd(edgeB, u4);
             const __m512d va = _mm512_permutexvar_pd(edgeA, v4), vb = _mm512_permutexvar_pd(edgeB, v4);
             const __m512d dv = _mm512_sub_pd(vb, va);
@@ -347,7 +363,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
         unsigned ties = 0;
         for (int e = 0; e < 6; ++e) {
             const std::uint32_t a = vi[kEdgeA[e]], b = vi[kEdgeB[e]];
-            const Edge edge = makeEdge(hx_[a], hy_[a], hw_[a], hx_[b], hy_[b], hw_[b]);
+            const Edge edge = makeEdge(hx[a], hy[a], hw[a], hx[b], hy[b], hw[b]);
             wx[e] = edge.wx;
             wy[e] = edge.wy;
             wz[e] = edge.wz;
@@ -357,12 +373,12 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
         if (spans) {
             for (int e = 0; e < 6; ++e) {
                 const std::uint32_t a = vi[kEdgeA[e]], b = vi[kEdgeB[e]];
-                eu0[e] = u_[a];
-                ev0[e] = v_[a];
-                const double dv = v_[b] - v_[a];
-                dudv[e] = dv != 0 ? (u_[b] - u_[a]) / dv : 0;
-                evLo[e] = std::min(v_[a], v_[b]);
-                evHi[e] = std::max(v_[a], v_[b]);
+                eu0[e] = pu[a];
+                ev0[e] = pv[a];
+                const double dv = pv[b] - pv[a];
+                dudv[e] = dv != 0 ? (pu[b] - pu[a]) / dv : 0;
+                evLo[e] = std::min(pv[a], pv[b]);
+                evHi[e] = std::max(pv[a], pv[b]);
             }
         }
 #endif
@@ -398,7 +414,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 cFirst = std::max(c0, static_cast<int>(std::ceil(lo - 1e-6)));
                 cLast = std::min(c1, static_cast<int>(std::floor(hi + 1e-6)));
             }
-            count.pixelTests += static_cast<std::uint64_t>(std::max(0, cLast - cFirst + 1));
+            tally.pixelTests += static_cast<std::uint64_t>(std::max(0, cLast - cFirst + 1));
             for (int c = cFirst; c <= cLast; ++c) {
                 const double X = colX[c];
                 double tIn, tOut, sIn, sOut;
@@ -411,7 +427,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 const unsigned code = faceTable[sides];
                 if (code == 0) continue;  // the ray misses the tetrahedron
                 if (code == FaceTable::kAnomaly) {
-                    ++count.anomalies;
+                    ++tally.anomalies;
                     continue;
                 }
                 const __m256d eab = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeAB, e8));
@@ -442,7 +458,7 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 const unsigned code = faceTable[positive | (zero & ties)];
                 if (code == 0) continue;  // the ray misses the tetrahedron
                 if (code == FaceTable::kAnomaly) {
-                    ++count.anomalies;
+                    ++tally.anomalies;
                     continue;
                 }
                 // Depth and scalar where the ray meets a face, from the face's vertices in ascending order.
@@ -479,12 +495,12 @@ void TetProjector::projectTets(const CellBlock& block, const Index* tetVertices,
                 const double scale = parallel ? 1.0 : double(setup.depthScale[pixel]);
                 const float dIn = static_cast<float>(tIn * scale), dOut = static_cast<float>(tOut * scale);
                 if (!(dOut > dIn)) continue;  // thinner than float resolution: contributes nothing
-                ++count.segments;
+                ++tally.segments;
                 sink.emit(r, c, dIn, dOut, static_cast<float>(sIn), static_cast<float>(sOut));
             }
         }
     }
-    counters = count;
+    counters = tally;
 }
 
 } // namespace ugvr

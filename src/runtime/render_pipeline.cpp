@@ -104,6 +104,8 @@ struct Renderer::Impl {
     struct ProjectorThread {
         TetProjector projector;
         VisibilitySorter sorter;  // image-space bands: this thread's share of the frame's block orders
+        std::vector<OrderChunk> chunks;
+        ProjectedVertices vertices;  // image-space bands: the block being projected in parts
         RoutingSink sink;
         double busyMs = 0, waitMs = 0;
         std::uint64_t tets = 0, segments = 0, anomalies = 0, blocksSkipped = 0, poolWaits = 0, blocksOccluded = 0, tetsHidden = 0;
@@ -161,6 +163,13 @@ struct Renderer::Impl {
     // Per visible block this frame's order of its tetrahedra (visibility order where useVisibilityOrder picks it,
     // else the block tree's), found once by whichever thread takes the block before any band is projected.
     std::vector<std::vector<std::uint32_t>> blockOrders;
+    // Where a block in tree order spans several bands: its chunks (partition.h) as runs of that order, with the
+    // rows each may cover, so that a band projects only the chunks that reach it. Empty: the whole order.
+    struct ChunkRows {
+        std::uint32_t begin, end;
+        int row0, row1;
+    };
+    std::vector<std::vector<ChunkRows>> blockChunkRows;
     std::atomic<std::size_t> nextSort{0};
     std::unique_ptr<std::barrier<>> sortsDone;
     static constexpr std::size_t kBandBufferSegments = 1024;  // a thread's segments between merges (L1-sized)
@@ -412,10 +421,20 @@ struct Renderer::Impl {
                 const int b = jobs[j];
                 if (!blockVisible[b]) continue;
                 const CellBlock& block = partition.blocks()[b];
-                if (useVisibilityOrder(options.cellOrder, block, blockFootprint[b]))
+                const PixelWindow& f = blockFootprint[b];
+                std::vector<ChunkRows>& rows = blockChunkRows[b];
+                rows.clear();
+                if (useVisibilityOrder(options.cellOrder, block, f)) {
                     me.sorter.sort(block, view, blockOrders[b]);
-                else
+                } else if (f.row0 / bandRows == f.row1 / bandRows) {  // within one band
                     frontToBackOrder(block, view, blockOrders[b]);
+                } else {
+                    frontToBackChunks(block, view, blockOrders[b], me.chunks);
+                    for (const OrderChunk& c : me.chunks) {
+                        const PixelWindow w = boxFootprint(block.chunkBounds[c.chunk], setup);
+                        rows.push_back({c.begin, c.end, w.row0, w.row1});
+                    }
+                }
             }
             sortsDone->arrive_and_wait();
             for (;;) {
@@ -439,7 +458,30 @@ struct Renderer::Impl {
                             continue;
                         }
                     }
-                    me.projector.projectBlock(partition.blocks()[b], setup, sink, blockOrders[b].data());
+                    const CellBlock& block = partition.blocks()[b];
+                    const std::vector<ChunkRows>& rows = blockChunkRows[b];
+                    if (rows.empty()) {
+                        me.projector.projectBlock(block, setup, sink, blockOrders[b].data());
+                        continue;
+                    }
+                    // Only the chunks that reach this band, consecutive ones in one call.
+                    bool transformed = false;
+                    auto reaches = [&](const ChunkRows& c) { return c.row0 <= row1 && c.row1 >= row0; };
+                    for (std::size_t k = 0; k < rows.size();) {
+                        if (!reaches(rows[k])) {
+                            ++k;
+                            continue;
+                        }
+                        std::size_t e = k + 1;
+                        while (e < rows.size() && reaches(rows[e])) ++e;
+                        if (!transformed) {
+                            transformBlock(block, setup, me.vertices);
+                            transformed = true;
+                        }
+                        me.projector.projectList(block, me.vertices, blockOrders[b].data() + rows[k].begin,
+                                                 rows[e - 1].end - rows[k].begin, setup, sink);
+                        k = e;
+                    }
                 }
                 sink.flush();
                 Image& img = *image;
@@ -528,6 +570,7 @@ struct Renderer::Impl {
             blockFootprint.resize(blocks);
             blockNearDepth.resize(blocks);
             blockOrders.resize(blocks);
+            blockChunkRows.resize(blocks);
             nextSort.store(0);
             for (std::size_t b = 0; b < blocks; ++b) {
                 blockVisible[b] = culling.visible(static_cast<int>(b), setup);

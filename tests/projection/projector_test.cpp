@@ -184,5 +184,66 @@ TEST(TetProjector, EyeInsideTheMeshStartsSegmentsAtTheEye) {
     }
 }
 
+// Image-space bands skip the chunks of a block that cannot reach their rows (render_pipeline), so a chunk must
+// list exactly a run of the block's tree order, and its footprint must hold every segment its tetrahedra emit.
+TEST(BlockChunks, RunsOfTheTreeOrderWhoseFootprintsHoldTheirSegments) {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 9;
+    spec.jitter = 0.15;
+    spec.shuffle = true;
+    const TetMesh mesh = test::boxGridMesh(spec, [](double x, double y, double z) { return x + y + z; });
+    for (int levels : {0, 2}) {
+        const Partition partition = buildPartition(mesh, levels);
+        for (const View& view : {makeView(test::lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 96, 80),
+                                 makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70),
+                                 makeView(test::lookAt({0.1, -0.2, 0.05}, {1, 0.5, 0.2}, {0, 0, 1}, 70), 80, 64)}) {
+            const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
+            std::size_t chunksSeen = 0;
+            for (const CellBlock& b : partition.blocks()) {
+                std::vector<std::uint32_t> tree, order;
+                std::vector<OrderChunk> chunks;
+                frontToBackOrder(b, view, tree);
+                frontToBackChunks(b, view, order, chunks);
+                ASSERT_EQ(order, tree);
+                ASSERT_EQ(chunks.size(), b.chunkBounds.size());
+                std::vector<int> seen(chunks.size(), 0);
+                std::uint32_t at = 0;
+                for (const OrderChunk& c : chunks) {
+                    ASSERT_EQ(c.begin, at) << "chunks follow each other through the order";
+                    ASSERT_GT(c.end, c.begin);
+                    EXPECT_LE(c.end - c.begin, kChunkTets);
+                    at = c.end;
+                    ++seen[c.chunk];
+                    const Bounds& box = b.chunkBounds[c.chunk];
+                    for (std::uint32_t i = c.begin; i < c.end; ++i)
+                        for (int k = 0; k < 4; ++k) {
+                            const std::size_t v = b.tetVertices16[4 * order[i] + k];
+                            EXPECT_TRUE(b.x[v] >= box.lo[0] && b.x[v] <= box.hi[0] && b.y[v] >= box.lo[1] &&
+                                        b.y[v] <= box.hi[1] && b.z[v] >= box.lo[2] && b.z[v] <= box.hi[2]);
+                        }
+                    // Every segment of the chunk's tetrahedra lies in the chunk's footprint.
+                    const PixelWindow w = boxFootprint(box, setup);
+                    struct WindowSink {
+                        PixelWindow w;
+                        int inside = 0, outside = 0;
+                        void emit(int row, int col, float, float, float, float) {
+                            ++(row >= w.row0 && row <= w.row1 && col >= w.col0 && col <= w.col1 ? inside : outside);
+                        }
+                    } sink{w};
+                    TetProjector projector;
+                    ProjectedVertices vertices;
+                    transformBlock(b, setup, vertices);
+                    projector.projectList(b, vertices, order.data() + c.begin, c.end - c.begin, setup, sink);
+                    EXPECT_EQ(sink.outside, 0);
+                    if (sink.inside > 0) ++chunksSeen;
+                }
+                EXPECT_EQ(at, b.tetCount()) << "the chunks cover the order";
+                EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(seen.size())) << "each chunk once";
+            }
+            EXPECT_GT(chunksSeen, 10u);
+        }
+    }
+}
+
 } // namespace
 } // namespace ugvr
