@@ -51,8 +51,14 @@ private:
 
     const TetMesh& mesh_;
     int levels_;
-    std::vector<float> cx_, cy_, cz_;
-    std::vector<std::int32_t> order_;
+    // The tetrahedra in tree order, each with its centroid: moved together, so that the splits read memory in
+    // sequence (through an index the centroids were read at random: a quarter of the preprocessing of a
+    // 3.3 M-tetrahedron mesh).
+    struct Centroid {
+        float c[3];
+        std::int32_t tet;
+    };
+    std::vector<Centroid> order_;
     struct Leaf {
         std::size_t lo, hi;
     };
@@ -61,17 +67,14 @@ private:
 
 Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels) {
     const std::size_t n = mesh.tetCount();
-    cx_.resize(n);
-    cy_.resize(n);
-    cz_.resize(n);
+    order_.resize(n);
     for (std::size_t t = 0; t < n; ++t) {
         const auto& v = mesh.tets[t];
-        cx_[t] = static_cast<float>(0.25 * (mesh.x[v[0]] + mesh.x[v[1]] + mesh.x[v[2]] + mesh.x[v[3]]));
-        cy_[t] = static_cast<float>(0.25 * (mesh.y[v[0]] + mesh.y[v[1]] + mesh.y[v[2]] + mesh.y[v[3]]));
-        cz_[t] = static_cast<float>(0.25 * (mesh.z[v[0]] + mesh.z[v[1]] + mesh.z[v[2]] + mesh.z[v[3]]));
+        order_[t] = {{static_cast<float>(0.25 * (mesh.x[v[0]] + mesh.x[v[1]] + mesh.x[v[2]] + mesh.x[v[3]])),
+                      static_cast<float>(0.25 * (mesh.y[v[0]] + mesh.y[v[1]] + mesh.y[v[2]] + mesh.y[v[3]])),
+                      static_cast<float>(0.25 * (mesh.z[v[0]] + mesh.z[v[1]] + mesh.z[v[2]] + mesh.z[v[3]]))},
+                     static_cast<std::int32_t>(t)};
     }
-    order_.resize(n);
-    std::iota(order_.begin(), order_.end(), 0);
     build(0, n, 0);
 
     // The blocks are independent: build them on all cores, each worker with its own scratch.
@@ -164,8 +167,7 @@ void Builder::boundChunks(CellBlock& block, std::int32_t node) {
 int Builder::splitRange(std::size_t lo, std::size_t hi, double& split) {
     float lo3[3] = {INFINITY, INFINITY, INFINITY}, hi3[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (std::size_t i = lo; i < hi; ++i) {
-        const std::int32_t t = order_[i];
-        const float c[3] = {cx_[t], cy_[t], cz_[t]};
+        const float* c = order_[i].c;
         for (int a = 0; a < 3; ++a) {
             lo3[a] = std::min(lo3[a], c[a]);
             hi3[a] = std::max(hi3[a], c[a]);
@@ -174,11 +176,12 @@ int Builder::splitRange(std::size_t lo, std::size_t hi, double& split) {
     int axis = 0;
     for (int a = 1; a < 3; ++a)
         if (hi3[a] - lo3[a] > hi3[axis] - lo3[axis]) axis = a;
-    const float* key = axis == 0 ? cx_.data() : (axis == 1 ? cy_.data() : cz_.data());
     const std::size_t mid = lo + (hi - lo) / 2;
     std::nth_element(order_.begin() + lo, order_.begin() + mid, order_.begin() + hi,
-                     [key](std::int32_t a, std::int32_t b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
-    split = key[order_[mid]];
+                     [axis](const Centroid& a, const Centroid& b) {
+                         return a.c[axis] < b.c[axis] || (a.c[axis] == b.c[axis] && a.tet < b.tet);
+                     });
+    split = order_[mid].c[axis];
     return axis;
 }
 
@@ -186,11 +189,16 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratc
     // Local vertices in increasing global order.
     std::vector<std::int32_t>& verts = scratch.vertices;
     std::vector<std::int32_t>& localOf = scratch.localOf;
+    // Each vertex collected once (marked -2 in localOf until it gets its local id), then sorted: sorting all
+    // four per tetrahedron and dropping repeats sorted five times as many.
     verts.clear();
     for (std::size_t i = lo; i < hi; ++i)
-        for (std::int32_t v : mesh_.tets[order_[i]]) verts.push_back(v);
+        for (std::int32_t v : mesh_.tets[order_[i].tet])
+            if (localOf[v] == -1) {
+                localOf[v] = -2;
+                verts.push_back(v);
+            }
     std::sort(verts.begin(), verts.end());
-    verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
     const std::size_t nv = verts.size();
     const bool point = mesh_.association == FieldAssociation::Point;
     block.x.resize(nv);
@@ -227,7 +235,7 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratc
     block.negative.resize(nt);
     if (!point) block.cellScalar.resize(nt);
     for (std::size_t i = 0; i < nt; ++i) {
-        const std::int32_t t = order_[lo + i];
+        const std::int32_t t = order_[lo + i].tet;
         std::uint32_t v[4];
         for (int k = 0; k < 4; ++k) v[k] = static_cast<std::uint32_t>(localOf[mesh_.tets[t][k]]);
         // Sort the four ids, tracking the permutation's parity: the mesh's order is positively oriented.
