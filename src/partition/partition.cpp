@@ -31,16 +31,16 @@ public:
 
 private:
     struct FaceKey {
-        std::uint64_t ab;   // the face's two smaller local vertex ids, ascending (a << 32 | b)
-        std::uint32_t c;    // and the largest
-        std::int32_t slot;  // 4 x tetrahedron + face
+        std::uint32_t b, c;  // the face's two larger local vertex ids, ascending (the smallest is its bucket's)
+        std::int32_t slot;   // 4 x tetrahedron + face
     };
     struct Scratch {
         std::vector<std::int32_t> localOf;  // global vertex -> local id, -1 elsewhere
         std::vector<std::int32_t> vertices;
         std::vector<FaceKey> faces;
+        std::vector<std::uint32_t> bucketStart;
     };
-    static void linkFaces(CellBlock& block, std::vector<FaceKey>& faces);
+    static void linkFaces(CellBlock& block, Scratch& scratch);
     static void boundChunks(CellBlock& block, std::int32_t node);
     int build(std::size_t lo, std::size_t hi, int depth);
     void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch) const;
@@ -261,39 +261,56 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratc
     block.scalarMin = smin;
     block.scalarMax = smax;
     for (std::int32_t g : verts) localOf[g] = -1;
-    linkFaces(block, scratch.faces);
+    linkFaces(block, scratch);
 }
 
-void Builder::linkFaces(CellBlock& block, std::vector<FaceKey>& faces) {
-    // Two tetrahedra share a face when they have the same three (sorted, local) vertex ids: sort all faces by
-    // their ids and pair equal neighbours. A face held by more than two (overlapping cells) links none.
-    const std::size_t nt = block.tetCount();
-    faces.clear();
-    faces.reserve(4 * nt);
+void Builder::linkFaces(CellBlock& block, Scratch& scratch) {
+    // Two tetrahedra share a face when they have the same three (sorted, local) vertex ids. The faces are
+    // bucketed by their smallest id (a counting sort, linear), and each bucket, a few dozen faces, is sorted
+    // and equal neighbours paired: one sort of all 4 x tets faces took 11 % of preprocessing the 3.3 M-tet
+    // mesh. A face held by more than two (overlapping cells) links none.
+    const std::size_t nt = block.tetCount(), nv = block.vertexCount();
+    std::vector<std::uint32_t>& start = scratch.bucketStart;
+    std::vector<FaceKey>& faces = scratch.faces;
+    start.assign(nv + 1, 0);
+    auto vertex = [&](std::size_t t, int k) -> std::uint32_t {
+        return block.wideIndices() ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
+    };
+    // Face f leaves out vertex f of the sorted four: its smallest id is vertex 0's, or vertex 1's for f = 0.
     for (std::size_t t = 0; t < nt; ++t) {
-        std::uint32_t v[4];
-        for (int k = 0; k < 4; ++k)
-            v[k] = block.wideIndices() ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
+        start[vertex(t, 1) + 1] += 1;
+        start[vertex(t, 0) + 1] += 3;
+    }
+    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    faces.resize(4 * nt);
+    for (std::size_t t = 0; t < nt; ++t) {
+        const std::uint32_t v[4] = {vertex(t, 0), vertex(t, 1), vertex(t, 2), vertex(t, 3)};
         for (int f = 0; f < 4; ++f) {
             std::uint32_t w[3];
             for (int k = 0, j = 0; k < 4; ++k)
                 if (k != f) w[j++] = v[k];
-            faces.push_back({std::uint64_t{w[0]} << 32 | w[1], w[2], static_cast<std::int32_t>(4 * t + f)});
+            faces[start[w[0]]++] = {w[1], w[2], static_cast<std::int32_t>(4 * t + f)};
         }
     }
-    // (The order among equal faces does not matter: a pair links either way.)
-    std::sort(faces.begin(), faces.end(),
-              [](const FaceKey& x, const FaceKey& y) { return x.ab != y.ab ? x.ab < y.ab : x.c < y.c; });
+    // start[v] is now where bucket v ends, which is where bucket v + 1 begins.
     block.faceNeighbor.assign(4 * nt, -1);
-    auto same = [&](std::size_t i, std::size_t j) { return faces[i].ab == faces[j].ab && faces[i].c == faces[j].c; };
-    for (std::size_t i = 0; i < faces.size();) {
-        std::size_t j = i + 1;
-        while (j < faces.size() && same(i, j)) ++j;
-        if (j - i == 2) {
-            block.faceNeighbor[static_cast<std::size_t>(faces[i].slot)] = faces[i + 1].slot;
-            block.faceNeighbor[static_cast<std::size_t>(faces[i + 1].slot)] = faces[i].slot;
+    auto less = [](const FaceKey& x, const FaceKey& y) { return x.b != y.b ? x.b < y.b : x.c < y.c; };
+    auto same = [](const FaceKey& x, const FaceKey& y) { return x.b == y.b && x.c == y.c; };
+    // (The order among equal faces does not matter: a pair links either way.)
+    for (std::size_t v = 0, begin = 0; v < nv; begin = start[v++]) {
+        FaceKey* first = faces.data() + begin;
+        FaceKey* last = faces.data() + start[v];
+        if (last - first < 2) continue;
+        std::sort(first, last, less);
+        for (FaceKey* i = first; i < last;) {
+            FaceKey* j = i + 1;
+            while (j < last && same(*i, *j)) ++j;
+            if (j - i == 2) {
+                block.faceNeighbor[static_cast<std::size_t>(i[0].slot)] = i[1].slot;
+                block.faceNeighbor[static_cast<std::size_t>(i[1].slot)] = i[0].slot;
+            }
+            i = j;
         }
-        i = j;
     }
 }
 
