@@ -42,7 +42,15 @@ private:
     };
     static void linkFaces(CellBlock& block, Scratch& scratch);
     static void boundChunks(CellBlock& block, std::int32_t node);
-    int build(std::size_t lo, std::size_t hi, int depth);
+    // The top tree's median splits, level by level, the ranges of a level split on all cores (they are
+    // disjoint); build() then assembles the nodes from them. The same splits as one recursion would make.
+    void splitLevels();
+    int build(std::size_t lo, std::size_t hi, int depth, std::size_t slot);
+    struct Split {
+        int axis = -1;  // -1: no split (a leaf)
+        double split = 0;
+    };
+    std::vector<std::vector<Split>> splits_;  // per level, per slot (slot i's children are 2i and 2i + 1)
     void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch) const;
     // Median split of order_[lo, hi) along the longest axis of the centroids' box; returns the axis and
     // the split value, and leaves order_ partitioned at the middle.
@@ -75,7 +83,8 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
                       static_cast<float>(0.25 * (mesh.z[v[0]] + mesh.z[v[1]] + mesh.z[v[2]] + mesh.z[v[3]]))},
                      static_cast<std::int32_t>(t)};
     }
-    build(0, n, 0);
+    splitLevels();
+    build(0, n, 0, 0);
 
     // The blocks are independent: build them on all cores, each worker with its own scratch.
     blocks.resize(leaves_.size());
@@ -98,7 +107,38 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
     for (auto& t : pool) t.join();
 }
 
-int Builder::build(std::size_t lo, std::size_t hi, int depth) {
+void Builder::splitLevels() {
+    struct Range {
+        std::size_t lo, hi;
+    };
+    std::vector<Range> level{{0, order_.size()}}, next;
+    splits_.assign(static_cast<std::size_t>(levels_), {});
+    for (int depth = 0; depth < levels_; ++depth) {
+        std::vector<Split>& plan = splits_[depth];
+        plan.assign(level.size(), Split{});
+        std::atomic<std::size_t> nextSlot{0};
+        auto work = [&] {
+            for (std::size_t i; (i = nextSlot.fetch_add(1)) < level.size();)
+                if (level[i].hi - level[i].lo >= 2) plan[i].axis = splitRange(level[i].lo, level[i].hi, plan[i].split);
+        };
+        const unsigned workers = static_cast<unsigned>(
+            std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), level.size()));
+        std::vector<std::thread> pool;
+        for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
+        work();
+        for (auto& t : pool) t.join();
+        next.resize(2 * level.size());
+        for (std::size_t i = 0; i < level.size(); ++i) {
+            const Range r = level[i];
+            const std::size_t mid = plan[i].axis >= 0 ? r.lo + (r.hi - r.lo) / 2 : r.lo;
+            next[2 * i] = {r.lo, plan[i].axis >= 0 ? mid : r.lo};
+            next[2 * i + 1] = {mid, plan[i].axis >= 0 ? r.hi : r.lo};
+        }
+        level.swap(next);
+    }
+}
+
+int Builder::build(std::size_t lo, std::size_t hi, int depth, std::size_t slot) {
     const int index = static_cast<int>(nodes.size());
     nodes.emplace_back();
     if (depth == levels_ || hi - lo < 2) {
@@ -108,14 +148,13 @@ int Builder::build(std::size_t lo, std::size_t hi, int depth) {
         }
         return index;
     }
-    double split;
-    const int axis = splitRange(lo, hi, split);
+    const Split& s = splits_[depth][slot];
     const std::size_t mid = lo + (hi - lo) / 2;
-    const int left = build(lo, mid, depth + 1);
-    const int right = build(mid, hi, depth + 1);
+    const int left = build(lo, mid, depth + 1, 2 * slot);
+    const int right = build(mid, hi, depth + 1, 2 * slot + 1);
     KdNode& node = nodes[index];
-    node.axis = axis;
-    node.split = split;
+    node.axis = s.axis;
+    node.split = s.split;
     node.child[0] = left;
     node.child[1] = right;
     return index;
