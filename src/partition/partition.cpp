@@ -30,15 +30,16 @@ public:
     std::vector<CellBlock> blocks;
 
 private:
-    struct FaceKey {
-        std::uint32_t b, c;  // the face's two larger local vertex ids, ascending (the smallest is its bucket's)
-        std::int32_t slot;   // 4 x tetrahedron + face
+    // A face in linkFaces' hash table: its three local vertex ids, ascending, and 4 x tetrahedron + face of the
+    // first tetrahedron seen with it (kFree: an empty entry; kShared: held by more than two).
+    struct FaceEntry {
+        std::uint32_t a, b, c;
+        std::int32_t slot;
     };
     struct Scratch {
         std::vector<std::int32_t> localOf;  // global vertex -> local id, -1 elsewhere
         std::vector<std::int32_t> vertices;
-        std::vector<FaceKey> faces;
-        std::vector<std::uint32_t> bucketStart;
+        std::vector<FaceEntry> faces;
     };
     static void linkFaces(CellBlock& block, Scratch& scratch);
     static void boundChunks(CellBlock& block, std::int32_t node);
@@ -304,51 +305,48 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratc
 }
 
 void Builder::linkFaces(CellBlock& block, Scratch& scratch) {
-    // Two tetrahedra share a face when they have the same three (sorted, local) vertex ids. The faces are
-    // bucketed by their smallest id (a counting sort, linear), and each bucket, a few dozen faces, is sorted
-    // and equal neighbours paired: one sort of all 4 x tets faces took 11 % of preprocessing the 3.3 M-tet
-    // mesh. A face held by more than two (overlapping cells) links none.
-    const std::size_t nt = block.tetCount(), nv = block.vertexCount();
-    std::vector<std::uint32_t>& start = scratch.bucketStart;
-    std::vector<FaceKey>& faces = scratch.faces;
-    start.assign(nv + 1, 0);
-    auto vertex = [&](std::size_t t, int k) -> std::uint32_t {
-        return block.wideIndices() ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
-    };
-    // Face f leaves out vertex f of the sorted four: its smallest id is vertex 0's, or vertex 1's for f = 0.
+    // Two tetrahedra share a face when they have the same three (sorted, local) vertex ids: each face is looked
+    // up in an open-addressing hash table, where the first holder leaves it and the second links to it. (One
+    // sort of all 4 x tets faces took 11 % of preprocessing the 3.3 M-tet mesh.) A face held by more than two
+    // (overlapping cells) links none.
+    constexpr std::int32_t kFree = -1, kShared = -2;
+    const std::size_t nt = block.tetCount();
+    std::size_t size = 16;
+    while (size < 8 * nt) size *= 2;  // at most half full: 4 x tets faces, about half of them twice
+    std::vector<FaceEntry>& table = scratch.faces;
+    table.assign(size, FaceEntry{0, 0, 0, kFree});
+    const std::size_t mask = size - 1;
+    block.faceNeighbor.assign(4 * nt, -1);
     for (std::size_t t = 0; t < nt; ++t) {
-        start[vertex(t, 1) + 1] += 1;
-        start[vertex(t, 0) + 1] += 3;
-    }
-    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-    faces.resize(4 * nt);
-    for (std::size_t t = 0; t < nt; ++t) {
-        const std::uint32_t v[4] = {vertex(t, 0), vertex(t, 1), vertex(t, 2), vertex(t, 3)};
+        std::uint32_t v[4];
+        for (int k = 0; k < 4; ++k)
+            v[k] = block.wideIndices() ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
         for (int f = 0; f < 4; ++f) {
             std::uint32_t w[3];
             for (int k = 0, j = 0; k < 4; ++k)
                 if (k != f) w[j++] = v[k];
-            faces[start[w[0]]++] = {w[1], w[2], static_cast<std::int32_t>(4 * t + f)};
-        }
-    }
-    // start[v] is now where bucket v ends, which is where bucket v + 1 begins.
-    block.faceNeighbor.assign(4 * nt, -1);
-    auto less = [](const FaceKey& x, const FaceKey& y) { return x.b != y.b ? x.b < y.b : x.c < y.c; };
-    auto same = [](const FaceKey& x, const FaceKey& y) { return x.b == y.b && x.c == y.c; };
-    // (The order among equal faces does not matter: a pair links either way.)
-    for (std::size_t v = 0, begin = 0; v < nv; begin = start[v++]) {
-        FaceKey* first = faces.data() + begin;
-        FaceKey* last = faces.data() + start[v];
-        if (last - first < 2) continue;
-        std::sort(first, last, less);
-        for (FaceKey* i = first; i < last;) {
-            FaceKey* j = i + 1;
-            while (j < last && same(*i, *j)) ++j;
-            if (j - i == 2) {
-                block.faceNeighbor[static_cast<std::size_t>(i[0].slot)] = i[1].slot;
-                block.faceNeighbor[static_cast<std::size_t>(i[1].slot)] = i[0].slot;
+            const std::int32_t slot = static_cast<std::int32_t>(4 * t + f);
+            std::uint64_t h = (std::uint64_t{w[0]} * 0x9E3779B97F4A7C15ull) ^ (std::uint64_t{w[1]} * 0xC2B2AE3D27D4EB4Full) ^
+                              (std::uint64_t{w[2]} * 0x165667B19E3779F9ull);
+            for (std::size_t i = (h ^ (h >> 29)) & mask;; i = (i + 1) & mask) {
+                FaceEntry& e = table[i];
+                if (e.slot == kFree) {
+                    e = {w[0], w[1], w[2], slot};
+                    break;
+                }
+                if (e.a != w[0] || e.b != w[1] || e.c != w[2]) continue;
+                if (e.slot == kShared) break;
+                const std::int32_t other = block.faceNeighbor[static_cast<std::size_t>(e.slot)];
+                if (other < 0) {  // the second holder: link the pair
+                    block.faceNeighbor[static_cast<std::size_t>(e.slot)] = slot;
+                    block.faceNeighbor[static_cast<std::size_t>(slot)] = e.slot;
+                } else {          // a third: the face links none
+                    block.faceNeighbor[static_cast<std::size_t>(e.slot)] = -1;
+                    block.faceNeighbor[static_cast<std::size_t>(other)] = -1;
+                    e.slot = kShared;
+                }
+                break;
             }
-            i = j;
         }
     }
 }

@@ -57,6 +57,39 @@ TEST(BlockAdjacency, LinksEverySharedFaceBothWays) {
     }
 }
 
+TEST(BlockAdjacency, AFaceHeldByThreeTetrahedraLinksNone) {
+    // Overlapping cells: three tetrahedra on the triangle 0 1 2 (apexes 3, 4 and 5, the last two on the same
+    // side), and a fourth beside them sharing the face 0 1 3 with the first only.
+    TetMesh mesh;
+    mesh.x = {0, 1, 0, 0.2, 0.2, 0.3, 1.0};
+    mesh.y = {0, 0, 1, 0.2, 0.2, 0.3, 1.0};
+    mesh.z = {0, 0, 0, 1.0, -1.0, -0.5, 1.0};
+    mesh.scalars.assign(mesh.x.size(), 0.0);
+    auto positive = [&](std::array<std::int32_t, 4> t) {
+        auto d = [&](int i, int j) { return std::array<double, 3>{mesh.x[t[j]] - mesh.x[t[i]], mesh.y[t[j]] - mesh.y[t[i]], mesh.z[t[j]] - mesh.z[t[i]]}; };
+        const auto a = d(0, 1), b = d(0, 2), c = d(0, 3);
+        const double det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+        if (det < 0) std::swap(t[2], t[3]);
+        return t;
+    };
+    mesh.tets = {positive({0, 1, 2, 3}), positive({0, 1, 2, 4}), positive({0, 1, 2, 5}), positive({0, 1, 3, 6})};
+    const Partition partition = buildPartition(mesh, 0);
+    ASSERT_EQ(partition.blocks().size(), 1u);
+    const CellBlock& b = partition.blocks()[0];
+    // The one link: the face 0 1 3 between the first and the fourth tetrahedron (in the block's order).
+    int links = 0;
+    for (std::size_t slot = 0; slot < b.faceNeighbor.size(); ++slot)
+        if (b.faceNeighbor[slot] >= 0) {
+            ++links;
+            EXPECT_EQ(b.faceNeighbor[static_cast<std::size_t>(b.faceNeighbor[slot])], static_cast<std::int32_t>(slot));
+            std::vector<int> face;
+            for (int k = 0; k < 4; ++k)
+                if (k != static_cast<int>(slot % 4)) face.push_back(b.tetVertices16[4 * (slot / 4) + static_cast<std::size_t>(k)]);
+            EXPECT_EQ(face, (std::vector<int>{0, 1, 3})) << "local ids follow the global ones here";
+        }
+    EXPECT_EQ(links, 2) << "one face, linked both ways; the triangle 0 1 2 held by three links none";
+}
+
 struct ChainSink {
     int width;
     std::map<std::uint32_t, std::vector<RaySegment>> byPixel;  // in arrival order
