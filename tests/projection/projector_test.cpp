@@ -23,6 +23,16 @@ struct CollectingSink {
     }
 };
 
+// A box of n^3 cubes, six tetrahedra each, vertices jittered and numbered at random.
+template <class Field>
+TetMesh jitteredShuffledBox(int n, Field field) {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = n;
+    spec.jitter = 0.15;
+    spec.shuffle = true;
+    return test::boxGridMesh(spec, field);
+}
+
 CollectingSink projectAll(const TetMesh& mesh, const View& view, int levels) {
     const Partition partition = buildPartition(mesh, levels);
     const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
@@ -59,11 +69,7 @@ int brokenChains(const CollectingSink& sink, int* pixelsWithSegments = nullptr) 
 }
 
 TEST(TetProjector, SegmentsChainExactlyThroughAJitteredBox) {
-    test::BoxGridSpec spec;
-    spec.nx = spec.ny = spec.nz = 7;
-    spec.jitter = 0.15;
-    spec.shuffle = true;
-    const TetMesh mesh = test::boxGridMesh(spec, [](double x, double y, double z) { return x + 2 * y - z; });
+    const TetMesh mesh = jitteredShuffledBox(7, [](double x, double y, double z) { return x + 2 * y - z; });
     const View view = makeView(test::lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 96, 80);
     for (int levels : {0, 3}) {
         int covered = 0;
@@ -102,11 +108,7 @@ struct BoundCheckingSink {
 };
 
 TEST(TetProjector, SegmentsLieBehindTheEarlyTerminationBounds) {
-    test::BoxGridSpec spec;
-    spec.nx = spec.ny = spec.nz = 6;
-    spec.jitter = 0.15;
-    spec.shuffle = true;
-    const TetMesh mesh = test::boxGridMesh(spec, [](double x, double y, double z) { return x + y + z; });
+    const TetMesh mesh = jitteredShuffledBox(6, [](double x, double y, double z) { return x + y + z; });
     const Partition partition = buildPartition(mesh, 3);
     for (const View& view : {makeView(test::lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 96, 80),
                              makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70),
@@ -187,11 +189,7 @@ TEST(TetProjector, EyeInsideTheMeshStartsSegmentsAtTheEye) {
 // Image-space bands skip the chunks of a block that cannot reach their rows (render_pipeline), so a chunk must
 // list exactly a run of the block's tree order, and its footprint must hold every segment its tetrahedra emit.
 TEST(BlockChunks, RunsOfTheTreeOrderWhoseFootprintsHoldTheirSegments) {
-    test::BoxGridSpec spec;
-    spec.nx = spec.ny = spec.nz = 9;
-    spec.jitter = 0.15;
-    spec.shuffle = true;
-    const TetMesh mesh = test::boxGridMesh(spec, [](double x, double y, double z) { return x + y + z; });
+    const TetMesh mesh = jitteredShuffledBox(9, [](double x, double y, double z) { return x + y + z; });
     for (int levels : {0, 2}) {
         const Partition partition = buildPartition(mesh, levels);
         for (const View& view : {makeView(test::lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 96, 80),
