@@ -109,7 +109,30 @@ void IntervalMerger::absorbSlot0(std::uint32_t pixel) {
     refillSlot0(h, p);
 }
 
+void IntervalMerger::noteCumulativeOpacity(std::uint32_t pixel) {
+    if (opaqueAlpha_ > 1) return;  // no early ray termination
+    Hot& h = hot_[pixel];
+    const Cold& p = cold_[pixel];
+    float transmittance = 1;
+    const float limit = 1 - opaqueAlpha_;
+    auto reaches = [&](float alpha, float out) {
+        transmittance *= 1 - alpha;
+        if (transmittance > limit) return false;
+        noteOpacity(h, 1.0f, out);
+        return true;
+    };
+    for (std::int32_t n = p.head; n >= 0; n = nodes_[n].next)
+        if (nodes_[n].depthOut >= h.opaqueFrom || reaches(nodes_[n].color.a, nodes_[n].depthOut)) return;
+    if (!empty(p.in0, h.out0) && (h.out0 >= h.opaqueFrom || reaches(p.color0.a, h.out0))) return;
+    if (!empty(h.in1, h.out1) && h.out1 < h.opaqueFrom) reaches(h.color1.a, h.out1);
+}
+
 void IntervalMerger::addSlow(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
+    addSlowCases(pixel, depthIn, depthOut, c);
+    if (c.a >= kCumulativeCheckAlpha || hot_[pixel].color1.a >= kCumulativeCheckAlpha) noteCumulativeOpacity(pixel);
+}
+
+void IntervalMerger::addSlowCases(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
     Hot& h = hot_[pixel];
     Cold& p = cold_[pixel];
     noteOpacity(h, c.a, depthOut);  // a single segment may be opaque on its own

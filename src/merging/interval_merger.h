@@ -16,6 +16,7 @@
 // Single-threaded by design: one merger owns each image area; the runtime serialises access.
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "ugvr/image.h"
@@ -67,6 +68,7 @@ public:
             h.out1 = depthOut;
             ++counters.mergedOnArrival;
             noteOpacity(h, h.color1.a, h.out1);
+            if (h.color1.a >= kCumulativeCheckAlpha && h.out0 != kNoInterval) noteCumulativeOpacity(pixel);
             return;
         }
         if (h.in1 == depthOut) {  // it ends where the deepest interval begins (arrived one step early)
@@ -75,6 +77,7 @@ public:
             ++counters.mergedOnArrival;
             if (h.out0 == depthIn) absorbSlot0(pixel);  // and closes the gap to the interval in front
             noteOpacity(h, h.color1.a, h.out1);
+            if (h.color1.a >= kCumulativeCheckAlpha && h.out0 != kNoInterval) noteCumulativeOpacity(pixel);
             return;
         }
         if (h.out0 == depthIn) {  // it continues the interval in front (a gap behind it still open)
@@ -84,6 +87,7 @@ public:
             h.out0 = depthOut;
             ++counters.mergedOnArrival;
             noteOpacity(h, p.color0.a, h.out0);
+            if (p.color0.a >= kCumulativeCheckAlpha || h.color1.a >= kCumulativeCheckAlpha) noteCumulativeOpacity(pixel);
             return;
         }
         addSlow(pixel, depthIn, depthOut, c);
@@ -135,12 +139,20 @@ private:
 
     void absorbSlot0(std::uint32_t pixel);  // slot 1 now begins where slot 0 ends: join them
     void addSlow(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c);
+    void addSlowCases(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c);
     void insertInList(Cold& p, float depthIn, float depthOut, const Rgba& c);
     void pushListTail(Cold& p, float depthIn, float depthOut, const Rgba& c);
     void refillSlot0(Hot& h, Cold& p);  // slot 0 emptied: take the list's last interval, if any
     std::int32_t allocate();
     void release(std::int32_t n);
     // An interval ending at `out` has reached opacity `alpha`.
+    // The stronger test: the first depth at which the intervals from the front, composited, reach the limit
+    // (more in front only attenuates more, so what lies behind stays hidden whatever arrives later). Asked
+    // where an interval behind a gap has gained opacity, and after the slow paths; a walk over the pixel's
+    // intervals, so only once some interval is dense enough to matter (kCumulativeCheckAlpha).
+    void noteCumulativeOpacity(std::uint32_t pixel);
+    static constexpr float kCumulativeCheckAlpha = 0.5f;
+    static constexpr float kNoInterval = -std::numeric_limits<float>::infinity();  // an empty slot's exit depth
     void noteOpacity(Hot& h, float alpha, float out) {
         if (alpha >= opaqueAlpha_ && out < h.opaqueFrom) {
             h.opaqueFrom = out;

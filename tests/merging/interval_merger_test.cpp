@@ -121,6 +121,52 @@ TEST(IntervalMerger, EarlyTerminationMarksOnlyWhatLiesBehindAnOpaqueInterval) {
     EXPECT_FALSE(m.behindOpaque(0, 2.5f));
 }
 
+TEST(IntervalMerger, EarlyTerminationCompositesTheIntervalsInFrontAcrossGaps) {
+    // No interval is opaque on its own, but together they are: 1 - 0.03^2 = 0.9991 >= kOpaqueAlpha. Whatever
+    // lies behind the second one is hidden, whichever arrives first and by whichever path it grows.
+    const Rgba dense{0.5f, 0.5f, 0.5f, 0.97f}, half{0.3f, 0.3f, 0.3f, 0.5f}, rest{0.5f, 0.5f, 0.5f, 0.94f};
+    auto check = [](const IntervalMerger& m, const char* what) {
+        EXPECT_TRUE(m.behindOpaque(0, 4.0f)) << what;
+        EXPECT_TRUE(m.behindOpaque(0, 9.0f)) << what;
+        EXPECT_FALSE(m.behindOpaque(0, 3.9f)) << what << ": inside the second interval";
+        EXPECT_FALSE(m.behindOpaque(0, 2.5f)) << what << ": in the gap";
+    };
+    for (bool on : {true, false}) {
+        IntervalMerger front, back, growDeepest, growFront;
+        for (IntervalMerger* m : {&front, &back, &growDeepest, &growFront}) m->beginFrame(1, nullptr, on);
+        front.addIntegrated(0, 1.0f, 2.0f, dense);  // the front one first: the second opens a new deepest
+        front.addIntegrated(0, 3.0f, 4.0f, dense);
+        back.addIntegrated(0, 3.0f, 4.0f, dense);  // the back one first: the second goes in front of it
+        back.addIntegrated(0, 1.0f, 2.0f, dense);
+        growDeepest.addIntegrated(0, 1.0f, 2.0f, dense);  // the deepest interval reaches 0.97 by continuing
+        growDeepest.addIntegrated(0, 3.0f, 3.5f, half);
+        EXPECT_FALSE(growDeepest.behindOpaque(0, 4.0f)) << "1 - 0.03 x 0.5 is not opaque";
+        growDeepest.addIntegrated(0, 3.5f, 4.0f, rest);
+        growFront.addIntegrated(0, 3.0f, 4.0f, dense);  // the interval in front reaches 0.97 by continuing
+        growFront.addIntegrated(0, 1.0f, 1.5f, half);
+        growFront.addIntegrated(0, 1.5f, 2.0f, rest);
+        if (on) {
+            check(front, "front first");
+            check(back, "back first");
+            check(growDeepest, "growing the deepest");
+            check(growFront, "growing the one in front");
+        } else {
+            EXPECT_FALSE(front.behindOpaque(0, 9.0f) || back.behindOpaque(0, 9.0f) ||
+                         growDeepest.behindOpaque(0, 9.0f) || growFront.behindOpaque(0, 9.0f))
+                << "without early termination";
+        }
+    }
+    // Intervals in the list: three of 0.9 leave 0.001 > 1/1024 (not opaque), a fourth hides what lies behind.
+    IntervalMerger m;
+    m.beginFrame(1, nullptr, true);
+    for (float d : {7.0f, 5.0f, 3.0f}) m.addIntegrated(0, d, d + 1, Rgba{0.4f, 0.4f, 0.4f, 0.9f});  // back to front
+    EXPECT_FALSE(m.behindOpaque(0, 9.0f));
+    m.addIntegrated(0, 1.0f, 2.0f, Rgba{0.4f, 0.4f, 0.4f, 0.9f});
+    EXPECT_EQ(m.intervalCount(0), 4u);
+    EXPECT_TRUE(m.behindOpaque(0, 8.0f));
+    EXPECT_FALSE(m.behindOpaque(0, 7.5f));
+}
+
 TEST(IntervalMerger, EarlyTerminationChangesTheCompositeByLessThanItsBound) {
     // Dense, nearly opaque pieces in every arrival order: dropping what behindOpaque marks (as addBuffer does)
     // must stay within 1/1024 of the composite of everything, in every channel.
