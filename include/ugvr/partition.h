@@ -19,7 +19,7 @@ struct BlockNode {
     std::int8_t axis = -1;      // -1: leaf
     std::uint32_t begin = 0, end = 0;  // tetrahedra [begin, end) of the block
     std::int32_t child[2] = {-1, -1};
-    std::int32_t chunk = -1;  // a chunk's root (see kChunkTets): its index in CellBlock::chunkBounds
+    std::int32_t chunk = -1;  // the chunk (see kChunkTets) this node lies in: its index in CellBlock::chunkBounds
 };
 
 struct CellBlock {
@@ -97,7 +97,7 @@ inline constexpr std::size_t kBlockLeafTets = 8;
 // large enough that testing it costs little against projecting its tetrahedra.
 inline constexpr std::size_t kChunkTets = 128;
 
-// Calls visit(begin, end) for the leaves of the block's tree, nearest first.
+// Calls visit(leaf) for the leaves of the block's tree, nearest first (the leaf's tetrahedra: [begin, end)).
 template <class Visit>
 void visitFrontToBack(const CellBlock& block, const View& view, Visit&& visit) {
     if (block.tree.empty()) return;
@@ -107,7 +107,7 @@ void visitFrontToBack(const CellBlock& block, const View& view, Visit&& visit) {
     while (top > 0) {
         const BlockNode& n = block.tree[stack[--top]];
         if (n.axis < 0) {
-            visit(n.begin, n.end);
+            visit(n);
             continue;
         }
         const bool lowerFirst = view.parallel ? view.forward[n.axis] > 0 : view.eye[n.axis] < n.split;
@@ -121,8 +121,8 @@ inline void frontToBackOrder(const CellBlock& block, const View& view, std::vect
     // cost more than the store itself (5 ns a tetrahedron, 4 % of a full-view frame).
     order.resize(block.tree.empty() ? 0 : block.tetCount());
     std::uint32_t* out = order.data();
-    visitFrontToBack(block, view, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t t = begin; t < end; ++t) *out++ = static_cast<std::uint32_t>(t);
+    visitFrontToBack(block, view, [&](const BlockNode& leaf) {
+        for (std::uint32_t t = leaf.begin; t < leaf.end; ++t) *out++ = t;
     });
 }
 // Where each chunk lies in that order: order[begin, end) are the tetrahedra of chunkBounds[chunk].
@@ -130,7 +130,8 @@ struct OrderChunk {
     std::uint32_t begin, end;
     std::int32_t chunk;
 };
-// frontToBackOrder's order, and its chunks in that order (they cover it: the root's subtree is cut into chunks).
+// frontToBackOrder's order, and its chunks in that order (they cover it: the root's subtree is cut into chunks;
+// none for a block whose tree has no chunks).
 void frontToBackChunks(const CellBlock& block, const View& view, std::vector<std::uint32_t>& order,
                        std::vector<OrderChunk>& chunks);
 inline constexpr int kMaxKdLevels = 20;

@@ -6,8 +6,6 @@
 namespace ugvr {
 
 namespace {
-constexpr float kEmptyIn = std::numeric_limits<float>::infinity();
-constexpr float kEmptyOut = -std::numeric_limits<float>::infinity();
 inline bool empty(float in, float out) { return in > out; }
 } // namespace
 

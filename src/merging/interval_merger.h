@@ -68,7 +68,7 @@ public:
             h.out1 = depthOut;
             ++counters.mergedOnArrival;
             noteOpacity(h, h.color1.a, h.out1);
-            if (h.color1.a >= kCumulativeCheckAlpha && h.out0 != kNoInterval) noteCumulativeOpacity(pixel);
+            if (h.color1.a >= kCumulativeCheckAlpha && h.out0 != kEmptyOut) noteCumulativeOpacity(pixel);
             return;
         }
         if (h.in1 == depthOut) {  // it ends where the deepest interval begins (arrived one step early)
@@ -77,7 +77,7 @@ public:
             ++counters.mergedOnArrival;
             if (h.out0 == depthIn) absorbSlot0(pixel);  // and closes the gap to the interval in front
             noteOpacity(h, h.color1.a, h.out1);
-            if (h.color1.a >= kCumulativeCheckAlpha && h.out0 != kNoInterval) noteCumulativeOpacity(pixel);
+            if (h.color1.a >= kCumulativeCheckAlpha && h.out0 != kEmptyOut) noteCumulativeOpacity(pixel);
             return;
         }
         if (h.out0 == depthIn) {  // it continues the interval in front (a gap behind it still open)
@@ -145,14 +145,16 @@ private:
     void refillSlot0(Hot& h, Cold& p);  // slot 0 emptied: take the list's last interval, if any
     std::int32_t allocate();
     void release(std::int32_t n);
-    // An interval ending at `out` has reached opacity `alpha`.
     // The stronger test: the first depth at which the intervals from the front, composited, reach the limit
     // (more in front only attenuates more, so what lies behind stays hidden whatever arrives later). Asked
     // where an interval behind a gap has gained opacity, and after the slow paths; a walk over the pixel's
     // intervals, so only once some interval is dense enough to matter (kCumulativeCheckAlpha).
     void noteCumulativeOpacity(std::uint32_t pixel);
     static constexpr float kCumulativeCheckAlpha = 0.5f;
-    static constexpr float kNoInterval = -std::numeric_limits<float>::infinity();  // an empty slot's exit depth
+    // An empty slot's depths: in = +inf, out = -inf, which no depth can touch.
+    static constexpr float kEmptyIn = std::numeric_limits<float>::infinity();
+    static constexpr float kEmptyOut = -std::numeric_limits<float>::infinity();
+    // An interval ending at `out` has reached opacity `alpha`.
     void noteOpacity(Hot& h, float alpha, float out) {
         if (alpha >= opaqueAlpha_ && out < h.opaqueFrom) {
             h.opaqueFrom = out;

@@ -200,8 +200,18 @@ void Builder::boundChunks(CellBlock& block, std::int32_t node) {
                 b.hi[a] = std::max(b.hi[a], p[a]);
             }
         }
-    n.chunk = static_cast<std::int32_t>(block.chunkBounds.size());
+    // Every node of the subtree is marked with the chunk, so that its leaves tell frontToBackChunks.
+    const auto chunk = static_cast<std::int32_t>(block.chunkBounds.size());
     block.chunkBounds.push_back(b);
+    auto mark = [&](auto&& self, std::int32_t i) -> void {
+        BlockNode& m = block.tree[i];
+        m.chunk = chunk;
+        if (m.axis >= 0) {
+            self(self, m.child[0]);
+            self(self, m.child[1]);
+        }
+    };
+    mark(mark, node);
 }
 
 int Builder::splitRange(std::size_t lo, std::size_t hi, double& split) {
@@ -417,32 +427,21 @@ void frontToBackChunks(const CellBlock& block, const View& view, std::vector<std
                        std::vector<OrderChunk>& chunks) {
     order.resize(block.tree.empty() ? 0 : block.tetCount());
     chunks.clear();
-    if (block.tree.empty()) return;
-    // visitFrontToBack's walk, noting where each chunk's subtree begins and ends in the order.
+    // The leaves of a chunk follow one another in the walk: a chunk begins where the leaves' chunk changes.
     std::uint32_t* const first = order.data();
     std::uint32_t* out = first;
-    std::int32_t stack[2 * 64];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-        const std::int32_t index = stack[--top];
-        if (index < 0) {  // the end of the last chunk's subtree
-            chunks.back().end = static_cast<std::uint32_t>(out - first);
-            continue;
+    bool unchunked = false;
+    visitFrontToBack(block, view, [&](const BlockNode& leaf) {
+        const auto at = static_cast<std::uint32_t>(out - first);
+        if (chunks.empty() || chunks.back().chunk != leaf.chunk) {
+            if (!chunks.empty()) chunks.back().end = at;
+            chunks.push_back({at, 0, leaf.chunk});
         }
-        const BlockNode& n = block.tree[index];
-        if (n.chunk >= 0) {
-            chunks.push_back({static_cast<std::uint32_t>(out - first), 0, n.chunk});
-            stack[top++] = -1;
-        }
-        if (n.axis < 0) {
-            for (std::uint32_t t = n.begin; t < n.end; ++t) *out++ = t;
-            continue;
-        }
-        const bool lowerFirst = view.parallel ? view.forward[n.axis] > 0 : view.eye[n.axis] < n.split;
-        stack[top++] = n.child[lowerFirst ? 1 : 0];
-        stack[top++] = n.child[lowerFirst ? 0 : 1];
-    }
+        unchunked |= leaf.chunk < 0;
+        for (std::uint32_t t = leaf.begin; t < leaf.end; ++t) *out++ = t;
+    });
+    if (unchunked) chunks.clear();
+    if (!chunks.empty()) chunks.back().end = static_cast<std::uint32_t>(out - first);
 }
 
 } // namespace ugvr
