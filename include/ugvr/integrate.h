@@ -183,7 +183,11 @@ inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, d
 // Integrates `count` segments into out[0 .. count), each exactly as integrateSegment would (the same bits): the
 // common case (one piece, thin) runs over arrays so that the compiler vectorises it, the rest one by one.
 // `piece` is the hint as for integrateSegment.
+// `kernel` picks the vector kernel (Best: the widest this build has; one it lacks falls back to Portable): all
+// give the same bits, the choice is there for the tests and the kernel benchmarks.
+enum class IntegrationKernel { Best, Avx512, Avx2, Portable };
+bool integrationKernelAvailable(IntegrationKernel kernel);
 void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
-                       int& piece);
+                       int& piece, IntegrationKernel kernel = IntegrationKernel::Best);
 
 } // namespace ugvr

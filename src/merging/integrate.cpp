@@ -16,6 +16,18 @@
 #else
 #define UGVR_INTEGRATE_AVX512 0
 #endif
+// Four segments at a time where the processor has AVX2 (every x86-64 machine of the last decade): the kernel of
+// machines without AVX-512, and one more kernel to test on those with it.
+#if defined(__AVX2__) && !defined(UGVR_INTEGRATE_SCALAR)
+// The same false positive for the gathers' internal _mm256_undefined_pd.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+#define UGVR_INTEGRATE_AVX2 1
+#else
+#define UGVR_INTEGRATE_AVX2 0
+#endif
 
 extern "C" {
 // libcerf (Debian libcerf-dev). Declared here rather than through <cerf.h>, whose complex-valued C
@@ -120,6 +132,43 @@ std::array<double, 4> integrateSegmentDouble(const TransferFunction& tf, double 
     return acc;
 }
 
+#if UGVR_INTEGRATE_AVX512 || UGVR_INTEGRATE_AVX2
+namespace {
+
+// The transfer function's pieces as tables for the vector kernels: up to 16 pieces. Transfer functions with more
+// pieces take the portable path.
+struct PieceCoefficients {
+    static constexpr int kMaxPieces = 16;
+    int breakpoints = 0;
+    double breakpoint[kMaxPieces - 1];
+    // s0, tau0, dtau, rgb0[3], drgb[3] of each piece (the last repeated to kMaxPieces).
+    alignas(64) double coefficient[9][kMaxPieces];
+    // Piece k holds the scalars in [lower[k], upper[k]).
+    double lower[kMaxPieces], upper[kMaxPieces];
+    explicit PieceCoefficients(const TransferFunction& tf) : breakpoints(tf.breakpointCount()) {
+        for (int k = 0; k < breakpoints; ++k) breakpoint[k] = tf.breakpoint(k);
+        for (int k = 0; k <= breakpoints; ++k) {
+            lower[k] = k > 0 ? breakpoint[k - 1] : -INFINITY;
+            upper[k] = k < breakpoints ? breakpoint[k] : INFINITY;
+        }
+        for (int k = 0; k < kMaxPieces; ++k) {
+            const TransferFunction::Linear& p = tf.piece(std::min(k, breakpoints));
+            const double c[9] = {p.s0, p.tau0, p.dtau, p.rgb0[0], p.rgb0[1], p.rgb0[2], p.drgb[0], p.drgb[1], p.drgb[2]};
+            for (int j = 0; j < 9; ++j) coefficient[j][k] = c[j];
+        }
+    }
+};
+
+// Which of a group of segments the vector kernel could not do: `general` marks those for the one-by-one
+// integrator, quadrature[q] those among them that the quadrature kernel can do (one piece, thick, below
+// kQuadPiece, with 1 << q panels).
+struct LaneMasks {
+    unsigned general, quadrature[3];
+};
+
+} // namespace
+#endif
+
 #if UGVR_INTEGRATE_AVX512
 namespace {
 
@@ -138,39 +187,16 @@ inline Double8 operator*(Double8 a, Double8 b) { return _mm512_mul_pd(a.v, b.v);
 inline Double8 roundToInteger(Double8 x) { return _mm512_roundscale_pd(x.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC); }
 inline Double8 timesPowerOfTwo(Double8 x, Double8 n) { return _mm512_scalef_pd(x.v, n.v); }
 
-// The transfer function's pieces as lane tables: up to 16 pieces, looked up with one permute per coefficient
-// (no gathers). Transfer functions with more pieces take the portable path.
-struct PieceTables {
-    static constexpr int kMaxPieces = 16;
-    int breakpoints = 0;
-    double breakpoint[kMaxPieces - 1];
-    // s0, tau0, dtau, rgb0[3], drgb[3], each as two 8-lane halves.
-    alignas(64) double coefficient[9][kMaxPieces];
-    // Piece k holds the scalars in [lower[k], upper[k]).
-    double lower[kMaxPieces], upper[kMaxPieces];
-    explicit PieceTables(const TransferFunction& tf) : breakpoints(tf.breakpointCount()) {
-        for (int k = 0; k < breakpoints; ++k) breakpoint[k] = tf.breakpoint(k);
-        for (int k = 0; k <= breakpoints; ++k) {
-            lower[k] = k > 0 ? breakpoint[k - 1] : -INFINITY;
-            upper[k] = k < breakpoints ? breakpoint[k] : INFINITY;
-        }
-        for (int k = 0; k < kMaxPieces; ++k) {
-            const TransferFunction::Linear& p = tf.piece(std::min(k, breakpoints));
-            const double c[9] = {p.s0, p.tau0, p.dtau, p.rgb0[0], p.rgb0[1], p.rgb0[2], p.drgb[0], p.drgb[1], p.drgb[2]};
-            for (int j = 0; j < 9; ++j) coefficient[j][k] = c[j];
-        }
-    }
+// The transfer function's pieces as lane tables (PieceCoefficients), looked up with one permute per coefficient
+// (no gathers).
+struct PieceTables : PieceCoefficients {
+    using PieceCoefficients::PieceCoefficients;
     [[nodiscard]] Double8 lookup(int j, __m512i piece) const {
         return _mm512_permutex2var_pd(_mm512_load_pd(coefficient[j]), piece, _mm512_load_pd(coefficient[j] + 8));
     }
 };
 
-// Which of eight segments integrateEight could not do: `general` marks those for the one-by-one integrator,
-// quadrature[q] those among them that integrateEightQuadrature<1 << q> can do (one piece, thick, below kQuadPiece,
-// with 1 << q panels).
-struct EightMasks {
-    unsigned general, quadrature[3];
-};
+using EightMasks = LaneMasks;
 
 // `hint`: a piece index, checked first for all eight at once (neighbouring segments mostly share their piece, as
 // in integrateSegment); where some lie elsewhere, each lane's piece is counted, and the hint follows the last lane.
@@ -256,6 +282,106 @@ inline void integrateEightQuadrature(const PieceTables& tables, const double* s0
 } // namespace
 #endif
 
+#if UGVR_INTEGRATE_AVX2
+namespace {
+
+// Four doubles with the scalar operators (no fused multiply-add), so that psiTermsThinOf, the quadrature and the
+// expressions below are lane by lane the scalar code's, as Double8 for AVX-512.
+struct Double4 {
+    __m256d v;
+    Double4() = default;
+    Double4(__m256d x) : v(x) {}
+    explicit Double4(double x) : v(_mm256_set1_pd(x)) {}
+};
+inline Double4 operator+(Double4 a, Double4 b) { return _mm256_add_pd(a.v, b.v); }
+inline Double4 operator-(Double4 a, Double4 b) { return _mm256_sub_pd(a.v, b.v); }
+inline Double4 operator*(Double4 a, Double4 b) { return _mm256_mul_pd(a.v, b.v); }
+inline Double4 roundToInteger(Double4 x) { return _mm256_round_pd(x.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC); }
+// std::ldexp for what expSmallNegative gives it (n integral in [-12, 0], x in [0.7, 1.5], the product normal):
+// n added to the exponent field, which is exact there. n becomes an integer through the 2^52 + 2^51 shift.
+inline Double4 timesPowerOfTwo(Double4 x, Double4 n) {
+    const __m256d shift = _mm256_set1_pd(0x1.8p52);
+    const __m256i exponent = _mm256_sub_epi64(_mm256_castpd_si256(_mm256_add_pd(n.v, shift)), _mm256_castpd_si256(shift));
+    return _mm256_castsi256_pd(_mm256_add_epi64(_mm256_castpd_si256(x.v), _mm256_slli_epi64(exponent, 52)));
+}
+inline unsigned laneMask(__m256d m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
+
+// integrateEightWith's arithmetic on four segments: with the piece hint holding all four, each coefficient is
+// broadcast; otherwise each lane's piece is counted and its coefficients gathered.
+template <int Panels>
+inline LaneMasks integrateFourWith(const PieceCoefficients& tables, Double4 s0, Double4 s1, Double4 length, Rgba* out,
+                                   int& hint) {
+    const __m256d lower = _mm256_set1_pd(tables.lower[hint]), upper = _mm256_set1_pd(tables.upper[hint]);
+    const unsigned inHint = laneMask(_mm256_and_pd(
+        _mm256_and_pd(_mm256_cmp_pd(s0.v, lower, _CMP_GE_OQ), _mm256_cmp_pd(s0.v, upper, _CMP_LT_OQ)),
+        _mm256_and_pd(_mm256_cmp_pd(s1.v, lower, _CMP_GE_OQ), _mm256_cmp_pd(s1.v, upper, _CMP_LT_OQ))));
+    unsigned crossing = 0;
+    const bool uniform = inHint == 15;
+    const int uniformPiece = hint;
+    __m256i k0 = _mm256_setzero_si256();
+    if (!uniform) {
+        __m256i k1 = _mm256_setzero_si256();
+        for (int j = 0; j < tables.breakpoints; ++j) {  // a true comparison is all ones: minus one is plus one
+            const __m256d bp = _mm256_set1_pd(tables.breakpoint[j]);
+            k0 = _mm256_sub_epi64(k0, _mm256_castpd_si256(_mm256_cmp_pd(s0.v, bp, _CMP_GE_OQ)));
+            k1 = _mm256_sub_epi64(k1, _mm256_castpd_si256(_mm256_cmp_pd(s1.v, bp, _CMP_GE_OQ)));
+        }
+        crossing = ~laneMask(_mm256_castsi256_pd(_mm256_cmpeq_epi64(k0, k1))) & 15u;
+        hint = static_cast<int>(_mm256_extract_epi64(k0, 3));
+    }
+    auto lookup = [&](int j) -> Double4 {
+        return uniform ? _mm256_set1_pd(tables.coefficient[j][uniformPiece])
+                       : _mm256_i64gather_pd(tables.coefficient[j], k0, 8);
+    };
+    const Double4 ps0 = lookup(0), tau0 = lookup(1), dtau = lookup(2);
+    const Double4 d0 = s0 - ps0, d1 = s1 - ps0;
+    const __m256d zero = _mm256_setzero_pd();
+    Double4 tauF = tau0 + d0 * dtau, tauB = tau0 + d1 * dtau;
+    tauF = _mm256_blendv_pd(tauF.v, zero, _mm256_cmp_pd(tauF.v, zero, _CMP_LT_OQ));
+    tauB = _mm256_blendv_pd(tauB.v, zero, _mm256_cmp_pd(tauB.v, zero, _CMP_LT_OQ));
+    const Double4 a = tauF * length, b = Double4(0.5) * (tauB - tauF) * length;
+    PsiTermsOf<Double4> t;
+    if constexpr (Panels == 0)
+        t = psiTermsThinOf(a, b);
+    else
+        t = psiTermsQuadratureOf<Panels>(a, b);
+    __m128 channel[4];
+    for (int c = 0; c < 3; ++c) {
+        const Double4 base = lookup(3 + c), slope = lookup(6 + c);
+        const Double4 front = base + d0 * slope, back = base + d1 * slope;
+        channel[c] = _mm256_cvtpd_ps((front * t.oneMinusPsi + back * t.psiMinusZeta).v);
+    }
+    channel[3] = _mm256_cvtpd_ps(t.oneMinusZeta.v);
+    _MM_TRANSPOSE4_PS(channel[0], channel[1], channel[2], channel[3]);  // four (r, g, b, a)
+    float* o = &out[0].r;
+    for (int j = 0; j < 4; ++j) _mm_storeu_ps(o + 4 * j, channel[j]);
+    const __m256d r = _mm256_add_pd(a.v, _mm256_andnot_pd(_mm256_set1_pd(-0.0), b.v));
+    auto below = [&](double limit) { return laneMask(_mm256_cmp_pd(r, _mm256_set1_pd(limit), _CMP_LT_OQ)); };
+    const unsigned thick = laneMask(_mm256_cmp_pd(r, _mm256_set1_pd(kThinPiece), _CMP_GE_OQ));
+    const unsigned empty = laneMask(_mm256_cmp_pd(length.v, zero, _CMP_NGT_UQ));
+    const unsigned general = crossing | thick | empty;
+    const unsigned quadrature = thick & ~(crossing | empty) & below(kQuadPiece);
+    const unsigned onePanel = below(kOnePanelBelow), twoPanels = below(kTwoPanelsBelow);  // quadraturePanels
+    return {general, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
+}
+
+// Up to four segments given by index (count of them; the rest of the lanes repeat the first), by quadrature.
+template <int Panels>
+inline void integrateFourQuadrature(const PieceCoefficients& tables, const double* s0, const double* s1,
+                                    const double* length, const std::uint32_t* index, std::size_t count, Rgba* o,
+                                    int& hint) {
+    alignas(16) std::int32_t lanes[4];
+    for (std::size_t j = 0; j < 4; ++j) lanes[j] = static_cast<std::int32_t>(index[j < count ? j : 0]);
+    const __m128i at = _mm_load_si128(reinterpret_cast<const __m128i*>(lanes));
+    Rgba result[4];
+    integrateFourWith<Panels>(tables, _mm256_i32gather_pd(s0, at, 8), _mm256_i32gather_pd(s1, at, 8),
+                              _mm256_i32gather_pd(length, at, 8), result, hint);
+    for (std::size_t j = 0; j < count; ++j) o[index[j]] = result[j];
+}
+
+} // namespace
+#endif
+
 namespace {
 
 constexpr std::size_t kBatch = 256;
@@ -292,6 +418,46 @@ void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf,
     auto pass = [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
         for (std::size_t q = 0; q < count; q += 8)
             integrateEightQuadrature<Panels>(tables, s0, s1, length, index + q, std::min<std::size_t>(8, count - q), o, hint);
+    };
+    pass.template operator()<1>(quadrature[0], quadratureCount[0]);
+    pass.template operator()<2>(quadrature[1], quadratureCount[1]);
+    pass.template operator()<4>(quadrature[2], quadratureCount[2]);
+}
+#endif
+
+#if UGVR_INTEGRATE_AVX2
+// One batch, four segments at a time; the general ones one by one (integrateBatchVector's loop on four lanes).
+void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction& tf, double* s0, double* s1,
+                        double* length, std::size_t n, Rgba* o, int& piece) {
+    std::uint32_t quadrature[3][kBatch];  // thick segments in one piece by panel count, for the second pass
+    std::size_t quadratureCount[3] = {0, 0, 0};
+    int hint = std::clamp(piece, 0, tables.breakpoints);  // the vector path's piece hint
+    for (std::size_t i = 0; i < n; i += 4) {
+        LaneMasks m;
+        if (i + 4 <= n) {
+            m = integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + i), _mm256_loadu_pd(s1 + i), _mm256_loadu_pd(length + i),
+                                     o + i, hint);
+        } else {  // the last, partial four: padded, only the real ones kept
+            for (std::size_t j = n; j < i + 4; ++j) s0[j] = s1[j] = length[j] = 0;
+            Rgba rest[4];
+            m = integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + i), _mm256_loadu_pd(s1 + i), _mm256_loadu_pd(length + i),
+                                     rest, hint);
+            const unsigned real = (1u << (n - i)) - 1;
+            m.general &= real;
+            for (unsigned& q : m.quadrature) q &= real;
+            std::copy(rest, rest + (n - i), o + i);
+        }
+        for (int p = 0; p < 3; ++p)
+            for (unsigned q = m.quadrature[p]; q; q &= q - 1)
+                quadrature[p][quadratureCount[p]++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(q)));
+        for (unsigned g = m.general & ~(m.quadrature[0] | m.quadrature[1] | m.quadrature[2]); g; g &= g - 1) {
+            const std::size_t j = i + static_cast<std::size_t>(__builtin_ctz(g));
+            o[j] = integrateSegment(tf, s0[j], s1[j], length[j], piece);
+        }
+    }
+    auto pass = [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
+        for (std::size_t q = 0; q < count; q += 4)
+            integrateFourQuadrature<Panels>(tables, s0, s1, length, index + q, std::min<std::size_t>(4, count - q), o, hint);
     };
     pass.template operator()<1>(quadrature[0], quadratureCount[0]);
     pass.template operator()<2>(quadrature[1], quadratureCount[1]);
@@ -366,12 +532,31 @@ inline void unpackEight(const RaySegment* seg, double* s0, double* s1, double* l
 
 } // namespace
 
+bool integrationKernelAvailable(IntegrationKernel kernel) {
+    switch (kernel) {
+    case IntegrationKernel::Best:
+    case IntegrationKernel::Portable: return true;
+    case IntegrationKernel::Avx2: return UGVR_INTEGRATE_AVX2;
+    case IntegrationKernel::Avx512: return UGVR_INTEGRATE_AVX512;
+    }
+    return false;
+}
+
 void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
-                       int& piece) {
+                       int& piece, IntegrationKernel kernel) {
+    if (kernel == IntegrationKernel::Best)
+        kernel = UGVR_INTEGRATE_AVX512 ? IntegrationKernel::Avx512
+                                       : (UGVR_INTEGRATE_AVX2 ? IntegrationKernel::Avx2 : IntegrationKernel::Portable);
+    if (!integrationKernelAvailable(kernel)) kernel = IntegrationKernel::Portable;
+    // Both vector kernels look pieces up in lane tables of at most 16 pieces.
+    if (kernel != IntegrationKernel::Portable && tf.breakpointCount() >= 16) kernel = IntegrationKernel::Portable;
 #if UGVR_INTEGRATE_AVX512
-    const bool vector = tf.breakpointCount() < PieceTables::kMaxPieces;
     std::optional<PieceTables> tables;
-    if (vector) tables.emplace(tf);
+    if (kernel == IntegrationKernel::Avx512) tables.emplace(tf);
+#endif
+#if UGVR_INTEGRATE_AVX2
+    std::optional<PieceCoefficients> coefficients;
+    if (kernel == IntegrationKernel::Avx2) coefficients.emplace(tf);
 #endif
     alignas(64) double s0[kBatch], s1[kBatch], length[kBatch];
     for (std::size_t base = 0; base < count; base += kBatch) {
@@ -379,8 +564,9 @@ void integrateSegments(const TransferFunction& tf, const RaySegment* segments, s
         const RaySegment* seg = segments + base;
         std::size_t unpacked = 0;
 #if UGVR_INTEGRATE_AVX512
-        for (; unpacked + 8 <= n; unpacked += 8)
-            unpackEight(seg + unpacked, s0 + unpacked, s1 + unpacked, length + unpacked);
+        if (kernel == IntegrationKernel::Avx512)
+            for (; unpacked + 8 <= n; unpacked += 8)
+                unpackEight(seg + unpacked, s0 + unpacked, s1 + unpacked, length + unpacked);
 #endif
         for (std::size_t i = unpacked; i < n; ++i) {
             s0[i] = seg[i].scalarIn;
@@ -388,8 +574,14 @@ void integrateSegments(const TransferFunction& tf, const RaySegment* segments, s
             length[i] = seg[i].depthOut - seg[i].depthIn;
         }
 #if UGVR_INTEGRATE_AVX512
-        if (vector) {
+        if (kernel == IntegrationKernel::Avx512) {
             integrateBatchVector(*tables, tf, s0, s1, length, n, out + base, piece);
+            continue;
+        }
+#endif
+#if UGVR_INTEGRATE_AVX2
+        if (kernel == IntegrationKernel::Avx2) {
+            integrateBatchAvx2(*coefficients, tf, s0, s1, length, n, out + base, piece);
             continue;
         }
 #endif

@@ -21,7 +21,7 @@
 #include <cstdint>
 #include <vector>
 
-#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(UGVR_PROJECTOR_SCALAR)
+#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(UGVR_PROJECTOR_SCALAR) && !defined(UGVR_PROJECTOR_NO_AVX512)
 // GCC 12 warns that the intrinsics' internal _mm512_undefined_* values "may be used uninitialized": a known
 // false positive inside the header (GCC 13 no longer gives it).
 #pragma GCC diagnostic push
@@ -31,6 +31,14 @@
 #define UGVR_PROJECTOR_AVX512 1
 #else
 #define UGVR_PROJECTOR_AVX512 0
+#endif
+// Processors with AVX2 but not AVX-512 (most laptops and desktops, AMD before Zen 4): four faces in one 4-lane
+// vector. UGVR_PROJECTOR_NO_AVX512 picks this path on an AVX-512 machine too (for the kernel tests).
+#if !UGVR_PROJECTOR_AVX512 && defined(__AVX2__) && !defined(UGVR_PROJECTOR_SCALAR)
+#include <immintrin.h>
+#define UGVR_PROJECTOR_AVX2 1
+#else
+#define UGVR_PROJECTOR_AVX2 0
 #endif
 
 #include "ugvr/partition.h"
@@ -163,8 +171,20 @@ struct FaceTable {
                 else if (hits != 0)
                     c = kAnomaly;
                 code[negative][mask] = c;
+                // The same code indexed per face (the 4-lane kernel): bit f of `hit` for a face the ray crosses,
+                // bit 4 + f its edge ab's side, which tells entry from exit. A function of the six sides, so
+                // every mask that reaches an index gives it the same code.
+                unsigned hit = 0, abSide = 0;
+                for (int f = 0; f < 4; ++f) {
+                    const bool ab = (mask >> kFaceEdge[f][0]) & 1, bc = (mask >> kFaceEdge[f][1]) & 1,
+                               ac = (mask >> kFaceEdge[f][2]) & 1;
+                    hit |= static_cast<unsigned>(ab == bc && bc != ac) << f;
+                    abSide |= static_cast<unsigned>(ab) << f;
+                }
+                byFace[negative][hit | ((abSide & hit) << 4)] = c;
             }
     }
+    unsigned char byFace[2][256] = {};
 };
 inline const FaceTable kFaceTable;
 
@@ -307,7 +327,11 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
             vz[k] = vdepth[vi[k]];
             vs[k] = cellData ? double(block.cellScalar[t]) : double(pointScalar[vi[k]]);
         }
+#if UGVR_PROJECTOR_AVX2
+        const unsigned char* faceCodes = kFaceTable.byFace[block.negative[t] ? 1 : 0];
+#else
         const unsigned char* faceTable = kFaceTable.code[block.negative[t] ? 1 : 0];
+#endif
         // For a tetrahedron wholly in front of the eye, each row's covered columns lie between where the row
         // crosses the projected vertices' convex hull: test only those (the edge tests stay the judge).
         const bool spans = inFront == 4 && (c1 - c0 + 1) * (r1 - r0 + 1) >= 16;
@@ -359,6 +383,50 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
             spanHi8 = _mm512_mask_mov_pd(_mm512_add_pd(evHi8, _mm512_set1_pd(kBoxSlack)), 0xC0, _mm512_set1_pd(-INFINITY));
         }
 #else
+#if UGVR_PROJECTOR_AVX2
+        // Lane f is face f (vertices a < b < c, kFaceVertex); its edges ab, bc and ac are built from their two
+        // vertices in ascending order with makeEdge's expressions, lane by lane: the scalar kernel's bits. Each
+        // of the six edges lies in two faces, so it is computed twice: fewer instructions than gathering it.
+        const __m256d hx4 = _mm256_setr_pd(hx[vi[0]], hx[vi[1]], hx[vi[2]], hx[vi[3]]);
+        const __m256d hy4 = _mm256_setr_pd(hy[vi[0]], hy[vi[1]], hy[vi[2]], hy[vi[3]]);
+        const __m256d hw4 = _mm256_setr_pd(hw[vi[0]], hw[vi[1]], hw[vi[2]], hw[vi[3]]);
+        // Vertex a, b and c of each face: lanes (1, 0, 0, 0), (2, 2, 1, 1) and (3, 3, 3, 2).
+        auto vertexA = [](__m256d q) { return _mm256_permute4x64_pd(q, _MM_SHUFFLE(0, 0, 0, 1)); };
+        auto vertexB = [](__m256d q) { return _mm256_permute4x64_pd(q, _MM_SHUFFLE(1, 1, 2, 2)); };
+        auto vertexC = [](__m256d q) { return _mm256_permute4x64_pd(q, _MM_SHUFFLE(2, 3, 3, 3)); };
+        const __m256d Ax = vertexA(hx4), Ay = vertexA(hy4), Aw = vertexA(hw4);
+        const __m256d Bx = vertexB(hx4), By = vertexB(hy4), Bw = vertexB(hw4);
+        const __m256d Cx = vertexC(hx4), Cy = vertexC(hy4), Cw = vertexC(hw4);
+        struct FaceEdges {
+            __m256d wx, wy, wz;
+            unsigned ties;   // lanes whose exactly-zero E counts as positive (makeEdge's tiePositive)
+            __m256d tieFlip;  // the sign bit on those lanes
+        };
+        auto faceEdges = [](__m256d ax, __m256d ay, __m256d aw, __m256d bx, __m256d by, __m256d bw) {
+            FaceEdges e;
+            e.wx = _mm256_sub_pd(_mm256_mul_pd(ay, bw), _mm256_mul_pd(aw, by));
+            e.wy = _mm256_sub_pd(_mm256_mul_pd(aw, bx), _mm256_mul_pd(ax, bw));
+            e.wz = _mm256_sub_pd(_mm256_mul_pd(ax, by), _mm256_mul_pd(ay, bx));
+            const __m256d zero = _mm256_setzero_pd();
+            auto mask = [](__m256d m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); };
+            e.ties = mask(_mm256_cmp_pd(e.wx, zero, _CMP_GT_OQ)) |
+                     (mask(_mm256_cmp_pd(e.wx, zero, _CMP_EQ_OQ)) &
+                      (mask(_mm256_cmp_pd(e.wy, zero, _CMP_GT_OQ)) |
+                       (mask(_mm256_cmp_pd(e.wy, zero, _CMP_EQ_OQ)) & mask(_mm256_cmp_pd(e.wz, zero, _CMP_GT_OQ)))));
+            const __m256i lane = _mm256_setr_epi64x(1, 2, 4, 8);
+            const __m256i tieLanes = _mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(e.ties), lane), lane);
+            e.tieFlip = _mm256_and_pd(_mm256_castsi256_pd(tieLanes), _mm256_set1_pd(-0.0));
+            return e;
+        };
+        const FaceEdges edgeAB = faceEdges(Ax, Ay, Aw, Bx, By, Bw), edgeBC = faceEdges(Bx, By, Bw, Cx, Cy, Cw),
+                        edgeAC = faceEdges(Ax, Ay, Aw, Cx, Cy, Cw);
+        const __m256d faceZa = _mm256_setr_pd(vz[1], vz[0], vz[0], vz[0]);
+        const __m256d faceZb = _mm256_setr_pd(vz[2], vz[2], vz[1], vz[1]);
+        const __m256d faceZc = _mm256_setr_pd(vz[3], vz[3], vz[3], vz[2]);
+        const __m256d faceSa = _mm256_setr_pd(vs[1], vs[0], vs[0], vs[0]);
+        const __m256d faceSb = _mm256_setr_pd(vs[2], vs[2], vs[1], vs[1]);
+        const __m256d faceSc = _mm256_setr_pd(vs[3], vs[3], vs[3], vs[2]);
+#else
         double wx[6], wy[6], wz[6];
         unsigned ties = 0;
         for (int e = 0; e < 6; ++e) {
@@ -369,6 +437,7 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
             wz[e] = edge.wz;
             ties |= (edge.tiePositive ? 1u : 0u) << e;
         }
+#endif
         double eu0[6], ev0[6], dudv[6], evLo[6], evHi[6];
         if (spans) {
             for (int e = 0; e < 6; ++e) {
@@ -386,6 +455,11 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
             const double Y = rowY[r];
 #if UGVR_PROJECTOR_AVX512
             const __m512d rowV = _mm512_add_pd(_mm512_mul_pd(wyV, _mm512_set1_pd(Y)), wzV);
+#elif UGVR_PROJECTOR_AVX2
+            const __m256d rowY4 = _mm256_set1_pd(Y);
+            const __m256d rowAB = _mm256_add_pd(_mm256_mul_pd(edgeAB.wy, rowY4), edgeAB.wz);
+            const __m256d rowBC = _mm256_add_pd(_mm256_mul_pd(edgeBC.wy, rowY4), edgeBC.wz);
+            const __m256d rowAC = _mm256_add_pd(_mm256_mul_pd(edgeAC.wy, rowY4), edgeAC.wz);
 #else
             double rowPart[6];
             for (int e = 0; e < 6; ++e) rowPart[e] = wy[e] * Y + wz[e];
@@ -433,6 +507,41 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
                 const __m256d eab = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeAB, e8));
                 const __m256d ebc = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeBC, e8));
                 const __m256d eac = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeAC, e8));
+                const __m256d inv = _mm256_div_pd(_mm256_set1_pd(1.0), _mm256_add_pd(_mm256_sub_pd(ebc, eac), eab));
+                const __m256d depth = _mm256_mul_pd(
+                    _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, faceZa), _mm256_mul_pd(eac, faceZb)),
+                                  _mm256_mul_pd(eab, faceZc)), inv);
+                const __m256d scalar = _mm256_mul_pd(
+                    _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, faceSa), _mm256_mul_pd(eac, faceSb)),
+                                  _mm256_mul_pd(eab, faceSc)), inv);
+                alignas(32) double depthAt[4], scalarAt[4];
+                _mm256_store_pd(depthAt, depth);
+                _mm256_store_pd(scalarAt, scalar);
+                tIn = depthAt[code & 3];
+                tOut = depthAt[(code >> 2) & 3];
+                sIn = scalarAt[code & 3];
+                sOut = scalarAt[(code >> 2) & 3];
+#elif UGVR_PROJECTOR_AVX2
+                // Each face's three edge functions, lane by lane the scalar code's E; the ray crosses face f
+                // where its edges ab and bc lie on one side and ac on the other (FaceTable).
+                const __m256d X4 = _mm256_set1_pd(X), zero4 = _mm256_setzero_pd();
+                const __m256d eab = _mm256_add_pd(rowAB, _mm256_mul_pd(edgeAB.wx, X4));
+                const __m256d ebc = _mm256_add_pd(rowBC, _mm256_mul_pd(edgeBC.wx, X4));
+                const __m256d eac = _mm256_add_pd(rowAC, _mm256_mul_pd(edgeAC.wx, X4));
+                // E > 0, or E == 0 on a tie-positive edge, which is there !(E < 0) = !(-E > 0): one comparison of
+                // E with its sign flipped on those lanes (exact), the answer flipped back.
+                auto side = [&](__m256d e, const FaceEdges& edges) {
+                    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(_mm256_xor_pd(e, edges.tieFlip), zero4, _CMP_GT_OQ))) ^
+                           edges.ties;
+                };
+                const unsigned sab = side(eab, edgeAB), sbc = side(ebc, edgeBC), sac = side(eac, edgeAC);
+                const unsigned hit = ~(sab ^ sbc) & (sac ^ sbc) & 15u;
+                if (hit == 0) continue;  // the ray misses the tetrahedron
+                const unsigned code = faceCodes[hit | ((sab & hit) << 4)];
+                if (code == FaceTable::kAnomaly) {
+                    ++tally.anomalies;
+                    continue;
+                }
                 const __m256d inv = _mm256_div_pd(_mm256_set1_pd(1.0), _mm256_add_pd(_mm256_sub_pd(ebc, eac), eab));
                 const __m256d depth = _mm256_mul_pd(
                     _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, faceZa), _mm256_mul_pd(eac, faceZb)),

@@ -256,17 +256,29 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
             segments.push_back({0, 0.5f, 0.5001f, bp, std::nextafter(bp, 2.0f)});
             segments.push_back({0, 0.5f, 0.5001f, std::nextafter(bp, -2.0f), bp});
         }
-        std::vector<Rgba> batched(segments.size());
-        int hint = 0;
-        integrateSegments(tf, segments.data(), segments.size(), batched.data(), hint);
+        // Every kernel this build has (on an AVX-512 machine all three).
+        std::vector<std::pair<IntegrationKernel, std::vector<Rgba>>> batched;
+        for (IntegrationKernel kernel : {IntegrationKernel::Avx512, IntegrationKernel::Avx2, IntegrationKernel::Portable}) {
+            if (!integrationKernelAvailable(kernel)) continue;
+            std::vector<Rgba> out(segments.size());
+            int hint = 0;
+            integrateSegments(tf, segments.data(), segments.size(), out.data(), hint, kernel);
+            batched.emplace_back(kernel, std::move(out));
+        }
         int thin = 0, ranges[5] = {0, 0, 0, 0, 0};
         for (std::size_t i = 0; i < segments.size(); ++i) {
             const RaySegment& g = segments[i];
             const Rgba one = integrateSegment(tf, g.scalarIn, g.scalarOut, g.depthOut - g.depthIn);
-            ASSERT_EQ(batched[i].r, one.r) << i << " with " << tf.breakpointCount() << " breakpoints";
-            ASSERT_EQ(batched[i].g, one.g) << i << " with " << tf.breakpointCount() << " breakpoints";
-            ASSERT_EQ(batched[i].b, one.b) << i << " with " << tf.breakpointCount() << " breakpoints";
-            ASSERT_EQ(batched[i].a, one.a) << i << " with " << tf.breakpointCount() << " breakpoints";
+            for (const auto& [kernel, out] : batched) {
+                const auto what = [&, kernel = kernel] {
+                    return testing::Message() << i << " with " << tf.breakpointCount() << " breakpoints, kernel "
+                                              << static_cast<int>(kernel);
+                };
+                ASSERT_EQ(out[i].r, one.r) << what();
+                ASSERT_EQ(out[i].g, one.g) << what();
+                ASSERT_EQ(out[i].b, one.b) << what();
+                ASSERT_EQ(out[i].a, one.a) << what();
+            }
             thin += one.a > 0 && one.a < kThinPiece / 2;
             const int k = tf.pieceOf(g.scalarIn);
             if (k == tf.pieceOf(g.scalarOut) && g.depthOut > g.depthIn) {

@@ -1,5 +1,5 @@
-// The vector projection kernel (AVX-512, where the build has it) must give the scalar kernel's segments bit for
-// bit: the same pixels, faces and float depths and scalars. (A change of association in double would mostly
+// The vector projection kernels (AVX-512 and AVX2, where the build has them) must give the scalar kernel's
+// segments bit for bit: the same pixels, faces and float depths and scalars. (A change of association in double would mostly
 // vanish in the rounding to float; this catches wrong lanes, faces, masks and tie rules.)
 #include <gtest/gtest.h>
 
@@ -22,7 +22,7 @@ ProjectedSegments projectWithBuildKernel(const Partition& partition, const Proje
     return projectEveryBlock<BuildUnit>(partition, setup);
 }
 
-bool buildKernelIsVector() { return UGVR_PROJECTOR_AVX512; }
+bool buildKernelIsVector() { return UGVR_PROJECTOR_AVX512 || UGVR_PROJECTOR_AVX2; }
 
 namespace {
 
@@ -31,21 +31,25 @@ void expectSameSegments(const TetMesh& mesh, const View& view, const char* what,
     ProjectionSetup setup = makeProjectionSetup(view, 10.0);
     if (clipBox) setClipBox(setup, view, *clipBox);
     const ProjectedSegments scalar = projectWithScalarKernel(partition, setup);
-    const ProjectedSegments build = projectWithBuildKernel(partition, setup);
     ASSERT_GT(scalar.segments.size(), 1000u) << what;
-    ASSERT_EQ(build.segments.size(), scalar.segments.size()) << what;
-    EXPECT_EQ(build.anomalies, scalar.anomalies) << what;
-    for (std::size_t i = 0; i < scalar.segments.size(); ++i) {
-        const RaySegment &a = scalar.segments[i], &b = build.segments[i];
-        ASSERT_TRUE(a.pixel == b.pixel && a.depthIn == b.depthIn && a.depthOut == b.depthOut &&
-                    a.scalarIn == b.scalarIn && a.scalarOut == b.scalarOut)
-            << what << ": segment " << i << " pixel " << a.pixel << " vs " << b.pixel << ", depth " << a.depthIn
-            << ".." << a.depthOut << " vs " << b.depthIn << ".." << b.depthOut;
+    std::vector<std::pair<const char*, ProjectedSegments>> vector;
+    vector.emplace_back("build kernel", projectWithBuildKernel(partition, setup));
+    if (avx2KernelBuilt()) vector.emplace_back("AVX2 kernel", projectWithAvx2Kernel(partition, setup));
+    for (const auto& [kernel, build] : vector) {
+        ASSERT_EQ(build.segments.size(), scalar.segments.size()) << what << ", " << kernel;
+        EXPECT_EQ(build.anomalies, scalar.anomalies) << what << ", " << kernel;
+        for (std::size_t i = 0; i < scalar.segments.size(); ++i) {
+            const RaySegment &a = scalar.segments[i], &b = build.segments[i];
+            ASSERT_TRUE(a.pixel == b.pixel && a.depthIn == b.depthIn && a.depthOut == b.depthOut &&
+                        a.scalarIn == b.scalarIn && a.scalarOut == b.scalarOut)
+                << what << ", " << kernel << ": segment " << i << " pixel " << a.pixel << " vs " << b.pixel
+                << ", depth " << a.depthIn << ".." << a.depthOut << " vs " << b.depthIn << ".." << b.depthOut;
+        }
     }
 }
 
 TEST(ProjectorKernels, VectorKernelGivesTheScalarKernelsBits) {
-    if (!buildKernelIsVector()) GTEST_SKIP() << "this build has only the scalar kernel";
+    if (!buildKernelIsVector() && !avx2KernelBuilt()) GTEST_SKIP() << "this build has only the scalar kernel";
     BoxGridSpec spec;
     spec.nx = spec.ny = spec.nz = 6;
     spec.jitter = 0.15;

@@ -15,6 +15,10 @@ struct ProjectedSegments {
 ProjectedSegments projectWithScalarKernel(const Partition& partition, const ProjectionSetup& setup);
 ProjectedSegments projectWithBuildKernel(const Partition& partition, const ProjectionSetup& setup);
 bool buildKernelIsVector();
+// The AVX2 kernel (UGVR_PROJECTOR_NO_AVX512), where the build's processor has AVX2: on an AVX-512 machine a kernel
+// of its own, elsewhere the build kernel again.
+ProjectedSegments projectWithAvx2Kernel(const Partition& partition, const ProjectionSetup& setup);
+bool avx2KernelBuilt();
 
 // The collecting loop both translation units instantiate. `Unit` is a type local to the calling translation
 // unit, so that each unit gets its own instantiation of the projector (compiled with its own kernel).
