@@ -270,11 +270,17 @@ void BM_OneraIntegration(benchmark::State& state, const char* sceneName) {
 }
 BENCHMARK_CAPTURE(BM_OneraIntegration, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
 
-// The merger's way: a buffer's segments integrated in one batch (integrateSegments), colours to an array.
-void BM_OneraIntegrationBatched(benchmark::State& state, const char* sceneName) {
+// The merger's way: a buffer's segments integrated in one batch (integrateSegments), colours to an array, with the
+// build's best kernel or a named one (the _avx2 and _portable variants: the kernels side by side in one run).
+void BM_OneraIntegrationBatched(benchmark::State& state, const char* sceneName,
+                                IntegrationKernel kernel = IntegrationKernel::Best) {
     const OneraCase* c = onera(sceneName);
     if (!c) {
         state.SkipWithError("../shared/data/onera-m6 not found");
+        return;
+    }
+    if (!integrationKernelAvailable(kernel)) {
+        state.SkipWithError("this build has no such integration kernel");
         return;
     }
     constexpr std::size_t kBuffer = 4096;
@@ -283,7 +289,7 @@ void BM_OneraIntegrationBatched(benchmark::State& state, const char* sceneName) 
     for (auto _ : state)
         for (std::size_t base = 0; base < c->segments.size(); base += kBuffer) {
             integrateSegments(c->tf, c->segments.data() + base, std::min(kBuffer, c->segments.size() - base),
-                              colors.data(), piece);
+                              colors.data(), piece, kernel);
             benchmark::DoNotOptimize(colors.data());
             benchmark::ClobberMemory();
         }
@@ -296,6 +302,10 @@ BENCHMARK_CAPTURE(BM_OneraIntegration, full, "onera-full.json")->Unit(benchmark:
 BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_dense, "onera-wing-dense.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OneraIntegration, wing_dense, "onera-wing-dense.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, full_dense, "onera-full-dense.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_avx2, "onera-wing.json", IntegrationKernel::Avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_portable, "onera-wing.json", IntegrationKernel::Portable)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_dense_avx2, "onera-wing-dense.json", IntegrationKernel::Avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_dense_portable, "onera-wing-dense.json", IntegrationKernel::Portable)->Unit(benchmark::kMillisecond);
 
 } // namespace
 } // namespace ugvr
