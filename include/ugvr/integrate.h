@@ -63,6 +63,24 @@ inline PsiTermsOf<T> psiTermsThinOf(T a, T b) {
         d * (T(1.0) - d * (T(1.0 / 2) - d * (T(1.0 / 6) - d * (T(1.0 / 24) - d * (T(1.0 / 120) - d * T(1.0 / 720))))));
     return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
 }
+// psiTermsThinOf(a, +0), bit for bit, in a third of the operations: with b = +0 every product with b is +0 and
+// adding it leaves a non-negative sum unchanged, so dropping those terms leaves the others' roundings as they
+// were. For segments within a piece of constant extinction (the translucent plateaus of real transfer functions,
+// where most of a view's segments lie), a >= 0.
+template <class T>
+inline PsiTermsOf<T> psiTermsThinConstantOf(T a) {
+    const T a2 = a * a;
+    const T t1 = a * T(1.0 / 2);
+    const T t2 = a2 * T(1.0 / 6);
+    const T t3 = a * (a2 * T(1.0 / 24));
+    const T t4 = a2 * (a2 * T(1.0 / 120));
+    const T t5 = a * (a2 * (a2 * T(1.0 / 720)));
+    const T oneMinusPsi = (((t5 - t4) + t3) - t2) + t1;
+    const T d = a;
+    const T oneMinusZeta =
+        d * (T(1.0) - d * (T(1.0 / 2) - d * (T(1.0 / 6) - d * (T(1.0 / 24) - d * (T(1.0 / 120) - d * T(1.0 / 720))))));
+    return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
+}
 inline PsiTerms psiTermsThin(double a, double b) {
     const PsiTermsOf<double> t = psiTermsThinOf(a, b);
     return {t.oneMinusPsi, t.psiMinusZeta, t.oneMinusZeta};

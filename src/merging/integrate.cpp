@@ -341,10 +341,16 @@ inline LaneMasks integrateFourWith(const PieceCoefficients& tables, Double4 s0, 
     tauB = _mm256_blendv_pd(tauB.v, zero, _mm256_cmp_pd(tauB.v, zero, _CMP_LT_OQ));
     const Double4 a = tauF * length, b = Double4(0.5) * (tauB - tauF) * length;
     PsiTermsOf<Double4> t;
-    if constexpr (Panels == 0)
-        t = psiTermsThinOf(a, b);
-    else
+    if constexpr (Panels == 0) {
+        // All four in one piece of constant extinction: b is +0 in every lane that counts (the others, of no
+        // length, are redone one by one).
+        if (uniform && tables.coefficient[2][uniformPiece] == 0)
+            t = psiTermsThinConstantOf(a);
+        else
+            t = psiTermsThinOf(a, b);
+    } else {
         t = psiTermsQuadratureOf<Panels>(a, b);
+    }
     __m128 channel[4];
     for (int c = 0; c < 3; ++c) {
         const Double4 base = lookup(3 + c), slope = lookup(6 + c);
@@ -482,21 +488,32 @@ void integrateBatchPortable(const TransferFunction& tf, const double* s0, const 
         const double ps0 = p.s0, tau0 = p.tau0, dtau = p.dtau;
         const double r0 = p.rgb0[0], g0 = p.rgb0[1], b0 = p.rgb0[2], dr = p.drgb[0], dg = p.drgb[1], db = p.drgb[2];
         const bool crossing = pieces[runBegin] < 0;
-        for (std::size_t i = runBegin; i < runEnd; ++i) {
-            const double d0 = s0[i] - ps0, d1 = s1[i] - ps0;
-            double tauF = tau0 + d0 * dtau, tauB = tau0 + d1 * dtau;
-            tauF = tauF < 0 ? 0.0 : tauF;
-            tauB = tauB < 0 ? 0.0 : tauB;
-            const double a = tauF * length[i], b = 0.5 * (tauB - tauF) * length[i];
-            const PsiTerms t = psiTermsThin(a, b);
-            const double rf = r0 + d0 * dr, gf = g0 + d0 * dg, bf = b0 + d0 * db;
-            const double rb = r0 + d1 * dr, gb = g0 + d1 * dg, bb = b0 + d1 * db;
-            o[i] = Rgba{static_cast<float>(rf * t.oneMinusPsi + rb * t.psiMinusZeta),
-                        static_cast<float>(gf * t.oneMinusPsi + gb * t.psiMinusZeta),
-                        static_cast<float>(bf * t.oneMinusPsi + bb * t.psiMinusZeta),
-                        static_cast<float>(t.oneMinusZeta)};
-            general[i] = static_cast<unsigned char>(crossing | !(length[i] > 0) | (a + std::fabs(b) >= kThinPiece));
-        }
+        // A piece of constant extinction: b = +0 wherever the result is kept (psiTermsThinConstantOf).
+        auto run = [&]<bool ConstantExtinction>() {
+            for (std::size_t i = runBegin; i < runEnd; ++i) {
+                const double d0 = s0[i] - ps0, d1 = s1[i] - ps0;
+                double tauF = tau0 + d0 * dtau, tauB = tau0 + d1 * dtau;
+                tauF = tauF < 0 ? 0.0 : tauF;
+                tauB = tauB < 0 ? 0.0 : tauB;
+                const double a = tauF * length[i], b = 0.5 * (tauB - tauF) * length[i];
+                PsiTermsOf<double> t;
+                if constexpr (ConstantExtinction)
+                    t = psiTermsThinConstantOf(a);
+                else
+                    t = psiTermsThinOf(a, b);
+                const double rf = r0 + d0 * dr, gf = g0 + d0 * dg, bf = b0 + d0 * db;
+                const double rb = r0 + d1 * dr, gb = g0 + d1 * dg, bb = b0 + d1 * db;
+                o[i] = Rgba{static_cast<float>(rf * t.oneMinusPsi + rb * t.psiMinusZeta),
+                            static_cast<float>(gf * t.oneMinusPsi + gb * t.psiMinusZeta),
+                            static_cast<float>(bf * t.oneMinusPsi + bb * t.psiMinusZeta),
+                            static_cast<float>(t.oneMinusZeta)};
+                general[i] = static_cast<unsigned char>(crossing | !(length[i] > 0) | (a + std::fabs(b) >= kThinPiece));
+            }
+        };
+        if (!crossing && dtau == 0)
+            run.template operator()<true>();
+        else
+            run.template operator()<false>();
         runBegin = runEnd;
     }
     // 3. The others: breakpoints crossed, thick pieces, empty segments.

@@ -215,11 +215,34 @@ TransferFunction wavyTf(int points) {
     return TransferFunction(spec);
 }
 
+// The shared scenes' shape: opaque at both ends, a translucent plateau of constant opacity in the middle (where the
+// batch takes psiTermsThinConstantOf).
+TransferFunction plateauTf() {
+    TransferFunctionSpec spec;
+    spec.color = {{-1.08, {0.23, 0.3, 0.75}}, {-0.4, {0.55, 0.69, 1.0}}, {0.0, {0.87, 0.87, 0.87}},
+                  {0.4, {0.96, 0.6, 0.48}}, {0.97, {0.71, 0.02, 0.15}}};
+    spec.opacity = {{-1.08, 1.0}, {-0.5, 0.35}, {-0.15, 0.002}, {0.15, 0.002}, {0.5, 0.35}, {0.97, 1.0}};
+    spec.unitDistance = 0.05;
+    return TransferFunction(spec);
+}
+
+TEST(PsiTerms, ConstantExtinctionSeriesIsTheSeriesWithBZero) {
+    std::uint64_t state = 7;
+    for (int i = 0; i < 100000; ++i) {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        const double a = i == 0 ? 0.0 : kThinPiece * std::pow(double(state >> 11) * 0x1.0p-53, 1.0 + i % 7);
+        const PsiTermsOf<double> general = psiTermsThinOf(a, 0.0), constant = psiTermsThinConstantOf(a);
+        ASSERT_EQ(general.oneMinusPsi, constant.oneMinusPsi) << a;
+        ASSERT_EQ(general.psiMinusZeta, constant.psiMinusZeta) << a;
+        ASSERT_EQ(general.oneMinusZeta, constant.oneMinusZeta) << a;
+    }
+}
+
 TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
     // integrateSegments (the merger's path) against integrateSegment over segments of every kind: thin, thick,
     // crossing breakpoints, constant scalar, beyond the ends, zero and negative length, runs within one piece,
     // more than one batch and a last partial group of eight; for transfer functions with 1 to 33 breakpoints.
-    const TransferFunction tfs[] = {manyPointTf(), wavyTf(1), wavyTf(13), wavyTf(15), wavyTf(16), wavyTf(33)};
+    const TransferFunction tfs[] = {manyPointTf(), wavyTf(1), wavyTf(13), wavyTf(15), wavyTf(16), wavyTf(33), plateauTf()};
     for (const TransferFunction& tf : tfs) {
         std::uint64_t state = 99;
         auto uniform = [&] {
