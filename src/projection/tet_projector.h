@@ -450,6 +450,31 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
                 evHi[e] = std::max(pv[a], pv[b]);
             }
         }
+#if UGVR_PROJECTOR_AVX2
+        // The same per edge in two 4-lane halves (edges 0-3, 4-5; lanes 6 and 7 never cross a row).
+        struct SpanHalf {
+            __m256d lo, hi, evLo, evHi, eu0, ev0, dudv;
+        };
+        SpanHalf spanHalf[2];
+        if (spans) {
+            alignas(32) double lane[7][8];
+            for (int e = 0; e < 8; ++e) {
+                const bool edge = e < 6;
+                lane[0][e] = edge ? evLo[e] - kBoxSlack : INFINITY;
+                lane[1][e] = edge ? evHi[e] + kBoxSlack : -INFINITY;
+                lane[2][e] = edge ? evLo[e] : 0;
+                lane[3][e] = edge ? evHi[e] : 0;
+                lane[4][e] = edge ? eu0[e] : 0;
+                lane[5][e] = edge ? ev0[e] : 0;
+                lane[6][e] = edge ? dudv[e] : 0;
+            }
+            for (int h = 0; h < 2; ++h) {
+                __m256d* field[7] = {&spanHalf[h].lo,  &spanHalf[h].hi,  &spanHalf[h].evLo, &spanHalf[h].evHi,
+                                     &spanHalf[h].eu0, &spanHalf[h].ev0, &spanHalf[h].dudv};
+                for (int j = 0; j < 7; ++j) *field[j] = _mm256_load_pd(lane[j] + 4 * h);
+            }
+        }
+#endif
 #endif
         for (int r = r0; r <= r1; ++r) {
             const double Y = rowY[r];
@@ -474,6 +499,22 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
                 const __m512d u8 = _mm512_add_pd(
                     eu08, _mm512_mul_pd(_mm512_sub_pd(_mm512_min_pd(_mm512_max_pd(rv8, evLo8), evHi8), ev08), dudv8));
                 const double lo = _mm512_mask_reduce_min_pd(crossing, u8), hi = _mm512_mask_reduce_max_pd(crossing, u8);
+#elif UGVR_PROJECTOR_AVX2
+                // The scalar loop's u, lane by lane, and its min and max over the edges that cross the row.
+                const __m256d rv4 = _mm256_set1_pd(rv);
+                __m256d lo4 = _mm256_set1_pd(INFINITY), hi4 = _mm256_set1_pd(-INFINITY);
+                for (const SpanHalf& h : spanHalf) {
+                    const __m256d crossing =
+                        _mm256_and_pd(_mm256_cmp_pd(rv4, h.lo, _CMP_GE_OQ), _mm256_cmp_pd(rv4, h.hi, _CMP_LE_OQ));
+                    const __m256d u4 = _mm256_add_pd(
+                        h.eu0, _mm256_mul_pd(_mm256_sub_pd(_mm256_min_pd(_mm256_max_pd(rv4, h.evLo), h.evHi), h.ev0), h.dudv));
+                    lo4 = _mm256_min_pd(lo4, _mm256_blendv_pd(_mm256_set1_pd(INFINITY), u4, crossing));
+                    hi4 = _mm256_max_pd(hi4, _mm256_blendv_pd(_mm256_set1_pd(-INFINITY), u4, crossing));
+                }
+                const __m128d lo2 = _mm_min_pd(_mm256_castpd256_pd128(lo4), _mm256_extractf128_pd(lo4, 1));
+                const __m128d hi2 = _mm_max_pd(_mm256_castpd256_pd128(hi4), _mm256_extractf128_pd(hi4, 1));
+                const double lo = _mm_cvtsd_f64(_mm_min_sd(lo2, _mm_unpackhi_pd(lo2, lo2)));
+                const double hi = _mm_cvtsd_f64(_mm_max_sd(hi2, _mm_unpackhi_pd(hi2, hi2)));
 #else
                 double lo = INFINITY, hi = -INFINITY;
                 for (int e = 0; e < 6; ++e) {
