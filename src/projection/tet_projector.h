@@ -438,6 +438,37 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
             ties |= (edge.tiePositive ? 1u : 0u) << e;
         }
 #endif
+#if UGVR_PROJECTOR_AVX2
+        // The hull crossing's per-edge terms (the scalar kernel's, lane by lane) in two 4-lane halves: edges 0-3
+        // and 4-5, whose lanes 6 and 7 never cross a row.
+        struct SpanHalf {
+            __m256d lo, hi, evLo, evHi, eu0, ev0, dudv;
+        };
+        SpanHalf spanHalf[2];
+        if (spans) {
+            const __m256d u4 = _mm256_setr_pd(pu[vi[0]], pu[vi[1]], pu[vi[2]], pu[vi[3]]);
+            const __m256d v4 = _mm256_setr_pd(pv[vi[0]], pv[vi[1]], pv[vi[2]], pv[vi[3]]);
+            // Edge e runs from vertex kEdgeA[e] to kEdgeB[e]: (0, 0, 0, 1 | 1, 2) to (1, 2, 3, 2 | 3, 3).
+            const __m256d ua[2] = {_mm256_permute4x64_pd(u4, _MM_SHUFFLE(1, 0, 0, 0)), _mm256_permute4x64_pd(u4, _MM_SHUFFLE(2, 2, 2, 1))};
+            const __m256d ub[2] = {_mm256_permute4x64_pd(u4, _MM_SHUFFLE(2, 3, 2, 1)), _mm256_permute4x64_pd(u4, _MM_SHUFFLE(3, 3, 3, 3))};
+            const __m256d va[2] = {_mm256_permute4x64_pd(v4, _MM_SHUFFLE(1, 0, 0, 0)), _mm256_permute4x64_pd(v4, _MM_SHUFFLE(2, 2, 2, 1))};
+            const __m256d vb[2] = {_mm256_permute4x64_pd(v4, _MM_SHUFFLE(2, 3, 2, 1)), _mm256_permute4x64_pd(v4, _MM_SHUFFLE(3, 3, 3, 3))};
+            const __m256d zero = _mm256_setzero_pd(), slack = _mm256_set1_pd(kBoxSlack);
+            for (int h = 0; h < 2; ++h) {
+                SpanHalf& half = spanHalf[h];
+                const __m256d dv = _mm256_sub_pd(vb[h], va[h]);
+                half.dudv = _mm256_and_pd(_mm256_div_pd(_mm256_sub_pd(ub[h], ua[h]), dv), _mm256_cmp_pd(dv, zero, _CMP_NEQ_UQ));
+                half.evLo = _mm256_min_pd(va[h], vb[h]);
+                half.evHi = _mm256_max_pd(va[h], vb[h]);
+                half.eu0 = ua[h];
+                half.ev0 = va[h];
+                half.lo = _mm256_sub_pd(half.evLo, slack);
+                half.hi = _mm256_add_pd(half.evHi, slack);
+            }
+            spanHalf[1].lo = _mm256_blend_pd(spanHalf[1].lo, _mm256_set1_pd(INFINITY), 0b1100);
+            spanHalf[1].hi = _mm256_blend_pd(spanHalf[1].hi, _mm256_set1_pd(-INFINITY), 0b1100);
+        }
+#else
         double eu0[6], ev0[6], dudv[6], evLo[6], evHi[6];
         if (spans) {
             for (int e = 0; e < 6; ++e) {
@@ -448,30 +479,6 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
                 dudv[e] = dv != 0 ? (pu[b] - pu[a]) / dv : 0;
                 evLo[e] = std::min(pv[a], pv[b]);
                 evHi[e] = std::max(pv[a], pv[b]);
-            }
-        }
-#if UGVR_PROJECTOR_AVX2
-        // The same per edge in two 4-lane halves (edges 0-3, 4-5; lanes 6 and 7 never cross a row).
-        struct SpanHalf {
-            __m256d lo, hi, evLo, evHi, eu0, ev0, dudv;
-        };
-        SpanHalf spanHalf[2];
-        if (spans) {
-            alignas(32) double lane[7][8];
-            for (int e = 0; e < 8; ++e) {
-                const bool edge = e < 6;
-                lane[0][e] = edge ? evLo[e] - kBoxSlack : INFINITY;
-                lane[1][e] = edge ? evHi[e] + kBoxSlack : -INFINITY;
-                lane[2][e] = edge ? evLo[e] : 0;
-                lane[3][e] = edge ? evHi[e] : 0;
-                lane[4][e] = edge ? eu0[e] : 0;
-                lane[5][e] = edge ? ev0[e] : 0;
-                lane[6][e] = edge ? dudv[e] : 0;
-            }
-            for (int h = 0; h < 2; ++h) {
-                __m256d* field[7] = {&spanHalf[h].lo,  &spanHalf[h].hi,  &spanHalf[h].evLo, &spanHalf[h].evHi,
-                                     &spanHalf[h].eu0, &spanHalf[h].ev0, &spanHalf[h].dudv};
-                for (int j = 0; j < 7; ++j) *field[j] = _mm256_load_pd(lane[j] + 4 * h);
             }
         }
 #endif
