@@ -203,6 +203,35 @@ inline Edge makeEdge(double ax, double ay, double aw, double bx, double by, doub
     return e;
 }
 
+#if UGVR_PROJECTOR_AVX512 || UGVR_PROJECTOR_AVX2
+// Per face (lane f), its vertices' depths and scalars in ascending order (kFaceVertex).
+struct FaceValues {
+    __m256d za, zb, zc, sa, sb, sc;
+};
+inline FaceValues faceValues(const double vz[4], const double vs[4]) {
+    return {_mm256_setr_pd(vz[1], vz[0], vz[0], vz[0]), _mm256_setr_pd(vz[2], vz[2], vz[1], vz[1]),
+            _mm256_setr_pd(vz[3], vz[3], vz[3], vz[2]), _mm256_setr_pd(vs[1], vs[0], vs[0], vs[0]),
+            _mm256_setr_pd(vs[2], vs[2], vs[1], vs[1]), _mm256_setr_pd(vs[3], vs[3], vs[3], vs[2])};
+}
+// Depth and scalar where the ray enters and leaves (the code's faces), from every face's edge functions ab, bc
+// and ac (lane f): the scalar kernel's hit() lane by lane, one division for the four faces.
+inline void faceEnds(__m256d eab, __m256d ebc, __m256d eac, const FaceValues& f, unsigned code, double& tIn,
+                     double& tOut, double& sIn, double& sOut) {
+    const __m256d inv = _mm256_div_pd(_mm256_set1_pd(1.0), _mm256_add_pd(_mm256_sub_pd(ebc, eac), eab));
+    const __m256d depth = _mm256_mul_pd(
+        _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, f.za), _mm256_mul_pd(eac, f.zb)), _mm256_mul_pd(eab, f.zc)), inv);
+    const __m256d scalar = _mm256_mul_pd(
+        _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, f.sa), _mm256_mul_pd(eac, f.sb)), _mm256_mul_pd(eab, f.sc)), inv);
+    alignas(32) double depthAt[4], scalarAt[4];
+    _mm256_store_pd(depthAt, depth);
+    _mm256_store_pd(scalarAt, scalar);
+    tIn = depthAt[code & 3];
+    tOut = depthAt[(code >> 2) & 3];
+    sIn = scalarAt[code & 3];
+    sOut = scalarAt[(code >> 2) & 3];
+}
+#endif
+
 } // namespace detail
 
 template <class Sink>
@@ -357,12 +386,7 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
                (_mm512_cmp_pd_mask(wyV, zero8, _CMP_EQ_OQ) & _mm512_cmp_pd_mask(wzV, zero8, _CMP_GT_OQ))))) & 63u;
         // Per face (lane f), its vertices' depth and scalar in ascending order and its three edges (the face's
         // edges ab, bc, ac; kFaceEdge).
-        const __m256d faceZa = _mm256_setr_pd(vz[1], vz[0], vz[0], vz[0]);
-        const __m256d faceZb = _mm256_setr_pd(vz[2], vz[2], vz[1], vz[1]);
-        const __m256d faceZc = _mm256_setr_pd(vz[3], vz[3], vz[3], vz[2]);
-        const __m256d faceSa = _mm256_setr_pd(vs[1], vs[0], vs[0], vs[0]);
-        const __m256d faceSb = _mm256_setr_pd(vs[2], vs[2], vs[1], vs[1]);
-        const __m256d faceSc = _mm256_setr_pd(vs[3], vs[3], vs[3], vs[2]);
+        const FaceValues faces = faceValues(vz, vs);
         const __m512i faceEdgeAB = _mm512_setr_epi64(3, 1, 0, 0, 0, 0, 0, 0);
         const __m512i faceEdgeBC = _mm512_setr_epi64(5, 5, 4, 3, 0, 0, 0, 0);
         const __m512i faceEdgeAC = _mm512_setr_epi64(4, 2, 2, 1, 0, 0, 0, 0);
@@ -420,12 +444,7 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
         };
         const FaceEdges edgeAB = faceEdges(Ax, Ay, Aw, Bx, By, Bw), edgeBC = faceEdges(Bx, By, Bw, Cx, Cy, Cw),
                         edgeAC = faceEdges(Ax, Ay, Aw, Cx, Cy, Cw);
-        const __m256d faceZa = _mm256_setr_pd(vz[1], vz[0], vz[0], vz[0]);
-        const __m256d faceZb = _mm256_setr_pd(vz[2], vz[2], vz[1], vz[1]);
-        const __m256d faceZc = _mm256_setr_pd(vz[3], vz[3], vz[3], vz[2]);
-        const __m256d faceSa = _mm256_setr_pd(vs[1], vs[0], vs[0], vs[0]);
-        const __m256d faceSb = _mm256_setr_pd(vs[2], vs[2], vs[1], vs[1]);
-        const __m256d faceSc = _mm256_setr_pd(vs[3], vs[3], vs[3], vs[2]);
+        const FaceValues faces = faceValues(vz, vs);
 #else
         double wx[6], wy[6], wz[6];
         unsigned ties = 0;
@@ -555,20 +574,7 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
                 const __m256d eab = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeAB, e8));
                 const __m256d ebc = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeBC, e8));
                 const __m256d eac = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeAC, e8));
-                const __m256d inv = _mm256_div_pd(_mm256_set1_pd(1.0), _mm256_add_pd(_mm256_sub_pd(ebc, eac), eab));
-                const __m256d depth = _mm256_mul_pd(
-                    _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, faceZa), _mm256_mul_pd(eac, faceZb)),
-                                  _mm256_mul_pd(eab, faceZc)), inv);
-                const __m256d scalar = _mm256_mul_pd(
-                    _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, faceSa), _mm256_mul_pd(eac, faceSb)),
-                                  _mm256_mul_pd(eab, faceSc)), inv);
-                alignas(32) double depthAt[4], scalarAt[4];
-                _mm256_store_pd(depthAt, depth);
-                _mm256_store_pd(scalarAt, scalar);
-                tIn = depthAt[code & 3];
-                tOut = depthAt[(code >> 2) & 3];
-                sIn = scalarAt[code & 3];
-                sOut = scalarAt[(code >> 2) & 3];
+                faceEnds(eab, ebc, eac, faces, code, tIn, tOut, sIn, sOut);
 #elif UGVR_PROJECTOR_AVX2
                 // Each face's three edge functions, lane by lane the scalar code's E; the ray crosses face f
                 // where its edges ab and bc lie on one side and ac on the other (FaceTable).
@@ -590,20 +596,7 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
                     ++tally.anomalies;
                     continue;
                 }
-                const __m256d inv = _mm256_div_pd(_mm256_set1_pd(1.0), _mm256_add_pd(_mm256_sub_pd(ebc, eac), eab));
-                const __m256d depth = _mm256_mul_pd(
-                    _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, faceZa), _mm256_mul_pd(eac, faceZb)),
-                                  _mm256_mul_pd(eab, faceZc)), inv);
-                const __m256d scalar = _mm256_mul_pd(
-                    _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, faceSa), _mm256_mul_pd(eac, faceSb)),
-                                  _mm256_mul_pd(eab, faceSc)), inv);
-                alignas(32) double depthAt[4], scalarAt[4];
-                _mm256_store_pd(depthAt, depth);
-                _mm256_store_pd(scalarAt, scalar);
-                tIn = depthAt[code & 3];
-                tOut = depthAt[(code >> 2) & 3];
-                sIn = scalarAt[code & 3];
-                sOut = scalarAt[(code >> 2) & 3];
+                faceEnds(eab, ebc, eac, faces, code, tIn, tOut, sIn, sOut);
 #else
                 double E[6];
                 unsigned positive = 0, zero = 0;
