@@ -196,12 +196,10 @@ struct PieceTables : PieceCoefficients {
     }
 };
 
-using EightMasks = LaneMasks;
-
 // `hint`: a piece index, checked first for all eight at once (neighbouring segments mostly share their piece, as
 // in integrateSegment); where some lie elsewhere, each lane's piece is counted, and the hint follows the last lane.
 template <int Panels>
-inline EightMasks integrateEightWith(const PieceTables& tables, Double8 s0, Double8 s1, Double8 length, Rgba* out,
+inline LaneMasks integrateEightWith(const PieceTables& tables, Double8 s0, Double8 s1, Double8 length, Rgba* out,
                                      int& hint) {
     __m512i k0, k1;
     __mmask8 crossing = 0;
@@ -260,7 +258,7 @@ inline EightMasks integrateEightWith(const PieceTables& tables, Double8 s0, Doub
     return {general, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
 }
 
-inline EightMasks integrateEight(const PieceTables& tables, const double* s0, const double* s1, const double* length,
+inline LaneMasks integrateEight(const PieceTables& tables, const double* s0, const double* s1, const double* length,
                                  Rgba* out, int& hint) {
     return integrateEightWith<0>(tables, _mm512_loadu_pd(s0), _mm512_loadu_pd(s1), _mm512_loadu_pd(length), out, hint);
 }
@@ -392,22 +390,23 @@ namespace {
 
 constexpr std::size_t kBatch = 256;
 
-#if UGVR_INTEGRATE_AVX512
-// One batch, eight segments at a time; the general ones one by one.
-void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf, double* s0, double* s1,
-                          double* length, std::size_t n, Rgba* o, int& piece) {
-    const std::size_t whole = n & ~std::size_t(7);
+#if UGVR_INTEGRATE_AVX512 || UGVR_INTEGRATE_AVX2
+// One batch through a vector kernel of `Lanes` lanes: group(i, out) integrates segments i .. i + Lanes into out and
+// says which it could not do; the thick ones in one piece go to a second pass, quadrature<Panels>(index, count)
+// over up to Lanes of their indices, one list per panel count; the rest are redone one by one.
+template <std::size_t Lanes, class Group, class Quadrature>
+void integrateBatchLanes(const TransferFunction& tf, double* s0, double* s1, double* length, std::size_t n, Rgba* o,
+                         int& piece, Group group, Quadrature quadratureOf) {
     std::uint32_t quadrature[3][kBatch];  // thick segments in one piece by panel count, for the second pass
     std::size_t quadratureCount[3] = {0, 0, 0};
-    int hint = std::clamp(piece, 0, tables.breakpoints);  // the vector path's piece hint
-    for (std::size_t i = 0; i < n; i += 8) {
-        EightMasks m;
-        if (i < whole) {
-            m = integrateEight(tables, s0 + i, s1 + i, length + i, o + i, hint);
-        } else {  // the last, partial eight: padded, only the real ones kept
-            for (std::size_t j = n; j < i + 8; ++j) s0[j] = s1[j] = length[j] = 0;
-            Rgba rest[8];
-            m = integrateEight(tables, s0 + i, s1 + i, length + i, rest, hint);
+    for (std::size_t i = 0; i < n; i += Lanes) {
+        LaneMasks m;
+        if (i + Lanes <= n) {
+            m = group(i, o + i);
+        } else {  // the last, partial group: padded, only the real ones kept
+            for (std::size_t j = n; j < i + Lanes; ++j) s0[j] = s1[j] = length[j] = 0;
+            Rgba rest[Lanes];
+            m = group(i, rest);
             const unsigned real = (1u << (n - i)) - 1;
             m.general &= real;
             for (unsigned& q : m.quadrature) q &= real;
@@ -422,8 +421,8 @@ void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf,
         }
     }
     auto pass = [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
-        for (std::size_t q = 0; q < count; q += 8)
-            integrateEightQuadrature<Panels>(tables, s0, s1, length, index + q, std::min<std::size_t>(8, count - q), o, hint);
+        for (std::size_t q = 0; q < count; q += Lanes)
+            quadratureOf.template operator()<Panels>(index + q, std::min<std::size_t>(Lanes, count - q));
     };
     pass.template operator()<1>(quadrature[0], quadratureCount[0]);
     pass.template operator()<2>(quadrature[1], quadratureCount[1]);
@@ -431,43 +430,34 @@ void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf,
 }
 #endif
 
+#if UGVR_INTEGRATE_AVX512
+// One batch, eight segments at a time.
+void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf, double* s0, double* s1,
+                          double* length, std::size_t n, Rgba* o, int& piece) {
+    int hint = std::clamp(piece, 0, tables.breakpoints);  // the vector path's piece hint
+    integrateBatchLanes<8>(
+        tf, s0, s1, length, n, o, piece,
+        [&](std::size_t i, Rgba* out) { return integrateEight(tables, s0 + i, s1 + i, length + i, out, hint); },
+        [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
+            integrateEightQuadrature<Panels>(tables, s0, s1, length, index, count, o, hint);
+        });
+}
+#endif
+
 #if UGVR_INTEGRATE_AVX2
-// One batch, four segments at a time; the general ones one by one (integrateBatchVector's loop on four lanes).
+// One batch, four segments at a time.
 void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction& tf, double* s0, double* s1,
                         double* length, std::size_t n, Rgba* o, int& piece) {
-    std::uint32_t quadrature[3][kBatch];  // thick segments in one piece by panel count, for the second pass
-    std::size_t quadratureCount[3] = {0, 0, 0};
     int hint = std::clamp(piece, 0, tables.breakpoints);  // the vector path's piece hint
-    for (std::size_t i = 0; i < n; i += 4) {
-        LaneMasks m;
-        if (i + 4 <= n) {
-            m = integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + i), _mm256_loadu_pd(s1 + i), _mm256_loadu_pd(length + i),
-                                     o + i, hint);
-        } else {  // the last, partial four: padded, only the real ones kept
-            for (std::size_t j = n; j < i + 4; ++j) s0[j] = s1[j] = length[j] = 0;
-            Rgba rest[4];
-            m = integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + i), _mm256_loadu_pd(s1 + i), _mm256_loadu_pd(length + i),
-                                     rest, hint);
-            const unsigned real = (1u << (n - i)) - 1;
-            m.general &= real;
-            for (unsigned& q : m.quadrature) q &= real;
-            std::copy(rest, rest + (n - i), o + i);
-        }
-        for (int p = 0; p < 3; ++p)
-            for (unsigned q = m.quadrature[p]; q; q &= q - 1)
-                quadrature[p][quadratureCount[p]++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(q)));
-        for (unsigned g = m.general & ~(m.quadrature[0] | m.quadrature[1] | m.quadrature[2]); g; g &= g - 1) {
-            const std::size_t j = i + static_cast<std::size_t>(__builtin_ctz(g));
-            o[j] = integrateSegment(tf, s0[j], s1[j], length[j], piece);
-        }
-    }
-    auto pass = [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
-        for (std::size_t q = 0; q < count; q += 4)
-            integrateFourQuadrature<Panels>(tables, s0, s1, length, index + q, std::min<std::size_t>(4, count - q), o, hint);
-    };
-    pass.template operator()<1>(quadrature[0], quadratureCount[0]);
-    pass.template operator()<2>(quadrature[1], quadratureCount[1]);
-    pass.template operator()<4>(quadrature[2], quadratureCount[2]);
+    integrateBatchLanes<4>(
+        tf, s0, s1, length, n, o, piece,
+        [&](std::size_t i, Rgba* out) {
+            return integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + i), _mm256_loadu_pd(s1 + i),
+                                        _mm256_loadu_pd(length + i), out, hint);
+        },
+        [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
+            integrateFourQuadrature<Panels>(tables, s0, s1, length, index, count, o, hint);
+        });
 }
 #endif
 
@@ -565,8 +555,11 @@ void integrateSegments(const TransferFunction& tf, const RaySegment* segments, s
         kernel = UGVR_INTEGRATE_AVX512 ? IntegrationKernel::Avx512
                                        : (UGVR_INTEGRATE_AVX2 ? IntegrationKernel::Avx2 : IntegrationKernel::Portable);
     if (!integrationKernelAvailable(kernel)) kernel = IntegrationKernel::Portable;
-    // Both vector kernels look pieces up in lane tables of at most 16 pieces.
-    if (kernel != IntegrationKernel::Portable && tf.breakpointCount() >= 16) kernel = IntegrationKernel::Portable;
+#if UGVR_INTEGRATE_AVX512 || UGVR_INTEGRATE_AVX2
+    // Both vector kernels look pieces up in lane tables of at most kMaxPieces pieces.
+    if (kernel != IntegrationKernel::Portable && tf.breakpointCount() >= PieceCoefficients::kMaxPieces)
+        kernel = IntegrationKernel::Portable;
+#endif
 #if UGVR_INTEGRATE_AVX512
     std::optional<PieceTables> tables;
     if (kernel == IntegrationKernel::Avx512) tables.emplace(tf);
