@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The core renderer's performance targets (issue 2), measured in one run on this machine:
 #   median frame time, full view and wing close-up, 400x400, 10 views, 2 threads;
-#   parallel efficiency 1 -> 2 threads; peak segment memory against segments x segment size;
+#   parallel efficiency 1 -> 2 threads (frames interleaved: each view with 1 and N threads back to back);
+#   peak segment memory against segments x segment size;
 #   load + preprocessing of onera-m6.vtu; the 3.3M-tetrahedron mesh at 1024x1024.
 # Writes docs/benchmarks/targets.md and the CSV/JSON behind it.
 set -euo pipefail
@@ -13,7 +14,7 @@ OUT=docs/benchmarks
 mkdir -p "$OUT"
 N=$(nproc)
 for view in full wing; do
-  "$UGVR" bench "$DATA/onera-m6.vtu" --scene "$SCENES/onera-$view.json" --views 10 --rounds 3 --sweep threads=1,$N \
+  "$UGVR" bench "$DATA/onera-m6.vtu" --scene "$SCENES/onera-$view.json" --views 10 --rounds 3 --interleave frames --sweep threads=1,$N \
     --label "targets-$view" --csv "$OUT/targets-$view.csv" --quiet
   "$UGVR" render "$DATA/onera-m6.vtu" --scene "$SCENES/onera-$view.json" --frames 10 --threads "$N" \
     -o "/tmp/ugvr-targets-$view.png" --stats "$OUT/targets-$view-stats.json" --quiet
@@ -45,7 +46,10 @@ for v, goal in (("full", 80), ("wing", 120)):
                  f"(min {float(rn[v]['frame_ms_min']):.0f}, max {float(rn[v]['frame_ms_max']):.0f}) | <= {goal} ms |")
 for v in ("full", "wing"):
     t1, tn = float(r1[v]["frame_ms_median"]), float(rn[v]["frame_ms_median"])
-    lines.append(f"| {v}: parallel efficiency 1 -> {n} threads | {100 * t1 / (int(n) * tn):.0f} % ({t1:.0f} ms -> {tn:.0f} ms) | >= 90 % |")
+    paired = float(rn[v]["parallel_efficiency_paired"])
+    lines.append(f"| {v}: parallel efficiency 1 -> {n} threads (median of per-frame ratios, each view rendered with 1 "
+                 f"and {n} threads back to back) | {100 * paired:.0f} % (ratio of medians {100 * t1 / (int(n) * tn):.0f} %: "
+                 f"{t1:.0f} ms -> {tn:.0f} ms) | >= 90 % |")
 for v in ("full", "wing"):
     s = stats(f"targets-{v}")
     fr = s["frames"]

@@ -41,6 +41,11 @@ void addBenchCommand(CLI::App& app, BenchArgs& a) {
                     "run the whole sweep this many times, configurations interleaved, so that a machine that slows down "
                     "for a while slows every configuration alike (default 1)")
         ->check(CLI::Range(1, 1000));
+    cmd->add_option("--interleave", a.interleave,
+                    "configs (default): each configuration renders all its views in turn; frames: all configurations' "
+                    "renderers live at once and each view is rendered by each configuration in turn, so that "
+                    "speedup_paired compares frames rendered back to back")
+        ->check(CLI::IsMember({"configs", "frames"}));
     cmd->add_option("--csv", a.csv, "output CSV")->required();
     cmd->add_option("--plot", a.plot, "also plot median frame time against the first sweep (PNG, needs gnuplot)");
     cmd->add_option("--field", a.field, "array to render (overrides the scene)");
@@ -219,58 +224,93 @@ int runBench(const BenchArgs& a) {
         std::vector<double> busyPct;
     };
     std::vector<Row> rows(configs.size());
-    int done = 0;
     const int rounds = std::max(1, a.rounds);
-    for (int round = 0; round < rounds; ++round) {
-        for (std::size_t ci = 0; ci < configs.size(); ++ci) {
-            Config c = configs[ci];
-            if (c.threads > 0) chooseThreads(c.threads, c.projectors, c.mergers);
-            // As ugvr render: threads and none of the projector/merger pipeline's own knobs give image-space bands.
-            c.imageSpace = chooseImageSpace(c.parallelism, c.pipelineSwept || c.threads == 0);
-            if (c.imageSpace) c.mergers = 0;  // the threads project and merge
-            const int levels = c.kdLevels >= 0 ? c.kdLevels : defaultKdLevels(mesh.tetCount());
-            auto& part = partitions[levels];
-            if (!part) part = std::make_unique<Partition>(buildPartition(mesh, levels));
-            RenderOptions o;
-            o.projectors = c.projectors;
-            o.mergers = c.mergers;
-            o.bufferSize = c.bufferSize;
-            o.mergerQueueSize = c.queueSize;
-            o.usePool = c.pool;
-            o.poolMB = c.poolMB;
-            o.queueOrder = c.order;
-            o.cellOrder = c.cellOrder;
-            o.earlyTermination = c.earlyTermination;
-            o.imageSpace = c.imageSpace;
-            o.bandRows = c.bandRows;
-            Renderer renderer(*part, tf, o);
-            const int w = c.width ? c.width : scene.width, h = c.height ? c.height : scene.height;
-            Row& row = rows[ci];
-            row.config = c;
-            row.levels = levels;
-            Image image;
-            FrameStats st;
-            renderer.renderFrame(makeView(scene.camera, w, h), image, &st);  // warm-up
-            std::vector<double> busy(st.threads.size(), 0.0), wall(st.threads.size(), 0.0);
-            for (int v = 0; v < views; ++v) {
-                const View view = makeView(orbitCamera(scene.camera, scene.orbit.azimuthDeg, v), w, h);
-                for (int r = 0; r < std::max(1, a.repeat); ++r) {
-                    renderer.renderFrame(view, image, &st);
-                    row.ms.push_back(st.ms);
-                    row.segments += double(st.segments);
-                    row.merged += double(st.segmentsMergedOnArrival);
-                    row.terminated += double(st.segmentsTerminated);
-                    row.peakLive = std::max(row.peakLive, double(st.peakLiveIntervals));
-                    row.peakPool = std::max(row.peakPool, double(st.peakPoolBytes));
-                    for (std::size_t t = 0; t < st.threads.size(); ++t) {
-                        busy[t] += st.threads[t].busyMs;
-                        wall[t] += st.ms;
-                    }
-                }
+    // One configuration's renderer for a round, with its busy and wall time so far.
+    struct Live {
+        std::unique_ptr<Renderer> renderer;
+        int width = 0, height = 0;
+        Image image;  // reused across frames, as render does
+        std::vector<double> busy, wall;
+    };
+    std::vector<Live> live(configs.size());
+    auto prepare = [&](std::size_t ci) {
+        Config c = configs[ci];
+        if (c.threads > 0) chooseThreads(c.threads, c.projectors, c.mergers);
+        // As ugvr render: threads and none of the projector/merger pipeline's own knobs give image-space bands.
+        c.imageSpace = chooseImageSpace(c.parallelism, c.pipelineSwept || c.threads == 0);
+        if (c.imageSpace) c.mergers = 0;  // the threads project and merge
+        const int levels = c.kdLevels >= 0 ? c.kdLevels : defaultKdLevels(mesh.tetCount());
+        auto& part = partitions[levels];
+        if (!part) part = std::make_unique<Partition>(buildPartition(mesh, levels));
+        RenderOptions o;
+        o.projectors = c.projectors;
+        o.mergers = c.mergers;
+        o.bufferSize = c.bufferSize;
+        o.mergerQueueSize = c.queueSize;
+        o.usePool = c.pool;
+        o.poolMB = c.poolMB;
+        o.queueOrder = c.order;
+        o.cellOrder = c.cellOrder;
+        o.earlyTermination = c.earlyTermination;
+        o.imageSpace = c.imageSpace;
+        o.bandRows = c.bandRows;
+        Live& l = live[ci];
+        l.renderer = std::make_unique<Renderer>(*part, tf, o);
+        l.width = c.width ? c.width : scene.width;
+        l.height = c.height ? c.height : scene.height;
+        rows[ci].config = c;
+        rows[ci].levels = levels;
+        FrameStats st;
+        l.renderer->renderFrame(makeView(scene.camera, l.width, l.height), l.image, &st);  // warm-up
+        l.busy.assign(st.threads.size(), 0.0);
+        l.wall.assign(st.threads.size(), 0.0);
+    };
+    auto measure = [&](std::size_t ci, int v) {
+        Live& l = live[ci];
+        Row& row = rows[ci];
+        const View view = makeView(orbitCamera(scene.camera, scene.orbit.azimuthDeg, v), l.width, l.height);
+        FrameStats st;
+        for (int r = 0; r < std::max(1, a.repeat); ++r) {
+            l.renderer->renderFrame(view, l.image, &st);
+            row.ms.push_back(st.ms);
+            row.segments += double(st.segments);
+            row.merged += double(st.segmentsMergedOnArrival);
+            row.terminated += double(st.segmentsTerminated);
+            row.peakLive = std::max(row.peakLive, double(st.peakLiveIntervals));
+            row.peakPool = std::max(row.peakPool, double(st.peakPoolBytes));
+            for (std::size_t t = 0; t < st.threads.size() && t < l.busy.size(); ++t) {
+                l.busy[t] += st.threads[t].busyMs;
+                l.wall[t] += st.ms;
             }
-            if (row.busyPct.empty()) row.busyPct.assign(busy.size(), 0.0);
-            for (std::size_t t = 0; t < busy.size(); ++t) row.busyPct[t] += (wall[t] > 0 ? 100.0 * busy[t] / wall[t] : 0) / rounds;
-            progress.bar("benchmarking", ++done, static_cast<int>(configs.size()) * rounds);
+        }
+    };
+    auto finish = [&](std::size_t ci) {
+        Live& l = live[ci];
+        Row& row = rows[ci];
+        if (row.busyPct.empty()) row.busyPct.assign(l.busy.size(), 0.0);
+        for (std::size_t t = 0; t < l.busy.size(); ++t)
+            row.busyPct[t] += (l.wall[t] > 0 ? 100.0 * l.busy[t] / l.wall[t] : 0) / rounds;
+        l.renderer.reset();
+    };
+    int done = 0;
+    const bool byFrame = a.interleave == "frames";
+    for (int round = 0; round < rounds; ++round) {
+        if (byFrame) {
+            // Every configuration's renderer at once, each view rendered by each in turn: a machine that slows
+            // down for a while slows the frames of one view alike, and the paired ratios cancel it.
+            for (std::size_t ci = 0; ci < configs.size(); ++ci) prepare(ci);
+            for (int v = 0; v < views; ++v) {
+                for (std::size_t ci = 0; ci < configs.size(); ++ci) measure(ci, v);
+                progress.bar("benchmarking", ++done, views * rounds);
+            }
+            for (std::size_t ci = 0; ci < configs.size(); ++ci) finish(ci);
+        } else {
+            for (std::size_t ci = 0; ci < configs.size(); ++ci) {
+                prepare(ci);
+                for (int v = 0; v < views; ++v) measure(ci, v);
+                finish(ci);
+                progress.bar("benchmarking", ++done, static_cast<int>(configs.size()) * rounds);
+            }
         }
     }
     for (Row& row : rows) {  // per-frame means over every view of every round
@@ -289,6 +329,14 @@ int runBench(const BenchArgs& a) {
         if (threadsOf(rows[i].config) < threadsOf(rows[base].config)) base = i;
     const double baseMs = median(rows[base].ms);
     const int baseThreads = threadsOf(rows[base].config);
+    // The paired speedup: the median over frames of the base's time for that frame (same round, view and repeat)
+    // over this configuration's. With --interleave frames the two were rendered back to back.
+    auto pairedSpeedup = [&](const Row& r) {
+        std::vector<double> ratio;
+        for (std::size_t k = 0; k < r.ms.size() && k < rows[base].ms.size(); ++k)
+            if (r.ms[k] > 0) ratio.push_back(rows[base].ms[k] / r.ms[k]);
+        return median(ratio);
+    };
 
     std::ostringstream csv;
     for (const auto& [name, values] : sweeps) csv << "sweep_" << name << ",";
@@ -296,19 +344,20 @@ int runBench(const BenchArgs& a) {
            "frames,frame_ms_median,frame_ms_min,frame_ms_max,tets,tets_per_second,segments_per_frame,"
            "segments_merged_on_arrival,peak_live_intervals,peak_pool_bytes,busy_pct,speedup,parallel_efficiency,"
            "base_config,cores,cpu_model,git_revision,parallelism,band_rows,cell_order,early_termination,"
-           "segments_terminated\n";
+           "segments_terminated,speedup_paired,parallel_efficiency_paired,interleave\n";
     for (const Row& r : rows) {
         const Config& c = r.config;
         const double med = median(r.ms);
         const double mn = *std::min_element(r.ms.begin(), r.ms.end()), mx = *std::max_element(r.ms.begin(), r.ms.end());
         const double speedup = med > 0 ? baseMs / med : 0;
         const double eff = speedup * baseThreads / threadsOf(c);
+        const double paired = pairedSpeedup(r);
         std::ostringstream busy;
         for (std::size_t t = 0; t < r.busyPct.size(); ++t) busy << (t ? " " : "") << std::lround(r.busyPct[t]);
         for (const auto& [name, values] : sweeps) csv << csvQuote(c.swept.at(name)) << ",";
         char line[1024];
         std::snprintf(line, sizeof line,
-                      "%s,%d,%d,%d,%d,%d,%d,%s,%s,%d,%d,%d,%zu,%.3f,%.3f,%.3f,%zu,%.0f,%.0f,%.0f,%.0f,%.0f,%s,%.4f,%.4f,%s,%d,%s,%s,%s,%d,%s,%s,%.0f\n",
+                      "%s,%d,%d,%d,%d,%d,%d,%s,%s,%d,%d,%d,%zu,%.3f,%.3f,%.3f,%zu,%.0f,%.0f,%.0f,%.0f,%.0f,%s,%.4f,%.4f,%s,%d,%s,%s,%s,%d,%s,%s,%.0f,%.4f,%.4f,%s\n",
                       csvQuote(a.label).c_str(), c.projectors, c.mergers, threadsOf(c), c.bufferSize, c.queueSize, r.levels,
                       c.pool ? "on" : "off", c.order == QueueOrder::View ? "view" : "alternate",
                       c.width ? c.width : scene.width, c.height ? c.height : scene.height, views, r.ms.size(), med, mn, mx,
@@ -318,7 +367,8 @@ int runBench(const BenchArgs& a) {
                                std::to_string(rows[base].config.mergers))
                           .c_str(),
                       hardware, csvQuote(model).c_str(), csvQuote(revision).c_str(), c.imageSpace ? "image" : "object",
-                      c.bandRows, cellOrderName(c.cellOrder), c.earlyTermination ? "on" : "off", r.terminated);
+                      c.bandRows, cellOrderName(c.cellOrder), c.earlyTermination ? "on" : "off", r.terminated, paired, paired * baseThreads / threadsOf(c),
+                      byFrame ? "frames" : "configs");
         csv << line;
     }
     {

@@ -44,6 +44,7 @@ int runInfo(const InfoArgs& args);
 
 struct BenchArgs {
     std::string input, scene, csv, plot, field, label;
+    std::string interleave = "configs";
     std::vector<std::string> sweeps;
     int views = 0, repeat = 1, rounds = 1;
     bool quiet = false;

@@ -20,7 +20,8 @@ with tempfile.TemporaryDirectory() as tmp:
 expected = ["sweep_projectors", "sweep_mergers", "sweep_size", "projectors", "mergers", "threads", "buffer_size",
             "merger_queue_size", "kd_levels", "pool", "queue_order", "frame_ms_median", "frame_ms_min", "frame_ms_max",
             "tets_per_second", "segments_per_frame", "segments_merged_on_arrival", "peak_live_intervals",
-            "peak_pool_bytes", "busy_pct", "speedup", "parallel_efficiency", "cores", "cpu_model", "git_revision"]
+            "peak_pool_bytes", "busy_pct", "speedup", "parallel_efficiency", "speedup_paired",
+            "parallel_efficiency_paired", "interleave", "cores", "cpu_model", "git_revision"]
 assert len(rows) == 4, f"expected 4 configurations, got {len(rows)}"
 # Two rounds of two views: every configuration's medians are over four frames.
 assert all(r["frames"] == "4" for r in rows), [r["frames"] for r in rows]
@@ -42,6 +43,24 @@ base = [r for r in rows if r["projectors"] == "1" and r["mergers"] == "1"][0]
 assert abs(float(base["speedup"]) - 1) < 1e-9 and abs(float(base["parallel_efficiency"]) - 1) < 1e-9
 # The segments do not depend on the thread configuration.
 assert len({r["segments_per_frame"] for r in rows}) == 1, [r["segments_per_frame"] for r in rows]
+
+# Frames interleaved across configurations: the same frame counts and segments as configuration by
+# configuration, and the paired speedup (median of per-frame ratios against the base) of the base is exactly 1.
+with tempfile.TemporaryDirectory() as tmp:
+    out = os.path.join(tmp, "i.csv")
+    subprocess.run([ugvr, "bench", mesh, "--scene", scene, "--sweep", "threads=1,2", "--sweep", "size=48x32", "--views",
+                    "3", "--rounds", "2", "--interleave", "frames", "--csv", out, "--quiet"], check=True)
+    rows = {r["threads"]: r for r in csv.DictReader(open(out))}
+    assert set(rows) == {"1", "2"}, rows.keys()
+    assert all(r["frames"] == "6" and r["interleave"] == "frames" for r in rows.values()), rows
+    assert float(rows["1"]["speedup_paired"]) == 1 and float(rows["1"]["parallel_efficiency_paired"]) == 1, rows["1"]
+    two = rows["2"]
+    assert math.isfinite(float(two["speedup_paired"])) and float(two["speedup_paired"]) > 0, two
+    assert abs(float(two["parallel_efficiency_paired"]) - float(two["speedup_paired"]) / 2) < 1e-3, two
+    assert rows["1"]["segments_per_frame"] == two["segments_per_frame"]
+    bad = subprocess.run([ugvr, "bench", mesh, "--scene", scene, "--interleave", "views", "--csv", out],
+                         capture_output=True, text=True)
+    assert bad.returncode == 1 and "--interleave" in bad.stderr, (bad.returncode, bad.stderr)
 
 # Early ray termination through the command line, on a dense version of the scene (most rays turn opaque):
 # the bench sweep's columns, and render's flag and statistics.
