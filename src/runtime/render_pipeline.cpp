@@ -554,8 +554,11 @@ struct Renderer::Impl {
         }
         std::uint64_t imageSpaceTets = 0, imageSpaceSkipped = 0;
         if (options.imageSpace) {
+            // One thread: three bands (merger state per band in cache, little duplicated work); more: four per
+            // thread, which balance the last bands better (docs/benchmarks.md, band height).
+            const int defaultBands = options.projectors == 1 ? 3 : 4 * options.projectors;
             bandRows = options.bandRows > 0 ? options.bandRows
-                                            : std::max(4, (view.height + 3 * options.projectors - 1) / (3 * options.projectors));
+                                            : std::max(4, (view.height + defaultBands - 1) / defaultBands);
             const int count = (view.height + bandRows - 1) / bandRows;
             if (count != bandCount) {  // new geometry: no costs yet, natural order
                 bandCount = count;
