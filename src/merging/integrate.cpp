@@ -227,10 +227,15 @@ inline LaneMasks integrateEightWith(const PieceTables& tables, Double8 s0, Doubl
     tauB = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(tauB.v, zero, _CMP_LT_OQ), tauB.v, zero);
     const Double8 a = tauF * length, b = Double8(0.5) * (tauB - tauF) * length;
     PsiTermsOf<Double8> t;
-    if constexpr (Panels == 0)
-        t = psiTermsThinOf(a, b);
-    else
+    if constexpr (Panels == 0) {
+        // All eight in one piece of constant extinction: b is +0 in every lane that counts, as in the AVX2 kernel.
+        if (inHint == 0xFF && tables.coefficient[2][hint] == 0)
+            t = psiTermsThinConstantOf(a);
+        else
+            t = psiTermsThinOf(a, b);
+    } else {
         t = psiTermsQuadratureOf<Panels>(a, b);
+    }
     __m256 channel[4];
     for (int c = 0; c < 3; ++c) {
         const Double8 base = tables.lookup(3 + c, k0), slope = tables.lookup(6 + c, k0);
