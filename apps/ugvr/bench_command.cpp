@@ -291,6 +291,7 @@ int runBench(const BenchArgs& a) {
         for (std::size_t t = 0; t < l.busy.size(); ++t)
             row.busyPct[t] += (l.wall[t] > 0 ? 100.0 * l.busy[t] / l.wall[t] : 0) / rounds;
         l.renderer.reset();
+        l.image = Image{};
     };
     int done = 0;
     const bool byFrame = a.interleave == "frames";
