@@ -119,6 +119,11 @@ private:
     template <class Sink, class Index>
     void projectTets(const CellBlock& block, const ProjectedVertices& vertices, const Index* tetVertices,
                      const std::uint32_t* list, std::size_t count, const ProjectionSetup& setup, Sink& sink);
+    // General: any projection, cell data, a clip box; otherwise perspective, point data and no clip (the common
+    // case, whose per-pixel tail then tests none of them).
+    template <bool General, class Sink, class Index>
+    void projectTetsWith(const CellBlock& block, const ProjectedVertices& vertices, const Index* tetVertices,
+                         const std::uint32_t* list, std::size_t count, const ProjectionSetup& setup, Sink& sink);
 
     ProjectedVertices vertices_;  // projectBlock's transform of the current block
     VisibilitySorter sorter_;
@@ -262,6 +267,16 @@ void TetProjector::projectList(const CellBlock& block, const ProjectedVertices& 
 template <class Sink, class Index>
 void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& vertices, const Index* tetVertices,
                                const std::uint32_t* list, std::size_t count, const ProjectionSetup& setup, Sink& sink) {
+    if (setup.view->parallel || !block.cellScalar.empty() || setup.clip)
+        projectTetsWith<true>(block, vertices, tetVertices, list, count, setup, sink);
+    else
+        projectTetsWith<false>(block, vertices, tetVertices, list, count, setup, sink);
+}
+
+template <bool General, class Sink, class Index>
+void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertices& vertices, const Index* tetVertices,
+                                   const std::uint32_t* list, std::size_t count, const ProjectionSetup& setup,
+                                   Sink& sink) {
     using namespace detail;
     const View& view = *setup.view;
     const int width = view.width;
@@ -269,8 +284,9 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
     const int rowMin = std::max(0, window.row0), rowMax = std::min(view.height - 1, window.row1);
     const double* colX = view.columnX.data();
     const double* rowY = view.rowY.data();
-    const bool parallel = view.parallel;
-    const bool cellData = !block.cellScalar.empty();
+    const bool parallel = General && view.parallel;
+    const bool cellData = General && !block.cellScalar.empty();
+    const bool clip = General && setup.clip;
     const float* pointScalar = block.pointScalar.data();
     constexpr double kBoxSlack = kPixelBoxSlack;
     constexpr std::size_t kPrefetchTets = 16;
@@ -633,7 +649,7 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
                     tIn = 0;
                 }
                 const std::uint32_t pixel = static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width) + c;
-                if (setup.clip) {  // keep the part inside this region's box
+                if (clip) {  // keep the part inside this region's box
                     const double lo = setup.clipIn[pixel], hi = setup.clipOut[pixel];
                     if (!(tOut > lo && tIn < hi)) continue;
                     const double t0 = tIn, t1 = tOut, s0 = sIn, s1 = sOut;
