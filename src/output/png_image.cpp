@@ -67,7 +67,10 @@ void writePng(const std::string& path, const Image& image, const std::array<doub
         throw InputError(path + ": is not a regular file (a device, a pipe or a socket), expected a file name");
 
     const std::vector<unsigned char> bytes = toBytes(image, background, alpha);
-    std::string tmp = (folder / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+    std::string hidden = target.filename().string();  // not "." + ...: GCC 12 warns falsely there (-Wrestrict)
+    hidden.insert(hidden.begin(), '.');
+    hidden += ".tmp-XXXXXX";
+    std::string tmp = (folder / hidden).string();
     const int fd = ::mkstemp(tmp.data());
     if (fd < 0) throw InputError(path + ": cannot create a temporary file in " + folder.string() + ": " + std::strerror(errno));
     FILE* f = ::fdopen(fd, "wb");

@@ -3,6 +3,7 @@
 // no gap or overlap (watertight), including rays through shared faces, edges and vertices.
 #include <algorithm>
 #include <map>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -54,11 +55,10 @@ int brokenChains(const CollectingSink& sink, int* pixelsWithSegments = nullptr) 
         for (std::size_t i = 1; i < s.size(); ++i)
             if (s[i].depthIn != s[i - 1].depthOut || s[i].scalarIn != s[i - 1].scalarOut) {
                 if (broken < 3) {
-                    std::string text;
+                    std::ostringstream text;  // not "[" + std::to_string(...): GCC 12 warns falsely (-Wrestrict)
                     for (const auto& x : s)
-                        text += "[" + std::to_string(x.depthIn) + "," + std::to_string(x.depthOut) + " s " +
-                                std::to_string(x.scalarIn) + "," + std::to_string(x.scalarOut) + "] ";
-                    ADD_FAILURE() << "pixel " << pixel << ": " << text;
+                        text << "[" << x.depthIn << "," << x.depthOut << " s " << x.scalarIn << "," << x.scalarOut << "] ";
+                    ADD_FAILURE() << "pixel " << pixel << ": " << text.str();
                 }
                 ++broken;
                 break;

@@ -384,9 +384,12 @@ TEST(PipelineImageSpace, EarlyTerminationLeavesTheImageUnchanged) {
             const Image img = test::renderPipeline(s.mesh, s.tf, *view, o, 5, &st);
             EXPECT_LE(compareImages(img, exact, kBackground).maxAbs, 1.0);
             EXPECT_GT(st.segmentsTerminated, exactStats.segments / 10) << (o.imageSpace ? "image" : "object");
-            if (o.imageSpace && view != &inside)  // hidden tetrahedra are not even projected
+            if (o.imageSpace && view != &inside) {  // hidden tetrahedra are not even projected
                 EXPECT_GT(st.tetsHidden, 0u);
-            if (o.imageSpace && view == &close) EXPECT_GT(st.blocksOccluded, 0u);
+            }
+            if (o.imageSpace && view == &close) {
+                EXPECT_GT(st.blocksOccluded, 0u);
+            }
             // The paper's alternating queue: every other frame takes the blocks back to front, so the far side
             // turns opaque first and what arrives in front of it later must not be taken as hidden.
             o.queueOrder = QueueOrder::Alternate;

@@ -100,7 +100,7 @@ TetMesh boxGridMesh(const BoxGridSpec& spec, const std::function<double(double, 
     mesh.association = FieldAssociation::Point;
     mesh.scalars.resize(np);
     for (std::size_t v = 0; v < np; ++v) mesh.scalars[v] = field(mesh.x[v], mesh.y[v], mesh.z[v]);
-    mesh.fieldName = "f";
+    mesh.fieldName.assign(1, 'f');  // not = "f": GCC 12 warns falsely (-Wrestrict, its bug 105329)
     finalizeMesh(mesh);
     return mesh;
 }
