@@ -46,6 +46,11 @@ template <class T>
 struct PsiTermsOf {
     T oneMinusPsi, psiMinusZeta, oneMinusZeta;
 };
+// 1 - exp(-d) to sixth order, error < d^7/5040: zeta's part of both thin series, one expression for the same bits.
+template <class T>
+inline T oneMinusExpThin(T d) {
+    return d * (T(1.0) - d * (T(1.0 / 2) - d * (T(1.0 / 6) - d * (T(1.0 / 24) - d * (T(1.0 / 120) - d * T(1.0 / 720))))));
+}
 template <class T>
 inline PsiTermsOf<T> psiTermsThinOf(T a, T b) {
     // 1 - Psi = sum_n (-1)^(n+1)/n! integral_0^1 (a u + b u^2)^n du = sum_n (-1)^(n+1) sum_k C(n,k)/(n! (n+k+1))
@@ -58,9 +63,7 @@ inline PsiTermsOf<T> psiTermsThinOf(T a, T b) {
     const T t5 = a * (a2 * (a2 * T(1.0 / 720) + ab * T(1.0 / 168) + b2 * T(1.0 / 96))) +
                  b * (b2 * (a2 * T(1.0 / 108) + ab * T(1.0 / 240) + b2 * T(1.0 / 1320)));
     const T oneMinusPsi = (((t5 - t4) + t3) - t2) + t1;
-    const T d = a + b;  // 1 - exp(-d) to sixth order, error < d^7/5040
-    const T oneMinusZeta =
-        d * (T(1.0) - d * (T(1.0 / 2) - d * (T(1.0 / 6) - d * (T(1.0 / 24) - d * (T(1.0 / 120) - d * T(1.0 / 720))))));
+    const T oneMinusZeta = oneMinusExpThin(a + b);
     return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
 }
 // psiTermsThinOf(a, +0), bit for bit, in a third of the operations: with b = +0 every product with b is +0 and
@@ -76,9 +79,7 @@ inline PsiTermsOf<T> psiTermsThinConstantOf(T a) {
     const T t4 = a2 * (a2 * T(1.0 / 120));
     const T t5 = a * (a2 * (a2 * T(1.0 / 720)));
     const T oneMinusPsi = (((t5 - t4) + t3) - t2) + t1;
-    const T d = a;
-    const T oneMinusZeta =
-        d * (T(1.0) - d * (T(1.0 / 2) - d * (T(1.0 / 6) - d * (T(1.0 / 24) - d * (T(1.0 / 120) - d * T(1.0 / 720))))));
+    const T oneMinusZeta = oneMinusExpThin(a);
     return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
 }
 inline PsiTerms psiTermsThin(double a, double b) {
