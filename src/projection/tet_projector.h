@@ -260,10 +260,6 @@ void TetProjector::projectList(const CellBlock& block, const ProjectedVertices& 
         projectTets(block, vertices, block.tetVertices16.data(), list, count, setup, sink);
 }
 
-// GCC cannot see that the hull-crossing terms (spanHalf) are read only where `spans` set them, and warns where it
-// inlines this into some sinks; initialising them per tetrahedron would cost the common, small ones.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 template <class Sink, class Index>
 void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& vertices, const Index* tetVertices,
                                const std::uint32_t* list, std::size_t count, const ProjectionSetup& setup, Sink& sink) {
@@ -273,6 +269,10 @@ void TetProjector::projectTets(const CellBlock& block, const ProjectedVertices& 
         projectTetsWith<false>(block, vertices, tetVertices, list, count, setup, sink);
 }
 
+// GCC cannot see that the hull-crossing terms (spanHalf) are read only where `spans` set them, and warns where it
+// inlines this into some sinks; initialising them per tetrahedron would cost the common, small ones.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 template <bool General, class Sink, class Index>
 void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertices& vertices, const Index* tetVertices,
                                    const std::uint32_t* list, std::size_t count, const ProjectionSetup& setup,
