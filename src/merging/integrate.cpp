@@ -374,6 +374,89 @@ inline LaneMasks integrateFourWith(const PieceCoefficients& tables, Double4 s0, 
     return {general, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
 }
 
+// Two groups of four side by side, with the scalar operators lane by lane: the series below are long chains of
+// dependent multiplies and adds, and two independent chains in flight keep the floating-point units busier than
+// one (integrateFourWith's group takes about the chains' latency).
+struct Double4Pair {
+    __m256d lo, hi;
+    Double4Pair() = default;
+    Double4Pair(__m256d l, __m256d h) : lo(l), hi(h) {}
+    explicit Double4Pair(double x) : lo(_mm256_set1_pd(x)), hi(lo) {}
+};
+inline Double4Pair operator+(Double4Pair a, Double4Pair b) { return {_mm256_add_pd(a.lo, b.lo), _mm256_add_pd(a.hi, b.hi)}; }
+inline Double4Pair operator-(Double4Pair a, Double4Pair b) { return {_mm256_sub_pd(a.lo, b.lo), _mm256_sub_pd(a.hi, b.hi)}; }
+inline Double4Pair operator*(Double4Pair a, Double4Pair b) { return {_mm256_mul_pd(a.lo, b.lo), _mm256_mul_pd(a.hi, b.hi)}; }
+
+// Eight segments all in piece `piece`, a piece of constant extinction: integrateFourWith<0>'s arithmetic in that
+// case (broadcast coefficients, psiTermsThinConstantOf), the same expressions lane by lane, so the same bits.
+inline LaneMasks integrateEightConstant(const PieceCoefficients& tables, int piece, const double* s0p,
+                                        const double* s1p, const double* lengthp, Rgba* out) {
+    const Double4Pair s0(_mm256_loadu_pd(s0p), _mm256_loadu_pd(s0p + 4));
+    const Double4Pair s1(_mm256_loadu_pd(s1p), _mm256_loadu_pd(s1p + 4));
+    const Double4Pair length(_mm256_loadu_pd(lengthp), _mm256_loadu_pd(lengthp + 4));
+    auto coefficient = [&](int j) { return Double4Pair(tables.coefficient[j][piece]); };
+    const Double4Pair ps0 = coefficient(0), tau0 = coefficient(1), dtau = coefficient(2);
+    const Double4Pair d0 = s0 - ps0, d1 = s1 - ps0;
+    const __m256d zero = _mm256_setzero_pd();
+    auto clampToZero = [&](Double4Pair x) {
+        return Double4Pair(_mm256_blendv_pd(x.lo, zero, _mm256_cmp_pd(x.lo, zero, _CMP_LT_OQ)),
+                           _mm256_blendv_pd(x.hi, zero, _mm256_cmp_pd(x.hi, zero, _CMP_LT_OQ)));
+    };
+    const Double4Pair tauF = clampToZero(tau0 + d0 * dtau), tauB = clampToZero(tau0 + d1 * dtau);
+    const Double4Pair a = tauF * length, b = Double4Pair(0.5) * (tauB - tauF) * length;
+    const PsiTermsOf<Double4Pair> t = psiTermsThinConstantOf(a);
+    __m128 channel[2][4];
+    for (int c = 0; c < 3; ++c) {
+        const Double4Pair base = coefficient(3 + c), slope = coefficient(6 + c);
+        const Double4Pair front = base + d0 * slope, back = base + d1 * slope;
+        const Double4Pair v = front * t.oneMinusPsi + back * t.psiMinusZeta;
+        channel[0][c] = _mm256_cvtpd_ps(v.lo);
+        channel[1][c] = _mm256_cvtpd_ps(v.hi);
+    }
+    channel[0][3] = _mm256_cvtpd_ps(t.oneMinusZeta.lo);
+    channel[1][3] = _mm256_cvtpd_ps(t.oneMinusZeta.hi);
+    float* o = &out[0].r;
+    for (int h = 0; h < 2; ++h) {
+        _MM_TRANSPOSE4_PS(channel[h][0], channel[h][1], channel[h][2], channel[h][3]);  // four (r, g, b, a)
+        for (int j = 0; j < 4; ++j) _mm_storeu_ps(o + 16 * h + 4 * j, channel[h][j]);
+    }
+    // integrateFourWith's masks, no lane crossing a breakpoint; group hi's bits four places up.
+    auto masks = [&](__m256d av, __m256d bv, __m256d lv) {
+        const __m256d r = _mm256_add_pd(av, _mm256_andnot_pd(_mm256_set1_pd(-0.0), bv));
+        auto below = [&](double limit) { return laneMask(_mm256_cmp_pd(r, _mm256_set1_pd(limit), _CMP_LT_OQ)); };
+        const unsigned thick = laneMask(_mm256_cmp_pd(r, _mm256_set1_pd(kThinPiece), _CMP_GE_OQ));
+        const unsigned empty = laneMask(_mm256_cmp_pd(lv, zero, _CMP_NGT_UQ));
+        const unsigned quadrature = thick & ~empty & below(kQuadPiece);
+        const unsigned onePanel = below(kOnePanelBelow), twoPanels = below(kTwoPanelsBelow);
+        return LaneMasks{thick | empty, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
+    };
+    const LaneMasks lo = masks(a.lo, b.lo, length.lo), hi = masks(a.hi, b.hi, length.hi);
+    return {lo.general | hi.general << 4,
+            {lo.quadrature[0] | hi.quadrature[0] << 4, lo.quadrature[1] | hi.quadrature[1] << 4,
+             lo.quadrature[2] | hi.quadrature[2] << 4}};
+}
+
+// Eight segments: both groups of four at once where all lie in the hint's piece and it has constant extinction
+// (most of a view's segments), else integrateFourWith on each in turn.
+inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const double* s0, const double* s1,
+                                    const double* length, Rgba* out, int& hint) {
+    const __m256d lower = _mm256_set1_pd(tables.lower[hint]), upper = _mm256_set1_pd(tables.upper[hint]);
+    auto inHint = [&](const double* p) {
+        const __m256d x = _mm256_loadu_pd(p), y = _mm256_loadu_pd(p + 4);
+        return _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(x, lower, _CMP_GE_OQ), _mm256_cmp_pd(x, upper, _CMP_LT_OQ)),
+                             _mm256_and_pd(_mm256_cmp_pd(y, lower, _CMP_GE_OQ), _mm256_cmp_pd(y, upper, _CMP_LT_OQ)));
+    };
+    if (tables.coefficient[2][hint] == 0 && laneMask(_mm256_and_pd(inHint(s0), inHint(s1))) == 15)
+        return integrateEightConstant(tables, hint, s0, s1, length, out);
+    const LaneMasks lo = integrateFourWith<0>(tables, _mm256_loadu_pd(s0), _mm256_loadu_pd(s1), _mm256_loadu_pd(length),
+                                              out, hint);
+    const LaneMasks hi = integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + 4), _mm256_loadu_pd(s1 + 4),
+                                              _mm256_loadu_pd(length + 4), out + 4, hint);
+    return {lo.general | hi.general << 4,
+            {lo.quadrature[0] | hi.quadrature[0] << 4, lo.quadrature[1] | hi.quadrature[1] << 4,
+             lo.quadrature[2] | hi.quadrature[2] << 4}};
+}
+
 // Up to four segments given by index (count of them; the rest of the lanes repeat the first), by quadrature.
 template <int Panels>
 inline void integrateFourQuadrature(const PieceCoefficients& tables, const double* s0, const double* s1,
@@ -450,18 +533,17 @@ void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf,
 #endif
 
 #if UGVR_INTEGRATE_AVX2
-// One batch, four segments at a time.
+// One batch, eight segments at a time (integrateEightAvx2), the quadrature pass four at a time.
 void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction& tf, double* s0, double* s1,
                         double* length, std::size_t n, Rgba* o, int& piece) {
     int hint = std::clamp(piece, 0, tables.breakpoints);  // the vector path's piece hint
-    integrateBatchLanes<4>(
+    integrateBatchLanes<8>(
         tf, s0, s1, length, n, o, piece,
-        [&](std::size_t i, Rgba* out) {
-            return integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + i), _mm256_loadu_pd(s1 + i),
-                                        _mm256_loadu_pd(length + i), out, hint);
-        },
+        [&](std::size_t i, Rgba* out) { return integrateEightAvx2(tables, s0 + i, s1 + i, length + i, out, hint); },
         [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
-            integrateFourQuadrature<Panels>(tables, s0, s1, length, index, count, o, hint);
+            for (std::size_t q = 0; q < count; q += 4)
+                integrateFourQuadrature<Panels>(tables, s0, s1, length, index + q, std::min<std::size_t>(4, count - q),
+                                                o, hint);
         });
 }
 #endif
