@@ -387,10 +387,12 @@ inline Double4Pair operator+(Double4Pair a, Double4Pair b) { return {_mm256_add_
 inline Double4Pair operator-(Double4Pair a, Double4Pair b) { return {_mm256_sub_pd(a.lo, b.lo), _mm256_sub_pd(a.hi, b.hi)}; }
 inline Double4Pair operator*(Double4Pair a, Double4Pair b) { return {_mm256_mul_pd(a.lo, b.lo), _mm256_mul_pd(a.hi, b.hi)}; }
 
-// Eight segments all in piece `piece`, a piece of constant extinction: integrateFourWith<0>'s arithmetic in that
-// case (broadcast coefficients, psiTermsThinConstantOf), the same expressions lane by lane, so the same bits.
-inline LaneMasks integrateEightConstant(const PieceCoefficients& tables, int piece, const double* s0p,
-                                        const double* s1p, const double* lengthp, Rgba* out) {
+// Eight segments all in piece `piece`: integrateFourWith<0>'s arithmetic in that case (broadcast coefficients;
+// psiTermsThinConstantOf where the piece has constant extinction, else psiTermsThinOf), the same expressions
+// lane by lane, so the same bits.
+template <bool ConstantExtinction>
+inline LaneMasks integrateEightInPiece(const PieceCoefficients& tables, int piece, const double* s0p,
+                                       const double* s1p, const double* lengthp, Rgba* out) {
     const Double4Pair s0(_mm256_loadu_pd(s0p), _mm256_loadu_pd(s0p + 4));
     const Double4Pair s1(_mm256_loadu_pd(s1p), _mm256_loadu_pd(s1p + 4));
     const Double4Pair length(_mm256_loadu_pd(lengthp), _mm256_loadu_pd(lengthp + 4));
@@ -404,7 +406,11 @@ inline LaneMasks integrateEightConstant(const PieceCoefficients& tables, int pie
     };
     const Double4Pair tauF = clampToZero(tau0 + d0 * dtau), tauB = clampToZero(tau0 + d1 * dtau);
     const Double4Pair a = tauF * length, b = Double4Pair(0.5) * (tauB - tauF) * length;
-    const PsiTermsOf<Double4Pair> t = psiTermsThinConstantOf(a);
+    PsiTermsOf<Double4Pair> t;
+    if constexpr (ConstantExtinction)
+        t = psiTermsThinConstantOf(a);
+    else
+        t = psiTermsThinOf(a, b);
     __m128 channel[2][4];
     for (int c = 0; c < 3; ++c) {
         const Double4Pair base = coefficient(3 + c), slope = coefficient(6 + c);
@@ -436,8 +442,8 @@ inline LaneMasks integrateEightConstant(const PieceCoefficients& tables, int pie
              lo.quadrature[2] | hi.quadrature[2] << 4}};
 }
 
-// Eight segments: both groups of four at once where all lie in the hint's piece and it has constant extinction
-// (most of a view's segments), else integrateFourWith on each in turn.
+// Eight segments: both groups of four at once where all lie in the hint's piece (most of a view's segments, most
+// of those in a piece of constant extinction), else integrateFourWith on each in turn.
 inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const double* s0, const double* s1,
                                     const double* length, Rgba* out, int& hint) {
     const __m256d lower = _mm256_set1_pd(tables.lower[hint]), upper = _mm256_set1_pd(tables.upper[hint]);
@@ -446,8 +452,9 @@ inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const doubl
         return _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(x, lower, _CMP_GE_OQ), _mm256_cmp_pd(x, upper, _CMP_LT_OQ)),
                              _mm256_and_pd(_mm256_cmp_pd(y, lower, _CMP_GE_OQ), _mm256_cmp_pd(y, upper, _CMP_LT_OQ)));
     };
-    if (tables.coefficient[2][hint] == 0 && laneMask(_mm256_and_pd(inHint(s0), inHint(s1))) == 15)
-        return integrateEightConstant(tables, hint, s0, s1, length, out);
+    if (laneMask(_mm256_and_pd(inHint(s0), inHint(s1))) == 15)
+        return tables.coefficient[2][hint] == 0 ? integrateEightInPiece<true>(tables, hint, s0, s1, length, out)
+                                                : integrateEightInPiece<false>(tables, hint, s0, s1, length, out);
     const LaneMasks lo = integrateFourWith<0>(tables, _mm256_loadu_pd(s0), _mm256_loadu_pd(s1), _mm256_loadu_pd(length),
                                               out, hint);
     const LaneMasks hi = integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + 4), _mm256_loadu_pd(s1 + 4),
