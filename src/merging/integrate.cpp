@@ -236,13 +236,16 @@ inline LaneMasks integrateEightWith(const PieceTables& tables, Double8 s0, Doubl
     } else {
         t = psiTermsQuadratureOf<Panels>(a, b);
     }
+    // Rounded to float lane by lane as _mm512_cvtpd_ps would, through its zero-masked form with every lane kept:
+    // GCC 12 warns that the plain form's internal _mm256_undefined_ps is used uninitialized (a false positive).
+    auto toFloat = [](__m512d v) { return _mm512_maskz_cvtpd_ps(0xFF, v); };
     __m256 channel[4];
     for (int c = 0; c < 3; ++c) {
         const Double8 base = tables.lookup(3 + c, k0), slope = tables.lookup(6 + c, k0);
         const Double8 front = base + d0 * slope, back = base + d1 * slope;
-        channel[c] = _mm512_cvtpd_ps((front * t.oneMinusPsi + back * t.psiMinusZeta).v);
+        channel[c] = toFloat((front * t.oneMinusPsi + back * t.psiMinusZeta).v);
     }
-    channel[3] = _mm512_cvtpd_ps(t.oneMinusZeta.v);
+    channel[3] = toFloat(t.oneMinusZeta.v);
     // Eight (r, g, b, a) from four channel vectors.
     const __m256 rg0 = _mm256_unpacklo_ps(channel[0], channel[1]), rg1 = _mm256_unpackhi_ps(channel[0], channel[1]);
     const __m256 ba0 = _mm256_unpacklo_ps(channel[2], channel[3]), ba1 = _mm256_unpackhi_ps(channel[2], channel[3]);
