@@ -467,6 +467,43 @@ inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const doubl
              lo.quadrature[2] | hi.quadrature[2] << 4}};
 }
 
+// Eight segments' scalars and lengths from their 20-byte records into the batch's arrays (the scalar loop's
+// values). Field f of record j is float 5 j + f of the 40: in register (5 j + f) / 8, lane (5 j + f) % 8, and
+// since 5 j mod 8 runs over all eight lanes, four blends gather a field's eight values into one register (each
+// lane from its register) and one permute puts them in record order: five operations a field, where the scalar
+// loop takes about a dozen instructions a segment.
+template <int Field>
+inline __m256 recordField(const __m256 (&r)[5]) {
+    constexpr auto laneMask = [](int reg) {
+        int mask = 0;
+        for (int j = 0; j < 8; ++j)
+            if ((5 * j + Field) / 8 == reg) mask |= 1 << ((5 * j + Field) % 8);
+        return mask;
+    };
+    __m256 v = r[0];
+    v = _mm256_blend_ps(v, r[1], laneMask(1));
+    v = _mm256_blend_ps(v, r[2], laneMask(2));
+    v = _mm256_blend_ps(v, r[3], laneMask(3));
+    v = _mm256_blend_ps(v, r[4], laneMask(4));
+    constexpr auto lane = [](int j) { return (5 * j + Field) % 8; };
+    return _mm256_permutevar8x32_ps(v, _mm256_setr_epi32(lane(0), lane(1), lane(2), lane(3), lane(4), lane(5), lane(6), lane(7)));
+}
+inline void unpackEightAvx2(const RaySegment* seg, double* s0, double* s1, double* length) {
+    static_assert(sizeof(RaySegment) == 5 * sizeof(float) && offsetof(RaySegment, depthIn) == 4 &&
+                  offsetof(RaySegment, depthOut) == 8 && offsetof(RaySegment, scalarIn) == 12 &&
+                  offsetof(RaySegment, scalarOut) == 16);
+    const float* p = reinterpret_cast<const float*>(seg);
+    const __m256 r[5] = {_mm256_loadu_ps(p), _mm256_loadu_ps(p + 8), _mm256_loadu_ps(p + 16), _mm256_loadu_ps(p + 24),
+                         _mm256_loadu_ps(p + 32)};
+    auto store = [](double* to, __m256 v) {
+        _mm256_storeu_pd(to, _mm256_cvtps_pd(_mm256_castps256_ps128(v)));
+        _mm256_storeu_pd(to + 4, _mm256_cvtps_pd(_mm256_extractf128_ps(v, 1)));
+    };
+    store(length, _mm256_sub_ps(recordField<2>(r), recordField<1>(r)));
+    store(s0, recordField<3>(r));
+    store(s1, recordField<4>(r));
+}
+
 // Up to four segments given by index (count of them; the rest of the lanes repeat the first), by quadrature.
 template <int Panels>
 inline void integrateFourQuadrature(const PieceCoefficients& tables, const double* s0, const double* s1,
@@ -674,6 +711,11 @@ void integrateSegments(const TransferFunction& tf, const RaySegment* segments, s
         if (kernel == IntegrationKernel::Avx512)
             for (; unpacked + 8 <= n; unpacked += 8)
                 unpackEight(seg + unpacked, s0 + unpacked, s1 + unpacked, length + unpacked);
+#endif
+#if UGVR_INTEGRATE_AVX2
+        if (kernel == IntegrationKernel::Avx2)
+            for (; unpacked + 8 <= n; unpacked += 8)
+                unpackEightAvx2(seg + unpacked, s0 + unpacked, s1 + unpacked, length + unpacked);
 #endif
         for (std::size_t i = unpacked; i < n; ++i) {
             s0[i] = seg[i].scalarIn;
