@@ -390,6 +390,13 @@ inline Double4Pair operator+(Double4Pair a, Double4Pair b) { return {_mm256_add_
 inline Double4Pair operator-(Double4Pair a, Double4Pair b) { return {_mm256_sub_pd(a.lo, b.lo), _mm256_sub_pd(a.hi, b.hi)}; }
 inline Double4Pair operator*(Double4Pair a, Double4Pair b) { return {_mm256_mul_pd(a.lo, b.lo), _mm256_mul_pd(a.hi, b.hi)}; }
 
+// Two groups' masks as one group of eight: group hi's bits four places up.
+inline LaneMasks pairedMasks(const LaneMasks& lo, const LaneMasks& hi) {
+    return {lo.general | hi.general << 4,
+            {lo.quadrature[0] | hi.quadrature[0] << 4, lo.quadrature[1] | hi.quadrature[1] << 4,
+             lo.quadrature[2] | hi.quadrature[2] << 4}};
+}
+
 // Eight segments all in piece `piece`: integrateFourWith<0>'s arithmetic in that case (broadcast coefficients;
 // psiTermsThinConstantOf where the piece has constant extinction, else psiTermsThinOf), the same expressions
 // lane by lane, so the same bits.
@@ -429,7 +436,7 @@ inline LaneMasks integrateEightInPiece(const PieceCoefficients& tables, int piec
         _MM_TRANSPOSE4_PS(channel[h][0], channel[h][1], channel[h][2], channel[h][3]);  // four (r, g, b, a)
         for (int j = 0; j < 4; ++j) _mm_storeu_ps(o + 16 * h + 4 * j, channel[h][j]);
     }
-    // integrateFourWith's masks, no lane crossing a breakpoint; group hi's bits four places up.
+    // integrateFourWith's masks, where no lane crosses a breakpoint.
     auto masks = [&](__m256d av, __m256d bv, __m256d lv) {
         const __m256d r = _mm256_add_pd(av, _mm256_andnot_pd(_mm256_set1_pd(-0.0), bv));
         auto below = [&](double limit) { return laneMask(_mm256_cmp_pd(r, _mm256_set1_pd(limit), _CMP_LT_OQ)); };
@@ -440,9 +447,7 @@ inline LaneMasks integrateEightInPiece(const PieceCoefficients& tables, int piec
         return LaneMasks{thick | empty, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
     };
     const LaneMasks lo = masks(a.lo, b.lo, length.lo), hi = masks(a.hi, b.hi, length.hi);
-    return {lo.general | hi.general << 4,
-            {lo.quadrature[0] | hi.quadrature[0] << 4, lo.quadrature[1] | hi.quadrature[1] << 4,
-             lo.quadrature[2] | hi.quadrature[2] << 4}};
+    return pairedMasks(lo, hi);
 }
 
 // Eight segments: both groups of four at once where all lie in the hint's piece (most of a view's segments, most
@@ -462,9 +467,7 @@ inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const doubl
                                               out, hint);
     const LaneMasks hi = integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + 4), _mm256_loadu_pd(s1 + 4),
                                               _mm256_loadu_pd(length + 4), out + 4, hint);
-    return {lo.general | hi.general << 4,
-            {lo.quadrature[0] | hi.quadrature[0] << 4, lo.quadrature[1] | hi.quadrature[1] << 4,
-             lo.quadrature[2] | hi.quadrature[2] << 4}};
+    return pairedMasks(lo, hi);
 }
 
 // Eight segments' scalars and lengths from their 20-byte records into the batch's arrays (the scalar loop's
