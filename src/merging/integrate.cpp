@@ -16,7 +16,7 @@
 #else
 #define UGVR_INTEGRATE_AVX512 0
 #endif
-// Four segments at a time where the processor has AVX2 (every x86-64 machine of the last decade): the kernel of
+// Four-lane vectors where the processor has AVX2 (every x86-64 machine of the last decade): the kernel of
 // machines without AVX-512, and one more kernel to test on those with it.
 #if defined(__AVX2__) && !defined(UGVR_INTEGRATE_SCALAR)
 // The same false positive for the gathers' internal _mm256_undefined_pd.
