@@ -312,6 +312,19 @@ inline Double4 timesPowerOfTwo(Double4 x, Double4 n) {
 }
 inline unsigned laneMask(__m256d m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
 
+// Which of four segments (exponent terms a, b, their lengths; `crossing`: lanes that cross a breakpoint) the
+// kernel leaves to the one-by-one integrator, and which of those the quadrature kernel takes, with how many panels.
+inline LaneMasks laneMasksOf(__m256d a, __m256d b, __m256d length, unsigned crossing) {
+    const __m256d r = _mm256_add_pd(a, _mm256_andnot_pd(_mm256_set1_pd(-0.0), b));
+    auto below = [&](double limit) { return laneMask(_mm256_cmp_pd(r, _mm256_set1_pd(limit), _CMP_LT_OQ)); };
+    const unsigned thick = laneMask(_mm256_cmp_pd(r, _mm256_set1_pd(kThinPiece), _CMP_GE_OQ));
+    const unsigned empty = laneMask(_mm256_cmp_pd(length, _mm256_setzero_pd(), _CMP_NGT_UQ));
+    const unsigned general = crossing | thick | empty;
+    const unsigned quadrature = thick & ~(crossing | empty) & below(kQuadPiece);
+    const unsigned onePanel = below(kOnePanelBelow), twoPanels = below(kTwoPanelsBelow);  // quadraturePanels
+    return {general, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
+}
+
 // integrateEightWith's arithmetic on four segments: with the piece hint holding all four, each coefficient is
 // broadcast; otherwise each lane's piece is counted and its coefficients gathered.
 template <int Panels>
@@ -367,14 +380,7 @@ inline LaneMasks integrateFourWith(const PieceCoefficients& tables, Double4 s0, 
     _MM_TRANSPOSE4_PS(channel[0], channel[1], channel[2], channel[3]);  // four (r, g, b, a)
     float* o = &out[0].r;
     for (int j = 0; j < 4; ++j) _mm_storeu_ps(o + 4 * j, channel[j]);
-    const __m256d r = _mm256_add_pd(a.v, _mm256_andnot_pd(_mm256_set1_pd(-0.0), b.v));
-    auto below = [&](double limit) { return laneMask(_mm256_cmp_pd(r, _mm256_set1_pd(limit), _CMP_LT_OQ)); };
-    const unsigned thick = laneMask(_mm256_cmp_pd(r, _mm256_set1_pd(kThinPiece), _CMP_GE_OQ));
-    const unsigned empty = laneMask(_mm256_cmp_pd(length.v, zero, _CMP_NGT_UQ));
-    const unsigned general = crossing | thick | empty;
-    const unsigned quadrature = thick & ~(crossing | empty) & below(kQuadPiece);
-    const unsigned onePanel = below(kOnePanelBelow), twoPanels = below(kTwoPanelsBelow);  // quadraturePanels
-    return {general, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
+    return laneMasksOf(a.v, b.v, length.v, crossing);
 }
 
 // Two groups of four side by side, with the scalar operators lane by lane: the series below are long chains of
@@ -436,18 +442,8 @@ inline LaneMasks integrateEightInPiece(const PieceCoefficients& tables, int piec
         _MM_TRANSPOSE4_PS(channel[h][0], channel[h][1], channel[h][2], channel[h][3]);  // four (r, g, b, a)
         for (int j = 0; j < 4; ++j) _mm_storeu_ps(o + 16 * h + 4 * j, channel[h][j]);
     }
-    // integrateFourWith's masks, where no lane crosses a breakpoint.
-    auto masks = [&](__m256d av, __m256d bv, __m256d lv) {
-        const __m256d r = _mm256_add_pd(av, _mm256_andnot_pd(_mm256_set1_pd(-0.0), bv));
-        auto below = [&](double limit) { return laneMask(_mm256_cmp_pd(r, _mm256_set1_pd(limit), _CMP_LT_OQ)); };
-        const unsigned thick = laneMask(_mm256_cmp_pd(r, _mm256_set1_pd(kThinPiece), _CMP_GE_OQ));
-        const unsigned empty = laneMask(_mm256_cmp_pd(lv, zero, _CMP_NGT_UQ));
-        const unsigned quadrature = thick & ~empty & below(kQuadPiece);
-        const unsigned onePanel = below(kOnePanelBelow), twoPanels = below(kTwoPanelsBelow);
-        return LaneMasks{thick | empty, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
-    };
-    const LaneMasks lo = masks(a.lo, b.lo, length.lo), hi = masks(a.hi, b.hi, length.hi);
-    return pairedMasks(lo, hi);
+    // No lane crosses a breakpoint.
+    return pairedMasks(laneMasksOf(a.lo, b.lo, length.lo, 0), laneMasksOf(a.hi, b.hi, length.hi, 0));
 }
 
 // Eight segments: both groups of four at once where all lie in the hint's piece (most of a view's segments, most
