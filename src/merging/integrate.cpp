@@ -38,6 +38,11 @@ double dawson(double x);
 
 namespace ugvr {
 
+// The vector kernels' unpackers (unpackEight, unpackEightAvx2) read a record as five floats in this order.
+static_assert(sizeof(RaySegment) == 5 * sizeof(float) && offsetof(RaySegment, depthIn) == 4 &&
+              offsetof(RaySegment, depthOut) == 8 && offsetof(RaySegment, scalarIn) == 12 &&
+              offsetof(RaySegment, scalarOut) == 16);
+
 PsiTerms psiTermsGeneral(double a, double b) {
     const double r = a + std::fabs(b);
     if (r < kQuadPiece) {
@@ -488,9 +493,6 @@ inline __m256 recordField(const __m256 (&r)[5]) {
     return _mm256_permutevar8x32_ps(v, _mm256_setr_epi32(lane(0), lane(1), lane(2), lane(3), lane(4), lane(5), lane(6), lane(7)));
 }
 inline void unpackEightAvx2(const RaySegment* seg, double* s0, double* s1, double* length) {
-    static_assert(sizeof(RaySegment) == 5 * sizeof(float) && offsetof(RaySegment, depthIn) == 4 &&
-                  offsetof(RaySegment, depthOut) == 8 && offsetof(RaySegment, scalarIn) == 12 &&
-                  offsetof(RaySegment, scalarOut) == 16);
     const float* p = reinterpret_cast<const float*>(seg);
     const __m256 r[5] = {_mm256_loadu_ps(p), _mm256_loadu_ps(p + 8), _mm256_loadu_ps(p + 16), _mm256_loadu_ps(p + 24),
                          _mm256_loadu_ps(p + 32)};
@@ -648,9 +650,6 @@ void integrateBatchPortable(const TransferFunction& tf, const double* s0, const 
 // Eight segments' scalars and lengths from their 20-byte records into the batch's arrays (the scalar loop's
 // values): three loads and two permutes per field, where one by one it took a dozen instructions a segment.
 inline void unpackEight(const RaySegment* seg, double* s0, double* s1, double* length) {
-    static_assert(sizeof(RaySegment) == 5 * sizeof(float) && offsetof(RaySegment, depthIn) == 4 &&
-                  offsetof(RaySegment, depthOut) == 8 && offsetof(RaySegment, scalarIn) == 12 &&
-                  offsetof(RaySegment, scalarOut) == 16);
     const float* p = reinterpret_cast<const float*>(seg);
     const __m512 lo = _mm512_loadu_ps(p), mid = _mm512_loadu_ps(p + 16);
     const __m256 hi = _mm256_loadu_ps(p + 32);
