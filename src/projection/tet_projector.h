@@ -18,6 +18,7 @@
 // of that window is already opaque in front of `depth`, so that a tetrahedron lying behind is not scan-converted.
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <vector>
 
@@ -76,6 +77,18 @@ struct ProjectorCounters {
     std::uint64_t tetsHidden = 0;      // skipped by early ray termination (Sink::hidden)
 };
 
+// A sink may instead lend the projector its buffer (SegmentCursor): the projector then writes segments through a
+// pointer of its own, which stays in a register across the pixel loop, where each emit() through the sink's
+// members was a load and a store of its count and a reload of its buffer (the loop's rare flush is a call).
+// Protocol: `SegmentCursor openCursor()` for the free part of the buffer; `SegmentCursor flushCursor(RaySegment*
+// next)` once it is full (the sink hands the buffer on and returns a fresh cursor); `void closeCursor(RaySegment*
+// next)` when the projector returns. A segment's pixel index is row * width + column less `pixelBase`.
+struct SegmentCursor {
+    RaySegment* next;
+    RaySegment* end;
+    std::uint32_t pixelBase;
+};
+
 // Pixels a projector may emit: rows [row0, row1] and columns [col0, col1] (clamped to the image). Which pixels a
 // tetrahedron covers never depends on the window: a window only leaves some out (image-space parallelism).
 struct PixelWindow {
@@ -93,7 +106,8 @@ void transformBlock(const CellBlock& block, const ProjectionSetup& setup, Projec
 
 class TetProjector {
 public:
-    // Projects every tetrahedron of the block, calling sink.emit(row, column, depthIn, depthOut, scalarIn, scalarOut),
+    // Projects every tetrahedron of the block, calling sink.emit(row, column, depthIn, depthOut, scalarIn, scalarOut)
+    // (or writing through the sink's SegmentCursor),
     // in `order` (all the block's tetrahedron indices, e.g. from sortBlock) where given, else in the block tree's
     // front-to-back order.
     template <class Sink>
@@ -293,6 +307,13 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
     // Counted in a local copy: through the member every increment is a load and a store the compiler must keep
     // (the sink might alias it).
     ProjectorCounters tally = counters;
+    constexpr bool kCursor = requires(RaySegment* p) {
+        { sink.openCursor() } -> std::same_as<SegmentCursor>;
+        { sink.flushCursor(p) } -> std::same_as<SegmentCursor>;
+        sink.closeCursor(p);
+    };
+    SegmentCursor cursor{};
+    if constexpr (kCursor) cursor = sink.openCursor();
     // The transformed vertices through local pointers: the sink's stores might alias the vectors' own fields.
     const double *const hx = vertices.hx.data(), *const hy = vertices.hy.data(), *const hw = vertices.hw.data();
     const double *const vdepth = vertices.depth.data(), *const pu = vertices.u.data(), *const pv = vertices.v.data();
@@ -666,10 +687,16 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 const float dIn = static_cast<float>(tIn * scale), dOut = static_cast<float>(tOut * scale);
                 if (!(dOut > dIn)) continue;  // thinner than float resolution: contributes nothing
                 ++tally.segments;
-                sink.emit(r, c, dIn, dOut, static_cast<float>(sIn), static_cast<float>(sOut));
+                if constexpr (kCursor) {
+                    *cursor.next++ = RaySegment{pixel - cursor.pixelBase, dIn, dOut, static_cast<float>(sIn), static_cast<float>(sOut)};
+                    if (cursor.next == cursor.end) cursor = sink.flushCursor(cursor.next);
+                } else {
+                    sink.emit(r, c, dIn, dOut, static_cast<float>(sIn), static_cast<float>(sOut));
+                }
             }
         }
     }
+    if constexpr (kCursor) sink.closeCursor(cursor.next);
     counters = tally;
 }
 #pragma GCC diagnostic pop

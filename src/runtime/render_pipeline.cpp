@@ -386,10 +386,17 @@ struct Renderer::Impl {
         int row0, width;
         RaySegment* buffer;
         std::size_t count = 0;
-        void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
-            buffer[count++] = RaySegment{static_cast<std::uint32_t>((row - row0) * width + col), dIn, dOut, sIn, sOut};
-            if (count == kBandBufferSegments) flush();
+        // The projector writes through a cursor of its own (tet_projector.h, SegmentCursor): local pixel index
+        // (row - row0) * width + column.
+        SegmentCursor openCursor() {
+            return {buffer + count, buffer + kBandBufferSegments, static_cast<std::uint32_t>(row0 * width)};
         }
+        SegmentCursor flushCursor(RaySegment* next) {
+            closeCursor(next);
+            flush();
+            return openCursor();
+        }
+        void closeCursor(RaySegment* next) { count = static_cast<std::size_t>(next - buffer); }
         bool mayHide() const { return merger->anyOpaque(); }
         // Whether every pixel of rows r0..r1, columns c0..c1 (inside the band) is opaque in front of `depth`.
         bool hidden(int r0, int r1, int c0, int c1, float depth) const {
