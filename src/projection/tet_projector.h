@@ -302,6 +302,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
     const bool cellData = General && !block.cellScalar.empty();
     const bool clip = General && setup.clip;
     const float* pointScalar = block.pointScalar.data();
+    const float* depthScale = setup.depthScale.data();  // a local: the sink's stores might alias setup's vector
     constexpr double kBoxSlack = kPixelBoxSlack;
     constexpr std::size_t kPrefetchTets = 16;
     // Counted in a local copy: through the member every increment is a load and a store the compiler must keep
@@ -314,6 +315,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
     };
     SegmentCursor cursor{};
     if constexpr (kCursor) cursor = sink.openCursor();
+    RaySegment* cursorStart = cursor.next;
     // The transformed vertices through local pointers: the sink's stores might alias the vectors' own fields.
     const double *const hx = vertices.hx.data(), *const hy = vertices.hy.data(), *const hw = vertices.hw.data();
     const double *const vdepth = vertices.depth.data(), *const pu = vertices.u.data(), *const pv = vertices.v.data();
@@ -683,20 +685,27 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                         tOut = hi;
                     }
                 }
-                const double scale = parallel ? 1.0 : double(setup.depthScale[pixel]);
+                const double scale = parallel ? 1.0 : double(depthScale[pixel]);
                 const float dIn = static_cast<float>(tIn * scale), dOut = static_cast<float>(tOut * scale);
                 if (!(dOut > dIn)) continue;  // thinner than float resolution: contributes nothing
-                ++tally.segments;
-                if constexpr (kCursor) {
+                if constexpr (kCursor) {  // counted by how far the cursor moved
                     *cursor.next++ = RaySegment{pixel - cursor.pixelBase, dIn, dOut, static_cast<float>(sIn), static_cast<float>(sOut)};
-                    if (cursor.next == cursor.end) cursor = sink.flushCursor(cursor.next);
+                    if (cursor.next == cursor.end) {
+                        tally.segments += static_cast<std::uint64_t>(cursor.next - cursorStart);
+                        cursor = sink.flushCursor(cursor.next);
+                        cursorStart = cursor.next;
+                    }
                 } else {
+                    ++tally.segments;
                     sink.emit(r, c, dIn, dOut, static_cast<float>(sIn), static_cast<float>(sOut));
                 }
             }
         }
     }
-    if constexpr (kCursor) sink.closeCursor(cursor.next);
+    if constexpr (kCursor) {
+        tally.segments += static_cast<std::uint64_t>(cursor.next - cursorStart);
+        sink.closeCursor(cursor.next);
+    }
     counters = tally;
 }
 #pragma GCC diagnostic pop
