@@ -393,6 +393,11 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
             }
         }
         ++tally.tetsWithPixels;
+        // Wholly in front of the eye (perspective), a ray's entry and exit depths are >= 0: on the face it crosses,
+        // the three edge functions' terms all have the sign of their sum, so the depth is a non-negative
+        // combination of the face's positive vertex depths (NaN only where all three are 0, which the depth test
+        // below drops too). The tests for the eye then only matter where a vertex lies behind it.
+        const bool eyeChecks = General || inFront != 4;
 
         double vz[4], vs[4];
         for (int k = 0; k < 4; ++k) {
@@ -666,10 +671,12 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 hit(static_cast<int>((code >> 2) & 3), tOut, sOut);
 #endif
                 if (cellData) sIn = sOut = vs[0];  // piecewise constant: exact, not interpolated
-                if (!(tOut > 0)) continue;  // behind the eye
-                if (tIn < 0) {              // the eye (or image plane) is inside: start the segment there
-                    sIn = sIn + (sOut - sIn) * (-tIn / (tOut - tIn));
-                    tIn = 0;
+                if (eyeChecks) {
+                    if (!(tOut > 0)) continue;  // behind the eye
+                    if (tIn < 0) {              // the eye (or image plane) is inside: start the segment there
+                        sIn = sIn + (sOut - sIn) * (-tIn / (tOut - tIn));
+                        tIn = 0;
+                    }
                 }
                 const std::uint32_t pixel = static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width) + c;
                 if (clip) {  // keep the part inside this region's box
