@@ -199,11 +199,12 @@ void IntervalMerger::insertInList(Cold& p, float depthIn, float depthOut, const 
     // In front of slot 0: among the listed intervals, the last one beginning at or before the segment. On the wing
     // close-up over half of the searches in lists of two or more end at the front interval, where a search from
     // the back walks the whole list (a node a cache miss), so the front is asked first.
-    std::int32_t before = p.tail;
+    std::int32_t before;
     const std::int32_t second = p.head < 0 ? -1 : nodes_[p.head].next;
     if (second >= 0 && nodes_[second].depthIn > depthIn) {
         before = nodes_[p.head].depthIn > depthIn ? -1 : p.head;
     } else {
+        before = p.tail;
         while (before >= 0 && nodes_[before].depthIn > depthIn) before = nodes_[before].prev;
     }
     const std::int32_t after = before >= 0 ? nodes_[before].next : p.head;

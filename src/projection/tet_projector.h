@@ -107,9 +107,8 @@ void transformBlock(const CellBlock& block, const ProjectionSetup& setup, Projec
 class TetProjector {
 public:
     // Projects every tetrahedron of the block, calling sink.emit(row, column, depthIn, depthOut, scalarIn, scalarOut)
-    // (or writing through the sink's SegmentCursor),
-    // in `order` (all the block's tetrahedron indices, e.g. from sortBlock) where given, else in the block tree's
-    // front-to-back order.
+    // or writing through the sink's SegmentCursor, in `order` (all the block's tetrahedron indices, e.g. from
+    // sortBlock) where given, else in the block tree's front-to-back order.
     template <class Sink>
     void projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink,
                       const std::uint32_t* order = nullptr);
