@@ -31,6 +31,7 @@
 #include "projection/block_culling.h"
 #include "projection/tet_projector.h"
 #include "runtime/bounded_queue.h"
+#include "runtime/frame_gate.h"
 #include "runtime/segment_pool.h"
 #include "runtime/tile_map.h"
 
@@ -145,14 +146,9 @@ struct SegmentExchange::Impl {
     int projectorsDone = 0;
     Clock::time_point projectionEnd;
 
-    // Frame hand-off between the communicating thread and the workers.
-    std::mutex frameMutex;
-    std::condition_variable frameStart, frameDone;
-    std::uint64_t generation = 0;
-    bool stopping = false;
-    int finishedWorkers = 0;
+    FrameGate frameGate;  // frame hand-off between the communicating thread and the workers
 
-    // The current frame (written before the generation changes).
+    // The current frame (written before frameGate.start()).
     TileMap tiles;  // image tiles dealt to the ranks
     int tilesWidth = -1, tilesHeight = -1;
     ProjectionSetup setup;
@@ -226,11 +222,7 @@ struct SegmentExchange::Impl {
     ~Impl() { stopThreads(); }
 
     void stopThreads() {
-        {
-            std::lock_guard lock(frameMutex);
-            stopping = true;
-        }
-        frameStart.notify_all();
+        frameGate.stop();
         for (auto& t : threads) t.join();
         threads.clear();
     }
@@ -331,25 +323,10 @@ struct SegmentExchange::Impl {
 
     // ---- worker threads --------------------------------------------------------------------------------
 
-    bool waitForFrame(std::uint64_t& seen) {
-        std::unique_lock lock(frameMutex);
-        frameStart.wait(lock, [&] { return stopping || generation != seen; });
-        seen = generation;
-        return !stopping;
-    }
-
-    void finishWork() {
-        {
-            std::lock_guard lock(frameMutex);
-            ++finishedWorkers;
-        }
-        frameDone.notify_all();
-    }
-
     void projectorMain(int index) {
         ProjectorThread& self = *projectorState[static_cast<std::size_t>(index)];
         std::uint64_t seen = 0;
-        while (waitForFrame(seen)) {
+        while (frameGate.next(seen)) {
             self.projector.counters = ProjectorCounters{};
             self.sink.waitMs = 0;
             const std::size_t n = jobs.size();
@@ -371,14 +348,14 @@ struct SegmentExchange::Impl {
             outboxSignal.notify_one();
             while (helpMerge(index)) {
             }
-            finishWork();
+            frameGate.finish();
         }
     }
 
     void mergerMain(int m) {
         MergerState& s = *mergers[static_cast<std::size_t>(m)];
         std::uint64_t seen = 0;
-        while (waitForFrame(seen)) {
+        while (frameGate.next(seen)) {
             s.mergeMs = s.compositeMs = 0;
             WorkItem w;
             for (;;) {
@@ -403,7 +380,7 @@ struct SegmentExchange::Impl {
                 }
             }
             s.compositeMs = msSince(t0);
-            finishWork();
+            frameGate.finish();
         }
     }
 
@@ -653,22 +630,14 @@ struct SegmentExchange::Impl {
             projectorsDone = 0;
             signalled = false;
         }
-        {
-            std::lock_guard lock(frameMutex);
-            finishedWorkers = 0;
-            ++generation;
-        }
-        frameStart.notify_all();
+        frameGate.start();
 
         double mpiMs = 0;
         Clock::time_point projectedAt = t0;
         exchange(st, mpiMs, projectedAt);
         const auto exchanged = Clock::now();
         for (auto& m : mergers) m->queue->close();
-        {
-            std::unique_lock lock(frameMutex);
-            frameDone.wait(lock, [&] { return finishedWorkers == projectorCount + mergerCount; });
-        }
+        frameGate.waitUntilFinished(projectorCount + mergerCount);
         gather(out, st, mpiMs);
         ++frameNumber;
 

@@ -6,7 +6,6 @@
 #include <barrier>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <limits>
 #include <mutex>
 #include <thread>
@@ -15,6 +14,7 @@
 #include "projection/block_culling.h"
 #include "projection/tet_projector.h"
 #include "runtime/bounded_queue.h"
+#include "runtime/frame_gate.h"
 #include "runtime/segment_pool.h"
 #include "runtime/tile_map.h"
 #include "ugvr/renderer.h"
@@ -128,14 +128,9 @@ struct Renderer::Impl {
     std::vector<MergerThread> mergerState;
     std::vector<std::thread> threads;
 
-    // Frame hand-off between the main thread and the workers.
-    std::mutex frameMutex;
-    std::condition_variable frameStart, frameDone;
-    std::uint64_t generation = 0;
-    bool stopping = false;
-    int finishedWorkers = 0;
+    FrameGate frameGate;  // frame hand-off between the main thread and the workers
 
-    // The current frame (written by the main thread before the generation changes).
+    // The current frame (written by the main thread before frameGate.start()).
     TileMap tiles;
     int tilesWidth = -1, tilesHeight = -1;
     ProjectionSetup setup;
@@ -207,11 +202,7 @@ struct Renderer::Impl {
     }
 
     ~Impl() {
-        {
-            std::lock_guard lock(frameMutex);
-            stopping = true;
-        }
-        frameStart.notify_all();
+        frameGate.stop();
         for (auto& t : threads) t.join();
     }
 
@@ -316,25 +307,10 @@ struct Renderer::Impl {
 
     // ---- threads -----------------------------------------------------------------------------------
 
-    bool waitForFrame(std::uint64_t& seen) {
-        std::unique_lock lock(frameMutex);
-        frameStart.wait(lock, [&] { return stopping || generation != seen; });
-        seen = generation;
-        return !stopping;
-    }
-
-    void finishWork() {
-        {
-            std::lock_guard lock(frameMutex);
-            ++finishedWorkers;
-        }
-        frameDone.notify_all();
-    }
-
     void projectorMain(int index) {
         ProjectorThread& me = *projectorState[index];
         std::uint64_t seen = 0;
-        while (waitForFrame(seen)) {
+        while (frameGate.next(seen)) {
             me.projector.counters = ProjectorCounters{};
             me.sink.waitMs = 0;
             me.sink.poolWaits = 0;
@@ -376,7 +352,7 @@ struct Renderer::Impl {
             me.anomalies = me.projector.counters.anomalies;
             me.tetsHidden = me.projector.counters.tetsHidden;
             me.poolWaits = me.sink.poolWaits;
-            finishWork();
+            frameGate.finish();
         }
     }
 
@@ -415,7 +391,7 @@ struct Renderer::Impl {
         ProjectorThread& me = *projectorState[index];
         std::vector<RaySegment> buffer(kBandBufferSegments);
         std::uint64_t seen = 0;
-        while (waitForFrame(seen)) {
+        while (frameGate.next(seen)) {
             me.projector.counters = ProjectorCounters{};
             me.blocksOccluded = 0;
             const auto t0 = Clock::now();
@@ -505,7 +481,7 @@ struct Renderer::Impl {
             me.tetsHidden = me.projector.counters.tetsHidden;
             me.poolWaits = 0;
             me.blocksSkipped = 0;
-            finishWork();
+            frameGate.finish();
         }
     }
 
@@ -513,7 +489,7 @@ struct Renderer::Impl {
         MergerState& s = *mergers[m];
         MergerThread& me = mergerState[m];
         std::uint64_t seen = 0;
-        while (waitForFrame(seen)) {
+        while (frameGate.next(seen)) {
             me.busyMs = me.waitMs = 0;
             for (;;) {
                 const auto tw = Clock::now();
@@ -535,7 +511,7 @@ struct Renderer::Impl {
                 compositeArea(m);
             }
             me.busyMs += msSince(tc);
-            finishWork();
+            frameGate.finish();
         }
     }
 
@@ -614,16 +590,8 @@ struct Renderer::Impl {
         nextArea.store(0);
         activeProjectors.store(options.projectors);
         image = &out;
-        {
-            std::lock_guard lock(frameMutex);
-            finishedWorkers = 0;
-            ++generation;
-        }
-        frameStart.notify_all();
-        {
-            std::unique_lock lock(frameMutex);
-            frameDone.wait(lock, [&] { return finishedWorkers == options.projectors + options.mergers; });
-        }
+        frameGate.start();
+        frameGate.waitUntilFinished(options.projectors + options.mergers);
         image = nullptr;
         ++frameNumber;
         if (stats) {
