@@ -17,6 +17,7 @@
 
 #include "input_checks.h"
 #include "output_files.h"
+#include "render_args.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/ray_segment.h"
@@ -154,24 +155,12 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         if (root || share.loading == Loading::Every) checkInputFile(a.input, "a mesh file");
         checkInputFile(a.scene, "a scene file (JSON)");
         if (root) {
-            if (a.output.empty()) throw UsageError("missing output file (-o)");
-            checkOutputFolder(a.output, "output");
-            if (!a.stats.empty()) checkOutputFolder(a.stats, "--stats");
-            for (const std::string* out : {&a.output, &a.stats}) {
-                if (out->empty()) continue;
-                checkNotAnInput(*out, a.input, out == &a.output ? "output" : "--stats");
-                checkNotAnInput(*out, a.scene, out == &a.output ? "output" : "--stats");
-            }
+            checkRenderOutputs(a);
         }
         scene = loadScene(a.scene);
         if (root)
             for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
-        if (!a.field.empty()) scene.field = a.field;
-        if (a.width) scene.width = a.width;
-        if (a.height) scene.height = a.height;
-        if (a.frames) scene.orbit.frames = a.frames;
-        validateScene(scene, a.scene);
-        if (scene.field.empty()) throw UsageError("no field to render: give --field NAME or the scene's \"field\"");
+        applySceneOverrides(a, scene);
 
         RenderOptions& opt = options.render;
         if (a.projectors) {
@@ -182,14 +171,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             // The segment exchange's mergers also take received buffers: it keeps a merger thread per projector.
             if (share.strategy == Strategy::Segments && opt.mergers == 0) opt.mergers = opt.projectors;
         }
-        opt.bufferSize = a.bufferSize;
-        opt.mergerQueueSize = a.mergerQueueSize;
-        opt.poolMB = a.poolMB;
-        opt.usePool = !a.noPool;
-        opt.earlyTermination = !a.noEarlyTermination;
-        opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
-        opt.cellOrder = parseCellOrder(a.cellOrder);
-        opt.tileSize = a.tileSize;
+        applyPipelineFlags(a, opt);
         // Each rank's own renderer: image-space bands suit the composite strategy (a rank renders its region's
         // image); the segment exchange needs the projector/merger pipeline (other ranks' segments arrive in buffers).
         if (share.strategy == Strategy::Segments && a.parallelism == "image")

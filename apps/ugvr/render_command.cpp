@@ -14,6 +14,7 @@
 #include "output_files.h"
 #include "mpi_render.h"
 #include "progress.h"
+#include "render_args.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/partition.h"
@@ -87,23 +88,11 @@ int runRender(const RenderArgs& a) {
     if (distributedRender(a)) return runRenderDistributed(a);
     checkInputFile(a.input, "a mesh file");
     checkInputFile(a.scene, "a scene file (JSON)");
-    if (a.output.empty()) throw UsageError("missing output file (-o)");
-    checkOutputFolder(a.output, "output");
-    if (!a.stats.empty()) checkOutputFolder(a.stats, "--stats");
-    for (const std::string* out : {&a.output, &a.stats}) {
-        if (out->empty()) continue;
-        checkNotAnInput(*out, a.input, out == &a.output ? "output" : "--stats");
-        checkNotAnInput(*out, a.scene, out == &a.output ? "output" : "--stats");
-    }
+    checkRenderOutputs(a);
 
     Scene scene = loadScene(a.scene);
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
-    if (!a.field.empty()) scene.field = a.field;
-    if (a.width) scene.width = a.width;
-    if (a.height) scene.height = a.height;
-    if (a.frames) scene.orbit.frames = a.frames;
-    validateScene(scene, a.scene);
-    if (scene.field.empty()) throw UsageError("no field to render: give --field NAME or the scene's \"field\"");
+    applySceneOverrides(a, scene);
 
     RenderOptions opt;
     if (a.projectors) {
@@ -113,14 +102,7 @@ int runRender(const RenderArgs& a) {
         const int hw = a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency());
         chooseThreads(hw, opt.projectors, opt.mergers);
     }
-    opt.bufferSize = a.bufferSize;
-    opt.mergerQueueSize = a.mergerQueueSize;
-    opt.poolMB = a.poolMB;
-    opt.usePool = !a.noPool;
-    opt.earlyTermination = !a.noEarlyTermination;
-    opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
-    opt.cellOrder = parseCellOrder(a.cellOrder);
-    opt.tileSize = a.tileSize;
+    applyPipelineFlags(a, opt);
     opt.imageSpace = chooseImageSpace(a.parallelism, a.projectors || a.pipelineOptionGiven);
     if (opt.imageSpace && a.projectors) opt.projectors = a.projectors;  // --projectors P --mergers M --parallelism image: P threads
     if (opt.imageSpace) opt.mergers = 0;

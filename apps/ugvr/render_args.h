@@ -1,0 +1,18 @@
+#pragma once
+// What `ugvr render` makes of its arguments before it reads the mesh, shared by the single-process command
+// (render_command.cpp) and the one under mpirun (mpi_render.cpp), so that both check and mean the same.
+#include "commands.h"
+#include "ugvr/renderer.h"
+#include "ugvr/scene.h"
+
+namespace ugvr::cli {
+
+// -o is given, the folders of -o and --stats exist and are writable, and neither names an input file.
+void checkRenderOutputs(const RenderArgs& a);
+// --field, --width, --height and --frames over the scene's own, then the scene checked (it must name a field).
+void applySceneOverrides(const RenderArgs& a, Scene& scene);
+// The pipeline's knobs from their flags: buffer and queue sizes, the pool, early termination, queue and cell
+// order, tile size (not the thread counts or the parallelism, which each command chooses its own way).
+void applyPipelineFlags(const RenderArgs& a, RenderOptions& opt);
+
+} // namespace ugvr::cli
