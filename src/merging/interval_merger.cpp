@@ -80,21 +80,26 @@ void IntervalMerger::pushListTail(Cold& p, float depthIn, float depthOut, const 
     p.tail = n;
 }
 
+std::int32_t IntervalMerger::unlinkTail(Cold& p) {
+    const std::int32_t n = p.tail;
+    p.tail = nodes_[n].prev;
+    if (p.tail >= 0)
+        nodes_[p.tail].next = -1;
+    else
+        p.head = -1;
+    return n;
+}
+
 void IntervalMerger::refillSlot0(Hot& h, Cold& p) {
     if (p.tail < 0) {
         p.in0 = kEmptyIn;
         h.out0 = kEmptyOut;
         return;
     }
-    const std::int32_t n = p.tail;
+    const std::int32_t n = unlinkTail(p);
     p.in0 = nodes_[n].depthIn;
     h.out0 = nodes_[n].depthOut;
     p.color0 = nodes_[n].color;
-    p.tail = nodes_[n].prev;
-    if (p.tail >= 0)
-        nodes_[p.tail].next = -1;
-    else
-        p.head = -1;
     release(n);
 }
 
@@ -177,14 +182,9 @@ void IntervalMerger::addSlowCases(std::uint32_t pixel, float depthIn, float dept
         p.in0 = depthIn;
         ++counters.mergedOnArrival;
         if (p.tail >= 0 && nodes_[p.tail].depthOut == depthIn) {
-            const std::int32_t n = p.tail;
+            const std::int32_t n = unlinkTail(p);
             p.color0 = over(nodes_[n].color, p.color0);
             p.in0 = nodes_[n].depthIn;
-            p.tail = nodes_[n].prev;
-            if (p.tail >= 0)
-                nodes_[p.tail].next = -1;
-            else
-                p.head = -1;
             release(n);
             --counters.liveIntervals;
         }

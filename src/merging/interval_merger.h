@@ -143,6 +143,7 @@ private:
     void insertInList(Cold& p, float depthIn, float depthOut, const Rgba& c);
     void pushListTail(Cold& p, float depthIn, float depthOut, const Rgba& c);
     void refillSlot0(Hot& h, Cold& p);  // slot 0 emptied: take the list's last interval, if any
+    std::int32_t unlinkTail(Cold& p);   // takes the list's last node off the list (read it, then release it)
     std::int32_t allocate();
     void release(std::int32_t n);
     // The stronger test: the first depth at which the intervals from the front, composited, reach the limit
