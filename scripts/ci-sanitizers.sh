@@ -55,7 +55,7 @@ for run in $runs; do
     cmake --build build-tsan -j"$jobs" --target "${targets[@]}"
     # Several projector/merger counts, tiny buffers, queues and pool (the stress test draws 200 of them), and the
     # .vtu reader's parallel inflate/convert on the bundled ONERA file.
-    ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 1800 -R '^(Pipeline|PipelineImageSpace|Stress)\.|^IoOnera\.SmallBundledCopy$'
+    ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 1800 -R '^(Pipeline|PipelineImageSpace|Stress|FrameGate)\.|^IoOnera\.SmallBundledCopy$'
     # The MPI renderer's projector threads hand buffers to the communicating main thread. Open MPI is not
     # instrumented: its own lock order inside its transports is suppressed (tests/distributed/tsan-openmpi.supp).
     TSAN_OPTIONS="$TSAN_OPTIONS:suppressions=$PWD/tests/distributed/tsan-openmpi.supp" \
