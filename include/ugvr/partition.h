@@ -3,6 +3,7 @@
 // unit. Each block is self-contained: its own compact copy of the vertices it uses (positions, scalars) and
 // local vertex indices, structure-of-arrays, so that a projector touches only the block's memory.
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -33,10 +34,15 @@ struct CellBlock {
     // 1 where the sorted order is negatively oriented (det(v1 - v0, v2 - v0, v3 - v0) < 0).
     std::vector<std::uint8_t> negative;
     std::vector<float> cellScalar;   // one per tetrahedron (cell data), empty for point data
-    // Face adjacency inside the block, for the per-view visibility order (VisibilitySorter): per tetrahedron
-    // and face f (the face opposite its vertex f), 4 x the neighbour's index + the neighbour's face, or -1 where
-    // the face lies on the block's boundary.
+    // Face adjacency, for the per-view visibility order (VisibilitySorter, CrossBlockOrder): per tetrahedron
+    // and face f (the face opposite its vertex f), 4 x the neighbour's index + the neighbour's face inside the
+    // block; -2 - k where the neighbour is another block's, remoteFaces[k]; -1 on the mesh's boundary (or where
+    // more than two tetrahedra hold the face).
     std::vector<std::int32_t> faceNeighbor;
+    struct RemoteFace {
+        std::int32_t block, slot;  // the other block, and 4 x its tetrahedron + face
+    };
+    std::vector<RemoteFace> remoteFaces;
     std::vector<BlockNode> tree;     // tree[0] is the root
     // Per chunk of the tree (a largest subtree of at most kChunkTets tetrahedra), its tetrahedra's bounds: what
     // image-space bands use to skip the parts of a block outside their rows.
@@ -152,6 +158,113 @@ private:
     std::vector<std::uint8_t> successors_;   // per tetrahedron: bit f set when the neighbour across f comes after
     std::vector<std::uint32_t> treeOrder_;   // the k-d tree order, for the sources and the fallback
 };
+
+// A per-view visibility order across blocks, for projectors that walk every block of the frame in turn (the
+// image-space bands). Block by block, the order above leaves every ray that crosses from one block into the next
+// out of order where the blocks' boundaries interleave (a k-d leaf's tetrahedra, assigned by centroid, stick
+// out of its box): the far block's first tetrahedra along the ray arrive after the near block's last ones
+// behind them, and the merger takes its slow paths. Here the faces between blocks constrain the order too, and
+// one pass interleaves the blocks: it projects from the nearest block with tetrahedra ready, for as long as it
+// has any, so the order stays in long runs of one block (its projector's working set). As above, any order
+// is correct; cycles fall back to tree order.
+//
+// Per frame: prepare(b) for each taking block (any threads, one block per call), then order() on one thread.
+struct OrderRun {
+    std::int32_t block;
+    std::uint32_t begin, end;  // blockOrder(block)[begin, end); whole: a block not taking part, in its own order
+    bool whole;
+};
+class CrossBlockOrder {
+public:
+    // `takes[b]`: block b is visible and ordered by visibility this frame (the others are projected whole, in
+    // their own order, when the pass reaches them; their faces constrain nothing).
+    void beginFrame(const Partition& partition, const std::vector<std::uint8_t>& takes);
+    void prepare(const Partition& partition, int block, const View& view);
+    // The runs, in order, for `jobs` (the visible blocks, front to back): emit(run) for each. A run, once emitted,
+    // is final, and so is its part of blockOrder(run.block) (so that other threads may project it while the
+    // pass goes on).
+    template <class Emit>
+    void order(const std::vector<int>& jobs, Emit emit);
+    [[nodiscard]] std::vector<OrderRun> order(const std::vector<int>& jobs) {
+        std::vector<OrderRun> runs;
+        order(jobs, [&](const OrderRun& run) { runs.push_back(run); });
+        return runs;
+    }
+    // An upper bound on the runs of a frame: every run holds a tetrahedron, or is a block not taking part.
+    [[nodiscard]] static std::size_t maxRuns(const Partition& partition, const std::vector<std::uint8_t>& takes);
+    [[nodiscard]] const std::vector<std::uint32_t>& blockOrder(int block) const { return state_[static_cast<std::size_t>(block)].order; }
+
+private:
+    // What the pass reads is laid out by global tetrahedron (first_[b] + the block's index): per tetrahedron
+    // the neighbours that come after it, and how many must still come before it (a byte: at most four), so
+    // that a tetrahedron costs one record and a few bytes, not its block's face table and state.
+    struct BlockState {
+        std::vector<std::uint32_t> treeOrder;
+        std::vector<std::uint32_t> order;      // the block's order, doubling as its queue: [head, tail) ready
+        std::size_t head = 0, tail = 0, cursor = 0;  // cursor: into treeOrder, for the cycle fallback
+    };
+    static constexpr std::size_t kPrefetchAhead = 8;
+    const std::vector<std::uint8_t>* takes_ = nullptr;
+    std::vector<BlockState> state_;
+    std::vector<std::uint8_t> emitted_;  // per block not taking part: its run is out
+    std::vector<std::uint32_t> first_;   // per block its first global index (and one past the last)
+    std::vector<std::uint32_t> blockOf_; // per global index its block
+    std::vector<std::array<std::int32_t, 4>> successors_;  // global indices, -1 after the last
+    std::vector<std::int8_t> pending_;   // -1 once queued
+};
+
+template <class Emit>
+void CrossBlockOrder::order(const std::vector<int>& jobs, Emit emit) {
+    const std::vector<std::uint8_t>& takes = *takes_;
+    auto push = [&](std::uint32_t g) {
+        const std::uint32_t b = blockOf_[g];
+        BlockState& s = state_[b];
+        s.order[s.tail++] = g - first_[b];
+        pending_[g] = -1;
+    };
+    auto finished = [&](int b) {
+        const BlockState& s = state_[static_cast<std::size_t>(b)];
+        return takes[static_cast<std::size_t>(b)] ? s.head == s.order.size() : emitted_[static_cast<std::size_t>(b)] != 0;
+    };
+    std::size_t first = 0;  // jobs[0, first) are finished
+    for (;;) {
+        while (first < jobs.size() && finished(jobs[first])) ++first;
+        if (first == jobs.size()) break;
+        // The nearest block with work: tetrahedra ready, or a block not taking part not yet emitted.
+        int pick = -1;
+        for (std::size_t j = first; j < jobs.size() && pick < 0; ++j) {
+            const auto b = static_cast<std::size_t>(jobs[j]);
+            if (takes[b] ? state_[b].head < state_[b].tail : !emitted_[b]) pick = jobs[j];
+        }
+        if (pick < 0) {  // every block waits on another: a cycle; the nearest block's next tetrahedron in tree order
+            pick = jobs[first];
+            BlockState& s = state_[static_cast<std::size_t>(pick)];
+            const std::uint32_t base = first_[static_cast<std::size_t>(pick)];
+            while (pending_[base + s.treeOrder[s.cursor]] < 0) ++s.cursor;
+            push(base + s.treeOrder[s.cursor]);
+        }
+        const auto p = static_cast<std::size_t>(pick);
+        if (!takes[p]) {
+            emitted_[p] = 1;
+            emit(OrderRun{pick, 0, 0, true});
+            continue;
+        }
+        BlockState& s = state_[p];
+        const std::uint32_t base = first_[p];
+        const auto begin = static_cast<std::uint32_t>(s.head);
+        while (s.head < s.tail) {
+            // The queue is known ahead: fetch a coming tetrahedron's record (they lie anywhere in the block).
+            if (s.head + kPrefetchAhead < s.tail) __builtin_prefetch(&successors_[base + s.order[s.head + kPrefetchAhead]]);
+            const std::uint32_t g = base + s.order[s.head++];
+            for (const std::int32_t u : successors_[g]) {
+                if (u < 0) break;
+                if (pending_[static_cast<std::size_t>(u)] > 0 && --pending_[static_cast<std::size_t>(u)] == 0)
+                    push(static_cast<std::uint32_t>(u));
+            }
+        }
+        emit(OrderRun{pick, begin, static_cast<std::uint32_t>(s.head), false});
+    }
+}
 
 Partition buildPartition(const TetMesh& mesh, int levels);
 

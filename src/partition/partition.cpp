@@ -12,7 +12,8 @@ namespace ugvr {
 std::size_t CellBlock::bytes() const {
     return x.size() * 3 * sizeof(double) + pointScalar.size() * sizeof(float) +
            tetVertices16.size() * sizeof(std::uint16_t) + tetVertices32.size() * sizeof(std::uint32_t) +
-           negative.size() + cellScalar.size() * sizeof(float) + faceNeighbor.size() * sizeof(std::int32_t);
+           negative.size() + cellScalar.size() * sizeof(float) + faceNeighbor.size() * sizeof(std::int32_t) +
+           remoteFaces.size() * sizeof(RemoteFace);
 }
 
 int defaultKdLevels(std::size_t tets) {
@@ -42,6 +43,13 @@ private:
         std::vector<FaceEntry> faces;
     };
     static void linkFaces(CellBlock& block, Scratch& scratch);
+    // A face a block left unlinked: its three global vertex ids, ascending, and its slot in the block.
+    struct OpenFace {
+        std::int32_t a, b, c, slot;
+    };
+    std::vector<std::vector<OpenFace>> openFaces_;  // per block, collected by makeBlock for linkBlocks
+    void collectOpenFaces(const CellBlock& block, const std::vector<std::int32_t>& globalOf, std::vector<OpenFace>& out) const;
+    void linkBlocks();
     static void boundChunks(CellBlock& block, std::int32_t node);
     // The top tree's median splits, level by level, the ranges of a level split on all cores (they are
     // disjoint); build() then assembles the nodes from them. The same splits as one recursion would make.
@@ -52,7 +60,7 @@ private:
         double split = 0;
     };
     std::vector<std::vector<Split>> splits_;  // per level, per slot (slot i's children are 2i and 2i + 1)
-    void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch) const;
+    void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch, std::vector<OpenFace>& open) const;
     // Median split of order_[lo, hi) along the longest axis of the centroids' box; returns the axis and
     // the split value, and leaves order_ partitioned at the middle.
     int splitRange(std::size_t lo, std::size_t hi, double& split);
@@ -89,6 +97,7 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
 
     // The blocks are independent: build them on all cores, each worker with its own scratch.
     blocks.resize(leaves_.size());
+    openFaces_.resize(leaves_.size());
     const unsigned workers =
         static_cast<unsigned>(std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), leaves_.size()));
     std::atomic<std::size_t> next{0};
@@ -98,7 +107,7 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
         for (std::size_t b; (b = next.fetch_add(1)) < leaves_.size();) {
             // The block's own tree orders its tetrahedra within order_[lo, hi), a range no other worker touches.
             buildBlockTree(leaves_[b].lo, leaves_[b].hi, leaves_[b].lo, blocks[b].tree);
-            makeBlock(leaves_[b].lo, leaves_[b].hi, blocks[b], scratch);
+            makeBlock(leaves_[b].lo, leaves_[b].hi, blocks[b], scratch, openFaces_[b]);
             boundChunks(blocks[b], 0);
         }
     };
@@ -106,6 +115,58 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
     for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
     work();
     for (auto& t : pool) t.join();
+    linkBlocks();
+}
+
+void Builder::linkBlocks() {
+    // The faces the blocks left unlinked (their boundaries, collected by makeBlock), joined by their three global
+    // vertex ids in one hash table as linkFaces does inside a block: a face two blocks hold links them
+    // (remoteFaces), one held by more links none.
+    struct Entry {
+        std::int32_t a, b, c;
+        std::int32_t block0 = -1, slot0, block1 = -1, slot1;  // its holders; block1 -2: more than two
+    };
+    std::size_t open = 0;
+    for (const auto& faces : openFaces_) open += faces.size();
+    if (blocks.size() >= 2 && open > 0) {
+        std::size_t size = 16;
+        while (size < 2 * open) size *= 2;
+        std::vector<Entry> table(size);
+        const std::size_t mask = size - 1;
+        for (std::size_t bi = 0; bi < openFaces_.size(); ++bi)
+            for (const OpenFace& f : openFaces_[bi]) {
+                const std::uint64_t h = (std::uint64_t(std::uint32_t(f.a)) * 0x9E3779B97F4A7C15ull) ^
+                                        (std::uint64_t(std::uint32_t(f.b)) * 0xC2B2AE3D27D4EB4Full) ^
+                                        (std::uint64_t(std::uint32_t(f.c)) * 0x165667B19E3779F9ull);
+                for (std::size_t i = (h ^ (h >> 29)) & mask;; i = (i + 1) & mask) {
+                    Entry& e = table[i];
+                    if (e.block0 < 0) {
+                        e = {f.a, f.b, f.c, static_cast<std::int32_t>(bi), f.slot, -1, 0};
+                        break;
+                    }
+                    if (e.a != f.a || e.b != f.b || e.c != f.c) continue;
+                    if (e.block1 == -1) {
+                        e.block1 = static_cast<std::int32_t>(bi);
+                        e.slot1 = f.slot;
+                    } else {
+                        e.block1 = -2;
+                    }
+                    break;
+                }
+            }
+        for (const Entry& e : table) {
+            if (e.block0 < 0 || e.block1 < 0 || e.block0 == e.block1) continue;
+            auto link = [&](std::int32_t b, std::int32_t slot, std::int32_t ob, std::int32_t oslot) {
+                CellBlock& block = blocks[static_cast<std::size_t>(b)];
+                block.faceNeighbor[static_cast<std::size_t>(slot)] = -2 - static_cast<std::int32_t>(block.remoteFaces.size());
+                block.remoteFaces.push_back({ob, oslot});
+            };
+            link(e.block0, e.slot0, e.block1, e.slot1);
+            link(e.block1, e.slot1, e.block0, e.slot0);
+        }
+    }
+    openFaces_.clear();
+    openFaces_.shrink_to_fit();
 }
 
 void Builder::splitLevels() {
@@ -235,7 +296,7 @@ int Builder::splitRange(std::size_t lo, std::size_t hi, double& split) {
     return axis;
 }
 
-void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch) const {
+void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch, std::vector<OpenFace>& open) const {
     // Local vertices in increasing global order.
     std::vector<std::int32_t>& verts = scratch.vertices;
     std::vector<std::int32_t>& localOf = scratch.localOf;
@@ -312,6 +373,25 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratc
     block.scalarMax = smax;
     for (std::int32_t g : verts) localOf[g] = -1;
     linkFaces(block, scratch);
+    collectOpenFaces(block, verts, open);
+}
+
+void Builder::collectOpenFaces(const CellBlock& block, const std::vector<std::int32_t>& globalOf,
+                               std::vector<OpenFace>& out) const {
+    out.clear();
+    for (std::size_t t = 0; t < block.tetCount(); ++t)
+        for (int f = 0; f < 4; ++f) {
+            const std::size_t slot = 4 * t + static_cast<std::size_t>(f);
+            if (block.faceNeighbor[slot] != -1) continue;
+            std::int32_t w[3];
+            for (int k = 0, j = 0; k < 4; ++k)
+                if (k != f) {
+                    const std::size_t local = block.wideIndices() ? block.tetVertices32[4 * t + static_cast<std::size_t>(k)]
+                                                                  : block.tetVertices16[4 * t + static_cast<std::size_t>(k)];
+                    w[j++] = globalOf[local];  // local ids ascend with global ones: w stays ascending
+                }
+            out.push_back({w[0], w[1], w[2], static_cast<std::int32_t>(slot)});
+        }
 }
 
 void Builder::linkFaces(CellBlock& block, Scratch& scratch) {

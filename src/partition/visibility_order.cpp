@@ -5,6 +5,60 @@
 
 namespace ugvr {
 
+namespace {
+
+// For every face between two of the block's tetrahedra, and every face to another block's where
+// `remoteTakesPart(block)`: which of the two the eye sees first, which is which side of the face's plane the eye
+// is on. pending[t] counts the neighbours that must come before t, successors[t] bit f that the neighbour across
+// face f comes after it. A face inside the block is looked at once (from the side with the smaller slot); a
+// face to another block from each side, each setting only its own tetrahedron's counts: both sides compute the
+// plane from the same three vertices in the same (ascending) order, so they agree on the eye's side.
+template <class RemoteTakesPart>
+void constrainByFaces(const CellBlock& block, const View& view, std::int32_t* pending, std::uint8_t* successors,
+                      RemoteTakesPart remoteTakesPart) {
+    const std::size_t nt = block.tetCount();
+    const double ex = view.eye.x, ey = view.eye.y, ez = view.eye.z;
+    const double fx = view.forward.x, fy = view.forward.y, fz = view.forward.z;
+    const bool parallel = view.parallel;
+    const bool wide = block.wideIndices();
+    const double* X = block.x.data();
+    const double* Y = block.y.data();
+    const double* Z = block.z.data();
+    for (std::size_t t = 0; t < nt; ++t) {
+        std::uint32_t v[4];
+        for (int k = 0; k < 4; ++k) v[k] = wide ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
+        for (int f = 0; f < 4; ++f) {
+            const std::int32_t slot = static_cast<std::int32_t>(4 * t + static_cast<std::size_t>(f));
+            const std::int32_t across = block.faceNeighbor[static_cast<std::size_t>(slot)];
+            if (across == -1 || (across >= 0 && across < slot)) continue;  // the mesh's boundary, or seen from the neighbour
+            const bool remote = across < -1;
+            if (remote && !remoteTakesPart(block.remoteFaces[static_cast<std::size_t>(-2 - across)].block)) continue;
+            const std::uint32_t a = v[f == 0 ? 1 : 0], b = v[f <= 1 ? 2 : 1], c = v[f <= 2 ? 3 : 2], d = v[f];
+            const double ax = X[a], ay = Y[a], az = Z[a];
+            const double ux = X[b] - ax, uy = Y[b] - ay, uz = Z[b] - az;
+            const double wx = X[c] - ax, wy = Y[c] - ay, wz = Z[c] - az;
+            const double nx = uy * wz - uz * wy, ny = uz * wx - ux * wz, nz = ux * wy - uy * wx;
+            const double eyeSide = parallel ? -(nx * fx + ny * fy + nz * fz) : nx * (ex - ax) + ny * (ey - ay) + nz * (ez - az);
+            const double ownSide = nx * (X[d] - ax) + ny * (Y[d] - ay) + nz * (Z[d] - az);
+            // The eye on t's side: t first. (Selects rather than branches: the answer is a coin toss.)
+            const bool tFirst = (eyeSide > 0) == (ownSide > 0);
+            if (remote) {
+                successors[t] |= static_cast<std::uint8_t>(tFirst ? 1u << f : 0u);
+                pending[t] += tFirst ? 0 : 1;
+                continue;
+            }
+            const std::uint32_t u = static_cast<std::uint32_t>(across) >> 2;
+            const std::uint32_t first = tFirst ? static_cast<std::uint32_t>(t) : u;
+            const std::uint32_t second = tFirst ? u : static_cast<std::uint32_t>(t);
+            const int firstFace = tFirst ? f : (across & 3);
+            successors[first] |= static_cast<std::uint8_t>(1u << firstFace);
+            ++pending[second];
+        }
+    }
+}
+
+} // namespace
+
 void VisibilitySorter::sort(const CellBlock& block, const View& view, std::vector<std::uint32_t>& order) {
     const std::size_t nt = block.tetCount();
     frontToBackOrder(block, view, treeOrder_);
@@ -14,39 +68,7 @@ void VisibilitySorter::sort(const CellBlock& block, const View& view, std::vecto
     }
     pending_.assign(nt, 0);
     successors_.assign(nt, 0);
-    const double ex = view.eye.x, ey = view.eye.y, ez = view.eye.z;
-    const double fx = view.forward.x, fy = view.forward.y, fz = view.forward.z;
-    const bool parallel = view.parallel;
-    const bool wide = block.wideIndices();
-    const double* X = block.x.data();
-    const double* Y = block.y.data();
-    const double* Z = block.z.data();
-    // Each interior face once (from the side with the smaller slot): which of its two tetrahedra the eye sees
-    // first is which side of the face's plane the eye is on.
-    for (std::size_t t = 0; t < nt; ++t) {
-        std::uint32_t v[4];
-        for (int k = 0; k < 4; ++k) v[k] = wide ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
-        for (int f = 0; f < 4; ++f) {
-            const std::int32_t slot = static_cast<std::int32_t>(4 * t + static_cast<std::size_t>(f));
-            const std::int32_t across = block.faceNeighbor[static_cast<std::size_t>(slot)];
-            if (across < slot) continue;  // boundary (-1), or seen from the neighbour
-            const std::uint32_t a = v[f == 0 ? 1 : 0], b = v[f <= 1 ? 2 : 1], c = v[f <= 2 ? 3 : 2], d = v[f];
-            const double ax = X[a], ay = Y[a], az = Z[a];
-            const double ux = X[b] - ax, uy = Y[b] - ay, uz = Z[b] - az;
-            const double wx = X[c] - ax, wy = Y[c] - ay, wz = Z[c] - az;
-            const double nx = uy * wz - uz * wy, ny = uz * wx - ux * wz, nz = ux * wy - uy * wx;
-            const double eyeSide = parallel ? -(nx * fx + ny * fy + nz * fz) : nx * (ex - ax) + ny * (ey - ay) + nz * (ez - az);
-            const double ownSide = nx * (X[d] - ax) + ny * (Y[d] - ay) + nz * (Z[d] - az);
-            const std::uint32_t u = static_cast<std::uint32_t>(across) >> 2;
-            // The eye on t's side: t first. (Selects rather than branches: the answer is a coin toss.)
-            const bool tFirst = (eyeSide > 0) == (ownSide > 0);
-            const std::uint32_t first = tFirst ? static_cast<std::uint32_t>(t) : u;
-            const std::uint32_t second = tFirst ? u : static_cast<std::uint32_t>(t);
-            const int firstFace = tFirst ? f : (across & 3);
-            successors_[first] |= static_cast<std::uint8_t>(1u << firstFace);
-            ++pending_[second];
-        }
-    }
+    constrainByFaces(block, view, pending_.data(), successors_.data(), [](std::int32_t) { return false; });
     // Kahn's algorithm, `order` doubling as the queue; sources in tree order.
     order.resize(nt);
     std::size_t queued = 0, cursor = 0;
@@ -71,6 +93,76 @@ void VisibilitySorter::sort(const CellBlock& block, const View& view, std::vecto
             }
         }
     }
+}
+
+void CrossBlockOrder::beginFrame(const Partition& partition, const std::vector<std::uint8_t>& takes) {
+    takes_ = &takes;
+    const std::size_t blocks = partition.blocks().size();
+    state_.resize(blocks);
+    emitted_.assign(blocks, 0);
+    if (first_.size() != blocks + 1) {  // the partition's layout, once
+        first_.assign(blocks + 1, 0);
+        for (std::size_t b = 0; b < blocks; ++b)
+            first_[b + 1] = first_[b] + static_cast<std::uint32_t>(partition.blocks()[b].tetCount());
+        blockOf_.resize(first_[blocks]);
+        for (std::size_t b = 0; b < blocks; ++b)
+            std::fill(blockOf_.begin() + first_[b], blockOf_.begin() + first_[b + 1], static_cast<std::uint32_t>(b));
+        successors_.resize(first_[blocks]);
+        pending_.resize(first_[blocks]);
+    }
+}
+
+void CrossBlockOrder::prepare(const Partition& partition, int blockIndex, const View& view) {
+    const CellBlock& block = partition.blocks()[static_cast<std::size_t>(blockIndex)];
+    BlockState& s = state_[static_cast<std::size_t>(blockIndex)];
+    const std::size_t nt = block.tetCount();
+    const std::uint32_t base = first_[static_cast<std::size_t>(blockIndex)];
+    frontToBackOrder(block, view, s.treeOrder);
+    if (s.treeOrder.size() != nt) {  // no tree: index order
+        s.treeOrder.resize(nt);
+        for (std::size_t t = 0; t < nt; ++t) s.treeOrder[t] = static_cast<std::uint32_t>(t);
+    }
+    // The constraints in the block's own terms, then as global records (the block's range is this call's alone).
+    thread_local std::vector<std::int32_t> pending;
+    thread_local std::vector<std::uint8_t> successors;
+    pending.assign(nt, 0);
+    successors.assign(nt, 0);
+    if (block.faceNeighbor.size() == 4 * nt)
+        constrainByFaces(block, view, pending.data(), successors.data(),
+                         [&](std::int32_t other) { return (*takes_)[static_cast<std::size_t>(other)] != 0; });
+    for (std::size_t t = 0; t < nt; ++t) {
+        std::array<std::int32_t, 4>& next = successors_[base + t];
+        int k = 0;
+        for (unsigned bits = successors[t]; bits != 0; bits &= bits - 1) {
+            const std::size_t f = static_cast<std::size_t>(std::countr_zero(bits));
+            const std::int32_t across = block.faceNeighbor[4 * t + f];
+            if (across >= 0) {
+                next[static_cast<std::size_t>(k++)] = static_cast<std::int32_t>(base + (static_cast<std::uint32_t>(across) >> 2));
+            } else {
+                const CellBlock::RemoteFace& r = block.remoteFaces[static_cast<std::size_t>(-2 - across)];
+                next[static_cast<std::size_t>(k++)] =
+                    static_cast<std::int32_t>(first_[static_cast<std::size_t>(r.block)] + (static_cast<std::uint32_t>(r.slot) >> 2));
+            }
+        }
+        for (; k < 4; ++k) next[static_cast<std::size_t>(k)] = -1;
+        pending_[base + t] = static_cast<std::int8_t>(pending[t]);
+    }
+    // The block's sources in tree order: its own counts are final (other blocks' prepare touches only theirs).
+    s.order.resize(nt);
+    s.head = s.tail = s.cursor = 0;
+    for (const std::uint32_t t : s.treeOrder)
+        if (pending_[base + t] == 0) {
+            s.order[s.tail++] = t;
+            pending_[base + t] = -1;
+        }
+}
+
+std::size_t CrossBlockOrder::maxRuns(const Partition& partition, const std::vector<std::uint8_t>& takes) {
+    const std::size_t blocks = partition.blocks().size();
+    std::size_t n = blocks;
+    for (std::size_t b = 0; b < blocks; ++b)
+        if (takes[b]) n += partition.blocks()[b].tetCount();
+    return n;
 }
 
 } // namespace ugvr

@@ -165,6 +165,28 @@ struct Renderer::Impl {
         int row0, row1;
     };
     std::vector<std::vector<ChunkRows>> blockChunkRows;
+    // The visibility order across blocks (CrossBlockOrder): each visible block prepared (and its vertices
+    // transformed, shared by every band) by whichever thread takes it before sortsDone; then the first worker
+    // finds the runs, publishing each as it goes, and every band walks them, starting on those already out.
+    bool acrossBlocks = false;
+    // Ordered across blocks where at least this share of the visible blocks would pay for sorting on their own
+    // (useVisibilityOrder: a close-up), every visible block then taking part. ONERA M6: about a third of them in
+    // the wing close-up, 0-2 of 128 in the full view (docs/benchmarks.md).
+    static constexpr std::size_t kAcrossBlocksShare = 8;
+    std::vector<std::uint8_t> blockTakes;
+    CrossBlockOrder crossOrder;
+    std::vector<OrderRun> runs;  // sized to CrossBlockOrder::maxRuns before the frame: nothing moves while read
+    std::vector<ProjectedVertices> blockVertices;
+    // The rows each taking block's tetrahedra may cover, and each run's (so that a band skips the runs that
+    // cannot reach it without looking at their tetrahedra): all rows for a tetrahedron not wholly in front.
+    struct RowSpan {
+        std::int32_t row0, row1;
+    };
+    std::vector<std::vector<RowSpan>> tetRows;
+    std::vector<RowSpan> runRows;
+    // Runs [0, publishedRuns) are final: the bands start on them while the first worker still orders the rest.
+    std::atomic<std::size_t> publishedRuns{0};
+    std::atomic<bool> orderDone{false};
     std::atomic<std::size_t> nextSort{0};
     std::unique_ptr<std::barrier<>> sortsDone;
     static constexpr std::size_t kBandBufferSegments = 1024;  // a thread's segments between merges (L1-sized)
@@ -387,6 +409,48 @@ struct Renderer::Impl {
         }
     };
 
+    void boundTetRows(int b) {
+        const CellBlock& block = partition.blocks()[b];
+        const ProjectedVertices& pv = blockVertices[b];
+        std::vector<RowSpan>& rows = tetRows[b];
+        rows.resize(block.tetCount());
+        const bool wide = block.wideIndices();
+        for (std::size_t t = 0; t < rows.size(); ++t) {
+            RowSpan r{std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::min()};
+            bool inFront = true;
+            for (int k = 0; k < 4; ++k) {
+                const std::size_t v = wide ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
+                inFront = inFront && pv.front[v];
+                r.row0 = std::min(r.row0, pv.rowLo[v]);
+                r.row1 = std::max(r.row1, pv.rowHi[v]);
+            }
+            rows[t] = inFront ? r : RowSpan{std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()};
+        }
+    }
+
+    // The first worker, once every taking block is prepared: the runs, each published with its rows.
+    void orderAcrossBlocks() {
+        std::size_t count = 0;
+        crossOrder.order(jobs, [&](const OrderRun& run) {
+            runs[count] = run;
+            runRows[count] = rowsOf(run);
+            publishedRuns.store(++count, std::memory_order_release);
+        });
+        orderDone.store(true, std::memory_order_release);
+    }
+
+    RowSpan rowsOf(const OrderRun& run) const {
+        if (run.whole) return {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()};
+        RowSpan span{std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::min()};
+        const std::uint32_t* order = crossOrder.blockOrder(run.block).data();
+        const RowSpan* rows = tetRows[run.block].data();
+        for (std::uint32_t k = run.begin; k < run.end; ++k) {
+            span.row0 = std::min(span.row0, rows[order[k]].row0);
+            span.row1 = std::max(span.row1, rows[order[k]].row1);
+        }
+        return span;
+    }
+
     void bandWorkerMain(int index) {
         ProjectorThread& me = *projectorState[index];
         std::vector<RaySegment> buffer(kBandBufferSegments);
@@ -407,7 +471,11 @@ struct Renderer::Impl {
                 const PixelWindow& f = blockFootprint[b];
                 std::vector<ChunkRows>& rows = blockChunkRows[b];
                 rows.clear();
-                if (useVisibilityOrder(options.cellOrder, block, f)) {
+                if (acrossBlocks && blockTakes[b]) {
+                    crossOrder.prepare(partition, b, view);
+                    transformBlock(block, setup, blockVertices[b]);
+                    boundTetRows(b);
+                } else if (useVisibilityOrder(options.cellOrder, block, f)) {
                     me.sorter.sort(block, view, blockOrders[b]);
                 } else if (f.row0 / bandRows == f.row1 / bandRows) {  // within one band
                     frontToBackOrder(block, view, blockOrders[b]);
@@ -420,6 +488,7 @@ struct Renderer::Impl {
                 }
             }
             sortsDone->arrive_and_wait();
+            if (acrossBlocks && index == 0) orderAcrossBlocks();
             for (;;) {
                 const int slot = nextBand.fetch_add(1, std::memory_order_relaxed);
                 if (slot >= bandCount) break;
@@ -430,22 +499,27 @@ struct Renderer::Impl {
                 merger.beginFrame(static_cast<std::size_t>(row1 - row0 + 1) * view.width, &tf, options.earlyTermination);
                 BandSink sink{&merger, row0, view.width, buffer.data()};
                 me.projector.window = PixelWindow{row0, row1, 0, view.width - 1};
-                for (std::size_t j = 0; j < n; ++j) {
-                    const int b = jobs[consumeFromBack ? n - 1 - j : j];
+                // One block (run: a run of the order across blocks, or null for the block in its own order).
+                auto project = [&](int b, const OrderRun* run) {
                     const PixelWindow& f = blockFootprint[b];
-                    if (!blockVisible[b] || f.row1 < row0 || f.row0 > row1) continue;
+                    if (!blockVisible[b] || f.row1 < row0 || f.row0 > row1) return;
                     if (sink.mayHide()) {  // early ray termination: skip a block hidden in this band
                         sink.flush();  // so that the merger's state is current
                         if (sink.hidden(std::max(row0, f.row0), std::min(row1, f.row1), f.col0, f.col1, blockNearDepth[b])) {
                             ++me.blocksOccluded;
-                            continue;
+                            return;
                         }
                     }
                     const CellBlock& block = partition.blocks()[b];
+                    if (run) {
+                        me.projector.projectList(block, blockVertices[b], crossOrder.blockOrder(b).data() + run->begin,
+                                                 run->end - run->begin, setup, sink);
+                        return;
+                    }
                     const std::vector<ChunkRows>& rows = blockChunkRows[b];
                     if (rows.empty()) {
                         me.projector.projectBlock(block, setup, sink, blockOrders[b].data());
-                        continue;
+                        return;
                     }
                     // Only the chunks that reach this band, consecutive ones in one call.
                     bool transformed = false;
@@ -465,6 +539,21 @@ struct Renderer::Impl {
                                                  rows[e - 1].end - rows[k].begin, setup, sink);
                         k = e;
                     }
+                };
+                if (acrossBlocks) {
+                    for (std::size_t i = 0;;) {
+                        const std::size_t ready = publishedRuns.load(std::memory_order_acquire);
+                        if (i == ready) {
+                            if (orderDone.load(std::memory_order_acquire) && i == publishedRuns.load(std::memory_order_acquire)) break;
+                            std::this_thread::yield();  // caught up with the worker that orders
+                            continue;
+                        }
+                        for (; i < ready; ++i)
+                            if (runRows[i].row0 <= row1 && runRows[i].row1 >= row0)
+                                project(runs[i].block, runs[i].whole ? nullptr : &runs[i]);
+                    }
+                } else {
+                    for (std::size_t j = 0; j < n; ++j) project(jobs[consumeFromBack ? n - 1 - j : j], nullptr);
                 }
                 sink.flush();
                 Image& img = *image;
@@ -558,6 +647,8 @@ struct Renderer::Impl {
             blockOrders.resize(blocks);
             blockChunkRows.resize(blocks);
             nextSort.store(0);
+            blockTakes.assign(blocks, 0);
+            std::size_t taking = 0, visible = 0;
             for (std::size_t b = 0; b < blocks; ++b) {
                 blockVisible[b] = culling.visible(static_cast<int>(b), setup);
                 blockFootprint[b] = boxFootprint(partition.blocks()[b].bounds, setup);
@@ -566,6 +657,25 @@ struct Renderer::Impl {
                     imageSpaceTets += partition.blocks()[b].tetCount();
                 else
                     ++imageSpaceSkipped;
+                blockTakes[b] = blockVisible[b] && useVisibilityOrder(options.cellOrder, partition.blocks()[b], blockFootprint[b]);
+                taking += blockTakes[b];
+                visible += blockVisible[b];
+            }
+            // The fixed queue's alternating ends keep the blocks' own orders.
+            acrossBlocks = options.queueOrder == QueueOrder::View && taking >= 2 &&
+                           (options.cellOrder == CellOrder::Visibility || kAcrossBlocksShare * taking >= visible);
+            if (acrossBlocks) {
+                blockTakes = blockVisible;  // no face between two visible blocks left unconstrained
+                crossOrder.beginFrame(partition, blockTakes);
+                blockVertices.resize(blocks);
+                tetRows.resize(blocks);
+                const std::size_t most = CrossBlockOrder::maxRuns(partition, blockTakes);
+                if (runs.size() < most) {
+                    runs.resize(most);
+                    runRows.resize(most);
+                }
+                publishedRuns.store(0, std::memory_order_relaxed);
+                orderDone.store(false, std::memory_order_relaxed);
             }
             nextBand.store(0);
         }

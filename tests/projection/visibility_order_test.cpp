@@ -49,12 +49,52 @@ TEST(BlockAdjacency, LinksEverySharedFaceBothWays) {
                 EXPECT_EQ(a, c) << "slot " << slot;  // the same three vertices, in the same (ascending) order
             }
         }
-        // One block: only the box's 6 n^2 squares, two triangles each, lie on the boundary. More blocks: more.
+        // One block: only the box's 6 n^2 squares, two triangles each, lie on the boundary. More blocks: more
+        // (the faces between blocks, linked as remote faces).
         if (levels == 0)
             EXPECT_EQ(boundary, static_cast<std::size_t>(12 * n * n));
         else
             EXPECT_GT(boundary, static_cast<std::size_t>(12 * n * n));
     }
+}
+
+TEST(BlockAdjacency, LinksFacesBetweenBlocksBothWays) {
+    const int n = 5;
+    const TetMesh mesh = jitteredBox(n);
+    const Partition partition = buildPartition(mesh, 3);
+    const auto& blocks = partition.blocks();
+    ASSERT_GT(blocks.size(), 4u);
+    std::size_t boundary = 0, remote = 0;
+    for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+        const CellBlock& b = blocks[bi];
+        // A face's three vertices by their coordinates: the blocks number vertices each their own way.
+        auto corners = [](const CellBlock& block, std::size_t slot) {
+            std::vector<std::array<double, 3>> c;
+            for (int k = 0; k < 4; ++k)
+                if (k != static_cast<int>(slot % 4)) {
+                    const std::size_t v = block.tetVertices16[4 * (slot / 4) + static_cast<std::size_t>(k)];
+                    c.push_back({block.x[v], block.y[v], block.z[v]});
+                }
+            return c;
+        };
+        for (std::size_t slot = 0; slot < b.faceNeighbor.size(); ++slot) {
+            const std::int32_t across = b.faceNeighbor[slot];
+            if (across == -1) ++boundary;
+            if (across >= -1) continue;
+            ++remote;
+            const CellBlock::RemoteFace& r = b.remoteFaces.at(static_cast<std::size_t>(-2 - across));
+            ASSERT_NE(static_cast<std::size_t>(r.block), bi);
+            const CellBlock& o = blocks.at(static_cast<std::size_t>(r.block));
+            const std::int32_t back = o.faceNeighbor.at(static_cast<std::size_t>(r.slot));
+            ASSERT_LE(back, -2);
+            const CellBlock::RemoteFace& rb = o.remoteFaces.at(static_cast<std::size_t>(-2 - back));
+            EXPECT_EQ(static_cast<std::size_t>(rb.block), bi);
+            EXPECT_EQ(static_cast<std::size_t>(rb.slot), slot);
+            EXPECT_EQ(corners(b, slot), corners(o, static_cast<std::size_t>(r.slot)));  // the same face, same order
+        }
+    }
+    EXPECT_EQ(boundary, static_cast<std::size_t>(12 * n * n)) << "only the box's own boundary is left unlinked";
+    EXPECT_GT(remote, 0u);
 }
 
 TEST(BlockAdjacency, AFaceHeldByThreeTetrahedraLinksNone) {
@@ -147,6 +187,84 @@ TEST(VisibilitySorter, RaysMeetTheTetrahedraOfAConvexMeshFrontToBack) {
         EXPECT_EQ(tree.byPixel.size(), sorted.byPixel.size()) << v.what;
         EXPECT_GT(tree.outOfOrder(), 0) << v.what;
     }
+}
+
+// All blocks of a partition in the order across blocks, projected run by run into one sink.
+ChainSink projectAcrossBlocks(const TetMesh& mesh, int levels, const View& view) {
+    const Partition partition = buildPartition(mesh, levels);
+    const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
+    const std::vector<std::uint8_t> takes(partition.blocks().size(), 1);
+    CrossBlockOrder order;
+    order.beginFrame(partition, takes);
+    for (std::size_t b = 0; b < partition.blocks().size(); ++b) order.prepare(partition, static_cast<int>(b), view);
+    const std::vector<OrderRun> runs = order.order(partition.frontToBack(view));
+    EXPECT_LE(runs.size(), CrossBlockOrder::maxRuns(partition, takes));
+    // The runs cover every tetrahedron of every block once.
+    std::vector<std::vector<int>> seen(partition.blocks().size());
+    for (std::size_t b = 0; b < seen.size(); ++b) seen[b].assign(partition.blocks()[b].tetCount(), 0);
+    TetProjector projector;
+    ChainSink sink{view.width, {}};
+    std::vector<ProjectedVertices> vertices(partition.blocks().size());
+    for (std::size_t b = 0; b < vertices.size(); ++b) transformBlock(partition.blocks()[b], setup, vertices[b]);
+    for (const OrderRun& run : runs) {
+        EXPECT_FALSE(run.whole);
+        EXPECT_LT(run.begin, run.end);
+        const std::uint32_t* list = order.blockOrder(run.block).data() + run.begin;
+        for (std::uint32_t i = 0; i < run.end - run.begin; ++i) ++seen[static_cast<std::size_t>(run.block)].at(list[i]);
+        projector.projectList(partition.blocks()[static_cast<std::size_t>(run.block)],
+                              vertices[static_cast<std::size_t>(run.block)], list, run.end - run.begin, setup, sink);
+    }
+    for (const auto& s : seen)
+        for (int c : s) EXPECT_EQ(c, 1);
+    return sink;
+}
+
+// Block by block, each in its own visibility order, in the k-d tree's front-to-back order of the blocks.
+ChainSink projectBlockwise(const TetMesh& mesh, int levels, const View& view) {
+    const Partition partition = buildPartition(mesh, levels);
+    const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
+    TetProjector projector;
+    ChainSink sink{view.width, {}};
+    for (int b : partition.frontToBack(view)) {
+        const CellBlock& block = partition.blocks()[static_cast<std::size_t>(b)];
+        projector.projectBlock(block, setup, sink, projector.sortBlock(block, view));
+    }
+    return sink;
+}
+
+TEST(CrossBlockOrder, RaysMeetTheTetrahedraOfAConvexMeshFrontToBackAcrossBlocks) {
+    const TetMesh mesh = jitteredBox(7);
+    const struct {
+        const char* what;
+        View view;
+    } views[] = {
+        {"perspective", makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80)},
+        {"parallel", makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70)},
+        {"eye inside", makeView(test::lookAt({0.31, -0.42, 0.17}, {0.5, 0.4, 0.3}, {0, 0, 1}, 70), 80, 64)},
+    };
+    for (const auto& v : views) {
+        const ChainSink across = projectAcrossBlocks(mesh, 4, v.view);
+        EXPECT_GT(across.byPixel.size(), 1000u) << v.what;
+        EXPECT_EQ(across.outOfOrder(), 0) << v.what;
+        // Block by block, rays that cross from block to block do not.
+        const ChainSink blockwise = projectBlockwise(mesh, 4, v.view);
+        EXPECT_EQ(blockwise.byPixel.size(), across.byPixel.size()) << v.what;
+        EXPECT_GT(blockwise.outOfOrder(), 0) << v.what;
+    }
+}
+
+TEST(CrossBlockOrder, NonConvexMeshKeepsEveryTetrahedron) {
+    // Rays leave the mesh at the cavity and enter it again, where no face constrains the order (and cycles may
+    // arise): every tetrahedron is still projected exactly once (projectAcrossBlocks checks), and fewer rays
+    // arrive out of order than block by block.
+    const TetMesh mesh = jitteredBox(7, [](int i, int j, int k) { return i >= 2 && i <= 4 && j >= 2 && j <= 4 && k >= 1; });
+    const View view = makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80);
+    const ChainSink across = projectAcrossBlocks(mesh, 4, view), blockwise = projectBlockwise(mesh, 4, view);
+    std::size_t a = 0, b = 0;
+    for (const auto& [p, s] : across.byPixel) a += s.size();
+    for (const auto& [p, s] : blockwise.byPixel) b += s.size();
+    EXPECT_EQ(a, b);
+    EXPECT_LT(across.outOfOrder(), blockwise.outOfOrder());
 }
 
 TEST(VisibilitySorter, BlockWithWideIndices) {

@@ -323,6 +323,34 @@ TEST(PipelineImageSpace, MatchesTheAnalyticImages) {
                    withCellOrder(imageSpace(2, 5), CellOrder::Visibility), 4);
 }
 
+TEST(PipelineImageSpace, OrderAcrossBlocksBringsEveryRayFrontToBack) {
+    // A convex mesh in 32 blocks: ordered across blocks (CrossBlockOrder), every ray's segments arrive front to
+    // back, so each pixel keeps one interval and every segment but its first joins it on arrival. Block by block
+    // (the fixed queue keeps the blocks' own orders) rays crossing from block to block arrive out of order, and
+    // fewer segments join on arrival.
+    const Scenario s = jitteredCube(10);
+    const struct {
+        const char* what;
+        View view;
+    } views[] = {
+        {"close-up", makeView(test::lookAt({1.3, -1.6, 1.1}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80)},
+        {"eye inside", makeView(test::lookAt({0.31, -0.42, 0.17}, {0.5, 0.4, 0.3}, {0, 0, 1}, 70), 80, 64)},
+    };
+    for (const auto& v : views)
+        for (int threads : {1, 2}) {
+            FrameStats across, blockwise;
+            RenderOptions o = withCellOrder(imageSpace(threads, 0), CellOrder::Visibility);
+            const Image a = test::renderPipeline(s.mesh, s.tf, v.view, o, 5, &across);
+            o.queueOrder = QueueOrder::Alternate;
+            const Image b = test::renderPipeline(s.mesh, s.tf, v.view, o, 5, &blockwise);
+            EXPECT_EQ(across.segments, blockwise.segments) << v.what;
+            EXPECT_GT(across.segments, 100000u) << v.what;
+            EXPECT_EQ(across.segmentsMergedOnArrival + across.peakLiveIntervals, across.segments) << v.what << ", " << threads;
+            EXPECT_LT(blockwise.segmentsMergedOnArrival, across.segmentsMergedOnArrival) << v.what;
+            EXPECT_LE(compareImages(a, b, kBackground).maxAbs, 1.0) << v.what;
+        }
+}
+
 TEST(PipelineImageSpace, SameSegmentsAndImageAsTheProjectorMergerPipeline) {
     // A band only leaves pixels out, it never changes which pixels a tetrahedron covers: the same segments,
     // none lost or doubled at band edges, whatever the band height and thread count.
