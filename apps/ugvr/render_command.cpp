@@ -62,7 +62,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_option("--cell-order", a.cellOrder,
                     "order of the tetrahedra inside a block: visibility (sorted per view, so that segments arrive in "
                     "depth order), kd (the block's k-d tree, front to back) or auto (default: visibility where a "
-                    "block's tetrahedra cover many pixels)")
+                    "block's tetrahedra cover many pixels; with image bands, one order across the blocks where many pay)")
         ->check(CLI::IsMember({"auto", "visibility", "kd"}));
     cmd->add_option("--frames", a.frames, "frames to render (overrides the scene's orbit.frames)")->check(CLI::Range(1, 100000));
     cmd->add_option("--tile-size", a.tileSize, "merger tile size in pixels (power of two, default 16)")

@@ -205,6 +205,7 @@ private:
     };
     static constexpr std::size_t kPrefetchAhead = 8;
     const std::vector<std::uint8_t>* takes_ = nullptr;
+    const Partition* partition_ = nullptr;  // the one first_, blockOf_ and the records were laid out for
     std::vector<BlockState> state_;
     std::vector<std::uint8_t> emitted_;  // per block not taking part: its run is out
     std::vector<std::uint32_t> first_;   // per block its first global index (and one past the last)

@@ -1,4 +1,6 @@
-// Per-view visibility order of a block's tetrahedra (Williams' meshed polyhedra visibility order, MPVO).
+// Per-view visibility order of a block's tetrahedra (Williams' meshed polyhedra visibility order, MPVO), and
+// across blocks.
+#include <algorithm>
 #include <bit>
 
 #include "ugvr/partition.h"
@@ -100,7 +102,8 @@ void CrossBlockOrder::beginFrame(const Partition& partition, const std::vector<s
     const std::size_t blocks = partition.blocks().size();
     state_.resize(blocks);
     emitted_.assign(blocks, 0);
-    if (first_.size() != blocks + 1) {  // the partition's layout, once
+    if (partition_ != &partition) {  // the partition's layout, once
+        partition_ = &partition;
         first_.assign(blocks + 1, 0);
         for (std::size_t b = 0; b < blocks; ++b)
             first_[b + 1] = first_[b] + static_cast<std::uint32_t>(partition.blocks()[b].tetCount());

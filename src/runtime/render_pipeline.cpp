@@ -503,7 +503,10 @@ struct Renderer::Impl {
                 auto project = [&](int b, const OrderRun* run) {
                     const PixelWindow& f = blockFootprint[b];
                     if (!blockVisible[b] || f.row1 < row0 || f.row0 > row1) return;
-                    if (sink.mayHide()) {  // early ray termination: skip a block hidden in this band
+                    // Early ray termination: skip a block hidden in this band. (Not per run: a run is a few dozen
+                    // tetrahedra, each tested on its own by the projector, and a flush per run would cut the
+                    // merger's batches short.)
+                    if (!run && sink.mayHide()) {
                         sink.flush();  // so that the merger's state is current
                         if (sink.hidden(std::max(row0, f.row0), std::min(row1, f.row1), f.col0, f.col1, blockNearDepth[b])) {
                             ++me.blocksOccluded;
