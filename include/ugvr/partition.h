@@ -5,6 +5,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "ugvr/tet_mesh.h"
@@ -77,6 +78,9 @@ struct PartitionStats {
 
 class Partition {
 public:
+    Partition() = default;
+    // Blocks assembled elsewhere, without a k-d tree over them (frontToBack lists none): for tests and tools.
+    explicit Partition(std::vector<CellBlock> blocks) : blocks_(std::move(blocks)) {}
     [[nodiscard]] const std::vector<CellBlock>& blocks() const { return blocks_; }
     [[nodiscard]] const std::vector<KdNode>& nodes() const { return nodes_; }
     [[nodiscard]] int levels() const { return levels_; }

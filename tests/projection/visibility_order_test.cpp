@@ -267,6 +267,64 @@ TEST(CrossBlockOrder, NonConvexMeshKeepsEveryTetrahedron) {
     EXPECT_LT(across.outOfOrder(), blockwise.outOfOrder());
 }
 
+// Two blocks of one tetrahedron each (the corner tetrahedron of the unit cube), linked by hand across face 0
+// (x + y + z = 1), the eye beyond that face: each sees the eye on the other's side, so each waits for the other.
+Partition twoLinkedBlocks() {
+    auto corner = [] {
+        CellBlock b;
+        b.x = {0, 1, 0, 0};
+        b.y = {0, 0, 1, 0};
+        b.z = {0, 0, 0, 1};
+        b.tetVertices16 = {0, 1, 2, 3};
+        b.negative = {0};
+        b.faceNeighbor = {-2, -1, -1, -1};
+        return b;
+    };
+    std::vector<CellBlock> blocks{corner(), corner()};
+    blocks[0].remoteFaces = {{1, 0}};
+    blocks[1].remoteFaces = {{0, 0}};
+    return Partition(std::move(blocks));
+}
+
+TEST(CrossBlockOrder, BreaksACycleBetweenBlocks) {
+    // No tetrahedron is free to go first: the pass must still return both, each once, the nearer block's first.
+    const Partition partition = twoLinkedBlocks();
+    const View view = makeView(test::lookAt({2, 2, 2}, {0, 0, 0}, {0, 0, 1}, 30), 16, 16);
+    const std::vector<std::uint8_t> takes{1, 1};
+    CrossBlockOrder order;
+    order.beginFrame(partition, takes);
+    order.prepare(partition, 0, view);
+    order.prepare(partition, 1, view);
+    const std::vector<OrderRun> runs = order.order({1, 0});  // block 1 the nearer
+    ASSERT_EQ(runs.size(), 2u);
+    EXPECT_EQ(runs[0].block, 1);
+    EXPECT_EQ(runs[1].block, 0);
+    for (const OrderRun& r : runs) {
+        EXPECT_FALSE(r.whole);
+        EXPECT_EQ(r.begin, 0u);
+        EXPECT_EQ(r.end, 1u);
+    }
+}
+
+TEST(CrossBlockOrder, ABlockNotTakingPartComesWholeAndConstrainsNothing) {
+    // Block 1 out: its face constrains nothing, so block 0's tetrahedron is free; block 1, the nearer, comes
+    // first as one whole run.
+    const Partition partition = twoLinkedBlocks();
+    const View view = makeView(test::lookAt({2, 2, 2}, {0, 0, 0}, {0, 0, 1}, 30), 16, 16);
+    const std::vector<std::uint8_t> takes{1, 0};
+    CrossBlockOrder order;
+    order.beginFrame(partition, takes);
+    order.prepare(partition, 0, view);
+    const std::vector<OrderRun> runs = order.order({1, 0});
+    ASSERT_EQ(runs.size(), 2u);
+    EXPECT_EQ(runs[0].block, 1);
+    EXPECT_TRUE(runs[0].whole);
+    EXPECT_EQ(runs[1].block, 0);
+    EXPECT_FALSE(runs[1].whole);
+    EXPECT_EQ(runs[1].end - runs[1].begin, 1u);
+    EXPECT_EQ(order.blockOrder(0), (std::vector<std::uint32_t>{0}));
+}
+
 TEST(VisibilitySorter, BlockWithWideIndices) {
     // More than 65,535 vertices in one block: 32-bit local indices, the same adjacency and order.
     const TetMesh mesh = jitteredBox(41);
