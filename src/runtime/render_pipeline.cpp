@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -175,7 +176,10 @@ struct Renderer::Impl {
     static constexpr std::size_t kAcrossBlocksShare = 8;
     std::vector<std::uint8_t> blockTakes;
     CrossBlockOrder crossOrder;
-    std::vector<OrderRun> runs;  // sized to CrossBlockOrder::maxRuns before the frame: nothing moves while read
+    // Room for CrossBlockOrder::maxRuns, made before the frame so that nothing moves while read; left
+    // uninitialised (a frame writes a few percent of it: the rest never becomes resident).
+    std::unique_ptr<OrderRun[]> runs;
+    std::size_t runCapacity = 0;
     std::vector<ProjectedVertices> blockVertices;
     // The rows each taking block's tetrahedra may cover, and each run's (so that a band skips the runs that
     // cannot reach it without looking at their tetrahedra): all rows for a tetrahedron not wholly in front.
@@ -183,7 +187,7 @@ struct Renderer::Impl {
         std::int32_t row0, row1;
     };
     std::vector<std::vector<RowSpan>> tetRows;
-    std::vector<RowSpan> runRows;
+    std::unique_ptr<RowSpan[]> runRows;
     // Runs [0, publishedRuns) are final: the bands start on them while the first worker still orders the rest.
     std::atomic<std::size_t> publishedRuns{0};
     std::atomic<bool> orderDone{false};
@@ -673,9 +677,10 @@ struct Renderer::Impl {
                 blockVertices.resize(blocks);
                 tetRows.resize(blocks);
                 const std::size_t most = CrossBlockOrder::maxRuns(partition, blockTakes);
-                if (runs.size() < most) {
-                    runs.resize(most);
-                    runRows.resize(most);
+                if (runCapacity < most) {
+                    runs = std::make_unique_for_overwrite<OrderRun[]>(most);
+                    runRows = std::make_unique_for_overwrite<RowSpan[]>(most);
+                    runCapacity = most;
                 }
                 publishedRuns.store(0, std::memory_order_relaxed);
                 orderDone.store(false, std::memory_order_relaxed);
