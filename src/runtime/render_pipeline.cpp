@@ -174,7 +174,6 @@ struct Renderer::Impl {
     // (useVisibilityOrder: a close-up), every visible block then taking part. ONERA M6: about a third of them in
     // the wing close-up, 0-2 of 128 in the full view (docs/benchmarks.md).
     static constexpr std::size_t kAcrossBlocksShare = 8;
-    std::vector<std::uint8_t> blockTakes;
     CrossBlockOrder crossOrder;
     // Room for CrossBlockOrder::maxRuns, made before the frame so that nothing moves while read; left
     // uninitialised (a frame writes a few percent of it: the rest never becomes resident).
@@ -475,7 +474,7 @@ struct Renderer::Impl {
                 const PixelWindow& f = blockFootprint[b];
                 std::vector<ChunkRows>& rows = blockChunkRows[b];
                 rows.clear();
-                if (acrossBlocks && blockTakes[b]) {
+                if (acrossBlocks) {  // (every visible block takes part)
                     crossOrder.prepare(partition, b, view);
                     transformBlock(block, setup, blockVertices[b]);
                     boundTetRows(b);
@@ -654,8 +653,7 @@ struct Renderer::Impl {
             blockOrders.resize(blocks);
             blockChunkRows.resize(blocks);
             nextSort.store(0);
-            blockTakes.assign(blocks, 0);
-            std::size_t taking = 0, visible = 0;
+            std::size_t taking = 0, visible = 0;  // visible blocks, and those whose own sort pays
             for (std::size_t b = 0; b < blocks; ++b) {
                 blockVisible[b] = culling.visible(static_cast<int>(b), setup);
                 blockFootprint[b] = boxFootprint(partition.blocks()[b].bounds, setup);
@@ -664,19 +662,18 @@ struct Renderer::Impl {
                     imageSpaceTets += partition.blocks()[b].tetCount();
                 else
                     ++imageSpaceSkipped;
-                blockTakes[b] = blockVisible[b] && useVisibilityOrder(options.cellOrder, partition.blocks()[b], blockFootprint[b]);
-                taking += blockTakes[b];
                 visible += blockVisible[b];
+                taking += blockVisible[b] && useVisibilityOrder(options.cellOrder, partition.blocks()[b], blockFootprint[b]);
             }
             // The fixed queue's alternating ends keep the blocks' own orders.
             acrossBlocks = options.queueOrder == QueueOrder::View && taking >= 2 &&
                            (options.cellOrder == CellOrder::Visibility || kAcrossBlocksShare * taking >= visible);
             if (acrossBlocks) {
-                blockTakes = blockVisible;  // no face between two visible blocks left unconstrained
-                crossOrder.beginFrame(partition, blockTakes);
+                // Every visible block takes part: no face between two of them left unconstrained.
+                crossOrder.beginFrame(partition, blockVisible);
                 blockVertices.resize(blocks);
                 tetRows.resize(blocks);
-                const std::size_t most = CrossBlockOrder::maxRuns(partition, blockTakes);
+                const std::size_t most = CrossBlockOrder::maxRuns(partition, blockVisible);
                 if (runCapacity < most) {
                     runs = std::make_unique_for_overwrite<OrderRun[]>(most);
                     runRows = std::make_unique_for_overwrite<RowSpan[]>(most);

@@ -168,16 +168,22 @@ ChainSink project(const TetMesh& mesh, const View& view, bool sorted) {
     return sink;
 }
 
-TEST(VisibilitySorter, RaysMeetTheTetrahedraOfAConvexMeshFrontToBack) {
-    const TetMesh mesh = jitteredBox(7);
-    const struct {
-        const char* what;
-        View view;
-    } views[] = {
+// The views the convex-mesh order tests look from: outside in perspective, parallel, and the eye inside.
+struct NamedView {
+    const char* what;
+    View view;
+};
+std::vector<NamedView> convexMeshViews() {
+    return {
         {"perspective", makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80)},
         {"parallel", makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70)},
         {"eye inside", makeView(test::lookAt({0.31, -0.42, 0.17}, {0.5, 0.4, 0.3}, {0, 0, 1}, 70), 80, 64)},
     };
+}
+
+TEST(VisibilitySorter, RaysMeetTheTetrahedraOfAConvexMeshFrontToBack) {
+    const TetMesh mesh = jitteredBox(7);
+    const std::vector<NamedView> views = convexMeshViews();
     for (const auto& v : views) {
         const ChainSink sorted = project(mesh, v.view, true);
         EXPECT_GT(sorted.byPixel.size(), 1000u) << v.what;
@@ -234,14 +240,7 @@ ChainSink projectBlockwise(const TetMesh& mesh, int levels, const View& view) {
 
 TEST(CrossBlockOrder, RaysMeetTheTetrahedraOfAConvexMeshFrontToBackAcrossBlocks) {
     const TetMesh mesh = jitteredBox(7);
-    const struct {
-        const char* what;
-        View view;
-    } views[] = {
-        {"perspective", makeView(test::lookAt({2.6, -3.1, 2.2}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80)},
-        {"parallel", makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70)},
-        {"eye inside", makeView(test::lookAt({0.31, -0.42, 0.17}, {0.5, 0.4, 0.3}, {0, 0, 1}, 70), 80, 64)},
-    };
+    const std::vector<NamedView> views = convexMeshViews();
     for (const auto& v : views) {
         const ChainSink across = projectAcrossBlocks(mesh, 4, v.view);
         EXPECT_GT(across.byPixel.size(), 1000u) << v.what;
