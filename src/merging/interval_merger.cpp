@@ -24,8 +24,11 @@ void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf, 
 }
 
 void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
-    constexpr std::size_t kBatch = 512;
-    Rgba colors[kBatch];
+    constexpr std::size_t kBatch = 512, kPrefetchAhead = 16;
+    // integrateSegments writes every colour asked for: room without Rgba's zero initialisation (an 8 KiB memset
+    // each call, 2.5 % of the close-up's instructions).
+    alignas(Rgba) unsigned char colorRoom[kBatch * sizeof(Rgba)];
+    Rgba* const colors = reinterpret_cast<Rgba*>(colorRoom);
     RaySegment kept[kBatch];
     for (std::size_t base = 0; base < count; base += kBatch) {
         std::size_t n = std::min(kBatch, count - base);
@@ -42,6 +45,9 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
         }
         integrateSegments(*tf_, batch, n, colors, pieceHint_);
         for (std::size_t i = 0; i < n; ++i) {
+            // A band of a large image holds megabytes of per-pixel state: ask for the record a few segments
+            // ahead (onera-m6-large's close-up at 1024 x 1024 about 3 % faster, 400 x 400 unchanged).
+            if (i + kPrefetchAhead < n) __builtin_prefetch(&hot_[batch[i + kPrefetchAhead].pixel], 1);
             const RaySegment& g = batch[i];
             addIntegrated(g.pixel, g.depthIn, g.depthOut, colors[i]);
         }
