@@ -2,6 +2,7 @@
 // Emission-absorption integration of one ray segment (SCENE.md, the optical model): the scalar is linear
 // along the segment, the transfer function piecewise linear; the segment is split where the scalar crosses a
 // breakpoint and each piece has a closed form. Exact up to ~1e-10 (see psiTerms).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -82,6 +83,55 @@ inline PsiTermsOf<T> psiTermsThinConstantOf(T a) {
     const T oneMinusZeta = oneMinusExpThin(a);
     return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
 }
+// Constant extinction in single precision: the plateau of a transfer function, where most of a view's segments
+// lie, integrated in float (eight lanes where the double kernels have four). The series to the order float
+// needs below kThinPlateau: truncation below a^4/360 = 2.3e-9 relative, under float's rounding, so a segment's
+// colour and opacity are good to a few parts in 1e7 (tested against the double integrator), far inside 1/255.
+// Written once for any T, float or a vector of floats, so that every kernel gives the same bits.
+inline constexpr float kThinPlateau = 0.03f;
+template <class T>
+inline PsiTermsOf<T> psiTermsPlateauOf(T a) {
+    const T a2 = a * a;
+    const T t1 = a * T(0.5f), t2 = a2 * T(1.0f / 6), t3 = a * (a2 * T(1.0f / 24)), t4 = a2 * (a2 * T(1.0f / 120));
+    const T oneMinusPsi = ((t3 - t4) - t2) + t1;
+    const T oneMinusZeta = a * (T(1.0f) - a * (T(0.5f) - a * (T(1.0f / 6) - a * (T(1.0f / 24) - a * T(1.0f / 120)))));
+    return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
+}
+// One plateau piece's numbers in float: extinction (not below 0, as TransferFunction::evaluate clamps it),
+// scalar origin, colour and its slope.
+struct PlateauPiece {
+    float tau, s0, rgb0[3], drgb[3];
+};
+inline PlateauPiece plateauPiece(const TransferFunction::Linear& p) {
+    return {static_cast<float>(std::max(p.tau0, 0.0)),
+            static_cast<float>(p.s0),
+            {static_cast<float>(p.rgb0[0]), static_cast<float>(p.rgb0[1]), static_cast<float>(p.rgb0[2])},
+            {static_cast<float>(p.drgb[0]), static_cast<float>(p.drgb[1]), static_cast<float>(p.drgb[2])}};
+}
+// The segment goes the single-precision way: a piece of constant extinction (dtau == 0), some length, and thin in
+// float. Every kernel decides by this one test (others are thick, empty or of varying extinction: double).
+inline bool onThinPlateau(float tau, float length) { return length > 0 && tau * length < kThinPlateau; }
+// The smallest float at or above x: for a float s, s >= x exactly when s >= floatCeiling(x) (so the vector kernel
+// can count a float scalar's piece with float comparisons and get pieceOf's answer).
+inline float floatCeiling(double x) {
+    const float f = static_cast<float>(x);
+    return double(f) < x ? std::nextafter(f, INFINITY) : f;
+}
+// Colour and opacity of a segment on a plateau piece (scalars s0 -> s1 over `length`), lane by lane in the vector
+// kernels.
+template <class T>
+struct PlateauResult {
+    T r, g, b, a;
+};
+template <class T>
+inline PlateauResult<T> integratePlateauOf(T tau, T ps0, const T (&rgb0)[3], const T (&drgb)[3], T s0, T s1, T length) {
+    const PsiTermsOf<T> t = psiTermsPlateauOf(tau * length);
+    const T d0 = s0 - ps0, d1 = s1 - ps0;
+    T c[3];
+    for (int k = 0; k < 3; ++k) c[k] = (rgb0[k] + d0 * drgb[k]) * t.oneMinusPsi + (rgb0[k] + d1 * drgb[k]) * t.psiMinusZeta;
+    return {c[0], c[1], c[2], t.oneMinusZeta};
+}
+
 inline PsiTerms psiTermsThin(double a, double b) {
     const PsiTermsOf<double> t = psiTermsThinOf(a, b);
     return {t.oneMinusPsi, t.psiMinusZeta, t.oneMinusZeta};
@@ -164,7 +214,8 @@ inline PsiTerms psiTerms(double a, double b) {
 // in double precision (premultiplied r, g, b and opacity).
 std::array<double, 4> integrateSegmentDouble(const TransferFunction& tf, double s0, double s1, double length);
 
-// The merger's version: the same, with the common case (no breakpoint crossed) inline, rounded to float.
+// The merger's version: the same, with the common case (no breakpoint crossed) inline, rounded to float; a thin
+// segment on a plateau (constant extinction) in single precision throughout (integratePlateauOf).
 // `piece` is a hint carried from one call to the next (any valid piece index to start with): the piece of the
 // previous segment, checked first because neighbouring segments mostly share it; it is updated.
 // The one piece holding both s0 and s1, or -1 when a breakpoint lies between them; `hint` (any valid piece
@@ -184,6 +235,15 @@ inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, d
         const std::array<double, 4> c = integrateSegmentDouble(tf, s0, s1, length);
         return {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]), static_cast<float>(c[3])};
     }
+    if (tf.piece(k).dtau == 0) {
+        const PlateauPiece p = plateauPiece(tf.piece(k));
+        const float length32 = static_cast<float>(length);
+        if (onThinPlateau(p.tau, length32)) {
+            const PlateauResult<float> c = integratePlateauOf(p.tau, p.s0, p.rgb0, p.drgb, static_cast<float>(s0),
+                                                              static_cast<float>(s1), length32);
+            return {c.r, c.g, c.b, c.a};
+        }
+    }
     std::array<double, 3> cf, cb;
     double tauF, tauB;
     tf.evaluate(k, s0, cf, tauF);
@@ -202,9 +262,9 @@ inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, d
 // Integrates `count` segments into out[0 .. count), each exactly as integrateSegment would (the same bits): the
 // common case (one piece, thin) runs over arrays so that the compiler vectorises it, the rest one by one.
 // `piece` is the hint as for integrateSegment.
-// `kernel` picks the vector kernel (Best: the widest this build has; one it lacks falls back to Portable): all
-// give the same bits, the choice is there for the tests and the kernel benchmarks.
-enum class IntegrationKernel { Best, Avx512, Avx2, Portable };
+// `kernel` picks the kernel (Best: AVX2 where the build has it; one it lacks falls back to Portable): both give
+// the same bits, the choice is there for the tests and the kernel benchmarks.
+enum class IntegrationKernel { Best, Avx2, Portable };
 bool integrationKernelAvailable(IntegrationKernel kernel);
 void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
                        int& piece, IntegrationKernel kernel = IntegrationKernel::Best);

@@ -5,21 +5,10 @@
 #include <cstddef>
 #include <optional>
 
-#if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && !defined(UGVR_INTEGRATE_SCALAR)
-// GCC 12 warns that the intrinsics' internal _mm512_undefined_* values "may be used uninitialized": a known
-// false positive inside the header (GCC 13 no longer gives it).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <immintrin.h>
-#pragma GCC diagnostic pop
-#define UGVR_INTEGRATE_AVX512 1
-#else
-#define UGVR_INTEGRATE_AVX512 0
-#endif
-// Four-lane vectors where the processor has AVX2 (every x86-64 machine of the last decade): the kernel of
-// machines without AVX-512, and one more kernel to test on those with it.
+// Vector kernels where the processor has AVX2 (every x86-64 machine of the last decade, AVX-512 ones included).
 #if defined(__AVX2__) && !defined(UGVR_INTEGRATE_SCALAR)
-// The same false positive for the gathers' internal _mm256_undefined_pd.
+// GCC 12 warns that the gathers' internal _mm256_undefined_pd "may be used uninitialized": a known false
+// positive inside the header (GCC 13 no longer gives it).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
@@ -38,7 +27,7 @@ double dawson(double x);
 
 namespace ugvr {
 
-// The vector kernels' unpackers (unpackEight, unpackEightAvx2) read a record as five floats in this order.
+// The vector kernel's unpacker (unpackEightAvx2) reads a record as five floats in this order.
 static_assert(sizeof(RaySegment) == 5 * sizeof(float) && offsetof(RaySegment, depthIn) == 4 &&
               offsetof(RaySegment, depthOut) == 8 && offsetof(RaySegment, scalarIn) == 12 &&
               offsetof(RaySegment, scalarOut) == 16);
@@ -137,7 +126,7 @@ std::array<double, 4> integrateSegmentDouble(const TransferFunction& tf, double 
     return acc;
 }
 
-#if UGVR_INTEGRATE_AVX512 || UGVR_INTEGRATE_AVX2
+#if UGVR_INTEGRATE_AVX2
 namespace {
 
 // The transfer function's pieces as tables for the vector kernels: up to 16 pieces. Transfer functions with more
@@ -150,8 +139,16 @@ struct PieceCoefficients {
     alignas(64) double coefficient[9][kMaxPieces];
     // Piece k holds the scalars in [lower[k], upper[k]).
     double lower[kMaxPieces], upper[kMaxPieces];
+    PlateauPiece plateau[kMaxPieces];  // each piece's numbers in float (used where its extinction is constant)
+    std::int32_t constantExtinction[kMaxPieces];  // 1 where dtau == 0
+    // The smallest float at or above each breakpoint: for a float scalar s, s >= breakpoint[j] exactly when
+    // s >= breakpointCeiling[j].
+    float breakpointCeiling[kMaxPieces - 1];
     explicit PieceCoefficients(const TransferFunction& tf) : breakpoints(tf.breakpointCount()) {
-        for (int k = 0; k < breakpoints; ++k) breakpoint[k] = tf.breakpoint(k);
+        for (int k = 0; k < breakpoints; ++k) {
+            breakpoint[k] = tf.breakpoint(k);
+            breakpointCeiling[k] = floatCeiling(breakpoint[k]);
+        }
         for (int k = 0; k <= breakpoints; ++k) {
             lower[k] = k > 0 ? breakpoint[k - 1] : -INFINITY;
             upper[k] = k < breakpoints ? breakpoint[k] : INFINITY;
@@ -160,6 +157,8 @@ struct PieceCoefficients {
             const TransferFunction::Linear& p = tf.piece(std::min(k, breakpoints));
             const double c[9] = {p.s0, p.tau0, p.dtau, p.rgb0[0], p.rgb0[1], p.rgb0[2], p.drgb[0], p.drgb[1], p.drgb[2]};
             for (int j = 0; j < 9; ++j) coefficient[j][k] = c[j];
+            plateau[k] = plateauPiece(p);
+            constantExtinction[k] = p.dtau == 0 ? 1 : 0;
         }
     }
 };
@@ -171,142 +170,45 @@ struct LaneMasks {
     unsigned general, quadrature[3];
 };
 
-} // namespace
-#endif
-
-#if UGVR_INTEGRATE_AVX512
-namespace {
-
-// Eight doubles with the scalar operators, so that psiTermsThinOf and the expressions below are lane by lane
-// the scalar code's (no fused multiply-add: every product rounded as in the scalar path).
-struct Double8 {
-    __m512d v;
-    Double8() = default;
-    Double8(__m512d x) : v(x) {}
-    explicit Double8(double x) : v(_mm512_set1_pd(x)) {}
+// Lanes of one register with the scalar operators (no fused multiply-add), so that psiTermsThinOf, the
+// quadrature, psiTermsPlateauOf and the expressions below are lane by lane the scalar code's.
+template <class Scalar, int N>
+struct RegisterOf;
+template <>
+struct RegisterOf<double, 4> {
+    using Type = __m256d;
+    static Type broadcast(double x) { return _mm256_set1_pd(x); }
 };
-inline Double8 operator+(Double8 a, Double8 b) { return _mm512_add_pd(a.v, b.v); }
-inline Double8 operator-(Double8 a, Double8 b) { return _mm512_sub_pd(a.v, b.v); }
-inline Double8 operator*(Double8 a, Double8 b) { return _mm512_mul_pd(a.v, b.v); }
-// What expSmallNegative needs, lane by lane as the scalar std::nearbyint and std::ldexp (both exact here).
-inline Double8 roundToInteger(Double8 x) { return _mm512_roundscale_pd(x.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC); }
-inline Double8 timesPowerOfTwo(Double8 x, Double8 n) { return _mm512_scalef_pd(x.v, n.v); }
-
-// The transfer function's pieces as lane tables (PieceCoefficients), looked up with one permute per coefficient
-// (no gathers).
-struct PieceTables : PieceCoefficients {
-    using PieceCoefficients::PieceCoefficients;
-    [[nodiscard]] Double8 lookup(int j, __m512i piece) const {
-        return _mm512_permutex2var_pd(_mm512_load_pd(coefficient[j]), piece, _mm512_load_pd(coefficient[j] + 8));
-    }
+template <>
+struct RegisterOf<float, 8> {
+    using Type = __m256;
+    static Type broadcast(float x) { return _mm256_set1_ps(x); }
 };
-
-// `hint`: a piece index, checked first for all eight at once (neighbouring segments mostly share their piece, as
-// in integrateSegment); where some lie elsewhere, each lane's piece is counted, and the hint follows the last lane.
-template <int Panels>
-inline LaneMasks integrateEightWith(const PieceTables& tables, Double8 s0, Double8 s1, Double8 length, Rgba* out,
-                                     int& hint) {
-    __m512i k0, k1;
-    __mmask8 crossing = 0;
-    const __m512d lower = _mm512_set1_pd(tables.lower[hint]), upper = _mm512_set1_pd(tables.upper[hint]);
-    const __mmask8 inHint = _mm512_cmp_pd_mask(s0.v, lower, _CMP_GE_OQ) & _mm512_cmp_pd_mask(s0.v, upper, _CMP_LT_OQ) &
-                            _mm512_cmp_pd_mask(s1.v, lower, _CMP_GE_OQ) & _mm512_cmp_pd_mask(s1.v, upper, _CMP_LT_OQ);
-    if (inHint == 0xFF) {
-        k0 = k1 = _mm512_set1_epi64(hint);
-    } else {
-        k0 = k1 = _mm512_setzero_si512();
-        const __m512i one = _mm512_set1_epi64(1);
-        for (int j = 0; j < tables.breakpoints; ++j) {
-            const __m512d bp = _mm512_set1_pd(tables.breakpoint[j]);
-            k0 = _mm512_mask_add_epi64(k0, _mm512_cmp_pd_mask(s0.v, bp, _CMP_GE_OQ), k0, one);
-            k1 = _mm512_mask_add_epi64(k1, _mm512_cmp_pd_mask(s1.v, bp, _CMP_GE_OQ), k1, one);
-        }
-        crossing = _mm512_cmp_epi64_mask(k0, k1, _MM_CMPINT_NE);
-        hint = static_cast<int>(_mm256_extract_epi64(_mm512_extracti64x4_epi64(k0, 1), 3));
-    }
-    const Double8 ps0 = tables.lookup(0, k0), tau0 = tables.lookup(1, k0), dtau = tables.lookup(2, k0);
-    const Double8 d0 = s0 - ps0, d1 = s1 - ps0;
-    const __m512d zero = _mm512_setzero_pd();
-    Double8 tauF = tau0 + d0 * dtau, tauB = tau0 + d1 * dtau;
-    tauF = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(tauF.v, zero, _CMP_LT_OQ), tauF.v, zero);
-    tauB = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(tauB.v, zero, _CMP_LT_OQ), tauB.v, zero);
-    const Double8 a = tauF * length, b = Double8(0.5) * (tauB - tauF) * length;
-    PsiTermsOf<Double8> t;
-    if constexpr (Panels == 0) {
-        // All eight in one piece of constant extinction: b is +0 in every lane that counts, as in the AVX2 kernel.
-        if (inHint == 0xFF && tables.coefficient[2][hint] == 0)
-            t = psiTermsThinConstantOf(a);
-        else
-            t = psiTermsThinOf(a, b);
-    } else {
-        t = psiTermsQuadratureOf<Panels>(a, b);
-    }
-    // Rounded to float lane by lane as _mm512_cvtpd_ps would, through its zero-masked form with every lane kept:
-    // GCC 12 warns that the plain form's internal _mm256_undefined_ps is used uninitialized (a false positive).
-    auto toFloat = [](__m512d v) { return _mm512_maskz_cvtpd_ps(0xFF, v); };
-    __m256 channel[4];
-    for (int c = 0; c < 3; ++c) {
-        const Double8 base = tables.lookup(3 + c, k0), slope = tables.lookup(6 + c, k0);
-        const Double8 front = base + d0 * slope, back = base + d1 * slope;
-        channel[c] = toFloat((front * t.oneMinusPsi + back * t.psiMinusZeta).v);
-    }
-    channel[3] = toFloat(t.oneMinusZeta.v);
-    // Eight (r, g, b, a) from four channel vectors.
-    const __m256 rg0 = _mm256_unpacklo_ps(channel[0], channel[1]), rg1 = _mm256_unpackhi_ps(channel[0], channel[1]);
-    const __m256 ba0 = _mm256_unpacklo_ps(channel[2], channel[3]), ba1 = _mm256_unpackhi_ps(channel[2], channel[3]);
-    const __m256 p0 = _mm256_shuffle_ps(rg0, ba0, 0x44), p1 = _mm256_shuffle_ps(rg0, ba0, 0xEE);
-    const __m256 p2 = _mm256_shuffle_ps(rg1, ba1, 0x44), p3 = _mm256_shuffle_ps(rg1, ba1, 0xEE);
-    float* o = &out[0].r;
-    _mm256_storeu_ps(o, _mm256_permute2f128_ps(p0, p1, 0x20));
-    _mm256_storeu_ps(o + 8, _mm256_permute2f128_ps(p2, p3, 0x20));
-    _mm256_storeu_ps(o + 16, _mm256_permute2f128_ps(p0, p1, 0x31));
-    _mm256_storeu_ps(o + 24, _mm256_permute2f128_ps(p2, p3, 0x31));
-    const __m512d r = _mm512_add_pd(a.v, _mm512_abs_pd(b.v));
-    auto below = [&](double limit) { return static_cast<unsigned>(_mm512_cmp_pd_mask(r, _mm512_set1_pd(limit), _CMP_LT_OQ)); };
-    const unsigned thick = _mm512_cmp_pd_mask(r, _mm512_set1_pd(kThinPiece), _CMP_GE_OQ);
-    const unsigned empty = _mm512_cmp_pd_mask(length.v, zero, _CMP_NGT_UQ);
-    const unsigned general = crossing | thick | empty;
-    const unsigned quadrature = thick & ~static_cast<unsigned>(crossing | empty) & below(kQuadPiece);
-    const unsigned onePanel = below(kOnePanelBelow), twoPanels = below(kTwoPanelsBelow);  // quadraturePanels
-    return {general, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
-}
-
-inline LaneMasks integrateEight(const PieceTables& tables, const double* s0, const double* s1, const double* length,
-                                 Rgba* out, int& hint) {
-    return integrateEightWith<0>(tables, _mm512_loadu_pd(s0), _mm512_loadu_pd(s1), _mm512_loadu_pd(length), out, hint);
-}
-
-// Up to eight segments given by index (count of them; the rest of the lanes repeat the first), by quadrature.
-template <int Panels>
-inline void integrateEightQuadrature(const PieceTables& tables, const double* s0, const double* s1,
-                                     const double* length, const std::uint32_t* index, std::size_t count, Rgba* o,
-                                     int& hint) {
-    alignas(32) std::int32_t lanes[8];
-    for (std::size_t j = 0; j < 8; ++j) lanes[j] = static_cast<std::int32_t>(index[j < count ? j : 0]);
-    const __m256i at = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes));
-    Rgba result[8];
-    integrateEightWith<Panels>(tables, _mm512_i32gather_pd(at, s0, 8), _mm512_i32gather_pd(at, s1, 8),
-                             _mm512_i32gather_pd(at, length, 8), result, hint);
-    for (std::size_t j = 0; j < count; ++j) o[index[j]] = result[j];
-}
-
-} // namespace
-#endif
-
-#if UGVR_INTEGRATE_AVX2
-namespace {
-
-// Four doubles with the scalar operators (no fused multiply-add), so that psiTermsThinOf, the quadrature and the
-// expressions below are lane by lane the scalar code's, as Double8 for AVX-512.
-struct Double4 {
-    __m256d v;
-    Double4() = default;
-    Double4(__m256d x) : v(x) {}
-    explicit Double4(double x) : v(_mm256_set1_pd(x)) {}
+template <>
+struct RegisterOf<float, 4> {
+    using Type = __m128;
+    static Type broadcast(float x) { return _mm_set1_ps(x); }
 };
+template <class Scalar, int N>
+struct Lanes {
+    using Register = typename RegisterOf<Scalar, N>::Type;
+    Register v;
+    Lanes() = default;
+    Lanes(Register x) : v(x) {}
+    explicit Lanes(Scalar x) : v(RegisterOf<Scalar, N>::broadcast(x)) {}
+};
+using Double4 = Lanes<double, 4>;
+using Float8 = Lanes<float, 8>;
+using Float4 = Lanes<float, 4>;
 inline Double4 operator+(Double4 a, Double4 b) { return _mm256_add_pd(a.v, b.v); }
 inline Double4 operator-(Double4 a, Double4 b) { return _mm256_sub_pd(a.v, b.v); }
 inline Double4 operator*(Double4 a, Double4 b) { return _mm256_mul_pd(a.v, b.v); }
+inline Float8 operator+(Float8 a, Float8 b) { return _mm256_add_ps(a.v, b.v); }
+inline Float8 operator-(Float8 a, Float8 b) { return _mm256_sub_ps(a.v, b.v); }
+inline Float8 operator*(Float8 a, Float8 b) { return _mm256_mul_ps(a.v, b.v); }
+inline Float4 operator+(Float4 a, Float4 b) { return _mm_add_ps(a.v, b.v); }
+inline Float4 operator-(Float4 a, Float4 b) { return _mm_sub_ps(a.v, b.v); }
+inline Float4 operator*(Float4 a, Float4 b) { return _mm_mul_ps(a.v, b.v); }
 inline Double4 roundToInteger(Double4 x) { return _mm256_round_pd(x.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC); }
 // std::ldexp for what expSmallNegative gives it (n integral in [-12, 0], x in [0.7, 1.5], the product normal):
 // n added to the exponent field, which is exact there. n becomes an integer through the 2^52 + 2^51 shift.
@@ -316,6 +218,8 @@ inline Double4 timesPowerOfTwo(Double4 x, Double4 n) {
     return _mm256_castsi256_pd(_mm256_add_epi64(_mm256_castpd_si256(x.v), _mm256_slli_epi64(exponent, 52)));
 }
 inline unsigned laneMask(__m256d m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
+
+static_assert(sizeof(PlateauPiece) == 8 * sizeof(float), "integrateFourWith gathers PlateauPiece's floats");
 
 // Which of four segments (exponent terms a, b, their lengths; `crossing`: lanes that cross a breakpoint) the
 // kernel leaves to the one-by-one integrator, and which of those the quadrature kernel takes, with how many panels.
@@ -385,7 +289,37 @@ inline LaneMasks integrateFourWith(const PieceCoefficients& tables, Double4 s0, 
     _MM_TRANSPOSE4_PS(channel[0], channel[1], channel[2], channel[3]);  // four (r, g, b, a)
     float* o = &out[0].r;
     for (int j = 0; j < 4; ++j) _mm_storeu_ps(o + 4 * j, channel[j]);
-    return laneMasksOf(a.v, b.v, length.v, crossing);
+    LaneMasks masks = laneMasksOf(a.v, b.v, length.v, crossing);
+    if constexpr (Panels == 0) {
+        // Lanes on a thin plateau (constant extinction, onThinPlateau) take the single-precision formula
+        // (integratePlateauOf, four float lanes), in place of the above.
+        const unsigned constant = laneMask(_mm256_cmp_pd(dtau.v, zero, _CMP_EQ_OQ)) & ~crossing & 15u;
+        if (constant) {
+            auto field = [&](int f) -> Float4 {  // PlateauPiece's float f of each lane's piece
+                const float* base = &tables.plateau[0].tau + f;
+                return uniform ? _mm_set1_ps(base[8 * uniformPiece])
+                               : _mm256_i64gather_ps(base, _mm256_slli_epi64(k0, 3), 4);
+            };
+            const Float4 tau32 = field(0), length32 = _mm256_cvtpd_ps(length.v);
+            const unsigned thin = static_cast<unsigned>(_mm_movemask_ps(
+                _mm_and_ps(_mm_cmpgt_ps(length32.v, _mm_setzero_ps()),
+                           _mm_cmplt_ps((tau32 * length32).v, _mm_set1_ps(kThinPlateau)))));
+            if (const unsigned plateau = constant & thin) {
+                const Float4 rgb0[3] = {field(2), field(3), field(4)}, drgb[3] = {field(5), field(6), field(7)};
+                const PlateauResult<Float4> c = integratePlateauOf(tau32, field(1), rgb0, drgb, Float4(_mm256_cvtpd_ps(s0.v)),
+                                                                  Float4(_mm256_cvtpd_ps(s1.v)), length32);
+                __m128 row[4] = {c.r.v, c.g.v, c.b.v, c.a.v};
+                _MM_TRANSPOSE4_PS(row[0], row[1], row[2], row[3]);
+                for (unsigned q = plateau; q; q &= q - 1) {
+                    const int j = __builtin_ctz(q);
+                    _mm_storeu_ps(o + 4 * j, row[j]);
+                }
+                masks.general &= ~plateau;
+                for (unsigned& q : masks.quadrature) q &= ~plateau;
+            }
+        }
+    }
+    return masks;
 }
 
 // Two groups of four side by side, with the scalar operators lane by lane: the series below are long chains of
@@ -408,10 +342,8 @@ inline LaneMasks pairedMasks(const LaneMasks& lo, const LaneMasks& hi) {
              lo.quadrature[2] | hi.quadrature[2] << 4}};
 }
 
-// Eight segments all in piece `piece`: integrateFourWith<0>'s arithmetic in that case (broadcast coefficients;
-// psiTermsThinConstantOf where the piece has constant extinction, else psiTermsThinOf), the same expressions
-// lane by lane, so the same bits.
-template <bool ConstantExtinction>
+// Eight segments all in piece `piece`, of varying extinction: integrateFourWith<0>'s arithmetic in that case
+// (broadcast coefficients), the same expressions lane by lane, so the same bits.
 inline LaneMasks integrateEightInPiece(const PieceCoefficients& tables, int piece, const double* s0p,
                                        const double* s1p, const double* lengthp, Rgba* out) {
     const Double4Pair s0(_mm256_loadu_pd(s0p), _mm256_loadu_pd(s0p + 4));
@@ -427,11 +359,7 @@ inline LaneMasks integrateEightInPiece(const PieceCoefficients& tables, int piec
     };
     const Double4Pair tauF = clampToZero(tau0 + d0 * dtau), tauB = clampToZero(tau0 + d1 * dtau);
     const Double4Pair a = tauF * length, b = Double4Pair(0.5) * (tauB - tauF) * length;
-    PsiTermsOf<Double4Pair> t;
-    if constexpr (ConstantExtinction)
-        t = psiTermsThinConstantOf(a);
-    else
-        t = psiTermsThinOf(a, b);
+    const PsiTermsOf<Double4Pair> t = psiTermsThinOf(a, b);
     __m128 channel[2][4];
     for (int c = 0; c < 3; ++c) {
         const Double4Pair base = coefficient(3 + c), slope = coefficient(6 + c);
@@ -451,6 +379,83 @@ inline LaneMasks integrateEightInPiece(const PieceCoefficients& tables, int piec
     return pairedMasks(laneMasksOf(a.lo, b.lo, length.lo, 0), laneMasksOf(a.hi, b.hi, length.hi, 0));
 }
 
+inline __m256 narrowEight(const double* p) {
+    return _mm256_set_m128(_mm256_cvtpd_ps(_mm256_loadu_pd(p + 4)), _mm256_cvtpd_ps(_mm256_loadu_pd(p)));
+}
+
+// Eight segments on plateaus (pieces of constant extinction), lane j on the piece whose PlateauPiece floats are
+// lane j of piece[0 .. 8): integratePlateauOf in eight float lanes (the scalars and lengths were floats before the
+// batch widened them, so narrowing them is exact). Returns the lanes that are not thin in float (onThinPlateau),
+// whose results the caller replaces.
+inline unsigned integratePlateauEight(const Float8 (&piece)[8], const double* s0p, const double* s1p,
+                                      const double* lengthp, Rgba* out) {
+    const Float8 length = narrowEight(lengthp), tau = piece[0];
+    const Float8 rgb0[3] = {piece[2], piece[3], piece[4]}, drgb[3] = {piece[5], piece[6], piece[7]};
+    const PlateauResult<Float8> c =
+        integratePlateauOf(tau, piece[1], rgb0, drgb, Float8(narrowEight(s0p)), Float8(narrowEight(s1p)), length);
+    // (r, g, b, a) of lane j in record order: the 8 x 4 transpose.
+    const __m256 rg0 = _mm256_unpacklo_ps(c.r.v, c.g.v), rg1 = _mm256_unpackhi_ps(c.r.v, c.g.v);
+    const __m256 ba0 = _mm256_unpacklo_ps(c.b.v, c.a.v), ba1 = _mm256_unpackhi_ps(c.b.v, c.a.v);
+    const __m256 q0 = _mm256_shuffle_ps(rg0, ba0, _MM_SHUFFLE(1, 0, 1, 0)), q1 = _mm256_shuffle_ps(rg0, ba0, _MM_SHUFFLE(3, 2, 3, 2));
+    const __m256 q2 = _mm256_shuffle_ps(rg1, ba1, _MM_SHUFFLE(1, 0, 1, 0)), q3 = _mm256_shuffle_ps(rg1, ba1, _MM_SHUFFLE(3, 2, 3, 2));
+    float* o = &out[0].r;
+    _mm256_storeu_ps(o, _mm256_permute2f128_ps(q0, q1, 0x20));
+    _mm256_storeu_ps(o + 8, _mm256_permute2f128_ps(q2, q3, 0x20));
+    _mm256_storeu_ps(o + 16, _mm256_permute2f128_ps(q0, q1, 0x31));
+    _mm256_storeu_ps(o + 24, _mm256_permute2f128_ps(q2, q3, 0x31));
+    const __m256 thin = _mm256_and_ps(_mm256_cmp_ps(length.v, _mm256_setzero_ps(), _CMP_GT_OQ),
+                                      _mm256_cmp_ps((tau * length).v, _mm256_set1_ps(kThinPlateau), _CMP_LT_OQ));
+    return ~static_cast<unsigned>(_mm256_movemask_ps(thin)) & 255u;
+}
+
+// Eight segments all in piece `piece`, of constant extinction: integratePlateauEight. Lanes not thin in float are
+// left to the others: the quadrature pass where thick in double as the one-by-one integrator judges it, else one
+// by one.
+inline LaneMasks integrateEightPlateau(const PieceCoefficients& tables, int piece, const double* s0p,
+                                       const double* s1p, const double* lengthp, Rgba* out) {
+    const float* f = &tables.plateau[piece].tau;
+    const Float8 numbers[8] = {Float8(f[0]), Float8(f[1]), Float8(f[2]), Float8(f[3]),
+                               Float8(f[4]), Float8(f[5]), Float8(f[6]), Float8(f[7])};
+    const unsigned others = integratePlateauEight(numbers, s0p, s1p, lengthp, out);
+    if (!others) return {0, {0, 0, 0}};
+    // Classified as the double kernels do (the one-by-one integrator's double a); the thin plateau lanes'
+    // results stand.
+    const __m256d tau64 = _mm256_set1_pd(std::max(tables.coefficient[1][piece], 0.0));
+    const __m256d a0 = _mm256_mul_pd(tau64, _mm256_loadu_pd(lengthp)), a1 = _mm256_mul_pd(tau64, _mm256_loadu_pd(lengthp + 4));
+    LaneMasks m = pairedMasks(laneMasksOf(a0, _mm256_setzero_pd(), _mm256_loadu_pd(lengthp), 0),
+                              laneMasksOf(a1, _mm256_setzero_pd(), _mm256_loadu_pd(lengthp + 4), 0));
+    m.general = others;
+    for (unsigned& q : m.quadrature) q &= others;
+    return m;
+}
+
+// Eight segments in more than one piece, each within its own: where every piece is a plateau (neighbouring
+// plateau pieces differ in colour only; the close-up's groups that straddle pieces are this in 45 % of cases)
+// and every lane thin in float, integratePlateauEight with each lane's piece's numbers (gathered), true. Else
+// false, nothing written. Pieces are counted in float against each breakpoint's float ceiling, which for float
+// scalars is the double comparison (pieceOf) exactly.
+inline bool integrateEightOnPlateaus(const PieceCoefficients& tables, const double* s0p, const double* s1p,
+                                     const double* lengthp, Rgba* out, int& hint) {
+    const __m256 s0 = narrowEight(s0p), s1 = narrowEight(s1p);
+    __m256i k0 = _mm256_setzero_si256(), k1 = _mm256_setzero_si256();
+    for (int j = 0; j < tables.breakpoints; ++j) {  // a true comparison is all ones: minus one is plus one
+        const __m256 bp = _mm256_set1_ps(tables.breakpointCeiling[j]);
+        k0 = _mm256_sub_epi32(k0, _mm256_castps_si256(_mm256_cmp_ps(s0, bp, _CMP_GE_OQ)));
+        k1 = _mm256_sub_epi32(k1, _mm256_castps_si256(_mm256_cmp_ps(s1, bp, _CMP_GE_OQ)));
+    }
+    if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(k0, k1)) != -1) return false;  // some lane crosses a breakpoint
+    const __m256i constant = _mm256_i32gather_epi32(tables.constantExtinction, k0, 4);
+    if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(constant, _mm256_setzero_si256())) != 0) return false;
+    const __m256i at = _mm256_slli_epi32(k0, 3);  // PlateauPiece is eight floats
+    Float8 numbers[8];
+    for (int f = 0; f < 8; ++f) numbers[f] = _mm256_i32gather_ps(&tables.plateau[0].tau + f, at, 4);
+    alignas(32) Rgba result[8];
+    if (integratePlateauEight(numbers, s0p, s1p, lengthp, result) != 0) return false;
+    std::copy(result, result + 8, out);
+    hint = _mm256_extract_epi32(k0, 7);
+    return true;
+}
+
 // Eight segments: both groups of four at once where all lie in the hint's piece (most of a view's segments, most
 // of those in a piece of constant extinction), else integrateFourWith on each in turn.
 inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const double* s0, const double* s1,
@@ -462,8 +467,9 @@ inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const doubl
                              _mm256_and_pd(_mm256_cmp_pd(y, lower, _CMP_GE_OQ), _mm256_cmp_pd(y, upper, _CMP_LT_OQ)));
     };
     if (laneMask(_mm256_and_pd(inHint(s0), inHint(s1))) == 15)
-        return tables.coefficient[2][hint] == 0 ? integrateEightInPiece<true>(tables, hint, s0, s1, length, out)
-                                                : integrateEightInPiece<false>(tables, hint, s0, s1, length, out);
+        return tables.coefficient[2][hint] == 0 ? integrateEightPlateau(tables, hint, s0, s1, length, out)
+                                                : integrateEightInPiece(tables, hint, s0, s1, length, out);
+    if (integrateEightOnPlateaus(tables, s0, s1, length, out, hint)) return {0, {0, 0, 0}};
     const LaneMasks lo = integrateFourWith<0>(tables, _mm256_loadu_pd(s0), _mm256_loadu_pd(s1), _mm256_loadu_pd(length),
                                               out, hint);
     const LaneMasks hi = integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + 4), _mm256_loadu_pd(s1 + 4),
@@ -526,7 +532,7 @@ namespace {
 
 constexpr std::size_t kBatch = 256;
 
-#if UGVR_INTEGRATE_AVX512 || UGVR_INTEGRATE_AVX2
+#if UGVR_INTEGRATE_AVX2
 // One batch through a vector kernel of `Lanes` lanes: group(i, out) integrates segments i .. i + Lanes into out and
 // says which it could not do; the thick ones in one piece go to a second pass, quadrature<Panels>(index, count)
 // over up to Lanes of their indices, one list per panel count; the rest are redone one by one.
@@ -566,20 +572,6 @@ void integrateBatchLanes(const TransferFunction& tf, double* s0, double* s1, dou
 }
 #endif
 
-#if UGVR_INTEGRATE_AVX512
-// One batch, eight segments at a time.
-void integrateBatchVector(const PieceTables& tables, const TransferFunction& tf, double* s0, double* s1,
-                          double* length, std::size_t n, Rgba* o, int& piece) {
-    int hint = std::clamp(piece, 0, tables.breakpoints);  // the vector path's piece hint
-    integrateBatchLanes<8>(
-        tf, s0, s1, length, n, o, piece,
-        [&](std::size_t i, Rgba* out) { return integrateEight(tables, s0 + i, s1 + i, length + i, out, hint); },
-        [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
-            integrateEightQuadrature<Panels>(tables, s0, s1, length, index, count, o, hint);
-        });
-}
-#endif
-
 #if UGVR_INTEGRATE_AVX2
 // One batch, eight segments at a time (integrateEightAvx2), the quadrature pass four at a time.
 void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction& tf, double* s0, double* s1,
@@ -613,61 +605,39 @@ void integrateBatchPortable(const TransferFunction& tf, const double* s0, const 
         const double ps0 = p.s0, tau0 = p.tau0, dtau = p.dtau;
         const double r0 = p.rgb0[0], g0 = p.rgb0[1], b0 = p.rgb0[2], dr = p.drgb[0], dg = p.drgb[1], db = p.drgb[2];
         const bool crossing = pieces[runBegin] < 0;
-        // A piece of constant extinction: b = +0 wherever the result is kept (psiTermsThinConstantOf).
-        auto run = [&]<bool ConstantExtinction>() {
+        if (!crossing && dtau == 0) {
+            // A plateau: single precision where thin (integratePlateauOf), the rest one by one.
+            const PlateauPiece q = plateauPiece(p);
             for (std::size_t i = runBegin; i < runEnd; ++i) {
-                const double d0 = s0[i] - ps0, d1 = s1[i] - ps0;
-                double tauF = tau0 + d0 * dtau, tauB = tau0 + d1 * dtau;
-                tauF = tauF < 0 ? 0.0 : tauF;
-                tauB = tauB < 0 ? 0.0 : tauB;
-                const double a = tauF * length[i], b = 0.5 * (tauB - tauF) * length[i];
-                PsiTermsOf<double> t;
-                if constexpr (ConstantExtinction)
-                    t = psiTermsThinConstantOf(a);
-                else
-                    t = psiTermsThinOf(a, b);
-                const double rf = r0 + d0 * dr, gf = g0 + d0 * dg, bf = b0 + d0 * db;
-                const double rb = r0 + d1 * dr, gb = g0 + d1 * dg, bb = b0 + d1 * db;
-                o[i] = Rgba{static_cast<float>(rf * t.oneMinusPsi + rb * t.psiMinusZeta),
-                            static_cast<float>(gf * t.oneMinusPsi + gb * t.psiMinusZeta),
-                            static_cast<float>(bf * t.oneMinusPsi + bb * t.psiMinusZeta),
-                            static_cast<float>(t.oneMinusZeta)};
-                general[i] = static_cast<unsigned char>(crossing | !(length[i] > 0) | (a + std::fabs(b) >= kThinPiece));
+                const float length32 = static_cast<float>(length[i]);
+                const PlateauResult<float> c = integratePlateauOf(q.tau, q.s0, q.rgb0, q.drgb, static_cast<float>(s0[i]),
+                                                                  static_cast<float>(s1[i]), length32);
+                o[i] = Rgba{c.r, c.g, c.b, c.a};
+                general[i] = static_cast<unsigned char>(!onThinPlateau(q.tau, length32));
             }
-        };
-        if (!crossing && dtau == 0)
-            run.template operator()<true>();
-        else
-            run.template operator()<false>();
+            runBegin = runEnd;
+            continue;
+        }
+        for (std::size_t i = runBegin; i < runEnd; ++i) {
+            const double d0 = s0[i] - ps0, d1 = s1[i] - ps0;
+            double tauF = tau0 + d0 * dtau, tauB = tau0 + d1 * dtau;
+            tauF = tauF < 0 ? 0.0 : tauF;
+            tauB = tauB < 0 ? 0.0 : tauB;
+            const double a = tauF * length[i], b = 0.5 * (tauB - tauF) * length[i];
+            const PsiTermsOf<double> t = psiTermsThinOf(a, b);
+            const double rf = r0 + d0 * dr, gf = g0 + d0 * dg, bf = b0 + d0 * db;
+            const double rb = r0 + d1 * dr, gb = g0 + d1 * dg, bb = b0 + d1 * db;
+            o[i] = Rgba{static_cast<float>(rf * t.oneMinusPsi + rb * t.psiMinusZeta),
+                        static_cast<float>(gf * t.oneMinusPsi + gb * t.psiMinusZeta),
+                        static_cast<float>(bf * t.oneMinusPsi + bb * t.psiMinusZeta), static_cast<float>(t.oneMinusZeta)};
+            general[i] = static_cast<unsigned char>(crossing | !(length[i] > 0) | (a + std::fabs(b) >= kThinPiece));
+        }
         runBegin = runEnd;
     }
     // 3. The others: breakpoints crossed, thick pieces, empty segments.
     for (std::size_t i = 0; i < n; ++i)
         if (general[i]) o[i] = integrateSegment(tf, s0[i], s1[i], length[i]);
 }
-
-#if UGVR_INTEGRATE_AVX512
-// Eight segments' scalars and lengths from their 20-byte records into the batch's arrays (the scalar loop's
-// values): three loads and two permutes per field, where one by one it took a dozen instructions a segment.
-inline void unpackEight(const RaySegment* seg, double* s0, double* s1, double* length) {
-    const float* p = reinterpret_cast<const float*>(seg);
-    const __m512 lo = _mm512_loadu_ps(p), mid = _mm512_loadu_ps(p + 16);
-    const __m256 hi = _mm256_loadu_ps(p + 32);
-    // Field `offset` of record j is float 5 j + offset: records 0 to 5 (or 6) lie in the first 32 floats.
-    auto field = [&](int offset) {
-        const __m512i index = _mm512_setr_epi32(offset, offset + 5, offset + 10, offset + 15, offset + 20, offset + 25,
-                                                offset + 30, offset + 35, 0, 0, 0, 0, 0, 0, 0, 0);
-        const __m256 first = _mm512_castps512_ps256(_mm512_permutex2var_ps(lo, index, mid));
-        const __mmask8 beyond = offset >= 2 ? 0xC0 : 0x80;
-        const __m256i last = _mm256_setr_epi32(0, 0, 0, 0, 0, 0, offset - 2, offset + 3);
-        return _mm256_mask_permutexvar_ps(first, beyond, last, hi);
-    };
-    const __m256 depthIn = field(1), depthOut = field(2);
-    _mm512_storeu_pd(length, _mm512_cvtps_pd(_mm256_sub_ps(depthOut, depthIn)));
-    _mm512_storeu_pd(s0, _mm512_cvtps_pd(field(3)));
-    _mm512_storeu_pd(s1, _mm512_cvtps_pd(field(4)));
-}
-#endif
 
 } // namespace
 
@@ -676,7 +646,6 @@ bool integrationKernelAvailable(IntegrationKernel kernel) {
     case IntegrationKernel::Best:
     case IntegrationKernel::Portable: return true;
     case IntegrationKernel::Avx2: return UGVR_INTEGRATE_AVX2;
-    case IntegrationKernel::Avx512: return UGVR_INTEGRATE_AVX512;
     }
     return false;
 }
@@ -684,17 +653,12 @@ bool integrationKernelAvailable(IntegrationKernel kernel) {
 void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
                        int& piece, IntegrationKernel kernel) {
     if (kernel == IntegrationKernel::Best)
-        kernel = UGVR_INTEGRATE_AVX512 ? IntegrationKernel::Avx512
-                                       : (UGVR_INTEGRATE_AVX2 ? IntegrationKernel::Avx2 : IntegrationKernel::Portable);
+        kernel = UGVR_INTEGRATE_AVX2 ? IntegrationKernel::Avx2 : IntegrationKernel::Portable;
     if (!integrationKernelAvailable(kernel)) kernel = IntegrationKernel::Portable;
-#if UGVR_INTEGRATE_AVX512 || UGVR_INTEGRATE_AVX2
-    // Both vector kernels look pieces up in lane tables of at most kMaxPieces pieces.
+#if UGVR_INTEGRATE_AVX2
+    // The vector kernel looks pieces up in lane tables of at most kMaxPieces pieces.
     if (kernel != IntegrationKernel::Portable && tf.breakpointCount() >= PieceCoefficients::kMaxPieces)
         kernel = IntegrationKernel::Portable;
-#endif
-#if UGVR_INTEGRATE_AVX512
-    std::optional<PieceTables> tables;
-    if (kernel == IntegrationKernel::Avx512) tables.emplace(tf);
 #endif
 #if UGVR_INTEGRATE_AVX2
     std::optional<PieceCoefficients> coefficients;
@@ -705,11 +669,6 @@ void integrateSegments(const TransferFunction& tf, const RaySegment* segments, s
         const std::size_t n = std::min(kBatch, count - base);
         const RaySegment* seg = segments + base;
         std::size_t unpacked = 0;
-#if UGVR_INTEGRATE_AVX512
-        if (kernel == IntegrationKernel::Avx512)
-            for (; unpacked + 8 <= n; unpacked += 8)
-                unpackEight(seg + unpacked, s0 + unpacked, s1 + unpacked, length + unpacked);
-#endif
 #if UGVR_INTEGRATE_AVX2
         if (kernel == IntegrationKernel::Avx2)
             for (; unpacked + 8 <= n; unpacked += 8)
@@ -720,12 +679,6 @@ void integrateSegments(const TransferFunction& tf, const RaySegment* segments, s
             s1[i] = seg[i].scalarOut;
             length[i] = seg[i].depthOut - seg[i].depthIn;
         }
-#if UGVR_INTEGRATE_AVX512
-        if (kernel == IntegrationKernel::Avx512) {
-            integrateBatchVector(*tables, tf, s0, s1, length, n, out + base, piece);
-            continue;
-        }
-#endif
 #if UGVR_INTEGRATE_AVX2
         if (kernel == IntegrationKernel::Avx2) {
             integrateBatchAvx2(*coefficients, tf, s0, s1, length, n, out + base, piece);

@@ -238,11 +238,75 @@ TEST(PsiTerms, ConstantExtinctionSeriesIsTheSeriesWithBZero) {
     }
 }
 
+TransferFunction densePlateauTf() {  // bench/scenes' dense scenes' shape: a plateau of opacity 0.3
+    TransferFunctionSpec spec;
+    // Two plateau pieces meet at the colour's breakpoint -0.1, which float rounds down (to -0.100000001).
+    spec.color = {{-1.08, {0.23, 0.3, 0.75}}, {-0.1, {0.87, 0.87, 0.87}}, {0.97, {0.71, 0.02, 0.15}}};
+    spec.opacity = {{-1.08, 1.0}, {-0.15, 0.3}, {0.15, 0.3}, {0.97, 1.0}};
+    spec.unitDistance = 0.05;
+    return TransferFunction(spec);
+}
+
+TEST(IntegrateSegment, PlateauInSinglePrecisionStaysWithinRoundingOfDouble) {
+    // Thin segments on a plateau take the float formula (integratePlateauOf); against the double integrator,
+    // every channel within a few float roundings, over optical depths from 1e-10 to kThinPlateau.
+    double worst = 0;
+    int tested = 0;
+    for (const TransferFunction& tf : {plateauTf(), densePlateauTf()}) {
+        std::uint64_t state = 2024;
+        auto uniform = [&] {
+            state = state * 6364136223846793005ull + 1442695040888963407ull;
+            return double(state >> 11) * 0x1.0p-53;
+        };
+        for (int k = 0; k <= tf.breakpointCount(); ++k) {
+            if (tf.piece(k).dtau != 0 || k == 0 || k == tf.breakpointCount()) continue;
+            const double lo = tf.breakpoint(k - 1), hi = tf.breakpoint(k);
+            const float tau = plateauPiece(tf.piece(k)).tau;
+            for (int i = 0; i < 20000; ++i) {
+                const float s0 = static_cast<float>(lo + (hi - lo) * (0.001 + 0.998 * uniform()));
+                const float s1 = static_cast<float>(lo + (hi - lo) * (0.001 + 0.998 * uniform()));
+                const float length = static_cast<float>(std::pow(10.0, -10 + 10 * uniform()) * kThinPlateau / tau);
+                if (!onThinPlateau(tau, length)) continue;
+                ++tested;
+                const Rgba one = integrateSegment(tf, s0, s1, length);
+                const std::array<double, 4> exact = integrateSegmentDouble(tf, s0, s1, length);
+                const float got[4] = {one.r, one.g, one.b, one.a};
+                for (int c = 0; c < 4; ++c) {
+                    ASSERT_GT(exact[c], 0);
+                    const double relative = std::fabs(got[c] - exact[c]) / exact[c];
+                    worst = std::max(worst, relative);
+                    ASSERT_LT(relative, 1e-6) << "channel " << c << " s " << s0 << " -> " << s1 << " length " << length;
+                }
+            }
+        }
+    }
+    EXPECT_GT(tested, 50000);
+    RecordProperty("worst_relative_error", std::to_string(worst));
+}
+
+TEST(IntegrateSegment, FloatCeilingComparesFloatsAsTheDoubleDoes) {
+    // The vector kernel counts pieces with float comparisons against floatCeiling(breakpoint).
+    std::vector<double> xs = {-0.1, 0.1, 0.15, -0.15, 0.7, 0.3, 0.0, -0.0, 1e-40, -1e-40, 1.0 / 3, 0.97, -1.08, 1e30};
+    std::uint64_t state = 5;
+    for (int i = 0; i < 2000; ++i) {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        xs.push_back((double(state >> 11) * 0x1.0p-53 - 0.5) * std::pow(10.0, i % 9 - 4));
+    }
+    for (double x : xs) {
+        const float c = floatCeiling(x);
+        ASSERT_GE(double(c), x);
+        ASSERT_LT(double(std::nextafter(c, -INFINITY)), x) << x;
+        float s = std::nextafter(std::nextafter(static_cast<float>(x), -INFINITY), -INFINITY);
+        for (int k = 0; k < 5; ++k, s = std::nextafter(s, INFINITY)) ASSERT_EQ(s >= x, s >= c) << x << " " << s;
+    }
+}
+
 TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
     // integrateSegments (the merger's path) against integrateSegment over segments of every kind: thin, thick,
     // crossing breakpoints, constant scalar, beyond the ends, zero and negative length, runs within one piece,
     // more than one batch and a last partial group of eight; for transfer functions with 1 to 33 breakpoints.
-    const TransferFunction tfs[] = {manyPointTf(), wavyTf(1), wavyTf(13), wavyTf(15), wavyTf(16), wavyTf(33), plateauTf()};
+    const TransferFunction tfs[] = {manyPointTf(), wavyTf(1),   wavyTf(13),       wavyTf(15),
+                                    wavyTf(16),    wavyTf(33), plateauTf(), densePlateauTf()};
     for (const TransferFunction& tf : tfs) {
         std::uint64_t state = 99;
         auto uniform = [&] {
@@ -279,9 +343,37 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
             segments.push_back({0, 0.5f, 0.5001f, bp, std::nextafter(bp, 2.0f)});
             segments.push_back({0, 0.5f, 0.5001f, std::nextafter(bp, -2.0f), bp});
         }
-        // Every kernel this build has (on an AVX-512 machine all three).
+        // On every plateau, lengths at the edge of the float formula's test (onThinPlateau), where the single- and
+        // double-precision paths part, in runs of eight (the plateau kernel) and alone.
+        for (int k = 0; k <= tf.breakpointCount(); ++k) {
+            const float tau = plateauPiece(tf.piece(k)).tau;
+            if (tf.piece(k).dtau != 0 || !(tau > 0)) continue;
+            const double lo = k > 0 ? tf.breakpoint(k - 1) : tf.breakpoint(0) - 1.0;
+            const double hi = k < tf.breakpointCount() ? tf.breakpoint(k) : tf.breakpoint(k - 1) + 1.0;
+            float edge = kThinPlateau / tau;
+            for (int step = 0; step < 4; ++step) edge = std::nextafter(edge, 0.0f);
+            for (int step = 0; step < 8; ++step, edge = std::nextafter(edge, 1e30f)) {
+                const float s0 = static_cast<float>(lo + (hi - lo) * (0.1 + 0.8 * uniform()));
+                const float s1 = static_cast<float>(lo + (hi - lo) * (0.1 + 0.8 * uniform()));
+                segments.push_back({0, 0.0f, edge, s0, s1});
+            }
+            segments.push_back({0, 0.0f, 1e-3f, static_cast<float>(hi + 1.0), static_cast<float>(hi + 1.0)});
+        }
+        // Groups of eight on the two plateau pieces either side of a breakpoint, scalars on it and a float either
+        // side (the kernel for groups that straddle pieces counts them in float).
+        for (int k = 0; k < tf.breakpointCount(); ++k) {
+            if (tf.piece(k).dtau != 0 || tf.piece(k + 1).dtau != 0) continue;
+            const float near = static_cast<float>(tf.breakpoint(k));
+            const float values[5] = {std::nextafter(std::nextafter(near, -2.0f), -2.0f), std::nextafter(near, -2.0f), near,
+                                     std::nextafter(near, 2.0f), std::nextafter(std::nextafter(near, 2.0f), 2.0f)};
+            for (int i = 0; i < 40; ++i) {
+                const float v = values[(i * 3 + i / 5) % 5];
+                segments.push_back({0, 0.25f, 0.25f + 1e-4f * static_cast<float>(1 + i % 7), v, v});
+            }
+        }
+        // Every kernel this build has.
         std::vector<std::pair<IntegrationKernel, std::vector<Rgba>>> batched;
-        for (IntegrationKernel kernel : {IntegrationKernel::Avx512, IntegrationKernel::Avx2, IntegrationKernel::Portable}) {
+        for (IntegrationKernel kernel : {IntegrationKernel::Avx2, IntegrationKernel::Portable}) {
             if (!integrationKernelAvailable(kernel)) continue;
             std::vector<Rgba> out(segments.size());
             int hint = 0;
