@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 
 #include "ugvr/ray_segment.h"
 #include "ugvr/transfer_function.h"
@@ -228,10 +229,31 @@ inline int pieceOfSegment(const TransferFunction& tf, double s0, double s1, int&
     return k;
 }
 
+// A segment that crosses one breakpoint between two plateau pieces (a colour breakpoint inside the opacity's
+// plateau: most of the breakpoint crossings of the shared scenes), thin in float for the larger extinction:
+// split there in float and both parts integrated and composited in single precision, as the thin plateau
+// segments are; nothing where that does not hold. (Every kernel leaves crossings to integrateSegment.)
+inline std::optional<Rgba> integrateAcrossPlateaus(const TransferFunction& tf, double s0, double s1, double length) {
+    const int kf = tf.pieceOf(s0), kb = tf.pieceOf(s1);
+    if (kf - kb != 1 && kb - kf != 1) return std::nullopt;
+    if (tf.piece(kf).dtau != 0 || tf.piece(kb).dtau != 0) return std::nullopt;
+    const PlateauPiece f = plateauPiece(tf.piece(kf)), b = plateauPiece(tf.piece(kb));
+    const float length32 = static_cast<float>(length);
+    if (!onThinPlateau(std::max(f.tau, b.tau), length32)) return std::nullopt;
+    const float sf = static_cast<float>(s0), sb = static_cast<float>(s1);
+    const float split = static_cast<float>(tf.breakpoint(std::min(kf, kb)));
+    const float front = length32 * (std::fabs(split - sf) / std::fabs(sb - sf));
+    const PlateauResult<float> c0 = integratePlateauOf(f.tau, f.s0, f.rgb0, f.drgb, sf, split, front);
+    const PlateauResult<float> c1 = integratePlateauOf(b.tau, b.s0, b.rgb0, b.drgb, split, sb, length32 - front);
+    const float t = 1.0f - c0.a;
+    return Rgba{c0.r + t * c1.r, c0.g + t * c1.g, c0.b + t * c1.b, c0.a + t * c1.a};
+}
+
 inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, double length, int& piece) {
     if (!(length > 0)) return {};
     const int k = pieceOfSegment(tf, s0, s1, piece);
     if (k < 0) {
+        if (const std::optional<Rgba> c = integrateAcrossPlateaus(tf, s0, s1, length)) return *c;
         const std::array<double, 4> c = integrateSegmentDouble(tf, s0, s1, length);
         return {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]), static_cast<float>(c[3])};
     }

@@ -248,8 +248,9 @@ TransferFunction densePlateauTf() {  // bench/scenes' dense scenes' shape: a pla
 }
 
 TEST(IntegrateSegment, PlateauInSinglePrecisionStaysWithinRoundingOfDouble) {
-    // Thin segments on a plateau take the float formula (integratePlateauOf); against the double integrator,
-    // every channel within a few float roundings, over optical depths from 1e-10 to kThinPlateau.
+    // Thin segments on a plateau take the float formula (integratePlateauOf), and so do those across the
+    // breakpoint between two plateau pieces; against the double integrator, every channel within a few float
+    // roundings, over optical depths from 1e-10 to kThinPlateau.
     double worst = 0;
     int tested = 0;
     for (const TransferFunction& tf : {plateauTf(), densePlateauTf()}) {
@@ -280,7 +281,37 @@ TEST(IntegrateSegment, PlateauInSinglePrecisionStaysWithinRoundingOfDouble) {
             }
         }
     }
+    // Across the breakpoint between two plateau pieces (integrateAcrossPlateaus), both ways.
+    int crossing = 0;
+    for (const TransferFunction& tf : {plateauTf(), densePlateauTf()}) {
+        std::uint64_t state = 77;
+        auto uniform = [&] {
+            state = state * 6364136223846793005ull + 1442695040888963407ull;
+            return double(state >> 11) * 0x1.0p-53;
+        };
+        for (int k = 1; k + 1 < tf.breakpointCount(); ++k) {
+            if (tf.piece(k).dtau != 0 || tf.piece(k + 1).dtau != 0) continue;
+            const double lo = tf.breakpoint(k - 1), mid = tf.breakpoint(k), hi = tf.breakpoint(k + 1);
+            const float tau = plateauPiece(tf.piece(k)).tau;
+            for (int i = 0; i < 20000; ++i) {
+                float s0 = static_cast<float>(lo + (mid - lo) * uniform()), s1 = static_cast<float>(mid + (hi - mid) * uniform());
+                if (i % 2) std::swap(s0, s1);
+                const float length = static_cast<float>(std::pow(10.0, -8 + 8 * uniform()) * kThinPlateau / tau);
+                if (tf.pieceOf(s0) == tf.pieceOf(s1) || !integrateAcrossPlateaus(tf, s0, s1, length)) continue;
+                ++crossing;
+                const Rgba one = integrateSegment(tf, s0, s1, length);
+                const std::array<double, 4> exact = integrateSegmentDouble(tf, s0, s1, length);
+                const float got[4] = {one.r, one.g, one.b, one.a};
+                for (int c = 0; c < 4; ++c) {
+                    const double relative = std::fabs(got[c] - exact[c]) / exact[c];
+                    worst = std::max(worst, relative);
+                    ASSERT_LT(relative, 1e-6) << "channel " << c << " s " << s0 << " -> " << s1 << " length " << length;
+                }
+            }
+        }
+    }
     EXPECT_GT(tested, 50000);
+    EXPECT_GT(crossing, 20000);
     RecordProperty("worst_relative_error", std::to_string(worst));
 }
 
