@@ -1,6 +1,7 @@
 // The segment integrator against high-resolution numerical quadrature of the optical model itself.
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -312,7 +313,9 @@ TEST(IntegrateSegment, PlateauInSinglePrecisionStaysWithinRoundingOfDouble) {
     }
     EXPECT_GT(tested, 50000);
     EXPECT_GT(crossing, 20000);
-    RecordProperty("worst_relative_error", std::to_string(worst));
+    char worstText[32];
+    std::snprintf(worstText, sizeof worstText, "%.3g", worst);
+    RecordProperty("worst_relative_error", worstText);
 }
 
 TEST(IntegrateSegment, FloatCeilingComparesFloatsAsTheDoubleDoes) {
