@@ -200,8 +200,10 @@ public:
 
 private:
     // What the pass reads is laid out by global tetrahedron (first_[b] + the block's index): per tetrahedron
-    // the neighbours that come after it, and how many must still come before it (a byte: at most four), so
-    // that a tetrahedron costs one record and a few bytes, not its block's face table and state.
+    // its four neighbours' global indices (the partition's, built once), which of them come after it this frame
+    // (a byte of bits) and how many must still come before it (a byte: at most four), so that a tetrahedron
+    // costs one record and two bytes, not its block's face table and state; prepare writes the two bytes in
+    // place.
     struct BlockState {
         std::vector<std::uint32_t> treeOrder;
         std::vector<std::uint32_t> order;      // the block's order, doubling as its queue: [head, tail) ready
@@ -214,8 +216,9 @@ private:
     std::vector<std::uint8_t> emitted_;  // per block not taking part: its run is out
     std::vector<std::uint32_t> first_;   // per block its first global index (and one past the last)
     std::vector<std::uint32_t> blockOf_; // per global index its block
-    std::vector<std::array<std::int32_t, 4>> successors_;  // global indices, -1 after the last
-    std::vector<std::int8_t> pending_;   // -1 once queued
+    std::vector<std::int32_t> neighbors_;  // per global index and face: the neighbour's global index, -1 for none
+    std::vector<std::uint8_t> successors_; // per global index: bit f set when the neighbour across f comes after
+    std::vector<std::int8_t> pending_;     // -1 once queued
 };
 
 template <class Emit>
@@ -259,12 +262,11 @@ void CrossBlockOrder::order(const std::vector<int>& jobs, Emit emit) {
         const auto begin = static_cast<std::uint32_t>(s.head);
         while (s.head < s.tail) {
             // The queue is known ahead: fetch a coming tetrahedron's record (they lie anywhere in the block).
-            if (s.head + kPrefetchAhead < s.tail) __builtin_prefetch(&successors_[base + s.order[s.head + kPrefetchAhead]]);
+            if (s.head + kPrefetchAhead < s.tail) __builtin_prefetch(&neighbors_[4 * std::size_t{base + s.order[s.head + kPrefetchAhead]}]);
             const std::uint32_t g = base + s.order[s.head++];
-            for (const std::int32_t u : successors_[g]) {
-                if (u < 0) break;
-                if (pending_[static_cast<std::size_t>(u)] > 0 && --pending_[static_cast<std::size_t>(u)] == 0)
-                    push(static_cast<std::uint32_t>(u));
+            for (unsigned bits = successors_[g]; bits != 0; bits &= bits - 1) {
+                const auto u = static_cast<std::size_t>(neighbors_[4 * std::size_t{g} + static_cast<std::size_t>(std::countr_zero(bits))]);
+                if (pending_[u] > 0 && --pending_[u] == 0) push(static_cast<std::uint32_t>(u));
             }
         }
         emit(OrderRun{pick, begin, static_cast<std::uint32_t>(s.head), false});

@@ -15,8 +15,8 @@ namespace {
 // face f comes after it. A face inside the block is looked at once (from the side with the smaller slot); a
 // face to another block from each side, each setting only its own tetrahedron's counts: both sides compute the
 // plane from the same three vertices in the same (ascending) order, so they agree on the eye's side.
-template <class RemoteTakesPart>
-void constrainByFaces(const CellBlock& block, const View& view, std::int32_t* pending, std::uint8_t* successors,
+template <class Count, class RemoteTakesPart>
+void constrainByFaces(const CellBlock& block, const View& view, Count* pending, std::uint8_t* successors,
                       RemoteTakesPart remoteTakesPart) {
     const std::size_t nt = block.tetCount();
     const double ex = view.eye.x, ey = view.eye.y, ez = view.eye.z;
@@ -46,7 +46,7 @@ void constrainByFaces(const CellBlock& block, const View& view, std::int32_t* pe
             const bool tFirst = (eyeSide > 0) == (ownSide > 0);
             if (remote) {
                 successors[t] |= static_cast<std::uint8_t>(tFirst ? 1u << f : 0u);
-                pending[t] += tFirst ? 0 : 1;
+                pending[t] = static_cast<Count>(pending[t] + (tFirst ? 0 : 1));
                 continue;
             }
             const std::uint32_t u = static_cast<std::uint32_t>(across) >> 2;
@@ -110,6 +110,25 @@ void CrossBlockOrder::beginFrame(const Partition& partition, const std::vector<s
         blockOf_.resize(first_[blocks]);
         for (std::size_t b = 0; b < blocks; ++b)
             std::fill(blockOf_.begin() + first_[b], blockOf_.begin() + first_[b + 1], static_cast<std::uint32_t>(b));
+        // Each face's neighbour as a global index, inside a block or across to another (the partition's
+        // layout: the same every frame).
+        neighbors_.assign(4 * std::size_t{first_[blocks]}, -1);
+        for (std::size_t b = 0; b < blocks; ++b) {
+            const CellBlock& block = partition.blocks()[b];
+            if (block.faceNeighbor.size() != 4 * block.tetCount()) continue;
+            for (std::size_t slot = 0; slot < block.faceNeighbor.size(); ++slot) {
+                const std::int32_t across = block.faceNeighbor[slot];
+                std::int32_t global = -1;
+                if (across >= 0) {
+                    global = static_cast<std::int32_t>(first_[b] + (static_cast<std::uint32_t>(across) >> 2));
+                } else if (across < -1) {
+                    const CellBlock::RemoteFace& r = block.remoteFaces[static_cast<std::size_t>(-2 - across)];
+                    global = static_cast<std::int32_t>(first_[static_cast<std::size_t>(r.block)] +
+                                                       (static_cast<std::uint32_t>(r.slot) >> 2));
+                }
+                neighbors_[4 * std::size_t{first_[b]} + slot] = global;
+            }
+        }
         successors_.resize(first_[blocks]);
         pending_.resize(first_[blocks]);
     }
@@ -125,31 +144,14 @@ void CrossBlockOrder::prepare(const Partition& partition, int blockIndex, const 
         s.treeOrder.resize(nt);
         for (std::size_t t = 0; t < nt; ++t) s.treeOrder[t] = static_cast<std::uint32_t>(t);
     }
-    // The constraints in the block's own terms, then as global records (the block's range is this call's alone).
-    thread_local std::vector<std::int32_t> pending;
-    thread_local std::vector<std::uint8_t> successors;
-    pending.assign(nt, 0);
-    successors.assign(nt, 0);
+    // The constraints, straight into the global records (the block's range is this call's alone).
+    std::int8_t* const pending = pending_.data() + base;
+    std::uint8_t* const successors = successors_.data() + base;
+    std::fill(pending, pending + nt, std::int8_t{0});
+    std::fill(successors, successors + nt, std::uint8_t{0});
     if (block.faceNeighbor.size() == 4 * nt)
-        constrainByFaces(block, view, pending.data(), successors.data(),
+        constrainByFaces(block, view, pending, successors,
                          [&](std::int32_t other) { return (*takes_)[static_cast<std::size_t>(other)] != 0; });
-    for (std::size_t t = 0; t < nt; ++t) {
-        std::array<std::int32_t, 4>& next = successors_[base + t];
-        int k = 0;
-        for (unsigned bits = successors[t]; bits != 0; bits &= bits - 1) {
-            const std::size_t f = static_cast<std::size_t>(std::countr_zero(bits));
-            const std::int32_t across = block.faceNeighbor[4 * t + f];
-            if (across >= 0) {
-                next[static_cast<std::size_t>(k++)] = static_cast<std::int32_t>(base + (static_cast<std::uint32_t>(across) >> 2));
-            } else {
-                const CellBlock::RemoteFace& r = block.remoteFaces[static_cast<std::size_t>(-2 - across)];
-                next[static_cast<std::size_t>(k++)] =
-                    static_cast<std::int32_t>(first_[static_cast<std::size_t>(r.block)] + (static_cast<std::uint32_t>(r.slot) >> 2));
-            }
-        }
-        for (; k < 4; ++k) next[static_cast<std::size_t>(k)] = -1;
-        pending_[base + t] = static_cast<std::int8_t>(pending[t]);
-    }
     // The block's sources in tree order: its own counts are final (other blocks' prepare touches only theirs).
     s.order.resize(nt);
     s.head = s.tail = s.cursor = 0;
