@@ -35,15 +35,18 @@ void constrainByFaces(const CellBlock& block, const View& view, Count* pending, 
             if (across == -1 || (across >= 0 && across < slot)) continue;  // the mesh's boundary, or seen from the neighbour
             const bool remote = across < -1;
             if (remote && !remoteTakesPart(block.remoteFaces[static_cast<std::size_t>(-2 - across)].block)) continue;
-            const std::uint32_t a = v[f == 0 ? 1 : 0], b = v[f <= 1 ? 2 : 1], c = v[f <= 2 ? 3 : 2], d = v[f];
+            const std::uint32_t a = v[f == 0 ? 1 : 0], b = v[f <= 1 ? 2 : 1], c = v[f <= 2 ? 3 : 2];
             const double ax = X[a], ay = Y[a], az = Z[a];
             const double ux = X[b] - ax, uy = Y[b] - ay, uz = Z[b] - az;
             const double wx = X[c] - ax, wy = Y[c] - ay, wz = Z[c] - az;
             const double nx = uy * wz - uz * wy, ny = uz * wx - ux * wz, nz = ux * wy - uy * wx;
             const double eyeSide = parallel ? -(nx * fx + ny * fy + nz * fz) : nx * (ex - ax) + ny * (ey - ay) + nz * (ez - az);
-            const double ownSide = nx * (X[d] - ax) + ny * (Y[d] - ay) + nz * (Z[d] - az);
+            // t's own fourth vertex is on the normal's side for faces 1 and 3 of a positively oriented
+            // tetrahedron (the sorted order's parity; the mesh's cells are positively oriented), on the other for
+            // faces 0 and 2: no arithmetic needed.
+            const bool ownSide = ((f & 1) != 0) != (block.negative[t] != 0);
             // The eye on t's side: t first. (Selects rather than branches: the answer is a coin toss.)
-            const bool tFirst = (eyeSide > 0) == (ownSide > 0);
+            const bool tFirst = (eyeSide > 0) == ownSide;
             if (remote) {
                 successors[t] |= static_cast<std::uint8_t>(tFirst ? 1u << f : 0u);
                 pending[t] = static_cast<Count>(pending[t] + (tFirst ? 0 : 1));
