@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <memory>
 #include <optional>
 
 #include "ugvr/ray_segment.h"
@@ -288,6 +289,28 @@ inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, d
 // the same bits, the choice is there for the tests and the kernel benchmarks.
 enum class IntegrationKernel { Best, Avx2, Portable };
 bool integrationKernelAvailable(IntegrationKernel kernel);
+namespace detail {
+struct PieceCoefficients;
+}
+// What the batched integrator tabulates from a transfer function (the vector kernel's pieces as lane tables), built
+// once (a merger's per frame) rather than for every batch. Refers to `tf`, which must outlive it.
+class IntegrationTables {
+public:
+    explicit IntegrationTables(const TransferFunction& tf);
+    ~IntegrationTables();
+    IntegrationTables(IntegrationTables&&) noexcept;
+    IntegrationTables& operator=(IntegrationTables&&) noexcept;
+    [[nodiscard]] const TransferFunction& transferFunction() const { return *tf_; }
+
+private:
+    friend void integrateSegments(const IntegrationTables&, const RaySegment*, std::size_t, Rgba*, int&,
+                                  IntegrationKernel);
+    const TransferFunction* tf_;
+    std::unique_ptr<detail::PieceCoefficients> pieces_;  // null where the portable path integrates
+};
+void integrateSegments(const IntegrationTables& tables, const RaySegment* segments, std::size_t count, Rgba* out,
+                       int& piece, IntegrationKernel kernel = IntegrationKernel::Best);
+// The same, tabulating `tf` for this call.
 void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
                        int& piece, IntegrationKernel kernel = IntegrationKernel::Best);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <memory>
 #include <optional>
 
 // Vector kernels where the processor has AVX2 (every x86-64 machine of the last decade, AVX-512 ones included).
@@ -127,7 +128,7 @@ std::array<double, 4> integrateSegmentDouble(const TransferFunction& tf, double 
 }
 
 #if UGVR_INTEGRATE_AVX2
-namespace {
+namespace detail {
 
 // The transfer function's pieces as tables for the vector kernels: up to 16 pieces. Transfer functions with more
 // pieces take the portable path.
@@ -162,6 +163,12 @@ struct PieceCoefficients {
         }
     }
 };
+
+} // namespace detail
+
+namespace {
+
+using detail::PieceCoefficients;
 
 // Which of a group of segments the vector kernel could not do: `general` marks those for the one-by-one
 // integrator, quadrature[q] those among them that the quadrature kernel can do (one piece, thick, below
@@ -650,19 +657,35 @@ bool integrationKernelAvailable(IntegrationKernel kernel) {
     return false;
 }
 
+#if !UGVR_INTEGRATE_AVX2
+namespace detail {
+struct PieceCoefficients {};  // no vector kernel: nothing to tabulate
+} // namespace detail
+#endif
+
+IntegrationTables::IntegrationTables(const TransferFunction& tf) : tf_(&tf) {
+#if UGVR_INTEGRATE_AVX2
+    // The vector kernel looks pieces up in lane tables of at most kMaxPieces pieces; more take the portable path.
+    if (tf.breakpointCount() < PieceCoefficients::kMaxPieces) pieces_ = std::make_unique<detail::PieceCoefficients>(tf);
+#endif
+}
+IntegrationTables::~IntegrationTables() = default;
+IntegrationTables::IntegrationTables(IntegrationTables&&) noexcept = default;
+IntegrationTables& IntegrationTables::operator=(IntegrationTables&&) noexcept = default;
+
 void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
                        int& piece, IntegrationKernel kernel) {
+    integrateSegments(IntegrationTables(tf), segments, count, out, piece, kernel);
+}
+
+void integrateSegments(const IntegrationTables& tables, const RaySegment* segments, std::size_t count, Rgba* out,
+                       int& piece, IntegrationKernel kernel) {
+    const TransferFunction& tf = tables.transferFunction();
     if (kernel == IntegrationKernel::Best)
         kernel = UGVR_INTEGRATE_AVX2 ? IntegrationKernel::Avx2 : IntegrationKernel::Portable;
-    if (!integrationKernelAvailable(kernel)) kernel = IntegrationKernel::Portable;
+    if (!integrationKernelAvailable(kernel) || !tables.pieces_) kernel = IntegrationKernel::Portable;
 #if UGVR_INTEGRATE_AVX2
-    // The vector kernel looks pieces up in lane tables of at most kMaxPieces pieces.
-    if (kernel != IntegrationKernel::Portable && tf.breakpointCount() >= PieceCoefficients::kMaxPieces)
-        kernel = IntegrationKernel::Portable;
-#endif
-#if UGVR_INTEGRATE_AVX2
-    std::optional<PieceCoefficients> coefficients;
-    if (kernel == IntegrationKernel::Avx2) coefficients.emplace(tf);
+    const PieceCoefficients* const coefficients = tables.pieces_.get();
 #endif
     alignas(64) double s0[kBatch], s1[kBatch], length[kBatch];
     for (std::size_t base = 0; base < count; base += kBatch) {

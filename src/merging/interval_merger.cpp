@@ -11,6 +11,11 @@ inline bool empty(float in, float out) { return in > out; }
 
 void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf, bool earlyTermination) {
     tf_ = tf;
+    // Each frame: a transfer function may have changed in place. (None for a merger fed integrated intervals.)
+    if (tf)
+        tables_.emplace(*tf);
+    else
+        tables_.reset();
     pieceHint_ = 0;
     opaqueAlpha_ = earlyTermination ? kOpaqueAlpha : 2.0f;
     anyOpaque_ = false;
@@ -43,7 +48,7 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
             n = k;
             batch = kept;
         }
-        integrateSegments(*tf_, batch, n, colors, pieceHint_);
+        integrateSegments(*tables_, batch, n, colors, pieceHint_);
         for (std::size_t i = 0; i < n; ++i) {
             // A band of a large image holds megabytes of per-pixel state: ask for the record a few segments
             // ahead (onera-m6-large's close-up at 1024 x 1024 about 3 % faster, 400 x 400 unchanged).

@@ -17,6 +17,7 @@
 #include <atomic>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "ugvr/image.h"
@@ -171,6 +172,7 @@ private:
     }
 
     const TransferFunction* tf_ = nullptr;
+    std::optional<IntegrationTables> tables_;  // tf_'s, for addBuffer
     int pieceHint_ = 0;  // the last segment's transfer-function piece (see integrateSegment)
     float opaqueAlpha_ = 2;  // kOpaqueAlpha with early ray termination, else beyond reach
     bool anyOpaque_ = false;
