@@ -253,7 +253,18 @@ TEST(IntegrateSegment, PlateauInSinglePrecisionStaysWithinRoundingOfDouble) {
     // breakpoint between two plateau pieces; against the double integrator, every channel within a few float
     // roundings, over optical depths from 1e-10 to kThinPlateau.
     double worst = 0;
-    int tested = 0;
+    auto compare = [&](const TransferFunction& tf, float s0, float s1, float length) {
+        const Rgba one = integrateSegment(tf, s0, s1, length);
+        const std::array<double, 4> exact = integrateSegmentDouble(tf, s0, s1, length);
+        const float got[4] = {one.r, one.g, one.b, one.a};
+        for (int c = 0; c < 4; ++c) {
+            ASSERT_GT(exact[c], 0);
+            const double relative = std::fabs(got[c] - exact[c]) / exact[c];
+            worst = std::max(worst, relative);
+            ASSERT_LT(relative, 1e-6) << "channel " << c << " s " << s0 << " -> " << s1 << " length " << length;
+        }
+    };
+    int tested = 0, crossing = 0;
     for (const TransferFunction& tf : {plateauTf(), densePlateauTf()}) {
         std::uint64_t state = 2024;
         auto uniform = [&] {
@@ -270,26 +281,10 @@ TEST(IntegrateSegment, PlateauInSinglePrecisionStaysWithinRoundingOfDouble) {
                 const float length = static_cast<float>(std::pow(10.0, -10 + 10 * uniform()) * kThinPlateau / tau);
                 if (!onThinPlateau(tau, length)) continue;
                 ++tested;
-                const Rgba one = integrateSegment(tf, s0, s1, length);
-                const std::array<double, 4> exact = integrateSegmentDouble(tf, s0, s1, length);
-                const float got[4] = {one.r, one.g, one.b, one.a};
-                for (int c = 0; c < 4; ++c) {
-                    ASSERT_GT(exact[c], 0);
-                    const double relative = std::fabs(got[c] - exact[c]) / exact[c];
-                    worst = std::max(worst, relative);
-                    ASSERT_LT(relative, 1e-6) << "channel " << c << " s " << s0 << " -> " << s1 << " length " << length;
-                }
+                ASSERT_NO_FATAL_FAILURE(compare(tf, s0, s1, length));
             }
         }
-    }
-    // Across the breakpoint between two plateau pieces (integrateAcrossPlateaus), both ways.
-    int crossing = 0;
-    for (const TransferFunction& tf : {plateauTf(), densePlateauTf()}) {
-        std::uint64_t state = 77;
-        auto uniform = [&] {
-            state = state * 6364136223846793005ull + 1442695040888963407ull;
-            return double(state >> 11) * 0x1.0p-53;
-        };
+        // Across the breakpoint between two plateau pieces (integrateAcrossPlateaus), both ways.
         for (int k = 1; k + 1 < tf.breakpointCount(); ++k) {
             if (tf.piece(k).dtau != 0 || tf.piece(k + 1).dtau != 0) continue;
             const double lo = tf.breakpoint(k - 1), mid = tf.breakpoint(k), hi = tf.breakpoint(k + 1);
@@ -300,14 +295,7 @@ TEST(IntegrateSegment, PlateauInSinglePrecisionStaysWithinRoundingOfDouble) {
                 const float length = static_cast<float>(std::pow(10.0, -8 + 8 * uniform()) * kThinPlateau / tau);
                 if (tf.pieceOf(s0) == tf.pieceOf(s1) || !integrateAcrossPlateaus(tf, s0, s1, length)) continue;
                 ++crossing;
-                const Rgba one = integrateSegment(tf, s0, s1, length);
-                const std::array<double, 4> exact = integrateSegmentDouble(tf, s0, s1, length);
-                const float got[4] = {one.r, one.g, one.b, one.a};
-                for (int c = 0; c < 4; ++c) {
-                    const double relative = std::fabs(got[c] - exact[c]) / exact[c];
-                    worst = std::max(worst, relative);
-                    ASSERT_LT(relative, 1e-6) << "channel " << c << " s " << s0 << " -> " << s1 << " length " << length;
-                }
+                ASSERT_NO_FATAL_FAILURE(compare(tf, s0, s1, length));
             }
         }
     }

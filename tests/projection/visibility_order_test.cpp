@@ -285,16 +285,26 @@ Partition twoLinkedBlocks() {
     return Partition(std::move(blocks));
 }
 
+// twoLinkedBlocks ordered for a view from (2, 2, 2), block 1 the nearer: the blocks in `takes` prepared, then
+// the pass.
+struct TwoBlockPass {
+    Partition partition = twoLinkedBlocks();
+    std::vector<std::uint8_t> takes;
+    CrossBlockOrder order;
+    std::vector<OrderRun> runs;
+    explicit TwoBlockPass(std::vector<std::uint8_t> taking) : takes(std::move(taking)) {
+        const View view = makeView(test::lookAt({2, 2, 2}, {0, 0, 0}, {0, 0, 1}, 30), 16, 16);
+        order.beginFrame(partition, takes);
+        for (int b = 0; b < 2; ++b)
+            if (takes[static_cast<std::size_t>(b)]) order.prepare(partition, b, view);
+        runs = order.order({1, 0});
+    }
+};
+
 TEST(CrossBlockOrder, BreaksACycleBetweenBlocks) {
     // No tetrahedron is free to go first: the pass must still return both, each once, the nearer block's first.
-    const Partition partition = twoLinkedBlocks();
-    const View view = makeView(test::lookAt({2, 2, 2}, {0, 0, 0}, {0, 0, 1}, 30), 16, 16);
-    const std::vector<std::uint8_t> takes{1, 1};
-    CrossBlockOrder order;
-    order.beginFrame(partition, takes);
-    order.prepare(partition, 0, view);
-    order.prepare(partition, 1, view);
-    const std::vector<OrderRun> runs = order.order({1, 0});  // block 1 the nearer
+    const TwoBlockPass pass({1, 1});
+    const std::vector<OrderRun>& runs = pass.runs;
     ASSERT_EQ(runs.size(), 2u);
     EXPECT_EQ(runs[0].block, 1);
     EXPECT_EQ(runs[1].block, 0);
@@ -308,20 +318,15 @@ TEST(CrossBlockOrder, BreaksACycleBetweenBlocks) {
 TEST(CrossBlockOrder, ABlockNotTakingPartComesWholeAndConstrainsNothing) {
     // Block 1 out: its face constrains nothing, so block 0's tetrahedron is free; block 1, the nearer, comes
     // first as one whole run.
-    const Partition partition = twoLinkedBlocks();
-    const View view = makeView(test::lookAt({2, 2, 2}, {0, 0, 0}, {0, 0, 1}, 30), 16, 16);
-    const std::vector<std::uint8_t> takes{1, 0};
-    CrossBlockOrder order;
-    order.beginFrame(partition, takes);
-    order.prepare(partition, 0, view);
-    const std::vector<OrderRun> runs = order.order({1, 0});
+    const TwoBlockPass pass({1, 0});
+    const std::vector<OrderRun>& runs = pass.runs;
     ASSERT_EQ(runs.size(), 2u);
     EXPECT_EQ(runs[0].block, 1);
     EXPECT_TRUE(runs[0].whole);
     EXPECT_EQ(runs[1].block, 0);
     EXPECT_FALSE(runs[1].whole);
     EXPECT_EQ(runs[1].end - runs[1].begin, 1u);
-    EXPECT_EQ(order.blockOrder(0), (std::vector<std::uint32_t>{0}));
+    EXPECT_EQ(pass.order.blockOrder(0), (std::vector<std::uint32_t>{0}));
 }
 
 TEST(VisibilitySorter, BlockWithWideIndices) {
