@@ -145,6 +145,9 @@ struct PieceCoefficients {
     // The smallest float at or above each breakpoint: for a float scalar s, s >= breakpoint[j] exactly when
     // s >= breakpointCeiling[j].
     float breakpointCeiling[kMaxPieces - 1];
+    // The same for piece k's bounds: a float scalar s lies in piece k (lower[k] <= s < upper[k]) exactly when
+    // lowerCeiling[k] <= s and not upperCeiling[k] <= s.
+    float lowerCeiling[kMaxPieces], upperCeiling[kMaxPieces];
     explicit PieceCoefficients(const TransferFunction& tf) : breakpoints(tf.breakpointCount()) {
         for (int k = 0; k < breakpoints; ++k) {
             breakpoint[k] = tf.breakpoint(k);
@@ -153,6 +156,8 @@ struct PieceCoefficients {
         for (int k = 0; k <= breakpoints; ++k) {
             lower[k] = k > 0 ? breakpoint[k - 1] : -INFINITY;
             upper[k] = k < breakpoints ? breakpoint[k] : INFINITY;
+            lowerCeiling[k] = k > 0 ? breakpointCeiling[k - 1] : -INFINITY;
+            upperCeiling[k] = k < breakpoints ? breakpointCeiling[k] : INFINITY;
         }
         for (int k = 0; k < kMaxPieces; ++k) {
             const TransferFunction::Linear& p = tf.piece(std::min(k, breakpoints));
@@ -390,17 +395,8 @@ inline __m256 narrowEight(const double* p) {
     return _mm256_set_m128(_mm256_cvtpd_ps(_mm256_loadu_pd(p + 4)), _mm256_cvtpd_ps(_mm256_loadu_pd(p)));
 }
 
-// Eight segments on plateaus (pieces of constant extinction), lane j on the piece whose PlateauPiece floats are
-// lane j of piece[0 .. 8): integratePlateauOf in eight float lanes (the scalars and lengths were floats before the
-// batch widened them, so narrowing them is exact). Returns the lanes that are not thin in float (onThinPlateau),
-// whose results the caller replaces.
-inline unsigned integratePlateauEight(const Float8 (&piece)[8], const double* s0p, const double* s1p,
-                                      const double* lengthp, Rgba* out) {
-    const Float8 length = narrowEight(lengthp), tau = piece[0];
-    const Float8 rgb0[3] = {piece[2], piece[3], piece[4]}, drgb[3] = {piece[5], piece[6], piece[7]};
-    const PlateauResult<Float8> c =
-        integratePlateauOf(tau, piece[1], rgb0, drgb, Float8(narrowEight(s0p)), Float8(narrowEight(s1p)), length);
-    // (r, g, b, a) of lane j in record order: the 8 x 4 transpose.
+// Eight results, lane j's (r, g, b, a) into out[j]: the 8 x 4 transpose.
+inline void storeEight(const PlateauResult<Float8>& c, Rgba* out) {
     const __m256 rg0 = _mm256_unpacklo_ps(c.r.v, c.g.v), rg1 = _mm256_unpackhi_ps(c.r.v, c.g.v);
     const __m256 ba0 = _mm256_unpacklo_ps(c.b.v, c.a.v), ba1 = _mm256_unpackhi_ps(c.b.v, c.a.v);
     const __m256 q0 = _mm256_shuffle_ps(rg0, ba0, _MM_SHUFFLE(1, 0, 1, 0)), q1 = _mm256_shuffle_ps(rg0, ba0, _MM_SHUFFLE(3, 2, 3, 2));
@@ -410,6 +406,17 @@ inline unsigned integratePlateauEight(const Float8 (&piece)[8], const double* s0
     _mm256_storeu_ps(o + 8, _mm256_permute2f128_ps(q2, q3, 0x20));
     _mm256_storeu_ps(o + 16, _mm256_permute2f128_ps(q0, q1, 0x31));
     _mm256_storeu_ps(o + 24, _mm256_permute2f128_ps(q2, q3, 0x31));
+}
+
+// Eight segments on plateaus (pieces of constant extinction), lane j on the piece whose PlateauPiece floats are
+// lane j of piece[0 .. 8): integratePlateauOf in eight float lanes (the scalars and lengths were floats before the
+// batch widened them, so narrowing them is exact). Returns the lanes that are not thin in float (onThinPlateau),
+// whose results the caller replaces.
+inline unsigned integratePlateauEight(const Float8 (&piece)[8], const double* s0p, const double* s1p,
+                                      const double* lengthp, Rgba* out) {
+    const Float8 length = narrowEight(lengthp), tau = piece[0];
+    const Float8 rgb0[3] = {piece[2], piece[3], piece[4]}, drgb[3] = {piece[5], piece[6], piece[7]};
+    storeEight(integratePlateauOf(tau, piece[1], rgb0, drgb, Float8(narrowEight(s0p)), Float8(narrowEight(s1p)), length), out);
     const __m256 thin = _mm256_and_ps(_mm256_cmp_ps(length.v, _mm256_setzero_ps(), _CMP_GT_OQ),
                                       _mm256_cmp_ps((tau * length).v, _mm256_set1_ps(kThinPlateau), _CMP_LT_OQ));
     return ~static_cast<unsigned>(_mm256_movemask_ps(thin)) & 255u;
@@ -532,6 +539,32 @@ inline void integrateFourQuadrature(const PieceCoefficients& tables, const doubl
     for (std::size_t j = 0; j < count; ++j) o[index[j]] = result[j];
 }
 
+// Eight segments straight from their records, where all eight lie in the hint's piece, a plateau, and are thin in
+// float (most groups of the shared scenes): integratePlateauEight's arithmetic on the records' own floats, without
+// widening them into the batch's arrays and narrowing them back, and the piece tested in float against its bounds'
+// float ceilings (pieceOfSegment's double comparisons exactly). The same bits as the general way. False, nothing
+// written, where any of the eight is not so; the group then goes the general way.
+inline bool integratePlateauRecords(const PieceCoefficients& tables, int hint, const RaySegment* seg, Rgba* out) {
+    if (tables.coefficient[2][hint] != 0) return false;
+    const float* p = reinterpret_cast<const float*>(seg);
+    const __m256 r[5] = {_mm256_loadu_ps(p), _mm256_loadu_ps(p + 8), _mm256_loadu_ps(p + 16), _mm256_loadu_ps(p + 24),
+                         _mm256_loadu_ps(p + 32)};
+    const __m256 s0 = recordField<3>(r), s1 = recordField<4>(r);
+    const __m256 lower = _mm256_set1_ps(tables.lowerCeiling[hint]), upper = _mm256_set1_ps(tables.upperCeiling[hint]);
+    auto inPiece = [&](__m256 s) {
+        return _mm256_andnot_ps(_mm256_cmp_ps(s, upper, _CMP_GE_OQ), _mm256_cmp_ps(s, lower, _CMP_GE_OQ));
+    };
+    if (_mm256_movemask_ps(_mm256_and_ps(inPiece(s0), inPiece(s1))) != 255) return false;
+    const float* f = &tables.plateau[hint].tau;
+    const Float8 tau(f[0]), length = _mm256_sub_ps(recordField<2>(r), recordField<1>(r));
+    const __m256 thin = _mm256_and_ps(_mm256_cmp_ps(length.v, _mm256_setzero_ps(), _CMP_GT_OQ),
+                                      _mm256_cmp_ps((tau * length).v, _mm256_set1_ps(kThinPlateau), _CMP_LT_OQ));
+    if (_mm256_movemask_ps(thin) != 255) return false;
+    const Float8 rgb0[3] = {Float8(f[2]), Float8(f[3]), Float8(f[4])}, drgb[3] = {Float8(f[5]), Float8(f[6]), Float8(f[7])};
+    storeEight(integratePlateauOf(tau, Float8(f[1]), rgb0, drgb, Float8(s0), Float8(s1), length), out);
+    return true;
+}
+
 } // namespace
 #endif
 
@@ -580,13 +613,21 @@ void integrateBatchLanes(const TransferFunction& tf, double* s0, double* s1, dou
 #endif
 
 #if UGVR_INTEGRATE_AVX2
-// One batch, eight segments at a time (integrateEightAvx2), the quadrature pass four at a time.
-void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction& tf, double* s0, double* s1,
-                        double* length, std::size_t n, Rgba* o, int& piece) {
+// One batch, eight segments at a time: from the records where all eight are thin on the hint's plateau
+// (integratePlateauRecords), else unpacked into the arrays (unpackEightAvx2) for integrateEightAvx2; the
+// quadrature pass four at a time. The last, partial group is in the arrays already.
+void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction& tf, const RaySegment* seg,
+                        double* s0, double* s1, double* length, std::size_t n, Rgba* o, int& piece) {
     int hint = std::clamp(piece, 0, tables.breakpoints);  // the vector path's piece hint
     integrateBatchLanes<8>(
         tf, s0, s1, length, n, o, piece,
-        [&](std::size_t i, Rgba* out) { return integrateEightAvx2(tables, s0 + i, s1 + i, length + i, out, hint); },
+        [&](std::size_t i, Rgba* out) {
+            if (i + 8 <= n) {
+                if (integratePlateauRecords(tables, hint, seg + i, out)) return LaneMasks{0, {0, 0, 0}};
+                unpackEightAvx2(seg + i, s0 + i, s1 + i, length + i);
+            }
+            return integrateEightAvx2(tables, s0 + i, s1 + i, length + i, out, hint);
+        },
         [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
             for (std::size_t q = 0; q < count; q += 4)
                 integrateFourQuadrature<Panels>(tables, s0, s1, length, index + q, std::min<std::size_t>(4, count - q),
@@ -693,9 +734,7 @@ void integrateSegments(const IntegrationTables& tables, const RaySegment* segmen
         const RaySegment* seg = segments + base;
         std::size_t unpacked = 0;
 #if UGVR_INTEGRATE_AVX2
-        if (kernel == IntegrationKernel::Avx2)
-            for (; unpacked + 8 <= n; unpacked += 8)
-                unpackEightAvx2(seg + unpacked, s0 + unpacked, s1 + unpacked, length + unpacked);
+        if (kernel == IntegrationKernel::Avx2) unpacked = n / 8 * 8;  // the full groups: integrateBatchAvx2's
 #endif
         for (std::size_t i = unpacked; i < n; ++i) {
             s0[i] = seg[i].scalarIn;
@@ -704,7 +743,7 @@ void integrateSegments(const IntegrationTables& tables, const RaySegment* segmen
         }
 #if UGVR_INTEGRATE_AVX2
         if (kernel == IntegrationKernel::Avx2) {
-            integrateBatchAvx2(*coefficients, tf, s0, s1, length, n, out + base, piece);
+            integrateBatchAvx2(*coefficients, tf, seg, s0, s1, length, n, out + base, piece);
             continue;
         }
 #endif

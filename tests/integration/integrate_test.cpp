@@ -393,6 +393,31 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
                 segments.push_back({0, 0.25f, 0.25f + 1e-4f * static_cast<float>(1 + i % 7), v, v});
             }
         }
+        // Groups of eight thin segments on one plateau piece, one scalar on the piece's edge (on the breakpoint or a
+        // float either side): groups taken straight from their records test their piece in float
+        // (integratePlateauRecords). Each follows a group that leaves the vector path's piece hint on that piece
+        // (all eight in it, one thick, so that it goes the general way).
+        while (segments.size() % 8 != 0) segments.push_back({0, 0.0f, 0.0f, 0.0f, 0.0f});
+        for (int k = 0; k < tf.breakpointCount(); ++k) {
+            const float near = static_cast<float>(tf.breakpoint(k));
+            const float edges[3] = {std::nextafter(near, -2.0f), near, std::nextafter(near, 2.0f)};
+            for (const int piece : {k, k + 1}) {
+                const float tau = plateauPiece(tf.piece(piece)).tau;
+                if (tf.piece(piece).dtau != 0 || !(tau > 0)) continue;
+                const double lo = piece > 0 ? tf.breakpoint(piece - 1) : tf.breakpoint(0) - 1.0;
+                const double hi = piece < tf.breakpointCount() ? tf.breakpoint(piece) : tf.breakpoint(piece - 1) + 1.0;
+                auto inside = [&] { return static_cast<float>(lo + (hi - lo) * (0.2 + 0.6 * uniform())); };
+                for (const float edge : edges)
+                    for (int lane = 0; lane < 8; ++lane) {
+                        for (int j = 0; j < 8; ++j)
+                            segments.push_back({0, 0.0f, j == 0 ? 2 * kThinPlateau / tau : 1e-4f, inside(), inside()});
+                        for (int j = 0; j < 8; ++j) {
+                            const bool front = j != lane || lane % 2 == 0, back = j != lane || lane % 4 < 2;
+                            segments.push_back({0, 0.0f, 1e-4f, front ? inside() : edge, back ? inside() : edge});
+                        }
+                    }
+            }
+        }
         // Every kernel this build has.
         std::vector<std::pair<IntegrationKernel, std::vector<Rgba>>> batched;
         for (IntegrationKernel kernel : {IntegrationKernel::Avx2, IntegrationKernel::Portable}) {
