@@ -594,6 +594,7 @@ void integrateBatchLanes(const TransferFunction& tf, double* s0, double* s1, dou
             for (unsigned& q : m.quadrature) q &= real;
             std::copy(rest, rest + (n - i), o + i);
         }
+        if (m.general == 0) continue;  // all done (the quadrature lanes are among the general ones)
         for (int p = 0; p < 3; ++p)
             for (unsigned q = m.quadrature[p]; q; q &= q - 1)
                 quadrature[p][quadratureCount[p]++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(q)));
