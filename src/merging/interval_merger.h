@@ -63,35 +63,7 @@ public:
     // Inserts an already integrated interval.
     void addIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
         ++counters.segments;
-        Hot& h = hot_[pixel];
-        if (h.out1 == depthIn) {  // the common case: the segment continues the deepest interval
-            h.color1 = over(h.color1, c);
-            h.out1 = depthOut;
-            ++counters.mergedOnArrival;
-            noteOpacity(h, h.color1.a, h.out1);
-            if (h.color1.a >= kCumulativeCheckAlpha && h.out0 != kEmptyOut) noteCumulativeOpacity(pixel);
-            return;
-        }
-        if (h.in1 == depthOut) {  // it ends where the deepest interval begins (arrived one step early)
-            h.color1 = over(c, h.color1);
-            h.in1 = depthIn;
-            ++counters.mergedOnArrival;
-            if (h.out0 == depthIn) absorbSlot0(pixel);  // and closes the gap to the interval in front
-            noteOpacity(h, h.color1.a, h.out1);
-            if (h.color1.a >= kCumulativeCheckAlpha && h.out0 != kEmptyOut) noteCumulativeOpacity(pixel);
-            return;
-        }
-        if (h.out0 == depthIn) {  // it continues the interval in front (a gap behind it still open)
-            if (depthOut > h.in1) ++counters.overlaps;  // overlapping cells, as addSlow counts them
-            Cold& p = cold_[pixel];
-            p.color0 = over(p.color0, c);
-            h.out0 = depthOut;
-            ++counters.mergedOnArrival;
-            noteOpacity(h, p.color0.a, h.out0);
-            if (p.color0.a >= kCumulativeCheckAlpha || h.color1.a >= kCumulativeCheckAlpha) noteCumulativeOpacity(pixel);
-            return;
-        }
-        addSlow(pixel, depthIn, depthOut, c);
+        insertIntegrated(pixel, depthIn, depthOut, c);
     }
 
     // Front-to-back composite of one local pixel's intervals.
@@ -138,6 +110,42 @@ private:
     };
     static_assert(sizeof(Hot) == 32 && sizeof(Cold) == 28 && sizeof(Node) == 32);
 
+    // addIntegrated without the count (addBuffer counts a batch at once).
+    void insertIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
+        Hot& h = hot_[pixel];
+        if (h.out1 == depthIn) {  // the common case: the segment continues the deepest interval
+            h.color1 = over(h.color1, c);
+            h.out1 = depthOut;
+            ++counters.mergedOnArrival;
+            if (h.color1.a >= kCumulativeCheckAlpha) checkOpacity(pixel, h);
+            return;
+        }
+        if (h.in1 == depthOut) {  // it ends where the deepest interval begins (arrived one step early)
+            h.color1 = over(c, h.color1);
+            h.in1 = depthIn;
+            ++counters.mergedOnArrival;
+            if (h.out0 == depthIn) absorbSlot0(pixel);  // and closes the gap to the interval in front
+            if (h.color1.a >= kCumulativeCheckAlpha) checkOpacity(pixel, h);
+            return;
+        }
+        if (h.out0 == depthIn) {  // it continues the interval in front (a gap behind it still open)
+            if (depthOut > h.in1) ++counters.overlaps;  // overlapping cells, as addSlow counts them
+            Cold& p = cold_[pixel];
+            p.color0 = over(p.color0, c);
+            h.out0 = depthOut;
+            ++counters.mergedOnArrival;
+            noteOpacity(h, p.color0.a, h.out0);
+            if (p.color0.a >= kCumulativeCheckAlpha || h.color1.a >= kCumulativeCheckAlpha) noteCumulativeOpacity(pixel);
+            return;
+        }
+        addSlow(pixel, depthIn, depthOut, c);
+    }
+    // The deepest interval's opacity reached kCumulativeCheckAlpha, below kOpaqueAlpha, so that the common,
+    // translucent case tests one number: early ray termination's opaque test, and the cumulative one.
+    void checkOpacity(std::uint32_t pixel, Hot& h) {
+        noteOpacity(h, h.color1.a, h.out1);
+        if (h.color1.a >= kCumulativeCheckAlpha && h.out0 != kEmptyOut) noteCumulativeOpacity(pixel);
+    }
     void absorbSlot0(std::uint32_t pixel);  // slot 1 now begins where slot 0 ends: join them
     void addSlow(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c);
     void addSlowCases(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c);
@@ -153,6 +161,7 @@ private:
     // intervals, so only once some interval is dense enough to matter (kCumulativeCheckAlpha).
     void noteCumulativeOpacity(std::uint32_t pixel);
     static constexpr float kCumulativeCheckAlpha = 0.5f;
+    static_assert(kCumulativeCheckAlpha <= kOpaqueAlpha, "checkOpacity is asked only from kCumulativeCheckAlpha on");
     // An empty slot's depths: in = +inf, out = -inf, which no depth can touch.
     static constexpr float kEmptyIn = std::numeric_limits<float>::infinity();
     static constexpr float kEmptyOut = -std::numeric_limits<float>::infinity();
