@@ -201,8 +201,17 @@ struct FaceTable {
                 }
                 byFace[negative][hit | ((abSide & hit) << 4)] = c;
             }
+        // Indexed by the three 4-lane side masks themselves (ab | bc << 4 | ac << 8): the face-lane kernel's
+        // lookup without the per-face logic.
+        for (int negative = 0; negative < 2; ++negative)
+            for (unsigned sides = 0; sides < 4096; ++sides) {
+                const unsigned ab = sides & 15u, bc = (sides >> 4) & 15u, ac = sides >> 8;
+                const unsigned hit = ~(ab ^ bc) & (ac ^ bc) & 15u;
+                bySides[negative][sides] = byFace[negative][hit | ((ab & hit) << 4)];
+            }
     }
     unsigned char byFace[2][256] = {};
+    unsigned char bySides[2][4096] = {};
 };
 inline const FaceTable kFaceTable;
 
@@ -404,7 +413,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
             vs[k] = cellData ? double(block.cellScalar[t]) : double(pointScalar[vi[k]]);
         }
 #if UGVR_PROJECTOR_AVX2
-        const unsigned char* faceCodes = kFaceTable.byFace[block.negative[t] ? 1 : 0];
+        const unsigned char* faceCodes = kFaceTable.bySides[block.negative[t] ? 1 : 0];
 #else
         const unsigned char* faceTable = kFaceTable.code[block.negative[t] ? 1 : 0];
 #endif
@@ -491,6 +500,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         };
         const FaceEdges edgeAB = faceEdges(Ax, Ay, Aw, Bx, By, Bw), edgeBC = faceEdges(Bx, By, Bw, Cx, Cy, Cw),
                         edgeAC = faceEdges(Ax, Ay, Aw, Cx, Cy, Cw);
+        const unsigned tieSides = edgeAB.ties | edgeBC.ties << 4 | edgeAC.ties << 8;  // FaceTable::bySides' layout
         const FaceValues faces = faceValues(vz, vs);
 #else
         double wx[6], wy[6], wz[6];
@@ -632,13 +642,11 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 // E > 0, or E == 0 on a tie-positive edge, which is there !(E < 0) = !(-E > 0): one comparison of
                 // E with its sign flipped on those lanes (exact), the answer flipped back.
                 auto side = [&](__m256d e, const FaceEdges& edges) {
-                    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(_mm256_xor_pd(e, edges.tieFlip), zero4, _CMP_GT_OQ))) ^
-                           edges.ties;
+                    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(_mm256_xor_pd(e, edges.tieFlip), zero4, _CMP_GT_OQ)));
                 };
-                const unsigned sab = side(eab, edgeAB), sbc = side(ebc, edgeBC), sac = side(eac, edgeAC);
-                const unsigned hit = ~(sab ^ sbc) & (sac ^ sbc) & 15u;
-                if (hit == 0) continue;  // the ray misses the tetrahedron
-                const unsigned code = faceCodes[hit | ((sab & hit) << 4)];
+                // The three side masks (their tie lanes flipped back all at once) index the table directly.
+                const unsigned code = faceCodes[(side(eab, edgeAB) | side(ebc, edgeBC) << 4 | side(eac, edgeAC) << 8) ^ tieSides];
+                if (code == 0) continue;  // the ray misses the tetrahedron
                 if (code == FaceTable::kAnomaly) {
                     ++tally.anomalies;
                     continue;
