@@ -154,6 +154,10 @@ inline constexpr double kDepthBoundMargin = 1e-5;
 
 namespace detail {
 
+// Each row's part of an edge function, wy Y + wz, has + 0 added (which turns -0 into +0 and leaves every other
+// value as it is), so that E = rowPart + wx X is never -0 (a sum is -0 only when both terms are): the AVX2 kernel
+// then tests E's sign on its bits, as an integer. Every kernel adds it, so that E has the same bits in all.
+inline constexpr bool kRowPartNotNegativeZero = true;
 // Edge ids over the sorted vertices 0 < 1 < 2 < 3: 01, 02, 03, 12, 13, 23.
 inline constexpr int kEdgeA[6] = {0, 0, 0, 1, 1, 2};
 inline constexpr int kEdgeB[6] = {1, 2, 3, 2, 3, 3};
@@ -480,7 +484,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         struct FaceEdges {
             __m256d wx, wy, wz;
             unsigned ties;   // lanes whose exactly-zero E counts as positive (makeEdge's tiePositive)
-            __m256d tieFlip;  // the sign bit on those lanes
+            __m256i tieBelow;  // -1 on those lanes, 0 on the others: E's bits compared as an integer above this
         };
         auto faceEdges = [](__m256d ax, __m256d ay, __m256d aw, __m256d bx, __m256d by, __m256d bw) {
             FaceEdges e;
@@ -495,12 +499,11 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                        (mask(_mm256_cmp_pd(e.wy, zero, _CMP_EQ_OQ)) & mask(_mm256_cmp_pd(e.wz, zero, _CMP_GT_OQ)))));
             const __m256i lane = _mm256_setr_epi64x(1, 2, 4, 8);
             const __m256i tieLanes = _mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(e.ties), lane), lane);
-            e.tieFlip = _mm256_and_pd(_mm256_castsi256_pd(tieLanes), _mm256_set1_pd(-0.0));
+            e.tieBelow = tieLanes;
             return e;
         };
         const FaceEdges edgeAB = faceEdges(Ax, Ay, Aw, Bx, By, Bw), edgeBC = faceEdges(Bx, By, Bw, Cx, Cy, Cw),
                         edgeAC = faceEdges(Ax, Ay, Aw, Cx, Cy, Cw);
-        const unsigned tieSides = edgeAB.ties | edgeBC.ties << 4 | edgeAC.ties << 8;  // FaceTable::bySides' layout
         const FaceValues faces = faceValues(vz, vs);
 #else
         double wx[6], wy[6], wz[6];
@@ -562,15 +565,16 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         for (int r = r0; r <= r1; ++r) {
             const double Y = rowY[r];
 #if UGVR_PROJECTOR_AVX512
-            const __m512d rowV = _mm512_add_pd(_mm512_mul_pd(wyV, _mm512_set1_pd(Y)), wzV);
+            const __m512d rowV = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(wyV, _mm512_set1_pd(Y)), wzV), _mm512_setzero_pd());
 #elif UGVR_PROJECTOR_AVX2
             const __m256d rowY4 = _mm256_set1_pd(Y);
-            const __m256d rowAB = _mm256_add_pd(_mm256_mul_pd(edgeAB.wy, rowY4), edgeAB.wz);
-            const __m256d rowBC = _mm256_add_pd(_mm256_mul_pd(edgeBC.wy, rowY4), edgeBC.wz);
-            const __m256d rowAC = _mm256_add_pd(_mm256_mul_pd(edgeAC.wy, rowY4), edgeAC.wz);
+            const __m256d zero4 = _mm256_setzero_pd();
+            const __m256d rowAB = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAB.wy, rowY4), edgeAB.wz), zero4);
+            const __m256d rowBC = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeBC.wy, rowY4), edgeBC.wz), zero4);
+            const __m256d rowAC = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAC.wy, rowY4), edgeAC.wz), zero4);
 #else
             double rowPart[6];
-            for (int e = 0; e < 6; ++e) rowPart[e] = wy[e] * Y + wz[e];
+            for (int e = 0; e < 6; ++e) rowPart[e] = (wy[e] * Y + wz[e]) + 0.0;  // + 0: see kRowPartNotNegativeZero
 #endif
             int cFirst = c0, cLast = c1;
             if (spans) {
@@ -635,17 +639,17 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
 #elif UGVR_PROJECTOR_AVX2
                 // Each face's three edge functions, lane by lane the scalar code's E; the ray crosses face f
                 // where its edges ab and bc lie on one side and ac on the other (FaceTable).
-                const __m256d X4 = _mm256_set1_pd(X), zero4 = _mm256_setzero_pd();
+                const __m256d X4 = _mm256_set1_pd(X);
                 const __m256d eab = _mm256_add_pd(rowAB, _mm256_mul_pd(edgeAB.wx, X4));
                 const __m256d ebc = _mm256_add_pd(rowBC, _mm256_mul_pd(edgeBC.wx, X4));
                 const __m256d eac = _mm256_add_pd(rowAC, _mm256_mul_pd(edgeAC.wx, X4));
-                // E > 0, or E == 0 on a tie-positive edge, which is there !(E < 0) = !(-E > 0): one comparison of
-                // E with its sign flipped on those lanes (exact), the answer flipped back.
+                // E > 0, or E >= 0 on a tie-positive edge, as E's bits compared as a signed integer: above 0 on the
+                // other lanes, above -1 on those (a double's sign and order are its bits', and E is never -0:
+                // kRowPartNotNegativeZero). One integer comparison a vector; the three masks index the table.
                 auto side = [&](__m256d e, const FaceEdges& edges) {
-                    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(_mm256_xor_pd(e, edges.tieFlip), zero4, _CMP_GT_OQ)));
+                    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(_mm256_castpd_si256(e), edges.tieBelow))));
                 };
-                // The three side masks (their tie lanes flipped back all at once) index the table directly.
-                const unsigned code = faceCodes[(side(eab, edgeAB) | side(ebc, edgeBC) << 4 | side(eac, edgeAC) << 8) ^ tieSides];
+                const unsigned code = faceCodes[side(eab, edgeAB) | side(ebc, edgeBC) << 4 | side(eac, edgeAC) << 8];
                 if (code == 0) continue;  // the ray misses the tetrahedron
                 if (code == FaceTable::kAnomaly) {
                     ++tally.anomalies;
