@@ -408,18 +408,24 @@ inline void storeEight(const PlateauResult<Float8>& c, Rgba* out) {
     _mm256_storeu_ps(o + 24, _mm256_permute2f128_ps(q2, q3, 0x31));
 }
 
+// The lanes thin on a plateau of extinction tau (onThinPlateau).
+inline unsigned thinLanes(Float8 tau, Float8 length) {
+    return static_cast<unsigned>(_mm256_movemask_ps(_mm256_and_ps(
+        _mm256_cmp_ps(length.v, _mm256_setzero_ps(), _CMP_GT_OQ), _mm256_cmp_ps((tau * length).v, _mm256_set1_ps(kThinPlateau), _CMP_LT_OQ))));
+}
 // Eight segments on plateaus (pieces of constant extinction), lane j on the piece whose PlateauPiece floats are
-// lane j of piece[0 .. 8): integratePlateauOf in eight float lanes (the scalars and lengths were floats before the
-// batch widened them, so narrowing them is exact). Returns the lanes that are not thin in float (onThinPlateau),
-// whose results the caller replaces.
+// lane j of piece[0 .. 8), from their float scalars and lengths: integratePlateauOf in eight float lanes. Returns
+// the lanes that are not thin in float, whose results the caller replaces.
+inline unsigned integratePlateauFloats(const Float8 (&piece)[8], Float8 s0, Float8 s1, Float8 length, Rgba* out) {
+    const Float8 rgb0[3] = {piece[2], piece[3], piece[4]}, drgb[3] = {piece[5], piece[6], piece[7]};
+    storeEight(integratePlateauOf(piece[0], piece[1], rgb0, drgb, s0, s1, length), out);
+    return ~thinLanes(piece[0], length) & 255u;
+}
+// The same from the batch's arrays (the scalars and lengths were floats before the batch widened them, so narrowing
+// them is exact).
 inline unsigned integratePlateauEight(const Float8 (&piece)[8], const double* s0p, const double* s1p,
                                       const double* lengthp, Rgba* out) {
-    const Float8 length = narrowEight(lengthp), tau = piece[0];
-    const Float8 rgb0[3] = {piece[2], piece[3], piece[4]}, drgb[3] = {piece[5], piece[6], piece[7]};
-    storeEight(integratePlateauOf(tau, piece[1], rgb0, drgb, Float8(narrowEight(s0p)), Float8(narrowEight(s1p)), length), out);
-    const __m256 thin = _mm256_and_ps(_mm256_cmp_ps(length.v, _mm256_setzero_ps(), _CMP_GT_OQ),
-                                      _mm256_cmp_ps((tau * length).v, _mm256_set1_ps(kThinPlateau), _CMP_LT_OQ));
-    return ~static_cast<unsigned>(_mm256_movemask_ps(thin)) & 255u;
+    return integratePlateauFloats(piece, narrowEight(s0p), narrowEight(s1p), narrowEight(lengthp), out);
 }
 
 // Eight segments all in piece `piece`, of constant extinction: integratePlateauEight. Lanes not thin in float are
@@ -445,8 +451,8 @@ inline LaneMasks integrateEightPlateau(const PieceCoefficients& tables, int piec
 
 // Eight segments in more than one piece, each within its own: where every piece is a plateau (neighbouring
 // plateau pieces differ in colour only; the close-up's groups that straddle pieces are this in 45 % of cases)
-// and every lane thin in float, integratePlateauEight with each lane's piece's numbers (gathered), true. Else
-// false, nothing written. Pieces are counted in float against each breakpoint's float ceiling, which for float
+// and every lane thin in float, integratePlateauFloats with each lane's piece's numbers (gathered), true. Else
+// false. Pieces are counted in float against each breakpoint's float ceiling, which for float
 // scalars is the double comparison (pieceOf) exactly.
 inline bool integrateEightOnPlateaus(const PieceCoefficients& tables, const double* s0p, const double* s1p,
                                      const double* lengthp, Rgba* out, int& hint) {
@@ -463,9 +469,8 @@ inline bool integrateEightOnPlateaus(const PieceCoefficients& tables, const doub
     const __m256i at = _mm256_slli_epi32(k0, 3);  // PlateauPiece is eight floats
     Float8 numbers[8];
     for (int f = 0; f < 8; ++f) numbers[f] = _mm256_i32gather_ps(&tables.plateau[0].tau + f, at, 4);
-    alignas(32) Rgba result[8];
-    if (integratePlateauEight(numbers, s0p, s1p, lengthp, result) != 0) return false;
-    std::copy(result, result + 8, out);
+    // (Where some lane is not thin, the caller's four-lane kernel writes all of `out` again.)
+    if (integratePlateauFloats(numbers, s0, s1, narrowEight(lengthp), out) != 0) return false;
     hint = _mm256_extract_epi32(k0, 7);
     return true;
 }
@@ -540,7 +545,7 @@ inline void integrateFourQuadrature(const PieceCoefficients& tables, const doubl
 }
 
 // Eight segments straight from their records, where all eight lie in the hint's piece, a plateau, and are thin in
-// float (most groups of the shared scenes): integratePlateauEight's arithmetic on the records' own floats, without
+// float (most groups of the shared scenes): integratePlateauFloats' arithmetic on the records' own floats, without
 // widening them into the batch's arrays and narrowing them back, and the piece tested in float against its bounds'
 // float ceilings (pieceOfSegment's double comparisons exactly). The same bits as the general way. False, nothing
 // written, where any of the eight is not so; the group then goes the general way.
@@ -557,9 +562,7 @@ inline bool integratePlateauRecords(const PieceCoefficients& tables, int hint, c
     if (_mm256_movemask_ps(_mm256_and_ps(inPiece(s0), inPiece(s1))) != 255) return false;
     const float* f = &tables.plateau[hint].tau;
     const Float8 tau(f[0]), length = _mm256_sub_ps(recordField<2>(r), recordField<1>(r));
-    const __m256 thin = _mm256_and_ps(_mm256_cmp_ps(length.v, _mm256_setzero_ps(), _CMP_GT_OQ),
-                                      _mm256_cmp_ps((tau * length).v, _mm256_set1_ps(kThinPlateau), _CMP_LT_OQ));
-    if (_mm256_movemask_ps(thin) != 255) return false;
+    if (thinLanes(tau, length) != 255) return false;
     const Float8 rgb0[3] = {Float8(f[2]), Float8(f[3]), Float8(f[4])}, drgb[3] = {Float8(f[5]), Float8(f[6]), Float8(f[7])};
     storeEight(integratePlateauOf(tau, Float8(f[1]), rgb0, drgb, Float8(s0), Float8(s1), length), out);
     return true;

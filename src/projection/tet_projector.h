@@ -154,10 +154,10 @@ inline constexpr double kDepthBoundMargin = 1e-5;
 
 namespace detail {
 
-// Each row's part of an edge function, wy Y + wz, has + 0 added (which turns -0 into +0 and leaves every other
-// value as it is), so that E = rowPart + wx X is never -0 (a sum is -0 only when both terms are): the AVX2 kernel
-// then tests E's sign on its bits, as an integer. Every kernel adds it, so that E has the same bits in all.
-inline constexpr bool kRowPartNotNegativeZero = true;
+// Rows never -0: each row's part of an edge function, wy Y + wz, has + 0 added (which turns -0 into +0 and leaves
+// every other value as it is), so that E = rowPart + wx X is never -0 (a sum is -0 only when both terms are): the
+// AVX2 kernel then tests E's sign on its bits, as an integer. Every kernel adds it, so that E has the same bits in
+// all.
 // Edge ids over the sorted vertices 0 < 1 < 2 < 3: 01, 02, 03, 12, 13, 23.
 inline constexpr int kEdgeA[6] = {0, 0, 0, 1, 1, 2};
 inline constexpr int kEdgeB[6] = {1, 2, 3, 2, 3, 3};
@@ -175,6 +175,7 @@ struct FaceTable {
     static constexpr unsigned char kAnomaly = 0x40;
     unsigned char code[2][64];
     FaceTable() {
+        unsigned char byFace[2][256] = {};
         for (int negative = 0; negative < 2; ++negative)
             for (int mask = 0; mask < 64; ++mask) {
                 int entry = -1, exit = -1, hits = 0;
@@ -193,9 +194,9 @@ struct FaceTable {
                 else if (hits != 0)
                     c = kAnomaly;
                 code[negative][mask] = c;
-                // The same code indexed per face (the 4-lane kernel): bit f of `hit` for a face the ray crosses,
-                // bit 4 + f its edge ab's side, which tells entry from exit. A function of the six sides, so
-                // every mask that reaches an index gives it the same code.
+                // The same code indexed per face: bit f of `hit` for a face the ray crosses, bit 4 + f its edge
+                // ab's side, which tells entry from exit. A function of the six sides, so every mask that
+                // reaches an index gives it the same code.
                 unsigned hit = 0, abSide = 0;
                 for (int f = 0; f < 4; ++f) {
                     const bool ab = (mask >> kFaceEdge[f][0]) & 1, bc = (mask >> kFaceEdge[f][1]) & 1,
@@ -205,8 +206,8 @@ struct FaceTable {
                 }
                 byFace[negative][hit | ((abSide & hit) << 4)] = c;
             }
-        // Indexed by the three 4-lane side masks themselves (ab | bc << 4 | ac << 8): the face-lane kernel's
-        // lookup without the per-face logic.
+        // The face-lane kernel's: indexed by its three 4-lane side masks themselves (ab | bc << 4 | ac << 8), so
+        // that a pixel's lookup needs no per-face logic.
         for (int negative = 0; negative < 2; ++negative)
             for (unsigned sides = 0; sides < 4096; ++sides) {
                 const unsigned ab = sides & 15u, bc = (sides >> 4) & 15u, ac = sides >> 8;
@@ -214,7 +215,6 @@ struct FaceTable {
                 bySides[negative][sides] = byFace[negative][hit | ((ab & hit) << 4)];
             }
     }
-    unsigned char byFace[2][256] = {};
     unsigned char bySides[2][4096] = {};
 };
 inline const FaceTable kFaceTable;
@@ -483,8 +483,9 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         const __m256d Cx = vertexC(hx4), Cy = vertexC(hy4), Cw = vertexC(hw4);
         struct FaceEdges {
             __m256d wx, wy, wz;
-            unsigned ties;   // lanes whose exactly-zero E counts as positive (makeEdge's tiePositive)
-            __m256i tieBelow;  // -1 on those lanes, 0 on the others: E's bits compared as an integer above this
+            // -1 on the lanes whose exactly-zero E counts as positive (makeEdge's tiePositive), 0 on the others:
+            // E's bits compared as an integer above this.
+            __m256i tieBelow;
         };
         auto faceEdges = [](__m256d ax, __m256d ay, __m256d aw, __m256d bx, __m256d by, __m256d bw) {
             FaceEdges e;
@@ -492,14 +493,10 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
             e.wy = _mm256_sub_pd(_mm256_mul_pd(aw, bx), _mm256_mul_pd(ax, bw));
             e.wz = _mm256_sub_pd(_mm256_mul_pd(ax, by), _mm256_mul_pd(ay, bx));
             const __m256d zero = _mm256_setzero_pd();
-            auto mask = [](__m256d m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); };
-            e.ties = mask(_mm256_cmp_pd(e.wx, zero, _CMP_GT_OQ)) |
-                     (mask(_mm256_cmp_pd(e.wx, zero, _CMP_EQ_OQ)) &
-                      (mask(_mm256_cmp_pd(e.wy, zero, _CMP_GT_OQ)) |
-                       (mask(_mm256_cmp_pd(e.wy, zero, _CMP_EQ_OQ)) & mask(_mm256_cmp_pd(e.wz, zero, _CMP_GT_OQ)))));
-            const __m256i lane = _mm256_setr_epi64x(1, 2, 4, 8);
-            const __m256i tieLanes = _mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(e.ties), lane), lane);
-            e.tieBelow = tieLanes;
+            auto gt = [&](__m256d v) { return _mm256_cmp_pd(v, zero, _CMP_GT_OQ); };
+            auto eq = [&](__m256d v) { return _mm256_cmp_pd(v, zero, _CMP_EQ_OQ); };
+            e.tieBelow = _mm256_castpd_si256(_mm256_or_pd(
+                gt(e.wx), _mm256_and_pd(eq(e.wx), _mm256_or_pd(gt(e.wy), _mm256_and_pd(eq(e.wy), gt(e.wz))))));
             return e;
         };
         const FaceEdges edgeAB = faceEdges(Ax, Ay, Aw, Bx, By, Bw), edgeBC = faceEdges(Bx, By, Bw, Cx, Cy, Cw),
@@ -574,7 +571,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
             const __m256d rowAC = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAC.wy, rowY4), edgeAC.wz), zero4);
 #else
             double rowPart[6];
-            for (int e = 0; e < 6; ++e) rowPart[e] = (wy[e] * Y + wz[e]) + 0.0;  // + 0: see kRowPartNotNegativeZero
+            for (int e = 0; e < 6; ++e) rowPart[e] = (wy[e] * Y + wz[e]) + 0.0;  // + 0: rows never -0
 #endif
             int cFirst = c0, cLast = c1;
             if (spans) {
@@ -645,7 +642,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 const __m256d eac = _mm256_add_pd(rowAC, _mm256_mul_pd(edgeAC.wx, X4));
                 // E > 0, or E >= 0 on a tie-positive edge, as E's bits compared as a signed integer: above 0 on the
                 // other lanes, above -1 on those (a double's sign and order are its bits', and E is never -0:
-                // kRowPartNotNegativeZero). One integer comparison a vector; the three masks index the table.
+                // "rows never -0"). One integer comparison a vector; the three masks index the table.
                 auto side = [&](__m256d e, const FaceEdges& edges) {
                     return static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(_mm256_castpd_si256(e), edges.tieBelow))));
                 };
