@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -335,6 +336,11 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
             state = state * 6364136223846793005ull + 1442695040888963407ull;
             return double(state >> 11) * 0x1.0p-53;
         };
+        // Piece k's scalars, the outer pieces cut one unit beyond the end breakpoints.
+        auto pieceRange = [&](int k) {
+            return std::pair{k > 0 ? tf.breakpoint(k - 1) : tf.breakpoint(0) - 1.0,
+                             k < tf.breakpointCount() ? tf.breakpoint(k) : tf.breakpoint(k - 1) + 1.0};
+        };
         std::vector<RaySegment> segments;
         for (int i = 0; i < 3003; ++i) {
             const float s0 = static_cast<float>(-1.6 + 3.2 * uniform());
@@ -349,8 +355,7 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
         // Runs of segments within one piece, as neighbouring pixels give (the vector path's piece hint), for
         // every piece, thin and thick.
         for (int k = 0; k <= tf.breakpointCount(); ++k) {
-            const double lo = k > 0 ? tf.breakpoint(k - 1) : tf.breakpoint(0) - 1.0;
-            const double hi = k < tf.breakpointCount() ? tf.breakpoint(k) : tf.breakpoint(k - 1) + 1.0;
+            const auto [lo, hi] = pieceRange(k);
             for (int i = 0; i < 40; ++i) {
                 const float s0 = static_cast<float>(lo + (hi - lo) * (0.05 + 0.9 * uniform()));
                 const float s1 = static_cast<float>(lo + (hi - lo) * (0.05 + 0.9 * uniform()));
@@ -370,8 +375,7 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
         for (int k = 0; k <= tf.breakpointCount(); ++k) {
             const float tau = plateauPiece(tf.piece(k)).tau;
             if (tf.piece(k).dtau != 0 || !(tau > 0)) continue;
-            const double lo = k > 0 ? tf.breakpoint(k - 1) : tf.breakpoint(0) - 1.0;
-            const double hi = k < tf.breakpointCount() ? tf.breakpoint(k) : tf.breakpoint(k - 1) + 1.0;
+            const auto [lo, hi] = pieceRange(k);
             float edge = kThinPlateau / tau;
             for (int step = 0; step < 4; ++step) edge = std::nextafter(edge, 0.0f);
             for (int step = 0; step < 8; ++step, edge = std::nextafter(edge, 1e30f)) {
@@ -404,8 +408,7 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
             for (const int piece : {k, k + 1}) {
                 const float tau = plateauPiece(tf.piece(piece)).tau;
                 if (tf.piece(piece).dtau != 0 || !(tau > 0)) continue;
-                const double lo = piece > 0 ? tf.breakpoint(piece - 1) : tf.breakpoint(0) - 1.0;
-                const double hi = piece < tf.breakpointCount() ? tf.breakpoint(piece) : tf.breakpoint(piece - 1) + 1.0;
+                const auto [lo, hi] = pieceRange(piece);
                 auto inside = [&] { return static_cast<float>(lo + (hi - lo) * (0.2 + 0.6 * uniform())); };
                 for (const float edge : edges)
                     for (int lane = 0; lane < 8; ++lane) {
