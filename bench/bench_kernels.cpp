@@ -230,6 +230,33 @@ void BM_OneraVisibilitySort(benchmark::State& state, const char* sceneName) {
 }
 BENCHMARK_CAPTURE(BM_OneraVisibilitySort, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
 
+// The visibility order across blocks (CrossBlockOrder) as the image bands use it on a close-up, its two stages
+// timed apart: every block prepared (its tree order and face constraints), and the pass that finds the runs.
+void BM_OneraCrossBlockOrder(benchmark::State& state, const char* sceneName) {
+    const OneraCase* c = onera(sceneName);
+    if (!c) {
+        state.SkipWithError("../shared/data/onera-m6 not found");
+        return;
+    }
+    const bool pass = state.range(0) == 1;
+    const std::vector<int> jobs = c->partition.frontToBack(c->view);
+    const std::vector<std::uint8_t> takes(c->partition.blocks().size(), 1);
+    CrossBlockOrder order;
+    std::size_t runs = 0;
+    for (auto _ : state) {
+        if (pass) state.PauseTiming();
+        order.beginFrame(c->partition, takes);
+        for (int b : jobs) order.prepare(c->partition, b, c->view);
+        if (!pass) continue;
+        state.ResumeTiming();
+        runs = 0;
+        order.order(jobs, [&](const OrderRun&) { ++runs; });
+    }
+    state.counters["tets/s"] = benchmark::Counter(double(c->mesh.tetCount()) * state.iterations(), benchmark::Counter::kIsRate);
+    if (pass) state.counters["runs"] = double(runs);
+}
+BENCHMARK_CAPTURE(BM_OneraCrossBlockOrder, wing, "onera-wing.json")->Arg(0)->Arg(1)->ArgNames({"pass"})->Unit(benchmark::kMillisecond);
+
 void BM_OneraMerging(benchmark::State& state, const char* sceneName, bool visibilityOrder) {
     const OneraCase* c = onera(sceneName);
     if (!c) {

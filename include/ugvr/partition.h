@@ -5,6 +5,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -196,7 +197,10 @@ public:
     }
     // An upper bound on the runs of a frame: every run holds a tetrahedron, or is a block not taking part.
     [[nodiscard]] static std::size_t maxRuns(const Partition& partition, const std::vector<std::uint8_t>& takes);
-    [[nodiscard]] const std::vector<std::uint32_t>& blockOrder(int block) const { return state_[static_cast<std::size_t>(block)].order; }
+    [[nodiscard]] std::span<const std::uint32_t> blockOrder(int block) const {
+        const BlockState& s = state_[static_cast<std::size_t>(block)];
+        return {s.order.data(), s.count};
+    }
 
 private:
     // What the pass reads is laid out by global tetrahedron (first_[b] + the block's index): per tetrahedron
@@ -206,8 +210,10 @@ private:
     // place.
     struct BlockState {
         std::vector<std::uint32_t> treeOrder;
-        std::vector<std::uint32_t> order;      // the block's order, doubling as its queue: [head, tail) ready
-        std::size_t head = 0, tail = 0, cursor = 0;  // cursor: into treeOrder, for the cycle fallback
+        // The block's order, doubling as its queue: [head, tail) ready. One slot more than the block's count
+        // tetrahedra, so that the pass may write a neighbour there before it knows whether it is ready.
+        std::vector<std::uint32_t> order;
+        std::size_t count = 0, head = 0, tail = 0, cursor = 0;  // cursor: into treeOrder, for the cycle fallback
     };
     static constexpr std::size_t kPrefetchAhead = 8;
     const std::vector<std::uint8_t>* takes_ = nullptr;
@@ -218,7 +224,7 @@ private:
     std::vector<std::uint32_t> blockOf_; // per global index its block
     std::vector<std::int32_t> neighbors_;  // per global index and face: the neighbour's global index, -1 for none
     std::vector<std::uint8_t> successors_; // per global index: bit f set when the neighbour across f comes after
-    std::vector<std::int8_t> pending_;     // -1 once queued
+    std::vector<std::int8_t> pending_;     // <= 0 once queued
 };
 
 template <class Emit>
@@ -232,7 +238,7 @@ void CrossBlockOrder::order(const std::vector<int>& jobs, Emit emit) {
     };
     auto finished = [&](int b) {
         const BlockState& s = state_[static_cast<std::size_t>(b)];
-        return takes[static_cast<std::size_t>(b)] ? s.head == s.order.size() : emitted_[static_cast<std::size_t>(b)] != 0;
+        return takes[static_cast<std::size_t>(b)] ? s.head == s.count : emitted_[static_cast<std::size_t>(b)] != 0;
     };
     std::size_t first = 0;  // jobs[0, first) are finished
     for (;;) {
@@ -248,7 +254,7 @@ void CrossBlockOrder::order(const std::vector<int>& jobs, Emit emit) {
             pick = jobs[first];
             BlockState& s = state_[static_cast<std::size_t>(pick)];
             const std::uint32_t base = first_[static_cast<std::size_t>(pick)];
-            while (pending_[base + s.treeOrder[s.cursor]] < 0) ++s.cursor;
+            while (pending_[base + s.treeOrder[s.cursor]] <= 0) ++s.cursor;
             push(base + s.treeOrder[s.cursor]);
         }
         const auto p = static_cast<std::size_t>(pick);
@@ -259,17 +265,40 @@ void CrossBlockOrder::order(const std::vector<int>& jobs, Emit emit) {
         }
         BlockState& s = state_[p];
         const std::uint32_t base = first_[p];
+        const auto count = static_cast<std::uint32_t>(s.count);
+        // The block's queue in locals (a push to another block's goes through its state, never this one's).
+        std::uint32_t* const queue = s.order.data();
+        std::int8_t* const pending = pending_.data();
         const auto begin = static_cast<std::uint32_t>(s.head);
-        while (s.head < s.tail) {
+        std::size_t head = s.head, tail = s.tail;
+        while (head < tail) {
             // The queue is known ahead: fetch a coming tetrahedron's record (they lie anywhere in the block).
-            if (s.head + kPrefetchAhead < s.tail) __builtin_prefetch(&neighbors_[4 * std::size_t{base + s.order[s.head + kPrefetchAhead]}]);
-            const std::uint32_t g = base + s.order[s.head++];
-            for (unsigned bits = successors_[g]; bits != 0; bits &= bits - 1) {
-                const auto u = static_cast<std::size_t>(neighbors_[4 * std::size_t{g} + static_cast<std::size_t>(std::countr_zero(bits))]);
-                if (pending_[u] > 0 && --pending_[u] == 0) push(static_cast<std::uint32_t>(u));
+            if (head + kPrefetchAhead < tail) __builtin_prefetch(&neighbors_[4 * std::size_t{base + queue[head + kPrefetchAhead]}]);
+            const std::uint32_t g = base + queue[head++];
+            const unsigned bits = successors_[g];
+            const std::int32_t* const across = &neighbors_[4 * std::size_t{g}];
+            // All four faces, without a branch on which come after g or are ready: a face whose neighbour does
+            // not come after g names g itself, already queued, which a decrement leaves queued (<= 0, and
+            // far from the int8's end: a tetrahedron is counted down at most eight times); a neighbour that
+            // becomes ready (1 -> 0) is written to the queue's next slot, which the tail then takes. (The
+            // outcomes are a coin toss per face; the branches cost more than the work.) Its record is fetched
+            // now: it is ready soon, and the queue is too short to look ahead in.
+            for (unsigned f = 0; f < 4; ++f) {
+                const std::uint32_t u = (bits >> f) & 1u ? static_cast<std::uint32_t>(across[f]) : g;
+                if (u - base < count) [[likely]] {
+                    const std::int8_t c = pending[u];
+                    pending[u] = static_cast<std::int8_t>(c - 1);
+                    queue[tail] = u - base;
+                    tail += c == 1 ? 1 : 0;
+                    __builtin_prefetch(&neighbors_[4 * std::size_t{u}]);
+                } else if (pending[u] > 0 && --pending[u] == 0) {  // another block's
+                    push(u);
+                }
             }
         }
-        emit(OrderRun{pick, begin, static_cast<std::uint32_t>(s.head), false});
+        s.head = head;
+        s.tail = tail;
+        emit(OrderRun{pick, begin, static_cast<std::uint32_t>(head), false});
     }
 }
 

@@ -3,62 +3,103 @@
 #include <algorithm>
 #include <bit>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 #include "ugvr/partition.h"
 
 namespace ugvr {
 
 namespace {
 
+// Bit f set: the eye lies on the positive side of face f's plane, the face's vertices a < b < c (kFaceVertex's
+// order: the face opposite vertex f) and the normal (b - a) x (c - a). Parallel projection: the side the view
+// looks from. Every tetrahedron holding the face computes it from the same three vertices in the same order
+// (blocks number their vertices in global order), so all get the same bits: the four faces in the lanes of one
+// vector where the processor has AVX2, each lane the scalar expression's operations in the same order.
+inline unsigned eyeAboveFaces(const double* X, const double* Y, const double* Z, const std::uint32_t v[4],
+                              const double eye[3], const double forward[3], bool parallel) {
+#if defined(__AVX2__)
+    const __m256d x4 = _mm256_setr_pd(X[v[0]], X[v[1]], X[v[2]], X[v[3]]);
+    const __m256d y4 = _mm256_setr_pd(Y[v[0]], Y[v[1]], Y[v[2]], Y[v[3]]);
+    const __m256d z4 = _mm256_setr_pd(Z[v[0]], Z[v[1]], Z[v[2]], Z[v[3]]);
+    // Lane f: a = v[f == 0 ? 1 : 0], b = v[f <= 1 ? 2 : 1], c = v[f <= 2 ? 3 : 2].
+    auto vertexA = [](__m256d q) { return _mm256_permute4x64_pd(q, _MM_SHUFFLE(0, 0, 0, 1)); };
+    auto vertexB = [](__m256d q) { return _mm256_permute4x64_pd(q, _MM_SHUFFLE(1, 1, 2, 2)); };
+    auto vertexC = [](__m256d q) { return _mm256_permute4x64_pd(q, _MM_SHUFFLE(2, 3, 3, 3)); };
+    const __m256d ax = vertexA(x4), ay = vertexA(y4), az = vertexA(z4);
+    const __m256d ux = _mm256_sub_pd(vertexB(x4), ax), uy = _mm256_sub_pd(vertexB(y4), ay), uz = _mm256_sub_pd(vertexB(z4), az);
+    const __m256d wx = _mm256_sub_pd(vertexC(x4), ax), wy = _mm256_sub_pd(vertexC(y4), ay), wz = _mm256_sub_pd(vertexC(z4), az);
+    const __m256d nx = _mm256_sub_pd(_mm256_mul_pd(uy, wz), _mm256_mul_pd(uz, wy));
+    const __m256d ny = _mm256_sub_pd(_mm256_mul_pd(uz, wx), _mm256_mul_pd(ux, wz));
+    const __m256d nz = _mm256_sub_pd(_mm256_mul_pd(ux, wy), _mm256_mul_pd(uy, wx));
+    __m256d side;
+    if (parallel) {  // -(n . forward)
+        const __m256d dot = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(nx, _mm256_set1_pd(forward[0])),
+                                                        _mm256_mul_pd(ny, _mm256_set1_pd(forward[1]))),
+                                          _mm256_mul_pd(nz, _mm256_set1_pd(forward[2])));
+        side = _mm256_xor_pd(dot, _mm256_set1_pd(-0.0));
+    } else {  // n . (eye - a)
+        side = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(nx, _mm256_sub_pd(_mm256_set1_pd(eye[0]), ax)),
+                                           _mm256_mul_pd(ny, _mm256_sub_pd(_mm256_set1_pd(eye[1]), ay))),
+                             _mm256_mul_pd(nz, _mm256_sub_pd(_mm256_set1_pd(eye[2]), az)));
+    }
+    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(side, _mm256_setzero_pd(), _CMP_GT_OQ)));
+#else
+    unsigned above = 0;
+    for (int f = 0; f < 4; ++f) {
+        const std::uint32_t a = v[f == 0 ? 1 : 0], b = v[f <= 1 ? 2 : 1], c = v[f <= 2 ? 3 : 2];
+        const double ax = X[a], ay = Y[a], az = Z[a];
+        const double ux = X[b] - ax, uy = Y[b] - ay, uz = Z[b] - az;
+        const double wx = X[c] - ax, wy = Y[c] - ay, wz = Z[c] - az;
+        const double nx = uy * wz - uz * wy, ny = uz * wx - ux * wz, nz = ux * wy - uy * wx;
+        const double side = parallel ? -((nx * forward[0] + ny * forward[1]) + nz * forward[2])
+                                     : (nx * (eye[0] - ax) + ny * (eye[1] - ay)) + nz * (eye[2] - az);
+        above |= static_cast<unsigned>(side > 0) << f;
+    }
+    return above;
+#endif
+}
+
 // For every face between two of the block's tetrahedra, and every face to another block's where
 // `remoteTakesPart(block)`: which of the two the eye sees first, which is which side of the face's plane the eye
 // is on. pending[t] counts the neighbours that must come before t, successors[t] bit f that the neighbour across
-// face f comes after it. A face inside the block is looked at once (from the side with the smaller slot); a
-// face to another block from each side, each setting only its own tetrahedron's counts: both sides compute the
-// plane from the same three vertices in the same (ascending) order, so they agree on the eye's side.
+// face f comes after it. Each tetrahedron decides its own four faces and writes only its own two counts (so the
+// loop needs no scattered writes, and no per-face branch on which side looks at a face): both tetrahedra of a
+// face get the same bits from eyeAboveFaces, and their fourth vertices lie on opposite sides of it, so exactly
+// one of them comes first.
 template <class Count, class RemoteTakesPart>
 void constrainByFaces(const CellBlock& block, const View& view, Count* pending, std::uint8_t* successors,
                       RemoteTakesPart remoteTakesPart) {
     const std::size_t nt = block.tetCount();
-    const double ex = view.eye.x, ey = view.eye.y, ez = view.eye.z;
-    const double fx = view.forward.x, fy = view.forward.y, fz = view.forward.z;
+    const double eye[3] = {view.eye.x, view.eye.y, view.eye.z};
+    const double forward[3] = {view.forward.x, view.forward.y, view.forward.z};
     const bool parallel = view.parallel;
     const bool wide = block.wideIndices();
     const double* X = block.x.data();
     const double* Y = block.y.data();
     const double* Z = block.z.data();
+    const std::int32_t* neighbor = block.faceNeighbor.data();
     for (std::size_t t = 0; t < nt; ++t) {
         std::uint32_t v[4];
         for (int k = 0; k < 4; ++k) v[k] = wide ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
+        // The faces with a neighbour that takes part: inside the block, or another block's where it takes part.
+        unsigned linked = 0;
         for (int f = 0; f < 4; ++f) {
-            const std::int32_t slot = static_cast<std::int32_t>(4 * t + static_cast<std::size_t>(f));
-            const std::int32_t across = block.faceNeighbor[static_cast<std::size_t>(slot)];
-            if (across == -1 || (across >= 0 && across < slot)) continue;  // the mesh's boundary, or seen from the neighbour
-            const bool remote = across < -1;
-            if (remote && !remoteTakesPart(block.remoteFaces[static_cast<std::size_t>(-2 - across)].block)) continue;
-            const std::uint32_t a = v[f == 0 ? 1 : 0], b = v[f <= 1 ? 2 : 1], c = v[f <= 2 ? 3 : 2];
-            const double ax = X[a], ay = Y[a], az = Z[a];
-            const double ux = X[b] - ax, uy = Y[b] - ay, uz = Z[b] - az;
-            const double wx = X[c] - ax, wy = Y[c] - ay, wz = Z[c] - az;
-            const double nx = uy * wz - uz * wy, ny = uz * wx - ux * wz, nz = ux * wy - uy * wx;
-            const double eyeSide = parallel ? -(nx * fx + ny * fy + nz * fz) : nx * (ex - ax) + ny * (ey - ay) + nz * (ez - az);
-            // t's own fourth vertex is on the normal's side for faces 1 and 3 of a positively oriented
-            // tetrahedron (the sorted order's parity; the mesh's cells are positively oriented), on the other for
-            // faces 0 and 2: no arithmetic needed.
-            const bool ownSide = ((f & 1) != 0) != (block.negative[t] != 0);
-            // The eye on t's side: t first. (Selects rather than branches: the answer is a coin toss.)
-            const bool tFirst = (eyeSide > 0) == ownSide;
-            if (remote) {
-                successors[t] |= static_cast<std::uint8_t>(tFirst ? 1u << f : 0u);
-                pending[t] = static_cast<Count>(pending[t] + (tFirst ? 0 : 1));
-                continue;
-            }
-            const std::uint32_t u = static_cast<std::uint32_t>(across) >> 2;
-            const std::uint32_t first = tFirst ? static_cast<std::uint32_t>(t) : u;
-            const std::uint32_t second = tFirst ? u : static_cast<std::uint32_t>(t);
-            const int firstFace = tFirst ? f : (across & 3);
-            successors[first] |= static_cast<std::uint8_t>(1u << firstFace);
-            ++pending[second];
+            const std::int32_t across = neighbor[4 * t + static_cast<std::size_t>(f)];
+            bool takes = across >= 0;
+            if (across < -1) [[unlikely]]
+                takes = remoteTakesPart(block.remoteFaces[static_cast<std::size_t>(-2 - across)].block);
+            linked |= static_cast<unsigned>(takes) << f;
         }
+        // t's own fourth vertex is on the normal's side for faces 1 and 3 of a positively oriented tetrahedron
+        // (the sorted order's parity; the mesh's cells are positively oriented), on the other for faces 0 and 2.
+        const unsigned ownSide = block.negative[t] ? 0b0101u : 0b1010u;
+        // The eye on t's side of a face: t first.
+        const unsigned first = ~(eyeAboveFaces(X, Y, Z, v, eye, forward, parallel) ^ ownSide) & linked;
+        successors[t] = static_cast<std::uint8_t>(first);
+        pending[t] = static_cast<Count>(std::popcount(linked & ~first));
     }
 }
 
@@ -71,8 +112,8 @@ void VisibilitySorter::sort(const CellBlock& block, const View& view, std::vecto
         order = treeOrder_;
         return;
     }
-    pending_.assign(nt, 0);
-    successors_.assign(nt, 0);
+    pending_.resize(nt);
+    successors_.resize(nt);
     constrainByFaces(block, view, pending_.data(), successors_.data(), [](std::int32_t) { return false; });
     // Kahn's algorithm, `order` doubling as the queue; sources in tree order.
     order.resize(nt);
@@ -150,13 +191,15 @@ void CrossBlockOrder::prepare(const Partition& partition, int blockIndex, const 
     // The constraints, straight into the global records (the block's range is this call's alone).
     std::int8_t* const pending = pending_.data() + base;
     std::uint8_t* const successors = successors_.data() + base;
-    std::fill(pending, pending + nt, std::int8_t{0});
-    std::fill(successors, successors + nt, std::uint8_t{0});
-    if (block.faceNeighbor.size() == 4 * nt)
+    if (block.faceNeighbor.size() != 4 * nt) {
+        std::fill(pending, pending + nt, std::int8_t{0});
+        std::fill(successors, successors + nt, std::uint8_t{0});
+    } else
         constrainByFaces(block, view, pending, successors,
                          [&](std::int32_t other) { return (*takes_)[static_cast<std::size_t>(other)] != 0; });
     // The block's sources in tree order: its own counts are final (other blocks' prepare touches only theirs).
-    s.order.resize(nt);
+    s.order.resize(nt + 1);
+    s.count = nt;
     s.head = s.tail = s.cursor = 0;
     for (const std::uint32_t t : s.treeOrder)
         if (pending_[base + t] == 0) {

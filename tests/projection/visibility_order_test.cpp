@@ -326,7 +326,8 @@ TEST(CrossBlockOrder, ABlockNotTakingPartComesWholeAndConstrainsNothing) {
     EXPECT_EQ(runs[1].block, 0);
     EXPECT_FALSE(runs[1].whole);
     EXPECT_EQ(runs[1].end - runs[1].begin, 1u);
-    EXPECT_EQ(pass.order.blockOrder(0), (std::vector<std::uint32_t>{0}));
+    const std::span<const std::uint32_t> order = pass.order.blockOrder(0);
+    EXPECT_EQ(std::vector<std::uint32_t>(order.begin(), order.end()), (std::vector<std::uint32_t>{0}));
 }
 
 TEST(VisibilitySorter, BlockWithWideIndices) {
@@ -354,9 +355,11 @@ TEST(VisibilitySorter, NonConvexMeshKeepsEveryTetrahedron) {
 
 TEST(VisibilitySorter, BreaksACycleInTreeOrder) {
     // Three tetrahedra in a row along x, seen from far down -x, linked (by hand) so that each must come after
-    // another: A before B (A's face x + y + z = 1, the eye on A's side), B before C (likewise), and C before A
-    // (A's face x = 0, the eye on the far side). No tetrahedron is free to go first; the sorter must still
-    // return all three, starting with the first in tree order, then following the constraints.
+    // another. Each tetrahedron decides its own faces: seen from there, the eye is on its own side of faces 0
+    // (x + y + z = 1), 2 (y = 0) and 3 (z = 0), on the far side of face 1 (x = 0). So a face 0 linked to another's
+    // face 1 puts the first before the second, as both sides agree: A before C, C before B, B before A. No
+    // tetrahedron is free to go first; the sorter must still return all three, starting with the first in tree
+    // order (A), then following the constraints (C, then B).
     CellBlock block;
     for (int k = 0; k < 3; ++k) {
         const double dx = 3.0 * k;
@@ -378,14 +381,14 @@ TEST(VisibilitySorter, BreaksACycleInTreeOrder) {
         block.faceNeighbor[static_cast<std::size_t>(a)] = b;
         block.faceNeighbor[static_cast<std::size_t>(b)] = a;
     };
-    link(0, 6);   // A face 0 - B face 2: A first
-    link(1, 11);  // A face 1 - C face 3: C first
-    link(4, 10);  // B face 0 - C face 2: B first
+    link(0, 9);  // A face 0 - C face 1: A first
+    link(8, 5);  // C face 0 - B face 1: C first
+    link(4, 1);  // B face 0 - A face 1: B first
     const View view = makeView(test::lookAt({-10, 0.2, 0.2}, {0, 0.2, 0.2}, {0, 0, 1}, 30), 16, 16);
     VisibilitySorter sorter;
     std::vector<std::uint32_t> order;
     sorter.sort(block, view, order);
-    EXPECT_EQ(order, (std::vector<std::uint32_t>{0, 1, 2}));
+    EXPECT_EQ(order, (std::vector<std::uint32_t>{0, 2, 1}));
     // Without adjacency: the tree's order.
     block.faceNeighbor.clear();
     sorter.sort(block, view, order);
