@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -244,22 +245,48 @@ inline FaceValues faceValues(const double vz[4], const double vs[4]) {
             _mm256_setr_pd(vz[3], vz[3], vz[3], vz[2]), _mm256_setr_pd(vs[1], vs[0], vs[0], vs[0]),
             _mm256_setr_pd(vs[2], vs[2], vs[1], vs[1]), _mm256_setr_pd(vs[3], vs[3], vs[3], vs[2])};
 }
+// For each face code's entry | exit << 2: the lanes that bring the entry and exit faces' depth and scalar
+// into one vector (tIn, tOut, sIn, sOut), picked from every face's depth and scalar vectors. For AVX-512
+// (`twoVectors`): indices into the two vectors (vpermt2pd; 4 + f is the scalar's lane f); for AVX2 (`oneVector`):
+// pairs of 32-bit lanes (a double each) for vpermd on either vector, which a blend then takes two lanes each
+// from. Both in every build: translation units with different kernels share the one table.
+struct EndLanes {
+    alignas(32) std::int64_t twoVectors[16][4];
+    alignas(32) std::int32_t oneVector[16][8];
+    EndLanes() {
+        for (int code = 0; code < 16; ++code) {
+            const int entry = code & 3, exit = code >> 2;
+            const std::int64_t two[4] = {entry, exit, 4 + entry, 4 + exit};
+            const std::int32_t one[8] = {2 * entry, 2 * entry + 1, 2 * exit, 2 * exit + 1,
+                                         2 * entry, 2 * entry + 1, 2 * exit, 2 * exit + 1};
+            for (int k = 0; k < 4; ++k) twoVectors[code][k] = two[k];
+            for (int k = 0; k < 8; ++k) oneVector[code][k] = one[k];
+        }
+    }
+};
+inline const EndLanes kEndLanes;
+
 // Depth and scalar where the ray enters and leaves (the code's faces), from every face's edge functions ab, bc
-// and ac (lane f): the scalar kernel's hit() lane by lane, one division for the four faces.
-inline void faceEnds(__m256d eab, __m256d ebc, __m256d eac, const FaceValues& f, unsigned code, double& tIn,
-                     double& tOut, double& sIn, double& sOut) {
+// and ac (lane f): the scalar kernel's hit() lane by lane, one division for the four faces. Returns (tIn, tOut,
+// sIn, sOut).
+inline __m256d faceEnds(__m256d eab, __m256d ebc, __m256d eac, const FaceValues& f, unsigned code) {
     const __m256d inv = _mm256_div_pd(_mm256_set1_pd(1.0), _mm256_add_pd(_mm256_sub_pd(ebc, eac), eab));
     const __m256d depth = _mm256_mul_pd(
         _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, f.za), _mm256_mul_pd(eac, f.zb)), _mm256_mul_pd(eab, f.zc)), inv);
     const __m256d scalar = _mm256_mul_pd(
         _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(ebc, f.sa), _mm256_mul_pd(eac, f.sb)), _mm256_mul_pd(eab, f.sc)), inv);
-    alignas(32) double depthAt[4], scalarAt[4];
-    _mm256_store_pd(depthAt, depth);
-    _mm256_store_pd(scalarAt, scalar);
-    tIn = depthAt[code & 3];
-    tOut = depthAt[(code >> 2) & 3];
-    sIn = scalarAt[code & 3];
-    sOut = scalarAt[(code >> 2) & 3];
+#if UGVR_PROJECTOR_AVX512
+    return _mm256_permutex2var_pd(depth, _mm256_load_si256(reinterpret_cast<const __m256i*>(kEndLanes.twoVectors[code & 15])), scalar);
+#else
+    const __m256i lanes = _mm256_load_si256(reinterpret_cast<const __m256i*>(kEndLanes.oneVector[code & 15]));
+    return _mm256_blend_pd(_mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(depth), lanes)),
+                           _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(scalar), lanes)), 0b1100);
+#endif
+}
+// The segment's four floats (dIn, dOut, sIn, sOut) from (tIn, tOut, sIn, sOut) and the pixel's depth scale:
+// the scalar tail's arithmetic lane by lane (the scalars' product by 1 is exact), one conversion for the four.
+inline __m128 segmentFloats(__m256d ends, float depthScale) {
+    return _mm256_cvtpd_ps(_mm256_mul_pd(ends, _mm256_blend_pd(_mm256_set1_pd(1.0), _mm256_set1_pd(double(depthScale)), 0b0011)));
 }
 #endif
 
@@ -632,7 +659,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 const __m256d eab = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeAB, e8));
                 const __m256d ebc = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeBC, e8));
                 const __m256d eac = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeAC, e8));
-                faceEnds(eab, ebc, eac, faces, code, tIn, tOut, sIn, sOut);
+                const __m256d ends = faceEnds(eab, ebc, eac, faces, code);
 #elif UGVR_PROJECTOR_AVX2
                 // Each face's three edge functions, lane by lane the scalar code's E; the ray crosses face f
                 // where its edges ab and bc lie on one side and ac on the other (FaceTable).
@@ -652,7 +679,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                     ++tally.anomalies;
                     continue;
                 }
-                faceEnds(eab, ebc, eac, faces, code, tIn, tOut, sIn, sOut);
+                const __m256d ends = faceEnds(eab, ebc, eac, faces, code);
 #else
                 double E[6];
                 unsigned positive = 0, zero = 0;
@@ -677,6 +704,35 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 };
                 hit(static_cast<int>(code & 3), tIn, sIn);
                 hit(static_cast<int>((code >> 2) & 3), tOut, sOut);
+#endif
+#if UGVR_PROJECTOR_AVX512 || UGVR_PROJECTOR_AVX2
+                // Wholly in front of the eye, into a cursor (the common case): the four numbers stay in one
+                // vector to the store. Elsewhere the scalar tail below.
+                if constexpr (kCursor && !General) {
+                    if (!eyeChecks) {
+                        const std::uint32_t pixel = static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width) + c;
+                        const __m128 floats = segmentFloats(ends, depthScale[pixel]);
+                        // thinner than float resolution: contributes nothing
+                        if (!(_mm_cvtss_f32(_mm_movehdup_ps(floats)) > _mm_cvtss_f32(floats))) continue;
+                        RaySegment* const out = cursor.next++;
+                        out->pixel = pixel - cursor.pixelBase;
+                        _mm_storeu_ps(reinterpret_cast<float*>(reinterpret_cast<char*>(out) + offsetof(RaySegment, depthIn)), floats);
+                        if (cursor.next == cursor.end) {
+                            tally.segments += static_cast<std::uint64_t>(cursor.next - cursorStart);
+                            cursor = sink.flushCursor(cursor.next);
+                            cursorStart = cursor.next;
+                        }
+                        continue;
+                    }
+                }
+                {
+                    alignas(32) double endAt[4];
+                    _mm256_store_pd(endAt, ends);
+                    tIn = endAt[0];
+                    tOut = endAt[1];
+                    sIn = endAt[2];
+                    sOut = endAt[3];
+                }
 #endif
                 if (cellData) sIn = sOut = vs[0];  // piecewise constant: exact, not interpolated
                 if (eyeChecks) {

@@ -8,9 +8,9 @@ namespace {
 struct Avx2Unit {};
 } // namespace
 
-ProjectedSegments projectWithAvx2Kernel(const Partition& partition, const ProjectionSetup& setup) {
+ProjectedSegments projectWithAvx2Kernel(const Partition& partition, const ProjectionSetup& setup, SinkKind sink) {
     static_assert(!UGVR_PROJECTOR_AVX512);
-    return projectEveryBlock<Avx2Unit>(partition, setup);
+    return projectEveryBlock<Avx2Unit>(partition, setup, sink);
 }
 
 bool avx2KernelBuilt() { return UGVR_PROJECTOR_AVX2; }

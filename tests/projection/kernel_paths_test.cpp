@@ -18,8 +18,8 @@ namespace {
 struct BuildUnit {};
 } // namespace
 
-ProjectedSegments projectWithBuildKernel(const Partition& partition, const ProjectionSetup& setup) {
-    return projectEveryBlock<BuildUnit>(partition, setup);
+ProjectedSegments projectWithBuildKernel(const Partition& partition, const ProjectionSetup& setup, SinkKind sink) {
+    return projectEveryBlock<BuildUnit>(partition, setup, sink);
 }
 
 bool buildKernelIsVector() { return UGVR_PROJECTOR_AVX512 || UGVR_PROJECTOR_AVX2; }
@@ -30,11 +30,16 @@ void expectSameSegments(const TetMesh& mesh, const View& view, const char* what,
     const Partition partition = buildPartition(mesh, 3);
     ProjectionSetup setup = makeProjectionSetup(view, 10.0);
     if (clipBox) setClipBox(setup, view, *clipBox);
-    const ProjectedSegments scalar = projectWithScalarKernel(partition, setup);
+    const ProjectedSegments scalar = projectWithScalarKernel(partition, setup, SinkKind::Emit);
     ASSERT_GT(scalar.segments.size(), 1000u) << what;
     std::vector<std::pair<const char*, ProjectedSegments>> vector;
-    vector.emplace_back("build kernel", projectWithBuildKernel(partition, setup));
-    if (avx2KernelBuilt()) vector.emplace_back("AVX2 kernel", projectWithAvx2Kernel(partition, setup));
+    vector.emplace_back("scalar kernel, cursor", projectWithScalarKernel(partition, setup, SinkKind::Cursor));
+    vector.emplace_back("build kernel", projectWithBuildKernel(partition, setup, SinkKind::Emit));
+    vector.emplace_back("build kernel, cursor", projectWithBuildKernel(partition, setup, SinkKind::Cursor));
+    if (avx2KernelBuilt()) {
+        vector.emplace_back("AVX2 kernel", projectWithAvx2Kernel(partition, setup, SinkKind::Emit));
+        vector.emplace_back("AVX2 kernel, cursor", projectWithAvx2Kernel(partition, setup, SinkKind::Cursor));
+    }
     for (const auto& [kernel, build] : vector) {
         ASSERT_EQ(build.segments.size(), scalar.segments.size()) << what << ", " << kernel;
         EXPECT_EQ(build.anomalies, scalar.anomalies) << what << ", " << kernel;

@@ -8,9 +8,9 @@ namespace {
 struct ScalarUnit {};
 } // namespace
 
-ProjectedSegments projectWithScalarKernel(const Partition& partition, const ProjectionSetup& setup) {
+ProjectedSegments projectWithScalarKernel(const Partition& partition, const ProjectionSetup& setup, SinkKind sink) {
     static_assert(!UGVR_PROJECTOR_AVX512);
-    return projectEveryBlock<ScalarUnit>(partition, setup);
+    return projectEveryBlock<ScalarUnit>(partition, setup, sink);
 }
 
 } // namespace ugvr::test
