@@ -471,6 +471,9 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
              (_mm512_cmp_pd_mask(wxV, zero8, _CMP_EQ_OQ) &
               (_mm512_cmp_pd_mask(wyV, zero8, _CMP_GT_OQ) |
                (_mm512_cmp_pd_mask(wyV, zero8, _CMP_EQ_OQ) & _mm512_cmp_pd_mask(wzV, zero8, _CMP_GT_OQ))))) & 63u;
+        // -1 on the tie-positive edges' lanes, 0 on the others: E's bits compared as an integer above this (as in
+        // the AVX2 kernel).
+        const __m512i tieBelow8 = _mm512_maskz_mov_epi64(static_cast<__mmask8>(ties), _mm512_set1_epi64(-1));
         // Per face (lane f), its vertices' depth and scalar in ascending order and its three edges (the face's
         // edges ab, bc, ac; kFaceEdge).
         const FaceValues faces = faceValues(vz, vs);
@@ -648,8 +651,9 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 // The six edge functions in one vector, all four faces' hits in another (the same expressions,
                 // lane by lane, as the scalar code below: the same bits).
                 const __m512d e8 = _mm512_add_pd(rowV, _mm512_mul_pd(wxV, _mm512_set1_pd(X)));
-                const unsigned sides = (_mm512_cmp_pd_mask(e8, _mm512_setzero_pd(), _CMP_GT_OQ) |
-                                        (_mm512_cmp_pd_mask(e8, _mm512_setzero_pd(), _CMP_EQ_OQ) & ties)) & 63u;
+                // E > 0, or E >= 0 on a tie-positive edge, as one integer comparison of E's bits (E is never -0:
+                // "rows never -0").
+                const unsigned sides = _mm512_cmpgt_epi64_mask(_mm512_castpd_si512(e8), tieBelow8) & 63u;
                 const unsigned code = faceTable[sides];
                 if (code == 0) continue;  // the ray misses the tetrahedron
                 if (code == FaceTable::kAnomaly) {
