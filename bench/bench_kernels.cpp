@@ -22,12 +22,22 @@
 namespace ugvr {
 namespace {
 
+// Takes the projector's segments as the pipeline's sinks do, through a cursor into a buffer (the vector kernels'
+// fast path), and only counts them: what is timed is the projection.
 struct CountingSink {
     std::uint64_t n = 0;
     float sum = 0;
-    void emit(int, int, float dIn, float dOut, float, float) {
-        ++n;
-        sum += dOut - dIn;
+    std::vector<RaySegment> buffer = std::vector<RaySegment>(4096);
+    SegmentCursor openCursor() { return {buffer.data(), buffer.data() + buffer.size(), 0}; }
+    SegmentCursor flushCursor(RaySegment* next) {
+        closeCursor(next);
+        return openCursor();
+    }
+    void closeCursor(RaySegment* next) {
+        n += static_cast<std::uint64_t>(next - buffer.data());
+        if (next != buffer.data()) sum += next[-1].depthOut - buffer[0].depthIn;
+        benchmark::DoNotOptimize(buffer.data());
+        benchmark::ClobberMemory();
     }
 };
 
