@@ -266,6 +266,27 @@ struct EndLanes {
 };
 inline const EndLanes kEndLanes;
 
+#if UGVR_PROJECTOR_AVX512
+// Two pixels at once (AVX-512): lanes 0-3 are the first pixel's faces, 4-7 the second's. Per face code, the
+// indices into (depth, scalar) of 8 lanes each that bring the first pixel's (tIn, tOut, sIn, sOut) to lanes 0-3
+// (`first`) or the second's to lanes 4-7 (`second`).
+struct PairEndLanes {
+    alignas(32) std::int64_t first[16][4];
+    alignas(32) std::int64_t second[16][4];
+    PairEndLanes() {
+        for (int code = 0; code < 16; ++code) {
+            const int entry = code & 3, exit = code >> 2;
+            const std::int64_t l[4] = {entry, exit, 8 + entry, 8 + exit};
+            for (int k = 0; k < 4; ++k) {
+                first[code][k] = l[k];
+                second[code][k] = l[k] + 4;
+            }
+        }
+    }
+};
+inline const PairEndLanes kPairEndLanes;
+#endif
+
 // Depth and scalar where the ray enters and leaves (the code's faces), from every face's edge functions ab, bc
 // and ac (lane f): the scalar kernel's hit() lane by lane, one division for the four faces. Returns (tIn, tOut,
 // sIn, sOut).
@@ -480,6 +501,14 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         const __m512i faceEdgeAB = _mm512_setr_epi64(3, 1, 0, 0, 0, 0, 0, 0);
         const __m512i faceEdgeBC = _mm512_setr_epi64(5, 5, 4, 3, 0, 0, 0, 0);
         const __m512i faceEdgeAC = _mm512_setr_epi64(4, 2, 2, 1, 0, 0, 0, 0);
+        // The same for two pixels' edge vectors, the second's in lanes 4-7 (its edges are indices 8-13), and the
+        // faces' vertex values in both halves.
+        const __m512i pairEdgeAB = _mm512_setr_epi64(3, 1, 0, 0, 11, 9, 8, 8);
+        const __m512i pairEdgeBC = _mm512_setr_epi64(5, 5, 4, 3, 13, 13, 12, 11);
+        const __m512i pairEdgeAC = _mm512_setr_epi64(4, 2, 2, 1, 12, 10, 10, 9);
+        const __m512d za8 = _mm512_broadcast_f64x4(faces.za), zb8 = _mm512_broadcast_f64x4(faces.zb),
+                      zc8 = _mm512_broadcast_f64x4(faces.zc), sa8 = _mm512_broadcast_f64x4(faces.sa),
+                      sb8 = _mm512_broadcast_f64x4(faces.sb), sc8 = _mm512_broadcast_f64x4(faces.sc);
         // The hull crossing for the six edges at once (the scalar kernel's expressions lane by lane).
         __m512d spanLo8 = _mm512_set1_pd(INFINITY), spanHi8 = _mm512_set1_pd(-INFINITY), evLo8 = zero8, evHi8 = zero8,
                 eu08 = zero8, ev08 = zero8, dudv8 = zero8;
@@ -644,6 +673,63 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 cLast = std::min(c1, static_cast<int>(std::floor(hi + 1e-6)));
             }
             tally.pixelTests += static_cast<std::uint64_t>(std::max(0, cLast - cFirst + 1));
+#if UGVR_PROJECTOR_AVX512
+            // Wholly in front of the eye, into a cursor: two pixels at a time, their four faces each in the two
+            // halves of one vector, so that the division, the faces' arithmetic and the picks serve both (the
+            // single-pixel loop's expressions lane by lane: the same bits, the segments in the same order). An odd
+            // pixel left over goes to the loop below.
+            if constexpr (kCursor && !General) {
+                if (!eyeChecks) {
+                    int c = cFirst;
+                    for (; c < cLast; c += 2) {
+                        const __m512d eA = _mm512_add_pd(rowV, _mm512_mul_pd(wxV, _mm512_set1_pd(colX[c])));
+                        const __m512d eB = _mm512_add_pd(rowV, _mm512_mul_pd(wxV, _mm512_set1_pd(colX[c + 1])));
+                        const unsigned codeA = faceTable[_mm512_cmpgt_epi64_mask(_mm512_castpd_si512(eA), tieBelow8) & 63u];
+                        const unsigned codeB = faceTable[_mm512_cmpgt_epi64_mask(_mm512_castpd_si512(eB), tieBelow8) & 63u];
+                        tally.anomalies += (codeA == FaceTable::kAnomaly ? 1u : 0u) + (codeB == FaceTable::kAnomaly ? 1u : 0u);
+                        // Bit 7: a face code (the ray crosses the tetrahedron), not a miss or an anomaly.
+                        if (((codeA | codeB) & 0x80u) == 0) continue;
+                        const __m512d eab = _mm512_permutex2var_pd(eA, pairEdgeAB, eB);
+                        const __m512d ebc = _mm512_permutex2var_pd(eA, pairEdgeBC, eB);
+                        const __m512d eac = _mm512_permutex2var_pd(eA, pairEdgeAC, eB);
+                        const __m512d inv = _mm512_div_pd(_mm512_set1_pd(1.0), _mm512_add_pd(_mm512_sub_pd(ebc, eac), eab));
+                        const __m512d depth = _mm512_mul_pd(
+                            _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(ebc, za8), _mm512_mul_pd(eac, zb8)), _mm512_mul_pd(eab, zc8)), inv);
+                        const __m512d scalar = _mm512_mul_pd(
+                            _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(ebc, sa8), _mm512_mul_pd(eac, sb8)), _mm512_mul_pd(eab, sc8)), inv);
+                        const __m512i pick = _mm512_inserti64x4(
+                            _mm512_castsi256_si512(_mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.first[codeA & 15]))),
+                            _mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.second[codeB & 15])), 1);
+                        const __m512d ends = _mm512_permutex2var_pd(depth, pick, scalar);
+                        // The two pixels' depth scales side by side (adjacent in the table), each on its depth lanes.
+                        const std::uint32_t pixel = static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width) + c;
+                        const __m128d scaleAB = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(depthScale + pixel))));
+                        const __m512d scales = _mm512_mask_permutexvar_pd(_mm512_set1_pd(1.0), 0x33,
+                                                                          _mm512_setr_epi64(0, 0, 0, 0, 1, 1, 1, 1),
+                                                                          _mm512_castpd128_pd512(scaleAB));
+                        const __m256 floats = _mm512_cvtpd_ps(_mm512_mul_pd(ends, scales));
+                        // dOut > dIn (lanes 1 > 0 and 5 > 4); thinner than float resolution contributes nothing.
+                        const unsigned thick = _mm256_cmp_ps_mask(_mm256_movehdup_ps(floats), floats, _CMP_GT_OQ);
+                        // Each pixel's segment written at the cursor, which moves on only for a segment kept.
+                        auto put = [&](std::uint32_t p, __m128 f, bool keep) {
+                            RaySegment* const out = cursor.next;
+                            out->pixel = p - cursor.pixelBase;
+                            _mm_storeu_ps(reinterpret_cast<float*>(reinterpret_cast<char*>(out) + offsetof(RaySegment, depthIn)), f);
+                            cursor.next += keep ? 1 : 0;
+                            if (cursor.next == cursor.end) {
+                                tally.segments += static_cast<std::uint64_t>(cursor.next - cursorStart);
+                                cursor = sink.flushCursor(cursor.next);
+                                cursorStart = cursor.next;
+                            }
+                        };
+                        put(pixel, _mm256_castps256_ps128(floats), (codeA & 0x80u) != 0 && (thick & 1u) != 0);
+                        put(pixel + 1, _mm256_extractf128_ps(floats, 1), (codeB & 0x80u) != 0 && (thick & 0x10u) != 0);
+                    }
+                    if (c > cLast) continue;
+                    cFirst = c;
+                }
+            }
+#endif
             for (int c = cFirst; c <= cLast; ++c) {
                 const double X = colX[c];
                 double tIn, tOut, sIn, sOut;
