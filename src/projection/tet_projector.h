@@ -139,6 +139,14 @@ private:
     void projectTetsWith(const CellBlock& block, const ProjectedVertices& vertices, const Index* tetVertices,
                          const std::uint32_t* list, std::size_t count, const ProjectionSetup& setup, Sink& sink);
 
+    // A tetrahedron's rows, for the AVX-512 kernel's pixel sequence: each row's Y, its columns and its first
+    // pixel's index.
+    struct RowSpan {
+        double y;
+        std::int32_t first, last;
+        std::uint32_t base;
+    };
+    std::vector<RowSpan> rowSpans_;
     ProjectedVertices vertices_;  // projectBlock's transform of the current block
     VisibilitySorter sorter_;
     std::vector<std::uint32_t> order_;
@@ -618,21 +626,11 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         }
 #endif
 #endif
-        for (int r = r0; r <= r1; ++r) {
-            const double Y = rowY[r];
-#if UGVR_PROJECTOR_AVX512
-            const __m512d rowV = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(wyV, _mm512_set1_pd(Y)), wzV), _mm512_setzero_pd());
-#elif UGVR_PROJECTOR_AVX2
-            const __m256d rowY4 = _mm256_set1_pd(Y);
-            const __m256d zero4 = _mm256_setzero_pd();
-            const __m256d rowAB = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAB.wy, rowY4), edgeAB.wz), zero4);
-            const __m256d rowBC = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeBC.wy, rowY4), edgeBC.wz), zero4);
-            const __m256d rowAC = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAC.wy, rowY4), edgeAC.wz), zero4);
-#else
-            double rowPart[6];
-            for (int e = 0; e < 6; ++e) rowPart[e] = (wy[e] * Y + wz[e]) + 0.0;  // + 0: rows never -0
-#endif
-            int cFirst = c0, cLast = c1;
+        // The columns of row r the tetrahedron may cover: the box's, or between where the row crosses the projected
+        // vertices' hull. False where it crosses none.
+        auto rowColumns = [&](int r, int& cFirst, int& cLast) {
+            cFirst = c0;
+            cLast = c1;
             if (spans) {
                 const double rv = r;
 #if UGVR_PROJECTOR_AVX512
@@ -667,69 +665,124 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                     hi = std::max(hi, u);
                 }
 #endif
-                if (!(lo <= hi)) continue;
+                if (!(lo <= hi)) return false;
                 // A little more slack than the box: the hull crossing is computed another way than the tests.
                 cFirst = std::max(c0, static_cast<int>(std::ceil(lo - 1e-6)));
                 cLast = std::min(c1, static_cast<int>(std::floor(hi + 1e-6)));
             }
-            tally.pixelTests += static_cast<std::uint64_t>(std::max(0, cLast - cFirst + 1));
+            return true;
+        };
 #if UGVR_PROJECTOR_AVX512
-            // Wholly in front of the eye, into a cursor: two pixels at a time, their four faces each in the two
-            // halves of one vector, so that the division, the faces' arithmetic and the picks serve both (the
-            // single-pixel loop's expressions lane by lane: the same bits, the segments in the same order). An odd
-            // pixel left over goes to the loop below.
-            if constexpr (kCursor && !General) {
-                if (!eyeChecks) {
-                    int c = cFirst;
-                    for (; c < cLast; c += 2) {
-                        const __m512d eA = _mm512_add_pd(rowV, _mm512_mul_pd(wxV, _mm512_set1_pd(colX[c])));
-                        const __m512d eB = _mm512_add_pd(rowV, _mm512_mul_pd(wxV, _mm512_set1_pd(colX[c + 1])));
-                        const unsigned codeA = faceTable[_mm512_cmpgt_epi64_mask(_mm512_castpd_si512(eA), tieBelow8) & 63u];
-                        const unsigned codeB = faceTable[_mm512_cmpgt_epi64_mask(_mm512_castpd_si512(eB), tieBelow8) & 63u];
-                        tally.anomalies += (codeA == FaceTable::kAnomaly ? 1u : 0u) + (codeB == FaceTable::kAnomaly ? 1u : 0u);
-                        // Bit 7: a face code (the ray crosses the tetrahedron), not a miss or an anomaly.
-                        if (((codeA | codeB) & 0x80u) == 0) continue;
-                        const __m512d eab = _mm512_permutex2var_pd(eA, pairEdgeAB, eB);
-                        const __m512d ebc = _mm512_permutex2var_pd(eA, pairEdgeBC, eB);
-                        const __m512d eac = _mm512_permutex2var_pd(eA, pairEdgeAC, eB);
-                        const __m512d inv = _mm512_div_pd(_mm512_set1_pd(1.0), _mm512_add_pd(_mm512_sub_pd(ebc, eac), eab));
-                        const __m512d depth = _mm512_mul_pd(
-                            _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(ebc, za8), _mm512_mul_pd(eac, zb8)), _mm512_mul_pd(eab, zc8)), inv);
-                        const __m512d scalar = _mm512_mul_pd(
-                            _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(ebc, sa8), _mm512_mul_pd(eac, sb8)), _mm512_mul_pd(eab, sc8)), inv);
-                        const __m512i pick = _mm512_inserti64x4(
-                            _mm512_castsi256_si512(_mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.first[codeA & 15]))),
-                            _mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.second[codeB & 15])), 1);
-                        const __m512d ends = _mm512_permutex2var_pd(depth, pick, scalar);
-                        // The two pixels' depth scales side by side (adjacent in the table), each on its depth lanes.
-                        const std::uint32_t pixel = static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width) + c;
-                        const __m128d scaleAB = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(depthScale + pixel))));
-                        const __m512d scales = _mm512_mask_permutexvar_pd(_mm512_set1_pd(1.0), 0x33,
-                                                                          _mm512_setr_epi64(0, 0, 0, 0, 1, 1, 1, 1),
-                                                                          _mm512_castpd128_pd512(scaleAB));
-                        const __m256 floats = _mm512_cvtpd_ps(_mm512_mul_pd(ends, scales));
-                        // dOut > dIn (lanes 1 > 0 and 5 > 4); thinner than float resolution contributes nothing.
-                        const unsigned thick = _mm256_cmp_ps_mask(_mm256_movehdup_ps(floats), floats, _CMP_GT_OQ);
-                        // Each pixel's segment written at the cursor, which moves on only for a segment kept.
-                        auto put = [&](std::uint32_t p, __m128 f, bool keep) {
-                            RaySegment* const out = cursor.next;
-                            out->pixel = p - cursor.pixelBase;
-                            _mm_storeu_ps(reinterpret_cast<float*>(reinterpret_cast<char*>(out) + offsetof(RaySegment, depthIn)), f);
-                            cursor.next += keep ? 1 : 0;
-                            if (cursor.next == cursor.end) {
-                                tally.segments += static_cast<std::uint64_t>(cursor.next - cursorStart);
-                                cursor = sink.flushCursor(cursor.next);
-                                cursorStart = cursor.next;
-                            }
-                        };
-                        put(pixel, _mm256_castps256_ps128(floats), (codeA & 0x80u) != 0 && (thick & 1u) != 0);
-                        put(pixel + 1, _mm256_extractf128_ps(floats, 1), (codeB & 0x80u) != 0 && (thick & 0x10u) != 0);
-                    }
-                    if (c > cLast) continue;
-                    cFirst = c;
+        // Wholly in front of the eye, into a cursor: the tetrahedron's pixels as one sequence, row after row, two
+        // at a time, their four faces each in the two halves of one vector, so that the division, the faces'
+        // arithmetic and the picks serve both (the row loop's expressions lane by lane: the same bits, the
+        // segments in the same order). The rows' columns first, then one loop over all the pixels, which steps
+        // from row to row without a branch: a row's end, every seven pixels or so, was a mispredicted loop exit
+        // that threw away the long chains of the pixels in flight.
+        if constexpr (kCursor && !General) {
+            if (!eyeChecks) {
+                if (rowSpans_.size() < static_cast<std::size_t>(r1 - r0 + 3)) rowSpans_.resize(static_cast<std::size_t>(r1 - r0 + 3));
+                RowSpan* const rowSpan = rowSpans_.data();
+                std::uint32_t rows = 0, total = 0;
+                for (int r = r0; r <= r1; ++r) {
+                    int first, last;
+                    if (!rowColumns(r, first, last) || first > last) continue;
+                    rowSpan[rows++] = {rowY[r], first, last, static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width)};
+                    total += static_cast<std::uint32_t>(last - first + 1);
                 }
+                tally.pixelTests += total;
+                if (total == 0) continue;
+                // Two past the last row: a pixel to compute for a pair's missing second (never kept), and the
+                // row the last step reads.
+                rowSpan[rows] = rowSpan[rows - 1];
+                rowSpan[rows].last = rowSpan[rows].first;
+                rowSpan[rows + 1] = rowSpan[rows];
+                std::uint32_t span = 0;
+                int c = rowSpan[0].first;
+                // The pixel after (span, c): the next column, or the next row's first. (A branch, mispredicted at
+                // row ends; the same in arithmetic measured slower: the dependent chain through the row's record
+                // then limits each pair.)
+                auto step = [&] {
+                    ++c;
+                    if (c > rowSpan[span].last) c = rowSpan[++span].first;
+                };
+                std::uint64_t anomalies = 0;  // (a register: the tally's member lives in memory here)
+                for (std::uint32_t k = 0; k < total; k += 2) {
+                    const RowSpan& spanA = rowSpan[span];
+                    const int cA = c;
+                    step();
+                    const RowSpan& spanB = rowSpan[span];
+                    const int cB = c;
+                    step();
+                    const bool hasB = k + 1 < total;
+                    auto edges = [&](const RowSpan& row, int column) {
+                        const __m512d rowPart = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(wyV, _mm512_set1_pd(row.y)), wzV), _mm512_setzero_pd());
+                        return _mm512_add_pd(rowPart, _mm512_mul_pd(wxV, _mm512_set1_pd(colX[column])));
+                    };
+                    const __m512d eA = edges(spanA, cA), eB = edges(spanB, cB);
+                    const unsigned codeA = faceTable[_mm512_cmpgt_epi64_mask(_mm512_castpd_si512(eA), tieBelow8) & 63u];
+                    const unsigned codeB = hasB ? faceTable[_mm512_cmpgt_epi64_mask(_mm512_castpd_si512(eB), tieBelow8) & 63u] : 0u;
+                    anomalies += (codeA == FaceTable::kAnomaly ? 1u : 0u) + (codeB == FaceTable::kAnomaly ? 1u : 0u);
+                    // Bit 7: a face code (the ray crosses the tetrahedron), not a miss or an anomaly.
+                    if (((codeA | codeB) & 0x80u) == 0) continue;
+                    const __m512d eab = _mm512_permutex2var_pd(eA, pairEdgeAB, eB);
+                    const __m512d ebc = _mm512_permutex2var_pd(eA, pairEdgeBC, eB);
+                    const __m512d eac = _mm512_permutex2var_pd(eA, pairEdgeAC, eB);
+                    const __m512d inv = _mm512_div_pd(_mm512_set1_pd(1.0), _mm512_add_pd(_mm512_sub_pd(ebc, eac), eab));
+                    const __m512d depth = _mm512_mul_pd(
+                        _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(ebc, za8), _mm512_mul_pd(eac, zb8)), _mm512_mul_pd(eab, zc8)), inv);
+                    const __m512d scalar = _mm512_mul_pd(
+                        _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(ebc, sa8), _mm512_mul_pd(eac, sb8)), _mm512_mul_pd(eab, sc8)), inv);
+                    const __m512i pick = _mm512_inserti64x4(
+                        _mm512_castsi256_si512(_mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.first[codeA & 15]))),
+                        _mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.second[codeB & 15])), 1);
+                    const __m512d ends = _mm512_permutex2var_pd(depth, pick, scalar);
+                    const std::uint32_t pixelA = spanA.base + static_cast<std::uint32_t>(cA);
+                    const std::uint32_t pixelB = spanB.base + static_cast<std::uint32_t>(cB);
+                    // The two pixels' depth scales, each on its depth lanes.
+                    const __m128d scaleAB = _mm_cvtps_pd(_mm_unpacklo_ps(_mm_load_ss(depthScale + pixelA), _mm_load_ss(depthScale + pixelB)));
+                    const __m512d scales = _mm512_mask_permutexvar_pd(_mm512_set1_pd(1.0), 0x33, _mm512_setr_epi64(0, 0, 0, 0, 1, 1, 1, 1),
+                                                                      _mm512_castpd128_pd512(scaleAB));
+                    const __m256 floats = _mm512_cvtpd_ps(_mm512_mul_pd(ends, scales));
+                    // dOut > dIn (lanes 1 > 0 and 5 > 4); thinner than float resolution contributes nothing.
+                    const unsigned thick = _mm256_cmp_ps_mask(_mm256_movehdup_ps(floats), floats, _CMP_GT_OQ);
+                    // Each pixel's segment written at the cursor, which moves on only for a segment kept.
+                    auto put = [&](std::uint32_t p, __m128 f, bool keep) {
+                        RaySegment* const out = cursor.next;
+                        out->pixel = p - cursor.pixelBase;
+                        _mm_storeu_ps(reinterpret_cast<float*>(reinterpret_cast<char*>(out) + offsetof(RaySegment, depthIn)), f);
+                        cursor.next += keep ? 1 : 0;
+                        if (cursor.next == cursor.end) {
+                            tally.segments += static_cast<std::uint64_t>(cursor.next - cursorStart);
+                            cursor = sink.flushCursor(cursor.next);
+                            cursorStart = cursor.next;
+                        }
+                    };
+                    put(pixelA, _mm256_castps256_ps128(floats), (codeA & 0x80u) != 0 && (thick & 1u) != 0);
+                    put(pixelB, _mm256_extractf128_ps(floats, 1), (codeB & 0x80u) != 0 && (thick & 0x10u) != 0);
+                }
+                tally.anomalies += anomalies;
+                continue;
             }
+        }
 #endif
+        for (int r = r0; r <= r1; ++r) {
+            const double Y = rowY[r];
+#if UGVR_PROJECTOR_AVX512
+            const __m512d rowV = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(wyV, _mm512_set1_pd(Y)), wzV), _mm512_setzero_pd());
+#elif UGVR_PROJECTOR_AVX2
+            const __m256d rowY4 = _mm256_set1_pd(Y);
+            const __m256d zero4 = _mm256_setzero_pd();
+            const __m256d rowAB = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAB.wy, rowY4), edgeAB.wz), zero4);
+            const __m256d rowBC = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeBC.wy, rowY4), edgeBC.wz), zero4);
+            const __m256d rowAC = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAC.wy, rowY4), edgeAC.wz), zero4);
+#else
+            double rowPart[6];
+            for (int e = 0; e < 6; ++e) rowPart[e] = (wy[e] * Y + wz[e]) + 0.0;  // + 0: rows never -0
+#endif
+            int cFirst, cLast;
+            if (!rowColumns(r, cFirst, cLast)) continue;
+            tally.pixelTests += static_cast<std::uint64_t>(std::max(0, cLast - cFirst + 1));
             for (int c = cFirst; c <= cLast; ++c) {
                 const double X = colX[c];
                 double tIn, tOut, sIn, sOut;
