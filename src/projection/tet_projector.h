@@ -147,6 +147,7 @@ private:
         std::uint32_t base;
     };
     std::vector<RowSpan> rowSpans_;
+    std::vector<double> rowParts_;  // the AVX2 kernel's: per row its edges' row parts, three 4-lane vectors
     ProjectedVertices vertices_;  // projectBlock's transform of the current block
     VisibilitySorter sorter_;
     std::vector<std::uint32_t> order_;
@@ -760,6 +761,67 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                     };
                     put(pixelA, _mm256_castps256_ps128(floats), (codeA & 0x80u) != 0 && (thick & 1u) != 0);
                     put(pixelB, _mm256_extractf128_ps(floats, 1), (codeB & 0x80u) != 0 && (thick & 0x10u) != 0);
+                }
+                tally.anomalies += anomalies;
+                continue;
+            }
+        }
+#elif UGVR_PROJECTOR_AVX2
+        // The same sequence, one pixel a step (four faces fill the vector): each row's columns and its three
+        // row vectors first (the row loop's expressions), then one loop over all the tetrahedron's pixels.
+        if constexpr (kCursor && !General) {
+            if (!eyeChecks) {
+                const std::size_t need = static_cast<std::size_t>(r1 - r0 + 2);
+                if (rowSpans_.size() < need) {
+                    rowSpans_.resize(need);
+                    rowParts_.resize(12 * need);
+                }
+                RowSpan* const rowSpan = rowSpans_.data();
+                double* const rowPart = rowParts_.data();
+                std::uint32_t rows = 0, total = 0;
+                for (int r = r0; r <= r1; ++r) {
+                    int first, last;
+                    if (!rowColumns(r, first, last) || first > last) continue;
+                    const __m256d rowY4 = _mm256_set1_pd(rowY[r]), zero4 = _mm256_setzero_pd();
+                    double* const part = rowPart + 12 * rows;
+                    _mm256_storeu_pd(part, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAB.wy, rowY4), edgeAB.wz), zero4));
+                    _mm256_storeu_pd(part + 4, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeBC.wy, rowY4), edgeBC.wz), zero4));
+                    _mm256_storeu_pd(part + 8, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAC.wy, rowY4), edgeAC.wz), zero4));
+                    rowSpan[rows++] = {rowY[r], first, last, static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width)};
+                    total += static_cast<std::uint32_t>(last - first + 1);
+                }
+                tally.pixelTests += total;
+                if (total == 0) continue;
+                rowSpan[rows] = rowSpan[rows - 1];  // the row the last step reads
+                std::uint32_t span = 0;
+                int c = rowSpan[0].first;
+                std::uint64_t anomalies = 0;
+                auto side = [&](__m256d e, const FaceEdges& edges) {
+                    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(_mm256_castpd_si256(e), edges.tieBelow))));
+                };
+                for (std::uint32_t k = 0; k < total; ++k) {
+                    const std::uint32_t pixel = rowSpan[span].base + static_cast<std::uint32_t>(c);
+                    const double* const part = rowPart + 12 * span;
+                    const __m256d X4 = _mm256_set1_pd(colX[c]);
+                    // The next pixel: the next column, or the next row's first.
+                    if (++c > rowSpan[span].last) c = rowSpan[++span].first;
+                    const __m256d eab = _mm256_add_pd(_mm256_loadu_pd(part), _mm256_mul_pd(edgeAB.wx, X4));
+                    const __m256d ebc = _mm256_add_pd(_mm256_loadu_pd(part + 4), _mm256_mul_pd(edgeBC.wx, X4));
+                    const __m256d eac = _mm256_add_pd(_mm256_loadu_pd(part + 8), _mm256_mul_pd(edgeAC.wx, X4));
+                    const unsigned code = faceCodes[side(eab, edgeAB) | side(ebc, edgeBC) << 4 | side(eac, edgeAC) << 8];
+                    anomalies += code == FaceTable::kAnomaly ? 1u : 0u;
+                    if ((code & 0x80u) == 0) continue;  // a miss or an anomaly
+                    const __m128 floats = segmentFloats(faceEnds(eab, ebc, eac, faces, code), depthScale[pixel]);
+                    // thinner than float resolution: contributes nothing
+                    if (!(_mm_cvtss_f32(_mm_movehdup_ps(floats)) > _mm_cvtss_f32(floats))) continue;
+                    RaySegment* const out = cursor.next++;
+                    out->pixel = pixel - cursor.pixelBase;
+                    _mm_storeu_ps(reinterpret_cast<float*>(reinterpret_cast<char*>(out) + offsetof(RaySegment, depthIn)), floats);
+                    if (cursor.next == cursor.end) {
+                        tally.segments += static_cast<std::uint64_t>(cursor.next - cursorStart);
+                        cursor = sink.flushCursor(cursor.next);
+                        cursorStart = cursor.next;
+                    }
                 }
                 tally.anomalies += anomalies;
                 continue;
