@@ -139,15 +139,14 @@ private:
     void projectTetsWith(const CellBlock& block, const ProjectedVertices& vertices, const Index* tetVertices,
                          const std::uint32_t* list, std::size_t count, const ProjectionSetup& setup, Sink& sink);
 
-    // A tetrahedron's rows, for the AVX-512 kernel's pixel sequence: each row's Y, its columns and its first
-    // pixel's index.
+    // A tetrahedron's rows, for the vector kernels' pixel sequence: each row's columns and its first pixel's
+    // index (its edges' row parts in rowParts_).
     struct RowSpan {
-        double y;
         std::int32_t first, last;
         std::uint32_t base;
     };
     std::vector<RowSpan> rowSpans_;
-    std::vector<double> rowParts_;  // the AVX2 kernel's: per row its edges' row parts, three 4-lane vectors
+    std::vector<double> rowParts_;  // per row its edges' row parts (AVX-512: one 8-lane vector; AVX2: three 4-lane)
     ProjectedVertices vertices_;  // projectBlock's transform of the current block
     VisibilitySorter sorter_;
     std::vector<std::uint32_t> order_;
@@ -682,13 +681,19 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         // that threw away the long chains of the pixels in flight.
         if constexpr (kCursor && !General) {
             if (!eyeChecks) {
-                if (rowSpans_.size() < static_cast<std::size_t>(r1 - r0 + 3)) rowSpans_.resize(static_cast<std::size_t>(r1 - r0 + 3));
+                const std::size_t need = static_cast<std::size_t>(r1 - r0 + 3);
+                if (rowSpans_.size() < need) {
+                    rowSpans_.resize(need);
+                    rowParts_.resize(8 * need);
+                }
                 RowSpan* const rowSpan = rowSpans_.data();
+                double* const rowPart = rowParts_.data();
                 std::uint32_t rows = 0, total = 0;
                 for (int r = r0; r <= r1; ++r) {
                     int first, last;
                     if (!rowColumns(r, first, last) || first > last) continue;
-                    rowSpan[rows++] = {rowY[r], first, last, static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width)};
+                    _mm512_storeu_pd(rowPart + 8 * rows, _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(wyV, _mm512_set1_pd(rowY[r])), wzV), _mm512_setzero_pd()));
+                    rowSpan[rows++] = {first, last, static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width)};
                     total += static_cast<std::uint32_t>(last - first + 1);
                 }
                 tally.pixelTests += total;
@@ -698,6 +703,8 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 rowSpan[rows] = rowSpan[rows - 1];
                 rowSpan[rows].last = rowSpan[rows].first;
                 rowSpan[rows + 1] = rowSpan[rows];
+                _mm512_storeu_pd(rowPart + 8 * rows, _mm512_loadu_pd(rowPart + 8 * (rows - 1)));
+                _mm512_storeu_pd(rowPart + 8 * (rows + 1), _mm512_loadu_pd(rowPart + 8 * (rows - 1)));
                 std::uint32_t span = 0;
                 int c = rowSpan[0].first;
                 // The pixel after (span, c): the next column, or the next row's first. (A branch, mispredicted at
@@ -709,18 +716,18 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 };
                 std::uint64_t anomalies = 0;  // (a register: the tally's member lives in memory here)
                 for (std::uint32_t k = 0; k < total; k += 2) {
-                    const RowSpan& spanA = rowSpan[span];
+                    const std::uint32_t rowA = span;
                     const int cA = c;
                     step();
-                    const RowSpan& spanB = rowSpan[span];
+                    const std::uint32_t rowB = span;
                     const int cB = c;
                     step();
+                    const RowSpan &spanA = rowSpan[rowA], &spanB = rowSpan[rowB];
                     const bool hasB = k + 1 < total;
-                    auto edges = [&](const RowSpan& row, int column) {
-                        const __m512d rowPart = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(wyV, _mm512_set1_pd(row.y)), wzV), _mm512_setzero_pd());
-                        return _mm512_add_pd(rowPart, _mm512_mul_pd(wxV, _mm512_set1_pd(colX[column])));
+                    auto edges = [&](std::uint32_t row, int column) {
+                        return _mm512_add_pd(_mm512_loadu_pd(rowPart + 8 * row), _mm512_mul_pd(wxV, _mm512_set1_pd(colX[column])));
                     };
-                    const __m512d eA = edges(spanA, cA), eB = edges(spanB, cB);
+                    const __m512d eA = edges(rowA, cA), eB = edges(rowB, cB);
                     const unsigned codeA = faceTable[_mm512_cmpgt_epi64_mask(_mm512_castpd_si512(eA), tieBelow8) & 63u];
                     const unsigned codeB = hasB ? faceTable[_mm512_cmpgt_epi64_mask(_mm512_castpd_si512(eB), tieBelow8) & 63u] : 0u;
                     anomalies += (codeA == FaceTable::kAnomaly ? 1u : 0u) + (codeB == FaceTable::kAnomaly ? 1u : 0u);
@@ -787,7 +794,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                     _mm256_storeu_pd(part, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAB.wy, rowY4), edgeAB.wz), zero4));
                     _mm256_storeu_pd(part + 4, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeBC.wy, rowY4), edgeBC.wz), zero4));
                     _mm256_storeu_pd(part + 8, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAC.wy, rowY4), edgeAC.wz), zero4));
-                    rowSpan[rows++] = {rowY[r], first, last, static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width)};
+                    rowSpan[rows++] = {first, last, static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width)};
                     total += static_cast<std::uint32_t>(last - first + 1);
                 }
                 tally.pixelTests += total;
