@@ -918,25 +918,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 hit(static_cast<int>((code >> 2) & 3), tOut, sOut);
 #endif
 #if UGVR_PROJECTOR_AVX512 || UGVR_PROJECTOR_AVX2
-                // Wholly in front of the eye, into a cursor (the common case): the four numbers stay in one
-                // vector to the store. Elsewhere the scalar tail below.
-                if constexpr (kCursor && !General) {
-                    if (!eyeChecks) {
-                        const std::uint32_t pixel = static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width) + c;
-                        const __m128 floats = segmentFloats(ends, depthScale[pixel]);
-                        // thinner than float resolution: contributes nothing
-                        if (!(_mm_cvtss_f32(_mm_movehdup_ps(floats)) > _mm_cvtss_f32(floats))) continue;
-                        RaySegment* const out = cursor.next++;
-                        out->pixel = pixel - cursor.pixelBase;
-                        _mm_storeu_ps(reinterpret_cast<float*>(reinterpret_cast<char*>(out) + offsetof(RaySegment, depthIn)), floats);
-                        if (cursor.next == cursor.end) {
-                            tally.segments += static_cast<std::uint64_t>(cursor.next - cursorStart);
-                            cursor = sink.flushCursor(cursor.next);
-                            cursorStart = cursor.next;
-                        }
-                        continue;
-                    }
-                }
+                // (A tetrahedron wholly in front of the eye, into a cursor, took the pixel sequence above.)
                 {
                     alignas(32) double endAt[4];
                     _mm256_store_pd(endAt, ends);
