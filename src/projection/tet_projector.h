@@ -677,8 +677,8 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         // at a time, their four faces each in the two halves of one vector, so that the division, the faces'
         // arithmetic and the picks serve both (the row loop's expressions lane by lane: the same bits, the
         // segments in the same order). The rows' columns first, then one loop over all the pixels, which steps
-        // from row to row without a branch: a row's end, every seven pixels or so, was a mispredicted loop exit
-        // that threw away the long chains of the pixels in flight.
+        // from a row's last column to the next row's first: one loop exit a tetrahedron instead of one a row
+        // (rows hold about seven pixels), and pairs that run across rows.
         if constexpr (kCursor && !General) {
             if (!eyeChecks) {
                 const std::size_t need = static_cast<std::size_t>(r1 - r0 + 3);
