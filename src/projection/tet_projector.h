@@ -384,6 +384,16 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
     SegmentCursor cursor{};
     if constexpr (kCursor) cursor = sink.openCursor();
     RaySegment* cursorStart = cursor.next;
+    // After the cursor moved on: a full buffer is handed to the sink (counted by how far the cursor moved).
+    auto handOnIfFull = [&] {
+        if constexpr (kCursor) {
+            if (cursor.next == cursor.end) {
+                tally.segments += static_cast<std::uint64_t>(cursor.next - cursorStart);
+                cursor = sink.flushCursor(cursor.next);
+                cursorStart = cursor.next;
+            }
+        }
+    };
     // The transformed vertices through local pointers: the sink's stores might alias the vectors' own fields.
     const double *const hx = vertices.hx.data(), *const hy = vertices.hy.data(), *const hw = vertices.hw.data();
     const double *const vdepth = vertices.depth.data(), *const pu = vertices.u.data(), *const pv = vertices.v.data();
@@ -514,6 +524,8 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         const __m512i pairEdgeAB = _mm512_setr_epi64(3, 1, 0, 0, 11, 9, 8, 8);
         const __m512i pairEdgeBC = _mm512_setr_epi64(5, 5, 4, 3, 13, 13, 12, 11);
         const __m512i pairEdgeAC = _mm512_setr_epi64(4, 2, 2, 1, 12, 10, 10, 9);
+        // Row Y's part of the six edge functions (+ 0: rows never -0).
+        auto rowEdges = [&](double Y) { return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(wyV, _mm512_set1_pd(Y)), wzV), _mm512_setzero_pd()); };
         const __m512d za8 = _mm512_broadcast_f64x4(faces.za), zb8 = _mm512_broadcast_f64x4(faces.zb),
                       zc8 = _mm512_broadcast_f64x4(faces.zc), sa8 = _mm512_broadcast_f64x4(faces.sa),
                       sb8 = _mm512_broadcast_f64x4(faces.sb), sc8 = _mm512_broadcast_f64x4(faces.sc);
@@ -568,6 +580,22 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         };
         const FaceEdges edgeAB = faceEdges(Ax, Ay, Aw, Bx, By, Bw), edgeBC = faceEdges(Bx, By, Bw, Cx, Cy, Cw),
                         edgeAC = faceEdges(Ax, Ay, Aw, Cx, Cy, Cw);
+        // E > 0, or E >= 0 on a tie-positive edge, as E's bits compared as a signed integer: above 0 on the other
+        // lanes, above -1 on those (a double's sign and order are its bits', and E is never -0: "rows never -0").
+        // One integer comparison a vector, a bit a face.
+        auto side = [](__m256d e, const FaceEdges& edges) {
+            return static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(_mm256_castpd_si256(e), edges.tieBelow))));
+        };
+        // Row Y's part of each face's three edge functions (+ 0: rows never -0).
+        struct RowEdges {
+            __m256d ab, bc, ac;
+        };
+        auto rowEdges = [&](double Y) {
+            const __m256d rowY4 = _mm256_set1_pd(Y), zero4 = _mm256_setzero_pd();
+            return RowEdges{_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAB.wy, rowY4), edgeAB.wz), zero4),
+                            _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeBC.wy, rowY4), edgeBC.wz), zero4),
+                            _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAC.wy, rowY4), edgeAC.wz), zero4)};
+        };
         const FaceValues faces = faceValues(vz, vs);
 #else
         double wx[6], wy[6], wz[6];
@@ -692,7 +720,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 for (int r = r0; r <= r1; ++r) {
                     int first, last;
                     if (!rowColumns(r, first, last) || first > last) continue;
-                    _mm512_storeu_pd(rowPart + 8 * rows, _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(wyV, _mm512_set1_pd(rowY[r])), wzV), _mm512_setzero_pd()));
+                    _mm512_storeu_pd(rowPart + 8 * rows, rowEdges(rowY[r]));
                     rowSpan[rows++] = {first, last, static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width)};
                     total += static_cast<std::uint32_t>(last - first + 1);
                 }
@@ -760,11 +788,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                         out->pixel = p - cursor.pixelBase;
                         _mm_storeu_ps(reinterpret_cast<float*>(reinterpret_cast<char*>(out) + offsetof(RaySegment, depthIn)), f);
                         cursor.next += keep ? 1 : 0;
-                        if (cursor.next == cursor.end) {
-                            tally.segments += static_cast<std::uint64_t>(cursor.next - cursorStart);
-                            cursor = sink.flushCursor(cursor.next);
-                            cursorStart = cursor.next;
-                        }
+                        handOnIfFull();
                     };
                     put(pixelA, _mm256_castps256_ps128(floats), (codeA & 0x80u) != 0 && (thick & 1u) != 0);
                     put(pixelB, _mm256_extractf128_ps(floats, 1), (codeB & 0x80u) != 0 && (thick & 0x10u) != 0);
@@ -789,11 +813,11 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 for (int r = r0; r <= r1; ++r) {
                     int first, last;
                     if (!rowColumns(r, first, last) || first > last) continue;
-                    const __m256d rowY4 = _mm256_set1_pd(rowY[r]), zero4 = _mm256_setzero_pd();
+                    const RowEdges row = rowEdges(rowY[r]);
                     double* const part = rowPart + 12 * rows;
-                    _mm256_storeu_pd(part, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAB.wy, rowY4), edgeAB.wz), zero4));
-                    _mm256_storeu_pd(part + 4, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeBC.wy, rowY4), edgeBC.wz), zero4));
-                    _mm256_storeu_pd(part + 8, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAC.wy, rowY4), edgeAC.wz), zero4));
+                    _mm256_storeu_pd(part, row.ab);
+                    _mm256_storeu_pd(part + 4, row.bc);
+                    _mm256_storeu_pd(part + 8, row.ac);
                     rowSpan[rows++] = {first, last, static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width)};
                     total += static_cast<std::uint32_t>(last - first + 1);
                 }
@@ -803,9 +827,6 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 std::uint32_t span = 0;
                 int c = rowSpan[0].first;
                 std::uint64_t anomalies = 0;
-                auto side = [&](__m256d e, const FaceEdges& edges) {
-                    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(_mm256_castpd_si256(e), edges.tieBelow))));
-                };
                 for (std::uint32_t k = 0; k < total; ++k) {
                     const std::uint32_t pixel = rowSpan[span].base + static_cast<std::uint32_t>(c);
                     const double* const part = rowPart + 12 * span;
@@ -824,11 +845,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                     RaySegment* const out = cursor.next++;
                     out->pixel = pixel - cursor.pixelBase;
                     _mm_storeu_ps(reinterpret_cast<float*>(reinterpret_cast<char*>(out) + offsetof(RaySegment, depthIn)), floats);
-                    if (cursor.next == cursor.end) {
-                        tally.segments += static_cast<std::uint64_t>(cursor.next - cursorStart);
-                        cursor = sink.flushCursor(cursor.next);
-                        cursorStart = cursor.next;
-                    }
+                    handOnIfFull();
                 }
                 tally.anomalies += anomalies;
                 continue;
@@ -838,13 +855,10 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         for (int r = r0; r <= r1; ++r) {
             const double Y = rowY[r];
 #if UGVR_PROJECTOR_AVX512
-            const __m512d rowV = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(wyV, _mm512_set1_pd(Y)), wzV), _mm512_setzero_pd());
+            const __m512d rowV = rowEdges(Y);
 #elif UGVR_PROJECTOR_AVX2
-            const __m256d rowY4 = _mm256_set1_pd(Y);
-            const __m256d zero4 = _mm256_setzero_pd();
-            const __m256d rowAB = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAB.wy, rowY4), edgeAB.wz), zero4);
-            const __m256d rowBC = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeBC.wy, rowY4), edgeBC.wz), zero4);
-            const __m256d rowAC = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(edgeAC.wy, rowY4), edgeAC.wz), zero4);
+            const RowEdges row = rowEdges(Y);
+            const __m256d rowAB = row.ab, rowBC = row.bc, rowAC = row.ac;
 #else
             double rowPart[6];
             for (int e = 0; e < 6; ++e) rowPart[e] = (wy[e] * Y + wz[e]) + 0.0;  // + 0: rows never -0
@@ -879,12 +893,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 const __m256d eab = _mm256_add_pd(rowAB, _mm256_mul_pd(edgeAB.wx, X4));
                 const __m256d ebc = _mm256_add_pd(rowBC, _mm256_mul_pd(edgeBC.wx, X4));
                 const __m256d eac = _mm256_add_pd(rowAC, _mm256_mul_pd(edgeAC.wx, X4));
-                // E > 0, or E >= 0 on a tie-positive edge, as E's bits compared as a signed integer: above 0 on the
-                // other lanes, above -1 on those (a double's sign and order are its bits', and E is never -0:
-                // "rows never -0"). One integer comparison a vector; the three masks index the table.
-                auto side = [&](__m256d e, const FaceEdges& edges) {
-                    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(_mm256_castpd_si256(e), edges.tieBelow))));
-                };
+                // The three side masks index the table.
                 const unsigned code = faceCodes[side(eab, edgeAB) | side(ebc, edgeBC) << 4 | side(eac, edgeAC) << 8];
                 if (code == 0) continue;  // the ray misses the tetrahedron
                 if (code == FaceTable::kAnomaly) {
@@ -955,11 +964,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 if (!(dOut > dIn)) continue;  // thinner than float resolution: contributes nothing
                 if constexpr (kCursor) {  // counted by how far the cursor moved
                     *cursor.next++ = RaySegment{pixel - cursor.pixelBase, dIn, dOut, static_cast<float>(sIn), static_cast<float>(sOut)};
-                    if (cursor.next == cursor.end) {
-                        tally.segments += static_cast<std::uint64_t>(cursor.next - cursorStart);
-                        cursor = sink.flushCursor(cursor.next);
-                        cursorStart = cursor.next;
-                    }
+                    handOnIfFull();
                 } else {
                     ++tally.segments;
                     sink.emit(r, c, dIn, dOut, static_cast<float>(sIn), static_cast<float>(sOut));
