@@ -139,14 +139,11 @@ private:
     void projectTetsWith(const CellBlock& block, const ProjectedVertices& vertices, const Index* tetVertices,
                          const std::uint32_t* list, std::size_t count, const ProjectionSetup& setup, Sink& sink);
 
-    // A tetrahedron's rows, for the vector kernels' pixel sequence: each row's columns and its first pixel's
-    // index (its edges' row parts in rowParts_).
-    struct RowSpan {
-        std::int32_t first, last;
-        std::uint32_t base;
-    };
-    std::vector<RowSpan> rowSpans_;
     std::vector<double> rowParts_;  // per row its edges' row parts (AVX-512: one 8-lane vector; AVX2: three 4-lane)
+    // The vector kernels' pixel sequence (a tetrahedron's pixels, row after row), one entry a pixel: its column,
+    // its row's offset in rowParts_ and its pixel index (detail::appendRowPixels).
+    std::vector<std::int32_t> sequenceColumn_;
+    std::vector<std::uint32_t> sequencePart_, sequencePixel_;
     ProjectedVertices vertices_;  // projectBlock's transform of the current block
     VisibilitySorter sorter_;
     std::vector<std::uint32_t> order_;
@@ -316,6 +313,31 @@ inline __m256d faceEnds(__m256d eab, __m256d ebc, __m256d eac, const FaceValues&
 // the scalar tail's arithmetic lane by lane (the scalars' product by 1 is exact), one conversion for the four.
 inline __m128 segmentFloats(__m256d ends, float depthScale) {
     return _mm256_cvtpd_ps(_mm256_mul_pd(ends, _mm256_blend_pd(_mm256_set1_pd(1.0), _mm256_set1_pd(double(depthScale)), 0b0011)));
+}
+inline constexpr int kSequenceChunk = 16;
+// Appends a row's pixels first..last to the vector kernels' pixel sequence at `at`: their columns, the row's
+// offset `part` into the row parts and their pixel indices (row start `base` plus column), in whole chunks of
+// kSequenceChunk: a few stores a row instead of a loop over its pixels (rows hold about seven); the next row
+// overwrites what lies past `last`.
+inline void appendRowPixels(int first, int last, int base, std::uint32_t part, std::int32_t* column,
+                            std::uint32_t* parts, std::uint32_t* pixel, std::uint32_t at) {
+    for (int x = first; x <= last; x += kSequenceChunk, at += kSequenceChunk) {
+#if UGVR_PROJECTOR_AVX512
+        const __m512i columns = _mm512_add_epi32(_mm512_set1_epi32(x), _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+        _mm512_storeu_si512(column + at, columns);
+        _mm512_storeu_si512(parts + at, _mm512_set1_epi32(static_cast<int>(part)));
+        _mm512_storeu_si512(pixel + at, _mm512_add_epi32(columns, _mm512_set1_epi32(base)));
+#else
+        const __m256i columns = _mm256_add_epi32(_mm256_set1_epi32(x), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+        const __m256i columns2 = _mm256_add_epi32(columns, _mm256_set1_epi32(8));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(column + at), columns);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(column + at + 8), columns2);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(parts + at), _mm256_set1_epi32(static_cast<int>(part)));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(parts + at + 8), _mm256_set1_epi32(static_cast<int>(part)));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(pixel + at), _mm256_add_epi32(columns, _mm256_set1_epi32(base)));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(pixel + at + 8), _mm256_add_epi32(columns2, _mm256_set1_epi32(base)));
+#endif
+    }
 }
 #endif
 
@@ -704,62 +726,54 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         // Wholly in front of the eye, into a cursor: the tetrahedron's pixels as one sequence, row after row, two
         // at a time, their four faces each in the two halves of one vector, so that the division, the faces'
         // arithmetic and the picks serve both (the row loop's expressions lane by lane: the same bits, the
-        // segments in the same order). The rows' columns first, then one loop over all the pixels, which steps
-        // from a row's last column to the next row's first: one loop exit a tetrahedron instead of one a row
-        // (rows hold about seven pixels), and pairs that run across rows.
+        // segments in the same order). The rows' pixels are listed first (appendRowPixels), then one loop runs
+        // over the list: one loop exit a tetrahedron instead of one a row (rows hold about seven pixels), pairs
+        // that run across rows, and no step from pixel to pixel (a step from a row's last column to the next
+        // row's first was a branch mispredicted at every row's end, or in arithmetic a dependent chain).
         if constexpr (kCursor && !General) {
             if (!eyeChecks) {
-                const std::size_t need = static_cast<std::size_t>(r1 - r0 + 3);
-                if (rowSpans_.size() < need) {
-                    rowSpans_.resize(need);
-                    rowParts_.resize(8 * need);
+                const std::size_t rowsNeed = static_cast<std::size_t>(r1 - r0 + 2);
+                const std::size_t pixelsNeed = static_cast<std::size_t>(c1 - c0 + 1) * rowsNeed + kSequenceChunk + 1;
+                if (rowParts_.size() < 8 * rowsNeed) rowParts_.resize(8 * rowsNeed);
+                if (sequenceColumn_.size() < pixelsNeed) {
+                    sequenceColumn_.resize(pixelsNeed);
+                    sequencePart_.resize(pixelsNeed);
+                    sequencePixel_.resize(pixelsNeed);
                 }
-                RowSpan* const rowSpan = rowSpans_.data();
                 double* const rowPart = rowParts_.data();
+                std::int32_t* const seqColumn = sequenceColumn_.data();
+                std::uint32_t *const seqPart = sequencePart_.data(), *const seqPixel = sequencePixel_.data();
                 std::uint32_t rows = 0, total = 0;
                 for (int r = r0; r <= r1; ++r) {
                     int first, last;
                     if (!rowColumns(r, first, last) || first > last) continue;
                     _mm512_storeu_pd(rowPart + 8 * rows, rowEdges(rowY[r]));
-                    rowSpan[rows++] = {first, last, static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width)};
+                    appendRowPixels(first, last, r * width, 8 * rows, seqColumn, seqPart, seqPixel, total);
+                    ++rows;
                     total += static_cast<std::uint32_t>(last - first + 1);
                 }
                 tally.pixelTests += total;
                 if (total == 0) continue;
-                // Two past the last row: a pixel to compute for a pair's missing second (never kept), and the
-                // row the last step reads.
-                rowSpan[rows] = rowSpan[rows - 1];
-                rowSpan[rows].last = rowSpan[rows].first;
-                rowSpan[rows + 1] = rowSpan[rows];
-                _mm512_storeu_pd(rowPart + 8 * rows, _mm512_loadu_pd(rowPart + 8 * (rows - 1)));
-                _mm512_storeu_pd(rowPart + 8 * (rows + 1), _mm512_loadu_pd(rowPart + 8 * (rows - 1)));
-                std::uint32_t span = 0;
-                int c = rowSpan[0].first;
-                // The pixel after (span, c): the next column, or the next row's first. (A branch, mispredicted at
-                // row ends; the same in arithmetic measured slower: the dependent chain through the row's record
-                // then limits each pair.)
-                auto step = [&] {
-                    ++c;
-                    if (c > rowSpan[span].last) c = rowSpan[++span].first;
-                };
+                // A pair's missing second: the last pixel again, on a row whose edge functions are all negative, so
+                // that it misses (never kept) without a test in the loop.
+                seqColumn[total] = seqColumn[total - 1];
+                seqPixel[total] = seqPixel[total - 1];
+                seqPart[total] = 8 * rows;
+                _mm512_storeu_pd(rowPart + 8 * rows, _mm512_set1_pd(-1e300));
                 std::uint64_t anomalies = 0;  // (a register: the tally's member lives in memory here)
                 for (std::uint32_t k = 0; k < total; k += 2) {
-                    const std::uint32_t rowA = span;
-                    const int cA = c;
-                    step();
-                    const std::uint32_t rowB = span;
-                    const int cB = c;
-                    step();
-                    const RowSpan &spanA = rowSpan[rowA], &spanB = rowSpan[rowB];
-                    const bool hasB = k + 1 < total;
-                    auto edges = [&](std::uint32_t row, int column) {
-                        return _mm512_add_pd(_mm512_loadu_pd(rowPart + 8 * row), _mm512_mul_pd(wxV, _mm512_set1_pd(colX[column])));
+                    const int cA = seqColumn[k], cB = seqColumn[k + 1];
+                    const std::uint32_t partA = seqPart[k], partB = seqPart[k + 1];
+                    const std::uint32_t pixelA = seqPixel[k], pixelB = seqPixel[k + 1];
+                    auto edges = [&](std::uint32_t part, int column) {
+                        return _mm512_add_pd(_mm512_loadu_pd(rowPart + part), _mm512_mul_pd(wxV, _mm512_set1_pd(colX[column])));
                     };
-                    const __m512d eA = edges(rowA, cA), eB = edges(rowB, cB);
+                    const __m512d eA = edges(partA, cA), eB = edges(partB, cB);
                     const unsigned codeA = faceTable[_mm512_cmpgt_epi64_mask(_mm512_castpd_si512(eA), tieBelow8) & 63u];
-                    const unsigned codeB = hasB ? faceTable[_mm512_cmpgt_epi64_mask(_mm512_castpd_si512(eB), tieBelow8) & 63u] : 0u;
-                    anomalies += (codeA == FaceTable::kAnomaly ? 1u : 0u) + (codeB == FaceTable::kAnomaly ? 1u : 0u);
-                    // Bit 7: a face code (the ray crosses the tetrahedron), not a miss or an anomaly.
+                    const unsigned codeB = faceTable[_mm512_cmpgt_epi64_mask(_mm512_castpd_si512(eB), tieBelow8) & 63u];
+                    // Bit 6 is set only in kAnomaly (rare), bit 7 in every face code (the ray crosses the tetrahedron).
+                    if (((codeA | codeB) & FaceTable::kAnomaly) != 0) [[unlikely]]
+                        anomalies += (codeA == FaceTable::kAnomaly ? 1u : 0u) + (codeB == FaceTable::kAnomaly ? 1u : 0u);
                     if (((codeA | codeB) & 0x80u) == 0) continue;
                     const __m512d eab = _mm512_permutex2var_pd(eA, pairEdgeAB, eB);
                     const __m512d ebc = _mm512_permutex2var_pd(eA, pairEdgeBC, eB);
@@ -773,8 +787,6 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                         _mm512_castsi256_si512(_mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.first[codeA & 15]))),
                         _mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.second[codeB & 15])), 1);
                     const __m512d ends = _mm512_permutex2var_pd(depth, pick, scalar);
-                    const std::uint32_t pixelA = spanA.base + static_cast<std::uint32_t>(cA);
-                    const std::uint32_t pixelB = spanB.base + static_cast<std::uint32_t>(cB);
                     // The two pixels' depth scales, each on its depth lanes.
                     const __m128d scaleAB = _mm_cvtps_pd(_mm_unpacklo_ps(_mm_load_ss(depthScale + pixelA), _mm_load_ss(depthScale + pixelB)));
                     const __m512d scales = _mm512_mask_permutexvar_pd(_mm512_set1_pd(1.0), 0x33, _mm512_setr_epi64(0, 0, 0, 0, 1, 1, 1, 1),
@@ -798,17 +810,21 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
             }
         }
 #elif UGVR_PROJECTOR_AVX2
-        // The same sequence, one pixel a step (four faces fill the vector): each row's columns and its three
-        // row vectors first (the row loop's expressions), then one loop over all the tetrahedron's pixels.
+        // The same sequence, one pixel a step (four faces fill the vector): each row's pixels and its three row
+        // vectors first (the row loop's expressions), then one loop over the list.
         if constexpr (kCursor && !General) {
             if (!eyeChecks) {
-                const std::size_t need = static_cast<std::size_t>(r1 - r0 + 2);
-                if (rowSpans_.size() < need) {
-                    rowSpans_.resize(need);
-                    rowParts_.resize(12 * need);
+                const std::size_t rowsNeed = static_cast<std::size_t>(r1 - r0 + 1);
+                const std::size_t pixelsNeed = static_cast<std::size_t>(c1 - c0 + 1) * rowsNeed + kSequenceChunk;
+                if (rowParts_.size() < 12 * rowsNeed) rowParts_.resize(12 * rowsNeed);
+                if (sequenceColumn_.size() < pixelsNeed) {
+                    sequenceColumn_.resize(pixelsNeed);
+                    sequencePart_.resize(pixelsNeed);
+                    sequencePixel_.resize(pixelsNeed);
                 }
-                RowSpan* const rowSpan = rowSpans_.data();
                 double* const rowPart = rowParts_.data();
+                std::int32_t* const seqColumn = sequenceColumn_.data();
+                std::uint32_t *const seqPart = sequencePart_.data(), *const seqPixel = sequencePixel_.data();
                 std::uint32_t rows = 0, total = 0;
                 for (int r = r0; r <= r1; ++r) {
                     int first, last;
@@ -818,27 +834,24 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                     _mm256_storeu_pd(part, row.ab);
                     _mm256_storeu_pd(part + 4, row.bc);
                     _mm256_storeu_pd(part + 8, row.ac);
-                    rowSpan[rows++] = {first, last, static_cast<std::uint32_t>(r) * static_cast<std::uint32_t>(width)};
+                    appendRowPixels(first, last, r * width, 12 * rows, seqColumn, seqPart, seqPixel, total);
+                    ++rows;
                     total += static_cast<std::uint32_t>(last - first + 1);
                 }
                 tally.pixelTests += total;
-                if (total == 0) continue;
-                rowSpan[rows] = rowSpan[rows - 1];  // the row the last step reads
-                std::uint32_t span = 0;
-                int c = rowSpan[0].first;
                 std::uint64_t anomalies = 0;
                 for (std::uint32_t k = 0; k < total; ++k) {
-                    const std::uint32_t pixel = rowSpan[span].base + static_cast<std::uint32_t>(c);
-                    const double* const part = rowPart + 12 * span;
-                    const __m256d X4 = _mm256_set1_pd(colX[c]);
-                    // The next pixel: the next column, or the next row's first.
-                    if (++c > rowSpan[span].last) c = rowSpan[++span].first;
+                    const std::uint32_t pixel = seqPixel[k];
+                    const double* const part = rowPart + seqPart[k];
+                    const __m256d X4 = _mm256_set1_pd(colX[seqColumn[k]]);
                     const __m256d eab = _mm256_add_pd(_mm256_loadu_pd(part), _mm256_mul_pd(edgeAB.wx, X4));
                     const __m256d ebc = _mm256_add_pd(_mm256_loadu_pd(part + 4), _mm256_mul_pd(edgeBC.wx, X4));
                     const __m256d eac = _mm256_add_pd(_mm256_loadu_pd(part + 8), _mm256_mul_pd(edgeAC.wx, X4));
                     const unsigned code = faceCodes[side(eab, edgeAB) | side(ebc, edgeBC) << 4 | side(eac, edgeAC) << 8];
-                    anomalies += code == FaceTable::kAnomaly ? 1u : 0u;
-                    if ((code & 0x80u) == 0) continue;  // a miss or an anomaly
+                    if ((code & 0x80u) == 0) {  // a miss or an anomaly
+                        anomalies += code == FaceTable::kAnomaly ? 1u : 0u;
+                        continue;
+                    }
                     const __m128 floats = segmentFloats(faceEnds(eab, ebc, eac, faces, code), depthScale[pixel]);
                     // thinner than float resolution: contributes nothing
                     if (!(_mm_cvtss_f32(_mm_movehdup_ps(floats)) > _mm_cvtss_f32(floats))) continue;
