@@ -18,6 +18,12 @@
 #else
 #define UGVR_INTEGRATE_AVX2 0
 #endif
+// And where it has AVX-512 too: sixteen thin plateau segments at a time (integratePlateauRecordsSixteen).
+#if UGVR_INTEGRATE_AVX2 && defined(__AVX512F__)
+#define UGVR_INTEGRATE_AVX512 1
+#else
+#define UGVR_INTEGRATE_AVX512 0
+#endif
 
 extern "C" {
 // libcerf (Debian libcerf-dev). Declared here rather than through <cerf.h>, whose complex-valued C
@@ -209,6 +215,17 @@ struct Lanes {
     Lanes(Register x) : v(x) {}
     explicit Lanes(Scalar x) : v(RegisterOf<Scalar, N>::broadcast(x)) {}
 };
+#if UGVR_INTEGRATE_AVX512
+template <>
+struct RegisterOf<float, 16> {
+    using Type = __m512;
+    static Type broadcast(float x) { return _mm512_set1_ps(x); }
+};
+using Float16 = Lanes<float, 16>;
+inline Float16 operator+(Float16 a, Float16 b) { return _mm512_add_ps(a.v, b.v); }
+inline Float16 operator-(Float16 a, Float16 b) { return _mm512_sub_ps(a.v, b.v); }
+inline Float16 operator*(Float16 a, Float16 b) { return _mm512_mul_ps(a.v, b.v); }
+#endif
 using Double4 = Lanes<double, 4>;
 using Float8 = Lanes<float, 8>;
 using Float4 = Lanes<float, 4>;
@@ -568,6 +585,54 @@ inline bool integratePlateauRecords(const PieceCoefficients& tables, int hint, c
     return true;
 }
 
+#if UGVR_INTEGRATE_AVX512
+// integratePlateauRecords on sixteen records at once (AVX-512): the same tests and arithmetic lane by lane, the
+// same bits; false, nothing written, where any of the sixteen is not thin on the hint's plateau.
+template <int Field>
+inline __m512 recordFieldSixteen(const __m512 (&r)[5]) {
+    // Field f of record j is float 5 j + f of the 80: register (5 j + f) / 16, lane (5 j + f) % 16; 5 j mod 16
+    // runs over all sixteen lanes, so four blends and one permute gather a field (as recordField does for eight).
+    constexpr auto laneMask = [](int reg) {
+        unsigned mask = 0;
+        for (int j = 0; j < 16; ++j)
+            if ((5 * j + Field) / 16 == reg) mask |= 1u << ((5 * j + Field) % 16);
+        return static_cast<__mmask16>(mask);
+    };
+    __m512 v = r[0];
+    v = _mm512_mask_blend_ps(laneMask(1), v, r[1]);
+    v = _mm512_mask_blend_ps(laneMask(2), v, r[2]);
+    v = _mm512_mask_blend_ps(laneMask(3), v, r[3]);
+    v = _mm512_mask_blend_ps(laneMask(4), v, r[4]);
+    constexpr auto lane = [](int j) { return (5 * j + Field) % 16; };
+    return _mm512_permutexvar_ps(_mm512_setr_epi32(lane(0), lane(1), lane(2), lane(3), lane(4), lane(5), lane(6), lane(7), lane(8),
+                                                   lane(9), lane(10), lane(11), lane(12), lane(13), lane(14), lane(15)),
+                                 v);
+}
+inline bool integratePlateauRecordsSixteen(const PieceCoefficients& tables, int hint, const RaySegment* seg, Rgba* out) {
+    if (tables.coefficient[2][hint] != 0) return false;
+    const float* p = reinterpret_cast<const float*>(seg);
+    const __m512 r[5] = {_mm512_loadu_ps(p), _mm512_loadu_ps(p + 16), _mm512_loadu_ps(p + 32), _mm512_loadu_ps(p + 48),
+                         _mm512_loadu_ps(p + 64)};
+    const __m512 s0 = recordFieldSixteen<3>(r), s1 = recordFieldSixteen<4>(r);
+    const __m512 lower = _mm512_set1_ps(tables.lowerCeiling[hint]), upper = _mm512_set1_ps(tables.upperCeiling[hint]);
+    auto inPiece = [&](__m512 s) {
+        return static_cast<unsigned>(_mm512_cmp_ps_mask(s, lower, _CMP_GE_OQ) & ~_mm512_cmp_ps_mask(s, upper, _CMP_GE_OQ));
+    };
+    if ((inPiece(s0) & inPiece(s1) & 0xFFFFu) != 0xFFFFu) return false;
+    const float* f = &tables.plateau[hint].tau;
+    const Float16 tau(f[0]), length = _mm512_sub_ps(recordFieldSixteen<2>(r), recordFieldSixteen<1>(r));
+    // thinLanes: length > 0 and tau length < kThinPlateau
+    const unsigned thin = _mm512_cmp_ps_mask(length.v, _mm512_setzero_ps(), _CMP_GT_OQ) &
+                          _mm512_cmp_ps_mask((tau * length).v, _mm512_set1_ps(kThinPlateau), _CMP_LT_OQ);
+    if (thin != 0xFFFFu) return false;
+    const Float16 rgb0[3] = {Float16(f[2]), Float16(f[3]), Float16(f[4])}, drgb[3] = {Float16(f[5]), Float16(f[6]), Float16(f[7])};
+    const PlateauResult<Float16> c = integratePlateauOf(tau, Float16(f[1]), rgb0, drgb, Float16(s0), Float16(s1), length);
+    auto half = [](Float16 x, int h) { return Float8(h ? _mm512_extractf32x8_ps(x.v, 1) : _mm512_castps512_ps256(x.v)); };
+    for (int h = 0; h < 2; ++h) storeEight(PlateauResult<Float8>{half(c.r, h), half(c.g, h), half(c.b, h), half(c.a, h)}, out + 8 * h);
+    return true;
+}
+#endif
+
 } // namespace
 #endif
 
@@ -623,9 +688,19 @@ void integrateBatchLanes(const TransferFunction& tf, double* s0, double* s1, dou
 void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction& tf, const RaySegment* seg,
                         double* s0, double* s1, double* length, std::size_t n, Rgba* o, int& piece) {
     int hint = std::clamp(piece, 0, tables.breakpoints);  // the vector path's piece hint
+#if UGVR_INTEGRATE_AVX512
+    std::size_t doneBelow = 0;  // groups below this were written by the sixteen-record path with the group before
+#endif
     integrateBatchLanes<8>(
         tf, s0, s1, length, n, o, piece,
         [&](std::size_t i, Rgba* out) {
+#if UGVR_INTEGRATE_AVX512
+            if (i < doneBelow) return LaneMasks{0, {0, 0, 0}};
+            if (i + 16 <= n && integratePlateauRecordsSixteen(tables, hint, seg + i, o + i)) {  // (out is o + i here)
+                doneBelow = i + 16;
+                return LaneMasks{0, {0, 0, 0}};
+            }
+#endif
             if (i + 8 <= n) {
                 if (integratePlateauRecords(tables, hint, seg + i, out)) return LaneMasks{0, {0, 0, 0}};
                 unpackEightAvx2(seg + i, s0 + i, s1 + i, length + i);
