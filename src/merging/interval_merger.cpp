@@ -50,13 +50,15 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
         }
         integrateSegments(*tables_, batch, n, colors, pieceHint_);
         counters.segments += n;
+        std::uint64_t merged = 0;
         for (std::size_t i = 0; i < n; ++i) {
             // A band of a large image holds megabytes of per-pixel state: ask for the record a few segments
             // ahead (onera-m6-large's close-up at 1024 x 1024 about 3 % faster, 400 x 400 unchanged).
             if (i + kPrefetchAhead < n) __builtin_prefetch(&hot_[batch[i + kPrefetchAhead].pixel], 1);
             const RaySegment& g = batch[i];
-            insertIntegrated(g.pixel, g.depthIn, g.depthOut, colors[i]);
+            merged += insertIntegrated(g.pixel, g.depthIn, g.depthOut, colors[i]);
         }
+        counters.mergedOnArrival += merged;
     }
 }
 

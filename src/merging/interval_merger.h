@@ -63,7 +63,7 @@ public:
     // Inserts an already integrated interval.
     void addIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
         ++counters.segments;
-        insertIntegrated(pixel, depthIn, depthOut, c);
+        counters.mergedOnArrival += insertIntegrated(pixel, depthIn, depthOut, c);
     }
 
     // Front-to-back composite of one local pixel's intervals.
@@ -110,35 +110,35 @@ private:
     };
     static_assert(sizeof(Hot) == 32 && sizeof(Cold) == 28 && sizeof(Node) == 32);
 
-    // addIntegrated without the count (addBuffer counts a batch at once).
-    void insertIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
+    // addIntegrated without the counts (addBuffer counts a batch at once): 1 where the segment joined an interval
+    // in one of the inline cases, for the caller to add to mergedOnArrival (in a register: an increment of the
+    // member a segment was a chain through memory), 0 otherwise (addSlow counts its own).
+    unsigned insertIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
         Hot& h = hot_[pixel];
         if (h.out1 == depthIn) {  // the common case: the segment continues the deepest interval
             h.color1 = over(h.color1, c);
             h.out1 = depthOut;
-            ++counters.mergedOnArrival;
             if (h.color1.a >= kCumulativeCheckAlpha) checkOpacity(pixel, h);
-            return;
+            return 1;
         }
         if (h.in1 == depthOut) {  // it ends where the deepest interval begins (arrived one step early)
             h.color1 = over(c, h.color1);
             h.in1 = depthIn;
-            ++counters.mergedOnArrival;
             if (h.out0 == depthIn) absorbSlot0(pixel);  // and closes the gap to the interval in front
             if (h.color1.a >= kCumulativeCheckAlpha) checkOpacity(pixel, h);
-            return;
+            return 1;
         }
         if (h.out0 == depthIn) {  // it continues the interval in front (a gap behind it still open)
             if (depthOut > h.in1) ++counters.overlaps;  // overlapping cells, as addSlow counts them
             Cold& p = cold_[pixel];
             p.color0 = over(p.color0, c);
             h.out0 = depthOut;
-            ++counters.mergedOnArrival;
             noteOpacity(h, p.color0.a, h.out0);
             if (p.color0.a >= kCumulativeCheckAlpha || h.color1.a >= kCumulativeCheckAlpha) noteCumulativeOpacity(pixel);
-            return;
+            return 1;
         }
         addSlow(pixel, depthIn, depthOut, c);
+        return 0;
     }
     // The deepest interval's opacity reached kCumulativeCheckAlpha, below kOpaqueAlpha, so that the common,
     // translucent case tests one number: early ray termination's opaque test, and the cumulative one.
