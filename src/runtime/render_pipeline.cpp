@@ -174,6 +174,10 @@ struct Renderer::Impl {
     // (useVisibilityOrder: a close-up), every visible block then taking part. ONERA M6: about a third of them in
     // the wing close-up, 0-2 of 128 in the full view (docs/benchmarks.md).
     static constexpr std::size_t kAcrossBlocksShare = 8;
+    // Pixels a band may hold in the order across blocks before it is split further: the 400 x 400 close-up is
+    // fastest in 100-row bands (4: 1.3 % over 8), onera-m6-large's at 1024 x 1024 in 64- to 128-row ones (16 or
+    // 8 bands; 256 rows 4.5 % slower), its merger state then far beyond the caches.
+    static constexpr std::size_t kAcrossBlocksBandPixels = 131072;
     CrossBlockOrder crossOrder;
     // Room for CrossBlockOrder::maxRuns, made before the frame so that nothing moves while read; left
     // uninitialised (a frame writes a few percent of it: the rest never becomes resident).
@@ -632,20 +636,6 @@ struct Renderer::Impl {
         }
         std::uint64_t imageSpaceTets = 0, imageSpaceSkipped = 0;
         if (options.imageSpace) {
-            // One thread: three bands (merger state per band in cache, little duplicated work); more: four per
-            // thread, which balance the last bands better (docs/benchmarks.md, band height).
-            const int defaultBands = options.projectors == 1 ? 3 : 4 * options.projectors;
-            bandRows = options.bandRows > 0 ? options.bandRows
-                                            : std::max(4, (view.height + defaultBands - 1) / defaultBands);
-            const int count = (view.height + bandRows - 1) / bandRows;
-            if (count != bandCount) {  // new geometry: no costs yet, natural order
-                bandCount = count;
-                bandMs.assign(count, 0.0);
-            }
-            bandOrder.resize(count);
-            for (int b = 0; b < count; ++b) bandOrder[b] = b;
-            std::stable_sort(bandOrder.begin(), bandOrder.end(), [&](int x, int y) { return bandMs[x] > bandMs[y]; });
-            while (static_cast<int>(bandMergers.size()) < bandCount) bandMergers.push_back(std::make_unique<IntervalMerger>());
             const std::size_t blocks = partition.blocks().size();
             blockVisible.assign(blocks, 0);
             blockFootprint.resize(blocks);
@@ -668,6 +658,25 @@ struct Renderer::Impl {
             // The fixed queue's alternating ends keep the blocks' own orders.
             acrossBlocks = options.queueOrder == QueueOrder::View && taking >= 2 &&
                            (options.cellOrder == CellOrder::Visibility || kAcrossBlocksShare * taking >= visible);
+            // One thread: three bands (merger state per band in cache, little duplicated work); more: four per
+            // thread, which balance the last bands better. In the order across blocks (a close-up), where every
+            // band walks the whole order and sets up again each tetrahedron it reaches, two per thread while a
+            // band stays within kAcrossBlocksBandPixels (docs/benchmarks.md, band height).
+            const int acrossBlocksBands = std::max(
+                2 * options.projectors, static_cast<int>((static_cast<std::size_t>(view.width) * view.height +
+                                                          kAcrossBlocksBandPixels - 1) / kAcrossBlocksBandPixels));
+            const int defaultBands = options.projectors == 1 ? 3 : acrossBlocks ? acrossBlocksBands : 4 * options.projectors;
+            bandRows = options.bandRows > 0 ? options.bandRows
+                                            : std::max(4, (view.height + defaultBands - 1) / defaultBands);
+            const int count = (view.height + bandRows - 1) / bandRows;
+            if (count != bandCount) {  // new geometry: no costs yet, natural order
+                bandCount = count;
+                bandMs.assign(count, 0.0);
+            }
+            bandOrder.resize(count);
+            for (int b = 0; b < count; ++b) bandOrder[b] = b;
+            std::stable_sort(bandOrder.begin(), bandOrder.end(), [&](int x, int y) { return bandMs[x] > bandMs[y]; });
+            while (static_cast<int>(bandMergers.size()) < bandCount) bandMergers.push_back(std::make_unique<IntervalMerger>());
             if (acrossBlocks) {
                 // Every visible block takes part: no face between two of them left unconstrained.
                 crossOrder.beginFrame(partition, blockVisible);
