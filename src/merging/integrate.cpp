@@ -147,7 +147,10 @@ struct PieceCoefficients {
     // Piece k holds the scalars in [lower[k], upper[k]).
     double lower[kMaxPieces], upper[kMaxPieces];
     PlateauPiece plateau[kMaxPieces];  // each piece's numbers in float (used where its extinction is constant)
-    std::int32_t constantExtinction[kMaxPieces];  // 1 where dtau == 0
+    // The same by field (plateauField[f][k]: float f of piece k's PlateauPiece), one 16-lane table a field: with
+    // AVX-512 a lane's number is then one permute of the table, where a gather loads lane by lane.
+    alignas(64) float plateauField[8][kMaxPieces];
+    alignas(64) std::int32_t constantExtinction[kMaxPieces];  // 1 where dtau == 0
     // The smallest float at or above each breakpoint: for a float scalar s, s >= breakpoint[j] exactly when
     // s >= breakpointCeiling[j].
     float breakpointCeiling[kMaxPieces - 1];
@@ -170,6 +173,7 @@ struct PieceCoefficients {
             const double c[9] = {p.s0, p.tau0, p.dtau, p.rgb0[0], p.rgb0[1], p.rgb0[2], p.drgb[0], p.drgb[1], p.drgb[2]};
             for (int j = 0; j < 9; ++j) coefficient[j][k] = c[j];
             plateau[k] = plateauPiece(p);
+            for (int f = 0; f < 8; ++f) plateauField[f][k] = (&plateau[k].tau)[f];
             constantExtinction[k] = p.dtau == 0 ? 1 : 0;
         }
     }
@@ -248,7 +252,38 @@ inline Double4 timesPowerOfTwo(Double4 x, Double4 n) {
 }
 inline unsigned laneMask(__m256d m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
 
-static_assert(sizeof(PlateauPiece) == 8 * sizeof(float), "integrateFourWith gathers PlateauPiece's floats");
+// Lane j of a 16-entry table at piece[j] (pieces as 64-bit lanes for doubles, 32-bit for floats and integers):
+// with AVX-512 a permute across the table held in registers (the same values), else a gather.
+inline __m256d pieceLookup(const double* table, __m256i piece) {
+#if UGVR_INTEGRATE_AVX512
+    return _mm512_castpd512_pd256(_mm512_permutex2var_pd(_mm512_load_pd(table), _mm512_castsi256_si512(piece), _mm512_load_pd(table + 8)));
+#else
+    return _mm256_i64gather_pd(table, piece, 8);
+#endif
+}
+inline __m128 pieceLookup4(const float* table, __m256i piece) {
+#if UGVR_INTEGRATE_AVX512
+    return _mm512_castps512_ps128(_mm512_permutexvar_ps(_mm512_castsi128_si512(_mm256_cvtepi64_epi32(piece)), _mm512_load_ps(table)));
+#else
+    return _mm256_i64gather_ps(table, piece, 4);
+#endif
+}
+inline __m256 pieceLookup8(const float* table, __m256i piece) {
+#if UGVR_INTEGRATE_AVX512
+    return _mm512_castps512_ps256(_mm512_permutexvar_ps(_mm512_castsi256_si512(piece), _mm512_load_ps(table)));
+#else
+    return _mm256_i32gather_ps(table, piece, 4);
+#endif
+}
+inline __m256i pieceLookup8(const std::int32_t* table, __m256i piece) {
+#if UGVR_INTEGRATE_AVX512
+    return _mm512_castsi512_si256(_mm512_permutexvar_epi32(_mm512_castsi256_si512(piece), _mm512_load_si512(table)));
+#else
+    return _mm256_i32gather_epi32(table, piece, 4);
+#endif
+}
+
+static_assert(sizeof(PlateauPiece) == 8 * sizeof(float), "PieceCoefficients reads PlateauPiece's floats as an array");
 
 // Which of four segments (exponent terms a, b, their lengths; `crossing`: lanes that cross a breakpoint) the
 // kernel leaves to the one-by-one integrator, and which of those the quadrature kernel takes, with how many panels.
@@ -288,7 +323,7 @@ inline LaneMasks integrateFourWith(const PieceCoefficients& tables, Double4 s0, 
     }
     auto lookup = [&](int j) -> Double4 {
         return uniform ? _mm256_set1_pd(tables.coefficient[j][uniformPiece])
-                       : _mm256_i64gather_pd(tables.coefficient[j], k0, 8);
+                       : pieceLookup(tables.coefficient[j], k0);
     };
     const Double4 ps0 = lookup(0), tau0 = lookup(1), dtau = lookup(2);
     const Double4 d0 = s0 - ps0, d1 = s1 - ps0;
@@ -325,9 +360,7 @@ inline LaneMasks integrateFourWith(const PieceCoefficients& tables, Double4 s0, 
         const unsigned constant = laneMask(_mm256_cmp_pd(dtau.v, zero, _CMP_EQ_OQ)) & ~crossing & 15u;
         if (constant) {
             auto field = [&](int f) -> Float4 {  // PlateauPiece's float f of each lane's piece
-                const float* base = &tables.plateau[0].tau + f;
-                return uniform ? _mm_set1_ps(base[8 * uniformPiece])
-                               : _mm256_i64gather_ps(base, _mm256_slli_epi64(k0, 3), 4);
+                return uniform ? _mm_set1_ps(tables.plateauField[f][uniformPiece]) : pieceLookup4(tables.plateauField[f], k0);
             };
             const Float4 tau32 = field(0), length32 = _mm256_cvtpd_ps(length.v);
             const unsigned thin = static_cast<unsigned>(_mm_movemask_ps(
@@ -481,11 +514,10 @@ inline bool integrateEightOnPlateaus(const PieceCoefficients& tables, const doub
         k1 = _mm256_sub_epi32(k1, _mm256_castps_si256(_mm256_cmp_ps(s1, bp, _CMP_GE_OQ)));
     }
     if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(k0, k1)) != -1) return false;  // some lane crosses a breakpoint
-    const __m256i constant = _mm256_i32gather_epi32(tables.constantExtinction, k0, 4);
+    const __m256i constant = pieceLookup8(tables.constantExtinction, k0);
     if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(constant, _mm256_setzero_si256())) != 0) return false;
-    const __m256i at = _mm256_slli_epi32(k0, 3);  // PlateauPiece is eight floats
     Float8 numbers[8];
-    for (int f = 0; f < 8; ++f) numbers[f] = _mm256_i32gather_ps(&tables.plateau[0].tau + f, at, 4);
+    for (int f = 0; f < 8; ++f) numbers[f] = pieceLookup8(tables.plateauField[f], k0);
     // (Where some lane is not thin, the caller's four-lane kernel writes all of `out` again.)
     if (integratePlateauFloats(numbers, s0, s1, narrowEight(lengthp), out) != 0) return false;
     hint = _mm256_extract_epi32(k0, 7);
