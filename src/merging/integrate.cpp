@@ -625,9 +625,14 @@ inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const doubl
         return _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(x, lower, _CMP_GE_OQ), _mm256_cmp_pd(x, upper, _CMP_LT_OQ)),
                              _mm256_and_pd(_mm256_cmp_pd(y, lower, _CMP_GE_OQ), _mm256_cmp_pd(y, upper, _CMP_LT_OQ)));
     };
-    if (laneMask(_mm256_and_pd(inHint(s0), inHint(s1))) == 15)
-        return tables.coefficient[2][hint] == 0 ? integrateEightPlateau(tables, hint, s0, s1, length, out)
-                                                : integrateEightInPiece(tables, hint, s0, s1, length, out);
+    if (laneMask(_mm256_and_pd(inHint(s0), inHint(s1))) == 15) {
+        if (tables.coefficient[2][hint] == 0) return integrateEightPlateau(tables, hint, s0, s1, length, out);
+#if UGVR_INTEGRATE_AVX512
+        return integrateEightWith(tables, s0, s1, length, out, hint);  // (all in the hint's piece: its numbers broadcast)
+#else
+        return integrateEightInPiece(tables, hint, s0, s1, length, out);
+#endif
+    }
     if (integrateEightOnPlateaus(tables, s0, s1, length, out, hint)) return {0, {0, 0, 0}};
 #if UGVR_INTEGRATE_AVX512
     return integrateEightWith(tables, s0, s1, length, out, hint);
