@@ -72,7 +72,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
                     "bands of rows and project and merge their own; auto (default): object when --projectors/--mergers "
                     "or an option of the pipeline (buffers, queues, pool, tiles) is given, image otherwise")
         ->check(CLI::IsMember({"auto", "object", "image"}));
-    cmd->add_option("--band-rows", a.bandRows, "--parallelism image: rows per band (default: three bands on one thread, about four per thread on more)")
+    cmd->add_option("--band-rows", a.bandRows, "--parallelism image: rows per band (default: three bands on one thread, about four per thread on more; two per thread in a close-up's order across blocks, bands of at most 128 Ki pixels)")
         ->check(CLI::Range(1, kMaxImageSide));
     // Options of the projector/merger pipeline only: giving one picks it under --parallelism auto.
     for (const char* name : {"--buffer-size", "--merger-queue-size", "--pool-mb", "--no-pool", "--tile-size"})
