@@ -650,7 +650,7 @@ inline bool integratePlateauRecordsSixteen(const PieceCoefficients& tables, int 
     auto inPiece = [&](__m512 s) {
         return static_cast<unsigned>(_mm512_cmp_ps_mask(s, lower, _CMP_GE_OQ) & ~_mm512_cmp_ps_mask(s, upper, _CMP_GE_OQ));
     };
-    if ((inPiece(s0) & inPiece(s1) & 0xFFFFu) != 0xFFFFu) return false;
+    if ((inPiece(s0) & inPiece(s1)) != 0xFFFFu) return false;
     const float* f = &tables.plateau[hint].tau;
     const Float16 tau(f[0]), length = _mm512_sub_ps(recordFieldSixteen<2>(r), recordFieldSixteen<1>(r));
     // thinLanes: length > 0 and tau length < kThinPlateau
