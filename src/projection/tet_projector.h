@@ -144,15 +144,6 @@ private:
     // its row's offset in rowParts_ and its pixel index (detail::appendRowPixels).
     std::vector<std::int32_t> sequenceColumn_;
     std::vector<std::uint32_t> sequencePart_, sequencePixel_;
-    // Room for `rows` rows of `partsPerRow` row parts and `pixels` sequence entries (grown, never shrunk).
-    void reserveSequence(std::size_t rows, std::size_t partsPerRow, std::size_t pixels) {
-        if (rowParts_.size() < partsPerRow * rows) rowParts_.resize(partsPerRow * rows);
-        if (sequenceColumn_.size() < pixels) {
-            sequenceColumn_.resize(pixels);
-            sequencePart_.resize(pixels);
-            sequencePixel_.resize(pixels);
-        }
-    }
     ProjectedVertices vertices_;  // projectBlock's transform of the current block
     VisibilitySorter sorter_;
     std::vector<std::uint32_t> order_;
@@ -741,9 +732,14 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         // row's first was a branch mispredicted at every row's end, or in arithmetic a dependent chain).
         if constexpr (kCursor && !General) {
             if (!eyeChecks) {
-                // (One row and one entry more: the sentinel below.)
                 const std::size_t rowsNeed = static_cast<std::size_t>(r1 - r0 + 2);
-                reserveSequence(rowsNeed, 8, static_cast<std::size_t>(c1 - c0 + 1) * rowsNeed + kSequenceChunk + 1);
+                const std::size_t pixelsNeed = static_cast<std::size_t>(c1 - c0 + 1) * rowsNeed + kSequenceChunk + 1;
+                if (rowParts_.size() < 8 * rowsNeed) rowParts_.resize(8 * rowsNeed);
+                if (sequenceColumn_.size() < pixelsNeed) {
+                    sequenceColumn_.resize(pixelsNeed);
+                    sequencePart_.resize(pixelsNeed);
+                    sequencePixel_.resize(pixelsNeed);
+                }
                 double* const rowPart = rowParts_.data();
                 std::int32_t* const seqColumn = sequenceColumn_.data();
                 std::uint32_t *const seqPart = sequencePart_.data(), *const seqPixel = sequencePixel_.data();
@@ -819,7 +815,13 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
         if constexpr (kCursor && !General) {
             if (!eyeChecks) {
                 const std::size_t rowsNeed = static_cast<std::size_t>(r1 - r0 + 1);
-                reserveSequence(rowsNeed, 12, static_cast<std::size_t>(c1 - c0 + 1) * rowsNeed + kSequenceChunk);
+                const std::size_t pixelsNeed = static_cast<std::size_t>(c1 - c0 + 1) * rowsNeed + kSequenceChunk;
+                if (rowParts_.size() < 12 * rowsNeed) rowParts_.resize(12 * rowsNeed);
+                if (sequenceColumn_.size() < pixelsNeed) {
+                    sequenceColumn_.resize(pixelsNeed);
+                    sequencePart_.resize(pixelsNeed);
+                    sequencePixel_.resize(pixelsNeed);
+                }
                 double* const rowPart = rowParts_.data();
                 std::int32_t* const seqColumn = sequenceColumn_.data();
                 std::uint32_t *const seqPart = sequencePart_.data(), *const seqPixel = sequencePixel_.data();
