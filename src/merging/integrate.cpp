@@ -8,10 +8,11 @@
 
 // Vector kernels where the processor has AVX2 (every x86-64 machine of the last decade, AVX-512 ones included).
 #if defined(__AVX2__) && !defined(UGVR_INTEGRATE_SCALAR)
-// GCC 12 warns that the gathers' internal _mm256_undefined_pd "may be used uninitialized": a known false
-// positive inside the header (GCC 13 no longer gives it).
+// GCC 12 warns that the gathers' (and the AVX-512 conversions') internal _mm256_undefined_pd "may be used" or "is
+// used uninitialized": a known false positive inside the header (GCC 13 no longer gives it).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
 #pragma GCC diagnostic pop
 #define UGVR_INTEGRATE_AVX2 1
@@ -220,6 +221,22 @@ struct Lanes {
     explicit Lanes(Scalar x) : v(RegisterOf<Scalar, N>::broadcast(x)) {}
 };
 #if UGVR_INTEGRATE_AVX512
+// An AVX-512 comparison's lanes as the low bits of an integer, the rest zero. A plain conversion is not safe with
+// GCC before 14: it may take the conversion for free (mask registers clear their upper bits) and, where it spills
+// the 8-bit mask (kmovb, one byte), read the integer back with a 32-bit load, so bits 8 .. 31 are whatever lay on
+// the stack. It did at -O1 under ThreadSanitizer: integrateEightWith's lane masks got bits past lane 7, and their
+// "lanes" indexed colours past the batch, into the merger's stack frame (Embree works around the same bug). The
+// empty asm puts the value in a general register the compiler knows nothing about, so the mask after it stays.
+inline unsigned laneBits(__mmask8 m) {
+    unsigned bits = m;
+    asm("" : "+r"(bits));
+    return bits & 0xFFu;
+}
+inline unsigned laneBits(__mmask16 m) {
+    unsigned bits = m;
+    asm("" : "+r"(bits));
+    return bits & 0xFFFFu;
+}
 template <>
 struct RegisterOf<float, 16> {
     using Type = __m512;
@@ -229,6 +246,15 @@ using Float16 = Lanes<float, 16>;
 inline Float16 operator+(Float16 a, Float16 b) { return _mm512_add_ps(a.v, b.v); }
 inline Float16 operator-(Float16 a, Float16 b) { return _mm512_sub_ps(a.v, b.v); }
 inline Float16 operator*(Float16 a, Float16 b) { return _mm512_mul_ps(a.v, b.v); }
+template <>
+struct RegisterOf<double, 8> {
+    using Type = __m512d;
+    static Type broadcast(double x) { return _mm512_set1_pd(x); }
+};
+using Double8 = Lanes<double, 8>;
+inline Double8 operator+(Double8 a, Double8 b) { return _mm512_add_pd(a.v, b.v); }
+inline Double8 operator-(Double8 a, Double8 b) { return _mm512_sub_pd(a.v, b.v); }
+inline Double8 operator*(Double8 a, Double8 b) { return _mm512_mul_pd(a.v, b.v); }
 #endif
 using Double4 = Lanes<double, 4>;
 using Float8 = Lanes<float, 8>;
@@ -524,6 +550,87 @@ inline bool integrateEightOnPlateaus(const PieceCoefficients& tables, const doub
     return true;
 }
 
+#if UGVR_INTEGRATE_AVX512
+// integrateFourWith<0> on eight segments at once (AVX-512): the same expressions lane by lane, each lane's piece
+// counted and its numbers looked up as there (pieceLookup), so the same bits; the hint follows lane 7's piece, as
+// integrateFourWith's second group of four leaves it.
+inline LaneMasks integrateEightWith(const PieceCoefficients& tables, const double* s0p, const double* s1p,
+                                    const double* lengthp, Rgba* out, int& hint) {
+    const Double8 s0 = _mm512_loadu_pd(s0p), s1 = _mm512_loadu_pd(s1p), length = _mm512_loadu_pd(lengthp);
+    const __m512d lower = _mm512_set1_pd(tables.lower[hint]), upper = _mm512_set1_pd(tables.upper[hint]);
+    auto inHint = [&](Double8 x) {
+        return laneBits(static_cast<__mmask8>(_mm512_cmp_pd_mask(x.v, lower, _CMP_GE_OQ) & _mm512_cmp_pd_mask(x.v, upper, _CMP_LT_OQ)));
+    };
+    const bool uniform = (inHint(s0) & inHint(s1)) == 255u;
+    const int uniformPiece = hint;
+    unsigned crossing = 0;
+    __m512i k0 = _mm512_setzero_si512();
+    if (!uniform) {
+        __m512i k1 = _mm512_setzero_si512();
+        const __m512i one = _mm512_set1_epi64(1);
+        for (int j = 0; j < tables.breakpoints; ++j) {
+            const __m512d bp = _mm512_set1_pd(tables.breakpoint[j]);
+            k0 = _mm512_mask_add_epi64(k0, _mm512_cmp_pd_mask(s0.v, bp, _CMP_GE_OQ), k0, one);
+            k1 = _mm512_mask_add_epi64(k1, _mm512_cmp_pd_mask(s1.v, bp, _CMP_GE_OQ), k1, one);
+        }
+        crossing = laneBits(_mm512_cmpneq_epi64_mask(k0, k1));
+        hint = static_cast<int>(_mm_extract_epi64(_mm512_extracti64x2_epi64(k0, 3), 1));
+    }
+    auto lookup = [&](int j) -> Double8 {
+        const double* c = tables.coefficient[j];
+        return uniform ? _mm512_set1_pd(c[uniformPiece]) : _mm512_permutex2var_pd(_mm512_load_pd(c), k0, _mm512_load_pd(c + 8));
+    };
+    const Double8 ps0 = lookup(0), tau0 = lookup(1), dtau = lookup(2);
+    const Double8 d0 = s0 - ps0, d1 = s1 - ps0;
+    const __m512d zero = _mm512_setzero_pd();
+    Double8 tauF = tau0 + d0 * dtau, tauB = tau0 + d1 * dtau;
+    tauF = _mm512_mask_mov_pd(tauF.v, _mm512_cmp_pd_mask(tauF.v, zero, _CMP_LT_OQ), zero);
+    tauB = _mm512_mask_mov_pd(tauB.v, _mm512_cmp_pd_mask(tauB.v, zero, _CMP_LT_OQ), zero);
+    const Double8 a = tauF * length, b = Double8(0.5) * (tauB - tauF) * length;
+    const PsiTermsOf<Double8> t = uniform && tables.coefficient[2][uniformPiece] == 0 ? psiTermsThinConstantOf(a) : psiTermsThinOf(a, b);
+    __m256 channel[4];
+    for (int c = 0; c < 3; ++c) {
+        const Double8 base = lookup(3 + c), slope = lookup(6 + c);
+        const Double8 front = base + d0 * slope, back = base + d1 * slope;
+        channel[c] = _mm512_cvtpd_ps((front * t.oneMinusPsi + back * t.psiMinusZeta).v);
+    }
+    channel[3] = _mm512_cvtpd_ps(t.oneMinusZeta.v);
+    // laneMasksOf, eight lanes.
+    const __m512d r = _mm512_add_pd(a.v, _mm512_abs_pd(b.v));
+    auto below = [&](double limit) { return laneBits(_mm512_cmp_pd_mask(r, _mm512_set1_pd(limit), _CMP_LT_OQ)); };
+    const unsigned thick = laneBits(_mm512_cmp_pd_mask(r, _mm512_set1_pd(kThinPiece), _CMP_GE_OQ));
+    const unsigned empty = laneBits(_mm512_cmp_pd_mask(length.v, zero, _CMP_NGT_UQ));
+    const unsigned quadrature = thick & ~(crossing | empty) & below(kQuadPiece);
+    const unsigned onePanel = below(kOnePanelBelow), twoPanels = below(kTwoPanelsBelow);
+    LaneMasks masks{crossing | thick | empty, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
+    // Lanes on a thin plateau take the single-precision formula (integratePlateauOf), as in integrateFourWith.
+    const unsigned constant = laneBits(_mm512_cmp_pd_mask(dtau.v, zero, _CMP_EQ_OQ)) & ~crossing;
+    if (constant) {
+        const __m256i piece32 = _mm512_cvtepi64_epi32(k0);
+        auto field = [&](int f) -> Float8 {
+            return uniform ? _mm256_set1_ps(tables.plateauField[f][uniformPiece]) : pieceLookup8(tables.plateauField[f], piece32);
+        };
+        const Float8 tau32 = field(0), length32 = _mm512_cvtpd_ps(length.v);
+        const unsigned thin = laneBits(static_cast<__mmask8>(_mm256_cmp_ps_mask(length32.v, _mm256_setzero_ps(), _CMP_GT_OQ) &
+                                                            _mm256_cmp_ps_mask((tau32 * length32).v, _mm256_set1_ps(kThinPlateau), _CMP_LT_OQ)));
+        if (const unsigned plateau = constant & thin) {
+            const Float8 rgb0[3] = {field(2), field(3), field(4)}, drgb[3] = {field(5), field(6), field(7)};
+            const PlateauResult<Float8> c = integratePlateauOf(tau32, field(1), rgb0, drgb, Float8(_mm512_cvtpd_ps(s0.v)),
+                                                               Float8(_mm512_cvtpd_ps(s1.v)), length32);
+            const __mmask8 m = static_cast<__mmask8>(plateau);
+            channel[0] = _mm256_mask_blend_ps(m, channel[0], c.r.v);
+            channel[1] = _mm256_mask_blend_ps(m, channel[1], c.g.v);
+            channel[2] = _mm256_mask_blend_ps(m, channel[2], c.b.v);
+            channel[3] = _mm256_mask_blend_ps(m, channel[3], c.a.v);
+            masks.general &= ~plateau;
+            for (unsigned& q : masks.quadrature) q &= ~plateau;
+        }
+    }
+    storeEight(PlateauResult<Float8>{channel[0], channel[1], channel[2], channel[3]}, out);
+    return masks;
+}
+#endif
+
 // Eight segments: both groups of four at once where all lie in the hint's piece (most of a view's segments, most
 // of those in a piece of constant extinction), else integrateFourWith on each in turn.
 inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const double* s0, const double* s1,
@@ -534,10 +641,18 @@ inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const doubl
         return _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(x, lower, _CMP_GE_OQ), _mm256_cmp_pd(x, upper, _CMP_LT_OQ)),
                              _mm256_and_pd(_mm256_cmp_pd(y, lower, _CMP_GE_OQ), _mm256_cmp_pd(y, upper, _CMP_LT_OQ)));
     };
-    if (laneMask(_mm256_and_pd(inHint(s0), inHint(s1))) == 15)
-        return tables.coefficient[2][hint] == 0 ? integrateEightPlateau(tables, hint, s0, s1, length, out)
-                                                : integrateEightInPiece(tables, hint, s0, s1, length, out);
+    if (laneMask(_mm256_and_pd(inHint(s0), inHint(s1))) == 15) {
+        if (tables.coefficient[2][hint] == 0) return integrateEightPlateau(tables, hint, s0, s1, length, out);
+#if UGVR_INTEGRATE_AVX512
+        return integrateEightWith(tables, s0, s1, length, out, hint);  // (all in the hint's piece: its numbers broadcast)
+#else
+        return integrateEightInPiece(tables, hint, s0, s1, length, out);
+#endif
+    }
     if (integrateEightOnPlateaus(tables, s0, s1, length, out, hint)) return {0, {0, 0, 0}};
+#if UGVR_INTEGRATE_AVX512
+    return integrateEightWith(tables, s0, s1, length, out, hint);
+#endif
     const LaneMasks lo = integrateFourWith<0>(tables, _mm256_loadu_pd(s0), _mm256_loadu_pd(s1), _mm256_loadu_pd(length),
                                               out, hint);
     const LaneMasks hi = integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + 4), _mm256_loadu_pd(s1 + 4),
@@ -648,14 +763,14 @@ inline bool integratePlateauRecordsSixteen(const PieceCoefficients& tables, int 
     const __m512 s0 = recordFieldSixteen<3>(r), s1 = recordFieldSixteen<4>(r);
     const __m512 lower = _mm512_set1_ps(tables.lowerCeiling[hint]), upper = _mm512_set1_ps(tables.upperCeiling[hint]);
     auto inPiece = [&](__m512 s) {
-        return static_cast<unsigned>(_mm512_cmp_ps_mask(s, lower, _CMP_GE_OQ) & ~_mm512_cmp_ps_mask(s, upper, _CMP_GE_OQ));
+        return laneBits(static_cast<__mmask16>(_mm512_cmp_ps_mask(s, lower, _CMP_GE_OQ) & ~_mm512_cmp_ps_mask(s, upper, _CMP_GE_OQ)));
     };
     if ((inPiece(s0) & inPiece(s1)) != 0xFFFFu) return false;
     const float* f = &tables.plateau[hint].tau;
     const Float16 tau(f[0]), length = _mm512_sub_ps(recordFieldSixteen<2>(r), recordFieldSixteen<1>(r));
     // thinLanes: length > 0 and tau length < kThinPlateau
-    const unsigned thin = _mm512_cmp_ps_mask(length.v, _mm512_setzero_ps(), _CMP_GT_OQ) &
-                          _mm512_cmp_ps_mask((tau * length).v, _mm512_set1_ps(kThinPlateau), _CMP_LT_OQ);
+    const unsigned thin = laneBits(static_cast<__mmask16>(_mm512_cmp_ps_mask(length.v, _mm512_setzero_ps(), _CMP_GT_OQ) &
+                                                          _mm512_cmp_ps_mask((tau * length).v, _mm512_set1_ps(kThinPlateau), _CMP_LT_OQ)));
     if (thin != 0xFFFFu) return false;
     const Float16 rgb0[3] = {Float16(f[2]), Float16(f[3]), Float16(f[4])}, drgb[3] = {Float16(f[5]), Float16(f[6]), Float16(f[7])};
     const PlateauResult<Float16> c = integratePlateauOf(tau, Float16(f[1]), rgb0, drgb, Float16(s0), Float16(s1), length);
