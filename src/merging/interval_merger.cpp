@@ -50,15 +50,15 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
         }
         integrateSegments(*tables_, batch, n, colors, pieceHint_);
         counters.segments += n;
-        std::uint64_t merged = 0;
+        const std::uint64_t slowBefore = slowArrivals_;
         for (std::size_t i = 0; i < n; ++i) {
             // A band of a large image holds megabytes of per-pixel state: ask for the record a few segments
             // ahead (onera-m6-large's close-up at 1024 x 1024 about 3 % faster, 400 x 400 unchanged).
             if (i + kPrefetchAhead < n) __builtin_prefetch(&hot_[batch[i + kPrefetchAhead].pixel], 1);
             const RaySegment& g = batch[i];
-            merged += insertIntegrated(g.pixel, g.depthIn, g.depthOut, colors[i]);
+            insertIntegrated(g.pixel, g.depthIn, g.depthOut, colors[i]);
         }
-        counters.mergedOnArrival += merged;
+        counters.mergedOnArrival += n - (slowArrivals_ - slowBefore);
     }
 }
 
@@ -145,6 +145,7 @@ void IntervalMerger::noteCumulativeOpacity(std::uint32_t pixel) {
 }
 
 void IntervalMerger::addSlow(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
+    ++slowArrivals_;
     addSlowCases(pixel, depthIn, depthOut, c);
     if (c.a >= kCumulativeCheckAlpha || hot_[pixel].color1.a >= kCumulativeCheckAlpha) noteCumulativeOpacity(pixel);
 }

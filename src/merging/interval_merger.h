@@ -63,7 +63,9 @@ public:
     // Inserts an already integrated interval.
     void addIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
         ++counters.segments;
-        counters.mergedOnArrival += insertIntegrated(pixel, depthIn, depthOut, c);
+        const std::uint64_t slowBefore = slowArrivals_;
+        insertIntegrated(pixel, depthIn, depthOut, c);
+        counters.mergedOnArrival += slowArrivals_ == slowBefore;
     }
 
     // Front-to-back composite of one local pixel's intervals.
@@ -110,23 +112,24 @@ private:
     };
     static_assert(sizeof(Hot) == 32 && sizeof(Cold) == 28 && sizeof(Node) == 32);
 
-    // addIntegrated without the counts (addBuffer counts a batch at once): 1 where the segment joined an interval
-    // in one of the inline cases, for the caller to add to mergedOnArrival (in a register: an increment of the
-    // member a segment was a chain through memory), 0 otherwise (addSlow counts its own).
-    unsigned insertIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
+    // addIntegrated without the counts (addBuffer counts a batch at once): what did not join an interval in one of
+    // the inline cases went through addSlow, which counts itself in slowArrivals_ (and its own merges), so the
+    // inline cases count nothing: a count per segment, even summed in a local, was spilled to the stack under
+    // this loop's register pressure, an increment through memory a segment.
+    void insertIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
         Hot& h = hot_[pixel];
         if (h.out1 == depthIn) {  // the common case: the segment continues the deepest interval
             h.color1 = over(h.color1, c);
             h.out1 = depthOut;
             if (h.color1.a >= kCumulativeCheckAlpha) checkOpacity(pixel, h);
-            return 1;
+            return;
         }
         if (h.in1 == depthOut) {  // it ends where the deepest interval begins (arrived one step early)
             h.color1 = over(c, h.color1);
             h.in1 = depthIn;
             if (h.out0 == depthIn) absorbSlot0(pixel);  // and closes the gap to the interval in front
             if (h.color1.a >= kCumulativeCheckAlpha) checkOpacity(pixel, h);
-            return 1;
+            return;
         }
         if (h.out0 == depthIn) {  // it continues the interval in front (a gap behind it still open)
             if (depthOut > h.in1) ++counters.overlaps;  // overlapping cells, as addSlow counts them
@@ -135,10 +138,9 @@ private:
             h.out0 = depthOut;
             noteOpacity(h, p.color0.a, h.out0);
             if (p.color0.a >= kCumulativeCheckAlpha || h.color1.a >= kCumulativeCheckAlpha) noteCumulativeOpacity(pixel);
-            return 1;
+            return;
         }
         addSlow(pixel, depthIn, depthOut, c);
-        return 0;
     }
     // The deepest interval's opacity reached kCumulativeCheckAlpha, below kOpaqueAlpha, so that the common,
     // translucent case tests one number: early ray termination's opaque test, and the cumulative one.
@@ -185,6 +187,7 @@ private:
     int pieceHint_ = 0;  // the last segment's transfer-function piece (see integrateSegment)
     float opaqueAlpha_ = 2;  // kOpaqueAlpha with early ray termination, else beyond reach
     bool anyOpaque_ = false;
+    std::uint64_t slowArrivals_ = 0;  // segments that went through addSlow (all frames): see insertIntegrated
     std::vector<Hot> hot_;
     std::vector<Cold> cold_;
     std::vector<Node> nodes_;  // grows to the peak of listed intervals once, then is reused frame after frame
