@@ -83,7 +83,8 @@ struct ProjectorCounters {
 // members was a load and a store of its count and a reload of its buffer (the loop's rare flush is a call).
 // Protocol: `SegmentCursor openCursor()` for the free part of the buffer; `SegmentCursor flushCursor(RaySegment*
 // next)` once it is full (the sink hands the buffer on and returns a fresh cursor); `void closeCursor(RaySegment*
-// next)` when the projector returns. A segment's pixel index is row * width + column less `pixelBase`.
+// next)` when the projector returns. A segment's pixel index is row * width + column less `pixelBase`, which a
+// sink keeps the same across flushCursor (the AVX-512 loop lists pixels less it before it writes them).
 struct SegmentCursor {
     RaySegment* next;
     RaySegment* end;
@@ -743,12 +744,16 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 double* const rowPart = rowParts_.data();
                 std::int32_t* const seqColumn = sequenceColumn_.data();
                 std::uint32_t *const seqPart = sequencePart_.data(), *const seqPixel = sequencePixel_.data();
+                // Pixels listed less the cursor's pixelBase (fixed for its life), so that the loop writes them as
+                // they are and reads their depth scales through a pointer moved by it: a register fewer there.
+                const int bandBase = static_cast<int>(cursor.pixelBase);
+                const float* const bandScale = depthScale + cursor.pixelBase;
                 std::uint32_t rows = 0, total = 0;
                 for (int r = r0; r <= r1; ++r) {
                     int first, last;
                     if (!rowColumns(r, first, last) || first > last) continue;
                     _mm512_storeu_pd(rowPart + 8 * rows, rowEdges(rowY[r]));
-                    appendRowPixels(first, last, r * width, 8 * rows, seqColumn, seqPart, seqPixel, total);
+                    appendRowPixels(first, last, r * width - bandBase, 8 * rows, seqColumn, seqPart, seqPixel, total);
                     ++rows;
                     total += static_cast<std::uint32_t>(last - first + 1);
                 }
@@ -788,7 +793,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                         _mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.second[codeB & 15])), 1);
                     const __m512d ends = _mm512_permutex2var_pd(depth, pick, scalar);
                     // The two pixels' depth scales, each on its depth lanes.
-                    const __m128d scaleAB = _mm_cvtps_pd(_mm_unpacklo_ps(_mm_load_ss(depthScale + pixelA), _mm_load_ss(depthScale + pixelB)));
+                    const __m128d scaleAB = _mm_cvtps_pd(_mm_unpacklo_ps(_mm_load_ss(bandScale + pixelA), _mm_load_ss(bandScale + pixelB)));
                     const __m512d scales = _mm512_mask_permutexvar_pd(_mm512_set1_pd(1.0), 0x33, _mm512_setr_epi64(0, 0, 0, 0, 1, 1, 1, 1),
                                                                       _mm512_castpd128_pd512(scaleAB));
                     const __m256 floats = _mm512_cvtpd_ps(_mm512_mul_pd(ends, scales));
@@ -797,7 +802,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                     // Each pixel's segment written at the cursor, which moves on only for a segment kept.
                     auto put = [&](std::uint32_t p, __m128 f, bool keep) {
                         RaySegment* const out = cursor.next;
-                        out->pixel = p - cursor.pixelBase;
+                        out->pixel = p;
                         _mm_storeu_ps(reinterpret_cast<float*>(reinterpret_cast<char*>(out) + offsetof(RaySegment, depthIn)), f);
                         cursor.next += keep ? 1 : 0;
                         handOnIfFull();
