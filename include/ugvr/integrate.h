@@ -134,6 +134,53 @@ inline PlateauResult<T> integratePlateauOf(T tau, T ps0, const T (&rgb0)[3], con
     return {c[0], c[1], c[2], t.oneMinusZeta};
 }
 
+// Varying extinction (a ramp of the opacity) in single precision too, where thin in float: the fifth-order series
+// (psiTermsThinOf) in float, whose truncation below r = a + |b| < kThinRamp is r^6/720 < 1.1e-12, far under
+// float's rounding, so the colour and opacity are good to a few parts in 1e7 like the plateaus' (tested against
+// the double integrator). A fifth of the close-up's segments lie on ramps, nearly all of them this thin; in float
+// they go sixteen (AVX-512) or eight at a time with the plateaus instead of four or eight in double.
+inline constexpr float kThinRamp = 0.03f;
+// One ramp piece's numbers in float. The extinction is taken from the piece's end where it is least, so that
+// both terms of least + (s - origin) dtau are of one sign: from the piece's own origin a steep ramp's extinction
+// near its low end is a difference of two large numbers, which float would leave good to 1e-5 only. The colour
+// from the piece's origin, as on the plateaus.
+struct RampPiece {
+    float tauOrigin, tauLeast, dtau, s0, rgb0[3], drgb[3];
+};
+inline RampPiece rampPiece(const TransferFunction& tf, int k) {
+    const TransferFunction::Linear& p = tf.piece(k);
+    // The end in float, and the extinction there for that float: a segment's s - origin is then (nearly) exact,
+    // where a rounded origin would be off by its rounding, a large part of a small difference.
+    float origin = static_cast<float>(p.s0);
+    if (k > 0 && k < tf.breakpointCount()) origin = static_cast<float>(p.dtau > 0 ? tf.breakpoint(k - 1) : tf.breakpoint(k));
+    const double least = std::max(p.tau0 + (double(origin) - p.s0) * p.dtau, 0.0);
+    return {origin,
+            static_cast<float>(least),
+            static_cast<float>(p.dtau),
+            static_cast<float>(p.s0),
+            {static_cast<float>(p.rgb0[0]), static_cast<float>(p.rgb0[1]), static_cast<float>(p.rgb0[2])},
+            {static_cast<float>(p.drgb[0]), static_cast<float>(p.drgb[1]), static_cast<float>(p.drgb[2])}};
+}
+inline float zeroBelow(float x) { return x < 0.0f ? 0.0f : x; }
+inline float magnitude(float x) { return std::fabs(x); }
+// The segment's colour and opacity on a ramp, lane by lane in the vector kernels; `exponent` gets r = a + |b| for
+// onThinRamp. (Where the extinction is zero at both ends the result is zero, as the double integrator's.)
+template <class T>
+inline PlateauResult<T> integrateRampOf(T tauOrigin, T tauLeast, T dtau, T ps0, const T (&rgb0)[3], const T (&drgb)[3], T s0,
+                                        T s1, T length, T& exponent) {
+    const T tauF = zeroBelow(tauLeast + (s0 - tauOrigin) * dtau), tauB = zeroBelow(tauLeast + (s1 - tauOrigin) * dtau);
+    const T a = tauF * length, b = T(0.5f) * (tauB - tauF) * length;
+    exponent = a + magnitude(b);
+    const PsiTermsOf<T> t = psiTermsThinOf(a, b);
+    const T d0 = s0 - ps0, d1 = s1 - ps0;
+    T c[3];
+    for (int k = 0; k < 3; ++k) c[k] = (rgb0[k] + d0 * drgb[k]) * t.oneMinusPsi + (rgb0[k] + d1 * drgb[k]) * t.psiMinusZeta;
+    return {c[0], c[1], c[2], t.oneMinusZeta};
+}
+// A ramp segment goes the single-precision way: some length, and thin in float. Every kernel decides by this one
+// test, after the piece (as for the plateaus); the rest goes the double way.
+inline bool onThinRamp(float length, float exponent) { return length > 0 && exponent < kThinRamp; }
+
 inline PsiTerms psiTermsThin(double a, double b) {
     const PsiTermsOf<double> t = psiTermsThinOf(a, b);
     return {t.oneMinusPsi, t.psiMinusZeta, t.oneMinusZeta};
@@ -266,6 +313,13 @@ inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, d
                                                               static_cast<float>(s1), length32);
             return {c.r, c.g, c.b, c.a};
         }
+    } else {
+        const RampPiece p = rampPiece(tf, k);
+        const float length32 = static_cast<float>(length);
+        float exponent;
+        const PlateauResult<float> c = integrateRampOf(p.tauOrigin, p.tauLeast, p.dtau, p.s0, p.rgb0, p.drgb, static_cast<float>(s0),
+                                                       static_cast<float>(s1), length32, exponent);
+        if (onThinRamp(length32, exponent)) return {c.r, c.g, c.b, c.a};
     }
     std::array<double, 3> cf, cb;
     double tauF, tauB;

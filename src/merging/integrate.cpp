@@ -19,7 +19,7 @@
 #else
 #define UGVR_INTEGRATE_AVX2 0
 #endif
-// And where it has AVX-512 too: sixteen thin plateau segments at a time (integratePlateauRecordsSixteen).
+// And where it has AVX-512 too: sixteen thin segments at a time (integrateThinRecordsSixteen).
 #if UGVR_INTEGRATE_AVX2 && defined(__AVX512F__)
 #define UGVR_INTEGRATE_AVX512 1
 #else
@@ -152,6 +152,9 @@ struct PieceCoefficients {
     // AVX-512 a lane's number is then one permute of the table, where a gather loads lane by lane.
     alignas(64) float plateauField[8][kMaxPieces];
     alignas(64) std::int32_t constantExtinction[kMaxPieces];  // 1 where dtau == 0
+    // Each piece's RampPiece extinction numbers in float (tauOrigin, tauLeast, dtau; its colour's are
+    // plateauField's 1 .. 7).
+    alignas(64) float rampField[3][kMaxPieces];
     // The smallest float at or above each breakpoint: for a float scalar s, s >= breakpoint[j] exactly when
     // s >= breakpointCeiling[j].
     float breakpointCeiling[kMaxPieces - 1];
@@ -176,6 +179,10 @@ struct PieceCoefficients {
             plateau[k] = plateauPiece(p);
             for (int f = 0; f < 8; ++f) plateauField[f][k] = (&plateau[k].tau)[f];
             constantExtinction[k] = p.dtau == 0 ? 1 : 0;
+            const RampPiece ramp = rampPiece(tf, std::min(k, breakpoints));
+            rampField[0][k] = ramp.tauOrigin;
+            rampField[1][k] = ramp.tauLeast;
+            rampField[2][k] = ramp.dtau;
         }
     }
 };
@@ -246,6 +253,10 @@ using Float16 = Lanes<float, 16>;
 inline Float16 operator+(Float16 a, Float16 b) { return _mm512_add_ps(a.v, b.v); }
 inline Float16 operator-(Float16 a, Float16 b) { return _mm512_sub_ps(a.v, b.v); }
 inline Float16 operator*(Float16 a, Float16 b) { return _mm512_mul_ps(a.v, b.v); }
+inline Float16 zeroBelow(Float16 x) {
+    return _mm512_mask_mov_ps(x.v, _mm512_cmp_ps_mask(x.v, _mm512_setzero_ps(), _CMP_LT_OQ), _mm512_setzero_ps());
+}
+inline Float16 magnitude(Float16 x) { return _mm512_abs_ps(x.v); }
 template <>
 struct RegisterOf<double, 8> {
     using Type = __m512d;
@@ -268,6 +279,11 @@ inline Float8 operator*(Float8 a, Float8 b) { return _mm256_mul_ps(a.v, b.v); }
 inline Float4 operator+(Float4 a, Float4 b) { return _mm_add_ps(a.v, b.v); }
 inline Float4 operator-(Float4 a, Float4 b) { return _mm_sub_ps(a.v, b.v); }
 inline Float4 operator*(Float4 a, Float4 b) { return _mm_mul_ps(a.v, b.v); }
+// zeroBelow and magnitude lane by lane (integrateRampOf): x < 0 ? 0 : x, and |x|.
+inline Float8 zeroBelow(Float8 x) {
+    return _mm256_blendv_ps(x.v, _mm256_setzero_ps(), _mm256_cmp_ps(x.v, _mm256_setzero_ps(), _CMP_LT_OQ));
+}
+inline Float8 magnitude(Float8 x) { return _mm256_andnot_ps(_mm256_set1_ps(-0.0f), x.v); }
 inline Double4 roundToInteger(Double4 x) { return _mm256_round_pd(x.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC); }
 // std::ldexp for what expSmallNegative gives it (n integral in [-12, 0], x in [0.7, 1.5], the product normal):
 // n added to the exponent field, which is exact there. n becomes an integer through the 2^52 + 2^51 shift.
@@ -525,29 +541,90 @@ inline LaneMasks integrateEightPlateau(const PieceCoefficients& tables, int piec
     return m;
 }
 
-// Eight segments in more than one piece, each within its own: where every piece is a plateau (neighbouring
-// plateau pieces differ in colour only; the close-up's groups that straddle pieces are this in 45 % of cases)
-// and every lane thin in float, integratePlateauFloats with each lane's piece's numbers (gathered), true. Else
-// false. Pieces are counted in float against each breakpoint's float ceiling, which for float
-// scalars is the double comparison (pieceOf) exactly.
-inline bool integrateEightOnPlateaus(const PieceCoefficients& tables, const double* s0p, const double* s1p,
-                                     const double* lengthp, Rgba* out, int& hint) {
-    const __m256 s0 = narrowEight(s0p), s1 = narrowEight(s1p);
-    __m256i k0 = _mm256_setzero_si256(), k1 = _mm256_setzero_si256();
-    for (int j = 0; j < tables.breakpoints; ++j) {  // a true comparison is all ones: minus one is plus one
-        const __m256 bp = _mm256_set1_ps(tables.breakpointCeiling[j]);
-        k0 = _mm256_sub_epi32(k0, _mm256_castps_si256(_mm256_cmp_ps(s0, bp, _CMP_GE_OQ)));
-        k1 = _mm256_sub_epi32(k1, _mm256_castps_si256(_mm256_cmp_ps(s1, bp, _CMP_GE_OQ)));
+// Each of eight float scalars' piece, counted against each breakpoint's float ceiling: for float scalars the
+// double comparison (pieceOf) exactly.
+inline __m256i pieceOfEight(const PieceCoefficients& tables, __m256 s) {
+    __m256i k = _mm256_setzero_si256();
+    for (int j = 0; j < tables.breakpoints; ++j)  // a true comparison is all ones: minus one is plus one
+        k = _mm256_sub_epi32(k, _mm256_castps_si256(_mm256_cmp_ps(s, _mm256_set1_ps(tables.breakpointCeiling[j]), _CMP_GE_OQ)));
+    return k;
+}
+// Eight segments, lane j within piece k[j], in single precision: integratePlateauOf on the plateau lanes,
+// integrateRampOf on the others, each with its piece's numbers (looked up), into c. Returns the lanes thin in
+// float (onThinPlateau, onThinRamp): the ones whose result stands.
+inline unsigned integrateThinEight(const PieceCoefficients& tables, __m256i k, Float8 s0, Float8 s1, Float8 length,
+                                   PlateauResult<Float8>& c) {
+    const unsigned constant =
+        static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_sub_epi32(_mm256_setzero_si256(), pieceLookup8(tables.constantExtinction, k)))));
+    Float8 f[8];
+    for (int j = 0; j < 8; ++j) f[j] = pieceLookup8(tables.plateauField[j], k);
+    const Float8 rgb0[3] = {f[2], f[3], f[4]}, drgb[3] = {f[5], f[6], f[7]};
+    unsigned thin = 0;
+    if (constant) {
+        c = integratePlateauOf(f[0], f[1], rgb0, drgb, s0, s1, length);
+        thin = thinLanes(f[0], length) & constant;
     }
-    if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(k0, k1)) != -1) return false;  // some lane crosses a breakpoint
-    const __m256i constant = pieceLookup8(tables.constantExtinction, k0);
-    if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(constant, _mm256_setzero_si256())) != 0) return false;
-    Float8 numbers[8];
-    for (int f = 0; f < 8; ++f) numbers[f] = pieceLookup8(tables.plateauField[f], k0);
-    // (Where some lane is not thin, the caller's four-lane kernel writes all of `out` again.)
-    if (integratePlateauFloats(numbers, s0, s1, narrowEight(lengthp), out) != 0) return false;
+    if (constant != 255u) {
+        Float8 exponent;
+        const PlateauResult<Float8> r = integrateRampOf(Float8(pieceLookup8(tables.rampField[0], k)), Float8(pieceLookup8(tables.rampField[1], k)),
+                                                        Float8(pieceLookup8(tables.rampField[2], k)), f[1], rgb0, drgb, s0, s1,
+                                                        length, exponent);
+        const unsigned ramp = ~constant & 255u;
+        if (!constant) {
+            c = r;
+        } else {
+            const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+            const __m256 take = _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(static_cast<int>(ramp)), bit), bit));
+            c.r = _mm256_blendv_ps(c.r.v, r.r.v, take);
+            c.g = _mm256_blendv_ps(c.g.v, r.g.v, take);
+            c.b = _mm256_blendv_ps(c.b.v, r.b.v, take);
+            c.a = _mm256_blendv_ps(c.a.v, r.a.v, take);
+        }
+        const unsigned thinRamp = static_cast<unsigned>(_mm256_movemask_ps(
+            _mm256_and_ps(_mm256_cmp_ps(length.v, _mm256_setzero_ps(), _CMP_GT_OQ),
+                          _mm256_cmp_ps(exponent.v, _mm256_set1_ps(kThinRamp), _CMP_LT_OQ))));
+        thin |= thinRamp & ramp;
+    }
+    return thin;
+}
+// Eight segments in more than one piece (or on the hint's ramp), each within its own: where every lane is thin in
+// float, integrateThinEight, true (plateaus next to each other differ in colour only, and a ramp's segments are
+// nearly all thin). Else false, nothing written.
+inline bool integrateEightThin(const PieceCoefficients& tables, const double* s0p, const double* s1p,
+                               const double* lengthp, Rgba* out, int& hint) {
+    const __m256 s0 = narrowEight(s0p), s1 = narrowEight(s1p);
+    const __m256i k0 = pieceOfEight(tables, s0);
+    if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(k0, pieceOfEight(tables, s1))) != -1) return false;  // some lane crosses
+    PlateauResult<Float8> c;
+    if (integrateThinEight(tables, k0, s0, s1, narrowEight(lengthp), c) != 255u) return false;
+    storeEight(c, out);
     hint = _mm256_extract_epi32(k0, 7);
     return true;
+}
+// After a double kernel: its lanes within one ramp and thin in float take the float result instead (the
+// one-by-one integrator's choice), and leave the masks.
+inline void takeThinRamps(const PieceCoefficients& tables, const double* s0p, const double* s1p, const double* lengthp,
+                          Rgba* out, LaneMasks& m) {
+    const __m256 s0 = narrowEight(s0p), s1 = narrowEight(s1p);
+    const __m256i k0 = pieceOfEight(tables, s0);
+    const unsigned inPiece = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(k0, pieceOfEight(tables, s1)))));
+    const unsigned ramp = inPiece & static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(
+                                        _mm256_cmpeq_epi32(pieceLookup8(tables.constantExtinction, k0), _mm256_setzero_si256()))));
+    if (!ramp) return;
+    PlateauResult<Float8> c;
+    const unsigned take = integrateThinEight(tables, k0, s0, s1, narrowEight(lengthp), c) & ramp;
+    if (!take) return;
+    alignas(32) float r[4][8];
+    _mm256_store_ps(r[0], c.r.v);
+    _mm256_store_ps(r[1], c.g.v);
+    _mm256_store_ps(r[2], c.b.v);
+    _mm256_store_ps(r[3], c.a.v);
+    for (unsigned t = take; t; t &= t - 1) {
+        const int j = __builtin_ctz(t);
+        out[j] = Rgba{r[0][j], r[1][j], r[2][j], r[3][j]};
+    }
+    m.general &= ~take;
+    for (unsigned& q : m.quadrature) q &= ~take;
 }
 
 #if UGVR_INTEGRATE_AVX512
@@ -641,15 +718,17 @@ inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const doubl
         return _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(x, lower, _CMP_GE_OQ), _mm256_cmp_pd(x, upper, _CMP_LT_OQ)),
                              _mm256_and_pd(_mm256_cmp_pd(y, lower, _CMP_GE_OQ), _mm256_cmp_pd(y, upper, _CMP_LT_OQ)));
     };
-    if (laneMask(_mm256_and_pd(inHint(s0), inHint(s1))) == 15) {
-        if (tables.coefficient[2][hint] == 0) return integrateEightPlateau(tables, hint, s0, s1, length, out);
+    const bool inHintPiece = laneMask(_mm256_and_pd(inHint(s0), inHint(s1))) == 15;
+    if (inHintPiece && tables.coefficient[2][hint] == 0) return integrateEightPlateau(tables, hint, s0, s1, length, out);
+    if (integrateEightThin(tables, s0, s1, length, out, hint)) return {0, {0, 0, 0}};
+    // (The double kernels' lanes thin on a ramp in float are replaced by the caller: takeThinRamps.)
+    if (inHintPiece) {
 #if UGVR_INTEGRATE_AVX512
         return integrateEightWith(tables, s0, s1, length, out, hint);  // (all in the hint's piece: its numbers broadcast)
 #else
         return integrateEightInPiece(tables, hint, s0, s1, length, out);
 #endif
     }
-    if (integrateEightOnPlateaus(tables, s0, s1, length, out, hint)) return {0, {0, 0, 0}};
 #if UGVR_INTEGRATE_AVX512
     return integrateEightWith(tables, s0, s1, length, out, hint);
 #endif
@@ -755,28 +834,67 @@ inline __m512 recordFieldSixteen(const __m512 (&r)[5]) {
                                                    lane(9), lane(10), lane(11), lane(12), lane(13), lane(14), lane(15)),
                                  v);
 }
-inline bool integratePlateauRecordsSixteen(const PieceCoefficients& tables, int hint, const RaySegment* seg, Rgba* out) {
-    if (tables.coefficient[2][hint] != 0) return false;
+inline unsigned integrateThinRecordsSixteen(const PieceCoefficients& tables, int& hint, const RaySegment* seg, Rgba* out) {
     const float* p = reinterpret_cast<const float*>(seg);
     const __m512 r[5] = {_mm512_loadu_ps(p), _mm512_loadu_ps(p + 16), _mm512_loadu_ps(p + 32), _mm512_loadu_ps(p + 48),
                          _mm512_loadu_ps(p + 64)};
     const __m512 s0 = recordFieldSixteen<3>(r), s1 = recordFieldSixteen<4>(r);
+    // Each lane's piece: the hint's where all sixteen lie in it (most groups), else counted against the breakpoints'
+    // float ceilings (for float scalars the double comparisons exactly).
     const __m512 lower = _mm512_set1_ps(tables.lowerCeiling[hint]), upper = _mm512_set1_ps(tables.upperCeiling[hint]);
     auto inPiece = [&](__m512 s) {
         return laneBits(static_cast<__mmask16>(_mm512_cmp_ps_mask(s, lower, _CMP_GE_OQ) & ~_mm512_cmp_ps_mask(s, upper, _CMP_GE_OQ)));
     };
-    if ((inPiece(s0) & inPiece(s1)) != 0xFFFFu) return false;
-    const float* f = &tables.plateau[hint].tau;
-    const Float16 tau(f[0]), length = _mm512_sub_ps(recordFieldSixteen<2>(r), recordFieldSixteen<1>(r));
-    // thinLanes: length > 0 and tau length < kThinPlateau
-    const unsigned thin = laneBits(static_cast<__mmask16>(_mm512_cmp_ps_mask(length.v, _mm512_setzero_ps(), _CMP_GT_OQ) &
-                                                          _mm512_cmp_ps_mask((tau * length).v, _mm512_set1_ps(kThinPlateau), _CMP_LT_OQ)));
-    if (thin != 0xFFFFu) return false;
-    const Float16 rgb0[3] = {Float16(f[2]), Float16(f[3]), Float16(f[4])}, drgb[3] = {Float16(f[5]), Float16(f[6]), Float16(f[7])};
-    const PlateauResult<Float16> c = integratePlateauOf(tau, Float16(f[1]), rgb0, drgb, Float16(s0), Float16(s1), length);
+    __m512i k = _mm512_set1_epi32(hint);
+    unsigned crossing = 0;
+    if ((inPiece(s0) & inPiece(s1)) != 0xFFFFu) {
+        __m512i k1 = _mm512_setzero_si512();
+        k = k1;
+        const __m512i one = _mm512_set1_epi32(1);
+        for (int j = 0; j < tables.breakpoints; ++j) {
+            const __m512 bp = _mm512_set1_ps(tables.breakpointCeiling[j]);
+            k = _mm512_mask_add_epi32(k, _mm512_cmp_ps_mask(s0, bp, _CMP_GE_OQ), k, one);
+            k1 = _mm512_mask_add_epi32(k1, _mm512_cmp_ps_mask(s1, bp, _CMP_GE_OQ), k1, one);
+        }
+        crossing = laneBits(_mm512_cmpneq_epi32_mask(k, k1));  // these lanes are left (their results are not used)
+    }
+    const Float16 length = _mm512_sub_ps(recordFieldSixteen<2>(r), recordFieldSixteen<1>(r));
+    const unsigned constant = laneBits(_mm512_cmpneq_epi32_mask(_mm512_permutexvar_epi32(k, _mm512_load_si512(tables.constantExtinction)),
+                                                                _mm512_setzero_si512()));
+    auto field = [&](const float* table) { return Float16(_mm512_permutexvar_ps(k, _mm512_load_ps(table))); };
+    const Float16 tau = field(tables.plateauField[0]), ps0 = field(tables.plateauField[1]);
+    const Float16 rgb0[3] = {field(tables.plateauField[2]), field(tables.plateauField[3]), field(tables.plateauField[4])};
+    const Float16 drgb[3] = {field(tables.plateauField[5]), field(tables.plateauField[6]), field(tables.plateauField[7])};
+    const __mmask16 positive = _mm512_cmp_ps_mask(length.v, _mm512_setzero_ps(), _CMP_GT_OQ);
+    PlateauResult<Float16> c;
+    unsigned done = 0;
+    if (constant) {  // onThinPlateau: length > 0 and tau length < kThinPlateau
+        done = constant & laneBits(static_cast<__mmask16>(
+                              positive & _mm512_cmp_ps_mask((tau * length).v, _mm512_set1_ps(kThinPlateau), _CMP_LT_OQ)));
+        c = integratePlateauOf(tau, ps0, rgb0, drgb, Float16(s0), Float16(s1), length);
+    }
+    if (constant != 0xFFFFu) {  // onThinRamp on the others
+        Float16 exponent;
+        const PlateauResult<Float16> ramp = integrateRampOf(field(tables.rampField[0]), field(tables.rampField[1]),
+                                                            field(tables.rampField[2]), ps0, rgb0, drgb, Float16(s0),
+                                                            Float16(s1), length, exponent);
+        const unsigned others = ~constant & 0xFFFFu;
+        done |= others & laneBits(static_cast<__mmask16>(
+                             positive & _mm512_cmp_ps_mask(exponent.v, _mm512_set1_ps(kThinRamp), _CMP_LT_OQ)));
+        if (!constant) {
+            c = ramp;
+        } else {
+            const __mmask16 take = static_cast<__mmask16>(others);
+            c.r = _mm512_mask_mov_ps(c.r.v, take, ramp.r.v);
+            c.g = _mm512_mask_mov_ps(c.g.v, take, ramp.g.v);
+            c.b = _mm512_mask_mov_ps(c.b.v, take, ramp.b.v);
+            c.a = _mm512_mask_mov_ps(c.a.v, take, ramp.a.v);
+        }
+    }
     auto half = [](Float16 x, int h) { return Float8(h ? _mm512_extractf32x8_ps(x.v, 1) : _mm512_castps512_ps256(x.v)); };
     for (int h = 0; h < 2; ++h) storeEight(PlateauResult<Float8>{half(c.r, h), half(c.g, h), half(c.b, h), half(c.a, h)}, out + 8 * h);
-    return true;
+    if (!crossing) hint = _mm_extract_epi32(_mm512_extracti32x4_epi32(k, 3), 3);
+    return ~(done & ~crossing) & 0xFFFFu;
 }
 #endif
 
@@ -836,23 +954,38 @@ void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction&
                         double* s0, double* s1, double* length, std::size_t n, Rgba* o, int& piece) {
     int hint = std::clamp(piece, 0, tables.breakpoints);  // the vector path's piece hint
 #if UGVR_INTEGRATE_AVX512
-    std::size_t doneBelow = 0;  // groups below this were written by the sixteen-record path with the group before
+    std::size_t doneBelow = 0;  // groups below this were done by the sixteen-record path with the group before,
+    unsigned leftAbove = 0;     // but for these lanes of the second
 #endif
     integrateBatchLanes<8>(
         tf, s0, s1, length, n, o, piece,
         [&](std::size_t i, Rgba* out) {
 #if UGVR_INTEGRATE_AVX512
-            if (i < doneBelow) return LaneMasks{0, {0, 0, 0}};
-            if (i + 16 <= n && integratePlateauRecordsSixteen(tables, hint, seg + i, o + i)) {  // (out is o + i here)
+            // Sixteen at a time from the records (the first of two groups), the lanes thin in float written; where
+            // one or two of a group's eight are left (breakpoints crossed, thick), those one by one, else the
+            // group goes the eight-lane ways (which write all eight again, the same bits where they were right).
+            unsigned left = 0xFFu;
+            if (i < doneBelow) {
+                left = leftAbove;
+            } else if (i + 16 <= n) {
+                const unsigned sixteen = integrateThinRecordsSixteen(tables, hint, seg + i, o + i);  // (out is o + i here)
                 doneBelow = i + 16;
-                return LaneMasks{0, {0, 0, 0}};
+                leftAbove = sixteen >> 8;
+                left = sixteen & 0xFFu;
+            }
+            if (left == 0) return LaneMasks{0, {0, 0, 0}};
+            if (__builtin_popcount(left) <= 2) {
+                unpackEightAvx2(seg + i, s0 + i, s1 + i, length + i);
+                return LaneMasks{left, {0, 0, 0}};
             }
 #endif
             if (i + 8 <= n) {
                 if (integratePlateauRecords(tables, hint, seg + i, out)) return LaneMasks{0, {0, 0, 0}};
                 unpackEightAvx2(seg + i, s0 + i, s1 + i, length + i);
             }
-            return integrateEightAvx2(tables, s0 + i, s1 + i, length + i, out, hint);
+            LaneMasks m = integrateEightAvx2(tables, s0 + i, s1 + i, length + i, out, hint);
+            takeThinRamps(tables, s0 + i, s1 + i, length + i, out, m);
+            return m;
         },
         [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
             for (std::size_t q = 0; q < count; q += 4)
@@ -892,7 +1025,19 @@ void integrateBatchPortable(const TransferFunction& tf, const double* s0, const 
             runBegin = runEnd;
             continue;
         }
+        const RampPiece q = rampPiece(tf, crossing ? 0 : pieces[runBegin]);
         for (std::size_t i = runBegin; i < runEnd; ++i) {
+            if (!crossing) {  // a ramp: single precision where thin (integrateRampOf)
+                const float length32 = static_cast<float>(length[i]);
+                float exponent;
+                const PlateauResult<float> c = integrateRampOf(q.tauOrigin, q.tauLeast, q.dtau, q.s0, q.rgb0, q.drgb, static_cast<float>(s0[i]),
+                                                               static_cast<float>(s1[i]), length32, exponent);
+                if (onThinRamp(length32, exponent)) {
+                    o[i] = Rgba{c.r, c.g, c.b, c.a};
+                    general[i] = 0;
+                    continue;
+                }
+            }
             const double d0 = s0[i] - ps0, d1 = s1[i] - ps0;
             double tauF = tau0 + d0 * dtau, tauB = tau0 + d1 * dtau;
             tauF = tauF < 0 ? 0.0 : tauF;

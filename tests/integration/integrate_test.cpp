@@ -307,6 +307,52 @@ TEST(IntegrateSegment, PlateauInSinglePrecisionStaysWithinRoundingOfDouble) {
     RecordProperty("worst_relative_error", worstText);
 }
 
+TEST(IntegrateSegment, RampInSinglePrecisionStaysWithinRoundingOfDouble) {
+    // Thin segments on a ramp (varying extinction) take the float formula (integrateRampOf); against the double
+    // integrator, every channel within a few float roundings of the opacity, over exponents from 1e-10 to
+    // kThinRamp, with the extinction rising and falling along the segment.
+    double worst = 0;
+    int tested = 0;
+    for (const TransferFunction& tf : {plateauTf(), densePlateauTf(), manyPointTf()}) {
+        std::uint64_t state = 4711;
+        auto uniform = [&] {
+            state = state * 6364136223846793005ull + 1442695040888963407ull;
+            return double(state >> 11) * 0x1.0p-53;
+        };
+        for (int k = 1; k < tf.breakpointCount(); ++k) {
+            if (tf.piece(k).dtau == 0) continue;
+            const double lo = tf.breakpoint(k - 1), hi = tf.breakpoint(k);
+            const RampPiece q = rampPiece(tf, k);
+            for (int i = 0; i < 20000; ++i) {
+                const float s0 = static_cast<float>(lo + (hi - lo) * (0.001 + 0.998 * uniform()));
+                const float s1 = static_cast<float>(lo + (hi - lo) * (0.001 + 0.998 * uniform()));
+                const float tauMax = std::max(q.tauLeast + (s0 - q.tauOrigin) * q.dtau, q.tauLeast + (s1 - q.tauOrigin) * q.dtau);
+                const float length = static_cast<float>(std::pow(10.0, -10 + 10 * uniform()) * kThinRamp / tauMax);
+                float exponent;
+                (void)integrateRampOf(q.tauOrigin, q.tauLeast, q.dtau, q.s0, q.rgb0, q.drgb, s0, s1, length, exponent);
+                if (!onThinRamp(length, exponent)) continue;
+                ++tested;
+                const Rgba one = integrateSegment(tf, s0, s1, length);
+                const std::array<double, 4> exact = integrateSegmentDouble(tf, s0, s1, length);
+                const float got[4] = {one.r, one.g, one.b, one.a};
+                // Relative to the opacity: a premultiplied channel's scale (a channel near zero inside the piece,
+                // such as manyPointTf's green near 1, is a difference of its ends' colours, good to float's
+                // rounding of those, not of itself).
+                ASSERT_GT(exact[3], 0);
+                for (int c = 0; c < 4; ++c) {
+                    const double relative = std::fabs(got[c] - exact[c]) / exact[3];
+                    worst = std::max(worst, relative);
+                    ASSERT_LT(relative, 1e-6) << "channel " << c << " s " << s0 << " -> " << s1 << " length " << length;
+                }
+            }
+        }
+    }
+    EXPECT_GT(tested, 100000);
+    char worstText[32];
+    std::snprintf(worstText, sizeof worstText, "%.3g", worst);
+    RecordProperty("worst_relative_error", worstText);
+}
+
 TEST(IntegrateSegment, FloatCeilingComparesFloatsAsTheDoubleDoes) {
     // The vector kernel counts pieces with float comparisons against floatCeiling(breakpoint).
     std::vector<double> xs = {-0.1, 0.1, 0.15, -0.15, 0.7, 0.3, 0.0, -0.0, 1e-40, -1e-40, 1.0 / 3, 0.97, -1.08, 1e30};
