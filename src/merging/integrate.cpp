@@ -834,6 +834,23 @@ inline __m512 recordFieldSixteen(const __m512 (&r)[5]) {
                                                    lane(9), lane(10), lane(11), lane(12), lane(13), lane(14), lane(15)),
                                  v);
 }
+// Sixteen results, lane j's (r, g, b, a) into out[j]: the 16 x 4 transpose, in 128-bit lanes as storeEight's and
+// then across them (twenty instructions where two storeEight took forty).
+inline void storeSixteen(const PlateauResult<Float16>& c, Rgba* out) {
+    const __m512 rg0 = _mm512_unpacklo_ps(c.r.v, c.g.v), rg1 = _mm512_unpackhi_ps(c.r.v, c.g.v);
+    const __m512 ba0 = _mm512_unpacklo_ps(c.b.v, c.a.v), ba1 = _mm512_unpackhi_ps(c.b.v, c.a.v);
+    // Pixels 0 4 8 12, 1 5 9 13, 2 6 10 14 and 3 7 11 15, one a 128-bit lane.
+    const __m512 q0 = _mm512_shuffle_ps(rg0, ba0, _MM_SHUFFLE(1, 0, 1, 0)), q1 = _mm512_shuffle_ps(rg0, ba0, _MM_SHUFFLE(3, 2, 3, 2));
+    const __m512 q2 = _mm512_shuffle_ps(rg1, ba1, _MM_SHUFFLE(1, 0, 1, 0)), q3 = _mm512_shuffle_ps(rg1, ba1, _MM_SHUFFLE(3, 2, 3, 2));
+    // 0 4 1 5, 2 6 3 7, 8 12 9 13, 10 14 11 15.
+    const __m512 t0 = _mm512_shuffle_f32x4(q0, q1, _MM_SHUFFLE(1, 0, 1, 0)), t1 = _mm512_shuffle_f32x4(q2, q3, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m512 t2 = _mm512_shuffle_f32x4(q0, q1, _MM_SHUFFLE(3, 2, 3, 2)), t3 = _mm512_shuffle_f32x4(q2, q3, _MM_SHUFFLE(3, 2, 3, 2));
+    float* o = &out[0].r;
+    _mm512_storeu_ps(o, _mm512_shuffle_f32x4(t0, t1, _MM_SHUFFLE(2, 0, 2, 0)));
+    _mm512_storeu_ps(o + 16, _mm512_shuffle_f32x4(t0, t1, _MM_SHUFFLE(3, 1, 3, 1)));
+    _mm512_storeu_ps(o + 32, _mm512_shuffle_f32x4(t2, t3, _MM_SHUFFLE(2, 0, 2, 0)));
+    _mm512_storeu_ps(o + 48, _mm512_shuffle_f32x4(t2, t3, _MM_SHUFFLE(3, 1, 3, 1)));
+}
 inline unsigned integrateThinRecordsSixteen(const PieceCoefficients& tables, int& hint, const RaySegment* seg, Rgba* out) {
     const float* p = reinterpret_cast<const float*>(seg);
     const __m512 r[5] = {_mm512_loadu_ps(p), _mm512_loadu_ps(p + 16), _mm512_loadu_ps(p + 32), _mm512_loadu_ps(p + 48),
@@ -891,8 +908,7 @@ inline unsigned integrateThinRecordsSixteen(const PieceCoefficients& tables, int
             c.a = _mm512_mask_mov_ps(c.a.v, take, ramp.a.v);
         }
     }
-    auto half = [](Float16 x, int h) { return Float8(h ? _mm512_extractf32x8_ps(x.v, 1) : _mm512_castps512_ps256(x.v)); };
-    for (int h = 0; h < 2; ++h) storeEight(PlateauResult<Float8>{half(c.r, h), half(c.g, h), half(c.b, h), half(c.a, h)}, out + 8 * h);
+    storeSixteen(c, out);
     if (!crossing) hint = _mm_extract_epi32(_mm512_extracti32x4_epi32(k, 3), 3);
     return ~(done & ~crossing) & 0xFFFFu;
 }
