@@ -277,22 +277,39 @@ inline int pieceOfSegment(const TransferFunction& tf, double s0, double s1, int&
     return k;
 }
 
-// A segment that crosses one breakpoint between two plateau pieces (a colour breakpoint inside the opacity's
-// plateau: most of the breakpoint crossings of the shared scenes), thin in float for the larger extinction:
-// split there in float and both parts integrated and composited in single precision, as the thin plateau
-// segments are; nothing where that does not hold. (Every kernel leaves crossings to integrateSegment.)
+// A segment that crosses one breakpoint (most of the crossings of the shared scenes): split there in float and
+// both parts integrated and composited in single precision, as thin segments within a piece are, where both parts
+// are thin in float; nothing where that does not hold. Between two plateau pieces (a colour breakpoint inside the
+// opacity's plateau) thin in float for the larger extinction over the whole length; where a ramp takes part, each
+// part by its own piece's test. (Every kernel leaves crossings to integrateSegment.)
 inline std::optional<Rgba> integrateAcrossPlateaus(const TransferFunction& tf, double s0, double s1, double length) {
     const int kf = tf.pieceOf(s0), kb = tf.pieceOf(s1);
     if (kf - kb != 1 && kb - kf != 1) return std::nullopt;
-    if (tf.piece(kf).dtau != 0 || tf.piece(kb).dtau != 0) return std::nullopt;
-    const PlateauPiece f = plateauPiece(tf.piece(kf)), b = plateauPiece(tf.piece(kb));
     const float length32 = static_cast<float>(length);
-    if (!onThinPlateau(std::max(f.tau, b.tau), length32)) return std::nullopt;
     const float sf = static_cast<float>(s0), sb = static_cast<float>(s1);
     const float split = static_cast<float>(tf.breakpoint(std::min(kf, kb)));
     const float front = length32 * (std::fabs(split - sf) / std::fabs(sb - sf));
-    const PlateauResult<float> c0 = integratePlateauOf(f.tau, f.s0, f.rgb0, f.drgb, sf, split, front);
-    const PlateauResult<float> c1 = integratePlateauOf(b.tau, b.s0, b.rgb0, b.drgb, split, sb, length32 - front);
+    PlateauResult<float> c0, c1;
+    if (tf.piece(kf).dtau == 0 && tf.piece(kb).dtau == 0) {
+        const PlateauPiece f = plateauPiece(tf.piece(kf)), b = plateauPiece(tf.piece(kb));
+        if (!onThinPlateau(std::max(f.tau, b.tau), length32)) return std::nullopt;
+        c0 = integratePlateauOf(f.tau, f.s0, f.rgb0, f.drgb, sf, split, front);
+        c1 = integratePlateauOf(b.tau, b.s0, b.rgb0, b.drgb, split, sb, length32 - front);
+    } else {
+        // One part, in piece k from scalar x to y over part: false where not thin in float.
+        auto part = [&](int k, float x, float y, float partLength, PlateauResult<float>& c) {
+            if (tf.piece(k).dtau == 0) {
+                const PlateauPiece p = plateauPiece(tf.piece(k));
+                c = integratePlateauOf(p.tau, p.s0, p.rgb0, p.drgb, x, y, partLength);
+                return onThinPlateau(p.tau, partLength);
+            }
+            const RampPiece p = rampPiece(tf, k);
+            float exponent;
+            c = integrateRampOf(p.tauOrigin, p.tauLeast, p.dtau, p.s0, p.rgb0, p.drgb, x, y, partLength, exponent);
+            return onThinRamp(partLength, exponent);
+        };
+        if (!part(kf, sf, split, front, c0) || !part(kb, split, sb, length32 - front, c1)) return std::nullopt;
+    }
     const float t = 1.0f - c0.a;
     return Rgba{c0.r + t * c1.r, c0.g + t * c1.g, c0.b + t * c1.b, c0.a + t * c1.a};
 }

@@ -310,7 +310,7 @@ TEST(IntegrateSegment, PlateauInSinglePrecisionStaysWithinRoundingOfDouble) {
 TEST(IntegrateSegment, RampInSinglePrecisionStaysWithinRoundingOfDouble) {
     // Thin segments on a ramp (varying extinction) take the float formula (integrateRampOf); against the double
     // integrator, every channel within a few float roundings of the opacity, over exponents from 1e-10 to
-    // kThinRamp, with the extinction rising and falling along the segment.
+    // kThinRamp, with the extinction rising and falling along the segment; and across a breakpoint.
     double worst = 0;
     int tested = 0;
     for (const TransferFunction& tf : {plateauTf(), densePlateauTf(), manyPointTf()}) {
@@ -347,7 +347,38 @@ TEST(IntegrateSegment, RampInSinglePrecisionStaysWithinRoundingOfDouble) {
             }
         }
     }
+    // Across a breakpoint where a ramp takes part (integrateAcrossPlateaus, each part thin by its own test), both
+    // ways, the same bound.
+    int crossing = 0;
+    for (const TransferFunction& tf : {plateauTf(), densePlateauTf(), manyPointTf()}) {
+        std::uint64_t state = 815;
+        auto uniform = [&] {
+            state = state * 6364136223846793005ull + 1442695040888963407ull;
+            return double(state >> 11) * 0x1.0p-53;
+        };
+        for (int k = 1; k + 1 < tf.breakpointCount(); ++k) {
+            if (tf.piece(k).dtau == 0 && tf.piece(k + 1).dtau == 0) continue;
+            const double lo = tf.breakpoint(k - 1), mid = tf.breakpoint(k), hi = tf.breakpoint(k + 1);
+            for (int i = 0; i < 20000; ++i) {
+                float s0 = static_cast<float>(mid - (mid - lo) * uniform() * 0.2), s1 = static_cast<float>(mid + (hi - mid) * uniform() * 0.2);
+                if (i % 2) std::swap(s0, s1);
+                const float length = static_cast<float>(std::pow(10.0, -8 + 7 * uniform()));
+                if (tf.pieceOf(s0) == tf.pieceOf(s1) || !integrateAcrossPlateaus(tf, s0, s1, length)) continue;
+                ++crossing;
+                const Rgba one = integrateSegment(tf, s0, s1, length);
+                const std::array<double, 4> exact = integrateSegmentDouble(tf, s0, s1, length);
+                const float got[4] = {one.r, one.g, one.b, one.a};
+                ASSERT_GT(exact[3], 0);
+                for (int c = 0; c < 4; ++c) {
+                    const double relative = std::fabs(got[c] - exact[c]) / exact[3];
+                    worst = std::max(worst, relative);
+                    ASSERT_LT(relative, 1e-6) << "channel " << c << " s " << s0 << " -> " << s1 << " length " << length;
+                }
+            }
+        }
+    }
     EXPECT_GT(tested, 100000);
+    EXPECT_GT(crossing, 20000);
     char worstText[32];
     std::snprintf(worstText, sizeof worstText, "%.3g", worst);
     RecordProperty("worst_relative_error", worstText);
