@@ -134,12 +134,25 @@ inline PlateauResult<T> integratePlateauOf(T tau, T ps0, const T (&rgb0)[3], con
     return {c[0], c[1], c[2], t.oneMinusZeta};
 }
 
-// Varying extinction (a ramp of the opacity) in single precision too, where thin in float: the fifth-order series
-// (psiTermsThinOf) in float, whose truncation below r = a + |b| < kThinRamp is r^6/720 < 1.1e-12, far under
-// float's rounding, so the colour and opacity are good to a few parts in 1e7 like the plateaus' (tested against
-// the double integrator). A fifth of the close-up's segments lie on ramps, nearly all of them this thin; in float
+// Varying extinction (a ramp of the opacity) in single precision too, where thin in float (r = a + |b| <
+// kThinRamp): the series in float (psiTermsRampOf), so the colour and opacity are good to a few parts in 1e7 of
+// the opacity, like the plateaus' (tested against the double integrator). A fifth of the close-up's segments lie on ramps, nearly all of them this thin; in float
 // they go sixteen (AVX-512) or eight at a time with the plateaus instead of four or eight in double.
 inline constexpr float kThinRamp = 0.03f;
+// psiTermsThinOf to the order float needs below kThinRamp (as psiTermsPlateauOf for b = 0): the fourth, whose
+// truncation r^5/600 is below 1e-9 relative there, far under float's rounding.
+template <class T>
+inline PsiTermsOf<T> psiTermsRampOf(T a, T b) {
+    const T a2 = a * a, ab = a * b, b2 = b * b;
+    const T t1 = a * T(0.5f) + b * T(1.0f / 3);
+    const T t2 = a2 * T(1.0f / 6) + ab * T(0.25f) + b2 * T(0.1f);
+    const T t3 = a * (a2 * T(1.0f / 24) + ab * T(0.1f)) + b * (ab * T(1.0f / 12) + b2 * T(1.0f / 42));
+    const T t4 = a2 * (a2 * T(1.0f / 120) + ab * T(1.0f / 36) + b2 * T(1.0f / 28)) + b2 * (ab * T(1.0f / 48) + b2 * T(1.0f / 216));
+    const T oneMinusPsi = ((t3 - t4) - t2) + t1;
+    const T d = a + b;
+    const T oneMinusZeta = d * (T(1.0f) - d * (T(0.5f) - d * (T(1.0f / 6) - d * (T(1.0f / 24) - d * T(1.0f / 120)))));
+    return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
+}
 // One ramp piece's numbers in float. The extinction is taken from the piece's end where it is least, so that
 // both terms of least + (s - origin) dtau are of one sign: from the piece's own origin a steep ramp's extinction
 // near its low end is a difference of two large numbers, which float would leave good to 1e-5 only. The colour
@@ -171,7 +184,7 @@ inline PlateauResult<T> integrateRampOf(T tauOrigin, T tauLeast, T dtau, T ps0, 
     const T tauF = zeroBelow(tauLeast + (s0 - tauOrigin) * dtau), tauB = zeroBelow(tauLeast + (s1 - tauOrigin) * dtau);
     const T a = tauF * length, b = T(0.5f) * (tauB - tauF) * length;
     exponent = a + magnitude(b);
-    const PsiTermsOf<T> t = psiTermsThinOf(a, b);
+    const PsiTermsOf<T> t = psiTermsRampOf(a, b);
     const T d0 = s0 - ps0, d1 = s1 - ps0;
     T c[3];
     for (int k = 0; k < 3; ++k) c[k] = (rgb0[k] + d0 * drgb[k]) * t.oneMinusPsi + (rgb0[k] + d1 * drgb[k]) * t.psiMinusZeta;
