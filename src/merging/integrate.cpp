@@ -158,6 +158,7 @@ struct PieceCoefficients {
     // The smallest float at or above each breakpoint: for a float scalar s, s >= breakpoint[j] exactly when
     // s >= breakpointCeiling[j].
     float breakpointCeiling[kMaxPieces - 1];
+    alignas(64) float breakpointFloat[kMaxPieces];  // each breakpoint rounded to float (integrateAcrossPlateaus' split)
     // The same for piece k's bounds: a float scalar s lies in piece k (lower[k] <= s < upper[k]) exactly when
     // lowerCeiling[k] <= s and not upperCeiling[k] <= s.
     float lowerCeiling[kMaxPieces], upperCeiling[kMaxPieces];
@@ -166,6 +167,7 @@ struct PieceCoefficients {
             breakpoint[k] = tf.breakpoint(k);
             breakpointCeiling[k] = floatCeiling(breakpoint[k]);
         }
+        for (int k = 0; k < kMaxPieces; ++k) breakpointFloat[k] = static_cast<float>(tf.breakpoint(std::min(k, std::max(breakpoints - 1, 0))));
         for (int k = 0; k <= breakpoints; ++k) {
             lower[k] = k > 0 ? breakpoint[k - 1] : -INFINITY;
             upper[k] = k < breakpoints ? breakpoint[k] : INFINITY;
@@ -851,7 +853,8 @@ inline void storeSixteen(const PlateauResult<Float16>& c, Rgba* out) {
     _mm512_storeu_ps(o + 32, _mm512_shuffle_f32x4(t2, t3, _MM_SHUFFLE(2, 0, 2, 0)));
     _mm512_storeu_ps(o + 48, _mm512_shuffle_f32x4(t2, t3, _MM_SHUFFLE(3, 1, 3, 1)));
 }
-inline unsigned integrateThinRecordsSixteen(const PieceCoefficients& tables, int& hint, const RaySegment* seg, Rgba* out) {
+inline unsigned integrateThinRecordsSixteen(const PieceCoefficients& tables, int& hint, const RaySegment* seg, Rgba* out,
+                                            unsigned& crossingLanes) {
     const float* p = reinterpret_cast<const float*>(seg);
     const __m512 r[5] = {_mm512_loadu_ps(p), _mm512_loadu_ps(p + 16), _mm512_loadu_ps(p + 32), _mm512_loadu_ps(p + 48),
                          _mm512_loadu_ps(p + 64)};
@@ -910,7 +913,90 @@ inline unsigned integrateThinRecordsSixteen(const PieceCoefficients& tables, int
     }
     storeSixteen(c, out);
     if (!crossing) hint = _mm_extract_epi32(_mm512_extracti32x4_epi32(k, 3), 3);
+    crossingLanes = crossing;
     return ~(done & ~crossing) & 0xFFFFu;
+}
+
+// integrateAcrossPlateaus on sixteen segments at once (AVX-512), each given by its record's index, into result:
+// the same expressions lane by lane, the same bits. Returns the lanes it could not do (not one breakpoint crossed,
+// or a part not thin in float), which the caller does one by one.
+inline unsigned integrateAcrossSixteen(const PieceCoefficients& tables, const RaySegment* seg, const std::uint32_t* index,
+                                       Rgba (&result)[16]) {
+    const __m512i at = _mm512_mullo_epi32(_mm512_loadu_si512(index), _mm512_set1_epi32(sizeof(RaySegment) / sizeof(float)));
+    const float* base = reinterpret_cast<const float*>(seg);
+    auto gather = [&](int field) { return _mm512_i32gather_ps(_mm512_add_epi32(at, _mm512_set1_epi32(field)), base, 4); };
+    static_assert(offsetof(RaySegment, depthIn) == 4 && offsetof(RaySegment, depthOut) == 8 &&
+                  offsetof(RaySegment, scalarIn) == 12 && offsetof(RaySegment, scalarOut) == 16);
+    const Float16 sf = gather(3), sb = gather(4), length = _mm512_sub_ps(gather(2), gather(1));
+    __m512i kf = _mm512_setzero_si512(), kb = kf;
+    const __m512i one = _mm512_set1_epi32(1);
+    for (int j = 0; j < tables.breakpoints; ++j) {
+        const __m512 bp = _mm512_set1_ps(tables.breakpointCeiling[j]);
+        kf = _mm512_mask_add_epi32(kf, _mm512_cmp_ps_mask(sf.v, bp, _CMP_GE_OQ), kf, one);
+        kb = _mm512_mask_add_epi32(kb, _mm512_cmp_ps_mask(sb.v, bp, _CMP_GE_OQ), kb, one);
+    }
+    const __m512i kd = _mm512_sub_epi32(kf, kb);
+    const unsigned adjacent = laneBits(static_cast<__mmask16>(_mm512_cmpeq_epi32_mask(kd, one) |
+                                                             _mm512_cmpeq_epi32_mask(kd, _mm512_set1_epi32(-1))));
+    const __m512i low = _mm512_min_epi32(kf, kb);
+    const Float16 split = _mm512_permutexvar_ps(low, _mm512_load_ps(tables.breakpointFloat));
+    const Float16 front = length * Float16(_mm512_div_ps(_mm512_abs_ps((split - sf).v), _mm512_abs_ps((sb - sf).v)));
+    const Float16 back = length - front;
+    auto constantOf = [&](__m512i k) {
+        return laneBits(_mm512_cmpneq_epi32_mask(_mm512_permutexvar_epi32(k, _mm512_load_si512(tables.constantExtinction)),
+                                                 _mm512_setzero_si512()));
+    };
+    const unsigned constantF = constantOf(kf), constantB = constantOf(kb);
+    const __mmask16 positiveFront = _mm512_cmp_ps_mask(front.v, _mm512_setzero_ps(), _CMP_GT_OQ);
+    const __mmask16 positiveBack = _mm512_cmp_ps_mask(back.v, _mm512_setzero_ps(), _CMP_GT_OQ);
+    // One part in pieces k from x to y over partLength: the plateau formula on the plateau lanes, the ramp formula
+    // on the others; thin gets each lane's own test (onThinPlateau or onThinRamp).
+    auto part = [&](__m512i k, unsigned constant, Float16 x, Float16 y, Float16 partLength, __mmask16 positive,
+                    unsigned& thin, Float16& tau) {
+        auto field = [&](const float* table) { return Float16(_mm512_permutexvar_ps(k, _mm512_load_ps(table))); };
+        tau = field(tables.plateauField[0]);
+        const Float16 ps0 = field(tables.plateauField[1]);
+        const Float16 rgb0[3] = {field(tables.plateauField[2]), field(tables.plateauField[3]), field(tables.plateauField[4])};
+        const Float16 drgb[3] = {field(tables.plateauField[5]), field(tables.plateauField[6]), field(tables.plateauField[7])};
+        PlateauResult<Float16> c;
+        thin = 0;
+        if (constant) {
+            c = integratePlateauOf(tau, ps0, rgb0, drgb, x, y, partLength);
+            thin = constant & laneBits(static_cast<__mmask16>(
+                                  positive & _mm512_cmp_ps_mask((tau * partLength).v, _mm512_set1_ps(kThinPlateau), _CMP_LT_OQ)));
+        }
+        if (constant != 0xFFFFu) {
+            Float16 exponent;
+            const PlateauResult<Float16> r = integrateRampOf(field(tables.rampField[0]), field(tables.rampField[1]),
+                                                             field(tables.rampField[2]), ps0, rgb0, drgb, x, y, partLength, exponent);
+            const unsigned others = ~constant & 0xFFFFu;
+            thin |= others & laneBits(static_cast<__mmask16>(
+                                 positive & _mm512_cmp_ps_mask(exponent.v, _mm512_set1_ps(kThinRamp), _CMP_LT_OQ)));
+            if (!constant) {
+                c = r;
+            } else {
+                const __mmask16 take = static_cast<__mmask16>(others);
+                c.r = _mm512_mask_mov_ps(c.r.v, take, r.r.v);
+                c.g = _mm512_mask_mov_ps(c.g.v, take, r.g.v);
+                c.b = _mm512_mask_mov_ps(c.b.v, take, r.b.v);
+                c.a = _mm512_mask_mov_ps(c.a.v, take, r.a.v);
+            }
+        }
+        return c;
+    };
+    unsigned thinF, thinB;
+    Float16 tauF, tauB;
+    const PlateauResult<Float16> c0 = part(kf, constantF, sf, split, front, positiveFront, thinF, tauF);
+    const PlateauResult<Float16> c1 = part(kb, constantB, split, sb, back, positiveBack, thinB, tauB);
+    // Both plateaus: thin for the larger extinction over the whole length (onThinPlateau); else each part's own.
+    const unsigned bothPlateaus = constantF & constantB;
+    const unsigned plateauThin = laneBits(static_cast<__mmask16>(
+        _mm512_cmp_ps_mask(length.v, _mm512_setzero_ps(), _CMP_GT_OQ) &
+        _mm512_cmp_ps_mask((Float16(_mm512_max_ps(tauF.v, tauB.v)) * length).v, _mm512_set1_ps(kThinPlateau), _CMP_LT_OQ)));
+    const unsigned done = adjacent & ((bothPlateaus & plateauThin) | (~bothPlateaus & thinF & thinB));
+    const Float16 t = Float16(1.0f) - c0.a;
+    storeSixteen(PlateauResult<Float16>{c0.r + t * c1.r, c0.g + t * c1.g, c0.b + t * c1.b, c0.a + t * c1.a}, result);
+    return ~done & 0xFFFFu;
 }
 #endif
 
@@ -972,6 +1058,10 @@ void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction&
 #if UGVR_INTEGRATE_AVX512
     std::size_t doneBelow = 0;  // groups below this were done by the sixteen-record path with the group before,
     unsigned leftAbove = 0;     // but for these lanes of the second
+    unsigned crossingAbove = 0; // (and these, which cross a breakpoint)
+    // Segments across a breakpoint that the sixteen-record path left, for integrateAcrossSixteen after the batch.
+    std::uint32_t across[kBatch + 16];
+    std::size_t acrossCount = 0;
 #endif
     integrateBatchLanes<8>(
         tf, s0, s1, length, n, o, piece,
@@ -980,19 +1070,28 @@ void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction&
             // Sixteen at a time from the records (the first of two groups), the lanes thin in float written; where
             // one or two of a group's eight are left (breakpoints crossed, thick), those one by one, else the
             // group goes the eight-lane ways (which write all eight again, the same bits where they were right).
-            unsigned left = 0xFFu;
+            // The lanes across a breakpoint wait for the crossing pass (integrateAcrossSixteen) where the group
+            // is done otherwise.
+            unsigned left = 0xFFu, crossing = 0;
             if (i < doneBelow) {
                 left = leftAbove;
+                crossing = crossingAbove;
             } else if (i + 16 <= n) {
-                const unsigned sixteen = integrateThinRecordsSixteen(tables, hint, seg + i, o + i);  // (out is o + i here)
+                unsigned crossingLanes;
+                const unsigned sixteen = integrateThinRecordsSixteen(tables, hint, seg + i, o + i, crossingLanes);  // (out is o + i here)
                 doneBelow = i + 16;
                 leftAbove = sixteen >> 8;
+                crossingAbove = crossingLanes >> 8;
                 left = sixteen & 0xFFu;
+                crossing = crossingLanes & 0xFFu;
             }
             if (left == 0) return LaneMasks{0, {0, 0, 0}};
-            if (__builtin_popcount(left) <= 2) {
+            if (__builtin_popcount(left & ~crossing) <= 2) {
+                for (unsigned c = crossing; c; c &= c - 1)
+                    across[acrossCount++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(c)));
+                if ((left & ~crossing) == 0) return LaneMasks{0, {0, 0, 0}};
                 unpackEightAvx2(seg + i, s0 + i, s1 + i, length + i);
-                return LaneMasks{left, {0, 0, 0}};
+                return LaneMasks{left & ~crossing, {0, 0, 0}};
             }
 #endif
             if (i + 8 <= n) {
@@ -1008,6 +1107,20 @@ void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction&
                 integrateFourQuadrature<Panels>(tables, s0, s1, length, index + q, std::min<std::size_t>(4, count - q),
                                                 o, hint);
         });
+#if UGVR_INTEGRATE_AVX512
+    // The crossing pass: sixteen at a time (the last sixteen padded with its first), the lanes it cannot do one by one.
+    for (std::size_t q = 0; q < acrossCount; q += 16) {
+        const std::size_t count = std::min<std::size_t>(16, acrossCount - q);
+        for (std::size_t j = count; j < 16; ++j) across[q + j] = across[q];
+        Rgba result[16];
+        const unsigned left = integrateAcrossSixteen(tables, seg, across + q, result);
+        for (std::size_t j = 0; j < count; ++j) {
+            const std::uint32_t g = across[q + j];
+            o[g] = (left >> j) & 1u ? integrateSegment(tf, seg[g].scalarIn, seg[g].scalarOut, seg[g].depthOut - seg[g].depthIn, piece)
+                                    : result[j];
+        }
+    }
+#endif
 }
 #endif
 
