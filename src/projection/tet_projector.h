@@ -690,7 +690,15 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                     _mm512_cmp_pd_mask(rv8, spanLo8, _CMP_GE_OQ) & _mm512_cmp_pd_mask(rv8, spanHi8, _CMP_LE_OQ);
                 const __m512d u8 = _mm512_add_pd(
                     eu08, _mm512_mul_pd(_mm512_sub_pd(_mm512_min_pd(_mm512_max_pd(rv8, evLo8), evHi8), ev08), dudv8));
-                const double lo = _mm512_mask_reduce_min_pd(crossing, u8), hi = _mm512_mask_reduce_max_pd(crossing, u8);
+                // The minimum of u and of -u over the crossing edges in one reduction: both vectors' halves side by
+                // side, then within the halves (a third fewer instructions than a min and a max reduction).
+                const __m512d inf8 = _mm512_set1_pd(INFINITY);
+                const __m512d w = _mm512_mask_mov_pd(inf8, crossing, u8);
+                const __m512d x = _mm512_mask_mov_pd(inf8, crossing, _mm512_xor_pd(u8, _mm512_set1_pd(-0.0)));
+                __m512d m = _mm512_min_pd(_mm512_shuffle_f64x2(w, x, _MM_SHUFFLE(1, 0, 1, 0)), _mm512_shuffle_f64x2(w, x, _MM_SHUFFLE(3, 2, 3, 2)));
+                m = _mm512_min_pd(m, _mm512_shuffle_f64x2(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+                m = _mm512_min_pd(m, _mm512_permute_pd(m, 0x55));
+                const double lo = _mm512_cvtsd_f64(m), hi = -_mm_cvtsd_f64(_mm512_extractf64x2_pd(m, 2));
 #elif UGVR_PROJECTOR_AVX2
                 // The scalar loop's u, lane by lane, and its min and max over the edges that cross the row.
                 const __m256d rv4 = _mm256_set1_pd(rv);
