@@ -91,12 +91,19 @@ inline PsiTermsOf<T> psiTermsThinConstantOf(T a) {
 // colour and opacity are good to a few parts in 1e7 (tested against the double integrator), far inside 1/255.
 // Written once for any T, float or a vector of floats, so that every kernel gives the same bits.
 inline constexpr float kThinPlateau = 0.03f;
+// 1 - exp(-d) for the float series, d < 0.03: d (1 - d/2 + d^2/6 - d^3/24 + d^4/120), the bracket in Estrin's
+// order, (1 - d/2) + d^2 ((1/6 - d/24) + d^2/120), so that its chain of dependent operations is six long instead
+// of nine (this is the sixteen-record path's longest chain). d2 is d * d.
+template <class T>
+inline T oneMinusExpFloat(T d, T d2) {
+    return d * ((T(1.0f) - d * T(0.5f)) + d2 * ((T(1.0f / 6) - d * T(1.0f / 24)) + d2 * T(1.0f / 120)));
+}
 template <class T>
 inline PsiTermsOf<T> psiTermsPlateauOf(T a) {
     const T a2 = a * a;
     const T t1 = a * T(0.5f), t2 = a2 * T(1.0f / 6), t3 = a * (a2 * T(1.0f / 24)), t4 = a2 * (a2 * T(1.0f / 120));
     const T oneMinusPsi = ((t3 - t4) - t2) + t1;
-    const T oneMinusZeta = a * (T(1.0f) - a * (T(0.5f) - a * (T(1.0f / 6) - a * (T(1.0f / 24) - a * T(1.0f / 120)))));
+    const T oneMinusZeta = oneMinusExpFloat(a, a2);
     return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
 }
 // One plateau piece's numbers in float: extinction (not below 0, as TransferFunction::evaluate clamps it),
@@ -150,7 +157,7 @@ inline PsiTermsOf<T> psiTermsRampOf(T a, T b) {
     const T t4 = a2 * (a2 * T(1.0f / 120) + ab * T(1.0f / 36) + b2 * T(1.0f / 28)) + b2 * (ab * T(1.0f / 48) + b2 * T(1.0f / 216));
     const T oneMinusPsi = ((t3 - t4) - t2) + t1;
     const T d = a + b;
-    const T oneMinusZeta = d * (T(1.0f) - d * (T(0.5f) - d * (T(1.0f / 6) - d * (T(1.0f / 24) - d * T(1.0f / 120)))));
+    const T oneMinusZeta = oneMinusExpFloat(d, d * d);
     return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
 }
 // One ramp piece's numbers in float. The extinction is taken from the piece's end where it is least, so that
