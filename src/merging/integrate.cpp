@@ -853,14 +853,64 @@ inline void storeSixteen(const PlateauResult<Float16>& c, Rgba* out) {
     _mm512_storeu_ps(o + 32, _mm512_shuffle_f32x4(t2, t3, _MM_SHUFFLE(2, 0, 2, 0)));
     _mm512_storeu_ps(o + 48, _mm512_shuffle_f32x4(t2, t3, _MM_SHUFFLE(3, 1, 3, 1)));
 }
+// Each lane's piece of two sixteen-lane float scalars, counted against each breakpoint's float ceiling (for float
+// scalars the double comparison, pieceOf, exactly).
+inline void piecesOfSixteen(const PieceCoefficients& tables, __m512 s0, __m512 s1, __m512i& k0, __m512i& k1) {
+    k0 = k1 = _mm512_setzero_si512();
+    const __m512i one = _mm512_set1_epi32(1);
+    for (int j = 0; j < tables.breakpoints; ++j) {
+        const __m512 bp = _mm512_set1_ps(tables.breakpointCeiling[j]);
+        k0 = _mm512_mask_add_epi32(k0, _mm512_cmp_ps_mask(s0, bp, _CMP_GE_OQ), k0, one);
+        k1 = _mm512_mask_add_epi32(k1, _mm512_cmp_ps_mask(s1, bp, _CMP_GE_OQ), k1, one);
+    }
+}
+// Sixteen segments (or parts), lane j within piece k[j] from scalar x to y over `length`, in single precision: the
+// plateau formula on the lanes whose piece is a plateau (`constant`), the ramp formula on the others, each
+// with its piece's numbers permuted from the 16-entry tables. thin gets the lanes thin in float by their own
+// test (onThinPlateau, onThinRamp; `positive`: length > 0), tau the plateau extinction of each lane's piece.
+// (Always inlined: out of line its sixteen-lane arguments go through memory, 2 % of the close-up's frame time.)
+[[gnu::always_inline]] inline PlateauResult<Float16> integrateThinSixteen(const PieceCoefficients& tables, __m512i k,
+                                                                         unsigned constant, Float16 x, Float16 y,
+                                                                         Float16 length, __mmask16 positive,
+                                                                         unsigned& thin, Float16& tau) {
+    auto field = [&](const float* table) { return Float16(_mm512_permutexvar_ps(k, _mm512_load_ps(table))); };
+    tau = field(tables.plateauField[0]);
+    const Float16 ps0 = field(tables.plateauField[1]);
+    const Float16 rgb0[3] = {field(tables.plateauField[2]), field(tables.plateauField[3]), field(tables.plateauField[4])};
+    const Float16 drgb[3] = {field(tables.plateauField[5]), field(tables.plateauField[6]), field(tables.plateauField[7])};
+    PlateauResult<Float16> c;
+    thin = 0;
+    if (constant) {
+        c = integratePlateauOf(tau, ps0, rgb0, drgb, x, y, length);
+        thin = constant & laneBits(static_cast<__mmask16>(
+                              positive & _mm512_cmp_ps_mask((tau * length).v, _mm512_set1_ps(kThinPlateau), _CMP_LT_OQ)));
+    }
+    if (constant != 0xFFFFu) {
+        Float16 exponent;
+        const PlateauResult<Float16> r = integrateRampOf(field(tables.rampField[0]), field(tables.rampField[1]),
+                                                         field(tables.rampField[2]), ps0, rgb0, drgb, x, y, length, exponent);
+        const unsigned others = ~constant & 0xFFFFu;
+        thin |= others & laneBits(static_cast<__mmask16>(
+                             positive & _mm512_cmp_ps_mask(exponent.v, _mm512_set1_ps(kThinRamp), _CMP_LT_OQ)));
+        if (!constant) {
+            c = r;
+        } else {
+            const __mmask16 take = static_cast<__mmask16>(others);
+            c.r = _mm512_mask_mov_ps(c.r.v, take, r.r.v);
+            c.g = _mm512_mask_mov_ps(c.g.v, take, r.g.v);
+            c.b = _mm512_mask_mov_ps(c.b.v, take, r.b.v);
+            c.a = _mm512_mask_mov_ps(c.a.v, take, r.a.v);
+        }
+    }
+    return c;
+}
 inline unsigned integrateThinRecordsSixteen(const PieceCoefficients& tables, int& hint, const RaySegment* seg, Rgba* out,
                                             unsigned& crossingLanes) {
     const float* p = reinterpret_cast<const float*>(seg);
     const __m512 r[5] = {_mm512_loadu_ps(p), _mm512_loadu_ps(p + 16), _mm512_loadu_ps(p + 32), _mm512_loadu_ps(p + 48),
                          _mm512_loadu_ps(p + 64)};
     const __m512 s0 = recordFieldSixteen<3>(r), s1 = recordFieldSixteen<4>(r);
-    // Each lane's piece: the hint's where all sixteen lie in it (most groups), else counted against the breakpoints'
-    // float ceilings (for float scalars the double comparisons exactly).
+    // Each lane's piece: the hint's where all sixteen lie in it (most groups), else counted (piecesOfSixteen).
     const __m512 lower = _mm512_set1_ps(tables.lowerCeiling[hint]), upper = _mm512_set1_ps(tables.upperCeiling[hint]);
     auto inPiece = [&](__m512 s) {
         return laneBits(static_cast<__mmask16>(_mm512_cmp_ps_mask(s, lower, _CMP_GE_OQ) & ~_mm512_cmp_ps_mask(s, upper, _CMP_GE_OQ)));
@@ -868,49 +918,17 @@ inline unsigned integrateThinRecordsSixteen(const PieceCoefficients& tables, int
     __m512i k = _mm512_set1_epi32(hint);
     unsigned crossing = 0;
     if ((inPiece(s0) & inPiece(s1)) != 0xFFFFu) {
-        __m512i k1 = _mm512_setzero_si512();
-        k = k1;
-        const __m512i one = _mm512_set1_epi32(1);
-        for (int j = 0; j < tables.breakpoints; ++j) {
-            const __m512 bp = _mm512_set1_ps(tables.breakpointCeiling[j]);
-            k = _mm512_mask_add_epi32(k, _mm512_cmp_ps_mask(s0, bp, _CMP_GE_OQ), k, one);
-            k1 = _mm512_mask_add_epi32(k1, _mm512_cmp_ps_mask(s1, bp, _CMP_GE_OQ), k1, one);
-        }
+        __m512i k1;
+        piecesOfSixteen(tables, s0, s1, k, k1);
         crossing = laneBits(_mm512_cmpneq_epi32_mask(k, k1));  // these lanes are left (their results are not used)
     }
     const Float16 length = _mm512_sub_ps(recordFieldSixteen<2>(r), recordFieldSixteen<1>(r));
     const unsigned constant = laneBits(_mm512_cmpneq_epi32_mask(_mm512_permutexvar_epi32(k, _mm512_load_si512(tables.constantExtinction)),
                                                                 _mm512_setzero_si512()));
-    auto field = [&](const float* table) { return Float16(_mm512_permutexvar_ps(k, _mm512_load_ps(table))); };
-    const Float16 tau = field(tables.plateauField[0]), ps0 = field(tables.plateauField[1]);
-    const Float16 rgb0[3] = {field(tables.plateauField[2]), field(tables.plateauField[3]), field(tables.plateauField[4])};
-    const Float16 drgb[3] = {field(tables.plateauField[5]), field(tables.plateauField[6]), field(tables.plateauField[7])};
     const __mmask16 positive = _mm512_cmp_ps_mask(length.v, _mm512_setzero_ps(), _CMP_GT_OQ);
-    PlateauResult<Float16> c;
-    unsigned done = 0;
-    if (constant) {  // onThinPlateau: length > 0 and tau length < kThinPlateau
-        done = constant & laneBits(static_cast<__mmask16>(
-                              positive & _mm512_cmp_ps_mask((tau * length).v, _mm512_set1_ps(kThinPlateau), _CMP_LT_OQ)));
-        c = integratePlateauOf(tau, ps0, rgb0, drgb, Float16(s0), Float16(s1), length);
-    }
-    if (constant != 0xFFFFu) {  // onThinRamp on the others
-        Float16 exponent;
-        const PlateauResult<Float16> ramp = integrateRampOf(field(tables.rampField[0]), field(tables.rampField[1]),
-                                                            field(tables.rampField[2]), ps0, rgb0, drgb, Float16(s0),
-                                                            Float16(s1), length, exponent);
-        const unsigned others = ~constant & 0xFFFFu;
-        done |= others & laneBits(static_cast<__mmask16>(
-                             positive & _mm512_cmp_ps_mask(exponent.v, _mm512_set1_ps(kThinRamp), _CMP_LT_OQ)));
-        if (!constant) {
-            c = ramp;
-        } else {
-            const __mmask16 take = static_cast<__mmask16>(others);
-            c.r = _mm512_mask_mov_ps(c.r.v, take, ramp.r.v);
-            c.g = _mm512_mask_mov_ps(c.g.v, take, ramp.g.v);
-            c.b = _mm512_mask_mov_ps(c.b.v, take, ramp.b.v);
-            c.a = _mm512_mask_mov_ps(c.a.v, take, ramp.a.v);
-        }
-    }
+    unsigned done;
+    Float16 tau;
+    const PlateauResult<Float16> c = integrateThinSixteen(tables, k, constant, Float16(s0), Float16(s1), length, positive, done, tau);
     storeSixteen(c, out);
     if (!crossing) hint = _mm_extract_epi32(_mm512_extracti32x4_epi32(k, 3), 3);
     crossingLanes = crossing;
@@ -928,13 +946,9 @@ inline unsigned integrateAcrossSixteen(const PieceCoefficients& tables, const Ra
     static_assert(offsetof(RaySegment, depthIn) == 4 && offsetof(RaySegment, depthOut) == 8 &&
                   offsetof(RaySegment, scalarIn) == 12 && offsetof(RaySegment, scalarOut) == 16);
     const Float16 sf = gather(3), sb = gather(4), length = _mm512_sub_ps(gather(2), gather(1));
-    __m512i kf = _mm512_setzero_si512(), kb = kf;
+    __m512i kf, kb;
+    piecesOfSixteen(tables, sf.v, sb.v, kf, kb);
     const __m512i one = _mm512_set1_epi32(1);
-    for (int j = 0; j < tables.breakpoints; ++j) {
-        const __m512 bp = _mm512_set1_ps(tables.breakpointCeiling[j]);
-        kf = _mm512_mask_add_epi32(kf, _mm512_cmp_ps_mask(sf.v, bp, _CMP_GE_OQ), kf, one);
-        kb = _mm512_mask_add_epi32(kb, _mm512_cmp_ps_mask(sb.v, bp, _CMP_GE_OQ), kb, one);
-    }
     const __m512i kd = _mm512_sub_epi32(kf, kb);
     const unsigned adjacent = laneBits(static_cast<__mmask16>(_mm512_cmpeq_epi32_mask(kd, one) |
                                                              _mm512_cmpeq_epi32_mask(kd, _mm512_set1_epi32(-1))));
@@ -949,45 +963,10 @@ inline unsigned integrateAcrossSixteen(const PieceCoefficients& tables, const Ra
     const unsigned constantF = constantOf(kf), constantB = constantOf(kb);
     const __mmask16 positiveFront = _mm512_cmp_ps_mask(front.v, _mm512_setzero_ps(), _CMP_GT_OQ);
     const __mmask16 positiveBack = _mm512_cmp_ps_mask(back.v, _mm512_setzero_ps(), _CMP_GT_OQ);
-    // One part in pieces k from x to y over partLength: the plateau formula on the plateau lanes, the ramp formula
-    // on the others; thin gets each lane's own test (onThinPlateau or onThinRamp).
-    auto part = [&](__m512i k, unsigned constant, Float16 x, Float16 y, Float16 partLength, __mmask16 positive,
-                    unsigned& thin, Float16& tau) {
-        auto field = [&](const float* table) { return Float16(_mm512_permutexvar_ps(k, _mm512_load_ps(table))); };
-        tau = field(tables.plateauField[0]);
-        const Float16 ps0 = field(tables.plateauField[1]);
-        const Float16 rgb0[3] = {field(tables.plateauField[2]), field(tables.plateauField[3]), field(tables.plateauField[4])};
-        const Float16 drgb[3] = {field(tables.plateauField[5]), field(tables.plateauField[6]), field(tables.plateauField[7])};
-        PlateauResult<Float16> c;
-        thin = 0;
-        if (constant) {
-            c = integratePlateauOf(tau, ps0, rgb0, drgb, x, y, partLength);
-            thin = constant & laneBits(static_cast<__mmask16>(
-                                  positive & _mm512_cmp_ps_mask((tau * partLength).v, _mm512_set1_ps(kThinPlateau), _CMP_LT_OQ)));
-        }
-        if (constant != 0xFFFFu) {
-            Float16 exponent;
-            const PlateauResult<Float16> r = integrateRampOf(field(tables.rampField[0]), field(tables.rampField[1]),
-                                                             field(tables.rampField[2]), ps0, rgb0, drgb, x, y, partLength, exponent);
-            const unsigned others = ~constant & 0xFFFFu;
-            thin |= others & laneBits(static_cast<__mmask16>(
-                                 positive & _mm512_cmp_ps_mask(exponent.v, _mm512_set1_ps(kThinRamp), _CMP_LT_OQ)));
-            if (!constant) {
-                c = r;
-            } else {
-                const __mmask16 take = static_cast<__mmask16>(others);
-                c.r = _mm512_mask_mov_ps(c.r.v, take, r.r.v);
-                c.g = _mm512_mask_mov_ps(c.g.v, take, r.g.v);
-                c.b = _mm512_mask_mov_ps(c.b.v, take, r.b.v);
-                c.a = _mm512_mask_mov_ps(c.a.v, take, r.a.v);
-            }
-        }
-        return c;
-    };
     unsigned thinF, thinB;
     Float16 tauF, tauB;
-    const PlateauResult<Float16> c0 = part(kf, constantF, sf, split, front, positiveFront, thinF, tauF);
-    const PlateauResult<Float16> c1 = part(kb, constantB, split, sb, back, positiveBack, thinB, tauB);
+    const PlateauResult<Float16> c0 = integrateThinSixteen(tables, kf, constantF, sf, split, front, positiveFront, thinF, tauF);
+    const PlateauResult<Float16> c1 = integrateThinSixteen(tables, kb, constantB, split, sb, back, positiveBack, thinB, tauB);
     // Both plateaus: thin for the larger extinction over the whole length (onThinPlateau); else each part's own.
     const unsigned bothPlateaus = constantF & constantB;
     const unsigned plateauThin = laneBits(static_cast<__mmask16>(

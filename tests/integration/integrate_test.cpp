@@ -312,7 +312,21 @@ TEST(IntegrateSegment, RampInSinglePrecisionStaysWithinRoundingOfDouble) {
     // integrator, every channel within a few float roundings of the opacity, over exponents from 1e-10 to
     // kThinRamp, with the extinction rising and falling along the segment; and across a breakpoint.
     double worst = 0;
-    int tested = 0;
+    // Relative to the opacity: a premultiplied channel's scale (a channel near zero inside the piece, such as
+    // manyPointTf's green near 1, is a difference of its ends' colours, good to float's rounding of those, not of
+    // itself).
+    auto compare = [&](const TransferFunction& tf, float s0, float s1, float length) {
+        const Rgba one = integrateSegment(tf, s0, s1, length);
+        const std::array<double, 4> exact = integrateSegmentDouble(tf, s0, s1, length);
+        const float got[4] = {one.r, one.g, one.b, one.a};
+        ASSERT_GT(exact[3], 0);
+        for (int c = 0; c < 4; ++c) {
+            const double relative = std::fabs(got[c] - exact[c]) / exact[3];
+            worst = std::max(worst, relative);
+            ASSERT_LT(relative, 1e-6) << "channel " << c << " s " << s0 << " -> " << s1 << " length " << length;
+        }
+    };
+    int tested = 0, crossing = 0;
     for (const TransferFunction& tf : {plateauTf(), densePlateauTf(), manyPointTf()}) {
         std::uint64_t state = 4711;
         auto uniform = [&] {
@@ -332,30 +346,11 @@ TEST(IntegrateSegment, RampInSinglePrecisionStaysWithinRoundingOfDouble) {
                 (void)integrateRampOf(q.tauOrigin, q.tauLeast, q.dtau, q.s0, q.rgb0, q.drgb, s0, s1, length, exponent);
                 if (!onThinRamp(length, exponent)) continue;
                 ++tested;
-                const Rgba one = integrateSegment(tf, s0, s1, length);
-                const std::array<double, 4> exact = integrateSegmentDouble(tf, s0, s1, length);
-                const float got[4] = {one.r, one.g, one.b, one.a};
-                // Relative to the opacity: a premultiplied channel's scale (a channel near zero inside the piece,
-                // such as manyPointTf's green near 1, is a difference of its ends' colours, good to float's
-                // rounding of those, not of itself).
-                ASSERT_GT(exact[3], 0);
-                for (int c = 0; c < 4; ++c) {
-                    const double relative = std::fabs(got[c] - exact[c]) / exact[3];
-                    worst = std::max(worst, relative);
-                    ASSERT_LT(relative, 1e-6) << "channel " << c << " s " << s0 << " -> " << s1 << " length " << length;
-                }
+                ASSERT_NO_FATAL_FAILURE(compare(tf, s0, s1, length));
             }
         }
-    }
-    // Across a breakpoint where a ramp takes part (integrateAcrossPlateaus, each part thin by its own test), both
-    // ways, the same bound.
-    int crossing = 0;
-    for (const TransferFunction& tf : {plateauTf(), densePlateauTf(), manyPointTf()}) {
-        std::uint64_t state = 815;
-        auto uniform = [&] {
-            state = state * 6364136223846793005ull + 1442695040888963407ull;
-            return double(state >> 11) * 0x1.0p-53;
-        };
+        // Across a breakpoint where a ramp takes part (integrateAcrossPlateaus, each part thin by its own test),
+        // both ways.
         for (int k = 1; k + 1 < tf.breakpointCount(); ++k) {
             if (tf.piece(k).dtau == 0 && tf.piece(k + 1).dtau == 0) continue;
             const double lo = tf.breakpoint(k - 1), mid = tf.breakpoint(k), hi = tf.breakpoint(k + 1);
@@ -365,15 +360,7 @@ TEST(IntegrateSegment, RampInSinglePrecisionStaysWithinRoundingOfDouble) {
                 const float length = static_cast<float>(std::pow(10.0, -8 + 7 * uniform()));
                 if (tf.pieceOf(s0) == tf.pieceOf(s1) || !integrateAcrossPlateaus(tf, s0, s1, length)) continue;
                 ++crossing;
-                const Rgba one = integrateSegment(tf, s0, s1, length);
-                const std::array<double, 4> exact = integrateSegmentDouble(tf, s0, s1, length);
-                const float got[4] = {one.r, one.g, one.b, one.a};
-                ASSERT_GT(exact[3], 0);
-                for (int c = 0; c < 4; ++c) {
-                    const double relative = std::fabs(got[c] - exact[c]) / exact[3];
-                    worst = std::max(worst, relative);
-                    ASSERT_LT(relative, 1e-6) << "channel " << c << " s " << s0 << " -> " << s1 << " length " << length;
-                }
+                ASSERT_NO_FATAL_FAILURE(compare(tf, s0, s1, length));
             }
         }
     }
