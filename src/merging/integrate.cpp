@@ -167,7 +167,8 @@ struct PieceCoefficients {
             breakpoint[k] = tf.breakpoint(k);
             breakpointCeiling[k] = floatCeiling(breakpoint[k]);
         }
-        for (int k = 0; k < kMaxPieces; ++k) breakpointFloat[k] = static_cast<float>(tf.breakpoint(std::min(k, std::max(breakpoints - 1, 0))));
+        for (int k = 0; k < kMaxPieces; ++k)  // (the last repeated; no breakpoint: never read)
+            breakpointFloat[k] = breakpoints > 0 ? static_cast<float>(breakpoint[std::min(k, breakpoints - 1)]) : 0.0f;
         for (int k = 0; k <= breakpoints; ++k) {
             lower[k] = k > 0 ? breakpoint[k - 1] : -INFINITY;
             upper[k] = k < breakpoints ? breakpoint[k] : INFINITY;
@@ -589,46 +590,6 @@ inline unsigned integrateThinEight(const PieceCoefficients& tables, __m256i k, F
     }
     return thin;
 }
-// Eight segments in more than one piece (or on the hint's ramp), each within its own: where every lane is thin in
-// float, integrateThinEight, true (plateaus next to each other differ in colour only, and a ramp's segments are
-// nearly all thin). Else false, nothing written.
-inline bool integrateEightThin(const PieceCoefficients& tables, const double* s0p, const double* s1p,
-                               const double* lengthp, Rgba* out, int& hint) {
-    const __m256 s0 = narrowEight(s0p), s1 = narrowEight(s1p);
-    const __m256i k0 = pieceOfEight(tables, s0);
-    if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(k0, pieceOfEight(tables, s1))) != -1) return false;  // some lane crosses
-    PlateauResult<Float8> c;
-    if (integrateThinEight(tables, k0, s0, s1, narrowEight(lengthp), c) != 255u) return false;
-    storeEight(c, out);
-    hint = _mm256_extract_epi32(k0, 7);
-    return true;
-}
-// After a double kernel: its lanes within one ramp and thin in float take the float result instead (the
-// one-by-one integrator's choice), and leave the masks.
-inline void takeThinRamps(const PieceCoefficients& tables, const double* s0p, const double* s1p, const double* lengthp,
-                          Rgba* out, LaneMasks& m) {
-    const __m256 s0 = narrowEight(s0p), s1 = narrowEight(s1p);
-    const __m256i k0 = pieceOfEight(tables, s0);
-    const unsigned inPiece = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(k0, pieceOfEight(tables, s1)))));
-    const unsigned ramp = inPiece & static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(
-                                        _mm256_cmpeq_epi32(pieceLookup8(tables.constantExtinction, k0), _mm256_setzero_si256()))));
-    if (!ramp) return;
-    PlateauResult<Float8> c;
-    const unsigned take = integrateThinEight(tables, k0, s0, s1, narrowEight(lengthp), c) & ramp;
-    if (!take) return;
-    alignas(32) float r[4][8];
-    _mm256_store_ps(r[0], c.r.v);
-    _mm256_store_ps(r[1], c.g.v);
-    _mm256_store_ps(r[2], c.b.v);
-    _mm256_store_ps(r[3], c.a.v);
-    for (unsigned t = take; t; t &= t - 1) {
-        const int j = __builtin_ctz(t);
-        out[j] = Rgba{r[0][j], r[1][j], r[2][j], r[3][j]};
-    }
-    m.general &= ~take;
-    for (unsigned& q : m.quadrature) q &= ~take;
-}
-
 #if UGVR_INTEGRATE_AVX512
 // integrateFourWith<0> on eight segments at once (AVX-512): the same expressions lane by lane, each lane's piece
 // counted and its numbers looked up as there (pieceLookup), so the same bits; the hint follows lane 7's piece, as
@@ -710,8 +671,12 @@ inline LaneMasks integrateEightWith(const PieceCoefficients& tables, const doubl
 }
 #endif
 
-// Eight segments: both groups of four at once where all lie in the hint's piece (most of a view's segments, most
-// of those in a piece of constant extinction), else integrateFourWith on each in turn.
+// Eight segments: where all lie on the hint's plateau, integrateEightPlateau. Else each lane's piece is counted and
+// every lane within one piece and thin in float takes the float result (integrateThinEight, plateau or ramp: the
+// one-by-one integrator's choice); where that is all eight the group is done (plateaus next to each other differ
+// in colour only, and a ramp's segments are nearly all thin), else the double kernels do it and those lanes keep
+// the float result: with AVX-512 integrateEightWith, else both groups of four at once where all lie in the hint's
+// piece, integrateFourWith on each in turn otherwise.
 inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const double* s0, const double* s1,
                                     const double* length, Rgba* out, int& hint) {
     const __m256d lower = _mm256_set1_pd(tables.lower[hint]), upper = _mm256_set1_pd(tables.upper[hint]);
@@ -722,23 +687,44 @@ inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const doubl
     };
     const bool inHintPiece = laneMask(_mm256_and_pd(inHint(s0), inHint(s1))) == 15;
     if (inHintPiece && tables.coefficient[2][hint] == 0) return integrateEightPlateau(tables, hint, s0, s1, length, out);
-    if (integrateEightThin(tables, s0, s1, length, out, hint)) return {0, {0, 0, 0}};
-    // (The double kernels' lanes thin on a ramp in float are replaced by the caller: takeThinRamps.)
-    if (inHintPiece) {
-#if UGVR_INTEGRATE_AVX512
-        return integrateEightWith(tables, s0, s1, length, out, hint);  // (all in the hint's piece: its numbers broadcast)
-#else
-        return integrateEightInPiece(tables, hint, s0, s1, length, out);
-#endif
+    const __m256 s0f = narrowEight(s0), s1f = narrowEight(s1);
+    const __m256i k0 = pieceOfEight(tables, s0f);
+    const unsigned inPiece = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(k0, pieceOfEight(tables, s1f)))));
+    PlateauResult<Float8> c;
+    const unsigned thin = integrateThinEight(tables, k0, s0f, s1f, narrowEight(length), c) & inPiece;
+    if (thin == 255u) {
+        storeEight(c, out);
+        hint = _mm256_extract_epi32(k0, 7);
+        return {0, {0, 0, 0}};
     }
 #if UGVR_INTEGRATE_AVX512
-    return integrateEightWith(tables, s0, s1, length, out, hint);
+    LaneMasks m = integrateEightWith(tables, s0, s1, length, out, hint);
+#else
+    LaneMasks m;
+    if (inHintPiece) {
+        m = integrateEightInPiece(tables, hint, s0, s1, length, out);
+    } else {
+        const LaneMasks lo = integrateFourWith<0>(tables, _mm256_loadu_pd(s0), _mm256_loadu_pd(s1), _mm256_loadu_pd(length),
+                                                  out, hint);
+        const LaneMasks hi = integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + 4), _mm256_loadu_pd(s1 + 4),
+                                                  _mm256_loadu_pd(length + 4), out + 4, hint);
+        m = pairedMasks(lo, hi);
+    }
 #endif
-    const LaneMasks lo = integrateFourWith<0>(tables, _mm256_loadu_pd(s0), _mm256_loadu_pd(s1), _mm256_loadu_pd(length),
-                                              out, hint);
-    const LaneMasks hi = integrateFourWith<0>(tables, _mm256_loadu_pd(s0 + 4), _mm256_loadu_pd(s1 + 4),
-                                              _mm256_loadu_pd(length + 4), out + 4, hint);
-    return pairedMasks(lo, hi);
+    if (thin) {
+        alignas(32) float r[4][8];
+        _mm256_store_ps(r[0], c.r.v);
+        _mm256_store_ps(r[1], c.g.v);
+        _mm256_store_ps(r[2], c.b.v);
+        _mm256_store_ps(r[3], c.a.v);
+        for (unsigned t = thin; t; t &= t - 1) {
+            const int j = __builtin_ctz(t);
+            out[j] = Rgba{r[0][j], r[1][j], r[2][j], r[3][j]};
+        }
+        m.general &= ~thin;
+        for (unsigned& q : m.quadrature) q &= ~thin;
+    }
+    return m;
 }
 
 // Eight segments' scalars and lengths from their 20-byte records into the batch's arrays (the scalar loop's
@@ -1077,9 +1063,7 @@ void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction&
                 if (integratePlateauRecords(tables, hint, seg + i, out)) return LaneMasks{0, {0, 0, 0}};
                 unpackEightAvx2(seg + i, s0 + i, s1 + i, length + i);
             }
-            LaneMasks m = integrateEightAvx2(tables, s0 + i, s1 + i, length + i, out, hint);
-            takeThinRamps(tables, s0 + i, s1 + i, length + i, out, m);
-            return m;
+            return integrateEightAvx2(tables, s0 + i, s1 + i, length + i, out, hint);
         },
         [&]<int Panels>(const std::uint32_t* index, std::size_t count) {
             for (std::size_t q = 0; q < count; q += 4)
