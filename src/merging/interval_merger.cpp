@@ -51,13 +51,32 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
         integrateSegments(*tables_, batch, n, colors, pieceHint_);
         counters.segments += n;
         const std::uint64_t slowBefore = slowArrivals_;
-        for (std::size_t i = 0; i < n; ++i) {
-            // A band of a large image holds megabytes of per-pixel state: ask for the record a few segments
-            // ahead (onera-m6-large's close-up at 1024 x 1024 about 3 % faster, 400 x 400 unchanged).
-            if (i + kPrefetchAhead < n) __builtin_prefetch(&hot_[batch[i + kPrefetchAhead].pixel], 1);
+        // insertIntegrated's first case (99 % of the segments on a close-up in visibility order) spelled out, through
+        // a local base of the records: at the loop's head, where the other cases' calls join it, the member's
+        // pointer was loaded again for every segment.
+        Hot* const hot = hot_.data();
+        auto merge = [&](std::size_t i) {
             const RaySegment& g = batch[i];
+            Hot& h = hot[g.pixel];
+            if (h.out1 == g.depthIn) [[likely]] {
+                h.color1 = over(h.color1, colors[i]);
+                h.out1 = g.depthOut;
+                if (h.color1.a >= kCumulativeCheckAlpha) [[unlikely]]
+                    checkOpacity(g.pixel, h);
+                return;
+            }
             insertIntegrated(g.pixel, g.depthIn, g.depthOut, colors[i]);
+        };
+        // A band of a large image holds megabytes of per-pixel state: ask for the record a few segments ahead
+        // (onera-m6-large's close-up at 1024 x 1024 about 3 % faster, 400 x 400 unchanged); the batch's last
+        // ones in a loop of their own, so that the others test nothing for it.
+        const std::size_t ahead = n > kPrefetchAhead ? n - kPrefetchAhead : 0;
+        std::size_t i = 0;
+        for (; i < ahead; ++i) {
+            __builtin_prefetch(&hot[batch[i + kPrefetchAhead].pixel], 1);
+            merge(i);
         }
+        for (; i < n; ++i) merge(i);
         counters.mergedOnArrival += n - (slowArrivals_ - slowBefore);
     }
 }
