@@ -975,13 +975,15 @@ constexpr std::size_t kBatch = 256;
 #if UGVR_INTEGRATE_AVX2
 // One batch through a vector kernel of `Lanes` lanes: group(i, out) integrates segments i .. i + Lanes into out and
 // says which it could not do; the thick ones in one piece go to a second pass, quadrature<Panels>(index, count)
-// over up to Lanes of their indices, one list per panel count; the rest are redone one by one.
-template <std::size_t Lanes, class Group, class Quadrature>
+// over up to Lanes of their indices, one list per panel count; the rest are redone one by one. done(i): group i is
+// done already (a pass before this one), not asked.
+template <std::size_t Lanes, class Group, class Quadrature, class Done>
 void integrateBatchLanes(const TransferFunction& tf, double* s0, double* s1, double* length, std::size_t n, Rgba* o,
-                         int& piece, Group group, Quadrature quadratureOf) {
+                         int& piece, Group group, Quadrature quadratureOf, Done done) {
     std::uint32_t quadrature[3][kBatch];  // thick segments in one piece by panel count, for the second pass
     std::size_t quadratureCount[3] = {0, 0, 0};
     for (std::size_t i = 0; i < n; i += Lanes) {
+        if (done(i)) continue;
         LaneMasks m;
         if (i + Lanes <= n) {
             m = group(i, o + i);
@@ -1021,9 +1023,20 @@ void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction&
                         double* s0, double* s1, double* length, std::size_t n, Rgba* o, int& piece) {
     int hint = std::clamp(piece, 0, tables.breakpoints);  // the vector path's piece hint
 #if UGVR_INTEGRATE_AVX512
-    std::size_t doneBelow = 0;  // groups below this were done by the sixteen-record path with the group before,
-    unsigned leftAbove = 0;     // but for these lanes of the second
-    unsigned crossingAbove = 0; // (and these, which cross a breakpoint)
+    // First the batch's whole sixteens from the records, in one loop, the lanes thin in float written: per group of
+    // eight the lanes left and which of them cross a breakpoint. (Asked group by group from the loop below, through
+    // its out-of-line group call and the masks it returns through memory, the asking cost a third as much as the
+    // kernel.) Then the groups with lanes left go on below.
+    std::uint8_t leftOf[kBatch / 8], crossingOf[kBatch / 8];
+    const std::size_t sixteens = n / 16 * 16;
+    for (std::size_t i = 0; i < sixteens; i += 16) {
+        unsigned crossing;
+        const unsigned left = integrateThinRecordsSixteen(tables, hint, seg + i, o + i, crossing);
+        leftOf[i / 8] = static_cast<std::uint8_t>(left);
+        leftOf[i / 8 + 1] = static_cast<std::uint8_t>(left >> 8);
+        crossingOf[i / 8] = static_cast<std::uint8_t>(crossing);
+        crossingOf[i / 8 + 1] = static_cast<std::uint8_t>(crossing >> 8);
+    }
     // Segments across a breakpoint that the sixteen-record path left, for integrateAcrossSixteen after the batch.
     std::uint32_t across[kBatch + 16];
     std::size_t acrossCount = 0;
@@ -1032,31 +1045,19 @@ void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction&
         tf, s0, s1, length, n, o, piece,
         [&](std::size_t i, Rgba* out) {
 #if UGVR_INTEGRATE_AVX512
-            // Sixteen at a time from the records (the first of two groups), the lanes thin in float written; where
-            // one or two of a group's eight are left (breakpoints crossed, thick), those one by one, else the
+            // Where one or two of a group's eight are left (breakpoints crossed, thick), those one by one, else the
             // group goes the eight-lane ways (which write all eight again, the same bits where they were right).
             // The lanes across a breakpoint wait for the crossing pass (integrateAcrossSixteen) where the group
             // is done otherwise.
-            unsigned left = 0xFFu, crossing = 0;
-            if (i < doneBelow) {
-                left = leftAbove;
-                crossing = crossingAbove;
-            } else if (i + 16 <= n) {
-                unsigned crossingLanes;
-                const unsigned sixteen = integrateThinRecordsSixteen(tables, hint, seg + i, o + i, crossingLanes);  // (out is o + i here)
-                doneBelow = i + 16;
-                leftAbove = sixteen >> 8;
-                crossingAbove = crossingLanes >> 8;
-                left = sixteen & 0xFFu;
-                crossing = crossingLanes & 0xFFu;
-            }
-            if (left == 0) return LaneMasks{0, {0, 0, 0}};
-            if (__builtin_popcount(left & ~crossing) <= 2) {
-                for (unsigned c = crossing; c; c &= c - 1)
-                    across[acrossCount++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(c)));
-                if ((left & ~crossing) == 0) return LaneMasks{0, {0, 0, 0}};
-                unpackEightAvx2(seg + i, s0 + i, s1 + i, length + i);
-                return LaneMasks{left & ~crossing, {0, 0, 0}};
+            if (i < sixteens) {
+                const unsigned left = leftOf[i / 8], crossing = crossingOf[i / 8];
+                if (__builtin_popcount(left & ~crossing) <= 2) {
+                    for (unsigned c = crossing; c; c &= c - 1)
+                        across[acrossCount++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(c)));
+                    if ((left & ~crossing) == 0) return LaneMasks{0, {0, 0, 0}};
+                    unpackEightAvx2(seg + i, s0 + i, s1 + i, length + i);
+                    return LaneMasks{left & ~crossing, {0, 0, 0}};
+                }
             }
 #endif
             if (i + 8 <= n) {
@@ -1069,6 +1070,14 @@ void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction&
             for (std::size_t q = 0; q < count; q += 4)
                 integrateFourQuadrature<Panels>(tables, s0, s1, length, index + q, std::min<std::size_t>(4, count - q),
                                                 o, hint);
+        },
+        [&](std::size_t i) {
+#if UGVR_INTEGRATE_AVX512
+            return i < sixteens && leftOf[i / 8] == 0;
+#else
+            (void)i;
+            return false;
+#endif
         });
 #if UGVR_INTEGRATE_AVX512
     // The crossing pass: sixteen at a time (the last sixteen padded with its first), the lanes it cannot do one by one.
