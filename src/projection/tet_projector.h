@@ -757,13 +757,54 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 const int bandBase = static_cast<int>(cursor.pixelBase);
                 const float* const bandScale = depthScale + cursor.pixelBase;
                 std::uint32_t rows = 0, total = 0;
-                for (int r = r0; r <= r1; ++r) {
-                    int first, last;
-                    if (!rowColumns(r, first, last) || first > last) continue;
+                auto listRow = [&](int r, int first, int last) {
                     _mm512_storeu_pd(rowPart + 8 * rows, rowEdges(rowY[r]));
                     appendRowPixels(first, last, r * width - bandBase, 8 * rows, seqColumn, seqPart, seqPixel, total);
                     ++rows;
                     total += static_cast<std::uint32_t>(last - first + 1);
+                };
+                if (spans && r1 - r0 >= 2) {
+                    // The hull crossings of eight rows at once, a row a lane (rowColumns' expressions lane by lane,
+                    // the same columns), where rowColumns took one row's six edges a lane and reduced across
+                    // them: a third of the instructions for a tetrahedron of ten rows.
+                    alignas(64) double term[7][8];
+                    _mm512_store_pd(term[0], spanLo8);
+                    _mm512_store_pd(term[1], spanHi8);
+                    _mm512_store_pd(term[2], evLo8);
+                    _mm512_store_pd(term[3], evHi8);
+                    _mm512_store_pd(term[4], eu08);
+                    _mm512_store_pd(term[5], ev08);
+                    _mm512_store_pd(term[6], dudv8);
+                    const __m512d rowStep = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
+                    for (int rb = r0; rb <= r1; rb += 8) {
+                        const __m512d rv8 = _mm512_add_pd(_mm512_set1_pd(rb), rowStep);
+                        __m512d lo8 = _mm512_set1_pd(INFINITY), hi8 = _mm512_set1_pd(-INFINITY);
+                        for (int e = 0; e < 6; ++e) {
+                            auto at = [&](int t) { return _mm512_set1_pd(term[t][e]); };
+                            const __mmask8 crossing =
+                                _mm512_cmp_pd_mask(rv8, at(0), _CMP_GE_OQ) & _mm512_cmp_pd_mask(rv8, at(1), _CMP_LE_OQ);
+                            const __m512d u8 = _mm512_add_pd(
+                                at(4), _mm512_mul_pd(_mm512_sub_pd(_mm512_min_pd(_mm512_max_pd(rv8, at(2)), at(3)), at(5)), at(6)));
+                            lo8 = _mm512_mask_min_pd(lo8, crossing, lo8, u8);
+                            hi8 = _mm512_mask_max_pd(hi8, crossing, hi8, u8);
+                        }
+                        const unsigned crossed = _mm512_cmp_pd_mask(lo8, hi8, _CMP_LE_OQ) & 0xFFu;
+                        alignas(32) std::int32_t firsts[8], lasts[8];
+                        _mm256_store_si256(reinterpret_cast<__m256i*>(firsts),
+                                           _mm256_max_epi32(_mm256_set1_epi32(c0), _mm512_cvttpd_epi32(_mm512_roundscale_pd(
+                                               _mm512_sub_pd(lo8, _mm512_set1_pd(1e-6)), _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC))));
+                        _mm256_store_si256(reinterpret_cast<__m256i*>(lasts),
+                                           _mm256_min_epi32(_mm256_set1_epi32(c1), _mm512_cvttpd_epi32(_mm512_roundscale_pd(
+                                               _mm512_add_pd(hi8, _mm512_set1_pd(1e-6)), _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC))));
+                        const int rows8 = std::min(8, r1 - rb + 1);
+                        for (int j = 0; j < rows8; ++j)
+                            if (((crossed >> j) & 1u) != 0 && firsts[j] <= lasts[j]) listRow(rb + j, firsts[j], lasts[j]);
+                    }
+                } else {
+                    for (int r = r0; r <= r1; ++r) {
+                        int first, last;
+                        if (rowColumns(r, first, last) && first <= last) listRow(r, first, last);
+                    }
                 }
                 tally.pixelTests += total;
                 if (total == 0) continue;
