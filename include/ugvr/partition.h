@@ -225,16 +225,35 @@ private:
     std::vector<std::int32_t> neighbors_;  // per global index and face: the neighbour's global index, -1 for none
     std::vector<std::uint8_t> successors_; // per global index: bit f set when the neighbour across f comes after
     std::vector<std::int8_t> pending_;     // <= 0 once queued
+    std::vector<std::uint64_t> withWork_;  // order's: bit j set while jobs[j] has work
+    std::vector<std::uint32_t> jobOf_;     // order's: per block its position in the jobs
 };
 
 template <class Emit>
 void CrossBlockOrder::order(const std::vector<int>& jobs, Emit emit) {
     const std::vector<std::uint8_t>& takes = *takes_;
+    // Which jobs have work (tetrahedra ready, or a block not taking part not yet emitted), a bit each by position,
+    // so that the nearest is found a word at a time: the pass hops between blocks every few dozen tetrahedra, and a
+    // walk along the jobs to the next one with work was a third of its time on onera-m6-large's close-up.
+    const std::size_t words = (jobs.size() + 63) / 64;
+    withWork_.assign(words, 0);
+    jobOf_.resize(state_.size());
+    auto mark = [&](std::size_t block, bool work) {
+        const std::size_t j = jobOf_[block];
+        const std::uint64_t bit = std::uint64_t{1} << (j & 63);
+        withWork_[j >> 6] = work ? withWork_[j >> 6] | bit : withWork_[j >> 6] & ~bit;
+    };
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+        const auto b = static_cast<std::size_t>(jobs[j]);
+        jobOf_[b] = static_cast<std::uint32_t>(j);
+        mark(b, takes[b] ? state_[b].head < state_[b].tail : !emitted_[b]);
+    }
     auto push = [&](std::uint32_t g) {
         const std::uint32_t b = blockOf_[g];
         BlockState& s = state_[b];
         s.order[s.tail++] = g - first_[b];
         pending_[g] = -1;
+        mark(b, true);
     };
     auto finished = [&](int b) {
         const BlockState& s = state_[static_cast<std::size_t>(b)];
@@ -246,9 +265,12 @@ void CrossBlockOrder::order(const std::vector<int>& jobs, Emit emit) {
         if (first == jobs.size()) break;
         // The nearest block with work: tetrahedra ready, or a block not taking part not yet emitted.
         int pick = -1;
-        for (std::size_t j = first; j < jobs.size() && pick < 0; ++j) {
-            const auto b = static_cast<std::size_t>(jobs[j]);
-            if (takes[b] ? state_[b].head < state_[b].tail : !emitted_[b]) pick = jobs[j];
+        for (std::size_t w = first >> 6; w < words; ++w) {
+            const std::uint64_t bits = withWork_[w] & (w == first >> 6 ? ~std::uint64_t{0} << (first & 63) : ~std::uint64_t{0});
+            if (bits != 0) {
+                pick = jobs[w * 64 + static_cast<std::size_t>(std::countr_zero(bits))];
+                break;
+            }
         }
         if (pick < 0) {  // every block waits on another: a cycle; the nearest block's next tetrahedron in tree order
             pick = jobs[first];
@@ -260,6 +282,7 @@ void CrossBlockOrder::order(const std::vector<int>& jobs, Emit emit) {
         const auto p = static_cast<std::size_t>(pick);
         if (!takes[p]) {
             emitted_[p] = 1;
+            mark(p, false);
             emit(OrderRun{pick, 0, 0, true});
             continue;
         }
@@ -298,6 +321,7 @@ void CrossBlockOrder::order(const std::vector<int>& jobs, Emit emit) {
         }
         s.head = head;
         s.tail = tail;
+        mark(p, false);
         emit(OrderRun{pick, begin, static_cast<std::uint32_t>(head), false});
     }
 }
