@@ -275,13 +275,15 @@ inline const EndLanes kEndLanes;
 #if UGVR_PROJECTOR_AVX512
 // Two pixels at once (AVX-512): lanes 0-3 are the first pixel's faces, 4-7 the second's. Per face code, the
 // indices into (depth, scalar) of 8 lanes each that bring the first pixel's (tIn, tOut, sIn, sOut) to lanes 0-3
-// (`first`) or the second's to lanes 4-7 (`second`).
+// (`first`) or the second's to lanes 4-7 (`second`). Indexed by the whole code byte (FaceTable's: 0 a miss,
+// kAnomaly, 0x80 | entry | exit << 2), so that the pair loop scales the byte it looked up and masks nothing.
 struct PairEndLanes {
-    alignas(32) std::int64_t first[16][4];
-    alignas(32) std::int64_t second[16][4];
+    static constexpr int kCodes = 0x90;
+    alignas(32) std::int64_t first[kCodes][4];
+    alignas(32) std::int64_t second[kCodes][4];
     PairEndLanes() {
-        for (int code = 0; code < 16; ++code) {
-            const int entry = code & 3, exit = code >> 2;
+        for (int code = 0; code < kCodes; ++code) {
+            const int entry = code & 3, exit = (code >> 2) & 3;
             const std::int64_t l[4] = {entry, exit, 8 + entry, 8 + exit};
             for (int k = 0; k < 4; ++k) {
                 first[code][k] = l[k];
@@ -290,6 +292,7 @@ struct PairEndLanes {
         }
     }
 };
+static_assert(FaceTable::kAnomaly < PairEndLanes::kCodes && (0x80 | 3 | 3 << 2) < PairEndLanes::kCodes);
 inline const PairEndLanes kPairEndLanes;
 #endif
 
@@ -838,8 +841,8 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                     const __m512d scalar = _mm512_mul_pd(
                         _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(ebc, sa8), _mm512_mul_pd(eac, sb8)), _mm512_mul_pd(eab, sc8)), inv);
                     const __m512i pick = _mm512_inserti64x4(
-                        _mm512_castsi256_si512(_mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.first[codeA & 15]))),
-                        _mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.second[codeB & 15])), 1);
+                        _mm512_castsi256_si512(_mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.first[codeA]))),
+                        _mm256_load_si256(reinterpret_cast<const __m256i*>(kPairEndLanes.second[codeB])), 1);
                     const __m512d ends = _mm512_permutex2var_pd(depth, pick, scalar);
                     // The two pixels' depth scales, each on its depth lanes.
                     const __m128d scaleAB = _mm_cvtps_pd(_mm_unpacklo_ps(_mm_load_ss(bandScale + pixelA), _mm_load_ss(bandScale + pixelB)));
