@@ -1,6 +1,7 @@
 #include "merging/interval_merger.h"
 
 #include <algorithm>
+#include <bit>
 #include <limits>
 
 namespace ugvr {
@@ -53,12 +54,14 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
         const std::uint64_t slowBefore = slowArrivals_;
         // insertIntegrated's first case (99 % of the segments on a close-up in visibility order) spelled out, through
         // a local base of the records: at the loop's head, where the other cases' calls join it, the member's
-        // pointer was loaded again for every segment.
+        // pointer was loaded again for every segment. The depths compared as bits (one integer comparison where
+        // the float one took two branches, for the unordered case): equal bits are equal depths, and what only
+        // compares equal as floats (+0 and -0) goes on to insertIntegrated, which compares them as floats.
         Hot* const hot = hot_.data();
         auto merge = [&](std::size_t i) {
             const RaySegment& g = batch[i];
             Hot& h = hot[g.pixel];
-            if (h.out1 == g.depthIn) [[likely]] {
+            if (std::bit_cast<std::uint32_t>(h.out1) == std::bit_cast<std::uint32_t>(g.depthIn)) [[likely]] {
                 h.color1 = over(h.color1, colors[i]);
                 h.out1 = g.depthOut;
                 if (h.color1.a >= kCumulativeCheckAlpha) [[unlikely]]
