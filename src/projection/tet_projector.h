@@ -883,9 +883,7 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                 std::int32_t* const seqColumn = sequenceColumn_.data();
                 std::uint32_t *const seqPart = sequencePart_.data(), *const seqPixel = sequencePixel_.data();
                 std::uint32_t rows = 0, total = 0;
-                for (int r = r0; r <= r1; ++r) {
-                    int first, last;
-                    if (!rowColumns(r, first, last) || first > last) continue;
+                auto listRow = [&](int r, int first, int last) {
                     const RowEdges row = rowEdges(rowY[r]);
                     double* const part = rowPart + 12 * rows;
                     _mm256_storeu_pd(part, row.ab);
@@ -894,6 +892,51 @@ void TetProjector::projectTetsWith(const CellBlock& block, const ProjectedVertic
                     appendRowPixels(first, last, r * width, 12 * rows, seqColumn, seqPart, seqPixel, total);
                     ++rows;
                     total += static_cast<std::uint32_t>(last - first + 1);
+                };
+                if (spans && r1 - r0 >= 2) {
+                    // The hull crossings of four rows at once, a row a lane (as the AVX-512 kernel's eight):
+                    // rowColumns' expressions lane by lane, the same columns.
+                    alignas(32) double term[7][8];
+                    for (int h = 0; h < 2; ++h) {
+                        const SpanHalf& half = spanHalf[h];
+                        _mm256_store_pd(term[0] + 4 * h, half.lo);
+                        _mm256_store_pd(term[1] + 4 * h, half.hi);
+                        _mm256_store_pd(term[2] + 4 * h, half.evLo);
+                        _mm256_store_pd(term[3] + 4 * h, half.evHi);
+                        _mm256_store_pd(term[4] + 4 * h, half.eu0);
+                        _mm256_store_pd(term[5] + 4 * h, half.ev0);
+                        _mm256_store_pd(term[6] + 4 * h, half.dudv);
+                    }
+                    const __m256d rowStep = _mm256_setr_pd(0, 1, 2, 3);
+                    for (int rb = r0; rb <= r1; rb += 4) {
+                        const __m256d rv4 = _mm256_add_pd(_mm256_set1_pd(rb), rowStep);
+                        __m256d lo4 = _mm256_set1_pd(INFINITY), hi4 = _mm256_set1_pd(-INFINITY);
+                        for (int e = 0; e < 6; ++e) {
+                            auto at = [&](int t) { return _mm256_set1_pd(term[t][e]); };
+                            const __m256d crossing =
+                                _mm256_and_pd(_mm256_cmp_pd(rv4, at(0), _CMP_GE_OQ), _mm256_cmp_pd(rv4, at(1), _CMP_LE_OQ));
+                            const __m256d u4 = _mm256_add_pd(
+                                at(4), _mm256_mul_pd(_mm256_sub_pd(_mm256_min_pd(_mm256_max_pd(rv4, at(2)), at(3)), at(5)), at(6)));
+                            lo4 = _mm256_min_pd(lo4, _mm256_blendv_pd(_mm256_set1_pd(INFINITY), u4, crossing));
+                            hi4 = _mm256_max_pd(hi4, _mm256_blendv_pd(_mm256_set1_pd(-INFINITY), u4, crossing));
+                        }
+                        const unsigned crossed = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(lo4, hi4, _CMP_LE_OQ)));
+                        alignas(16) std::int32_t firsts[4], lasts[4];
+                        _mm_store_si128(reinterpret_cast<__m128i*>(firsts),
+                                        _mm_max_epi32(_mm_set1_epi32(c0), _mm256_cvttpd_epi32(_mm256_round_pd(
+                                            _mm256_sub_pd(lo4, _mm256_set1_pd(1e-6)), _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC))));
+                        _mm_store_si128(reinterpret_cast<__m128i*>(lasts),
+                                        _mm_min_epi32(_mm_set1_epi32(c1), _mm256_cvttpd_epi32(_mm256_round_pd(
+                                            _mm256_add_pd(hi4, _mm256_set1_pd(1e-6)), _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC))));
+                        const int rows4 = std::min(4, r1 - rb + 1);
+                        for (int j = 0; j < rows4; ++j)
+                            if (((crossed >> j) & 1u) != 0 && firsts[j] <= lasts[j]) listRow(rb + j, firsts[j], lasts[j]);
+                    }
+                } else {
+                    for (int r = r0; r <= r1; ++r) {
+                        int first, last;
+                        if (rowColumns(r, first, last) && first <= last) listRow(r, first, last);
+                    }
                 }
                 tally.pixelTests += total;
                 std::uint64_t anomalies = 0;
