@@ -89,5 +89,45 @@ TEST(ProjectorKernels, VectorKernelGivesTheScalarKernelsBits) {
     expectSameSegments(wing, makeView(scene.camera, 160, 120), "onera-m6-small");
 }
 
+// Vertices exactly on pixel-centre rays (a mesh's interior points snapped onto the nearest one): there the edge
+// functions of the edges through the vertex are zero but for rounding, and their signs fall any way, so that some
+// pixels see an inconsistent set of sides (no face pair, or four faces). Every kernel must count the same
+// anomalies and emit the same segments.
+TEST(ProjectorKernels, VerticesOnPixelRaysGiveTheSameAnomaliesInEveryKernel) {
+    BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 5;
+    spec.jitter = 0.2;
+    TetMesh mesh = boxGridMesh(spec, [](double x, double y, double z) { return x - y + 0.5 * z; });
+    const View view = makeView(lookAt({2.3, -1.7, 3.1}, {0.02, -0.03, 0.01}, {0, 0, 1}, 45), 64, 56);
+    for (std::size_t v = 0; v < mesh.pointCount(); ++v) {
+        const Vec3 c = view.toCamera({mesh.x[v], mesh.y[v], mesh.z[v]});
+        const int i = static_cast<int>(std::lround((c.x / c.z / view.tanX + 1) * 0.5 * view.width - 0.5));
+        const int j = static_cast<int>(std::lround((1 - c.y / c.z / view.tanY) * 0.5 * view.height - 0.5));
+        if (i < 0 || j < 0 || i >= view.width || j >= view.height) continue;
+        Vec3 origin, direction;
+        view.pixelRay(i, j, origin, direction);
+        const Vec3 p = origin + direction * c.z;
+        mesh.x[v] = p.x;
+        mesh.y[v] = p.y;
+        mesh.z[v] = p.z;
+    }
+    finalizeMesh(mesh);
+    const ProjectedSegments scalar =
+        projectWithScalarKernel(buildPartition(mesh, 3), makeProjectionSetup(view, 10.0), SinkKind::Emit);
+    EXPECT_GT(scalar.anomalies, 0u) << "no pixel saw an inconsistent set of sides: the test tests nothing";
+    expectSameSegments(mesh, view, "vertices on pixel rays");
+    // The pipeline counts each anomalous pixel once, whatever the threads and bands (a tetrahedron reaching two
+    // bands is projected in both, each its own rows).
+    const TransferFunction tf(rampTransferFunction(-3, 3, 0.1, 0.6, 1.0));
+    for (const int threads : {1, 2}) {
+        RenderOptions options;
+        options.projectors = threads;
+        options.imageSpace = true;
+        FrameStats stats;
+        renderPipeline(mesh, tf, view, options, 3, &stats);
+        EXPECT_EQ(stats.anomalies, scalar.anomalies) << threads << " threads";
+    }
+}
+
 } // namespace
 } // namespace ugvr::test
