@@ -62,10 +62,7 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
             const RaySegment& g = batch[i];
             Hot& h = hot[g.pixel];
             if (std::bit_cast<std::uint32_t>(h.out1) == std::bit_cast<std::uint32_t>(g.depthIn)) [[likely]] {
-                h.color1 = over(h.color1, colors[i]);
-                h.out1 = g.depthOut;
-                if (h.color1.a >= kCumulativeCheckAlpha) [[unlikely]]
-                    checkOpacity(g.pixel, h);
+                continueDeepest(g.pixel, h, g.depthOut, colors[i]);
                 return;
             }
             insertIntegrated(g.pixel, g.depthIn, g.depthOut, colors[i]);

@@ -119,9 +119,7 @@ private:
     void insertIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {
         Hot& h = hot_[pixel];
         if (h.out1 == depthIn) {  // the common case: the segment continues the deepest interval
-            h.color1 = over(h.color1, c);
-            h.out1 = depthOut;
-            if (h.color1.a >= kCumulativeCheckAlpha) checkOpacity(pixel, h);
+            continueDeepest(pixel, h, depthOut, c);
             return;
         }
         if (h.in1 == depthOut) {  // it ends where the deepest interval begins (arrived one step early)
@@ -141,6 +139,13 @@ private:
             return;
         }
         addSlow(pixel, depthIn, depthOut, c);
+    }
+    // The first case's work (addBuffer's loop spells its test out): the segment joins the deepest interval.
+    void continueDeepest(std::uint32_t pixel, Hot& h, float depthOut, const Rgba& c) {
+        h.color1 = over(h.color1, c);
+        h.out1 = depthOut;
+        if (h.color1.a >= kCumulativeCheckAlpha) [[unlikely]]
+            checkOpacity(pixel, h);
     }
     // The deepest interval's opacity reached kCumulativeCheckAlpha, below kOpaqueAlpha, so that the common,
     // translucent case tests one number: early ray termination's opaque test, and the cumulative one.
