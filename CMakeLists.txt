@@ -16,10 +16,15 @@ option(UGVR_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
 option(UGVR_ENABLE_MPI "Build the distributed (MPI) renderer when MPI is found" ON)
 option(UGVR_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 set(UGVR_SANITIZE "" CACHE STRING "Sanitizers: address, thread or empty")
-# ugvr is built on the machine that runs it (./run.sh, ./test.sh, a cluster's own build), so by default the
-# compiler may use every instruction that machine has: about 10-15 % on the projector (docs/benchmarks.md).
-# Turn it off for a binary that must run on other (older) processors, e.g. a package.
-option(UGVR_NATIVE_ARCH "Compile for the building machine's processor (-march=native)" ON)
+# The binary is built for the architecture's baseline and runs on any processor of it: the hot kernels are
+# compiled once more per instruction set and picked at run time (src/isa/, docs/kernels.md). -march=native is
+# there for experiments only; a binary built with it runs only on processors like the building one.
+option(UGVR_NATIVE_ARCH "Compile everything for the building machine's processor (-march=native)" OFF)
+# Per-ISA kernels need GCC's target pragma (src/isa/target_*.h) and x86-64; elsewhere only the scalar kernels.
+set(UGVR_KERNELS_X86 OFF)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(UGVR_KERNELS_X86 ON)
+endif()
 
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -55,6 +60,11 @@ if(UGVR_FUZZ)
 endif()
 
 add_library(ugvr_core STATIC)
+if(UGVR_KERNELS_X86)
+  target_compile_definitions(ugvr_core PRIVATE UGVR_KERNELS_AVX2=1 UGVR_KERNELS_AVX512=1)
+else()
+  target_compile_definitions(ugvr_core PRIVATE UGVR_KERNELS_AVX2=0 UGVR_KERNELS_AVX512=0)
+endif()
 target_include_directories(ugvr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ugvr_core
   PUBLIC Threads::Threads nlohmann_json::nlohmann_json

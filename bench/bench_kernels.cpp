@@ -3,6 +3,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -14,7 +15,8 @@
 #include "runtime/segment_pool.h"
 #include "test_meshes.h"
 #include "runtime/tile_map.h"
-#include "ugvr/integrate.h"
+#include "merging/integrate.h"
+#include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/partition.h"
 #include "ugvr/scene.h"
@@ -39,6 +41,8 @@ struct CountingSink {
         benchmark::DoNotOptimize(buffer.data());
         benchmark::ClobberMemory();
     }
+    bool mayHide() const { return false; }
+    bool hidden(int, int, int, int, float) const { return false; }
 };
 
 // A jittered box of 30^3 x 6 tetrahedra seen so that each covers about `pixels` pixels.
@@ -184,29 +188,38 @@ const OneraCase* onera(const std::string& sceneName) {
     struct Recorder {
         const TileMap* tiles;
         std::vector<RaySegment>* out;
-        void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
-            out->push_back({tiles->local(row, col), dIn, dOut, sIn, sOut});
+        void take(int row, int col, const RaySegment& s) {
+            out->push_back({tiles->local(row, col), s.depthIn, s.depthOut, s.scalarIn, s.scalarOut});
         }
+        bool mayHide() const { return false; }
+        bool hidden(int, int, int, int, float) const { return false; }
     } rec{&tiles, &c->segments};
     TetProjector projector;
-    for (int b : c->partition.frontToBack(c->view)) projector.projectBlock(c->partition.blocks()[b], setup, rec);
+    StagedSink<Recorder> staged(rec, c->view.width);
+    for (int b : c->partition.frontToBack(c->view)) projector.projectBlock(c->partition.blocks()[b], setup, staged);
     Recorder sortedRec{&tiles, &c->sortedSegments};
+    StagedSink<Recorder> sortedStaged(sortedRec, c->view.width);
     for (int b : c->partition.frontToBack(c->view)) {
         const CellBlock& block = c->partition.blocks()[b];
-        projector.projectBlock(block, setup, sortedRec, projector.sortBlock(block, c->view));
+        projector.projectBlock(block, setup, sortedStaged, projector.sortBlock(block, c->view));
     }
     slot = std::move(c);
     return slot.get();
 }
 
-void BM_OneraProjection(benchmark::State& state, const char* sceneName) {
+void BM_OneraProjection(benchmark::State& state, const char* sceneName, std::optional<Isa> isa = std::nullopt) {
     const OneraCase* c = onera(sceneName);
     if (!c) {
         state.SkipWithError("../shared/data/onera-m6 not found");
         return;
     }
+    if (isa && !isaSupported(*isa)) {
+        state.SkipWithError("this processor cannot run that kernel");
+        return;
+    }
     const ProjectionSetup setup = makeProjectionSetup(c->view, 20);
     TetProjector projector;
+    projector.setIsa(isa.value_or(activeIsa()));
     CountingSink sink;
     for (auto _ : state)
         for (int b : c->partition.frontToBack(c->view)) projector.projectBlock(c->partition.blocks()[b], setup, sink);
@@ -220,6 +233,9 @@ void BM_OneraProjection(benchmark::State& state, const char* sceneName) {
 }
 BENCHMARK_CAPTURE(BM_OneraProjection, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OneraProjection, full, "onera-full.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraProjection, wing_avx512, "onera-wing.json", Isa::Avx512)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraProjection, wing_avx2, "onera-wing.json", Isa::Avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraProjection, wing_scalar, "onera-wing.json", Isa::Scalar)->Unit(benchmark::kMillisecond);
 
 // The per-view visibility order (VisibilitySorter) of every block, and how much of the merging it saves: the
 // segments of the close-up in that order (BM_OneraMerging is the same in the blocks' tree order).
@@ -308,18 +324,18 @@ void BM_OneraIntegration(benchmark::State& state, const char* sceneName) {
 BENCHMARK_CAPTURE(BM_OneraIntegration, wing, "onera-wing.json")->Unit(benchmark::kMillisecond);
 
 // The merger's way: a buffer's segments integrated in one batch (integrateSegments), colours to an array, with the
-// build's best kernel or a named one (the _avx2 and _portable variants: the kernels side by side in one run).
-void BM_OneraIntegrationBatched(benchmark::State& state, const char* sceneName,
-                                IntegrationKernel kernel = IntegrationKernel::Best) {
+// active kernel or a named one (the _scalar, _avx2 and _avx512 variants: the kernels side by side in one run).
+void BM_OneraIntegrationBatched(benchmark::State& state, const char* sceneName, std::optional<Isa> isa = std::nullopt) {
     const OneraCase* c = onera(sceneName);
     if (!c) {
         state.SkipWithError("../shared/data/onera-m6 not found");
         return;
     }
-    if (!integrationKernelAvailable(kernel)) {
-        state.SkipWithError("this build has no such integration kernel");
+    if (isa && !isaSupported(*isa)) {
+        state.SkipWithError("this processor cannot run that kernel");
         return;
     }
+    const Isa kernel = isa.value_or(activeIsa());
     constexpr std::size_t kBuffer = 4096;
     std::vector<Rgba> colors(kBuffer);
     int piece = 0;
@@ -339,10 +355,11 @@ BENCHMARK_CAPTURE(BM_OneraIntegration, full, "onera-full.json")->Unit(benchmark:
 BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_dense, "onera-wing-dense.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OneraIntegration, wing_dense, "onera-wing-dense.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, full_dense, "onera-full-dense.json")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_avx2, "onera-wing.json", IntegrationKernel::Avx2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_portable, "onera-wing.json", IntegrationKernel::Portable)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_dense_avx2, "onera-wing-dense.json", IntegrationKernel::Avx2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_dense_portable, "onera-wing-dense.json", IntegrationKernel::Portable)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_avx512, "onera-wing.json", Isa::Avx512)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_avx2, "onera-wing.json", Isa::Avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_scalar, "onera-wing.json", Isa::Scalar)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_dense_avx2, "onera-wing-dense.json", Isa::Avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OneraIntegrationBatched, wing_dense_scalar, "onera-wing-dense.json", Isa::Scalar)->Unit(benchmark::kMillisecond);
 
 } // namespace
 } // namespace ugvr

@@ -1,5 +1,6 @@
 # One folder per stage of the data's way: mesh input -> partition -> projection -> merging/compositing ->
 # image output, plus the parallel runtime that runs the stages and the reference renderer that checks them.
+add_subdirectory(isa)
 add_subdirectory(io)
 add_subdirectory(mesh)
 add_subdirectory(scene)

@@ -7,7 +7,7 @@ set(UGVR_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data)
 set(UGVR_SHARED_SCENES_DIR ${PROJECT_SOURCE_DIR}/../shared/scenes)
 
 add_library(ugvr_test_support STATIC support/test_support.cpp support/test_meshes.cpp)
-target_include_directories(ugvr_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_include_directories(ugvr_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ugvr_test_support PUBLIC ugvr_core GTest::gtest)
 target_compile_definitions(ugvr_test_support PUBLIC
   UGVR_TEST_DATA_DIR="${UGVR_TEST_DATA_DIR}"

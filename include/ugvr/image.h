@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "ugvr/integrate.h"
+#include "ugvr/rgba.h"
 
 namespace ugvr {
 

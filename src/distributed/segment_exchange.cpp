@@ -79,12 +79,13 @@ struct SegmentExchange::Impl {
     };
 
     // Routes a projector's segments into one buffer per destination: another rank, or a merger of this rank.
-    struct Sink {
+    struct Sink : NoOcclusion {
         Impl* impl = nullptr;
         std::vector<SegmentBuffer*> current;  // [0, ranks): ranks (own entry unused); then this rank's mergers
         double waitMs = 0;
 
-        void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
+        // A projector's segment (through StagedSink).
+        void take(int row, int col, const RaySegment& s) {
             Impl& x = *impl;
             const int owner = x.tiles.owner(row, col);
             std::uint32_t pixel = x.tiles.local(row, col);
@@ -95,7 +96,7 @@ struct SegmentExchange::Impl {
             }
             SegmentBuffer*& b = current[static_cast<std::size_t>(dest)];
             if (!b) b = x.acquireBuffer(*this);
-            b->segments[b->count++] = RaySegment{pixel, dIn, dOut, sIn, sOut};
+            b->segments[b->count++] = RaySegment{pixel, s.depthIn, s.depthOut, s.scalarIn, s.scalarOut};
             if (b->count == x.bufferSize) {
                 x.submit(dest, b, *this);
                 b = nullptr;
@@ -335,7 +336,8 @@ struct SegmentExchange::Impl {
                 if (j >= n) break;
                 if (!culling.visible(jobs[j], setup)) continue;
                 const CellBlock& block = partition.blocks()[static_cast<std::size_t>(jobs[j])];
-                self.projector.projectBlock(block, setup, self.sink, cellOrderFor(options.cellOrder, self.projector, block, setup));
+                StagedSink<Sink> staged(self.sink, setup.view->width);
+                self.projector.projectBlock(block, setup, staged, cellOrderFor(options.cellOrder, self.projector, block, setup));
             }
             self.sink.flush();
             self.tets = self.projector.counters.tets;

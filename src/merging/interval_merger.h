@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "ugvr/image.h"
-#include "ugvr/integrate.h"
+#include "merging/integrate.h"
 #include "ugvr/ray_segment.h"
 #include "ugvr/transfer_function.h"
 

@@ -6,7 +6,7 @@
 #include <thread>
 #include <vector>
 
-#include "ugvr/integrate.h"
+#include "merging/integrate.h"
 
 namespace ugvr {
 namespace {

@@ -69,11 +69,12 @@ struct Renderer::Impl {
         double waitMs = 0;
         std::uint64_t poolWaits = 0;
 
-        void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
+        // A projector's segment (through StagedSink): into the buffer of the merger owning its tile.
+        void take(int row, int col, const RaySegment& s) {
             const int m = impl->tiles.owner(row, col);
             SegmentBuffer*& b = current[m];
             if (!b) b = impl->acquireBuffer(*this);
-            b->segments[b->count++] = RaySegment{impl->tiles.local(row, col), dIn, dOut, sIn, sOut};
+            b->segments[b->count++] = RaySegment{impl->tiles.local(row, col), s.depthIn, s.depthOut, s.scalarIn, s.scalarOut};
             if (b->count == impl->bufferSize) {
                 impl->submit(m, b, *this);
                 b = nullptr;
@@ -364,7 +365,8 @@ struct Renderer::Impl {
                         continue;
                     }
                 }
-                me.projector.projectBlock(block, setup, me.sink, cellOrderFor(options.cellOrder, me.projector, block, setup));
+                StagedSink<RoutingSink> staged(me.sink, setup.view->width);
+                me.projector.projectBlock(block, setup, staged, cellOrderFor(options.cellOrder, me.projector, block, setup));
             }
             me.sink.flush();
             if (activeProjectors.fetch_sub(1) == 1)

@@ -7,7 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "ugvr/integrate.h"
+#include "merging/integrate.h"
+#include "ugvr/isa.h"
 #include "ugvr/transfer_function.h"
 
 namespace ugvr {
@@ -485,10 +486,9 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
                     }
             }
         }
-        // Every kernel this build has.
-        std::vector<std::pair<IntegrationKernel, std::vector<Rgba>>> batched;
-        for (IntegrationKernel kernel : {IntegrationKernel::Avx2, IntegrationKernel::Portable}) {
-            if (!integrationKernelAvailable(kernel)) continue;
+        // Every kernel the processor can run, through the dispatch table.
+        std::vector<std::pair<Isa, std::vector<Rgba>>> batched;
+        for (const Isa kernel : supportedIsas()) {
             std::vector<Rgba> out(segments.size());
             int hint = 0;
             integrateSegments(tf, segments.data(), segments.size(), out.data(), hint, kernel);
@@ -501,7 +501,7 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
             for (const auto& [kernel, out] : batched) {
                 const auto what = [&, kernel = kernel] {
                     return testing::Message() << i << " with " << tf.breakpointCount() << " breakpoints, kernel "
-                                              << static_cast<int>(kernel);
+                                              << isaName(kernel);
                 };
                 ASSERT_EQ(out[i].r, one.r) << what();
                 ASSERT_EQ(out[i].g, one.g) << what();

@@ -1,1 +1,1 @@
-ugvr_add_gtest(ugvr_projection_tests projector_test.cpp kernel_paths_test.cpp scalar_kernel.cpp avx2_kernel.cpp visibility_order_test.cpp)
+ugvr_add_gtest(ugvr_projection_tests projector_test.cpp kernel_paths_test.cpp visibility_order_test.cpp)

@@ -1,28 +1,23 @@
-// The vector projection kernels (AVX-512 and AVX2, where the build has them) must give the scalar kernel's
-// segments bit for bit: the same pixels, faces and float depths and scalars. (A change of association in double would mostly
+// The vector projection kernels (AVX-512 and AVX2, each where the processor can run it) must give the scalar
+// kernel's segments bit for bit: the same pixels, faces and float depths and scalars. (A change of association in double would mostly
 // vanish in the rounding to float; this catches wrong lanes, faces, masks and tie rules.)
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
-#include "scalar_kernel.h"
+#include "kernel_runs.h"
 #include "test_meshes.h"
 #include "test_support.h"
+#include "ugvr/error.h"
+#include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/scene.h"
 
 namespace ugvr::test {
-
-namespace {
-struct BuildUnit {};
-} // namespace
-
-ProjectedSegments projectWithBuildKernel(const Partition& partition, const ProjectionSetup& setup, SinkKind sink) {
-    return projectEveryBlock<BuildUnit>(partition, setup, sink);
-}
-
-bool buildKernelIsVector() { return UGVR_PROJECTOR_AVX512 || UGVR_PROJECTOR_AVX2; }
 
 namespace {
 
@@ -30,16 +25,15 @@ void expectSameSegments(const TetMesh& mesh, const View& view, const char* what,
     const Partition partition = buildPartition(mesh, 3);
     ProjectionSetup setup = makeProjectionSetup(view, 10.0);
     if (clipBox) setClipBox(setup, view, *clipBox);
-    const ProjectedSegments scalar = projectWithScalarKernel(partition, setup, SinkKind::Emit);
+    const ProjectedSegments scalar = projectWithKernel(Isa::Scalar, partition, setup, SinkKind::Staged);
     ASSERT_GT(scalar.segments.size(), 1000u) << what;
-    std::vector<std::pair<const char*, ProjectedSegments>> vector;
-    vector.emplace_back("scalar kernel, cursor", projectWithScalarKernel(partition, setup, SinkKind::Cursor));
-    vector.emplace_back("build kernel", projectWithBuildKernel(partition, setup, SinkKind::Emit));
-    vector.emplace_back("build kernel, cursor", projectWithBuildKernel(partition, setup, SinkKind::Cursor));
-    if (avx2KernelBuilt()) {
-        vector.emplace_back("AVX2 kernel", projectWithAvx2Kernel(partition, setup, SinkKind::Emit));
-        vector.emplace_back("AVX2 kernel, cursor", projectWithAvx2Kernel(partition, setup, SinkKind::Cursor));
-    }
+    std::vector<std::pair<std::string, ProjectedSegments>> vector;
+    for (const Isa isa : supportedIsas())
+        for (const SinkKind kind : {SinkKind::Staged, SinkKind::Cursor}) {
+            if (isa == Isa::Scalar && kind == SinkKind::Staged) continue;  // the reference itself
+            vector.emplace_back(std::string(isaName(isa)) + (kind == SinkKind::Cursor ? " kernel, cursor" : " kernel, staged"),
+                                projectWithKernel(isa, partition, setup, kind));
+        }
     for (const auto& [kernel, build] : vector) {
         ASSERT_EQ(build.segments.size(), scalar.segments.size()) << what << ", " << kernel;
         EXPECT_EQ(build.anomalies, scalar.anomalies) << what << ", " << kernel;
@@ -54,7 +48,7 @@ void expectSameSegments(const TetMesh& mesh, const View& view, const char* what,
 }
 
 TEST(ProjectorKernels, VectorKernelGivesTheScalarKernelsBits) {
-    if (!buildKernelIsVector() && !avx2KernelBuilt()) GTEST_SKIP() << "this build has only the scalar kernel";
+    if (supportedIsas().size() == 1) GTEST_SKIP() << "this build or processor runs only the scalar kernel";
     BoxGridSpec spec;
     spec.nx = spec.ny = spec.nz = 6;
     spec.jitter = 0.15;
@@ -113,7 +107,7 @@ TEST(ProjectorKernels, VerticesOnPixelRaysGiveTheSameAnomaliesInEveryKernel) {
     }
     finalizeMesh(mesh);
     const ProjectedSegments scalar =
-        projectWithScalarKernel(buildPartition(mesh, 3), makeProjectionSetup(view, 10.0), SinkKind::Emit);
+        projectWithKernel(Isa::Scalar, buildPartition(mesh, 3), makeProjectionSetup(view, 10.0), SinkKind::Staged);
     EXPECT_GT(scalar.anomalies, 0u) << "no pixel saw an inconsistent set of sides: the test tests nothing";
     expectSameSegments(mesh, view, "vertices on pixel rays");
     // The pipeline counts each anomalous pixel once, whatever the threads and bands (a tetrahedron reaching two
@@ -127,6 +121,52 @@ TEST(ProjectorKernels, VerticesOnPixelRaysGiveTheSameAnomaliesInEveryKernel) {
         renderPipeline(mesh, tf, view, options, 3, &stats);
         EXPECT_EQ(stats.anomalies, scalar.anomalies) << threads << " threads";
     }
+}
+
+// The dispatch table holds what the processor can run: every kernel the build has whose instructions the processor
+// reports, so that the tests above run each of them here (on an AVX-512 machine all three; under
+// qemu-x86_64 -cpu max, which has AVX2 but not AVX-512, two).
+TEST(KernelDispatch, SupportedKernelsFollowTheProcessorsFeatures) {
+    const std::string features = " " + cpuFeatures() + " ";
+    const std::vector<Isa> supported = supportedIsas();
+    ASSERT_FALSE(supported.empty());
+    EXPECT_EQ(supported.front(), Isa::Scalar);
+    EXPECT_EQ(bestIsa(), supported.back());
+    auto has = [&](const char* f) { return features.find(std::string(" ") + f + " ") != std::string::npos; };
+    if (isaCompiled(Isa::Avx2)) EXPECT_EQ(isaSupported(Isa::Avx2), has("avx2") && has("fma") && has("bmi2")) << features;
+    if (isaCompiled(Isa::Avx512))
+        EXPECT_EQ(isaSupported(Isa::Avx512), isaSupported(Isa::Avx2) && has("avx512f") && has("avx512vl") &&
+                                                 has("avx512dq") && has("avx512bw") && has("avx512cd"))
+            << features;
+    for (const Isa isa : supported) {
+        TetProjector projector;
+        projector.setIsa(isa);
+        EXPECT_EQ(projector.isa(), isa);
+        EXPECT_EQ(projectTetsKernel(isa) != nullptr, true);
+    }
+}
+
+TEST(KernelDispatch, NamesParseAndUnsupportedChoicesAreRefused) {
+    for (const Isa isa : {Isa::Scalar, Isa::Avx2, Isa::Avx512}) EXPECT_EQ(parseIsa(isaName(isa)), isa);
+    EXPECT_FALSE(parseIsa("sse9").has_value());
+    EXPECT_FALSE(parseIsa("AVX2").has_value());
+    const Isa before = activeIsa();
+    for (const Isa isa : {Isa::Scalar, Isa::Avx2, Isa::Avx512}) {
+        if (isaSupported(isa)) {
+            EXPECT_NO_THROW(setActiveIsa(isa));
+            EXPECT_EQ(activeIsa(), isa);
+            EXPECT_EQ(TetProjector().isa(), isa);  // a new projector takes the active kernels
+        } else {
+            try {
+                setActiveIsa(isa);
+                ADD_FAILURE() << isaName(isa) << " accepted on a processor without it";
+            } catch (const UsageError& e) {
+                EXPECT_NE(std::string(e.what()).find(isaName(isa)), std::string::npos) << e.what();
+                EXPECT_NE(std::string(e.what()).find("processor features"), std::string::npos) << e.what();
+            }
+        }
+    }
+    setActiveIsa(before);
 }
 
 } // namespace

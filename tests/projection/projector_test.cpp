@@ -15,13 +15,16 @@
 namespace ugvr {
 namespace {
 
+// Each pixel's segments in arrival order (a SegmentConsumer, through StagedSink).
 struct CollectingSink {
     int width;
     std::map<std::uint32_t, std::vector<RaySegment>> byPixel;
-    void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
-        const std::uint32_t p = static_cast<std::uint32_t>(row) * width + col;
-        byPixel[p].push_back({p, dIn, dOut, sIn, sOut});
+    void take(int row, int col, const RaySegment& s) {
+        EXPECT_EQ(s.pixel, static_cast<std::uint32_t>(row) * width + col);
+        byPixel[s.pixel].push_back(s);
     }
+    bool mayHide() const { return false; }
+    bool hidden(int, int, int, int, float) const { return false; }
 };
 
 // A box of n^3 cubes, six tetrahedra each, vertices jittered and numbered at random.
@@ -39,7 +42,8 @@ CollectingSink projectAll(const TetMesh& mesh, const View& view, int levels) {
     const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
     TetProjector projector;
     CollectingSink sink{view.width, {}};
-    for (const CellBlock& b : partition.blocks()) projector.projectBlock(b, setup, sink);
+    StagedSink<CollectingSink> staged(sink, view.width);
+    for (const CellBlock& b : partition.blocks()) projector.projectBlock(b, setup, staged);
     EXPECT_EQ(projector.counters.anomalies, 0u);
     return sink;
 }
@@ -82,22 +86,26 @@ TEST(TetProjector, SegmentsChainExactlyThroughAJitteredBox) {
 // Early ray termination rests on two lower bounds of segment depth: the projector's per tetrahedron (asked
 // through Sink::hidden just before the tetrahedron's pixels) and nearestRayDepth per block. Every segment must
 // lie at or beyond both, and inside the window the projector asked about.
+// Consumed through a StagedSink of one segment, so that every segment arrives before the next tetrahedron's question.
 struct BoundCheckingSink {
     int width;
-    PixelWindow window{0, -1, 0, -1};
-    float tetBound = 0, blockBound = 0;
-    int asked = 0, segments = 0, belowTet = 0, belowBlock = 0, outsideWindow = 0;
+    mutable PixelWindow window{0, -1, 0, -1};
+    mutable float tetBound = 0;
+    float blockBound = 0;
+    mutable int asked = 0;
+    int segments = 0, belowTet = 0, belowBlock = 0, outsideWindow = 0;
     double slackSum = 0;  // how far the first segment of each tetrahedron lies behind its bound (tightness)
-    bool firstOfTet = false;
+    mutable bool firstOfTet = false;
     bool mayHide() const { return true; }
-    bool hidden(int r0, int r1, int c0, int c1, float depth) {
+    bool hidden(int r0, int r1, int c0, int c1, float depth) const {
         window = {r0, r1, c0, c1};
         tetBound = depth;
         ++asked;
         firstOfTet = true;
         return false;
     }
-    void emit(int row, int col, float dIn, float, float, float) {
+    void take(int row, int col, const RaySegment& s) {
+        const float dIn = s.depthIn;
         ++segments;
         belowTet += dIn < tetBound;
         belowBlock += dIn < blockBound;
@@ -116,9 +124,10 @@ TEST(TetProjector, SegmentsLieBehindTheEarlyTerminationBounds) {
         const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
         TetProjector projector;
         BoundCheckingSink sink{view.width};
+        StagedSink<BoundCheckingSink, 1> staged(sink, view.width);
         for (const CellBlock& b : partition.blocks()) {
             sink.blockBound = nearestRayDepth(b.bounds, view);
-            projector.projectBlock(b, setup, sink);
+            projector.projectBlock(b, setup, staged);
         }
         EXPECT_GT(sink.segments, 1000);
         EXPECT_EQ(projector.counters.tetsHidden, 0u);
@@ -224,16 +233,19 @@ TEST(BlockChunks, RunsOfTheTreeOrderWhoseFootprintsHoldTheirSegments) {
                     struct WindowSink {
                         PixelWindow w;
                         int inside = 0, outside = 0;
-                        void emit(int row, int col, float, float, float, float) {
+                        void take(int row, int col, const RaySegment&) {
                             ++(row >= w.row0 && row <= w.row1 && col >= w.col0 && col <= w.col1 ? inside : outside);
                         }
-                    } sink{w};
+                        bool mayHide() const { return false; }
+                        bool hidden(int, int, int, int, float) const { return false; }
+                    } windowSink{w};
+                    StagedSink<WindowSink> sink(windowSink, setup.view->width);
                     TetProjector projector;
                     ProjectedVertices vertices;
                     transformBlock(b, setup, vertices);
                     projector.projectList(b, vertices, order.data() + c.begin, c.end - c.begin, setup, sink);
-                    EXPECT_EQ(sink.outside, 0);
-                    if (sink.inside > 0) ++chunksSeen;
+                    EXPECT_EQ(windowSink.outside, 0);
+                    if (windowSink.inside > 0) ++chunksSeen;
                 }
                 EXPECT_EQ(at, b.tetCount()) << "the chunks cover the order";
                 EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(seen.size())) << "each chunk once";

@@ -130,13 +130,13 @@ TEST(BlockAdjacency, AFaceHeldByThreeTetrahedraLinksNone) {
     EXPECT_EQ(links, 2) << "one face, linked both ways; the triangle 0 1 2 held by three links none";
 }
 
+// A SegmentConsumer (through StagedSink).
 struct ChainSink {
     int width;
     std::map<std::uint32_t, std::vector<RaySegment>> byPixel;  // in arrival order
-    void emit(int row, int col, float dIn, float dOut, float sIn, float sOut) {
-        const std::uint32_t p = static_cast<std::uint32_t>(row * width + col);
-        byPixel[p].push_back({p, dIn, dOut, sIn, sOut});
-    }
+    void take(int, int, const RaySegment& s) { byPixel[s.pixel].push_back(s); }
+    bool mayHide() const { return false; }
+    bool hidden(int, int, int, int, float) const { return false; }
     // Pixels where some segment does not begin where the one before it (in arrival order) ended.
     [[nodiscard]] int outOfOrder() const {
         int bad = 0;
@@ -163,7 +163,8 @@ ChainSink project(const TetMesh& mesh, const View& view, bool sorted) {
         std::sort(seen.begin(), seen.end());
         for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], i);
     }
-    projector.projectBlock(block, setup, sink, order);
+    StagedSink<ChainSink> staged(sink, view.width);
+    projector.projectBlock(block, setup, staged, order);
     EXPECT_EQ(projector.counters.anomalies, 0u);
     return sink;
 }
@@ -217,8 +218,9 @@ ChainSink projectAcrossBlocks(const TetMesh& mesh, int levels, const View& view)
         EXPECT_LT(run.begin, run.end);
         const std::uint32_t* list = order.blockOrder(run.block).data() + run.begin;
         for (std::uint32_t i = 0; i < run.end - run.begin; ++i) ++seen[static_cast<std::size_t>(run.block)].at(list[i]);
+        StagedSink<ChainSink> staged(sink, view.width);
         projector.projectList(partition.blocks()[static_cast<std::size_t>(run.block)],
-                              vertices[static_cast<std::size_t>(run.block)], list, run.end - run.begin, setup, sink);
+                              vertices[static_cast<std::size_t>(run.block)], list, run.end - run.begin, setup, staged);
     }
     for (const auto& s : seen)
         for (int c : s) EXPECT_EQ(c, 1);
@@ -233,7 +235,8 @@ ChainSink projectBlockwise(const TetMesh& mesh, int levels, const View& view) {
     ChainSink sink{view.width, {}};
     for (int b : partition.frontToBack(view)) {
         const CellBlock& block = partition.blocks()[static_cast<std::size_t>(b)];
-        projector.projectBlock(block, setup, sink, projector.sortBlock(block, view));
+        StagedSink<ChainSink> staged(sink, view.width);
+        projector.projectBlock(block, setup, staged, projector.sortBlock(block, view));
     }
     return sink;
 }

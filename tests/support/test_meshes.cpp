@@ -6,7 +6,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "ugvr/integrate.h"
+#include "merging/integrate.h"
 #include "ugvr/partition.h"
 
 namespace ugvr::test {

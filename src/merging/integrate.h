@@ -9,22 +9,13 @@
 #include <memory>
 #include <optional>
 
+#include "ugvr/isa.h"
 #include "ugvr/ray_segment.h"
+#include "ugvr/rgba.h"
 #include "ugvr/transfer_function.h"
 
 namespace ugvr {
 
-// A composited stretch of a ray: premultiplied colour and opacity (1 - transmittance). Opacity rather than
-// transmittance is kept so that thin, nearly transparent segments keep their relative precision in float.
-struct Rgba {
-    float r = 0, g = 0, b = 0, a = 0;
-};
-
-// front over back, premultiplied.
-inline Rgba over(const Rgba& front, const Rgba& back) {
-    const float t = 1.0f - front.a;
-    return {front.r + t * back.r, front.g + t * back.g, front.b + t * back.b, front.a + t * back.a};
-}
 
 // The three numbers the closed form needs for one piece with extinction tau_f -> tau_b over length L,
 // expressed through a = tau_f L and b = (tau_b - tau_f) L / 2 (so that the optical depth is a + b):
@@ -49,63 +40,12 @@ template <class T>
 struct PsiTermsOf {
     T oneMinusPsi, psiMinusZeta, oneMinusZeta;
 };
-// 1 - exp(-d) to sixth order, error < d^7/5040: zeta's part of both thin series, one expression for the same bits.
-template <class T>
-inline T oneMinusExpThin(T d) {
-    return d * (T(1.0) - d * (T(1.0 / 2) - d * (T(1.0 / 6) - d * (T(1.0 / 24) - d * (T(1.0 / 120) - d * T(1.0 / 720))))));
-}
-template <class T>
-inline PsiTermsOf<T> psiTermsThinOf(T a, T b) {
-    // 1 - Psi = sum_n (-1)^(n+1)/n! integral_0^1 (a u + b u^2)^n du = sum_n (-1)^(n+1) sum_k C(n,k)/(n! (n+k+1))
-    // a^(n-k) b^k, here to fifth order, the smallest terms first.
-    const T a2 = a * a, ab = a * b, b2 = b * b;
-    const T t1 = a * T(1.0 / 2) + b * T(1.0 / 3);
-    const T t2 = a2 * T(1.0 / 6) + ab * T(1.0 / 4) + b2 * T(1.0 / 10);
-    const T t3 = a * (a2 * T(1.0 / 24) + ab * T(1.0 / 10)) + b * (ab * T(1.0 / 12) + b2 * T(1.0 / 42));
-    const T t4 = a2 * (a2 * T(1.0 / 120) + ab * T(1.0 / 36) + b2 * T(1.0 / 28)) + b2 * (ab * T(1.0 / 48) + b2 * T(1.0 / 216));
-    const T t5 = a * (a2 * (a2 * T(1.0 / 720) + ab * T(1.0 / 168) + b2 * T(1.0 / 96))) +
-                 b * (b2 * (a2 * T(1.0 / 108) + ab * T(1.0 / 240) + b2 * T(1.0 / 1320)));
-    const T oneMinusPsi = (((t5 - t4) + t3) - t2) + t1;
-    const T oneMinusZeta = oneMinusExpThin(a + b);
-    return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
-}
-// psiTermsThinOf(a, +0), bit for bit, in a third of the operations: with b = +0 every product with b is +0 and
-// adding it leaves a non-negative sum unchanged, so dropping those terms leaves the others' roundings as they
-// were. For segments within a piece of constant extinction (the translucent plateaus of real transfer functions,
-// where most of a view's segments lie), a >= 0.
-template <class T>
-inline PsiTermsOf<T> psiTermsThinConstantOf(T a) {
-    const T a2 = a * a;
-    const T t1 = a * T(1.0 / 2);
-    const T t2 = a2 * T(1.0 / 6);
-    const T t3 = a * (a2 * T(1.0 / 24));
-    const T t4 = a2 * (a2 * T(1.0 / 120));
-    const T t5 = a * (a2 * (a2 * T(1.0 / 720)));
-    const T oneMinusPsi = (((t5 - t4) + t3) - t2) + t1;
-    const T oneMinusZeta = oneMinusExpThin(a);
-    return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
-}
 // Constant extinction in single precision: the plateau of a transfer function, where most of a view's segments
 // lie, integrated in float (eight lanes where the double kernels have four). The series to the order float
 // needs below kThinPlateau: truncation below a^4/360 = 2.3e-9 relative, under float's rounding, so a segment's
 // colour and opacity are good to a few parts in 1e7 (tested against the double integrator), far inside 1/255.
 // Written once for any T, float or a vector of floats, so that every kernel gives the same bits.
 inline constexpr float kThinPlateau = 0.03f;
-// 1 - exp(-d) for the float series, d < 0.03: d (1 - d/2 + d^2/6 - d^3/24 + d^4/120), the bracket in Estrin's
-// order, (1 - d/2) + d^2 ((1/6 - d/24) + d^2/120), so that its chain of dependent operations is six long instead
-// of nine (this is the sixteen-record path's longest chain). d2 is d * d.
-template <class T>
-inline T oneMinusExpFloat(T d, T d2) {
-    return d * ((T(1.0f) - d * T(0.5f)) + d2 * ((T(1.0f / 6) - d * T(1.0f / 24)) + d2 * T(1.0f / 120)));
-}
-template <class T>
-inline PsiTermsOf<T> psiTermsPlateauOf(T a) {
-    const T a2 = a * a;
-    const T t1 = a * T(0.5f), t2 = a2 * T(1.0f / 6), t3 = a * (a2 * T(1.0f / 24)), t4 = a2 * (a2 * T(1.0f / 120));
-    const T oneMinusPsi = ((t3 - t4) - t2) + t1;
-    const T oneMinusZeta = oneMinusExpFloat(a, a2);
-    return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
-}
 // One plateau piece's numbers in float: extinction (not below 0, as TransferFunction::evaluate clamps it),
 // scalar origin, colour and its slope.
 struct PlateauPiece {
@@ -132,34 +72,12 @@ template <class T>
 struct PlateauResult {
     T r, g, b, a;
 };
-template <class T>
-inline PlateauResult<T> integratePlateauOf(T tau, T ps0, const T (&rgb0)[3], const T (&drgb)[3], T s0, T s1, T length) {
-    const PsiTermsOf<T> t = psiTermsPlateauOf(tau * length);
-    const T d0 = s0 - ps0, d1 = s1 - ps0;
-    T c[3];
-    for (int k = 0; k < 3; ++k) c[k] = (rgb0[k] + d0 * drgb[k]) * t.oneMinusPsi + (rgb0[k] + d1 * drgb[k]) * t.psiMinusZeta;
-    return {c[0], c[1], c[2], t.oneMinusZeta};
-}
 
 // Varying extinction (a ramp of the opacity) in single precision too, where thin in float (r = a + |b| <
 // kThinRamp): the series in float (psiTermsRampOf), so the colour and opacity are good to a few parts in 1e7 of
 // the opacity, like the plateaus' (tested against the double integrator). A fifth of the close-up's segments lie on ramps, nearly all of them this thin; in float
 // they go sixteen (AVX-512) or eight at a time with the plateaus instead of four or eight in double.
 inline constexpr float kThinRamp = 0.03f;
-// psiTermsThinOf to the order float needs below kThinRamp (as psiTermsPlateauOf for b = 0): the fourth, whose
-// truncation r^5/600 is below 1e-9 relative there, far under float's rounding.
-template <class T>
-inline PsiTermsOf<T> psiTermsRampOf(T a, T b) {
-    const T a2 = a * a, ab = a * b, b2 = b * b;
-    const T t1 = a * T(0.5f) + b * T(1.0f / 3);
-    const T t2 = a2 * T(1.0f / 6) + ab * T(0.25f) + b2 * T(0.1f);
-    const T t3 = a * (a2 * T(1.0f / 24) + ab * T(0.1f)) + b * (ab * T(1.0f / 12) + b2 * T(1.0f / 42));
-    const T t4 = a2 * (a2 * T(1.0f / 120) + ab * T(1.0f / 36) + b2 * T(1.0f / 28)) + b2 * (ab * T(1.0f / 48) + b2 * T(1.0f / 216));
-    const T oneMinusPsi = ((t3 - t4) - t2) + t1;
-    const T d = a + b;
-    const T oneMinusZeta = oneMinusExpFloat(d, d * d);
-    return {oneMinusPsi, oneMinusZeta - oneMinusPsi, oneMinusZeta};
-}
 // One ramp piece's numbers in float. The extinction is taken from the piece's end where it is least, so that
 // both terms of least + (s - origin) dtau are of one sign: from the piece's own origin a steep ramp's extinction
 // near its low end is a difference of two large numbers, which float would leave good to 1e-5 only. The colour
@@ -181,30 +99,10 @@ inline RampPiece rampPiece(const TransferFunction& tf, int k) {
             {static_cast<float>(p.rgb0[0]), static_cast<float>(p.rgb0[1]), static_cast<float>(p.rgb0[2])},
             {static_cast<float>(p.drgb[0]), static_cast<float>(p.drgb[1]), static_cast<float>(p.drgb[2])}};
 }
-inline float zeroBelow(float x) { return x < 0.0f ? 0.0f : x; }
-inline float magnitude(float x) { return std::fabs(x); }
-// The segment's colour and opacity on a ramp, lane by lane in the vector kernels; `exponent` gets r = a + |b| for
-// onThinRamp. (Where the extinction is zero at both ends the result is zero, as the double integrator's.)
-template <class T>
-inline PlateauResult<T> integrateRampOf(T tauOrigin, T tauLeast, T dtau, T ps0, const T (&rgb0)[3], const T (&drgb)[3], T s0,
-                                        T s1, T length, T& exponent) {
-    const T tauF = zeroBelow(tauLeast + (s0 - tauOrigin) * dtau), tauB = zeroBelow(tauLeast + (s1 - tauOrigin) * dtau);
-    const T a = tauF * length, b = T(0.5f) * (tauB - tauF) * length;
-    exponent = a + magnitude(b);
-    const PsiTermsOf<T> t = psiTermsRampOf(a, b);
-    const T d0 = s0 - ps0, d1 = s1 - ps0;
-    T c[3];
-    for (int k = 0; k < 3; ++k) c[k] = (rgb0[k] + d0 * drgb[k]) * t.oneMinusPsi + (rgb0[k] + d1 * drgb[k]) * t.psiMinusZeta;
-    return {c[0], c[1], c[2], t.oneMinusZeta};
-}
 // A ramp segment goes the single-precision way: some length, and thin in float. Every kernel decides by this one
 // test, after the piece (as for the plateaus); the rest goes the double way.
 inline bool onThinRamp(float length, float exponent) { return length > 0 && exponent < kThinRamp; }
 
-inline PsiTerms psiTermsThin(double a, double b) {
-    const PsiTermsOf<double> t = psiTermsThinOf(a, b);
-    return {t.oneMinusPsi, t.psiMinusZeta, t.oneMinusZeta};
-}
 
 // Above kThinPiece and below this bound on r = a + |b|, Psi comes from Gauss-Legendre quadrature of
 // exp(-a u - b u^2) over [0, 1] (8 points on each of 1, 2 or 4 equal panels: quadraturePanels) and zeta from a
@@ -219,32 +117,7 @@ inline constexpr double kQuadPiece = 8.0;
 inline constexpr double kOnePanelBelow = 2.0, kTwoPanelsBelow = 4.0;  // four panels from there to kQuadPiece
 inline int quadraturePanels(double r) { return r < kOnePanelBelow ? 1 : (r < kTwoPanelsBelow ? 2 : 4); }
 
-inline double roundToInteger(double x) { return std::nearbyint(x); }
-inline double timesPowerOfTwo(double x, double n) { return std::ldexp(x, static_cast<int>(n)); }
 
-// exp(x[i]) for N values in [-12, 0]: x = n ln2 + r (Cody-Waite, |r| <= ln2 / 2), Taylor to r^11 (truncation
-// below 7e-15 relative, ample for the 1e-12 the quadrature aims at), times 2^n (exact). The N evaluations
-// advance together, step by step, so that their Horner chains overlap instead of waiting on each other.
-template <class T, int N>
-inline void expSmallNegative(T (&x)[N]) {
-    constexpr double c[12] = {1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0, 1.0 / 40320.0,
-                              1.0 / 5040.0,     1.0 / 720.0,     1.0 / 120.0,    1.0 / 24.0,
-                              1.0 / 6.0,        0.5,             1.0,            1.0};
-    T n[N], r[N], p[N];
-    for (int i = 0; i < N; ++i) {
-        n[i] = roundToInteger(x[i] * T(1.4426950408889634));
-        r[i] = (x[i] - n[i] * T(0.693145751953125)) - n[i] * T(1.42860682030941723212e-6);
-        p[i] = T(c[0]);
-    }
-    for (int k = 1; k < 12; ++k)
-        for (int i = 0; i < N; ++i) p[i] = p[i] * r[i] + T(c[k]);
-    for (int i = 0; i < N; ++i) x[i] = timesPowerOfTwo(p[i], n[i]);
-}
-inline double expSmallNegative(double x) {
-    double v[1] = {x};
-    expSmallNegative(v);
-    return v[0];
-}
 
 // Nodes (1 + x_i) / 2 and weights w_i / 2 of the 8-point Gauss-Legendre rule on [-1, 1], moved to [0, 1].
 inline constexpr double kGaussNode[8] = {0.01985507175123188416, 0.1016667612931866302, 0.23723379504183550709,
@@ -254,25 +127,16 @@ inline constexpr double kGaussWeight[8] = {0.050614268145188129576, 0.1111905172
                                            0.18134189168918099148,  0.18134189168918099148, 0.15685332293894364367,
                                            0.11119051722668723527,  0.050614268145188129576};
 
-template <int Panels, class T>
-inline PsiTermsOf<T> psiTermsQuadratureOf(T a, T b) {
-    T psi = T(0.0), zeta = T(0.0);
-    // exp(-(a u + b u^2)) at panel p's nodes, and with the first panel (N = 9) zeta = exp(-(a + b)).
-    auto panel = [&]<int N>(int p) {
-        T e[N];
-        for (int i = 0; i < 8; ++i) {
-            const double u = (p + kGaussNode[i]) / Panels;
-            e[i] = T(0.0) - (a * T(u) + b * T(u * u));
-        }
-        if constexpr (N == 9) e[8] = T(0.0) - (a + b);
-        expSmallNegative(e);
-        for (int i = 0; i < 8; ++i) psi = psi + T(kGaussWeight[i] / Panels) * e[i];
-        if constexpr (N == 9) zeta = e[8];
-    };
-    panel.template operator()<9>(0);
-    for (int p = 1; p < Panels; ++p) panel.template operator()<8>(p);
-    return {T(1.0) - psi, psi - zeta, T(1.0) - zeta};
+// The series, the quadrature and the float integrals, written once for any T: here for double and float, and
+// again inside each vector kernel's namespace for its lane types (integrate_kernel.inl), so that the kernels'
+// instantiations are compiled for their instruction set and inline their lanes' operators.
+#include "merging/integration_series.inl"
+
+inline PsiTerms psiTermsThin(double a, double b) {
+    const PsiTermsOf<double> t = psiTermsThinOf(a, b);
+    return {t.oneMinusPsi, t.psiMinusZeta, t.oneMinusZeta};
 }
+
 
 inline PsiTerms psiTerms(double a, double b) {
     if (a + std::fabs(b) >= kThinPiece) return psiTermsGeneral(a, b);
@@ -376,13 +240,16 @@ inline Rgba integrateSegment(const TransferFunction& tf, double s0, double s1, d
 // Integrates `count` segments into out[0 .. count), each exactly as integrateSegment would (the same bits): the
 // common case (one piece, thin) runs over arrays so that the compiler vectorises it, the rest one by one.
 // `piece` is the hint as for integrateSegment.
-// `kernel` picks the kernel (Best: AVX2 where the build has it; one it lacks falls back to Portable): both give
-// the same bits, the choice is there for the tests and the kernel benchmarks.
-enum class IntegrationKernel { Best, Avx2, Portable };
-bool integrationKernelAvailable(IntegrationKernel kernel);
+// `isa` picks the vector kernel (Scalar: the portable loop): all give the same bits; the choice is there for the
+// tests and the kernel benchmarks.
 namespace detail {
 struct PieceCoefficients;
 }
+// One instruction set's vector kernel for a batch of at most 256 segments (integrate_kernel.inl); null for Scalar.
+using IntegrateBatchKernel = void (*)(const detail::PieceCoefficients& tables, const TransferFunction& tf,
+                                      const RaySegment* segments, double* s0, double* s1, double* length,
+                                      std::size_t count, Rgba* out, int& piece);
+IntegrateBatchKernel integrateBatchKernel(Isa isa);
 // What the batched integrator tabulates from a transfer function (the vector kernel's pieces as lane tables), built
 // once (a merger's per frame) rather than for every batch. Refers to `tf`, which must outlive it.
 class IntegrationTables {
@@ -394,15 +261,14 @@ public:
     [[nodiscard]] const TransferFunction& transferFunction() const { return *tf_; }
 
 private:
-    friend void integrateSegments(const IntegrationTables&, const RaySegment*, std::size_t, Rgba*, int&,
-                                  IntegrationKernel);
+    friend void integrateSegments(const IntegrationTables&, const RaySegment*, std::size_t, Rgba*, int&, Isa);
     const TransferFunction* tf_;
     std::unique_ptr<detail::PieceCoefficients> pieces_;  // null where the portable path integrates
 };
 void integrateSegments(const IntegrationTables& tables, const RaySegment* segments, std::size_t count, Rgba* out,
-                       int& piece, IntegrationKernel kernel = IntegrationKernel::Best);
+                       int& piece, Isa isa = activeIsa());
 // The same, tabulating `tf` for this call.
 void integrateSegments(const TransferFunction& tf, const RaySegment* segments, std::size_t count, Rgba* out,
-                       int& piece, IntegrationKernel kernel = IntegrationKernel::Best);
+                       int& piece, Isa isa = activeIsa());
 
 } // namespace ugvr

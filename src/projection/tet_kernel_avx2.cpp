@@ -1,0 +1,18 @@
+// The projector's kernel compiled for avx2 (tet_kernel.inl; the dispatch: tet_kernels.cpp).
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+// GCC 12 warns that the intrinsics' internal _mm512_undefined_* values "may be used uninitialized": a known
+// false positive inside the header (GCC 13 no longer gives it).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+
+#include "projection/tet_projector.h"
+
+#include "isa/target_avx2.h"
+#include "projection/tet_kernel.inl"
+#include "isa/target_end.h"
