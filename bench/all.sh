@@ -39,7 +39,7 @@ bench/paper.sh $quick
 step "VTK side by side"
 for view in full wing; do
   xvfb-run -a -s "-screen 0 1280x1024x24" /usr/bin/python3 bench/vtk_compare.py \
-    --mesh ../shared/data/onera-m6/onera-m6.vtu --scene ../shared/scenes/onera-$view.json \
+    --mesh ../shared/data/onera-m6/onera-m6.vtu --scene bench/scenes/onera-$view.json \
     --ugvr build/apps/ugvr --out "$OUT/vtk-$view"
 done
 step "kernel microbenchmarks"

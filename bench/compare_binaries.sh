@@ -16,7 +16,7 @@ usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 1; }
 [[ $# -ge 2 ]] || usage
 old=$1 new=$2
 shift 2
-mesh=../shared/data/onera-m6/onera-m6.vtu scene=../shared/scenes/onera-wing.json threads=2 frames=10 rounds=6 csv=""
+mesh=../shared/data/onera-m6/onera-m6.vtu scene=bench/scenes/onera-wing.json threads=2 frames=10 rounds=6 csv=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --scene) scene=$2; shift 2 ;;

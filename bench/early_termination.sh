@@ -10,7 +10,7 @@ UGVR=${UGVR:-build/apps/ugvr}
 VIEWS=${1:-10}
 OUT=docs/benchmarks
 mkdir -p "$OUT"
-for scene in ../shared/scenes/onera-wing.json ../shared/scenes/onera-full.json bench/scenes/onera-wing-dense.json \
+for scene in bench/scenes/onera-wing.json bench/scenes/onera-full.json bench/scenes/onera-wing-dense.json \
              bench/scenes/onera-full-dense.json; do
   name=$(basename "$scene" .json)
   "$UGVR" bench ../shared/data/onera-m6/onera-m6.vtu --scene "$scene" --views "$VIEWS" --rounds 2 \

@@ -86,7 +86,7 @@ if [ -n "$from" ]; then
 fi
 for scene in $scenes; do
     for size in $sizes; do
-        common=("$mesh" --scene "$shared/scenes/$scene.json" --width "$size" --height "$size" --frames "$frames")
+        common=("$mesh" --scene "$here/bench/scenes/$scene.json" --width "$size" --height "$size" --frames "$frames")
         for t in $threads; do
             run "$scene-$size-threaded-1-$t" "$ugvr" render "${common[@]}" -o "$work/img.png" --threads "$t"
             for s in $strategies; do

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The paper's experiments (Hofsetz & Ma, section 3.6, Figures 7 to 11) on this machine, plus what the paper
 # names but does not measure: memory-on-demand on/off, queue order, image size, a larger mesh.
-# Writes CSVs and PNG plots into docs/benchmarks/ and regenerates docs/benchmarks.md's generated part.
+# Writes CSVs and PNG plots into docs/benchmarks/ and the tables in docs/benchmarks/paper-tables.md (plot_paper.py).
 #
 #   bench/paper.sh [--quick]      (--quick: 3 views once instead of 10 views twice, for trying it out)
 #
@@ -13,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 UGVR=${UGVR:-build/apps/ugvr}
 DATA=../shared/data/onera-m6
-SCENES=../shared/scenes
+SCENES=bench/scenes
 OUT=docs/benchmarks
 VIEWS=10
 ROUNDS=2

@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 UGVR=${UGVR:-build/apps/ugvr}
 DATA=../shared/data/onera-m6
-SCENES=../shared/scenes
+SCENES=bench/scenes
 OUT=docs/benchmarks
 mkdir -p "$OUT"
 N=$(nproc)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Side-by-side speed and accuracy: VTK 9.1's unstructured-grid volume mappers and ugvr on one scene file.
 
-Renders the scene (../shared/SCENE.md) with vtkUnstructuredGridVolumeRayCastMapper (linear and
+Renders the scene (docs/scene-format.md) with vtkUnstructuredGridVolumeRayCastMapper (linear and
 pre-integrated ray integrators), vtkUnstructuredGridVolumeZSweepMapper and vtkProjectedTetrahedraMapper,
 each with 1 and 2 threads where the mapper has threads, measuring the set-up (first) frame and the
 steady-state frame time over the scene's orbit views, and runs ugvr (threads 1 and 2) in the same run.
@@ -9,7 +9,7 @@ Accuracy: PSNR of every image against ugvr's double-precision reference renderer
 
 Run under Xvfb (VTK needs an X display even off screen):
   xvfb-run -a -s "-screen 0 1280x1024x24" /usr/bin/python3 bench/vtk_compare.py \
-      --mesh ../shared/data/onera-m6/onera-m6.vtu --scene ../shared/scenes/onera-full.json \
+      --mesh ../shared/data/onera-m6/onera-m6.vtu --scene bench/scenes/onera-full.json \
       --ugvr build/apps/ugvr --out docs/benchmarks/vtk-full
 Writes OUT.md (a markdown table), OUT.csv and OUT-montage.png (the images side by side).
 """

@@ -4,7 +4,7 @@ include(GoogleTest)
 # Where tests find data: the bundled default dataset and the shared datasets beside the checkout.
 set(UGVR_TEST_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
 set(UGVR_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data)
-set(UGVR_SHARED_SCENES_DIR ${PROJECT_SOURCE_DIR}/../shared/scenes)
+set(UGVR_BENCH_SCENES_DIR ${PROJECT_SOURCE_DIR}/bench/scenes)
 
 add_library(ugvr_test_support STATIC support/test_support.cpp support/test_meshes.cpp)
 target_include_directories(ugvr_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -12,7 +12,7 @@ target_link_libraries(ugvr_test_support PUBLIC ugvr_core GTest::gtest)
 target_compile_definitions(ugvr_test_support PUBLIC
   UGVR_TEST_DATA_DIR="${UGVR_TEST_DATA_DIR}"
   UGVR_SHARED_DATA_DIR="${UGVR_SHARED_DATA_DIR}"
-  UGVR_SHARED_SCENES_DIR="${UGVR_SHARED_SCENES_DIR}"
+  UGVR_BENCH_SCENES_DIR="${UGVR_BENCH_SCENES_DIR}"
   UGVR_TESTS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   UGVR_PYTHON="/usr/bin/python3")
 

@@ -31,7 +31,7 @@ namespace fs = std::filesystem;
 void addRenderCommand(CLI::App& app, RenderArgs& a) {
     CLI::App* cmd = app.add_subcommand("render", "Render a mesh with a scene file to PNG");
     cmd->add_option("INPUT", a.input, "mesh file (.vtu or .vtk)")->required();
-    cmd->add_option("--scene", a.scene, "scene file (JSON: camera, transfer function, image; see SCENE.md)")->required();
+    cmd->add_option("--scene", a.scene, "scene file (JSON: camera, transfer function, image; see docs/scene-format.md)")->required();
     cmd->add_option("-o,--output", a.output, "output PNG; with several frames name-0000.png, name-0001.png, ...")
         ->required();
     cmd->add_option("--field", a.field, "point or cell array to render (overrides the scene's field)");

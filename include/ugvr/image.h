@@ -1,6 +1,6 @@
 #pragma once
 // A rendered image: premultiplied colour and opacity per pixel, before the background is added; row 0 is
-// the top row (SCENE.md image conventions).
+// the top row (docs/scene-format.md, camera and image).
 #include <array>
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // A ray segment (paper 3.3): where one pixel's ray crosses one tetrahedron. Depths are distances along the
-// pixel's ray (SCENE.md). Both tetrahedra that share a face compute bit-identical depth and scalar on it,
+// pixel's ray (docs/scene-format.md). Both tetrahedra that share a face compute bit-identical depth and scalar on it,
 // so that contiguous segments can be recognised by exact equality of their depths.
 #include <cstddef>
 #include <cstdint>

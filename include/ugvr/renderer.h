@@ -60,7 +60,7 @@ struct RenderOptions {
     // over its band, keeps only the band's pixels and merges them itself, so no segment crosses threads and no
     // pool or queue is needed (mergers, the pool and the queue sizes are then unused).
     bool imageSpace = false;
-    int bandRows = 0;  // 0: three bands on one thread, four per thread on more (measured on ONERA M6, docs/benchmarks.md)
+    int bandRows = 0;  // 0: three bands on one thread, four per thread on more (measured on ONERA M6, CHANGELOG.md, 0.1.0, "Pipeline and threads")
 };
 
 // --threads N: projector and merger thread counts for N hardware threads.

@@ -1,5 +1,5 @@
 #pragma once
-// The scene file (../shared/SCENE.md): camera, transfer function, image size, orbit. Parsing validates every
+// The scene file (docs/scene-format.md): camera, transfer function, image size, orbit. Parsing validates every
 // key and reports errors by key name.
 #include <array>
 #include <optional>

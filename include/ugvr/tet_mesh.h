@@ -14,7 +14,7 @@ namespace ugvr {
 enum class FieldAssociation { Point, Cell };
 
 // Which array to render. `component` < 0 means: the only component of a scalar array, or the magnitude of a
-// multi-component one (SCENE.md: null or "magnitude").
+// multi-component one (docs/scene-format.md: null or "magnitude").
 struct FieldSelection {
     std::string name;
     int component = -1;

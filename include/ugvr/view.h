@@ -1,5 +1,5 @@
 #pragma once
-// A camera made concrete for one image: the eye's frame and the pixel-centre rays (SCENE.md, image
+// A camera made concrete for one image: the eye's frame and the pixel-centre rays (docs/scene-format.md, image
 // conventions). Everything that needs a pixel's ray (projector, reference renderer) takes its numbers from
 // here, so that they agree to the bit.
 #include <vector>

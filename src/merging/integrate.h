@@ -1,5 +1,5 @@
 #pragma once
-// Emission-absorption integration of one ray segment (SCENE.md, the optical model): the scalar is linear
+// Emission-absorption integration of one ray segment (docs/scene-format.md, the optical model): the scalar is linear
 // along the segment, the transfer function piecewise linear; the segment is split where the scalar crosses a
 // breakpoint and each piece has a closed form. Exact up to ~1e-10 (see psiTerms).
 #include <algorithm>

@@ -30,7 +30,7 @@ float nearestRayDepth(const Bounds& box, const View& view);
 // segment that would otherwise arrive out of order, so it pays where tetrahedra cover many pixels (close-ups)
 // and not where they cover few (a whole mesh in view). The measure is footprint pixels / tets^(2/3) (about
 // the segments per tetrahedron for a block as deep as it is wide, over-estimated by its bounding box); the
-// threshold was measured on ONERA M6 (docs/benchmarks.md): at 128 the full view sorts almost no block and
+// threshold was measured on ONERA M6 (CHANGELOG.md, 0.1.0, "Visibility order"): at 128 the full view sorts almost no block and
 // the close-up almost all.
 inline constexpr double kVisibilityOrderThreshold = 128;
 bool visibilityOrderPays(const CellBlock& block, const PixelWindow& footprint);

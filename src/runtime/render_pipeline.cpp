@@ -173,7 +173,7 @@ struct Renderer::Impl {
     bool acrossBlocks = false;
     // Ordered across blocks where at least this share of the visible blocks would pay for sorting on their own
     // (useVisibilityOrder: a close-up), every visible block then taking part. ONERA M6: about a third of them in
-    // the wing close-up, 0-2 of 128 in the full view (docs/benchmarks.md).
+    // the wing close-up, 0-2 of 128 in the full view (CHANGELOG.md, 0.1.0, "Visibility order").
     static constexpr std::size_t kAcrossBlocksShare = 8;
     // Pixels a band may hold in the order across blocks before it is split further: the 400 x 400 close-up is
     // fastest in 100-row bands (4: 1.3 % over 8), onera-m6-large's at 1024 x 1024 in 64- to 128-row ones (16 or
@@ -663,7 +663,7 @@ struct Renderer::Impl {
             // One thread: three bands (merger state per band in cache, little duplicated work); more: four per
             // thread, which balance the last bands better. In the order across blocks (a close-up), where every
             // band walks the whole order and sets up again each tetrahedron it reaches, two per thread while a
-            // band stays within kAcrossBlocksBandPixels (docs/benchmarks.md, band height).
+            // band stays within kAcrossBlocksBandPixels (CHANGELOG.md, 0.1.0, "Pipeline and threads").
             const int acrossBlocksBands = std::max(
                 2 * options.projectors, static_cast<int>((static_cast<std::size_t>(view.width) * view.height +
                                                           kAcrossBlocksBandPixels - 1) / kAcrossBlocksBandPixels));

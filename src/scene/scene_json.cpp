@@ -1,4 +1,4 @@
-// Scene file parsing (../shared/SCENE.md). Every value is checked for type and range, and an error names the
+// Scene file parsing (docs/scene-format.md). Every value is checked for type and range, and an error names the
 // key, so that a user can find the mistake without reading the source.
 #include <cerrno>
 #include <cmath>
@@ -174,7 +174,7 @@ void parseTransferFunction(const SceneReader& r, const json& tf, TransferFunctio
 Scene parseScene(const std::string& text, const std::string& name) {
     SceneReader r(name);
     if (text.find_first_not_of(" \t\r\n") == std::string::npos)
-        throw InputError(name + ": the scene file is empty: expected a JSON object (see SCENE.md)");
+        throw InputError(name + ": the scene file is empty: expected a JSON object (see docs/scene-format.md)");
     json doc;
     // nlohmann's messages start with "[json.exception.parse_error.101] "; the rest is the useful part.
     auto strip = [](std::string what) {
@@ -295,7 +295,7 @@ Scene loadScene(const std::string& path) {
         text.append(chunk, static_cast<std::size_t>(in.gcount()));
         if (text.size() > kMaxSceneBytes)
             throw InputError(path + ": the scene file is larger than " + std::to_string(kMaxSceneBytes >> 20) +
-                             " MiB; a scene is a small JSON object (see SCENE.md)");
+                             " MiB; a scene is a small JSON object (see docs/scene-format.md)");
     }
     if (in.bad()) throw InputError(path + ": cannot read the scene file");
     return parseScene(text, path);

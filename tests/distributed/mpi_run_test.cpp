@@ -345,7 +345,7 @@ protected:
     }
     // The shared scene at a reduced size, its first frame (loading dominates: one frame keeps the test short).
     Render scene(const std::string& name, int size) {
-        std::ifstream in(test::sharedScenesDir() / name);
+        std::ifstream in(test::benchScenesDir() / name);
         nlohmann::json j = nlohmann::json::parse(in);
         j["width"] = size;
         j["height"] = size;

@@ -14,7 +14,7 @@
 namespace ugvr {
 namespace {
 
-// Composite-Simpson evaluation of the emission-absorption integral along a segment, straight from SCENE.md:
+// Composite-Simpson evaluation of the emission-absorption integral along a segment, straight from the optical model (docs/scene-format.md):
 // colour = int C(s(t)) tau(s(t)) exp(-int_0^t tau) dt, opacity = 1 - exp(-int tau).
 std::array<double, 4> quadrature(const TransferFunction& tf, double s0, double s1, double L, int steps = 200000) {
     auto at = [&](double t, std::array<double, 3>& c, double& tau) {

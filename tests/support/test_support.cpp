@@ -9,7 +9,7 @@ namespace ugvr::test {
 
 std::filesystem::path bundledDataDir() { return UGVR_TEST_DATA_DIR; }
 std::filesystem::path sharedDataDir() { return UGVR_SHARED_DATA_DIR; }
-std::filesystem::path sharedScenesDir() { return UGVR_SHARED_SCENES_DIR; }
+std::filesystem::path benchScenesDir() { return UGVR_BENCH_SCENES_DIR; }
 std::filesystem::path testsSourceDir() { return UGVR_TESTS_SOURCE_DIR; }
 
 TempDir::TempDir() {

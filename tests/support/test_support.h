@@ -9,7 +9,7 @@ namespace ugvr::test {
 std::filesystem::path bundledDataDir();
 // ../shared/data beside the checkout; tests that need it skip when it is absent.
 std::filesystem::path sharedDataDir();
-std::filesystem::path sharedScenesDir();
+std::filesystem::path benchScenesDir();
 // tests/ in the source tree.
 std::filesystem::path testsSourceDir();
 // A fresh, empty temporary folder, removed when the object dies.
