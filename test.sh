@@ -12,6 +12,7 @@ jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DUGVR_BUILD_TESTS=ON
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900
+./scripts/ci-other-processors.sh build  # the same binary without AVX-512 (qemu, valgrind)
 if [[ -n "$sanitizers" ]]; then
   UGVR_SANITIZERS="$sanitizers" ./scripts/ci-sanitizers.sh
 fi

@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev      # microbenchmarks
   python3-vtk9 python3-numpy  # test fixtures written by VTK's own writers; VTK comparison benchmark
+  qemu-user valgrind    # the kernels on a processor without AVX-512, emulated (scripts/ci-other-processors.sh)
 )
 if [[ "${UGVR_WITH_MPI:-1}" == 1 ]]; then
   packages+=(libopenmpi-dev openmpi-bin)  # distributed renderer

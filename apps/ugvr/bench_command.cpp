@@ -14,6 +14,7 @@
 #include "input_checks.h"
 #include "progress.h"
 #include "ugvr/error.h"
+#include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/partition.h"
 #include "ugvr/renderer.h"
@@ -51,6 +52,7 @@ void addBenchCommand(CLI::App& app, BenchArgs& a) {
     cmd->add_option("--field", a.field, "array to render (overrides the scene)");
     cmd->add_option("--label", a.label, "free text copied into every row (e.g. the scene's name)");
     cmd->add_flag("--quiet", a.quiet, "no progress on stderr");
+    addIsaOption(*cmd, a.isa);
 }
 
 namespace {
@@ -168,6 +170,7 @@ double median(std::vector<double> v) {
 } // namespace
 
 int runBench(const BenchArgs& a) {
+    applyIsaOption(a.isa);
     std::error_code ec;
     if (fs::is_directory(a.input, ec)) throw UsageError(a.input + ": is a directory, expected a mesh file");
     for (const std::string* out : {&a.csv, &a.plot}) {
@@ -345,7 +348,7 @@ int runBench(const BenchArgs& a) {
            "frames,frame_ms_median,frame_ms_min,frame_ms_max,tets,tets_per_second,segments_per_frame,"
            "segments_merged_on_arrival,peak_live_intervals,peak_pool_bytes,busy_pct,speedup,parallel_efficiency,"
            "base_config,cores,cpu_model,git_revision,parallelism,band_rows,cell_order,early_termination,"
-           "segments_terminated,speedup_paired,parallel_efficiency_paired,interleave\n";
+           "segments_terminated,speedup_paired,parallel_efficiency_paired,interleave,kernels\n";
     for (const Row& r : rows) {
         const Config& c = r.config;
         const double med = median(r.ms);
@@ -358,7 +361,7 @@ int runBench(const BenchArgs& a) {
         for (const auto& [name, values] : sweeps) csv << csvQuote(c.swept.at(name)) << ",";
         char line[1024];
         std::snprintf(line, sizeof line,
-                      "%s,%d,%d,%d,%d,%d,%d,%s,%s,%d,%d,%d,%zu,%.3f,%.3f,%.3f,%zu,%.0f,%.0f,%.0f,%.0f,%.0f,%s,%.4f,%.4f,%s,%d,%s,%s,%s,%d,%s,%s,%.0f,%.4f,%.4f,%s\n",
+                      "%s,%d,%d,%d,%d,%d,%d,%s,%s,%d,%d,%d,%zu,%.3f,%.3f,%.3f,%zu,%.0f,%.0f,%.0f,%.0f,%.0f,%s,%.4f,%.4f,%s,%d,%s,%s,%s,%d,%s,%s,%.0f,%.4f,%.4f,%s,%s\n",
                       csvQuote(a.label).c_str(), c.projectors, c.mergers, threadsOf(c), c.bufferSize, c.queueSize, r.levels,
                       c.pool ? "on" : "off", c.order == QueueOrder::View ? "view" : "alternate",
                       c.width ? c.width : scene.width, c.height ? c.height : scene.height, views, r.ms.size(), med, mn, mx,
@@ -369,7 +372,7 @@ int runBench(const BenchArgs& a) {
                           .c_str(),
                       hardware, csvQuote(model).c_str(), csvQuote(revision).c_str(), c.imageSpace ? "image" : "object",
                       c.bandRows, cellOrderName(c.cellOrder), c.earlyTermination ? "on" : "off", r.terminated, paired, paired * baseThreads / threadsOf(c),
-                      byFrame ? "frames" : "configs");
+                      byFrame ? "frames" : "configs", isaName(activeIsa()));
         csv << line;
     }
     {

@@ -31,6 +31,7 @@ struct RenderArgs {
     bool pipelineOptionGiven = false;  // --buffer-size, --merger-queue-size, --pool-mb, --no-pool or --tile-size
     int bandRows = 0;
     bool quiet = false, reference = false, alpha = false;
+    std::string isa;  // --isa: forces the kernels (else UGVR_ISA, else the best the processor runs)
     DistributedArgs mpi;
 };
 void addRenderCommand(CLI::App& app, RenderArgs& args);
@@ -48,8 +49,15 @@ struct BenchArgs {
     std::vector<std::string> sweeps;
     int views = 0, repeat = 1, rounds = 1;
     bool quiet = false;
+    std::string isa;
 };
 void addBenchCommand(CLI::App& app, BenchArgs& args);
 int runBench(const BenchArgs& args);
+
+// --isa NAME on a subcommand, and its effect (setActiveIsa; a name the processor cannot run is a UsageError).
+void addIsaOption(CLI::App& command, std::string& isa);
+void applyIsaOption(const std::string& isa);
+// `ugvr --version`: the version, the processor's features and the kernels chosen.
+std::string versionText();
 
 } // namespace ugvr::cli

@@ -7,13 +7,14 @@
 #include "commands.h"
 #include "mpi_render.h"
 #include "ugvr/error.h"
+#include "ugvr/isa.h"
 
 int main(int argc, char** argv) {
     using namespace ugvr;
     const cli::MpiSession mpi(argc, argv);  // MPI only when started by mpirun
     CLI::App app{"ugvr " UGVR_VERSION " (" UGVR_GIT_REVISION "): direct volume renderer for unstructured grids"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "ugvr " UGVR_VERSION " (" UGVR_GIT_REVISION ")");
+    app.set_version_flag("--version", cli::versionText);
     cli::RenderArgs render;
     cli::InfoArgs info;
     cli::BenchArgs bench;
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
         return 1;
     }
     try {
+        (void)activeIsa();  // a bad UGVR_ISA is reported here, before any work
         if (app.got_subcommand("render")) return cli::runRender(render);
         if (app.got_subcommand("info")) return cli::runInfo(info);
         if (app.got_subcommand("bench")) return cli::runBench(bench);

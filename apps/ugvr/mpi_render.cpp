@@ -19,6 +19,7 @@
 #include "output_files.h"
 #include "render_args.h"
 #include "ugvr/error.h"
+#include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/ray_segment.h"
 #include "ugvr/scene.h"
@@ -238,6 +239,8 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             {"width", scene.width},
             {"height", scene.height},
             {"renderer", "distributed"},
+            {"kernels", isaName(activeIsa())},
+            {"processor_features", cpuFeatures()},
             {"ranks", comm.size()},
             {"strategy", a.mpi.strategy},
             {"partition", share.partitioning == Partitioning::Spatial ? "spatial" : "round-robin"},

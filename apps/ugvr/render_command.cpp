@@ -17,6 +17,7 @@
 #include "render_args.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
+#include "ugvr/isa.h"
 #include "ugvr/partition.h"
 #include "ugvr/ray_segment.h"
 #include "ugvr/reference.h"
@@ -79,12 +80,14 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
         cmd->get_option(name)->each([&a](const std::string&) { a.pipelineOptionGiven = true; });
     cmd->add_option("--stats", a.stats, "write per-frame statistics as JSON");
     cmd->add_flag("--quiet", a.quiet, "no summary on stdout");
+    addIsaOption(*cmd, a.isa);
     cmd->add_flag("--reference", a.reference, "render with the simple double-precision reference ray caster instead");
     cmd->add_flag("--alpha", a.alpha, "write RGBA (A = 1 - transmittance, colour un-premultiplied)");
     addDistributedOptions(*cmd, a);
 }
 
 int runRender(const RenderArgs& a) {
+    applyIsaOption(a.isa);
     if (distributedRender(a)) return runRenderDistributed(a);
     checkInputFile(a.input, "a mesh file");
     checkInputFile(a.scene, "a scene file (JSON)");
@@ -186,6 +189,8 @@ int runRender(const RenderArgs& a) {
             {"width", scene.width},
             {"height", scene.height},
             {"renderer", a.reference ? "reference" : "pipeline"},
+            {"kernels", isaName(activeIsa())},
+            {"processor_features", cpuFeatures()},
             {"tets", mesh.tetCount()},
             {"points", mesh.pointCount()},
             {"cells_in", mesh.report.cellsIn},
@@ -217,7 +222,7 @@ int runRender(const RenderArgs& a) {
         writeTextAtomically(a.stats, j.dump(2) + "\n");
     }
     if (!a.quiet) {
-        std::printf("ugvr: %s: %zu tets, %zu blocks (k-d %d), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, %s -> %s\n",
+        std::printf("ugvr: %s: %zu tets, %zu blocks (k-d %d), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, %s%s -> %s\n",
                     a.input.c_str(), mesh.tetCount(), partition.stats().blocks, partition.levels(), scene.width,
                     scene.height, frames, frames == 1 ? "" : "s", med, tetsPerSecond / 1e6,
                     a.reference        ? "reference renderer"
@@ -225,6 +230,7 @@ int runRender(const RenderArgs& a) {
                                      : (std::to_string(opt.projectors) + " projectors + " +
                                         (opt.mergers > 0 ? std::to_string(opt.mergers) + " mergers" : std::string("merging")))
                                            .c_str(),
+                    a.reference ? "" : (std::string(", ") + isaName(activeIsa()) + " kernels").c_str(),
                     frames == 1 ? a.output.c_str() : framePath(a.output, 0, frames).c_str());
     }
     return 0;

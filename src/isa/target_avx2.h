@@ -7,7 +7,7 @@
 #error "per-ISA kernel regions are written for GCC's target pragma (CMake builds them only with GCC)"
 #endif
 #pragma GCC push_options
-#pragma GCC target("avx2,fma,bmi,bmi2,lzcnt,popcnt,f16c,movbe")
+#pragma GCC target("avx2,bmi,bmi2,lzcnt,popcnt")
 #define UGVR_ISA_NAMESPACE avx2
 #define UGVR_ISA_AVX2 1
 #define UGVR_ISA_AVX512 0

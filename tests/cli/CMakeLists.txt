@@ -2,5 +2,6 @@
 ugvr_add_gtest(ugvr_cli_tests cli_test.cpp)
 target_compile_definitions(ugvr_cli_tests PRIVATE
   UGVR_BINARY="$<TARGET_FILE:ugvr>"
+  UGVR_VERSION_FOR_TESTS="${PROJECT_VERSION}"
   UGVR_CLI_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(ugvr_cli_tests ugvr)

@@ -389,6 +389,68 @@ TEST(CliUsage, HelpAndVersionExitZero) {
 const fs::path kOnera = kData / "onera-m6-small.vtu";
 const fs::path kOneraScene = kData / "onera-small-default.json";
 
+// ---- the kernels: --version, --isa, UGVR_ISA ----------------------------------------------------------------
+
+// The kernels `ugvr --version` says this processor can run.
+std::vector<std::string> runnableKernels(const RunResult& version) {
+    const std::string key = "runnable here: ";
+    const std::size_t at = version.out.find(key);
+    if (at == std::string::npos) return {};
+    std::vector<std::string> names;
+    std::istringstream in(version.out.substr(at + key.size(), version.out.find('\n', at) - at - key.size()));
+    for (std::string name; std::getline(in >> std::ws, name, ',');) names.push_back(name);
+    return names;
+}
+
+TEST(CliKernels, VersionNamesTheFeaturesAndTheKernels) {
+    Folder f;
+    const RunResult r = runUgvr({"--version"}, f.capture());
+    ASSERT_EQ(r.status, 0) << r.err;
+    for (const char* line : {"ugvr " UGVR_VERSION_FOR_TESTS, "processor features: ", "kernels built: ", "kernels chosen: "})
+        EXPECT_NE(r.out.find(line), std::string::npos) << line << " missing from:\n" << r.out;
+    const std::vector<std::string> runnable = runnableKernels(r);
+    ASSERT_FALSE(runnable.empty()) << r.out;
+    EXPECT_EQ(runnable.front(), "scalar");
+    EXPECT_NE(r.out.find("kernels chosen: " + runnable.back()), std::string::npos) << "the best one by default:\n" << r.out;
+}
+
+// Every kernel the processor runs renders the very same PNG; one it cannot run is refused by --isa and UGVR_ISA
+// with exit status 1 and a message that says why, before any output is written.
+TEST(CliKernels, EveryRunnableKernelRendersTheSameImageAndOthersAreRefused) {
+    Folder f;
+    const std::vector<std::string> runnable = runnableKernels(runUgvr({"--version"}, f.capture()));
+    ASSERT_FALSE(runnable.empty());
+    std::string reference;
+    for (const std::string isa : {"scalar", "avx2", "avx512"}) {
+        const fs::path out = f.dir() / (isa + ".png");
+        const RunResult r = runUgvr(renderArgs({kOnera.string(), "--scene", kOneraScene.string()}, out,
+                                               {"--width", "80", "--height", "60", "--isa", isa}),
+                                    f.capture());
+        expectNoCrash(r, isa);
+        if (std::find(runnable.begin(), runnable.end(), isa) == runnable.end()) {
+            EXPECT_EQ(r.status, 1) << isa;
+            EXPECT_NE(r.err.find("this processor lacks it"), std::string::npos) << r.err;
+            EXPECT_FALSE(fs::exists(out));
+            continue;
+        }
+        ASSERT_EQ(r.status, 0) << isa << ": " << r.err;
+        EXPECT_NE(r.out.find(isa + " kernels"), std::string::npos) << r.out;
+        const std::string png = readFile(out);
+        if (reference.empty())
+            reference = png;
+        else
+            EXPECT_TRUE(png == reference) << isa << " renders another image than scalar";
+        fs::remove(out);
+    }
+    ::setenv("UGVR_ISA", "bogus", 1);
+    const RunResult r = runUgvr(renderArgs({kOnera.string(), "--scene", kOneraScene.string()}, f.dir() / "x.png"), f.capture());
+    ::unsetenv("UGVR_ISA");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("UGVR_ISA=bogus"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_empty(f.dir()));
+}
+
+
 // Every truncation of a real file is an error that names the file and a byte position.
 TEST(CliRealFile, TruncationsAreErrors) {
     if (!fs::exists(kOnera)) GTEST_SKIP() << kOnera << " is missing";
