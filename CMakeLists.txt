@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.22)
+cmake_minimum_required(VERSION 3.24)  # 3.24: $<LINK_LIBRARY:WHOLE_ARCHIVE,...> makes libugvr.so (cmake/UgvrInstall.cmake)
 project(ugvr VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -25,6 +25,13 @@ set(UGVR_KERNELS_X86 OFF)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set(UGVR_KERNELS_X86 ON)
 endif()
+
+# Install layout (cmake/UgvrInstall.cmake). On Debian and Ubuntu libraries go to lib/<multiarch> (as
+# GNUInstallDirs does only for the prefix /usr), so that the package built by cpack puts them where dpkg expects.
+if(NOT DEFINED CMAKE_INSTALL_LIBDIR AND CMAKE_LIBRARY_ARCHITECTURE AND EXISTS /etc/debian_version)
+  set(CMAKE_INSTALL_LIBDIR lib/${CMAKE_LIBRARY_ARCHITECTURE} CACHE PATH "Object code libraries (lib/<multiarch> on Debian)")
+endif()
+include(GNUInstallDirs)
 
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -59,15 +66,32 @@ if(UGVR_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The library. ugvr_core is the static library libugvr.a (installed as ugvr::ugvr_static); src/*/ add their
+# sources to it, and the ugvr executable, the tests, benchmarks and fuzzers link it. The shared library
+# libugvr.so (ugvr_shared, installed as ugvr::ugvr) is made of the same objects (cmake/UgvrInstall.cmake), so
+# they are compiled once, position-independent. -fno-semantic-interposition keeps -fPIC from costing the
+# executable anything: without it GCC may not inline or call directly a function another library could replace.
 add_library(ugvr_core STATIC)
 if(UGVR_KERNELS_X86)
   target_compile_definitions(ugvr_core PRIVATE UGVR_KERNELS_AVX2=1 UGVR_KERNELS_AVX512=1)
 else()
   target_compile_definitions(ugvr_core PRIVATE UGVR_KERNELS_AVX2=0 UGVR_KERNELS_AVX512=0)
 endif()
-target_include_directories(ugvr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+add_library(ugvr::ugvr_static ALIAS ugvr_core)
+set_target_properties(ugvr_core PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME ugvr EXPORT_NAME ugvr_static)
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-fno-semantic-interposition UGVR_HAVE_NO_SEMANTIC_INTERPOSITION)
+if(UGVR_HAVE_NO_SEMANTIC_INTERPOSITION)
+  target_compile_options(ugvr_core PRIVATE -fno-semantic-interposition)
+endif()
+target_compile_features(ugvr_core PUBLIC cxx_std_20)  # the headers are C++20 (<span>, <bit>)
+target_include_directories(ugvr_core
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# nlohmann_json is header-only and no public header includes it: the in-tree programs get it from here, a
+# program built against the installed library does not need it.
 target_link_libraries(ugvr_core
-  PUBLIC Threads::Threads nlohmann_json::nlohmann_json
+  PUBLIC Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
   PRIVATE ZLIB::ZLIB PNG::PNG pugixml::pugixml PkgConfig::CERF)
 
 # Before src/: src/distributed is built only with MPI.
@@ -80,6 +104,9 @@ endif()
 add_subdirectory(src)
 
 add_subdirectory(apps)
+
+# libugvr.so, the installed files (library, headers, ugvr, CMake package) and the Debian package (cpack -G DEB).
+include(cmake/UgvrInstall.cmake)
 
 if(UGVR_BUILD_TESTS)
   enable_testing()

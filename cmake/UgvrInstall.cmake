@@ -1,0 +1,79 @@
+# ugvr as a library: libugvr.so beside libugvr.a, what `cmake --install` installs, the CMake package
+# (find_package(ugvr) -> ugvr::ugvr, ugvr::ugvr_static) and the Debian package (cpack -G DEB).
+# Included by the top-level CMakeLists after src/ and apps/, so that every source of ugvr_core is known.
+include(CMakePackageConfigHelpers)
+
+# The shared library: every object of libugvr.a, linked whole (the objects are position-independent). A target
+# needs a source of its own; this one is empty.
+file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/ugvr_shared.cpp
+     CONTENT "// libugvr.so is the whole of libugvr.a (target ugvr_core); this file only gives its target a source.\n")
+add_library(ugvr_shared SHARED ${PROJECT_BINARY_DIR}/ugvr_shared.cpp)
+add_library(ugvr::ugvr ALIAS ugvr_shared)
+# No ABI promise between 0.x versions: the soname names major.minor (libugvr.so.0.1).
+set_target_properties(ugvr_shared PROPERTIES
+  OUTPUT_NAME ugvr EXPORT_NAME ugvr
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_link_libraries(ugvr_shared PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,ugvr_core>")
+# What a program using libugvr.so needs: the headers, threads, and the MPI flag the headers are built with.
+# (ZLIB, PNG, pugixml, libcerf and MPI stay private: libugvr.so's own dependencies.)
+target_include_directories(ugvr_shared PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(ugvr_shared PUBLIC cxx_std_20)
+target_link_libraries(ugvr_shared PUBLIC Threads::Threads)
+if(UGVR_HAVE_MPI)
+  target_compile_definitions(ugvr_shared PUBLIC UGVR_HAVE_MPI=1)
+endif()
+# Every symbol resolved at link time: a dependency missing from libugvr.so fails here, not in a user's program.
+# (Not with sanitizers: their runtime is linked into the executable only.)
+if(NOT UGVR_SANITIZE AND NOT UGVR_FUZZ)
+  target_link_options(ugvr_shared PRIVATE LINKER:--no-undefined)
+endif()
+
+# Installed: the two libraries, the public headers, the ugvr executable and the package files. The tests,
+# benchmarks and fuzzers have no install rules.
+install(TARGETS ugvr_shared ugvr_core EXPORT ugvrTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ugvr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(ugvr_header_excludes)
+if(NOT UGVR_HAVE_MPI)
+  set(ugvr_header_excludes PATTERN distributed.h EXCLUDE)  # declares what only an MPI build defines
+endif()
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/ugvr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h" ${ugvr_header_excludes})
+
+set(ugvr_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/ugvr)
+install(EXPORT ugvrTargets NAMESPACE ugvr:: DESTINATION ${ugvr_cmake_dir})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/ugvrConfig.cmake.in ${PROJECT_BINARY_DIR}/ugvrConfig.cmake
+                              INSTALL_DESTINATION ${ugvr_cmake_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ugvrConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ugvrConfig.cmake ${PROJECT_BINARY_DIR}/ugvrConfigVersion.cmake
+        DESTINATION ${ugvr_cmake_dir})
+
+# The Debian package: `cpack -G DEB` (or `cmake --build build --target package`) in the build folder gives
+# ugvr_<version>_<arch>.deb with everything above under /usr. Its dependencies are the shared libraries
+# ugvr and libugvr.so link, found by dpkg-shlibdeps (dpkg-dev).
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME ugvr)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+if(NOT CPACK_PACKAGE_CONTACT)  # -DCPACK_PACKAGE_CONTACT="Name <mail>" for another maintainer
+  set(CPACK_PACKAGE_CONTACT "Ugvr maintainers <maintainers@users.noreply.ugvr.example>")
+endif()
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "direct volume renderer for unstructured grids")
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
+"Renders tetrahedral and mixed-cell meshes (VTK .vtu and legacy .vtk) by
+multi-threaded cell projection with the exact integral of linear transfer
+functions, to PNG images. Contains the ugvr command, the library (libugvr.so,
+libugvr.a), its headers and its CMake package (find_package(ugvr)).")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)  # a shlibs file for libugvr.so, and ldconfig on install
+# Building a program against the installed package needs what ugvr itself is built with (ugvrConfig.cmake finds them).
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "cmake, g++, pkg-config, zlib1g-dev, libpng-dev, libpugixml-dev, libcerf-dev")
+if(UGVR_HAVE_MPI)
+  string(APPEND CPACK_DEBIAN_PACKAGE_SUGGESTS ", libopenmpi-dev, openmpi-bin")
+endif()
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)
