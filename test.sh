@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Sets up a fresh Debian 12 machine, builds ugvr with its tests (Release) and runs every test; then the
+# Sets up a fresh Debian 12 machine, builds ugvr with its tests (Release) and runs every test, checks the
+# installed library and the Debian package (scripts/check-install.sh); then the
 # sanitizer and fuzzing runs (scripts/ci-sanitizers.sh: ASan+UBSan over every test, TSan over the threaded
 # renderer, 60 s per fuzz target; docs/robustness.md). UGVR_SANITIZERS="" skips those, UGVR_SANITIZERS="asan"
 # (or "tsan", "fuzz", in any combination) picks some.
@@ -13,6 +14,8 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DUGVR_BUILD_TESTS=ON
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900
 ./scripts/ci-other-processors.sh build  # the same binary without AVX-512 (qemu, valgrind)
+# ugvr as a library and a package: install, build examples/embed against it, cpack -G DEB, unpack and run it.
+./scripts/check-install.sh build
 if [[ -n "$sanitizers" ]]; then
   UGVR_SANITIZERS="$sanitizers" ./scripts/ci-sanitizers.sh
 fi

@@ -1,0 +1,161 @@
+#!/usr/bin/env bash
+# Checks ugvr as a library and as a Debian package, from a configured and built build folder (default: build):
+#   1. `cmake --install` into a temporary prefix installs the libraries, the headers, ugvr and the CMake package;
+#   2. examples/embed, configured and built against that prefix (find_package(ugvr)), renders the bundled
+#      dataset to the same PNG, byte for byte, as the build's `ugvr render`;
+#   3. `cpack -G DEB` makes a package that holds them; unpacked (dpkg -x), its ugvr runs and renders the same PNG;
+#   4. only as root with CI=true: the package installed for real (apt-get install), /usr/bin/ugvr run, and removed.
+# One line per check; the first failure prints what the command said and exits with status 1.
+# test.sh runs it after the tests. Usage: scripts/check-install.sh [BUILD_DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+mesh=data/onera-m6-small.vtu
+scene=data/onera-small-default.json
+
+ok() { printf 'check-install: ok: %s\n' "$1"; }
+fail() {
+  printf 'check-install: FAIL: %s\n' "$1" >&2
+  if [[ -s "$tmp/log" ]]; then tail -n 40 "$tmp/log" | sed 's/^/  | /' >&2; fi
+  exit 1
+}
+# run "what is checked" command...: the command's output goes to a log, shown only when it fails.
+run() {
+  local what=$1
+  shift
+  if "$@" >"$tmp/log" 2>&1; then rm -f "$tmp/log"; ok "$what"; else fail "$what (exit status $?: $*)"; fi
+}
+
+tmp=$(mktemp -d)
+apt_installed=0
+cleanup() {
+  if ((apt_installed)); then
+    DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq ugvr >/dev/null 2>&1 ||
+      printf 'check-install: FAIL: apt-get purge -y ugvr\n' >&2
+  fi
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+
+[[ -f "$build/CMakeCache.txt" && -x "$build/apps/ugvr" ]] ||
+  fail "$build is not a built ugvr build folder (cmake -S . -B $build && cmake --build $build)"
+build=$(cd "$build" && pwd)
+ugvr=$build/apps/ugvr
+version=$(sed -n 's/^set(PACKAGE_VERSION "\(.*\)")$/\1/p' "$build/ugvrConfigVersion.cmake")
+[[ -n "$version" ]] || fail "no version in $build/ugvrConfigVersion.cmake"
+
+# is_png FILE: the 8-byte PNG signature.
+is_png() { [[ -s "$1" && "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" == 89504e470d0a1a0a ]]; }
+# not_blank FILE: the decoded 8-bit RGB(A) image has at least 1 % of its pixels unlike the top-left one.
+not_blank() {
+  python3 - "$1" <<'EOF'
+import struct, sys, zlib
+data = open(sys.argv[1], "rb").read()
+pos, idat, hdr = 8, b"", None
+while pos < len(data):
+    n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+    if kind == b"IHDR": hdr = struct.unpack(">IIBB", data[pos + 8:pos + 18])
+    if kind == b"IDAT": idat += data[pos + 8:pos + 8 + n]
+    pos += 12 + n
+w, h, depth, color = hdr
+if depth != 8 or color not in (2, 6): sys.exit(f"not an 8-bit RGB or RGBA PNG (depth {depth}, colour type {color})")
+bpp = 3 if color == 2 else 4
+raw, stride, prev, rows = zlib.decompress(idat), w * bpp, bytearray(w * bpp), []
+for y in range(h):
+    f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+    for i in range(stride):
+        a = line[i - bpp] if i >= bpp else 0
+        b, c = prev[i], prev[i - bpp] if i >= bpp else 0
+        p = a + b - c
+        pred = [0, a, b, (a + b) // 2,
+                a if abs(p - a) <= abs(p - b) and abs(p - a) <= abs(p - c) else b if abs(p - b) <= abs(p - c) else c][f]
+        line[i] = (line[i] + pred) & 255
+    rows.append(bytes(line))
+    prev = line
+corner = rows[0][:bpp]
+differ = sum(row[i:i + bpp] != corner for row in rows for i in range(0, stride, bpp))
+print(f"{differ} of {w * h} pixels differ from the top-left one")
+sys.exit(0 if differ >= w * h // 100 else 1)
+EOF
+}
+
+# 1. Install into a temporary prefix.
+prefix=$tmp/prefix
+run "cmake --install $build into a temporary prefix" cmake --install "$build" --prefix "$prefix"
+libdir=$(sed -n 's/^CMAKE_INSTALL_LIBDIR:PATH=//p' "$build/CMakeCache.txt")
+have_mpi=$(sed -n 's/^set(ugvr_HAVE_MPI \([A-Z]*\)).*/\1/p' "$build/ugvrConfig.cmake")
+for f in bin/ugvr "$libdir/libugvr.so" "$libdir/libugvr.a" include/ugvr/renderer.h include/ugvr/error.h \
+  "$libdir/cmake/ugvr/ugvrConfig.cmake" "$libdir/cmake/ugvr/ugvrConfigVersion.cmake" "$libdir/cmake/ugvr/ugvrTargets.cmake"; do
+  [[ -e "$prefix/$f" ]] || fail "installed: $f is missing"
+done
+ok "installed: bin/ugvr, $libdir/libugvr.so and libugvr.a, include/ugvr/, $libdir/cmake/ugvr/"
+if [[ "$have_mpi" == ON ]]; then
+  [[ -e "$prefix/include/ugvr/distributed.h" ]] || fail "installed: MPI build without include/ugvr/distributed.h"
+  ok "installed: include/ugvr/distributed.h (MPI build)"
+else
+  [[ ! -e "$prefix/include/ugvr/distributed.h" ]] || fail "installed: include/ugvr/distributed.h in a build without MPI"
+  ok "installed: no include/ugvr/distributed.h (built without MPI)"
+fi
+[[ "$(ls "$prefix/bin")" == ugvr ]] || fail "installed: bin/ holds more than ugvr: $(ls "$prefix/bin" | tr '\n' ' ')"
+if find "$prefix" -name '*test*' -o -name '*bench*' -o -name 'fuzz_*' | grep -q .; then
+  fail "installed: tests, benchmarks or fuzzers: $(find "$prefix" -name '*test*' -o -name '*bench*' -o -name 'fuzz_*' | tr '\n' ' ')"
+fi
+ok "installed: no tests, benchmarks or fuzzers"
+
+# 2. The example project against the installed package, compared with the build's own ugvr.
+run "ugvr render of $mesh (the reference image)" "$ugvr" render "$mesh" --scene "$scene" -o "$tmp/ugvr.png" --quiet
+run "examples/embed configured against the installed package" \
+  cmake -S examples/embed -B "$tmp/embed" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release
+run "examples/embed built" cmake --build "$tmp/embed"
+run "embed_example $mesh $scene embed.png" "$tmp/embed/embed_example" "$mesh" "$scene" "$tmp/embed.png"
+is_png "$tmp/embed.png" || fail "embed.png is not a PNG file"
+ok "embed.png is a PNG"
+run "embed.png is not blank" not_blank "$tmp/embed.png"
+run "embed.png is byte-identical to ugvr render's image" cmp "$tmp/embed.png" "$tmp/ugvr.png"
+if "$tmp/embed/embed_example" "$mesh" no-such-scene.json "$tmp/bad.png" >"$tmp/log" 2>&1; then
+  fail "embed_example with a missing scene file exits with status 0"
+fi
+grep -q '^embed_example: error: no-such-scene.json: ' "$tmp/log" || fail "embed_example's message for a missing scene file"
+ok "embed_example reports a missing scene file and exits with status 1"
+
+# 3. The Debian package: its contents, then unpacked and run.
+run "cpack -G DEB" cpack -G DEB --config "$build/CPackConfig.cmake" -B "$tmp/pkg"
+deb=$(ls "$tmp"/pkg/ugvr_*.deb 2>/dev/null | head -n 1)
+[[ -n "$deb" ]] || fail "cpack -G DEB made no ugvr_*.deb"
+ok "package: $(basename "$deb")"
+dpkg-deb --contents "$deb" >"$tmp/contents" || fail "dpkg-deb --contents $(basename "$deb")"
+for f in usr/bin/ugvr usr/include/ugvr/renderer.h "usr/$libdir/libugvr.so" "usr/$libdir/libugvr.a" \
+  "usr/$libdir/libugvr.so.$version" "usr/$libdir/cmake/ugvr/ugvrConfig.cmake"; do
+  grep -q " \./$f\( ->.*\)\?$" "$tmp/contents" || fail "package: no $f in dpkg-deb --contents"
+done
+ok "package: holds usr/bin/ugvr, usr/include/ugvr/renderer.h, usr/$libdir/libugvr.{so,a}, the CMake package"
+depends=$(dpkg-deb --field "$deb" Depends)
+[[ -n "$depends" ]] || fail "package: no Depends"
+ok "package: Depends: $depends"
+run "package unpacked (dpkg -x)" dpkg -x "$deb" "$tmp/root"
+staged=$tmp/root/usr/bin/ugvr
+"$staged" --version >"$tmp/log" 2>&1 || fail "unpacked usr/bin/ugvr --version"
+grep -q "^ugvr $version " "$tmp/log" || fail "unpacked usr/bin/ugvr --version says: $(head -n 1 "$tmp/log")"
+ok "unpacked usr/bin/ugvr --version: $(head -n 1 "$tmp/log")"
+run "unpacked usr/bin/ugvr render of $mesh" "$staged" render "$mesh" --scene "$scene" -o "$tmp/staged.png" --quiet
+run "its image is byte-identical to the build's" cmp "$tmp/staged.png" "$tmp/ugvr.png"
+
+# 4. Installed for real: in CI only (it changes the machine), as root.
+if [[ $(id -u) == 0 && "${CI:-}" == true ]]; then
+  export DEBIAN_FRONTEND=noninteractive
+  if dpkg-query -W -f='${Status}' ugvr 2>/dev/null | grep -q "install ok installed"; then
+    fail "a ugvr package is installed already; not replacing it"
+  fi
+  apt_installed=1  # from here on the trap removes it, whatever fails
+  run "apt-get install $(basename "$deb")" apt-get install -y -qq "$deb"
+  /usr/bin/ugvr --version >"$tmp/log" 2>&1 && grep -q "^ugvr $version " "$tmp/log" ||
+    fail "/usr/bin/ugvr --version after apt-get install"
+  ok "/usr/bin/ugvr --version: $(head -n 1 "$tmp/log")"
+  run "/usr/bin/ugvr info $mesh" /usr/bin/ugvr info "$mesh"
+  run "apt-get purge ugvr (removed, nothing left)" apt-get purge -y -qq ugvr
+  apt_installed=0
+  [[ ! -e /usr/bin/ugvr ]] || fail "/usr/bin/ugvr is still there after apt-get purge"
+else
+  printf 'check-install: skipped: apt-get install of the package (only as root with CI=true)\n'
+fi
+printf 'check-install: all checks passed\n'
