@@ -23,6 +23,9 @@ target_link_libraries(ugvr_shared PUBLIC Threads::Threads)
 if(UGVR_HAVE_MPI)
   target_compile_definitions(ugvr_shared PUBLIC UGVR_HAVE_MPI=1)
 endif()
+# The library's calls bind to its own functions: a program's copy of an inline function from the headers,
+# compiled with other flags, cannot replace the one inside libugvr.so (and the calls skip the PLT).
+target_link_options(ugvr_shared PRIVATE LINKER:-Bsymbolic-functions)
 # Every symbol resolved at link time: a dependency missing from libugvr.so fails here, not in a user's program.
 # (Not with sanitizers: their runtime is linked into the executable only.)
 if(NOT UGVR_SANITIZE AND NOT UGVR_FUZZ)
