@@ -19,7 +19,7 @@ set(UGVR_SANITIZE "" CACHE STRING "Sanitizers: address, thread or empty")
 # The binary is built for the architecture's baseline and runs on any processor of it: the hot kernels are
 # compiled once more per instruction set and picked at run time (src/isa/, docs/kernels.md). -march=native is
 # there for experiments only; a binary built with it runs only on processors like the building one.
-option(UGVR_NATIVE_ARCH "Compile everything for the building machine's processor (-march=native)" OFF)
+option(UGVR_MARCH_NATIVE "Compile everything for the building machine's processor (-march=native)" OFF)
 # Per-ISA kernels need GCC's target pragma (src/isa/target_*.h) and x86-64; elsewhere only the scalar kernels.
 set(UGVR_KERNELS_X86 OFF)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
@@ -43,7 +43,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CERF REQUIRED IMPORTED_TARGET libcerf)
 
 add_compile_options(-Wall -Wextra -ffp-contract=off)
-if(UGVR_NATIVE_ARCH)
+if(UGVR_MARCH_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native UGVR_HAVE_MARCH_NATIVE)
   if(UGVR_HAVE_MARCH_NATIVE)

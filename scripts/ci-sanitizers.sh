@@ -32,12 +32,13 @@ for run in $runs; do
   case $run in
   asan)
     section "AddressSanitizer + UndefinedBehaviorSanitizer: build, whole test suite"
-    # -O1: fast enough to run every test, keeps stacks readable; assertions on (no NDEBUG). Built for a generic
-    # x86-64 (no -march=native): the Release build tests the vector kernels, this one the portable code.
+    # -O1: fast enough to run every test, keeps stacks readable; assertions on (no NDEBUG). Run with the scalar
+    # kernels (UGVR_ISA): the Release run renders with the best vector kernels, this one with the portable code
+    # (the kernel tests still hold every kernel against the scalar one).
     cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DCMAKE_C_FLAGS_DEBUG="-g -O1" \
-      -DUGVR_NATIVE_ARCH=OFF -DUGVR_SANITIZE=address -DUGVR_BUILD_TESTS=ON -DUGVR_BUILD_BENCH=OFF >/dev/null
+      -DUGVR_SANITIZE=address -DUGVR_BUILD_TESTS=ON -DUGVR_BUILD_BENCH=OFF >/dev/null
     cmake --build build-asan -j"$jobs"
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1800 -E '^Distributed'
+    UGVR_ISA=scalar ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1800 -E '^Distributed'
     # The MPI runs: Open MPI's libraries have no frame pointers, so leak stacks need the slow unwinder for the
     # suppressions (scripts/lsan.supp) to recognise Open MPI's allocations.
     LSAN_OPTIONS="$LSAN_OPTIONS:fast_unwind_on_malloc=0" \

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -411,7 +412,9 @@ TEST(CliKernels, VersionNamesTheFeaturesAndTheKernels) {
     const std::vector<std::string> runnable = runnableKernels(r);
     ASSERT_FALSE(runnable.empty()) << r.out;
     EXPECT_EQ(runnable.front(), "scalar");
-    EXPECT_NE(r.out.find("kernels chosen: " + runnable.back()), std::string::npos) << "the best one by default:\n" << r.out;
+    const char* forced = std::getenv("UGVR_ISA");  // the suite may run with forced kernels (the ASan run)
+    const std::string chosen = forced && *forced ? forced : runnable.back();
+    EXPECT_NE(r.out.find("kernels chosen: " + chosen), std::string::npos) << "the best one unless forced:\n" << r.out;
 }
 
 // Every kernel the processor runs renders the very same PNG; one it cannot run is refused by --isa and UGVR_ISA

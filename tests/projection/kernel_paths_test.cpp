@@ -133,11 +133,14 @@ TEST(KernelDispatch, SupportedKernelsFollowTheProcessorsFeatures) {
     EXPECT_EQ(supported.front(), Isa::Scalar);
     EXPECT_EQ(bestIsa(), supported.back());
     auto has = [&](const char* f) { return features.find(std::string(" ") + f + " ") != std::string::npos; };
-    if (isaCompiled(Isa::Avx2)) EXPECT_EQ(isaSupported(Isa::Avx2), has("avx2") && has("fma") && has("bmi2")) << features;
-    if (isaCompiled(Isa::Avx512))
+    if (isaCompiled(Isa::Avx2)) {
+        EXPECT_EQ(isaSupported(Isa::Avx2), has("avx2") && has("fma") && has("bmi2")) << features;
+    }
+    if (isaCompiled(Isa::Avx512)) {
         EXPECT_EQ(isaSupported(Isa::Avx512), isaSupported(Isa::Avx2) && has("avx512f") && has("avx512vl") &&
                                                  has("avx512dq") && has("avx512bw") && has("avx512cd"))
             << features;
+    }
     for (const Isa isa : supported) {
         TetProjector projector;
         projector.setIsa(isa);

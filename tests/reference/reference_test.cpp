@@ -50,10 +50,11 @@ struct RealScene {
     int size;
 };
 
-// Renders a shared dataset with a shared scene (at a reduced size to keep the test quick) both ways.
+// Renders a shared dataset with a scene of bench/scenes or data/ (at a reduced size to keep the test quick) both ways.
 void expectPipelineMatchesReference(const RealScene& rs) {
     const auto mesh_path = test::sharedDataDir() / rs.file;
-    const auto scene_path = test::benchScenesDir() / rs.scene;
+    auto scene_path = test::benchScenesDir() / rs.scene;
+    if (!std::filesystem::exists(scene_path)) scene_path = test::bundledDataDir() / rs.scene;  // the bundled scene
     if (!std::filesystem::exists(mesh_path) || !std::filesystem::exists(scene_path))
         GTEST_SKIP() << "shared data not found: " << mesh_path;
     const Scene scene = loadScene(scene_path.string());
