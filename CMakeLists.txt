@@ -43,6 +43,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CERF REQUIRED IMPORTED_TARGET libcerf)
 
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+# The baseline: x86-64-v2 (SSE4.2, POPCNT: every x86-64 processor since 2009), which gives the non-kernel code
+# rounding instructions for ceil/floor; everything beyond is in the dispatched kernels.
+set(UGVR_BASELINE_ARCH "x86-64-v2" CACHE STRING "-march for everything but the per-ISA kernels (x86-64 only; empty: the compiler's default)")
+if(UGVR_KERNELS_X86 AND NOT UGVR_MARCH_NATIVE AND UGVR_BASELINE_ARCH)
+  add_compile_options(-march=${UGVR_BASELINE_ARCH})
+endif()
 if(UGVR_MARCH_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native UGVR_HAVE_MARCH_NATIVE)

@@ -6,8 +6,9 @@
 # configurations of one binary, `ugvr bench --interleave frames` does the same frame by frame.
 #
 #   bench/compare_binaries.sh OLD_UGVR NEW_UGVR [--scene S.json] [--mesh M.vtu] [--threads N] [--frames F]
-#                             [--rounds R] [--csv OUT.csv]
+#                             [--rounds R] [--csv OUT.csv] [-- RENDER_OPTION...]
 #
+# Options after `--` go to both renders in place of --threads (e.g. `-- --projectors 2 --mergers 2`).
 # Prints one line a round (each binary's median frame time over the F views, and old / new: above 1 means the
 # new binary is faster) and the median of the ratios. Defaults: onera-m6.vtu, the wing close-up, 2 threads,
 # 10 frames, 6 rounds.
@@ -17,6 +18,7 @@ usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 1; }
 old=$1 new=$2
 shift 2
 mesh=../shared/data/onera-m6/onera-m6.vtu scene=bench/scenes/onera-wing.json threads=2 frames=10 rounds=6 csv=""
+extra=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --scene) scene=$2; shift 2 ;;
@@ -25,6 +27,7 @@ while [[ $# -gt 0 ]]; do
     --frames) frames=$2; shift 2 ;;
     --rounds) rounds=$2; shift 2 ;;
     --csv) csv=$2; shift 2 ;;
+    --) shift; extra=("$@"); break ;;
     *) echo "compare_binaries.sh: unknown option '$1'" >&2; usage ;;
   esac
 done
@@ -37,7 +40,9 @@ done
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 run() {  # binary, stats file
-  "$1" render "$mesh" --scene "$scene" --frames "$frames" --threads "$threads" -o "$work/frame.png" \
+  local how=(--threads "$threads")
+  ((${#extra[@]} == 0)) || how=("${extra[@]}")
+  "$1" render "$mesh" --scene "$scene" --frames "$frames" "${how[@]}" -o "$work/frame.png" \
     --stats "$2" --quiet
 }
 results="$work/results.csv"
