@@ -18,7 +18,7 @@
 #include "merging/integrate.h"
 #include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
-#include "ugvr/partition.h"
+#include "partition/cell_blocks.h"
 #include "ugvr/scene.h"
 
 namespace ugvr {

@@ -21,7 +21,6 @@
 #include "ugvr/error.h"
 #include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
-#include "ugvr/ray_segment.h"
 #include "ugvr/scene.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
@@ -257,7 +256,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             {"mergers", renderer.mergers()},
             {"parallelism", options.render.imageSpace ? "image" : "object"},
             {"buffer_size", options.render.bufferSize},
-            {"segment_bytes", sizeof(RaySegment)},
+            {"segment_bytes", raySegmentBytes()},
             {"load_ms", loadMs},
             {"preprocess_ms", preprocessMs},
             {"frames", framesJson},

@@ -19,7 +19,6 @@
 #include "ugvr/mesh_io.h"
 #include "ugvr/isa.h"
 #include "ugvr/partition.h"
-#include "ugvr/ray_segment.h"
 #include "ugvr/reference.h"
 #include "ugvr/renderer.h"
 #include "ugvr/scene.h"
@@ -212,7 +211,7 @@ int runRender(const RenderArgs& a) {
             {"queue_order", a.queueOrder},
             {"cell_order", a.cellOrder},
             {"early_termination", opt.earlyTermination},
-            {"segment_bytes", sizeof(RaySegment)},
+            {"segment_bytes", raySegmentBytes()},
             {"load_ms", loadMs},
             {"preprocess_ms", preprocessMs},
             {"frames", framesJson},

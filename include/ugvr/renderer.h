@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "ugvr/cell_order.h"
 #include "ugvr/image.h"
 #include "ugvr/partition.h"
 #include "ugvr/transfer_function.h"
@@ -25,13 +26,6 @@ namespace ugvr {
 enum class QueueOrder {
     View,       // front-to-back k-d order for each frame's view
     Alternate,  // the paper's fixed queue, built once, consumed from alternate ends on consecutive frames
-};
-
-enum class CellOrder {
-    Auto,        // Visibility for blocks where it pays this frame (visibilityOrderPays), KdTree for the others
-    Visibility,  // per block and view, a visibility order of its tetrahedra (VisibilitySorter): segments reach
-                 // the mergers in depth order along each ray inside a block
-    KdTree,      // the block's own k-d tree, front to back (centroid order: free, but often out of order)
 };
 
 struct RenderOptions {
@@ -69,6 +63,8 @@ void chooseThreads(int hardwareThreads, int& projectors, int& mergers);
 int mergerAreas(const RenderOptions& options);
 // The pool size used when RenderOptions::poolMB is 0.
 std::size_t defaultPoolBytes(const RenderOptions& options);
+// The bytes one ray segment takes in the segment buffers (for sizing --pool-mb).
+[[nodiscard]] std::size_t raySegmentBytes();
 
 struct ThreadStats {
     std::string role;  // "projector" or "merger"

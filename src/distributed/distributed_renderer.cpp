@@ -7,7 +7,7 @@
 #include "distributed/segment_exchange.h"
 #include "distributed/sort_last.h"
 #include "ugvr/error.h"
-#include "ugvr/partition.h"
+#include "partition/cell_blocks.h"
 
 namespace ugvr::dist {
 

@@ -1,6 +1,7 @@
 # Mesh input: the .vtu and legacy .vtk readers.
 target_sources(ugvr_core PRIVATE
   base64.cpp
+  cell_types.cpp
   io_common.cpp
   read_grid.cpp
   vtk_legacy_reader.cpp

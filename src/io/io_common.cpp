@@ -7,7 +7,7 @@
 #include <cstring>
 #include <limits>
 
-#include "mesh/cell_types.h"
+#include "io/cell_types.h"
 
 namespace ugvr::io {
 

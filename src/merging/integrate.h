@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "ugvr/isa.h"
-#include "ugvr/ray_segment.h"
+#include "projection/ray_segment.h"
 #include "ugvr/rgba.h"
 #include "ugvr/transfer_function.h"
 

@@ -22,7 +22,7 @@
 
 #include "ugvr/image.h"
 #include "merging/integrate.h"
-#include "ugvr/ray_segment.h"
+#include "projection/ray_segment.h"
 #include "ugvr/transfer_function.h"
 
 namespace ugvr {

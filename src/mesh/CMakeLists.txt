@@ -2,5 +2,4 @@
 target_sources(ugvr_core PRIVATE
   build_tet_mesh.cpp
   cell_split.cpp
-  cell_types.cpp
   describe_grid.cpp)

@@ -10,7 +10,7 @@
 
 #include "io/io_common.h"
 #include "mesh/cell_split.h"
-#include "mesh/cell_types.h"
+#include "io/cell_types.h"
 #include "mesh/mesh_internal.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"

@@ -5,9 +5,19 @@
 #include <numeric>
 #include <thread>
 
+#include "partition/cell_blocks.h"
 #include "ugvr/partition.h"
 
 namespace ugvr {
+
+Partition::Partition() = default;
+Partition::Partition(std::vector<CellBlock> blocks) : blocks_(std::move(blocks)) {}
+Partition::Partition(Partition&&) noexcept = default;
+Partition& Partition::operator=(Partition&&) noexcept = default;
+Partition::Partition(const Partition&) = default;
+Partition& Partition::operator=(const Partition&) = default;
+Partition::~Partition() = default;
+std::size_t Partition::blockCount() const { return blocks_.size(); }
 
 std::size_t CellBlock::bytes() const {
     return x.size() * 3 * sizeof(double) + pointScalar.size() * sizeof(float) +

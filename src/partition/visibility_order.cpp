@@ -7,7 +7,7 @@
 #include <immintrin.h>
 #endif
 
-#include "ugvr/partition.h"
+#include "partition/cell_blocks.h"
 
 namespace ugvr {
 

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "projection/tet_projector.h"
-#include "ugvr/partition.h"
-#include "ugvr/renderer.h"
+#include "partition/cell_blocks.h"
+#include "ugvr/cell_order.h"
 #include "ugvr/transfer_function.h"
 
 namespace ugvr {

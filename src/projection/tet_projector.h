@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "ugvr/isa.h"
-#include "ugvr/partition.h"
-#include "ugvr/ray_segment.h"
+#include "partition/cell_blocks.h"
+#include "projection/ray_segment.h"
 #include "ugvr/view.h"
 
 namespace ugvr {

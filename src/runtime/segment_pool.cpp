@@ -2,7 +2,11 @@
 
 #include <chrono>
 
+#include "ugvr/renderer.h"
+
 namespace ugvr {
+
+std::size_t raySegmentBytes() { return sizeof(RaySegment); }
 
 SegmentPool::SegmentPool(std::size_t bufferSegments, std::size_t bufferCount, bool usePool)
     : bufferSegments_(bufferSegments), usePool_(usePool), buffers_(bufferCount) {

@@ -9,7 +9,7 @@
 #include <mutex>
 #include <vector>
 
-#include "ugvr/ray_segment.h"
+#include "projection/ray_segment.h"
 
 namespace ugvr {
 

@@ -10,7 +10,7 @@
 #include "projection/block_culling.h"
 #include "projection/tet_projector.h"
 #include "test_meshes.h"
-#include "ugvr/partition.h"
+#include "partition/cell_blocks.h"
 
 namespace ugvr {
 namespace {

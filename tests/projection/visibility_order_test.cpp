@@ -8,7 +8,7 @@
 
 #include "projection/tet_projector.h"
 #include "test_meshes.h"
-#include "ugvr/partition.h"
+#include "partition/cell_blocks.h"
 
 namespace ugvr {
 namespace {

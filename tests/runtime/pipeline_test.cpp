@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "test_meshes.h"
-#include "ugvr/partition.h"
-#include "ugvr/ray_segment.h"
+#include "partition/cell_blocks.h"
+#include "projection/ray_segment.h"
 #include "ugvr/renderer.h"
 #include "ugvr/view.h"
 

@@ -11,7 +11,7 @@
 
 #include "test_meshes.h"
 #include "ugvr/partition.h"
-#include "ugvr/ray_segment.h"
+#include "projection/ray_segment.h"
 #include "ugvr/renderer.h"
 #include "ugvr/view.h"
 

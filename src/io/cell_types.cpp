@@ -1,4 +1,4 @@
-#include "mesh/cell_types.h"
+#include "io/cell_types.h"
 
 #include <string>
 
