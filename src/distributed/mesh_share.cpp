@@ -4,6 +4,7 @@
 #include <cstring>
 #include <numeric>
 
+#include "distributed/distribution.h"
 #include "distributed/mpi_comm.h"
 #include "ugvr/error.h"
 

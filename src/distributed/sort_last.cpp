@@ -14,6 +14,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "distributed/distribution.h"
 #include "distributed/mpi_comm.h"
 
 namespace ugvr::dist {

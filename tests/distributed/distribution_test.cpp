@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "test_meshes.h"
+#include "distributed/distribution.h"
 #include "ugvr/distributed.h"
 #include "ugvr/view.h"
 
