@@ -30,7 +30,7 @@ version=$(qemu-x86_64 -cpu max "$ugvr" --version)
   fail "under qemu -cpu max --version says: $version"
 ok "qemu-x86_64 -cpu max: runs, chooses the AVX2 kernels"
 qemu-x86_64 -cpu max "$build/tests/projection/ugvr_projection_tests" \
-  --gtest_filter='ProjectorKernels.*:KernelDispatch.*' --gtest_brief=1 > "$tmp/qemu-tests.txt" 2>&1 ||
+  --gtest_filter='ProjectorKernels.*:VisibilityKernels.*:KernelDispatch.*' --gtest_brief=1 > "$tmp/qemu-tests.txt" 2>&1 ||
   { cat "$tmp/qemu-tests.txt"; fail "projector kernel tests under qemu"; }
 ok "qemu-x86_64 -cpu max: projector kernels give the scalar kernel's bits, dispatch tests pass"
 
@@ -42,6 +42,6 @@ cmp -s "$tmp/native.png" "$tmp/valgrind.png" || fail "under valgrind the AVX2 ke
 ok "valgrind (no AVX-512): the AVX2 kernels render the native run's image byte for byte"
 valgrind --tool=none -q "$build/tests/integration/ugvr_integration_tests" --gtest_filter='IntegrateSegment.Batched*' \
   --gtest_brief=1 > "$tmp/valgrind-tests.txt" 2>&1 || { cat "$tmp/valgrind-tests.txt"; fail "integration kernel tests under valgrind"; }
-valgrind --tool=none -q "$build/tests/projection/ugvr_projection_tests" --gtest_filter='ProjectorKernels.*:KernelDispatch.*' \
+valgrind --tool=none -q "$build/tests/projection/ugvr_projection_tests" --gtest_filter='ProjectorKernels.*:VisibilityKernels.*:KernelDispatch.*' \
   --gtest_brief=1 > "$tmp/valgrind-tests.txt" 2>&1 || { cat "$tmp/valgrind-tests.txt"; fail "projector kernel tests under valgrind"; }
 ok "valgrind (no AVX-512): the AVX2 integration and projector kernels give the scalar kernels' bits"

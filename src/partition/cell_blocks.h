@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "ugvr/isa.h"
 #include "ugvr/partition.h"
 #include "ugvr/tet_mesh.h"
 #include "ugvr/view.h"
@@ -117,6 +118,12 @@ void frontToBackChunks(const CellBlock& block, const View& view, std::vector<std
 // (each one continuing the interval at the back). Where a ray leaves the block and enters it again, or the
 // mesh has visibility cycles, the order falls back to the block's k-d tree order for what is left: any order
 // is correct, this one only makes merging cheaper. Scratch memory is kept from block to block.
+// Per tetrahedron of the block, bit f set where the eye lies on the positive side of face f's plane (the face's
+// vertices in ascending order): what the visibility orders decide by, compiled per instruction set
+// (eye_sides.inl), every kernel with the scalar one's bits.
+using EyeSidesKernel = void (*)(const CellBlock& block, const View& view, std::uint8_t* sides);
+EyeSidesKernel eyeSidesKernel(Isa isa);
+
 class VisibilitySorter {
 public:
     // The block's tetrahedron indices in visibility order, into `order` (resized to the block's count).

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "kernel_runs.h"
+#include "partition/cell_blocks.h"
 #include "test_meshes.h"
 #include "test_support.h"
 #include "ugvr/error.h"
@@ -120,6 +121,36 @@ TEST(ProjectorKernels, VerticesOnPixelRaysGiveTheSameAnomaliesInEveryKernel) {
         FrameStats stats;
         renderPipeline(mesh, tf, view, options, 3, &stats);
         EXPECT_EQ(stats.anomalies, scalar.anomalies) << threads << " threads";
+    }
+}
+
+// The visibility orders' face test: every kernel the eye's side of every face with the scalar kernel's bits, seen
+// from outside, from inside and in parallel projection, on a jittered, shuffled box and on ONERA M6.
+TEST(VisibilityKernels, EyeSidesGiveTheScalarKernelsBits) {
+    BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 6;
+    spec.jitter = 0.2;
+    spec.shuffle = true;
+    std::vector<TetMesh> meshes{boxGridMesh(spec, [](double x, double, double) { return x; })};
+    const auto onera = bundledDataDir() / "onera-m6-small.vtu";
+    if (std::filesystem::exists(onera)) meshes.push_back(buildTetMesh(readGrid(onera.string()), {"U", -1}));
+    for (const TetMesh& mesh : meshes) {
+        const Partition partition = buildPartition(mesh, 3);
+        for (const View& view : {makeView(lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 64, 48),
+                                 makeView(lookAt({0.13, -0.21, 0.07}, {1, 0.3, 0.2}, {0, 0, 1}, 60), 64, 48),
+                                 makeView(lookAt({0.5, 0.5, 5}, {0.5, 0.5, 0}, {0, 1, 0}, 30, 1.0), 32, 32)}) {
+            int mixed = 0;
+            for (const CellBlock& b : partition.blocks()) {
+                std::vector<std::uint8_t> scalar(b.tetCount()), other(b.tetCount());
+                eyeSidesKernel(Isa::Scalar)(b, view, scalar.data());
+                for (const std::uint8_t s : scalar) mixed += s != 0 && s != 15;
+                for (const Isa isa : supportedIsas()) {
+                    eyeSidesKernel(isa)(b, view, other.data());
+                    EXPECT_TRUE(other == scalar) << isaName(isa);
+                }
+            }
+            EXPECT_GT(mixed, 0) << "every face seen from one side: the test tests nothing";
+        }
     }
 }
 

@@ -1,0 +1,11 @@
+// The eye's side of every face of a block, compiled for scalar (eye_sides.inl; the dispatch: visibility_order.cpp).
+#include <cstddef>
+#include <cstdint>
+
+
+#include "partition/cell_blocks.h"
+#include "ugvr/view.h"
+
+#include "isa/target_scalar.h"
+#include "partition/eye_sides.inl"
+#include "isa/target_end.h"
