@@ -12,6 +12,7 @@ namespace ugvr {
     namespace ns {                                                                                                     \
     void projectTets(TetProjector&, const CellBlock&, const ProjectedVertices&, const std::uint32_t*, std::size_t,   \
                      const ProjectionSetup&, SinkRef&);                                                                \
+    void transformBlock(const CellBlock&, const ProjectionSetup&, ProjectedVertices&);                                 \
     }
 UGVR_DECLARE_PROJECT_TETS(scalar)
 #if UGVR_KERNELS_AVX2
@@ -34,6 +35,20 @@ ProjectTetsKernel projectTetsKernel(Isa isa) {
     default: break;
     }
     throw std::logic_error(std::string("projector kernel for ") + isaName(isa) + " not compiled in");
+}
+
+TransformBlockKernel transformBlockKernel(Isa isa) {
+    switch (isa) {
+    case Isa::Scalar: return scalar::transformBlock;
+#if UGVR_KERNELS_AVX2
+    case Isa::Avx2: return avx2::transformBlock;
+#endif
+#if UGVR_KERNELS_AVX512
+    case Isa::Avx512: return avx512::transformBlock;
+#endif
+    default: break;
+    }
+    throw std::logic_error(std::string("block transform for ") + isaName(isa) + " not compiled in");
 }
 
 } // namespace ugvr

@@ -64,52 +64,7 @@ void setClipBox(ProjectionSetup& s, const View& view, const Bounds& box) {
 }
 
 void transformBlock(const CellBlock& block, const ProjectionSetup& setup, ProjectedVertices& out) {
-    const View& view = *setup.view;
-    const std::size_t n = block.vertexCount();
-    out.hx.resize(n);
-    out.hy.resize(n);
-    out.hw.resize(n);
-    out.depth.resize(n);
-    out.u.resize(n);
-    out.v.resize(n);
-    out.front.resize(n);
-    out.colLo.resize(n);
-    out.colHi.resize(n);
-    out.rowLo.resize(n);
-    out.rowHi.resize(n);
-    const double maxCol = view.width, maxRow = view.height;
-    auto toPixels = [&](std::size_t i) {
-        out.colLo[i] = static_cast<std::int32_t>(std::ceil(std::clamp(out.u[i] - kPixelBoxSlack, -1.0, maxCol)));
-        out.colHi[i] = static_cast<std::int32_t>(std::floor(std::clamp(out.u[i] + kPixelBoxSlack, -1.0, maxCol)));
-        out.rowLo[i] = static_cast<std::int32_t>(std::ceil(std::clamp(out.v[i] - kPixelBoxSlack, -1.0, maxRow)));
-        out.rowHi[i] = static_cast<std::int32_t>(std::floor(std::clamp(out.v[i] + kPixelBoxSlack, -1.0, maxRow)));
-    };
-    const double ex = view.eye.x, ey = view.eye.y, ez = view.eye.z;
-    const Vec3 r = view.right, up = view.up, f = view.forward;
-    const bool parallel = view.parallel;
-    for (std::size_t i = 0; i < n; ++i) {
-        const double dx = block.x[i] - ex, dy = block.y[i] - ey, dz = block.z[i] - ez;
-        const double cx = (dx * r.x + dy * r.y) + dz * r.z;
-        const double cy = (dx * up.x + dy * up.y) + dz * up.z;
-        const double cz = (dx * f.x + dy * f.y) + dz * f.z;
-        out.hx[i] = cx;
-        out.hy[i] = cy;
-        out.depth[i] = cz;
-        if (parallel) {
-            out.hw[i] = 1.0;
-            out.front[i] = 1;
-            out.u[i] = cx * setup.uScale + setup.uOffset;
-            out.v[i] = cy * setup.vScale + setup.vOffset;
-            toPixels(i);
-        } else {
-            out.hw[i] = cz;
-            out.front[i] = cz > setup.zNear ? 1 : 0;
-            const double inv = 1.0 / cz;
-            out.u[i] = (cx * inv) * setup.uScale + setup.uOffset;
-            out.v[i] = (cy * inv) * setup.vScale + setup.vOffset;
-            if (out.front[i]) toPixels(i);
-        }
-    }
+    transformBlockKernel(activeIsa())(block, setup, out);
 }
 
 } // namespace ugvr

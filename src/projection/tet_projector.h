@@ -173,6 +173,9 @@ struct ProjectedVertices {
     std::vector<std::int32_t> colLo, colHi, rowLo, rowHi;
 };
 void transformBlock(const CellBlock& block, const ProjectionSetup& setup, ProjectedVertices& out);
+// The same compiled for `isa` (transformBlock takes activeIsa()'s).
+using TransformBlockKernel = void (*)(const CellBlock& block, const ProjectionSetup& setup, ProjectedVertices& out);
+TransformBlockKernel transformBlockKernel(Isa isa);
 
 class TetProjector;
 // One instruction set's projector kernel: projects the tetrahedra list[0, count) of a block whose vertices are
@@ -199,7 +202,7 @@ public:
     template <SegmentSink Sink>
     void projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink,
                       const std::uint32_t* order = nullptr) {
-        transformBlock(block, setup, vertices_);
+        transform_(block, setup, vertices_);
         if (!order) {  // nearest tetrahedra first, so that along each ray segments arrive roughly in depth order
             // Listed first, then projected in one call: a call per leaf of 8 tetrahedra cost more than the list.
             frontToBackOrder(block, *setup.view, order_);
@@ -227,6 +230,7 @@ public:
     void setIsa(Isa isa) {
         isa_ = isa;
         kernel_ = projectTetsKernel(isa);
+        transform_ = transformBlockKernel(isa);
     }
     [[nodiscard]] Isa isa() const { return isa_; }
 
@@ -237,6 +241,7 @@ public:
 private:
     Isa isa_ = activeIsa();
     ProjectTetsKernel kernel_ = projectTetsKernel(isa_);
+    TransformBlockKernel transform_ = transformBlockKernel(isa_);
     ProjectedVertices vertices_;  // projectBlock's transform of the current block
     VisibilitySorter sorter_;
     std::vector<std::uint32_t> order_;
