@@ -195,8 +195,9 @@ TEST(TetProjector, EyeInsideTheMeshStartsSegmentsAtTheEye) {
     }
 }
 
-// Image-space bands skip the chunks of a block that cannot reach their rows (render_pipeline), so a chunk must
-// list exactly a run of the block's tree order, and its footprint must hold every segment its tetrahedra emit.
+// Image-space bands skip the chunks of a block that cannot reach their rows (runtime/image_space_bands.cpp), so a
+// chunk must list exactly a run of the block's tree order, and its footprint must hold every segment its
+// tetrahedra emit.
 TEST(BlockChunks, RunsOfTheTreeOrderWhoseFootprintsHoldTheirSegments) {
     const TetMesh mesh = jitteredShuffledBox(9, [](double x, double y, double z) { return x + y + z; });
     for (int levels : {0, 2}) {

@@ -1,0 +1,336 @@
+// Image-space bands: the frame's per-block preparation shared out among the workers, then each band projected
+// and merged by the worker that takes it.
+#include "runtime/image_space_bands.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace ugvr {
+
+namespace {
+
+// Ordered across blocks where at least this share of the visible blocks would pay for sorting on their own
+// (useVisibilityOrder: a close-up), every visible block then taking part. ONERA M6: about a third of them in
+// the wing close-up, 0-2 of 128 in the full view (CHANGELOG.md, 0.1.0, "Visibility order").
+constexpr std::size_t kAcrossBlocksShare = 8;
+// Pixels a band may hold in the order across blocks before it is split further: the 400 x 400 close-up is
+// fastest in 100-row bands (4: 1.3 % over 8), onera-m6-large's at 1024 x 1024 in 64- to 128-row ones (16 or
+// 8 bands; 256 rows 4.5 % slower), its merger state then far beyond the caches.
+constexpr std::size_t kAcrossBlocksBandPixels = 131072;
+constexpr std::size_t kBandBufferSegments = 1024;  // a thread's segments between merges (L1-sized)
+
+RenderOptions withoutMergers(RenderOptions o) {
+    o.mergers = 0;  // no segment hand-off: nothing for merger threads, the pool or the queues
+    return o;
+}
+
+} // namespace
+
+// Collects a band's segments into a small thread-local buffer and merges them when it is full.
+struct ImageSpaceBands::BandSink {
+    IntervalMerger* merger;
+    int row0, width;
+    RaySegment* buffer;
+    std::size_t count = 0;
+    // The projector writes through a cursor of its own (tet_projector.h, SegmentCursor): local pixel index
+    // (row - row0) * width + column.
+    SegmentCursor openCursor() {
+        return {buffer + count, buffer + kBandBufferSegments, static_cast<std::uint32_t>(row0 * width)};
+    }
+    SegmentCursor flushCursor(RaySegment* next) {
+        closeCursor(next);
+        flush();
+        return openCursor();
+    }
+    void closeCursor(RaySegment* next) { count = static_cast<std::size_t>(next - buffer); }
+    bool mayHide() const { return merger->anyOpaque(); }
+    // Whether every pixel of rows r0..r1, columns c0..c1 (inside the band) is opaque in front of `depth`.
+    bool hidden(int r0, int r1, int c0, int c1, float depth) const {
+        for (int row = r0; row <= r1; ++row)
+            for (int col = c0; col <= c1; ++col)
+                if (!merger->behindOpaque(static_cast<std::uint32_t>((row - row0) * width + col), depth)) return false;
+        return true;
+    }
+    void flush() {
+        merger->addBuffer(buffer, count);
+        count = 0;
+    }
+};
+
+ImageSpaceBands::ImageSpaceBands(const Partition& partition, const TransferFunction& tf, const RenderOptions& options)
+    : RenderStrategy(partition, tf, withoutMergers(options)),
+      sortsDone_(std::make_unique<std::barrier<>>(options.projectors)) {
+    for (int i = 0; i < options_.projectors; ++i) {
+        auto w = std::make_unique<Worker>();
+        w->buffer.resize(kBandBufferSegments);
+        workers_.push_back(std::move(w));
+    }
+    for (int i = 0; i < options_.projectors; ++i) addWorker([this, i] { workerFrame(i); });
+}
+
+ImageSpaceBands::~ImageSpaceBands() { stopWorkers(); }
+
+// ---- the main thread -------------------------------------------------------------------------------
+
+void ImageSpaceBands::prepareFrame(const View& view) {
+    prepareBlocks(view);
+    bandRows_ = chooseBandRows(view);
+    orderBands((view.height + bandRows_ - 1) / bandRows_);
+    while (static_cast<int>(bandMergers_.size()) < bandCount_) bandMergers_.push_back(std::make_unique<IntervalMerger>());
+    if (acrossBlocks_) prepareOrderAcrossBlocks();
+    nextBand_.store(0);
+}
+
+// Each block's visibility and footprint; whether to order across blocks.
+void ImageSpaceBands::prepareBlocks(const View& view) {
+    const std::size_t blocks = partition_.blocks().size();
+    blockVisible_.assign(blocks, 0);
+    blockFootprint_.resize(blocks);
+    blockNearDepth_.resize(blocks);
+    blockOrders_.resize(blocks);
+    blockChunkRows_.resize(blocks);
+    nextSort_.store(0);
+    visibleTets_ = blocksSkipped_ = 0;
+    std::size_t taking = 0, visible = 0;  // visible blocks, and those whose own sort pays
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const CellBlock& block = partition_.blocks()[b];
+        blockVisible_[b] = culling_.visible(static_cast<int>(b), setup_);
+        blockFootprint_[b] = boxFootprint(block.bounds, setup_);
+        blockNearDepth_[b] = nearestRayDepth(block.bounds, view);
+        if (blockVisible_[b])
+            visibleTets_ += block.tetCount();
+        else
+            ++blocksSkipped_;
+        visible += blockVisible_[b];
+        taking += blockVisible_[b] && useVisibilityOrder(options_.cellOrder, block, blockFootprint_[b]);
+    }
+    // The fixed queue's alternating ends keep the blocks' own orders.
+    acrossBlocks_ = options_.queueOrder == QueueOrder::View && taking >= 2 &&
+                    (options_.cellOrder == CellOrder::Visibility || kAcrossBlocksShare * taking >= visible);
+}
+
+int ImageSpaceBands::chooseBandRows(const View& view) const {
+    if (options_.bandRows > 0) return options_.bandRows;
+    // One thread: three bands (merger state per band in cache, little duplicated work); more: four per
+    // thread, which balance the last bands better. In the order across blocks (a close-up), where every
+    // band walks the whole order and sets up again each tetrahedron it reaches, two per thread while a
+    // band stays within kAcrossBlocksBandPixels (CHANGELOG.md, 0.1.0, "Pipeline and threads").
+    const int threads = options_.projectors;
+    const int acrossBlocksBands = std::max(
+        2 * threads, static_cast<int>((static_cast<std::size_t>(view.width) * view.height + kAcrossBlocksBandPixels - 1) /
+                                      kAcrossBlocksBandPixels));
+    const int bands = threads == 1 ? 3 : acrossBlocks_ ? acrossBlocksBands : 4 * threads;
+    return std::max(4, (view.height + bands - 1) / bands);
+}
+
+// The bands in the order they are handed out: costliest in the previous frame first.
+void ImageSpaceBands::orderBands(int count) {
+    if (count != bandCount_) {  // new geometry: no costs yet, natural order
+        bandCount_ = count;
+        bandMs_.assign(count, 0.0);
+    }
+    bandOrder_.resize(count);
+    for (int b = 0; b < count; ++b) bandOrder_[b] = b;
+    std::stable_sort(bandOrder_.begin(), bandOrder_.end(), [&](int x, int y) { return bandMs_[x] > bandMs_[y]; });
+}
+
+void ImageSpaceBands::prepareOrderAcrossBlocks() {
+    // Every visible block takes part: no face between two of them left unconstrained.
+    crossOrder_.beginFrame(partition_, blockVisible_);
+    const std::size_t blocks = partition_.blocks().size();
+    blockVertices_.resize(blocks);
+    tetRows_.resize(blocks);
+    const std::size_t most = CrossBlockOrder::maxRuns(partition_, blockVisible_);
+    if (runCapacity_ < most) {
+        runs_ = std::make_unique_for_overwrite<OrderRun[]>(most);
+        runRows_ = std::make_unique_for_overwrite<RowSpan[]>(most);
+        runCapacity_ = most;
+    }
+    publishedRuns_.store(0, std::memory_order_relaxed);
+    orderDone_.store(false, std::memory_order_relaxed);
+}
+
+void ImageSpaceBands::addStats(FrameStats& st) const {
+    for (const auto& w : workers_) addWorkerStats(st, "band worker", w->stats);
+    st.tets = visibleTets_;  // counted per block here: a block over several bands is looked at more than once
+    st.blocksSkipped = blocksSkipped_;
+    for (int b = 0; b < bandCount_; ++b) addMergerCounters(st, bandMergers_[b]->counters);
+    // The threads' own small buffers.
+    st.peakPoolBuffers = static_cast<std::uint64_t>(options_.projectors);
+    st.peakPoolBytes = st.peakPoolBuffers * kBandBufferSegments * sizeof(RaySegment);
+}
+
+// ---- the workers -----------------------------------------------------------------------------------
+
+void ImageSpaceBands::workerFrame(int index) {
+    Worker& me = *workers_[index];
+    me.projector.counters = ProjectorCounters{};
+    me.stats.blocksOccluded = 0;
+    const auto t0 = Clock::now();
+    prepareBlockOrders(me);
+    sortsDone_->arrive_and_wait();
+    if (acrossBlocks_ && index == 0) orderAcrossBlocks();
+    for (;;) {
+        const int slot = nextBand_.fetch_add(1, std::memory_order_relaxed);
+        if (slot >= bandCount_) break;
+        projectBand(me, bandOrder_[slot]);
+    }
+    WorkerStats& st = me.stats;
+    st.busyMs = msSince(t0);
+    st.segments = me.projector.counters.segments;
+    st.anomalies = me.projector.counters.anomalies;
+    st.tetsHidden = me.projector.counters.tetsHidden;
+}
+
+// Each visible block's order for this frame, once for all the bands it spans: its visibility order, or its
+// tree's order as a list (walking the tree of 8-tetrahedron leaves again in every band cost more than
+// projecting from the list).
+void ImageSpaceBands::prepareBlockOrders(Worker& me) {
+    const View& view = *setup_.view;
+    const std::vector<int>& queue = blockQueue();
+    for (std::size_t j; (j = nextSort_.fetch_add(1, std::memory_order_relaxed)) < queue.size();) {
+        const int b = queue[j];
+        if (!blockVisible_[b]) continue;
+        const CellBlock& block = partition_.blocks()[b];
+        const PixelWindow& f = blockFootprint_[b];
+        std::vector<ChunkRows>& rows = blockChunkRows_[b];
+        rows.clear();
+        if (acrossBlocks_) {  // (every visible block takes part)
+            crossOrder_.prepare(partition_, b, view);
+            transformBlock(block, setup_, blockVertices_[b]);
+            boundTetRows(b);
+        } else if (useVisibilityOrder(options_.cellOrder, block, f)) {
+            me.sorter.sort(block, view, blockOrders_[b]);
+        } else if (f.row0 / bandRows_ == f.row1 / bandRows_) {  // within one band
+            frontToBackOrder(block, view, blockOrders_[b]);
+        } else {
+            frontToBackChunks(block, view, blockOrders_[b], me.chunks);
+            for (const OrderChunk& c : me.chunks) {
+                const PixelWindow w = boxFootprint(block.chunkBounds[c.chunk], setup_);
+                rows.push_back({c.begin, c.end, w.row0, w.row1});
+            }
+        }
+    }
+}
+
+void ImageSpaceBands::boundTetRows(int b) {
+    const CellBlock& block = partition_.blocks()[b];
+    const ProjectedVertices& pv = blockVertices_[b];
+    std::vector<RowSpan>& rows = tetRows_[b];
+    rows.resize(block.tetCount());
+    const bool wide = block.wideIndices();
+    for (std::size_t t = 0; t < rows.size(); ++t) {
+        RowSpan r{std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::min()};
+        bool inFront = true;
+        for (int k = 0; k < 4; ++k) {
+            const std::size_t v = wide ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
+            inFront = inFront && pv.front[v];
+            r.row0 = std::min(r.row0, pv.rowLo[v]);
+            r.row1 = std::max(r.row1, pv.rowHi[v]);
+        }
+        rows[t] = inFront ? r : RowSpan{std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()};
+    }
+}
+
+// The first worker, once every taking block is prepared: the runs, each published with its rows.
+void ImageSpaceBands::orderAcrossBlocks() {
+    std::size_t count = 0;
+    crossOrder_.order(blockQueue(), [&](const OrderRun& run) {
+        runs_[count] = run;
+        runRows_[count] = rowsOf(run);
+        publishedRuns_.store(++count, std::memory_order_release);
+    });
+    orderDone_.store(true, std::memory_order_release);
+}
+
+ImageSpaceBands::RowSpan ImageSpaceBands::rowsOf(const OrderRun& run) const {
+    if (run.whole) return {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()};
+    RowSpan span{std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::min()};
+    const std::uint32_t* order = crossOrder_.blockOrder(run.block).data();
+    const RowSpan* rows = tetRows_[run.block].data();
+    for (std::uint32_t k = run.begin; k < run.end; ++k) {
+        span.row0 = std::min(span.row0, rows[order[k]].row0);
+        span.row1 = std::max(span.row1, rows[order[k]].row1);
+    }
+    return span;
+}
+
+// Projects every block that reaches the band into it, merges and composites the band's pixels.
+void ImageSpaceBands::projectBand(Worker& me, int band) {
+    const auto tBand = Clock::now();
+    const View& view = *setup_.view;
+    const int row0 = band * bandRows_, row1 = std::min(view.height, row0 + bandRows_) - 1;
+    IntervalMerger& merger = *bandMergers_[band];
+    merger.beginFrame(static_cast<std::size_t>(row1 - row0 + 1) * view.width, &tf_, options_.earlyTermination);
+    BandSink sink{&merger, row0, view.width, me.buffer.data()};
+    me.projector.window = PixelWindow{row0, row1, 0, view.width - 1};
+    if (acrossBlocks_) {
+        for (std::size_t i = 0;;) {
+            const std::size_t ready = publishedRuns_.load(std::memory_order_acquire);
+            if (i == ready) {
+                if (orderDone_.load(std::memory_order_acquire) && i == publishedRuns_.load(std::memory_order_acquire)) break;
+                std::this_thread::yield();  // caught up with the worker that orders
+                continue;
+            }
+            for (; i < ready; ++i)
+                if (runRows_[i].row0 <= row1 && runRows_[i].row1 >= row0)
+                    projectBlockInBand(me, sink, runs_[i].block, runs_[i].whole ? nullptr : &runs_[i]);
+        }
+    } else {
+        for (std::size_t j = 0; j < queuedBlocks(); ++j) projectBlockInBand(me, sink, queuedBlock(j), nullptr);
+    }
+    sink.flush();
+    Image& img = *image_;
+    for (int row = row0; row <= row1; ++row)
+        for (int col = 0; col < view.width; ++col)
+            img.at(col, row) = merger.composite(static_cast<std::uint32_t>((row - row0) * view.width + col));
+    bandMs_[band] = msSince(tBand);
+}
+
+// One block into the band (run: a run of the order across blocks, or null for the block in its own order).
+void ImageSpaceBands::projectBlockInBand(Worker& me, BandSink& sink, int b, const OrderRun* run) {
+    const int row0 = me.projector.window.row0, row1 = me.projector.window.row1;  // the band's
+    const PixelWindow& f = blockFootprint_[b];
+    if (!blockVisible_[b] || f.row1 < row0 || f.row0 > row1) return;
+    // Early ray termination: skip a block hidden in this band. (Not per run: a run is a few dozen
+    // tetrahedra, each tested on its own by the projector, and a flush per run would cut the
+    // merger's batches short.)
+    if (!run && sink.mayHide()) {
+        sink.flush();  // so that the merger's state is current
+        if (sink.hidden(std::max(row0, f.row0), std::min(row1, f.row1), f.col0, f.col1, blockNearDepth_[b])) {
+            ++me.stats.blocksOccluded;
+            return;
+        }
+    }
+    const CellBlock& block = partition_.blocks()[b];
+    if (run) {
+        me.projector.projectList(block, blockVertices_[b], crossOrder_.blockOrder(b).data() + run->begin,
+                                 run->end - run->begin, setup_, sink);
+        return;
+    }
+    const std::vector<ChunkRows>& rows = blockChunkRows_[b];
+    if (rows.empty()) {
+        me.projector.projectBlock(block, setup_, sink, blockOrders_[b].data());
+        return;
+    }
+    // Only the chunks that reach this band, consecutive ones in one call.
+    bool transformed = false;
+    auto reaches = [&](const ChunkRows& c) { return c.row0 <= row1 && c.row1 >= row0; };
+    for (std::size_t k = 0; k < rows.size();) {
+        if (!reaches(rows[k])) {
+            ++k;
+            continue;
+        }
+        std::size_t e = k + 1;
+        while (e < rows.size() && reaches(rows[e])) ++e;
+        if (!transformed) {
+            transformBlock(block, setup_, me.vertices);
+            transformed = true;
+        }
+        me.projector.projectList(block, me.vertices, blockOrders_[b].data() + rows[k].begin,
+                                 rows[e - 1].end - rows[k].begin, setup_, sink);
+        k = e;
+    }
+}
+
+} // namespace ugvr

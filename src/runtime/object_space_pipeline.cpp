@@ -1,0 +1,292 @@
+// The threads of the object-space pipeline and how they hand work to each other (paper 3, 3.4, 3.5). The
+// geometry (projection/) and the per-pixel merging (merging/) know nothing of threads; this file only moves
+// buffers and hands out work.
+#include "runtime/object_space_pipeline.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace ugvr {
+
+int mergerAreas(const RenderOptions& o) { return o.mergers > 0 ? o.mergers : std::max(1, o.projectors); }
+
+std::size_t defaultPoolBytes(const RenderOptions& o) {
+    const std::size_t bufferBytes = static_cast<std::size_t>(o.bufferSize) * sizeof(RaySegment);
+    const std::size_t areas = static_cast<std::size_t>(mergerAreas(o));
+    const std::size_t minimum = (static_cast<std::size_t>(o.projectors) * areas + 2 * areas + 2) * bufferBytes;
+    return std::max<std::size_t>(16u << 20, minimum);
+}
+
+namespace {
+
+constexpr long kWaitSliceUs = 200;
+
+std::unique_ptr<SegmentPool> makePool(const RenderOptions& o) {
+    const std::size_t poolBytes = o.poolMB > 0 ? static_cast<std::size_t>(o.poolMB * 1024 * 1024) : defaultPoolBytes(o);
+    const std::size_t bufferSegments = static_cast<std::size_t>(o.bufferSize);
+    const std::size_t count = std::max<std::size_t>(2, poolBytes / (bufferSegments * sizeof(RaySegment)));
+    return std::make_unique<SegmentPool>(bufferSegments, count, o.usePool);
+}
+
+} // namespace
+
+ObjectSpacePipeline::ObjectSpacePipeline(const Partition& partition, const TransferFunction& tf, const RenderOptions& options)
+    : RenderStrategy(partition, tf, options), areas_(mergerAreas(options)), mergerThreads_(options.mergers > 0),
+      bufferSize_(static_cast<std::uint32_t>(options.bufferSize)), pool_(makePool(options)) {
+    for (int m = 0; m < areas_; ++m) {
+        auto s = std::make_unique<MergerState>();
+        s->queue = std::make_unique<MergerQueue>(static_cast<std::size_t>(options_.mergerQueueSize));
+        mergers_.push_back(std::move(s));
+    }
+    mergerState_.resize(options_.mergers);
+    for (int i = 0; i < options_.projectors; ++i) {
+        auto s = std::make_unique<ProjectorThread>();
+        s->sink.pipeline = this;
+        s->sink.current.assign(static_cast<std::size_t>(areas_), nullptr);
+        projectorState_.push_back(std::move(s));
+    }
+    for (int i = 0; i < options_.projectors; ++i) addWorker([this, i] { projectorFrame(i); });
+    for (int m = 0; m < options_.mergers; ++m) addWorker([this, m] { mergerFrame(m); });
+}
+
+ObjectSpacePipeline::~ObjectSpacePipeline() { stopWorkers(); }
+
+// ---- the main thread -------------------------------------------------------------------------------
+
+void ObjectSpacePipeline::prepareFrame(const View& view) {
+    if (view.width != tilesWidth_ || view.height != tilesHeight_) {
+        tiles_ = TileMap(view.width, view.height, options_.tileSize, areas_);
+        tilesWidth_ = view.width;
+        tilesHeight_ = view.height;
+    }
+    anyOpaquePublished_.store(false, std::memory_order_relaxed);
+    for (int m = 0; m < areas_; ++m) {
+        MergerState& state = *mergers_[m];
+        state.merger.beginFrame(tiles_.localPixels(m), &tf_, options_.earlyTermination);
+        state.queue->reset();
+        if (options_.earlyTermination) {
+            const std::size_t pixels = tiles_.localPixels(m);
+            if (state.opaqueDepthSize != pixels) {
+                state.opaqueDepth = std::make_unique<std::atomic<float>[]>(pixels);
+                state.opaqueDepthSize = pixels;
+            }
+            for (std::size_t i = 0; i < pixels; ++i)
+                state.opaqueDepth[i].store(std::numeric_limits<float>::infinity(), std::memory_order_relaxed);
+            state.merger.publishOpacity(state.opaqueDepth.get(), &anyOpaquePublished_);
+        }
+    }
+    pool_->resetPeak();
+    nextJob_.store(0);
+    nextArea_.store(0);
+    activeProjectors_.store(options_.projectors);
+}
+
+void ObjectSpacePipeline::addStats(FrameStats& st) const {
+    for (const auto& p : projectorState_) addWorkerStats(st, "projector", p->stats);
+    for (const auto& m : mergers_) addMergerCounters(st, m->merger.counters);
+    for (const MergerThread& m : mergerState_) st.threads.push_back({"merger", m.busyMs, m.waitMs});
+    st.peakPoolBuffers = pool_->peakInUse();
+    st.peakPoolBytes = st.peakPoolBuffers * bufferSize_ * sizeof(RaySegment);
+}
+
+// ---- buffer hand-off -------------------------------------------------------------------------------
+
+bool ObjectSpacePipeline::RoutingSink::hidden(int r0, int r1, int c0, int c1, float depth) const {
+    const TileMap& tiles = pipeline->tiles_;
+    for (int row = r0; row <= r1; ++row)
+        for (int col = c0; col <= c1; ++col) {
+            const MergerState& m = *pipeline->mergers_[tiles.owner(row, col)];
+            if (!(depth >= m.opaqueDepth[tiles.local(row, col)].load(std::memory_order_relaxed))) return false;
+        }
+    return true;
+}
+
+void ObjectSpacePipeline::RoutingSink::flush() {
+    for (std::size_t m = 0; m < current.size(); ++m)
+        if (current[m]) {
+            if (current[m]->count > 0)
+                pipeline->submit(static_cast<int>(m), current[m], *this);
+            else
+                pipeline->pool_->release(current[m]);
+            current[m] = nullptr;
+        }
+}
+
+// Merges one queued buffer of any area whose state is free; true if it did.
+bool ObjectSpacePipeline::helpMerge(int preferred) {
+    const int n = static_cast<int>(mergers_.size());
+    for (int k = 0; k < n; ++k) {
+        MergerState& s = *mergers_[(preferred + k) % n];
+        if (s.queue->empty() || !s.mutex.try_lock()) continue;
+        SegmentBuffer* b = nullptr;
+        if (s.queue->tryPop(b)) s.merger.addBuffer(b->segments, b->count);
+        s.mutex.unlock();
+        if (b) {
+            pool_->release(b);
+            return true;
+        }
+    }
+    return false;
+}
+
+SegmentBuffer* ObjectSpacePipeline::acquireBuffer(RoutingSink& sink) {
+    if (SegmentBuffer* b = pool_->tryAcquire()) return b;
+    // The pool is dry. Hand in this projector's partly filled buffers first, so that buffers held by
+    // waiting projectors can never starve the mergers (no deadlock however small the pool), then merge
+    // while waiting.
+    ++sink.poolWaits;
+    const auto t0 = Clock::now();
+    for (std::size_t m = 0; m < sink.current.size(); ++m)
+        if (sink.current[m] && sink.current[m]->count > 0) {
+            SegmentBuffer* partial = sink.current[m];
+            sink.current[m] = nullptr;
+            submit(static_cast<int>(m), partial, sink);
+        }
+    SegmentBuffer* b = nullptr;
+    int round = 0;
+    while (!(b = pool_->tryAcquire())) {
+        if (helpMerge(round++)) continue;
+        b = pool_->acquireFor(kWaitSliceUs);
+        if (b) break;
+    }
+    sink.waitMs += msSince(t0);
+    return b;
+}
+
+void ObjectSpacePipeline::submit(int m, SegmentBuffer* b, RoutingSink& sink) {
+    if (!mergerThreads_ && mergeNow(m, b)) return;
+    MergerQueue& q = *mergers_[m]->queue;
+    if (q.tryPush(b)) return;
+    const auto t0 = Clock::now();
+    for (;;) {
+        if (helpMerge(m)) {
+            if (q.tryPush(b)) break;
+            continue;
+        }
+        if (q.pushFor(b, kWaitSliceUs)) break;
+    }
+    sink.waitMs += msSince(t0);
+}
+
+// No merger threads: merge a full buffer at once if its area is free, with what was queued for it
+// while another projector held it; false if the area is busy (the buffer is then queued).
+bool ObjectSpacePipeline::mergeNow(int m, SegmentBuffer* b) {
+    MergerState& s = *mergers_[m];
+    if (!s.mutex.try_lock()) return false;
+    s.merger.addBuffer(b->segments, b->count);
+    pool_->release(b);
+    SegmentBuffer* queued = nullptr;
+    while (s.queue->tryPop(queued)) {
+        s.merger.addBuffer(queued->segments, queued->count);
+        pool_->release(queued);
+    }
+    s.mutex.unlock();
+    return true;
+}
+
+// No merger threads: once every projector is done (nothing more will be queued), the projectors share
+// out the areas, each draining its queue and compositing its pixels.
+void ObjectSpacePipeline::compositeAreas() {
+    while (activeProjectors_.load(std::memory_order_acquire) > 0)
+        if (!helpMerge(0)) std::this_thread::sleep_for(std::chrono::microseconds(20));
+    for (;;) {
+        const int m = nextArea_.fetch_add(1, std::memory_order_relaxed);
+        if (m >= areas_) break;
+        MergerState& s = *mergers_[m];
+        std::lock_guard lock(s.mutex);
+        SegmentBuffer* b = nullptr;
+        while (s.queue->tryPop(b)) {
+            s.merger.addBuffer(b->segments, b->count);
+            pool_->release(b);
+        }
+        compositeArea(m);
+    }
+}
+
+void ObjectSpacePipeline::compositeArea(int m) {
+    Image& img = *image_;
+    const IntervalMerger& merger = mergers_[m]->merger;
+    tiles_.forEachPixel(m, [&](int row, int col, std::uint32_t local) { img.at(col, row) = merger.composite(local); });
+}
+
+// ---- the workers -----------------------------------------------------------------------------------
+
+void ObjectSpacePipeline::projectorFrame(int index) {
+    ProjectorThread& me = *projectorState_[index];
+    me.projector.counters = ProjectorCounters{};
+    me.sink.waitMs = 0;
+    me.sink.poolWaits = 0;
+    me.stats.blocksSkipped = 0;
+    me.stats.blocksOccluded = 0;
+    const auto t0 = Clock::now();
+    projectBlocks(me);
+    me.sink.flush();
+    if (activeProjectors_.fetch_sub(1) == 1)
+        for (auto& m : mergers_) m->queue->close();
+    // Out of blocks: help the mergers drain rather than sit idle.
+    while (helpMerge(index)) {
+    }
+    if (!mergerThreads_) compositeAreas();
+    const double total = msSince(t0);
+    WorkerStats& st = me.stats;
+    st.waitMs = me.sink.waitMs;
+    st.busyMs = total - st.waitMs;
+    st.tets = me.projector.counters.tets;
+    st.segments = me.projector.counters.segments;
+    st.anomalies = me.projector.counters.anomalies;
+    st.tetsHidden = me.projector.counters.tetsHidden;
+    st.poolWaits = me.sink.poolWaits;
+}
+
+// Takes blocks from the frame's queue until it is empty, projecting those neither invisible nor hidden.
+void ObjectSpacePipeline::projectBlocks(ProjectorThread& me) {
+    const std::size_t n = queuedBlocks();
+    for (;;) {
+        const std::size_t j = nextJob_.fetch_add(1, std::memory_order_relaxed);
+        if (j >= n) break;
+        const int blockIndex = queuedBlock(j);
+        if (!culling_.visible(blockIndex, setup_)) {
+            ++me.stats.blocksSkipped;
+            continue;
+        }
+        const CellBlock& block = partition_.blocks()[blockIndex];
+        if (me.sink.mayHide()) {  // early ray termination: skip a block whose footprint is opaque in front of it
+            const PixelWindow f = boxFootprint(block.bounds, setup_);  // clamped to the image, or empty
+            if (f.row0 <= f.row1 && f.col0 <= f.col1 &&
+                me.sink.hidden(f.row0, f.row1, f.col0, f.col1, nearestRayDepth(block.bounds, *setup_.view))) {
+                ++me.stats.blocksOccluded;
+                continue;
+            }
+        }
+        StagedSink<RoutingSink> staged(me.sink, setup_.view->width);
+        me.projector.projectBlock(block, setup_, staged, cellOrderFor(options_.cellOrder, me.projector, block, setup_));
+    }
+}
+
+void ObjectSpacePipeline::mergerFrame(int m) {
+    MergerState& s = *mergers_[m];
+    MergerThread& me = mergerState_[m];
+    me.busyMs = me.waitMs = 0;
+    for (;;) {
+        const auto tw = Clock::now();
+        SegmentBuffer* b = nullptr;
+        const bool got = s.queue->pop(b);
+        me.waitMs += msSince(tw);
+        if (!got) break;
+        const auto tb = Clock::now();
+        {
+            std::lock_guard lock(s.mutex);
+            s.merger.addBuffer(b->segments, b->count);
+        }
+        pool_->release(b);
+        me.busyMs += msSince(tb);
+    }
+    const auto tc = Clock::now();
+    {
+        std::lock_guard lock(s.mutex);
+        compositeArea(m);
+    }
+    me.busyMs += msSince(tc);
+}
+
+} // namespace ugvr

@@ -1,0 +1,82 @@
+#pragma once
+// What the renderer's two strategies (ObjectSpacePipeline, ImageSpaceBands) share: the worker threads that live
+// across frames and the frame gate between them and the main thread, each frame's view set-up and block queue,
+// and the frame statistics. A strategy adds its own per-frame preparation, its workers' per-frame work and its
+// share of the statistics.
+#include <chrono>
+#include <functional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "merging/interval_merger.h"
+#include "projection/block_culling.h"
+#include "projection/tet_projector.h"
+#include "runtime/frame_gate.h"
+#include "ugvr/renderer.h"
+
+namespace ugvr {
+
+using Clock = std::chrono::steady_clock;
+inline double msSince(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// One worker thread's share of a frame's statistics.
+struct WorkerStats {
+    double busyMs = 0, waitMs = 0;
+    std::uint64_t tets = 0, segments = 0, anomalies = 0, blocksSkipped = 0, poolWaits = 0, blocksOccluded = 0, tetsHidden = 0;
+};
+
+class RenderStrategy {
+public:
+    virtual ~RenderStrategy() = default;
+    RenderStrategy(const RenderStrategy&) = delete;
+    RenderStrategy& operator=(const RenderStrategy&) = delete;
+
+    void render(const View& view, Image& out, FrameStats* stats);
+    [[nodiscard]] const RenderOptions& options() const { return options_; }
+    [[nodiscard]] virtual std::size_t poolBytes() const = 0;
+
+protected:
+    RenderStrategy(const Partition& partition, const TransferFunction& tf, const RenderOptions& options);
+
+    // Starts a worker thread that runs `frameWork` once per frame, until stopWorkers.
+    void addWorker(std::function<void()> frameWork);
+    // Every strategy's destructor calls this first: the workers run its own members.
+    void stopWorkers();
+
+    // The main thread, after the shared set-up and before the workers start: the strategy's own preparation.
+    virtual void prepareFrame(const View& view) = 0;
+    // The main thread, after the frame: the strategy's share of the statistics (`stats` holds the time).
+    virtual void addStats(FrameStats& stats) const = 0;
+
+    // The k-th block in this frame's queue order.
+    [[nodiscard]] int queuedBlock(std::size_t k) const { return jobs_[consumeFromBack_ ? jobs_.size() - 1 - k : k]; }
+    [[nodiscard]] std::size_t queuedBlocks() const { return jobs_.size(); }
+    // The queue as built: front to back for this view under QueueOrder::View, where only the consuming end changes.
+    [[nodiscard]] const std::vector<int>& blockQueue() const { return jobs_; }
+
+    static void addWorkerStats(FrameStats& stats, const char* role, const WorkerStats& worker);
+    static void addMergerCounters(FrameStats& stats, const MergerCounters& counters);
+
+    const Partition& partition_;
+    const TransferFunction tf_;
+    RenderOptions options_;
+    BlockCulling culling_;
+
+    // The current frame (written by the main thread before the workers start).
+    ProjectionSetup setup_;
+    Image* image_ = nullptr;
+
+private:
+    std::vector<int> jobs_;        // block indices in queue order
+    std::vector<int> fixedOrder_;  // QueueOrder::Alternate: built once
+    bool consumeFromBack_ = false;
+    std::uint64_t frameNumber_ = 0;
+
+    FrameGate frameGate_;  // frame hand-off between the main thread and the workers
+    std::vector<std::thread> threads_;
+};
+
+} // namespace ugvr
