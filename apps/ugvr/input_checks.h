@@ -86,8 +86,8 @@ inline const char* cellOrderName(CellOrder o) {
 inline void checkRendererMemory(const RenderOptions& o) {
     if (o.imageSpace) return;  // no pool, no queues: each thread holds one small buffer
     const double mib = 1024.0 * 1024.0;
-    const double pool = o.poolMB > 0 ? o.poolMB * mib : static_cast<double>(defaultPoolBytes(o));
-    const double queues = static_cast<double>(mergerAreas(o)) * o.mergerQueueSize * sizeof(void*);
+    const double pool = o.pipeline.poolMB > 0 ? o.pipeline.poolMB * mib : static_cast<double>(defaultPoolBytes(o));
+    const double queues = static_cast<double>(mergerAreas(o)) * o.pipeline.mergerQueueSize * sizeof(void*);
     const double physical = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
     if (!(physical > 0) || pool + queues <= physical / 2) return;
     char text[512];
@@ -95,7 +95,7 @@ inline void checkRendererMemory(const RenderOptions& o) {
                   "the renderer would need %.0f MiB up front (segment pool %.0f MiB for %d projectors x %d merger areas with "
                   "--buffer-size %d, merger queues %.0f MiB), more than half of this machine's memory (%.0f MiB): give a smaller "
                   "--pool-mb, --buffer-size, --merger-queue-size or fewer threads",
-                  (pool + queues) / mib, pool / mib, o.projectors, mergerAreas(o), o.bufferSize, queues / mib, physical / mib);
+                  (pool + queues) / mib, pool / mib, o.projectors, mergerAreas(o), o.pipeline.bufferSize, queues / mib, physical / mib);
     throw UsageError(text);
 }
 

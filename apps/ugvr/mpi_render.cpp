@@ -166,11 +166,11 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         RenderOptions& opt = options.render;
         if (a.projectors) {
             opt.projectors = a.projectors;
-            opt.mergers = a.mergers;
+            opt.pipeline.mergers = a.mergers;
         } else {
-            chooseThreads(a.threads ? a.threads : defaultThreadsPerRank(), opt.projectors, opt.mergers);
+            chooseThreads(a.threads ? a.threads : defaultThreadsPerRank(), opt.projectors, opt.pipeline.mergers);
             // The segment exchange's mergers also take received buffers: it keeps a merger thread per projector.
-            if (share.strategy == Strategy::Segments && opt.mergers == 0) opt.mergers = opt.projectors;
+            if (share.strategy == Strategy::Segments && opt.pipeline.mergers == 0) opt.pipeline.mergers = opt.projectors;
         }
         applyPipelineFlags(a, opt);
         // Each rank's own renderer: image-space bands suit the composite strategy (a rank renders its region's
@@ -180,8 +180,8 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
                              "projector/merger pipeline");
         opt.imageSpace =
             share.strategy == Strategy::Composite && chooseImageSpace(a.parallelism, a.projectors || a.pipelineOptionGiven);
-        if (opt.imageSpace) opt.mergers = 0;
-        opt.bandRows = a.bandRows;
+        if (opt.imageSpace) opt.pipeline.mergers = 0;
+        opt.bands.rows = a.bandRows;
         checkRendererMemory(opt);
         options.strategy = share.strategy;
         options.kdLevels = a.kdLevels;
@@ -256,7 +256,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             {"projectors", renderer.projectors()},
             {"mergers", renderer.mergers()},
             {"parallelism", options.render.imageSpace ? "image" : "object"},
-            {"buffer_size", options.render.bufferSize},
+            {"buffer_size", options.render.pipeline.bufferSize},
             {"segment_bytes", sizeof(RaySegment)},
             {"load_ms", loadMs},
             {"preprocess_ms", preprocessMs},

@@ -27,14 +27,14 @@ void applySceneOverrides(const RenderArgs& a, Scene& scene) {
 }
 
 void applyPipelineFlags(const RenderArgs& a, RenderOptions& opt) {
-    opt.bufferSize = a.bufferSize;
-    opt.mergerQueueSize = a.mergerQueueSize;
-    opt.poolMB = a.poolMB;
-    opt.usePool = !a.noPool;
+    opt.pipeline.bufferSize = a.bufferSize;
+    opt.pipeline.mergerQueueSize = a.mergerQueueSize;
+    opt.pipeline.poolMB = a.poolMB;
+    opt.pipeline.usePool = !a.noPool;
     opt.earlyTermination = !a.noEarlyTermination;
     opt.queueOrder = a.queueOrder == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
     opt.cellOrder = parseCellOrder(a.cellOrder);
-    opt.tileSize = a.tileSize;
+    opt.pipeline.tileSize = a.tileSize;
 }
 
 } // namespace ugvr::cli

@@ -100,16 +100,16 @@ int runRender(const RenderArgs& a) {
     RenderOptions opt;
     if (a.projectors) {
         opt.projectors = a.projectors;
-        opt.mergers = a.mergers;
+        opt.pipeline.mergers = a.mergers;
     } else {
         const int hw = a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency());
-        chooseThreads(hw, opt.projectors, opt.mergers);
+        chooseThreads(hw, opt.projectors, opt.pipeline.mergers);
     }
     applyPipelineFlags(a, opt);
     opt.imageSpace = chooseImageSpace(a.parallelism, a.projectors || a.pipelineOptionGiven);
     if (opt.imageSpace && a.projectors) opt.projectors = a.projectors;  // --projectors P --mergers M --parallelism image: P threads
-    if (opt.imageSpace) opt.mergers = 0;
-    opt.bandRows = a.bandRows;
+    if (opt.imageSpace) opt.pipeline.mergers = 0;
+    opt.bands.rows = a.bandRows;
     // Before the mesh is read: a configuration that cannot run should fail in a second, not after the load.
     if (!a.reference) checkRendererMemory(opt);
 
@@ -203,11 +203,11 @@ int runRender(const RenderArgs& a) {
             {"storage_overhead_pct", ps.storageOverheadPct},
             {"vertex_duplication_pct", ps.vertexDuplicationPct},
             {"projectors", opt.projectors},
-            {"mergers", opt.mergers},
+            {"mergers", opt.pipeline.mergers},
             {"parallelism", opt.imageSpace ? "image" : "object"},
-            {"buffer_size", opt.bufferSize},
-            {"merger_queue_size", opt.mergerQueueSize},
-            {"pool", opt.usePool},
+            {"buffer_size", opt.pipeline.bufferSize},
+            {"merger_queue_size", opt.pipeline.mergerQueueSize},
+            {"pool", opt.pipeline.usePool},
             {"pool_bytes", renderer ? renderer->poolBytes() : std::size_t{0}},
             {"queue_order", a.queueOrder},
             {"cell_order", a.cellOrder},
@@ -228,7 +228,7 @@ int runRender(const RenderArgs& a) {
                     a.reference        ? "reference renderer"
                     : opt.imageSpace ? (std::to_string(opt.projectors) + " threads on image bands").c_str()
                                      : (std::to_string(opt.projectors) + " projectors + " +
-                                        (opt.mergers > 0 ? std::to_string(opt.mergers) + " mergers" : std::string("merging")))
+                                        (opt.pipeline.mergers > 0 ? std::to_string(opt.pipeline.mergers) + " mergers" : std::string("merging")))
                                            .c_str(),
                     a.reference ? "" : (std::string(", ") + isaName(activeIsa()) + " kernels").c_str(),
                     frames == 1 ? a.output.c_str() : framePath(a.output, 0, frames).c_str());

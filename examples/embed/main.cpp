@@ -38,9 +38,9 @@ void render(const std::string& meshPath, const std::string& scenePath, const std
     // The renderer starts its threads once; renderFrame could be called again for other views.
     ugvr::RenderOptions options;
     const int hardwareThreads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    ugvr::chooseThreads(hardwareThreads, options.projectors, options.mergers);
+    ugvr::chooseThreads(hardwareThreads, options.projectors, options.pipeline.mergers);
     options.imageSpace = true;  // every thread takes bands of image rows, as `ugvr render` does by default
-    options.mergers = 0;
+    options.pipeline.mergers = 0;
     ugvr::Renderer renderer(partition, tf, options);
 
     // One frame of the scene's camera (an orbit's later frames would come from ugvr::orbitCamera).

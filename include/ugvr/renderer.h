@@ -35,15 +35,11 @@ enum class CellOrder {
 };
 
 struct RenderOptions {
+    // Worker threads: the pipeline's projectors, or the image-space band workers.
     int projectors = 1;
-    int mergers = 1;               // merger threads; 0: the projectors merge (one image area per projector)
-    int bufferSize = 4096;         // segments per buffer
-    int mergerQueueSize = 1024;    // buffers per merger job queue
-    double poolMB = 0;             // 0: default (see defaultPoolBytes)
-    bool usePool = true;           // false: every buffer from the system allocator (the paper's ablation)
+    // The order in which the blocks are queued each frame (both strategies take them from one queue).
     QueueOrder queueOrder = QueueOrder::View;
     CellOrder cellOrder = CellOrder::Auto;
-    int tileSize = 16;             // pixels; tiles are interleaved across mergers
     bool skipInvisibleBlocks = true;  // blocks whose scalar range maps to zero opacity are not projected
     // Early ray termination: segments behind an interval of opacity >= kOpaqueAlpha (transmittance < 1/1024)
     // are dropped before integration, and neither a block nor a tetrahedron is projected where every pixel it
@@ -55,12 +51,25 @@ struct RenderOptions {
     // inside this axis-aligned box, so that each region's image can be composited in visibility order.
     bool clipToBox = false;
     Bounds clipBox;
-    // Image-space parallelism (the paper's future work) instead of the projector/merger pipeline: the image is
-    // cut into bands of `bandRows` rows that the `projectors` threads take in turn; a thread projects every block
-    // over its band, keeps only the band's pixels and merges them itself, so no segment crosses threads and no
-    // pool or queue is needed (mergers, the pool and the queue sizes are then unused).
+    // Image-space parallelism (the paper's future work, `bands`) instead of the projector/merger pipeline
+    // (`pipeline`, whose knobs are then unused).
     bool imageSpace = false;
-    int bandRows = 0;  // 0: three bands on one thread, four per thread on more (measured on ONERA M6, CHANGELOG.md, 0.1.0, "Pipeline and threads")
+
+    // The projector/merger pipeline: projectors hand buffers of segments from one pool to the mergers' queues.
+    struct Pipeline {
+        int mergers = 1;             // merger threads; 0: the projectors merge (one image area per projector)
+        int bufferSize = 4096;       // segments per buffer
+        int mergerQueueSize = 1024;  // buffers per merger job queue
+        double poolMB = 0;           // 0: default (see defaultPoolBytes)
+        bool usePool = true;         // false: every buffer from the system allocator (the paper's ablation)
+        int tileSize = 16;           // pixels; tiles are interleaved across mergers
+    } pipeline;
+    // Image-space bands: the image is cut into bands of `rows` rows that the `projectors` threads take in turn;
+    // a thread projects every block over its band, keeps only the band's pixels and merges them itself, so no
+    // segment crosses threads and no pool or queue is needed.
+    struct Bands {
+        int rows = 0;  // 0: three bands on one thread, four per thread on more (measured on ONERA M6, CHANGELOG.md, 0.1.0, "Pipeline and threads")
+    } bands;
 };
 
 // --threads N: projector and merger thread counts for N hardware threads.

@@ -107,7 +107,7 @@ int DistributedRenderer::projectors() const { return std::max(1, impl_->options.
 // Merger threads per rank: the segment exchange always has them; the composite strategy's threaded
 // renderer may have none (the projectors merge, RenderOptions::mergers = 0).
 int DistributedRenderer::mergers() const {
-    const int m = impl_->options.render.mergers;
+    const int m = impl_->options.render.pipeline.mergers;
     return impl_->options.strategy == Strategy::Segments ? std::max(1, m) : std::max(0, m);
 }
 

@@ -176,27 +176,27 @@ struct SegmentExchange::Impl {
     }
 
     Impl(MPI_Comm c, const Partition& p, const TransferFunction& t, const RenderOptions& o, int receiveBuffers)
-        : comm(c), partition(p), tf(t), options(o), bufferSize(static_cast<std::uint32_t>(o.bufferSize)),
-          projectorCount(std::max(1, o.projectors)), mergerCount(std::max(1, o.mergers)),
+        : comm(c), partition(p), tf(t), options(o), bufferSize(static_cast<std::uint32_t>(o.pipeline.bufferSize)),
+          projectorCount(std::max(1, o.projectors)), mergerCount(std::max(1, o.pipeline.mergers)),
           culling(p, tf, o.skipInvisibleBlocks) {
         MPI_Comm_rank(comm, &me);
         MPI_Comm_size(comm, &ranks);
         int shift = 0;
-        while ((1 << shift) < options.tileSize) ++shift;
+        while ((1 << shift) < options.pipeline.tileSize) ++shift;
         tileBits = 2 * shift;
         tileMask = (1u << tileBits) - 1;
 
         // The pool as the threaded pipeline sizes it, counting every destination (other ranks and own mergers).
         RenderOptions sizing = options;
         sizing.projectors = projectorCount;
-        sizing.mergers = ranks - 1 + mergerCount;
+        sizing.pipeline.mergers = ranks - 1 + mergerCount;
         const std::size_t poolBytes =
-            options.poolMB > 0 ? static_cast<std::size_t>(options.poolMB * 1024 * 1024) : defaultPoolBytes(sizing);
+            options.pipeline.poolMB > 0 ? static_cast<std::size_t>(options.pipeline.poolMB * 1024 * 1024) : defaultPoolBytes(sizing);
         const std::size_t bufferBytes = bufferSize * sizeof(RaySegment);
-        pool = std::make_unique<SegmentPool>(bufferSize, std::max<std::size_t>(2, poolBytes / bufferBytes), options.usePool);
+        pool = std::make_unique<SegmentPool>(bufferSize, std::max<std::size_t>(2, poolBytes / bufferBytes), options.pipeline.usePool);
         for (int m = 0; m < mergerCount; ++m) {
             auto s = std::make_unique<MergerState>();
-            s->queue = std::make_unique<WorkQueue>(static_cast<std::size_t>(options.mergerQueueSize));
+            s->queue = std::make_unique<WorkQueue>(static_cast<std::size_t>(options.pipeline.mergerQueueSize));
             mergers.push_back(std::move(s));
         }
         if (ranks > 1) slotCount = receiveBuffers > 0 ? receiveBuffers : std::clamp(2 * (ranks - 1), 4, 32);
@@ -613,7 +613,7 @@ struct SegmentExchange::Impl {
         if (me == 0 && (out.width != view.width || out.height != view.height)) out = Image(view.width, view.height);
         updateProjectionSetup(setup, view, culling.sceneDiagonal());
         if (view.width != tilesWidth || view.height != tilesHeight) {
-            tiles = TileMap(view.width, view.height, options.tileSize, ranks);
+            tiles = TileMap(view.width, view.height, options.pipeline.tileSize, ranks);
             tilesWidth = view.width;
             tilesHeight = view.height;
             owned.assign(tiles.localPixels(me), Rgba{});

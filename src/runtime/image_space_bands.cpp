@@ -20,7 +20,7 @@ constexpr std::size_t kAcrossBlocksBandPixels = 131072;
 constexpr std::size_t kBandBufferSegments = 1024;  // a thread's segments between merges (L1-sized)
 
 RenderOptions withoutMergers(RenderOptions o) {
-    o.mergers = 0;  // no segment hand-off: nothing for merger threads, the pool or the queues
+    o.pipeline.mergers = 0;  // no segment hand-off: nothing for merger threads, the pool or the queues
     return o;
 }
 
@@ -110,7 +110,7 @@ void ImageSpaceBands::prepareBlocks(const View& view) {
 }
 
 int ImageSpaceBands::chooseBandRows(const View& view) const {
-    if (options_.bandRows > 0) return options_.bandRows;
+    if (options_.bands.rows > 0) return options_.bands.rows;
     // One thread: three bands (merger state per band in cache, little duplicated work); more: four per
     // thread, which balance the last bands better. In the order across blocks (a close-up), where every
     // band walks the whole order and sets up again each tetrahedron it reaches, two per thread while a

@@ -8,10 +8,10 @@
 
 namespace ugvr {
 
-int mergerAreas(const RenderOptions& o) { return o.mergers > 0 ? o.mergers : std::max(1, o.projectors); }
+int mergerAreas(const RenderOptions& o) { return o.pipeline.mergers > 0 ? o.pipeline.mergers : std::max(1, o.projectors); }
 
 std::size_t defaultPoolBytes(const RenderOptions& o) {
-    const std::size_t bufferBytes = static_cast<std::size_t>(o.bufferSize) * sizeof(RaySegment);
+    const std::size_t bufferBytes = static_cast<std::size_t>(o.pipeline.bufferSize) * sizeof(RaySegment);
     const std::size_t areas = static_cast<std::size_t>(mergerAreas(o));
     const std::size_t minimum = (static_cast<std::size_t>(o.projectors) * areas + 2 * areas + 2) * bufferBytes;
     return std::max<std::size_t>(16u << 20, minimum);
@@ -22,23 +22,23 @@ namespace {
 constexpr long kWaitSliceUs = 200;
 
 std::unique_ptr<SegmentPool> makePool(const RenderOptions& o) {
-    const std::size_t poolBytes = o.poolMB > 0 ? static_cast<std::size_t>(o.poolMB * 1024 * 1024) : defaultPoolBytes(o);
-    const std::size_t bufferSegments = static_cast<std::size_t>(o.bufferSize);
+    const std::size_t poolBytes = o.pipeline.poolMB > 0 ? static_cast<std::size_t>(o.pipeline.poolMB * 1024 * 1024) : defaultPoolBytes(o);
+    const std::size_t bufferSegments = static_cast<std::size_t>(o.pipeline.bufferSize);
     const std::size_t count = std::max<std::size_t>(2, poolBytes / (bufferSegments * sizeof(RaySegment)));
-    return std::make_unique<SegmentPool>(bufferSegments, count, o.usePool);
+    return std::make_unique<SegmentPool>(bufferSegments, count, o.pipeline.usePool);
 }
 
 } // namespace
 
 ObjectSpacePipeline::ObjectSpacePipeline(const Partition& partition, const TransferFunction& tf, const RenderOptions& options)
-    : RenderStrategy(partition, tf, options), areas_(mergerAreas(options)), mergerThreads_(options.mergers > 0),
-      bufferSize_(static_cast<std::uint32_t>(options.bufferSize)), pool_(makePool(options)) {
+    : RenderStrategy(partition, tf, options), areas_(mergerAreas(options)), mergerThreads_(options.pipeline.mergers > 0),
+      bufferSize_(static_cast<std::uint32_t>(options.pipeline.bufferSize)), pool_(makePool(options)) {
     for (int m = 0; m < areas_; ++m) {
         auto s = std::make_unique<MergerState>();
-        s->queue = std::make_unique<MergerQueue>(static_cast<std::size_t>(options_.mergerQueueSize));
+        s->queue = std::make_unique<MergerQueue>(static_cast<std::size_t>(options_.pipeline.mergerQueueSize));
         mergers_.push_back(std::move(s));
     }
-    mergerState_.resize(options_.mergers);
+    mergerState_.resize(options_.pipeline.mergers);
     for (int i = 0; i < options_.projectors; ++i) {
         auto s = std::make_unique<ProjectorThread>();
         s->sink.pipeline = this;
@@ -46,7 +46,7 @@ ObjectSpacePipeline::ObjectSpacePipeline(const Partition& partition, const Trans
         projectorState_.push_back(std::move(s));
     }
     for (int i = 0; i < options_.projectors; ++i) addWorker([this, i] { projectorFrame(i); });
-    for (int m = 0; m < options_.mergers; ++m) addWorker([this, m] { mergerFrame(m); });
+    for (int m = 0; m < options_.pipeline.mergers; ++m) addWorker([this, m] { mergerFrame(m); });
 }
 
 ObjectSpacePipeline::~ObjectSpacePipeline() { stopWorkers(); }
@@ -55,7 +55,7 @@ ObjectSpacePipeline::~ObjectSpacePipeline() { stopWorkers(); }
 
 void ObjectSpacePipeline::prepareFrame(const View& view) {
     if (view.width != tilesWidth_ || view.height != tilesHeight_) {
-        tiles_ = TileMap(view.width, view.height, options_.tileSize, areas_);
+        tiles_ = TileMap(view.width, view.height, options_.pipeline.tileSize, areas_);
         tilesWidth_ = view.width;
         tilesHeight_ = view.height;
     }

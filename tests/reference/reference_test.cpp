@@ -67,7 +67,7 @@ void expectPipelineMatchesReference(const RealScene& rs) {
     const Partition partition = buildPartition(mesh, defaultKdLevels(mesh.tetCount()));
     RenderOptions o;
     o.projectors = 2;
-    o.mergers = 2;
+    o.pipeline.mergers = 2;
     Renderer renderer(partition, tf, o);
     FrameStats stats;
     const Image fast = renderer.renderFrame(view, &stats);

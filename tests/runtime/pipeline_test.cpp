@@ -66,9 +66,9 @@ Scenario jitteredCube(int n, std::function<bool(int, int, int)> omit = {}) {
 RenderOptions options(int p, int m, int b = 256) {
     RenderOptions o;
     o.projectors = p;
-    o.mergers = m;
-    o.bufferSize = b;
-    o.mergerQueueSize = 8;
+    o.pipeline.mergers = m;
+    o.pipeline.bufferSize = b;
+    o.pipeline.mergerQueueSize = 8;
     return o;
 }
 
@@ -184,7 +184,7 @@ TEST(Pipeline, ImageDoesNotDependOnThreadsBuffersOrQueueOrder) {
     for (const Config& c : configs) {
         RenderOptions o = options(c.p, c.m, c.b);
         o.queueOrder = c.order;
-        o.tileSize = c.tile;
+        o.pipeline.tileSize = c.tile;
         o.cellOrder = c.cells;
         const Partition partition = buildPartition(s.mesh, c.levels);
         Renderer renderer(partition, s.tf, o);
@@ -203,9 +203,9 @@ TEST(Pipeline, TinyPoolIsSlowButRight) {
     for (int mergers : {3, 0})
         for (bool pool : {true, false}) {
             RenderOptions o = options(3, mergers, 8);
-            o.poolMB = 1e-6;  // rounds up to the minimum of two buffers
-            o.usePool = pool;
-            o.mergerQueueSize = 1;
+            o.pipeline.poolMB = 1e-6;  // rounds up to the minimum of two buffers
+            o.pipeline.usePool = pool;
+            o.pipeline.mergerQueueSize = 1;
             FrameStats stats;
             const Image img = test::renderPipeline(s.mesh, s.tf, view, o, 3, &stats);
             EXPECT_LE(compareImages(img, base, kBackground).maxAbs, 1.0) << "M" << mergers;
@@ -308,9 +308,9 @@ namespace {
 RenderOptions imageSpace(int threads, int bandRows) {
     RenderOptions o;
     o.projectors = threads;
-    o.mergers = 0;
+    o.pipeline.mergers = 0;
     o.imageSpace = true;
-    o.bandRows = bandRows;
+    o.bands.rows = bandRows;
     return o;
 }
 
@@ -443,8 +443,8 @@ TEST(PipelineObjectSpace, ProjectorsSkipWhatTheMergersFoundOpaque) {
     const Image exact = test::renderPipeline(s.mesh, s.tf, close, exactOptions, 5);
     for (const QueueOrder order : {QueueOrder::View, QueueOrder::Alternate}) {
         RenderOptions o = options(1, 1, 64);
-        o.mergerQueueSize = 1;
-        o.poolMB = 4.0 * 64 * sizeof(RaySegment) / (1024.0 * 1024.0);  // four buffers
+        o.pipeline.mergerQueueSize = 1;
+        o.pipeline.poolMB = 4.0 * 64 * sizeof(RaySegment) / (1024.0 * 1024.0);  // four buffers
         o.queueOrder = order;
         const Partition partition = buildPartition(s.mesh, 5);
         Renderer renderer(partition, s.tf, o);

@@ -56,24 +56,24 @@ TEST(Stress, RandomConfigurationsAndTinyPoolGiveTheSameImage) {
     while (frame < frames) {
         RenderOptions o;
         o.projectors = pick(1, 4);
-        o.mergers = pick(0, 4);  // 0: no merger threads, the projectors merge
+        o.pipeline.mergers = pick(0, 4);  // 0: no merger threads, the projectors merge
         const int bufferChoice[] = {1, 2, 3, 7, 16, 64, 200, 1024};
-        o.bufferSize = bufferChoice[pick(0, 7)];
-        o.mergerQueueSize = pick(1, 6);
-        o.tileSize = 1 << pick(0, 5);
+        o.pipeline.bufferSize = bufferChoice[pick(0, 7)];
+        o.pipeline.mergerQueueSize = pick(1, 6);
+        o.pipeline.tileSize = 1 << pick(0, 5);
         o.queueOrder = pick(0, 1) ? QueueOrder::Alternate : QueueOrder::View;
-        o.usePool = pick(0, 7) != 0;
+        o.pipeline.usePool = pick(0, 7) != 0;
         // Two to five buffers in all: far fewer than projectors x mergers, so the pool keeps running dry.
-        o.poolMB = pick(2, 5) * o.bufferSize * double(sizeof(RaySegment)) / (1024.0 * 1024.0);
+        o.pipeline.poolMB = pick(2, 5) * o.pipeline.bufferSize * double(sizeof(RaySegment)) / (1024.0 * 1024.0);
         const int p = pick(0, 3);
         o.imageSpace = pick(0, 4) == 0;  // image-space bands: the threads project and merge their own rows
-        o.bandRows = pick(0, 40);
+        o.bands.rows = pick(0, 40);
         const CellOrder cellOrders[] = {CellOrder::Auto, CellOrder::Visibility, CellOrder::KdTree};
         o.cellOrder = cellOrders[pick(0, 2)];
-        const std::string config = std::string(o.imageSpace ? "image bands " + std::to_string(o.bandRows) + " " : "") + "P" + std::to_string(o.projectors) + " M" + std::to_string(o.mergers) + " B" +
-                                   std::to_string(o.bufferSize) + " Q" + std::to_string(o.mergerQueueSize) + " T" +
-                                   std::to_string(o.tileSize) + (o.queueOrder == QueueOrder::Alternate ? " alt" : " view") +
-                                   (o.usePool ? "" : " nopool") + " L" + std::to_string(levelsChoice[p]) +
+        const std::string config = std::string(o.imageSpace ? "image bands " + std::to_string(o.bands.rows) + " " : "") + "P" + std::to_string(o.projectors) + " M" + std::to_string(o.pipeline.mergers) + " B" +
+                                   std::to_string(o.pipeline.bufferSize) + " Q" + std::to_string(o.pipeline.mergerQueueSize) + " T" +
+                                   std::to_string(o.pipeline.tileSize) + (o.queueOrder == QueueOrder::Alternate ? " alt" : " view") +
+                                   (o.pipeline.usePool ? "" : " nopool") + " L" + std::to_string(levelsChoice[p]) +
                                    (o.cellOrder == CellOrder::KdTree ? " kd" : o.cellOrder == CellOrder::Visibility ? " sorted" : " auto");
         Renderer renderer(partitions[p], tf, o);
         ++renderers;
