@@ -2,9 +2,10 @@
 // projectors and mergers inside each rank (docs/distributed.md, "segments").
 //
 // Memory is bounded: projectors draw every buffer from one pool of fixed size (a full pool makes them wait,
-// handing in their partly filled buffers first, as in the threaded pipeline); buffers for other ranks are
-// sent with MPI_Issend, whose completion means the receiver has taken the message, so no rank can run ahead
-// and pile messages up in another's memory; each rank receives into a fixed number of posted buffers.
+// handing in their partly filled buffers first, as in the threaded pipeline: runtime/buffer_routing.h);
+// buffers for other ranks are sent with MPI_Issend, whose completion means the receiver has taken the
+// message, so no rank can run ahead and pile messages up in another's memory; each rank receives into a
+// fixed number of posted buffers.
 //
 // No cycle of waits: mergers depend on nothing but their queues; a receive buffer is posted again as soon as
 // every merger has read it; a send completes once its receiver has posted a buffer; a projector's pool
@@ -31,6 +32,7 @@
 #include "projection/block_culling.h"
 #include "projection/tet_projector.h"
 #include "runtime/bounded_queue.h"
+#include "runtime/buffer_routing.h"
 #include "runtime/frame_gate.h"
 #include "runtime/segment_pool.h"
 #include "runtime/tile_map.h"
@@ -39,9 +41,6 @@ namespace ugvr::dist {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-constexpr long kWaitSliceUs = 200;
 // How long the communicating thread naps when a round of polling moved nothing: from short against a
 // buffer's worth of projection (a millisecond or so), doubling while nothing moves, so that a rank waiting
 // long for others does not steal a core from projectors (its own, or other ranks' on the same node).
@@ -79,10 +78,9 @@ struct SegmentExchange::Impl {
     };
 
     // Routes a projector's segments into one buffer per destination: another rank, or a merger of this rank.
-    struct Sink : NoOcclusion {
+    // Its open buffers: [0, ranks) for the ranks (its own entry unused), then this rank's mergers.
+    struct Sink : NoOcclusion, OpenBuffers {
         Impl* impl = nullptr;
-        std::vector<SegmentBuffer*> current;  // [0, ranks): ranks (own entry unused); then this rank's mergers
-        double waitMs = 0;
 
         // A projector's segment (through StagedSink).
         void take(int row, int col, const RaySegment& s) {
@@ -103,14 +101,7 @@ struct SegmentExchange::Impl {
             }
         }
         void flush() {
-            for (std::size_t d = 0; d < current.size(); ++d) {
-                if (!current[d]) continue;
-                if (current[d]->count > 0)
-                    impl->submit(static_cast<int>(d), current[d], *this);
-                else
-                    impl->pool->release(current[d]);
-                current[d] = nullptr;
-            }
+            routing::flush(*impl->pool, *this, [&](int d, SegmentBuffer* b) { impl->submit(d, b, *this); });
         }
     };
 
@@ -260,41 +251,14 @@ struct SegmentExchange::Impl {
     }
 
     bool helpMerge(int preferred) {
-        for (int k = 0; k < mergerCount; ++k) {
-            const int m = (preferred + k) % mergerCount;
-            MergerState& s = *mergers[m];
-            if (s.queue->empty() || !s.mutex.try_lock()) continue;
-            WorkItem w;
-            const bool got = s.queue->tryPop(w);
-            if (got) merge(m, s, w);
-            s.mutex.unlock();
-            if (got) {
-                done(w);
-                return true;
-            }
-        }
-        return false;
+        return routing::helpMerge(
+            mergers, preferred, [this](int m, MergerState& s, const WorkItem& w) { merge(m, s, w); },
+            [this](const WorkItem& w) { done(w); });
     }
 
     SegmentBuffer* acquireBuffer(Sink& sink) {
-        if (SegmentBuffer* b = pool->tryAcquire()) return b;
-        // As in the threaded pipeline: hand in partly filled buffers first so that buffers held by waiting
-        // projectors can never starve the rest, then merge while waiting.
-        const auto t0 = Clock::now();
-        for (std::size_t d = 0; d < sink.current.size(); ++d)
-            if (sink.current[d] && sink.current[d]->count > 0) {
-                SegmentBuffer* partial = sink.current[d];
-                sink.current[d] = nullptr;
-                submit(static_cast<int>(d), partial, sink);
-            }
-        SegmentBuffer* b = nullptr;
-        int round = 0;
-        while (!(b = pool->tryAcquire())) {
-            if (helpMerge(round++)) continue;
-            if ((b = pool->acquireFor(kWaitSliceUs))) break;
-        }
-        sink.waitMs += msSince(t0);
-        return b;
+        return routing::acquire(
+            *pool, sink, [&](int d, SegmentBuffer* b) { submit(d, b, sink); }, [this](int round) { return helpMerge(round); });
     }
 
     void submit(int dest, SegmentBuffer* b, Sink& sink) {
@@ -308,18 +272,7 @@ struct SegmentExchange::Impl {
             return;
         }
         const int m = dest - ranks;
-        WorkQueue& q = *mergers[m]->queue;
-        const WorkItem w{b, -1};
-        if (q.tryPush(w)) return;
-        const auto t0 = Clock::now();
-        for (;;) {
-            if (helpMerge(m)) {
-                if (q.tryPush(w)) break;
-                continue;
-            }
-            if (q.pushFor(w, kWaitSliceUs)) break;
-        }
-        sink.waitMs += msSince(t0);
+        routing::push(*mergers[m]->queue, WorkItem{b, -1}, sink, [&] { return helpMerge(m); });
     }
 
     // ---- worker threads --------------------------------------------------------------------------------

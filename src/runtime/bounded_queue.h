@@ -14,6 +14,7 @@ namespace ugvr {
 template <class T>
 class BoundedQueue {
 public:
+    using Item = T;
     explicit BoundedQueue(std::size_t capacity) : ring_(capacity) {}
 
     // Starts a frame: empty and open.

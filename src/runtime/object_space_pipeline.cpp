@@ -19,8 +19,6 @@ std::size_t defaultPoolBytes(const RenderOptions& o) {
 
 namespace {
 
-constexpr long kWaitSliceUs = 200;
-
 std::unique_ptr<SegmentPool> makePool(const RenderOptions& o) {
     const std::size_t poolBytes = o.pipeline.poolMB > 0 ? static_cast<std::size_t>(o.pipeline.poolMB * 1024 * 1024) : defaultPoolBytes(o);
     const std::size_t bufferSegments = static_cast<std::size_t>(o.pipeline.bufferSize);
@@ -102,70 +100,24 @@ bool ObjectSpacePipeline::RoutingSink::hidden(int r0, int r1, int c0, int c1, fl
 }
 
 void ObjectSpacePipeline::RoutingSink::flush() {
-    for (std::size_t m = 0; m < current.size(); ++m)
-        if (current[m]) {
-            if (current[m]->count > 0)
-                pipeline->submit(static_cast<int>(m), current[m], *this);
-            else
-                pipeline->pool_->release(current[m]);
-            current[m] = nullptr;
-        }
+    routing::flush(*pipeline->pool_, *this, [&](int m, SegmentBuffer* b) { pipeline->submit(m, b, *this); });
 }
 
 // Merges one queued buffer of any area whose state is free; true if it did.
 bool ObjectSpacePipeline::helpMerge(int preferred) {
-    const int n = static_cast<int>(mergers_.size());
-    for (int k = 0; k < n; ++k) {
-        MergerState& s = *mergers_[(preferred + k) % n];
-        if (s.queue->empty() || !s.mutex.try_lock()) continue;
-        SegmentBuffer* b = nullptr;
-        if (s.queue->tryPop(b)) s.merger.addBuffer(b->segments, b->count);
-        s.mutex.unlock();
-        if (b) {
-            pool_->release(b);
-            return true;
-        }
-    }
-    return false;
+    return routing::helpMerge(
+        mergers_, preferred, [](int, MergerState& s, SegmentBuffer* b) { s.merger.addBuffer(b->segments, b->count); },
+        [this](SegmentBuffer* b) { pool_->release(b); });
 }
 
 SegmentBuffer* ObjectSpacePipeline::acquireBuffer(RoutingSink& sink) {
-    if (SegmentBuffer* b = pool_->tryAcquire()) return b;
-    // The pool is dry. Hand in this projector's partly filled buffers first, so that buffers held by
-    // waiting projectors can never starve the mergers (no deadlock however small the pool), then merge
-    // while waiting.
-    ++sink.poolWaits;
-    const auto t0 = Clock::now();
-    for (std::size_t m = 0; m < sink.current.size(); ++m)
-        if (sink.current[m] && sink.current[m]->count > 0) {
-            SegmentBuffer* partial = sink.current[m];
-            sink.current[m] = nullptr;
-            submit(static_cast<int>(m), partial, sink);
-        }
-    SegmentBuffer* b = nullptr;
-    int round = 0;
-    while (!(b = pool_->tryAcquire())) {
-        if (helpMerge(round++)) continue;
-        b = pool_->acquireFor(kWaitSliceUs);
-        if (b) break;
-    }
-    sink.waitMs += msSince(t0);
-    return b;
+    return routing::acquire(
+        *pool_, sink, [&](int m, SegmentBuffer* b) { submit(m, b, sink); }, [this](int round) { return helpMerge(round); });
 }
 
 void ObjectSpacePipeline::submit(int m, SegmentBuffer* b, RoutingSink& sink) {
     if (!mergerThreads_ && mergeNow(m, b)) return;
-    MergerQueue& q = *mergers_[m]->queue;
-    if (q.tryPush(b)) return;
-    const auto t0 = Clock::now();
-    for (;;) {
-        if (helpMerge(m)) {
-            if (q.tryPush(b)) break;
-            continue;
-        }
-        if (q.pushFor(b, kWaitSliceUs)) break;
-    }
-    sink.waitMs += msSince(t0);
+    routing::push(*mergers_[m]->queue, b, sink, [&] { return helpMerge(m); });
 }
 
 // No merger threads: merge a full buffer at once if its area is free, with what was queued for it

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "runtime/bounded_queue.h"
+#include "runtime/buffer_routing.h"
 #include "runtime/render_strategy.h"
 #include "runtime/segment_pool.h"
 #include "runtime/tile_map.h"
@@ -34,11 +35,8 @@ private:
     };
 
     // Routes a projector's segments into its per-area buffers.
-    struct RoutingSink {
+    struct RoutingSink : OpenBuffers {
         ObjectSpacePipeline* pipeline = nullptr;
-        std::vector<SegmentBuffer*> current;
-        double waitMs = 0;
-        std::uint64_t poolWaits = 0;
 
         // A projector's segment (through StagedSink): into the buffer of the area owning its tile.
         void take(int row, int col, const RaySegment& s) {

@@ -3,7 +3,6 @@
 // across frames and the frame gate between them and the main thread, each frame's view set-up and block queue,
 // and the frame statistics. A strategy adds its own per-frame preparation, its workers' per-frame work and its
 // share of the statistics.
-#include <chrono>
 #include <functional>
 #include <string>
 #include <thread>
@@ -12,15 +11,11 @@
 #include "merging/interval_merger.h"
 #include "projection/block_culling.h"
 #include "projection/tet_projector.h"
+#include "runtime/clock.h"
 #include "runtime/frame_gate.h"
 #include "ugvr/renderer.h"
 
 namespace ugvr {
-
-using Clock = std::chrono::steady_clock;
-inline double msSince(Clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 // One worker thread's share of a frame's statistics.
 struct WorkerStats {
