@@ -7,7 +7,7 @@
 //   mergers:     each owns interleaved image tiles, integrates and merges arriving segments into per-pixel
 //                intervals, and composites its pixels when the frame's segments are all in.
 // With imageSpace the threads instead take bands of image rows and do both jobs for their band.
-// With mergers = 0 there are no merger threads: the image has one area per projector and the projectors
+// With pipeline.mergers = 0 there are no merger threads: the image has one area per projector and the projectors
 // merge full buffers themselves (a free area at once, a busy one later): --threads 1 is one thread.
 // All segment buffers come from one pool allocated up front (memory-on-demand, paper 3.4).
 #include <cstdint>

@@ -5,6 +5,8 @@ namespace ugvr {
 RenderStrategy::RenderStrategy(const Partition& partition, const TransferFunction& tf, const RenderOptions& options)
     : partition_(partition), tf_(tf), options_(options), culling_(partition, tf_, options.skipInvisibleBlocks) {}
 
+RenderStrategy::~RenderStrategy() { stopWorkers(); }
+
 void RenderStrategy::addWorker(std::function<void()> frameWork) {
     threads_.emplace_back([this, work = std::move(frameWork)] {
         std::uint64_t seen = 0;

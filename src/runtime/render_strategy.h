@@ -4,7 +4,6 @@
 // and the frame statistics. A strategy adds its own per-frame preparation, its workers' per-frame work and its
 // share of the statistics.
 #include <functional>
-#include <string>
 #include <thread>
 #include <vector>
 
@@ -25,7 +24,7 @@ struct WorkerStats {
 
 class RenderStrategy {
 public:
-    virtual ~RenderStrategy() = default;
+    virtual ~RenderStrategy();
     RenderStrategy(const RenderStrategy&) = delete;
     RenderStrategy& operator=(const RenderStrategy&) = delete;
 
@@ -38,7 +37,8 @@ protected:
 
     // Starts a worker thread that runs `frameWork` once per frame, until stopWorkers.
     void addWorker(std::function<void()> frameWork);
-    // Every strategy's destructor calls this first: the workers run its own members.
+    // Every strategy's destructor calls this first: the workers run its own members. (The base's destructor
+    // calls it too, for a strategy whose constructor threw after starting workers that never ran a frame.)
     void stopWorkers();
 
     // The main thread, after the shared set-up and before the workers start: the strategy's own preparation.
