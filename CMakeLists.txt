@@ -56,6 +56,16 @@ if(UGVR_MARCH_NATIVE)
     add_compile_options(-march=native)
   endif()
 endif()
+# ugvr_vector_kernels(SOURCE...): the per-ISA kernel translation units of a src/ folder, added to ugvr_core. Under
+# AddressSanitizer their functions keep their frames on the real stack: with detect_stack_use_after_return ASan
+# moves frames to a fake stack that does not keep GCC's realignment of 64-byte vector spills, and an aligned
+# AVX-512 load from such a frame faults.
+function(ugvr_vector_kernels)
+  target_sources(ugvr_core PRIVATE ${ARGN})
+  if(UGVR_SANITIZE STREQUAL "address")
+    set_source_files_properties(${ARGN} DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES COMPILE_OPTIONS "--param=asan-use-after-return=0")
+  endif()
+endfunction()
 if(UGVR_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -1,4 +1,4 @@
 target_sources(ugvr_core PRIVATE tet_projector.cpp block_culling.cpp tet_kernels.cpp tet_kernel_scalar.cpp)
 if(UGVR_KERNELS_X86)
-  target_sources(ugvr_core PRIVATE tet_kernel_avx2.cpp tet_kernel_avx512.cpp)
+  ugvr_vector_kernels(tet_kernel_avx2.cpp tet_kernel_avx512.cpp)
 endif()
