@@ -67,7 +67,7 @@ PY
   "$new" "${args[@]}" --quiet -o "$work/native.png"
   qemu=$(qemu-x86_64 -cpu max "$new" "${args[@]}" -o "$work/qemu.png")
   valgrind --tool=none -q "$new" "${args[@]}" --quiet -o "$work/valgrind.png"
-  python3 - "$work/native.png" "$work/qemu.png" "$work/valgrind.png" "$qemu" <<'PY'
+  /usr/bin/python3 - "$work/native.png" "$work/qemu.png" "$work/valgrind.png" "$qemu" <<'PY'
 import sys, vtk
 from vtk.util.numpy_support import vtk_to_numpy
 def read(p):
