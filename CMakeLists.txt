@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.24)  # 3.24: $<LINK_LIBRARY:WHOLE_ARCHIVE,...> makes libugvr.so (cmake/UgvrInstall.cmake)
+cmake_minimum_required(VERSION 3.24)
 project(ugvr VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -84,9 +84,8 @@ endif()
 
 # The library. ugvr_core is the static library libugvr.a (installed as ugvr::ugvr_static); src/*/ add their
 # sources to it, and the ugvr executable, the tests, benchmarks and fuzzers link it. The shared library
-# libugvr.so (ugvr_shared, installed as ugvr::ugvr) is made of the same objects (cmake/UgvrInstall.cmake), so
-# they are compiled once, position-independent. -fno-semantic-interposition keeps -fPIC from costing the
-# executable anything: without it GCC may not inline or call directly a function another library could replace.
+# libugvr.so (ugvr_shared, installed as ugvr::ugvr) is compiled from the same sources a second time,
+# position-independent (cmake/UgvrInstall.cmake): -fPIC cost the executable 1-2 % of a frame.
 add_library(ugvr_core STATIC)
 if(UGVR_KERNELS_X86)
   target_compile_definitions(ugvr_core PRIVATE UGVR_KERNELS_AVX2=1 UGVR_KERNELS_AVX512=1)
@@ -94,12 +93,8 @@ else()
   target_compile_definitions(ugvr_core PRIVATE UGVR_KERNELS_AVX2=0 UGVR_KERNELS_AVX512=0)
 endif()
 add_library(ugvr::ugvr_static ALIAS ugvr_core)
-set_target_properties(ugvr_core PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME ugvr EXPORT_NAME ugvr_static)
+set_target_properties(ugvr_core PROPERTIES OUTPUT_NAME ugvr EXPORT_NAME ugvr_static)
 include(CheckCXXCompilerFlag)
-check_cxx_compiler_flag(-fno-semantic-interposition UGVR_HAVE_NO_SEMANTIC_INTERPOSITION)
-if(UGVR_HAVE_NO_SEMANTIC_INTERPOSITION)
-  target_compile_options(ugvr_core PRIVATE -fno-semantic-interposition)
-endif()
 target_compile_features(ugvr_core PUBLIC cxx_std_20)  # the headers are C++20 (<span>, <bit>)
 target_include_directories(ugvr_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

@@ -3,17 +3,37 @@
 # Included by the top-level CMakeLists after src/ and apps/, so that every source of ugvr_core is known.
 include(CMakePackageConfigHelpers)
 
-# The shared library: every object of libugvr.a, linked whole (the objects are position-independent). A target
-# needs a source of its own; this one is empty.
-file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/ugvr_shared.cpp
-     CONTENT "// libugvr.so is the whole of libugvr.a (target ugvr_core); this file only gives its target a source.\n")
-add_library(ugvr_shared SHARED ${PROJECT_BINARY_DIR}/ugvr_shared.cpp)
+# The shared library: libugvr.a's sources compiled once more, position-independent (ugvr_pic), with the same
+# definitions, include folders, options and dependencies. -fno-semantic-interposition lets GCC inline and
+# call directly the library's own functions, which -fPIC alone would route through the PLT.
+get_target_property(UGVR_LIBRARY_SOURCES ugvr_core SOURCES)
+add_library(ugvr_pic OBJECT ${UGVR_LIBRARY_SOURCES})
+set_target_properties(ugvr_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_definitions(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,COMPILE_DEFINITIONS>)
+target_include_directories(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,INCLUDE_DIRECTORIES>)
+target_compile_options(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,COMPILE_OPTIONS>)
+# ugvr_core's dependencies (the top-level CMakeLists and src/distributed).
+set(UGVR_LIBRARY_DEPENDENCIES Threads::Threads nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG pugixml::pugixml
+    PkgConfig::CERF)
+if(UGVR_HAVE_MPI)
+  list(APPEND UGVR_LIBRARY_DEPENDENCIES MPI::MPI_CXX)
+endif()
+target_link_libraries(ugvr_pic PRIVATE ${UGVR_LIBRARY_DEPENDENCIES})
+check_cxx_compiler_flag(-fno-semantic-interposition UGVR_HAVE_NO_SEMANTIC_INTERPOSITION)
+if(UGVR_HAVE_NO_SEMANTIC_INTERPOSITION)
+  target_compile_options(ugvr_pic PRIVATE -fno-semantic-interposition)
+endif()
+add_library(ugvr_shared SHARED)
 add_library(ugvr::ugvr ALIAS ugvr_shared)
 # No ABI promise between 0.x versions: the soname names major.minor (libugvr.so.0.1).
 set_target_properties(ugvr_shared PROPERTIES
   OUTPUT_NAME ugvr EXPORT_NAME ugvr
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-target_link_libraries(ugvr_shared PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,ugvr_core>")
+target_link_libraries(ugvr_shared PRIVATE ugvr_pic ${UGVR_LIBRARY_DEPENDENCIES})
+# The sanitizer and fuzzing builds test the static library only.
+if(UGVR_SANITIZE OR UGVR_FUZZ)
+  set_target_properties(ugvr_pic ugvr_shared PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
 # What a program using libugvr.so needs: the headers, threads, and the MPI flag the headers are built with.
 # (ZLIB, PNG, pugixml, libcerf and MPI stay private: libugvr.so's own dependencies.)
 target_include_directories(ugvr_shared PUBLIC
