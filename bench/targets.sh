@@ -12,18 +12,20 @@ DATA=../shared/data/onera-m6
 SCENES=bench/scenes
 OUT=docs/benchmarks
 mkdir -p "$OUT"
+images=$(mktemp -d)  # the renders' images are not kept, only their stats
+trap 'rm -rf "$images"' EXIT
 N=$(nproc)
 for view in full wing; do
   "$UGVR" bench "$DATA/onera-m6.vtu" --scene "$SCENES/onera-$view.json" --views 10 --rounds 3 --interleave frames --sweep threads=1,$N \
     --label "targets-$view" --csv "$OUT/targets-$view.csv" --quiet
   "$UGVR" render "$DATA/onera-m6.vtu" --scene "$SCENES/onera-$view.json" --frames 10 --threads "$N" \
-    -o "/tmp/ugvr-targets-$view.png" --stats "$OUT/targets-$view-stats.json" --quiet
+    -o "$images/targets-$view.png" --stats "$OUT/targets-$view-stats.json" --quiet
 done
 if [[ -f "$DATA/onera-m6-large.vtu" ]]; then
   "$UGVR" render "$DATA/onera-m6-large.vtu" --scene "$SCENES/onera-full-1024.json" --frames 10 --threads "$N" \
-    -o /tmp/ugvr-targets-large.png --stats "$OUT/targets-large-stats.json" --quiet
+    -o "$images/targets-large.png" --stats "$OUT/targets-large-stats.json" --quiet
   "$UGVR" render "$DATA/onera-m6-large.vtu" --scene "$SCENES/onera-wing.json" --width 1024 --height 1024 --frames 10 \
-    --threads "$N" -o /tmp/ugvr-targets-large-wing.png --stats "$OUT/targets-large-wing-stats.json" --quiet
+    --threads "$N" -o "$images/targets-large-wing.png" --stats "$OUT/targets-large-wing-stats.json" --quiet
 fi
 /usr/bin/python3 - "$OUT" "$N" <<'PY'
 import csv, json, os, statistics, sys
