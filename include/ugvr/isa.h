@@ -29,7 +29,8 @@ enum class Isa {
 // Forces the kernels (the --isa option). Throws UsageError naming what the processor has when `isa` is not
 // supported here.
 void setActiveIsa(Isa isa);
-// The processor features the choice looked at, e.g. "sse2 avx2 fma avx512f avx512vl avx512dq avx512bw".
+// Every processor feature the choice looks at (and SSE2, SSE4.2, AVX), e.g. "sse2 sse4.2 popcnt avx avx2 fma bmi
+// bmi2 avx512f avx512vl avx512dq avx512bw avx512cd".
 [[nodiscard]] std::string cpuFeatures();
 
 } // namespace ugvr

@@ -120,9 +120,11 @@ std::string cpuFeatures() {
     };
     add("sse2", __builtin_cpu_supports("sse2"));
     add("sse4.2", __builtin_cpu_supports("sse4.2"));
+    add("popcnt", __builtin_cpu_supports("popcnt"));
     add("avx", __builtin_cpu_supports("avx"));
     add("avx2", __builtin_cpu_supports("avx2"));
     add("fma", __builtin_cpu_supports("fma"));
+    add("bmi", __builtin_cpu_supports("bmi"));
     add("bmi2", __builtin_cpu_supports("bmi2"));
     add("avx512f", __builtin_cpu_supports("avx512f"));
     add("avx512vl", __builtin_cpu_supports("avx512vl"));

@@ -165,7 +165,8 @@ TEST(KernelDispatch, SupportedKernelsFollowTheProcessorsFeatures) {
     EXPECT_EQ(bestIsa(), supported.back());
     auto has = [&](const char* f) { return features.find(std::string(" ") + f + " ") != std::string::npos; };
     if (isaCompiled(Isa::Avx2)) {
-        EXPECT_EQ(isaSupported(Isa::Avx2), has("avx2") && has("fma") && has("bmi2")) << features;
+        EXPECT_EQ(isaSupported(Isa::Avx2), has("avx2") && has("fma") && has("bmi") && has("bmi2") && has("popcnt"))
+            << features;
     }
     if (isaCompiled(Isa::Avx512)) {
         EXPECT_EQ(isaSupported(Isa::Avx512), isaSupported(Isa::Avx2) && has("avx512f") && has("avx512vl") &&
