@@ -1,0 +1,49 @@
+#pragma once
+// Opaque surfaces drawn with the volume (docs/scene-format.md, "surfaces"): the mesh's walls or boundary, or a
+// surface file (.vtp, .stl, .obj). A SurfaceMesh is triangles only; polygons and strips are fanned on reading.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ugvr/tet_mesh.h"
+
+namespace ugvr {
+
+struct SurfaceMesh {
+    // Points, structure-of-arrays (the tetrahedral mesh's own points for walls and boundary).
+    std::vector<double> x, y, z;
+    std::vector<std::array<std::int32_t, 3>> triangles;
+    // The field on the surface, for colouring by the transfer function: empty, or one per point
+    // (pointScalars) or one per triangle (triangleScalars: cell data of the volume, the wall's cell's value).
+    std::vector<double> pointScalars;
+    std::vector<double> triangleScalars;
+    std::string fieldName;  // of the scalars, when there are any
+    std::string origin;     // "walls", "boundary" or the file's name, for messages and reports
+
+    [[nodiscard]] std::size_t pointCount() const { return x.size(); }
+    [[nodiscard]] std::size_t triangleCount() const { return triangles.size(); }
+    [[nodiscard]] bool hasField() const { return !pointScalars.empty() || !triangleScalars.empty(); }
+};
+
+enum class BoundaryFaces {
+    All,    // every face of exactly one tetrahedron
+    Walls,  // those not lying in one of the six planes of the mesh's bounding box (far field, symmetry planes)
+};
+
+// The mesh's boundary faces (faces of exactly one tetrahedron), with the mesh's field (point or cell data).
+// Points are the mesh's own, so that a wall face and the tetrahedron under it give bit-identical depths.
+SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which);
+
+// Surface files, by extension: .vtp (VTK XML PolyData: polys and triangle strips), .stl (ASCII or binary),
+// .obj (vertices and faces). `field` names a point-data array of a .vtp to take as pointScalars (component as in
+// FieldSelection); an empty name, or a file without such an array, leaves the surface without a field. Every
+// problem is an InputError naming the file, the position and what was expected.
+SurfaceMesh readSurface(const std::string& path, const FieldSelection& field = {});
+SurfaceMesh readVtp(std::span<const std::uint8_t> bytes, const std::string& name, const FieldSelection& field = {});
+SurfaceMesh readStl(std::span<const std::uint8_t> bytes, const std::string& name);
+SurfaceMesh readObj(std::span<const std::uint8_t> bytes, const std::string& name);
+
+} // namespace ugvr
