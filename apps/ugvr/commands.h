@@ -32,6 +32,7 @@ struct RenderArgs {
     int bandRows = 0;
     bool quiet = false, reference = false, alpha = false;
     std::string isa;  // --isa: forces the kernels (else UGVR_ISA, else the best the processor runs)
+    std::string surfaces, surfaceColor;  // --surfaces, --surface-color: over the scene's surfaces
     DistributedArgs mpi;
 };
 void addRenderCommand(CLI::App& app, RenderArgs& args);

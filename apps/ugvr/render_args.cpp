@@ -1,5 +1,10 @@
 #include "render_args.h"
 
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+
 #include "input_checks.h"
 #include "output_files.h"
 #include "ugvr/error.h"
@@ -24,6 +29,46 @@ void applySceneOverrides(const RenderArgs& a, Scene& scene) {
     if (a.frames) scene.orbit.frames = a.frames;
     validateScene(scene, a.scene);
     if (scene.field.empty()) throw UsageError("no field to render: give --field NAME or the scene's \"field\"");
+}
+
+void applySurfaceOverrides(const std::string& surfaces, const std::string& surfaceColor, SurfacesSpec& spec) {
+    if (!surfaces.empty()) {
+        // A file on the command line is taken from the working folder, as every other path there.
+        spec.source = parseSurfaceSource(surfaces, "", spec.file);
+        if (spec.source == SurfacesSpec::Source::File && !std::filesystem::exists(spec.file))
+            throw UsageError("--surfaces " + surfaces + ": no such file (expected walls, boundary, none or a surface file)");
+    }
+    if (surfaceColor.empty()) return;
+    if (spec.source == SurfacesSpec::Source::None && surfaces.empty()) spec.source = SurfacesSpec::Source::Walls;
+    if (surfaceColor == "field") {
+        spec.colorByField = true;
+        return;
+    }
+    std::array<double, 3> rgb{};
+    char extra = 0;
+    if (std::sscanf(surfaceColor.c_str(), "%lf,%lf,%lf%c", &rgb[0], &rgb[1], &rgb[2], &extra) != 3 ||
+        !std::all_of(rgb.begin(), rgb.end(), [](double c) { return c >= 0 && c <= 1; }))
+        throw UsageError("--surface-color " + surfaceColor + ": expected R,G,B with each in [0, 1], or field");
+    spec.color = rgb;
+    spec.colorByField = false;
+}
+
+std::unique_ptr<SurfaceMesh> loadSurfaces(const SurfacesSpec& spec, const TetMesh& mesh, bool quiet) {
+    using Source = SurfacesSpec::Source;
+    if (spec.source == Source::None) return nullptr;
+    const auto t0 = Clock::now();
+    auto surface = std::make_unique<SurfaceMesh>(
+        spec.source == Source::File ? readSurface(spec.file, FieldSelection{mesh.fieldName, -1})
+                                    : extractBoundary(mesh, spec.source == Source::Walls ? BoundaryFaces::Walls : BoundaryFaces::All));
+    if (spec.colorByField && !surface->hasField())
+        throw InputError(surface->origin + ": surfaces.color \"field\": the surface file has no point array \"" +
+                         mesh.fieldName + "\" to colour by");
+    if (surface->triangleCount() == 0)
+        std::fprintf(stderr, "ugvr: warning: surfaces %s: no faces found; nothing is drawn\n", surface->origin.c_str());
+    else if (!quiet)
+        std::fprintf(stderr, "ugvr: surfaces %s: %zu triangles (%.0f ms)\n", surface->origin.c_str(), surface->triangleCount(),
+                     msSince(t0));
+    return surface;
 }
 
 void applyPipelineFlags(const RenderArgs& a, RenderOptions& opt) {

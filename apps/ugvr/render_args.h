@@ -1,7 +1,10 @@
 #pragma once
 // What `ugvr render` makes of its arguments before it reads the mesh, shared by the single-process command
 // (render_command.cpp) and the one under mpirun (mpi_render.cpp), so that both check and mean the same.
+#include <memory>
+
 #include "commands.h"
+#include "ugvr/surface.h"
 #include "ugvr/renderer.h"
 #include "ugvr/scene.h"
 
@@ -11,6 +14,10 @@ namespace ugvr::cli {
 void checkRenderOutputs(const RenderArgs& a);
 // --field, --width, --height and --frames over the scene's own, then the scene checked (it must name a field).
 void applySceneOverrides(const RenderArgs& a, Scene& scene);
+// --surfaces SOURCE and --surface-color R,G,B|field over the scene's "surfaces".
+void applySurfaceOverrides(const std::string& surfaces, const std::string& surfaceColor, SurfacesSpec& spec);
+// The surfaces the scene asks for, from the mesh (walls, boundary) or a file; nullptr for none. Prints the count.
+std::unique_ptr<SurfaceMesh> loadSurfaces(const SurfacesSpec& spec, const TetMesh& mesh, bool quiet);
 // The pipeline's knobs from their flags: buffer and queue sizes, the pool, early termination, queue and cell
 // order, tile size (not the thread counts or the parallelism, which each command chooses its own way).
 void applyPipelineFlags(const RenderArgs& a, RenderOptions& opt);

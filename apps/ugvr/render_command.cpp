@@ -81,6 +81,12 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_flag("--quiet", a.quiet, "no summary on stdout");
     addIsaOption(*cmd, a.isa);
     cmd->add_flag("--reference", a.reference, "render with the simple double-precision reference ray caster instead");
+    cmd->add_option("--surfaces", a.surfaces,
+                    "opaque surfaces drawn with the volume (over the scene's \"surfaces\"): walls (the mesh's boundary "
+                    "without the faces in its bounding box's planes), boundary, none, or a surface file (.vtp, .stl, .obj)");
+    cmd->add_option("--surface-color", a.surfaceColor,
+                    "the surfaces' colour: R,G,B in 0..1, or field (the transfer function's colour of the field there); "
+                    "implies --surfaces walls when neither the scene nor --surfaces gives any");
     cmd->add_flag("--alpha", a.alpha, "write RGBA (A = 1 - transmittance, colour un-premultiplied)");
     addDistributedOptions(*cmd, a);
 }
@@ -95,6 +101,7 @@ int runRender(const RenderArgs& a) {
     Scene scene = loadScene(a.scene);
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
     applySceneOverrides(a, scene);
+    applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
 
     RenderOptions opt;
     if (a.projectors) {
@@ -130,9 +137,15 @@ int runRender(const RenderArgs& a) {
     const TransferFunction tf(scene.transferFunction);
     const double preprocessMs = msSince(tPre);
     progress.done();
+    const auto tSurfaces = Clock::now();
+    const std::unique_ptr<SurfaceMesh> surfaces = loadSurfaces(scene.surfaces, mesh, a.quiet);
+    const double surfacesMs = msSince(tSurfaces);
 
     std::unique_ptr<Renderer> renderer;
-    if (!a.reference) renderer = std::make_unique<Renderer>(partition, tf, opt);
+    if (!a.reference) {
+        renderer = std::make_unique<Renderer>(partition, tf, opt);
+        renderer->setSurfaces(surfaces.get(), scene.surfaces);
+    }
 
     nlohmann::json framesJson = nlohmann::json::array();
     std::vector<double> frameMs;
@@ -145,7 +158,8 @@ int runRender(const RenderArgs& a) {
         if (a.reference) {
             const auto t0 = Clock::now();
             ReferenceStats rs;
-            image = renderReference(mesh, tf, view, a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency()), &rs);
+            image = renderReference(mesh, tf, view, a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency()), &rs,
+                                    surfaces.get(), &scene.surfaces);
             const double ms = msSince(t0);
             frameMs.push_back(ms);
             fj = {{"ms", ms}, {"segments", rs.segments}};
@@ -166,6 +180,8 @@ int runRender(const RenderArgs& a) {
                   {"segments_terminated", st.segmentsTerminated},
                   {"blocks_occluded", st.blocksOccluded},
                   {"tets_hidden", st.tetsHidden},
+                  {"surface_pixels", st.surfacePixels},
+                  {"surface_ms", st.surfaceMs},
                   {"blocks_skipped", st.blocksSkipped},
                   {"anomalies", st.anomalies},
                   {"overlaps", st.overlaps},
@@ -214,6 +230,9 @@ int runRender(const RenderArgs& a) {
             {"segment_bytes", raySegmentBytes()},
             {"load_ms", loadMs},
             {"preprocess_ms", preprocessMs},
+            {"surfaces", surfaces ? surfaces->origin : std::string("none")},
+            {"surface_triangles", surfaces ? surfaces->triangleCount() : std::size_t{0}},
+            {"surfaces_ms", surfacesMs},
             {"frames", framesJson},
             {"frame_ms_median", med},
             {"tets_per_second", tetsPerSecond},

@@ -18,6 +18,7 @@
 #include "ugvr/cell_order.h"
 #include "ugvr/image.h"
 #include "ugvr/partition.h"
+#include "ugvr/surface.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
 
@@ -96,6 +97,8 @@ struct FrameStats {
     std::uint64_t segmentsTerminated = 0; // early ray termination: segments dropped behind opaque intervals
     std::uint64_t blocksOccluded = 0;     // early ray termination: block projections skipped (per band)
     std::uint64_t tetsHidden = 0;         // early ray termination: tetrahedron projections skipped (per band)
+    std::uint64_t surfacePixels = 0;      // pixels whose ray meets an opaque surface
+    double surfaceMs = 0;                 // of ms: rasterising the surfaces
     std::vector<ThreadStats> threads;
 };
 
@@ -110,6 +113,11 @@ public:
     // allocating and touching fresh memory every frame).
     void renderFrame(const View& view, Image& out, FrameStats* stats = nullptr);
     Image renderFrame(const View& view, FrameStats* stats = nullptr);
+
+    // Opaque surfaces drawn with the volume (docs/scene-format.md, "surfaces") from the next frame on; nullptr:
+    // none. `mesh` must outlive the renderer or the next call. Throws InputError when `shading` colours by field
+    // and the surface has none.
+    void setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading);
 
     [[nodiscard]] const RenderOptions& options() const;
     [[nodiscard]] std::size_t poolBytes() const;

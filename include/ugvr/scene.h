@@ -39,6 +39,16 @@ struct OrbitSpec {
     double azimuthDeg = 0;
 };
 
+// Opaque surfaces drawn with the volume (docs/scene-format.md, "surfaces"). Without the key: none.
+struct SurfacesSpec {
+    enum class Source { None, Walls, Boundary, File };
+    Source source = Source::None;
+    std::string file;  // Source::File: the path, relative paths taken from the scene file's folder
+    bool colorByField = false;  // the transfer function's colour of the field at the hit point
+    std::array<double, 3> color{0.85, 0.85, 0.85};
+    double ambient = 0.3, diffuse = 0.7;  // shade = colour x min(1, ambient + diffuse |n . d|)
+};
+
 struct Scene {
     std::string field;            // may be empty when --field gives it
     int component = -1;           // < 0: single component or magnitude
@@ -47,6 +57,7 @@ struct Scene {
     CameraSpec camera;
     TransferFunctionSpec transferFunction;
     OrbitSpec orbit;
+    SurfacesSpec surfaces;
     std::vector<std::string> warnings;  // unknown keys and the like
 };
 
@@ -61,6 +72,10 @@ Scene loadScene(const std::string& path);
 // Checks the combination of values that only together can be wrong (eye at the focal point, view_up parallel
 // to the view direction, image too large). parseScene calls it; call it again after command-line overrides.
 void validateScene(const Scene& scene, const std::string& name);
+
+// Parses a `surfaces` value as the scene key and --surfaces take it: "walls", "boundary", "none" or a file path
+// (relative paths against `baseFolder`). Throws InputError naming `key`.
+SurfacesSpec::Source parseSurfaceSource(const std::string& value, const std::string& baseFolder, std::string& file);
 
 // The camera of frame k of the orbit: turned by k x azimuth about view_up through the focal point (VTK Azimuth).
 CameraSpec orbitCamera(const CameraSpec& camera, double azimuthDeg, int frame);

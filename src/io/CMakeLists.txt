@@ -5,4 +5,5 @@ target_sources(ugvr_core PRIVATE
   io_common.cpp
   read_grid.cpp
   vtk_legacy_reader.cpp
-  vtu_reader.cpp)
+  vtu_reader.cpp
+  surface_stub_tmp.cpp)

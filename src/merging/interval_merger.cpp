@@ -20,6 +20,7 @@ void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf, 
     pieceHint_ = 0;
     opaqueAlpha_ = earlyTermination ? kOpaqueAlpha : 2.0f;
     anyOpaque_ = false;
+    hasSurfaces_ = false;
     hot_.assign(pixels, Hot{kEmptyIn, kEmptyOut, kEmptyOut, kEmptyIn, Rgba{}});
     cold_.assign(pixels, Cold{kEmptyIn, Rgba{}, -1, -1});
     freeList_ = -1;
@@ -39,7 +40,12 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
     for (std::size_t base = 0; base < count; base += kBatch) {
         std::size_t n = std::min(kBatch, count - base);
         const RaySegment* batch = segments + base;
-        if (anyOpaque_) {  // early ray termination: what lies behind an opaque interval is not integrated
+        if (hasSurfaces_) {
+            const std::size_t k = keepInFront(batch, n, kept);
+            counters.terminated += n - k;
+            n = k;
+            batch = kept;
+        } else if (anyOpaque_) {  // early ray termination: what lies behind an opaque interval is not integrated
             std::size_t k = 0;
             for (std::size_t i = 0; i < n; ++i) {
                 kept[k] = batch[i];
@@ -79,6 +85,34 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
         for (; i < n; ++i) merge(i);
         counters.mergedOnArrival += n - (slowArrivals_ - slowBefore);
     }
+}
+
+void IntervalMerger::setSurfaceDepth(std::uint32_t pixel, float depth) {
+    if (!hasSurfaces_) {
+        surfaceDepth_.assign(hot_.size(), std::numeric_limits<float>::infinity());
+        hasSurfaces_ = true;
+    }
+    surfaceDepth_[pixel] = depth;
+    Hot& h = hot_[pixel];
+    if (depth < h.opaqueFrom) {
+        h.opaqueFrom = depth;
+        anyOpaque_ = true;
+        if (published_) {
+            published_[pixel].store(depth, std::memory_order_relaxed);
+            publishedAny_->store(true, std::memory_order_relaxed);
+        }
+    }
+}
+
+std::size_t IntervalMerger::keepInFront(const RaySegment* batch, std::size_t n, RaySegment* kept) {
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (behindOpaque(batch[i].pixel, batch[i].depthIn)) continue;
+        kept[k] = batch[i];
+        clipToSurface(kept[k]);
+        ++k;
+    }
+    return k;
 }
 
 std::int32_t IntervalMerger::allocate() {

@@ -48,11 +48,12 @@ public:
     // `earlyTermination`, segments behind an opaque interval (kOpaqueAlpha) are dropped.
     void beginFrame(std::size_t pixels, const TransferFunction* tf, bool earlyTermination = false);
 
-    void add(const RaySegment& segment) {
+    void add(RaySegment segment) {
         if (behindOpaque(segment.pixel, segment.depthIn)) {
             ++counters.terminated;
             return;
         }
+        if (hasSurfaces_) clipToSurface(segment);
         const float length = segment.depthOut - segment.depthIn;
         const Rgba c = integrateSegment(*tf_, segment.scalarIn, segment.scalarOut, length, pieceHint_);
         addIntegrated(segment.pixel, segment.depthIn, segment.depthOut, c);
@@ -77,6 +78,12 @@ public:
     [[nodiscard]] bool behindOpaque(std::uint32_t pixel, float depth) const {
         return anyOpaque_ && depth >= hot_[pixel].opaqueFrom;
     }
+    // Opaque surfaces (after beginFrame, and after publishOpacity if asked for): nothing at or beyond `depth` along
+    // the local pixel's ray is seen, so segments from there on are dropped and one that reaches past it is cut
+    // there (its scalar interpolated linearly, as the model's scalar is along a segment). Early ray termination
+    // or not, and published like an opaque interval, so that what lies behind the surface is not even projected.
+    void setSurfaceDepth(std::uint32_t pixel, float depth);
+
     // Whether some pixel has an opaque interval this frame (behindOpaque can be true).
     [[nodiscard]] bool anyOpaque() const { return anyOpaque_; }
 
@@ -183,6 +190,15 @@ private:
             }
         }
     }
+    void clipToSurface(RaySegment& g) const {
+        const float bound = surfaceDepth_[g.pixel];
+        if (g.depthOut > bound) [[unlikely]] {
+            g.scalarOut = g.scalarIn + (g.scalarOut - g.scalarIn) * ((bound - g.depthIn) / (g.depthOut - g.depthIn));
+            g.depthOut = bound;
+        }
+    }
+    // addBuffer's filter with surfaces: drops what lies behind, cuts what reaches past; returns the count kept.
+    std::size_t keepInFront(const RaySegment* batch, std::size_t n, RaySegment* kept);
     void gained() {
         if (++counters.liveIntervals > counters.peakLiveIntervals) counters.peakLiveIntervals = counters.liveIntervals;
     }
@@ -192,6 +208,8 @@ private:
     int pieceHint_ = 0;  // the last segment's transfer-function piece (see integrateSegment)
     float opaqueAlpha_ = 2;  // kOpaqueAlpha with early ray termination, else beyond reach
     bool anyOpaque_ = false;
+    bool hasSurfaces_ = false;
+    std::vector<float> surfaceDepth_;  // per pixel, +inf where no surface (setSurfaceDepth)
     std::uint64_t slowArrivals_ = 0;  // segments that went through addSlow (all frames): see insertIntegrated
     std::vector<Hot> hot_;
     std::vector<Cold> cold_;

@@ -1,5 +1,6 @@
 # Mesh conversion: cell splitting, validation, field extraction, describeGrid.
 target_sources(ugvr_core PRIVATE
+  boundary_faces.cpp
   build_tet_mesh.cpp
   cell_split.cpp
   describe_grid.cpp)

@@ -261,7 +261,10 @@ void ImageSpaceBands::projectBand(Worker& me, int band) {
     const View& view = *setup_.view;
     const int row0 = band * bandRows_, row1 = std::min(view.height, row0 + bandRows_) - 1;
     IntervalMerger& merger = *bandMergers_[band];
-    merger.beginFrame(static_cast<std::size_t>(row1 - row0 + 1) * view.width, &tf_, options_.earlyTermination);
+    const std::size_t bandPixels = static_cast<std::size_t>(row1 - row0 + 1) * view.width;
+    merger.beginFrame(bandPixels, &tf_, options_.earlyTermination);
+    const std::size_t bandStart = static_cast<std::size_t>(row0) * view.width;
+    seedSurfaces(merger, bandPixels, [&](std::size_t local) { return bandStart + local; });
     BandSink sink{&merger, row0, view.width, me.buffer.data()};
     me.projector.window = PixelWindow{row0, row1, 0, view.width - 1};
     if (acrossBlocks_) {

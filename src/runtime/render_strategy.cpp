@@ -23,11 +23,20 @@ void RenderStrategy::stopWorkers() {
     threads_.clear();
 }
 
+void RenderStrategy::setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading) {
+    surfaceRaster_ = mesh ? std::make_unique<SurfaceRaster>(*mesh, shading, tf_) : nullptr;
+}
+
 void RenderStrategy::render(const View& view, Image& out, FrameStats* stats) {
     const auto t0 = Clock::now();
     if (out.width != view.width || out.height != view.height) out = Image(view.width, view.height);
     updateProjectionSetup(setup_, view, culling_.sceneDiagonal());
     if (options_.clipToBox) setClipBox(setup_, view, options_.clipBox);
+    if (surfaceRaster_) {
+        const auto tSurfaces = Clock::now();
+        surfaceRaster_->render(setup_, surfaceImage_);
+        surfaceMs_ = msSince(tSurfaces);
+    }
     if (options_.queueOrder == QueueOrder::View) {
         jobs_ = partition_.frontToBack(view);
         consumeFromBack_ = false;
@@ -41,11 +50,16 @@ void RenderStrategy::render(const View& view, Image& out, FrameStats* stats) {
     frameGate_.start();
     frameGate_.waitUntilFinished(static_cast<int>(threads_.size()));
     image_ = nullptr;
+    if (surfaceRaster_) compositeOverSurfaces(out, surfaceImage_);
     ++frameNumber_;
     if (stats) {
         *stats = FrameStats{};
         stats->ms = msSince(t0);
         addStats(*stats);
+        if (surfaceRaster_) {
+            stats->surfacePixels = surfaceImage_.pixelsHit;
+            stats->surfaceMs = surfaceMs_;
+        }
     }
 }
 

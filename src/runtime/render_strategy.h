@@ -4,11 +4,14 @@
 // and the frame statistics. A strategy adds its own per-frame preparation, its workers' per-frame work and its
 // share of the statistics.
 #include <functional>
+#include <limits>
+#include <memory>
 #include <thread>
 #include <vector>
 
 #include "merging/interval_merger.h"
 #include "projection/block_culling.h"
+#include "projection/surface_raster.h"
 #include "projection/tet_projector.h"
 #include "runtime/clock.h"
 #include "runtime/frame_gate.h"
@@ -31,6 +34,8 @@ public:
     void render(const View& view, Image& out, FrameStats* stats);
     [[nodiscard]] const RenderOptions& options() const { return options_; }
     [[nodiscard]] virtual std::size_t poolBytes() const = 0;
+    // Opaque surfaces drawn with the volume from the next frame on (nullptr: none). `mesh` must outlive them.
+    void setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading);
 
 protected:
     RenderStrategy(const Partition& partition, const TransferFunction& tf, const RenderOptions& options);
@@ -45,6 +50,19 @@ protected:
     virtual void prepareFrame(const View& view) = 0;
     // The main thread, after the frame: the strategy's share of the statistics (`stats` holds the time).
     virtual void addStats(FrameStats& stats) const = 0;
+
+    // This frame's surfaces (nullptr when there are none): the strategy gives each merger its pixels' depths
+    // (seedSurfaces) after beginFrame; render() composites the image over their colours.
+    [[nodiscard]] const SurfaceImage* surfaces() const { return surfaceRaster_ ? &surfaceImage_ : nullptr; }
+    // Every pixel of a merger's whose ray meets a surface: `global(local)` is the pixel index in the image.
+    template <class LocalToGlobal>
+    void seedSurfaces(IntervalMerger& merger, std::size_t localPixels, LocalToGlobal global) const {
+        if (!surfaceRaster_) return;
+        for (std::size_t local = 0; local < localPixels; ++local) {
+            const float d = surfaceImage_.depth[global(local)];
+            if (d < std::numeric_limits<float>::infinity()) merger.setSurfaceDepth(static_cast<std::uint32_t>(local), d);
+        }
+    }
 
     // The k-th block in this frame's queue order.
     [[nodiscard]] int queuedBlock(std::size_t k) const { return jobs_[consumeFromBack_ ? jobs_.size() - 1 - k : k]; }
@@ -69,6 +87,9 @@ private:
     std::vector<int> fixedOrder_;  // QueueOrder::Alternate: built once
     bool consumeFromBack_ = false;
     std::uint64_t frameNumber_ = 0;
+    std::unique_ptr<SurfaceRaster> surfaceRaster_;
+    SurfaceImage surfaceImage_;
+    double surfaceMs_ = 0;
 
     FrameGate frameGate_;  // frame hand-off between the main thread and the workers
     std::vector<std::thread> threads_;

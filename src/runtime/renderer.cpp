@@ -40,6 +40,7 @@ Image Renderer::renderFrame(const View& view, FrameStats* stats) {
     impl_->strategy->render(view, out, stats);
     return out;
 }
+void Renderer::setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading) { impl_->strategy->setSurfaces(mesh, shading); }
 const RenderOptions& Renderer::options() const { return impl_->strategy->options(); }
 std::size_t Renderer::poolBytes() const { return impl_->strategy->poolBytes(); }
 

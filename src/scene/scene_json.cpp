@@ -169,7 +169,55 @@ void parseTransferFunction(const SceneReader& r, const json& tf, TransferFunctio
     }
 }
 
+// "surfaces": an object, or only its source as a string ("walls").
+void parseSurfaces(const SceneReader& r, const json& v, SurfacesSpec& out, std::vector<std::string>& warnings) {
+    out.source = SurfacesSpec::Source::Walls;
+    const std::string folder = std::filesystem::path(r.name()).parent_path().string();
+    if (v.is_string()) {
+        if (v.get<std::string>().empty()) r.fail("surfaces", "expected \"walls\", \"boundary\", \"none\" or a file path");
+        out.source = parseSurfaceSource(v.get<std::string>(), folder, out.file);
+        return;
+    }
+    if (!v.is_object()) r.fail("surfaces", "expected an object or a source (\"walls\", \"boundary\", \"none\", a file), found " +
+                                               SceneReader::typeName(v));
+    r.checkKeys(v, "surfaces.", {"source", "color", "ambient", "diffuse"}, warnings);
+    if (v.contains("source")) {
+        if (!v["source"].is_string() || v["source"].get<std::string>().empty()) r.fail("surfaces.source", "expected \"walls\", \"boundary\", \"none\" or a file path");
+        out.source = parseSurfaceSource(v["source"].get<std::string>(), folder, out.file);
+    }
+    if (v.contains("color")) {
+        const json& c = v["color"];
+        if (c.is_string()) {
+            if (c.get<std::string>() != "field") r.fail("surfaces.color", "expected [r, g, b] or \"field\"");
+            out.colorByField = true;
+        } else {
+            const Vec3 rgb = r.vec3(c, "surfaces.color");
+            out.color = {rgb.x, rgb.y, rgb.z};
+            for (double k : out.color)
+                if (k < 0 || k > 1) r.fail("surfaces.color", "colour components must lie in [0, 1]");
+        }
+    }
+    for (const char* key : {"ambient", "diffuse"}) {
+        if (!v.contains(key)) continue;
+        const std::string path = std::string("surfaces.") + key;
+        const double k = r.number(v[key], path);
+        if (k < 0) r.fail(path, "must be >= 0");
+        (std::string(key) == "ambient" ? out.ambient : out.diffuse) = k;
+    }
+}
+
 } // namespace
+
+SurfacesSpec::Source parseSurfaceSource(const std::string& value, const std::string& baseFolder, std::string& file) {
+    file.clear();
+    if (value == "walls") return SurfacesSpec::Source::Walls;
+    if (value == "boundary") return SurfacesSpec::Source::Boundary;
+    if (value == "none") return SurfacesSpec::Source::None;
+    if (value.empty()) throw InputError("surfaces: expected \"walls\", \"boundary\", \"none\" or a file path, found an empty string");
+    const std::filesystem::path p(value);
+    file = p.is_absolute() || baseFolder.empty() ? p.string() : (std::filesystem::path(baseFolder) / p).string();
+    return SurfacesSpec::Source::File;
+}
 
 Scene parseScene(const std::string& text, const std::string& name) {
     SceneReader r(name);
@@ -199,7 +247,8 @@ Scene parseScene(const std::string& text, const std::string& name) {
 
     Scene scene;
     try {
-        r.checkKeys(doc, "", {"field", "component", "width", "height", "background", "camera", "transfer_function", "orbit"},
+        r.checkKeys(doc, "", {"field", "component", "width", "height", "background", "camera", "transfer_function", "orbit",
+                                     "surfaces"},
                     scene.warnings);
         if (doc.contains("field")) {
             if (!doc["field"].is_string()) r.fail("field", "expected a string, found " + SceneReader::typeName(doc["field"]));
@@ -238,6 +287,7 @@ Scene parseScene(const std::string& text, const std::string& name) {
             }
             if (orbit.contains("azimuth_deg")) scene.orbit.azimuthDeg = r.number(orbit["azimuth_deg"], "orbit.azimuth_deg");
         }
+        if (doc.contains("surfaces")) parseSurfaces(r, doc["surfaces"], scene.surfaces, scene.warnings);
     } catch (const json::exception& e) {
         // Type errors that slipped past the explicit checks; still name the file.
         throw InputError(name + ": " + e.what());

@@ -168,6 +168,100 @@ Image analyticBoxesImage(const std::vector<AnalyticBox>& boxes, const LinearFiel
     return img;
 }
 
+namespace {
+
+// One piece of a ray inside the solid; whether each end lies on a surface, and on which box's face.
+struct SolidPiece {
+    double a, c;
+    const AnalyticBox* aFace;  // nullptr: not a surface
+    const AnalyticBox* cFace;
+};
+
+// The axis of the face of `b` that point p lies on.
+int faceAxis(const AnalyticBox& b, const Vec3& p) {
+    int best = 0;
+    double bestDistance = INFINITY;
+    for (int a = 0; a < 3; ++a) {
+        const double dist = std::min(std::abs(p[a] - b.lo[a]), std::abs(p[a] - b.hi[a]));
+        if (dist < bestDistance) {
+            bestDistance = dist;
+            best = a;
+        }
+    }
+    return best;
+}
+
+} // namespace
+
+Image analyticBoxSurfacesImage(const AnalyticBox& box, const std::vector<AnalyticBox>& holes, const LinearField& field,
+                               const TransferFunction& tf, const View& view, const SurfacesSpec& shading, bool boundary) {
+    Image img(view.width, view.height);
+    for (int j = 0; j < view.height; ++j)
+        for (int i = 0; i < view.width; ++i) {
+            Vec3 o, d;
+            view.pixelRay(i, j, o, d);
+            double t0, t1;
+            std::vector<SolidPiece> pieces;
+            if (slab(box, o, d, t0, t1)) {
+                const AnalyticBox* outer = boundary ? &box : nullptr;
+                pieces.push_back({t0, t1, t0 > 0 ? outer : nullptr, outer});
+            }
+            for (const auto& h : holes) {
+                double h0, h1;
+                if (!slab(h, o, d, h0, h1)) continue;
+                std::vector<SolidPiece> cut;
+                for (const SolidPiece& q : pieces) {
+                    if (h1 <= q.a || h0 >= q.c) {
+                        cut.push_back(q);
+                        continue;
+                    }
+                    if (h0 > q.a) cut.push_back({q.a, h0, q.aFace, &h});
+                    if (h1 < q.c) cut.push_back({h1, q.c, &h, q.cFace});
+                }
+                pieces = cut;
+            }
+            // The first surface along the ray.
+            double tHit = INFINITY;
+            const AnalyticBox* hitBox = nullptr;
+            for (const SolidPiece& q : pieces) {
+                if (q.aFace && q.a > 0 && q.a < tHit) {
+                    tHit = q.a;
+                    hitBox = q.aFace;
+                }
+                if (q.cFace && q.c < tHit) {
+                    tHit = q.c;
+                    hitBox = q.cFace;
+                }
+            }
+            std::sort(pieces.begin(), pieces.end(), [](const SolidPiece& x, const SolidPiece& y) { return x.a < y.a; });
+            double acc[4] = {0, 0, 0, 0};
+            for (const SolidPiece& q : pieces) {
+                const double a = q.a, c = std::min(q.c, tHit);
+                if (!(c > a)) continue;
+                const Vec3 p0 = o + a * d, p1 = o + c * d;
+                const auto rgba = integrateSegmentDouble(tf, field(p0.x, p0.y, p0.z), field(p1.x, p1.y, p1.z), (c - a) * length(d));
+                const double t = 1 - acc[3];
+                for (int k = 0; k < 4; ++k) acc[k] += t * rgba[k];
+            }
+            if (hitBox) {
+                const Vec3 p = o + tHit * d;
+                std::array<double, 3> base = shading.color;
+                if (shading.colorByField) {
+                    const double s = field(p.x, p.y, p.z);
+                    double tau;
+                    tf.evaluate(tf.pieceOf(s), s, base, tau);
+                }
+                const double cosine = std::abs(d[faceAxis(*hitBox, p)]) / length(d);
+                const double light = std::min(1.0, shading.ambient + shading.diffuse * cosine);
+                const double t = 1 - acc[3];
+                for (int k = 0; k < 3; ++k) acc[k] += t * base[k] * light;
+                acc[3] = 1;
+            }
+            img.at(i, j) = {float(acc[0]), float(acc[1]), float(acc[2]), float(acc[3])};
+        }
+    return img;
+}
+
 bool rayGrazesBox(const std::vector<AnalyticBox>& boxes, const View& view, int i, int j, double margin) {
     Vec3 o, d;
     view.pixelRay(i, j, o, d);

@@ -7,6 +7,7 @@
 
 #include "ugvr/image.h"
 #include "ugvr/renderer.h"
+#include "ugvr/scene.h"
 #include "ugvr/tet_mesh.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
@@ -46,6 +47,13 @@ struct AnalyticBox {
 // `holes` are cut out of the boxes (a cavity).
 Image analyticBoxesImage(const std::vector<AnalyticBox>& boxes, const LinearField& field, const TransferFunction& tf,
                          const View& view, const std::vector<AnalyticBox>& holes = {});
+
+// The same solid (one box less `holes`) with opaque surfaces (SCENE.md's model): `walls` the faces of the holes
+// (the box's own faces lie in its bounding planes), or with `boundary` every face of the solid. Each pixel: the
+// volume from the eye to the first such face, over the face's shade (`shading`'s colour or the transfer
+// function's colour of the field there, times min(1, ambient + diffuse |n . d|)).
+Image analyticBoxSurfacesImage(const AnalyticBox& box, const std::vector<AnalyticBox>& holes, const LinearField& field,
+                               const TransferFunction& tf, const View& view, const SurfacesSpec& shading, bool boundary);
 
 // True when pixel (i, j)'s ray passes within `margin` (world units) of an edge or corner of any box, where
 // the exact answer changes abruptly and a one-ulp difference in where the ray hits can matter.

@@ -1,0 +1,120 @@
+// The surface raster's tie rule and depths: watertight along shared edges and through shared vertices, and a
+// wall's depth bit-identical to where the segment of the tetrahedron under it ends.
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "kernel_runs.h"
+#include "projection/surface_raster.h"
+#include "test_meshes.h"
+#include "ugvr/partition.h"
+#include "ugvr/surface.h"
+
+namespace ugvr {
+namespace {
+
+// A 4 x 4 x 4 grid of cubes over [-1, 1]^3 with a 2 x 2 x 2 cavity: the cavity's walls at +-0.5, their
+// triangles' edges and vertices on a 0.25 grid.
+TetMesh cavityMesh(bool shuffle) {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 4;
+    spec.shuffle = shuffle;
+    spec.omitCell = [](int i, int j, int k) { return i >= 1 && i < 3 && j >= 1 && j < 3 && k >= 1 && k < 3; };
+    test::LinearField f;
+    f.gradient = {0.2, 0.1, -0.3};
+    return test::boxGridMesh(spec, f);
+}
+
+const float kNone = std::numeric_limits<float>::infinity();
+
+// Looking down z in parallel projection with pixel centres on a 0.125 grid: every ray inside the cavity's
+// outline runs through an edge or a vertex of its top and bottom walls, or through the middle of a triangle.
+TEST(SurfaceRaster, GridAlignedRaysMeetEachWallExactlyOnce) {
+    for (const bool shuffle : {false, true}) {
+        const TetMesh mesh = cavityMesh(shuffle);
+        const SurfaceMesh walls = extractBoundary(mesh, BoundaryFaces::Walls);
+        const TransferFunction tf(test::rampTransferFunction(-1, 1, 0.2, 0.9, 0.5));
+        SurfaceRaster raster(walls, SurfacesSpec{}, tf);
+        // 33 pixels over [-2.0625, 2.0625]: centres at multiples of 0.125, on the walls' edges (multiples of 0.5
+        // and the cubes' face diagonals) and vertices.
+        const View view = makeView(test::lookAt({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 30, 2.0625), 33, 33);
+        const ProjectionSetup setup = makeProjectionSetup(view, 4);
+        SurfaceImage image;
+        raster.render(setup, image);
+        int inside = 0;
+        for (int j = 0; j < view.height; ++j)
+            for (int i = 0; i < view.width; ++i) {
+                Vec3 o, d;
+                view.pixelRay(i, j, o, d);
+                const float depth = image.depth[static_cast<std::size_t>(j) * view.width + i];
+                if (std::abs(o.x) < 0.5 - 1e-9 && std::abs(o.y) < 0.5 - 1e-9) {
+                    ++inside;
+                    EXPECT_EQ(depth, 2.5f) << "pixel " << i << "," << j << ": no gap, the top wall at z = 0.5";
+                } else if (std::abs(o.x) > 0.5 + 1e-9 || std::abs(o.y) > 0.5 + 1e-9) {
+                    EXPECT_EQ(depth, kNone) << "pixel " << i << "," << j;
+                }
+            }
+        EXPECT_EQ(inside, 49);
+        // The top and bottom walls once each along every ray that meets them (the side walls lie along the rays).
+        EXPECT_EQ(image.fragments, 2 * image.pixelsHit);
+    }
+}
+
+// In perspective, the centre ray runs through a vertex that six triangles share (and rays near it through
+// their edges): each ray meets the top wall once and the bottom once, whatever the numbering.
+TEST(SurfaceRaster, RaysThroughASharedVertexMeetOneTriangle) {
+    for (const bool shuffle : {false, true}) {
+        const TetMesh mesh = cavityMesh(shuffle);
+        const SurfaceMesh walls = extractBoundary(mesh, BoundaryFaces::Walls);
+        const TransferFunction tf(test::rampTransferFunction(-1, 1, 0.2, 0.9, 0.5));
+        SurfaceRaster raster(walls, SurfacesSpec{}, tf);
+        // Odd size: the centre pixel's ray is the view axis, through (0, 0, 0.5) and (0, 0, -0.5).
+        const View view = makeView(test::lookAt({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 20), 41, 41);
+        const ProjectionSetup setup = makeProjectionSetup(view, 4);
+        SurfaceImage image;
+        raster.render(setup, image);
+        EXPECT_EQ(image.depth[20 * 41 + 20], 2.5f);
+        EXPECT_EQ(image.fragments, 2 * image.pixelsHit);
+        EXPECT_GT(image.pixelsHit, 100u);
+    }
+}
+
+// Every kernel's segments: where a ray meets a wall from the volume's side, one of its segments ends exactly (to
+// the bit) at the wall's depth, so that the surface neither leaves a gap nor lets the volume behind bleed in.
+TEST(SurfaceRaster, WallDepthIsWhereTheSegmentUnderItEnds) {
+    const TetMesh mesh = cavityMesh(true);
+    const SurfaceMesh walls = extractBoundary(mesh, BoundaryFaces::Walls);
+    const TransferFunction tf(test::rampTransferFunction(-1, 1, 0.2, 0.9, 0.5));
+    const Partition partition = buildPartition(mesh, 2);
+    SurfaceRaster raster(walls, SurfacesSpec{}, tf);
+    for (const CameraSpec camera : {test::lookAt({2.1, -2.6, 1.9}, {0, 0, 0}, {0, 0, 1}, 40),
+                                    test::lookAt({-2.4, 1.3, -2.0}, {0.1, 0, 0}, {0, 0, 1}, 40, 1.3)}) {
+        const View view = makeView(camera, 90, 70);
+        const ProjectionSetup setup = makeProjectionSetup(view, 4);
+        SurfaceImage image;
+        raster.render(setup, image);
+        ASSERT_GT(image.pixelsHit, 200u);
+        for (const Isa isa : supportedIsas()) {
+            SCOPED_TRACE(isaName(isa));
+            const auto projected = test::projectWithKernel(isa, partition, setup, test::SinkKind::Staged);
+            std::map<std::uint32_t, bool> endsAtWall;
+            for (const RaySegment& s : projected.segments) {
+                const float wall = image.depth[s.pixel];
+                if (wall == kNone) continue;
+                endsAtWall[s.pixel] = endsAtWall[s.pixel] || s.depthOut == wall;
+            }
+            std::size_t met = 0;
+            for (std::size_t p = 0; p < image.depth.size(); ++p)
+                if (image.depth[p] != kNone) {
+                    EXPECT_TRUE(endsAtWall[static_cast<std::uint32_t>(p)]) << "pixel " << p;
+                    ++met;
+                }
+            EXPECT_EQ(met, image.pixelsHit);
+        }
+    }
+}
+
+} // namespace
+} // namespace ugvr
