@@ -161,6 +161,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         if (root)
             for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
         applySceneOverrides(a, scene);
+        applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
 
         RenderOptions& opt = options.render;
         if (a.projectors) {
@@ -188,10 +189,24 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     });
 
     const auto tLoad = Clock::now();
+    // The walls or boundary come from the whole mesh, where it is read (rank 0's goes to every rank).
+    std::unique_ptr<SurfaceMesh> surfaceOnRoot;
+    const bool fromMesh = scene.surfaces.source == SurfacesSpec::Source::Walls || scene.surfaces.source == SurfacesSpec::Source::Boundary;
     const LocalShare local = distributeMesh(comm, share, [&] {
         const RawGrid grid = readGrid(a.input);
-        return buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+        TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+        if (root && fromMesh) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
+        return mesh;
     });
+    std::unique_ptr<SurfaceMesh> surfaces;
+    if (scene.surfaces.source != SurfacesSpec::Source::None) {
+        surfaces = std::make_unique<SurfaceMesh>(shareSurface(comm, [&] {
+            if (fromMesh) return std::move(*surfaceOnRoot);
+            TetMesh fieldOnly;  // a file's field is looked up by the scene's field name
+            fieldOnly.fieldName = scene.field;
+            return std::move(*loadSurfaces(scene.surfaces, fieldOnly, a.quiet));
+        }));
+    }
     const double loadMs = msSince(tLoad);
     if (root) {
         for (const std::string& w : local.globalReport.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
@@ -202,6 +217,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     const auto tPre = Clock::now();
     const TransferFunction tf(scene.transferFunction);
     DistributedRenderer renderer(comm, local, tf, options);
+    collectively(comm, [&] { renderer.setSurfaces(surfaces.get(), scene.surfaces); });
     const double preprocessMs = msSince(tPre);
 
     nlohmann::json framesJson = nlohmann::json::array();

@@ -19,6 +19,8 @@
 
 #include "ugvr/image.h"
 #include "ugvr/renderer.h"
+#include "ugvr/scene.h"
+#include "ugvr/surface.h"
 #include "ugvr/tet_mesh.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
@@ -162,6 +164,11 @@ struct DistributedFrameStats {
     std::uint64_t bytesSent = 0;          // summed over ranks
 };
 
+// Collective: `load` runs on rank 0 only and its surface (the walls of the whole mesh, or a file) goes to every
+// rank, its points reduced to those the triangles use (renumbered in their order, so that ascending ids stay
+// ascending). A failure on rank 0 becomes a RankFailure on all.
+SurfaceMesh shareSurface(const Communicator& comm, const std::function<SurfaceMesh()>& load);
+
 class DistributedRenderer {
 public:
     // Collective (failures agreed on, see collectively). Builds the rank's k-d blocks and threads.
@@ -170,6 +177,10 @@ public:
     ~DistributedRenderer();
     DistributedRenderer(const DistributedRenderer&) = delete;
     DistributedRenderer& operator=(const DistributedRenderer&) = delete;
+
+    // Opaque surfaces (docs/scene-format.md, "surfaces"), the same whole surface on every rank (shareSurface);
+    // nullptr: none. `mesh` must outlive the renderer or the next call.
+    void setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading);
 
     // Collective. The whole image ends up in `out` on rank 0 (elsewhere `out` holds scratch). A failure in
     // the middle of a frame ends the job (abortJob): the ranks are then deep in each other's messages.

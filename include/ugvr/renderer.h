@@ -117,7 +117,10 @@ public:
     // Opaque surfaces drawn with the volume (docs/scene-format.md, "surfaces") from the next frame on; nullptr:
     // none. `mesh` must outlive the renderer or the next call. Throws InputError when `shading` colours by field
     // and the surface has none.
-    void setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading);
+    // With `depthOnly` the surfaces only bound the volume (nothing behind them is seen) and the image holds the
+    // volume in front of them, not their colours: for sort-last compositing, where the colours go on once the
+    // regions' images are composited (compositeOverSurfaces).
+    void setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading, bool depthOnly = false);
 
     [[nodiscard]] const RenderOptions& options() const;
     [[nodiscard]] std::size_t poolBytes() const;

@@ -2,12 +2,14 @@
 // gathered at rank 0 after every frame.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "distributed/mpi_comm.h"
 #include "distributed/segment_exchange.h"
 #include "distributed/sort_last.h"
 #include "ugvr/error.h"
 #include "partition/cell_blocks.h"
+#include "projection/surface_raster.h"
 
 namespace ugvr::dist {
 
@@ -27,6 +29,27 @@ struct DistributedRenderer::Impl {
     std::unique_ptr<Renderer> renderer;
     std::unique_ptr<RadixKCompositor> compositor;
     std::vector<RankFrameStats> all;
+    // Opaque surfaces: the composite strategy's own raster on rank 0, whose colours go under the composited image.
+    std::unique_ptr<SurfaceRaster> surfaceRaster;
+    ProjectionSetup surfaceSetup;
+    SurfaceImage surfaceImage;
+    double surfaceDiagonal = 0;
+
+    void setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading) {
+        if (exchange) {
+            exchange->setSurfaces(mesh, shading);
+            return;
+        }
+        renderer->setSurfaces(mesh, shading, /*depthOnly=*/true);
+        surfaceRaster = mesh && comm.rank() == 0 ? std::make_unique<SurfaceRaster>(*mesh, shading, tf) : nullptr;
+        if (mesh && mesh->pointCount() > 0) {  // the near-plane margin's scale: the surface's own extent
+            const auto extent = [](const std::vector<double>& c) {
+                const auto [lo, hi] = std::minmax_element(c.begin(), c.end());
+                return *hi - *lo;
+            };
+            surfaceDiagonal = std::hypot(extent(mesh->x), extent(mesh->y), extent(mesh->z));
+        }
+    }
 
     Impl(const Communicator& c, const LocalShare& s, const TransferFunction& t, const DistributedOptions& o)
         : comm(c), share(s), tf(t), options(o) {
@@ -69,6 +92,11 @@ struct DistributedRenderer::Impl {
                     if (t.role == "merger") mine.mergeMs = std::max(mine.mergeMs, t.busyMs);
                 const std::vector<int> order = comm.size() > 1 ? share.regions.frontToBack(view) : std::vector<int>{0};
                 compositor->composite(out, order, mine);
+                if (surfaceRaster) {
+                    updateProjectionSetup(surfaceSetup, view, surfaceDiagonal);
+                    surfaceRaster->render(surfaceSetup, surfaceImage);
+                    compositeOverSurfaces(out, surfaceImage);
+                }
                 mine.frameMs = msSince(t0);
             }
             MPI_Gather(&mine, sizeof mine, MPI_BYTE, all.data(), sizeof mine, MPI_BYTE, 0, mpiComm(comm));
@@ -100,6 +128,7 @@ DistributedRenderer::DistributedRenderer(const Communicator& comm, const LocalSh
                                          const DistributedOptions& options)
     : impl_(std::make_unique<Impl>(comm, share, tf, options)) {}
 DistributedRenderer::~DistributedRenderer() = default;
+void DistributedRenderer::setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading) { impl_->setSurfaces(mesh, shading); }
 void DistributedRenderer::renderFrame(const View& view, Image& out, DistributedFrameStats* stats) { impl_->render(view, out, stats); }
 std::size_t DistributedRenderer::localBlocks() const { return impl_->partition.blocks().size(); }
 int DistributedRenderer::localKdLevels() const { return impl_->partition.levels(); }

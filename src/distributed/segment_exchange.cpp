@@ -17,6 +17,8 @@
 // has every rank's count, has received that many buffers from each, and its own sends have completed.
 #include "distributed/segment_exchange.h"
 
+#include "projection/surface_raster.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -142,6 +144,8 @@ struct SegmentExchange::Impl {
 
     // The current frame (written before frameGate.start()).
     TileMap tiles;  // image tiles dealt to the ranks
+    std::unique_ptr<SurfaceRaster> surfaceRaster;  // opaque surfaces, if any
+    SurfaceImage surfaceImage;
     int tilesWidth = -1, tilesHeight = -1;
     ProjectionSetup setup;
     std::vector<int> jobs;
@@ -579,6 +583,14 @@ struct SegmentExchange::Impl {
             mergers[mm]->merger.beginFrame(mergerTiles << tileBits, &tf, options.earlyTermination);
             mergers[mm]->queue->reset();
         }
+        if (surfaceRaster) {
+            surfaceRaster->render(setup, surfaceImage);
+            tiles.forEachPixel(me, [&](int row, int col, std::uint32_t local) {
+                const float d = surfaceImage.depth[static_cast<std::size_t>(row) * view.width + col];
+                if (d < std::numeric_limits<float>::infinity())
+                    mergers[static_cast<std::size_t>(mergerOf(local))]->merger.setSurfaceDepth(mergerLocal(local), d);
+            });
+        }
         nextJob.store(0);
         {
             std::lock_guard lock(outboxMutex);
@@ -594,6 +606,7 @@ struct SegmentExchange::Impl {
         for (auto& m : mergers) m->queue->close();
         frameGate.waitUntilFinished(projectorCount + mergerCount);
         gather(out, st, mpiMs);
+        if (surfaceRaster && me == 0) compositeOverSurfaces(out, surfaceImage);
         ++frameNumber;
 
         st.frameMs = msSince(t0);
@@ -620,6 +633,9 @@ SegmentExchange::SegmentExchange(MPI_Comm comm, const Partition& partition, cons
                                  const RenderOptions& options, int receiveBuffers)
     : impl_(std::make_unique<Impl>(comm, partition, tf, options, receiveBuffers)) {}
 SegmentExchange::~SegmentExchange() = default;
+void SegmentExchange::setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading) {
+    impl_->surfaceRaster = mesh ? std::make_unique<SurfaceRaster>(*mesh, shading, impl_->tf) : nullptr;
+}
 void SegmentExchange::render(const View& view, Image& out, RankFrameStats& stats) { impl_->render(view, out, stats); }
 
 } // namespace ugvr::dist

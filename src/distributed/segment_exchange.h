@@ -9,6 +9,8 @@
 
 #include "ugvr/distributed.h"
 #include "ugvr/partition.h"
+#include "ugvr/scene.h"
+#include "ugvr/surface.h"
 
 namespace ugvr::dist {
 
@@ -20,6 +22,9 @@ public:
     SegmentExchange(const SegmentExchange&) = delete;
     SegmentExchange& operator=(const SegmentExchange&) = delete;
 
+    // Opaque surfaces (every rank the same, whole): each rank's mergers drop and cut segments at them, and rank 0
+    // composites the gathered image over their colours. nullptr: none.
+    void setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading);
     // Collective over the communicator. On rank 0 `out` receives the whole image.
     void render(const View& view, Image& out, RankFrameStats& stats);
 

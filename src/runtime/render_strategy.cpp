@@ -23,7 +23,8 @@ void RenderStrategy::stopWorkers() {
     threads_.clear();
 }
 
-void RenderStrategy::setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading) {
+void RenderStrategy::setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading, bool depthOnly) {
+    surfaceDepthOnly_ = depthOnly;
     surfaceRaster_ = mesh ? std::make_unique<SurfaceRaster>(*mesh, shading, tf_) : nullptr;
 }
 
@@ -50,7 +51,7 @@ void RenderStrategy::render(const View& view, Image& out, FrameStats* stats) {
     frameGate_.start();
     frameGate_.waitUntilFinished(static_cast<int>(threads_.size()));
     image_ = nullptr;
-    if (surfaceRaster_) compositeOverSurfaces(out, surfaceImage_);
+    if (surfaceRaster_ && !surfaceDepthOnly_) compositeOverSurfaces(out, surfaceImage_);
     ++frameNumber_;
     if (stats) {
         *stats = FrameStats{};

@@ -35,7 +35,7 @@ public:
     [[nodiscard]] const RenderOptions& options() const { return options_; }
     [[nodiscard]] virtual std::size_t poolBytes() const = 0;
     // Opaque surfaces drawn with the volume from the next frame on (nullptr: none). `mesh` must outlive them.
-    void setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading);
+    void setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading, bool depthOnly);
 
 protected:
     RenderStrategy(const Partition& partition, const TransferFunction& tf, const RenderOptions& options);
@@ -90,6 +90,7 @@ private:
     std::unique_ptr<SurfaceRaster> surfaceRaster_;
     SurfaceImage surfaceImage_;
     double surfaceMs_ = 0;
+    bool surfaceDepthOnly_ = false;  // Renderer::setSurfaces
 
     FrameGate frameGate_;  // frame hand-off between the main thread and the workers
     std::vector<std::thread> threads_;

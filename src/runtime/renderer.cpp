@@ -40,7 +40,9 @@ Image Renderer::renderFrame(const View& view, FrameStats* stats) {
     impl_->strategy->render(view, out, stats);
     return out;
 }
-void Renderer::setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading) { impl_->strategy->setSurfaces(mesh, shading); }
+void Renderer::setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading, bool depthOnly) {
+    impl_->strategy->setSurfaces(mesh, shading, depthOnly);
+}
 const RenderOptions& Renderer::options() const { return impl_->strategy->options(); }
 std::size_t Renderer::poolBytes() const { return impl_->strategy->poolBytes(); }
 

@@ -210,6 +210,17 @@ TEST_F(DistributedRender, SegmentsSpatialMatchesSingleProcess) {
     EXPECT_GT(stats["frames"][0]["ranks"][1]["segments_sent"].get<double>(), 0);
 }
 
+// The wing drawn with the flow: the walls come from the whole mesh on rank 0 and go to every rank; the segment
+// exchange's owners and the composite strategy's regions both stop at them.
+TEST_F(DistributedRender, WallsMatchSingleProcessInBothStrategies) {
+    const Render wing{test::bundledDataDir() / "onera-m6-small.vtu", test::bundledDataDir() / "onera-small-default.json"};
+    const std::string opts = " --width 160 --height 120 --surfaces walls --surface-color field";
+    expectSameAsSingleProcess(dir_, wing, 3, 1, "--mpi-block-cells 2000" + opts, "walls-segments", nullptr, opts);
+    expectSameAsSingleProcess(dir_, wing, 2, 2, "--mpi-strategy composite --mpi-partition spatial" + opts, "walls-composite", nullptr, opts);
+    expectSameAsSingleProcess(dir_, wing, 3, 1, "--mpi-strategy composite --mpi-partition spatial --mpi-load every" + opts,
+                              "walls-composite-every", nullptr, opts);
+}
+
 TEST_F(DistributedRender, CompositeMatchesSingleProcess) {
     expectSameAsSingleProcess(dir_, cube_, 1, 2, "--mpi-strategy composite", "np1");
     expectSameAsSingleProcess(dir_, cube_, 2, 2, "--mpi-strategy composite", "np2t2");
