@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "input_checks.h"
 #include "progress.h"
+#include "render_args.h"
 #include "ugvr/error.h"
 #include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
@@ -33,8 +34,8 @@ void addBenchCommand(CLI::App& app, BenchArgs& a) {
                     "NAME=V1,V2,... (repeatable; cross product). Names: projectors, mergers, threads (as render --threads: "
                     "image-space bands unless parallelism or a pipeline knob is swept too), buffer-size, "
                     "merger-queue-size, kd-levels, pool (on/off), pool-mb, queue-order (view/alternate), parallelism "
-                    "(object/image), band-rows, cell-order (auto/visibility/kd), early-termination (on/off), width, height, "
-                    "size (WxH)");
+                    "(object/image), band-rows, cell-order (auto/visibility/kd), early-termination (on/off), surfaces "
+                    "(none/walls/boundary, coloured as the scene's surfaces), width, height, size (WxH)");
     cmd->add_option("--views", a.views, "views per configuration, turning by the scene's orbit azimuth (default: the orbit's frames)")
         ->check(CLI::Range(1, 10000));
     cmd->add_option("--repeat", a.repeat, "frames per view (default 1)")->check(CLI::Range(1, 1000));
@@ -70,12 +71,13 @@ struct Config {
     bool imageSpace = false, pipelineSwept = false;
     int bandRows = 0;
     int width = 0, height = 0;
+    std::string surfaces;  // swept: none, walls or boundary; empty: the scene's
 };
 
 const std::vector<std::string> kSweepable = {"projectors", "mergers",    "threads",    "buffer-size", "merger-queue-size",
                                              "kd-levels",  "pool",       "queue-order", "width",      "height",
                                              "size",       "pool-mb",    "parallelism", "band-rows",
-                                             "cell-order", "early-termination"};
+                                             "cell-order", "early-termination", "surfaces"};
 
 int parseInt(const std::string& name, const std::string& v, int lo, int hi) {
     try {
@@ -124,6 +126,10 @@ void apply(Config& c, const std::string& name, const std::string& v) {
     } else if (name == "early-termination") {
         if (v != "on" && v != "off") throw UsageError("--sweep early-termination: expected on or off, got '" + v + "'");
         c.earlyTermination = v == "on";
+    } else if (name == "surfaces") {
+        if (v != "none" && v != "walls" && v != "boundary")
+            throw UsageError("--sweep surfaces: expected none, walls or boundary, got '" + v + "'");
+        c.surfaces = v;
     } else if (name == "queue-order") {
         if (v != "view" && v != "alternate") throw UsageError("--sweep queue-order: expected view or alternate, got '" + v + "'");
         c.order = v == "alternate" ? QueueOrder::Alternate : QueueOrder::View;
@@ -219,6 +225,15 @@ int runBench(const BenchArgs& a) {
     const std::string model = machineModel(), revision = gitRevision();
 
     std::map<int, std::unique_ptr<Partition>> partitions;  // by k-d levels, built once each
+    std::map<std::string, std::unique_ptr<SurfaceMesh>> surfaceMeshes;  // by source, extracted once each
+    auto surfacesOf = [&](const Config& c) -> const SurfaceMesh* {
+        SurfacesSpec spec = scene.surfaces;
+        if (!c.surfaces.empty()) spec.source = parseSurfaceSource(c.surfaces, "", spec.file);
+        const std::string key = spec.source == SurfacesSpec::Source::File ? spec.file : c.surfaces.empty() ? "scene" : c.surfaces;
+        auto& m = surfaceMeshes[key];
+        if (!m) m = loadSurfaces(spec, mesh, true);
+        return m.get();
+    };
     struct Row {
         Config config;
         int levels = 0;
@@ -259,6 +274,7 @@ int runBench(const BenchArgs& a) {
         o.bands.rows = c.bandRows;
         Live& l = live[ci];
         l.renderer = std::make_unique<Renderer>(*part, tf, o);
+        l.renderer->setSurfaces(surfacesOf(c), scene.surfaces);
         l.width = c.width ? c.width : scene.width;
         l.height = c.height ? c.height : scene.height;
         rows[ci].config = c;

@@ -13,7 +13,7 @@
 namespace ugvr {
 
 struct SurfaceMesh {
-    // Points, structure-of-arrays (the tetrahedral mesh's own points for walls and boundary).
+    // Points, structure-of-arrays (for walls and boundary: the tetrahedral mesh's points that the faces use).
     std::vector<double> x, y, z;
     std::vector<std::array<std::int32_t, 3>> triangles;
     // The field on the surface, for colouring by the transfer function: empty, or one per point
@@ -34,7 +34,8 @@ enum class BoundaryFaces {
 };
 
 // The mesh's boundary faces (faces of exactly one tetrahedron), with the mesh's field (point or cell data).
-// Points are the mesh's own, so that a wall face and the tetrahedron under it give bit-identical depths.
+// Points are the mesh's own coordinates, those the faces use, renumbered in the mesh's order, so that a wall face
+// and the tetrahedron under it give bit-identical depths.
 SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which);
 
 // Surface files, by extension: .vtp (VTK XML PolyData: polys and triangle strips), .stl (ASCII or binary),

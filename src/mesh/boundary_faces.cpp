@@ -1,8 +1,8 @@
 // The mesh's boundary faces (faces of exactly one tetrahedron) as a SurfaceMesh, and the walls among them.
 //
 // Faces are grouped by their smallest vertex id (a counting sort, linear in the faces) and, within a group, by
-// the other two: a face seen twice is interior. On a mesh of tens of millions of faces this needs no hash table
-// and no global sort.
+// the other two (a few dozen faces: an insertion sort of 64-bit keys): a face seen twice is interior. On a mesh of
+// tens of millions of faces this needs no hash table and no global sort.
 #include <algorithm>
 #include <cmath>
 
@@ -11,18 +11,22 @@
 namespace ugvr {
 namespace {
 
-struct FaceRef {
-    std::int32_t mid, high;  // the face's other two vertex ids, ascending
-    std::uint32_t tetFace;   // 4 x tetrahedron + local face
-};
-
-// Tetrahedron faces opposite each vertex; any winding (shading is two-sided).
+// The tetrahedron's vertex ids, ascending (a sorting network): its faces are then the sorted triples that leave one
+// out, and each face's smallest id is the first of them.
+std::array<std::int32_t, 4> sortedIds(const std::array<std::int32_t, 4>& t) {
+    std::array<std::int32_t, 4> v = t;
+    auto order = [&](int i, int j) {
+        if (v[j] < v[i]) std::swap(v[i], v[j]);
+    };
+    order(0, 1), order(2, 3), order(0, 2), order(1, 3), order(1, 2);
+    return v;
+}
+// Face f of the sorted tetrahedron leaves out vertex f: {1,2,3}, {0,2,3}, {0,1,3}, {0,1,2}.
 constexpr int kFace[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
 
-std::array<std::int32_t, 3> sortedFace(const std::array<std::int32_t, 4>& tet, int f) {
-    std::array<std::int32_t, 3> v{tet[kFace[f][0]], tet[kFace[f][1]], tet[kFace[f][2]]};
-    std::sort(v.begin(), v.end());
-    return v;
+std::uint64_t otherTwo(const std::array<std::int32_t, 4>& v, int f) {
+    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v[kFace[f][1]])) << 32 |
+           static_cast<std::uint32_t>(v[kFace[f][2]]);
 }
 
 // Whether all three vertices lie in one of the six planes of the bounding box (docs/scene-format.md: within
@@ -41,51 +45,96 @@ bool inBoxPlane(const TetMesh& mesh, const std::array<std::int32_t, 3>& v) {
     return false;
 }
 
+// Sorts a bucket's faces by their other two ids (insertion sort: a bucket holds a vertex's faces, a few dozen).
+void sortBucket(std::uint64_t* key, std::uint32_t* tetFace, std::size_t n) {
+    if (n > 64) {
+        std::vector<std::size_t> idx(n);
+        for (std::size_t i = 0; i < n; ++i) idx[i] = i;
+        std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+        std::vector<std::uint64_t> k(n);
+        std::vector<std::uint32_t> t(n);
+        for (std::size_t i = 0; i < n; ++i) k[i] = key[idx[i]], t[i] = tetFace[idx[i]];
+        std::copy(k.begin(), k.end(), key);
+        std::copy(t.begin(), t.end(), tetFace);
+        return;
+    }
+    for (std::size_t i = 1; i < n; ++i) {
+        const std::uint64_t k = key[i];
+        const std::uint32_t t = tetFace[i];
+        std::size_t j = i;
+        for (; j > 0 && key[j - 1] > k; --j) key[j] = key[j - 1], tetFace[j] = tetFace[j - 1];
+        key[j] = k;
+        tetFace[j] = t;
+    }
+}
+
+// The mesh's points that the triangles use, renumbered in their order (so that ascending ids stay ascending, as the
+// surface raster's tie rule wants them), with their field values. `scratch`: one entry per mesh point.
+void keepUsedPoints(const TetMesh& mesh, std::vector<std::uint32_t>& scratch, SurfaceMesh& out) {
+    constexpr std::uint32_t kUnused = ~0u;
+    std::fill(scratch.begin(), scratch.end(), kUnused);
+    for (const auto& t : out.triangles)
+        for (const std::int32_t v : t) scratch[static_cast<std::size_t>(v)] = 0;
+    const bool pointData = mesh.association == FieldAssociation::Point;
+    std::uint32_t next = 0;
+    for (std::size_t p = 0; p < scratch.size(); ++p) {
+        if (scratch[p] == kUnused) continue;
+        scratch[p] = next++;
+        out.x.push_back(mesh.x[p]);
+        out.y.push_back(mesh.y[p]);
+        out.z.push_back(mesh.z[p]);
+        if (pointData) out.pointScalars.push_back(mesh.scalars[p]);
+    }
+    for (auto& t : out.triangles)
+        for (std::int32_t& v : t) v = static_cast<std::int32_t>(scratch[static_cast<std::size_t>(v)]);
+}
+
 } // namespace
 
 SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which) {
-    const std::size_t points = mesh.pointCount();
+    const std::size_t points = mesh.pointCount(), tets = mesh.tetCount();
     // Counting sort of the 4 n faces by their smallest vertex.
     std::vector<std::uint32_t> start(points + 1, 0);
-    for (const auto& tet : mesh.tets)
-        for (int f = 0; f < 4; ++f) ++start[sortedFace(tet, f)[0] + 1];
+    for (std::size_t t = 0; t < tets; ++t) {
+        const auto v = sortedIds(mesh.tets[t]);
+        start[v[1] + 1] += 1;
+        start[v[0] + 1] += 3;
+    }
     for (std::size_t p = 0; p < points; ++p) start[p + 1] += start[p];
-    std::vector<FaceRef> faces(start[points]);
+    std::vector<std::uint64_t> key(start[points]);
+    std::vector<std::uint32_t> tetFace(start[points]);
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t t = 0; t < mesh.tetCount(); ++t)
+    for (std::size_t t = 0; t < tets; ++t) {
+        const auto v = sortedIds(mesh.tets[t]);
         for (int f = 0; f < 4; ++f) {
-            const auto v = sortedFace(mesh.tets[t], f);
-            faces[fill[v[0]]++] = {v[1], v[2], static_cast<std::uint32_t>(4 * t + f)};
+            const std::uint32_t slot = fill[v[f == 0 ? 1 : 0]]++;
+            key[slot] = otherTwo(v, f);
+            tetFace[slot] = static_cast<std::uint32_t>(4 * t + f);
         }
+    }
 
     SurfaceMesh out;
     out.origin = which == BoundaryFaces::Walls ? "walls" : "boundary";
     out.fieldName = mesh.fieldName;
-    out.x = mesh.x;
-    out.y = mesh.y;
-    out.z = mesh.z;
     const bool cellData = mesh.association == FieldAssociation::Cell;
-    if (!cellData) out.pointScalars = mesh.scalars;
-    auto byOtherTwo = [](const FaceRef& a, const FaceRef& b) {
-        return a.mid != b.mid ? a.mid < b.mid : a.high != b.high ? a.high < b.high : a.tetFace < b.tetFace;
-    };
     for (std::size_t p = 0; p < points; ++p) {
-        FaceRef* const first = faces.data() + start[p];
-        FaceRef* const last = faces.data() + start[p + 1];
-        std::sort(first, last, byOtherTwo);
-        for (FaceRef* g = first; g != last;) {
-            FaceRef* h = g + 1;
-            while (h != last && h->mid == g->mid && h->high == g->high) ++h;
-            if (h - g == 1) {
-                const std::array<std::int32_t, 3> v{static_cast<std::int32_t>(p), g->mid, g->high};
+        const std::size_t first = start[p], last = start[p + 1];
+        sortBucket(key.data() + first, tetFace.data() + first, last - first);
+        for (std::size_t g = first; g < last;) {
+            std::size_t h = g + 1;
+            while (h < last && key[h] == key[g]) ++h;
+            if (h - g == 1) {  // a face of one tetrahedron
+                const std::array<std::int32_t, 3> v{static_cast<std::int32_t>(p), static_cast<std::int32_t>(key[g] >> 32),
+                                                    static_cast<std::int32_t>(key[g] & 0xffffffffu)};
                 if (which == BoundaryFaces::All || !inBoxPlane(mesh, v)) {
                     out.triangles.push_back(v);
-                    if (cellData) out.triangleScalars.push_back(mesh.scalars[g->tetFace / 4]);
+                    if (cellData) out.triangleScalars.push_back(mesh.scalars[tetFace[g] / 4]);
                 }
             }
             g = h;
         }
     }
+    keepUsedPoints(mesh, fill, out);
     return out;
 }
 

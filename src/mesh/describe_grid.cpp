@@ -8,6 +8,7 @@
 
 #include "io/io_common.h"
 #include "mesh/mesh_internal.h"
+#include "ugvr/surface.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 
@@ -149,6 +150,12 @@ std::string describeGrid(const RawGrid& grid) {
                 out += pad(k == 0 ? "mesh bounds" : "", kLabel) + kAxis[k] + "  " + num(mesh.bounds.lo[k]) + " .. " +
                        num(mesh.bounds.hi[k]) + (k == 0 ? "   (points used by tetrahedra)" : "") + "\n";
             }
+            // What `surfaces` would draw (docs/scene-format.md).
+            const std::size_t boundary = extractBoundary(mesh, BoundaryFaces::All).triangleCount();
+            const std::size_t walls = extractBoundary(mesh, BoundaryFaces::Walls).triangleCount();
+            const std::size_t w = std::max(withCommas(boundary).size(), withCommas(walls).size());
+            out += pad("surfaces", kLabel) + padLeft(withCommas(boundary), w) + "  boundary faces (faces of one tetrahedron)\n";
+            out += pad("", kLabel) + padLeft(withCommas(walls), w) + "  walls (boundary faces not in a plane of the bounds)\n";
         }
         for (const auto& w : r.warnings) out += pad("warning", kLabel) + w + "\n";
     } catch (const InputError& e) {

@@ -51,7 +51,11 @@ TEST(BoundaryFaces, WallsAreTheCavitysAndTheCornerNotchsFaces) {
     const SurfaceMesh walls = extractBoundary(mesh, BoundaryFaces::Walls);
     // Cavity: 6 sides of 2 x 2 squares; notch: its 3 inner squares. Two triangles a square.
     EXPECT_EQ(walls.triangleCount(), 2u * (6 * 4 + 3));
-    EXPECT_EQ(walls.pointScalars.size(), mesh.pointCount());
+    // Only the points the walls use (the cavity's 26, the notch's 7), each with the field's value there.
+    EXPECT_EQ(walls.pointCount(), 26u + 7u);
+    ASSERT_EQ(walls.pointScalars.size(), walls.pointCount());
+    for (std::size_t p = 0; p < walls.pointCount(); ++p)
+        EXPECT_NEAR(walls.pointScalars[p], someField()(walls.x[p], walls.y[p], walls.z[p]), 1e-12);
     EXPECT_EQ(walls.origin, "walls");
     // Boundary: the six outer sides less the notch's three outer squares, plus the walls.
     EXPECT_EQ(extractBoundary(mesh, BoundaryFaces::All).triangleCount(), 2u * (6 * 36 - 3) + walls.triangleCount());
@@ -73,7 +77,12 @@ TEST(BoundaryFaces, CellDataGivesEachWallItsCellsValue) {
     for (std::size_t w = 0; w < walls.triangleCount(); ++w) {
         const std::size_t t = static_cast<std::size_t>(walls.triangleScalars[w]);
         const auto& tet = mesh.tets[t];
-        for (const std::int32_t v : walls.triangles[w]) EXPECT_NE(std::find(tet.begin(), tet.end(), v), tet.end());
+        for (const std::int32_t v : walls.triangles[w]) {
+            bool found = false;
+            for (const std::int32_t u : tet)
+                found = found || (mesh.x[u] == walls.x[v] && mesh.y[u] == walls.y[v] && mesh.z[u] == walls.z[v]);
+            EXPECT_TRUE(found);
+        }
     }
 }
 
@@ -89,7 +98,7 @@ TEST(BoundaryFaces, OneraWallsAreTheWing) {
     Bounds wing{{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}};
     for (const auto& t : walls.triangles)
         for (const std::int32_t v : t) {
-            const double p[3] = {mesh.x[v], mesh.y[v], mesh.z[v]};
+            const double p[3] = {walls.x[v], walls.y[v], walls.z[v]};
             for (int a = 0; a < 3; ++a) {
                 wing.lo[a] = std::min(wing.lo[a], p[a]);
                 wing.hi[a] = std::max(wing.hi[a], p[a]);
@@ -109,8 +118,8 @@ TEST(BoundaryFaces, OneraWallsAreTheWing) {
     for (const auto& [e, n] : edges) {
         if (n == 2) continue;
         EXPECT_EQ(n, 1);
-        EXPECT_NEAR(mesh.y[e.first], mesh.bounds.lo[1], 1e-9);
-        EXPECT_NEAR(mesh.y[e.second], mesh.bounds.lo[1], 1e-9);
+        EXPECT_NEAR(walls.y[e.first], mesh.bounds.lo[1], 1e-9);
+        EXPECT_NEAR(walls.y[e.second], mesh.bounds.lo[1], 1e-9);
     }
 }
 
