@@ -9,7 +9,14 @@ import subprocess
 import sys
 import tempfile
 
-ugvr, mesh, scene = sys.argv[1:4]
+ugvr, mesh, scene_with_surfaces = sys.argv[1:4]
+# The volume alone: what opaque surfaces hide depends on how the image is cut into bands, so that the segment
+# counts compared across thread layouts below would differ. The surfaces have a sweep of their own at the end.
+volume_only = tempfile.TemporaryDirectory()
+scene = os.path.join(volume_only.name, "volume.json")
+volume_scene = json.load(open(scene_with_surfaces))
+volume_scene.pop("surfaces", None)
+json.dump(volume_scene, open(scene, "w"))
 with tempfile.TemporaryDirectory() as tmp:
     out = os.path.join(tmp, "b.csv")
     subprocess.run([ugvr, "bench", mesh, "--scene", scene, "--sweep", "projectors=1,2", "--sweep", "mergers=1,2",
@@ -90,3 +97,15 @@ with tempfile.TemporaryDirectory() as tmp:
     assert stats[True]["frames"][0]["segments_terminated"] == 0
     assert stats[True]["frames"][0]["tets_hidden"] == 0 and stats[True]["frames"][0]["blocks_occluded"] == 0
 print("bench smoke test: ok")
+
+# Surfaces as a sweep: the wing hides the flow behind it, so that fewer segments are merged than without it.
+with tempfile.TemporaryDirectory() as tmp:
+    out = os.path.join(tmp, "s.csv")
+    subprocess.run([ugvr, "bench", mesh, "--scene", scene_with_surfaces, "--sweep", "surfaces=none,walls", "--sweep",
+                    "size=96x64", "--views", "1", "--csv", out, "--quiet"], check=True)
+    rows = {r["sweep_surfaces"]: r for r in csv.DictReader(open(out))}
+    assert set(rows) == {"none", "walls"}, rows.keys()
+    assert float(rows["walls"]["segments_per_frame"]) < float(rows["none"]["segments_per_frame"]), rows
+    bad = subprocess.run([ugvr, "bench", mesh, "--scene", scene, "--sweep", "surfaces=wing", "--csv", out],
+                         capture_output=True, text=True)
+    assert bad.returncode == 1 and "surfaces" in bad.stderr, (bad.returncode, bad.stderr)
