@@ -369,6 +369,13 @@ scenes = {
     "frames-zero.json": setp("orbit", {"frames": 0, "azimuth_deg": 10}),
     "background-out-of-range.json": setp("background", [0, 0, 2]),
     "parallel-not-bool.json": setp("camera.parallel", "yes"),
+    "surfaces-number.json": setp("surfaces", 3),
+    "surfaces-empty-source.json": setp("surfaces", {"source": ""}),
+    "surfaces-color-word.json": setp("surfaces", {"source": "walls", "color": "red"}),
+    "surfaces-color-out-of-range.json": setp("surfaces", {"color": [0.5, 1.5, 0.5]}),
+    "surfaces-negative-diffuse.json": setp("surfaces", {"diffuse": -0.5}),
+    "surfaces-missing-file.json": setp("surfaces", {"source": "no-such-wing.stl"}),
+    "surfaces-unknown-type.json": setp("surfaces", {"source": "tiny.json"}),
 }
 for name, edit in scenes.items():
     write(os.path.join(SCENES, name), scene_with(edit))
