@@ -6,4 +6,3 @@ target_sources(ugvr_core PRIVATE
   read_grid.cpp
   vtk_legacy_reader.cpp
   vtu_reader.cpp
-  surface_stub_tmp.cpp)
