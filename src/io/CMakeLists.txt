@@ -2,6 +2,7 @@
 target_sources(ugvr_core PRIVATE
   base64.cpp
   cell_types.cpp
+  file_bytes.cpp
   io_common.cpp
   read_grid.cpp
   vtk_legacy_reader.cpp
