@@ -6,4 +6,5 @@ target_sources(ugvr_core PRIVATE
   io_common.cpp
   read_grid.cpp
   vtk_legacy_reader.cpp
+  vtk_xml_arrays.cpp
   vtu_reader.cpp)

@@ -1,0 +1,730 @@
+// The shared part of the VTK XML readers: see vtk_xml_arrays.h. (The .vtu and .vtp readers add what their
+// dataset type holds: cells, or polygons and strips.)
+#include "io/vtk_xml_arrays.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#include <exception>
+#include <mutex>
+#include <new>
+#include <system_error>
+#include <thread>
+
+#include "io/base64.h"
+
+namespace ugvr::io {
+
+namespace {
+
+std::size_t findBytes(std::span<const std::uint8_t> hay, std::string_view needle, std::size_t from = 0) {
+    if (from >= hay.size() || needle.size() > hay.size() - from) return std::string_view::npos;
+    const void* p = ::memmem(hay.data() + from, hay.size() - from, needle.data(), needle.size());
+    return p ? static_cast<std::size_t>(static_cast<const std::uint8_t*>(p) - hay.data()) : std::string_view::npos;
+}
+
+std::size_t rfindBytes(std::span<const std::uint8_t> hay, std::string_view needle, std::size_t notBefore) {
+    if (needle.size() > hay.size()) return std::string_view::npos;
+    for (std::size_t i = hay.size() - needle.size() + 1; i-- > notBefore;) {
+        if (hay[i] == static_cast<std::uint8_t>(needle[0]) && std::memcmp(hay.data() + i, needle.data(), needle.size()) == 0) {
+            return i;
+        }
+    }
+    return std::string_view::npos;
+}
+
+} // namespace
+
+// Reads header words and data either straight from the file (raw appended data) or through base64.
+class ByteSource {
+public:
+    ByteSource(const std::uint8_t* raw, std::size_t len, std::uint64_t fileByte) : raw_(raw), len_(len), fileByte_(fileByte) {}
+    explicit ByteSource(Base64Reader b64) : b64_(b64) {}
+
+    [[nodiscard]] std::uint64_t maxRemaining() const { return b64_ ? b64_->maxRemaining() : len_ - pos_; }
+    [[nodiscard]] std::uint64_t position() const { return b64_ ? b64_->position() : fileByte_ + pos_; }
+    [[nodiscard]] bool isRaw() const { return !b64_; }
+
+    void read(std::uint8_t* out, std::size_t n, const std::string& file, const std::string& what) {
+        if (b64_) {
+            b64_->read(out, n, file, what);
+            return;
+        }
+        if (n > len_ - pos_) truncated(n, file, what);
+        std::memcpy(out, raw_ + pos_, n);
+        pos_ += n;
+    }
+    // n bytes: a view of the file for raw data, else decoded into `storage`.
+    std::span<const std::uint8_t> take(std::size_t n, std::vector<std::uint8_t>& storage, const std::string& file,
+                                       const std::string& what) {
+        if (!b64_) {
+            if (n > len_ - pos_) truncated(n, file, what);
+            const std::uint8_t* p = raw_ + pos_;
+            pos_ += n;
+            return {p, n};
+        }
+        if (n > b64_->maxRemaining()) {
+            throw errorAtByte(file, b64_->position(),
+                              "truncated data in " + what + ": expected " + std::to_string(n) +
+                                  " bytes of base64-encoded data, the rest of the text can hold at most " +
+                                  std::to_string(b64_->maxRemaining()));
+        }
+        storage.resize(n);
+        b64_->read(storage.data(), n, file, what);
+        return {storage.data(), n};
+    }
+
+private:
+    [[noreturn]] void truncated(std::size_t n, const std::string& file, const std::string& what) const {
+        throw errorAtByte(file, fileByte_ + pos_,
+                          "truncated appended data in " + what + ": expected " + std::to_string(n) + " more bytes, only " +
+                              std::to_string(len_ - pos_) + " remain before </AppendedData>");
+    }
+
+    const std::uint8_t* raw_ = nullptr;
+    std::size_t len_ = 0, pos_ = 0;
+    std::uint64_t fileByte_ = 0;
+    std::optional<Base64Reader> b64_;
+};
+
+namespace {
+
+class ZStream {
+public:
+    ZStream() = default;
+    ZStream(const ZStream&) = delete;
+    ZStream& operator=(const ZStream&) = delete;
+    ~ZStream() {
+        if (init_) inflateEnd(&zs_);
+    }
+    z_stream& get() {
+        if (!init_) {
+            std::memset(&zs_, 0, sizeof zs_);
+            if (inflateInit(&zs_) != Z_OK) throw std::bad_alloc();
+            init_ = true;
+        } else {
+            inflateReset(&zs_);
+        }
+        return zs_;
+    }
+
+private:
+    z_stream zs_{};
+    bool init_ = false;
+};
+
+// Inflates one vtkZLibDataCompressor block, which must fill `out` exactly.
+void inflateBlock(ZStream& stream, const std::uint8_t* in, std::size_t inLen, std::uint8_t* out, std::size_t outLen,
+                  const std::string& file, std::uint64_t inByte, std::uint64_t blockIndex, const std::string& what) {
+    z_stream& zs = stream.get();
+    zs.next_in = const_cast<Bytef*>(in);
+    zs.next_out = out;
+    std::size_t inLeft = inLen, outLeft = outLen;
+    int rc = Z_OK;
+    // zlib counts in uInt (32 bits): feed huge blocks in pieces. Stop at the end of the stream, on an error, or
+    // when no progress is possible (input used up: truncated; output full: the block inflates to too much).
+    for (;;) {
+        const auto ai = static_cast<uInt>(std::min<std::size_t>(inLeft, 1u << 30));
+        const auto ao = static_cast<uInt>(std::min<std::size_t>(outLeft, 1u << 30));
+        zs.avail_in = ai;
+        zs.avail_out = ao;
+        rc = inflate(&zs, Z_NO_FLUSH);
+        inLeft -= ai - zs.avail_in;
+        outLeft -= ao - zs.avail_out;
+        const bool progress = ai != zs.avail_in || ao != zs.avail_out;
+        if (rc != Z_OK || !progress) break;
+    }
+    const std::string block = "zlib block " + std::to_string(blockIndex) + " of " + what;
+    if (rc == Z_MEM_ERROR) throw std::bad_alloc();
+    if (rc == Z_DATA_ERROR || rc == Z_NEED_DICT) {
+        throw errorAtByte(file, inByte, "corrupt zlib data in " + block + ": " + (zs.msg ? zs.msg : "invalid stream"));
+    }
+    if (rc != Z_STREAM_END) {
+        if (outLeft == 0) {
+            throw errorAtByte(file, inByte,
+                              "corrupt zlib data in " + block + ": it inflates to more than the " + std::to_string(outLen) +
+                                  " bytes its header declares");
+        }
+        throw errorAtByte(file, inByte,
+                          "corrupt or truncated zlib data in " + block + ": the stream ends early (" +
+                              std::to_string(outLen - outLeft) + " of " + std::to_string(outLen) + " bytes)");
+    }
+    if (outLeft != 0) {
+        throw errorAtByte(file, inByte,
+                          "corrupt zlib data in " + block + ": it inflates to " + std::to_string(outLen - outLeft) +
+                              " bytes, its header declares " + std::to_string(outLen));
+    }
+}
+
+// Runs work(begin, end, worker) over [0, n) on up to `threads` threads (contiguous ranges; worker 0 is the calling
+// thread). The exception of the lowest range wins, so messages do not depend on timing.
+template <typename Work>
+void parallelRanges(std::uint64_t n, unsigned threads, Work&& work) {
+    if (threads <= 1 || n < 2) {
+        work(0, n, 0u);
+        return;
+    }
+    threads = static_cast<unsigned>(std::min<std::uint64_t>(threads, n));
+    std::vector<std::exception_ptr> errors(threads);
+    std::vector<std::thread> pool;
+    pool.reserve(threads - 1);
+    auto range = [&](unsigned t) {
+        try {
+            work(n * t / threads, n * (t + 1) / threads, t);
+        } catch (...) {
+            errors[t] = std::current_exception();
+        }
+    };
+    for (unsigned t = 1; t < threads; ++t) {
+        try {
+            pool.emplace_back(range, t);
+        } catch (const std::system_error&) {
+            range(t);  // no thread available: do it here
+        }
+    }
+    range(0);
+    for (auto& th : pool) th.join();
+    for (const auto& e : errors) {
+        if (e) std::rethrow_exception(e);
+    }
+}
+
+unsigned workerCount() {
+    static const unsigned n = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+    return n;
+}
+
+template <typename T, typename Parse>
+void parseAsciiValues(const char* text, std::size_t len, std::uint64_t textByte, std::uint64_t count, std::vector<T>& out,
+                      const std::string& file, const std::string& what, Parse parse) {
+    if (count > (len + 1) / 2) {
+        throw errorAtByte(file, textByte,
+                          what + ": " + std::to_string(count) + " values expected, but its text (" + std::to_string(len) +
+                              " characters) can hold at most " + std::to_string((len + 1) / 2));
+    }
+    resizeLarge(out, static_cast<std::size_t>(count));
+    std::size_t p = 0;
+    for (std::uint64_t k = 0; k < count; ++k) {
+        while (p < len && isSpace(static_cast<unsigned char>(text[p]))) ++p;
+        if (p >= len) {
+            throw errorAtByte(file, textByte + p,
+                              what + ": the ascii data ends after " + std::to_string(k) + " values, expected " +
+                                  std::to_string(count));
+        }
+        const std::size_t start = p;
+        while (p < len && !isSpace(static_cast<unsigned char>(text[p]))) ++p;
+        const std::string_view token(text + start, p - start);
+        if (!parse(token, out[static_cast<std::size_t>(k)])) {
+            throw errorAtByte(file, textByte + start,
+                              what + ": invalid number \"" + std::string(token.substr(0, 40)) + "\" (value " +
+                                  std::to_string(k) + ")");
+        }
+    }
+    while (p < len && isSpace(static_cast<unsigned char>(text[p]))) ++p;
+    if (p < len) {
+        throw errorAtByte(file, textByte + p, what + ": more values than the " + std::to_string(count) + " expected");
+    }
+}
+
+} // namespace
+
+std::string datasetDescription(std::string_view type) {
+    if (type.empty()) return "file without a type attribute";
+    std::string s = "\"";
+    s.append(type).append("\" dataset");
+    return s;
+}
+
+VtkXmlFile::VtkXmlFile(std::span<const std::uint8_t> bytes, const std::string& name, std::string_view datasetType,
+                       const std::function<std::string(std::string_view type)>& wrongType)
+    : file_(bytes), name_(name) {
+    parseXml();
+    const pugi::xml_node root = doc_.document_element();
+    if (std::string_view(root.name()) != "VTKFile") {
+        throw errorAtNode(root, std::string("not a VTK XML file: the root element is <") + root.name() +
+                                    ">, expected <VTKFile>");
+    }
+    const std::string_view type = root.attribute("type").value();
+    if (type != datasetType) throw errorAtNode(root, wrongType(type));
+    readStorageAttributes(root);
+    dataset_ = root.child(std::string(datasetType).c_str());
+    if (!dataset_) {
+        throw errorAtNode(root, "type=\"" + std::string(datasetType) + "\" but there is no <" + std::string(datasetType) +
+                                    "> element");
+    }
+}
+
+void VtkXmlFile::parseXml() {
+    const std::size_t tag = findBytes(file_, "<AppendedData");
+    std::size_t xmlEnd = file_.size();
+    std::string closing;
+    if (tag != std::string_view::npos) {
+        std::size_t gt = tag;
+        while (gt < file_.size() && file_[gt] != '>') ++gt;
+        if (gt >= file_.size()) {
+            throw errorAtByte(name_, tag, "the file is truncated inside the <AppendedData> start tag");
+        }
+        if (file_[gt - 1] != '/') {
+            hasAppended_ = true;
+            std::size_t u = gt + 1;
+            while (u < file_.size() && isSpace(file_[u])) ++u;
+            if (u >= file_.size()) {
+                throw errorAtByte(name_, u, "the file is truncated after <AppendedData>: expected '_' and the data");
+            }
+            if (file_[u] != '_') {
+                throw errorAtByte(name_, u, "expected '_' marking the start of the appended data after <AppendedData>");
+            }
+            appStart_ = u + 1;
+            const std::size_t close = rfindBytes(file_, "</AppendedData>", appStart_);
+            if (close == std::string_view::npos) {
+                throw errorAtByte(name_, file_.size(),
+                                  "the file is truncated: the appended data is not followed by </AppendedData> "
+                                  "(the file ends at byte " + std::to_string(file_.size()) + ")");
+            }
+            if (findBytes(file_, "</VTKFile>", close) == std::string_view::npos) {
+                throw errorAtByte(name_, file_.size(), "the file is truncated: </VTKFile> is missing after </AppendedData>");
+            }
+            appEnd_ = close;
+            xmlEnd = gt + 1;
+            closing = "</AppendedData></VTKFile>";
+        }
+    }
+    xml_.resize(xmlEnd + closing.size());
+    if (xmlEnd) std::memcpy(xml_.data(), file_.data(), xmlEnd);
+    if (!closing.empty()) std::memcpy(xml_.data() + xmlEnd, closing.data(), closing.size());
+
+    const unsigned flags = pugi::parse_default & ~pugi::parse_eol;
+    const pugi::xml_parse_result result = doc_.load_buffer_inplace(xml_.data(), xml_.size(), flags, pugi::encoding_utf8);
+    if (!result) {
+        const auto at = std::min<std::uint64_t>(static_cast<std::uint64_t>(result.offset), xmlEnd);
+        std::string what = std::string("malformed XML: ") + result.description();
+        if (at >= xmlEnd) what += hasAppended_ ? " (elements not closed before <AppendedData>)" : " (is the file truncated?)";
+        throw errorAtByte(name_, at, what);
+    }
+}
+
+void VtkXmlFile::readStorageAttributes(pugi::xml_node root) {
+    const std::string_view byteOrder = root.attribute("byte_order").value();
+    if (byteOrder == "BigEndian") {
+        swap_ = std::endian::native == std::endian::little;
+    } else if (byteOrder == "LittleEndian" || byteOrder.empty()) {
+        swap_ = std::endian::native == std::endian::big;
+    } else {
+        throw errorAtNode(root, "unknown byte_order \"" + std::string(byteOrder) + "\": expected LittleEndian or BigEndian");
+    }
+    const std::string_view header = root.attribute("header_type").value();
+    if (header == "UInt64") {
+        headerSize_ = 8;
+    } else if (header == "UInt32" || header.empty()) {
+        headerSize_ = 4;
+    } else {
+        throw errorAtNode(root, "unsupported header_type \"" + std::string(header) + "\": expected UInt32 or UInt64");
+    }
+    const std::string_view comp = root.attribute("compressor").value();
+    if (comp.empty()) {
+        compressor_ = Compressor::None;
+    } else if (comp == "vtkZLibDataCompressor") {
+        compressor_ = Compressor::ZLib;
+    } else if (comp == "vtkLZ4DataCompressor" || comp == "vtkLZMADataCompressor") {
+        throw errorAtNode(root, "unsupported compressor " + std::string(comp) +
+                                    ": ugvr reads uncompressed and zlib-compressed (vtkZLibDataCompressor) files; "
+                                    "re-save the file with zlib or no compression");
+    } else {
+        throw errorAtNode(root, "unknown compressor \"" + std::string(comp) +
+                                    "\": ugvr reads uncompressed and zlib-compressed (vtkZLibDataCompressor) files");
+    }
+    if (hasAppended_) {
+        const pugi::xml_node app = root.child("AppendedData");
+        const std::string_view enc = app.attribute("encoding").value();
+        if (enc == "base64") {
+            appendedBase64_ = true;
+        } else if (enc == "raw") {
+            appendedBase64_ = false;
+        } else {
+            throw errorAtNode(app, "unknown AppendedData encoding \"" + std::string(enc) + "\": expected raw or base64");
+        }
+    }
+}
+
+std::optional<XmlArray> VtkXmlFile::describeOptional(pugi::xml_node node, const std::string& what,
+                                                     std::string* skipReason) const {
+    XmlArray a;
+    a.node = node;
+    a.what = what;
+    a.name = node.attribute("Name").value();
+    a.byte = nodeByte(node);
+    const std::string_view type = node.attribute("type").value();
+    const auto t = scalarTypeFromXml(type);
+    if (!t) {
+        if (skipReason) {
+            *skipReason = type.empty() ? "it has no type attribute" : "its type " + std::string(type) + " is not numeric or not supported";
+            return std::nullopt;
+        }
+        throw errorAtNode(node, what + ": unsupported data type \"" + std::string(type) +
+                                    "\": expected Int8..Int64, UInt8..UInt64, Float32 or Float64");
+    }
+    a.type = *t;
+    if (const auto nc = node.attribute("NumberOfComponents")) {
+        std::uint64_t n = 0;
+        if (!parseUInt64(nc.value(), n) || n == 0 || n > (1u << 20)) {
+            throw errorAtNode(node, what + ": invalid NumberOfComponents \"" + std::string(nc.value()) +
+                                        "\": expected a positive integer");
+        }
+        a.components = n;
+    }
+    const std::string_view format = node.attribute("format").value();
+    if (format == "ascii") {
+        a.format = ArrayFormat::Ascii;
+    } else if (format == "binary") {
+        a.format = ArrayFormat::Binary;
+    } else if (format == "appended") {
+        a.format = ArrayFormat::Appended;
+        if (!hasAppended_) {
+            throw errorAtNode(node, what + " has format=\"appended\" but the file has no <AppendedData> section");
+        }
+        const auto off = node.attribute("offset");
+        if (!off || !parseUInt64(off.value(), a.offset)) {
+            throw errorAtNode(node, what + ": format=\"appended\" needs a valid offset attribute, got \"" +
+                                        std::string(off.value()) + "\"");
+        }
+    } else {
+        throw errorAtNode(node, what + ": unknown format \"" + std::string(format) + "\": expected ascii, binary or appended");
+    }
+    return a;
+}
+
+XmlArray VtkXmlFile::describe(pugi::xml_node node, const std::string& what) const {
+    return *describeOptional(node, what, nullptr);
+}
+
+std::uint64_t VtkXmlFile::readWord(ByteSource& src, const std::string& what) {
+    std::uint8_t b[8];
+    src.read(b, headerSize_, name_, what);
+    if (headerSize_ == 4) {
+        std::uint32_t v;
+        std::memcpy(&v, b, 4);
+        if (swap_) v = __builtin_bswap32(v);
+        return v;
+    }
+    std::uint64_t v;
+    std::memcpy(&v, b, 8);
+    if (swap_) v = __builtin_bswap64(v);
+    return v;
+}
+
+DecodedBytes VtkXmlFile::decodeBinary(const XmlArray& a, std::uint64_t count, const std::function<void()>& prepare,
+                                      const Sink& sink) {
+    const std::size_t valueSize = scalarSize(a.type);
+    const auto expected = checkedMul(count, valueSize);
+    if (!expected) throw errorAtNode(a.node, a.what + ": the declared size overflows");
+    const std::uint64_t expectedBytes = *expected;
+    std::optional<ByteSource> src;
+    if (a.format == ArrayFormat::Binary) {
+        std::uint64_t textByte = 0;
+        auto [text, len] = textOf(a, &textByte);
+        src.emplace(Base64Reader(text, text + len, textByte));
+    } else {
+        const std::uint64_t abs = appStart_ + a.offset;
+        if (a.offset > appEnd_ - appStart_) {
+            throw errorAtNode(a.node, a.what + ": appended data offset " + std::to_string(a.offset) +
+                                          " is past the end of the appended data (" +
+                                          std::to_string(appEnd_ - appStart_) + " bytes; is the file truncated?)");
+        }
+        if (appendedBase64_) {
+            const char* base = reinterpret_cast<const char*>(file_.data());
+            src.emplace(Base64Reader(base + abs, base + appEnd_, abs));
+        } else {
+            src.emplace(file_.data() + abs, appEnd_ - abs, abs);
+        }
+    }
+    ByteSource& s = *src;
+    if (compressor_ == Compressor::ZLib) return decodeZlib(a, count, s, prepare, sink);
+    const std::uint64_t arrayStart = s.position();
+    const std::string valuesText = " (" + std::to_string(count) + " values of " + scalarTypeName(a.type) + ")";
+    DecodedBytes d;
+    const std::uint64_t n = readWord(s, a.what);
+    if (n != expectedBytes) {
+        throw errorAtByte(name_, arrayStart,
+                          a.what + ": the data header declares " + std::to_string(n) + " bytes, expected " +
+                              std::to_string(expectedBytes) + valuesText);
+    }
+    if (n > s.maxRemaining()) {
+        throw errorAtByte(name_, arrayStart,
+                          a.what + ": truncated data: " + std::to_string(n) + " bytes declared, at most " +
+                              std::to_string(s.maxRemaining()) + " are present");
+    }
+    d.exact = s.isRaw();
+    d.firstByte = s.position();
+    const auto data = s.take(static_cast<std::size_t>(n), d.storage, name_, a.what);
+    prepare();
+    // Large raw arrays are converted on all cores.
+    const std::uint64_t chunks = count >= (1u << 18) ? workerCount() : 1;
+    parallelRanges(chunks, workerCount(), [&](std::uint64_t c0, std::uint64_t c1, unsigned) {
+        const std::uint64_t v0 = count * c0 / chunks, v1 = count * c1 / chunks;
+        sink(data.data() + v0 * valueSize, static_cast<std::size_t>(v0), static_cast<std::size_t>(v1 - v0));
+    });
+    d.storage.clear();
+    d.storage.shrink_to_fit();
+    return d;
+}
+
+// vtkZLibDataCompressor: [nblocks][blocksize][lastblocksize][csize_0 .. csize_{n-1}] then the blocks.
+DecodedBytes VtkXmlFile::decodeZlib(const XmlArray& a, std::uint64_t count, ByteSource& s,
+                                    const std::function<void()>& prepare, const Sink& sink) {
+    const std::size_t valueSize = scalarSize(a.type);
+    const std::uint64_t expectedBytes = count * valueSize;  // checked by decodeBinary
+    const std::uint64_t arrayStart = s.position();
+    const std::string valuesText = " (" + std::to_string(count) + " values of " + scalarTypeName(a.type) + ")";
+    DecodedBytes d;
+    const std::uint64_t nblocks = readWord(s, a.what);
+    const std::uint64_t blockSize = readWord(s, a.what);
+    const std::uint64_t lastSize = readWord(s, a.what);
+    if (nblocks > s.maxRemaining() / headerSize_) {
+        throw errorAtByte(name_, arrayStart,
+                          a.what + ": corrupt compression header: " + std::to_string(nblocks) +
+                              " blocks declared, far more than the file holds");
+    }
+    if (nblocks > 0 && (blockSize == 0 || lastSize > blockSize)) {
+        throw errorAtByte(name_, arrayStart,
+                          a.what + ": corrupt compression header: block size " + std::to_string(blockSize) +
+                              ", last block size " + std::to_string(lastSize));
+    }
+    std::vector<std::uint64_t> inStart(static_cast<std::size_t>(nblocks) + 1, 0);
+    for (std::uint64_t b = 0; b < nblocks; ++b) {
+        const auto sum = checkedAdd(inStart[b], readWord(s, a.what));
+        if (!sum) throw errorAtByte(name_, arrayStart, a.what + ": corrupt compression header: block sizes overflow");
+        inStart[b + 1] = *sum;
+    }
+    const std::uint64_t totalIn = inStart[nblocks];
+    std::uint64_t totalOut = 0;
+    if (nblocks > 0) {
+        const auto full = checkedMul(nblocks - 1, blockSize);
+        const auto total = full ? checkedAdd(*full, lastSize == 0 ? blockSize : lastSize) : std::nullopt;
+        if (!total) throw errorAtByte(name_, arrayStart, a.what + ": corrupt compression header: sizes overflow");
+        totalOut = *total;
+    }
+    if (totalOut != expectedBytes) {
+        throw errorAtByte(name_, arrayStart,
+                          a.what + ": the compression header declares " + std::to_string(totalOut) +
+                              " uncompressed bytes, expected " + std::to_string(expectedBytes) + valuesText);
+    }
+    if (totalIn > s.maxRemaining()) {
+        throw errorAtByte(name_, s.position(),
+                          a.what + ": truncated data: the compression header declares " + std::to_string(totalIn) +
+                              " compressed bytes, at most " + std::to_string(s.maxRemaining()) + " are present");
+    }
+    auto blockOut = [&](std::uint64_t b) { return (b + 1 == nblocks && lastSize != 0) ? lastSize : blockSize; };
+    for (std::uint64_t b = 0; b < nblocks; ++b) {
+        if (blockOut(b) / kMaxDeflateRatio > inStart[b + 1] - inStart[b] + 1) {
+            throw errorAtByte(name_, arrayStart,
+                              a.what + ": corrupt compression header: block " + std::to_string(b) + " claims to inflate " +
+                                  std::to_string(inStart[b + 1] - inStart[b]) + " bytes to " +
+                                  std::to_string(blockOut(b)) + ", more than zlib can compress");
+        }
+    }
+    std::vector<std::uint8_t> inStorage;
+    const std::uint64_t inByte = s.position();
+    const auto in = s.take(static_cast<std::size_t>(totalIn), inStorage, name_, a.what);
+    const bool raw = s.isRaw();
+    prepare();
+    // Blocks that hold whole values are inflated into a small buffer and converted at once (cache-warm, no
+    // array-sized intermediate); otherwise the whole array is inflated first.
+    const bool aligned = blockSize % valueSize == 0;
+    std::vector<std::uint8_t> whole;
+    if (!aligned) whole.resize(static_cast<std::size_t>(totalOut));
+    const unsigned threads = nblocks >= 16 ? workerCount() : 1;
+    parallelRanges(nblocks, threads, [&](std::uint64_t b0, std::uint64_t b1, unsigned) {
+        ZStream zs;
+        std::vector<std::uint8_t> scratch;
+        for (std::uint64_t b = b0; b < b1; ++b) {
+            const std::uint64_t outSize = blockOut(b);
+            std::uint8_t* dst;
+            if (aligned) {
+                // A single block may declare any block size >= its own size: never allocate more than it holds.
+                scratch.resize(static_cast<std::size_t>(std::min(blockSize, totalOut)));
+                dst = scratch.data();
+            } else {
+                dst = whole.data() + b * blockSize;
+            }
+            inflateBlock(zs, in.data() + inStart[b], static_cast<std::size_t>(inStart[b + 1] - inStart[b]), dst,
+                         static_cast<std::size_t>(outSize), name_, raw ? inByte + inStart[b] : arrayStart, b, a.what);
+            if (aligned) {
+                sink(dst, static_cast<std::size_t>(b * (blockSize / valueSize)), static_cast<std::size_t>(outSize / valueSize));
+            }
+        }
+    });
+    if (!aligned && count > 0) sink(whole.data(), 0, static_cast<std::size_t>(count));
+    d.exact = false;
+    d.firstByte = arrayStart;
+    return d;
+}
+
+std::pair<const char*, std::size_t> VtkXmlFile::textOf(const XmlArray& a, std::uint64_t* byte) const {
+    const pugi::xml_text t = a.node.text();
+    if (!t) {
+        *byte = a.byte;
+        return {"", 0};
+    }
+    const char* p = t.get();
+    *byte = byteOf(p);
+    return {p, std::strlen(p)};
+}
+
+Locator VtkXmlFile::locatorFor(const XmlArray& a, const DecodedBytes* d) const {
+    if (a.format == ArrayFormat::Ascii) {
+        std::uint64_t textByte = 0;
+        auto [text, len] = textOf(a, &textByte);
+        return [text = text, len = len, textByte](std::size_t i) {
+            std::size_t p = 0, k = 0;
+            while (true) {
+                while (p < len && isSpace(static_cast<unsigned char>(text[p]))) ++p;
+                if (p >= len || k == i) break;
+                while (p < len && !isSpace(static_cast<unsigned char>(text[p]))) ++p;
+                ++k;
+            }
+            return Position::byte(textByte + p);
+        };
+    }
+    if (d && d->exact) {
+        const std::uint64_t first = d->firstByte;
+        const std::size_t size = scalarSize(a.type);
+        return [first, size](std::size_t i) { return Position::byte(first + i * size); };
+    }
+    const std::uint64_t start = d ? d->firstByte : a.byte;
+    return [start](std::size_t) { return Position::byte(start); };
+}
+
+void VtkXmlFile::readDoubles(const XmlArray& a, std::uint64_t count, std::vector<double>& out, Locator* where) {
+    if (a.format == ArrayFormat::Ascii) {
+        std::uint64_t textByte = 0;
+        auto [text, len] = textOf(a, &textByte);
+        parseAsciiValues<double>(text, len, textByte, count, out, name_, a.what,
+                                 [](std::string_view t, double& v) { return parseDouble(t, v); });
+        if (where) *where = locatorFor(a, nullptr);
+        return;
+    }
+    if (count > kMaxDeflateRatio * file_.size() + 1024) {
+        throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
+    }
+    double* dst = nullptr;
+    const auto prepare = [&] {
+        resizeLarge(out, static_cast<std::size_t>(count));
+        dst = out.data();
+    };
+    const DecodedBytes d = decodeBinary(a, count, prepare, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
+        convertToDouble(p, n, a.type, swap_, dst + first);
+    });
+    if (where) *where = locatorFor(a, &d);
+}
+
+void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<std::int64_t>& out, Locator* where) {
+    if (!isIntegerType(a.type)) {
+        throw errorAtNode(a.node, a.what + " has type " + scalarTypeName(a.type) + ": expected an integer type");
+    }
+    if (a.format == ArrayFormat::Ascii) {
+        std::uint64_t textByte = 0;
+        auto [text, len] = textOf(a, &textByte);
+        parseAsciiValues<std::int64_t>(text, len, textByte, count, out, name_, a.what,
+                                       [](std::string_view t, std::int64_t& v) { return parseInt64(t, v); });
+        if (where) *where = locatorFor(a, nullptr);
+        return;
+    }
+    if (count > kMaxDeflateRatio * file_.size() + 1024) {
+        throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
+    }
+    std::int64_t* dst = nullptr;
+    const auto prepare = [&] {
+        resizeLarge(out, static_cast<std::size_t>(count));
+        dst = out.data();
+    };
+    std::mutex badMutex;
+    std::size_t bad = static_cast<std::size_t>(count);
+    const DecodedBytes d = decodeBinary(a, count, prepare, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
+        const std::size_t r = convertToInt64(p, n, a.type, swap_, dst + first);
+        if (r != n) {
+            const std::lock_guard<std::mutex> lock(badMutex);
+            bad = std::min(bad, first + r);
+        }
+    });
+    const Locator loc = locatorFor(a, &d);
+    if (bad != count) throw errorAt(name_, loc(bad), a.what + ": value " + std::to_string(bad) + " is too large");
+    if (where) *where = loc;
+}
+
+std::vector<DataArray> VtkXmlFile::readDataArrays(pugi::xml_node parent, std::uint64_t tuples, const std::string& where,
+                                                 const std::string& kind) {
+    std::vector<DataArray> arrays;
+    if (!parent) return arrays;
+    for (pugi::xml_node n : parent.children("DataArray")) {
+        const std::string arrayName = n.attribute("Name").value();
+        std::string reason;
+        auto desc = describeOptional(n, kind + " array '" + arrayName + "'", &reason);
+        if (!desc) {
+            warnings_.push_back(name_ + ": skipped " + kind + " array '" + arrayName + "' (" + where + "): " + reason);
+            continue;
+        }
+        const auto count = checkedMul(tuples, desc->components);
+        if (!count) throw errorAtNode(n, desc->what + ": the declared size overflows");
+        DataArray arr;
+        arr.name = arrayName;
+        arr.components = static_cast<int>(desc->components);
+        readDoubles(*desc, *count, arr.values, nullptr);
+        arrays.push_back(std::move(arr));
+    }
+    return arrays;
+}
+
+void VtkXmlFile::readPoints(pugi::xml_node piece, std::uint64_t count, const std::string& where, std::vector<double>& out) {
+    RawGrid g;
+    g.source = name_;
+    Locator loc = [b = nodeByte(piece)](std::size_t) { return Position::byte(b); };
+    const pugi::xml_node pointsNode = piece.child("Points");
+    const pugi::xml_node pointsArray = pointsNode.child("DataArray");
+    if (!pointsArray) {
+        if (count > 0) {
+            throw errorAtNode(pointsNode ? pointsNode : piece,
+                              where + " has " + std::to_string(count) + " points but no <Points> data array");
+        }
+    } else {
+        const XmlArray a = describe(pointsArray, "the points array");
+        if (a.components != 3) {
+            throw errorAtNode(pointsArray, "the points array has " + std::to_string(a.components) +
+                                               " components, expected 3 (x, y, z)");
+        }
+        readDoubles(a, count * 3, g.points, &loc);
+    }
+    checkFinitePoints(g, loc);
+    out = std::move(g.points);
+}
+
+void VtkXmlFile::readCellList(const XmlArray& offsets, const XmlArray& connectivity, std::uint64_t cells,
+                              std::vector<std::int64_t>& offsetsOut, std::vector<std::int64_t>& connectivityOut,
+                              Locator& offsetsLoc, Locator& connectivityLoc) {
+    std::vector<std::int64_t> ends;
+    Locator endsLoc;
+    readInt64s(offsets, cells, ends, &endsLoc);
+    resizeLarge(offsetsOut, ends.size() + 1);
+    offsetsOut[0] = 0;
+    std::copy(ends.begin(), ends.end(), offsetsOut.begin() + 1);
+    // Decreasing offsets are reported here, before their last value sizes the connectivity.
+    for (std::size_t i = 0; i < ends.size(); ++i) {
+        if (ends[i] < offsetsOut[i]) {
+            throw errorAt(name_, endsLoc(i),
+                          "cell offsets decrease at cell " + std::to_string(i) + " (" + std::to_string(offsetsOut[i]) +
+                              " then " + std::to_string(ends[i]) + "): expected non-decreasing offsets");
+        }
+    }
+    const auto nconn = static_cast<std::uint64_t>(offsetsOut.back());
+    if (nconn > valueBudget()) {
+        throw errorAt(name_, endsLoc(ends.empty() ? 0 : ends.size() - 1),
+                      "the cell offsets end at " + std::to_string(nconn) + ", far more connectivity entries than a file of " +
+                          std::to_string(file_.size()) + " bytes can hold");
+    }
+    readInt64s(connectivity, nconn, connectivityOut, &connectivityLoc);
+    // offsetsOut[i] (i >= 1) is value i - 1 of the file's array.
+    offsetsLoc = [endsLoc](std::size_t i) { return endsLoc(i == 0 ? 0 : i - 1); };
+}
+
+} // namespace ugvr::io

@@ -1,0 +1,136 @@
+#pragma once
+// What the VTK XML readers (.vtu, .vtp) share: the document, parsed by pugixml in place with raw appended data
+// cut off (so every element keeps its byte offset in the file, for messages), the <VTKFile> attributes that say
+// how arrays are stored (byte order, header type, compressor, appended encoding), and the decoding of one
+// <DataArray> in any of VTK's formats (ascii, inline base64, appended raw or base64, zlib-compressed or not).
+// Sizes declared by headers are checked against what the file really holds before anything is allocated.
+#include <pugixml.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "io/io_common.h"
+#include "ugvr/error.h"
+#include "ugvr/grid.h"
+
+namespace ugvr::io {
+
+// zlib's deflate cannot compress better than about 1032:1; a block header that claims more is corrupt.
+constexpr std::uint64_t kMaxDeflateRatio = 1032;
+
+enum class ArrayFormat { Ascii, Binary, Appended };
+enum class Compressor { None, ZLib };
+
+// One <DataArray>'s attributes, checked.
+struct XmlArray {
+    pugi::xml_node node;
+    std::string what;  // for messages: "point data array 'p'", "the connectivity array"
+    std::string name;
+    ScalarType type = ScalarType::Float32;
+    std::uint64_t components = 1;
+    ArrayFormat format = ArrayFormat::Ascii;
+    std::uint64_t offset = 0;  // appended: offset after the '_'
+    std::uint64_t byte = 0;    // the element's position in the file
+};
+
+// Where the bytes of a binary or appended array came from.
+struct DecodedBytes {
+    std::vector<std::uint8_t> storage;  // decoded base64 of uncompressed data (freed after use)
+    bool exact = false;                 // data[k] is file byte firstByte + k (raw, uncompressed appended data)
+    std::uint64_t firstByte = 0;
+};
+
+// "file without a type attribute", or "\"ImageData\" dataset": for the readers' wrong-type messages.
+std::string datasetDescription(std::string_view type);
+
+class ByteSource;
+
+class VtkXmlFile {
+public:
+    // Parses the XML, checks that the root is <VTKFile type="`datasetType`"> (else the error text
+    // wrongType(type found)), reads the storage attributes and finds the <`datasetType`> element.
+    VtkXmlFile(std::span<const std::uint8_t> bytes, const std::string& name, std::string_view datasetType,
+               const std::function<std::string(std::string_view type)>& wrongType);
+    VtkXmlFile(const VtkXmlFile&) = delete;
+    VtkXmlFile& operator=(const VtkXmlFile&) = delete;
+
+    [[nodiscard]] pugi::xml_node dataset() const { return dataset_; }
+    [[nodiscard]] const std::string& name() const { return name_; }
+    [[nodiscard]] std::size_t fileSize() const { return file_.size(); }
+    // The most values (or tuples) a file of this size can hold, compressed at zlib's best ratio.
+    [[nodiscard]] std::uint64_t valueBudget() const { return static_cast<std::uint64_t>(file_.size()) * kMaxDeflateRatio + 1024; }
+
+    // A <DataArray>'s attributes; an unsupported type is an error (describe) or nullopt with the reason.
+    XmlArray describe(pugi::xml_node node, const std::string& what) const;
+    std::optional<XmlArray> describeOptional(pugi::xml_node node, const std::string& what, std::string* skipReason) const;
+
+    // Values of an array, `count` of them, into doubles / int64; `where` (if given) is set to the locator of value i.
+    void readDoubles(const XmlArray& a, std::uint64_t count, std::vector<double>& out, Locator* where);
+    void readInt64s(const XmlArray& a, std::uint64_t count, std::vector<std::int64_t>& out, Locator* where);
+
+    // The <Points> of `piece`: `count` points, 3 values each (x y z interleaved), every one finite.
+    void readPoints(pugi::xml_node piece, std::uint64_t count, const std::string& where, std::vector<double>& out);
+
+    // A VTK cell list of `cells` cells: the `offsets` array (each cell's end) and the `connectivity` it calls for.
+    // `offsetsOut` gets cells + 1 entries from 0; the locators give the position of offsetsOut[i] (i >= 1) and of
+    // connectivity entry i, for checkCellStructure.
+    void readCellList(const XmlArray& offsets, const XmlArray& connectivity, std::uint64_t cells,
+                      std::vector<std::int64_t>& offsetsOut, std::vector<std::int64_t>& connectivityOut,
+                      Locator& offsetsLoc, Locator& connectivityLoc);
+
+    // Every numeric <DataArray> under `parent`, `tuples` tuples each; other arrays are skipped with a warning
+    // naming `where` ("piece 0") and `kind` ("point data").
+    std::vector<DataArray> readDataArrays(pugi::xml_node parent, std::uint64_t tuples, const std::string& where,
+                                          const std::string& kind);
+    [[nodiscard]] std::vector<std::string> takeWarnings() { return std::move(warnings_); }
+
+    [[nodiscard]] std::uint64_t nodeByte(pugi::xml_node n) const {
+        const std::uint64_t b = byteOf(n.name());
+        return b > 0 ? b - 1 : 0;  // the '<'
+    }
+    [[nodiscard]] InputError errorAtNode(pugi::xml_node n, const std::string& what) const {
+        return errorAtByte(name_, nodeByte(n), what);
+    }
+
+private:
+    void parseXml();
+    void readStorageAttributes(pugi::xml_node root);
+
+    // Decodes (base64), inflates (zlib) and delivers the bytes of a binary or appended array of `count` values to
+    // sink(bytes, firstValue, valueCount), possibly from several threads at once for disjoint ranges.
+    // `prepare` runs once every header has been checked against `count` and the file, before the first sink:
+    // the caller allocates its output there, never on the word of an unchecked header.
+    using Sink = std::function<void(const std::uint8_t*, std::size_t, std::size_t)>;
+    DecodedBytes decodeBinary(const XmlArray& a, std::uint64_t count, const std::function<void()>& prepare, const Sink& sink);
+    DecodedBytes decodeZlib(const XmlArray& a, std::uint64_t count, ByteSource& src, const std::function<void()>& prepare,
+                            const Sink& sink);
+    std::pair<const char*, std::size_t> textOf(const XmlArray& a, std::uint64_t* byte) const;
+    Locator locatorFor(const XmlArray& a, const DecodedBytes* d) const;
+    std::uint64_t readWord(ByteSource& src, const std::string& what);
+
+    [[nodiscard]] std::uint64_t byteOf(const char* p) const {
+        if (p >= xml_.data() && p <= xml_.data() + xml_.size()) return static_cast<std::uint64_t>(p - xml_.data());
+        return 0;
+    }
+
+    std::span<const std::uint8_t> file_;
+    const std::string& name_;
+    std::vector<char> xml_;
+    pugi::xml_document doc_;
+    pugi::xml_node dataset_;
+    bool swap_ = false;
+    std::size_t headerSize_ = 4;
+    Compressor compressor_ = Compressor::None;
+    bool hasAppended_ = false;
+    bool appendedBase64_ = false;
+    std::size_t appStart_ = 0, appEnd_ = 0;  // [start, end): the bytes after '_' up to </AppendedData>
+    std::vector<std::string> warnings_;
+};
+
+} // namespace ugvr::io
