@@ -1,10 +1,11 @@
-# Mesh input: the .vtu and legacy .vtk readers.
+# Input files: the mesh readers (.vtu, legacy .vtk) and the surface readers (.vtp, .stl, .obj).
 target_sources(ugvr_core PRIVATE
   base64.cpp
   cell_types.cpp
   file_bytes.cpp
   io_common.cpp
   read_grid.cpp
+  stl_reader.cpp
   vtk_legacy_reader.cpp
   vtk_xml_arrays.cpp
   vtu_reader.cpp)

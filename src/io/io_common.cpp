@@ -179,6 +179,24 @@ bool parseUInt64(std::string_view token, std::uint64_t& out) {
     return ec == std::errc() && p == end;
 }
 
+std::string quotedToken(std::string_view token) {
+    constexpr std::size_t kShown = 40;
+    std::string out = "'";
+    for (std::size_t i = 0; i < token.size() && i < kShown; ++i) {
+        const auto c = static_cast<unsigned char>(token[i]);
+        if (c >= 0x20 && c < 0x7f) {
+            out.push_back(static_cast<char>(c));
+        } else {
+            static const char* kHex = "0123456789abcdef";
+            out += "\\x";
+            out.push_back(kHex[c >> 4]);
+            out.push_back(kHex[c & 15]);
+        }
+    }
+    if (token.size() > kShown) out += "...";
+    return out + "'";
+}
+
 std::string withCommas(std::uint64_t n) {
     std::string digits = std::to_string(n);
     std::string out;

@@ -1,5 +1,5 @@
 #pragma once
-// Pieces shared by the .vtu and legacy .vtk readers: scalar types and their bulk conversion (memcpy + byte swap,
+// Pieces shared by the mesh and surface readers: scalar types and their bulk conversion (memcpy + byte swap,
 // no per-value virtual calls), ASCII number scanning with std::from_chars, file positions for messages, and
 // the check of a grid's cell structure (offsets, types, vertex counts, index ranges).
 #include <cstddef>
@@ -93,6 +93,14 @@ bool parseDouble(std::string_view token, double& out);
 bool parseInt64(std::string_view token, std::int64_t& out);
 bool parseUInt64(std::string_view token, std::uint64_t& out);
 
+// The bytes of a text file without a leading UTF-8 byte order mark (some Windows programs write one).
+[[nodiscard]] inline std::span<const std::uint8_t> withoutByteOrderMark(std::span<const std::uint8_t> d) {
+    return d.size() >= 3 && d[0] == 0xEF && d[1] == 0xBB && d[2] == 0xBF ? d.subspan(3) : d;
+}
+
+// A token of a text file, for a message: quoted, cut to 40 characters, bytes that are not printable as \xNN.
+[[nodiscard]] std::string quotedToken(std::string_view token);
+
 // Formats a count with thousands separators: 604674 -> "604,674".
 [[nodiscard]] std::string withCommas(std::uint64_t n);
 // Shortest round-trip text of a double.
@@ -117,7 +125,7 @@ void checkFinitePoints(const RawGrid& grid, const Locator& where);
 
 // Runs a reader, turning running out of memory into an InputError that names the file.
 template <class Read>
-RawGrid readReportingMemory(const std::string& name, Read read) {
+auto readReportingMemory(const std::string& name, Read read) -> decltype(read()) {
     try {
         return read();
     } catch (const InputError&) {
