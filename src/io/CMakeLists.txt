@@ -4,6 +4,7 @@ target_sources(ugvr_core PRIVATE
   cell_types.cpp
   file_bytes.cpp
   io_common.cpp
+  obj_reader.cpp
   read_grid.cpp
   stl_reader.cpp
   vtk_legacy_reader.cpp
