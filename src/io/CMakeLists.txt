@@ -9,4 +9,5 @@ target_sources(ugvr_core PRIVATE
   stl_reader.cpp
   vtk_legacy_reader.cpp
   vtk_xml_arrays.cpp
+  vtp_reader.cpp
   vtu_reader.cpp)
