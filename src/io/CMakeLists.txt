@@ -6,6 +6,7 @@ target_sources(ugvr_core PRIVATE
   io_common.cpp
   obj_reader.cpp
   read_grid.cpp
+  read_surface.cpp
   stl_reader.cpp
   vtk_legacy_reader.cpp
   vtk_xml_arrays.cpp
