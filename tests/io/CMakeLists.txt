@@ -1,7 +1,9 @@
-# Mesh input: the .vtu and legacy .vtk readers (fixtures in tests/fixtures/mesh-io).
+# Input files: the .vtu and legacy .vtk readers (fixtures in tests/fixtures/mesh-io) and the surface readers
+# (.stl, .obj, .vtp: hand-written files, and VTK's writers at test time through make_surface_files.py).
 ugvr_add_gtest(ugvr_io_tests
   fixture_read_test.cpp
   reader_features_test.cpp
   hostile_input_test.cpp
-  onera_test.cpp)
+  onera_test.cpp
+  surface_readers_test.cpp)
 target_link_libraries(ugvr_io_tests PRIVATE ZLIB::ZLIB)
