@@ -44,7 +44,11 @@ private:
     // The <Polys> or <Strips> of a piece (`cells` cells of VTK type `cellType`), as triangles.
     void readCells(pugi::xml_node piece, const char* element, std::uint64_t cells, std::uint8_t cellType,
                    std::size_t pointCount, const std::string& where);
-    PieceField readField(pugi::xml_node piece, std::uint64_t pointCount, std::size_t firstTriangle, const std::string& where);
+    // The field's array in a piece, if it has one; every piece must have it or none.
+    std::optional<XmlArray> findFieldArray(pugi::xml_node piece) const;
+    void checkSameFieldAsFirstPiece(pugi::xml_node piece, std::size_t index, const std::string& where,
+                                    const std::optional<XmlArray>& array);
+    void readField(const XmlArray& array, std::uint64_t pointCount, std::size_t firstTriangle, const std::string& where);
 
     VtkXmlFile xml_;
     const std::string& name_;
@@ -97,18 +101,34 @@ void VtpReader::readPiece(pugi::xml_node node, std::size_t index) {
     readCells(node, "Polys", npolys, kVtkPolygon, firstPoint, where);
     readCells(node, "Strips", nstrips, kVtkTriangleStrip, firstPoint, where);
 
-    const PieceField field = readField(node, np, firstTriangle, where);
+    const std::optional<XmlArray> fieldArray = findFieldArray(node);
+    checkSameFieldAsFirstPiece(node, index, where, fieldArray);
+    if (fieldArray) readField(*fieldArray, np, firstTriangle, where);
+}
+
+std::optional<XmlArray> VtpReader::findFieldArray(pugi::xml_node piece) const {
+    if (field_.name.empty()) return std::nullopt;
+    for (pugi::xml_node n : piece.child("PointData").children("DataArray")) {
+        if (field_.name == n.attribute("Name").value()) return xml_.describe(n, "point data array '" + field_.name + "'");
+    }
+    return std::nullopt;
+}
+
+void VtpReader::checkSameFieldAsFirstPiece(pugi::xml_node piece, std::size_t index, const std::string& where,
+                                           const std::optional<XmlArray>& array) {
+    const PieceField field{array.has_value(), array ? array->components : 0};
     if (index == 0) {
         firstPieceField_ = field;
-    } else if (field.present != firstPieceField_.present || field.components != firstPieceField_.components) {
-        const auto describe = [&](const PieceField& f) {
-            if (!f.present) return "has no point data array '" + field_.name + "'";
-            return "has point data array '" + field_.name + "' with " + std::to_string(f.components) + " component" +
-                   (f.components == 1 ? "" : "s");
-        };
-        throw xml_.errorAtNode(node, where + " " + describe(field) + " but piece 0 " + describe(firstPieceField_) +
-                                         ": ugvr joins the pieces of a file into one surface and needs the field in each");
+        return;
     }
+    if (field.present == firstPieceField_.present && field.components == firstPieceField_.components) return;
+    const auto describe = [&](const PieceField& f) {
+        if (!f.present) return "has no point data array '" + field_.name + "'";
+        return "has point data array '" + field_.name + "' with " + std::to_string(f.components) + " component" +
+               (f.components == 1 ? "" : "s");
+    };
+    throw xml_.errorAtNode(piece, where + " " + describe(field) + " but piece 0 " + describe(firstPieceField_) +
+                                      ": ugvr joins the pieces of a file into one surface and needs the field in each");
 }
 
 void VtpReader::readCells(pugi::xml_node piece, const char* element, std::uint64_t cells, std::uint8_t cellType,
@@ -150,28 +170,16 @@ void VtpReader::readCells(pugi::xml_node piece, const char* element, std::uint64
     }
 }
 
-// The point-data array the field names, one value per point (a component, or the magnitude), appended to
-// mesh_.pointScalars. The values at the points this piece's triangles use must be finite.
-PieceField VtpReader::readField(pugi::xml_node piece, std::uint64_t pointCount, std::size_t firstTriangle,
-                                const std::string& where) {
-    PieceField result;
-    if (field_.name.empty()) return result;
-    pugi::xml_node arrayNode;
-    for (pugi::xml_node n : piece.child("PointData").children("DataArray")) {
-        if (field_.name == n.attribute("Name").value()) {
-            arrayNode = n;
-            break;
-        }
-    }
-    if (!arrayNode) return result;
-    const XmlArray a = xml_.describe(arrayNode, "point data array '" + field_.name + "'");
+// The field's values, one per point (a component, or the magnitude), appended to mesh_.pointScalars. The values
+// at the points this piece's triangles use must be finite.
+void VtpReader::readField(const XmlArray& a, std::uint64_t pointCount, std::size_t firstTriangle, const std::string& where) {
     if (field_.component >= 0 && static_cast<std::uint64_t>(field_.component) >= a.components) {
-        throw xml_.errorAtNode(arrayNode, a.what + " has " + std::to_string(a.components) + " component" +
-                                              (a.components == 1 ? "" : "s") + " (0.." + std::to_string(a.components - 1) +
-                                              "): component " + std::to_string(field_.component) + " is out of range");
+        throw xml_.errorAtNode(a.node, a.what + " has " + std::to_string(a.components) + " component" +
+                                           (a.components == 1 ? "" : "s") + " (0.." + std::to_string(a.components - 1) +
+                                           "): component " + std::to_string(field_.component) + " is out of range");
     }
     const auto count = checkedMul(pointCount, a.components);
-    if (!count) throw xml_.errorAtNode(arrayNode, a.what + ": the declared size overflows");
+    if (!count) throw xml_.errorAtNode(a.node, a.what + ": the declared size overflows");
     std::vector<double> values;
     Locator loc;
     xml_.readDoubles(a, *count, values, &loc);
@@ -201,9 +209,6 @@ PieceField VtpReader::readField(pugi::xml_node piece, std::uint64_t pointCount, 
         }
     }
     mesh_.fieldName = field_.name;
-    result.present = true;
-    result.components = a.components;
-    return result;
 }
 
 SurfaceMesh VtpReader::read() {

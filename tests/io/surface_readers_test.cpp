@@ -447,6 +447,12 @@ TEST(SurfaceHostile, FieldProblems) {
     two.insert(end, replaced(two.substr(begin, end - begin), "Name=\"s\"", "Name=\"t\""));
     expectOutcome([&] { return vtpText(two, {"s", -1}); }, "t.vtp", {"piece 1 has no point data array 's' but piece 0 has point data array 's' with 1 component"});
     expectOutcome([&] { return vtpText(two, {"U", -1}); }, "t.vtp", {});
+    // The other way round (found by fuzz_vtp: the second piece's values were stored as if the first had some).
+    std::string secondOnly = file;
+    secondOnly.insert(end, secondOnly.substr(begin, end - begin));
+    secondOnly = replaced(secondOnly, "Name=\"s\"", "Name=\"t\"");
+    expectOutcome([&] { return vtpText(secondOnly, {"s", -1}); }, "t.vtp",
+                  {"piece 1 has point data array 's' with 1 component but piece 0 has no point data array 's'"});
 }
 
 // Every few bytes cut off, and bytes flipped: only an InputError naming the file, or a consistent surface.
