@@ -1,8 +1,9 @@
 #pragma once
 // Shared by the libFuzzer targets: what a reader must do with any bytes. Either throw ugvr::InputError, or
 // return a grid that keeps the promises of grid.h (so that the later stages can trust it), and then the mesh
-// stage must either throw InputError or return a mesh that keeps the promises of tet_mesh.h. Anything else
-// (another exception, a crash, a sanitizer report, a broken promise) is a finding: __builtin_trap().
+// stage must either throw InputError or return a mesh that keeps the promises of tet_mesh.h; a surface reader
+// must throw InputError or return a surface that keeps the promises of surface.h. Anything else (another
+// exception, a crash, a sanitizer report, a broken promise) is a finding: __builtin_trap().
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "ugvr/error.h"
 #include "ugvr/grid.h"
 #include "ugvr/mesh_io.h"
+#include "ugvr/surface.h"
 #include "ugvr/tet_mesh.h"
 
 namespace ugvr::fuzz {
@@ -68,6 +70,35 @@ inline void checkMesh(const TetMesh& m) {
         }
     }
     UGVR_FUZZ_CHECK(m.report.tetsOut == m.tetCount());
+}
+
+// What a surface reader promises (surface.h): matching coordinate arrays, finite coordinates, at least one
+// triangle, every triangle of three distinct valid ids, and a field that is empty or one finite value per point
+// that a triangle uses.
+inline void checkSurface(const SurfaceMesh& m) {
+    const std::size_t np = m.pointCount();
+    UGVR_FUZZ_CHECK(m.y.size() == np && m.z.size() == np);
+    for (std::size_t i = 0; i < np; ++i) UGVR_FUZZ_CHECK(std::isfinite(m.x[i]) && std::isfinite(m.y[i]) && std::isfinite(m.z[i]));
+    UGVR_FUZZ_CHECK(m.triangleCount() > 0);
+    UGVR_FUZZ_CHECK(m.pointScalars.empty() || m.pointScalars.size() == np);
+    UGVR_FUZZ_CHECK(m.triangleScalars.empty());
+    UGVR_FUZZ_CHECK(m.hasField() == !m.fieldName.empty());
+    for (const auto& t : m.triangles) {
+        for (const std::int32_t v : t) {
+            UGVR_FUZZ_CHECK(v >= 0 && static_cast<std::size_t>(v) < np);
+            if (!m.pointScalars.empty()) UGVR_FUZZ_CHECK(std::isfinite(m.pointScalars[static_cast<std::size_t>(v)]));
+        }
+        UGVR_FUZZ_CHECK(t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+    }
+}
+
+// Reads a surface with `read`, which may only throw InputError, and checks what it returns.
+template <class Read>
+void exerciseSurfaceReader(Read read) {
+    try {
+        checkSurface(read());
+    } catch (const InputError&) {
+    }
 }
 
 // Everything a user can do with a grid read from a file: `ugvr info`, and the mesh for every array (and for

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Writes the part of the fuzz seed corpora that is generated: small pieces of the real ONERA M6 file
-(data/onera-m6-small.vtu), written by VTK's own writers in the formats users meet most. The rest of the seeds
-are copies of tests/fixtures/mesh-io files and hand-written scenes, committed as they are.
+(data/onera-m6-small.vtu), written by VTK's own writers in the formats users meet most, and the boundary surface
+of one piece as .vtp, .stl and .obj. The rest of the seeds are copies of tests/fixtures/mesh-io files, of the
+files tests/io/make_surface_files.py writes, and hand-written scenes and surfaces, committed as they are.
 
 Usage: /usr/bin/python3 fuzz/make_seeds.py   (deterministic for a given VTK version; output committed)
 """
@@ -47,6 +48,37 @@ def write_vtu(g, path, mode, compress):
     w.Write()
 
 
+def write_surface(g, directory):
+    """The piece's boundary triangles (with its Cp and U) in every surface format."""
+    surface = vtk.vtkGeometryFilter()
+    surface.SetInputData(g)
+    surface.Update()
+    s = surface.GetOutput()
+    for name, mode, compress in (("appended-raw-zlib", "appended", True), ("binary-none", "binary", False),
+                                 ("ascii", "ascii", False)):
+        w = vtk.vtkXMLPolyDataWriter()
+        w.SetFileName(os.path.join(directory["vtp"], f"onera-surface-{name}.vtp"))
+        w.SetInputData(s)
+        {"appended": w.SetDataModeToAppended, "binary": w.SetDataModeToBinary, "ascii": w.SetDataModeToAscii}[mode]()
+        if mode == "appended":
+            w.EncodeAppendedDataOff()
+        if compress:
+            w.SetCompressorTypeToZLib()
+        else:
+            w.SetCompressorTypeToNone()
+        w.Write()
+    for kind in ("ascii", "binary"):
+        w = vtk.vtkSTLWriter()
+        w.SetFileName(os.path.join(directory["stl"], f"onera-surface-{kind}.stl"))
+        w.SetInputData(s)
+        w.SetFileTypeToASCII() if kind == "ascii" else w.SetFileTypeToBinary()
+        w.Write()
+    w = vtk.vtkOBJWriter()
+    w.SetFileName(os.path.join(directory["obj"], "onera-surface.obj"))
+    w.SetInputData(s)
+    w.Write()
+
+
 def write_vtk(g, path, binary, version42):
     w = vtk.vtkUnstructuredGridWriter()
     w.SetFileName(path)
@@ -70,3 +102,7 @@ write_vtu(g, os.path.join(vtu, "onera-piece-binary-none.vtu"), "binary", False)
 write_vtu(g, os.path.join(vtu, "onera-piece-ascii.vtu"), "ascii", False)
 write_vtk(g, os.path.join(vtk_dir, "onera-piece-binary-51.vtk"), True, False)
 write_vtk(g, os.path.join(vtk_dir, "onera-piece-ascii-42.vtk"), False, True)
+surfaces = {kind: os.path.join(HERE, "corpus", kind) for kind in ("vtp", "stl", "obj")}
+for d in surfaces.values():
+    os.makedirs(d, exist_ok=True)
+write_surface(onera_piece(1000, 6), surfaces)  # fewer cells: an ASCII STL is 20 times the size of the .vtu
