@@ -189,24 +189,18 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     });
 
     const auto tLoad = Clock::now();
-    // The walls or boundary come from the whole mesh, where it is read (rank 0's goes to every rank).
+    // The surfaces come from the whole mesh where it is read (walls, boundary; a file's field from the volume if it
+    // has none); rank 0's go to every rank.
     std::unique_ptr<SurfaceMesh> surfaceOnRoot;
-    const bool fromMesh = scene.surfaces.source == SurfacesSpec::Source::Walls || scene.surfaces.source == SurfacesSpec::Source::Boundary;
     const LocalShare local = distributeMesh(comm, share, [&] {
         const RawGrid grid = readGrid(a.input);
         TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
-        if (root && fromMesh) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
+        if (root) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
         return mesh;
     });
     std::unique_ptr<SurfaceMesh> surfaces;
-    if (scene.surfaces.source != SurfacesSpec::Source::None) {
-        surfaces = std::make_unique<SurfaceMesh>(shareSurface(comm, [&] {
-            if (fromMesh) return std::move(*surfaceOnRoot);
-            TetMesh fieldOnly;  // a file's field is looked up by the scene's field name
-            fieldOnly.fieldName = scene.field;
-            return std::move(*loadSurfaces(scene.surfaces, fieldOnly, a.quiet));
-        }));
-    }
+    if (scene.surfaces.source != SurfacesSpec::Source::None)
+        surfaces = std::make_unique<SurfaceMesh>(shareSurface(comm, [&] { return std::move(*surfaceOnRoot); }));
     const double loadMs = msSince(tLoad);
     if (root) {
         for (const std::string& w : local.globalReport.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());

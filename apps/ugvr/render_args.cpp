@@ -60,9 +60,8 @@ std::unique_ptr<SurfaceMesh> loadSurfaces(const SurfacesSpec& spec, const TetMes
     auto surface = std::make_unique<SurfaceMesh>(
         spec.source == Source::File ? readSurface(spec.file, FieldSelection{mesh.fieldName, -1})
                                     : extractBoundary(mesh, spec.source == Source::Walls ? BoundaryFaces::Walls : BoundaryFaces::All));
-    if (spec.colorByField && !surface->hasField())
-        throw InputError(surface->origin + ": surfaces.color \"field\": the surface file has no point array \"" +
-                         mesh.fieldName + "\" to colour by");
+    // A file without the field: the volume's, where the surface lies in the mesh.
+    if (spec.colorByField && !surface->hasField()) sampleVolumeField(mesh, *surface);
     if (surface->triangleCount() == 0)
         std::fprintf(stderr, "ugvr: warning: surfaces %s: no faces found; nothing is drawn\n", surface->origin.c_str());
     else if (!quiet)

@@ -38,6 +38,11 @@ enum class BoundaryFaces {
 // and the tetrahedron under it give bit-identical depths.
 SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which);
 
+// The volume mesh's field on a surface without one (a surface file): per point, interpolated linearly in the
+// tetrahedron holding it (for cell data: per triangle, the value of the cell holding its centre). Points on the
+// mesh's boundary count as inside. Throws InputError naming the first point that lies outside the mesh.
+void sampleVolumeField(const TetMesh& mesh, SurfaceMesh& surface);
+
 // Surface files, by extension: .vtp (VTK XML PolyData: polys and triangle strips), .stl (ASCII or binary),
 // .obj (vertices and faces). `field` names a point-data array of a .vtp to take as pointScalars (component as in
 // FieldSelection); an empty name, or a file without such an array, leaves the surface without a field. Every

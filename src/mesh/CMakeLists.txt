@@ -3,4 +3,5 @@ target_sources(ugvr_core PRIVATE
   boundary_faces.cpp
   build_tet_mesh.cpp
   cell_split.cpp
-  describe_grid.cpp)
+  describe_grid.cpp
+  sample_field.cpp)

@@ -3,12 +3,14 @@
 // the fast renderer against the reference on the ONERA M6 wing.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
 #include "test_meshes.h"
 #include "test_support.h"
+#include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/partition.h"
 #include "ugvr/reference.h"
@@ -167,6 +169,69 @@ TEST(Surfaces, OneraSmallWingMatchesTheReference) {
 }
 TEST(Surfaces, OneraWingCloseUpMatchesTheReference) { expectWingMatchesReference("onera-m6/onera-m6.vtu", "onera-wing.json", 160); }
 TEST(Surfaces, OneraFullViewMatchesTheReference) { expectWingMatchesReference("onera-m6/onera-m6.vtu", "onera-full.json", 200); }
+
+// The wing's walls extracted and written by VTK (its own boundary filter and writers) give the image of `source:
+// walls`: .vtp and .obj keep full precision (the .obj has no field: it comes from the volume), .stl rounds to float.
+TEST(Surfaces, WallFilesWrittenByVtkGiveTheWallsImage) {
+    if (std::system((std::string(UGVR_PYTHON) + " -c 'import vtk' >/dev/null 2>&1").c_str()) != 0)
+        GTEST_SKIP() << "python3-vtk9 not available";
+    const test::TempDir dir;
+    const auto meshPath = test::bundledDataDir() / "onera-m6-small.vtu";
+    const std::string cmd = std::string(UGVR_PYTHON) + " '" + (test::testsSourceDir() / "reference" / "write_walls.py").string() +
+                            "' '" + meshPath.string() + "' '" + dir.path().string() + "' >/dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const Scene scene = loadScene((test::bundledDataDir() / "onera-small-default.json").string());
+    const TetMesh mesh = buildTetMesh(readGrid(meshPath.string()), FieldSelection{scene.field, scene.component});
+    const TransferFunction tf(scene.transferFunction);
+    const Partition partition = buildPartition(mesh, defaultKdLevels(mesh.tetCount()));
+    const View view = makeView(scene.camera, 320, 240);
+    RenderOptions o;
+    o.projectors = 2;
+    o.imageSpace = true;
+    Renderer renderer(partition, tf, o);
+    SurfacesSpec shading;
+    shading.colorByField = true;
+    const SurfaceMesh walls = extractBoundary(mesh, BoundaryFaces::Walls);
+    renderer.setSurfaces(&walls, shading);
+    FrameStats stats;
+    const Image want = renderer.renderFrame(view, &stats);
+    ASSERT_GT(stats.surfacePixels, 5000u);
+    for (const char* file : {"walls.vtp", "walls.obj", "walls.stl"}) {
+        SCOPED_TRACE(file);
+        SurfaceMesh surface = readSurface((dir / file).string(), FieldSelection{scene.field, -1});
+        EXPECT_EQ(surface.triangleCount(), walls.triangleCount());
+        EXPECT_EQ(surface.hasField(), std::string(file) == "walls.vtp");
+        if (!surface.hasField()) sampleVolumeField(mesh, surface);
+        renderer.setSurfaces(&surface, shading);
+        const Image got = renderer.renderFrame(view, &stats);
+        const ImageDifference d = compareImages(got, want, scene.background);
+        std::printf("%s: max %.2f/255, RMSE %.4f/255\n", file, d.maxAbs, d.rmse);
+        EXPECT_LE(d.maxAbs, 1.0);
+    }
+}
+
+// A surface file outside the mesh cannot take the volume's field: an error that names a point outside.
+TEST(Surfaces, FieldFromTheVolumeNeedsTheSurfaceInTheMesh) {
+    test::BoxGridSpec spec;
+    const TetMesh mesh = test::boxGridMesh(spec, test::LinearField{{1, 0, 0}, 0});
+    SurfaceMesh inside, outside;
+    inside.x = {0, 1, 0}, inside.y = {0, 0, 1}, inside.z = {1, 1, 1};  // on the box's top face
+    inside.triangles = {{0, 1, 2}};
+    inside.origin = "inside.stl";
+    sampleVolumeField(mesh, inside);
+    ASSERT_EQ(inside.pointScalars.size(), 3u);
+    EXPECT_NEAR(inside.pointScalars[1], 1.0, 1e-12);
+    outside = inside;
+    outside.origin = "outside.stl";
+    outside.z[2] = 1.5;
+    try {
+        sampleVolumeField(mesh, outside);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("outside.stl"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("point 2"), std::string::npos) << e.what();
+    }
+}
 
 } // namespace
 } // namespace ugvr
