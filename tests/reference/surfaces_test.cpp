@@ -112,6 +112,15 @@ TEST(Surfaces, EveryRendererMatchesTheAnalyticSolidWithCavity) {
             EXPECT_LE(d.rmse, 0.5) << (imageSpace ? "image bands" : "pipeline");
             EXPECT_LE(d.maxAbs, 3.0) << (imageSpace ? "image bands" : "pipeline");
             EXPECT_GT(stats.surfacePixels, 0u);
+            // Opacity 1 where a surface is hit (--alpha writes it), and only there.
+            std::size_t opaque = 0;
+            for (int j = 0; j < view.height; ++j)
+                for (int i = 0; i < view.width; ++i) {
+                    if (solid.grazes(view, i, j)) continue;
+                    EXPECT_EQ(fast.at(i, j).a == 1.0f, want.at(i, j).a == 1.0f) << "pixel " << i << "," << j;
+                    opaque += fast.at(i, j).a == 1.0f;
+                }
+            EXPECT_GT(opaque, 0u);
         }
     }
 }
