@@ -37,6 +37,11 @@ enum class BoundaryFaces {
 // Points are the mesh's own coordinates, those the faces use, renumbered in the mesh's order, so that a wall face
 // and the tetrahedron under it give bit-identical depths.
 SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which);
+// How many boundary faces and walls the mesh has (`ugvr info`), in one extraction.
+struct BoundaryCounts {
+    std::size_t boundary = 0, walls = 0;
+};
+BoundaryCounts countBoundaryFaces(const TetMesh& mesh);
 
 // The volume mesh's field on a surface without one (a surface file): per point, interpolated linearly in the
 // tetrahedron holding it (for cell data: per triangle, the value of the cell holding its centre). Points on the

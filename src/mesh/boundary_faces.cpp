@@ -31,11 +31,9 @@ std::uint64_t otherTwo(const std::array<std::int32_t, 4>& v, int f) {
 
 // Whether all three vertices lie in one of the six planes of the bounding box (docs/scene-format.md: within
 // 1e-6 of the box's largest extent).
-bool inBoxPlane(const TetMesh& mesh, const std::array<std::int32_t, 3>& v) {
-    const Bounds& b = mesh.bounds;
+bool inBoxPlane(const Bounds& b, const std::vector<double>* const coord[3], const std::array<std::int32_t, 3>& v) {
     const double extent = std::max({b.hi[0] - b.lo[0], b.hi[1] - b.lo[1], b.hi[2] - b.lo[2]});
     const double tol = 1e-6 * extent;
-    const std::vector<double>* coord[3] = {&mesh.x, &mesh.y, &mesh.z};
     for (int axis = 0; axis < 3; ++axis)
         for (const double plane : {b.lo[axis], b.hi[axis]}) {
             bool all = true;
@@ -117,6 +115,7 @@ SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which) {
     out.origin = which == BoundaryFaces::Walls ? "walls" : "boundary";
     out.fieldName = mesh.fieldName;
     const bool cellData = mesh.association == FieldAssociation::Cell;
+    const std::vector<double>* const coord[3] = {&mesh.x, &mesh.y, &mesh.z};
     for (std::size_t p = 0; p < points; ++p) {
         const std::size_t first = start[p], last = start[p + 1];
         sortBucket(key.data() + first, tetFace.data() + first, last - first);
@@ -126,7 +125,7 @@ SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which) {
             if (h - g == 1) {  // a face of one tetrahedron
                 const std::array<std::int32_t, 3> v{static_cast<std::int32_t>(p), static_cast<std::int32_t>(key[g] >> 32),
                                                     static_cast<std::int32_t>(key[g] & 0xffffffffu)};
-                if (which == BoundaryFaces::All || !inBoxPlane(mesh, v)) {
+                if (which == BoundaryFaces::All || !inBoxPlane(mesh.bounds, coord, v)) {
                     out.triangles.push_back(v);
                     if (cellData) out.triangleScalars.push_back(mesh.scalars[tetFace[g] / 4]);
                 }
@@ -136,6 +135,14 @@ SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which) {
     }
     keepUsedPoints(mesh, fill, out);
     return out;
+}
+
+BoundaryCounts countBoundaryFaces(const TetMesh& mesh) {
+    const SurfaceMesh boundary = extractBoundary(mesh, BoundaryFaces::All);
+    const std::vector<double>* const coord[3] = {&boundary.x, &boundary.y, &boundary.z};
+    BoundaryCounts counts{boundary.triangleCount(), 0};
+    for (const auto& t : boundary.triangles) counts.walls += !inBoxPlane(mesh.bounds, coord, t);
+    return counts;
 }
 
 } // namespace ugvr

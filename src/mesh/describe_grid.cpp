@@ -151,8 +151,7 @@ std::string describeGrid(const RawGrid& grid) {
                        num(mesh.bounds.hi[k]) + (k == 0 ? "   (points used by tetrahedra)" : "") + "\n";
             }
             // What `surfaces` would draw (docs/scene-format.md).
-            const std::size_t boundary = extractBoundary(mesh, BoundaryFaces::All).triangleCount();
-            const std::size_t walls = extractBoundary(mesh, BoundaryFaces::Walls).triangleCount();
+            const auto [boundary, walls] = countBoundaryFaces(mesh);
             const std::size_t w = std::max(withCommas(boundary).size(), withCommas(walls).size());
             out += pad("surfaces", kLabel) + padLeft(withCommas(boundary), w) + "  boundary faces (faces of one tetrahedron)\n";
             out += pad("", kLabel) + padLeft(withCommas(walls), w) + "  walls (boundary faces not in a plane of the bounds)\n";

@@ -59,6 +59,9 @@ TEST(BoundaryFaces, WallsAreTheCavitysAndTheCornerNotchsFaces) {
     EXPECT_EQ(walls.origin, "walls");
     // Boundary: the six outer sides less the notch's three outer squares, plus the walls.
     EXPECT_EQ(extractBoundary(mesh, BoundaryFaces::All).triangleCount(), 2u * (6 * 36 - 3) + walls.triangleCount());
+    const BoundaryCounts counts = countBoundaryFaces(mesh);
+    EXPECT_EQ(counts.boundary, 2u * (6 * 36 - 3) + walls.triangleCount());
+    EXPECT_EQ(counts.walls, walls.triangleCount());
 }
 
 TEST(BoundaryFaces, CellDataGivesEachWallItsCellsValue) {
