@@ -41,10 +41,9 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
         std::size_t n = std::min(kBatch, count - base);
         const RaySegment* batch = segments + base;
         if (hasSurfaces_) {
-            const std::size_t k = keepInFront(batch, n, kept);
-            counters.terminated += n - k;
-            n = k;
-            batch = kept;
+            const std::size_t before = n;
+            batch = keepInFront(batch, n, kept);
+            counters.terminated += before - n;
         } else if (anyOpaque_) {  // early ray termination: what lies behind an opaque interval is not integrated
             std::size_t k = 0;
             for (std::size_t i = 0; i < n; ++i) {
@@ -104,15 +103,23 @@ void IntervalMerger::setSurfaceDepth(std::uint32_t pixel, float depth) {
     }
 }
 
-std::size_t IntervalMerger::keepInFront(const RaySegment* batch, std::size_t n, RaySegment* kept) {
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+const RaySegment* IntervalMerger::keepInFront(const RaySegment* batch, std::size_t& n, RaySegment* kept) const {
+    // Usually nothing in a batch reaches a surface: one comparison a segment finds that out without a copy (a
+    // segment ending at or before its pixel's opaque depth lies wholly in front of it and of the surface).
+    const Hot* const hot = hot_.data();
+    std::size_t first = 0;
+    while (first < n && batch[first].depthOut <= hot[batch[first].pixel].opaqueFrom) ++first;
+    if (first == n) return batch;
+    std::copy(batch, batch + first, kept);
+    std::size_t k = first;
+    for (std::size_t i = first; i < n; ++i) {
         if (behindOpaque(batch[i].pixel, batch[i].depthIn)) continue;
         kept[k] = batch[i];
         clipToSurface(kept[k]);
         ++k;
     }
-    return k;
+    n = k;
+    return kept;
 }
 
 std::int32_t IntervalMerger::allocate() {

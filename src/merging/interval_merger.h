@@ -190,15 +190,20 @@ private:
             }
         }
     }
+    // A segment in front of the pixel's opaque depth (behindOpaque is false) ends before its surface but where it
+    // reaches past that depth, which is never farther than the surface: the common case reads nothing more.
     void clipToSurface(RaySegment& g) const {
+        if (!(g.depthOut > hot_[g.pixel].opaqueFrom)) [[likely]]
+            return;
         const float bound = surfaceDepth_[g.pixel];
-        if (g.depthOut > bound) [[unlikely]] {
+        if (g.depthOut > bound) {
             g.scalarOut = g.scalarIn + (g.scalarOut - g.scalarIn) * ((bound - g.depthIn) / (g.depthOut - g.depthIn));
             g.depthOut = bound;
         }
     }
-    // addBuffer's filter with surfaces: drops what lies behind, cuts what reaches past; returns the count kept.
-    std::size_t keepInFront(const RaySegment* batch, std::size_t n, RaySegment* kept);
+    // addBuffer's filter with surfaces: drops what lies behind, cuts what reaches past (into `kept`, `n` updated);
+    // returns the segments to merge, `batch` itself when none needed either.
+    const RaySegment* keepInFront(const RaySegment* batch, std::size_t& n, RaySegment* kept) const;
     void gained() {
         if (++counters.liveIntervals > counters.peakLiveIntervals) counters.peakLiveIntervals = counters.liveIntervals;
     }

@@ -33,8 +33,16 @@ SurfaceRaster::SurfaceRaster(const SurfaceMesh& mesh, const SurfacesSpec& shadin
 void SurfaceRaster::transformPoints(const ProjectionSetup& setup) {
     const View& view = *setup.view;
     const std::size_t n = mesh_.pointCount();
-    for (auto* v : {&hx_, &hy_, &hw_, &depth_, &u_, &v_}) v->resize(n);
+    for (auto* v : {&hx_, &hy_, &hw_, &depth_}) v->resize(n);
+    bounds_.resize(n);
     front_.resize(n);
+    const double maxCol = view.width, maxRow = view.height;
+    auto toPixels = [&](std::size_t i, double u, double v) {
+        bounds_[i] = {static_cast<std::int32_t>(std::ceil(std::clamp(u - kPixelBoxSlack, -1.0, maxCol))),
+                      static_cast<std::int32_t>(std::floor(std::clamp(u + kPixelBoxSlack, -1.0, maxCol))),
+                      static_cast<std::int32_t>(std::ceil(std::clamp(v - kPixelBoxSlack, -1.0, maxRow))),
+                      static_cast<std::int32_t>(std::floor(std::clamp(v + kPixelBoxSlack, -1.0, maxRow)))};
+    };
     const double ex = view.eye.x, ey = view.eye.y, ez = view.eye.z;
     const Vec3 r = view.right, up = view.up, f = view.forward;
     for (std::size_t i = 0; i < n; ++i) {
@@ -48,14 +56,12 @@ void SurfaceRaster::transformPoints(const ProjectionSetup& setup) {
         if (view.parallel) {
             hw_[i] = 1.0;
             front_[i] = 1;
-            u_[i] = cx * setup.uScale + setup.uOffset;
-            v_[i] = cy * setup.vScale + setup.vOffset;
+            toPixels(i, cx * setup.uScale + setup.uOffset, cy * setup.vScale + setup.vOffset);
         } else {
             hw_[i] = cz;
             front_[i] = cz > setup.zNear ? 1 : 0;
             const double inv = 1.0 / cz;
-            u_[i] = (cx * inv) * setup.uScale + setup.uOffset;
-            v_[i] = (cy * inv) * setup.vScale + setup.vOffset;
+            if (front_[i]) toPixels(i, (cx * inv) * setup.uScale + setup.uOffset, (cy * inv) * setup.vScale + setup.vOffset);
         }
     }
 }
@@ -63,17 +69,28 @@ void SurfaceRaster::transformPoints(const ProjectionSetup& setup) {
 void SurfaceRaster::render(const ProjectionSetup& setup, SurfaceImage& out) {
     const View& view = *setup.view;
     const std::size_t pixels = static_cast<std::size_t>(view.width) * view.height;
-    out.width = view.width;
-    out.height = view.height;
-    out.depth.assign(pixels, std::numeric_limits<float>::infinity());
-    out.color.assign(pixels, Rgba{});
-    hits_.assign(pixels, Hit{-1, 0});
+    if (out.width != view.width || out.height != view.height || hits_.size() != pixels) {
+        out.width = view.width;
+        out.height = view.height;
+        out.depth.assign(pixels, std::numeric_limits<float>::infinity());
+        out.color.assign(pixels, Rgba{});
+        hits_.assign(pixels, Hit{-1, 0});
+    } else {  // only the last frame's hits need clearing
+        for (int row = out.row0; row <= out.row1; ++row)
+            for (int col = out.col0; col <= out.col1; ++col) {
+                const std::size_t p = static_cast<std::size_t>(row) * view.width + col;
+                out.depth[p] = std::numeric_limits<float>::infinity();
+                out.color[p] = Rgba{};
+                hits_[p] = Hit{-1, 0};
+            }
+    }
     out.fragments = 0;
+    out.row0 = view.height, out.row1 = -1, out.col0 = view.width, out.col1 = -1;
     transformPoints(setup);
     for (std::size_t t = 0; t < sorted_.size(); ++t) rasterizeTriangle(t, setup, out);
     out.pixelsHit = 0;
-    for (int row = 0; row < view.height; ++row)
-        for (int col = 0; col < view.width; ++col) {
+    for (int row = out.row0; row <= out.row1; ++row)
+        for (int col = out.col0; col <= out.col1; ++col) {
             const std::size_t p = static_cast<std::size_t>(row) * view.width + col;
             if (hits_[p].triangle < 0) continue;
             out.color[p] = shade(p, col, row, view);
@@ -91,13 +108,11 @@ void SurfaceRaster::rasterizeTriangle(std::size_t t, const ProjectionSetup& setu
     // through the eye's plane, rare; the edge tests decide).
     int c0 = 0, c1 = view.width - 1, r0 = 0, r1 = view.height - 1;
     if (inFront == 3) {
-        const double uLo = std::min({u_[id[0]], u_[id[1]], u_[id[2]]}), uHi = std::max({u_[id[0]], u_[id[1]], u_[id[2]]});
-        const double vLo = std::min({v_[id[0]], v_[id[1]], v_[id[2]]}), vHi = std::max({v_[id[0]], v_[id[1]], v_[id[2]]});
-        const double maxCol = view.width, maxRow = view.height;
-        c0 = std::max(c0, static_cast<int>(std::ceil(std::clamp(uLo - kPixelBoxSlack, -1.0, maxCol))));
-        c1 = std::min(c1, static_cast<int>(std::floor(std::clamp(uHi + kPixelBoxSlack, -1.0, maxCol))));
-        r0 = std::max(r0, static_cast<int>(std::ceil(std::clamp(vLo - kPixelBoxSlack, -1.0, maxRow))));
-        r1 = std::min(r1, static_cast<int>(std::floor(std::clamp(vHi + kPixelBoxSlack, -1.0, maxRow))));
+        const PixelBounds &a = bounds_[id[0]], &b = bounds_[id[1]], &c = bounds_[id[2]];
+        c0 = std::max(c0, std::min({a.colLo, b.colLo, c.colLo}));
+        c1 = std::min(c1, std::max({a.colHi, b.colHi, c.colHi}));
+        r0 = std::max(r0, std::min({a.rowLo, b.rowLo, c.rowLo}));
+        r1 = std::min(r1, std::max({a.rowHi, b.rowHi, c.rowHi}));
         if (c0 > c1 || r0 > r1) return;
     }
     const int a = id[0], b = id[1], c = id[2];
@@ -131,6 +146,8 @@ void SurfaceRaster::rasterizeTriangle(std::size_t t, const ProjectionSetup& setu
             const double s = pointField ? ((ebc * sa - eac * sb) + eab * sc) * inv
                              : mesh_.triangleScalars.empty() ? 0.0 : mesh_.triangleScalars[t];
             hits_[p] = Hit{static_cast<std::int32_t>(t), static_cast<float>(s)};
+            out.row0 = std::min(out.row0, row), out.row1 = std::max(out.row1, row);
+            out.col0 = std::min(out.col0, col), out.col1 = std::max(out.col1, col);
         }
     }
 }
@@ -152,8 +169,11 @@ Rgba SurfaceRaster::shade(std::size_t pixel, int column, int row, const View& vi
 }
 
 void compositeOverSurfaces(Image& image, const SurfaceImage& surfaces) {
-    for (std::size_t p = 0; p < surfaces.color.size(); ++p)
-        if (surfaces.color[p].a > 0) image.pixels[p] = over(image.pixels[p], surfaces.color[p]);
+    for (int row = surfaces.row0; row <= surfaces.row1; ++row)
+        for (int col = surfaces.col0; col <= surfaces.col1; ++col) {
+            const Rgba& s = surfaces.color[static_cast<std::size_t>(row) * surfaces.width + col];
+            if (s.a > 0) image.at(col, row) = over(image.at(col, row), s);
+        }
 }
 
 } // namespace ugvr

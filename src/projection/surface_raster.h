@@ -26,6 +26,8 @@ struct SurfaceImage {
     std::vector<float> depth;
     std::vector<Rgba> color;
     std::uint64_t pixelsHit = 0;
+    // The rows and columns holding every pixel hit (row0 > row1 when none): the rest is +inf and transparent.
+    int row0 = 1, row1 = 0, col0 = 1, col1 = 0;
     std::uint64_t fragments = 0;  // triangle-ray crossings in front of the eye (the tie rule's test counts them)
 };
 
@@ -54,7 +56,13 @@ private:
     std::vector<std::array<std::int32_t, 3>> sorted_;  // each triangle's vertex ids, ascending
     std::vector<Vec3> normals_;                        // unit, world space (zero for a degenerate triangle)
     // The points in the camera frame (ProjectedVertices' quantities).
-    std::vector<double> hx_, hy_, hw_, depth_, u_, v_;
+    std::vector<double> hx_, hy_, hw_, depth_;
+    // Each point's pixel bounds as transformBlock's, together, since a triangle's box reads all four of three
+    // points (most triangles of a distant view cover no pixel centre: that test is the common path).
+    struct PixelBounds {
+        std::int32_t colLo, colHi, rowLo, rowHi;
+    };
+    std::vector<PixelBounds> bounds_;
     std::vector<std::uint8_t> front_;
     std::vector<Hit> hits_;  // per pixel, the nearest triangle so far
 };

@@ -263,8 +263,7 @@ void ImageSpaceBands::projectBand(Worker& me, int band) {
     IntervalMerger& merger = *bandMergers_[band];
     const std::size_t bandPixels = static_cast<std::size_t>(row1 - row0 + 1) * view.width;
     merger.beginFrame(bandPixels, &tf_, options_.earlyTermination);
-    const std::size_t bandStart = static_cast<std::size_t>(row0) * view.width;
-    seedSurfaces(merger, bandPixels, [&](std::size_t local) { return bandStart + local; });
+    seedSurfaces(merger, row0, row1);
     BandSink sink{&merger, row0, view.width, me.buffer.data()};
     me.projector.window = PixelWindow{row0, row1, 0, view.width - 1};
     if (acrossBlocks_) {

@@ -72,16 +72,20 @@ void ObjectSpacePipeline::prepareFrame(const View& view) {
                 state.opaqueDepth[i].store(std::numeric_limits<float>::infinity(), std::memory_order_relaxed);
             state.merger.publishOpacity(state.opaqueDepth.get(), &anyOpaquePublished_);
         }
-        if (const SurfaceImage* s = surfaces())
-            tiles_.forEachPixel(m, [&](int row, int col, std::uint32_t local) {
-                const float d = s->depth[static_cast<std::size_t>(row) * view.width + col];
-                if (d < std::numeric_limits<float>::infinity()) state.merger.setSurfaceDepth(local, d);
-            });
     }
     pool_->resetPeak();
     nextJob_.store(0);
     nextArea_.store(0);
     activeProjectors_.store(options_.projectors);
+}
+
+void ObjectSpacePipeline::seedSurfaceDepths() {
+    const SurfaceImage& s = *surfaces();
+    for (int m = 0; m < areas_; ++m)
+        tiles_.forEachPixel(m, [&](int row, int col, std::uint32_t local) {
+            const float d = s.depth[static_cast<std::size_t>(row) * s.width + col];
+            if (d < std::numeric_limits<float>::infinity()) mergers_[m]->merger.setSurfaceDepth(local, d);
+        });
 }
 
 void ObjectSpacePipeline::addStats(FrameStats& st) const {

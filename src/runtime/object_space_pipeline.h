@@ -66,6 +66,7 @@ private:
     };
 
     void prepareFrame(const View& view) override;
+    void seedSurfaceDepths() override;
     void addStats(FrameStats& stats) const override;
 
     // Buffer hand-off.

@@ -1,5 +1,7 @@
 #include "runtime/render_strategy.h"
 
+#include <future>
+
 namespace ugvr {
 
 RenderStrategy::RenderStrategy(const Partition& partition, const TransferFunction& tf, const RenderOptions& options)
@@ -33,11 +35,14 @@ void RenderStrategy::render(const View& view, Image& out, FrameStats* stats) {
     if (out.width != view.width || out.height != view.height) out = Image(view.width, view.height);
     updateProjectionSetup(setup_, view, culling_.sceneDiagonal());
     if (options_.clipToBox) setClipBox(setup_, view, options_.clipBox);
-    if (surfaceRaster_) {
-        const auto tSurfaces = Clock::now();
-        surfaceRaster_->render(setup_, surfaceImage_);
-        surfaceMs_ = msSince(tSurfaces);
-    }
+    // The surfaces are rasterised beside the rest of the frame's set-up, which only reads the view too.
+    std::future<void> rasterised;
+    if (surfaceRaster_)
+        rasterised = std::async(std::launch::async, [this] {
+            const auto tSurfaces = Clock::now();
+            surfaceRaster_->render(setup_, surfaceImage_);
+            surfaceMs_ = msSince(tSurfaces);
+        });
     if (options_.queueOrder == QueueOrder::View) {
         jobs_ = partition_.frontToBack(view);
         consumeFromBack_ = false;
@@ -47,6 +52,10 @@ void RenderStrategy::render(const View& view, Image& out, FrameStats* stats) {
         consumeFromBack_ = (frameNumber_ % 2) == 1;
     }
     prepareFrame(view);
+    if (rasterised.valid()) {
+        rasterised.get();
+        seedSurfaceDepths();
+    }
     image_ = &out;
     frameGate_.start();
     frameGate_.waitUntilFinished(static_cast<int>(threads_.size()));

@@ -3,6 +3,7 @@
 // across frames and the frame gate between them and the main thread, each frame's view set-up and block queue,
 // and the frame statistics. A strategy adds its own per-frame preparation, its workers' per-frame work and its
 // share of the statistics.
+#include <algorithm>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -48,20 +49,27 @@ protected:
 
     // The main thread, after the shared set-up and before the workers start: the strategy's own preparation.
     virtual void prepareFrame(const View& view) = 0;
+    // The main thread, after prepareFrame, once this frame's surfaces are rasterised (surfaces()): a strategy whose
+    // mergers begin their frame in prepareFrame gives them the surfaces' depths here (the image bands' workers do
+    // it as they begin a band).
+    virtual void seedSurfaceDepths() {}
     // The main thread, after the frame: the strategy's share of the statistics (`stats` holds the time).
     virtual void addStats(FrameStats& stats) const = 0;
 
     // This frame's surfaces (nullptr when there are none): the strategy gives each merger its pixels' depths
     // (seedSurfaces) after beginFrame; render() composites the image over their colours.
     [[nodiscard]] const SurfaceImage* surfaces() const { return surfaceRaster_ ? &surfaceImage_ : nullptr; }
-    // Every pixel of a merger's whose ray meets a surface: `global(local)` is the pixel index in the image.
-    template <class LocalToGlobal>
-    void seedSurfaces(IntervalMerger& merger, std::size_t localPixels, LocalToGlobal global) const {
+    // Every pixel of an image band's merger whose ray meets a surface: the band is rows [row0, row1], its local
+    // pixels row by row.
+    void seedSurfaces(IntervalMerger& merger, int row0, int row1) const {
         if (!surfaceRaster_) return;
-        for (std::size_t local = 0; local < localPixels; ++local) {
-            const float d = surfaceImage_.depth[global(local)];
-            if (d < std::numeric_limits<float>::infinity()) merger.setSurfaceDepth(static_cast<std::uint32_t>(local), d);
-        }
+        const SurfaceImage& s = surfaceImage_;
+        for (int row = std::max(row0, s.row0); row <= std::min(row1, s.row1); ++row)
+            for (int col = s.col0; col <= s.col1; ++col) {
+                const float d = s.depth[static_cast<std::size_t>(row) * s.width + col];
+                if (d < std::numeric_limits<float>::infinity())
+                    merger.setSurfaceDepth(static_cast<std::uint32_t>((row - row0) * s.width + col), d);
+            }
     }
 
     // The k-th block in this frame's queue order.
