@@ -1,4 +1,5 @@
-// The projector's kernel compiled for avx2 (tet_kernel.inl; the dispatch: tet_kernels.cpp).
+// The projector's kernel compiled for avx2: the shared setup, its own pixel loops, the loop over the tetrahedra
+// (tet_kernel.inl; docs/kernels.md; the dispatch: tet_kernels.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -14,5 +15,8 @@
 #include "projection/tet_projector.h"
 
 #include "isa/target_avx2.h"
+#include "projection/tet_setup.inl"
+#include "projection/pixel_loop_vector.inl"
+#include "projection/pixel_loop_avx2.inl"
 #include "projection/tet_kernel.inl"
 #include "isa/target_end.h"

@@ -1,4 +1,5 @@
-// The projector's kernel compiled for scalar (tet_kernel.inl; the dispatch: tet_kernels.cpp).
+// The projector's kernel compiled for scalar: the shared setup, its own pixel loops, the loop over the tetrahedra
+// (tet_kernel.inl; docs/kernels.md; the dispatch: tet_kernels.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -9,5 +10,7 @@
 #include "projection/tet_projector.h"
 
 #include "isa/target_scalar.h"
+#include "projection/tet_setup.inl"
+#include "projection/pixel_loop_scalar.inl"
 #include "projection/tet_kernel.inl"
 #include "isa/target_end.h"

@@ -12,8 +12,9 @@
 //    a shared face, edge or vertex is counted by exactly one of the tetrahedra around it: watertight;
 //  * the homogeneous form needs no division by depth, so tetrahedra that straddle the eye's plane are handled
 //    by the same code, their segments clipped at the eye.
-// The geometry here knows nothing of threads: segments go to a SegmentSink (below). The pixel loops are compiled
-// once per instruction set (tet_kernel.inl; docs/kernels.md) and picked at run time (TetProjector::isa).
+// The geometry here knows nothing of threads: segments go to a SegmentSink (below). The kernel is compiled once per
+// instruction set (tet_kernel_*.cpp: the shared setup tet_setup.inl, each set's pixel_loop_*.inl; docs/kernels.md)
+// and picked at run time (TetProjector::isa).
 #include <algorithm>
 #include <cmath>
 #include <concepts>
@@ -190,7 +191,7 @@ ProjectTetsKernel projectTetsKernel(Isa isa);
 struct ProjectorScratch {
     std::vector<double> rowParts;  // per row its edges' row parts (AVX-512: one 8-lane vector; AVX2: three 4-lane)
     // The pixel sequence (a tetrahedron's pixels, row after row), one entry a pixel: its column, its row's offset
-    // in rowParts and its pixel index (appendRowPixels).
+    // in rowParts and its pixel index (PixelSequence, pixel_loop_vector.inl).
     std::vector<std::int32_t> sequenceColumn;
     std::vector<std::uint32_t> sequencePart, sequencePixel;
 };
@@ -265,8 +266,8 @@ namespace detail {
 // Edge ids over the sorted vertices 0 < 1 < 2 < 3: 01, 02, 03, 12, 13, 23.
 inline constexpr int kEdgeA[6] = {0, 0, 0, 1, 1, 2};
 inline constexpr int kEdgeB[6] = {1, 2, 3, 2, 3, 3};
-// Face f is the one opposite vertex f; its vertices a < b < c and edges ab, bc, ac (the vector path in
-// projectTets spells these tables out as lane constants).
+// Face f is the one opposite vertex f; its vertices a < b < c and edges ab, bc, ac (the vector pixel
+// loops spell these tables out as lane constants).
 inline constexpr int kFaceVertex[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
 inline constexpr int kFaceEdge[4][3] = {{3, 5, 4}, {1, 5, 2}, {0, 4, 2}, {0, 3, 1}};
 // Sign of the ascending winding's normal relative to the outward normal, for a positively oriented tet.
