@@ -147,9 +147,10 @@ struct HullCrossings {
     seq.total += static_cast<std::uint32_t>(last - first + 1);
 }
 
-// The tetrahedron's pixels as one sequence, row after row, their pixel indices less `bandBase`: the rows' columns
-// eight rows at a time where the hull narrows them and the box has three rows or more, else row by row. Room for a
-// pair's missing second (pairLoop).
+// The tetrahedron's pixels as one sequence, row after row, their pixel indices less `bandBase`: where the hull
+// narrows the rows' columns, eight rows at a time (a box of three rows or more) or row by row; else every row's
+// columns are the box's, and the hull's terms are not live across that loop. Room for a pair's missing second
+// (pairLoop).
 [[gnu::always_inline]] inline PixelSequence listPixels(const ProjectionInputs& in, const TetSetup& tet, const TetEdges& edges,
                                                        const HullCrossings& hull, int bandBase, ProjectorScratch& scratch) {
     const std::size_t rowsNeed = static_cast<std::size_t>(tet.r1 - tet.r0 + 2);
@@ -171,11 +172,13 @@ struct HullCrossings {
             for (int j = 0; j < rows8; ++j)
                 if (((crossed >> j) & 1u) != 0 && firsts[j] <= lasts[j]) listRow(in, edges, seq, bandBase, rb + j, firsts[j], lasts[j]);
         }
-    } else {
+    } else if (tet.spans) {
         for (int r = tet.r0; r <= tet.r1; ++r) {
             int first, last;
             if (rowColumns(tet, hull, r, first, last) && first <= last) listRow(in, edges, seq, bandBase, r, first, last);
         }
+    } else {
+        for (int r = tet.r0; r <= tet.r1; ++r) listRow(in, edges, seq, bandBase, r, tet.c0, tet.c1);
     }
     return seq;
 }
