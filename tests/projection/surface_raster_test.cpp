@@ -89,7 +89,7 @@ TEST(SurfaceRaster, WallDepthIsWhereTheSegmentUnderItEnds) {
     const TransferFunction tf(test::rampTransferFunction(-1, 1, 0.2, 0.9, 0.5));
     const Partition partition = buildPartition(mesh, 2);
     SurfaceRaster raster(walls, SurfacesSpec{}, tf);
-    for (const CameraSpec camera : {test::lookAt({2.1, -2.6, 1.9}, {0, 0, 0}, {0, 0, 1}, 40),
+    for (const CameraSpec& camera : {test::lookAt({2.1, -2.6, 1.9}, {0, 0, 0}, {0, 0, 1}, 40),
                                     test::lookAt({-2.4, 1.3, -2.0}, {0.1, 0, 0}, {0, 0, 1}, 40, 1.3)}) {
         const View view = makeView(camera, 90, 70);
         const ProjectionSetup setup = makeProjectionSetup(view, 4);
