@@ -1,10 +1,12 @@
 // The mesh's boundary faces (faces of exactly one tetrahedron) as a SurfaceMesh, and the walls among them.
 //
-// Faces are grouped by their smallest vertex id (a counting sort, linear in the faces) and, within a group, by
-// the other two (a few dozen faces: an insertion sort of 64-bit keys): a face seen twice is interior. On a mesh of
-// tens of millions of faces this needs no hash table and no global sort.
+// Faces are grouped by their smallest vertex id (the tetrahedra in a counting sort by their two smallest vertices,
+// linear) and, within a group, sorted by the other two (a few dozen faces: an insertion sort of 64-bit keys): a
+// face seen twice is interior. On a mesh of tens of millions of faces this needs no hash table, no global sort
+// and 8 bytes of scratch a tetrahedron.
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "ugvr/surface.h"
 
@@ -87,53 +89,99 @@ void keepUsedPoints(const TetMesh& mesh, std::vector<std::uint32_t>& scratch, Su
         for (std::int32_t& v : t) v = static_cast<std::int32_t>(scratch[static_cast<std::size_t>(v)]);
 }
 
+// One thread's share of the buckets, [first, last), and the boundary faces found there.
+struct BucketRange {
+    std::size_t first = 0, last = 0;
+    std::vector<std::array<std::int32_t, 3>> triangles;
+    std::vector<double> triangleScalars;
+};
+
+// Lists each bucket's faces, sorts them and keeps those seen once (and, for walls, not in a plane of the box).
+void scanBuckets(const TetMesh& mesh, BoundaryFaces which, const std::vector<std::uint32_t>& start,
+                 const std::vector<std::uint32_t>& entries, BucketRange& range) {
+    const bool cellData = mesh.association == FieldAssociation::Cell;
+    const std::vector<double>* const coord[3] = {&mesh.x, &mesh.y, &mesh.z};
+    std::vector<std::uint64_t> key;
+    std::vector<std::uint32_t> tetFace;
+    for (std::size_t p = range.first; p < range.last; ++p) {
+        key.clear();
+        tetFace.clear();
+        for (std::uint32_t k = start[p]; k < start[p + 1]; ++k) {
+            const std::size_t t = entries[k] / 2;
+            const auto v = sortedIds(mesh.tets[t]);
+            const bool secondSmallest = entries[k] & 1;  // its one face without the smallest vertex
+            for (int f = secondSmallest ? 0 : 1; f < (secondSmallest ? 1 : 4); ++f) {
+                key.push_back(otherTwo(v, f));
+                tetFace.push_back(static_cast<std::uint32_t>(4 * t + f));
+            }
+        }
+        sortBucket(key.data(), tetFace.data(), key.size());
+        for (std::size_t g = 0; g < key.size();) {
+            std::size_t h = g + 1;
+            while (h < key.size() && key[h] == key[g]) ++h;
+            if (h - g == 1) {  // a face of one tetrahedron
+                const std::array<std::int32_t, 3> v{static_cast<std::int32_t>(p), static_cast<std::int32_t>(key[g] >> 32),
+                                                    static_cast<std::int32_t>(key[g] & 0xffffffffu)};
+                if (which == BoundaryFaces::All || !inBoxPlane(mesh.bounds, coord, v)) {
+                    range.triangles.push_back(v);
+                    if (cellData) range.triangleScalars.push_back(mesh.scalars[tetFace[g] / 4]);
+                }
+            }
+            g = h;
+        }
+    }
+}
+
 } // namespace
 
 SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which) {
     const std::size_t points = mesh.pointCount(), tets = mesh.tetCount();
-    // Counting sort of the 4 n faces by their smallest vertex.
+    // Each tetrahedron in two buckets (a counting sort): its smallest vertex's, for the three faces that hold it
+    // (entry 2t), and its second smallest's, for the face without the smallest (2t + 1). 8 bytes a tetrahedron:
+    // the faces themselves are listed a bucket at a time.
     std::vector<std::uint32_t> start(points + 1, 0);
     for (std::size_t t = 0; t < tets; ++t) {
         const auto v = sortedIds(mesh.tets[t]);
-        start[v[1] + 1] += 1;
-        start[v[0] + 1] += 3;
+        ++start[v[0] + 1];
+        ++start[v[1] + 1];
     }
     for (std::size_t p = 0; p < points; ++p) start[p + 1] += start[p];
-    std::vector<std::uint64_t> key(start[points]);
-    std::vector<std::uint32_t> tetFace(start[points]);
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t t = 0; t < tets; ++t) {
-        const auto v = sortedIds(mesh.tets[t]);
-        for (int f = 0; f < 4; ++f) {
-            const std::uint32_t slot = fill[v[f == 0 ? 1 : 0]]++;
-            key[slot] = otherTwo(v, f);
-            tetFace[slot] = static_cast<std::uint32_t>(4 * t + f);
+    std::vector<std::uint32_t> entries(start[points]);
+    {
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t t = 0; t < tets; ++t) {
+            const auto v = sortedIds(mesh.tets[t]);
+            entries[fill[v[0]]++] = static_cast<std::uint32_t>(2 * t);
+            entries[fill[v[1]]++] = static_cast<std::uint32_t>(2 * t + 1);
         }
     }
 
     SurfaceMesh out;
     out.origin = which == BoundaryFaces::Walls ? "walls" : "boundary";
     out.fieldName = mesh.fieldName;
-    const bool cellData = mesh.association == FieldAssociation::Cell;
-    const std::vector<double>* const coord[3] = {&mesh.x, &mesh.y, &mesh.z};
-    for (std::size_t p = 0; p < points; ++p) {
-        const std::size_t first = start[p], last = start[p + 1];
-        sortBucket(key.data() + first, tetFace.data() + first, last - first);
-        for (std::size_t g = first; g < last;) {
-            std::size_t h = g + 1;
-            while (h < last && key[h] == key[g]) ++h;
-            if (h - g == 1) {  // a face of one tetrahedron
-                const std::array<std::int32_t, 3> v{static_cast<std::int32_t>(p), static_cast<std::int32_t>(key[g] >> 32),
-                                                    static_cast<std::int32_t>(key[g] & 0xffffffffu)};
-                if (which == BoundaryFaces::All || !inBoxPlane(mesh.bounds, coord, v)) {
-                    out.triangles.push_back(v);
-                    if (cellData) out.triangleScalars.push_back(mesh.scalars[tetFace[g] / 4]);
-                }
-            }
-            g = h;
-        }
+    // The buckets on all cores, in ranges of about equal entry counts; the ranges' faces joined in order.
+    const unsigned threads = static_cast<unsigned>(std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 16));
+    std::vector<BucketRange> ranges(threads);
+    std::vector<std::thread> pool;
+    std::size_t p0 = 0;
+    for (unsigned r = 0; r < threads; ++r) {
+        const std::uint64_t target = static_cast<std::uint64_t>(start[points]) * (r + 1) / threads;
+        std::size_t p1 = r + 1 == threads ? points : p0;
+        while (p1 < points && start[p1] < target) ++p1;
+        ranges[r].first = p0;
+        ranges[r].last = p1;
+        p0 = p1;
     }
-    keepUsedPoints(mesh, fill, out);
+    for (unsigned r = 1; r < threads; ++r)
+        pool.emplace_back([&, r] { scanBuckets(mesh, which, start, entries, ranges[r]); });
+    scanBuckets(mesh, which, start, entries, ranges[0]);
+    for (auto& t : pool) t.join();
+    for (const BucketRange& r : ranges) {
+        out.triangles.insert(out.triangles.end(), r.triangles.begin(), r.triangles.end());
+        out.triangleScalars.insert(out.triangleScalars.end(), r.triangleScalars.begin(), r.triangleScalars.end());
+    }
+    start.resize(points);  // scratch for the renumbering: one entry a point
+    keepUsedPoints(mesh, start, out);
     return out;
 }
 
