@@ -29,7 +29,7 @@ print(f"| {name} | {float(n['frame_ms_median']):.1f} / {float(w['frame_ms_median
 PY
   done
   for k in 1 2 3 4 5; do
-    "$ugvr" render "$mesh" --scene bench/scenes/onera-wing.json -o "$work/x.png" --frames 1 --surfaces walls \
+    "$ugvr" render "$mesh" --scene bench/scenes/onera-wing.json -o "$work/x.png" --frames 4 --surfaces walls \
       --stats "$work/s$k.json" --quiet
   done
   python3 - "$work" <<'PY'
@@ -38,7 +38,8 @@ stats = [json.load(open(f"{sys.argv[1]}/s{k}.json")) for k in range(1, 6)]
 print()
 print(f"Wall extraction on onera-m6.vtu ({stats[0]['tets']:,} tetrahedra -> {stats[0]['surface_triangles']:,} wall "
       f"triangles): median {statistics.median(s['surfaces_ms'] for s in stats):.0f} ms of 5 loads; rasterising them "
-      f"for the close-up {statistics.median(s['frames'][0]['surface_ms'] for s in stats):.1f} ms a frame.")
+      f"for the close-up {statistics.median(f['surface_ms'] for s in stats for f in s['frames'][1:]):.1f} ms a frame "
+      f"(median of frames 2-4 of each load; beside the frame's other set-up, on a thread of its own).")
 PY
 } > "$out/surfaces.md"
 cat "$out/surfaces.md"
