@@ -116,7 +116,9 @@ std::string cpuFeatures() {
     __builtin_cpu_init();
     std::string s;
     auto add = [&](const char* name, bool has) {
-        if (has) s += (s.empty() ? "" : " ") + std::string(name);
+        if (!has) return;
+        if (!s.empty()) s += ' ';
+        s += name;
     };
     add("sse2", __builtin_cpu_supports("sse2"));
     add("sse4.2", __builtin_cpu_supports("sse4.2"));
