@@ -1,6 +1,6 @@
 // embed_example MESH SCENE.json OUT.png: renders a mesh with a scene file to a PNG through the ugvr library,
 // as `ugvr render MESH --scene SCENE.json -o OUT.png` does with its defaults (all hardware threads on image
-// bands, the default k-d tree depth), so that both write the same image. Uses only the installed public
+// bands, the default k-d tree depth, the scene's surfaces), so that both write the same image. Uses only the installed public
 // headers. Like ugvr, it reports bad input in one line and exits with status 1.
 #include <algorithm>
 #include <cstdio>
@@ -15,6 +15,7 @@
 #include <ugvr/partition.h>
 #include <ugvr/renderer.h>
 #include <ugvr/scene.h>
+#include <ugvr/surface.h>
 #include <ugvr/transfer_function.h>
 #include <ugvr/view.h>
 
@@ -42,6 +43,19 @@ void render(const std::string& meshPath, const std::string& scenePath, const std
     options.imageSpace = true;  // every thread takes bands of image rows, as `ugvr render` does by default
     options.pipeline.mergers = 0;
     ugvr::Renderer renderer(partition, tf, options);
+
+    // Opaque surfaces, if the scene asks for them: the mesh's walls or boundary, or a surface file (whose field,
+    // when it has none, comes from the volume), drawn with the volume.
+    ugvr::SurfaceMesh surfaces;
+    using Source = ugvr::SurfacesSpec::Source;
+    const Source source = scene.surfaces.source;
+    if (source == Source::Walls || source == Source::Boundary) {
+        surfaces = ugvr::extractBoundary(mesh, source == Source::Walls ? ugvr::BoundaryFaces::Walls : ugvr::BoundaryFaces::All);
+    } else if (source == Source::File) {
+        surfaces = ugvr::readSurface(scene.surfaces.file, ugvr::FieldSelection{scene.field, -1});
+        if (scene.surfaces.colorByField && !surfaces.hasField()) ugvr::sampleVolumeField(mesh, surfaces);
+    }
+    if (source != Source::None) renderer.setSurfaces(&surfaces, scene.surfaces);
 
     // One frame of the scene's camera (an orbit's later frames would come from ugvr::orbitCamera).
     const ugvr::View view = ugvr::makeView(scene.camera, scene.width, scene.height);
