@@ -116,34 +116,64 @@ inline Double4 timesPowerOfTwo(Double4 x, Double4 n) {
 }
 inline unsigned laneMask(__m256d m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
 
+// The AVX2 gathers, each the intrinsic's one instruction with every lane enabled, but written out so that the
+// index register is never xmm4/ymm4: qemu 7.2's decoder (Debian 12's qemu-user, `-cpu max`) takes a VSIB index
+// field of 4 (without VEX.X) for "no index", as it means in a plain SIB byte, so such a gather loads base + 0 into
+// every lane. GCC picks xmm4 now and then (at -O3 integrateFourQuadrature's three gathers), and that, not the
+// arithmetic, is why this kernel's results under that qemu depended on its register allocation
+// (docs/kernels.md; reproducer: scripts/qemu-vsib-index4.cpp). The index goes in ymm15, the one
+// register the kernels otherwise least need (a move where it was elsewhere, beside a gather's ~20 cycles);
+// `Extent` elements from base make the memory the instruction may read an input, so that stores to it are not
+// moved past it. Under AVX-512 (never emulated by qemu) the intrinsics stay.
+template <std::size_t Extent, class Result, class Index, class Element>
+[[gnu::always_inline]] inline Result gatherAvx2(const Element* base, Index index, Result mask) {
+    register Index at asm("xmm15") = index;
+    Result r;
+    if constexpr (sizeof(Element) == 8 && sizeof(Index) == 32)
+        asm("vgatherqpd %1, (%3,%2,8), %0" : "=&x"(r), "+&x"(mask) : "x"(at), "r"(base), "m"(*(const Element(*)[Extent])base));
+    else if constexpr (sizeof(Element) == 8)
+        asm("vgatherdpd %1, (%3,%2,8), %0" : "=&x"(r), "+&x"(mask) : "x"(at), "r"(base), "m"(*(const Element(*)[Extent])base));
+    else if constexpr (sizeof(Result) == 16)
+        asm("vgatherqps %1, (%3,%2,4), %0" : "=&x"(r), "+&x"(mask) : "x"(at), "r"(base), "m"(*(const Element(*)[Extent])base));
+    else if constexpr (std::is_floating_point_v<Element>)
+        asm("vgatherdps %1, (%3,%2,4), %0" : "=&x"(r), "+&x"(mask) : "x"(at), "r"(base), "m"(*(const Element(*)[Extent])base));
+    else
+        asm("vpgatherdd %1, (%3,%2,4), %0" : "=&x"(r), "+&x"(mask) : "x"(at), "r"(base), "m"(*(const Element(*)[Extent])base));
+    return r;
+}
+constexpr std::size_t kTable = PieceCoefficients::kMaxPieces;  // a piece table's entries
+constexpr std::size_t kBatch = 256;                            // a batch's segments (integrate.cpp's kBatch)
+inline __m256d allLanesPd() { return _mm256_castsi256_pd(_mm256_set1_epi32(-1)); }
+inline __m256 allLanesPs() { return _mm256_castsi256_ps(_mm256_set1_epi32(-1)); }
+
 // Lane j of a 16-entry table at piece[j] (pieces as 64-bit lanes for doubles, 32-bit for floats and integers):
 // with AVX-512 a permute across the table held in registers (the same values), else a gather.
 inline __m256d pieceLookup(const double* table, __m256i piece) {
 #if UGVR_INTEGRATE_AVX512
     return _mm512_castpd512_pd256(_mm512_permutex2var_pd(_mm512_load_pd(table), _mm512_castsi256_si512(piece), _mm512_load_pd(table + 8)));
 #else
-    return _mm256_i64gather_pd(table, piece, 8);
+    return gatherAvx2<kTable>(table, piece, allLanesPd());
 #endif
 }
 inline __m128 pieceLookup4(const float* table, __m256i piece) {
 #if UGVR_INTEGRATE_AVX512
     return _mm512_castps512_ps128(_mm512_permutexvar_ps(_mm512_castsi128_si512(_mm256_cvtepi64_epi32(piece)), _mm512_load_ps(table)));
 #else
-    return _mm256_i64gather_ps(table, piece, 4);
+    return gatherAvx2<kTable>(table, piece, _mm_castsi128_ps(_mm_set1_epi32(-1)));
 #endif
 }
 inline __m256 pieceLookup8(const float* table, __m256i piece) {
 #if UGVR_INTEGRATE_AVX512
     return _mm512_castps512_ps256(_mm512_permutexvar_ps(_mm512_castsi256_si512(piece), _mm512_load_ps(table)));
 #else
-    return _mm256_i32gather_ps(table, piece, 4);
+    return gatherAvx2<kTable>(table, piece, allLanesPs());
 #endif
 }
 inline __m256i pieceLookup8(const std::int32_t* table, __m256i piece) {
 #if UGVR_INTEGRATE_AVX512
     return _mm512_castsi512_si256(_mm512_permutexvar_epi32(_mm512_castsi256_si512(piece), _mm512_load_si512(table)));
 #else
-    return _mm256_i32gather_epi32(table, piece, 4);
+    return gatherAvx2<kTable>(table, piece, _mm256_set1_epi32(-1));
 #endif
 }
 
@@ -589,8 +619,13 @@ inline void integrateFourQuadrature(const PieceCoefficients& tables, const doubl
     for (std::size_t j = 0; j < 4; ++j) lanes[j] = static_cast<std::int32_t>(index[j < count ? j : 0]);
     const __m128i at = _mm_load_si128(reinterpret_cast<const __m128i*>(lanes));
     Rgba result[4];
+#if UGVR_INTEGRATE_AVX512
     integrateFourWith<Panels>(tables, _mm256_i32gather_pd(s0, at, 8), _mm256_i32gather_pd(s1, at, 8),
                               _mm256_i32gather_pd(length, at, 8), result, hint);
+#else
+    integrateFourWith<Panels>(tables, gatherAvx2<kBatch>(s0, at, allLanesPd()), gatherAvx2<kBatch>(s1, at, allLanesPd()),
+                              gatherAvx2<kBatch>(length, at, allLanesPd()), result, hint);
+#endif
     for (std::size_t j = 0; j < count; ++j) o[index[j]] = result[j];
 }
 
@@ -785,7 +820,6 @@ inline unsigned integrateAcrossSixteen(const PieceCoefficients& tables, const Ra
 #endif
 
 
-constexpr std::size_t kBatch = 256;
 
 // One batch through a vector kernel of `Lanes` lanes: group(i, out) integrates segments i .. i + Lanes into out and
 // says which it could not do; the thick ones in one piece go to a second pass, quadrature<Panels>(index, count)

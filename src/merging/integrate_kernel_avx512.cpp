@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <type_traits>
 // GCC 12 warns that the gathers' (and the AVX-512 conversions') internal _mm256_undefined_pd "may be used" or "is
 // used uninitialized": a known false positive inside the header (GCC 13 no longer gives it).
 #pragma GCC diagnostic push
