@@ -20,6 +20,7 @@ void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf, 
     pieceHint_ = 0;
     opaqueAlpha_ = earlyTermination ? kOpaqueAlpha : 2.0f;
     anyOpaque_ = false;
+    volumeOpaque_ = false;
     hasSurfaces_ = false;
     hot_.assign(pixels, Hot{kEmptyIn, kEmptyOut, kEmptyOut, kEmptyIn, Rgba{}});
     cold_.assign(pixels, Cold{kEmptyIn, Rgba{}, -1, -1});

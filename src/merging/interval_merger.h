@@ -86,6 +86,8 @@ public:
 
     // Whether some pixel has an opaque interval this frame (behindOpaque can be true).
     [[nodiscard]] bool anyOpaque() const { return anyOpaque_; }
+    // Whether the volume itself made some pixel opaque (not only a surface set by setSurfaceDepth).
+    [[nodiscard]] bool anyVolumeOpaque() const { return volumeOpaque_; }
 
     // Early ray termination seen from other threads: from now until the next beginFrame, every pixel's
     // opaqueFrom is also stored (relaxed) into depths[pixel] when it moves nearer, and `any` set, so that
@@ -184,6 +186,7 @@ private:
         if (alpha >= opaqueAlpha_ && out < h.opaqueFrom) {
             h.opaqueFrom = out;
             anyOpaque_ = true;
+            volumeOpaque_ = true;
             if (published_) {
                 published_[&h - hot_.data()].store(out, std::memory_order_relaxed);
                 publishedAny_->store(true, std::memory_order_relaxed);
@@ -214,6 +217,7 @@ private:
     float opaqueAlpha_ = 2;  // kOpaqueAlpha with early ray termination, else beyond reach
     bool anyOpaque_ = false;
     bool hasSurfaces_ = false;
+    bool volumeOpaque_ = false;  // anyVolumeOpaque
     std::vector<float> surfaceDepth_;  // per pixel, +inf where no surface (setSurfaceDepth)
     std::uint64_t slowArrivals_ = 0;  // segments that went through addSlow (all frames): see insertIntegrated
     std::vector<Hot> hot_;

@@ -32,6 +32,12 @@ struct ImageSpaceBands::BandSink {
     int row0, width;
     RaySegment* buffer;
     std::size_t count = 0;
+    // The rectangle holding the band's surface pixels (image rows and columns; empty without surfaces): until
+    // the volume turns a pixel opaque, only a window inside it can be hidden.
+    int surfaceRow0 = 1, surfaceRow1 = 0, surfaceCol0 = 1, surfaceCol1 = 0;
+    bool mayHideWindow(int r0, int r1, int c0, int c1) const {
+        return merger->anyVolumeOpaque() || (r0 >= surfaceRow0 && r1 <= surfaceRow1 && c0 >= surfaceCol0 && c1 <= surfaceCol1);
+    }
     // The projector writes through a cursor of its own (tet_projector.h, SegmentCursor): local pixel index
     // (row - row0) * width + column.
     SegmentCursor openCursor() {
@@ -46,6 +52,7 @@ struct ImageSpaceBands::BandSink {
     bool mayHide() const { return merger->anyOpaque(); }
     // Whether every pixel of rows r0..r1, columns c0..c1 (inside the band) is opaque in front of `depth`.
     bool hidden(int r0, int r1, int c0, int c1, float depth) const {
+        if (!mayHideWindow(r0, r1, c0, c1)) return false;
         for (int row = r0; row <= r1; ++row)
             for (int col = c0; col <= c1; ++col)
                 if (!merger->behindOpaque(static_cast<std::uint32_t>((row - row0) * width + col), depth)) return false;
@@ -265,6 +272,10 @@ void ImageSpaceBands::projectBand(Worker& me, int band) {
     merger.beginFrame(bandPixels, &tf_, options_.earlyTermination);
     seedSurfaces(merger, row0, row1);
     BandSink sink{&merger, row0, view.width, me.buffer.data()};
+    if (const SurfaceImage* s = surfaces()) {
+        sink.surfaceRow0 = std::max(row0, s->row0), sink.surfaceRow1 = std::min(row1, s->row1);
+        sink.surfaceCol0 = s->col0, sink.surfaceCol1 = s->col1;
+    }
     me.projector.window = PixelWindow{row0, row1, 0, view.width - 1};
     if (acrossBlocks_) {
         for (std::size_t i = 0;;) {
@@ -297,9 +308,10 @@ void ImageSpaceBands::projectBlockInBand(Worker& me, BandSink& sink, int b, cons
     // Early ray termination: skip a block hidden in this band. (Not per run: a run is a few dozen
     // tetrahedra, each tested on its own by the projector, and a flush per run would cut the
     // merger's batches short.)
-    if (!run && sink.mayHide()) {
+    const int blockRow0 = std::max(row0, f.row0), blockRow1 = std::min(row1, f.row1);
+    if (!run && sink.mayHide() && sink.mayHideWindow(blockRow0, blockRow1, f.col0, f.col1)) {
         sink.flush();  // so that the merger's state is current
-        if (sink.hidden(std::max(row0, f.row0), std::min(row1, f.row1), f.col0, f.col1, blockNearDepth_[b])) {
+        if (sink.hidden(blockRow0, blockRow1, f.col0, f.col1, blockNearDepth_[b])) {
             ++me.stats.blocksOccluded;
             return;
         }
