@@ -34,10 +34,10 @@ def onera_piece(first, count):
     return g
 
 
-def write_vtu(g, path, mode, compress):
-    w = vtk.vtkXMLUnstructuredGridWriter()
+def write_xml(w, data, path, mode, compress):
+    """Writes `data` with the VTK XML writer `w` in one storage mode (raw appended data), compressed or not."""
     w.SetFileName(path)
-    w.SetInputData(g)
+    w.SetInputData(data)
     {"appended": w.SetDataModeToAppended, "binary": w.SetDataModeToBinary, "ascii": w.SetDataModeToAscii}[mode]()
     if mode == "appended":
         w.EncodeAppendedDataOff()
@@ -48,6 +48,10 @@ def write_vtu(g, path, mode, compress):
     w.Write()
 
 
+def write_vtu(g, path, mode, compress):
+    write_xml(vtk.vtkXMLUnstructuredGridWriter(), g, path, mode, compress)
+
+
 def write_surface(g, directory):
     """The piece's boundary triangles (with its Cp and U) in every surface format."""
     surface = vtk.vtkGeometryFilter()
@@ -56,17 +60,8 @@ def write_surface(g, directory):
     s = surface.GetOutput()
     for name, mode, compress in (("appended-raw-zlib", "appended", True), ("binary-none", "binary", False),
                                  ("ascii", "ascii", False)):
-        w = vtk.vtkXMLPolyDataWriter()
-        w.SetFileName(os.path.join(directory["vtp"], f"onera-surface-{name}.vtp"))
-        w.SetInputData(s)
-        {"appended": w.SetDataModeToAppended, "binary": w.SetDataModeToBinary, "ascii": w.SetDataModeToAscii}[mode]()
-        if mode == "appended":
-            w.EncodeAppendedDataOff()
-        if compress:
-            w.SetCompressorTypeToZLib()
-        else:
-            w.SetCompressorTypeToNone()
-        w.Write()
+        write_xml(vtk.vtkXMLPolyDataWriter(), s, os.path.join(directory["vtp"], f"onera-surface-{name}.vtp"), mode,
+                  compress)
     for kind in ("ascii", "binary"):
         w = vtk.vtkSTLWriter()
         w.SetFileName(os.path.join(directory["stl"], f"onera-surface-{kind}.stl"))
