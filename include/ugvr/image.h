@@ -22,19 +22,31 @@ struct Image {
 // Final colour of a pixel in 0..1: accumulated colour + transmittance x background.
 std::array<double, 3> finalColor(const Rgba& p, const std::array<double, 3>& background);
 
-// 8-bit RGB (or RGBA with un-premultiplied colour when `alpha`), rounded to nearest, row 0 on top.
-std::vector<unsigned char> toBytes(const Image& image, const std::array<double, 3>& background, bool alpha);
+// A finished frame in 8 bits per channel, row 0 on top: RGB, or RGBA with un-premultiplied colour. What
+// annotations (legend, labels) draw on and the encoders write.
+struct Image8 {
+    int width = 0, height = 0, channels = 3;
+    std::vector<unsigned char> bytes;  // row-major, `channels` bytes per pixel
+
+    Image8() = default;
+    Image8(int w, int h, int c) : width(w), height(h), channels(c), bytes(static_cast<std::size_t>(w) * h * c) {}
+    unsigned char* pixel(int i, int j) { return bytes.data() + (static_cast<std::size_t>(j) * width + i) * channels; }
+    [[nodiscard]] const unsigned char* pixel(int i, int j) const {
+        return bytes.data() + (static_cast<std::size_t>(j) * width + i) * channels;
+    }
+};
+
+// The 8-bit frame: RGB over the background (or RGBA with un-premultiplied colour when `alpha`), rounded to
+// nearest.
+Image8 toImage8(const Image& image, const std::array<double, 3>& background, bool alpha);
 
 // Writes a PNG through libpng to a temporary file in the same folder, then renames it over `path`, so that a
 // failed run never leaves a half-written file or destroys an existing one. Throws InputError on failure.
+void writePng(const std::string& path, const Image8& image);
 void writePng(const std::string& path, const Image& image, const std::array<double, 3>& background, bool alpha = false);
 
-// Reads an 8-bit RGB or RGBA PNG (for tests and comparisons): returns width, height, channels and bytes.
-struct PngData {
-    int width = 0, height = 0, channels = 0;
-    std::vector<unsigned char> bytes;
-};
-PngData readPng(const std::string& path);
+// Reads an 8-bit RGB or RGBA PNG (for tests and comparisons).
+Image8 readPng(const std::string& path);
 
 // Image comparison in 8-bit final colour: root-mean-square and largest difference (in 1/255 units) and PSNR.
 struct ImageDifference {

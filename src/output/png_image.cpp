@@ -30,9 +30,10 @@ unsigned char toByte(double v) {
 }
 } // namespace
 
-std::vector<unsigned char> toBytes(const Image& image, const std::array<double, 3>& background, bool alpha) {
+Image8 toImage8(const Image& image, const std::array<double, 3>& background, bool alpha) {
     const int channels = alpha ? 4 : 3;
-    std::vector<unsigned char> bytes(image.pixels.size() * channels);
+    Image8 frame(image.width, image.height, channels);
+    std::vector<unsigned char>& bytes = frame.bytes;
     for (std::size_t i = 0; i < image.pixels.size(); ++i) {
         const Rgba& p = image.pixels[i];
         unsigned char* out = bytes.data() + i * channels;
@@ -50,10 +51,14 @@ std::vector<unsigned char> toBytes(const Image& image, const std::array<double, 
             out[2] = toByte(c[2]);
         }
     }
-    return bytes;
+    return frame;
 }
 
 void writePng(const std::string& path, const Image& image, const std::array<double, 3>& background, bool alpha) {
+    writePng(path, toImage8(image, background, alpha));
+}
+
+void writePng(const std::string& path, const Image8& image) {
     namespace fs = std::filesystem;
     const fs::path target(path);
     fs::path folder = target.parent_path();
@@ -66,7 +71,8 @@ void writePng(const std::string& path, const Image& image, const std::array<doub
     if (const fs::file_status st = fs::status(target, ec); fs::exists(st) && !fs::is_regular_file(st))
         throw InputError(path + ": is not a regular file (a device, a pipe or a socket), expected a file name");
 
-    const std::vector<unsigned char> bytes = toBytes(image, background, alpha);
+    if (image.channels != 3 && image.channels != 4) throw InputError(path + ": an image of 3 or 4 channels expected");
+    const bool alpha = image.channels == 4;
     std::string hidden = target.filename().string();  // not "." + ...: GCC 12 warns falsely there (-Wrestrict)
     hidden.insert(hidden.begin(), '.');
     hidden += ".tmp-XXXXXX";
@@ -85,7 +91,7 @@ void writePng(const std::string& path, const Image& image, const std::array<doub
     png.width = static_cast<png_uint_32>(image.width);
     png.height = static_cast<png_uint_32>(image.height);
     png.format = alpha ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
-    const int ok = png_image_write_to_stdio(&png, f, 0, bytes.data(), 0, nullptr);
+    const int ok = png_image_write_to_stdio(&png, f, 0, image.bytes.data(), 0, nullptr);
     std::string message = ok ? "" : png.message;
     png_image_free(&png);
     bool good = ok && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
@@ -106,7 +112,7 @@ void writePng(const std::string& path, const Image& image, const std::array<doub
     }
 }
 
-PngData readPng(const std::string& path) {
+Image8 readPng(const std::string& path) {
     png_image png;
     std::memset(&png, 0, sizeof png);
     png.version = PNG_IMAGE_VERSION;
@@ -114,7 +120,7 @@ PngData readPng(const std::string& path) {
         throw InputError(path + ": cannot read PNG: " + png.message);
     const bool alpha = (png.format & PNG_FORMAT_FLAG_ALPHA) != 0;
     png.format = alpha ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
-    PngData out;
+    Image8 out;
     out.width = static_cast<int>(png.width);
     out.height = static_cast<int>(png.height);
     out.channels = alpha ? 4 : 3;

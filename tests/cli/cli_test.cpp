@@ -283,7 +283,7 @@ TEST_P(CliCase, AnswersAsExpected) {
         if (l.rfind("ugvr: warning:", 0) == 0) warnings += l + "\n";
     for (const std::string& w : c.warn) EXPECT_NE(warnings.find(w), std::string::npos) << what << ": no warning with \"" << w << "\":\n" << r.err;
     EXPECT_EQ(listing(f.dir()), std::set<std::string>{"out.png"}) << what;
-    const ugvr::PngData png = ugvr::readPng((f.dir() / "out.png").string());
+    const ugvr::Image8 png = ugvr::readPng((f.dir() / "out.png").string());
     EXPECT_GT(png.width, 0);
     if (c.background) {
         // tiny.json's background [0.2, 0.4, 0.6] in 8 bits.
@@ -338,7 +338,7 @@ TEST(CliNothingLost, MultiFrameFailureKeepsEarlierFrames) {
     EXPECT_NE(msgs[0].find("is a directory"), std::string::npos) << msgs[0];
     EXPECT_EQ(listing(f.dir()), (std::set<std::string>{"out-0000.png", "out-0001.png", "out-0002.png", "out-0003.png"}));
     for (int k = 0; k < 3; ++k) {
-        const ugvr::PngData png = ugvr::readPng((f.dir() / ("out-000" + std::to_string(k) + ".png")).string());
+        const ugvr::Image8 png = ugvr::readPng((f.dir() / ("out-000" + std::to_string(k) + ".png")).string());
         EXPECT_EQ(png.width, 24);
         EXPECT_EQ(png.height, 16);
     }

@@ -131,7 +131,7 @@ std::string framePath(const fs::path& base, int k, int frames) {
 
 // Largest difference of two 8-bit images, in 1/255 units.
 int maxDifference(const std::string& a, const std::string& b) {
-    const PngData x = readPng(a), y = readPng(b);
+    const Image8 x = readPng(a), y = readPng(b);
     if (x.width != y.width || x.height != y.height || x.channels != y.channels) return 256;
     int d = 0;
     for (std::size_t i = 0; i < x.bytes.size(); ++i) d = std::max(d, std::abs(int(x.bytes[i]) - int(y.bytes[i])));
@@ -142,7 +142,7 @@ int maxDifference(const std::string& a, const std::string& b) {
 bool hasContent(const std::string& path, const fs::path& scene) {
     std::ifstream in(scene);
     const auto background = nlohmann::json::parse(in).value("background", std::array<double, 3>{0, 0, 0});
-    const PngData x = readPng(path);
+    const Image8 x = readPng(path);
     std::size_t changed = 0;
     for (std::size_t i = 0; i + 2 < x.bytes.size(); i += 3)
         for (int c = 0; c < 3; ++c)
