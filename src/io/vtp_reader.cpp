@@ -1,6 +1,6 @@
 // VTK XML PolyData (.vtp) reader, for opaque surfaces: the points, the polygons (fanned) and the triangle
-// strips of every piece, and optionally one point-data array as the surface's field. Verts and lines draw no
-// surface and are not read. The XML document and the decoding of its arrays are shared with the .vtu reader
+// strips of every piece, and optionally one point- or cell-data array as the surface's field (a polygon's or
+// strip's cell value on each of its triangles). Verts and lines draw no surface and are not read. The XML document and the decoding of its arrays are shared with the .vtu reader
 // (vtk_xml_arrays.h).
 #include <pugixml.hpp>
 
@@ -28,7 +28,14 @@ using namespace io;
 // The field's array in one piece.
 struct PieceField {
     bool present = false;
+    bool cellData = false;
     std::uint64_t components = 0;
+};
+
+// A field array found in a piece: point data, or else cell data of the same name.
+struct FieldArray {
+    XmlArray array;
+    bool cellData = false;
 };
 
 class VtpReader {
@@ -41,20 +48,25 @@ private:
     static std::string wrongDatasetType(std::string_view type);
     std::uint64_t countAttribute(pugi::xml_node piece, const char* attribute, bool required) const;
     void readPiece(pugi::xml_node piece, std::size_t index);
-    // The <Polys> or <Strips> of a piece (`cells` cells of VTK type `cellType`), as triangles.
+    // The <Polys> or <Strips> of a piece (`cells` cells of VTK type `cellType`, the first of them the piece's
+    // cell number `firstCell` in VTK's order verts, lines, polys, strips), as triangles.
     void readCells(pugi::xml_node piece, const char* element, std::uint64_t cells, std::uint8_t cellType,
-                   std::size_t pointCount, const std::string& where);
+                   std::size_t pointCount, std::uint64_t firstCell, const std::string& where);
     // The field's array in a piece, if it has one; every piece must have it or none.
-    std::optional<XmlArray> findFieldArray(pugi::xml_node piece) const;
+    std::optional<FieldArray> findFieldArray(pugi::xml_node piece) const;
     void checkSameFieldAsFirstPiece(pugi::xml_node piece, std::size_t index, const std::string& where,
-                                    const std::optional<XmlArray>& array);
-    void readField(const XmlArray& array, std::uint64_t pointCount, std::size_t firstTriangle, const std::string& where);
+                                    const std::optional<FieldArray>& field);
+    // The field's values (a component, or the magnitude), `count` tuples of the array.
+    std::vector<double> readFieldValues(const XmlArray& array, std::uint64_t count, Locator& loc);
+    void readPointField(const XmlArray& array, std::uint64_t pointCount, std::size_t firstTriangle, const std::string& where);
+    void readCellField(const XmlArray& array, std::uint64_t cellCount, std::size_t firstTriangle, const std::string& where);
 
     VtkXmlFile xml_;
     const std::string& name_;
     const FieldSelection& field_;
     SurfaceMesh mesh_;
     PieceField firstPieceField_;
+    std::vector<std::uint64_t> triangleCell_;  // per triangle of the current piece: the piece's cell it came from
 };
 
 std::string VtpReader::wrongDatasetType(std::string_view type) {
@@ -77,12 +89,14 @@ std::uint64_t VtpReader::countAttribute(pugi::xml_node piece, const char* attrib
 void VtpReader::readPiece(pugi::xml_node node, std::size_t index) {
     const std::string where = "piece " + std::to_string(index);
     const std::uint64_t np = countAttribute(node, "NumberOfPoints", true);
+    const std::uint64_t nverts = countAttribute(node, "NumberOfVerts", false);
+    const std::uint64_t nlines = countAttribute(node, "NumberOfLines", false);
     const std::uint64_t nstrips = countAttribute(node, "NumberOfStrips", false);
     const std::uint64_t npolys = countAttribute(node, "NumberOfPolys", false);
     // Every point needs at least 3 bytes somewhere and every cell an offset: a header that claims more than the
     // file could hold is rejected before anything is allocated.
     const std::uint64_t budget = xml_.valueBudget();
-    if (np > budget / 3 || nstrips > budget || npolys > budget) {
+    if (np > budget / 3 || nstrips > budget || npolys > budget || nverts > budget || nlines > budget) {
         throw xml_.errorAtNode(node, "<Piece> declares " + std::to_string(np) + " points, " + std::to_string(npolys) +
                                          " polygons and " + std::to_string(nstrips) + " strips, far more than a file of " +
                                          std::to_string(xml_.fileSize()) + " bytes can hold");
@@ -98,41 +112,51 @@ void VtpReader::readPiece(pugi::xml_node node, std::size_t index) {
         mesh_.y.push_back(points[3 * i + 1]);
         mesh_.z.push_back(points[3 * i + 2]);
     }
-    readCells(node, "Polys", npolys, kVtkPolygon, firstPoint, where);
-    readCells(node, "Strips", nstrips, kVtkTriangleStrip, firstPoint, where);
+    triangleCell_.clear();
+    readCells(node, "Polys", npolys, kVtkPolygon, firstPoint, nverts + nlines, where);
+    readCells(node, "Strips", nstrips, kVtkTriangleStrip, firstPoint, nverts + nlines + npolys, where);
 
-    const std::optional<XmlArray> fieldArray = findFieldArray(node);
-    checkSameFieldAsFirstPiece(node, index, where, fieldArray);
-    if (fieldArray) readField(*fieldArray, np, firstTriangle, where);
+    const std::optional<FieldArray> field = findFieldArray(node);
+    checkSameFieldAsFirstPiece(node, index, where, field);
+    if (!field) return;
+    if (field->cellData) readCellField(field->array, nverts + nlines + npolys + nstrips, firstTriangle, where);
+    else readPointField(field->array, np, firstTriangle, where);
 }
 
-std::optional<XmlArray> VtpReader::findFieldArray(pugi::xml_node piece) const {
+std::optional<FieldArray> VtpReader::findFieldArray(pugi::xml_node piece) const {
     if (field_.name.empty()) return std::nullopt;
-    for (pugi::xml_node n : piece.child("PointData").children("DataArray")) {
-        if (field_.name == n.attribute("Name").value()) return xml_.describe(n, "point data array '" + field_.name + "'");
+    for (const bool cellData : {false, true}) {
+        const char* element = cellData ? "CellData" : "PointData";
+        for (pugi::xml_node n : piece.child(element).children("DataArray")) {
+            if (field_.name != n.attribute("Name").value()) continue;
+            const std::string what = std::string(cellData ? "cell" : "point") + " data array '" + field_.name + "'";
+            return FieldArray{xml_.describe(n, what), cellData};
+        }
     }
     return std::nullopt;
 }
 
 void VtpReader::checkSameFieldAsFirstPiece(pugi::xml_node piece, std::size_t index, const std::string& where,
-                                           const std::optional<XmlArray>& array) {
-    const PieceField field{array.has_value(), array ? array->components : 0};
+                                           const std::optional<FieldArray>& array) {
+    const PieceField field{array.has_value(), array && array->cellData, array ? array->array.components : 0};
     if (index == 0) {
         firstPieceField_ = field;
         return;
     }
-    if (field.present == firstPieceField_.present && field.components == firstPieceField_.components) return;
+    if (field.present == firstPieceField_.present && field.cellData == firstPieceField_.cellData &&
+        field.components == firstPieceField_.components)
+        return;
     const auto describe = [&](const PieceField& f) {
-        if (!f.present) return "has no point data array '" + field_.name + "'";
-        return "has point data array '" + field_.name + "' with " + std::to_string(f.components) + " component" +
-               (f.components == 1 ? "" : "s");
+        if (!f.present) return "has no point or cell data array '" + field_.name + "'";
+        return std::string("has ") + (f.cellData ? "cell" : "point") + " data array '" + field_.name + "' with " +
+               std::to_string(f.components) + " component" + (f.components == 1 ? "" : "s");
     };
     throw xml_.errorAtNode(piece, where + " " + describe(field) + " but piece 0 " + describe(firstPieceField_) +
                                       ": ugvr joins the pieces of a file into one surface and needs the field in each");
 }
 
 void VtpReader::readCells(pugi::xml_node piece, const char* element, std::uint64_t cells, std::uint8_t cellType,
-                          std::size_t firstPoint, const std::string& where) {
+                          std::size_t firstPoint, std::uint64_t firstCell, const std::string& where) {
     const pugi::xml_node cellsNode = piece.child(element);
     pugi::xml_node conn, offs;
     for (pugi::xml_node n : cellsNode.children("DataArray")) {
@@ -165,48 +189,73 @@ void VtpReader::readCells(pugi::xml_node piece, const char* element, std::uint64
     for (std::size_t c = 0; c < cells; ++c) {
         const std::int64_t* ids = g.connectivity.data() + g.offsets[c];
         const auto n = static_cast<std::size_t>(g.offsets[c + 1] - g.offsets[c]);
+        const std::size_t before = mesh_.triangleCount();
         if (cellType == kVtkPolygon) addPolygonFan(mesh_, ids, n, base);
         else addTriangleStrip(mesh_, ids, n, base);
+        triangleCell_.resize(triangleCell_.size() + (mesh_.triangleCount() - before), firstCell + c);
     }
 }
 
-// The field's values, one per point (a component, or the magnitude), appended to mesh_.pointScalars. The values
-// at the points this piece's triangles use must be finite.
-void VtpReader::readField(const XmlArray& a, std::uint64_t pointCount, std::size_t firstTriangle, const std::string& where) {
+std::vector<double> VtpReader::readFieldValues(const XmlArray& a, std::uint64_t count, Locator& loc) {
     if (field_.component >= 0 && static_cast<std::uint64_t>(field_.component) >= a.components) {
         throw xml_.errorAtNode(a.node, a.what + " has " + std::to_string(a.components) + " component" +
                                            (a.components == 1 ? "" : "s") + " (0.." + std::to_string(a.components - 1) +
                                            "): component " + std::to_string(field_.component) + " is out of range");
     }
-    const auto count = checkedMul(pointCount, a.components);
-    if (!count) throw xml_.errorAtNode(a.node, a.what + ": the declared size overflows");
-    std::vector<double> values;
-    Locator loc;
-    xml_.readDoubles(a, *count, values, &loc);
+    const auto total = checkedMul(count, a.components);
+    if (!total) throw xml_.errorAtNode(a.node, a.what + ": the declared size overflows");
+    std::vector<double> tuples;
+    xml_.readDoubles(a, *total, tuples, &loc);
     const auto c = static_cast<std::size_t>(a.components);
-    const std::size_t first = mesh_.pointScalars.size();
-    for (std::size_t i = 0; i < pointCount; ++i) {
-        const double* t = values.data() + i * c;
-        double v = 0;
+    std::vector<double> values(static_cast<std::size_t>(count));
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        const double* t = tuples.data() + i * c;
         if (field_.component >= 0) {
-            v = t[field_.component];
+            values[i] = t[field_.component];
         } else if (c == 1) {
-            v = t[0];
+            values[i] = t[0];
         } else {
+            double v = 0;
             for (std::size_t k = 0; k < c; ++k) v += t[k] * t[k];
-            v = std::sqrt(v);
+            values[i] = std::sqrt(v);
         }
-        mesh_.pointScalars.push_back(v);
     }
+    return values;
+}
+
+// One value per point, appended to mesh_.pointScalars. The values at the points this piece's triangles use must
+// be finite.
+void VtpReader::readPointField(const XmlArray& a, std::uint64_t pointCount, std::size_t firstTriangle, const std::string& where) {
+    Locator loc;
+    const std::vector<double> values = readFieldValues(a, pointCount, loc);
+    const std::size_t first = mesh_.pointScalars.size();
+    mesh_.pointScalars.insert(mesh_.pointScalars.end(), values.begin(), values.end());
     for (std::size_t t = firstTriangle; t < mesh_.triangleCount(); ++t) {
         for (const std::int32_t p : mesh_.triangles[t]) {
-            const double v = mesh_.pointScalars[static_cast<std::size_t>(p)];
-            if (std::isfinite(v)) continue;
             const std::size_t local = static_cast<std::size_t>(p) - first;
-            throw errorAt(name_, loc(local * c + static_cast<std::size_t>(std::max(field_.component, 0))),
-                          a.what + ": point " + std::to_string(local) + " of " + where + " is " + formatNumber(v) +
+            if (std::isfinite(values[local])) continue;
+            throw errorAt(name_, loc(local * static_cast<std::size_t>(a.components) + static_cast<std::size_t>(std::max(field_.component, 0))),
+                          a.what + ": point " + std::to_string(local) + " of " + where + " is " + formatNumber(values[local]) +
                               ": the surface's colours need finite values");
         }
+    }
+    mesh_.fieldName = field_.name;
+}
+
+// One value per cell (verts, lines, polys, strips in VTK's order), each polygon's or strip's value given to its
+// triangles in mesh_.triangleScalars; those values must be finite.
+void VtpReader::readCellField(const XmlArray& a, std::uint64_t cellCount, std::size_t firstTriangle, const std::string& where) {
+    Locator loc;
+    const std::vector<double> values = readFieldValues(a, cellCount, loc);
+    for (std::size_t t = firstTriangle; t < mesh_.triangleCount(); ++t) {
+        const std::uint64_t cell = triangleCell_[t - firstTriangle];
+        const double v = values[static_cast<std::size_t>(cell)];
+        if (!std::isfinite(v)) {
+            throw errorAt(name_, loc(static_cast<std::size_t>(cell * a.components) + static_cast<std::size_t>(std::max(field_.component, 0))),
+                          a.what + ": cell " + std::to_string(cell) + " of " + where + " is " + formatNumber(v) +
+                              ": the surface's colours need finite values");
+        }
+        mesh_.triangleScalars.push_back(v);
     }
     mesh_.fieldName = field_.name;
 }

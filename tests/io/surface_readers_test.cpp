@@ -224,6 +224,31 @@ TEST(SurfaceVtp, PointField) {
     }
 }
 
+TEST(SurfaceVtp, CellFieldGoesToEachCellsTriangles) {
+    for (const VtpStorage storage : {VtpStorage::Ascii, VtpStorage::BinaryZlib, VtpStorage::AppendedRaw}) {
+        const std::string file = polyVtp(storage);
+        const SurfaceMesh c = vtpText(file, {"c", -1});
+        EXPECT_EQ(c.fieldName, "c");
+        EXPECT_TRUE(c.pointScalars.empty());
+        EXPECT_EQ(c.triangleScalars, kTriangleC);
+        EXPECT_TRUE(c.hasField());
+        // Point data of the name comes first, as the smoother of the two.
+        EXPECT_EQ(vtpText(file, {"s", -1}).pointScalars.size(), 7u);
+        EXPECT_TRUE(vtpText(file, {"s", -1}).triangleScalars.empty());
+        EXPECT_NE(errorOf([&] { vtpText(file, {"c", 1}); }).find("cell data array 'c' has 1 component"), std::string::npos);
+    }
+    // A NaN on a cell that draws triangles is an error naming the cell; on the vertex, which draws none, it is not.
+    const std::string ascii = polyVtp(VtpStorage::Ascii);
+    const auto withValue = [&](const std::string& value, const std::string& by) {
+        std::string f = ascii;
+        f.replace(f.find(value), value.size(), by);
+        return f;
+    };
+    const std::string message = errorOf([&] { vtpText(withValue("104.000000", "nan"), {"c", -1}); });
+    EXPECT_NE(message.find("cell 4 of piece 0 is nan"), std::string::npos) << message;
+    EXPECT_EQ(vtpText(withValue("100.000000", "nan"), {"c", -1}).triangleScalars, kTriangleC);
+}
+
 TEST(SurfaceVtp, PiecesAreJoined) {
     std::string file = polyVtp(VtpStorage::Ascii);
     const auto begin = file.find("<Piece"), end = file.find("</Piece>") + 9;
@@ -445,14 +470,18 @@ TEST(SurfaceHostile, FieldProblems) {
     std::string two = file;
     const auto begin = two.find("<Piece"), end = two.find("</Piece>") + 9;
     two.insert(end, replaced(two.substr(begin, end - begin), "Name=\"s\"", "Name=\"t\""));
-    expectOutcome([&] { return vtpText(two, {"s", -1}); }, "t.vtp", {"piece 1 has no point data array 's' but piece 0 has point data array 's' with 1 component"});
+    expectOutcome([&] { return vtpText(two, {"s", -1}); }, "t.vtp", {"piece 1 has cell data array 's' with 1 component but piece 0 has point data array 's' with 1 component"});
+    std::string noCellC = file;
+    noCellC.insert(end, replaced(noCellC.substr(begin, end - begin), "Name=\"c\"", "Name=\"d\""));
+    expectOutcome([&] { return vtpText(noCellC, {"c", -1}); }, "t.vtp",
+                  {"piece 1 has no point or cell data array 'c' but piece 0 has cell data array 'c' with 1 component"});
     expectOutcome([&] { return vtpText(two, {"U", -1}); }, "t.vtp", {});
     // The other way round (found by fuzz_vtp: the second piece's values were stored as if the first had some).
     std::string secondOnly = file;
     secondOnly.insert(end, secondOnly.substr(begin, end - begin));
     secondOnly = replaced(secondOnly, "Name=\"s\"", "Name=\"t\"");
     expectOutcome([&] { return vtpText(secondOnly, {"s", -1}); }, "t.vtp",
-                  {"piece 1 has point data array 's' with 1 component but piece 0 has no point data array 's'"});
+                  {"piece 1 has point data array 's' with 1 component but piece 0 has cell data array 's' with 1 component"});
 }
 
 // Every few bytes cut off, and bytes flipped: only an InputError naming the file, or a consistent surface.

@@ -50,6 +50,13 @@ inline const std::vector<float> kScalarS = {10, 11, 12, 13, 14, 15, 16};
 // Vectors with whole magnitudes 5, 2, 3, 0, 10, 7, 9.
 inline const std::vector<double> kVectorU = {3, 4, 0, 0, 0, 2, 1, 2, 2, 0, 0, 0, 6, 8, 0, 2, 3, 6, 4, 4, 7};
 
+// Cell data, in VTK's cell order: the vertex, the line, the 3 polygons, the 2 strips. "s" is also point data,
+// which a field of that name takes first.
+inline const std::vector<double> kCellC = {100, 101, 102, 103, 104, 105, 106};
+inline const std::vector<float> kCellS = {-1, -2, -3, -4, -5, -6, -7};
+// Per triangle of kPolyTriangles, the value of "c" of the cell it came from.
+inline const std::vector<double> kTriangleC = {102, 103, 103, 104, 104, 104, 105, 105, 106, 106, 106};
+
 enum class VtpStorage { Ascii, Binary, BinaryZlib, AppendedRaw, AppendedRawZlib, AppendedBase64Zlib };
 
 inline std::string base64(const std::string& bytes) {
@@ -98,6 +105,7 @@ private:
     std::string piece() {
         std::string s = "<Piece NumberOfPoints=\"7\" NumberOfVerts=\"1\" NumberOfLines=\"1\" NumberOfStrips=\"2\" NumberOfPolys=\"3\">\n";
         s += "<PointData Scalars=\"s\">\n" + array("Float32", "s", 1, kScalarS) + array("Float64", "U", 3, kVectorU) + "</PointData>\n";
+        s += "<CellData>\n" + array("Float64", "c", 1, kCellC) + array("Float32", "s", 1, kCellS) + "</CellData>\n";
         s += "<Points>\n" + array("Float64", "Points", 3, polyPoints()) + "</Points>\n";
         // A vertex and a line, which are not read.
         const std::vector<std::int64_t> vert = {0}, vertEnd = {1}, line = {0, 6}, lineEnd = {2};

@@ -217,6 +217,20 @@ TEST(Surfaces, WallFilesWrittenByVtkGiveTheWallsImage) {
         std::printf("%s: max %.2f/255, RMSE %.4f/255\n", file, d.maxAbs, d.rmse);
         EXPECT_LE(d.maxAbs, 1.0);
     }
+    // Cell data on the triangles: each triangle coloured by its own value, here the mean of its corners'.
+    SurfaceMesh flat = walls;
+    for (const auto& t : flat.triangles)
+        flat.triangleScalars.push_back((flat.pointScalars[t[0]] + flat.pointScalars[t[1]] + flat.pointScalars[t[2]]) / 3);
+    flat.pointScalars.clear();
+    renderer.setSurfaces(&flat, shading);
+    const Image wantFlat = renderer.renderFrame(view, &stats);
+    const SurfaceMesh cells = readSurface((dir / "walls-cells.vtp").string(), FieldSelection{scene.field, -1});
+    ASSERT_TRUE(cells.pointScalars.empty());
+    ASSERT_EQ(cells.triangleScalars.size(), walls.triangleCount());
+    renderer.setSurfaces(&cells, shading);
+    const ImageDifference d = compareImages(renderer.renderFrame(view, &stats), wantFlat, scene.background);
+    EXPECT_LE(d.maxAbs, 1.0);
+    EXPECT_GT(compareImages(wantFlat, want, scene.background).maxAbs, 2.0);  // flat colours differ from smooth ones
 }
 
 // A surface file outside the mesh cannot take the volume's field: an error that names a point outside.

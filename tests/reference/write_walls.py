@@ -6,7 +6,8 @@ Usage: /usr/bin/python3 write_walls.py MESH.vtu OUTPUT_DIR
 VTK extracts the boundary (vtkDataSetSurfaceFilter) and this script keeps the faces not lying in a plane of the
 bounding box (docs/scene-format.md's walls), an extraction independent of ugvr's. Writes walls.vtp
 (vtkXMLPolyDataWriter, appended and zlib-compressed, with the point data), walls.stl (vtkSTLWriter, binary:
-float32 coordinates) and walls.obj (vtkOBJWriter: no field).
+float32 coordinates), walls.obj (vtkOBJWriter: no field) and walls-cells.vtp (the point data averaged onto the
+triangles by vtkPointDataToCellData: cell data only).
 """
 import os
 import sys
@@ -59,3 +60,13 @@ obj.SetFileName(os.path.join(out, "walls.obj"))
 obj.SetInputData(walls_pd)
 obj.Write()
 print(walls_pd.GetNumberOfCells(), "walls")
+
+to_cells = vtk.vtkPointDataToCellData()
+to_cells.SetInputData(walls_pd)
+to_cells.PassPointDataOff()
+to_cells.Update()
+cells_vtp = vtk.vtkXMLPolyDataWriter()
+cells_vtp.SetFileName(os.path.join(out, "walls-cells.vtp"))
+cells_vtp.SetInputData(to_cells.GetOutput())
+cells_vtp.SetDataModeToBinary()
+cells_vtp.Write()
