@@ -31,7 +31,7 @@ void IntervalMerger::beginFrame(std::size_t pixels, const TransferFunction* tf, 
     counters = MergerCounters{};
 }
 
-void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
+void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count, bool mayMeetOpaque) {
     constexpr std::size_t kBatch = 512, kPrefetchAhead = 16;
     // integrateSegments writes every colour asked for: room without Rgba's zero initialisation (an 8 KiB memset
     // each call, 2.5 % of the close-up's instructions).
@@ -41,11 +41,11 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count) {
     for (std::size_t base = 0; base < count; base += kBatch) {
         std::size_t n = std::min(kBatch, count - base);
         const RaySegment* batch = segments + base;
-        if (hasSurfaces_) {
+        if (mayMeetOpaque && hasSurfaces_) {
             const std::size_t before = n;
             batch = keepInFront(batch, n, kept);
             counters.terminated += before - n;
-        } else if (anyOpaque_) {  // early ray termination: what lies behind an opaque interval is not integrated
+        } else if (mayMeetOpaque && anyOpaque_) {  // early ray termination: what lies behind an opaque interval is not integrated
             std::size_t k = 0;
             for (std::size_t i = 0; i < n; ++i) {
                 kept[k] = batch[i];

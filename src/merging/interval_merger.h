@@ -59,7 +59,9 @@ public:
         addIntegrated(segment.pixel, segment.depthIn, segment.depthOut, c);
     }
     // A buffer's segments: integrated in batches (integrateSegments), then merged one by one.
-    void addBuffer(const RaySegment* segments, std::size_t count);
+    // `mayMeetOpaque` false: the caller knows that no segment lies in a pixel that was opaque when it was made
+    // (image bands: OcclusionHint), so none is tested against opaque depths.
+    void addBuffer(const RaySegment* segments, std::size_t count, bool mayMeetOpaque = true);
 
     // Inserts an already integrated interval.
     void addIntegrated(std::uint32_t pixel, float depthIn, float depthOut, const Rgba& c) {

@@ -69,6 +69,23 @@ struct SegmentCursor {
     std::uint32_t pixelBase;
 };
 
+// Pixels a projector may emit: rows [row0, row1] and columns [col0, col1] (clamped to the image). Which pixels a
+// tetrahedron covers never depends on the window: a window only leaves some out (image-space parallelism).
+struct PixelWindow {
+    int row0 = 0, row1 = 1 << 30, col0 = 0, col1 = 1 << 30;
+};
+
+// What a sink with occlusion tells the projector without a call, per tetrahedron (optional: `occlusionHint()`):
+// the window of pixels where anything can be opaque now (a tetrahedron whose box is not inside it cannot be
+// hidden, and is not tested), and, kept by the projector, whether the segments in the sink's buffer come from a
+// tetrahedron whose box meets that window (only those can reach an opaque depth, so only such a buffer needs the
+// merger's test against them).
+struct OcclusionHint {
+    PixelWindow occludable{1, 0, 1, 0};  // empty
+    bool tetMeets = false;     // the tetrahedron being projected
+    bool bufferMeets = false;  // any since the sink last took its buffer
+};
+
 // The one protocol between the projector and whatever takes its segments (image bands, the projector/merger
 // pipeline's routing, the MPI exchange, tests), checked at compile time:
 //  * `openCursor()`: the free part of the sink's buffer;
@@ -76,7 +93,8 @@ struct SegmentCursor {
 //  * `closeCursor(next)` when the projector returns;
 //  * early ray termination: `mayHide()` (whether anything can be hidden yet) and `hidden(row0, row1, col0, col1,
 //    depth)`: true when every pixel of that window is already opaque in front of `depth`, so that a
-//    tetrahedron lying behind is not scan-converted (a sink without occlusion returns false from both).
+//    tetrahedron lying behind is not scan-converted (a sink without occlusion returns false from both);
+//  * optionally `occlusionHint()`, an OcclusionHint the projector keeps current.
 template <class S>
 concept SegmentSink = requires(S& sink, const S& constSink, RaySegment* next) {
     { sink.openCursor() } -> std::same_as<SegmentCursor>;
@@ -100,15 +118,19 @@ public:
           mayHide_([](const void* s) { return static_cast<const S*>(s)->mayHide(); }),
           hidden_([](const void* s, int r0, int r1, int c0, int c1, float depth) {
               return static_cast<const S*>(s)->hidden(r0, r1, c0, c1, depth);
-          }) {}
+          }) {
+        if constexpr (requires { { sink.occlusionHint() } -> std::same_as<OcclusionHint&>; }) hint_ = &sink.occlusionHint();
+    }
     SegmentCursor openCursor() { return open_(self_); }
     SegmentCursor flushCursor(RaySegment* next) { return flush_(self_, next); }
     void closeCursor(RaySegment* next) { close_(self_, next); }
     bool mayHide() const { return mayHide_(self_); }
     bool hidden(int r0, int r1, int c0, int c1, float depth) const { return hidden_(self_, r0, r1, c0, c1, depth); }
+    [[nodiscard]] OcclusionHint* occlusionHint() const { return hint_; }  // null when the sink keeps none
 
 private:
     void* self_;
+    OcclusionHint* hint_ = nullptr;
     SegmentCursor (*open_)(void*);
     SegmentCursor (*flush_)(void*, RaySegment*);
     void (*close_)(void*, RaySegment*);
@@ -158,12 +180,6 @@ private:
     Consumer* consumer_;
     std::uint32_t width_;
     RaySegment staged_[kStaged];
-};
-
-// Pixels a projector may emit: rows [row0, row1] and columns [col0, col1] (clamped to the image). Which pixels a
-// tetrahedron covers never depends on the window: a window only leaves some out (image-space parallelism).
-struct PixelWindow {
-    int row0 = 0, row1 = 1 << 30, col0 = 0, col1 = 1 << 30;
 };
 
 // A block's vertices in the camera frame of one view, structure-of-arrays (transformBlock).

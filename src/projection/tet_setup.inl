@@ -120,8 +120,15 @@ struct TetSetup {
 // Early ray termination (a sink that can tell): the tetrahedron is hidden where every pixel of its box is already
 // opaque in front of it. A segment's depth is view depth times the pixel's ray length per unit view depth, so the
 // nearest vertex's view depth times the smallest such factor over the box (at the box's point nearest the image
-// centre) bounds them from below (less kDepthBoundMargin).
+// centre) bounds them from below (less kDepthBoundMargin). A sink's OcclusionHint learns here whether the box
+// meets the pixels that can be opaque.
 [[gnu::always_inline]] inline bool hiddenBehindOpaque(const ProjectionInputs& in, const TetSetup& tet, const SinkRef& sink) {
+    if (OcclusionHint* hint = sink.occlusionHint()) {
+        const PixelWindow& w = hint->occludable;
+        hint->tetMeets = tet.r0 <= w.row1 && tet.r1 >= w.row0 && tet.c0 <= w.col1 && tet.c1 >= w.col0;
+        hint->bufferMeets |= hint->tetMeets;
+        if (!(tet.r0 >= w.row0 && tet.r1 <= w.row1 && tet.c0 >= w.col0 && tet.c1 <= w.col1)) return false;
+    }
     if (tet.inFront != 4 || !sink.mayHide()) return false;
     const std::uint32_t* vi = tet.vi;
     const double zmin = std::min(std::min(in.depth[vi[0]], in.depth[vi[1]]), std::min(in.depth[vi[2]], in.depth[vi[3]]));

@@ -29,14 +29,16 @@ RenderOptions withoutMergers(RenderOptions o) {
 // Collects a band's segments into a small thread-local buffer and merges them when it is full.
 struct ImageSpaceBands::BandSink {
     IntervalMerger* merger;
-    int row0, width;
+    int row0, rows, width;
     RaySegment* buffer;
     std::size_t count = 0;
-    // The rectangle holding the band's surface pixels (image rows and columns; empty without surfaces): until
-    // the volume turns a pixel opaque, only a window inside it can be hidden.
-    int surfaceRow0 = 1, surfaceRow1 = 0, surfaceCol0 = 1, surfaceCol1 = 0;
+    // Where a pixel can be opaque (the projector reads it per tetrahedron): until the volume turns a pixel
+    // opaque, the rectangle holding the band's surface pixels (empty without surfaces), then the whole band.
+    OcclusionHint hint;
+    OcclusionHint& occlusionHint() { return hint; }
     bool mayHideWindow(int r0, int r1, int c0, int c1) const {
-        return merger->anyVolumeOpaque() || (r0 >= surfaceRow0 && r1 <= surfaceRow1 && c0 >= surfaceCol0 && c1 <= surfaceCol1);
+        const PixelWindow& w = hint.occludable;
+        return r0 >= w.row0 && r1 <= w.row1 && c0 >= w.col0 && c1 <= w.col1;
     }
     // The projector writes through a cursor of its own (tet_projector.h, SegmentCursor): local pixel index
     // (row - row0) * width + column.
@@ -58,9 +60,13 @@ struct ImageSpaceBands::BandSink {
                 if (!merger->behindOpaque(static_cast<std::uint32_t>((row - row0) * width + col), depth)) return false;
         return true;
     }
+    // The buffer to the merger, which tests its segments against opaque depths only where a tetrahedron met the
+    // occludable window (the one being projected goes on into the next buffer).
     void flush() {
-        merger->addBuffer(buffer, count);
+        merger->addBuffer(buffer, count, hint.bufferMeets);
         count = 0;
+        hint.bufferMeets = hint.tetMeets;
+        if (merger->anyVolumeOpaque()) hint.occludable = PixelWindow{row0, row0 + rows - 1, 0, width - 1};
     }
 };
 
@@ -271,11 +277,9 @@ void ImageSpaceBands::projectBand(Worker& me, int band) {
     const std::size_t bandPixels = static_cast<std::size_t>(row1 - row0 + 1) * view.width;
     merger.beginFrame(bandPixels, &tf_, options_.earlyTermination);
     seedSurfaces(merger, row0, row1);
-    BandSink sink{&merger, row0, view.width, me.buffer.data()};
-    if (const SurfaceImage* s = surfaces()) {
-        sink.surfaceRow0 = std::max(row0, s->row0), sink.surfaceRow1 = std::min(row1, s->row1);
-        sink.surfaceCol0 = s->col0, sink.surfaceCol1 = s->col1;
-    }
+    BandSink sink{&merger, row0, row1 - row0 + 1, view.width, me.buffer.data(), 0, OcclusionHint{}};
+    if (const SurfaceImage* s = surfaces())
+        sink.hint.occludable = PixelWindow{std::max(row0, s->row0), std::min(row1, s->row1), s->col0, s->col1};
     me.projector.window = PixelWindow{row0, row1, 0, view.width - 1};
     if (acrossBlocks_) {
         for (std::size_t i = 0;;) {
