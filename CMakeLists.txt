@@ -36,6 +36,7 @@ include(GNUInstallDirs)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)  # the legend's and labels' text (src/output/text_renderer.cpp)
 find_package(pugixml REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -103,7 +104,7 @@ target_include_directories(ugvr_core
 # program built against the installed library does not need it.
 target_link_libraries(ugvr_core
   PUBLIC Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-  PRIVATE ZLIB::ZLIB PNG::PNG pugixml::pugixml PkgConfig::CERF)
+  PRIVATE ZLIB::ZLIB PNG::PNG Freetype::Freetype pugixml::pugixml PkgConfig::CERF)
 
 # Before src/: src/distributed is built only with MPI.
 find_package(MPI COMPONENTS CXX QUIET)

@@ -8,6 +8,8 @@ packages=(
   libpugixml-dev        # XML (.vtu)
   zlib1g-dev            # inflate (zlib-compressed .vtu)
   libpng-dev            # PNG output
+  libfreetype-dev       # antialiased text of the legend and labels
+  fonts-dejavu-core     # DejaVu Sans, the font of the legend and labels (found at run time)
   libcli11-dev          # command line
   nlohmann-json3-dev    # scene files, --stats
   libcerf-dev           # erfcx and Dawson's function for the exact integrator

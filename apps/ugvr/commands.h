@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "annotation_options.h"
+
 namespace ugvr::cli {
 
 // Options that matter only under mpirun (apps/ugvr/mpi_render.cpp, docs/distributed.md).
@@ -33,6 +35,7 @@ struct RenderArgs {
     bool quiet = false, reference = false, alpha = false;
     std::string isa;  // --isa: forces the kernels (else UGVR_ISA, else the best the processor runs)
     std::string surfaces, surfaceColor;  // --surfaces, --surface-color: over the scene's surfaces
+    AnnotationArgs annotation;           // --legend, --title, --axes, --font
     DistributedArgs mpi;
 };
 void addRenderCommand(CLI::App& app, RenderArgs& args);

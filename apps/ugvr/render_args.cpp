@@ -27,6 +27,7 @@ void applySceneOverrides(const RenderArgs& a, Scene& scene) {
     if (a.width) scene.width = a.width;
     if (a.height) scene.height = a.height;
     if (a.frames) scene.orbit.frames = a.frames;
+    applyAnnotationOptions(a.annotation, scene);
     validateScene(scene, a.scene);
     if (scene.field.empty()) throw UsageError("no field to render: give --field NAME or the scene's \"field\"");
 }

@@ -15,6 +15,7 @@
 #include "mpi_render.h"
 #include "progress.h"
 #include "render_args.h"
+#include "ugvr/annotate.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/isa.h"
@@ -88,6 +89,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
                     "the surfaces' colour: R,G,B in 0..1, or field (the transfer function's colour of the field there); "
                     "implies --surfaces walls when neither the scene nor --surfaces gives any");
     cmd->add_flag("--alpha", a.alpha, "write RGBA (A = 1 - transmittance, colour un-premultiplied)");
+    addAnnotationOptions(*cmd, a.annotation);
     addDistributedOptions(*cmd, a);
 }
 
@@ -102,6 +104,7 @@ int runRender(const RenderArgs& a) {
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
     applySceneOverrides(a, scene);
     applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
+    Annotator annotator(scene);  // the font, if annotations are asked for, before the mesh is read
 
     RenderOptions opt;
     if (a.projectors) {
@@ -187,7 +190,9 @@ int runRender(const RenderArgs& a) {
                   {"overlaps", st.overlaps},
                   {"threads", threads}};
         }
-        writePng(framePath(a.output, k, frames), image, scene.background, a.alpha);
+        Image8 frame = toImage8(image, scene.background, a.alpha);
+        annotator.annotate(frame, view, mesh.bounds);
+        writePng(framePath(a.output, k, frames), frame);
         framesJson.push_back(fj);
     }
     progress.bar("rendering", frames, frames);

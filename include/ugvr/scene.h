@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "ugvr/annotation_spec.h"
 #include "ugvr/vec3.h"
 
 namespace ugvr {
@@ -58,6 +59,7 @@ struct Scene {
     TransferFunctionSpec transferFunction;
     OrbitSpec orbit;
     SurfacesSpec surfaces;
+    AnnotationSpec annotations;   // legend, title, axes ("legend", "title")
     std::vector<std::string> warnings;  // unknown keys and the like
 };
 

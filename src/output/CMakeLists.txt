@@ -1,1 +1,2 @@
-target_sources(ugvr_core PRIVATE png_image.cpp)
+target_sources(ugvr_core PRIVATE png_image.cpp
+  annotate.cpp axes_triad.cpp draw.cpp font_file.cpp legend.cpp screen_box.cpp text_renderer.cpp ticks.cpp)

@@ -206,6 +206,46 @@ void parseSurfaces(const SceneReader& r, const json& v, SurfacesSpec& out, std::
     }
 }
 
+// "legend": true/false, or an object (enabled by its presence); "title": a string. Into scene.annotations.
+void parseAnnotations(const SceneReader& r, const json& doc, AnnotationSpec& out, std::vector<std::string>& warnings) {
+    if (doc.contains("title")) {
+        if (!doc["title"].is_string()) r.fail("title", "expected a string, found " + SceneReader::typeName(doc["title"]));
+        out.title = doc["title"].get<std::string>();
+    }
+    if (!doc.contains("legend")) return;
+    const json& v = doc["legend"];
+    if (v.is_boolean()) {
+        out.legend.enabled = v.get<bool>();
+        return;
+    }
+    if (!v.is_object()) r.fail("legend", "expected true, false or an object, found " + SceneReader::typeName(v));
+    LegendSpec& legend = out.legend;
+    legend.enabled = true;
+    r.checkKeys(v, "legend.", {"enabled", "position", "title", "format", "ticks"}, warnings);
+    if (v.contains("enabled")) {
+        if (!v["enabled"].is_boolean()) r.fail("legend.enabled", "expected true or false");
+        legend.enabled = v["enabled"].get<bool>();
+    }
+    if (v.contains("position")) {
+        const json& p = v["position"];
+        if (!p.is_string() || !parseLegendPosition(p.get<std::string>(), legend.position))
+            r.fail("legend.position", "expected \"auto\", \"right\", \"left\", \"top\" or \"bottom\"");
+    }
+    if (v.contains("title")) {
+        if (!v["title"].is_string()) r.fail("legend.title", "expected a string, found " + SceneReader::typeName(v["title"]));
+        legend.title = v["title"].get<std::string>();
+    }
+    if (v.contains("format")) {
+        if (!v["format"].is_string()) r.fail("legend.format", "expected a printf format such as \"%.3g\", found " + SceneReader::typeName(v["format"]));
+        legend.format = v["format"].get<std::string>();
+        if (const std::string bad = checkLabelFormat(legend.format); !bad.empty()) r.fail("legend.format", bad);
+    }
+    if (v.contains("ticks")) {
+        legend.ticks = r.integer(v["ticks"], "legend.ticks");
+        if (legend.ticks < 2 || legend.ticks > 20) r.fail("legend.ticks", "must lie in 2..20");
+    }
+}
+
 } // namespace
 
 SurfacesSpec::Source parseSurfaceSource(const std::string& value, const std::string& baseFolder, std::string& file) {
@@ -248,7 +288,7 @@ Scene parseScene(const std::string& text, const std::string& name) {
     Scene scene;
     try {
         r.checkKeys(doc, "", {"field", "component", "width", "height", "background", "camera", "transfer_function", "orbit",
-                                     "surfaces"},
+                                     "surfaces", "legend", "title"},
                     scene.warnings);
         if (doc.contains("field")) {
             if (!doc["field"].is_string()) r.fail("field", "expected a string, found " + SceneReader::typeName(doc["field"]));
@@ -288,6 +328,7 @@ Scene parseScene(const std::string& text, const std::string& name) {
             if (orbit.contains("azimuth_deg")) scene.orbit.azimuthDeg = r.number(orbit["azimuth_deg"], "orbit.azimuth_deg");
         }
         if (doc.contains("surfaces")) parseSurfaces(r, doc["surfaces"], scene.surfaces, scene.warnings);
+        parseAnnotations(r, doc, scene.annotations, scene.warnings);
     } catch (const json::exception& e) {
         // Type errors that slipped past the explicit checks; still name the file.
         throw InputError(name + ": " + e.what());
