@@ -18,6 +18,7 @@
 #include "input_checks.h"
 #include "output_files.h"
 #include "render_args.h"
+#include "ugvr/annotate.h"
 #include "ugvr/error.h"
 #include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
@@ -138,6 +139,8 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     using namespace dist;
     const bool root = comm.rank() == 0;
     Scene scene;
+    std::unique_ptr<Annotator> annotator;  // rank 0's, which writes the images
+    Bounds meshBounds;                     // of the whole mesh, on rank 0
     ShareOptions share;
     DistributedOptions options;
     collectively(comm, [&] {
@@ -162,6 +165,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
         applySceneOverrides(a, scene);
         applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
+        if (root) annotator = std::make_unique<Annotator>(scene);
 
         RenderOptions& opt = options.render;
         if (a.projectors) {
@@ -196,6 +200,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         const RawGrid grid = readGrid(a.input);
         TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
         if (root) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
+        if (root) meshBounds = mesh.bounds;
         return mesh;
     });
     std::unique_ptr<SurfaceMesh> surfaces;
@@ -223,7 +228,10 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         DistributedFrameStats st;
         renderer.renderFrame(view, image, &st);
         collectively(comm, [&] {
-            if (root) writePng(framePath(a.output, k, frames), image, scene.background, a.alpha);
+            if (!root) return;
+            Image8 frame = toImage8(image, scene.background, a.alpha);
+            annotator->annotate(frame, view, meshBounds);
+            writePng(framePath(a.output, k, frames), frame);
         });
         if (!root) continue;
         frameMs.push_back(st.ms);

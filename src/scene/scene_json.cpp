@@ -206,11 +206,16 @@ void parseSurfaces(const SceneReader& r, const json& v, SurfacesSpec& out, std::
     }
 }
 
-// "legend": true/false, or an object (enabled by its presence); "title": a string. Into scene.annotations.
+// "legend": true/false, or an object (enabled by its presence); "title": a string; "axes": true/false. Into
+// scene.annotations.
 void parseAnnotations(const SceneReader& r, const json& doc, AnnotationSpec& out, std::vector<std::string>& warnings) {
     if (doc.contains("title")) {
         if (!doc["title"].is_string()) r.fail("title", "expected a string, found " + SceneReader::typeName(doc["title"]));
         out.title = doc["title"].get<std::string>();
+    }
+    if (doc.contains("axes")) {
+        if (!doc["axes"].is_boolean()) r.fail("axes", "expected true or false");
+        out.axes = doc["axes"].get<bool>();
     }
     if (!doc.contains("legend")) return;
     const json& v = doc["legend"];
@@ -288,7 +293,7 @@ Scene parseScene(const std::string& text, const std::string& name) {
     Scene scene;
     try {
         r.checkKeys(doc, "", {"field", "component", "width", "height", "background", "camera", "transfer_function", "orbit",
-                                     "surfaces", "legend", "title"},
+                                     "surfaces", "legend", "title", "axes"},
                     scene.warnings);
         if (doc.contains("field")) {
             if (!doc["field"].is_string()) r.fail("field", "expected a string, found " + SceneReader::typeName(doc["field"]));

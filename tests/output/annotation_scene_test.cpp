@@ -43,6 +43,8 @@ TEST(AnnotationKeys, LegendAsABooleanOrAnObject) {
     EXPECT_EQ(l.format, "%.2f");
     EXPECT_EQ(l.ticks, 7);
     EXPECT_EQ(s.annotations.title, "ONERA M6, Mach 0.84");
+    EXPECT_FALSE(s.annotations.axes);
+    EXPECT_TRUE(parseScene(sceneWith(R"("axes": true)"), "s.json").annotations.axes);
     EXPECT_FALSE(parseScene(sceneWith(R"("legend": {"enabled": false, "position": "left"})"), "s.json").annotations.legend.enabled);
     const Scene w = parseScene(sceneWith(R"("legend": {"colour": "red"})"), "s.json");
     ASSERT_EQ(w.warnings.size(), 1u);
@@ -58,6 +60,7 @@ TEST(AnnotationKeys, BadValuesNameTheirKey) {
     EXPECT_NE(errorOf(R"("legend": {"ticks": 2.5})").find("key legend.ticks: expected an integer"), std::string::npos);
     EXPECT_NE(errorOf(R"("legend": {"enabled": "yes"})").find("key legend.enabled:"), std::string::npos);
     EXPECT_NE(errorOf(R"("title": ["a"])").find("key title: expected a string"), std::string::npos);
+    EXPECT_NE(errorOf(R"("axes": "yes")").find("key axes: expected true or false"), std::string::npos);
 }
 
 TEST(AnnotationKeys, TheLabelFormatMustConvertExactlyOneNumber) {
