@@ -14,6 +14,7 @@ set(UGVR_FUZZ_RSS_MB 2048 CACHE STRING "libFuzzer -rss_limit_mb (also the larges
 foreach(target vtu vtk scene vtp stl obj)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE ugvr_core)
+  target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 

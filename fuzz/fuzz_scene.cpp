@@ -1,5 +1,6 @@
 // libFuzzer target: the scene file parser (parseScene, validateScene) and what is built from a scene that
-// passes: the transfer function, every orbit frame's camera and view.
+// passes: the transfer function, every orbit frame's camera and view, the legend's labels (its number format
+// reaches snprintf) and the titles' UTF-8.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -7,6 +8,8 @@
 #include <string>
 
 #include "fuzz_support.h"
+#include "output/text_renderer.h"
+#include "output/ticks.h"
 #include "ugvr/scene.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
@@ -44,5 +47,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const ugvr::View view = ugvr::makeView(cam, scene.width, scene.height);
         (void)view;
     }
+    for (double v : {0.0, -1.5, 1e300, -1e-300, double(NAN), double(INFINITY)}) (void)ugvr::formatLabel(scene.annotations.legend.format, v);
+    for (const std::string* title : {&scene.annotations.title, &scene.annotations.legend.title})
+        for (char32_t c : ugvr::decodeUtf8(*title)) UGVR_FUZZ_CHECK(c <= 0x10FFFF && !(c >= 0xD800 && c <= 0xDFFF));
     return 0;
 }

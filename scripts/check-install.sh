@@ -3,7 +3,8 @@
 #   1. `cmake --install` into a temporary prefix installs the libraries, the headers, ugvr and the CMake package;
 #   2. examples/embed, configured and built against that prefix (find_package(ugvr)), renders the bundled
 #      dataset to the same PNG, byte for byte, as the build's `ugvr render`;
-#   3. `cpack -G DEB` makes a package that holds them; unpacked (dpkg -x), its ugvr runs and renders the same PNG;
+#   3. `cpack -G DEB` makes a package that holds them and depends on the legend's font; unpacked (dpkg -x), its
+#      ugvr runs and renders the same PNG, and one with a legend;
 #   4. only as root with CI=true: the package installed for real (apt-get install), /usr/bin/ugvr run, and removed.
 # One line per check; the first failure prints what the command said and exits with status 1.
 # test.sh runs it after the tests. Usage: scripts/check-install.sh [BUILD_DIR]
@@ -132,6 +133,11 @@ ok "package: holds usr/bin/ugvr, usr/include/ugvr/renderer.h, usr/$libdir/libugv
 depends=$(dpkg-deb --field "$deb" Depends)
 [[ -n "$depends" ]] || fail "package: no Depends"
 ok "package: Depends: $depends"
+# The legend's text: FreeType is found by dpkg-shlibdeps, the font (opened at run time) is declared by hand.
+for dep in fonts-dejavu-core libfreetype6; do
+  [[ ", $depends," == *", $dep"[\ ,]* ]] || fail "package: Depends lacks $dep (the legend's text)"
+done
+ok "package: Depends names fonts-dejavu-core and libfreetype6"
 run "package unpacked (dpkg -x)" dpkg -x "$deb" "$tmp/root"
 staged=$tmp/root/usr/bin/ugvr
 "$staged" --version >"$tmp/log" 2>&1 || fail "unpacked usr/bin/ugvr --version"
@@ -139,6 +145,8 @@ grep -q "^ugvr $version " "$tmp/log" || fail "unpacked usr/bin/ugvr --version sa
 ok "unpacked usr/bin/ugvr --version: $(head -n 1 "$tmp/log")"
 run "unpacked usr/bin/ugvr render of $mesh" "$staged" render "$mesh" --scene "$scene" -o "$tmp/staged.png" --quiet
 run "its image is byte-identical to the build's" cmp "$tmp/staged.png" "$tmp/ugvr.png"
+run "unpacked usr/bin/ugvr render --legend --title (finds the font)" \
+  "$staged" render "$mesh" --scene "$scene" -o "$tmp/legend.png" --legend --title ugvr --quiet
 
 # 4. Installed for real: in CI only (it changes the machine), as root.
 if [[ $(id -u) == 0 && "${CI:-}" == true ]]; then
