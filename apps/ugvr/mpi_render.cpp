@@ -165,7 +165,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
         applySceneOverrides(a, scene);
         applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
-        if (root) annotator = std::make_unique<Annotator>(scene);
+        if (root) annotator = std::make_unique<Annotator>(scene.annotations);
 
         RenderOptions& opt = options.render;
         if (a.projectors) {
@@ -230,7 +230,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         collectively(comm, [&] {
             if (!root) return;
             Image8 frame = toImage8(image, scene.background, a.alpha);
-            annotator->annotate(frame, view, meshBounds);
+            annotator->annotate(frame, scene, view, meshBounds);
             writePng(framePath(a.output, k, frames), frame);
         });
         if (!root) continue;

@@ -104,7 +104,7 @@ int runRender(const RenderArgs& a) {
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
     applySceneOverrides(a, scene);
     applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
-    Annotator annotator(scene);  // the font, if annotations are asked for, before the mesh is read
+    Annotator annotator(scene.annotations);  // the font, if annotations are asked for, before the mesh is read
 
     RenderOptions opt;
     if (a.projectors) {
@@ -191,7 +191,7 @@ int runRender(const RenderArgs& a) {
                   {"threads", threads}};
         }
         Image8 frame = toImage8(image, scene.background, a.alpha);
-        annotator.annotate(frame, view, mesh.bounds);
+        annotator.annotate(frame, scene, view, mesh.bounds);
         writePng(framePath(a.output, k, frames), frame);
         framesJson.push_back(fj);
     }

@@ -59,64 +59,66 @@ private:
     int w_;
     std::vector<long long> sums_;
 };
+
+// The image title: centred at the top, within the margins where it fits.
+struct TitlePlace {
+    int px = 0, x = 0, baseline = 0;
+    draw::Rect box;
+};
+TitlePlace placeTitle(const std::string& title, int width, int height, TextRenderer& text) {
+    const LegendStyle st = legendStyle(width, height);
+    TitlePlace t;
+    t.px = std::max(14, static_cast<int>(std::lround(0.045 * std::min(width, height))));
+    const TextExtent e = text.measure(title, t.px);
+    t.x = (width - e.advance) / 2;
+    t.x = std::max(std::min(t.x, width - st.margin - e.advance), std::min(st.margin, t.x));
+    t.baseline = st.margin / 2 + e.ascent;
+    t.box = e.box().translated(t.x, t.baseline);
+    return t;
+}
 } // namespace
 
 struct Annotator::Impl {
-    AnnotationSpec spec;
-    std::string legendTitle;
-    TransferFunction tf;
-    double unitDistance;
-    draw::Color background, ink;
-    TextRenderer text;
+    std::optional<TextRenderer> text;
+    std::optional<TransferFunction> tf;  // the scene's, as it is at the first frame
     std::optional<LegendLayout> legend;  // placed on the first frame
-
-    explicit Impl(const Scene& scene)
-        : spec(scene.annotations), legendTitle(spec.legend.title.empty() ? scene.field : spec.legend.title),
-          tf(scene.transferFunction), unitDistance(scene.transferFunction.unitDistance), background(scene.background),
-          ink(draw::contrastingColor(scene.background)), text(findFont(spec.font)) {}
-
-    // The image title: centred at the top, within the margins where it fits.
-    struct Title {
-        int px = 0, x = 0, baseline = 0;
-        draw::Rect box;
-    };
-    Title placeTitle(int width, int height) {
-        const LegendStyle st = legendStyle(width, height);
-        Title t;
-        t.px = std::max(14, static_cast<int>(std::lround(0.045 * std::min(width, height))));
-        const TextExtent e = text.measure(spec.title, t.px);
-        t.x = (width - e.advance) / 2;
-        t.x = std::max(std::min(t.x, width - st.margin - e.advance), std::min(st.margin, t.x));
-        t.baseline = st.margin / 2 + e.ascent;
-        t.box = e.box().translated(t.x, t.baseline);
-        return t;
+    TextRenderer& font(const std::string& file) {
+        if (!text) text.emplace(findFont(file));
+        return *text;
     }
 };
 
-Annotator::Annotator(const Scene& scene) {
-    if (scene.annotations.any()) impl_ = std::make_unique<Impl>(scene);
+Annotator::Annotator(const AnnotationSpec& spec) : impl_(std::make_unique<Impl>()) {
+    if (spec.any()) impl_->font(spec.font);
 }
 
 Annotator::~Annotator() = default;
 
-void Annotator::annotate(Image8& frame, const View& view, const Bounds& meshBounds) {
-    if (!impl_) return;
+bool Annotator::active() const { return impl_->text.has_value(); }
+
+void Annotator::annotate(Image8& frame, const Scene& scene, const View& view, const Bounds& meshBounds) {
+    const AnnotationSpec& spec = scene.annotations;
+    if (!spec.any()) return;
     Impl& m = *impl_;
-    if (m.spec.legend.enabled && !m.legend) {
+    TextRenderer& text = m.font(spec.font);
+    if (!m.tf) m.tf.emplace(scene.transferFunction);
+    const draw::Color ink = draw::contrastingColor(scene.background);
+    if (spec.legend.enabled && !m.legend) {
         LegendAvoid avoid;
         avoid.meshBox = projectedBox(meshBounds, view);
-        if (!m.spec.title.empty()) avoid.keepOff.push_back(m.placeTitle(frame.width, frame.height).box);
-        if (m.spec.axes) avoid.keepOff.push_back(axesTriadBox(frame.width, frame.height));
+        if (!spec.title.empty()) avoid.keepOff.push_back(placeTitle(spec.title, frame.width, frame.height, text).box);
+        if (spec.axes) avoid.keepOff.push_back(axesTriadBox(frame.width, frame.height));
         const RenderedPixels rendered(frame);
         avoid.rendered = [&](const draw::Rect& r) { return rendered.count(r); };
-        m.legend = placeLegend(m.spec.legend, m.tf, m.legendTitle, frame.width, frame.height, avoid, m.text);
+        const std::string& title = spec.legend.title.empty() ? scene.field : spec.legend.title;
+        m.legend = placeLegend(spec.legend, *m.tf, title, frame.width, frame.height, avoid, text);
     }
-    if (m.legend) drawLegend(frame, *m.legend, m.tf, m.unitDistance, m.ink, m.background, m.text);
-    if (!m.spec.title.empty()) {
-        const Impl::Title t = m.placeTitle(frame.width, frame.height);
-        m.text.draw(frame, m.spec.title, t.px, t.x, t.baseline, m.ink);
+    if (m.legend) drawLegend(frame, *m.legend, *m.tf, scene.transferFunction.unitDistance, ink, scene.background, text);
+    if (!spec.title.empty()) {
+        const TitlePlace t = placeTitle(spec.title, frame.width, frame.height, text);
+        text.draw(frame, spec.title, t.px, t.x, t.baseline, ink);
     }
-    if (m.spec.axes) drawAxesTriad(frame, view, m.text);
+    if (spec.axes) drawAxesTriad(frame, view, text);
 }
 
 } // namespace ugvr

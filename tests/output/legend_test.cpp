@@ -207,10 +207,10 @@ TEST_F(LegendTest, KeepsClearOfTheMeshBoxOnScreen) {
         scene.background = kBackground;
         scene.transferFunction = spec;
         scene.annotations.legend.enabled = true;
-        Annotator annotator(scene);
+        Annotator annotator(scene.annotations);
         const Image8 before = background(c.w, c.h, 3);
         Image8 img = before;
-        annotator.annotate(img, view, box);
+        annotator.annotate(img, scene, view, box);
         int changed = 0;
         for (int y = 0; y < c.h; ++y)
             for (int x = 0; x < c.w; ++x)
@@ -257,7 +257,7 @@ TEST_F(LegendTest, InRgbaOutputTheBarIsOpaqueTheTextCompositedAndTheRestUntouche
     scene.transferFunction = spec;
     scene.annotations.legend.enabled = true;
     scene.annotations.legend.position = Position::Right;
-    Annotator annotator(scene);
+    Annotator annotator(scene.annotations);
     CameraSpec cam;
     cam.position = {0, -6, 0};
     cam.focalPoint = {0, 0, 0};
@@ -265,7 +265,7 @@ TEST_F(LegendTest, InRgbaOutputTheBarIsOpaqueTheTextCompositedAndTheRestUntouche
     const View view = makeView(cam, 400, 300);
     Image8 img = background(400, 300, 4);
     Bounds tiny;  // a point at the origin
-    annotator.annotate(img, view, tiny);
+    annotator.annotate(img, scene, view, tiny);
     const LegendLayout L = layoutLegend(scene.annotations.legend, tf, "Cp", 400, 300, Position::Right, LegendAlign::Center, text);
     for (int y = L.bar.y0; y < L.bar.y1; ++y)
         for (int x = L.bar.x0; x < L.bar.x1; ++x) ASSERT_EQ(img.pixel(x, y)[3], 255);
@@ -292,21 +292,46 @@ TEST_F(LegendTest, InRgbaOutputTheBarIsOpaqueTheTextCompositedAndTheRestUntouche
             }
 }
 
+// The transfer function and field are taken when the first frame is annotated (a scene may get them from the
+// mesh after the annotator opened its font).
+TEST_F(LegendTest, TheLegendShowsTheSceneAsItIsAtTheFirstFrame) {
+    Scene scene;
+    scene.annotations.legend.enabled = true;
+    scene.annotations.legend.position = Position::Right;
+    Annotator annotator(scene.annotations);
+    scene.field = "Mach";
+    scene.transferFunction.color = {{2, {0, 1, 0}}, {4, {0, 1, 0}}};  // all green, from 2 to 4
+    scene.transferFunction.opacity = {{2, 0.5}};
+    CameraSpec cam;
+    cam.position = {0, -6, 0};
+    cam.viewUp = {0, 0, 1};
+    Image8 img = background(300, 200, 3);
+    annotator.annotate(img, scene, makeView(cam, 300, 200), Bounds{});
+    const TransferFunction green(scene.transferFunction);
+    const LegendLayout L = layoutLegend(scene.annotations.legend, green, "Mach", 300, 200, Position::Right, LegendAlign::Center, text);
+    EXPECT_EQ(L.ticks.front().text, "2");
+    EXPECT_EQ(L.ticks.back().text, "4");
+    const unsigned char* p = img.pixel((L.bar.x0 + L.bar.x1) / 2, (L.bar.y0 + L.bar.y1) / 2);
+    EXPECT_EQ(p[0], 0);
+    EXPECT_EQ(p[1], 255);
+    EXPECT_EQ(p[2], 0);
+}
+
 TEST_F(LegendTest, NothingAskedNothingDrawnAndNoFontNeeded) {
     Scene scene;
     scene.transferFunction = spec;
     scene.annotations.font = "/no/such/font.ttf";
-    Annotator annotator(scene);  // no annotation asked: the font is not even looked for
+    Annotator annotator(scene.annotations);  // no annotation asked: the font is not even looked for
     EXPECT_FALSE(annotator.active());
     CameraSpec cam;
     cam.position = {0, -6, 0};
     cam.viewUp = {0, 0, 1};
     Image8 img = background(64, 48, 3);
     const Image8 before = img;
-    annotator.annotate(img, makeView(cam, 64, 48), Bounds{});
+    annotator.annotate(img, scene, makeView(cam, 64, 48), Bounds{});
     EXPECT_EQ(img.bytes, before.bytes);
     scene.annotations.legend.enabled = true;
-    EXPECT_THROW(Annotator{scene}, InputError);
+    EXPECT_THROW(Annotator{scene.annotations}, InputError);
 }
 
 } // namespace
