@@ -14,6 +14,15 @@ struct DistributedArgs {
     int blockCells = 64, receiveBuffers = 0;
 };
 
+// The options that choose or adjust the scene, with or without --scene (apps/ugvr/scene_setup.cpp).
+struct LookArgs {
+    std::string component;  // --component N|magnitude; empty: the scene's
+    std::string view;       // --view +x|-x|+y|-y|+z|-z|iso; empty: the scene's camera (or the automatic one)
+    double zoom = 1, azimuth = 0, elevation = 0;
+    std::string range;      // --range MIN,MAX
+    std::string colormap;   // --colormap NAME
+};
+
 struct RenderArgs {
     std::string input, scene, output, field, stats;
     int width = 0, height = 0;  // 0: from the scene
@@ -34,9 +43,14 @@ struct RenderArgs {
     std::string isa;  // --isa: forces the kernels (else UGVR_ISA, else the best the processor runs)
     std::string surfaces, surfaceColor;  // --surfaces, --surface-color: over the scene's surfaces
     DistributedArgs mpi;
+    LookArgs look;
 };
 void addRenderCommand(CLI::App& app, RenderArgs& args);
 int runRender(const RenderArgs& args);
+
+// `ugvr scene`: the scene `ugvr render` would use, as JSON on stdout (the render options that shape it).
+void addSceneCommand(CLI::App& app, RenderArgs& args);
+int runScene(const RenderArgs& args);
 
 struct InfoArgs {
     std::string input;

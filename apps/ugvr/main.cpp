@@ -15,10 +15,11 @@ int main(int argc, char** argv) {
     CLI::App app{"ugvr " UGVR_VERSION " (" UGVR_GIT_REVISION "): direct volume renderer for unstructured grids"};
     app.require_subcommand(1);
     app.set_version_flag("--version", cli::versionText);
-    cli::RenderArgs render;
+    cli::RenderArgs render, scene;
     cli::InfoArgs info;
     cli::BenchArgs bench;
     cli::addRenderCommand(app, render);
+    cli::addSceneCommand(app, scene);
     cli::addInfoCommand(app, info);
     cli::addBenchCommand(app, bench);
     // CLI11 reports "ugvr draw" as "A subcommand is required"; name the word instead.
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
     try {
         (void)activeIsa();  // a bad UGVR_ISA is reported here, before any work
         if (app.got_subcommand("render")) return cli::runRender(render);
+        if (app.got_subcommand("scene")) return cli::runScene(scene);
         if (app.got_subcommand("info")) return cli::runInfo(info);
         if (app.got_subcommand("bench")) return cli::runBench(bench);
     } catch (const InputError& e) {

@@ -153,6 +153,14 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         share.blockCells = a.mpi.blockCells;
 
         if (root || share.loading == Loading::Every) checkInputFile(a.input, "a mesh file");
+        // The automatic scene and the options over a scene need the whole mesh, which only rank 0 may hold.
+        if (a.scene.empty())
+            throw UsageError("--scene is required under mpirun: write the automatic scene first with `ugvr scene " + a.input +
+                             " > scene.json`");
+        if (!a.look.view.empty() || a.look.zoom != 1 || a.look.azimuth != 0 || a.look.elevation != 0 ||
+            !a.look.range.empty() || !a.look.colormap.empty() || !a.look.component.empty())
+            throw UsageError("--view, --zoom, --azimuth, --elevation, --range, --colormap and --component do not work under "
+                             "mpirun yet: bake them into the scene with `ugvr scene --scene SCENE [options] > new.json`");
         checkInputFile(a.scene, "a scene file (JSON)");
         if (root) {
             checkRenderOutputs(a);

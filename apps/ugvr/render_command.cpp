@@ -15,6 +15,7 @@
 #include "mpi_render.h"
 #include "progress.h"
 #include "render_args.h"
+#include "scene_setup.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/isa.h"
@@ -29,9 +30,11 @@ namespace ugvr::cli {
 namespace fs = std::filesystem;
 
 void addRenderCommand(CLI::App& app, RenderArgs& a) {
-    CLI::App* cmd = app.add_subcommand("render", "Render a mesh with a scene file to PNG");
+    CLI::App* cmd = app.add_subcommand("render", "Render a mesh to PNG, with a scene file or the automatic scene");
     cmd->add_option("INPUT", a.input, "mesh file (.vtu or .vtk)")->required();
-    cmd->add_option("--scene", a.scene, "scene file (JSON: camera, transfer function, image; see docs/scene-format.md)")->required();
+    cmd->add_option("--scene", a.scene,
+                    "scene file (JSON: camera, transfer function, image; see docs/scene-format.md); without it the "
+                    "automatic scene (`ugvr scene` prints it)");
     cmd->add_option("-o,--output", a.output, "output PNG; with several frames name-0000.png, name-0001.png, ...")
         ->required();
     cmd->add_option("--field", a.field, "point or cell array to render (overrides the scene's field)");
@@ -88,6 +91,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
                     "the surfaces' colour: R,G,B in 0..1, or field (the transfer function's colour of the field there); "
                     "implies --surfaces walls when neither the scene nor --surfaces gives any");
     cmd->add_flag("--alpha", a.alpha, "write RGBA (A = 1 - transmittance, colour un-premultiplied)");
+    addSceneOptions(*cmd, a);
     addDistributedOptions(*cmd, a);
 }
 
@@ -95,13 +99,8 @@ int runRender(const RenderArgs& a) {
     applyIsaOption(a.isa);
     if (distributedRender(a)) return runRenderDistributed(a);
     checkInputFile(a.input, "a mesh file");
-    checkInputFile(a.scene, "a scene file (JSON)");
     checkRenderOutputs(a);
-
-    Scene scene = loadScene(a.scene);
-    for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
-    applySceneOverrides(a, scene);
-    applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
+    Scene scene = sceneBeforeMesh(a);
 
     RenderOptions opt;
     if (a.projectors) {
@@ -123,7 +122,7 @@ int runRender(const RenderArgs& a) {
     const auto tLoad = Clock::now();
     progress.phase("loading " + a.input);
     const RawGrid grid = readGrid(a.input);
-    TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+    TetMesh mesh = meshAndScene(a, grid, scene);
     const double loadMs = msSince(tLoad);
     progress.done();
     for (const std::string& w : mesh.report.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
@@ -187,6 +186,7 @@ int runRender(const RenderArgs& a) {
                   {"overlaps", st.overlaps},
                   {"threads", threads}};
         }
+        if (k == 0) warnAboutFrame(image);
         writePng(framePath(a.output, k, frames), image, scene.background, a.alpha);
         framesJson.push_back(fj);
     }

@@ -4,4 +4,5 @@ target_sources(ugvr_core PRIVATE
   build_tet_mesh.cpp
   cell_split.cpp
   describe_grid.cpp
+  field_stats.cpp
   sample_field.cpp)

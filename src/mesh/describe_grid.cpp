@@ -8,6 +8,7 @@
 
 #include "io/io_common.h"
 #include "mesh/mesh_internal.h"
+#include "ugvr/field_stats.h"
 #include "ugvr/surface.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
@@ -51,6 +52,19 @@ struct Range {
 };
 
 constexpr std::size_t kLabel = 13;
+constexpr int kHistogramBins = 10, kHistogramBar = 40;
+
+// The array's distribution (its only component, or the magnitude): quantiles on one line, then a bar chart.
+void describeDistribution(std::string& out, const std::vector<double>& values, std::size_t indent) {
+    static const double kP[] = {0, 0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99, 1};
+    static const char* kName[] = {"min", "1%", "5%", "25%", "50%", "75%", "95%", "99%", "max"};
+    const std::vector<double> q = fieldQuantiles(values, kP);
+    if (q.empty() || !std::isfinite(q[0])) return;
+    std::string line = std::string(indent, ' ') + "quantiles";
+    for (std::size_t k = 0; k < q.size(); ++k) line += std::string("  ") + kName[k] + " " + num(q[k]);
+    out += line + "\n";
+    out += histogramText(fieldHistogram(values, kHistogramBins), kHistogramBar, std::string(indent, ' '));
+}
 
 void describeArrays(std::string& out, const char* label, const std::vector<DataArray>& arrays, const std::string& active) {
     if (arrays.empty()) {
@@ -65,6 +79,8 @@ void describeArrays(std::string& out, const char* label, const std::vector<DataA
         const std::size_t tuples = a.values.size() / c;
         std::vector<Range> comp(c);
         Range mag;
+        std::vector<double> shown;  // the scalar, or the magnitude
+        shown.reserve(tuples);
         for (std::size_t i = 0; i < tuples; ++i) {
             double s = 0;
             for (std::size_t k = 0; k < c; ++k) {
@@ -73,6 +89,7 @@ void describeArrays(std::string& out, const char* label, const std::vector<DataA
                 s += v * v;
             }
             if (c > 1) mag.add(std::sqrt(s));
+            shown.push_back(c > 1 ? std::sqrt(s) : a.values[i * c]);
         }
         const std::string name = "'" + a.name + "'" + (a.name == active ? "*" : "");
         const std::string comps = std::to_string(c) + (c == 1 ? " component " : " components");
@@ -90,6 +107,7 @@ void describeArrays(std::string& out, const char* label, const std::vector<DataA
                 out += '\n';
             }
         }
+        describeDistribution(out, shown, 4);
     }
 }
 

@@ -1,0 +1,36 @@
+// ugvr scene: the scene `ugvr render` would use with the same options, as scene-file JSON on stdout, for editing.
+#include <cstdio>
+
+#include "commands.h"
+#include "input_checks.h"
+#include "scene_setup.h"
+#include "ugvr/mesh_io.h"
+#include "ugvr/scene_writer.h"
+
+namespace ugvr::cli {
+
+void addSceneCommand(CLI::App& app, RenderArgs& a) {
+    CLI::App* cmd = app.add_subcommand(
+        "scene", "Print the scene `ugvr render` would use (the automatic one, or --scene with the options over it) as JSON");
+    cmd->add_option("INPUT", a.input, "mesh file (.vtu or .vtk)")->required();
+    cmd->add_option("--scene", a.scene, "scene file to start from (default: the automatic scene)");
+    cmd->add_option("--field", a.field, "point or cell array to render");
+    cmd->add_option("--width", a.width, "image width in pixels")->check(CLI::Range(1, kMaxImageSide));
+    cmd->add_option("--height", a.height, "image height in pixels")->check(CLI::Range(1, kMaxImageSide));
+    cmd->add_option("--frames", a.frames, "frames of the orbit")->check(CLI::Range(1, 100000));
+    cmd->add_option("--surfaces", a.surfaces, "opaque surfaces: walls, boundary, none, or a surface file (.vtp, .stl, .obj)");
+    cmd->add_option("--surface-color", a.surfaceColor, "the surfaces' colour: R,G,B in 0..1, or field");
+    cmd->add_flag("--quiet", a.quiet, "do not report the field chosen");
+    addSceneOptions(*cmd, a);
+}
+
+int runScene(const RenderArgs& a) {
+    checkInputFile(a.input, "a mesh file");
+    Scene scene = sceneBeforeMesh(a);
+    const RawGrid grid = readGrid(a.input);
+    (void)meshAndScene(a, grid, scene);
+    std::fputs(sceneToJson(scene).c_str(), stdout);
+    return 0;
+}
+
+} // namespace ugvr::cli

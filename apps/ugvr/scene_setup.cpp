@@ -1,0 +1,171 @@
+// The scene of `ugvr render` and `ugvr scene` (scene_setup.h).
+#include "scene_setup.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "input_checks.h"
+#include "render_args.h"
+#include "ugvr/auto_scene.h"
+#include "ugvr/camera_fit.h"
+#include "ugvr/error.h"
+#include "ugvr/mesh_io.h"
+#include "ugvr/scene_checks.h"
+#include "ugvr/surface.h"
+
+namespace ugvr::cli {
+namespace {
+
+void printWarnings(const std::vector<std::string>& warnings) {
+    for (const std::string& w : warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
+}
+
+// --component N|magnitude; -2 when not given.
+int parseComponent(const std::string& text) {
+    if (text.empty()) return -2;
+    if (text == "magnitude") return -1;
+    char extra = 0;
+    int c = -1;
+    if (std::sscanf(text.c_str(), "%d%c", &c, &extra) != 1 || c < 0)
+        throw UsageError("--component " + text + ": expected a component index (0, 1, ...) or magnitude");
+    return c;
+}
+
+// --range MIN,MAX; false when not given.
+bool parseRange(const std::string& text, double& lo, double& hi) {
+    if (text.empty()) return false;
+    char extra = 0;
+    if (std::sscanf(text.c_str(), "%lf,%lf%c", &lo, &hi, &extra) != 2 || !std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi))
+        throw UsageError("--range " + text + ": expected MIN,MAX with MIN < MAX, both finite");
+    return true;
+}
+
+// The colours of --colormap NAME (else the default map) over [lo, hi].
+std::vector<ColorPoint> colormapPoints(const std::string& name, double lo, double hi) {
+    if (!name.empty()) throw UsageError("--colormap " + name + ": no colormaps are built in yet");
+    return {{lo, {0, 0, 0}}, {hi, {1, 1, 1}}};
+}
+
+// A transfer function's points moved linearly from their own span onto [lo, hi] (--range over a scene).
+template <class Point>
+void rescalePoints(std::vector<Point>& points, double from0, double from1, double lo, double hi) {
+    for (Point& p : points) p.s = from1 > from0 ? lo + (p.s - from0) * (hi - lo) / (from1 - from0) : lo;
+}
+
+// --range and --colormap over a scene's transfer function.
+void applyColorOptions(const RenderArgs& a, const TetMesh& mesh, TransferFunctionSpec& tf) {
+    double lo = mesh.scalarMin, hi = mesh.scalarMax;
+    const bool ranged = parseRange(a.look.range, lo, hi);
+    if (ranged) {
+        const double from0 = std::min(tf.color.front().s, tf.opacity.front().s);
+        const double from1 = std::max(tf.color.back().s, tf.opacity.back().s);
+        rescalePoints(tf.color, from0, from1, lo, hi);
+        rescalePoints(tf.opacity, from0, from1, lo, hi);
+    }
+    if (!a.look.colormap.empty()) tf.color = colormapPoints(a.look.colormap, lo, hi);
+}
+
+// --view, --zoom, --azimuth, --elevation over the camera (in that order, as one would in ParaView).
+void applyCameraOptions(const RenderArgs& a, const TetMesh& mesh, const SurfaceMesh* walls, Scene& scene) {
+    if (!a.look.view.empty()) {
+        const AxisView view = parseAxisView(a.look.view, "--view");
+        std::unique_ptr<SurfaceMesh> own;
+        if (!walls) {
+            own = std::make_unique<SurfaceMesh>(extractBoundary(mesh, BoundaryFaces::Walls));
+            walls = own.get();
+        }
+        const bool parallel = scene.camera.parallel;
+        scene.camera = fitCamera(focusBox(mesh, walls), view, scene.width, scene.height, scene.camera.viewAngleDeg);
+        scene.camera.parallel = parallel;
+    }
+    zoomCamera(scene.camera, a.look.zoom);
+    azimuthCamera(scene.camera, a.look.azimuth);
+    elevationCamera(scene.camera, a.look.elevation);
+}
+
+Scene automaticScene(const RenderArgs& a, const TetMesh& mesh, const Scene& given) {
+    const SurfaceMesh walls = extractBoundary(mesh, BoundaryFaces::Walls);
+    AutoSceneOptions o;
+    if (a.width) o.width = a.width;
+    if (a.height) o.height = a.height;
+    o.lo = mesh.scalarMin;
+    o.hi = mesh.scalarMax;
+    parseRange(a.look.range, o.lo, o.hi);
+    o.colors = colormapPoints(a.look.colormap, o.lo, o.hi);
+    Scene scene = autoScene(mesh, &walls, o);
+    scene.component = given.component;
+    scene.orbit = given.orbit;
+    // --surfaces and --surface-color over the automatic choice.
+    applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
+    applyCameraOptions(a, mesh, &walls, scene);
+    return scene;
+}
+
+} // namespace
+
+void addSceneOptions(CLI::App& cmd, RenderArgs& a) {
+    cmd.add_option("--component", a.look.component, "component of a multi-component field: an index (0, 1, ...) or magnitude (default)");
+    cmd.add_option("--view", a.look.view,
+                   "camera fitted to the walls (or the mesh) from an axis: +x, -x, +y, -y, +z, -z, or iso (the "
+                   "three-quarter view of the automatic scene)")
+        ->check(CLI::IsMember({"+x", "-x", "+y", "-y", "+z", "-z", "iso"}));
+    cmd.add_option("--zoom", a.look.zoom, "magnify the camera by this factor (vtkCamera::Zoom: the view angle divided by it)");
+    cmd.add_option("--azimuth", a.look.azimuth, "turn the camera about view_up through the focal point by DEG (vtkCamera::Azimuth)");
+    cmd.add_option("--elevation", a.look.elevation,
+                   "raise the camera by DEG about the image's horizontal axis through the focal point (vtkCamera::Elevation)");
+    cmd.add_option("--range", a.look.range,
+                   "MIN,MAX: the transfer function over this range (default: the field's range; over a scene: its "
+                   "points moved onto it)");
+    cmd.add_option("--colormap", a.look.colormap, "the colours of a built-in colormap over the range");
+}
+
+Scene sceneBeforeMesh(const RenderArgs& a) {
+    Scene scene;
+    if (!a.scene.empty()) {
+        checkInputFile(a.scene, "a scene file (JSON)");
+        scene = loadScene(a.scene);
+        printWarnings(scene.warnings);
+        applySceneOverrides(a, scene);
+        applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
+    } else {
+        scene.field = a.field;
+        if (a.width) scene.width = a.width;
+        if (a.height) scene.height = a.height;
+        if (a.frames) scene.orbit.frames = a.frames;
+    }
+    if (const int c = parseComponent(a.look.component); c != -2) scene.component = c;
+    // Their errors before the mesh is read.
+    if (!(a.look.zoom > 0) || !std::isfinite(a.look.zoom)) throw UsageError("--zoom: expected a factor > 0");
+    double lo = 0, hi = 0;
+    parseRange(a.look.range, lo, hi);
+    if (!a.look.colormap.empty()) (void)colormapPoints(a.look.colormap, 0, 1);
+    return scene;
+}
+
+TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene) {
+    if (!a.scene.empty()) {
+        TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+        applyColorOptions(a, mesh, scene.transferFunction);
+        applyCameraOptions(a, mesh, nullptr, scene);
+        validateScene(scene, a.scene);
+        printWarnings(checkTransferFunction(mesh, scene.transferFunction));
+        printWarnings(checkFirstCellOpacity(mesh, scene.transferFunction));
+        return mesh;
+    }
+    FieldChoice field{a.field, "--field"};
+    if (field.name.empty()) field = chooseField(grid);
+    if (!a.quiet)
+        std::fprintf(stderr, "ugvr: field '%s' (%s)%s\n", field.name.c_str(), field.reason.c_str(),
+                     a.field.empty() ? "; --field NAME renders another" : "");
+    TetMesh mesh = buildTetMesh(grid, FieldSelection{field.name, scene.component});
+    scene = automaticScene(a, mesh, scene);
+    validateScene(scene, "the automatic scene");
+    printWarnings(checkTransferFunction(mesh, scene.transferFunction));
+    printWarnings(checkFirstCellOpacity(mesh, scene.transferFunction));
+    return mesh;
+}
+
+void warnAboutFrame(const Image& image) { printWarnings(checkImage(image)); }
+
+} // namespace ugvr::cli

@@ -1,0 +1,32 @@
+#pragma once
+// The scene `ugvr render` and `ugvr scene` use: the scene file with the command line over it, or, without
+// --scene, the automatic scene chosen from the mesh (docs/scene-format.md, "The automatic scene"). Since the
+// automatic scene needs the mesh, it is settled in two steps: what the arguments alone decide, then the rest
+// once the grid is read.
+#include <CLI/CLI.hpp>
+
+#include "commands.h"
+#include "ugvr/grid.h"
+#include "ugvr/image.h"
+#include "ugvr/scene.h"
+#include "ugvr/tet_mesh.h"
+
+namespace ugvr::cli {
+
+// --field, --component, --view, --zoom, --azimuth, --elevation, --range, --colormap, --width, --height, --frames,
+// --surfaces and --surface-color: the options that shape the scene, shared by `render` and `scene`.
+void addSceneOptions(CLI::App& cmd, RenderArgs& a);
+
+// Before the mesh is read: the scene file (its warnings printed) with --width, --height, --frames, --field and
+// the surfaces' options over it; without --scene, an empty scene holding only those. The input file is checked.
+Scene sceneBeforeMesh(const RenderArgs& a);
+
+// Once the grid is read: the mesh with the scene's field (chosen and reported on stderr for the automatic
+// scene), the automatic scene when there is no --scene, the camera and colour options applied, the scene
+// validated, and the transfer function's warnings printed (unless `quiet`, which keeps only the warnings).
+TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene);
+
+// After the first frame: the image's warning (more than 99 % background), if any.
+void warnAboutFrame(const Image& image);
+
+} // namespace ugvr::cli
