@@ -9,6 +9,7 @@
 #include "render_args.h"
 #include "ugvr/auto_scene.h"
 #include "ugvr/camera_fit.h"
+#include "ugvr/colormap.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/scene_checks.h"
@@ -41,10 +42,13 @@ bool parseRange(const std::string& text, double& lo, double& hi) {
     return true;
 }
 
-// The colours of --colormap NAME (else the default map) over [lo, hi].
+// The colours of --colormap NAME (else ParaView's default, "Cool to Warm") over [lo, hi]; a constant field
+// (lo == hi) takes the map's middle.
 std::vector<ColorPoint> colormapPoints(const std::string& name, double lo, double hi) {
-    if (!name.empty()) throw UsageError("--colormap " + name + ": no colormaps are built in yet");
-    return {{lo, {0, 0, 0}}, {hi, {1, 1, 1}}};
+    const Colormap map = findColormap(name.empty() ? "Cool to Warm" : name);
+    if (hi > lo) return rescaleColors(map, lo, hi);
+    const std::vector<ColorPoint> unit = rescaleColors(map, 0, 1);
+    return {{lo, unit[unit.size() / 2].rgb}};
 }
 
 // A transfer function's points moved linearly from their own span onto [lo, hi] (--range over a scene).
