@@ -32,12 +32,14 @@ double autoUnitDistance(const TetMesh& mesh);
 // camera fits around `focus`, each weighted by the volume it stands for:
 //  - transparent over the plateau: the histogram's fullest bin (the dominant value, a flow's freestream) and the
 //    fullest neighbours added one by one until the plateau holds kPlateauShare of the volume;
-//  - rising linearly to the same peak opacity at lo and at hi;
+//  - rising on each side to the same peak opacity at lo and at hi, piecewise linearly through a quarter of the
+//    peak halfway (about the square of the distance from the plateau, so that the tails stand out);
 //  - the peak chosen so that the ramp's mean extinction over the sphere times the sphere's mean chord (4/3 of
 //    its radius) is kTargetOpticalDepth: a ray through the focus region keeps about exp(-1) of the light behind.
 struct OpacityRampRule {
     static constexpr int kBins = 64;
     static constexpr double kPlateauShare = 0.5;
+    static constexpr double kHalfwayShare = 0.25;
     static constexpr double kTargetOpticalDepth = 1.0;
 };
 std::vector<OpacityPoint> autoOpacityRamp(const TetMesh& mesh, double lo, double hi, const Bounds& focus, double unitDistance);

@@ -30,7 +30,7 @@ Sphere boundingSphere(const Bounds& b) {
 void valuesInside(const TetMesh& mesh, const Sphere& sphere, std::vector<double>& values, std::vector<double>& weights) {
     const std::vector<double> w = fieldVolumeWeights(mesh);
     const bool perPoint = mesh.association == FieldAssociation::Point;
-    const double r2 = sphere.radius * sphere.radius;
+    const double r2 = sphere.radius * sphere.radius * (1 + 1e-9);  // the box's corners lie on the sphere
     for (std::size_t i = 0; i < mesh.scalars.size(); ++i) {
         Vec3 p;
         if (perPoint) {
@@ -121,10 +121,18 @@ std::vector<OpacityPoint> autoOpacityRamp(const TetMesh& mesh, double lo, double
     if (h.total > 0) {
         const auto [first, last] = plateauBins(h, OpacityRampRule::kPlateauShare);
         const double sLo = lo + first * h.binWidth(), sHi = last + 1 == h.bins() ? hi : lo + (last + 1) * h.binWidth();
-        if (first > 0) ramp.push_back({lo, 1});
+        // Each side rises as the square of the distance from the plateau (sampled at its middle: a quarter of the
+        // peak halfway), so that values near the dominant one stay faint and the tails stand out.
+        if (first > 0) {
+            ramp.push_back({lo, 1});
+            ramp.push_back({0.5 * (lo + sLo), OpacityRampRule::kHalfwayShare});
+        }
         ramp.push_back({sLo, 0});
         ramp.push_back({sHi, 0});
-        if (last + 1 < h.bins()) ramp.push_back({hi, 1});
+        if (last + 1 < h.bins()) {
+            ramp.push_back({0.5 * (sHi + hi), OpacityRampRule::kHalfwayShare});
+            ramp.push_back({hi, 1});
+        }
     }
     if (ramp.size() < 3) ramp = {{lo, 1}, {hi, 1}};  // no value in range, or the plateau spans it: uniform fog
     double mean = 0, total = 0;

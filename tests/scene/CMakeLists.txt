@@ -1,3 +1,6 @@
 # Scene-level inputs: colour maps (built-in and ParaView presets, checked against VTK's own
 # vtkColorTransferFunction and vtkPiecewiseFunction through python3-vtk9).
 ugvr_add_gtest(ugvr_scene_tests colormap_test.cpp colormap_vtk_test.cpp)
+# The automatic scene and its parts: field statistics, cameras (checked against vtkCamera through python3-vtk9),
+# the scene writer and the warnings.
+ugvr_add_gtest(ugvr_auto_scene_tests auto_scene_test.cpp camera_fit_test.cpp field_stats_test.cpp scene_checks_test.cpp)
