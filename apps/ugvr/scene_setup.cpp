@@ -157,12 +157,14 @@ TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene) {
         printWarnings(checkFirstCellOpacity(mesh, scene.transferFunction));
         return mesh;
     }
-    FieldChoice field{a.field, "--field"};
-    if (field.name.empty()) field = chooseField(grid);
-    if (!a.quiet)
-        std::fprintf(stderr, "ugvr: field '%s' (%s)%s\n", field.name.c_str(), field.reason.c_str(),
-                     a.field.empty() ? "; --field NAME renders another" : "");
-    TetMesh mesh = buildTetMesh(grid, FieldSelection{field.name, scene.component});
+    std::string field = a.field;
+    if (field.empty()) {
+        const FieldChoice choice = chooseField(grid);
+        field = choice.name;
+        if (!a.quiet)
+            std::fprintf(stderr, "ugvr: field '%s' (%s); --field NAME renders another\n", field.c_str(), choice.reason.c_str());
+    }
+    TetMesh mesh = buildTetMesh(grid, FieldSelection{field, scene.component});
     scene = automaticScene(a, mesh, scene);
     validateScene(scene, "the automatic scene");
     printWarnings(checkTransferFunction(mesh, scene.transferFunction));

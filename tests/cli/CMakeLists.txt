@@ -5,3 +5,8 @@ target_compile_definitions(ugvr_cli_tests PRIVATE
   UGVR_VERSION_FOR_TESTS="${PROJECT_VERSION}"
   UGVR_CLI_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(ugvr_cli_tests ugvr)
+
+# The zero-configuration path (`ugvr render` without --scene, `ugvr scene`, the warnings, `ugvr info`'s histograms).
+ugvr_add_gtest(ugvr_auto_scene_cli_tests auto_scene_cli_test.cpp)
+target_compile_definitions(ugvr_auto_scene_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
+add_dependencies(ugvr_auto_scene_cli_tests ugvr)

@@ -1,0 +1,150 @@
+// The zero-configuration path of the command line: `ugvr render mesh -o out.png` without a scene, `ugvr scene`
+// printing exactly the scene it uses (rendered with --scene: the same bytes), the options over a given scene,
+// the warnings on stderr, and `ugvr info`'s histograms.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kMesh = ugvr::test::bundledDataDir() / "onera-m6-small.vtu";
+
+struct Ran {
+    int status = -1;
+    std::string out, err;
+};
+
+std::string readFile(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// Appended in place: GCC 12's -Wrestrict mistakes operator+ on a temporary for an overlapping copy.
+std::string quoted(const std::string& s) {
+    std::string q = "'";
+    q.append(s);
+    q.push_back('\'');
+    return q;
+}
+
+Ran ugvr(const std::vector<std::string>& args, const ugvr::test::TempDir& dir) {
+    std::string cmd = quoted(UGVR_BINARY);
+    for (const std::string& a : args) cmd.append(" ").append(quoted(a));
+    cmd.append(" >").append(quoted((dir / "stdout.txt").string())).append(" 2>").append(quoted((dir / "stderr.txt").string()));
+    Ran r;
+    const int s = std::system(cmd.c_str());
+    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+    r.out = readFile(dir / "stdout.txt");
+    r.err = readFile(dir / "stderr.txt");
+    return r;
+}
+
+int warningCount(const std::string& err) {
+    int n = 0;
+    for (std::size_t p = 0; (p = err.find("ugvr: warning:", p)) != std::string::npos; ++p) ++n;
+    return n;
+}
+
+// The automatic scene with `options`: rendered directly, and through `ugvr scene` and --scene; the same bytes.
+void expectSceneRoundTrip(const std::vector<std::string>& options) {
+    const ugvr::test::TempDir dir;
+    std::vector<std::string> render{"render", kMesh.string(), "-o", (dir / "direct.png").string(), "--quiet"};
+    render.insert(render.end(), options.begin(), options.end());
+    const Ran direct = ugvr(render, dir);
+    ASSERT_EQ(direct.status, 0) << direct.err;
+    EXPECT_EQ(warningCount(direct.err), 0) << direct.err;
+
+    std::vector<std::string> scene{"scene", kMesh.string()};
+    scene.insert(scene.end(), options.begin(), options.end());
+    const Ran printed = ugvr(scene, dir);
+    ASSERT_EQ(printed.status, 0) << printed.err;
+    std::ofstream(dir / "scene.json") << printed.out;
+
+    const Ran again = ugvr({"render", kMesh.string(), "--scene", (dir / "scene.json").string(), "-o", (dir / "again.png").string(), "--quiet"}, dir);
+    ASSERT_EQ(again.status, 0) << again.err;
+    EXPECT_EQ(warningCount(again.err), 0) << again.err;
+    const std::string a = readFile(dir / "direct.png"), b = readFile(dir / "again.png");
+    EXPECT_FALSE(a.empty());
+    EXPECT_TRUE(a == b) << "the printed scene renders another image";
+}
+
+TEST(AutoSceneCli, RenderWithoutASceneNamesTheFieldAndDrawsTheWing) {
+    const ugvr::test::TempDir dir;
+    const Ran r = ugvr({"render", kMesh.string(), "-o", (dir / "out.png").string(), "--stats", (dir / "stats.json").string()}, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("ugvr: field 'p' (the file's active point scalars)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("surfaces walls:"), std::string::npos) << r.err;
+    const std::string stats = readFile(dir / "stats.json");
+    EXPECT_EQ(stats.find("\"surface_pixels\": 0,"), std::string::npos) << "the wing is not on screen";
+}
+
+TEST(AutoSceneCli, PrintedSceneRendersTheSameBytes) { expectSceneRoundTrip({}); }
+
+TEST(AutoSceneCli, PrintedSceneWithEveryOptionRendersTheSameBytes) {
+    expectSceneRoundTrip({"--field", "Cp", "--view", "+y", "--zoom", "1.5", "--azimuth", "20", "--elevation", "10", "--range",
+                          "-0.5,0.8", "--colormap", "viridis_r", "--width", "320", "--height", "200"});
+}
+
+TEST(AutoSceneCli, OptionsApplyOverAGivenScene) {
+    const ugvr::test::TempDir dir;
+    const fs::path given = ugvr::test::bundledDataDir() / "onera-small-default.json";
+    const Ran plain = ugvr({"scene", kMesh.string(), "--scene", given.string()}, dir);
+    ASSERT_EQ(plain.status, 0) << plain.err;
+    const Ran moved = ugvr({"scene", kMesh.string(), "--scene", given.string(), "--zoom", "2", "--range", "-1,1", "--colormap", "jet"}, dir);
+    ASSERT_EQ(moved.status, 0) << moved.err;
+    EXPECT_NE(plain.out, moved.out);
+    EXPECT_NE(plain.out.find("\"view_angle_deg\": 30.0"), std::string::npos) << plain.out;
+    EXPECT_NE(moved.out.find("\"view_angle_deg\": 15.0"), std::string::npos) << moved.out;
+    // The opacity points' span (-1.08 .. 0.97) moved onto -1 .. 1.
+    EXPECT_NE(moved.out.find("-1.0,\n    1.0\n"), std::string::npos) << moved.out;
+}
+
+TEST(AutoSceneCli, WarningsFireOnAFlatSceneAndNotOnTheShippedOne) {
+    const ugvr::test::TempDir dir;
+    std::ofstream(dir / "flat.json") << R"({"field": "Cp", "camera": {"position": [0.5, -3, 0.5], "focal_point": [0.5, 0.5, 0]},
+        "transfer_function": {"color_points": [[10, 1, 0, 0], [20, 0, 0, 1]], "opacity_points": [[10, 0], [20, 0]]}})";
+    const Ran flat = ugvr({"render", kMesh.string(), "--scene", (dir / "flat.json").string(), "-o", (dir / "flat.png").string()}, dir);
+    ASSERT_EQ(flat.status, 0) << flat.err;
+    for (const char* w : {"opacity is zero over 100.0 %", "holds 0.0 % of field 'Cp'", "100.0 % background"})
+        EXPECT_NE(flat.err.find(w), std::string::npos) << "no warning with \"" << w << "\":\n" << flat.err;
+    const fs::path shipped = ugvr::test::bundledDataDir() / "onera-small-default.json";
+    const Ran good = ugvr({"render", kMesh.string(), "--scene", shipped.string(), "-o", (dir / "good.png").string()}, dir);
+    ASSERT_EQ(good.status, 0) << good.err;
+    EXPECT_EQ(warningCount(good.err), 0) << good.err;
+}
+
+TEST(AutoSceneCli, InfoPrintsQuantilesAndAHistogramPerArray) {
+    const ugvr::test::TempDir dir;
+    const Ran r = ugvr({"info", kMesh.string()}, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    // Five point arrays, each with its quantiles and ten bars; the walls found.
+    int quantiles = 0, bars = 0;
+    std::istringstream in(r.out);
+    for (std::string line; std::getline(in, line);) {
+        quantiles += line.find("quantiles  min ") != std::string::npos;
+        bars += line.find(" %") != std::string::npos && line.find('|') != std::string::npos;
+    }
+    EXPECT_EQ(quantiles, 5) << r.out;
+    EXPECT_EQ(bars, 50) << r.out;
+    EXPECT_NE(r.out.find("walls (boundary faces not in a plane of the bounds)"), std::string::npos);
+}
+
+TEST(AutoSceneCli, MeshWithoutArraysIsAClearError) {
+    const ugvr::test::TempDir dir;
+    std::ofstream(dir / "bare.vtk") << "# vtk DataFile Version 4.2\nbare\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n"
+                                       "0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n";
+    const Ran r = ugvr({"render", (dir / "bare.vtk").string(), "-o", (dir / "out.png").string()}, dir);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("bare.vtk: no point or cell data array to render"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out.png"));
+}
+
+} // namespace
