@@ -295,6 +295,17 @@ TEST_F(DistributedRender, BadFileOnRankZeroEndsTheJob) {
     EXPECT_FALSE(fs::exists(dir_ / "x.png"));
 }
 
+TEST_F(DistributedRender, AutomaticSceneIsRefusedWithTheWayOut) {
+    // The automatic scene needs the whole mesh on every rank; until then, a clear error that says what to run.
+    const Result r = run(mpirun(2) + ugvr() + " render " + quote(cube_.mesh.string()) + " -o " + quote((dir_ / "x.png").string()) +
+                             " --threads 1",
+                         dir_ / "auto.log");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("--scene is required under mpirun"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("ugvr scene"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+}
+
 TEST_F(DistributedRender, RankThatCannotReadItsInputEndsTheJob) {
     // Every rank reads the file itself; ranks 1 and 2 are given one that is not there (MPMD launch).
     const fs::path missing = dir_ / "missing.vtu";
