@@ -38,7 +38,7 @@ double autoUnitDistance(const TetMesh& mesh);
 //    its radius) is kTargetOpticalDepth: a ray through the focus region keeps about exp(-1) of the light behind.
 struct OpacityRampRule {
     static constexpr int kBins = 64;
-    static constexpr double kPlateauShare = 0.5;
+    static constexpr double kPlateauShare = 0.75;
     static constexpr double kHalfwayShare = 0.25;
     static constexpr double kTargetOpticalDepth = 1.0;
 };

@@ -25,7 +25,7 @@ namespace ugvr {
 namespace {
 
 // docs/scene-format.md, "The automatic scene": what its image holds on meshes like these.
-constexpr double kMinCovered = 0.25;      // pixels that are not background
+constexpr double kMinCovered = 0.2;       // pixels that are not background
 constexpr double kMinMeanOpacity = 0.15;  // mean opacity of the covered pixels
 constexpr double kMaxMeanOpacity = 0.75;
 constexpr double kMaxOpaqueShare = 0.25;  // of the covered pixels, opacity >= 0.99
