@@ -14,6 +14,7 @@
 #include "input_checks.h"
 #include "progress.h"
 #include "render_args.h"
+#include "ugvr/colormap.h"
 #include "ugvr/error.h"
 #include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
@@ -218,6 +219,7 @@ int runBench(const BenchArgs& a) {
     Progress progress(!a.quiet && stderrIsTerminal());
     progress.phase("loading " + a.input);
     const TetMesh mesh = buildTetMesh(readGrid(a.input), FieldSelection{scene.field, scene.component});
+    resolveColormap(scene, mesh.scalarMin, mesh.scalarMax);
     progress.done();
     const TransferFunction tf(scene.transferFunction);
     const int views = a.views > 0 ? a.views : scene.orbit.frames;

@@ -18,6 +18,7 @@
 #include "input_checks.h"
 #include "output_files.h"
 #include "render_args.h"
+#include "ugvr/colormap.h"
 #include "ugvr/error.h"
 #include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
@@ -209,6 +210,8 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     }
 
     const auto tPre = Clock::now();
+    // The scene's colormap over the whole field's range (every rank's share carries it).
+    collectively(comm, [&] { resolveColormap(scene, local.mesh.scalarMin, local.mesh.scalarMax); });
     const TransferFunction tf(scene.transferFunction);
     DistributedRenderer renderer(comm, local, tf, options);
     collectively(comm, [&] { renderer.setSurfaces(surfaces.get(), scene.surfaces); });

@@ -15,6 +15,7 @@
 #include "mpi_render.h"
 #include "progress.h"
 #include "render_args.h"
+#include "ugvr/colormap.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/isa.h"
@@ -124,6 +125,7 @@ int runRender(const RenderArgs& a) {
     progress.phase("loading " + a.input);
     const RawGrid grid = readGrid(a.input);
     TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+    resolveColormap(scene, mesh.scalarMin, mesh.scalarMax);  // the scene's colormap over the field's range
     const double loadMs = msSince(tLoad);
     progress.done();
     for (const std::string& w : mesh.report.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());

@@ -40,6 +40,12 @@ std::vector<Colormap> loadParaViewPresets(const std::string& path);
 std::vector<ColorPoint> rescaleColors(const Colormap& map, double lo, double hi);
 std::vector<OpacityPoint> rescaleOpacity(const Colormap& map, double lo, double hi);
 
+// When scene.colormap is set: transferFunction.color becomes the map moved onto the colormap's range, else
+// onto [fieldMin, fieldMax] (a constant field: a range just above its value, as ParaView widens it), and the
+// map's opacity is taken too when the map has one and the scene gives none. Throws InputError when the map
+// cannot be found or the scene is left without opacity.
+void resolveColormap(Scene& scene, double fieldMin, double fieldMax);
+
 // The map mirrored on its own range (the "_r" suffix): colour and opacity.
 Colormap reversed(const Colormap& map);
 

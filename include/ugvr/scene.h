@@ -49,6 +49,15 @@ struct SurfacesSpec {
     double ambient = 0.3, diffuse = 0.7;  // shade = colour x min(1, ambient + diffuse |n . d|)
 };
 
+// The "colormap" key (docs/scene-format.md): a built-in colour map or a ParaView preset, moved onto `range`
+// (else the field's range) by resolveColormap (ugvr/colormap.h) once the mesh is read.
+struct ColormapSpec {
+    std::string spec;        // as findColormap takes it: "viridis", "FILE.json", "FILE.json:NAME"
+    std::string baseFolder;  // relative preset files are taken from here (the scene file's folder)
+    std::optional<std::array<double, 2>> range;
+    bool opacityFromMap = false;  // resolveColormap took the map's opacity (and takes it again on a new range)
+};
+
 struct Scene {
     std::string field;            // may be empty when --field gives it
     int component = -1;           // < 0: single component or magnitude
@@ -58,6 +67,7 @@ struct Scene {
     TransferFunctionSpec transferFunction;
     OrbitSpec orbit;
     SurfacesSpec surfaces;
+    std::optional<ColormapSpec> colormap;  // when set, transferFunction.color (and maybe .opacity) come from it
     std::vector<std::string> warnings;  // unknown keys and the like
 };
 

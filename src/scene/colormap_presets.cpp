@@ -22,7 +22,7 @@ namespace {
 using nlohmann::json;
 
 constexpr std::size_t kMaxPresetFileBytes = 64u << 20;
-constexpr std::size_t kMaxNodes = 1u << 20;  // per RGBPoints or Points; ParaView's largest have 256
+constexpr std::size_t kMaxNodes = 1u << 16;  // per RGBPoints or Points; ParaView's largest have 256
 
 class PresetReader {
 public:
@@ -139,8 +139,20 @@ Colormap readPreset(const json& preset, const std::string& file, std::size_t ind
         map.name = preset["Name"].get<std::string>();
     }
     const auto space = colorSpace(r, preset);
-    map.color = sampleColorNodes(colorNodes(r, preset["RGBPoints"]), space, hsvWrap(r, preset));
-    if (preset.contains("Points")) map.opacity = sampleOpacityNodes(opacityNodes(r, preset["Points"]));
+    const auto colors = colorNodes(r, preset["RGBPoints"]);
+    try {
+        map.color = sampleColorNodes(colors, space, hsvWrap(r, preset));
+    } catch (const InputError& e) {
+        r.fail("RGBPoints", e.what());
+    }
+    if (preset.contains("Points")) {
+        const auto opacity = opacityNodes(r, preset["Points"]);
+        try {
+            map.opacity = sampleOpacityNodes(opacity);
+        } catch (const InputError& e) {
+            r.fail("Points", e.what());
+        }
+    }
     map.nanColor = nanColor(r, preset);
     return map;
 }

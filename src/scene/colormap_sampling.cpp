@@ -6,11 +6,21 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
+
+#include "ugvr/error.h"
 
 namespace ugvr {
 namespace {
 
-constexpr int kMaxDepth = 16;
+constexpr int kMaxDepth = 10;
+constexpr std::size_t kMaxSampledNodes = 1u << 20;  // per map: beyond, the preset is refused
+
+void checkSize(std::size_t n) {
+    if (n > kMaxSampledNodes)
+        throw InputError("following the curve within 1/255 takes more than " + std::to_string(kMaxSampledNodes) +
+                         " nodes; use fewer nodes");
+}
 constexpr int kProbes = 8;  // probes at j/kProbes of the piece, 0 < j < kProbes
 
 template <std::size_t N>
@@ -78,6 +88,7 @@ std::vector<ColorPoint> sampleColorNodes(const std::vector<ColorPoint>& nodes, c
         const std::vector<double> splits = space == colorspace::Space::Diverging ? std::vector<double>{0.5} : std::vector<double>{};
         for (const auto& [t, rgb] : samplePieces<3>(f, splits))
             out.push_back({t >= 1 ? b.s : a.s + (b.s - a.s) * t, rgb});
+        checkSize(out.size());
     }
     return out;
 }
@@ -121,6 +132,7 @@ std::vector<OpacityPoint> sampleOpacityNodes(const std::vector<OpacityNode>& nod
         // The curve bends at the midpoint (for sharpness 0 it is two straight lines meeting there).
         for (const auto& [t, v] : samplePieces<1>(f, {mid}))
             out.push_back({t >= 1 ? b.x : a.x + (b.x - a.x) * t, v[0]});
+        checkSize(out.size());
     }
     return out;
 }

@@ -20,7 +20,8 @@ struct OpacityNode {
     double midpoint = 0.5, sharpness = 0;  // of the interval that starts at this node
 };
 
-// `nodes` sorted by s with distinct s, at least one.
+// `nodes` sorted by s with distinct s, at least one. A map that needs more than about a million nodes is an
+// InputError (without a file name: the caller adds it).
 std::vector<ColorPoint> sampleColorNodes(const std::vector<ColorPoint>& nodes, colorspace::Space space, bool hsvWrap);
 std::vector<OpacityPoint> sampleOpacityNodes(const std::vector<OpacityNode>& nodes);
 

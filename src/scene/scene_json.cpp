@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ugvr/colormap.h"
 #include "ugvr/error.h"
 #include "ugvr/scene.h"
 
@@ -107,8 +108,10 @@ void checkSorted(const SceneReader& r, const std::vector<Point>& pts, const std:
             r.fail(key + "[" + std::to_string(i) + "]", "control points must be sorted by scalar value");
 }
 
+// With a "colormap" the colours come from the map: colour points are an error then, and opacity_points may be
+// left out when the map has an opacity curve (checked in checkColormapOpacity).
 void parseTransferFunction(const SceneReader& r, const json& tf, TransferFunctionSpec& out,
-                           std::vector<std::string>& warnings) {
+                           std::vector<std::string>& warnings, bool colormapGiven) {
     r.checkKeys(tf, "transfer_function.", {"color_points", "opacity_points", "points", "unit_distance"}, warnings);
     auto array = [&](const char* key) -> const json& {
         const json& v = tf[key];
@@ -130,6 +133,13 @@ void parseTransferFunction(const SceneReader& r, const json& tf, TransferFunctio
         if (a < 0) r.fail(key, "opacity must be >= 0");
         return a;
     };
+    if (colormapGiven) {
+        for (const char* key : {"points", "color_points"})
+            if (tf.contains(key))
+                r.fail(std::string("transfer_function.") + key,
+                       "give either colormap or transfer_function." + std::string(key) +
+                           " for the colours, not both (with colormap, give only opacity_points)");
+    }
     if (tf.contains("points")) {
         if (tf.contains("color_points") || tf.contains("opacity_points"))
             r.fail("transfer_function.points", "give either points or color_points/opacity_points, not both");
@@ -144,16 +154,17 @@ void parseTransferFunction(const SceneReader& r, const json& tf, TransferFunctio
         }
         checkSorted(r, out.color, "transfer_function.points");
     } else {
-        if (!tf.contains("color_points")) r.fail("transfer_function.color_points", "missing (required)");
-        if (!tf.contains("opacity_points")) r.fail("transfer_function.opacity_points", "missing (required)");
-        const json& cps = array("color_points");
+        if (!tf.contains("color_points") && !colormapGiven)
+            r.fail("transfer_function.color_points", "missing (required, unless the scene gives a colormap)");
+        if (!tf.contains("opacity_points") && !colormapGiven) r.fail("transfer_function.opacity_points", "missing (required)");
+        const json& cps = colormapGiven ? json::array() : array("color_points");
         for (std::size_t i = 0; i < cps.size(); ++i) {
             const std::string key = "transfer_function.color_points[" + std::to_string(i) + "]";
             const json& p = cps[i];
             if (!p.is_array() || p.size() != 4) r.fail(key, "expected [s, r, g, b]");
             out.color.push_back({r.number(p[0], key), rgb(p, 1, key)});
         }
-        const json& ops = array("opacity_points");
+        const json& ops = tf.contains("opacity_points") ? array("opacity_points") : json::array();
         for (std::size_t i = 0; i < ops.size(); ++i) {
             const std::string key = "transfer_function.opacity_points[" + std::to_string(i) + "]";
             const json& p = ops[i];
@@ -206,6 +217,53 @@ void parseSurfaces(const SceneReader& r, const json& v, SurfacesSpec& out, std::
     }
 }
 
+// "colormap": a name as findColormap takes it ("viridis", "maps.json:Name"), or
+// {"preset": FILE, "name": NAME, "range": [lo, hi]}. Relative files are taken from the scene's folder. The map
+// is looked up now, so that a wrong name is reported with the scene.
+ColormapSpec parseColormap(const SceneReader& r, const json& v, std::vector<std::string>& warnings) {
+    ColormapSpec spec;
+    spec.baseFolder = std::filesystem::path(r.name()).parent_path().string();
+    auto text = [&](const json& value, const std::string& key) {
+        if (!value.is_string() || value.get<std::string>().empty()) r.fail(key, "expected a colour map name or a preset file");
+        return value.get<std::string>();
+    };
+    if (v.is_string()) {
+        spec.spec = text(v, "colormap");
+    } else if (v.is_object()) {
+        r.checkKeys(v, "colormap.", {"preset", "name", "range"}, warnings);
+        if (!v.contains("preset") && !v.contains("name")) r.fail("colormap", "give its name, or preset (a file) and name");
+        if (v.contains("preset")) {
+            spec.spec = text(v["preset"], "colormap.preset");
+            if (v.contains("name")) spec.spec += ":" + text(v["name"], "colormap.name");
+        } else {
+            spec.spec = text(v["name"], "colormap.name");
+        }
+        if (v.contains("range")) {
+            const json& range = v["range"];
+            if (!range.is_array() || range.size() != 2) r.fail("colormap.range", "expected [min, max]");
+            const double lo = r.number(range[0], "colormap.range[0]"), hi = r.number(range[1], "colormap.range[1]");
+            if (!(hi > lo)) r.fail("colormap.range", "expected min < max");
+            spec.range = std::array<double, 2>{lo, hi};
+        }
+    } else {
+        r.fail("colormap", "expected a name (\"viridis\", \"maps.json:Name\") or an object, found " + SceneReader::typeName(v));
+    }
+    return spec;
+}
+
+// The map must exist, and give the opacity when the scene gives none.
+void checkColormap(const SceneReader& r, const ColormapSpec& spec, const TransferFunctionSpec& tf) {
+    Colormap map;
+    try {
+        map = findColormap(spec.spec, spec.baseFolder);
+    } catch (const InputError& e) {
+        r.fail("colormap", e.what());
+    }
+    if (tf.opacity.empty() && map.opacity.empty())
+        r.fail("transfer_function.opacity_points",
+               "missing (required: the colour map \"" + map.name + "\" has no opacity curve)");
+}
+
 } // namespace
 
 SurfacesSpec::Source parseSurfaceSource(const std::string& value, const std::string& baseFolder, std::string& file) {
@@ -248,7 +306,7 @@ Scene parseScene(const std::string& text, const std::string& name) {
     Scene scene;
     try {
         r.checkKeys(doc, "", {"field", "component", "width", "height", "background", "camera", "transfer_function", "orbit",
-                                     "surfaces"},
+                                     "surfaces", "colormap"},
                     scene.warnings);
         if (doc.contains("field")) {
             if (!doc["field"].is_string()) r.fail("field", "expected a string, found " + SceneReader::typeName(doc["field"]));
@@ -275,9 +333,13 @@ Scene parseScene(const std::string& text, const std::string& name) {
         }
         if (!doc.contains("camera")) r.fail("camera", "missing (required)");
         parseCamera(r, r.object(doc, "camera", "camera"), scene.camera, scene.warnings);
-        if (!doc.contains("transfer_function")) r.fail("transfer_function", "missing (required)");
-        parseTransferFunction(r, r.object(doc, "transfer_function", "transfer_function"), scene.transferFunction,
-                              scene.warnings);
+        if (doc.contains("colormap")) scene.colormap = parseColormap(r, doc["colormap"], scene.warnings);
+        if (doc.contains("transfer_function"))
+            parseTransferFunction(r, r.object(doc, "transfer_function", "transfer_function"), scene.transferFunction,
+                                  scene.warnings, scene.colormap.has_value());
+        else if (!scene.colormap)
+            r.fail("transfer_function", "missing (required, unless the scene gives a colormap)");
+        if (scene.colormap) checkColormap(r, *scene.colormap, scene.transferFunction);
         if (doc.contains("orbit")) {
             const json& orbit = r.object(doc, "orbit", "orbit");
             r.checkKeys(orbit, "orbit.", {"frames", "azimuth_deg"}, scene.warnings);
@@ -324,8 +386,11 @@ void validateScene(const Scene& scene, const std::string& name) {
     if (!(sinAngle > 1e-9)) fail("camera.view_up", "is parallel to the view direction");
     if (!(c.viewAngleDeg > 0 && c.viewAngleDeg < 180)) fail("camera.view_angle_deg", "must lie in (0, 180) degrees");
     if (!(c.parallelScale > 0)) fail("camera.parallel_scale", "must be > 0");
-    if (scene.transferFunction.color.empty()) fail("transfer_function.color_points", "must hold at least one control point");
-    if (scene.transferFunction.opacity.empty()) fail("transfer_function.opacity_points", "must hold at least one control point");
+    // A colormap gives the colours (and maybe the opacity) once the field is known (resolveColormap).
+    if (scene.transferFunction.color.empty() && !scene.colormap)
+        fail("transfer_function.color_points", "must hold at least one control point");
+    if (scene.transferFunction.opacity.empty() && !scene.colormap)
+        fail("transfer_function.opacity_points", "must hold at least one control point");
     if (!(scene.transferFunction.unitDistance > 0)) fail("transfer_function.unit_distance", "must be > 0");
     if (scene.orbit.frames < 1) fail("orbit.frames", "must be >= 1");
 }

@@ -312,6 +312,15 @@ def scene_with(edit):
 
 
 write(os.path.join(GOOD, "tiny.json"), scene_with(lambda s: None))
+# Colours from a built-in map over a given range; colours and opacity from a ParaView preset file beside it.
+write(os.path.join(GOOD, "tiny-colormap.json"),
+      scene_with(lambda s: (s.update({"colormap": {"name": "Viridis (matplotlib)", "range": [0, 3]}}),
+                            s["transfer_function"].pop("color_points"))))
+write(os.path.join(GOOD, "tiny-preset.json"),
+      scene_with(lambda s: (s.update({"colormap": {"preset": "maps.json", "name": "Ramp"}}), s.pop("transfer_function"))))
+write(os.path.join(GOOD, "maps.json"), json.dumps([
+    {"Name": "Ramp", "ColorSpace": "Diverging", "RGBPoints": [0, 0.23, 0.3, 0.75, 1, 0.7, 0.02, 0.15],
+     "Points": [0, 0.2, 0.5, 0, 0.6, 0.5, 0.3, 0.4, 1, 1, 0.5, 0], "NanColor": [1, 1, 0]}], indent=1) + "\n")
 
 
 def setp(path, value):
@@ -376,6 +385,13 @@ scenes = {
     "surfaces-negative-diffuse.json": setp("surfaces", {"diffuse": -0.5}),
     "surfaces-missing-file.json": setp("surfaces", {"source": "no-such-wing.stl"}),
     "surfaces-unknown-type.json": setp("surfaces", {"source": "tiny.json"}),
+    "colormap-unknown.json": lambda s: (setp("colormap", "no-such-map")(s), delp("transfer_function.color_points")(s)),
+    "colormap-with-color-points.json": setp("colormap", "viridis"),
+    "colormap-no-opacity.json": lambda s: (setp("colormap", "viridis")(s), delp("transfer_function")(s)),
+    "colormap-missing-preset.json": lambda s: (setp("colormap", {"preset": "no-such-maps.json"})(s),
+                                               delp("transfer_function.color_points")(s)),
+    "colormap-bad-range.json": lambda s: (setp("colormap", {"name": "jet", "range": [3, 0]})(s),
+                                          delp("transfer_function.color_points")(s)),
 }
 for name, edit in scenes.items():
     write(os.path.join(SCENES, name), scene_with(edit))
