@@ -1,5 +1,5 @@
-// libFuzzer target: the scene file parser (parseScene, validateScene) and what is built from a scene that
-// passes: the transfer function, every orbit frame's camera and view.
+// libFuzzer target: the scene file parser (parseScene, validateScene, resolveColormap) and what is built from
+// a scene that passes: the transfer function, every orbit frame's camera and view.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -7,6 +7,7 @@
 #include <string>
 
 #include "fuzz_support.h"
+#include "ugvr/colormap.h"
 #include "ugvr/scene.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
@@ -16,6 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ugvr::Scene scene;
     try {
         scene = ugvr::parseScene(text, "fuzz.json");
+        ugvr::resolveColormap(scene, -1, 2);  // a colormap gives the colours once the field's range is known
     } catch (const ugvr::InputError&) {
         return 0;
     }

@@ -33,6 +33,7 @@ struct RenderArgs {
     bool quiet = false, reference = false, alpha = false;
     std::string isa;  // --isa: forces the kernels (else UGVR_ISA, else the best the processor runs)
     std::string surfaces, surfaceColor;  // --surfaces, --surface-color: over the scene's surfaces
+    std::string camera;  // --camera FILE.pvcc: ParaView's camera over the scene's
     DistributedArgs mpi;
 };
 void addRenderCommand(CLI::App& app, RenderArgs& args);

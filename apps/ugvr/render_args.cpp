@@ -8,6 +8,7 @@
 #include "input_checks.h"
 #include "output_files.h"
 #include "ugvr/error.h"
+#include "ugvr/paraview_camera.h"
 
 namespace ugvr::cli {
 
@@ -27,6 +28,7 @@ void applySceneOverrides(const RenderArgs& a, Scene& scene) {
     if (a.width) scene.width = a.width;
     if (a.height) scene.height = a.height;
     if (a.frames) scene.orbit.frames = a.frames;
+    if (!a.camera.empty()) scene.camera = loadParaViewCamera(a.camera);
     validateScene(scene, a.scene);
     if (scene.field.empty()) throw UsageError("no field to render: give --field NAME or the scene's \"field\"");
 }

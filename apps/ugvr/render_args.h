@@ -12,7 +12,8 @@ namespace ugvr::cli {
 
 // -o is given, the folders of -o and --stats exist and are writable, and neither names an input file.
 void checkRenderOutputs(const RenderArgs& a);
-// --field, --width, --height and --frames over the scene's own, then the scene checked (it must name a field).
+// --field, --width, --height, --frames and --camera over the scene's own, then the scene checked (it must name
+// a field).
 void applySceneOverrides(const RenderArgs& a, Scene& scene);
 // --surfaces SOURCE and --surface-color R,G,B|field over the scene's "surfaces".
 void applySurfaceOverrides(const std::string& surfaces, const std::string& surfaceColor, SurfacesSpec& spec);

@@ -38,6 +38,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_option("--field", a.field, "point or cell array to render (overrides the scene's field)");
     cmd->add_option("--width", a.width, "image width in pixels (overrides the scene)")->check(CLI::Range(1, kMaxImageSide));
     cmd->add_option("--height", a.height, "image height in pixels (overrides the scene)")->check(CLI::Range(1, kMaxImageSide));
+    cmd->add_option("--camera", a.camera, "ParaView camera file (.pvcc, from ParaView's Save Camera) over the scene's camera");
     auto* threads = cmd->add_option("--threads", a.threads, "hardware threads to use (default: all); picks projectors and mergers")
                         ->check(CLI::Range(1, 1024));
     auto* projectors = cmd->add_option("--projectors", a.projectors, "projector threads")->check(CLI::Range(1, 1024));

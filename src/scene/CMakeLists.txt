@@ -1,5 +1,6 @@
 target_sources(ugvr_core PRIVATE scene_json.cpp view.cpp transfer_function.cpp
-  color_spaces.cpp colormap_sampling.cpp colormap_presets.cpp colormap.cpp colormap_scene.cpp)
+  color_spaces.cpp colormap_sampling.cpp colormap_presets.cpp colormap.cpp colormap_scene.cpp
+  paraview_camera.cpp)
 
 # The built-in colour maps (ParaView's presets, presets/builtin_presets.json) compiled into the library.
 set(UGVR_BUILTIN_PRESETS ${CMAKE_CURRENT_SOURCE_DIR}/presets/builtin_presets.json)

@@ -192,6 +192,9 @@ std::vector<Colormap> readParaViewPresets(const std::string& text, const std::st
 std::vector<Colormap> loadParaViewPresets(const std::string& path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, expected a ParaView preset file (JSON)");
+    // A device or a pipe would be read without end.
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+        throw InputError(path + ": is not a regular file (a device or a socket), expected a ParaView preset file (JSON)");
     errno = 0;
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open the preset file" + (errno ? std::string(": ") + std::strerror(errno) : ""));

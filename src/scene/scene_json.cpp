@@ -78,26 +78,52 @@ private:
     std::string name_;
 };
 
+// The camera keys, and ParaView's names for them (its render view's properties, as in a .pvcc file or a
+// Python trace: CameraPosition, ...), either of which may give a value, not both.
+struct CameraKey {
+    const char* ours;
+    const char* paraview;
+};
+constexpr CameraKey kCameraKeys[] = {{"position", "CameraPosition"},          {"focal_point", "CameraFocalPoint"},
+                                     {"view_up", "CameraViewUp"},             {"view_angle_deg", "CameraViewAngle"},
+                                     {"parallel", "CameraParallelProjection"}, {"parallel_scale", "CameraParallelScale"}};
+
 void parseCamera(const SceneReader& r, const json& cam, CameraSpec& out, std::vector<std::string>& warnings) {
-    r.checkKeys(cam, "camera.", {"position", "focal_point", "view_up", "view_angle_deg", "parallel", "parallel_scale"},
-                warnings);
-    if (!cam.contains("position")) r.fail("camera.position", "missing (required)");
-    if (!cam.contains("focal_point")) r.fail("camera.focal_point", "missing (required)");
-    out.position = r.vec3(cam["position"], "camera.position");
-    out.focalPoint = r.vec3(cam["focal_point"], "camera.focal_point");
-    if (cam.contains("view_up")) out.viewUp = r.vec3(cam["view_up"], "camera.view_up");
-    if (cam.contains("view_angle_deg")) {
-        out.viewAngleDeg = r.number(cam["view_angle_deg"], "camera.view_angle_deg");
-        if (!(out.viewAngleDeg > 0 && out.viewAngleDeg < 180))
-            r.fail("camera.view_angle_deg", "must lie in (0, 180) degrees");
+    std::set<std::string> known;
+    for (const CameraKey& k : kCameraKeys) known.insert({k.ours, k.paraview});
+    r.checkKeys(cam, "camera.", known, warnings);
+    // The value of a key under whichever name the scene uses, and that name ("camera.CameraPosition").
+    auto lookup = [&](const CameraKey& k, std::string& path) -> const json* {
+        if (cam.contains(k.ours) && cam.contains(k.paraview))
+            r.fail(std::string("camera.") + k.ours, std::string("given twice, also as camera.") + k.paraview + ": give one");
+        const char* used = cam.contains(k.paraview) ? k.paraview : k.ours;
+        path = std::string("camera.") + used;
+        return cam.contains(used) ? &cam[used] : nullptr;
+    };
+    std::string path;
+    const json* v = lookup(kCameraKeys[0], path);
+    if (!v) r.fail("camera.position", "missing (required)");
+    out.position = r.vec3(*v, path);
+    if (!(v = lookup(kCameraKeys[1], path))) r.fail("camera.focal_point", "missing (required)");
+    out.focalPoint = r.vec3(*v, path);
+    if ((v = lookup(kCameraKeys[2], path))) out.viewUp = r.vec3(*v, path);
+    if ((v = lookup(kCameraKeys[3], path))) {
+        out.viewAngleDeg = r.number(*v, path);
+        if (!(out.viewAngleDeg > 0 && out.viewAngleDeg < 180)) r.fail(path, "must lie in (0, 180) degrees");
     }
-    if (cam.contains("parallel")) {
-        if (!cam["parallel"].is_boolean()) r.fail("camera.parallel", "expected true or false");
-        out.parallel = cam["parallel"].get<bool>();
+    if ((v = lookup(kCameraKeys[4], path))) {
+        // ParaView's CameraParallelProjection is 0 or 1.
+        const bool paraview = path == std::string("camera.") + kCameraKeys[4].paraview;
+        if (paraview && v->is_number() && (v->get<double>() == 0 || v->get<double>() == 1))
+            out.parallel = v->get<double>() == 1;
+        else if (v->is_boolean())
+            out.parallel = v->get<bool>();
+        else
+            r.fail(path, paraview ? "expected 0, 1, true or false" : "expected true or false");
     }
-    if (cam.contains("parallel_scale")) {
-        out.parallelScale = r.number(cam["parallel_scale"], "camera.parallel_scale");
-        if (!(out.parallelScale > 0)) r.fail("camera.parallel_scale", "must be > 0");
+    if ((v = lookup(kCameraKeys[5], path))) {
+        out.parallelScale = r.number(*v, path);
+        if (!(out.parallelScale > 0)) r.fail(path, "must be > 0");
     }
 }
 

@@ -136,6 +136,12 @@ TEST(PresetReader, FilesByPathAndName) {
         EXPECT_NE(std::string(e.what()).find("missing.json: cannot open the preset file"), std::string::npos) << e.what();
     }
     EXPECT_THROW(loadParaViewPresets(dir.path().string()), InputError);  // a folder
+    try {
+        loadParaViewPresets("/dev/zero");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("/dev/zero: is not a regular file"), std::string::npos) << e.what();
+    }
 }
 
 } // namespace
