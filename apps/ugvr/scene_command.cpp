@@ -15,6 +15,7 @@ void addSceneCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_option("INPUT", a.input, "mesh file (.vtu or .vtk)")->required();
     cmd->add_option("--scene", a.scene, "scene file to start from (default: the automatic scene)");
     cmd->add_option("--field", a.field, "point or cell array to render");
+    cmd->add_option("--camera", a.camera, "ParaView camera file (.pvcc, from ParaView's Save Camera) for the camera");
     cmd->add_option("--width", a.width, "image width in pixels")->check(CLI::Range(1, kMaxImageSide));
     cmd->add_option("--height", a.height, "image height in pixels")->check(CLI::Range(1, kMaxImageSide));
     cmd->add_option("--frames", a.frames, "frames of the orbit")->check(CLI::Range(1, 100000));

@@ -12,6 +12,7 @@
 #include "ugvr/colormap.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
+#include "ugvr/paraview_camera.h"
 #include "ugvr/scene_checks.h"
 #include "ugvr/surface.h"
 
@@ -102,6 +103,7 @@ Scene automaticScene(const RenderArgs& a, const TetMesh& mesh, const Scene& give
     scene.orbit = given.orbit;
     // --surfaces and --surface-color over the automatic choice.
     applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
+    if (!a.camera.empty()) scene.camera = loadParaViewCamera(a.camera);
     applyCameraOptions(a, mesh, &walls, scene);
     return scene;
 }
@@ -150,6 +152,7 @@ Scene sceneBeforeMesh(const RenderArgs& a) {
 TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene) {
     if (!a.scene.empty()) {
         TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+        resolveColormap(scene, mesh.scalarMin, mesh.scalarMax);  // the scene's colormap over the field's range
         applyColorOptions(a, mesh, scene.transferFunction);
         applyCameraOptions(a, mesh, nullptr, scene);
         validateScene(scene, a.scene);

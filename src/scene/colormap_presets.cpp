@@ -22,7 +22,7 @@ namespace {
 using nlohmann::json;
 
 constexpr std::size_t kMaxPresetFileBytes = 64u << 20;
-constexpr std::size_t kMaxNodes = 1u << 20;  // per RGBPoints or Points; ParaView's largest have 256
+constexpr std::size_t kMaxNodes = 1u << 16;  // per RGBPoints or Points; ParaView's largest have 256
 
 class PresetReader {
 public:
@@ -139,8 +139,20 @@ Colormap readPreset(const json& preset, const std::string& file, std::size_t ind
         map.name = preset["Name"].get<std::string>();
     }
     const auto space = colorSpace(r, preset);
-    map.color = sampleColorNodes(colorNodes(r, preset["RGBPoints"]), space, hsvWrap(r, preset));
-    if (preset.contains("Points")) map.opacity = sampleOpacityNodes(opacityNodes(r, preset["Points"]));
+    const auto colors = colorNodes(r, preset["RGBPoints"]);
+    try {
+        map.color = sampleColorNodes(colors, space, hsvWrap(r, preset));
+    } catch (const InputError& e) {
+        r.fail("RGBPoints", e.what());
+    }
+    if (preset.contains("Points")) {
+        const auto opacity = opacityNodes(r, preset["Points"]);
+        try {
+            map.opacity = sampleOpacityNodes(opacity);
+        } catch (const InputError& e) {
+            r.fail("Points", e.what());
+        }
+    }
     map.nanColor = nanColor(r, preset);
     return map;
 }
@@ -180,6 +192,9 @@ std::vector<Colormap> readParaViewPresets(const std::string& text, const std::st
 std::vector<Colormap> loadParaViewPresets(const std::string& path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, expected a ParaView preset file (JSON)");
+    // A device or a pipe would be read without end.
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+        throw InputError(path + ": is not a regular file (a device or a socket), expected a ParaView preset file (JSON)");
     errno = 0;
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open the preset file" + (errno ? std::string(": ") + std::strerror(errno) : ""));

@@ -107,6 +107,26 @@ TEST(AutoSceneCli, OptionsApplyOverAGivenScene) {
     EXPECT_NE(moved.out.find("-1.0,\n    1.0\n"), std::string::npos) << moved.out;
 }
 
+TEST(AutoSceneCli, PrintedSceneOfAGivenSceneWithAColormapRendersTheSameBytes) {
+    const ugvr::test::TempDir dir;
+    std::ofstream(dir / "given.json") << R"({"field": "Cp", "width": 160, "height": 120, "colormap": "inferno",
+        "camera": {"position": [0.35, -1.45, 0.75], "focal_point": [0.6, 0.55, 0.0], "view_up": [0, 0.35, 0.94]},
+        "transfer_function": {"opacity_points": [[-1.08, 1.0], [-0.15, 0.002], [0.15, 0.002], [0.97, 1.0]], "unit_distance": 0.05},
+        "surfaces": "walls"})";
+    const std::vector<std::string> options{"--azimuth", "15", "--range", "-0.8,0.8"};
+    std::vector<std::string> render{"render", kMesh.string(), "--scene", (dir / "given.json").string(), "-o", (dir / "a.png").string(), "--quiet"};
+    render.insert(render.end(), options.begin(), options.end());
+    ASSERT_EQ(ugvr(render, dir).status, 0);
+    std::vector<std::string> scene{"scene", kMesh.string(), "--scene", (dir / "given.json").string()};
+    scene.insert(scene.end(), options.begin(), options.end());
+    const Ran printed = ugvr(scene, dir);
+    ASSERT_EQ(printed.status, 0) << printed.err;
+    std::ofstream(dir / "printed.json") << printed.out;
+    const Ran again = ugvr({"render", kMesh.string(), "--scene", (dir / "printed.json").string(), "-o", (dir / "b.png").string(), "--quiet"}, dir);
+    ASSERT_EQ(again.status, 0) << again.err;
+    EXPECT_TRUE(readFile(dir / "a.png") == readFile(dir / "b.png")) << "the printed scene renders another image";
+}
+
 TEST(AutoSceneCli, WarningsFireOnAFlatSceneAndNotOnTheShippedOne) {
     const ugvr::test::TempDir dir;
     std::ofstream(dir / "flat.json") << R"({"field": "Cp", "camera": {"position": [0.5, -3, 0.5], "focal_point": [0.5, 0.5, 0]},
