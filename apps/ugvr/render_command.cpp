@@ -82,7 +82,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     for (const char* name : {"--buffer-size", "--merger-queue-size", "--pool-mb", "--no-pool", "--tile-size"})
         cmd->get_option(name)->each([&a](const std::string&) { a.pipelineOptionGiven = true; });
     cmd->add_option("--stats", a.stats, "write per-frame statistics as JSON");
-    cmd->add_flag("--quiet", a.quiet, "no summary on stdout");
+    cmd->add_flag("--quiet", a.quiet, "no summary on stdout, and no notes on stderr (the field chosen, the surfaces); warnings stay");
     addIsaOption(*cmd, a.isa);
     cmd->add_flag("--reference", a.reference, "render with the simple double-precision reference ray caster instead");
     cmd->add_option("--surfaces", a.surfaces,
