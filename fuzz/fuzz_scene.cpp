@@ -1,6 +1,6 @@
-// libFuzzer target: the scene file parser (parseScene, validateScene) and what is built from a scene that
-// passes: the transfer function, every orbit frame's camera and view, the legend's labels (its number format
-// reaches snprintf) and the titles' UTF-8.
+// libFuzzer target: the scene file parser (parseScene, validateScene, resolveColormap) and what is built from
+// a scene that passes: the transfer function, every orbit frame's camera and view, the legend's labels (its
+// number format reaches snprintf) and the titles' UTF-8.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -10,6 +10,7 @@
 #include "fuzz_support.h"
 #include "output/text_renderer.h"
 #include "output/ticks.h"
+#include "ugvr/colormap.h"
 #include "ugvr/scene.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
@@ -19,6 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ugvr::Scene scene;
     try {
         scene = ugvr::parseScene(text, "fuzz.json");
+        ugvr::resolveColormap(scene, -1, 2);  // a colormap gives the colours once the field's range is known
     } catch (const ugvr::InputError&) {
         return 0;
     }

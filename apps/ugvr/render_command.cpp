@@ -16,6 +16,7 @@
 #include "progress.h"
 #include "render_args.h"
 #include "ugvr/annotate.h"
+#include "scene_setup.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/isa.h"
@@ -30,14 +31,17 @@ namespace ugvr::cli {
 namespace fs = std::filesystem;
 
 void addRenderCommand(CLI::App& app, RenderArgs& a) {
-    CLI::App* cmd = app.add_subcommand("render", "Render a mesh with a scene file to PNG");
+    CLI::App* cmd = app.add_subcommand("render", "Render a mesh to PNG, with a scene file or the automatic scene");
     cmd->add_option("INPUT", a.input, "mesh file (.vtu or .vtk)")->required();
-    cmd->add_option("--scene", a.scene, "scene file (JSON: camera, transfer function, image; see docs/scene-format.md)")->required();
+    cmd->add_option("--scene", a.scene,
+                    "scene file (JSON: camera, transfer function, image; see docs/scene-format.md); without it the "
+                    "automatic scene (`ugvr scene` prints it)");
     cmd->add_option("-o,--output", a.output, "output PNG; with several frames name-0000.png, name-0001.png, ...")
         ->required();
     cmd->add_option("--field", a.field, "point or cell array to render (overrides the scene's field)");
     cmd->add_option("--width", a.width, "image width in pixels (overrides the scene)")->check(CLI::Range(1, kMaxImageSide));
     cmd->add_option("--height", a.height, "image height in pixels (overrides the scene)")->check(CLI::Range(1, kMaxImageSide));
+    cmd->add_option("--camera", a.camera, "ParaView camera file (.pvcc, from ParaView's Save Camera) over the scene's camera");
     auto* threads = cmd->add_option("--threads", a.threads, "hardware threads to use (default: all); picks projectors and mergers")
                         ->check(CLI::Range(1, 1024));
     auto* projectors = cmd->add_option("--projectors", a.projectors, "projector threads")->check(CLI::Range(1, 1024));
@@ -79,7 +83,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     for (const char* name : {"--buffer-size", "--merger-queue-size", "--pool-mb", "--no-pool", "--tile-size"})
         cmd->get_option(name)->each([&a](const std::string&) { a.pipelineOptionGiven = true; });
     cmd->add_option("--stats", a.stats, "write per-frame statistics as JSON");
-    cmd->add_flag("--quiet", a.quiet, "no summary on stdout");
+    cmd->add_flag("--quiet", a.quiet, "no summary on stdout, and no notes on stderr (the field chosen, the surfaces); warnings stay");
     addIsaOption(*cmd, a.isa);
     cmd->add_flag("--reference", a.reference, "render with the simple double-precision reference ray caster instead");
     cmd->add_option("--surfaces", a.surfaces,
@@ -90,6 +94,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
                     "implies --surfaces walls when neither the scene nor --surfaces gives any");
     cmd->add_flag("--alpha", a.alpha, "write RGBA (A = 1 - transmittance, colour un-premultiplied)");
     addAnnotationOptions(*cmd, a.annotation);
+    addSceneOptions(*cmd, a);
     addDistributedOptions(*cmd, a);
 }
 
@@ -97,13 +102,8 @@ int runRender(const RenderArgs& a) {
     applyIsaOption(a.isa);
     if (distributedRender(a)) return runRenderDistributed(a);
     checkInputFile(a.input, "a mesh file");
-    checkInputFile(a.scene, "a scene file (JSON)");
     checkRenderOutputs(a);
-
-    Scene scene = loadScene(a.scene);
-    for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
-    applySceneOverrides(a, scene);
-    applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
+    Scene scene = sceneBeforeMesh(a);
     Annotator annotator(scene.annotations);  // the font, if annotations are asked for, before the mesh is read
 
     RenderOptions opt;
@@ -126,7 +126,7 @@ int runRender(const RenderArgs& a) {
     const auto tLoad = Clock::now();
     progress.phase("loading " + a.input);
     const RawGrid grid = readGrid(a.input);
-    TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+    TetMesh mesh = meshAndScene(a, grid, scene);
     const double loadMs = msSince(tLoad);
     progress.done();
     for (const std::string& w : mesh.report.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
@@ -190,6 +190,7 @@ int runRender(const RenderArgs& a) {
                   {"overlaps", st.overlaps},
                   {"threads", threads}};
         }
+        if (k == 0) warnAboutFrame(image);
         Image8 frame = toImage8(image, scene.background, a.alpha);
         annotator.annotate(frame, scene, view, mesh.bounds);
         writePng(framePath(a.output, k, frames), frame);

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ugvr/colormap.h"
 #include "ugvr/error.h"
 #include "ugvr/scene.h"
 
@@ -77,26 +78,52 @@ private:
     std::string name_;
 };
 
+// The camera keys, and ParaView's names for them (its render view's properties, as in a .pvcc file or a
+// Python trace: CameraPosition, ...), either of which may give a value, not both.
+struct CameraKey {
+    const char* ours;
+    const char* paraview;
+};
+constexpr CameraKey kCameraKeys[] = {{"position", "CameraPosition"},          {"focal_point", "CameraFocalPoint"},
+                                     {"view_up", "CameraViewUp"},             {"view_angle_deg", "CameraViewAngle"},
+                                     {"parallel", "CameraParallelProjection"}, {"parallel_scale", "CameraParallelScale"}};
+
 void parseCamera(const SceneReader& r, const json& cam, CameraSpec& out, std::vector<std::string>& warnings) {
-    r.checkKeys(cam, "camera.", {"position", "focal_point", "view_up", "view_angle_deg", "parallel", "parallel_scale"},
-                warnings);
-    if (!cam.contains("position")) r.fail("camera.position", "missing (required)");
-    if (!cam.contains("focal_point")) r.fail("camera.focal_point", "missing (required)");
-    out.position = r.vec3(cam["position"], "camera.position");
-    out.focalPoint = r.vec3(cam["focal_point"], "camera.focal_point");
-    if (cam.contains("view_up")) out.viewUp = r.vec3(cam["view_up"], "camera.view_up");
-    if (cam.contains("view_angle_deg")) {
-        out.viewAngleDeg = r.number(cam["view_angle_deg"], "camera.view_angle_deg");
-        if (!(out.viewAngleDeg > 0 && out.viewAngleDeg < 180))
-            r.fail("camera.view_angle_deg", "must lie in (0, 180) degrees");
+    std::set<std::string> known;
+    for (const CameraKey& k : kCameraKeys) known.insert({k.ours, k.paraview});
+    r.checkKeys(cam, "camera.", known, warnings);
+    // The value of a key under whichever name the scene uses, and that name ("camera.CameraPosition").
+    auto lookup = [&](const CameraKey& k, std::string& path) -> const json* {
+        if (cam.contains(k.ours) && cam.contains(k.paraview))
+            r.fail(std::string("camera.") + k.ours, std::string("given twice, also as camera.") + k.paraview + ": give one");
+        const char* used = cam.contains(k.paraview) ? k.paraview : k.ours;
+        path = std::string("camera.") + used;
+        return cam.contains(used) ? &cam[used] : nullptr;
+    };
+    std::string path;
+    const json* v = lookup(kCameraKeys[0], path);
+    if (!v) r.fail("camera.position", "missing (required)");
+    out.position = r.vec3(*v, path);
+    if (!(v = lookup(kCameraKeys[1], path))) r.fail("camera.focal_point", "missing (required)");
+    out.focalPoint = r.vec3(*v, path);
+    if ((v = lookup(kCameraKeys[2], path))) out.viewUp = r.vec3(*v, path);
+    if ((v = lookup(kCameraKeys[3], path))) {
+        out.viewAngleDeg = r.number(*v, path);
+        if (!(out.viewAngleDeg > 0 && out.viewAngleDeg < 180)) r.fail(path, "must lie in (0, 180) degrees");
     }
-    if (cam.contains("parallel")) {
-        if (!cam["parallel"].is_boolean()) r.fail("camera.parallel", "expected true or false");
-        out.parallel = cam["parallel"].get<bool>();
+    if ((v = lookup(kCameraKeys[4], path))) {
+        // ParaView's CameraParallelProjection is 0 or 1.
+        const bool paraview = path == std::string("camera.") + kCameraKeys[4].paraview;
+        if (paraview && v->is_number() && (v->get<double>() == 0 || v->get<double>() == 1))
+            out.parallel = v->get<double>() == 1;
+        else if (v->is_boolean())
+            out.parallel = v->get<bool>();
+        else
+            r.fail(path, paraview ? "expected 0, 1, true or false" : "expected true or false");
     }
-    if (cam.contains("parallel_scale")) {
-        out.parallelScale = r.number(cam["parallel_scale"], "camera.parallel_scale");
-        if (!(out.parallelScale > 0)) r.fail("camera.parallel_scale", "must be > 0");
+    if ((v = lookup(kCameraKeys[5], path))) {
+        out.parallelScale = r.number(*v, path);
+        if (!(out.parallelScale > 0)) r.fail(path, "must be > 0");
     }
 }
 
@@ -107,8 +134,10 @@ void checkSorted(const SceneReader& r, const std::vector<Point>& pts, const std:
             r.fail(key + "[" + std::to_string(i) + "]", "control points must be sorted by scalar value");
 }
 
+// With a "colormap" the colours come from the map: colour points are an error then, and opacity_points may be
+// left out when the map has an opacity curve (checked in checkColormapOpacity).
 void parseTransferFunction(const SceneReader& r, const json& tf, TransferFunctionSpec& out,
-                           std::vector<std::string>& warnings) {
+                           std::vector<std::string>& warnings, bool colormapGiven) {
     r.checkKeys(tf, "transfer_function.", {"color_points", "opacity_points", "points", "unit_distance"}, warnings);
     auto array = [&](const char* key) -> const json& {
         const json& v = tf[key];
@@ -130,6 +159,13 @@ void parseTransferFunction(const SceneReader& r, const json& tf, TransferFunctio
         if (a < 0) r.fail(key, "opacity must be >= 0");
         return a;
     };
+    if (colormapGiven) {
+        for (const char* key : {"points", "color_points"})
+            if (tf.contains(key))
+                r.fail(std::string("transfer_function.") + key,
+                       "give either colormap or transfer_function." + std::string(key) +
+                           " for the colours, not both (with colormap, give only opacity_points)");
+    }
     if (tf.contains("points")) {
         if (tf.contains("color_points") || tf.contains("opacity_points"))
             r.fail("transfer_function.points", "give either points or color_points/opacity_points, not both");
@@ -144,16 +180,17 @@ void parseTransferFunction(const SceneReader& r, const json& tf, TransferFunctio
         }
         checkSorted(r, out.color, "transfer_function.points");
     } else {
-        if (!tf.contains("color_points")) r.fail("transfer_function.color_points", "missing (required)");
-        if (!tf.contains("opacity_points")) r.fail("transfer_function.opacity_points", "missing (required)");
-        const json& cps = array("color_points");
+        if (!tf.contains("color_points") && !colormapGiven)
+            r.fail("transfer_function.color_points", "missing (required, unless the scene gives a colormap)");
+        if (!tf.contains("opacity_points") && !colormapGiven) r.fail("transfer_function.opacity_points", "missing (required)");
+        const json& cps = colormapGiven ? json::array() : array("color_points");
         for (std::size_t i = 0; i < cps.size(); ++i) {
             const std::string key = "transfer_function.color_points[" + std::to_string(i) + "]";
             const json& p = cps[i];
             if (!p.is_array() || p.size() != 4) r.fail(key, "expected [s, r, g, b]");
             out.color.push_back({r.number(p[0], key), rgb(p, 1, key)});
         }
-        const json& ops = array("opacity_points");
+        const json& ops = tf.contains("opacity_points") ? array("opacity_points") : json::array();
         for (std::size_t i = 0; i < ops.size(); ++i) {
             const std::string key = "transfer_function.opacity_points[" + std::to_string(i) + "]";
             const json& p = ops[i];
@@ -251,6 +288,53 @@ void parseAnnotations(const SceneReader& r, const json& doc, AnnotationSpec& out
     }
 }
 
+// "colormap": a name as findColormap takes it ("viridis", "maps.json:Name"), or
+// {"preset": FILE, "name": NAME, "range": [lo, hi]}. Relative files are taken from the scene's folder. The map
+// is looked up now, so that a wrong name is reported with the scene.
+ColormapSpec parseColormap(const SceneReader& r, const json& v, std::vector<std::string>& warnings) {
+    ColormapSpec spec;
+    spec.baseFolder = std::filesystem::path(r.name()).parent_path().string();
+    auto text = [&](const json& value, const std::string& key) {
+        if (!value.is_string() || value.get<std::string>().empty()) r.fail(key, "expected a colour map name or a preset file");
+        return value.get<std::string>();
+    };
+    if (v.is_string()) {
+        spec.spec = text(v, "colormap");
+    } else if (v.is_object()) {
+        r.checkKeys(v, "colormap.", {"preset", "name", "range"}, warnings);
+        if (!v.contains("preset") && !v.contains("name")) r.fail("colormap", "give its name, or preset (a file) and name");
+        if (v.contains("preset")) {
+            spec.spec = text(v["preset"], "colormap.preset");
+            if (v.contains("name")) spec.spec += ":" + text(v["name"], "colormap.name");
+        } else {
+            spec.spec = text(v["name"], "colormap.name");
+        }
+        if (v.contains("range")) {
+            const json& range = v["range"];
+            if (!range.is_array() || range.size() != 2) r.fail("colormap.range", "expected [min, max]");
+            const double lo = r.number(range[0], "colormap.range[0]"), hi = r.number(range[1], "colormap.range[1]");
+            if (!(hi > lo)) r.fail("colormap.range", "expected min < max");
+            spec.range = std::array<double, 2>{lo, hi};
+        }
+    } else {
+        r.fail("colormap", "expected a name (\"viridis\", \"maps.json:Name\") or an object, found " + SceneReader::typeName(v));
+    }
+    return spec;
+}
+
+// The map must exist, and give the opacity when the scene gives none.
+void checkColormap(const SceneReader& r, const ColormapSpec& spec, const TransferFunctionSpec& tf) {
+    Colormap map;
+    try {
+        map = findColormap(spec.spec, spec.baseFolder);
+    } catch (const InputError& e) {
+        r.fail("colormap", e.what());
+    }
+    if (tf.opacity.empty() && map.opacity.empty())
+        r.fail("transfer_function.opacity_points",
+               "missing (required: the colour map \"" + map.name + "\" has no opacity curve)");
+}
+
 } // namespace
 
 SurfacesSpec::Source parseSurfaceSource(const std::string& value, const std::string& baseFolder, std::string& file) {
@@ -293,7 +377,7 @@ Scene parseScene(const std::string& text, const std::string& name) {
     Scene scene;
     try {
         r.checkKeys(doc, "", {"field", "component", "width", "height", "background", "camera", "transfer_function", "orbit",
-                                     "surfaces", "legend", "title", "axes"},
+                                     "surfaces", "legend", "title", "axes", "colormap"},
                     scene.warnings);
         if (doc.contains("field")) {
             if (!doc["field"].is_string()) r.fail("field", "expected a string, found " + SceneReader::typeName(doc["field"]));
@@ -320,9 +404,13 @@ Scene parseScene(const std::string& text, const std::string& name) {
         }
         if (!doc.contains("camera")) r.fail("camera", "missing (required)");
         parseCamera(r, r.object(doc, "camera", "camera"), scene.camera, scene.warnings);
-        if (!doc.contains("transfer_function")) r.fail("transfer_function", "missing (required)");
-        parseTransferFunction(r, r.object(doc, "transfer_function", "transfer_function"), scene.transferFunction,
-                              scene.warnings);
+        if (doc.contains("colormap")) scene.colormap = parseColormap(r, doc["colormap"], scene.warnings);
+        if (doc.contains("transfer_function"))
+            parseTransferFunction(r, r.object(doc, "transfer_function", "transfer_function"), scene.transferFunction,
+                                  scene.warnings, scene.colormap.has_value());
+        else if (!scene.colormap)
+            r.fail("transfer_function", "missing (required, unless the scene gives a colormap)");
+        if (scene.colormap) checkColormap(r, *scene.colormap, scene.transferFunction);
         if (doc.contains("orbit")) {
             const json& orbit = r.object(doc, "orbit", "orbit");
             r.checkKeys(orbit, "orbit.", {"frames", "azimuth_deg"}, scene.warnings);
@@ -370,8 +458,11 @@ void validateScene(const Scene& scene, const std::string& name) {
     if (!(sinAngle > 1e-9)) fail("camera.view_up", "is parallel to the view direction");
     if (!(c.viewAngleDeg > 0 && c.viewAngleDeg < 180)) fail("camera.view_angle_deg", "must lie in (0, 180) degrees");
     if (!(c.parallelScale > 0)) fail("camera.parallel_scale", "must be > 0");
-    if (scene.transferFunction.color.empty()) fail("transfer_function.color_points", "must hold at least one control point");
-    if (scene.transferFunction.opacity.empty()) fail("transfer_function.opacity_points", "must hold at least one control point");
+    // A colormap gives the colours (and maybe the opacity) once the field is known (resolveColormap).
+    if (scene.transferFunction.color.empty() && !scene.colormap)
+        fail("transfer_function.color_points", "must hold at least one control point");
+    if (scene.transferFunction.opacity.empty() && !scene.colormap)
+        fail("transfer_function.opacity_points", "must hold at least one control point");
     if (!(scene.transferFunction.unitDistance > 0)) fail("transfer_function.unit_distance", "must be > 0");
     if (scene.orbit.frames < 1) fail("orbit.frames", "must be >= 1");
 }
