@@ -76,6 +76,7 @@ inline constexpr int kMaxImageSide = 16384;
 inline constexpr long long kMaxImagePixels = 64LL * 1024 * 1024;
 
 // Parses scene JSON text; `name` is used in messages. Throws InputError ("scene.json: key camera.position: ...").
+// A scene with a "colormap" has its colours (and maybe its opacity) only after resolveColormap (colormap.h).
 Scene parseScene(const std::string& jsonText, const std::string& name);
 Scene loadScene(const std::string& path);
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "ugvr/error.h"
+
 namespace ugvr {
 namespace {
 
@@ -37,6 +39,10 @@ double alphaOf(const OpacityPoint& p) { return p.a; }
 } // namespace
 
 TransferFunction::TransferFunction(const TransferFunctionSpec& spec) {
+    // A scene whose colormap was never applied (resolveColormap) has no colour points yet.
+    if (spec.color.empty() || spec.opacity.empty())
+        throw InputError("the transfer function needs colour and opacity points (a scene's colormap gives them once "
+                         "resolveColormap has applied it)");
     for (const auto& p : spec.color) s_.push_back(p.s);
     for (const auto& p : spec.opacity) s_.push_back(p.s);
     std::sort(s_.begin(), s_.end());

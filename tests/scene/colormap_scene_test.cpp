@@ -76,6 +76,11 @@ TEST(SceneColormap, ObjectWithPresetFileNameAndRange) {
     EXPECT_EQ(first.transferFunction.color.back().rgb, (std::array<double, 3>{1, 1, 1}));
 }
 
+TEST(SceneColormap, UnappliedColormapIsAnErrorNotACrash) {
+    const Scene scene = sceneWith(R"("colormap": "jet", "transfer_function": {"opacity_points": [[0, 1]]})");
+    EXPECT_THROW(TransferFunction{scene.transferFunction}, InputError);
+}
+
 TEST(SceneColormap, ConstantFieldTakesTheLowestColour) {
     Scene scene = sceneWith(R"("colormap": "jet", "transfer_function": {"opacity_points": [[0, 1]]})");
     resolveColormap(scene, 7, 7);
