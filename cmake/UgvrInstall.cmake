@@ -13,8 +13,8 @@ target_compile_definitions(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,COMPILE_
 target_include_directories(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,INCLUDE_DIRECTORIES>)
 target_compile_options(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,COMPILE_OPTIONS>)
 # ugvr_core's dependencies (the top-level CMakeLists and src/distributed).
-set(UGVR_LIBRARY_DEPENDENCIES Threads::Threads nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG pugixml::pugixml
-    PkgConfig::CERF)
+set(UGVR_LIBRARY_DEPENDENCIES Threads::Threads nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG JPEG::JPEG pugixml::pugixml
+    PkgConfig::CERF PkgConfig::LIBAV)
 if(UGVR_HAVE_MPI)
   list(APPEND UGVR_LIBRARY_DEPENDENCIES MPI::MPI_CXX)
 endif()
@@ -35,7 +35,7 @@ if(UGVR_SANITIZE OR UGVR_FUZZ)
   set_target_properties(ugvr_pic ugvr_shared PROPERTIES EXCLUDE_FROM_ALL ON)
 endif()
 # What a program using libugvr.so needs: the headers, threads, and the MPI flag the headers are built with.
-# (ZLIB, PNG, pugixml, libcerf and MPI stay private: libugvr.so's own dependencies.)
+# (ZLIB, PNG, JPEG, libav*, pugixml, libcerf and MPI stay private: libugvr.so's own dependencies.)
 target_include_directories(ugvr_shared PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ugvr_shared PUBLIC cxx_std_20)
@@ -87,14 +87,14 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "direct volume renderer for unstructured g
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
 "Renders tetrahedral and mixed-cell meshes (VTK .vtu and legacy .vtk) by
 multi-threaded cell projection with the exact integral of linear transfer
-functions, to PNG images. Contains the ugvr command, the library (libugvr.so,
+functions, to PNG or JPEG images and MP4 or WebM videos. Contains the ugvr command, the library (libugvr.so,
 libugvr.a), its headers and its CMake package (find_package(ugvr)).")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)  # a shlibs file for libugvr.so, and ldconfig on install
 # Building a program against the installed package needs what ugvr itself is built with (ugvrConfig.cmake finds them).
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "cmake, g++, pkg-config, zlib1g-dev, libpng-dev, libpugixml-dev, libcerf-dev")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "cmake, g++, pkg-config, zlib1g-dev, libpng-dev, libjpeg62-turbo-dev, libavcodec-dev, libavformat-dev, libswscale-dev, libpugixml-dev, libcerf-dev")
 if(UGVR_HAVE_MPI)
   string(APPEND CPACK_DEBIAN_PACKAGE_SUGGESTS ", libopenmpi-dev, openmpi-bin")
 endif()

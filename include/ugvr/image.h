@@ -44,6 +44,11 @@ Image8 toImage8(const Image& image, const std::array<double, 3>& background, boo
 // failed run never leaves a half-written file or destroys an existing one. Throws InputError on failure.
 void writePng(const std::string& path, const Image8& image);
 void writePng(const std::string& path, const Image& image, const std::array<double, 3>& background, bool alpha = false);
+// The same PNG bytes in memory (for `-o -`, the standard output).
+std::vector<unsigned char> encodePng(const Image8& image);
+// Writes an RGB frame as a baseline JPEG through libjpeg-turbo (quality 1..100, 4:2:0 chroma below 90, 4:4:4
+// from 90 on), atomically as writePng. An RGBA frame is refused (JPEG has no alpha). Throws InputError.
+void writeJpeg(const std::string& path, const Image8& image, int quality);
 
 // Reads an 8-bit RGB or RGBA PNG (for tests and comparisons).
 Image8 readPng(const std::string& path);

@@ -1,18 +1,14 @@
-// PNG output through libpng's simplified API, written to a temporary file in the target folder and renamed
-// into place: an existing file is never left half-written or replaced by a failed run.
+// PNG output through libpng's simplified API, written through an AtomicFile (a temporary file in the target
+// folder, fsynced and renamed into place): an existing file is never left half-written or replaced by a failed run.
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <limits>
 
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <png.h>
-#include <unistd.h>
 
+#include "output/atomic_file.h"
 #include "ugvr/error.h"
 #include "ugvr/image.h"
 
@@ -58,58 +54,53 @@ void writePng(const std::string& path, const Image& image, const std::array<doub
     writePng(path, toImage8(image, background, alpha));
 }
 
-void writePng(const std::string& path, const Image8& image) {
-    namespace fs = std::filesystem;
-    const fs::path target(path);
-    fs::path folder = target.parent_path();
-    if (folder.empty()) folder = ".";
-    std::error_code ec;
-    if (!fs::is_directory(folder, ec)) throw InputError(path + ": the output folder " + folder.string() + " does not exist");
-    if (fs::is_directory(target, ec)) throw InputError(path + ": is a directory, expected a file name");
-    // The finished file is renamed over the target: never over a device, a pipe or a socket (as root, renaming
-    // over /dev/null would replace the device node).
-    if (const fs::file_status st = fs::status(target, ec); fs::exists(st) && !fs::is_regular_file(st))
-        throw InputError(path + ": is not a regular file (a device, a pipe or a socket), expected a file name");
-
-    if (image.channels != 3 && image.channels != 4) throw InputError(path + ": an image of 3 or 4 channels expected");
-    const bool alpha = image.channels == 4;
-    std::string hidden = target.filename().string();  // not "." + ...: GCC 12 warns falsely there (-Wrestrict)
-    hidden.insert(hidden.begin(), '.');
-    hidden += ".tmp-XXXXXX";
-    std::string tmp = (folder / hidden).string();
-    const int fd = ::mkstemp(tmp.data());
-    if (fd < 0) throw InputError(path + ": cannot create a temporary file in " + folder.string() + ": " + std::strerror(errno));
-    FILE* f = ::fdopen(fd, "wb");
-    if (!f) {
-        ::close(fd);
-        ::unlink(tmp.c_str());
-        throw InputError(path + ": cannot write: " + std::strerror(errno));
-    }
+namespace {
+// The simplified API's fast setting (PNG_IMAGE_FLAG_FAST): a low zlib level and the filter chosen by libpng's
+// fast path; the pixels decode exactly the same, the file is somewhat larger and written several times faster.
+png_image pngHeader(const Image8& image) {
     png_image png;
     std::memset(&png, 0, sizeof png);
     png.version = PNG_IMAGE_VERSION;
     png.width = static_cast<png_uint_32>(image.width);
     png.height = static_cast<png_uint_32>(image.height);
-    png.format = alpha ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
-    const int ok = png_image_write_to_stdio(&png, f, 0, image.bytes.data(), 0, nullptr);
-    std::string message = ok ? "" : png.message;
+    png.format = image.channels == 4 ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
+    png.flags = PNG_IMAGE_FLAG_FAST;
+    return png;
+}
+
+void checkChannels(const std::string& what, const Image8& image) {
+    if (image.channels != 3 && image.channels != 4) throw InputError(what + ": an image of 3 or 4 channels expected");
+}
+} // namespace
+
+void writePng(const std::string& path, const Image8& image) {
+    checkChannels(path, image);
+    output::AtomicFile file(path);
+    png_image png = pngHeader(image);
+    const int ok = png_image_write_to_stdio(&png, file.stream(), 0, image.bytes.data(), 0, nullptr);
+    const std::string message = ok ? "" : png.message;
     png_image_free(&png);
-    bool good = ok && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-    const int saved = errno;
-    if (std::fclose(f) != 0) good = false;
-    if (!good) {
-        ::unlink(tmp.c_str());
-        throw InputError(path + ": writing the PNG failed: " + (message.empty() ? std::strerror(saved) : message));
+    if (!ok) file.fail("writing the PNG failed: " + message);
+    file.commit();
+}
+
+std::vector<unsigned char> encodePng(const Image8& image) {
+    checkChannels("PNG", image);
+    png_image png = pngHeader(image);
+    png_alloc_size_t size = 0;
+    // First the size, then the bytes (libpng's documented two-call use of png_image_write_to_memory).
+    if (!png_image_write_to_memory(&png, nullptr, &size, 0, image.bytes.data(), 0, nullptr)) {
+        const std::string m = png.message;
+        png_image_free(&png);
+        throw InputError("encoding the PNG failed: " + m);
     }
-    // mkstemp makes the file 0600; give it the permissions a normal file would get.
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    ::chmod(tmp.c_str(), 0666 & ~mask);
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const int e = errno;
-        ::unlink(tmp.c_str());
-        throw InputError(path + ": cannot rename the finished image into place: " + std::strerror(e));
-    }
+    std::vector<unsigned char> bytes(size);
+    const int ok = png_image_write_to_memory(&png, bytes.data(), &size, 0, image.bytes.data(), 0, nullptr);
+    const std::string m = ok ? "" : png.message;
+    png_image_free(&png);
+    if (!ok) throw InputError("encoding the PNG failed: " + m);
+    bytes.resize(size);
+    return bytes;
 }
 
 Image8 readPng(const std::string& path) {
