@@ -2,6 +2,7 @@
 // The scene file (docs/scene-format.md): camera, transfer function, image size, orbit. Parsing validates every
 // key and reports errors by key name.
 #include <array>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,9 +35,21 @@ struct TransferFunctionSpec {
     double unitDistance = 1;
 };
 
+// Frames and how the camera moves over them (docs/scene-format.md, "orbit" and "camera_path"): frame k of the
+// orbit turns the camera by k x azimuth about view_up (vtkCamera::Azimuth), then by k x elevation about the
+// image's horizontal axis (vtkCamera::Elevation); a full turn spreads 360 degrees of azimuth over the frames.
 struct OrbitSpec {
     int frames = 1;
     double azimuthDeg = 0;
+    double elevationDeg = 0;
+    bool fullTurn = false;  // azimuth of frame k = k x 360 / frames (azimuthDeg unused)
+};
+
+// One key of a keyframed camera path: the camera at a frame; the frames between keys are interpolated
+// (include/ugvr/camera_path.h).
+struct CameraKey {
+    int frame = 0;
+    CameraSpec camera;
 };
 
 // Opaque surfaces drawn with the volume (docs/scene-format.md, "surfaces"). Without the key: none.
@@ -57,6 +70,7 @@ struct Scene {
     CameraSpec camera;
     TransferFunctionSpec transferFunction;
     OrbitSpec orbit;
+    std::vector<CameraKey> cameraPath;  // strictly increasing frames; empty: the orbit moves the camera
     SurfacesSpec surfaces;
     std::vector<std::string> warnings;  // unknown keys and the like
 };
@@ -68,6 +82,8 @@ inline constexpr long long kMaxImagePixels = 64LL * 1024 * 1024;
 // Parses scene JSON text; `name` is used in messages. Throws InputError ("scene.json: key camera.position: ...").
 Scene parseScene(const std::string& jsonText, const std::string& name);
 Scene loadScene(const std::string& path);
+// The same from a stream (`--scene -`: the standard input); `name` is used in messages.
+Scene loadScene(std::istream& in, const std::string& name);
 
 // Checks the combination of values that only together can be wrong (eye at the focal point, view_up parallel
 // to the view direction, image too large). parseScene calls it; call it again after command-line overrides.

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ugvr/camera_path.h"
 #include "ugvr/error.h"
 #include "ugvr/scene.h"
 
@@ -206,6 +207,65 @@ void parseSurfaces(const SceneReader& r, const json& v, SurfacesSpec& out, std::
     }
 }
 
+void parseOrbit(const SceneReader& r, const json& orbit, OrbitSpec& out, std::vector<std::string>& warnings) {
+    r.checkKeys(orbit, "orbit.", {"frames", "azimuth_deg", "elevation_deg", "full_turn"}, warnings);
+    if (orbit.contains("frames")) {
+        out.frames = r.integer(orbit["frames"], "orbit.frames");
+        if (out.frames < 1) r.fail("orbit.frames", "must be >= 1");
+    }
+    if (orbit.contains("azimuth_deg")) out.azimuthDeg = r.number(orbit["azimuth_deg"], "orbit.azimuth_deg");
+    if (orbit.contains("elevation_deg")) out.elevationDeg = r.number(orbit["elevation_deg"], "orbit.elevation_deg");
+    if (orbit.contains("full_turn")) {
+        if (!orbit["full_turn"].is_boolean()) r.fail("orbit.full_turn", "expected true or false");
+        out.fullTurn = orbit["full_turn"].get<bool>();
+        if (out.fullTurn && orbit.contains("azimuth_deg"))
+            r.fail("orbit.full_turn", "give either full_turn or azimuth_deg (a full turn sets the azimuth per frame)");
+    }
+}
+
+// "camera_path": [{"frame": 0, camera keys...}, ...]. A key's missing camera keys are the previous key's (the
+// first key's: the scene's "camera", which may then be left out). The frame count is the last key's frame + 1.
+void parseCameraPath(const SceneReader& r, const json& doc, Scene& scene) {
+    const json& path = doc["camera_path"];
+    if (!path.is_array() || path.empty()) r.fail("camera_path", "expected a non-empty array of keys {\"frame\": F, camera keys...}");
+    if (doc.contains("orbit")) r.fail("camera_path", "give either camera_path or orbit, not both");
+    CameraSpec previous = scene.camera;
+    bool havePrevious = doc.contains("camera");
+    for (std::size_t i = 0; i < path.size(); ++i) {
+        const std::string key = "camera_path[" + std::to_string(i) + "]";
+        const json& k = path[i];
+        if (!k.is_object()) r.fail(key, "expected an object {\"frame\": F, camera keys...}, found " + SceneReader::typeName(k));
+        if (!k.contains("frame")) r.fail(key + ".frame", "missing (required)");
+        CameraKey out;
+        out.frame = r.integer(k["frame"], key + ".frame");
+        if (out.frame < 0) r.fail(key + ".frame", "must be >= 0");
+        if (!scene.cameraPath.empty() && out.frame <= scene.cameraPath.back().frame)
+            r.fail(key + ".frame", "keys must have increasing frames");
+        json cam = k;
+        cam.erase("frame");
+        if (havePrevious) {  // inherit what this key leaves out
+            if (!cam.contains("position")) cam["position"] = {previous.position.x, previous.position.y, previous.position.z};
+            if (!cam.contains("focal_point")) cam["focal_point"] = {previous.focalPoint.x, previous.focalPoint.y, previous.focalPoint.z};
+            out.camera = previous;
+        }
+        try {
+            parseCamera(r, cam, out.camera, scene.warnings);
+        } catch (const InputError& e) {
+            // parseCamera names "camera.x"; the key is this path entry's.
+            std::string m = e.what();
+            if (const auto at = m.find("key camera."); at != std::string::npos) m.replace(at + 4, 6, key);
+            throw InputError(m);
+        }
+        if (!scene.cameraPath.empty() && out.camera.parallel != scene.cameraPath.back().camera.parallel)
+            r.fail(key + ".parallel", "every key must use the same projection (parallel or perspective)");
+        previous = out.camera;
+        havePrevious = true;
+        scene.cameraPath.push_back(out);
+    }
+    if (!doc.contains("camera")) scene.camera = scene.cameraPath.front().camera;
+    scene.orbit.frames = scene.cameraPath.back().frame + 1;
+}
+
 } // namespace
 
 SurfacesSpec::Source parseSurfaceSource(const std::string& value, const std::string& baseFolder, std::string& file) {
@@ -248,7 +308,7 @@ Scene parseScene(const std::string& text, const std::string& name) {
     Scene scene;
     try {
         r.checkKeys(doc, "", {"field", "component", "width", "height", "background", "camera", "transfer_function", "orbit",
-                                     "surfaces"},
+                                     "surfaces", "camera_path"},
                     scene.warnings);
         if (doc.contains("field")) {
             if (!doc["field"].is_string()) r.fail("field", "expected a string, found " + SceneReader::typeName(doc["field"]));
@@ -273,20 +333,13 @@ Scene parseScene(const std::string& text, const std::string& name) {
             for (double c : scene.background)
                 if (c < 0 || c > 1) r.fail("background", "colour components must lie in [0, 1]");
         }
-        if (!doc.contains("camera")) r.fail("camera", "missing (required)");
-        parseCamera(r, r.object(doc, "camera", "camera"), scene.camera, scene.warnings);
+        if (!doc.contains("camera") && !doc.contains("camera_path")) r.fail("camera", "missing (required)");
+        if (doc.contains("camera")) parseCamera(r, r.object(doc, "camera", "camera"), scene.camera, scene.warnings);
         if (!doc.contains("transfer_function")) r.fail("transfer_function", "missing (required)");
         parseTransferFunction(r, r.object(doc, "transfer_function", "transfer_function"), scene.transferFunction,
                               scene.warnings);
-        if (doc.contains("orbit")) {
-            const json& orbit = r.object(doc, "orbit", "orbit");
-            r.checkKeys(orbit, "orbit.", {"frames", "azimuth_deg"}, scene.warnings);
-            if (orbit.contains("frames")) {
-                scene.orbit.frames = r.integer(orbit["frames"], "orbit.frames");
-                if (scene.orbit.frames < 1) r.fail("orbit.frames", "must be >= 1");
-            }
-            if (orbit.contains("azimuth_deg")) scene.orbit.azimuthDeg = r.number(orbit["azimuth_deg"], "orbit.azimuth_deg");
-        }
+        if (doc.contains("orbit")) parseOrbit(r, r.object(doc, "orbit", "orbit"), scene.orbit, scene.warnings);
+        if (doc.contains("camera_path")) parseCameraPath(r, doc, scene);
         if (doc.contains("surfaces")) parseSurfaces(r, doc["surfaces"], scene.surfaces, scene.warnings);
     } catch (const json::exception& e) {
         // Type errors that slipped past the explicit checks; still name the file.
@@ -328,6 +381,7 @@ void validateScene(const Scene& scene, const std::string& name) {
     if (scene.transferFunction.opacity.empty()) fail("transfer_function.opacity_points", "must hold at least one control point");
     if (!(scene.transferFunction.unitDistance > 0)) fail("transfer_function.unit_distance", "must be > 0");
     if (scene.orbit.frames < 1) fail("orbit.frames", "must be >= 1");
+    validateFrameCameras(scene, name);
 }
 
 Scene loadScene(const std::string& path) {
@@ -337,6 +391,10 @@ Scene loadScene(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw InputError(path + ": cannot open the scene file" + (errno ? std::string(": ") + std::strerror(errno) : ""));
+    return loadScene(in, path);
+}
+
+Scene loadScene(std::istream& in, const std::string& path) {
     // Read at most kMaxSceneBytes (+1 to notice more): a scene is a small JSON object, and a device or a pipe
     // that never ends must not fill the memory.
     std::string text;
