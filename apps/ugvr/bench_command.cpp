@@ -14,6 +14,7 @@
 #include "input_checks.h"
 #include "progress.h"
 #include "render_args.h"
+#include "ugvr/camera_path.h"
 #include "ugvr/error.h"
 #include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
@@ -287,7 +288,7 @@ int runBench(const BenchArgs& a) {
     auto measure = [&](std::size_t ci, int v) {
         Live& l = live[ci];
         Row& row = rows[ci];
-        const View view = makeView(orbitCamera(scene.camera, scene.orbit.azimuthDeg, v), l.width, l.height);
+        const View view = makeView(frameCamera(scene, v), l.width, l.height);
         FrameStats st;
         for (int r = 0; r < std::max(1, a.repeat); ++r) {
             l.renderer->renderFrame(view, l.image, &st);

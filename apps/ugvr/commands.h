@@ -26,6 +26,9 @@ struct RenderArgs {
     std::string queueOrder = "view";
     std::string cellOrder = "auto";
     int frames = 0;             // 0: from the scene's orbit
+    int orbit = 0;              // --orbit N: a full turn in N frames
+    int quality = 90;           // --quality: JPEG
+    int fps = 30, crf = -1;     // --fps, --crf: video (crf -1: the codec's default)
     int tileSize = 16;
     std::string parallelism = "auto";
     bool pipelineOptionGiven = false;  // --buffer-size, --merger-queue-size, --pool-mb, --no-pool or --tile-size

@@ -15,9 +15,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "frame_writer.h"
 #include "input_checks.h"
 #include "output_files.h"
 #include "render_args.h"
+#include "ugvr/camera_path.h"
 #include "ugvr/error.h"
 #include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
@@ -153,6 +155,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         share.blockCells = a.mpi.blockCells;
 
         if (root || share.loading == Loading::Every) checkInputFile(a.input, "a mesh file");
+        if (a.scene == "-") throw UsageError("--scene -: under mpirun only rank 0 has the standard input; give a scene file");
         checkInputFile(a.scene, "a scene file (JSON)");
         if (root) {
             checkRenderOutputs(a);
@@ -217,13 +220,18 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     nlohmann::json framesJson = nlohmann::json::array();
     std::vector<double> frameMs;
     const int frames = scene.orbit.frames;
+    const OutputSettings output = outputSettings(a, scene);
+    std::unique_ptr<FrameWriter> writer;  // rank 0's
+    collectively(comm, [&] {
+        if (root) writer = std::make_unique<FrameWriter>(makeFrameSink(output, scene.width, scene.height));
+    });
     Image image;
     for (int k = 0; k < frames; ++k) {
-        const View view = makeView(orbitCamera(scene.camera, scene.orbit.azimuthDeg, k), scene.width, scene.height);
+        const View view = makeView(frameCamera(scene, k), scene.width, scene.height);
         DistributedFrameStats st;
         renderer.renderFrame(view, image, &st);
         collectively(comm, [&] {
-            if (root) writePng(framePath(a.output, k, frames), image, scene.background, a.alpha);
+            if (root) writer->push(toImage8(image, scene.background, a.alpha));
         });
         if (!root) continue;
         frameMs.push_back(st.ms);
@@ -235,6 +243,10 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
                               {"segment_imbalance", st.segmentImbalance},
                               {"ranks", perRank}});
     }
+
+    collectively(comm, [&] {
+        if (root) writer->finish();
+    });
 
     const double med = median(frameMs);
     const double tetsPerSecond = med > 0 ? double(local.globalTets) / (med / 1000.0) : 0;
@@ -276,7 +288,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         writeTextAtomically(a.stats, j.dump(2) + "\n");
     });
     if (root && !a.quiet) {
-        std::printf("ugvr: %s: %zu tets on %d ranks (%s, %s), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, "
+        std::fprintf(output.kind == OutputKind::PngStdout ? stderr : stdout, "ugvr: %s: %zu tets on %d ranks (%s, %s), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, "
                     "%s per rank -> %s\n",
                     a.input.c_str(), local.globalTets, comm.size(), a.mpi.strategy.c_str(),
                     share.partitioning == Partitioning::Spatial ? "spatial" : "round-robin", scene.width, scene.height,
@@ -285,7 +297,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
                          ? std::to_string(renderer.projectors()) + " threads on image bands"
                          : std::to_string(renderer.projectors()) + " projectors + " + std::to_string(renderer.mergers()) + " mergers")
                         .c_str(),
-                    frames == 1 ? a.output.c_str() : framePath(a.output, 0, frames).c_str());
+                    outputDescription(output).c_str());
     }
     return 0;
 }

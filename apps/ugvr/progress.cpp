@@ -27,11 +27,26 @@ void Progress::done() {
 
 void Progress::bar(const std::string& what, int done, int total) {
     if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (done == 0 || !barStarted_) {
+        barStart_ = now;
+        barStarted_ = true;
+        barFirst_ = done;
+    }
     constexpr int kWidth = 30;
     const int filled = total > 0 ? done * kWidth / total : kWidth;
     std::string bar(filled, '#');
     bar.resize(kWidth, ' ');
-    std::fprintf(stderr, "\r\033[K%s [%s] %d/%d", what.c_str(), bar.c_str(), done, total);
+    std::string rate;
+    const double s = std::chrono::duration<double>(now - barStart_).count();
+    if (done > barFirst_ && s > 0) {
+        // The rate so far, and the time left at that rate.
+        const double perSecond = (done - barFirst_) / s;
+        char text[96];
+        std::snprintf(text, sizeof text, "  %.2f frames/s  %.0f s left", perSecond, (total - done) / perSecond);
+        rate = text;
+    }
+    std::fprintf(stderr, "\r\033[K%s [%s] %d/%d%s", what.c_str(), bar.c_str(), done, total, rate.c_str());
     std::fflush(stderr);
     open_ = true;
 }

@@ -11,7 +11,7 @@ public:
     // A phase that has no measurable fraction: "loading onera-m6.vtu ..."; ends with done().
     void phase(const std::string& what);
     void done();
-    // A bar for counted work (frames).
+    // A bar for counted work (frames), with the rate so far and the time left at that rate.
     void bar(const std::string& what, int done, int total);
     void finishBar();
     [[nodiscard]] bool enabled() const { return enabled_; }
@@ -20,7 +20,9 @@ private:
     bool enabled_;
     bool open_ = false;
     std::string current_;
-    std::chrono::steady_clock::time_point start_;
+    std::chrono::steady_clock::time_point start_, barStart_;
+    bool barStarted_ = false;
+    int barFirst_ = 0;
 };
 
 bool stderrIsTerminal();

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 
+#include <unistd.h>
 
+#include "frame_writer.h"
 #include "input_checks.h"
 #include "output_files.h"
 #include "ugvr/error.h"
@@ -13,22 +16,61 @@ namespace ugvr::cli {
 
 void checkRenderOutputs(const RenderArgs& a) {
     if (a.output.empty()) throw UsageError("missing output file (-o)");
-    checkOutputFolder(a.output, "output");
+    if (a.output != "-") checkOutputFolder(a.output, "output");
     if (!a.stats.empty()) checkOutputFolder(a.stats, "--stats");
     for (const std::string* out : {&a.output, &a.stats}) {
-        if (out->empty()) continue;
+        if (out->empty() || *out == "-") continue;
         checkNotAnInput(*out, a.input, out == &a.output ? "output" : "--stats");
-        checkNotAnInput(*out, a.scene, out == &a.output ? "output" : "--stats");
+        if (a.scene != "-") checkNotAnInput(*out, a.scene, out == &a.output ? "output" : "--stats");
     }
+    // After the path checks (a folder or an input named as the output is the more telling message).
+    const OutputKind kind = outputKind(a.output);
+    if (a.alpha && kind != OutputKind::Png && kind != OutputKind::PngStdout)
+        throw UsageError("--alpha needs a .png output (or -): " + a.output + " holds no alpha channel");
+    if (kind == OutputKind::PngStdout && ::isatty(1) == 1)
+        throw UsageError("-o -: the standard output is a terminal; redirect it to a file or a pipe");
 }
 
 void applySceneOverrides(const RenderArgs& a, Scene& scene) {
     if (!a.field.empty()) scene.field = a.field;
     if (a.width) scene.width = a.width;
     if (a.height) scene.height = a.height;
+    applyCameraPathOverrides(a, scene);
     if (a.frames) scene.orbit.frames = a.frames;
-    validateScene(scene, a.scene);
+    validateScene(scene, sceneName(a.scene));
+    if (outputKind(a.output) == OutputKind::PngStdout && scene.orbit.frames > 1)
+        throw UsageError("-o - writes one PNG, but " + std::to_string(scene.orbit.frames) +
+                         " frames were asked for: write them to name.png (name-0000.png, ...) or a video (.mp4, .webm)");
     if (scene.field.empty()) throw UsageError("no field to render: give --field NAME or the scene's \"field\"");
+}
+
+std::string sceneName(const std::string& scene) { return scene == "-" ? "standard input" : scene; }
+
+void checkSceneInput(const std::string& scene) {
+    if (scene != "-") checkInputFile(scene, "a scene file (JSON)");
+}
+
+Scene loadSceneArgument(const std::string& scene) {
+    if (scene != "-") return loadScene(scene);
+    return loadScene(std::cin, sceneName(scene));
+}
+
+void applyCameraPathOverrides(const RenderArgs& a, Scene& scene) {
+    if (a.orbit == 0) return;
+    if (!scene.cameraPath.empty()) throw UsageError("--orbit: the scene has a camera_path; give one or the other");
+    scene.orbit.fullTurn = true;
+    scene.orbit.frames = a.orbit;
+}
+
+OutputSettings outputSettings(const RenderArgs& a, const Scene& scene) {
+    OutputSettings out;
+    out.path = a.output;
+    out.kind = outputKind(a.output);
+    out.frames = scene.orbit.frames;
+    out.quality = a.quality;
+    out.fps = a.fps;
+    out.crf = a.crf;
+    return out;
 }
 
 void applySurfaceOverrides(const std::string& surfaces, const std::string& surfaceColor, SurfacesSpec& spec) {

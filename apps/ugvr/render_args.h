@@ -4,16 +4,27 @@
 #include <memory>
 
 #include "commands.h"
+#include "frame_writer.h"
 #include "ugvr/surface.h"
 #include "ugvr/renderer.h"
 #include "ugvr/scene.h"
 
 namespace ugvr::cli {
 
-// -o is given, the folders of -o and --stats exist and are writable, and neither names an input file.
+// -o is given and names a known kind of output (frame_writer.h; -o - only with one frame, checked by
+// applySceneOverrides), the folders of -o and --stats exist and are writable, and neither names an input file.
 void checkRenderOutputs(const RenderArgs& a);
-// --field, --width, --height and --frames over the scene's own, then the scene checked (it must name a field).
+// --field, --width, --height, --orbit and --frames over the scene's own, then the scene checked (it must name a
+// field, and `-o -` takes one frame).
 void applySceneOverrides(const RenderArgs& a, Scene& scene);
+// --scene FILE or --scene - (the standard input): its name in messages, the check before any work, the scene.
+std::string sceneName(const std::string& scene);
+void checkSceneInput(const std::string& scene);
+Scene loadSceneArgument(const std::string& scene);
+// --orbit N: a full turn in N frames (not with a camera_path).
+void applyCameraPathOverrides(const RenderArgs& a, Scene& scene);
+// Where and how the frames are written (-o, --quality, --fps, --crf), for makeFrameSink.
+OutputSettings outputSettings(const RenderArgs& a, const Scene& scene);
 // --surfaces SOURCE and --surface-color R,G,B|field over the scene's "surfaces".
 void applySurfaceOverrides(const std::string& surfaces, const std::string& surfaceColor, SurfacesSpec& spec);
 // The surfaces the scene asks for, from the mesh (walls, boundary) or a file; nullptr for none. Prints the count.

@@ -10,11 +10,13 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "frame_writer.h"
 #include "input_checks.h"
 #include "output_files.h"
 #include "mpi_render.h"
 #include "progress.h"
 #include "render_args.h"
+#include "ugvr/camera_path.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/isa.h"
@@ -29,11 +31,19 @@ namespace ugvr::cli {
 namespace fs = std::filesystem;
 
 void addRenderCommand(CLI::App& app, RenderArgs& a) {
-    CLI::App* cmd = app.add_subcommand("render", "Render a mesh with a scene file to PNG");
+    CLI::App* cmd = app.add_subcommand("render", "Render a mesh with a scene file to PNG, JPEG, MP4 or WebM");
     cmd->add_option("INPUT", a.input, "mesh file (.vtu or .vtk)")->required();
-    cmd->add_option("--scene", a.scene, "scene file (JSON: camera, transfer function, image; see docs/scene-format.md)")->required();
-    cmd->add_option("-o,--output", a.output, "output PNG; with several frames name-0000.png, name-0001.png, ...")
+    cmd->add_option("--scene", a.scene, "scene file (JSON: camera, transfer function, image; see docs/scene-format.md); - reads it from the standard input")->required();
+    cmd->add_option("-o,--output", a.output,
+                    "output, by its extension: .png (with several frames name-0000.png, name-0001.png, ...), .jpg/.jpeg "
+                    "(likewise), .mp4 (H.264) or .webm (VP9) for a video of all frames; - writes one PNG to the standard output")
         ->required();
+    cmd->add_option("--quality", a.quality, "JPEG quality, 1..100 (default 90)")->check(CLI::Range(1, 100));
+    cmd->add_option("--fps", a.fps, "video frames per second (default 30)")->check(CLI::Range(1, 240));
+    cmd->add_option("--crf", a.crf, "video constant quality, lower is better: 0..51 for .mp4 (default 23), 0..63 for .webm (default 31)")
+        ->check(CLI::Range(0, 63));
+    cmd->add_option("--orbit", a.orbit, "a full turn of the camera about view_up in N frames (over the scene's orbit)")
+        ->check(CLI::Range(1, 100000));
     cmd->add_option("--field", a.field, "point or cell array to render (overrides the scene's field)");
     cmd->add_option("--width", a.width, "image width in pixels (overrides the scene)")->check(CLI::Range(1, kMaxImageSide));
     cmd->add_option("--height", a.height, "image height in pixels (overrides the scene)")->check(CLI::Range(1, kMaxImageSide));
@@ -78,7 +88,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     for (const char* name : {"--buffer-size", "--merger-queue-size", "--pool-mb", "--no-pool", "--tile-size"})
         cmd->get_option(name)->each([&a](const std::string&) { a.pipelineOptionGiven = true; });
     cmd->add_option("--stats", a.stats, "write per-frame statistics as JSON");
-    cmd->add_flag("--quiet", a.quiet, "no summary on stdout");
+    cmd->add_flag("--quiet", a.quiet, "no summary line and no progress bar");
     addIsaOption(*cmd, a.isa);
     cmd->add_flag("--reference", a.reference, "render with the simple double-precision reference ray caster instead");
     cmd->add_option("--surfaces", a.surfaces,
@@ -95,10 +105,10 @@ int runRender(const RenderArgs& a) {
     applyIsaOption(a.isa);
     if (distributedRender(a)) return runRenderDistributed(a);
     checkInputFile(a.input, "a mesh file");
-    checkInputFile(a.scene, "a scene file (JSON)");
+    checkSceneInput(a.scene);
     checkRenderOutputs(a);
 
-    Scene scene = loadScene(a.scene);
+    Scene scene = loadSceneArgument(a.scene);
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
     applySceneOverrides(a, scene);
     applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
@@ -150,10 +160,12 @@ int runRender(const RenderArgs& a) {
     nlohmann::json framesJson = nlohmann::json::array();
     std::vector<double> frameMs;
     const int frames = scene.orbit.frames;
+    const OutputSettings output = outputSettings(a, scene);
+    FrameWriter writer(makeFrameSink(output, scene.width, scene.height));
     Image image;  // reused frame after frame
     for (int k = 0; k < frames; ++k) {
         progress.bar("rendering", k, frames);
-        const View view = makeView(orbitCamera(scene.camera, scene.orbit.azimuthDeg, k), scene.width, scene.height);
+        const View view = makeView(frameCamera(scene, k), scene.width, scene.height);
         nlohmann::json fj;
         if (a.reference) {
             const auto t0 = Clock::now();
@@ -187,10 +199,12 @@ int runRender(const RenderArgs& a) {
                   {"overlaps", st.overlaps},
                   {"threads", threads}};
         }
-        writePng(framePath(a.output, k, frames), image, scene.background, a.alpha);
+        Image8 frame = toImage8(image, scene.background, a.alpha);
+        writer.push(std::move(frame));
         framesJson.push_back(fj);
     }
     progress.bar("rendering", frames, frames);
+    writer.finish();
     progress.finishBar();
 
     const double med = median(frameMs);
@@ -240,7 +254,7 @@ int runRender(const RenderArgs& a) {
         writeTextAtomically(a.stats, j.dump(2) + "\n");
     }
     if (!a.quiet) {
-        std::printf("ugvr: %s: %zu tets, %zu blocks (k-d %d), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, %s%s -> %s\n",
+        std::fprintf(output.kind == OutputKind::PngStdout ? stderr : stdout, "ugvr: %s: %zu tets, %zu blocks (k-d %d), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, %s%s -> %s\n",
                     a.input.c_str(), mesh.tetCount(), partition.stats().blocks, partition.levels(), scene.width,
                     scene.height, frames, frames == 1 ? "" : "s", med, tetsPerSecond / 1e6,
                     a.reference        ? "reference renderer"
@@ -249,7 +263,7 @@ int runRender(const RenderArgs& a) {
                                         (opt.pipeline.mergers > 0 ? std::to_string(opt.pipeline.mergers) + " mergers" : std::string("merging")))
                                            .c_str(),
                     a.reference ? "" : (std::string(", ") + isaName(activeIsa()) + " kernels").c_str(),
-                    frames == 1 ? a.output.c_str() : framePath(a.output, 0, frames).c_str());
+                    outputDescription(output).c_str());
     }
     return 0;
 }

@@ -1,7 +1,14 @@
 # The command line against hostile input: runs the built ugvr binary on the corpus of bad inputs (cases.json).
-ugvr_add_gtest(ugvr_cli_tests cli_test.cpp)
+ugvr_add_gtest(ugvr_cli_tests cli_test.cpp outputs_test.cpp)
 target_compile_definitions(ugvr_cli_tests PRIVATE
   UGVR_BINARY="$<TARGET_FILE:ugvr>"
   UGVR_VERSION_FOR_TESTS="${PROJECT_VERSION}"
   UGVR_CLI_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(ugvr_cli_tests ugvr)
+
+# The command's frame writer (apps/ugvr/frame_writer.cpp) on its own: order, the queue's bound, and errors of the
+# writer thread.
+ugvr_add_gtest(ugvr_frame_writer_tests frame_writer_test.cpp
+  ${PROJECT_SOURCE_DIR}/apps/ugvr/frame_writer.cpp ${PROJECT_SOURCE_DIR}/apps/ugvr/output_files.cpp)
+target_include_directories(ugvr_frame_writer_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/ugvr)
+target_link_libraries(ugvr_frame_writer_tests PRIVATE CLI11::CLI11)
