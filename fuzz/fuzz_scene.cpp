@@ -1,5 +1,5 @@
 // libFuzzer target: the scene file parser (parseScene, validateScene) and what is built from a scene that
-// passes: the transfer function, every orbit frame's camera and view.
+// passes: the transfer function, every orbit or camera path frame's camera and view.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -7,6 +7,7 @@
 #include <string>
 
 #include "fuzz_support.h"
+#include "ugvr/camera_path.h"
 #include "ugvr/scene.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
@@ -37,10 +38,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             tf.evaluate(piece, probe, rgb, tau);
         }
     }
-    // A few frames of the orbit: each must give a usable view (finite basis).
+    // A few frames of the orbit or camera path: each must give a usable view (finite basis).
     const int frames = scene.orbit.frames < 4 ? scene.orbit.frames : 4;
     for (int k = 0; k < frames; ++k) {
-        const ugvr::CameraSpec cam = ugvr::orbitCamera(scene.camera, scene.orbit.azimuthDeg, k);
+        const ugvr::CameraSpec cam = ugvr::frameCamera(scene, k);
         const ugvr::View view = ugvr::makeView(cam, scene.width, scene.height);
         (void)view;
     }

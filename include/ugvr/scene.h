@@ -78,6 +78,9 @@ struct Scene {
 // Largest image ugvr accepts (pixels per side and in total); bigger requests are errors that say so.
 inline constexpr int kMaxImageSide = 16384;
 inline constexpr long long kMaxImagePixels = 64LL * 1024 * 1024;
+// Most frames a scene may ask for (orbit.frames, a camera path's last key + 1): every frame's camera is checked
+// before the mesh is read.
+inline constexpr int kMaxFrames = 1000000;
 
 // Parses scene JSON text; `name` is used in messages. Throws InputError ("scene.json: key camera.position: ...").
 Scene parseScene(const std::string& jsonText, const std::string& name);

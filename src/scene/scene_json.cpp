@@ -238,7 +238,7 @@ void parseCameraPath(const SceneReader& r, const json& doc, Scene& scene) {
         if (!k.contains("frame")) r.fail(key + ".frame", "missing (required)");
         CameraKey out;
         out.frame = r.integer(k["frame"], key + ".frame");
-        if (out.frame < 0) r.fail(key + ".frame", "must be >= 0");
+        if (out.frame < 0 || out.frame >= kMaxFrames) r.fail(key + ".frame", "must lie in 0.." + std::to_string(kMaxFrames - 1));
         if (!scene.cameraPath.empty() && out.frame <= scene.cameraPath.back().frame)
             r.fail(key + ".frame", "keys must have increasing frames");
         json cam = k;
@@ -381,6 +381,7 @@ void validateScene(const Scene& scene, const std::string& name) {
     if (scene.transferFunction.opacity.empty()) fail("transfer_function.opacity_points", "must hold at least one control point");
     if (!(scene.transferFunction.unitDistance > 0)) fail("transfer_function.unit_distance", "must be > 0");
     if (scene.orbit.frames < 1) fail("orbit.frames", "must be >= 1");
+    if (scene.orbit.frames > kMaxFrames) fail("orbit.frames", "at most " + std::to_string(kMaxFrames) + " frames");
     validateFrameCameras(scene, name);
 }
 

@@ -185,7 +185,9 @@ TEST(CameraPathScene, BadPathsAreRefusedByKey) {
     const std::string cam = R"("camera": {"position": [5, 0, 0], "focal_point": [0, 0, 0], "view_up": [0, 0, 1]}, )";
     expectRefused(R"("camera_path": [])", "key camera_path: expected a non-empty array");
     expectRefused(cam + R"("camera_path": [{"frame": 3}, {"frame": 3}])", "key camera_path[1].frame: keys must have increasing frames");
-    expectRefused(cam + R"("camera_path": [{"frame": -1}])", "key camera_path[0].frame: must be >= 0");
+    expectRefused(cam + R"("camera_path": [{"frame": -1}])", "key camera_path[0].frame: must lie in 0..999999");
+    expectRefused(cam + R"("camera_path": [{"frame": 2147483647}])", "key camera_path[0].frame: must lie in 0..999999");
+    expectRefused(cam + R"("orbit": {"frames": 1000001})", "key orbit.frames: at most 1000000 frames");
     expectRefused(cam + R"("camera_path": [{"position": [1, 2, 3]}])", "key camera_path[0].frame: missing");
     expectRefused(R"("camera_path": [{"frame": 0, "position": [1, 2, 3]}])", "key camera_path[0].focal_point: missing");
     expectRefused(cam + R"("camera_path": [{"frame": 0}], "orbit": {"frames": 2})", "either camera_path or orbit");
