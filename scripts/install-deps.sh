@@ -8,6 +8,9 @@ packages=(
   libpugixml-dev        # XML (.vtu)
   zlib1g-dev            # inflate (zlib-compressed .vtu)
   libpng-dev            # PNG output
+  libjpeg62-turbo-dev   # JPEG output (.jpg)
+  libavcodec-dev libavformat-dev libswscale-dev  # video output: H.264 .mp4 and VP9 .webm encoders, containers, RGB to yuv420p
+  ffmpeg                # tests: ffprobe/ffmpeg check and decode the videos ugvr writes
   libcli11-dev          # command line
   nlohmann-json3-dev    # scene files, --stats
   libcerf-dev           # erfcx and Dawson's function for the exact integrator

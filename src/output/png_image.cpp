@@ -56,7 +56,7 @@ void writePng(const std::string& path, const Image& image, const std::array<doub
 
 namespace {
 // The simplified API's fast setting (PNG_IMAGE_FLAG_FAST): a low zlib level and the filter chosen by libpng's
-// fast path; the pixels decode exactly the same, the file is somewhat larger and written several times faster.
+// fast path: the pixels decode exactly the same; the file is larger, and encoding takes less time.
 png_image pngHeader(const Image8& image) {
     png_image png;
     std::memset(&png, 0, sizeof png);
