@@ -179,8 +179,8 @@ void VideoWriter::finish() {
     if (m.format->pb) {
         avio_flush(m.format->pb);
         const int err = m.format->pb->error;
-        avio_closep(&m.format->pb);
-        if (err < 0) m.fail("writing the video failed", err);
+        const int closed = avio_closep(&m.format->pb);
+        if (err < 0 || closed < 0) m.fail("writing the video failed", err < 0 ? err : closed);
     }
     m.file.commit();
 }
