@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -77,7 +78,27 @@ public:
 
 } // namespace
 
+namespace {
+// Ctrl-C, kill, a closed terminal: the unfinished outputs' temporary files are removed, then the signal ends
+// the process as it would have.
+extern "C" void removeOutputsAndDie(int sig) {
+    removeUnfinishedOutputs();
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+}
+
+void removeOutputsOnSignals() {
+    static const bool installed = [] {
+        for (int sig : {SIGINT, SIGTERM, SIGHUP})
+            if (std::signal(sig, SIG_IGN) != SIG_IGN) std::signal(sig, removeOutputsAndDie);  // keep an inherited "ignore"
+        return true;
+    }();
+    (void)installed;
+}
+} // namespace
+
 std::unique_ptr<FrameSink> makeFrameSink(const OutputSettings& out, int width, int height) {
+    removeOutputsOnSignals();  // before the first temporary file is made
     switch (out.kind) {
     case OutputKind::PngStdout: return std::make_unique<PngToStdout>();
     case OutputKind::Mp4:
@@ -87,7 +108,10 @@ std::unique_ptr<FrameSink> makeFrameSink(const OutputSettings& out, int width, i
 }
 
 FrameWriter::FrameWriter(std::unique_ptr<FrameSink> sink, std::size_t depth)
-    : sink_(std::move(sink)), depth_(std::max<std::size_t>(1, depth)), thread_([this] { run(); }) {}
+    : sink_(std::move(sink)), depth_(std::max<std::size_t>(1, depth)) {
+    removeOutputsOnSignals();
+    thread_ = std::thread([this] { run(); });
+}
 
 FrameWriter::~FrameWriter() {
     {

@@ -50,6 +50,10 @@ std::vector<unsigned char> encodePng(const Image8& image);
 // from 90 on), atomically as writePng. An RGBA frame is refused (JPEG has no alpha). Throws InputError.
 void writeJpeg(const std::string& path, const Image8& image, int quality);
 
+// Removes the temporary files of the outputs (PNG, JPEG, video) being written now, so that a run stopped by a
+// signal leaves nothing behind: async-signal-safe, for a SIGINT/SIGTERM handler (which then ends the process).
+void removeUnfinishedOutputs() noexcept;
+
 // Reads an 8-bit RGB or RGBA PNG (for tests and comparisons).
 Image8 readPng(const std::string& path);
 

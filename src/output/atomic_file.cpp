@@ -1,5 +1,6 @@
 #include "output/atomic_file.h"
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -9,10 +10,26 @@
 #include <unistd.h>
 
 #include "ugvr/error.h"
+#include "ugvr/image.h"
 
 namespace ugvr::output {
 
 namespace fs = std::filesystem;
+
+namespace {
+// The temporary files being written, for removeUnfinishedOutputs() in a signal handler: a fixed table of
+// pointers (no allocation or lock there). A file beyond the table's size is only not removed on a signal.
+constexpr int kSlots = 64;
+std::atomic<const char*> gPending[kSlots];
+
+int registerPending(const char* path) {
+    for (int i = 0; i < kSlots; ++i) {
+        const char* expected = nullptr;
+        if (gPending[i].compare_exchange_strong(expected, path)) return i;
+    }
+    return -1;
+}
+} // namespace
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {
     const fs::path target(path);
@@ -29,8 +46,15 @@ AtomicFile::AtomicFile(const std::string& path) : path_(path) {
     hidden.insert(hidden.begin(), '.');
     hidden += ".tmp-XXXXXX";
     tmp_ = (folder / hidden).string();
+    // Registered before mkstemp fills in the name and creates the file: a signal that comes once the file
+    // exists finds its name (tmp_'s buffer is not reallocated from here on).
+    slot_ = registerPending(tmp_.c_str());
     fd_ = ::mkstemp(tmp_.data());
-    if (fd_ < 0) throw InputError(path + ": cannot create a temporary file in " + folder.string() + ": " + std::strerror(errno));
+    if (fd_ < 0) {
+        const int e = errno;
+        unregister();
+        throw InputError(path + ": cannot create a temporary file in " + folder.string() + ": " + std::strerror(e));
+    }
 }
 
 AtomicFile::~AtomicFile() {
@@ -51,7 +75,13 @@ void AtomicFile::discard() noexcept {
     stream_ = nullptr;
     fd_ = -1;
     if (!tmp_.empty()) ::unlink(tmp_.c_str());
+    unregister();
     done_ = true;
+}
+
+void AtomicFile::unregister() noexcept {
+    if (slot_ >= 0) gPending[slot_].store(nullptr);
+    slot_ = -1;
 }
 
 void AtomicFile::fail(const std::string& what) {
@@ -74,7 +104,17 @@ void AtomicFile::commit() {
     ::umask(mask);
     ::chmod(tmp_.c_str(), 0666 & ~mask);
     if (std::rename(tmp_.c_str(), path_.c_str()) != 0) fail(std::string("cannot rename the finished file into place: ") + std::strerror(errno));
+    unregister();
     done_ = true;
 }
 
 } // namespace ugvr::output
+
+namespace ugvr {
+
+void removeUnfinishedOutputs() noexcept {
+    for (auto& slot : output::gPending)
+        if (const char* path = slot.load()) ::unlink(path);  // unlink is async-signal-safe
+}
+
+} // namespace ugvr

@@ -2,7 +2,7 @@
 // A file that appears under its final name whole or not at all: written to a hidden temporary file in the
 // target's folder, flushed to the disk (fsync) and renamed over the target at commit(). Destroyed without
 // commit(), the temporary file is removed and the target is left as it was. Shared by the image and video
-// encoders.
+// encoders. removeUnfinishedOutputs() (ugvr/image.h) removes the temporary files of those not yet committed.
 #include <cstdio>
 #include <string>
 
@@ -31,10 +31,12 @@ public:
 
 private:
     void discard() noexcept;
+    void unregister() noexcept;
 
     std::string path_, tmp_;
     int fd_ = -1;
     std::FILE* stream_ = nullptr;
+    int slot_ = -1;  // in the table removeUnfinishedOutputs() reads
     bool done_ = false;
 };
 

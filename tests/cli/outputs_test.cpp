@@ -210,10 +210,12 @@ TEST_P(Video, OddSizesArePaddedToEven) {
 
 INSTANTIATE_TEST_SUITE_P(Outputs, Video, ::testing::Values("mp4", "webm"));
 
-// A video whose final rename fails (its name taken by a folder while it renders) or whose run is killed leaves
-// no video under the final name and no temporary file.
+// A video whose final rename fails (its name taken by a folder while it renders), or whose run is interrupted
+// (SIGINT, SIGTERM) or killed, leaves no video under the final name; the failed and the interrupted runs leave
+// no temporary file either.
 TEST(VideoFailure, NothingUnderTheFinalName) {
-    for (const bool kill : {false, true}) {
+    for (const int how : {0, SIGINT, SIGTERM, SIGKILL}) {
+        SCOPED_TRACE(how == 0 ? "rename fails" : "signal " + std::to_string(how));
         Folder f;
         const fs::path video = f / "v.mp4";
         const std::string err = (f / ".stderr").string();
@@ -226,20 +228,25 @@ TEST(VideoFailure, NothingUnderTheFinalName) {
             if (!tmpSeen) std::this_thread::sleep_for(std::chrono::milliseconds(1));
         }
         EXPECT_TRUE(tmpSeen);
-        if (kill) ::kill(pid, SIGKILL);
+        if (how) ::kill(pid, how);
         else fs::create_directory(video);
         bool timedOut = false;
         const int status = waitFor(pid, 120, timedOut);
         EXPECT_FALSE(timedOut);
-        if (kill) {
+        const std::string msg = readFile(err);
+        fs::remove(err);
+        if (how == SIGKILL) {
             EXPECT_FALSE(fs::exists(video));
             continue;  // a killed process cannot tidy up: its hidden temporary file may stay
         }
+        if (how) {
+            EXPECT_EQ(status, -1) << "ended by the signal, as without the handler: " << msg;
+            EXPECT_EQ(listing(f.dir()), std::set<std::string>{});
+            continue;
+        }
         EXPECT_EQ(status, 1);
-        const std::string msg = readFile(err);
         EXPECT_NE(msg.find("v.mp4"), std::string::npos) << msg;
         EXPECT_TRUE(fs::is_directory(video)) << "the final name holds only what was there";
-        fs::remove(err);
         EXPECT_EQ(listing(f.dir()), std::set<std::string>{"v.mp4"});
     }
 }
