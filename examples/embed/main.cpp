@@ -57,7 +57,8 @@ void render(const std::string& meshPath, const std::string& scenePath, const std
     }
     if (source != Source::None) renderer.setSurfaces(&surfaces, scene.surfaces);
 
-    // One frame of the scene's camera (an orbit's later frames would come from ugvr::orbitCamera).
+    // One frame of the scene's camera (an orbit's or a camera path's later frames would come from
+    // ugvr::frameCamera, ugvr/camera_path.h).
     const ugvr::View view = ugvr::makeView(scene.camera, scene.width, scene.height);
     ugvr::FrameStats stats;
     const ugvr::Image image = renderer.renderFrame(view, &stats);
