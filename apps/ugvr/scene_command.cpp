@@ -1,6 +1,7 @@
 // ugvr scene: the scene `ugvr render` would use with the same options, as scene-file JSON on stdout, for editing.
 #include <cstdio>
 
+#include "annotation_options.h"
 #include "commands.h"
 #include "input_checks.h"
 #include "scene_setup.h"
@@ -21,8 +22,10 @@ void addSceneCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_option("--frames", a.frames, "frames of the orbit")->check(CLI::Range(1, 100000));
     cmd->add_option("--surfaces", a.surfaces, "opaque surfaces: walls, boundary, none, or a surface file (.vtp, .stl, .obj)");
     cmd->add_option("--surface-color", a.surfaceColor, "the surfaces' colour: R,G,B in 0..1, or field");
+    cmd->add_option("--orbit", a.orbit, "a full turn of the camera about view_up in N frames")->check(CLI::Range(1, 100000));
     cmd->add_flag("--quiet", a.quiet, "do not report the field chosen");
     addSceneOptions(*cmd, a);
+    addAnnotationOptions(*cmd, a.annotation);
 }
 
 int runScene(const RenderArgs& a) {

@@ -102,6 +102,7 @@ Scene automaticScene(const RenderArgs& a, const TetMesh& mesh, const Scene& give
     Scene scene = autoScene(mesh, &walls, o);
     scene.component = given.component;
     scene.orbit = given.orbit;
+    scene.annotations = given.annotations;
     // --surfaces and --surface-color over the automatic choice.
     applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
     if (!a.camera.empty()) scene.camera = loadParaViewCamera(a.camera);
@@ -130,8 +131,7 @@ void addSceneOptions(CLI::App& cmd, RenderArgs& a) {
 Scene sceneBeforeMesh(const RenderArgs& a) {
     Scene scene;
     if (!a.scene.empty()) {
-        checkInputFile(a.scene, "a scene file (JSON)");
-        scene = loadScene(a.scene);
+        scene = loadSceneArgument(a.scene);
         printWarnings(scene.warnings);
         applySceneOverrides(a, scene);
         applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
@@ -140,7 +140,9 @@ Scene sceneBeforeMesh(const RenderArgs& a) {
         applyAnnotationOptions(a.annotation, scene);
         if (a.width) scene.width = a.width;
         if (a.height) scene.height = a.height;
+        applyCameraPathOverrides(a, scene);
         if (a.frames) scene.orbit.frames = a.frames;
+        checkOneFrameForStdout(a, scene);
     }
     if (const int c = parseComponent(a.look.component); c != -2) scene.component = c;
     // Their errors before the mesh is read.

@@ -1,4 +1,4 @@
-target_sources(ugvr_core PRIVATE scene_json.cpp view.cpp transfer_function.cpp annotation_spec.cpp
+target_sources(ugvr_core PRIVATE scene_json.cpp camera_path.cpp view.cpp transfer_function.cpp annotation_spec.cpp
   color_spaces.cpp colormap_sampling.cpp colormap_presets.cpp colormap.cpp colormap_scene.cpp
   paraview_camera.cpp auto_scene.cpp camera_fit.cpp scene_checks.cpp scene_writer.cpp)
 

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ugvr/colormap.h"
+#include "ugvr/camera_path.h"
 #include "ugvr/error.h"
 #include "ugvr/scene.h"
 
@@ -80,20 +81,20 @@ private:
 
 // The camera keys, and ParaView's names for them (its render view's properties, as in a .pvcc file or a
 // Python trace: CameraPosition, ...), either of which may give a value, not both.
-struct CameraKey {
+struct CameraKeyName {
     const char* ours;
     const char* paraview;
 };
-constexpr CameraKey kCameraKeys[] = {{"position", "CameraPosition"},          {"focal_point", "CameraFocalPoint"},
+constexpr CameraKeyName kCameraKeys[] = {{"position", "CameraPosition"},          {"focal_point", "CameraFocalPoint"},
                                      {"view_up", "CameraViewUp"},             {"view_angle_deg", "CameraViewAngle"},
                                      {"parallel", "CameraParallelProjection"}, {"parallel_scale", "CameraParallelScale"}};
 
 void parseCamera(const SceneReader& r, const json& cam, CameraSpec& out, std::vector<std::string>& warnings) {
     std::set<std::string> known;
-    for (const CameraKey& k : kCameraKeys) known.insert({k.ours, k.paraview});
+    for (const CameraKeyName& k : kCameraKeys) known.insert({k.ours, k.paraview});
     r.checkKeys(cam, "camera.", known, warnings);
     // The value of a key under whichever name the scene uses, and that name ("camera.CameraPosition").
-    auto lookup = [&](const CameraKey& k, std::string& path) -> const json* {
+    auto lookup = [&](const CameraKeyName& k, std::string& path) -> const json* {
         if (cam.contains(k.ours) && cam.contains(k.paraview))
             r.fail(std::string("camera.") + k.ours, std::string("given twice, also as camera.") + k.paraview + ": give one");
         const char* used = cam.contains(k.paraview) ? k.paraview : k.ours;
@@ -335,6 +336,65 @@ void checkColormap(const SceneReader& r, const ColormapSpec& spec, const Transfe
                "missing (required: the colour map \"" + map.name + "\" has no opacity curve)");
 }
 
+void parseOrbit(const SceneReader& r, const json& orbit, OrbitSpec& out, std::vector<std::string>& warnings) {
+    r.checkKeys(orbit, "orbit.", {"frames", "azimuth_deg", "elevation_deg", "full_turn"}, warnings);
+    if (orbit.contains("frames")) {
+        out.frames = r.integer(orbit["frames"], "orbit.frames");
+        if (out.frames < 1) r.fail("orbit.frames", "must be >= 1");
+    }
+    if (orbit.contains("azimuth_deg")) out.azimuthDeg = r.number(orbit["azimuth_deg"], "orbit.azimuth_deg");
+    if (orbit.contains("elevation_deg")) out.elevationDeg = r.number(orbit["elevation_deg"], "orbit.elevation_deg");
+    if (orbit.contains("full_turn")) {
+        if (!orbit["full_turn"].is_boolean()) r.fail("orbit.full_turn", "expected true or false");
+        out.fullTurn = orbit["full_turn"].get<bool>();
+        if (out.fullTurn && orbit.contains("azimuth_deg"))
+            r.fail("orbit.full_turn", "give either full_turn or azimuth_deg (a full turn sets the azimuth per frame)");
+    }
+}
+
+// "camera_path": [{"frame": 0, camera keys...}, ...]. A key's missing camera keys are the previous key's (the
+// first key's: the scene's "camera", which may then be left out). The frame count is the last key's frame + 1.
+void parseCameraPath(const SceneReader& r, const json& doc, Scene& scene) {
+    const json& path = doc["camera_path"];
+    if (!path.is_array() || path.empty()) r.fail("camera_path", "expected a non-empty array of keys {\"frame\": F, camera keys...}");
+    if (doc.contains("orbit")) r.fail("camera_path", "give either camera_path or orbit, not both");
+    CameraSpec previous = scene.camera;
+    bool havePrevious = doc.contains("camera");
+    for (std::size_t i = 0; i < path.size(); ++i) {
+        const std::string key = "camera_path[" + std::to_string(i) + "]";
+        const json& k = path[i];
+        if (!k.is_object()) r.fail(key, "expected an object {\"frame\": F, camera keys...}, found " + SceneReader::typeName(k));
+        if (!k.contains("frame")) r.fail(key + ".frame", "missing (required)");
+        CameraKey out;
+        out.frame = r.integer(k["frame"], key + ".frame");
+        if (out.frame < 0 || out.frame >= kMaxFrames) r.fail(key + ".frame", "must lie in 0.." + std::to_string(kMaxFrames - 1));
+        if (!scene.cameraPath.empty() && out.frame <= scene.cameraPath.back().frame)
+            r.fail(key + ".frame", "keys must have increasing frames");
+        json cam = k;
+        cam.erase("frame");
+        if (havePrevious) {  // inherit what this key leaves out
+            if (!cam.contains("position")) cam["position"] = {previous.position.x, previous.position.y, previous.position.z};
+            if (!cam.contains("focal_point")) cam["focal_point"] = {previous.focalPoint.x, previous.focalPoint.y, previous.focalPoint.z};
+            out.camera = previous;
+        }
+        try {
+            parseCamera(r, cam, out.camera, scene.warnings);
+        } catch (const InputError& e) {
+            // parseCamera names "camera.x"; the key is this path entry's.
+            std::string m = e.what();
+            if (const auto at = m.find("key camera."); at != std::string::npos) m.replace(at + 4, 6, key);
+            throw InputError(m);
+        }
+        if (!scene.cameraPath.empty() && out.camera.parallel != scene.cameraPath.back().camera.parallel)
+            r.fail(key + ".parallel", "every key must use the same projection (parallel or perspective)");
+        previous = out.camera;
+        havePrevious = true;
+        scene.cameraPath.push_back(out);
+    }
+    if (!doc.contains("camera")) scene.camera = scene.cameraPath.front().camera;
+    scene.orbit.frames = scene.cameraPath.back().frame + 1;
+}
+
 } // namespace
 
 SurfacesSpec::Source parseSurfaceSource(const std::string& value, const std::string& baseFolder, std::string& file) {
@@ -377,7 +437,7 @@ Scene parseScene(const std::string& text, const std::string& name) {
     Scene scene;
     try {
         r.checkKeys(doc, "", {"field", "component", "width", "height", "background", "camera", "transfer_function", "orbit",
-                                     "surfaces", "legend", "title", "axes", "colormap"},
+                                     "surfaces", "legend", "title", "axes", "colormap", "camera_path"},
                     scene.warnings);
         if (doc.contains("field")) {
             if (!doc["field"].is_string()) r.fail("field", "expected a string, found " + SceneReader::typeName(doc["field"]));
@@ -402,8 +462,8 @@ Scene parseScene(const std::string& text, const std::string& name) {
             for (double c : scene.background)
                 if (c < 0 || c > 1) r.fail("background", "colour components must lie in [0, 1]");
         }
-        if (!doc.contains("camera")) r.fail("camera", "missing (required)");
-        parseCamera(r, r.object(doc, "camera", "camera"), scene.camera, scene.warnings);
+        if (!doc.contains("camera") && !doc.contains("camera_path")) r.fail("camera", "missing (required)");
+        if (doc.contains("camera")) parseCamera(r, r.object(doc, "camera", "camera"), scene.camera, scene.warnings);
         if (doc.contains("colormap")) scene.colormap = parseColormap(r, doc["colormap"], scene.warnings);
         if (doc.contains("transfer_function"))
             parseTransferFunction(r, r.object(doc, "transfer_function", "transfer_function"), scene.transferFunction,
@@ -411,15 +471,8 @@ Scene parseScene(const std::string& text, const std::string& name) {
         else if (!scene.colormap)
             r.fail("transfer_function", "missing (required, unless the scene gives a colormap)");
         if (scene.colormap) checkColormap(r, *scene.colormap, scene.transferFunction);
-        if (doc.contains("orbit")) {
-            const json& orbit = r.object(doc, "orbit", "orbit");
-            r.checkKeys(orbit, "orbit.", {"frames", "azimuth_deg"}, scene.warnings);
-            if (orbit.contains("frames")) {
-                scene.orbit.frames = r.integer(orbit["frames"], "orbit.frames");
-                if (scene.orbit.frames < 1) r.fail("orbit.frames", "must be >= 1");
-            }
-            if (orbit.contains("azimuth_deg")) scene.orbit.azimuthDeg = r.number(orbit["azimuth_deg"], "orbit.azimuth_deg");
-        }
+        if (doc.contains("orbit")) parseOrbit(r, r.object(doc, "orbit", "orbit"), scene.orbit, scene.warnings);
+        if (doc.contains("camera_path")) parseCameraPath(r, doc, scene);
         if (doc.contains("surfaces")) parseSurfaces(r, doc["surfaces"], scene.surfaces, scene.warnings);
         parseAnnotations(r, doc, scene.annotations, scene.warnings);
     } catch (const json::exception& e) {
@@ -465,6 +518,8 @@ void validateScene(const Scene& scene, const std::string& name) {
         fail("transfer_function.opacity_points", "must hold at least one control point");
     if (!(scene.transferFunction.unitDistance > 0)) fail("transfer_function.unit_distance", "must be > 0");
     if (scene.orbit.frames < 1) fail("orbit.frames", "must be >= 1");
+    if (scene.orbit.frames > kMaxFrames) fail("orbit.frames", "at most " + std::to_string(kMaxFrames) + " frames");
+    validateFrameCameras(scene, name);
 }
 
 Scene loadScene(const std::string& path) {
@@ -474,6 +529,10 @@ Scene loadScene(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw InputError(path + ": cannot open the scene file" + (errno ? std::string(": ") + std::strerror(errno) : ""));
+    return loadScene(in, path);
+}
+
+Scene loadScene(std::istream& in, const std::string& path) {
     // Read at most kMaxSceneBytes (+1 to notice more): a scene is a small JSON object, and a device or a pipe
     // that never ends must not fill the memory.
     std::string text;

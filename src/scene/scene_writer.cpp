@@ -49,6 +49,46 @@ ordered surfacesJson(const SurfacesSpec& s) {
     return j;
 }
 
+ordered orbitJson(const OrbitSpec& o) {
+    ordered j;
+    j["frames"] = o.frames;
+    if (o.fullTurn) j["full_turn"] = true;
+    else j["azimuth_deg"] = o.azimuthDeg;
+    if (o.elevationDeg != 0) j["elevation_deg"] = o.elevationDeg;
+    return j;
+}
+
+ordered cameraPathJson(const std::vector<CameraKey>& keys) {
+    ordered path = ordered::array();
+    for (const CameraKey& k : keys) {
+        ordered key;
+        key["frame"] = k.frame;
+        for (auto& [name, value] : cameraJson(k.camera).items()) key[name] = value;
+        path.push_back(key);
+    }
+    return path;
+}
+
+const char* legendPositionName(LegendSpec::Position p) {
+    switch (p) {
+    case LegendSpec::Position::Right: return "right";
+    case LegendSpec::Position::Left: return "left";
+    case LegendSpec::Position::Top: return "top";
+    case LegendSpec::Position::Bottom: return "bottom";
+    case LegendSpec::Position::Auto: break;
+    }
+    return "auto";
+}
+
+ordered legendJson(const LegendSpec& l) {
+    ordered j;
+    j["position"] = legendPositionName(l.position);
+    if (!l.title.empty()) j["title"] = l.title;
+    j["format"] = l.format;
+    j["ticks"] = l.ticks;
+    return j;
+}
+
 } // namespace
 
 std::string sceneToJson(const Scene& scene) {
@@ -60,9 +100,14 @@ std::string sceneToJson(const Scene& scene) {
     j["background"] = rgb(scene.background);
     j["camera"] = cameraJson(scene.camera);
     j["transfer_function"] = transferFunctionJson(scene.transferFunction);
-    if (scene.orbit.frames != 1 || scene.orbit.azimuthDeg != 0)
-        j["orbit"] = {{"frames", scene.orbit.frames}, {"azimuth_deg", scene.orbit.azimuthDeg}};
+    if (!scene.cameraPath.empty())
+        j["camera_path"] = cameraPathJson(scene.cameraPath);
+    else if (scene.orbit.frames != 1 || scene.orbit.azimuthDeg != 0 || scene.orbit.elevationDeg != 0 || scene.orbit.fullTurn)
+        j["orbit"] = orbitJson(scene.orbit);
     if (scene.surfaces.source != SurfacesSpec::Source::None) j["surfaces"] = surfacesJson(scene.surfaces);
+    if (scene.annotations.legend.enabled) j["legend"] = legendJson(scene.annotations.legend);
+    if (!scene.annotations.title.empty()) j["title"] = scene.annotations.title;
+    if (scene.annotations.axes) j["axes"] = true;
     return j.dump(1) + "\n";
 }
 

@@ -93,6 +93,17 @@ TEST(AutoSceneCli, PrintedSceneWithEveryOptionRendersTheSameBytes) {
                           "-0.5,0.8", "--colormap", "viridis_r", "--width", "320", "--height", "200"});
 }
 
+TEST(AutoSceneCli, PrintedSceneKeepsTheAnnotationsAndTheOrbit) {
+    expectSceneRoundTrip({"--legend", "--legend-position", "left", "--title", "Cp on the wing", "--axes", "--width", "320",
+                          "--height", "240"});
+    const ugvr::test::TempDir dir;
+    const Ran printed = ugvr({"scene", kMesh.string(), "--legend", "--orbit", "12", "--elevation", "5"}, dir);
+    ASSERT_EQ(printed.status, 0) << printed.err;
+    EXPECT_NE(printed.out.find("\"legend\": {"), std::string::npos) << printed.out;
+    EXPECT_NE(printed.out.find("\"full_turn\": true"), std::string::npos) << printed.out;
+    EXPECT_NE(printed.out.find("\"frames\": 12"), std::string::npos) << printed.out;
+}
+
 TEST(AutoSceneCli, OptionsApplyOverAGivenScene) {
     const ugvr::test::TempDir dir;
     const fs::path given = ugvr::test::bundledDataDir() / "onera-small-default.json";
