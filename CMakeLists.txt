@@ -41,6 +41,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CERF REQUIRED IMPORTED_TARGET libcerf)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)     # vtkLZ4DataCompressor blocks in .vtu/.vtp
+pkg_check_modules(LZMA REQUIRED IMPORTED_TARGET liblzma)   # vtkLZMADataCompressor blocks
 
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 # The baseline: x86-64-v2 (SSE4.2, POPCNT: every x86-64 processor since 2009), which gives the non-kernel code
@@ -103,7 +105,7 @@ target_include_directories(ugvr_core
 # program built against the installed library does not need it.
 target_link_libraries(ugvr_core
   PUBLIC Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-  PRIVATE ZLIB::ZLIB PNG::PNG pugixml::pugixml PkgConfig::CERF)
+  PRIVATE ZLIB::ZLIB PNG::PNG pugixml::pugixml PkgConfig::CERF PkgConfig::LZ4 PkgConfig::LZMA)
 
 # Before src/: src/distributed is built only with MPI.
 find_package(MPI COMPONENTS CXX QUIET)

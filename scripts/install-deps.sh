@@ -7,6 +7,7 @@ packages=(
   build-essential cmake pkg-config git
   libpugixml-dev        # XML (.vtu)
   zlib1g-dev            # inflate (zlib-compressed .vtu)
+  liblz4-dev liblzma-dev  # the LZ4 and LZMA compressors of .vtu/.vtp (vtkLZ4DataCompressor, vtkLZMADataCompressor)
   libpng-dev            # PNG output
   libcli11-dev          # command line
   nlohmann-json3-dev    # scene files, --stats

@@ -1,9 +1,10 @@
 #pragma once
-// Mesh input: readers for VTK XML UnstructuredGrid (.vtu) and legacy VTK (.vtk), and the conversion of a
+// Mesh input: readers for VTK XML UnstructuredGrid (.vtu, and the parallel .pvtu), legacy VTK (.vtk) and Gmsh (.msh), and the conversion of a
 // RawGrid into the renderer's TetMesh. Every problem is an InputError naming the file, the position and
 // what was expected.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -12,12 +13,32 @@
 
 namespace ugvr {
 
-// Reads a file by its extension (.vtu or .vtk; the content is sniffed when the extension is unknown).
-RawGrid readGrid(const std::string& path);
+// How to read a file beyond its own content.
+struct ReadOptions {
+    // Grids joined from several files (.pvtu pieces, .pvd parts): merge the points with exactly equal
+    // coordinates. Off, the points on the pieces' common faces are kept once per piece (the cells are disjoint,
+    // so the image is the same; merging saves memory and lets cell splitting see the shared faces).
+    bool mergePoints = false;
+    // Files with time steps inside (Gmsh $NodeData / $ElementData): the step nearest `time`, or step
+    // `timeIndex` (from 0); neither: the last. Files without steps ignore both.
+    std::optional<double> time;
+    std::optional<std::size_t> timeIndex;
+};
+
+// Reads a file by its content (a legacy header, a VTK XML root's type, Gmsh's $MeshFormat) or, failing that, its
+// extension: .vtu, .pvtu, .vtk, .msh. Relative paths inside an index are resolved from the index's folder.
+RawGrid readGrid(const std::string& path, const ReadOptions& options = {});
+
+// A .pvtu index and the .vtu pieces it names, read in parallel and joined (the pieces' arrays must match the
+// index's declarations).
+RawGrid readPvtu(const std::string& path, const ReadOptions& options = {});
 
 // The same readers on bytes already in memory; `name` is used in messages. The fuzzers call these.
 RawGrid readVtu(std::span<const std::uint8_t> bytes, const std::string& name);
 RawGrid readVtkLegacy(std::span<const std::uint8_t> bytes, const std::string& name);
+// Gmsh .msh 2.2 and 4.1, ASCII and binary: tetrahedra, hexahedra, prisms and pyramids (other elements skipped,
+// counted in the warnings), $NodeData / $ElementData of one time step (ReadOptions).
+RawGrid readMsh(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options = {});
 
 // Splits hexahedra, voxels, wedges and pyramids into tetrahedra conformingly, skips unsupported cells,
 // validates indices and values, drops degenerate tetrahedra, re-orients inverted ones and extracts the

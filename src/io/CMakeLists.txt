@@ -1,10 +1,15 @@
-# Input files: the mesh readers (.vtu, legacy .vtk) and the surface readers (.vtp, .stl, .obj).
+# Input files: the mesh readers (.vtu, .pvtu, legacy .vtk) and the surface readers (.vtp, .stl, .obj).
 target_sources(ugvr_core PRIVATE
   base64.cpp
+  block_decompress.cpp
   cell_types.cpp
   file_bytes.cpp
+  grid_join.cpp
   io_common.cpp
+  msh_cursor.cpp
+  msh_reader.cpp
   obj_reader.cpp
+  pvtu_reader.cpp
   read_grid.cpp
   read_surface.cpp
   stl_reader.cpp

@@ -1,5 +1,6 @@
 // readGrid: loads a file into memory and hands it to the reader its content (or, failing that, its extension)
 // calls for.
+#include <algorithm>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -26,19 +27,46 @@ bool startsWithSkippingSpace(std::span<const std::uint8_t> d, std::string_view p
     return true;
 }
 
-} // namespace
+// The type="..." of an XML file's <VTKFile> root, found in its first kilobytes ("" when not there).
+std::string_view vtkXmlType(std::span<const std::uint8_t> d) {
+    const std::string_view head(reinterpret_cast<const char*>(d.data()), std::min<std::size_t>(d.size(), 4096));
+    const std::size_t root = head.find("<VTKFile");
+    if (root == std::string_view::npos) return {};
+    const std::size_t end = head.find('>', root);
+    const std::string_view tag = head.substr(root, end == std::string_view::npos ? std::string_view::npos : end - root);
+    const std::size_t t = tag.find(" type=\"");
+    if (t == std::string_view::npos) return {};
+    const std::size_t q = tag.find('"', t + 7);
+    return q == std::string_view::npos ? std::string_view{} : tag.substr(t + 7, q - t - 7);
+}
 
-RawGrid readGrid(const std::string& path) {
-    const io::FileBytes file(path, "a mesh file");
-    const std::span<const std::uint8_t> bytes = file.bytes();
-    if (startsWithSkippingSpace(bytes, "# vtk datafile", true)) return readVtkLegacy(bytes, path);
-    if (startsWithSkippingSpace(bytes, "<", false)) return readVtu(bytes, path);
+std::string lowerExtension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
-    if (bytes.empty()) throw errorInFile(path, "the file is empty");
-    if (ext == ".vtu") return readVtu(bytes, path);
-    if (ext == ".vtk") return readVtkLegacy(bytes, path);
-    throw errorInFile(path, "unknown file format: expected a VTK XML UnstructuredGrid (.vtu) or a legacy VTK (.vtk) file");
+    return ext;
+}
+
+} // namespace
+
+RawGrid readGrid(const std::string& path, const ReadOptions& options) {
+    {
+        const io::FileBytes file(path, "a mesh file");
+        const std::span<const std::uint8_t> bytes = file.bytes();
+        if (startsWithSkippingSpace(bytes, "# vtk datafile", true)) return readVtkLegacy(bytes, path);
+        if (startsWithSkippingSpace(bytes, "$meshformat", true)) return readMsh(bytes, path, options);
+        if (startsWithSkippingSpace(bytes, "<", false)) {
+            if (vtkXmlType(bytes) != "PUnstructuredGrid") return readVtu(bytes, path);
+        } else {
+            const std::string ext = lowerExtension(path);
+            if (bytes.empty()) throw errorInFile(path, "the file is empty");
+            if (ext == ".vtu") return readVtu(bytes, path);
+            if (ext == ".vtk") return readVtkLegacy(bytes, path);
+            if (ext == ".msh") return readMsh(bytes, path, options);
+            throw errorInFile(path, "unknown file format: expected a VTK XML UnstructuredGrid (.vtu), a parallel index "
+                                    "(.pvtu), a legacy VTK (.vtk) or a Gmsh (.msh) file");
+        }
+    }
+    return readPvtu(path, options);  // the index's bytes are released first: the pieces may be large
 }
 
 } // namespace ugvr

@@ -2,8 +2,6 @@
 // dataset type holds: cells, or polygons and strips.)
 #include "io/vtk_xml_arrays.h"
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <bit>
 #include <cstring>
@@ -14,6 +12,7 @@
 #include <thread>
 
 #include "io/base64.h"
+#include "io/block_decompress.h"
 
 namespace ugvr::io {
 
@@ -90,73 +89,6 @@ private:
 };
 
 namespace {
-
-class ZStream {
-public:
-    ZStream() = default;
-    ZStream(const ZStream&) = delete;
-    ZStream& operator=(const ZStream&) = delete;
-    ~ZStream() {
-        if (init_) inflateEnd(&zs_);
-    }
-    z_stream& get() {
-        if (!init_) {
-            std::memset(&zs_, 0, sizeof zs_);
-            if (inflateInit(&zs_) != Z_OK) throw std::bad_alloc();
-            init_ = true;
-        } else {
-            inflateReset(&zs_);
-        }
-        return zs_;
-    }
-
-private:
-    z_stream zs_{};
-    bool init_ = false;
-};
-
-// Inflates one vtkZLibDataCompressor block, which must fill `out` exactly.
-void inflateBlock(ZStream& stream, const std::uint8_t* in, std::size_t inLen, std::uint8_t* out, std::size_t outLen,
-                  const std::string& file, std::uint64_t inByte, std::uint64_t blockIndex, const std::string& what) {
-    z_stream& zs = stream.get();
-    zs.next_in = const_cast<Bytef*>(in);
-    zs.next_out = out;
-    std::size_t inLeft = inLen, outLeft = outLen;
-    int rc = Z_OK;
-    // zlib counts in uInt (32 bits): feed huge blocks in pieces. Stop at the end of the stream, on an error, or
-    // when no progress is possible (input used up: truncated; output full: the block inflates to too much).
-    for (;;) {
-        const auto ai = static_cast<uInt>(std::min<std::size_t>(inLeft, 1u << 30));
-        const auto ao = static_cast<uInt>(std::min<std::size_t>(outLeft, 1u << 30));
-        zs.avail_in = ai;
-        zs.avail_out = ao;
-        rc = inflate(&zs, Z_NO_FLUSH);
-        inLeft -= ai - zs.avail_in;
-        outLeft -= ao - zs.avail_out;
-        const bool progress = ai != zs.avail_in || ao != zs.avail_out;
-        if (rc != Z_OK || !progress) break;
-    }
-    const std::string block = "zlib block " + std::to_string(blockIndex) + " of " + what;
-    if (rc == Z_MEM_ERROR) throw std::bad_alloc();
-    if (rc == Z_DATA_ERROR || rc == Z_NEED_DICT) {
-        throw errorAtByte(file, inByte, "corrupt zlib data in " + block + ": " + (zs.msg ? zs.msg : "invalid stream"));
-    }
-    if (rc != Z_STREAM_END) {
-        if (outLeft == 0) {
-            throw errorAtByte(file, inByte,
-                              "corrupt zlib data in " + block + ": it inflates to more than the " + std::to_string(outLen) +
-                                  " bytes its header declares");
-        }
-        throw errorAtByte(file, inByte,
-                          "corrupt or truncated zlib data in " + block + ": the stream ends early (" +
-                              std::to_string(outLen - outLeft) + " of " + std::to_string(outLen) + " bytes)");
-    }
-    if (outLeft != 0) {
-        throw errorAtByte(file, inByte,
-                          "corrupt zlib data in " + block + ": it inflates to " + std::to_string(outLen - outLeft) +
-                              " bytes, its header declares " + std::to_string(outLen));
-    }
-}
 
 // Runs work(begin, end, worker) over [0, n) on up to `threads` threads (contiguous ranges; worker 0 is the calling
 // thread). The exception of the lowest range wins, so messages do not depend on timing.
@@ -327,13 +259,14 @@ void VtkXmlFile::readStorageAttributes(pugi::xml_node root) {
         compressor_ = Compressor::None;
     } else if (comp == "vtkZLibDataCompressor") {
         compressor_ = Compressor::ZLib;
-    } else if (comp == "vtkLZ4DataCompressor" || comp == "vtkLZMADataCompressor") {
-        throw errorAtNode(root, "unsupported compressor " + std::string(comp) +
-                                    ": ugvr reads uncompressed and zlib-compressed (vtkZLibDataCompressor) files; "
-                                    "re-save the file with zlib or no compression");
+    } else if (comp == "vtkLZ4DataCompressor") {
+        compressor_ = Compressor::LZ4;
+    } else if (comp == "vtkLZMADataCompressor") {
+        compressor_ = Compressor::LZMA;
     } else {
         throw errorAtNode(root, "unknown compressor \"" + std::string(comp) +
-                                    "\": ugvr reads uncompressed and zlib-compressed (vtkZLibDataCompressor) files");
+                                    "\": ugvr reads uncompressed files and vtkZLibDataCompressor, vtkLZ4DataCompressor "
+                                    "and vtkLZMADataCompressor");
     }
     if (hasAppended_) {
         const pugi::xml_node app = root.child("AppendedData");
@@ -440,7 +373,7 @@ DecodedBytes VtkXmlFile::decodeBinary(const XmlArray& a, std::uint64_t count, co
         }
     }
     ByteSource& s = *src;
-    if (compressor_ == Compressor::ZLib) return decodeZlib(a, count, s, prepare, sink);
+    if (compressor_ != Compressor::None) return decodeCompressed(a, count, s, prepare, sink);
     const std::uint64_t arrayStart = s.position();
     const std::string valuesText = " (" + std::to_string(count) + " values of " + scalarTypeName(a.type) + ")";
     DecodedBytes d;
@@ -470,8 +403,9 @@ DecodedBytes VtkXmlFile::decodeBinary(const XmlArray& a, std::uint64_t count, co
     return d;
 }
 
-// vtkZLibDataCompressor: [nblocks][blocksize][lastblocksize][csize_0 .. csize_{n-1}] then the blocks.
-DecodedBytes VtkXmlFile::decodeZlib(const XmlArray& a, std::uint64_t count, ByteSource& s,
+// vtkZLibDataCompressor, vtkLZ4DataCompressor, vtkLZMADataCompressor (vtkZLibDataCompressor's header, written by
+// vtkXMLWriter for all three): [nblocks][blocksize][lastblocksize][csize_0 .. csize_{n-1}] then the blocks.
+DecodedBytes VtkXmlFile::decodeCompressed(const XmlArray& a, std::uint64_t count, ByteSource& s,
                                     const std::function<void()>& prepare, const Sink& sink) {
     const std::size_t valueSize = scalarSize(a.type);
     const std::uint64_t expectedBytes = count * valueSize;  // checked by decodeBinary
@@ -517,11 +451,12 @@ DecodedBytes VtkXmlFile::decodeZlib(const XmlArray& a, std::uint64_t count, Byte
     }
     auto blockOut = [&](std::uint64_t b) { return (b + 1 == nblocks && lastSize != 0) ? lastSize : blockSize; };
     for (std::uint64_t b = 0; b < nblocks; ++b) {
-        if (blockOut(b) / kMaxDeflateRatio > inStart[b + 1] - inStart[b] + 1) {
+        if (blockOut(b) / maxCompressionRatio(compressor_) > inStart[b + 1] - inStart[b] + 1) {
             throw errorAtByte(name_, arrayStart,
                               a.what + ": corrupt compression header: block " + std::to_string(b) + " claims to inflate " +
                                   std::to_string(inStart[b + 1] - inStart[b]) + " bytes to " +
-                                  std::to_string(blockOut(b)) + ", more than zlib can compress");
+                                  std::to_string(blockOut(b)) + ", more than " + compressorName(compressor_) +
+                                  " can compress");
         }
     }
     std::vector<std::uint8_t> inStorage;
@@ -536,7 +471,7 @@ DecodedBytes VtkXmlFile::decodeZlib(const XmlArray& a, std::uint64_t count, Byte
     if (!aligned) whole.resize(static_cast<std::size_t>(totalOut));
     const unsigned threads = nblocks >= 16 ? workerCount() : 1;
     parallelRanges(nblocks, threads, [&](std::uint64_t b0, std::uint64_t b1, unsigned) {
-        ZStream zs;
+        BlockDecompressor decompressor(compressor_);
         std::vector<std::uint8_t> scratch;
         for (std::uint64_t b = b0; b < b1; ++b) {
             const std::uint64_t outSize = blockOut(b);
@@ -548,7 +483,7 @@ DecodedBytes VtkXmlFile::decodeZlib(const XmlArray& a, std::uint64_t count, Byte
             } else {
                 dst = whole.data() + b * blockSize;
             }
-            inflateBlock(zs, in.data() + inStart[b], static_cast<std::size_t>(inStart[b + 1] - inStart[b]), dst,
+            decompressor.decompress(in.data() + inStart[b], static_cast<std::size_t>(inStart[b + 1] - inStart[b]), dst,
                          static_cast<std::size_t>(outSize), name_, raw ? inByte + inStart[b] : arrayStart, b, a.what);
             if (aligned) {
                 sink(dst, static_cast<std::size_t>(b * (blockSize / valueSize)), static_cast<std::size_t>(outSize / valueSize));
@@ -605,7 +540,7 @@ void VtkXmlFile::readDoubles(const XmlArray& a, std::uint64_t count, std::vector
         if (where) *where = locatorFor(a, nullptr);
         return;
     }
-    if (count > kMaxDeflateRatio * file_.size() + 1024) {
+    if (count > valueBudget()) {
         throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
     }
     double* dst = nullptr;
@@ -631,7 +566,7 @@ void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<
         if (where) *where = locatorFor(a, nullptr);
         return;
     }
-    if (count > kMaxDeflateRatio * file_.size() + 1024) {
+    if (count > valueBudget()) {
         throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
     }
     std::int64_t* dst = nullptr;

@@ -2,10 +2,12 @@
 // What the VTK XML readers (.vtu, .vtp) share: the document, parsed by pugixml in place with raw appended data
 // cut off (so every element keeps its byte offset in the file, for messages), the <VTKFile> attributes that say
 // how arrays are stored (byte order, header type, compressor, appended encoding), and the decoding of one
-// <DataArray> in any of VTK's formats (ascii, inline base64, appended raw or base64, zlib-compressed or not).
+// <DataArray> in any of VTK's formats (ascii, inline base64, appended raw or base64; uncompressed or compressed
+// with zlib, LZ4 or LZMA).
 // Sizes declared by headers are checked against what the file really holds before anything is allocated.
 #include <pugixml.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -15,17 +17,14 @@
 #include <string_view>
 #include <vector>
 
+#include "io/block_decompress.h"
 #include "io/io_common.h"
 #include "ugvr/error.h"
 #include "ugvr/grid.h"
 
 namespace ugvr::io {
 
-// zlib's deflate cannot compress better than about 1032:1; a block header that claims more is corrupt.
-constexpr std::uint64_t kMaxDeflateRatio = 1032;
-
 enum class ArrayFormat { Ascii, Binary, Appended };
-enum class Compressor { None, ZLib };
 
 // One <DataArray>'s attributes, checked.
 struct XmlArray {
@@ -63,8 +62,12 @@ public:
     [[nodiscard]] pugi::xml_node dataset() const { return dataset_; }
     [[nodiscard]] const std::string& name() const { return name_; }
     [[nodiscard]] std::size_t fileSize() const { return file_.size(); }
-    // The most values (or tuples) a file of this size can hold, compressed at zlib's best ratio.
-    [[nodiscard]] std::uint64_t valueBudget() const { return static_cast<std::uint64_t>(file_.size()) * kMaxDeflateRatio + 1024; }
+    // The most values (or tuples) a file of this size can hold, compressed at its compressor's best ratio.
+    [[nodiscard]] std::uint64_t valueBudget() const {
+        // zlib's ratio at least, so that an uncompressed array too long for the file is reported by the array's check.
+        const std::uint64_t ratio = std::max(maxCompressionRatio(Compressor::ZLib), maxCompressionRatio(compressor_));
+        return static_cast<std::uint64_t>(file_.size()) * ratio + 1024;
+    }
 
     // A <DataArray>'s attributes; an unsupported type is an error (describe) or nullopt with the reason.
     XmlArray describe(pugi::xml_node node, const std::string& what) const;
@@ -108,8 +111,8 @@ private:
     // the caller allocates its output there, never on the word of an unchecked header.
     using Sink = std::function<void(const std::uint8_t*, std::size_t, std::size_t)>;
     DecodedBytes decodeBinary(const XmlArray& a, std::uint64_t count, const std::function<void()>& prepare, const Sink& sink);
-    DecodedBytes decodeZlib(const XmlArray& a, std::uint64_t count, ByteSource& src, const std::function<void()>& prepare,
-                            const Sink& sink);
+    DecodedBytes decodeCompressed(const XmlArray& a, std::uint64_t count, ByteSource& src,
+                                  const std::function<void()>& prepare, const Sink& sink);
     std::pair<const char*, std::size_t> textOf(const XmlArray& a, std::uint64_t* byte) const;
     Locator locatorFor(const XmlArray& a, const DecodedBytes* d) const;
     std::uint64_t readWord(ByteSource& src, const std::string& what);

@@ -11,6 +11,7 @@
 
 #include "io/io_common.h"
 #include "io/vtk_xml_arrays.h"
+#include "io/vtu_reader.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 
@@ -33,7 +34,7 @@ class VtuReader {
 public:
     VtuReader(std::span<const std::uint8_t> bytes, const std::string& name)
         : xml_(bytes, name, "UnstructuredGrid", wrongDatasetType), name_(name) {}
-    RawGrid read();
+    VtuContent read();
 
 private:
     static std::string wrongDatasetType(std::string_view type);
@@ -47,8 +48,8 @@ private:
 
 std::string VtuReader::wrongDatasetType(std::string_view type) {
     if (type == "PUnstructuredGrid") {
-        return "this is a parallel .pvtu index (type=\"PUnstructuredGrid\"), not an UnstructuredGrid: open one of "
-               "the .vtu pieces it lists, or merge them into one .vtu";
+        return "this is a parallel .pvtu index (type=\"PUnstructuredGrid\"), not an UnstructuredGrid: its pieces are "
+               "read through its path (readGrid, readPvtu)";
     }
     return "this is a VTK XML " + datasetDescription(type) +
            "; ugvr reads only UnstructuredGrid (.vtu) files (convert with VTK/ParaView, e.g. "
@@ -174,14 +175,17 @@ void appendArrays(std::vector<DataArray>& into, std::vector<DataArray>& from, bo
     }
 }
 
-RawGrid VtuReader::read() {
+VtuContent VtuReader::read() {
     const pugi::xml_node ug = xml_.dataset();
-    RawGrid grid;
+    VtuContent content;
+    RawGrid& grid = content.grid;
     grid.source = name_;
     const pugi::xml_node firstPiece = ug.child("Piece");
     if (!firstPiece) throw xml_.errorAtNode(ug, "<UnstructuredGrid> holds no <Piece>");
     if (const pugi::xml_node pd = firstPiece.child("PointData")) grid.activePointScalars = pd.attribute("Scalars").value();
     if (const pugi::xml_node cd = firstPiece.child("CellData")) grid.activeCellScalars = cd.attribute("Scalars").value();
+    content.pointArrays = numericArraySignatures(firstPiece.child("PointData"));
+    content.cellArrays = numericArraySignatures(firstPiece.child("CellData"));
 
     std::size_t index = 0;
     for (pugi::xml_node pn : ug.children("Piece")) {
@@ -210,16 +214,40 @@ RawGrid VtuReader::read() {
     }
     grid.pieces = index;
     grid.warnings = xml_.takeWarnings();
-    return grid;
+    return content;
 }
 
 } // namespace
 
-RawGrid readVtu(std::span<const std::uint8_t> bytes, const std::string& name) {
-    return io::readReportingMemory(name, [&] {
+namespace io {
+
+std::vector<ArraySignature> numericArraySignatures(pugi::xml_node parent) {
+    std::vector<ArraySignature> out;
+    for (pugi::xml_node n : parent.children()) {
+        const std::string_view tag = n.name();
+        if (tag != "DataArray" && tag != "PDataArray") continue;
+        const std::string_view type = n.attribute("type").value();
+        if (!scalarTypeFromXml(type)) continue;
+        std::uint64_t components = 1;
+        if (const auto nc = n.attribute("NumberOfComponents")) {
+            if (!parseUInt64(nc.value(), components)) components = 0;
+        }
+        out.push_back({n.attribute("Name").value(), static_cast<int>(components), std::string(type)});
+    }
+    return out;
+}
+
+VtuContent readVtuContent(std::span<const std::uint8_t> bytes, const std::string& name) {
+    return readReportingMemory(name, [&] {
         VtuReader reader(bytes, name);
         return reader.read();
     });
+}
+
+} // namespace io
+
+RawGrid readVtu(std::span<const std::uint8_t> bytes, const std::string& name) {
+    return io::readVtuContent(bytes, name).grid;
 }
 
 } // namespace ugvr

@@ -193,7 +193,7 @@ cases = {
     "cell-type-256.vtu": tiny(types="10 256"),
     "bad-number.vtu": tiny(s="0 1 1.5x 1 3"),
     "float-connectivity.vtu": tiny(conn_type="Float32"),
-    "unsupported-compressor.vtu": tiny(extra_attr=' compressor="vtkLZMADataCompressor"',
+    "unsupported-compressor.vtu": tiny(extra_attr=' compressor="vtkBZip2DataCompressor"',
                                        points_fmt='format="binary"', points="AAAAAAAAAAA="),
     "polydata.vtu": tiny(file_type="PolyData", root="PolyData"),
     "imagedata.vtu": tiny(file_type="ImageData", root="ImageData"),

@@ -2,8 +2,10 @@
 # (.stl, .obj, .vtp: hand-written files, and VTK's writers at test time through make_surface_files.py).
 ugvr_add_gtest(ugvr_io_tests
   fixture_read_test.cpp
+  format_files_test.cpp
   reader_features_test.cpp
   hostile_input_test.cpp
+  msh_reader_test.cpp
   onera_test.cpp
   surface_readers_test.cpp)
-target_link_libraries(ugvr_io_tests PRIVATE ZLIB::ZLIB)
+target_link_libraries(ugvr_io_tests PRIVATE ZLIB::ZLIB PkgConfig::LZ4 PkgConfig::LZMA)

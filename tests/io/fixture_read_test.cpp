@@ -78,7 +78,7 @@ TEST(IoFixtureRead, CoversEveryVariant) {
                           "appended-raw-zlib-u64", "appended-raw-zlib-u32-be", "appended-b64-none-u32",
                           "appended-b64-none-u64-be", "appended-b64-zlib-u64", "appended-b64-zlib-u32-be", "blocks",
                           "f32points", "legacy-ascii-42", "legacy-ascii-51", "legacy-binary-42", "legacy-binary-51",
-                          "legacy-ascii-edited", "pieces-ascii", "pieces-binary"}) {
+                          "legacy-ascii-edited", "pieces-ascii", "pieces-binary", "mixed-lz4", "mixed-lzma"}) {
         EXPECT_TRUE(has(v)) << v;
     }
     EXPECT_GE(files.size(), 28u);

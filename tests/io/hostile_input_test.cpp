@@ -2,6 +2,8 @@
 // never a crash, another exception type, a hang or a giant allocation.
 #include <gtest/gtest.h>
 
+#include <lz4.h>
+#include <lzma.h>
 #include <zlib.h>
 
 #include <cstring>
@@ -121,9 +123,29 @@ std::string zlibOf(const std::string& data) {
     return out;
 }
 
-// One tetrahedron, appended raw, zlib, UInt32 headers; `mutate` may rewrite the compressed points block (its
-// header words: nblocks, blocksize, lastblocksize, csize) before it is placed.
-std::string appendedZlibTet(const std::function<void(std::vector<std::uint32_t>& header, std::string& payload)>& mutate) {
+std::string lz4Of(const std::string& data) {
+    std::string out(static_cast<std::size_t>(LZ4_compressBound(static_cast<int>(data.size()))), '\0');
+    const int n = LZ4_compress_default(data.data(), out.data(), static_cast<int>(data.size()), static_cast<int>(out.size()));
+    out.resize(static_cast<std::size_t>(n));
+    return out;
+}
+
+// As vtkLZMADataCompressor writes a block: an .xz stream with a CRC64 check.
+std::string lzmaOf(const std::string& data) {
+    std::string out(lzma_stream_buffer_bound(data.size()), '\0');
+    std::size_t n = 0;
+    lzma_easy_buffer_encode(6, LZMA_CHECK_CRC64, nullptr, reinterpret_cast<const std::uint8_t*>(data.data()), data.size(),
+                            reinterpret_cast<std::uint8_t*>(out.data()), &n, out.size());
+    out.resize(n);
+    return out;
+}
+
+enum class Packer { ZLib, LZ4, LZMA };
+
+// One tetrahedron, appended raw, compressed (zlib by default), UInt32 headers; `mutate` may rewrite the compressed
+// points block (its header words: nblocks, blocksize, lastblocksize, csize) before it is placed.
+std::string appendedCompressedTet(Packer packer,
+                                  const std::function<void(std::vector<std::uint32_t>& header, std::string& payload)>& mutate) {
     std::string coords;
     for (double v : {0., 0., 0., 1., 0., 0., 0., 1., 0., 0., 0., 1.}) coords.append(reinterpret_cast<const char*>(&v), 8);
     std::string conn, offs, types = std::string(1, '\x0a');
@@ -132,8 +154,11 @@ std::string appendedZlibTet(const std::function<void(std::vector<std::uint32_t>&
         std::int32_t four = 4;
         offs.append(reinterpret_cast<const char*>(&four), 4);
     }
-    auto block = [](const std::string& data, const std::function<void(std::vector<std::uint32_t>&, std::string&)>* m) {
-        std::string payload = zlibOf(data);
+    auto pack = [packer](const std::string& data) {
+        return packer == Packer::ZLib ? zlibOf(data) : packer == Packer::LZ4 ? lz4Of(data) : lzmaOf(data);
+    };
+    auto block = [&](const std::string& data, const std::function<void(std::vector<std::uint32_t>&, std::string&)>* m) {
+        std::string payload = pack(data);
         std::vector<std::uint32_t> h{1, static_cast<std::uint32_t>(data.size()), static_cast<std::uint32_t>(data.size()),
                                      static_cast<std::uint32_t>(payload.size())};
         if (m) (*m)(h, payload);
@@ -144,7 +169,11 @@ std::string appendedZlibTet(const std::function<void(std::vector<std::uint32_t>&
     const std::string pts = block(coords, &mutate);
     const std::string c = block(conn, nullptr), o = block(offs, nullptr), t = block(types, nullptr);
     std::string head = "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\" "
-                       "compressor=\"vtkZLibDataCompressor\"><UnstructuredGrid><Piece NumberOfPoints=\"4\" NumberOfCells=\"1\">"
+                       "compressor=\"" +
+                       std::string(packer == Packer::ZLib  ? "vtkZLibDataCompressor"
+                                   : packer == Packer::LZ4 ? "vtkLZ4DataCompressor"
+                                                           : "vtkLZMADataCompressor") +
+                       "\"><UnstructuredGrid><Piece NumberOfPoints=\"4\" NumberOfCells=\"1\">"
                        "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"appended\" offset=\"0\"/></Points><Cells>"
                        "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"appended\" offset=\"" +
                        std::to_string(pts.size()) +
@@ -154,6 +183,9 @@ std::string appendedZlibTet(const std::function<void(std::vector<std::uint32_t>&
                        std::to_string(pts.size() + c.size() + o.size()) +
                        "\"/></Cells></Piece></UnstructuredGrid><AppendedData encoding=\"raw\">_";
     return head + pts + c + o + t + "</AppendedData></VTKFile>";
+}
+std::string appendedZlibTet(const std::function<void(std::vector<std::uint32_t>& header, std::string& payload)>& mutate) {
+    return appendedCompressedTet(Packer::ZLib, mutate);
 }
 
 struct Case {
@@ -174,8 +206,6 @@ std::vector<Case> cases() {
         {"PolyData", Kind::Vtu, F("wrong-polydata.vtp"), {"PolyData", "UnstructuredGrid"}},
         {"ImageData", Kind::Vtu, F("wrong-imagedata.vti"), {"ImageData", "UnstructuredGrid"}},
         {"pvtu", Kind::Vtu, [] { return replaced(kVtu, "type=\"UnstructuredGrid\"", "type=\"PUnstructuredGrid\""); }, {"parallel"}},
-        {"LZ4", Kind::Vtu, F("mixed-lz4.vtu"), {"unsupported compressor", "vtkLZ4DataCompressor", "zlib"}},
-        {"LZMA", Kind::Vtu, F("mixed-lzma.vtu"), {"unsupported compressor", "vtkLZMADataCompressor"}},
         {"unknown compressor", Kind::Vtu, [] { return replaced(kVtu, "header_type=\"UInt32\"", "header_type=\"UInt32\" compressor=\"vtkFoo\""); }, {"unknown compressor", "vtkFoo"}},
         {"bad byte_order", Kind::Vtu, [] { return replaced(kVtu, "LittleEndian", "MiddleEndian"); }, {"byte_order", "MiddleEndian"}},
         {"bad header_type", Kind::Vtu, [] { return replaced(kVtu, "UInt32", "UInt16"); }, {"header_type", "UInt16"}},
@@ -238,6 +268,28 @@ std::vector<Case> cases() {
              p = zlibOf(more);
              h[3] = static_cast<std::uint32_t>(p.size());
          }); }, {"zlib", "more than the 96 bytes"}},
+        {"LZ4 tet (sanity)", Kind::Vtu, [] { return appendedCompressedTet(Packer::LZ4, [](auto&, auto&) {}); }, {}},
+        {"LZMA tet (sanity)", Kind::Vtu, [] { return appendedCompressedTet(Packer::LZMA, [](auto&, auto&) {}); }, {}},
+        {"LZ4: empty block", Kind::Vtu, [] { return appendedCompressedTet(Packer::LZ4, [](auto& h, auto& p) {
+             p.clear(); h[3] = 0; }); }, {"corrupt LZ4 data in LZ4 block 0"}},
+        {"LZ4: garbage", Kind::Vtu, [] { return appendedCompressedTet(Packer::LZ4, [](auto&, auto& p) {
+             for (auto& c : p) c = '\xff'; }); }, {"corrupt LZ4 data in LZ4 block 0 of the points array"}},
+        {"LZ4: decodes to less", Kind::Vtu, [] { return appendedCompressedTet(Packer::LZ4, [](auto& h, auto& p) {
+             p = lz4Of(std::string(88, 'x')); h[3] = static_cast<std::uint32_t>(p.size()); }); }, {"LZ4", "decodes to 88 bytes", "declares 96"}},
+        {"LZ4: decodes to more", Kind::Vtu, [] { return appendedCompressedTet(Packer::LZ4, [](auto& h, auto& p) {
+             p = lz4Of(std::string(200, 'x')); h[3] = static_cast<std::uint32_t>(p.size()); }); }, {"corrupt LZ4 data", "96 bytes"}},
+        {"LZ4: truncated block", Kind::Vtu, [] { return appendedCompressedTet(Packer::LZ4, [](auto& h, auto& p) {
+             p.resize(p.size() - 3); h[3] = static_cast<std::uint32_t>(p.size()); }); }, {"corrupt LZ4 data"}},
+        {"LZMA: flipped byte (CRC)", Kind::Vtu, [] { return appendedCompressedTet(Packer::LZMA, [](auto&, auto& p) {
+             p[p.size() / 2] ^= 0x10; }); }, {"corrupt LZMA data in LZMA block 0 of the points array"}},
+        {"LZMA: not xz", Kind::Vtu, [] { return appendedCompressedTet(Packer::LZMA, [](auto&, auto& p) {
+             p[0] = 'x'; }); }, {"LZMA", "not an .xz stream"}},
+        {"LZMA: truncated block", Kind::Vtu, [] { return appendedCompressedTet(Packer::LZMA, [](auto& h, auto& p) {
+             p.resize(p.size() - 5); h[3] = static_cast<std::uint32_t>(p.size()); }); }, {"corrupt LZMA data", "truncated"}},
+        {"LZMA: decodes to more", Kind::Vtu, [] { return appendedCompressedTet(Packer::LZMA, [](auto& h, auto& p) {
+             p = lzmaOf(std::string(200, 'x')); h[3] = static_cast<std::uint32_t>(p.size()); }); }, {"corrupt LZMA data", "96 bytes"}},
+        {"LZMA: decodes to less", Kind::Vtu, [] { return appendedCompressedTet(Packer::LZMA, [](auto& h, auto& p) {
+             p = lzmaOf(std::string(88, 'x')); h[3] = static_cast<std::uint32_t>(p.size()); }); }, {"LZMA", "decodes to 88 bytes"}},
         // ---- legacy
         {"valid small vtk (sanity)", Kind::Legacy, [] { return kVtk; }, {}},
         {"valid small 5.1 vtk (sanity)", Kind::Legacy, [] { return kVtk51; }, {}},
@@ -363,6 +415,8 @@ void fuzzFile(const std::string& file, Kind kind, std::size_t truncStep, std::si
 }
 
 TEST(IoHostile, TruncateAndFlipAppendedRawZlib) { fuzzFile("mixed-appended-raw-zlib-u64.vtu", Kind::Vtu, 3, 5); }
+TEST(IoHostile, TruncateAndFlipAppendedRawLz4) { fuzzFile("mixed-lz4.vtu", Kind::Vtu, 3, 5); }
+TEST(IoHostile, TruncateAndFlipBinaryLzma) { fuzzFile("mixed-lzma.vtu", Kind::Vtu, 5, 7); }
 TEST(IoHostile, TruncateAndFlipAppendedRawNoneBigEndian) { fuzzFile("mixed-appended-raw-none-u64-be.vtu", Kind::Vtu, 5, 7); }
 TEST(IoHostile, TruncateAndFlipAppendedBase64) { fuzzFile("mixed-appended-b64-zlib-u32-be.vtu", Kind::Vtu, 5, 7); }
 TEST(IoHostile, TruncateAndFlipBinaryInline) { fuzzFile("mixed-binary-zlib-u64.vtu", Kind::Vtu, 5, 7); }

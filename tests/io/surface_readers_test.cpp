@@ -384,7 +384,7 @@ std::vector<HostileCase> hostileCases() {
              s[s.find("\n_") + 2 + offset + 16 + 5] ^= 0x55;
              return s;
          }, {"zlib"}},
-        {"LZ4", Format::Vtp, [] { return replaced(polyVtp(VtpStorage::BinaryZlib), "vtkZLibDataCompressor", "vtkLZ4DataCompressor"); }, {"unsupported compressor"}},
+        {"LZ4", Format::Vtp, [] { return replaced(polyVtp(VtpStorage::BinaryZlib), "vtkZLibDataCompressor", "vtkLZ4DataCompressor"); }, {"LZ4"}},
     };
 }
 
