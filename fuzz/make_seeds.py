@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Writes the part of the fuzz seed corpora that is generated: small pieces of the real ONERA M6 file
 (data/onera-m6-small.vtu), written by VTK's own writers in the formats users meet most, and the boundary surface
-of one piece as .vtp, .stl and .obj. The rest of the seeds are copies of tests/fixtures/mesh-io files, of the
+of one piece as .vtp, .stl and .obj, and the piece as Gmsh .msh 2.2 and 4.1, ASCII and binary (written by meshio,
+python3-meshio, from the piece's .vtu). The rest of the seeds are copies of tests/fixtures/mesh-io files, of the
 files tests/io/make_surface_files.py writes, and hand-written scenes and surfaces, committed as they are.
 
 Usage: /usr/bin/python3 fuzz/make_seeds.py   (deterministic for a given VTK version; output committed)
@@ -74,6 +75,23 @@ def write_surface(g, directory):
     w.Write()
 
 
+def write_msh(vtu_path, directory):
+    """The .vtu at `vtu_path` as Gmsh .msh 2.2 and 4.1, ASCII and binary, by meshio (skipped without it)."""
+    try:
+        import meshio
+    except ImportError:
+        print("make_seeds: python3-meshio not installed, no .msh seeds written")
+        return
+    import warnings
+    mesh = meshio.read(vtu_path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for fmt, version in (("gmsh22", "22"), ("gmsh", "41")):
+            for binary in (False, True):
+                name = "onera-piece-%s-%s.msh" % (version, "binary" if binary else "ascii")
+                meshio.write(os.path.join(directory, name), mesh, file_format=fmt, binary=binary)
+
+
 def write_vtk(g, path, binary, version42):
     w = vtk.vtkUnstructuredGridWriter()
     w.SetFileName(path)
@@ -100,4 +118,7 @@ write_vtk(g, os.path.join(vtk_dir, "onera-piece-ascii-42.vtk"), False, True)
 surfaces = {kind: os.path.join(HERE, "corpus", kind) for kind in ("vtp", "stl", "obj")}
 for d in surfaces.values():
     os.makedirs(d, exist_ok=True)
-write_surface(onera_piece(1000, 6), surfaces)  # fewer cells: an ASCII STL is 20 times the size of the .vtu
+write_surface(onera_piece(1000, 6), surfaces)
+msh = os.path.join(HERE, "corpus", "msh")
+os.makedirs(msh, exist_ok=True)
+write_msh(os.path.join(vtu, "onera-piece-appended-raw-zlib.vtu"), msh)  # fewer cells: an ASCII STL is 20 times the size of the .vtu
