@@ -1,5 +1,6 @@
 add_executable(ugvr ugvr/main.cpp ugvr/render_command.cpp ugvr/info_command.cpp ugvr/bench_command.cpp ugvr/progress.cpp
-  ugvr/mpi_render.cpp ugvr/output_files.cpp ugvr/render_args.cpp ugvr/isa_option.cpp)
+  ugvr/mpi_render.cpp ugvr/output_files.cpp ugvr/render_args.cpp ugvr/isa_option.cpp
+  ugvr/input_series.cpp)
 target_link_libraries(ugvr PRIVATE ugvr_core CLI11::CLI11)
 target_include_directories(ugvr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD

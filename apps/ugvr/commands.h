@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "input_series.h"
+
 namespace ugvr::cli {
 
 // Options that matter only under mpirun (apps/ugvr/mpi_render.cpp, docs/distributed.md).
@@ -34,12 +36,14 @@ struct RenderArgs {
     std::string isa;  // --isa: forces the kernels (else UGVR_ISA, else the best the processor runs)
     std::string surfaces, surfaceColor;  // --surfaces, --surface-color: over the scene's surfaces
     DistributedArgs mpi;
+    InputArgs in;  // INPUT..., --time, --time-index, --merge-points (`input` is the first)
 };
 void addRenderCommand(CLI::App& app, RenderArgs& args);
 int runRender(const RenderArgs& args);
 
 struct InfoArgs {
     std::string input;
+    InputArgs in;
 };
 void addInfoCommand(CLI::App& app, InfoArgs& args);
 int runInfo(const InfoArgs& args);

@@ -10,12 +10,17 @@ namespace ugvr::cli {
 
 void addInfoCommand(CLI::App& app, InfoArgs& args) {
     CLI::App* cmd = app.add_subcommand("info", "Describe a mesh: cells by type, bounds, arrays and their ranges");
-    cmd->add_option("INPUT", args.input, "mesh file (.vtu or .vtk)")->required();
+    addInputOptions(cmd, args.in, args.input);
 }
 
 int runInfo(const InfoArgs& args) {
-    checkInputFile(args.input, "a mesh file");
-    const RawGrid grid = readGrid(args.input);
+    checkInputs(args.in);
+    const SelectedStep selected = selectInputStep(args.in);
+    if (selected.series.steps.size() > 1) {
+        std::fputs(describeTimeSeries(selected.series).c_str(), stdout);
+        std::printf("step         %zu (t = %g)\n", selected.step, selected.series.steps[selected.step].time);
+    }
+    const RawGrid grid = readInput(args.in, selected);
     std::fputs(describeGrid(grid).c_str(), stdout);
     return 0;
 }

@@ -152,7 +152,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             throw UsageError("--mpi-strategy composite needs --mpi-partition spatial: only convex regions composite in order");
         share.blockCells = a.mpi.blockCells;
 
-        if (root || share.loading == Loading::Every) checkInputFile(a.input, "a mesh file");
+        if (root || share.loading == Loading::Every) checkInputs(a.in);
         checkInputFile(a.scene, "a scene file (JSON)");
         if (root) {
             checkRenderOutputs(a);
@@ -193,7 +193,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     // has none); rank 0's go to every rank.
     std::unique_ptr<SurfaceMesh> surfaceOnRoot;
     const LocalShare local = distributeMesh(comm, share, [&] {
-        const RawGrid grid = readGrid(a.input);
+        const RawGrid grid = readInput(a.in);
         TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
         if (root) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
         return mesh;

@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 
 void addRenderCommand(CLI::App& app, RenderArgs& a) {
     CLI::App* cmd = app.add_subcommand("render", "Render a mesh with a scene file to PNG");
-    cmd->add_option("INPUT", a.input, "mesh file (.vtu or .vtk)")->required();
+    addInputOptions(cmd, a.in, a.input);
     cmd->add_option("--scene", a.scene, "scene file (JSON: camera, transfer function, image; see docs/scene-format.md)")->required();
     cmd->add_option("-o,--output", a.output, "output PNG; with several frames name-0000.png, name-0001.png, ...")
         ->required();
@@ -94,7 +94,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
 int runRender(const RenderArgs& a) {
     applyIsaOption(a.isa);
     if (distributedRender(a)) return runRenderDistributed(a);
-    checkInputFile(a.input, "a mesh file");
+    checkInputs(a.in);
     checkInputFile(a.scene, "a scene file (JSON)");
     checkRenderOutputs(a);
 
@@ -122,7 +122,7 @@ int runRender(const RenderArgs& a) {
     Progress progress(!a.quiet && stderrIsTerminal());
     const auto tLoad = Clock::now();
     progress.phase("loading " + a.input);
-    const RawGrid grid = readGrid(a.input);
+    const RawGrid grid = readInput(a.in);
     TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
     const double loadMs = msSince(tLoad);
     progress.done();

@@ -26,7 +26,8 @@ struct ReadOptions {
 };
 
 // Reads a file by its content (a legacy header, a VTK XML root's type, Gmsh's $MeshFormat) or, failing that, its
-// extension: .vtu, .pvtu, .vtk, .msh. Relative paths inside an index are resolved from the index's folder.
+// extension: .vtu, .pvtu, .vtk, .msh. A .pvd collection gives the step `options` choose (default: the first;
+// ugvr/time_series.h for the steps). Relative paths inside an index are resolved from the index's folder.
 RawGrid readGrid(const std::string& path, const ReadOptions& options = {});
 
 // A .pvtu index and the .vtu pieces it names, read in parallel and joined (the pieces' arrays must match the

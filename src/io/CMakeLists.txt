@@ -13,6 +13,7 @@ target_sources(ugvr_core PRIVATE
   read_grid.cpp
   read_surface.cpp
   stl_reader.cpp
+  time_series.cpp
   vtk_legacy_reader.cpp
   vtk_xml_arrays.cpp
   vtp_reader.cpp

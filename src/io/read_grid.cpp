@@ -9,6 +9,7 @@
 #include "io/file_bytes.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
+#include "ugvr/time_series.h"
 
 namespace ugvr {
 
@@ -55,7 +56,12 @@ RawGrid readGrid(const std::string& path, const ReadOptions& options) {
         if (startsWithSkippingSpace(bytes, "# vtk datafile", true)) return readVtkLegacy(bytes, path);
         if (startsWithSkippingSpace(bytes, "$meshformat", true)) return readMsh(bytes, path, options);
         if (startsWithSkippingSpace(bytes, "<", false)) {
-            if (vtkXmlType(bytes) != "PUnstructuredGrid") return readVtu(bytes, path);
+            const std::string_view type = vtkXmlType(bytes);
+            if (type == "Collection") {
+                const TimeSeries series = openTimeSeries({path});
+                return readTimeStep(series, selectTimeStep(series, options.time, options.timeIndex), options);
+            }
+            if (type != "PUnstructuredGrid") return readVtu(bytes, path);
         } else {
             const std::string ext = lowerExtension(path);
             if (bytes.empty()) throw errorInFile(path, "the file is empty");

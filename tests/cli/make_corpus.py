@@ -385,4 +385,25 @@ write(os.path.join(SCENES, "not-an-object.json"), "[1, 2, 3]\n")
 write(os.path.join(SCENES, "empty.json"), "")
 write(os.path.join(SCENES, "number-overflow.json"), scene_with(lambda s: None).replace('"width": 24', '"width": 1e999'))
 write(os.path.join(SCENES, "unknown-keys.json"), scene_with(lambda s: (s.update({"colour": "red"}), s["camera"].update({"zoom": 2}))))
+# Time series (.pvd, patterns) and Gmsh files: bad ones, and a good series of two steps of tiny.vtu.
+SERIES = os.path.join(OUT, "series")
+
+
+def pvd(datasets):
+    rows = "".join('    <DataSet %s/>\n' % d for d in datasets)
+    return '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n%s  </Collection>\n</VTKFile>\n' % rows
+
+
+write(os.path.join(SERIES, "step_2.vtu"), tiny())
+write(os.path.join(SERIES, "step_10.vtu"), tiny(s="0 1 1 1 2"))
+write(os.path.join(SERIES, "good.pvd"), pvd(['timestep="0" file="step_2.vtu"', 'timestep="0.5" file="step_10.vtu"']))
+write(os.path.join(SERIES, "missing-file.pvd"), pvd(['timestep="0" file="step_2.vtu"', 'timestep="1" file="nowhere.vtu"']))
+write(os.path.join(SERIES, "bad-timestep.pvd"), pvd(['timestep="soon" file="step_2.vtu"']))
+write(os.path.join(SERIES, "no-datasets.pvd"), pvd([]))
+write(os.path.join(SERIES, "nested.pvd"), pvd(['file="good.pvd"']))
+TINY_MSH = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n$EndNodes\n" \
+           "$Elements\n1\n1 4 0 1 2 3 4\n$EndElements\n"
+write(os.path.join(SERIES, "unknown-node.msh"), TINY_MSH.replace("1 4 0 1 2 3 4", "1 4 0 1 2 3 9"))
+write(os.path.join(SERIES, "truncated.msh"), TINY_MSH[:TINY_MSH.index("3 0 1 0")])
+write(os.path.join(SERIES, "version-3.msh"), TINY_MSH.replace("2.2 0 8", "3.0 0 8"))
 print("corpus:", sum(len(fs) for _, _, fs in os.walk(OUT)), "files")

@@ -7,5 +7,6 @@ ugvr_add_gtest(ugvr_io_tests
   hostile_input_test.cpp
   msh_reader_test.cpp
   onera_test.cpp
-  surface_readers_test.cpp)
+  surface_readers_test.cpp
+  time_series_test.cpp)
 target_link_libraries(ugvr_io_tests PRIVATE ZLIB::ZLIB PkgConfig::LZ4 PkgConfig::LZMA)

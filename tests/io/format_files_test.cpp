@@ -215,6 +215,21 @@ TEST(ParallelVtu, AMissingOrBrokenPieceIsAnErrorNamingItAndTheIndex) {
     }
 }
 
+// A .pvd step of several parts is joined as a .pvtu's pieces are: the three pieces as parts of one step.
+TEST(ParallelVtu, PvdPartsGiveTheImageOfTheVtu) {
+    REQUIRE_FORMAT_FILES();
+    writeText(*files / "parts.pvd",
+              "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n"
+              "<DataSet timestep=\"1\" part=\"0\" file=\"pieces3_0.vtu\"/>\n"
+              "<DataSet timestep=\"1\" part=\"1\" file=\"pieces3_1.vtu\"/>\n"
+              "<DataSet timestep=\"1\" part=\"2\" file=\"pieces3_2.vtu\"/>\n"
+              "</Collection>\n</VTKFile>\n");
+    const RawGrid g = readGrid((*files / "parts.pvd").string());
+    EXPECT_EQ(g.pieces, 3u);
+    EXPECT_EQ(g.cellCount(), readGrid(sourceGrid().string()).cellCount());
+    expectSameImage(g);
+}
+
 std::string replacedOnce(std::string s, const std::string& from, const std::string& to) {
     const auto p = s.find(from);
     if (p == std::string::npos) throw std::runtime_error("text not found: " + from);

@@ -1,0 +1,75 @@
+// See input_series.h.
+#include "input_series.h"
+
+#include <cmath>
+
+#include "input_checks.h"
+#include "ugvr/error.h"
+#include "ugvr/mesh_io.h"
+
+namespace ugvr::cli {
+
+namespace {
+
+std::optional<double> timeValue(const InputArgs& in) {
+    if (in.time.empty()) return std::nullopt;
+    std::size_t used = 0;
+    double t = 0;
+    try {
+        t = std::stod(in.time, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used != in.time.size() || !std::isfinite(t)) throw UsageError("--time " + in.time + ": expected a number (a time of the series)");
+    return t;
+}
+
+ReadOptions readOptions(const InputArgs& in) {
+    ReadOptions o;
+    o.mergePoints = in.mergePoints;
+    o.time = timeValue(in);
+    o.timeIndex = in.timeIndex;
+    return o;
+}
+
+} // namespace
+
+void addInputOptions(CLI::App* cmd, InputArgs& in, std::string& first) {
+    cmd->add_option("INPUT", in.inputs,
+                    "mesh file (.vtu, .pvtu, .vtk, .msh), a .pvd collection, or several files or a quoted pattern "
+                    "(\"flow_*.vtu\") of a time series")
+        ->required()
+        ->each([&first](const std::string& s) {
+            if (first.empty()) first = s;
+        });
+    auto* time = cmd->add_option("--time", in.time, "time step of a series (.pvd, several files) or of a .msh's data: the nearest to T");
+    cmd->add_option("--time-index", in.timeIndex, "time step by index (from 0)")->excludes(time);
+    cmd->add_flag("--merge-points", in.mergePoints, "merge points of equal coordinates where pieces or parts are joined (.pvtu, .pvd)");
+}
+
+void checkInputs(const InputArgs& in) {
+    (void)timeValue(in);
+    for (const std::string& path : in.inputs) {
+        const bool pattern = std::filesystem::path(path).filename().string().find_first_of("*?[") != std::string::npos;
+        if (pattern && !std::filesystem::exists(path)) {
+            if (in.inputs.size() > 1) throw UsageError(path + ": a pattern must be the only input");
+            continue;  // matched when the series is opened
+        }
+        checkInputFile(path, "a mesh file");
+    }
+}
+
+SelectedStep selectInputStep(const InputArgs& in) {
+    SelectedStep s{openTimeSeries(in.inputs), 0};
+    // One file: its own time steps, if any (a .msh's data), take the options.
+    if (s.series.steps.size() > 1) s.step = selectTimeStep(s.series, timeValue(in), in.timeIndex);
+    return s;
+}
+
+RawGrid readInput(const InputArgs& in, const SelectedStep& selected) {
+    return readTimeStep(selected.series, selected.step, readOptions(in));
+}
+
+RawGrid readInput(const InputArgs& in) { return readInput(in, selectInputStep(in)); }
+
+} // namespace ugvr::cli
