@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 
 void addBenchCommand(CLI::App& app, BenchArgs& a) {
     CLI::App* cmd = app.add_subcommand("bench", "Time the renderer over parameter sweeps (the paper's experiments) into CSV");
-    cmd->add_option("INPUT", a.input, "mesh file (.vtu or .vtk)")->required();
+    cmd->add_option("INPUT", a.input, "mesh file (.vtu, .pvtu, .vtk, .msh; a .pvd: its first step)")->required();
     cmd->add_option("--scene", a.scene, "scene file")->required();
     cmd->add_option("--sweep", a.sweeps,
                     "NAME=V1,V2,... (repeatable; cross product). Names: projectors, mergers, threads (as render --threads: "
