@@ -19,8 +19,9 @@ struct ReadOptions {
     // coordinates. Off, the points on the pieces' common faces are kept once per piece (the cells are disjoint,
     // so the image is the same; merging saves memory and lets cell splitting see the shared faces).
     bool mergePoints = false;
-    // Files with time steps inside (Gmsh $NodeData / $ElementData): the step nearest `time`, or step
-    // `timeIndex` (from 0); neither: the last. Files without steps ignore both.
+    // Time steps: of a .pvd (neither given: its first step, as ParaView opens it) or of a Gmsh file's
+    // $NodeData / $ElementData (neither given: the last). The step nearest `time`, or step `timeIndex` (from 0).
+    // Files without steps ignore both.
     std::optional<double> time;
     std::optional<std::size_t> timeIndex;
 };
