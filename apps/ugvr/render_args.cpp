@@ -17,7 +17,7 @@ void checkRenderOutputs(const RenderArgs& a) {
     if (!a.stats.empty()) checkOutputFolder(a.stats, "--stats");
     for (const std::string* out : {&a.output, &a.stats}) {
         if (out->empty()) continue;
-        checkNotAnInput(*out, a.input, out == &a.output ? "output" : "--stats");
+        for (const std::string& input : a.in.inputs) checkNotAnInput(*out, input, out == &a.output ? "output" : "--stats");
         checkNotAnInput(*out, a.scene, out == &a.output ? "output" : "--stats");
     }
 }
