@@ -44,7 +44,7 @@ void addInputOptions(CLI::App* cmd, InputArgs& in, std::string& first) {
         });
     auto* time = cmd->add_option("--time", in.time, "time step of a series (.pvd, several files) or of a .msh's data: the nearest to T");
     cmd->add_option("--time-index", in.timeIndex, "time step by index (from 0)")->excludes(time);
-    cmd->add_flag("--merge-points", in.mergePoints, "merge points of equal coordinates where pieces or parts are joined (.pvtu, .pvd)");
+    cmd->add_flag("--merge-points", in.mergePoints, "merge points of equal coordinates where pieces or parts are joined (.vtu pieces, .pvtu, .pvd)");
 }
 
 void checkInputs(const InputArgs& in) {

@@ -15,8 +15,8 @@ namespace ugvr {
 
 // How to read a file beyond its own content.
 struct ReadOptions {
-    // Grids joined from several files (.pvtu pieces, .pvd parts): merge the points with exactly equal
-    // coordinates. Off, the points on the pieces' common faces are kept once per piece (the cells are disjoint,
+    // Grids joined from pieces (a .vtu's <Piece>s, .pvtu pieces, .pvd parts): merge the points with exactly
+    // equal coordinates. Off, the points on the pieces' common faces are kept once per piece (the cells are disjoint,
     // so the image is the same; merging saves memory and lets cell splitting see the shared faces).
     bool mergePoints = false;
     // Time steps: of a .pvd (neither given: its first step, as ParaView opens it) or of a Gmsh file's

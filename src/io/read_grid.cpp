@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "io/file_bytes.h"
+#include "io/grid_join.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/time_series.h"
@@ -41,6 +42,12 @@ std::string_view vtkXmlType(std::span<const std::uint8_t> d) {
     return q == std::string_view::npos ? std::string_view{} : tag.substr(t + 7, q - t - 7);
 }
 
+// A .vtu of several <Piece>s has the points of their common faces once per piece, as a .pvtu has.
+RawGrid withMergedPieces(RawGrid grid, const ReadOptions& options) {
+    if (options.mergePoints && grid.pieces > 1) io::mergeEqualPoints(grid);
+    return grid;
+}
+
 std::string lowerExtension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
@@ -61,11 +68,11 @@ RawGrid readGrid(const std::string& path, const ReadOptions& options) {
                 const TimeSeries series = openTimeSeries({path});
                 return readTimeStep(series, selectTimeStep(series, options.time, options.timeIndex), options);
             }
-            if (type != "PUnstructuredGrid") return readVtu(bytes, path);
+            if (type != "PUnstructuredGrid") return withMergedPieces(readVtu(bytes, path), options);
         } else {
             const std::string ext = lowerExtension(path);
             if (bytes.empty()) throw errorInFile(path, "the file is empty");
-            if (ext == ".vtu") return readVtu(bytes, path);
+            if (ext == ".vtu") return withMergedPieces(readVtu(bytes, path), options);
             if (ext == ".vtk") return readVtkLegacy(bytes, path);
             if (ext == ".msh") return readMsh(bytes, path, options);
             throw errorInFile(path, "unknown file format: expected a VTK XML UnstructuredGrid (.vtu), a parallel index "

@@ -263,6 +263,30 @@ TEST(ParallelVtu, SourcesAreRelativeToTheIndexOrAbsolute) {
     EXPECT_EQ(g.cellCount(), readGrid(index.string()).cellCount());
 }
 
+// Two <Piece>s of one .vtu, a tetrahedron each, sharing a face: --merge-points leaves 5 points, the shared
+// face's ids the same in both cells, and the point data of the first piece.
+TEST(ParallelVtu, MergePointsJoinsTheSharedPointsOfVtuPieces) {
+    auto piece = [](const char* points, const char* s) {
+        return std::string("<Piece NumberOfPoints=\"4\" NumberOfCells=\"1\"><PointData><DataArray type=\"Float64\" Name=\"s\" "
+                           "format=\"ascii\">") + s + "</DataArray></PointData><Points><DataArray type=\"Float64\" "
+                           "NumberOfComponents=\"3\" format=\"ascii\">" + points + "</DataArray></Points><Cells>"
+                           "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">0 1 2 3</DataArray>"
+                           "<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">4</DataArray>"
+                           "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">10</DataArray></Cells></Piece>";
+    };
+    const TempDir dir;
+    writeText(dir / "two.vtu", "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\"><UnstructuredGrid>" +
+                                   piece("0 0 0 1 0 0 0 1 0 0 0 1", "1 2 3 4") + piece("0 0 -1 0 1 -0 1 0 0 0 0 0", "9 8 7 6") +
+                                   "</UnstructuredGrid></VTKFile>");
+    EXPECT_EQ(readGrid((dir / "two.vtu").string()).pointCount(), 8u);
+    ReadOptions merge;
+    merge.mergePoints = true;
+    const RawGrid g = readGrid((dir / "two.vtu").string(), merge);
+    ASSERT_EQ(g.pointCount(), 5u);
+    EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, 3, 4, 2, 1, 0}));
+    EXPECT_EQ(g.pointData.at(0).values, (std::vector<double>{1, 2, 3, 4, 9}));
+}
+
 TEST(ParallelVtu, HostileIndexes) {
     const TempDir dir;
     const std::string head = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"0.1\">\n";
