@@ -2,6 +2,7 @@
 // Pieces shared by the mesh and surface readers: scalar types and their bulk conversion (memcpy + byte swap,
 // no per-value virtual calls), ASCII number scanning with std::from_chars, file positions for messages, and
 // the check of a grid's cell structure (offsets, types, vertex counts, index ranges).
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -96,6 +97,21 @@ bool parseUInt64(std::string_view token, std::uint64_t& out);
 // The bytes of a text file without a leading UTF-8 byte order mark (some Windows programs write one).
 [[nodiscard]] inline std::span<const std::uint8_t> withoutByteOrderMark(std::span<const std::uint8_t> d) {
     return d.size() >= 3 && d[0] == 0xEF && d[1] == 0xBB && d[2] == 0xBF ? d.subspan(3) : d;
+}
+
+// The type="..." of a VTK XML file's <VTKFile> root, looked for in its first 4 KB ("" when not there): the
+// readers are chosen by it (UnstructuredGrid, PUnstructuredGrid, Collection).
+[[nodiscard]] inline std::string_view vtkXmlRootType(std::span<const std::uint8_t> d) {
+    const std::string_view head(reinterpret_cast<const char*>(d.data()), std::min<std::size_t>(d.size(), 4096));
+    const std::size_t root = head.find("<VTKFile");
+    if (root == std::string_view::npos) return {};
+    const std::size_t end = std::min(head.find('>', root), head.size());
+    for (std::size_t t = head.find("type=\"", root); t < end; t = head.find("type=\"", t + 1)) {
+        if (!isSpace(static_cast<unsigned char>(head[t - 1]))) continue;  // not header_type="..."
+        const std::size_t q = head.find('"', t + 6);
+        return q < end ? head.substr(t + 6, q - t - 6) : std::string_view{};
+    }
+    return {};
 }
 
 // A token of a text file, for a message: quoted, cut to 40 characters, bytes that are not printable as \xNN.

@@ -8,6 +8,7 @@
 
 #include "io/file_bytes.h"
 #include "io/grid_join.h"
+#include "io/io_common.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/time_series.h"
@@ -27,19 +28,6 @@ bool startsWithSkippingSpace(std::span<const std::uint8_t> d, std::string_view p
         if (c != prefix[i]) return false;
     }
     return true;
-}
-
-// The type="..." of an XML file's <VTKFile> root, found in its first kilobytes ("" when not there).
-std::string_view vtkXmlType(std::span<const std::uint8_t> d) {
-    const std::string_view head(reinterpret_cast<const char*>(d.data()), std::min<std::size_t>(d.size(), 4096));
-    const std::size_t root = head.find("<VTKFile");
-    if (root == std::string_view::npos) return {};
-    const std::size_t end = head.find('>', root);
-    const std::string_view tag = head.substr(root, end == std::string_view::npos ? std::string_view::npos : end - root);
-    const std::size_t t = tag.find(" type=\"");
-    if (t == std::string_view::npos) return {};
-    const std::size_t q = tag.find('"', t + 7);
-    return q == std::string_view::npos ? std::string_view{} : tag.substr(t + 7, q - t - 7);
 }
 
 // A .vtu of several <Piece>s has the points of their common faces once per piece, as a .pvtu has.
@@ -63,7 +51,7 @@ RawGrid readGrid(const std::string& path, const ReadOptions& options) {
         if (startsWithSkippingSpace(bytes, "# vtk datafile", true)) return readVtkLegacy(bytes, path);
         if (startsWithSkippingSpace(bytes, "$meshformat", true)) return readMsh(bytes, path, options);
         if (startsWithSkippingSpace(bytes, "<", false)) {
-            const std::string_view type = vtkXmlType(bytes);
+            const std::string_view type = io::vtkXmlRootType(bytes);
             if (type == "Collection") {
                 const TimeSeries series = openTimeSeries({path});
                 return readTimeStep(series, selectTimeStep(series, options.time, options.timeIndex), options);

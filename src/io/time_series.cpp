@@ -70,20 +70,9 @@ std::vector<std::string> matchPattern(const std::string& pattern) {
     return files;
 }
 
-std::string_view xmlRootType(std::span<const std::uint8_t> d) {
-    const std::string_view head(reinterpret_cast<const char*>(d.data()), std::min<std::size_t>(d.size(), 4096));
-    const std::size_t root = head.find("<VTKFile");
-    if (root == std::string_view::npos) return {};
-    const std::size_t t = head.find(" type=\"", root);
-    const std::size_t gt = head.find('>', root);
-    if (t == std::string_view::npos || (gt != std::string_view::npos && t > gt)) return {};
-    const std::size_t q = head.find('"', t + 7);
-    return q == std::string_view::npos ? std::string_view{} : head.substr(t + 7, q - t - 7);
-}
-
 bool isCollection(const std::string& path) {
     const io::FileBytes file(path, "a mesh file");
-    return xmlRootType(file.bytes()) == "Collection";
+    return io::vtkXmlRootType(file.bytes()) == "Collection";
 }
 
 TimeSeries readPvd(const std::string& path) {

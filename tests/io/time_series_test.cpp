@@ -138,6 +138,10 @@ TEST(TimeSeries, HostileCollections) {
         EXPECT_NE(e.find(c.expect), std::string::npos) << c.expect << "\n" << e;
     }
     writeFile(dir / "ok.pvd", pvd("<DataSet file=\"a.vtu\"/>\n"));
+    // The root's attributes on lines of their own, header_type before type: still a collection.
+    writeFile(dir / "lines.pvd", "<VTKFile header_type=\"UInt64\"\n  type=\"Collection\">\n<Collection>\n<DataSet file=\"a.vtu\"/>\n"
+                                 "</Collection>\n</VTKFile>\n");
+    EXPECT_EQ(firstScalar(readGrid((dir / "lines.pvd").string())), 1.0);
     EXPECT_NE(errorOf([&] { (void)openTimeSeries({(dir / "ok.pvd").string(), (dir / "a.vtu").string()}); }).find("give it alone"),
               std::string::npos);
 }
