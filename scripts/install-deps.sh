@@ -7,6 +7,7 @@ packages=(
   build-essential cmake pkg-config git
   libpugixml-dev        # XML (.vtu)
   zlib1g-dev            # inflate (zlib-compressed .vtu)
+  liblz4-dev liblzma-dev  # the LZ4 and LZMA compressors of .vtu/.vtp (vtkLZ4DataCompressor, vtkLZMADataCompressor)
   libpng-dev            # PNG output
   libfreetype-dev       # antialiased text of the legend and labels
   fonts-dejavu-core     # DejaVu Sans, the font of the legend and labels (found at run time)
@@ -19,6 +20,7 @@ packages=(
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev      # microbenchmarks
   python3-vtk9 python3-numpy  # test fixtures written by VTK's own writers; VTK comparison benchmark
+  python3-meshio        # Gmsh .msh test fixtures and fuzz seeds, written by meshio's Gmsh writers
   qemu-user valgrind    # the kernels on a processor without AVX-512, emulated (scripts/ci-other-processors.sh)
 )
 if [[ "${UGVR_WITH_MPI:-1}" == 1 ]]; then

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "annotation_options.h"
+#include "input_series.h"
 
 namespace ugvr::cli {
 
@@ -51,6 +52,7 @@ struct RenderArgs {
     std::string camera;  // --camera FILE.pvcc: ParaView's camera over the scene's
     DistributedArgs mpi;
     LookArgs look;
+    InputArgs in;  // INPUT..., --time, --time-index, --merge-points (`input` is the first)
 };
 void addRenderCommand(CLI::App& app, RenderArgs& args);
 int runRender(const RenderArgs& args);
@@ -61,6 +63,7 @@ int runScene(const RenderArgs& args);
 
 struct InfoArgs {
     std::string input;
+    InputArgs in;
 };
 void addInfoCommand(CLI::App& app, InfoArgs& args);
 int runInfo(const InfoArgs& args);

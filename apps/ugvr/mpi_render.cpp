@@ -158,7 +158,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             throw UsageError("--mpi-strategy composite needs --mpi-partition spatial: only convex regions composite in order");
         share.blockCells = a.mpi.blockCells;
 
-        if (root || share.loading == Loading::Every) checkInputFile(a.input, "a mesh file");
+        if (root || share.loading == Loading::Every) checkInputs(a.in);
         // The automatic scene and the options over a scene need the whole mesh, which only rank 0 may hold.
         if (a.scene.empty())
             throw UsageError("--scene is required under mpirun: write the automatic scene first with `ugvr scene " + a.input +
@@ -209,7 +209,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     // has none); rank 0's go to every rank.
     std::unique_ptr<SurfaceMesh> surfaceOnRoot;
     const LocalShare local = distributeMesh(comm, share, [&] {
-        const RawGrid grid = readGrid(a.input);
+        const RawGrid grid = readInput(a.in);
         TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
         if (root) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
         if (root) meshBounds = mesh.bounds;

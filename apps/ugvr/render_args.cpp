@@ -21,7 +21,7 @@ void checkRenderOutputs(const RenderArgs& a) {
     if (!a.stats.empty()) checkOutputFolder(a.stats, "--stats");
     for (const std::string* out : {&a.output, &a.stats}) {
         if (out->empty() || *out == "-") continue;
-        checkNotAnInput(*out, a.input, out == &a.output ? "output" : "--stats");
+        for (const std::string& input : a.in.inputs) checkNotAnInput(*out, input, out == &a.output ? "output" : "--stats");
         if (!a.scene.empty() && a.scene != "-") checkNotAnInput(*out, a.scene, out == &a.output ? "output" : "--stats");
     }
     // After the path checks (a folder or an input named as the output is the more telling message).

@@ -34,7 +34,7 @@ namespace fs = std::filesystem;
 
 void addRenderCommand(CLI::App& app, RenderArgs& a) {
     CLI::App* cmd = app.add_subcommand("render", "Render a mesh to PNG, JPEG, MP4 or WebM, with a scene file or the automatic scene");
-    cmd->add_option("INPUT", a.input, "mesh file (.vtu or .vtk)")->required();
+    addInputOptions(cmd, a.in, a.input);
     cmd->add_option("--scene", a.scene,
                     "scene file (JSON: camera, transfer function, image; see docs/scene-format.md); - reads it from the "
                     "standard input; without it the automatic scene (`ugvr scene` prints it)");
@@ -111,7 +111,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
 int runRender(const RenderArgs& a) {
     applyIsaOption(a.isa);
     if (distributedRender(a)) return runRenderDistributed(a);
-    checkInputFile(a.input, "a mesh file");
+    checkInputs(a.in);
     checkSceneInput(a.scene);
     checkRenderOutputs(a);
     Scene scene = sceneBeforeMesh(a);
@@ -136,7 +136,7 @@ int runRender(const RenderArgs& a) {
     Progress progress(!a.quiet && stderrIsTerminal());
     const auto tLoad = Clock::now();
     progress.phase("loading " + a.input);
-    const RawGrid grid = readGrid(a.input);
+    const RawGrid grid = readInput(a.in);
     TetMesh mesh = meshAndScene(a, grid, scene);
     const double loadMs = msSince(tLoad);
     progress.done();

@@ -1,13 +1,17 @@
 // readGrid: loads a file into memory and hands it to the reader its content (or, failing that, its extension)
 // calls for.
+#include <algorithm>
 #include <filesystem>
 #include <span>
 #include <string>
 #include <string_view>
 
 #include "io/file_bytes.h"
+#include "io/grid_join.h"
+#include "io/io_common.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
+#include "ugvr/time_series.h"
 
 namespace ugvr {
 
@@ -26,19 +30,44 @@ bool startsWithSkippingSpace(std::span<const std::uint8_t> d, std::string_view p
     return true;
 }
 
-} // namespace
+// A .vtu of several <Piece>s has the points of their common faces once per piece, as a .pvtu has.
+RawGrid withMergedPieces(RawGrid grid, const ReadOptions& options) {
+    if (options.mergePoints && grid.pieces > 1) io::mergeEqualPoints(grid);
+    return grid;
+}
 
-RawGrid readGrid(const std::string& path) {
-    const io::FileBytes file(path, "a mesh file");
-    const std::span<const std::uint8_t> bytes = file.bytes();
-    if (startsWithSkippingSpace(bytes, "# vtk datafile", true)) return readVtkLegacy(bytes, path);
-    if (startsWithSkippingSpace(bytes, "<", false)) return readVtu(bytes, path);
+std::string lowerExtension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
-    if (bytes.empty()) throw errorInFile(path, "the file is empty");
-    if (ext == ".vtu") return readVtu(bytes, path);
-    if (ext == ".vtk") return readVtkLegacy(bytes, path);
-    throw errorInFile(path, "unknown file format: expected a VTK XML UnstructuredGrid (.vtu) or a legacy VTK (.vtk) file");
+    return ext;
+}
+
+} // namespace
+
+RawGrid readGrid(const std::string& path, const ReadOptions& options) {
+    {
+        const io::FileBytes file(path, "a mesh file");
+        const std::span<const std::uint8_t> bytes = file.bytes();
+        if (startsWithSkippingSpace(bytes, "# vtk datafile", true)) return readVtkLegacy(bytes, path);
+        if (startsWithSkippingSpace(bytes, "$meshformat", true)) return readMsh(bytes, path, options);
+        if (startsWithSkippingSpace(bytes, "<", false)) {
+            const std::string_view type = io::vtkXmlRootType(bytes);
+            if (type == "Collection") {
+                const TimeSeries series = openTimeSeries({path});
+                return readTimeStep(series, selectTimeStep(series, options.time, options.timeIndex), options);
+            }
+            if (type != "PUnstructuredGrid") return withMergedPieces(readVtu(bytes, path), options);
+        } else {
+            const std::string ext = lowerExtension(path);
+            if (bytes.empty()) throw errorInFile(path, "the file is empty");
+            if (ext == ".vtu") return withMergedPieces(readVtu(bytes, path), options);
+            if (ext == ".vtk") return readVtkLegacy(bytes, path);
+            if (ext == ".msh") return readMsh(bytes, path, options);
+            throw errorInFile(path, "unknown file format: expected a VTK XML UnstructuredGrid (.vtu), a parallel index "
+                                    "(.pvtu), a legacy VTK (.vtk) or a Gmsh (.msh) file");
+        }
+    }
+    return readPvtu(path, options);  // the index's bytes are released first: the pieces may be large
 }
 
 } // namespace ugvr
