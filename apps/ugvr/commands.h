@@ -50,6 +50,7 @@ struct RenderArgs {
     std::string surfaces, surfaceColor;  // --surfaces, --surface-color: over the scene's surfaces
     AnnotationArgs annotation;           // --legend, --title, --axes, --font
     std::string camera;  // --camera FILE.pvcc: ParaView's camera over the scene's
+    std::string pvcc;    // ugvr scene --pvcc FILE.pvcc: the camera written for ParaView
     DistributedArgs mpi;
     LookArgs look;
     InputArgs in;  // INPUT..., --time, --time-index, --merge-points (`input` is the first)

@@ -5,7 +5,9 @@
 #include "commands.h"
 #include "input_checks.h"
 #include "scene_setup.h"
+#include "output_files.h"
 #include "ugvr/mesh_io.h"
+#include "ugvr/paraview_camera.h"
 #include "ugvr/scene_writer.h"
 
 namespace ugvr::cli {
@@ -23,6 +25,7 @@ void addSceneCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_option("--surfaces", a.surfaces, "opaque surfaces: walls, boundary, none, or a surface file (.vtp, .stl, .obj)");
     cmd->add_option("--surface-color", a.surfaceColor, "the surfaces' colour: R,G,B in 0..1, or field");
     cmd->add_option("--orbit", a.orbit, "a full turn of the camera about view_up in N frames")->check(CLI::Range(1, 100000));
+    cmd->add_option("--pvcc", a.pvcc, "also write the camera as a ParaView camera file (.pvcc: Load Camera in ParaView's camera dialog)");
     cmd->add_flag("--quiet", a.quiet, "do not report the field chosen");
     addSceneOptions(*cmd, a);
     addAnnotationOptions(*cmd, a.annotation);
@@ -30,9 +33,11 @@ void addSceneCommand(CLI::App& app, RenderArgs& a) {
 
 int runScene(const RenderArgs& a) {
     checkInputFile(a.input, "a mesh file");
+    if (!a.pvcc.empty()) checkOutputFolder(a.pvcc, "--pvcc");
     Scene scene = sceneBeforeMesh(a);
     const RawGrid grid = readGrid(a.input);
     (void)meshAndScene(a, grid, scene);
+    if (!a.pvcc.empty()) writeTextAtomically(a.pvcc, paraViewCameraXml(scene.camera));
     std::fputs(sceneToJson(scene).c_str(), stdout);
     return 0;
 }

@@ -15,4 +15,9 @@ namespace ugvr {
 CameraSpec parseParaViewCamera(const std::string& xmlText, const std::string& name);
 CameraSpec loadParaViewCamera(const std::string& path);
 
+// The camera as a .pvcc file that ParaView's camera dialog loads ("Load Camera"): its six properties, also
+// CenterOfRotation (the focal point) as ParaView writes it, numbers in full precision (%.17g), so that
+// parseParaViewCamera gives the camera back bit for bit.
+std::string paraViewCameraXml(const CameraSpec& camera);
+
 } // namespace ugvr

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -156,6 +157,39 @@ CameraSpec loadParaViewCamera(const std::string& path) {
     }
     if (in.bad()) throw InputError(path + ": cannot read the camera file");
     return parseParaViewCamera(text, path);
+}
+
+namespace {
+
+std::string fullPrecision(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return text;
+}
+
+std::string propertyXml(const std::string& name, const std::vector<double>& values) {
+    std::string xml = "    <Property name=\"" + name + "\" id=\"1." + name + "\" number_of_elements=\"" +
+                      std::to_string(values.size()) + "\">\n";
+    for (std::size_t i = 0; i < values.size(); ++i)
+        xml += "      <Element index=\"" + std::to_string(i) + "\" value=\"" + fullPrecision(values[i]) + "\"/>\n";
+    return xml + "    </Property>\n";
+}
+
+} // namespace
+
+std::string paraViewCameraXml(const CameraSpec& c) {
+    std::string xml = "<?xml version=\"1.0\"?>\n"
+                      "<PVCameraConfiguration description=\"ParaView camera configuration\" version=\"1.0\">\n"
+                      "  <Proxy group=\"views\" type=\"RenderView\" id=\"1\" servers=\"21\">\n";
+    const auto vec = [](const Vec3& v) { return std::vector<double>{v.x, v.y, v.z}; };
+    xml += propertyXml("CameraPosition", vec(c.position));
+    xml += propertyXml("CameraFocalPoint", vec(c.focalPoint));
+    xml += propertyXml("CameraViewUp", vec(c.viewUp));
+    xml += propertyXml("CenterOfRotation", vec(c.focalPoint));
+    xml += propertyXml("CameraViewAngle", {c.viewAngleDeg});
+    xml += propertyXml("CameraParallelScale", {c.parallelScale});
+    xml += propertyXml("CameraParallelProjection", {c.parallel ? 1.0 : 0.0});
+    return xml + "  </Proxy>\n</PVCameraConfiguration>\n";
 }
 
 } // namespace ugvr

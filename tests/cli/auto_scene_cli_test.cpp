@@ -104,6 +104,27 @@ TEST(AutoSceneCli, PrintedSceneKeepsTheAnnotationsAndTheOrbit) {
     EXPECT_NE(printed.out.find("\"frames\": 12"), std::string::npos) << printed.out;
 }
 
+// `ugvr scene --pvcc` writes the camera for ParaView; `render --camera` of that file renders the same image.
+TEST(AutoSceneCli, WrittenParaViewCameraRendersTheSameImage) {
+    const ugvr::test::TempDir dir;
+    const std::vector<std::string> look{"--view", "+y", "--zoom", "1.3", "--azimuth", "25", "--width", "240", "--height", "180"};
+    std::vector<std::string> scene{"scene", kMesh.string(), "--pvcc", (dir / "view.pvcc").string()};
+    scene.insert(scene.end(), look.begin(), look.end());
+    const Ran printed = ugvr(scene, dir);
+    ASSERT_EQ(printed.status, 0) << printed.err;
+    std::ofstream(dir / "scene.json") << printed.out;
+    ASSERT_TRUE(fs::exists(dir / "view.pvcc"));
+    ASSERT_EQ(ugvr({"render", kMesh.string(), "--scene", (dir / "scene.json").string(), "-o", (dir / "a.png").string(), "--quiet"}, dir).status, 0);
+    const Ran withCamera = ugvr({"render", kMesh.string(), "--scene", (dir / "scene.json").string(), "--camera",
+                                 (dir / "view.pvcc").string(), "-o", (dir / "b.png").string(), "--quiet"}, dir);
+    ASSERT_EQ(withCamera.status, 0) << withCamera.err;
+    EXPECT_TRUE(readFile(dir / "a.png") == readFile(dir / "b.png"));
+    // A folder that does not exist is refused before the mesh is read.
+    const Ran bad = ugvr({"scene", kMesh.string(), "--pvcc", (dir / "missing" / "v.pvcc").string()}, dir);
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_NE(bad.err.find("--pvcc"), std::string::npos) << bad.err;
+}
+
 TEST(AutoSceneCli, OptionsApplyOverAGivenScene) {
     const ugvr::test::TempDir dir;
     const fs::path given = ugvr::test::bundledDataDir() / "onera-small-default.json";

@@ -35,6 +35,37 @@ TEST(ParaViewCamera, ReadsWhatParaViewSaves) {
     EXPECT_DOUBLE_EQ(view.tanY, 0.75);
 }
 
+// What ugvr writes for ParaView reads back bit for bit, in ParaView's layout (the file ParaView saved, parsed,
+// written and parsed again, gives the same camera), for awkward values too.
+TEST(ParaViewCamera, WrittenFilesReadBackExactly) {
+    for (const char* file : {"/perspective.pvcc", "/parallel.pvcc"}) {
+        const CameraSpec c = loadParaViewCamera(camerasDir() + file);
+        const std::string xml = paraViewCameraXml(c);
+        EXPECT_NE(xml.find("<PVCameraConfiguration"), std::string::npos);
+        EXPECT_NE(xml.find("<Property name=\"CenterOfRotation\""), std::string::npos);
+        const CameraSpec back = parseParaViewCamera(xml, "written.pvcc");
+        expectVec(back.position, c.position.x, c.position.y, c.position.z);
+        expectVec(back.focalPoint, c.focalPoint.x, c.focalPoint.y, c.focalPoint.z);
+        expectVec(back.viewUp, c.viewUp.x, c.viewUp.y, c.viewUp.z);
+        EXPECT_EQ(back.viewAngleDeg, c.viewAngleDeg);
+        EXPECT_EQ(back.parallel, c.parallel);
+        EXPECT_EQ(back.parallelScale, c.parallelScale);
+    }
+    CameraSpec odd;
+    odd.position = {0.1 + 0.2, -1e-300, 1.0 / 3.0};
+    odd.focalPoint = {6.02214076e23, 2.0 / 7.0, -0.0};
+    odd.viewUp = {0.2787, 0.3547, 0.8925};
+    odd.viewAngleDeg = 17.123456789012345;
+    odd.parallel = true;
+    odd.parallelScale = 1e-7;
+    const CameraSpec back = parseParaViewCamera(paraViewCameraXml(odd), "odd.pvcc");
+    expectVec(back.position, odd.position.x, odd.position.y, odd.position.z);
+    expectVec(back.focalPoint, odd.focalPoint.x, odd.focalPoint.y, odd.focalPoint.z);
+    EXPECT_EQ(back.viewAngleDeg, odd.viewAngleDeg);
+    EXPECT_TRUE(back.parallel);
+    EXPECT_EQ(back.parallelScale, odd.parallelScale);
+}
+
 TEST(ParaViewCamera, DefaultsAsParaView) {
     const CameraSpec c = parseParaViewCamera(
         "<PVCameraConfiguration version=\"1.0\"><Proxy group=\"views\" type=\"RenderView\">"
