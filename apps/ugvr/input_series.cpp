@@ -12,7 +12,7 @@ namespace ugvr::cli {
 namespace {
 
 std::optional<double> timeValue(const InputArgs& in) {
-    if (in.time.empty()) return std::nullopt;
+    if (in.time.empty() || allTimeSteps(in)) return std::nullopt;
     std::size_t used = 0;
     double t = 0;
     try {
@@ -20,7 +20,8 @@ std::optional<double> timeValue(const InputArgs& in) {
     } catch (const std::exception&) {
         used = 0;
     }
-    if (used != in.time.size() || !std::isfinite(t)) throw UsageError("--time " + in.time + ": expected a number (a time of the series)");
+    if (used != in.time.size() || !std::isfinite(t))
+        throw UsageError("--time " + in.time + ": expected a number (a time of the series), or all (ugvr render: one frame per step)");
     return t;
 }
 
@@ -34,6 +35,10 @@ ReadOptions readOptions(const InputArgs& in) {
 
 } // namespace
 
+bool allTimeSteps(const InputArgs& in) { return in.time == "all"; }
+
+ReadOptions stepReadOptions(const InputArgs& in) { return readOptions(in); }
+
 void addInputOptions(CLI::App* cmd, InputArgs& in, std::string& first) {
     cmd->add_option("INPUT", in.inputs,
                     "mesh file (.vtu, .pvtu, .vtk, .msh), a .pvd collection, or several files or a quoted pattern "
@@ -42,7 +47,8 @@ void addInputOptions(CLI::App* cmd, InputArgs& in, std::string& first) {
         ->each([&first](const std::string& s) {
             if (first.empty()) first = s;
         });
-    auto* time = cmd->add_option("--time", in.time, "time step of a series (.pvd, several files) or of a .msh's data: the nearest to T");
+    auto* time = cmd->add_option("--time", in.time, "time step of a series (.pvd, several files) or of a .msh's data: the nearest to T; all (ugvr render): one "
+                                "frame per step of the series");
     cmd->add_option("--time-index", in.timeIndex, "time step by index (from 0)")->excludes(time);
     cmd->add_flag("--merge-points", in.mergePoints, "merge points of equal coordinates where pieces or parts are joined (.vtu pieces, .pvtu, .pvd)");
 }
@@ -60,6 +66,7 @@ void checkInputs(const InputArgs& in) {
 }
 
 SelectedStep selectInputStep(const InputArgs& in) {
+    if (allTimeSteps(in)) throw UsageError("--time all: only ugvr render renders every step of a series; pick one with --time T or --time-index K");
     SelectedStep s{openTimeSeries(in.inputs), 0};
     // One file: its own time steps, if any (a .msh's data), take the options.
     if (s.series.steps.size() > 1) s.step = selectTimeStep(s.series, timeValue(in), in.timeIndex);

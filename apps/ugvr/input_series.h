@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "ugvr/grid.h"
+#include "ugvr/mesh_io.h"
 #include "ugvr/time_series.h"
 
 namespace ugvr::cli {
@@ -23,6 +24,10 @@ struct InputArgs {
 // INPUT... (also sets `first`, the first input, which the commands name in messages), --time, --time-index,
 // --merge-points.
 void addInputOptions(CLI::App* cmd, InputArgs& in, std::string& first);
+// --time all: every step, one frame each (ugvr render; apps/ugvr/series_render.h). The other commands refuse it.
+bool allTimeSteps(const InputArgs& in);
+// What readTimeStep takes for each step of a series (--merge-points).
+ReadOptions stepReadOptions(const InputArgs& in);
 // Each input exists (a pattern must match a file); the time options are valid.
 void checkInputs(const InputArgs& in);
 // The series the inputs make, and the step the options choose.

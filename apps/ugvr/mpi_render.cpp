@@ -158,6 +158,8 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             throw UsageError("--mpi-strategy composite needs --mpi-partition spatial: only convex regions composite in order");
         share.blockCells = a.mpi.blockCells;
 
+        if (allTimeSteps(a.in))
+            throw UsageError("--time all does not work under mpirun yet: render the steps one by one with --time-index K");
         if (root || share.loading == Loading::Every) checkInputs(a.in);
         // The automatic scene and the options over a scene need the whole mesh, which only rank 0 may hold.
         if (a.scene.empty())

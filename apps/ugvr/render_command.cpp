@@ -16,6 +16,8 @@
 #include "mpi_render.h"
 #include "progress.h"
 #include "render_args.h"
+#include "render_frame.h"
+#include "series_render.h"
 #include "ugvr/annotate.h"
 #include "scene_setup.h"
 #include "ugvr/camera_path.h"
@@ -117,21 +119,9 @@ int runRender(const RenderArgs& a) {
     Scene scene = sceneBeforeMesh(a);
     Annotator annotator(scene.annotations);  // the font, if annotations are asked for, before the mesh is read
 
-    RenderOptions opt;
-    if (a.projectors) {
-        opt.projectors = a.projectors;
-        opt.pipeline.mergers = a.mergers;
-    } else {
-        const int hw = a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency());
-        chooseThreads(hw, opt.projectors, opt.pipeline.mergers);
-    }
-    applyPipelineFlags(a, opt);
-    opt.imageSpace = chooseImageSpace(a.parallelism, a.projectors || a.pipelineOptionGiven);
-    if (opt.imageSpace && a.projectors) opt.projectors = a.projectors;  // --projectors P --mergers M --parallelism image: P threads
-    if (opt.imageSpace) opt.pipeline.mergers = 0;
-    opt.bands.rows = a.bandRows;
     // Before the mesh is read: a configuration that cannot run should fail in a second, not after the load.
-    if (!a.reference) checkRendererMemory(opt);
+    const RenderOptions opt = renderOptionsFromArgs(a);
+    if (allTimeSteps(a.in)) return renderTimeSeries(a, scene, annotator, opt);
 
     Progress progress(!a.quiet && stderrIsTerminal());
     const auto tLoad = Clock::now();
@@ -170,39 +160,9 @@ int runRender(const RenderArgs& a) {
     for (int k = 0; k < frames; ++k) {
         progress.bar("rendering", k, frames);
         const View view = makeView(frameCamera(scene, k), scene.width, scene.height);
-        nlohmann::json fj;
-        if (a.reference) {
-            const auto t0 = Clock::now();
-            ReferenceStats rs;
-            image = renderReference(mesh, tf, view, a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency()), &rs,
-                                    surfaces.get(), &scene.surfaces);
-            const double ms = msSince(t0);
-            frameMs.push_back(ms);
-            fj = {{"ms", ms}, {"segments", rs.segments}};
-        } else {
-            FrameStats st;
-            renderer->renderFrame(view, image, &st);
-            frameMs.push_back(st.ms);
-            nlohmann::json threads = nlohmann::json::array();
-            for (const ThreadStats& t : st.threads) threads.push_back({{"role", t.role}, {"busy_ms", t.busyMs}, {"wait_ms", t.waitMs}});
-            fj = {{"ms", st.ms},
-                  {"segments", st.segments},
-                  {"segments_merged_on_arrival", st.segmentsMergedOnArrival},
-                  {"peak_live_intervals", st.peakLiveIntervals},
-                  {"peak_interval_bytes", st.peakLiveIntervals * 32},
-                  {"peak_pool_buffers", st.peakPoolBuffers},
-                  {"peak_pool_bytes", st.peakPoolBytes},
-                  {"pool_waits", st.poolWaits},
-                  {"segments_terminated", st.segmentsTerminated},
-                  {"blocks_occluded", st.blocksOccluded},
-                  {"tets_hidden", st.tetsHidden},
-                  {"surface_pixels", st.surfacePixels},
-                  {"surface_ms", st.surfaceMs},
-                  {"blocks_skipped", st.blocksSkipped},
-                  {"anomalies", st.anomalies},
-                  {"overlaps", st.overlaps},
-                  {"threads", threads}};
-        }
+        double ms = 0;
+        nlohmann::json fj = renderOneFrame(a, renderer.get(), mesh, tf, surfaces.get(), scene.surfaces, view, image, ms);
+        frameMs.push_back(ms);
         if (k == 0) warnAboutFrame(image);
         Image8 frame = toImage8(image, scene.background, a.alpha);
         annotator.annotate(frame, scene, view, mesh.bounds);

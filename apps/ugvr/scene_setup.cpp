@@ -35,12 +35,12 @@ int parseComponent(const std::string& text) {
     return c;
 }
 
-// --range MIN,MAX; false when not given.
+// --range MIN,MAX; false when not given (or per-step: each time step's own range, which a single step has anyway).
 bool parseRange(const std::string& text, double& lo, double& hi) {
-    if (text.empty()) return false;
+    if (text.empty() || text == "per-step") return false;
     char extra = 0;
     if (std::sscanf(text.c_str(), "%lf,%lf%c", &lo, &hi, &extra) != 2 || !std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi))
-        throw UsageError("--range " + text + ": expected MIN,MAX with MIN < MAX, both finite");
+        throw UsageError("--range " + text + ": expected MIN,MAX with MIN < MAX, both finite, or per-step");
     return true;
 }
 
@@ -60,8 +60,7 @@ void rescalePoints(std::vector<Point>& points, double from0, double from1, doubl
 }
 
 // --range and --colormap over a scene's transfer function.
-void applyColorOptions(const RenderArgs& a, const TetMesh& mesh, TransferFunctionSpec& tf) {
-    double lo = mesh.scalarMin, hi = mesh.scalarMax;
+void applyColorOptions(const RenderArgs& a, double lo, double hi, TransferFunctionSpec& tf) {
     const bool ranged = parseRange(a.look.range, lo, hi);
     if (ranged) {
         const double from0 = std::min(tf.color.front().s, tf.opacity.front().s);
@@ -90,13 +89,13 @@ void applyCameraOptions(const RenderArgs& a, const TetMesh& mesh, const SurfaceM
     elevationCamera(scene.camera, a.look.elevation);
 }
 
-Scene automaticScene(const RenderArgs& a, const TetMesh& mesh, const Scene& given) {
+Scene automaticScene(const RenderArgs& a, const TetMesh& mesh, const Scene& given, const FieldRange& range) {
     const SurfaceMesh walls = extractBoundary(mesh, BoundaryFaces::Walls);
     AutoSceneOptions o;
     if (a.width) o.width = a.width;
     if (a.height) o.height = a.height;
-    o.lo = mesh.scalarMin;
-    o.hi = mesh.scalarMax;
+    o.lo = range[0];
+    o.hi = range[1];
     parseRange(a.look.range, o.lo, o.hi);
     o.colors = colormapPoints(a.look.colormap, o.lo, o.hi);
     Scene scene = autoScene(mesh, &walls, o);
@@ -123,8 +122,8 @@ void addSceneOptions(CLI::App& cmd, RenderArgs& a) {
     cmd.add_option("--elevation", a.look.elevation,
                    "raise the camera by DEG about the image's horizontal axis through the focal point (vtkCamera::Elevation)");
     cmd.add_option("--range", a.look.range,
-                   "MIN,MAX: the transfer function over this range (default: the field's range; over a scene: its "
-                   "points moved onto it)");
+                   "MIN,MAX: the transfer function over this range (default: the field's range, over all steps with "
+                   "--time all; over a scene: its points moved onto it); per-step: with --time all, each step's own range");
     cmd.add_option("--colormap", a.look.colormap, "the colours of a built-in colormap over the range");
 }
 
@@ -153,11 +152,12 @@ Scene sceneBeforeMesh(const RenderArgs& a) {
     return scene;
 }
 
-TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene) {
+TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, const std::optional<FieldRange>& fieldRange) {
     if (!a.scene.empty()) {
         TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
-        resolveColormap(scene, mesh.scalarMin, mesh.scalarMax);  // the scene's colormap over the field's range
-        applyColorOptions(a, mesh, scene.transferFunction);
+        const FieldRange range = fieldRange.value_or(FieldRange{mesh.scalarMin, mesh.scalarMax});
+        resolveColormap(scene, range[0], range[1]);  // the scene's colormap over the field's range
+        applyColorOptions(a, range[0], range[1], scene.transferFunction);
         applyCameraOptions(a, mesh, nullptr, scene);
         validateScene(scene, a.scene);
         printWarnings(checkTransferFunction(mesh, scene.transferFunction));
@@ -172,11 +172,16 @@ TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene) {
             std::fprintf(stderr, "ugvr: field '%s' (%s); --field NAME renders another\n", field.c_str(), choice.reason.c_str());
     }
     TetMesh mesh = buildTetMesh(grid, FieldSelection{field, scene.component});
-    scene = automaticScene(a, mesh, scene);
+    scene = automaticScene(a, mesh, scene, fieldRange.value_or(FieldRange{mesh.scalarMin, mesh.scalarMax}));
     validateScene(scene, "the automatic scene");
     printWarnings(checkTransferFunction(mesh, scene.transferFunction));
     printWarnings(checkFirstCellOpacity(mesh, scene.transferFunction));
     return mesh;
+}
+
+bool explicitRange(const RenderArgs& a) {
+    double lo = 0, hi = 0;
+    return parseRange(a.look.range, lo, hi);
 }
 
 void warnAboutFrame(const Image& image) { printWarnings(checkImage(image)); }

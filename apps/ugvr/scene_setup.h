@@ -3,6 +3,9 @@
 // --scene, the automatic scene chosen from the mesh (docs/scene-format.md, "The automatic scene"). Since the
 // automatic scene needs the mesh, it is settled in two steps: what the arguments alone decide, then the rest
 // once the grid is read.
+#include <array>
+#include <optional>
+
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
@@ -24,7 +27,12 @@ Scene sceneBeforeMesh(const RenderArgs& a);
 // Once the grid is read: the mesh with the scene's field (chosen and reported on stderr for the automatic
 // scene), the automatic scene when there is no --scene, the camera and colour options applied, the scene
 // validated, and the transfer function's warnings printed (unless `quiet`, which keeps only the warnings).
-TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene);
+// `fieldRange`, when given, stands for the field's range wherever the scene is built over it (the automatic
+// transfer function, a scene's colormap, --colormap): a time series' range over all its steps.
+using FieldRange = std::array<double, 2>;
+TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, const std::optional<FieldRange>& fieldRange = {});
+// --range MIN,MAX was given (not per-step): it, not the field's range, decides the transfer function.
+bool explicitRange(const RenderArgs& a);
 
 // After the first frame: the image's warning (more than 99 % background), if any.
 void warnAboutFrame(const Image& image);

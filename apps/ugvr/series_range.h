@@ -1,0 +1,23 @@
+#pragma once
+// The range a time series' transfer function is fixed over: the union of its steps' field ranges, read one step
+// at a time before any frame is rendered (so at most one step is in memory, and a step that cannot be read
+// stops the run before anything is written).
+#include <optional>
+#include <string>
+
+#include "commands.h"
+#include "scene_setup.h"
+#include "ugvr/scene.h"
+#include "ugvr/time_series.h"
+
+namespace ugvr::cli {
+
+// Whether the frames need the union at all: not with --range MIN,MAX or --range per-step, not for a scene whose
+// transfer function is explicit (no colormap key, or one with its own range, and no --colormap), not for one step.
+bool needsSeriesRange(const RenderArgs& a, const Scene& scene, const TimeSeries& series);
+
+// The union of the ranges of `field` (component `component`; an empty field: the automatic scene's choice on
+// the first step) over every step, as buildTetMesh computes each (over the values the cells use).
+FieldRange seriesFieldRange(const RenderArgs& a, const TimeSeries& series, std::string field, int component);
+
+} // namespace ugvr::cli

@@ -1,0 +1,205 @@
+// See series_render.h.
+#include "series_render.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <future>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "frame_writer.h"
+#include "input_checks.h"
+#include "output_files.h"
+#include "progress.h"
+#include "render_args.h"
+#include "render_frame.h"
+#include "scene_setup.h"
+#include "series_range.h"
+#include "ugvr/camera_path.h"
+#include "ugvr/error.h"
+#include "ugvr/isa.h"
+#include "ugvr/partition.h"
+#include "ugvr/time_series.h"
+#include "ugvr/transfer_function.h"
+#include "ugvr/view.h"
+
+namespace ugvr::cli {
+namespace {
+
+// One step, ready to render: its mesh, blocks, transfer function and surfaces.
+struct LoadedStep {
+    TetMesh mesh;
+    Partition partition;
+    Scene scene;  // settled on this step: its transfer function and surfaces are used; the camera is the first step's
+    std::unique_ptr<TransferFunction> tf;
+    std::unique_ptr<SurfaceMesh> surfaces;
+    double loadMs = 0;
+};
+
+// What every step is loaded with.
+struct StepLoader {
+    const RenderArgs& first;  // the arguments as given: the first step settles the scene with them (and prints)
+    RenderArgs later;         // the same, with the first step's field and quiet (warnings stay)
+    const TimeSeries& series;
+    Scene before;  // sceneBeforeMesh's scene
+    std::optional<FieldRange> range;
+    const TransferFunctionSpec* fixedTf = nullptr;  // the first step's, when the range is fixed
+
+    std::unique_ptr<LoadedStep> load(std::size_t k) const {
+        const auto t0 = Clock::now();
+        auto step = std::make_unique<LoadedStep>();
+        step->scene = before;
+        {
+            const RawGrid grid = readTimeStep(series, k, stepReadOptions(first.in));
+            step->mesh = meshAndScene(k == 0 ? first : later, grid, step->scene, range);
+        }
+        if (fixedTf) step->scene.transferFunction = *fixedTf;
+        const int levels = first.kdLevels >= 0 ? first.kdLevels : defaultKdLevels(step->mesh.tetCount());
+        step->partition = buildPartition(step->mesh, levels);
+        step->tf = std::make_unique<TransferFunction>(step->scene.transferFunction);
+        step->surfaces = loadSurfaces(step->scene.surfaces, step->mesh, k > 0 || first.quiet);
+        step->loadMs = msSince(t0);
+        return step;
+    }
+};
+
+// One frame per step: --frames, --orbit or the scene's orbit may only agree.
+void setFrameCount(const RenderArgs& a, Scene& scene, std::size_t steps) {
+    const int n = static_cast<int>(steps);
+    if (scene.orbit.frames != 1 && scene.orbit.frames != n)
+        throw UsageError("--time all renders one frame per time step (" + std::to_string(n) + " steps), but " +
+                         std::to_string(scene.orbit.frames) +
+                         " frames were asked for (--frames, --orbit or the scene's orbit): give the step count or leave it out");
+    scene.orbit.frames = n;
+    checkOneFrameForStdout(a, scene);
+}
+
+void printWarnings(const TetMesh& mesh) {
+    for (const std::string& w : mesh.report.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
+}
+
+// What the frames loop gives back for --stats and the summary.
+struct SeriesFrames {
+    nlohmann::json json = nlohmann::json::array();
+    std::vector<double> ms;
+};
+
+// Renders frame k from step k, loading step k + 1 meanwhile, into `writer`.
+void renderSteps(const RenderArgs& a, const StepLoader& loader, std::unique_ptr<LoadedStep> current, const Scene& first,
+                 Annotator& annotator, const RenderOptions& opt, FrameWriter& writer, Progress& progress, SeriesFrames& out) {
+    const TimeSeries& series = loader.series;
+    const std::size_t steps = series.steps.size();
+    const int frames = first.orbit.frames;
+    Image image;
+    for (int k = 0; k < frames; ++k) {
+        progress.bar("rendering", k, frames);
+        const std::size_t s = static_cast<std::size_t>(k);
+        // Step k + 1 loads while step k renders.
+        std::future<std::unique_ptr<LoadedStep>> next;
+        if (s + 1 < steps) next = std::async(std::launch::async, [&loader, s] { return loader.load(s + 1); });
+        std::unique_ptr<Renderer> renderer;
+        if (!a.reference) {
+            renderer = std::make_unique<Renderer>(current->partition, *current->tf, opt);
+            renderer->setSurfaces(current->surfaces.get(), current->scene.surfaces);
+        }
+        const View view = makeView(frameCamera(first, k), first.width, first.height);
+        double ms = 0;
+        nlohmann::json fj = renderOneFrame(a, renderer.get(), current->mesh, *current->tf, current->surfaces.get(),
+                                           current->scene.surfaces, view, image, ms);
+        out.ms.push_back(ms);
+        fj["step"] = k;
+        fj["time"] = series.steps[s].time;
+        fj["files"] = series.steps[s].parts;
+        fj["tets"] = current->mesh.tetCount();
+        fj["load_ms"] = current->loadMs;
+        fj["range"] = {current->scene.transferFunction.color.front().s, current->scene.transferFunction.color.back().s};
+        if (k == 0) warnAboutFrame(image);
+        Image8 frame = toImage8(image, first.background, a.alpha);
+        Scene shown = first;  // the legend shows this step's transfer function
+        shown.transferFunction = current->scene.transferFunction;
+        annotator.annotate(frame, shown, view, current->mesh.bounds);
+        writer.push(std::move(frame));
+        out.json.push_back(fj);
+        renderer.reset();
+        current.reset();  // before the next is taken: at most two steps in memory
+        if (next.valid()) {
+            current = next.get();
+            printWarnings(current->mesh);
+        }
+    }
+    progress.bar("rendering", frames, frames);
+    writer.finish();
+    progress.finishBar();
+}
+
+// A run that failed part way (a step that cannot be read) leaves no frames of a PNG or JPEG series behind; a
+// video's FrameWriter removes its unfinished file itself.
+void removeFrameFiles(const OutputSettings& output) {
+    if (output.kind != OutputKind::Png && output.kind != OutputKind::Jpeg) return;
+    std::error_code ec;
+    for (int k = 0; k < output.frames; ++k) std::filesystem::remove(framePath(output.path, k, output.frames), ec);
+}
+
+} // namespace
+
+int renderTimeSeries(const RenderArgs& a, Scene scene, Annotator& annotator, const RenderOptions& opt) {
+    Progress progress(!a.quiet && stderrIsTerminal());
+    const TimeSeries series = openTimeSeries(a.in.inputs);
+    const std::size_t steps = series.steps.size();
+    setFrameCount(a, scene, steps);
+
+    StepLoader loader{a, a, series, scene, std::nullopt, nullptr};
+    if (needsSeriesRange(a, scene, series)) {
+        progress.phase("reading the range of " + std::to_string(steps) + " steps");
+        loader.range = seriesFieldRange(a, series, a.scene.empty() ? a.field : scene.field, scene.component);
+        progress.done();
+    }
+    progress.phase("loading step 0 of " + a.input);
+    std::unique_ptr<LoadedStep> current = loader.load(0);
+    progress.done();
+    printWarnings(current->mesh);
+    const Scene first = current->scene;  // camera, orbit, annotations and field for every frame
+    validateFrameCameras(first, a.scene.empty() ? "the automatic scene" : sceneName(a.scene));
+    loader.later.field = first.field;
+    loader.later.quiet = true;
+    if (a.look.range != "per-step") loader.fixedTf = &first.transferFunction;
+
+    SeriesFrames frames;
+    const OutputSettings output = outputSettings(a, first);
+    try {
+        FrameWriter writer(makeFrameSink(output, first.width, first.height));
+        renderSteps(a, loader, std::move(current), first, annotator, opt, writer, progress, frames);
+    } catch (...) {
+        removeFrameFiles(output);  // the writer's thread has stopped: it was destroyed on the way out
+        throw;
+    }
+
+    const double med = median(frames.ms);
+    const int frameCount = first.orbit.frames;
+    if (!a.stats.empty()) {
+        const nlohmann::json j = {
+            {"input", a.input},
+            {"scene", a.scene},
+            {"field", first.field},
+            {"width", first.width},
+            {"height", first.height},
+            {"renderer", a.reference ? "reference" : "pipeline"},
+            {"kernels", isaName(activeIsa())},
+            {"steps", steps},
+            {"range", a.look.range == "per-step" ? "per-step" : "fixed"},
+            {"projectors", opt.projectors},
+            {"mergers", opt.pipeline.mergers},
+            {"parallelism", opt.imageSpace ? "image" : "object"},
+            {"frames", frames.json},
+            {"frame_ms_median", med},
+        };
+        writeTextAtomically(a.stats, j.dump(2) + "\n");
+    }
+    if (!a.quiet)
+        std::fprintf(output.kind == OutputKind::PngStdout ? stderr : stdout, "ugvr: %s: %zu time steps, %dx%d, %d frame%s, %.1f ms/frame median -> %s\n", a.input.c_str(), steps,
+                     first.width, first.height, frameCount, frameCount == 1 ? "" : "s", med, outputDescription(output).c_str());
+    return 0;
+}
+
+} // namespace ugvr::cli
