@@ -16,3 +16,7 @@ ugvr_add_gtest(ugvr_frame_writer_tests frame_writer_test.cpp
   ${PROJECT_SOURCE_DIR}/apps/ugvr/frame_writer.cpp ${PROJECT_SOURCE_DIR}/apps/ugvr/output_files.cpp)
 target_include_directories(ugvr_frame_writer_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/ugvr)
 target_link_libraries(ugvr_frame_writer_tests PRIVATE CLI11::CLI11)
+# `ugvr render --time all` on a time series written at test time by VTK (make_time_series.py).
+ugvr_add_gtest(ugvr_time_series_cli_tests time_series_cli_test.cpp)
+target_compile_definitions(ugvr_time_series_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
+add_dependencies(ugvr_time_series_cli_tests ugvr)

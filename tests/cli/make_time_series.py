@@ -1,0 +1,55 @@
+#!/usr/bin/env python3
+"""Writes a 4-step time series for the `ugvr render --time all` tests: SOURCE.vtu's point field FIELD shifted by
+k x SHIFT at step k, each step written by VTK's own XML writer as step_k.vtu (Float64, so that the values and
+their range are exact), indexed by series.pvd (times 0, 0.5, 1, 1.5), and range.json: the union of the steps'
+ranges of FIELD and each step's own range.
+
+usage: make_time_series.py SOURCE.vtu FIELD SHIFT OUTDIR
+"""
+import json
+import os
+import sys
+
+import numpy as np
+import vtk
+from vtk.util import numpy_support
+
+STEPS = 4
+
+
+def main():
+    source, field, shift, out = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4]
+    reader = vtk.vtkXMLUnstructuredGridReader()
+    reader.SetFileName(source)
+    reader.Update()
+    grid = reader.GetOutput()
+    base = numpy_support.vtk_to_numpy(grid.GetPointData().GetArray(field)).astype(np.float64)
+    ranges = []
+    entries = []
+    for k in range(STEPS):
+        step = vtk.vtkUnstructuredGrid()
+        step.DeepCopy(grid)
+        values = base + k * shift
+        array = numpy_support.numpy_to_vtk(values, deep=1, array_type=vtk.VTK_DOUBLE)
+        array.SetName(field)
+        step.GetPointData().RemoveArray(field)
+        step.GetPointData().AddArray(array)
+        name = "step_%d.vtu" % k
+        writer = vtk.vtkXMLUnstructuredGridWriter()
+        writer.SetFileName(os.path.join(out, name))
+        writer.SetInputData(step)
+        writer.SetDataModeToBinary()
+        if writer.Write() != 1:
+            sys.exit("vtkXMLUnstructuredGridWriter failed on " + name)
+        ranges.append([float(values.min()), float(values.max())])
+        entries.append('    <DataSet timestep="%g" part="0" file="%s"/>' % (0.5 * k, name))
+    with open(os.path.join(out, "series.pvd"), "w") as f:
+        f.write('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n')
+        f.write("\n".join(entries) + "\n  </Collection>\n</VTKFile>\n")
+    union = [min(r[0] for r in ranges), max(r[1] for r in ranges)]
+    with open(os.path.join(out, "range.json"), "w") as f:
+        json.dump({"union": union, "steps": ranges}, f)
+
+
+if __name__ == "__main__":
+    main()
