@@ -306,6 +306,17 @@ TEST_F(DistributedRender, AutomaticSceneIsRefusedWithTheWayOut) {
     EXPECT_FALSE(fs::exists(dir_ / "x.png"));
 }
 
+TEST_F(DistributedRender, TimeAllIsRefusedWithTheWayOut) {
+    // A time series one frame per step is not distributed yet: a clear error before anything is read.
+    const Result r = run(mpirun(2) + ugvr() + " render " + quote(cube_.mesh.string()) + " --time all --scene " +
+                             quote(cube_.scene.string()) + " -o " + quote((dir_ / "x.png").string()) + " --threads 1",
+                         dir_ / "time-all.log");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("--time all does not work under mpirun"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--time-index K"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+}
+
 TEST_F(DistributedRender, RankThatCannotReadItsInputEndsTheJob) {
     // Every rank reads the file itself; ranks 1 and 2 are given one that is not there (MPMD launch).
     const fs::path missing = dir_ / "missing.vtu";
