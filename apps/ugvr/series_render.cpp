@@ -39,7 +39,7 @@ struct LoadedStep {
 
 // What every step is loaded with.
 struct StepLoader {
-    const RenderArgs& first;  // the arguments as given: the first step settles the scene with them (and prints)
+    const RenderArgs& given;  // the arguments as given: the first step settles the scene with them (and prints)
     RenderArgs later;         // the same, with the first step's field and quiet (warnings stay)
     const TimeSeries& series;
     Scene before;  // sceneBeforeMesh's scene
@@ -51,14 +51,14 @@ struct StepLoader {
         auto step = std::make_unique<LoadedStep>();
         step->scene = before;
         {
-            const RawGrid grid = readTimeStep(series, k, stepReadOptions(first.in));
-            step->mesh = meshAndScene(k == 0 ? first : later, grid, step->scene, range);
+            const RawGrid grid = readTimeStep(series, k, stepReadOptions(given.in));
+            step->mesh = meshAndScene(k == 0 ? given : later, grid, step->scene, range);
         }
         if (fixedTf) step->scene.transferFunction = *fixedTf;
-        const int levels = first.kdLevels >= 0 ? first.kdLevels : defaultKdLevels(step->mesh.tetCount());
+        const int levels = given.kdLevels >= 0 ? given.kdLevels : defaultKdLevels(step->mesh.tetCount());
         step->partition = buildPartition(step->mesh, levels);
         step->tf = std::make_unique<TransferFunction>(step->scene.transferFunction);
-        step->surfaces = loadSurfaces(step->scene.surfaces, step->mesh, k > 0 || first.quiet);
+        step->surfaces = loadSurfaces(step->scene.surfaces, step->mesh, k > 0 || given.quiet);
         step->loadMs = msSince(t0);
         return step;
     }
