@@ -157,7 +157,36 @@ Colormap readPreset(const json& preset, const std::string& file, std::size_t ind
     return map;
 }
 
+// Presets nest three deep (list, preset, array); nlohmann's parser keeps its own stack, but copying and comparing
+// values recurse, so a hostile file of deep brackets could overflow the thread's stack after parsing.
+constexpr int kMaxJsonNesting = 64;
+
+// The deepest nesting of arrays and objects, outside strings and comments; stops counting past the limit.
+int jsonNesting(const std::string& text) {
+    int depth = 0, deepest = 0;
+    for (std::size_t i = 0; i < text.size() && deepest <= kMaxJsonNesting; ++i) {
+        const char c = text[i];
+        if (c == '"') {
+            for (++i; i < text.size() && text[i] != '"'; ++i)
+                if (text[i] == '\\') ++i;
+        } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
+            i = std::min(text.find('\n', i), text.size());
+        } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
+            const std::size_t end = text.find("*/", i + 2);
+            i = end == std::string::npos ? text.size() : end + 1;
+        } else if (c == '[' || c == '{') {
+            deepest = std::max(deepest, ++depth);
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return deepest;
+}
+
 json parseJson(const std::string& text, const std::string& name) {
+    if (jsonNesting(text) > kMaxJsonNesting)
+        throw InputError(name + ": arrays and objects nested more than " + std::to_string(kMaxJsonNesting) +
+                         " deep: not a ParaView preset file (presets nest three deep)");
     try {
         return json::parse(text, nullptr, true, /*ignore_comments=*/true);
     } catch (const json::parse_error& e) {

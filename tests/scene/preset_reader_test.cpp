@@ -66,7 +66,10 @@ TEST(PresetReader, BadFilesNameFilePresetAndKey) {
 
 TEST(PresetReader, DeepNestingAndHugeArraysAreErrorsNotCrashes) {
     const std::string deep = std::string(100000, '[') + std::string(100000, ']');
-    EXPECT_NE(errorOf(deep), "");
+    EXPECT_NE(errorOf(deep).find("nested more than 64 deep"), std::string::npos) << errorOf(deep);
+    // Brackets inside strings and comments do not count.
+    const std::string quoted = "// [[[[\n[{\"Name\": \"" + std::string(200, '[') + "\", \"RGBPoints\": [0, 0, 0, 0, 1, 1, 1, 1]}]";
+    EXPECT_EQ(readParaViewPresets(quoted, "q.json").size(), 1u);
     std::string big = "[{\"Name\": \"a\", \"RGBPoints\": [";
     for (int i = 0; i < 70000; ++i) big += "0,0,0,0,";
     big += "0,0,0,0]}]";
