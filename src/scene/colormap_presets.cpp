@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "color_spaces.h"
+#include "small_text_file.h"
 #include "colormap_sampling.h"
 #include "ugvr/colormap.h"
 #include "ugvr/error.h"
@@ -219,23 +220,9 @@ std::vector<Colormap> readParaViewPresets(const std::string& text, const std::st
 }
 
 std::vector<Colormap> loadParaViewPresets(const std::string& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, expected a ParaView preset file (JSON)");
-    // A device or a pipe would be read without end.
-    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-        throw InputError(path + ": is not a regular file (a device or a socket), expected a ParaView preset file (JSON)");
-    errno = 0;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot open the preset file" + (errno ? std::string(": ") + std::strerror(errno) : ""));
-    std::string text;
-    char chunk[1 << 16];
-    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
-        text.append(chunk, static_cast<std::size_t>(in.gcount()));
-        if (text.size() > kMaxPresetFileBytes)
-            throw InputError(path + ": the preset file is larger than " + std::to_string(kMaxPresetFileBytes >> 20) + " MiB");
-    }
-    if (in.bad()) throw InputError(path + ": cannot read the preset file");
-    return readParaViewPresets(text, path);
+    static const std::string tooLarge = "the preset file is larger than " + std::to_string(kMaxPresetFileBytes >> 20) + " MiB";
+    const detail::SmallTextFile file{"a ParaView preset file (JSON)", "preset file", kMaxPresetFileBytes, tooLarge.c_str()};
+    return readParaViewPresets(detail::readSmallTextFile(path, file), path);
 }
 
 } // namespace ugvr

@@ -16,6 +16,7 @@
 
 #include <pugixml.hpp>
 
+#include "small_text_file.h"
 #include "ugvr/error.h"
 
 namespace ugvr {
@@ -139,24 +140,10 @@ CameraSpec parseParaViewCamera(const std::string& text, const std::string& name)
 }
 
 CameraSpec loadParaViewCamera(const std::string& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, expected a ParaView camera file (.pvcc)");
-    // A device or a pipe would be read without end.
-    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-        throw InputError(path + ": is not a regular file (a device or a socket), expected a ParaView camera file (.pvcc)");
-    errno = 0;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot open the camera file" + (errno ? std::string(": ") + std::strerror(errno) : ""));
-    std::string text;
-    char chunk[1 << 16];
-    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
-        text.append(chunk, static_cast<std::size_t>(in.gcount()));
-        if (text.size() > kMaxCameraFileBytes)
-            throw InputError(path + ": larger than " + std::to_string(kMaxCameraFileBytes >> 20) +
-                             " MiB; a ParaView camera file (.pvcc) is a few kilobytes");
-    }
-    if (in.bad()) throw InputError(path + ": cannot read the camera file");
-    return parseParaViewCamera(text, path);
+    static const std::string tooLarge = "larger than " + std::to_string(kMaxCameraFileBytes >> 20) +
+                                        " MiB; a ParaView camera file (.pvcc) is a few kilobytes";
+    const detail::SmallTextFile file{"a ParaView camera file (.pvcc)", "camera file", kMaxCameraFileBytes, tooLarge.c_str()};
+    return parseParaViewCamera(detail::readSmallTextFile(path, file), path);
 }
 
 namespace {
