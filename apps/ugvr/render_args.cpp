@@ -12,6 +12,7 @@
 #include "output_files.h"
 #include "ugvr/error.h"
 #include "ugvr/paraview_camera.h"
+#include "ugvr/scene_surfaces.h"
 
 namespace ugvr::cli {
 
@@ -106,11 +107,7 @@ std::unique_ptr<SurfaceMesh> loadSurfaces(const SurfacesSpec& spec, const TetMes
     using Source = SurfacesSpec::Source;
     if (spec.source == Source::None) return nullptr;
     const auto t0 = Clock::now();
-    auto surface = std::make_unique<SurfaceMesh>(
-        spec.source == Source::File ? readSurface(spec.file, FieldSelection{mesh.fieldName, -1})
-                                    : extractBoundary(mesh, spec.source == Source::Walls ? BoundaryFaces::Walls : BoundaryFaces::All));
-    // A file without the field: the volume's, where the surface lies in the mesh.
-    if (spec.colorByField && !surface->hasField()) sampleVolumeField(mesh, *surface);
+    auto surface = std::make_unique<SurfaceMesh>(sceneSurfaces(spec, mesh));
     if (surface->triangleCount() == 0)
         std::fprintf(stderr, "ugvr: warning: surfaces %s: no faces found; nothing is drawn\n", surface->origin.c_str());
     else if (!quiet)

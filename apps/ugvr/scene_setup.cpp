@@ -44,15 +44,6 @@ bool parseRange(const std::string& text, double& lo, double& hi) {
     return true;
 }
 
-// The colours of --colormap NAME (else ParaView's default, "Cool to Warm") over [lo, hi]; a constant field
-// (lo == hi) takes the map's middle.
-std::vector<ColorPoint> colormapPoints(const std::string& name, double lo, double hi) {
-    const Colormap map = findColormap(name.empty() ? "Cool to Warm" : name);
-    if (hi > lo) return rescaleColors(map, lo, hi);
-    const std::vector<ColorPoint> unit = rescaleColors(map, 0, 1);
-    return {{lo, unit[unit.size() / 2].rgb}};
-}
-
 // A transfer function's points moved linearly from their own span onto [lo, hi] (--range over a scene).
 template <class Point>
 void rescalePoints(std::vector<Point>& points, double from0, double from1, double lo, double hi) {
@@ -68,7 +59,7 @@ void applyColorOptions(const RenderArgs& a, double lo, double hi, TransferFuncti
         rescalePoints(tf.color, from0, from1, lo, hi);
         rescalePoints(tf.opacity, from0, from1, lo, hi);
     }
-    if (!a.look.colormap.empty()) tf.color = colormapPoints(a.look.colormap, lo, hi);
+    if (!a.look.colormap.empty()) tf.color = colormapColors(a.look.colormap, lo, hi);
 }
 
 // --view, --zoom, --azimuth, --elevation over the camera (in that order, as one would in ParaView).
@@ -97,7 +88,7 @@ Scene automaticScene(const RenderArgs& a, const TetMesh& mesh, const Scene& give
     o.lo = range[0];
     o.hi = range[1];
     parseRange(a.look.range, o.lo, o.hi);
-    o.colors = colormapPoints(a.look.colormap, o.lo, o.hi);
+    o.colors = colormapColors(a.look.colormap, o.lo, o.hi);
     Scene scene = autoScene(mesh, &walls, o);
     scene.component = given.component;
     scene.orbit = given.orbit;
@@ -148,7 +139,7 @@ Scene sceneBeforeMesh(const RenderArgs& a) {
     if (!(a.look.zoom > 0) || !std::isfinite(a.look.zoom)) throw UsageError("--zoom: expected a factor > 0");
     double lo = 0, hi = 0;
     parseRange(a.look.range, lo, hi);
-    if (!a.look.colormap.empty()) (void)colormapPoints(a.look.colormap, 0, 1);
+    if (!a.look.colormap.empty()) (void)colormapColors(a.look.colormap, 0, 1);
     return scene;
 }
 

@@ -46,6 +46,10 @@ std::vector<OpacityPoint> rescaleOpacity(const Colormap& map, double lo, double 
 // cannot be found or the scene is left without opacity.
 void resolveColormap(Scene& scene, double fieldMin, double fieldMax);
 
+// The colours of the built-in map or preset `name` (empty: ParaView's default, "Cool to Warm") over [lo, hi],
+// as `ugvr render --colormap` and the automatic scene take them; a constant field (lo == hi) takes the map's middle.
+std::vector<ColorPoint> colormapColors(const std::string& name, double lo, double hi);
+
 // The map mirrored on its own range (the "_r" suffix): colour and opacity.
 Colormap reversed(const Colormap& map);
 

@@ -27,4 +27,11 @@ void resolveColormap(Scene& scene, double fieldMin, double fieldMax) {
         throw InputError("colour map \"" + map.name + "\" has no opacity curve (Points): give transfer_function.opacity_points");
 }
 
+std::vector<ColorPoint> colormapColors(const std::string& name, double lo, double hi) {
+    const Colormap map = findColormap(name.empty() ? "Cool to Warm" : name);
+    if (hi > lo) return rescaleColors(map, lo, hi);
+    const std::vector<ColorPoint> unit = rescaleColors(map, 0, 1);
+    return {{lo, unit[unit.size() / 2].rgb}};
+}
+
 } // namespace ugvr
