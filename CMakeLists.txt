@@ -15,6 +15,7 @@ option(UGVR_BUILD_TESTS "Build the tests" ON)
 option(UGVR_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
 option(UGVR_ENABLE_MPI "Build the distributed (MPI) renderer when MPI is found" ON)
 option(UGVR_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(UGVR_PYTHON "Build the Python module (import ugvr, docs/python.md) when Python 3's headers and pybind11 are found" ON)
 set(UGVR_SANITIZE "" CACHE STRING "Sanitizers: address, thread or empty")
 # The binary is built for the architecture's baseline and runs on any processor of it: the hot kernels are
 # compiled once more per instruction set and picked at run time (src/isa/, docs/kernels.md). -march=native is
@@ -124,6 +125,25 @@ add_subdirectory(apps)
 
 # libugvr.so, the installed files (library, headers, ugvr, CMake package) and the Debian package (cpack -G DEB).
 include(cmake/UgvrInstall.cmake)
+
+# The Python module, from the library's position-independent objects (not under sanitizers: the interpreter
+# would need their runtime preloaded). Debian's python3 (the one with python3-numpy and python3-vtk9, whose
+# dist-packages it installs into), not another interpreter first on PATH.
+set(UGVR_HAVE_PYTHON OFF)
+if(UGVR_PYTHON AND NOT UGVR_SANITIZE AND NOT UGVR_FUZZ)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(UGVR_HAVE_PYTHON ON)
+    add_subdirectory(python)
+  else()
+    message(STATUS "ugvr: no Python module (needs python3-dev and pybind11-dev)")
+  endif()
+endif()
 
 if(UGVR_BUILD_TESTS)
   enable_testing()

@@ -29,3 +29,6 @@ foreach(sub io mesh scene integration projection merging runtime reference outpu
     add_subdirectory(${sub})
   endif()
 endforeach()
+if(UGVR_HAVE_PYTHON)
+  add_subdirectory(python)  # the Python module's pytest tests
+endif()
