@@ -13,6 +13,7 @@
 #include "ugvr/camera_path.h"
 #include "ugvr/error.h"
 #include "ugvr/image.h"
+#include "ugvr/partition.h"
 #include "ugvr/renderer.h"
 #include "ugvr/scene_surfaces.h"
 #include "ugvr/transfer_function.h"
@@ -28,7 +29,13 @@ bool sameTransferFunction(const TransferFunctionSpec& a, const TransferFunctionS
            std::equal(a.opacity.begin(), a.opacity.end(), b.opacity.begin(), b.opacity.end(), sameOpacity);
 }
 
-bool sameSurfaces(const SurfacesSpec& a, const SurfacesSpec& b) { return a.source == b.source && a.file == b.file && a.colorByField == b.colorByField; }
+// What the surface mesh is made from (colouring by field may sample the volume onto it), and how it is shaded.
+bool sameSurfaceSource(const SurfacesSpec& a, const SurfacesSpec& b) {
+    return a.source == b.source && a.file == b.file && a.colorByField == b.colorByField;
+}
+bool sameShading(const SurfacesSpec& a, const SurfacesSpec& b) {
+    return a.colorByField == b.colorByField && a.color == b.color && a.ambient == b.ambient && a.diffuse == b.diffuse;
+}
 
 // `ugvr render`'s thread choice without options (apps/ugvr/render_frame.cpp): `threads` hardware threads (0: all)
 // on image bands, or the projector/merger pipeline for parallelism "object".
@@ -61,28 +68,26 @@ public:
     }
 
     // Frame `frame` of `scene` (already settled by sceneForMesh): premultiplied float RGBA, or the 8-bit image
-    // `ugvr render` writes (annotations drawn) when `eightBit`.
+    // `ugvr render` writes (annotations drawn) when `eightBit`. The array is made while the GIL is held and filled
+    // under this renderer's lock.
     py::array render(const Scene& scene, int frame, bool eightBit, bool alpha, Annotator* annotator) {
-        Image8 frame8;
-        {
-            py::gil_scoped_release release;
-            const std::lock_guard lock(mutex_);
-            prepareFor(scene);
-            const View view = makeView(frameCamera(scene, frame), scene.width, scene.height);
-            renderer_->renderFrame(view, image_, &stats_);
-            if (eightBit) {
-                frame8 = toImage8(image_, scene.background, alpha);
-                if (annotator) annotator->annotate(frame8, scene, view, prepared_->mesh.bounds);
-            }
-        }
+        const py::ssize_t h = scene.height, w = scene.width;
+        py::array out = eightBit ? py::array(py::array_t<std::uint8_t>({h, w, py::ssize_t{alpha ? 4 : 3}}))
+                                 : py::array(py::array_t<float>({h, w, py::ssize_t{4}}));
+        void* data = out.mutable_data();
+        py::gil_scoped_release release;
+        const std::lock_guard lock(mutex_);
+        prepareFor(scene);
+        const View view = makeView(frameCamera(scene, frame), scene.width, scene.height);
+        renderer_->renderFrame(view, image_, &stats_);
         if (eightBit) {
-            py::array_t<std::uint8_t> out({frame8.height, frame8.width, frame8.channels});
-            std::memcpy(out.mutable_data(), frame8.bytes.data(), frame8.bytes.size());
-            return out;
+            Image8 frame8 = toImage8(image_, scene.background, alpha);
+            if (annotator) annotator->annotate(frame8, scene, view, prepared_->mesh.bounds);
+            std::memcpy(data, frame8.bytes.data(), frame8.bytes.size());
+        } else {
+            static_assert(sizeof(Rgba) == 4 * sizeof(float));
+            std::memcpy(data, static_cast<const void*>(image_.pixels.data()), image_.pixels.size() * sizeof(Rgba));
         }
-        py::array_t<float> out({image_.height, image_.width, 4});
-        static_assert(sizeof(Rgba) == 4 * sizeof(float));
-        std::memcpy(out.mutable_data(), image_.pixels.data(), image_.pixels.size() * sizeof(Rgba));
         return out;
     }
 
@@ -93,24 +98,25 @@ public:
 
 private:
     // The transfer function and surfaces of `scene`: the renderer (its threads) is made again only when the
-    // transfer function changes, the surfaces only when their source does.
+    // transfer function changes, the surfaces only when their source does, their shading set when it changes.
     void prepareFor(const Scene& scene) {
-        if (!renderer_ || !sameTransferFunction(tfSpec_, scene.transferFunction)) {
+        const bool newRenderer = !renderer_ || !sameTransferFunction(tfSpec_, scene.transferFunction);
+        if (newRenderer) {
             renderer_.reset();
             tfSpec_ = scene.transferFunction;
             tf_ = TransferFunction(tfSpec_);
             renderer_ = std::make_unique<Renderer>(partition_, tf_, options_);
-            surfacesSet_ = false;
         }
-        if (!surfacesSet_ || !sameSurfaces(surfaceSpec_, scene.surfaces) || surfaceSpec_.color != scene.surfaces.color) {
-            if (!surfaces_ || !sameSurfaces(surfaceSpec_, scene.surfaces)) {
-                surfaces_.reset();
-                if (scene.surfaces.source != SurfacesSpec::Source::None)
-                    surfaces_ = std::make_unique<SurfaceMesh>(sceneSurfaces(scene.surfaces, prepared_->mesh));
-            }
+        const bool newSource = !surfacesMade_ || !sameSurfaceSource(surfaceSpec_, scene.surfaces);
+        if (newSource) {
+            surfaces_.reset();
+            if (scene.surfaces.source != SurfacesSpec::Source::None)
+                surfaces_ = std::make_unique<SurfaceMesh>(sceneSurfaces(scene.surfaces, prepared_->mesh));
+            surfacesMade_ = true;
+        }
+        if (newRenderer || newSource || !sameShading(surfaceSpec_, scene.surfaces)) {
             surfaceSpec_ = scene.surfaces;
             renderer_->setSurfaces(surfaces_.get(), surfaceSpec_);
-            surfacesSet_ = true;
         }
     }
 
@@ -123,7 +129,7 @@ private:
     std::unique_ptr<Renderer> renderer_;
     SurfacesSpec surfaceSpec_;
     std::unique_ptr<SurfaceMesh> surfaces_;
-    bool surfacesSet_ = false;
+    bool surfacesMade_ = false;
     Image image_;
     FrameStats stats_;
 };

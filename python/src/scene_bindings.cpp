@@ -1,4 +1,6 @@
 // Scenes (ugvr::Scene) with their camera and orbit, the automatic scene, camera helpers and colour maps.
+#include <cmath>
+
 #include <pybind11/stl.h>
 
 #include "bindings.h"

@@ -51,9 +51,11 @@ def _check_range(name, values, lo, hi, what):
 def _padded_offsets(cells, types):
     """The offsets of VTK's legacy cell list [n0, i0, i1, ..., n1, ...] (PyVista's grid.cells)."""
     m = len(types)
-    sizes = np.array([_FIXED_SIZE.get(int(t), -1) for t in np.unique(types)])
-    if (sizes > 0).all():  # every size known from its type: checked at once
-        size = np.vectorize(lambda t: _FIXED_SIZE[int(t)], otypes=[np.int64])(types)
+    _check_range("cell_types", types, 0, 256, "type")
+    table = np.full(256, -1, np.int64)
+    table[list(_FIXED_SIZE)] = list(_FIXED_SIZE.values())
+    size = table[types]
+    if (size > 0).all():  # every size known from its type: checked at once
         starts = np.concatenate(([0], np.cumsum(size + 1)[:-1]))
         if starts[-1] + size[-1] + 1 != len(cells):
             raise _bad("cells", None, f"{len(cells)} entries, but the {m} cell types need {starts[-1] + size[-1] + 1}")

@@ -139,3 +139,19 @@ def test_colormap_and_help():
     assert viridis["color"][0][1:] == pytest.approx((0.267004, 0.004874, 0.329415), abs=1e-5)
     assert "Viridis" in " ".join(ugvr.colormap_names())
     assert "GIL" in ugvr.Renderer.__doc__ and "dtype" in ugvr.Renderer.render.__doc__
+
+
+def test_one_renderer_across_scenes_renders_as_fresh_ones():
+    """The renderer keeps its threads and surfaces between frames; a change of scene must still show fully."""
+    renderer = ugvr.Renderer(ONERA, threads=THREADS)
+    a = ugvr.Scene.auto(ONERA, width=64, height=48)
+    b = a.copy()
+    b.colormap = "viridis"
+    b.surfaces = "none"
+    c = a.copy()
+    c.surface_color = (1.0, 0.0, 0.0)
+    frames = {}
+    for name, scene in (("a", a), ("b", b), ("c", c), ("a again", a)):
+        frames[name] = renderer.render(scene, dtype=np.uint8)
+        assert np.array_equal(frames[name], ugvr.Renderer(ONERA, threads=THREADS).render(scene, dtype=np.uint8)), name
+    assert not np.array_equal(frames["a"], frames["b"]) and not np.array_equal(frames["a"], frames["c"])
