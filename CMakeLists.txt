@@ -123,11 +123,9 @@ add_subdirectory(src)
 
 add_subdirectory(apps)
 
-# libugvr.so, the installed files (library, headers, ugvr, CMake package) and the Debian package (cpack -G DEB).
-include(cmake/UgvrInstall.cmake)
-
-# The Python module, from the library's position-independent objects (not under sanitizers: the interpreter
-# would need their runtime preloaded). Debian's python3 (the one with python3-numpy and python3-vtk9, whose
+# The Python module (python/, docs/python.md), from the library's position-independent objects; not under
+# sanitizers (the interpreter would need their runtime preloaded). Found before cmake/UgvrInstall.cmake, whose
+# Debian package then recommends numpy. Debian's python3 (the one with python3-numpy and python3-vtk9, whose
 # dist-packages it installs into), not another interpreter first on PATH.
 set(UGVR_HAVE_PYTHON OFF)
 if(UGVR_PYTHON AND NOT UGVR_SANITIZE AND NOT UGVR_FUZZ)
@@ -139,10 +137,15 @@ if(UGVR_PYTHON AND NOT UGVR_SANITIZE AND NOT UGVR_FUZZ)
   find_package(pybind11 CONFIG QUIET)
   if(Python3_FOUND AND pybind11_FOUND)
     set(UGVR_HAVE_PYTHON ON)
-    add_subdirectory(python)
   else()
     message(STATUS "ugvr: no Python module (needs python3-dev and pybind11-dev)")
   endif()
+endif()
+
+# libugvr.so, the installed files (library, headers, ugvr, CMake package) and the Debian package (cpack -G DEB).
+include(cmake/UgvrInstall.cmake)
+if(UGVR_HAVE_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(UGVR_BUILD_TESTS)

@@ -79,6 +79,9 @@ install(FILES ${PROJECT_BINARY_DIR}/ugvrConfig.cmake ${PROJECT_BINARY_DIR}/ugvrC
 # ugvr and libugvr.so link, found by dpkg-shlibdeps (dpkg-dev; libfreetype6 among them), and the font the
 # legend and labels are drawn with, which ugvr opens at run time (src/output/font_file.cpp).
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core")
+if(UGVR_HAVE_PYTHON)  # the Python module (python/) needs numpy; the command and the library do not
+  set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-numpy")
+endif()
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME ugvr)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})

@@ -6,6 +6,8 @@
 #   3. `cpack -G DEB` makes a package that holds them and depends on the legend's font; unpacked (dpkg -x), its
 #      ugvr runs and renders the same PNG, and one with a legend;
 #   4. only as root with CI=true: the package installed for real (apt-get install), /usr/bin/ugvr run, and removed.
+# When the build has the Python module (build/python/ugvr), it is checked at each step too: installed, it
+# imports from the install folder and renders the same PNG.
 # One line per check; the first failure prints what the command said and exits with status 1.
 # test.sh runs it after the tests. Usage: scripts/check-install.sh [BUILD_DIR]
 set -euo pipefail
@@ -119,6 +121,29 @@ fi
 grep -q '^embed_example: error: no-such-scene.json: ' "$tmp/log" || fail "embed_example's message for a missing scene file"
 ok "embed_example reports a missing scene file and exits with status 1"
 
+# The Python module, when built: installed for Debian's python3, imported from there, the same PNG.
+pydir=
+if compgen -G "$build/python/ugvr/_ugvr*.so" >/dev/null; then
+  pydir=$(sed -n 's/^UGVR_PYTHON_INSTALL_DIR:PATH=//p' "$build/CMakeCache.txt")
+  [[ -n "$pydir" ]] || fail "no UGVR_PYTHON_INSTALL_DIR in $build/CMakeCache.txt"
+  for f in __init__.py __init__.pyi py.typed; do
+    [[ -e "$prefix/$pydir/ugvr/$f" ]] || fail "installed: $pydir/ugvr/$f is missing"
+  done
+  compgen -G "$prefix/$pydir/ugvr/_ugvr*.so" >/dev/null || fail "installed: no $pydir/ugvr/_ugvr*.so"
+  ok "installed: the Python package in $pydir/ugvr"
+fi
+# python_render ROOT OUT: the installed module under ROOT renders $mesh with $scene to OUT.
+python_render() {
+  PYTHONPATH="$1/$pydir" /usr/bin/python3 -c '
+import sys, ugvr
+assert ugvr.__file__.startswith(sys.argv[1]), ugvr.__file__
+ugvr.render(sys.argv[2], sys.argv[3]).save(sys.argv[4])' "$1" "$mesh" "$scene" "$2"
+}
+if [[ -n "$pydir" ]]; then
+  run "python3: import ugvr from $pydir, render $mesh" python_render "$prefix" "$tmp/python.png"
+  run "its image is byte-identical to ugvr render's" cmp "$tmp/python.png" "$tmp/ugvr.png"
+fi
+
 # 3. The Debian package: its contents, then unpacked and run.
 run "cpack -G DEB" cpack -G DEB --config "$build/CPackConfig.cmake" -B "$tmp/pkg"
 deb=$(ls "$tmp"/pkg/ugvr_*.deb 2>/dev/null | head -n 1)
@@ -147,6 +172,11 @@ run "unpacked usr/bin/ugvr render of $mesh" "$staged" render "$mesh" --scene "$s
 run "its image is byte-identical to the build's" cmp "$tmp/staged.png" "$tmp/ugvr.png"
 run "unpacked usr/bin/ugvr render --legend --title (finds the font)" \
   "$staged" render "$mesh" --scene "$scene" -o "$tmp/legend.png" --legend --title ugvr --quiet
+if [[ -n "$pydir" ]]; then
+  grep -q " \./usr/$pydir/ugvr/__init__.py$" "$tmp/contents" || fail "package: no usr/$pydir/ugvr/__init__.py"
+  run "unpacked Python module renders $mesh" python_render "$tmp/root/usr" "$tmp/staged-python.png"
+  run "its image is byte-identical to the build's" cmp "$tmp/staged-python.png" "$tmp/ugvr.png"
+fi
 
 # 4. Installed for real: in CI only (it changes the machine), as root.
 if [[ $(id -u) == 0 && "${CI:-}" == true ]]; then
@@ -160,6 +190,9 @@ if [[ $(id -u) == 0 && "${CI:-}" == true ]]; then
     fail "/usr/bin/ugvr --version after apt-get install"
   ok "/usr/bin/ugvr --version: $(head -n 1 "$tmp/log")"
   run "/usr/bin/ugvr info $mesh" /usr/bin/ugvr info "$mesh"
+  if [[ -n "$pydir" ]]; then
+    run "/usr/bin/python3 -c 'import ugvr' (installed)" /usr/bin/python3 -c 'import ugvr; ugvr.info("'"$mesh"'")'
+  fi
   run "apt-get purge ugvr (removed, nothing left)" apt-get purge -y -qq ugvr
   apt_installed=0
   [[ ! -e /usr/bin/ugvr ]] || fail "/usr/bin/ugvr is still there after apt-get purge"

@@ -21,6 +21,8 @@ packages=(
   libbenchmark-dev      # microbenchmarks
   python3-vtk9 python3-numpy  # test fixtures written by VTK's own writers; VTK comparison benchmark
   python3-meshio        # Gmsh .msh test fixtures and fuzz seeds, written by meshio's Gmsh writers
+  python3-dev pybind11-dev  # the Python module (import ugvr): Python's headers and the C++ bindings
+  python3-pytest python3-pil  # the Python module's tests (pytest), reading back the PNGs they compare
   qemu-user valgrind    # the kernels on a processor without AVX-512, emulated (scripts/ci-other-processors.sh)
 )
 if [[ "${UGVR_WITH_MPI:-1}" == 1 ]]; then
