@@ -54,6 +54,7 @@ class Renderer:
             self._core = _ugvr.Renderer(self._tet, int(threads or 0), -1 if kd_levels is None else int(kd_levels),
                                         parallelism, bool(early_termination), cell_order)
         self._auto = None
+        self._settled = None  # (the scene's JSON, the scene settled for this mesh) of the last frame
 
     @property
     def field(self):
@@ -104,10 +105,16 @@ class Renderer:
             scene.height = int(height)
         if background is not None:
             scene.background = tuple(background)
+        # Settling checks the transfer function over the whole mesh: done again only for another scene.
+        key = scene.to_json()
+        last = self._settled
+        if last is not None and last[0] == key:
+            return last[1]
         with translated(SceneError):
             settled, notes = _ugvr.settle_scene(scene, self._tet, "scene")
         for note in notes:
             warnings.warn(note, stacklevel=3)
+        self._settled = (key, settled)
         return settled
 
     @staticmethod

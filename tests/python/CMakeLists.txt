@@ -8,7 +8,7 @@ if(ugvr_pytest_missing)
   return()
 endif()
 set(ugvr_python_env PYTHONPATH=${PROJECT_BINARY_DIR}/python UGVR_EXE=$<TARGET_FILE:ugvr> UGVR_SOURCE_DIR=${PROJECT_SOURCE_DIR})
-foreach(name render_cli arrays errors threads memory)
+foreach(name api render_cli arrays errors threads memory)
   add_test(NAME python.${name}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
   set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${ugvr_python_env}" TIMEOUT 600)
