@@ -35,3 +35,16 @@ def test_exceptions_form_one_family():
     assert (e.file, e.position, e.problem, str(e)) == ("mesh.vtu", "byte 12", "expected '>'", "mesh.vtu: byte 12: expected '>'")
     e = ugvr.SceneError.from_message("s.json: key camera.position: expected 3 numbers")
     assert (e.file, e.position) == ("s.json", "key camera.position")
+
+
+def test_the_example_of_docs_python_md_runs_as_written(tmp_path):
+    import re
+    import shutil
+    from conftest import SOURCE, run_python
+    text = open(os.path.join(SOURCE, "docs", "python.md")).read()
+    code = re.search(r"## An example.*?```python\n(.*?)```", text, re.S).group(1)
+    (tmp_path / "data").mkdir()
+    shutil.copy(os.path.join(SOURCE, "data", "onera-m6-small.vtu"), tmp_path / "data")
+    rc, out, err = run_python(f"import os; os.chdir({str(tmp_path)!r})\n" + code)
+    assert rc == 0, err
+    assert (tmp_path / "onera.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
