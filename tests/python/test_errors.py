@@ -147,3 +147,13 @@ sys.exit(failures)
 def test_hostile_cases_in_a_subprocess():
     rc, out, err = run_python(f"import sys; sys.path.insert(0, {os.path.dirname(__file__)!r})\n" + HOSTILE)
     assert rc == 0 and "survived" in out, out + err
+
+
+def test_objects_that_are_not_grids():
+    with pytest.raises(ugvr.UsageError):
+        ugvr.from_vtk(object())
+    with pytest.raises(ugvr.UsageError) as info:
+        ugvr.from_pyvista(type("NoCells", (), {"points": TET_POINTS})())
+    assert ".cells" in str(info.value)
+    with pytest.raises(ugvr.UsageError):
+        ugvr.Mesh(TET_POINTS, TET_CELLS).array("nope")
