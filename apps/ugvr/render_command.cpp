@@ -127,6 +127,7 @@ int runRender(const RenderArgs& a) {
     const auto tLoad = Clock::now();
     progress.phase("loading " + a.input);
     const RawGrid grid = readInput(a.in);
+    const double readMs = msSince(tLoad);
     TetMesh mesh = meshAndScene(a, grid, scene);
     const double loadMs = msSince(tLoad);
     progress.done();
@@ -209,6 +210,7 @@ int runRender(const RenderArgs& a) {
             {"early_termination", opt.earlyTermination},
             {"segment_bytes", raySegmentBytes()},
             {"load_ms", loadMs},
+            {"read_ms", readMs},
             {"preprocess_ms", preprocessMs},
             {"surfaces", surfaces ? surfaces->origin : std::string("none")},
             {"surface_triangles", surfaces ? surfaces->triangleCount() : std::size_t{0}},
