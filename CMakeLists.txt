@@ -43,7 +43,7 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CERF REQUIRED IMPORTED_TARGET libcerf)
 find_package(JPEG REQUIRED)  # libjpeg-turbo: .jpg output
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)  # .mp4 and .webm output
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)  # .mp4 and .webm output (libugvr_video.so only)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)     # vtkLZ4DataCompressor blocks in .vtu/.vtp
 pkg_check_modules(LZMA REQUIRED IMPORTED_TARGET liblzma)   # vtkLZMADataCompressor blocks
 
@@ -108,7 +108,7 @@ target_include_directories(ugvr_core
 # program built against the installed library does not need it.
 target_link_libraries(ugvr_core
   PUBLIC Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-  PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG PkgConfig::LIBAV Freetype::Freetype pugixml::pugixml PkgConfig::CERF
+  PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG Freetype::Freetype pugixml::pugixml PkgConfig::CERF
           PkgConfig::LZ4 PkgConfig::LZMA)
 
 # Before src/: src/distributed is built only with MPI.

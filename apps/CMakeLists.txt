@@ -2,6 +2,7 @@ add_executable(ugvr ugvr/main.cpp ugvr/render_command.cpp ugvr/render_frame.cpp 
   ugvr/mpi_render.cpp ugvr/output_files.cpp ugvr/render_args.cpp ugvr/isa_option.cpp ugvr/frame_writer.cpp
   ugvr/annotation_options.cpp ugvr/scene_setup.cpp ugvr/scene_command.cpp ugvr/input_series.cpp)
 target_link_libraries(ugvr PRIVATE ugvr_core CLI11::CLI11)
+add_dependencies(ugvr ugvr_video)  # loaded at run time (.mp4, .webm), built beside it
 target_include_directories(ugvr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD
                 OUTPUT_VARIABLE UGVR_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

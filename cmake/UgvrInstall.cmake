@@ -14,7 +14,7 @@ target_include_directories(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,INCLUDE_
 target_compile_options(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,COMPILE_OPTIONS>)
 # ugvr_core's dependencies (the top-level CMakeLists and src/distributed).
 set(UGVR_LIBRARY_DEPENDENCIES Threads::Threads nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG JPEG::JPEG Freetype::Freetype
-    pugixml::pugixml PkgConfig::CERF PkgConfig::LIBAV PkgConfig::LZ4 PkgConfig::LZMA)
+    pugixml::pugixml PkgConfig::CERF PkgConfig::LZ4 PkgConfig::LZMA ${CMAKE_DL_LIBS})
 if(UGVR_HAVE_MPI)
   list(APPEND UGVR_LIBRARY_DEPENDENCIES MPI::MPI_CXX)
 endif()
@@ -35,7 +35,8 @@ if(UGVR_SANITIZE OR UGVR_FUZZ)
   set_target_properties(ugvr_pic ugvr_shared PROPERTIES EXCLUDE_FROM_ALL ON)
 endif()
 # What a program using libugvr.so needs: the headers, threads, and the MPI flag the headers are built with.
-# (ZLIB, PNG, JPEG, libav*, FreeType, pugixml, libcerf, LZ4, LZMA and MPI stay private: libugvr.so's own dependencies.)
+# (ZLIB, PNG, JPEG, FreeType, pugixml, libcerf, LZ4, LZMA and MPI stay private: libugvr.so's own dependencies.
+# FFmpeg's libraries are the video module's, libugvr_video.so, which libugvr loads with dlopen.)
 target_include_directories(ugvr_shared PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ugvr_shared PUBLIC cxx_std_20)
@@ -59,6 +60,8 @@ install(TARGETS ugvr_shared ugvr_core EXPORT ugvrTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ugvr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The video encoder module, where src/output/video_module.cpp looks from bin/ugvr and from libugvr.so.
+install(TARGETS ugvr_video LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ugvr)
 set(ugvr_header_excludes)
 if(NOT UGVR_HAVE_MPI)
   set(ugvr_header_excludes PATTERN distributed.h EXCLUDE)  # declares what only an MPI build defines
@@ -76,7 +79,7 @@ install(FILES ${PROJECT_BINARY_DIR}/ugvrConfig.cmake ${PROJECT_BINARY_DIR}/ugvrC
 
 # The Debian package: `cpack -G DEB` (or `cmake --build build --target package`) in the build folder gives
 # ugvr_<version>_<arch>.deb with everything above under /usr. Its dependencies are the shared libraries
-# ugvr and libugvr.so link, found by dpkg-shlibdeps (dpkg-dev; libfreetype6 among them), and the font the
+# ugvr, libugvr.so and the video module link, found by dpkg-shlibdeps (dpkg-dev; libfreetype6 among them), and the font the
 # legend and labels are drawn with, which ugvr opens at run time (src/output/font_file.cpp).
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core")
 set(CPACK_GENERATOR DEB)
@@ -96,7 +99,7 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)  # a shlibs file for libugvr.so, and ldconfig on install
 # Building a program against the installed package needs what ugvr itself is built with (ugvrConfig.cmake finds them).
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "cmake, g++, pkg-config, zlib1g-dev, libpng-dev, libjpeg62-turbo-dev, libavcodec-dev, libavformat-dev, libswscale-dev, libfreetype-dev, libpugixml-dev, libcerf-dev, liblz4-dev, liblzma-dev")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "cmake, g++, pkg-config, zlib1g-dev, libpng-dev, libjpeg62-turbo-dev, libfreetype-dev, libpugixml-dev, libcerf-dev, liblz4-dev, liblzma-dev")
 if(UGVR_HAVE_MPI)
   string(APPEND CPACK_DEBIAN_PACKAGE_SUGGESTS ", libopenmpi-dev, openmpi-bin")
 endif()

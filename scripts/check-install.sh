@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Checks ugvr as a library and as a Debian package, from a configured and built build folder (default: build):
-#   1. `cmake --install` into a temporary prefix installs the libraries, the headers, ugvr and the CMake package;
+#   1. `cmake --install` into a temporary prefix installs the libraries, the headers, ugvr, the video module
+#      (which only it links FFmpeg, and which the installed ugvr finds) and the CMake package;
 #   2. examples/embed, configured and built against that prefix (find_package(ugvr)), renders the bundled
 #      dataset to the same PNG, byte for byte, as the build's `ugvr render`;
 #   3. `cpack -G DEB` makes a package that holds them and depends on the legend's font; unpacked (dpkg -x), its
-#      ugvr runs and renders the same PNG, and one with a legend;
+#      ugvr runs and renders the same PNG, one with a legend, and a video;
 #   4. only as root with CI=true: the package installed for real (apt-get install), /usr/bin/ugvr run, and removed.
 # One line per check; the first failure prints what the command said and exits with status 1.
 # test.sh runs it after the tests. Usage: scripts/check-install.sh [BUILD_DIR]
@@ -102,6 +103,19 @@ if find "$prefix" -name '*test*' -o -name '*bench*' -o -name 'fuzz_*' | grep -q 
   fail "installed: tests, benchmarks or fuzzers: $(find "$prefix" -name '*test*' -o -name '*bench*' -o -name 'fuzz_*' | tr '\n' ' ')"
 fi
 ok "installed: no tests, benchmarks or fuzzers"
+# The video encoder is a module loaded on demand: installed in <libdir>/ugvr/, found from bin/ugvr, and the only
+# file that links FFmpeg's libraries.
+[[ -f "$prefix/$libdir/ugvr/libugvr_video.so" ]] || fail "installed: $libdir/ugvr/libugvr_video.so (the video module) is missing"
+if readelf -d "$prefix/bin/ugvr" "$prefix/$libdir/libugvr.so" | grep -E 'NEEDED.*lib(avcodec|avformat|avutil|swscale)'; then
+  fail "installed: bin/ugvr or libugvr.so links FFmpeg's libraries (they are the video module's)"
+fi
+ok "installed: $libdir/ugvr/libugvr_video.so; bin/ugvr and libugvr.so do not link FFmpeg"
+# is_mp4 FILE: an ISO media file (its first box is ftyp).
+is_mp4() { [[ -s "$1" && "$(head -c 8 "$1" | tail -c 4)" == ftyp ]]; }
+run "installed bin/ugvr render -o video.mp4 (finds the video module)" \
+  env -u UGVR_VIDEO_MODULE "$prefix/bin/ugvr" render "$mesh" --scene "$scene" -o "$tmp/installed.mp4" --orbit 4 --width 64 --height 48 --quiet
+is_mp4 "$tmp/installed.mp4" || fail "installed bin/ugvr's video.mp4 is not an MP4 file"
+ok "installed bin/ugvr's video.mp4 is an MP4 file"
 
 # 2. The example project against the installed package, compared with the build's own ugvr.
 run "ugvr render of $mesh (the reference image)" "$ugvr" render "$mesh" --scene "$scene" -o "$tmp/ugvr.png" --quiet
@@ -118,6 +132,36 @@ if "$tmp/embed/embed_example" "$mesh" no-such-scene.json "$tmp/bad.png" >"$tmp/l
 fi
 grep -q '^embed_example: error: no-such-scene.json: ' "$tmp/log" || fail "embed_example's message for a missing scene file"
 ok "embed_example reports a missing scene file and exits with status 1"
+# A program linked with the installed libugvr.so writes a video: the module is found beside the library.
+mkdir -p "$tmp/video_example"
+cat >"$tmp/video_example/CMakeLists.txt" <<'EOF'
+cmake_minimum_required(VERSION 3.22)
+project(video_example LANGUAGES CXX)
+find_package(ugvr REQUIRED)
+add_executable(video_example main.cpp)
+target_link_libraries(video_example PRIVATE ugvr::ugvr)
+EOF
+cat >"$tmp/video_example/main.cpp" <<'EOF'
+#include <cstdio>
+#include <ugvr/video.h>
+int main(int, char** argv) {
+    try {
+        ugvr::VideoWriter video(argv[1], ugvr::VideoCodec::H264, 32, 16, {});
+        for (int k = 0; k < 3; ++k) video.addFrame(ugvr::Image8(32, 16, 3));
+        video.finish();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "video_example: %s\n", e.what());
+        return 1;
+    }
+}
+EOF
+run "a program against the installed libugvr.so configured" \
+  cmake -S "$tmp/video_example" -B "$tmp/video_example/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release
+run "it builds" cmake --build "$tmp/video_example/build"
+run "it writes a video through libugvr.so (finds $libdir/ugvr/libugvr_video.so)" \
+  env -u UGVR_VIDEO_MODULE "$tmp/video_example/build/video_example" "$tmp/library.mp4"
+is_mp4 "$tmp/library.mp4" || fail "the video written through libugvr.so is not an MP4 file"
+ok "the video written through libugvr.so is an MP4 file"
 
 # 3. The Debian package: its contents, then unpacked and run.
 run "cpack -G DEB" cpack -G DEB --config "$build/CPackConfig.cmake" -B "$tmp/pkg"
@@ -130,6 +174,8 @@ for f in usr/bin/ugvr usr/include/ugvr/renderer.h "usr/$libdir/libugvr.so" "usr/
   grep -q " \./$f\( ->.*\)\?$" "$tmp/contents" || fail "package: no $f in dpkg-deb --contents"
 done
 ok "package: holds usr/bin/ugvr, usr/include/ugvr/renderer.h, usr/$libdir/libugvr.{so,a}, the CMake package"
+grep -q " \./usr/$libdir/ugvr/libugvr_video.so$" "$tmp/contents" || fail "package: no usr/$libdir/ugvr/libugvr_video.so (the video module)"
+ok "package: holds usr/$libdir/ugvr/libugvr_video.so"
 depends=$(dpkg-deb --field "$deb" Depends)
 [[ -n "$depends" ]] || fail "package: no Depends"
 ok "package: Depends: $depends"
@@ -138,6 +184,8 @@ for dep in fonts-dejavu-core libfreetype6; do
   [[ ", $depends," == *", $dep"[\ ,]* ]] || fail "package: Depends lacks $dep (the legend's text)"
 done
 ok "package: Depends names fonts-dejavu-core and libfreetype6"
+[[ "$depends" == *libavcodec* && "$depends" == *libavformat* ]] || fail "package: Depends lacks libavcodec/libavformat (the video module's)"
+ok "package: Depends names libavcodec and libavformat (the video module's)"
 run "package unpacked (dpkg -x)" dpkg -x "$deb" "$tmp/root"
 staged=$tmp/root/usr/bin/ugvr
 "$staged" --version >"$tmp/log" 2>&1 || fail "unpacked usr/bin/ugvr --version"
@@ -147,6 +195,10 @@ run "unpacked usr/bin/ugvr render of $mesh" "$staged" render "$mesh" --scene "$s
 run "its image is byte-identical to the build's" cmp "$tmp/staged.png" "$tmp/ugvr.png"
 run "unpacked usr/bin/ugvr render --legend --title (finds the font)" \
   "$staged" render "$mesh" --scene "$scene" -o "$tmp/legend.png" --legend --title ugvr --quiet
+run "unpacked usr/bin/ugvr render -o video.webm (finds the video module)" \
+  env -u UGVR_VIDEO_MODULE "$staged" render "$mesh" --scene "$scene" -o "$tmp/staged.webm" --orbit 4 --width 64 --height 48 --quiet
+[[ "$(head -c 4 "$tmp/staged.webm" | od -An -tx1 | tr -d ' \n')" == 1a45dfa3 ]] || fail "the unpacked ugvr's video.webm is not a WebM (EBML) file"
+ok "the unpacked ugvr's video.webm is a WebM file"
 
 # 4. Installed for real: in CI only (it changes the machine), as root.
 if [[ $(id -u) == 0 && "${CI:-}" == true ]]; then

@@ -3,8 +3,7 @@
 #  * qemu-x86_64 -cpu max (Debian qemu-user: AVX2, no AVX-512): the binary runs, --version reports the AVX2 kernels
 #    and no AVX-512 ones, the projector's and the integrator's kernel tests and the dispatch tests pass through the
 #    dispatch table, and a render of the bundled mesh is byte-identical to the native one;
-#  * valgrind (no AVX-512 either; its own, independent AVX2 implementation): the same render and kernel tests
-#    (where the processor has RDTSCP: see below);
+#  * valgrind (no AVX-512 either; its own, independent AVX2 implementation): the same render and kernel tests;
 #  * the binary holds no instruction beyond the baseline outside the per-ISA kernels (check-isa-symbols.py), and no
 #    gather indexed by xmm4/ymm4, which Debian 12's qemu 7.2 executes as if it had no index (docs/kernels.md,
 #    scripts/qemu-vsib-index4.cpp).
@@ -49,18 +48,14 @@ out=$(qemu-x86_64 -cpu max "$ugvr" "${args[@]}" -o "$tmp/qemu.png")
 cmp -s "$tmp/native.png" "$tmp/qemu.png" || fail "under qemu -cpu max the AVX2 kernels render another image than the native run"
 ok "qemu-x86_64 -cpu max: the AVX2 kernels render the native run's image byte for byte"
 # Valgrind 3.19 tells a program its processor has RDTSCP and then refuses the instruction where the real one has
-# none (some VMs); FFmpeg's libraries load libhwy, whose start-up timer uses it. There valgrind cannot run any
-# binary linked with them, and the qemu checks above stand alone.
-if grep -qw rdtscp /proc/cpuinfo; then
-  out=$(valgrind --tool=none -q "$ugvr" "${args[@]}" -o "$tmp/valgrind.png")
-  [[ "$out" == *"avx2 kernels"* ]] || fail "under valgrind: $out"
-  cmp -s "$tmp/native.png" "$tmp/valgrind.png" || fail "under valgrind the AVX2 kernels render another image than the native run"
-  ok "valgrind (no AVX-512): the AVX2 kernels render the native run's image byte for byte"
-  valgrind --tool=none -q "$build/tests/integration/ugvr_integration_tests" --gtest_filter='IntegrateSegment.Batched*' \
-    --gtest_brief=1 > "$tmp/valgrind-tests.txt" 2>&1 || { cat "$tmp/valgrind-tests.txt"; fail "integration kernel tests under valgrind"; }
-  valgrind --tool=none -q "$build/tests/projection/ugvr_projection_tests" --gtest_filter='ProjectorKernels.*:VisibilityKernels.*:KernelDispatch.*' \
-    --gtest_brief=1 > "$tmp/valgrind-tests.txt" 2>&1 || { cat "$tmp/valgrind-tests.txt"; fail "projector kernel tests under valgrind"; }
-  ok "valgrind (no AVX-512): the AVX2 integration and projector kernels give the scalar kernels' bits"
-else
-  echo "ci-other-processors: skipped: valgrind (this processor has no RDTSCP, which valgrind 3.19 advertises and then refuses)"
-fi
+# none (some VMs); libhwy, which FFmpeg's libraries load, uses it at start-up. ugvr and the tests do not link
+# FFmpeg (the video encoder is a module loaded for .mp4/.webm only), so they run under valgrind there too.
+out=$(valgrind --tool=none -q "$ugvr" "${args[@]}" -o "$tmp/valgrind.png")
+[[ "$out" == *"avx2 kernels"* ]] || fail "under valgrind: $out"
+cmp -s "$tmp/native.png" "$tmp/valgrind.png" || fail "under valgrind the AVX2 kernels render another image than the native run"
+ok "valgrind (no AVX-512): the AVX2 kernels render the native run's image byte for byte"
+valgrind --tool=none -q "$build/tests/integration/ugvr_integration_tests" --gtest_filter='IntegrateSegment.Batched*' \
+  --gtest_brief=1 > "$tmp/valgrind-tests.txt" 2>&1 || { cat "$tmp/valgrind-tests.txt"; fail "integration kernel tests under valgrind"; }
+valgrind --tool=none -q "$build/tests/projection/ugvr_projection_tests" --gtest_filter='ProjectorKernels.*:VisibilityKernels.*:KernelDispatch.*' \
+  --gtest_brief=1 > "$tmp/valgrind-tests.txt" 2>&1 || { cat "$tmp/valgrind-tests.txt"; fail "projector kernel tests under valgrind"; }
+ok "valgrind (no AVX-512): the AVX2 integration and projector kernels give the scalar kernels' bits"

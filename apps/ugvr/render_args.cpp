@@ -12,6 +12,7 @@
 #include "output_files.h"
 #include "ugvr/error.h"
 #include "ugvr/paraview_camera.h"
+#include "ugvr/video.h"
 
 namespace ugvr::cli {
 
@@ -30,6 +31,8 @@ void checkRenderOutputs(const RenderArgs& a) {
         throw UsageError("--alpha needs a .png output (or -): " + a.output + " holds no alpha channel");
     if (kind == OutputKind::PngStdout && ::isatty(1) == 1)
         throw UsageError("-o -: the standard output is a terminal; redirect it to a file or a pipe");
+    // The encoder module is loaded now: one that is missing is reported before the mesh is read.
+    if (kind == OutputKind::Mp4 || kind == OutputKind::Webm) requireVideoEncoder(a.output);
 }
 
 void applySceneOverrides(const RenderArgs& a, Scene& scene) {
