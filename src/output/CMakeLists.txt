@@ -1,4 +1,4 @@
-target_sources(ugvr_core PRIVATE png_image.cpp jpeg_image.cpp video_writer.cpp video_module.cpp atomic_file.cpp
+target_sources(ugvr_core PRIVATE png_image.cpp png_encoder.cpp jpeg_image.cpp video_writer.cpp video_module.cpp atomic_file.cpp
   annotate.cpp axes_triad.cpp draw.cpp font_file.cpp legend.cpp screen_box.cpp text_renderer.cpp ticks.cpp)
 # Where the installed video module lies relative to the prefix (video_module.cpp looks there from bin/ugvr).
 target_compile_definitions(ugvr_core PRIVATE UGVR_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")

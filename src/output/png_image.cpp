@@ -1,5 +1,6 @@
-// PNG output through libpng's simplified API, written through an AtomicFile (a temporary file in the target
-// folder, fsynced and renamed into place): an existing file is never left half-written or replaced by a failed run.
+// PNG output (the encoder and its settings: png_encoder.cpp), written through an AtomicFile (a temporary file in
+// the target folder, fsynced and renamed into place): an existing file is never left half-written or replaced by
+// a failed run. PNG input through libpng's simplified API.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <png.h>
 
 #include "output/atomic_file.h"
+#include "output/png_encoder.h"
 #include "ugvr/error.h"
 #include "ugvr/image.h"
 
@@ -54,54 +56,14 @@ void writePng(const std::string& path, const Image& image, const std::array<doub
     writePng(path, toImage8(image, background, alpha));
 }
 
-namespace {
-// The simplified API's fast setting (PNG_IMAGE_FLAG_FAST): a low zlib level and the filter chosen by libpng's
-// fast path: the pixels decode exactly the same; the file is larger, and encoding takes less time.
-png_image pngHeader(const Image8& image) {
-    png_image png;
-    std::memset(&png, 0, sizeof png);
-    png.version = PNG_IMAGE_VERSION;
-    png.width = static_cast<png_uint_32>(image.width);
-    png.height = static_cast<png_uint_32>(image.height);
-    png.format = image.channels == 4 ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
-    png.flags = PNG_IMAGE_FLAG_FAST;
-    return png;
-}
-
-void checkChannels(const std::string& what, const Image8& image) {
-    if (image.channels != 3 && image.channels != 4) throw InputError(what + ": an image of 3 or 4 channels expected");
-}
-} // namespace
-
 void writePng(const std::string& path, const Image8& image) {
-    checkChannels(path, image);
     output::AtomicFile file(path);
-    png_image png = pngHeader(image);
-    const int ok = png_image_write_to_stdio(&png, file.stream(), 0, image.bytes.data(), 0, nullptr);
-    const std::string message = ok ? "" : png.message;
-    png_image_free(&png);
-    if (!ok) file.fail("writing the PNG failed: " + message);
+    const std::string error = output::encodePngToFile(image, file.stream());
+    if (!error.empty()) file.fail("writing the PNG failed: " + error);
     file.commit();
 }
 
-std::vector<unsigned char> encodePng(const Image8& image) {
-    checkChannels("PNG", image);
-    png_image png = pngHeader(image);
-    png_alloc_size_t size = 0;
-    // First the size, then the bytes (libpng's documented two-call use of png_image_write_to_memory).
-    if (!png_image_write_to_memory(&png, nullptr, &size, 0, image.bytes.data(), 0, nullptr)) {
-        const std::string m = png.message;
-        png_image_free(&png);
-        throw InputError("encoding the PNG failed: " + m);
-    }
-    std::vector<unsigned char> bytes(size);
-    const int ok = png_image_write_to_memory(&png, bytes.data(), &size, 0, image.bytes.data(), 0, nullptr);
-    const std::string m = ok ? "" : png.message;
-    png_image_free(&png);
-    if (!ok) throw InputError("encoding the PNG failed: " + m);
-    bytes.resize(size);
-    return bytes;
-}
+std::vector<unsigned char> encodePng(const Image8& image) { return output::encodePngToMemory(image); }
 
 Image8 readPng(const std::string& path) {
     png_image png;
