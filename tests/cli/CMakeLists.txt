@@ -20,3 +20,8 @@ target_link_libraries(ugvr_frame_writer_tests PRIVATE CLI11::CLI11)
 ugvr_add_gtest(ugvr_time_series_cli_tests time_series_cli_test.cpp)
 target_compile_definitions(ugvr_time_series_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
 add_dependencies(ugvr_time_series_cli_tests ugvr)
+# The output pipeline through the binary: a write failing at frame k (a name taken, a full disk simulated by a
+# file size limit), a video that cannot be written, and the video encoder module loaded on demand.
+ugvr_add_gtest(ugvr_output_pipeline_tests output_pipeline_test.cpp)
+target_compile_definitions(ugvr_output_pipeline_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
+add_dependencies(ugvr_output_pipeline_tests ugvr)
