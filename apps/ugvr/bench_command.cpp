@@ -175,10 +175,10 @@ double median(std::vector<double> v) {
     return n == 0 ? 0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
 }
 
-} // namespace
 
-int runBench(const BenchArgs& a) {
-    applyIsaOption(a.isa);
+using Sweep = std::pair<std::string, std::vector<std::string>>;  // name, values
+
+void checkBenchPaths(const BenchArgs& a) {
     std::error_code ec;
     if (fs::is_directory(a.input, ec)) throw UsageError(a.input + ": is a directory, expected a mesh file");
     for (const std::string* out : {&a.csv, &a.plot}) {
@@ -187,9 +187,12 @@ int runBench(const BenchArgs& a) {
         if (folder.empty()) folder = ".";
         if (!fs::is_directory(folder, ec)) throw UsageError(*out + ": the folder " + folder.string() + " does not exist");
     }
-    // Parse the sweeps into (name, values) and build the cross product, first sweep varying slowest.
-    std::vector<std::pair<std::string, std::vector<std::string>>> sweeps;
-    for (const std::string& s : a.sweeps) {
+}
+
+// "NAME=V1,V2,..." for each --sweep.
+std::vector<Sweep> parseSweeps(const std::vector<std::string>& given) {
+    std::vector<Sweep> sweeps;
+    for (const std::string& s : given) {
         const auto eq = s.find('=');
         if (eq == std::string::npos) throw UsageError("--sweep '" + s + "': expected NAME=V1,V2,...");
         const std::string name = s.substr(0, eq);
@@ -202,6 +205,11 @@ int runBench(const BenchArgs& a) {
         if (values.empty()) throw UsageError("--sweep " + name + ": no values");
         sweeps.push_back({name, values});
     }
+    return sweeps;
+}
+
+// The cross product of the sweeps, the first varying slowest.
+std::vector<Config> crossProduct(const std::vector<Sweep>& sweeps) {
     std::vector<Config> configs{Config{}};
     for (const auto& [name, values] : sweeps) {
         std::vector<Config> next;
@@ -213,39 +221,59 @@ int runBench(const BenchArgs& a) {
             }
         configs = next;
     }
+    return configs;
+}
 
-    Scene scene = loadScene(a.scene);
-    if (!a.field.empty()) scene.field = a.field;
-    if (scene.field.empty()) throw UsageError("no field to render: give --field NAME or the scene's \"field\"");
-    Progress progress(!a.quiet && stderrIsTerminal());
-    progress.phase("loading " + a.input);
-    const TetMesh mesh = buildTetMesh(readGrid(a.input), FieldSelection{scene.field, scene.component});
-    resolveColormap(scene, mesh.scalarMin, mesh.scalarMax);
-    progress.done();
-    const TransferFunction tf(scene.transferFunction);
-    const int views = a.views > 0 ? a.views : scene.orbit.frames;
-    const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    const std::string model = machineModel(), revision = gitRevision();
+// What a configuration measured, summed over its rounds.
+struct Row {
+    Config config;
+    int levels = 0;
+    std::vector<double> ms;
+    double segments = 0, merged = 0, terminated = 0, peakLive = 0, peakPool = 0;
+    std::vector<double> busyPct;
+};
 
-    std::map<int, std::unique_ptr<Partition>> partitions;  // by k-d levels, built once each
-    std::map<std::string, std::unique_ptr<SurfaceMesh>> surfaceMeshes;  // by source, extracted once each
-    auto surfacesOf = [&](const Config& c) -> const SurfaceMesh* {
-        SurfacesSpec spec = scene.surfaces;
-        if (!c.surfaces.empty()) spec.source = parseSurfaceSource(c.surfaces, "", spec.file);
-        const std::string key = spec.source == SurfacesSpec::Source::File ? spec.file : c.surfaces.empty() ? "scene" : c.surfaces;
-        auto& m = surfaceMeshes[key];
-        if (!m) m = loadSurfaces(spec, mesh, true);
-        return m.get();
-    };
-    struct Row {
-        Config config;
-        int levels = 0;
-        std::vector<double> ms;
-        double segments = 0, merged = 0, terminated = 0, peakLive = 0, peakPool = 0;
-        std::vector<double> busyPct;
-    };
-    std::vector<Row> rows(configs.size());
-    const int rounds = std::max(1, a.rounds);
+// The configurations' renderers over the rounds: each configuration is prepared (its partition, surfaces and
+// renderer, a warm-up frame), measured view by view, and finished (its busy share added, the renderer freed).
+class BenchSession {
+public:
+    BenchSession(const BenchArgs& a, const Scene& scene, const TetMesh& mesh, const TransferFunction& tf,
+                 const std::vector<Config>& configs)
+        : a_(a), scene_(scene), mesh_(mesh), tf_(tf), configs_(configs), rows_(configs.size()), live_(configs.size()),
+          rounds_(std::max(1, a.rounds)) {}
+
+    // Every round, configuration after configuration or (--interleave frames) view after view.
+    void run(int views, Progress& progress) {
+        int done = 0;
+        for (int round = 0; round < rounds_; ++round) {
+            if (a_.interleave == "frames") {
+                // Every configuration's renderer at once, each view rendered by each in turn: a machine that slows
+                // down for a while slows the frames of one view alike, and the paired ratios cancel it.
+                for (std::size_t ci = 0; ci < configs_.size(); ++ci) prepare(ci);
+                for (int v = 0; v < views; ++v) {
+                    for (std::size_t ci = 0; ci < configs_.size(); ++ci) measure(ci, v);
+                    progress.bar("benchmarking", ++done, views * rounds_);
+                }
+                for (std::size_t ci = 0; ci < configs_.size(); ++ci) finish(ci);
+            } else {
+                for (std::size_t ci = 0; ci < configs_.size(); ++ci) {
+                    prepare(ci);
+                    for (int v = 0; v < views; ++v) measure(ci, v);
+                    finish(ci);
+                    progress.bar("benchmarking", ++done, static_cast<int>(configs_.size()) * rounds_);
+                }
+            }
+        }
+        for (Row& row : rows_) {  // per-frame means over every view of every round
+            const double n = double(row.ms.size());
+            row.segments /= n;
+            row.merged /= n;
+            row.terminated /= n;
+        }
+    }
+    [[nodiscard]] const std::vector<Row>& rows() const { return rows_; }
+
+private:
     // One configuration's renderer for a round, with its busy and wall time so far.
     struct Live {
         std::unique_ptr<Renderer> renderer;
@@ -253,16 +281,17 @@ int runBench(const BenchArgs& a) {
         Image image;  // reused across frames, as render does
         std::vector<double> busy, wall;
     };
-    std::vector<Live> live(configs.size());
-    auto prepare = [&](std::size_t ci) {
-        Config c = configs[ci];
-        if (c.threads > 0) chooseThreads(c.threads, c.projectors, c.mergers);
-        // As ugvr render: threads and none of the projector/merger pipeline's own knobs give image-space bands.
-        c.imageSpace = chooseImageSpace(c.parallelism, c.pipelineSwept || c.threads == 0);
-        if (c.imageSpace) c.mergers = 0;  // the threads project and merge
-        const int levels = c.kdLevels >= 0 ? c.kdLevels : defaultKdLevels(mesh.tetCount());
-        auto& part = partitions[levels];
-        if (!part) part = std::make_unique<Partition>(buildPartition(mesh, levels));
+
+    const SurfaceMesh* surfacesOf(const Config& c) {
+        SurfacesSpec spec = scene_.surfaces;
+        if (!c.surfaces.empty()) spec.source = parseSurfaceSource(c.surfaces, "", spec.file);
+        const std::string key = spec.source == SurfacesSpec::Source::File ? spec.file : c.surfaces.empty() ? "scene" : c.surfaces;
+        auto& m = surfaceMeshes_[key];
+        if (!m) m = loadSurfaces(spec, mesh_, true);
+        return m.get();
+    }
+
+    static RenderOptions renderOptions(const Config& c) {
         RenderOptions o;
         o.projectors = c.projectors;
         o.pipeline.mergers = c.mergers;
@@ -275,24 +304,37 @@ int runBench(const BenchArgs& a) {
         o.earlyTermination = c.earlyTermination;
         o.imageSpace = c.imageSpace;
         o.bands.rows = c.bandRows;
-        Live& l = live[ci];
-        l.renderer = std::make_unique<Renderer>(*part, tf, o);
-        l.renderer->setSurfaces(surfacesOf(c), scene.surfaces);
-        l.width = c.width ? c.width : scene.width;
-        l.height = c.height ? c.height : scene.height;
-        rows[ci].config = c;
-        rows[ci].levels = levels;
+        return o;
+    }
+
+    void prepare(std::size_t ci) {
+        Config c = configs_[ci];
+        if (c.threads > 0) chooseThreads(c.threads, c.projectors, c.mergers);
+        // As ugvr render: threads and none of the projector/merger pipeline's own knobs give image-space bands.
+        c.imageSpace = chooseImageSpace(c.parallelism, c.pipelineSwept || c.threads == 0);
+        if (c.imageSpace) c.mergers = 0;  // the threads project and merge
+        const int levels = c.kdLevels >= 0 ? c.kdLevels : defaultKdLevels(mesh_.tetCount());
+        auto& part = partitions_[levels];
+        if (!part) part = std::make_unique<Partition>(buildPartition(mesh_, levels));
+        Live& l = live_[ci];
+        l.renderer = std::make_unique<Renderer>(*part, tf_, renderOptions(c));
+        l.renderer->setSurfaces(surfacesOf(c), scene_.surfaces);
+        l.width = c.width ? c.width : scene_.width;
+        l.height = c.height ? c.height : scene_.height;
+        rows_[ci].config = c;
+        rows_[ci].levels = levels;
         FrameStats st;
-        l.renderer->renderFrame(makeView(scene.camera, l.width, l.height), l.image, &st);  // warm-up
+        l.renderer->renderFrame(makeView(scene_.camera, l.width, l.height), l.image, &st);  // warm-up
         l.busy.assign(st.threads.size(), 0.0);
         l.wall.assign(st.threads.size(), 0.0);
-    };
-    auto measure = [&](std::size_t ci, int v) {
-        Live& l = live[ci];
-        Row& row = rows[ci];
-        const View view = makeView(frameCamera(scene, v), l.width, l.height);
+    }
+
+    void measure(std::size_t ci, int v) {
+        Live& l = live_[ci];
+        Row& row = rows_[ci];
+        const View view = makeView(frameCamera(scene_, v), l.width, l.height);
         FrameStats st;
-        for (int r = 0; r < std::max(1, a.repeat); ++r) {
+        for (int r = 0; r < std::max(1, a_.repeat); ++r) {
             l.renderer->renderFrame(view, l.image, &st);
             row.ms.push_back(st.ms);
             row.segments += double(st.segments);
@@ -305,62 +347,58 @@ int runBench(const BenchArgs& a) {
                 l.wall[t] += st.ms;
             }
         }
-    };
-    auto finish = [&](std::size_t ci) {
-        Live& l = live[ci];
-        Row& row = rows[ci];
+    }
+
+    void finish(std::size_t ci) {
+        Live& l = live_[ci];
+        Row& row = rows_[ci];
         if (row.busyPct.empty()) row.busyPct.assign(l.busy.size(), 0.0);
         for (std::size_t t = 0; t < l.busy.size(); ++t)
-            row.busyPct[t] += (l.wall[t] > 0 ? 100.0 * l.busy[t] / l.wall[t] : 0) / rounds;
+            row.busyPct[t] += (l.wall[t] > 0 ? 100.0 * l.busy[t] / l.wall[t] : 0) / rounds_;
         l.renderer.reset();
         l.image = Image{};
-    };
-    int done = 0;
-    const bool byFrame = a.interleave == "frames";
-    for (int round = 0; round < rounds; ++round) {
-        if (byFrame) {
-            // Every configuration's renderer at once, each view rendered by each in turn: a machine that slows
-            // down for a while slows the frames of one view alike, and the paired ratios cancel it.
-            for (std::size_t ci = 0; ci < configs.size(); ++ci) prepare(ci);
-            for (int v = 0; v < views; ++v) {
-                for (std::size_t ci = 0; ci < configs.size(); ++ci) measure(ci, v);
-                progress.bar("benchmarking", ++done, views * rounds);
-            }
-            for (std::size_t ci = 0; ci < configs.size(); ++ci) finish(ci);
-        } else {
-            for (std::size_t ci = 0; ci < configs.size(); ++ci) {
-                prepare(ci);
-                for (int v = 0; v < views; ++v) measure(ci, v);
-                finish(ci);
-                progress.bar("benchmarking", ++done, static_cast<int>(configs.size()) * rounds);
-            }
-        }
     }
-    for (Row& row : rows) {  // per-frame means over every view of every round
-        const double n = double(row.ms.size());
-        row.segments /= n;
-        row.merged /= n;
-        row.terminated /= n;
-    }
-    progress.finishBar();
 
-    // Speedup and efficiency against the smallest configuration (fewest threads; the paper: 1 projector and
-    // 1 merger), with threads counted as P + M, or N for --threads N.
-    auto threadsOf = [](const Config& c) { return c.threads > 0 ? c.threads : c.projectors + c.mergers; };
+    const BenchArgs& a_;
+    const Scene& scene_;
+    const TetMesh& mesh_;
+    const TransferFunction& tf_;
+    const std::vector<Config>& configs_;
+    std::vector<Row> rows_;
+    std::vector<Live> live_;
+    int rounds_;
+    std::map<int, std::unique_ptr<Partition>> partitions_;                  // by k-d levels, built once each
+    std::map<std::string, std::unique_ptr<SurfaceMesh>> surfaceMeshes_;  // by source, extracted once each
+};
+
+int threadsOf(const Config& c) { return c.threads > 0 ? c.threads : c.projectors + c.mergers; }
+
+// The smallest configuration (fewest threads; the paper: 1 projector and 1 merger), threads counted as P + M, or
+// N for --threads N: what speedup and efficiency are against.
+std::size_t baseRow(const std::vector<Row>& rows) {
     std::size_t base = 0;
     for (std::size_t i = 1; i < rows.size(); ++i)
         if (threadsOf(rows[i].config) < threadsOf(rows[base].config)) base = i;
+    return base;
+}
+
+// The paired speedup: the median over frames of the base's time for that frame (same round, view and repeat)
+// over this configuration's. With --interleave frames the two were rendered back to back.
+double pairedSpeedup(const Row& r, const Row& base) {
+    std::vector<double> ratio;
+    for (std::size_t k = 0; k < r.ms.size() && k < base.ms.size(); ++k)
+        if (r.ms[k] > 0) ratio.push_back(base.ms[k] / r.ms[k]);
+    return median(ratio);
+}
+
+std::string benchCsv(const BenchArgs& a, const std::vector<Sweep>& sweeps, const std::vector<Row>& rows, const Scene& scene,
+                     const TetMesh& mesh, int views) {
+    const std::size_t base = baseRow(rows);
     const double baseMs = median(rows[base].ms);
     const int baseThreads = threadsOf(rows[base].config);
-    // The paired speedup: the median over frames of the base's time for that frame (same round, view and repeat)
-    // over this configuration's. With --interleave frames the two were rendered back to back.
-    auto pairedSpeedup = [&](const Row& r) {
-        std::vector<double> ratio;
-        for (std::size_t k = 0; k < r.ms.size() && k < rows[base].ms.size(); ++k)
-            if (r.ms[k] > 0) ratio.push_back(rows[base].ms[k] / r.ms[k]);
-        return median(ratio);
-    };
-
+    const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const std::string model = machineModel(), revision = gitRevision();
+    const bool byFrame = a.interleave == "frames";
     std::ostringstream csv;
     for (const auto& [name, values] : sweeps) csv << "sweep_" << name << ",";
     csv << "label,projectors,mergers,threads,buffer_size,merger_queue_size,kd_levels,pool,queue_order,width,height,views,"
@@ -374,7 +412,7 @@ int runBench(const BenchArgs& a) {
         const double mn = *std::min_element(r.ms.begin(), r.ms.end()), mx = *std::max_element(r.ms.begin(), r.ms.end());
         const double speedup = med > 0 ? baseMs / med : 0;
         const double eff = speedup * baseThreads / threadsOf(c);
-        const double paired = pairedSpeedup(r);
+        const double paired = pairedSpeedup(r, rows[base]);
         std::ostringstream busy;
         for (std::size_t t = 0; t < r.busyPct.size(); ++t) busy << (t ? " " : "") << std::lround(r.busyPct[t]);
         for (const auto& [name, values] : sweeps) csv << csvQuote(c.swept.at(name)) << ",";
@@ -394,36 +432,72 @@ int runBench(const BenchArgs& a) {
                       byFrame ? "frames" : "configs", isaName(activeIsa()));
         csv << line;
     }
-    {
-        const std::string tmp = a.csv + ".tmp";
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << csv.str();
-        out.close();
-        if (!out) throw InputError(a.csv + ": cannot write");
-        fs::rename(tmp, a.csv, ec);
-        if (ec) throw InputError(a.csv + ": cannot write: " + ec.message());
-    }
-    if (!a.plot.empty()) {
-        if (sweeps.empty()) throw UsageError("--plot needs at least one --sweep");
-        const std::string x = sweeps.front().first;
-        const int column = 1;  // the first sweep's column
-        const int yColumn = static_cast<int>(sweeps.size()) + 14;  // frame_ms_median
-        std::ostringstream gp;
-        gp << "set terminal pngcairo size 800,500\nset output '" << a.plot << "'\nset datafile separator ','\n"
-           << "set key off\nset grid\nset xlabel '" << x << "'\nset ylabel 'median frame time (ms)'\n"
-           << "set title '" << (a.label.empty() ? a.input : a.label) << "'\n"
-           << "plot '" << a.csv << "' every ::1 using " << column << ":" << yColumn << " with linespoints pt 7\n";
-        const std::string script = a.plot + ".gp";
-        std::ofstream(script) << gp.str();
-        const std::string cmd = "gnuplot '" + script + "'";
-        const int rc = std::system(cmd.c_str());
-        fs::remove(script, ec);
-        if (rc != 0) throw InputError(a.plot + ": gnuplot failed (is gnuplot installed? scripts/install-deps.sh with UGVR_WITH_BENCH_TOOLS=1)");
-    }
-    if (!a.quiet)
+    return csv.str();
+}
+
+void writeCsvFile(const std::string& path, const std::string& text) {
+    const std::string tmp = path + ".tmp";
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) throw InputError(path + ": cannot write");
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) throw InputError(path + ": cannot write: " + ec.message());
+}
+
+// --plot: the median frame time over the first sweep's values, through gnuplot.
+void plotCsv(const BenchArgs& a, const std::vector<Sweep>& sweeps) {
+    if (sweeps.empty()) throw UsageError("--plot needs at least one --sweep");
+    const std::string x = sweeps.front().first;
+    const int column = 1;  // the first sweep's column
+    const int yColumn = static_cast<int>(sweeps.size()) + 14;  // frame_ms_median
+    std::ostringstream gp;
+    gp << "set terminal pngcairo size 800,500\nset output '" << a.plot << "'\nset datafile separator ','\n"
+       << "set key off\nset grid\nset xlabel '" << x << "'\nset ylabel 'median frame time (ms)'\n"
+       << "set title '" << (a.label.empty() ? a.input : a.label) << "'\n"
+       << "plot '" << a.csv << "' every ::1 using " << column << ":" << yColumn << " with linespoints pt 7\n";
+    const std::string script = a.plot + ".gp";
+    std::ofstream(script) << gp.str();
+    const std::string cmd = "gnuplot '" + script + "'";
+    const int rc = std::system(cmd.c_str());
+    std::error_code ec;
+    fs::remove(script, ec);
+    if (rc != 0) throw InputError(a.plot + ": gnuplot failed (is gnuplot installed? scripts/install-deps.sh with UGVR_WITH_BENCH_TOOLS=1)");
+}
+
+} // namespace
+
+int runBench(const BenchArgs& a) {
+    applyIsaOption(a.isa);
+    checkBenchPaths(a);
+    const std::vector<Sweep> sweeps = parseSweeps(a.sweeps);
+    const std::vector<Config> configs = crossProduct(sweeps);
+
+    Scene scene = loadScene(a.scene);
+    if (!a.field.empty()) scene.field = a.field;
+    if (scene.field.empty()) throw UsageError("no field to render: give --field NAME or the scene's \"field\"");
+    Progress progress(!a.quiet && stderrIsTerminal());
+    progress.phase("loading " + a.input);
+    const TetMesh mesh = buildTetMesh(readGrid(a.input), FieldSelection{scene.field, scene.component});
+    resolveColormap(scene, mesh.scalarMin, mesh.scalarMax);
+    progress.done();
+    const TransferFunction tf(scene.transferFunction);
+    const int views = a.views > 0 ? a.views : scene.orbit.frames;
+
+    BenchSession session(a, scene, mesh, tf, configs);
+    session.run(views, progress);
+    progress.finishBar();
+    const std::vector<Row>& rows = session.rows();
+
+    writeCsvFile(a.csv, benchCsv(a, sweeps, rows, scene, mesh, views));
+    if (!a.plot.empty()) plotCsv(a, sweeps);
+    if (!a.quiet) {
+        const Config& base = rows[baseRow(rows)].config;
         std::printf("ugvr bench: %zu configurations x %d views -> %s (base %s: %.1f ms)\n", rows.size(), views, a.csv.c_str(),
-                    ("P" + std::to_string(rows[base].config.projectors) + "M" + std::to_string(rows[base].config.mergers)).c_str(),
-                    baseMs);
+                    ("P" + std::to_string(base.projectors) + "M" + std::to_string(base.mergers)).c_str(),
+                    median(rows[baseRow(rows)].ms));
+    }
     return 0;
 }
 
