@@ -71,8 +71,10 @@ const UgvrVideoApi* load(std::string& why) {
         void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);  // kept open for the process's life
         if (!handle) {
             const char* e = ::dlerror();
-            why = "the video encoder module " + path.string() + " cannot be loaded: " + (e ? e : "dlopen failed") +
-                  " (FFmpeg's libavcodec, libavformat and libswscale must be installed)";
+            const std::string reason = e ? e : "dlopen failed";
+            why = "the video encoder module " + path.string() + " cannot be loaded: " + reason;
+            if (reason.find("cannot open shared object file") != std::string::npos)
+                why += " (it needs FFmpeg's libavcodec, libavformat and libswscale installed)";
             return nullptr;
         }
         auto entry = reinterpret_cast<UgvrVideoEntryPoint>(::dlsym(handle, UGVR_VIDEO_ENTRY_POINT));
