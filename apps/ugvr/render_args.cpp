@@ -13,6 +13,7 @@
 #include "ugvr/error.h"
 #include "ugvr/paraview_camera.h"
 #include "ugvr/scene_surfaces.h"
+#include "ugvr/video.h"
 
 namespace ugvr::cli {
 
@@ -31,6 +32,8 @@ void checkRenderOutputs(const RenderArgs& a) {
         throw UsageError("--alpha needs a .png output (or -): " + a.output + " holds no alpha channel");
     if (kind == OutputKind::PngStdout && ::isatty(1) == 1)
         throw UsageError("-o -: the standard output is a terminal; redirect it to a file or a pipe");
+    // The encoder module is loaded now: one that is missing is reported before the mesh is read.
+    if (kind == OutputKind::Mp4 || kind == OutputKind::Webm) requireVideoEncoder(a.output);
 }
 
 void applySceneOverrides(const RenderArgs& a, Scene& scene) {
