@@ -46,6 +46,11 @@ find_package(JPEG REQUIRED)  # libjpeg-turbo: .jpg output
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)  # .mp4 and .webm output
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)     # vtkLZ4DataCompressor blocks in .vtu/.vtp
 pkg_check_modules(LZMA REQUIRED IMPORTED_TARGET liblzma)   # vtkLZMADataCompressor blocks
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(CGNS)  # .cgns input (cmake/FindCGNS.cmake: Debian's libcgns-dev has no CMake or pkg-config file)
+if(NOT CGNS_FOUND)
+  message(FATAL_ERROR "ugvr needs the CGNS library for .cgns input: install libcgns-dev (Debian; scripts/install-deps.sh)")
+endif()
 
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 # The baseline: x86-64-v2 (SSE4.2, POPCNT: every x86-64 processor since 2009), which gives the non-kernel code
@@ -109,7 +114,7 @@ target_include_directories(ugvr_core
 target_link_libraries(ugvr_core
   PUBLIC Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
   PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG PkgConfig::LIBAV Freetype::Freetype pugixml::pugixml PkgConfig::CERF
-          PkgConfig::LZ4 PkgConfig::LZMA)
+          PkgConfig::LZ4 PkgConfig::LZMA CGNS::CGNS)
 
 # Before src/: src/distributed is built only with MPI.
 find_package(MPI COMPONENTS CXX QUIET)

@@ -14,7 +14,7 @@ target_include_directories(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,INCLUDE_
 target_compile_options(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,COMPILE_OPTIONS>)
 # ugvr_core's dependencies (the top-level CMakeLists and src/distributed).
 set(UGVR_LIBRARY_DEPENDENCIES Threads::Threads nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG JPEG::JPEG Freetype::Freetype
-    pugixml::pugixml PkgConfig::CERF PkgConfig::LIBAV PkgConfig::LZ4 PkgConfig::LZMA)
+    pugixml::pugixml PkgConfig::CERF PkgConfig::LIBAV PkgConfig::LZ4 PkgConfig::LZMA CGNS::CGNS)
 if(UGVR_HAVE_MPI)
   list(APPEND UGVR_LIBRARY_DEPENDENCIES MPI::MPI_CXX)
 endif()
@@ -35,7 +35,7 @@ if(UGVR_SANITIZE OR UGVR_FUZZ)
   set_target_properties(ugvr_pic ugvr_shared PROPERTIES EXCLUDE_FROM_ALL ON)
 endif()
 # What a program using libugvr.so needs: the headers, threads, and the MPI flag the headers are built with.
-# (ZLIB, PNG, JPEG, libav*, FreeType, pugixml, libcerf, LZ4, LZMA and MPI stay private: libugvr.so's own dependencies.)
+# (ZLIB, PNG, JPEG, libav*, FreeType, pugixml, libcerf, LZ4, LZMA, CGNS and MPI stay private: libugvr.so's own dependencies.)
 target_include_directories(ugvr_shared PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ugvr_shared PUBLIC cxx_std_20)
@@ -71,7 +71,7 @@ install(EXPORT ugvrTargets NAMESPACE ugvr:: DESTINATION ${ugvr_cmake_dir})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/ugvrConfig.cmake.in ${PROJECT_BINARY_DIR}/ugvrConfig.cmake
                               INSTALL_DESTINATION ${ugvr_cmake_dir})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/ugvrConfigVersion.cmake COMPATIBILITY SameMinorVersion)
-install(FILES ${PROJECT_BINARY_DIR}/ugvrConfig.cmake ${PROJECT_BINARY_DIR}/ugvrConfigVersion.cmake
+install(FILES ${PROJECT_BINARY_DIR}/ugvrConfig.cmake ${PROJECT_BINARY_DIR}/ugvrConfigVersion.cmake ${PROJECT_SOURCE_DIR}/cmake/FindCGNS.cmake
         DESTINATION ${ugvr_cmake_dir})
 
 # The Debian package: `cpack -G DEB` (or `cmake --build build --target package`) in the build folder gives
@@ -96,7 +96,7 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)  # a shlibs file for libugvr.so, and ldconfig on install
 # Building a program against the installed package needs what ugvr itself is built with (ugvrConfig.cmake finds them).
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "cmake, g++, pkg-config, zlib1g-dev, libpng-dev, libjpeg62-turbo-dev, libavcodec-dev, libavformat-dev, libswscale-dev, libfreetype-dev, libpugixml-dev, libcerf-dev, liblz4-dev, liblzma-dev")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "cmake, g++, pkg-config, zlib1g-dev, libpng-dev, libjpeg62-turbo-dev, libavcodec-dev, libavformat-dev, libswscale-dev, libfreetype-dev, libpugixml-dev, libcerf-dev, liblz4-dev, liblzma-dev, libcgns-dev")
 if(UGVR_HAVE_MPI)
   string(APPEND CPACK_DEBIAN_PACKAGE_SUGGESTS ", libopenmpi-dev, openmpi-bin")
 endif()

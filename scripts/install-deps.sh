@@ -8,6 +8,7 @@ packages=(
   libpugixml-dev        # XML (.vtu)
   zlib1g-dev            # inflate (zlib-compressed .vtu)
   liblz4-dev liblzma-dev  # the LZ4 and LZMA compressors of .vtu/.vtp (vtkLZ4DataCompressor, vtkLZMADataCompressor)
+  libcgns-dev           # CGNS input (.cgns, HDF5 and ADF files) through the CGNS library; it writes the test files too
   libpng-dev            # PNG output
   libfreetype-dev       # antialiased text of the legend and labels
   fonts-dejavu-core     # DejaVu Sans, the font of the legend and labels (found at run time)

@@ -30,6 +30,8 @@ ReadOptions readOptions(const InputArgs& in) {
     o.mergePoints = in.mergePoints;
     o.time = timeValue(in);
     o.timeIndex = in.timeIndex;
+    o.cgnsBase = in.cgnsBase;
+    o.cgnsSolution = in.cgnsSolution;
     return o;
 }
 
@@ -41,16 +43,19 @@ ReadOptions stepReadOptions(const InputArgs& in) { return readOptions(in); }
 
 void addInputOptions(CLI::App* cmd, InputArgs& in, std::string& first) {
     cmd->add_option("INPUT", in.inputs,
-                    "mesh file (.vtu, .pvtu, .vtk, .msh), a .pvd collection, or several files or a quoted pattern "
+                    "mesh file (.vtu, .pvtu, .vtk, .msh, .cgns), a .pvd collection, or several files or a quoted pattern "
                     "(\"flow_*.vtu\") of a time series")
         ->required()
         ->each([&first](const std::string& s) {
             if (first.empty()) first = s;
         });
-    auto* time = cmd->add_option("--time", in.time, "time step of a series (.pvd, several files) or of a .msh's data: the nearest to T; all (ugvr render): one "
+    auto* time = cmd->add_option("--time", in.time, "time step of a series (.pvd, several files) or of a .msh's data or a CGNS file's BaseIterativeData: the nearest to T; all (ugvr render): one "
                                 "frame per step of the series");
     cmd->add_option("--time-index", in.timeIndex, "time step by index (from 0)")->excludes(time);
-    cmd->add_flag("--merge-points", in.mergePoints, "merge points of equal coordinates where pieces or parts are joined (.vtu pieces, .pvtu, .pvd)");
+    cmd->add_flag("--merge-points", in.mergePoints, "merge points of equal coordinates where pieces or parts are joined (.vtu pieces, .pvtu, .pvd, CGNS zones)");
+    cmd->add_option("--base", in.cgnsBase, "CGNS: the CGNSBase_t to read, by name or index (from 0); default: the first 3-D base");
+    cmd->add_option("--solution", in.cgnsSolution, "CGNS: the FlowSolution_t to read, by name or index (from 0); default: the time step's, "
+                                                   "else the first at Vertex and the first at CellCenter");
 }
 
 void checkInputs(const InputArgs& in) {

@@ -19,6 +19,7 @@ struct InputArgs {
     std::string time;                      // --time T ("" when not given)
     std::optional<std::size_t> timeIndex;  // --time-index K
     bool mergePoints = false;
+    std::string cgnsBase, cgnsSolution;    // --base, --solution (CGNS)
 };
 
 // INPUT... (also sets `first`, the first input, which the commands name in messages), --time, --time-index,

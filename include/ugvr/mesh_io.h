@@ -24,6 +24,11 @@ struct ReadOptions {
     // Files without steps ignore both.
     std::optional<double> time;
     std::optional<std::size_t> timeIndex;
+    // CGNS: the CGNSBase_t and the FlowSolution_t to read, each by name or by index (from 0, in file order).
+    // Empty: the first 3-D base; the solution of the time step (BaseIterativeData / ZoneIterativeData), or else
+    // the first solution at Vertex and the first at CellCenter.
+    std::string cgnsBase;
+    std::string cgnsSolution;
 };
 
 // Reads a file by its content (a legacy header, a VTK XML root's type, Gmsh's $MeshFormat) or, failing that, its
@@ -41,6 +46,9 @@ RawGrid readVtkLegacy(std::span<const std::uint8_t> bytes, const std::string& na
 // Gmsh .msh 2.2 and 4.1, ASCII and binary: tetrahedra, hexahedra, prisms and pyramids (other elements skipped,
 // counted in the warnings), $NodeData / $ElementData of one time step (ReadOptions).
 RawGrid readMsh(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options = {});
+// CGNS (HDF5 or ADF, through the CGNS library, which reads files, not bytes): the unstructured zones of one base
+// joined, their volume elements, and the Vertex and CellCenter solutions ReadOptions choose (docs/mesh-input.md).
+RawGrid readCgns(const std::string& path, const ReadOptions& options = {});
 
 // Splits hexahedra, voxels, wedges and pyramids into tetrahedra conformingly, skips unsupported cells,
 // validates indices and values, drops degenerate tetrahedra, re-orients inverted ones and extracts the

@@ -1,8 +1,12 @@
-# Input files: the mesh readers (.vtu, .pvtu, legacy .vtk) and the surface readers (.vtp, .stl, .obj).
+# Input files: the mesh readers (.vtu, .pvtu, legacy .vtk, .msh, .cgns) and the surface readers (.vtp, .stl, .obj).
 target_sources(ugvr_core PRIVATE
   base64.cpp
   block_decompress.cpp
   cell_types.cpp
+  cgns_detect.cpp
+  cgns_element_types.cpp
+  cgns_file.cpp
+  cgns_reader.cpp
   file_bytes.cpp
   grid_join.cpp
   io_common.cpp

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "io/cgns_detect.h"
 #include "io/file_bytes.h"
 #include "io/grid_join.h"
 #include "io/io_common.h"
@@ -50,6 +51,7 @@ RawGrid readGrid(const std::string& path, const ReadOptions& options) {
         const std::span<const std::uint8_t> bytes = file.bytes();
         if (startsWithSkippingSpace(bytes, "# vtk datafile", true)) return readVtkLegacy(bytes, path);
         if (startsWithSkippingSpace(bytes, "$meshformat", true)) return readMsh(bytes, path, options);
+        if (io::looksLikeCgns(bytes, path)) return readCgns(path, options);
         if (startsWithSkippingSpace(bytes, "<", false)) {
             const std::string_view type = io::vtkXmlRootType(bytes);
             if (type == "Collection") {
@@ -63,8 +65,9 @@ RawGrid readGrid(const std::string& path, const ReadOptions& options) {
             if (ext == ".vtu") return withMergedPieces(readVtu(bytes, path), options);
             if (ext == ".vtk") return readVtkLegacy(bytes, path);
             if (ext == ".msh") return readMsh(bytes, path, options);
+            if (ext == ".cgns") return readCgns(path, options);
             throw errorInFile(path, "unknown file format: expected a VTK XML UnstructuredGrid (.vtu), a parallel index "
-                                    "(.pvtu), a legacy VTK (.vtk) or a Gmsh (.msh) file");
+                                    "(.pvtu), a legacy VTK (.vtk), a Gmsh (.msh) or a CGNS (.cgns) file");
         }
     }
     return readPvtu(path, options);  // the index's bytes are released first: the pieces may be large

@@ -1,6 +1,9 @@
 # Input files: the .vtu and legacy .vtk readers (fixtures in tests/fixtures/mesh-io) and the surface readers
-# (.stl, .obj, .vtp: hand-written files, and VTK's writers at test time through make_surface_files.py).
+# (.stl, .obj, .vtp: hand-written files, and VTK's writers at test time through make_surface_files.py); CGNS
+# files written at test time through the CGNS library (cgns_writer.cpp).
 ugvr_add_gtest(ugvr_io_tests
+  cgns_reader_test.cpp
+  cgns_writer.cpp
   fixture_read_test.cpp
   format_files_test.cpp
   reader_features_test.cpp
@@ -9,4 +12,4 @@ ugvr_add_gtest(ugvr_io_tests
   onera_test.cpp
   surface_readers_test.cpp
   time_series_test.cpp)
-target_link_libraries(ugvr_io_tests PRIVATE ZLIB::ZLIB PkgConfig::LZ4 PkgConfig::LZMA)
+target_link_libraries(ugvr_io_tests PRIVATE ZLIB::ZLIB PkgConfig::LZ4 PkgConfig::LZMA CGNS::CGNS)  # CGNS: the test files' writer
