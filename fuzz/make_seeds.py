@@ -3,7 +3,9 @@
 (data/onera-m6-small.vtu), written by VTK's own writers in the formats users meet most, and the boundary surface
 of one piece as .vtp, .stl and .obj, and the piece as Gmsh .msh 2.2 and 4.1, ASCII and binary (written by meshio,
 python3-meshio, from the piece's .vtu). The rest of the seeds are copies of tests/fixtures/mesh-io files, of the
-files tests/io/make_surface_files.py writes, and hand-written scenes and surfaces, committed as they are.
+files tests/io/make_surface_files.py writes, and hand-written scenes and surfaces, committed as they are. The CGNS
+seeds (fuzz/corpus/cgns) are written by the CGNS library itself, not here:
+  build/tests/io/ugvr_make_cgns_seeds data/onera-m6-small.vtu tests/fixtures/mesh-io/mixed-ascii.vtu fuzz/corpus/cgns
 
 Usage: /usr/bin/python3 fuzz/make_seeds.py   (deterministic for a given VTK version; output committed)
 """

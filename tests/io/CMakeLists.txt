@@ -13,3 +13,8 @@ ugvr_add_gtest(ugvr_io_tests
   surface_readers_test.cpp
   time_series_test.cpp)
 target_link_libraries(ugvr_io_tests PRIVATE ZLIB::ZLIB PkgConfig::LZ4 PkgConfig::LZMA CGNS::CGNS)  # CGNS: the test files' writer
+
+# The seeds of the CGNS fuzz target, written by the CGNS library (run by hand; its output is committed under
+# fuzz/corpus/cgns, see fuzz/make_seeds.py).
+add_executable(ugvr_make_cgns_seeds make_cgns_seeds.cpp cgns_writer.cpp)
+target_link_libraries(ugvr_make_cgns_seeds PRIVATE ugvr_core CGNS::CGNS)

@@ -1,0 +1,131 @@
+// CGNS input through the built ugvr binary, on files the CGNS library writes at test time (tests/io/cgns_writer.h):
+// `ugvr render` of a .cgns gives the PNG of its .vtu within 2/255; --solution and --base reach the reader; files
+// ugvr refuses, and broken ones, end with status 1, the file's name and no output.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cgns_writer.h"
+#include "test_support.h"
+#include "ugvr/image.h"
+#include "ugvr/mesh_io.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Ran {
+    int status = -1;
+    std::string out, err;
+};
+
+std::string readFile(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string quoted(const std::string& s) {
+    std::string q = "'";
+    q.append(s);
+    q.push_back('\'');
+    return q;
+}
+
+Ran ugvr(const std::vector<std::string>& args, const ugvr::test::TempDir& dir) {
+    std::string cmd = quoted(UGVR_BINARY);
+    for (const std::string& a : args) cmd.append(" ").append(quoted(a));
+    cmd.append(" >").append(quoted((dir / "stdout.txt").string())).append(" 2>").append(quoted((dir / "stderr.txt").string()));
+    Ran r;
+    const int s = std::system(cmd.c_str());
+    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+    r.out = readFile(dir / "stdout.txt");
+    r.err = readFile(dir / "stderr.txt");
+    return r;
+}
+
+const std::vector<std::string> kSmall{"--width", "128", "--height", "96", "--threads", "2", "--quiet"};
+
+std::vector<std::string> render(const std::string& in, const std::string& out, std::vector<std::string> more = {}) {
+    std::vector<std::string> a{"render", in, "-o", out};
+    a.insert(a.end(), kSmall.begin(), kSmall.end());
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+}
+
+int maxDifference(const ugvr::Image8& a, const ugvr::Image8& b) {
+    if (a.width != b.width || a.height != b.height || a.channels != b.channels) return 256;
+    int m = 0;
+    for (std::size_t i = 0; i < a.bytes.size(); ++i) m = std::max(m, std::abs(int(a.bytes[i]) - int(b.bytes[i])));
+    return m;
+}
+
+TEST(CgnsCli, RenderGivesTheImageOfTheVtu) {
+    const ugvr::test::TempDir dir;
+    const std::string vtu = (ugvr::test::bundledDataDir() / "onera-m6-small.vtu").string();
+    // The scene names the field (a CGNS file has no active scalars, the .vtu has) and draws the walls.
+    const std::vector<std::string> scene{"--scene", (ugvr::test::bundledDataDir() / "onera-small-default.json").string()};
+    const Ran a = ugvr(render(vtu, (dir / "vtu.png").string(), scene), dir);
+    ASSERT_EQ(a.status, 0) << a.err;
+    const ugvr::Image8 want = ugvr::readPng((dir / "vtu.png").string());
+    // One zone; two zones with their common points merged (apart, the zones' common faces would be boundary
+    // faces, drawn as walls).
+    for (const int zones : {1, 2}) {
+        SCOPED_TRACE(zones);
+        const std::string cgns = (dir / "onera.cgns").string();
+        ugvr::test::CgnsWriteOptions o;
+        o.zones = zones;
+        ugvr::test::writeCgns(ugvr::readGrid(vtu), cgns, o);
+        std::vector<std::string> more = scene;
+        if (zones > 1) more.push_back("--merge-points");
+        const Ran b = ugvr(render(cgns, (dir / "cgns.png").string(), more), dir);
+        ASSERT_EQ(b.status, 0) << b.err;
+        EXPECT_LE(maxDifference(want, ugvr::readPng((dir / "cgns.png").string())), 2);
+    }
+}
+
+TEST(CgnsCli, SolutionAndBaseOptions) {
+    const ugvr::test::TempDir dir;
+    const std::string cgns = (dir / "two.cgns").string();
+    ugvr::test::CgnsWriteOptions o;
+    o.secondSolution = true;
+    ugvr::test::writeCgns(ugvr::readGrid((ugvr::test::testsSourceDir() / "fixtures" / "mesh-io" / "mixed-ascii.vtu").string()), cgns, o);
+    const Ran first = ugvr({"info", cgns}, dir);
+    ASSERT_EQ(first.status, 0) << first.err;
+    EXPECT_NE((first.out + first.err).find("'Doubled' (2)"), std::string::npos) << first.out << first.err;
+    EXPECT_NE(first.out.find("pressure"), std::string::npos) << first.out;  // the CellCenter solution
+    const Ran doubled = ugvr({"info", cgns, "--solution", "Doubled"}, dir);
+    ASSERT_EQ(doubled.status, 0) << doubled.err;
+    EXPECT_EQ(doubled.out.find("pressure"), std::string::npos) << doubled.out;
+    const Ran none = ugvr({"info", cgns, "--solution", "Nope"}, dir);
+    EXPECT_EQ(none.status, 1);
+    EXPECT_NE(none.err.find(cgns + ": /Base/Zone1: --solution Nope: no such FlowSolution_t"), std::string::npos) << none.err;
+    const Ran base = ugvr({"info", cgns, "--base", "Other"}, dir);
+    EXPECT_EQ(base.status, 1);
+    EXPECT_NE(base.err.find("--base Other: no such base; the file has 'Base' (0)"), std::string::npos) << base.err;
+}
+
+TEST(CgnsCli, BrokenFilesEndWithStatusOneAndNoOutput) {
+    const ugvr::test::TempDir dir;
+    const std::string good = (dir / "good.cgns").string();
+    ugvr::test::writeCgns(ugvr::readGrid((ugvr::test::testsSourceDir() / "fixtures" / "mesh-io" / "mixed-ascii.vtu").string()), good);
+    const std::string bytes = readFile(good);
+    const std::string cut = (dir / "cut.cgns").string();
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    const std::string png = (dir / "out.png").string();
+    const Ran r = ugvr(render(cut, png), dir);
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.err.find(cut + ": "), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(png));
+}
+
+} // namespace
