@@ -105,6 +105,39 @@ TEST(Cgns, OneraWrittenByTheCgnsLibraryGivesTheImageOfTheVtu) {
     }
 }
 
+// VTK's own CGNS reader (vtkCGNSReader, through python3-vtk9) reads the files the tests write as ugvr does: the
+// same points, cells and point arrays (VTK joins VelocityX/Y/Z too), in one zone and in three.
+TEST(Cgns, VtkReadsTheTestFilesAsUgvrDoes) {
+    if (std::system((std::string(UGVR_PYTHON) + " -c 'import vtk; vtk.vtkCGNSReader' >/dev/null 2>&1").c_str()) != 0) {
+        GTEST_SKIP() << "python3-vtk9 with vtkCGNSReader not available";
+    }
+    const TempDir dir;
+    for (const int zones : {1, 3}) {
+        SCOPED_TRACE(zones);
+        CgnsWriteOptions o;
+        o.zones = zones;
+        const std::string path = (dir / "onera.cgns").string(), json = (dir / "vtk.json").string();
+        writeCgns(onera(), path, o);
+        const std::string cmd = std::string(UGVR_PYTHON) + " '" + (testsSourceDir() / "io" / "cgns_vtk_check.py").string() + "' '" + path +
+                                "' > '" + json + "' 2>/dev/null";
+        ASSERT_EQ(std::system(cmd.c_str()), 0);
+        const nlohmann::json vtk = nlohmann::json::parse(readText(json));
+        const RawGrid g = readGrid(path);
+        EXPECT_EQ(vtk["points"].get<std::size_t>(), g.pointCount());
+        EXPECT_EQ(vtk["cells"].get<std::size_t>(), g.cellCount());
+        EXPECT_EQ(vtk["types"].dump(), "{\"10\":" + std::to_string(g.cellCount()) + "}");
+        ASSERT_EQ(vtk["point_arrays"].size(), g.pointData.size());
+        for (const DataArray& a : g.pointData) {
+            SCOPED_TRACE(a.name);
+            ASSERT_TRUE(vtk["point_arrays"].contains(a.name));
+            EXPECT_EQ(vtk["point_arrays"][a.name]["components"].get<int>(), a.components);
+            double sum = 0;
+            for (std::size_t t = 0; t < a.tuples(); ++t) sum += a.values[t * static_cast<std::size_t>(a.components)];
+            EXPECT_NEAR(vtk["point_arrays"][a.name]["sum"].get<double>(), sum, 1e-9 * std::max(1.0, std::abs(sum)));
+        }
+    }
+}
+
 // By content: an HDF5 file that names CGNSLibraryVersion, an ADF file, whatever their names.
 TEST(Cgns, FilesAreRecognisedByContent) {
     const TempDir dir;
