@@ -15,6 +15,17 @@ namespace {
 
 constexpr std::uint64_t kMaxInflation = 1032;  // zlib's best ratio: the bound of HDF5's deflate filter
 
+// The library's warnings, caught by cg_error_handler (its errors are read with cg_get_error). Guarded by
+// cgnsLibraryMutex.
+std::vector<std::string>& caughtWarnings() {
+    static std::vector<std::string> w;
+    return w;
+}
+
+void catchMessage(int isError, char* message) {
+    if (isError == 0 && message && caughtWarnings().size() < 20) caughtWarnings().emplace_back(message);
+}
+
 std::string libraryError() {
     const char* e = cg_get_error();
     return e && *e ? std::string(e) : std::string("(no message)");
@@ -35,6 +46,8 @@ CgnsFile::CgnsFile(const std::string& path) : path_(path) {
     size_ = std::filesystem::file_size(path, ec);
     if (ec) throw errorInFile(path, "cannot read the file's size: " + ec.message());
     if (size_ == 0) throw errorInFile(path, "the file is empty");
+    caughtWarnings().clear();
+    cg_error_handler(catchMessage);
     if (cg_open(path.c_str(), CG_MODE_READ, &fn_) != CG_OK) {
         fn_ = -1;
         throw errorInFile(path, "not a readable CGNS file (HDF5 or ADF): " + libraryError());
@@ -76,6 +89,8 @@ std::optional<std::uint64_t> CgnsFile::storedValues(const std::string& node) con
     }
     return n;
 }
+
+std::vector<std::string> CgnsFile::libraryWarnings() const { return caughtWarnings(); }
 
 std::string cgnsName(const char* text, std::size_t max) {
     std::size_t n = 0;

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace ugvr::io {
 
@@ -36,6 +37,10 @@ public:
     // read from the file's own node, for the library's calls that fill a buffer without a range; nullopt when
     // there is no such node.
     [[nodiscard]] std::optional<std::uint64_t> storedValues(const std::string& node) const;
+
+    // What the library warned about while the file was open (it would print "*** Warning: ..." on the
+    // standard output, where `ugvr render -o -` writes its PNG).
+    [[nodiscard]] std::vector<std::string> libraryWarnings() const;
 
 private:
     std::string path_;

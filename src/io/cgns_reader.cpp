@@ -591,6 +591,7 @@ RawGrid CgnsReader::read() {
                              " (time " + formatNumber(times_[step_]) + "); --time or --time-index choose another");
     }
     for (auto& w : warnings_) g.warnings.push_back(std::move(w));
+    for (const std::string& w : f_.libraryWarnings()) g.warnings.push_back(f_.path() + ": the CGNS library warns: " + w);
     noteSkipped(g);
     if (g.pointData.size() == 1) g.activePointScalars = g.pointData[0].name;
     return g;
