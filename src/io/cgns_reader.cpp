@@ -91,6 +91,7 @@ private:
     std::string baseNode_;
     std::vector<double> times_;  // BaseIterativeData's steps (empty: none)
     std::size_t step_ = 0;
+    bool stepsUsed_ = false;     // a zone's FlowSolutionPointers chose its solution by the step
     std::map<int, std::uint64_t> skipped_, higherOrder_;  // by element type
     std::vector<std::string> warnings_;
 };
@@ -390,6 +391,7 @@ std::vector<Solution> CgnsReader::chooseSolutions(int z, const std::string& node
         return {all[static_cast<std::size_t>(k)]};
     }
     if (const auto pointer = stepSolution(z, node)) {
+        stepsUsed_ = true;
         if (pointer->empty() || *pointer == "Null") return {};
         const int k = pick(*pointer, names);
         if (k < 0 || names[static_cast<std::size_t>(k)] != *pointer) {
@@ -415,7 +417,7 @@ std::vector<Solution> CgnsReader::chooseSolutions(int z, const std::string& node
 // Field names ending in X, Y and Z (VelocityX, VelocityY, VelocityZ) become one 3-component array (Velocity).
 void joinVectors(std::vector<DataArray>& arrays, std::size_t from) {
     for (std::size_t i = from; i < arrays.size(); ++i) {
-        const std::string& x = arrays[i].name;
+        const std::string x = arrays[i].name;
         if (x.size() < 2 || x.back() != 'X' || arrays[i].components != 1) continue;
         const std::string stem = x.substr(0, x.size() - 1);
         auto find = [&](const std::string& name) {
@@ -433,6 +435,7 @@ void joinVectors(std::vector<DataArray>& arrays, std::size_t from) {
         arrays[i] = std::move(v);
         const std::string yName = y->name, zName = zz->name;
         std::erase_if(arrays, [&](const DataArray& a) { return a.name == yName || a.name == zName; });
+        i = from - 1;  // the components may have stood before the vector: look again from the start
     }
 }
 
@@ -534,15 +537,16 @@ void keepCommonArrays(std::vector<RawGrid>& zones, std::vector<std::string>& war
         }
         std::string dropped;
         for (RawGrid& g : zones) {
+            auto& list = arraysOf(g);
+            for (const DataArray& a : list) {
+                const bool kept = std::any_of(common.begin(), common.end(), [&](const DataArray& c) { return sameKind(a, c); });
+                if (!kept && dropped.find("'" + a.name + "'") == std::string::npos) dropped += (dropped.empty() ? "'" : ", '") + a.name + "'";
+            }
             std::vector<DataArray> kept;
             for (const DataArray& c : common) {
-                auto& list = arraysOf(g);
                 kept.push_back(std::move(*std::find_if(list.begin(), list.end(), [&](const DataArray& b) { return sameKind(c, b); })));
             }
-            for (const DataArray& a : arraysOf(g)) {
-                if (!a.name.empty() && dropped.find("'" + a.name + "'") == std::string::npos) dropped += (dropped.empty() ? "'" : ", '") + a.name + "'";
-            }
-            arraysOf(g) = std::move(kept);
+            list = std::move(kept);
         }
         if (!dropped.empty()) {
             warnings.push_back(path + ": " + (points ? "point" : "cell") + " data not in every zone, not read: " + dropped);
@@ -586,7 +590,7 @@ RawGrid CgnsReader::read() {
     RawGrid g = joinGrids(std::move(zones));  // pieces: the zones
     g.source = f_.path();
     if (several && options_.mergePoints) mergeEqualPoints(g);
-    if (times_.size() > 1 && options_.cgnsSolution.empty()) {
+    if (times_.size() > 1 && stepsUsed_) {
         g.warnings.push_back(f_.path() + ": the file has " + std::to_string(times_.size()) + " time steps; read step " + std::to_string(step_) +
                              " (time " + formatNumber(times_[step_]) + "); --time or --time-index choose another");
     }

@@ -350,6 +350,42 @@ TEST(Cgns, RefusedFilesNameTheNode) {
     }, "/Base/Block/Mix: ElementStartOffset runs from 0 to 10, expected 0 to 9");  // the library stored 9 entries
 }
 
+// Zones are joined with the arrays they all have; Y and Z before X still make a vector.
+TEST(Cgns, ZonesKeepTheArraysTheyShare) {
+    const TempDir dir;
+    const std::string path = (dir / "two-zones.cgns").string();
+    int fn = 0, B = 0;
+    ASSERT_EQ(cg_set_file_type(CG_FILE_HDF5), CG_OK);
+    ASSERT_EQ(cg_open(path.c_str(), CG_MODE_WRITE, &fn), CG_OK);
+    cg_base_write(fn, "Base", 3, 3, &B);
+    const double x[4] = {0, 1, 0, 0}, y[4] = {0, 0, 1, 0}, z[4] = {0, 0, 0, 1}, v[4] = {1, 2, 3, 4};
+    for (int zone = 0; zone < 2; ++zone) {
+        cgsize_t size[3] = {4, 1, 0};
+        int Z = 0, C = 0, S = 0, F = 0;
+        cg_zone_write(fn, B, zone ? "B" : "A", size, CGNS_ENUMV(Unstructured), &Z);
+        cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), "CoordinateX", x, &C);
+        cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), "CoordinateY", y, &C);
+        cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), "CoordinateZ", z, &C);
+        const cgsize_t tet[4] = {1, 2, 3, 4};
+        cg_section_write(fn, B, Z, "Tet", CGNS_ENUMV(TETRA_4), 1, 1, 0, tet, &S);
+        cg_sol_write(fn, B, Z, "FS", CGNS_ENUMV(Vertex), &S);
+        for (const char* name : {"MomentumZ", "MomentumY", "MomentumX", "Density"}) {
+            cg_field_write(fn, B, Z, S, CGNS_ENUMV(RealDouble), name, v, &F);
+        }
+        if (zone == 0) cg_field_write(fn, B, Z, S, CGNS_ENUMV(RealDouble), "OnlyHere", v, &F);
+    }
+    ASSERT_EQ(cg_close(fn), CG_OK);
+    const RawGrid g = readGrid(path);
+    EXPECT_EQ(g.pointCount(), 8u);
+    EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, 3, 4, 5, 6, 7}));
+    ASSERT_EQ(g.pointData.size(), 2u);
+    EXPECT_EQ(g.pointData[0].name, "Momentum");
+    EXPECT_EQ(g.pointData[0].components, 3);
+    EXPECT_EQ(g.pointData[0].values[3], 2.0);
+    EXPECT_EQ(g.pointData[1].name, "Density");
+    EXPECT_TRUE(hasWarning(g, "point data not in every zone, not read: 'OnlyHere'"));
+}
+
 // A small file of each kind, cut at every length and with bytes flipped: an InputError or a consistent grid,
 // never a crash (the fuzz target fuzz_cgns does the same at random).
 TEST(Cgns, TruncatedAndFlippedFilesGiveInputErrors) {
