@@ -13,10 +13,15 @@
 
 namespace {
 
+// The temporary file, removed when the process exits.
+struct TempFile {
+    std::string path = (std::filesystem::temp_directory_path() / ("ugvr-fuzz-cgns-" + std::to_string(::getpid()) + ".cgns")).string();
+    ~TempFile() { std::remove(path.c_str()); }
+};
+
 const std::string& tempPath() {
-    static const std::string path =
-        (std::filesystem::temp_directory_path() / ("ugvr-fuzz-cgns-" + std::to_string(::getpid()) + ".cgns")).string();
-    return path;
+    static const TempFile file;
+    return file.path;
 }
 
 bool writeFile(const std::string& path, const std::uint8_t* data, std::size_t size) {
