@@ -24,6 +24,7 @@ struct LookArgs {
     double zoom = 1, azimuth = 0, elevation = 0;
     std::string range;      // --range MIN,MAX
     std::string colormap;   // --colormap NAME
+    std::string nanColor;   // --nan-color R,G,B[,A]|preset
 };
 
 struct RenderArgs {

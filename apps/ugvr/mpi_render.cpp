@@ -17,6 +17,7 @@
 
 #include "frame_writer.h"
 #include "input_checks.h"
+#include "nan_color_option.h"
 #include "output_files.h"
 #include "render_args.h"
 #include "ugvr/annotate.h"
@@ -25,6 +26,7 @@
 #include "ugvr/error.h"
 #include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
+#include "ugvr/nan_color.h"
 #include "ugvr/scene.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
@@ -178,6 +180,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         if (root)
             for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
         applySceneOverrides(a, scene);
+        applyNanColorOption(a, scene, false);
         applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
         if (root) annotator = std::make_unique<Annotator>(scene.annotations);
 
@@ -210,13 +213,19 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     // The surfaces come from the whole mesh where it is read (walls, boundary; a file's field from the volume if it
     // has none); rank 0's go to every rank.
     std::unique_ptr<SurfaceMesh> surfaceOnRoot;
-    const LocalShare local = distributeMesh(comm, share, [&] {
+    auto readWhole = [&] {
         const RawGrid grid = readInput(a.in);
-        TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+        TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component, scene.nanColor.has_value()});
+        if (scene.nanColor) {  // NaN cells made homogeneous in the whole mesh, as in one process, before it is shared
+            Scene settled = scene;
+            resolveColormap(settled, mesh.scalarMin, mesh.scalarMax);
+            applyNanColor(mesh, settled);
+        }
         if (root) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
         if (root) meshBounds = mesh.bounds;
         return mesh;
-    });
+    };
+    LocalShare local = distributeMesh(comm, share, readWhole);
     std::unique_ptr<SurfaceMesh> surfaces;
     if (scene.surfaces.source != SurfacesSpec::Source::None)
         surfaces = std::make_unique<SurfaceMesh>(shareSurface(comm, [&] { return std::move(*surfaceOnRoot); }));
@@ -229,8 +238,12 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
 
     const auto tPre = Clock::now();
     // The scene's colormap over the whole field's range (every rank's share carries it).
-    collectively(comm, [&] { resolveColormap(scene, local.mesh.scalarMin, local.mesh.scalarMax); });
-    const TransferFunction tf(scene.transferFunction);
+    // The NaN substitute likewise: the same on every rank (the shares hold no NaN any more).
+    collectively(comm, [&] {
+        resolveColormap(scene, local.mesh.scalarMin, local.mesh.scalarMax);
+        applyNanColor(local.mesh, scene);
+    });
+    const TransferFunction tf(renderedTransferFunction(scene));
     DistributedRenderer renderer(comm, local, tf, options);
     collectively(comm, [&] { renderer.setSurfaces(surfaces.get(), scene.surfaces); });
     const double preprocessMs = msSince(tPre);

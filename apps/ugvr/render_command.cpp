@@ -22,6 +22,7 @@
 #include "scene_setup.h"
 #include "ugvr/camera_path.h"
 #include "ugvr/error.h"
+#include "ugvr/nan_color.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/isa.h"
 #include "ugvr/partition.h"
@@ -138,7 +139,7 @@ int runRender(const RenderArgs& a) {
     const auto tPre = Clock::now();
     progress.phase("building the k-d tree and cell blocks");
     const Partition partition = buildPartition(mesh, levels);
-    const TransferFunction tf(scene.transferFunction);
+    const TransferFunction tf(renderedTransferFunction(scene));  // with the NaN cells' piece, if any
     const double preprocessMs = msSince(tPre);
     progress.done();
     const auto tSurfaces = Clock::now();

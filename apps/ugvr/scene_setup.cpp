@@ -7,10 +7,12 @@
 #include <cstdio>
 
 #include "input_checks.h"
+#include "nan_color_option.h"
 #include "render_args.h"
 #include "ugvr/auto_scene.h"
 #include "ugvr/camera_fit.h"
 #include "ugvr/colormap.h"
+#include "ugvr/nan_color.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/paraview_camera.h"
@@ -125,6 +127,10 @@ void addSceneOptions(CLI::App& cmd, RenderArgs& a) {
                    "MIN,MAX: the transfer function over this range (default: the field's range, over all steps with "
                    "--time all; over a scene: its points moved onto it); per-step: with --time all, each step's own range");
     cmd.add_option("--colormap", a.look.colormap, "the colours of a built-in colormap over the range");
+    cmd.add_option("--nan-color", a.look.nanColor,
+                   "R,G,B[,A] (0..1; A an opacity as in opacity_points, default 1) or preset (the colour map's NanColor): "
+                   "cells with a NaN value (cell data) or a NaN vertex (point data) render as homogeneous cells of this "
+                   "colour instead of being an error");
 }
 
 Scene sceneBeforeMesh(const RenderArgs& a) {
@@ -154,7 +160,8 @@ Scene sceneBeforeMesh(const RenderArgs& a) {
 
 TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, const std::optional<FieldRange>& fieldRange) {
     if (!a.scene.empty()) {
-        TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+        applyNanColorOption(a, scene, false);
+        TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component, scene.nanColor.has_value()});
         const FieldRange range = fieldRange.value_or(FieldRange{mesh.scalarMin, mesh.scalarMax});
         resolveColormap(scene, range[0], range[1]);  // the scene's colormap over the field's range
         applyColorOptions(a, range[0], range[1], scene.transferFunction);
@@ -162,6 +169,7 @@ TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, con
         validateScene(scene, a.scene);
         printWarnings(checkTransferFunction(mesh, scene.transferFunction));
         printWarnings(checkFirstCellOpacity(mesh, scene.transferFunction));
+        applyNanColor(mesh, scene);
         return mesh;
     }
     std::string field = a.field;
@@ -171,11 +179,13 @@ TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, con
         if (!a.quiet)
             std::fprintf(stderr, "ugvr: field '%s' (%s); --field NAME renders another\n", field.c_str(), choice.reason.c_str());
     }
-    TetMesh mesh = buildTetMesh(grid, FieldSelection{field, scene.component});
+    TetMesh mesh = buildTetMesh(grid, FieldSelection{field, scene.component, !a.look.nanColor.empty()});
     scene = automaticScene(a, mesh, scene, fieldRange.value_or(FieldRange{mesh.scalarMin, mesh.scalarMax}));
     validateScene(scene, "the automatic scene");
     printWarnings(checkTransferFunction(mesh, scene.transferFunction));
     printWarnings(checkFirstCellOpacity(mesh, scene.transferFunction));
+    applyNanColorOption(a, scene, true);
+    applyNanColor(mesh, scene);
     return mesh;
 }
 

@@ -18,6 +18,7 @@
 #include "series_range.h"
 #include "ugvr/camera_path.h"
 #include "ugvr/error.h"
+#include "ugvr/nan_color.h"
 #include "ugvr/isa.h"
 #include "ugvr/partition.h"
 #include "ugvr/time_series.h"
@@ -57,7 +58,7 @@ struct StepLoader {
         if (fixedTf) step->scene.transferFunction = *fixedTf;
         const int levels = given.kdLevels >= 0 ? given.kdLevels : defaultKdLevels(step->mesh.tetCount());
         step->partition = buildPartition(step->mesh, levels);
-        step->tf = std::make_unique<TransferFunction>(step->scene.transferFunction);
+        step->tf = std::make_unique<TransferFunction>(renderedTransferFunction(step->scene));
         step->surfaces = loadSurfaces(step->scene.surfaces, step->mesh, k > 0 || given.quiet);
         step->loadMs = msSince(t0);
         return step;

@@ -72,6 +72,15 @@ struct ColormapSpec {
     bool opacityFromMap = false;  // resolveColormap took the map's opacity (and takes it again on a new range)
 };
 
+// The "nan_color" key (docs/scene-format.md): cells whose field value is NaN (cell data), or which have a vertex
+// whose value is NaN (point data), render as homogeneous cells of this colour and opacity (ugvr/nan_color.h)
+// instead of being an error.
+struct NanColorSpec {
+    bool fromColormap = false;          // "preset": the colour map's NanColor, filled in by resolveColormap
+    std::array<double, 3> rgb{0, 0, 0};
+    double opacity = 1;                 // as an opacity point's value (per unit_distance)
+};
+
 struct Scene {
     std::string field;            // may be empty when --field gives it
     int component = -1;           // < 0: single component or magnitude
@@ -84,6 +93,8 @@ struct Scene {
     SurfacesSpec surfaces;
     AnnotationSpec annotations;   // legend, title, axes ("legend", "title")
     std::optional<ColormapSpec> colormap;  // when set, transferFunction.color (and maybe .opacity) come from it
+    std::optional<NanColorSpec> nanColor;  // unset: a NaN in the field is an error
+    std::optional<double> nanSubstitute;   // the value NaN values were replaced by (applyNanColor, ugvr/nan_color.h)
     std::vector<std::string> warnings;  // unknown keys and the like
 };
 

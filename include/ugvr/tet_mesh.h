@@ -18,6 +18,9 @@ enum class FieldAssociation { Point, Cell };
 struct FieldSelection {
     std::string name;
     int component = -1;
+    // NaN values of the field are kept (to be replaced by replaceNanValues, ugvr/nan_color.h) instead of being
+    // an error; they do not count in the mesh's scalar range. Infinities are errors either way.
+    bool keepNaN = false;
 };
 
 // What happened to the cells on the way in; `ugvr info` and `--stats` report it.

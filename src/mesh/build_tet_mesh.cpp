@@ -47,8 +47,12 @@ struct Field {
     const DataArray* array = nullptr;
     FieldAssociation association = FieldAssociation::Point;
     int component = -1;
+    bool keepNaN = false;        // NaN values stay (FieldSelection::keepNaN); infinities are still errors
     std::vector<double> values;  // one per point or per cell
 };
+
+// Whether a value of the field is refused: non-finite, but for NaN when NaN values are kept.
+bool refused(const Field& f, double v) { return !std::isfinite(v) && !(f.keepNaN && std::isnan(v)); }
 
 Field selectField(const RawGrid& grid, const FieldSelection* selection, const std::string& file,
                   std::vector<std::string>& warnings) {
@@ -92,6 +96,7 @@ Field selectField(const RawGrid& grid, const FieldSelection* selection, const st
                                     std::to_string(a.components) + " components");
     }
     f.component = selection->component;
+    f.keepNaN = selection->keepNaN;
     if (f.component >= a.components) {
         throw errorInFile(file, what + " has " + std::to_string(a.components) + " component" +
                                     (a.components == 1 ? "" : "s") + " (0.." + std::to_string(a.components - 1) +
@@ -121,7 +126,9 @@ Field selectField(const RawGrid& grid, const FieldSelection* selection, const st
     else if (f.array->components > 1) comp = " (magnitude)";
     throw errorInFile(file, what + ": tuple " + std::to_string(tuple) + " (" + (point ? "point " : "cell ") +
                                 std::to_string(tuple) + ")" + comp + " is " + io::formatNumber(value) +
-                                ": the rendered field must be finite");
+                                ": the rendered field must be finite" +
+                                (std::isnan(value) ? std::string(" (--nan-color R,G,B or the scene's \"nan_color\" renders NaN cells in a colour)")
+                                                   : std::string()));
 }
 
 constexpr std::size_t kPrefetchCells = 8;
@@ -203,7 +210,7 @@ inline void Builder::emit(std::int64_t a, std::int64_t b, std::int64_t c, std::i
                           static_cast<std::int32_t>(d)});
     if (cellField_) {
         const double v = field_.values[cell];
-        if (!std::isfinite(v)) nonFinite(file_, field_, cell, v);
+        if (refused(field_, v)) nonFinite(file_, field_, cell, v);
         mesh_.scalars.push_back(v);
     }
 }
@@ -401,19 +408,21 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
         b.hi[2] = std::max(b.hi[2], mesh.z[i]);
         if (pointField) {
             const double v = mesh.scalars[i];
-            if (!std::isfinite(v)) nonFinite(file, field, i, v);
+            if (refused(field, v)) nonFinite(file, field, i, v);
+            if (std::isnan(v)) continue;  // kept NaN: not part of the range
             lo = std::min(lo, v);
             hi = std::max(hi, v);
         }
     }
     if (!pointField) {
         for (const double v : mesh.scalars) {
+            if (std::isnan(v)) continue;
             lo = std::min(lo, v);
             hi = std::max(hi, v);
         }
     }
-    if (mesh.tets.empty()) {
-        b = Bounds{};
+    if (mesh.tets.empty() || lo > hi) {  // no cells, or no finite value among them
+        if (mesh.tets.empty()) b = Bounds{};
         lo = hi = 0;
     }
     mesh.bounds = b;

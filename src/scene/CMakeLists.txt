@@ -1,5 +1,5 @@
 target_sources(ugvr_core PRIVATE scene_json.cpp camera_path.cpp view.cpp transfer_function.cpp annotation_spec.cpp
-  color_spaces.cpp colormap_sampling.cpp colormap_presets.cpp colormap.cpp colormap_scene.cpp
+  color_spaces.cpp colormap_sampling.cpp colormap_presets.cpp colormap.cpp colormap_scene.cpp nan_color.cpp
   paraview_camera.cpp small_text_file.cpp auto_scene.cpp camera_fit.cpp scene_checks.cpp scene_writer.cpp)
 
 # The built-in colour maps (ParaView's presets, presets/builtin_presets.json) compiled into the library.

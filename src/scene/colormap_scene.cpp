@@ -19,6 +19,12 @@ void resolveColormap(Scene& scene, double fieldMin, double fieldMax) {
     // A constant field: ParaView widens the range upwards, so the value takes the map's lowest colour.
     if (!(hi > lo)) hi = lo + std::max(std::abs(lo), 1.0) * 1e-9;
     scene.transferFunction.color = rescaleColors(map, lo, hi);
+    if (scene.nanColor && scene.nanColor->fromColormap) {
+        if (!map.nanColor)
+            throw InputError("nan_color \"preset\": colour map \"" + map.name + "\" has no NanColor: give the colour as [r, g, b]");
+        scene.nanColor->rgb = *map.nanColor;
+        scene.nanColor->fromColormap = false;
+    }
     if (!map.opacity.empty() && (scene.transferFunction.opacity.empty() || spec.opacityFromMap)) {
         scene.transferFunction.opacity = rescaleOpacity(map, lo, hi);
         spec.opacityFromMap = true;

@@ -323,6 +323,26 @@ ColormapSpec parseColormap(const SceneReader& r, const json& v, std::vector<std:
     return spec;
 }
 
+// "nan_color": [r, g, b], [r, g, b, opacity] or "preset" (the colormap's NanColor).
+NanColorSpec parseNanColorKey(const SceneReader& r, const json& v) {
+    NanColorSpec spec;
+    if (v.is_string() && v.get<std::string>() == "preset") {
+        spec.fromColormap = true;
+        return spec;
+    }
+    if (!v.is_array() || (v.size() != 3 && v.size() != 4))
+        r.fail("nan_color", "expected [r, g, b], [r, g, b, opacity] or \"preset\", found " + SceneReader::typeName(v));
+    for (std::size_t k = 0; k < 3; ++k) {
+        spec.rgb[k] = r.number(v[k], "nan_color[" + std::to_string(k) + "]");
+        if (spec.rgb[k] < 0 || spec.rgb[k] > 1) r.fail("nan_color", "colour components must lie in [0, 1]");
+    }
+    if (v.size() == 4) {
+        spec.opacity = r.number(v[3], "nan_color[3]");
+        if (spec.opacity < 0) r.fail("nan_color[3]", "the opacity must be >= 0");
+    }
+    return spec;
+}
+
 // The map must exist, and give the opacity when the scene gives none.
 void checkColormap(const SceneReader& r, const ColormapSpec& spec, const TransferFunctionSpec& tf) {
     Colormap map;
@@ -437,7 +457,7 @@ Scene parseScene(const std::string& text, const std::string& name) {
     Scene scene;
     try {
         r.checkKeys(doc, "", {"field", "component", "width", "height", "background", "camera", "transfer_function", "orbit",
-                                     "surfaces", "legend", "title", "axes", "colormap", "camera_path"},
+                                     "surfaces", "legend", "title", "axes", "colormap", "camera_path", "nan_color"},
                     scene.warnings);
         if (doc.contains("field")) {
             if (!doc["field"].is_string()) r.fail("field", "expected a string, found " + SceneReader::typeName(doc["field"]));
@@ -471,6 +491,7 @@ Scene parseScene(const std::string& text, const std::string& name) {
         else if (!scene.colormap)
             r.fail("transfer_function", "missing (required, unless the scene gives a colormap)");
         if (scene.colormap) checkColormap(r, *scene.colormap, scene.transferFunction);
+        if (doc.contains("nan_color")) scene.nanColor = parseNanColorKey(r, doc["nan_color"]);
         if (doc.contains("orbit")) parseOrbit(r, r.object(doc, "orbit", "orbit"), scene.orbit, scene.warnings);
         if (doc.contains("camera_path")) parseCameraPath(r, doc, scene);
         if (doc.contains("surfaces")) parseSurfaces(r, doc["surfaces"], scene.surfaces, scene.warnings);

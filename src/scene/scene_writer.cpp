@@ -108,6 +108,12 @@ std::string sceneToJson(const Scene& scene) {
     if (scene.annotations.legend.enabled) j["legend"] = legendJson(scene.annotations.legend);
     if (!scene.annotations.title.empty()) j["title"] = scene.annotations.title;
     if (scene.annotations.axes) j["axes"] = true;
+    if (scene.nanColor && !scene.nanColor->fromColormap) {
+        const NanColorSpec& n = *scene.nanColor;
+        ordered c = rgb(n.rgb);
+        if (n.opacity != 1) c.push_back(n.opacity);
+        j["nan_color"] = c;
+    }
     return j.dump(1) + "\n";
 }
 

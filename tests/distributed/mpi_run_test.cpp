@@ -370,6 +370,25 @@ TEST_F(DistributedRender, CompositeNeedsTheSpatialPartition) {
     EXPECT_NE(r.output.find("needs --mpi-partition spatial"), std::string::npos) << r.output;
 }
 
+// NaN cells (--nan-color) made homogeneous in the whole mesh before it is shared: every strategy and loading
+// gives the single-process image.
+TEST_F(DistributedRender, NanCellsMatchSingleProcess) {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 8;
+    spec.jitter = 0.15;
+    spec.shuffle = true;
+    const TetMesh mesh = test::boxGridMesh(spec, [](double x, double y, double z) {
+        return x + y > 0.6 ? std::nan("") : 0.4 * x - 0.3 * y + 0.25 * z + 0.1;
+    });
+    const fs::path vtu = dir_ / "nan.vtu";
+    writeCubeVtu(vtu, mesh);
+    const Render r{vtu, cube_.scene};
+    const std::string nan = " --nan-color 1,0.6,0,1.5";
+    expectSameAsSingleProcess(dir_, r, 3, 1, "--mpi-block-cells 300" + nan, "nan-seg", nullptr, nan);
+    expectSameAsSingleProcess(dir_, r, 2, 1, "--mpi-load every" + nan, "nan-seg-every", nullptr, nan);
+    expectSameAsSingleProcess(dir_, r, 3, 1, "--mpi-strategy composite" + nan, "nan-comp", nullptr, nan);
+}
+
 class DistributedOnera : public ::testing::Test {
 protected:
     void SetUp() override {

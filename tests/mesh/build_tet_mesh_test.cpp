@@ -126,6 +126,33 @@ TEST(MeshBuild, NonFiniteValues) {
     EXPECT_NE(errorOf([&] { buildTetMesh(g, {"c", -1}); }).find("cell data array 'c': tuple 0 (cell 0) is nan"), std::string::npos);
 }
 
+TEST(MeshBuild, NanValuesKeptWhenAsked) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    RawGrid g = tets({{0, 1, 2, 3}, {1, 2, 3, 4}}, {1, 1, 1});
+    g.pointData.push_back({"s", 1, {1, nan, 3, 4, 5}});
+    g.pointData.push_back({"i", 1, {1, 2, std::numeric_limits<double>::infinity(), 4, 5}});
+    g.cellData.push_back({"c", 1, {nan, 20}});
+    // By default an error naming the file, the array and the first NaN, with the way out.
+    const std::string e = errorOf([&] { buildTetMesh(g, {"s", -1}); });
+    EXPECT_NE(e.find("mem.vtu: point data array 's': tuple 1 (point 1) is nan"), std::string::npos) << e;
+    EXPECT_NE(e.find("--nan-color"), std::string::npos) << e;
+    // Kept: the NaN stays, the range is the finite values'.
+    const TetMesh m = buildTetMesh(g, {"s", -1, true});
+    EXPECT_TRUE(std::isnan(m.scalars[1]));
+    EXPECT_EQ(m.scalarMin, 1);
+    EXPECT_EQ(m.scalarMax, 5);
+    const TetMesh c = buildTetMesh(g, {"c", -1, true});
+    EXPECT_TRUE(std::isnan(c.scalars[0]));
+    EXPECT_EQ(c.scalarMin, 20);
+    EXPECT_EQ(c.scalarMax, 20);
+    // Infinities stay errors, and a field of NaN only has the range [0, 0].
+    EXPECT_NE(errorOf([&] { buildTetMesh(g, {"i", -1, true}); }).find("is inf"), std::string::npos);
+    g.cellData[0].values = {nan, nan};
+    const TetMesh allNan = buildTetMesh(g, {"c", -1, true});
+    EXPECT_EQ(allNan.scalarMin, 0);
+    EXPECT_EQ(allNan.scalarMax, 0);
+}
+
 RawGrid withArrays() {
     RawGrid g = tets({{0, 1, 2, 3}, {1, 2, 3, 4}}, {1, 1, 1});
     g.pointData.push_back({"s", 1, {1, 2, 3, 4, 5}});

@@ -1,1 +1,1 @@
-ugvr_add_gtest(ugvr_reference_tests reference_test.cpp surfaces_test.cpp)
+ugvr_add_gtest(ugvr_reference_tests reference_test.cpp surfaces_test.cpp nan_color_test.cpp)
