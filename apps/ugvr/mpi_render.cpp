@@ -17,6 +17,7 @@
 
 #include "frame_writer.h"
 #include "input_checks.h"
+#include "mpi_pieces.h"
 #include "nan_color_option.h"
 #include "output_files.h"
 #include "render_args.h"
@@ -76,7 +77,7 @@ void addDistributedOptions(CLI::App& cmd, RenderArgs& a) {
             ->group(group),
         cmd.add_option("--mpi-load", a.mpi.load,
                        "root: rank 0 reads the file and sends every rank its share (default); every: each rank reads "
-                       "the file itself (shared file system) and keeps its share")
+                       "the file itself (shared file system) and keeps its share; of a .pvtu only its own pieces (segments)")
             ->check(CLI::IsMember({"root", "every"}))
             ->group(group),
         cmd.add_option("--mpi-block-cells", a.mpi.blockCells, "most cells per round-robin block (default 64; fewer where the cells are large)")
@@ -148,6 +149,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     Bounds meshBounds;                     // of the whole mesh, on rank 0
     ShareOptions share;
     DistributedOptions options;
+    std::string pieces;  // the .pvtu each rank reads its own pieces of (per-piece loading), or empty
     collectively(comm, [&] {
         if (a.reference) throw UsageError("--reference is a single-process check: run it without mpirun");
         share.loading = a.mpi.load == "every" ? Loading::Every : Loading::Root;
@@ -204,6 +206,8 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         if (opt.imageSpace) opt.pipeline.mergers = 0;
         opt.bands.rows = a.bandRows;
         checkRendererMemory(opt);
+        pieces = perPieceInput(a);
+        if (!pieces.empty()) checkPerPieceLoading(a, scene, share.strategy == Strategy::Composite);
         options.strategy = share.strategy;
         options.kdLevels = a.kdLevels;
         options.receiveBuffers = a.mpi.receiveBuffers;
@@ -222,10 +226,15 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             applyNanColor(mesh, settled);
         }
         if (root) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
-        if (root) meshBounds = mesh.bounds;
         return mesh;
     };
-    LocalShare local = distributeMesh(comm, share, readWhole);
+    LocalShare local = pieces.empty()
+                           ? distributeMesh(comm, share, readWhole)
+                           : shareOwnParts(comm, [&] { return loadOwnPieces(pieces, comm.rank(), comm.size(), a, scene); });
+    meshBounds = local.globalBounds;
+    const char* partitionName = !pieces.empty()                                  ? "pieces"
+                                : share.partitioning == Partitioning::Spatial ? "spatial"
+                                                                              : "round-robin";
     std::unique_ptr<SurfaceMesh> surfaces;
     if (scene.surfaces.source != SurfacesSpec::Source::None)
         surfaces = std::make_unique<SurfaceMesh>(shareSurface(comm, [&] { return std::move(*surfaceOnRoot); }));
@@ -298,7 +307,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
             {"processor_features", cpuFeatures()},
             {"ranks", comm.size()},
             {"strategy", a.mpi.strategy},
-            {"partition", share.partitioning == Partitioning::Spatial ? "spatial" : "round-robin"},
+            {"partition", partitionName},
             {"load", a.mpi.load},
             {"block_cells", share.blockCells},
             {"tets", local.globalTets},
@@ -325,7 +334,7 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         std::fprintf(output.kind == OutputKind::PngStdout ? stderr : stdout, "ugvr: %s: %zu tets on %d ranks (%s, %s), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, "
                     "%s per rank -> %s\n",
                     a.input.c_str(), local.globalTets, comm.size(), a.mpi.strategy.c_str(),
-                    share.partitioning == Partitioning::Spatial ? "spatial" : "round-robin", scene.width, scene.height,
+                    partitionName, scene.width, scene.height,
                     frames, frames == 1 ? "" : "s", med, tetsPerSecond / 1e6,
                     (options.render.imageSpace
                          ? std::to_string(renderer.projectors()) + " threads on image bands"

@@ -122,12 +122,27 @@ struct LocalShare {
     std::size_t globalTets = 0;   // in the whole mesh
     std::size_t globalPoints = 0;
     MeshReport globalReport;      // of the whole mesh: on the rank(s) that read the file
+    Bounds globalBounds;          // of the whole mesh: on the rank(s) that read it, on every rank with shareOwnParts
     std::vector<std::size_t> tetsPerRank;
 };
 
 // Collective: reads (through `load`, on rank 0 or on every rank) and distributes the mesh. Any failure, on
 // any rank, becomes a RankFailure on all of them.
 LocalShare distributeMesh(const Communicator& comm, const ShareOptions& options, const std::function<TetMesh()>& load);
+
+// Per-piece loading: the pieces [first, end) of a file in `pieces` pieces that rank `rank` of `ranks` reads.
+// Contiguous and as even as can be (rank r: pieces r P / R up to (r + 1) P / R); with more ranks than pieces
+// some ranks read none (and render no cells).
+struct PieceRange {
+    std::size_t first = 0, end = 0;
+};
+PieceRange piecesOfRank(std::size_t pieces, int ranks, int rank);
+
+// Collective: every rank loads its own part of the mesh (`loadOwn`: its pieces' cells, with their vertices in
+// the whole file's order) and keeps it as its share, unchanged; no mesh data travels. The whole mesh's numbers
+// are agreed on: the field's finite range (the share's scalarMin/Max), bounds, counts, the report (every rank's
+// warnings on rank 0), the cells per rank. The shares are not spatial regions: for the segments strategy.
+LocalShare shareOwnParts(const Communicator& comm, const std::function<TetMesh()>& loadOwn);
 
 struct DistributedOptions {
     Strategy strategy = Strategy::Segments;

@@ -34,6 +34,12 @@ RawGrid readGrid(const std::string& path, const ReadOptions& options = {});
 // A .pvtu index and the .vtu pieces it names, read in parallel and joined (the pieces' arrays must match the
 // index's declarations).
 RawGrid readPvtu(const std::string& path, const ReadOptions& options = {});
+// Part of a .pvtu: its pieces first..end-1 (clamped to the index's; none: an empty grid), joined as readPvtu
+// joins them all, so that the pieces' points and cells keep their relative order (the distributed renderer's
+// per-piece loading, docs/distributed.md). Messages name pieces by their index in the whole file.
+RawGrid readPvtuPieces(const std::string& path, const ReadOptions& options, std::size_t first, std::size_t end);
+// The number of pieces a .pvtu index names (reads only the index).
+std::size_t pvtuPieceCount(const std::string& path);
 
 // The same readers on bytes already in memory; `name` is used in messages. The fuzzers call these.
 RawGrid readVtu(std::span<const std::uint8_t> bytes, const std::string& name);

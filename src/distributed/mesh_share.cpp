@@ -384,6 +384,7 @@ LocalShare distributeMesh(const Communicator& c, const ShareOptions& o, const st
             share.globalTets = whole.tetCount();
             share.globalPoints = whole.pointCount();
             share.globalReport = whole.report;
+            share.globalBounds = whole.bounds;
             for (const auto& t : a.tets) share.tetsPerRank.push_back(t.size());
         });
         return share;
@@ -399,6 +400,7 @@ LocalShare distributeMesh(const Communicator& c, const ShareOptions& o, const st
         share.globalTets = whole.tetCount();
         share.globalPoints = whole.pointCount();
         share.globalReport = whole.report;
+        share.globalBounds = whole.bounds;
         for (const auto& t : plan.tets) share.tetsPerRank.push_back(t.size());
         share.regions = plan.regions;
     });

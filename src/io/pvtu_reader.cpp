@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <exception>
 #include <filesystem>
 #include <string>
@@ -70,7 +71,7 @@ io::VtuContent readPiece(const PieceRef& piece) {
 
 // Reads every piece, one thread per piece up to the hardware's threads. The error of the lowest piece that
 // failed is reported, so that messages do not depend on timing.
-std::vector<io::VtuContent> readPieces(const std::vector<PieceRef>& refs, const std::string& indexPath) {
+std::vector<io::VtuContent> readPieces(const std::vector<PieceRef>& refs, const std::string& indexPath, std::size_t first) {
     std::vector<io::VtuContent> pieces(refs.size());
     std::vector<std::exception_ptr> errors(refs.size());
     std::atomic<std::size_t> next{0};
@@ -99,7 +100,7 @@ std::vector<io::VtuContent> readPieces(const std::vector<PieceRef>& refs, const 
         try {
             std::rethrow_exception(errors[k]);
         } catch (const InputError& e) {
-            throw errorInFile(indexPath, "piece " + std::to_string(k) + " (\"" + refs[k].source + "\"): " + e.what());
+            throw errorInFile(indexPath, "piece " + std::to_string(first + k) + " (\"" + refs[k].source + "\"): " + e.what());
         }
     }
     return pieces;
@@ -115,22 +116,33 @@ void checkArrays(const std::vector<io::ArraySignature>& got, const std::vector<i
 
 } // namespace
 
-RawGrid readPvtu(const std::string& path, const ReadOptions& options) {
+std::size_t pvtuPieceCount(const std::string& path) {
+    const io::FileBytes file(path, "a .pvtu index");
+    return parseIndex(file.bytes(), path).pieces.size();
+}
+
+RawGrid readPvtu(const std::string& path, const ReadOptions& options) { return readPvtuPieces(path, options, 0, SIZE_MAX); }
+
+RawGrid readPvtuPieces(const std::string& path, const ReadOptions& options, std::size_t first, std::size_t end) {
     PvtuIndex index;
     {
         const io::FileBytes file(path, "a .pvtu index");
         index = parseIndex(file.bytes(), path);
     }
-    std::vector<io::VtuContent> pieces = readPieces(index.pieces, path);
+    end = std::min(end, index.pieces.size());
+    first = std::min(first, end);
+    const std::vector<PieceRef> refs(index.pieces.begin() + static_cast<std::ptrdiff_t>(first),
+                                     index.pieces.begin() + static_cast<std::ptrdiff_t>(end));
+    std::vector<io::VtuContent> pieces = readPieces(refs, path, first);
     std::vector<RawGrid> grids;
     grids.reserve(pieces.size());
     for (std::size_t k = 0; k < pieces.size(); ++k) {
-        checkArrays(pieces[k].pointArrays, index.pointArrays, "point data", k, index.pieces[k], path);
-        checkArrays(pieces[k].cellArrays, index.cellArrays, "cell data", k, index.pieces[k], path);
+        checkArrays(pieces[k].pointArrays, index.pointArrays, "point data", first + k, refs[k], path);
+        checkArrays(pieces[k].cellArrays, index.cellArrays, "cell data", first + k, refs[k], path);
         grids.push_back(std::move(pieces[k].grid));
     }
     pieces.clear();
-    RawGrid grid = io::readReportingMemory(path, [&] { return io::joinGrids(std::move(grids)); });
+    RawGrid grid = grids.empty() ? RawGrid{} : io::readReportingMemory(path, [&] { return io::joinGrids(std::move(grids)); });
     grid.source = path;
     grid.activePointScalars = index.activePointScalars;
     grid.activeCellScalars = index.activeCellScalars;

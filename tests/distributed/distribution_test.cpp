@@ -165,6 +165,27 @@ TEST(DistributedPartition, SubMeshKeepsTheGlobalVertexOrder) {
     }
 }
 
+TEST(DistributedPartition, PiecesGoToRanksContiguouslyEachOnce) {
+    for (std::size_t pieces = 0; pieces <= 9; ++pieces)
+        for (int ranks = 1; ranks <= 12; ++ranks) {
+            std::size_t next = 0, most = 0, least = pieces;
+            for (int r = 0; r < ranks; ++r) {
+                const dist::PieceRange p = dist::piecesOfRank(pieces, ranks, r);
+                EXPECT_EQ(p.first, next) << pieces << " pieces, " << ranks << " ranks, rank " << r;
+                EXPECT_LE(p.first, p.end);
+                next = p.end;
+                most = std::max(most, p.end - p.first);
+                least = std::min(least, p.end - p.first);
+            }
+            EXPECT_EQ(next, pieces);
+            EXPECT_LE(most - std::min(least, most), 1u) << pieces << " pieces, " << ranks << " ranks";
+        }
+    // More ranks than pieces: each piece on its own rank, the others without.
+    EXPECT_EQ(dist::piecesOfRank(2, 4, 0).end - dist::piecesOfRank(2, 4, 0).first, 0u);
+    EXPECT_EQ(dist::piecesOfRank(2, 4, 1).first, 0u);
+    EXPECT_EQ(dist::piecesOfRank(2, 4, 1).end, 1u);
+}
+
 TEST(DistributedComposite, RadixFactorsMultiplyToTheRankCount) {
     EXPECT_EQ(dist::radixFactors(1), std::vector<int>{});
     EXPECT_EQ(dist::radixFactors(8), (std::vector<int>{2, 2, 2}));

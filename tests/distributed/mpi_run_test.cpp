@@ -370,6 +370,80 @@ TEST_F(DistributedRender, CompositeNeedsTheSpatialPartition) {
     EXPECT_NE(r.output.find("needs --mpi-partition spatial"), std::string::npos) << r.output;
 }
 
+// The cube as a .pvtu of `pieces` pieces, written by VTK's own parallel writer (make_pvtu.py), and the cells of
+// each piece (its NumberOfCells).
+fs::path writeCubePvtu(const test::TempDir& dir, const fs::path& vtu, int pieces, std::vector<long>& cells) {
+    const fs::path out = dir / ("cube" + std::to_string(pieces) + ".pvtu");
+    const std::string cmd = std::string(UGVR_PYTHON) + " " + quote((test::testsSourceDir() / "distributed" / "make_pvtu.py").string()) +
+                            " " + quote(vtu.string()) + " " + quote(out.string()) + " " + std::to_string(pieces);
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("make_pvtu.py failed");
+    cells.clear();
+    for (int k = 0; k < pieces; ++k) {
+        std::ifstream in(dir / ("cube" + std::to_string(pieces) + "_" + std::to_string(k) + ".vtu"));
+        std::stringstream ss;
+        ss << in.rdbuf();
+        const std::string text = ss.str();
+        const std::size_t at = text.find("NumberOfCells=\"");
+        if (at == std::string::npos) throw std::runtime_error("piece " + std::to_string(k) + " has no NumberOfCells");
+        cells.push_back(std::stol(text.substr(at + 15)));
+    }
+    return out;
+}
+
+// --mpi-load every on a .pvtu: each rank reads its own pieces (contiguous: rank r of R gets pieces r P / R up to
+// (r + 1) P / R) and renders their cells; the image is the single-process one.
+TEST_F(DistributedRender, EachRankRendersItsOwnPvtuPieces) {
+    std::vector<long> cells;
+    const Render pvtu{writeCubePvtu(dir_, cube_.mesh, 4, cells), cube_.scene};
+    for (const int ranks : {1, 2, 3, 4, 6}) {  // 6 ranks for 4 pieces: two ranks read none
+        nlohmann::json stats;
+        expectSameAsSingleProcess(dir_, pvtu, ranks, 1, "--mpi-load every", "pieces" + std::to_string(ranks), &stats);
+        EXPECT_EQ(stats["partition"], "pieces");
+        for (int r = 0; r < ranks; ++r) {
+            long want = 0;
+            for (int k = 4 * r / ranks; k < 4 * (r + 1) / ranks; ++k) want += cells[static_cast<std::size_t>(k)];
+            EXPECT_EQ(stats["tets_per_rank"][r].get<long>(), want) << ranks << " ranks, rank " << r;
+        }
+    }
+    // Two threads per rank and tiny buffers: many messages between the ranks' pieces.
+    expectSameAsSingleProcess(dir_, pvtu, 2, 2, "--mpi-load every --buffer-size 16 --pool-mb 0.01", "pieces2t2");
+}
+
+// No rank reads another's pieces: with piece 3 broken, only the rank that owns it fails, and says which piece.
+TEST_F(DistributedRender, OnlyTheOwnerOfABrokenPieceFails) {
+    std::vector<long> cells;
+    const fs::path pvtu = writeCubePvtu(dir_, cube_.mesh, 4, cells);
+    std::ofstream(dir_ / "cube4_3.vtu", std::ios::trunc) << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\"><Unstr";
+    const Result r = run(mpirun(2) + ugvr() + " render " + quote(pvtu.string()) + " --scene " + quote(cube_.scene.string()) +
+                             " -o " + quote((dir_ / "x.png").string()) + " --threads 1 --mpi-load every",
+                         dir_ / "broken.log");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("ugvr: error: rank 1: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("piece 3"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("ranks failed"), std::string::npos) << r.output;  // rank 0 read its pieces well
+    EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+}
+
+TEST_F(DistributedRender, PerPieceLoadingRefusesWhatItCannotDo) {
+    std::vector<long> cells;
+    const fs::path pvtu = writeCubePvtu(dir_, cube_.mesh, 2, cells);
+    const std::string base = mpirun(2) + ugvr() + " render " + quote(pvtu.string()) + " --scene " + quote(cube_.scene.string()) +
+                             " -o " + quote((dir_ / "x.png").string()) + " --threads 1 --mpi-load every ";
+    const struct {
+        const char* extra;
+        const char* expect;
+    } cases[] = {{"--mpi-strategy composite", "the composite strategy cannot use yet"},
+                 {"--mpi-partition spatial", "--mpi-partition does not apply"},
+                 {"--merge-points", "--merge-points needs --mpi-load root"},
+                 {"--surfaces walls", "use --mpi-load root with surfaces"}};
+    for (const auto& c : cases) {
+        const Result r = run(base + c.extra, dir_ / "refused.log");
+        EXPECT_EQ(r.status, 1) << c.extra << ": " << r.output;
+        EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.extra << ": " << r.output;
+        EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+    }
+}
+
 // NaN cells (--nan-color) made homogeneous in the whole mesh before it is shared: every strategy and loading
 // gives the single-process image.
 TEST_F(DistributedRender, NanCellsMatchSingleProcess) {

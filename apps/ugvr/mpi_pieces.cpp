@@ -1,0 +1,50 @@
+// Per-piece loading: which file, what it cannot be combined with, and reading a rank's pieces.
+#include "mpi_pieces.h"
+
+#include <algorithm>
+#include <cctype>
+
+#include "input_series.h"
+#include "ugvr/distributed.h"
+#include "ugvr/error.h"
+#include "ugvr/mesh_io.h"
+
+namespace ugvr::cli {
+
+namespace {
+
+bool isPvtu(std::string path) {
+    std::transform(path.begin(), path.end(), path.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return path.size() > 5 && path.compare(path.size() - 5, 5, ".pvtu") == 0;
+}
+
+} // namespace
+
+std::string perPieceInput(const RenderArgs& a) {
+    if (a.mpi.load != "every") return {};
+    const SelectedStep s = selectInputStep(a.in);
+    const std::vector<std::string>& parts = s.series.steps.at(s.step).parts;
+    return parts.size() == 1 && isPvtu(parts[0]) ? parts[0] : std::string();
+}
+
+void checkPerPieceLoading(const RenderArgs& a, const Scene& scene, bool composite) {
+    const std::string what = "--mpi-load every on a .pvtu: every rank reads only its own pieces";
+    if (composite)
+        throw UsageError(what + ", which the composite strategy cannot use yet (its spatial regions would need the cells "
+                                "exchanged between the ranks): use --mpi-strategy segments, or --mpi-load root");
+    if (!a.mpi.partition.empty())
+        throw UsageError(what + " and renders their cells: --mpi-partition does not apply (leave it out, or use --mpi-load root)");
+    if (a.in.mergePoints)
+        throw UsageError(what + ", so no rank sees the points of the others: --merge-points needs --mpi-load root");
+    if (scene.surfaces.source != SurfacesSpec::Source::None)
+        throw UsageError(what + ", but the surfaces are taken from the whole mesh on rank 0: use --mpi-load root with surfaces");
+}
+
+TetMesh loadOwnPieces(const std::string& pvtu, int rank, int ranks, const RenderArgs& a, const Scene& scene) {
+    const dist::PieceRange mine = dist::piecesOfRank(pvtuPieceCount(pvtu), ranks, rank);
+    if (mine.first == mine.end) return TetMesh{};
+    const RawGrid grid = readPvtuPieces(pvtu, stepReadOptions(a.in), mine.first, mine.end);
+    return buildTetMesh(grid, FieldSelection{scene.field, scene.component, scene.nanColor.has_value()});
+}
+
+} // namespace ugvr::cli

@@ -1,0 +1,24 @@
+#pragma once
+// Per-piece loading under mpirun (docs/distributed.md, "Input"): with --mpi-load every and a .pvtu input, every
+// rank reads only its own pieces and renders their cells (the segments strategy).
+#include <string>
+
+#include "commands.h"
+#include "ugvr/scene.h"
+#include "ugvr/tet_mesh.h"
+
+namespace ugvr::cli {
+
+// The .pvtu whose pieces the ranks read one share each: the input (or the chosen step of a series) when it is
+// one .pvtu and --mpi-load every is given; empty otherwise (the whole file is read, as before).
+std::string perPieceInput(const RenderArgs& a);
+
+// Refuses, with a message, what per-piece loading cannot do yet: the composite strategy (its regions would need
+// the cells exchanged), --mpi-partition (the pieces are the shares), --merge-points and surfaces (both need the
+// whole mesh on one rank).
+void checkPerPieceLoading(const RenderArgs& a, const Scene& scene, bool composite);
+
+// This rank's pieces of `pvtu` (piecesOfRank) as its mesh; none: an empty mesh.
+TetMesh loadOwnPieces(const std::string& pvtu, int rank, int ranks, const RenderArgs& a, const Scene& scene);
+
+} // namespace ugvr::cli
