@@ -141,81 +141,121 @@ nlohmann::json rankJson(int rank, const dist::RankFrameStats& r) {
             {"peak_live_intervals", r.peakLiveIntervals}};
 }
 
-int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
-    using namespace dist;
-    const bool root = comm.rank() == 0;
+// What every rank settles before it reads anything: the scene, how the cells are shared, the renderer's options.
+struct RankPlan {
     Scene scene;
     std::unique_ptr<Annotator> annotator;  // rank 0's, which writes the images
-    Bounds meshBounds;                     // of the whole mesh, on rank 0
-    ShareOptions share;
-    DistributedOptions options;
+    dist::ShareOptions share;
+    dist::DistributedOptions options;
     std::string pieces;  // the .pvtu each rank reads its own pieces of (per-piece loading), or empty
-    collectively(comm, [&] {
+};
+
+dist::ShareOptions shareOptionsFromArgs(const RenderArgs& a) {
+    using namespace dist;
+    ShareOptions share;
+    share.loading = a.mpi.load == "every" ? Loading::Every : Loading::Root;
+    share.strategy = a.mpi.strategy == "composite" ? Strategy::Composite : Strategy::Segments;
+    if (a.mpi.partition.empty())
+        share.partitioning = share.strategy == Strategy::Composite ? Partitioning::Spatial : Partitioning::RoundRobin;
+    else
+        share.partitioning = a.mpi.partition == "spatial" ? Partitioning::Spatial : Partitioning::RoundRobin;
+    if (share.strategy == Strategy::Composite && share.partitioning != Partitioning::Spatial)
+        throw UsageError("--mpi-strategy composite needs --mpi-partition spatial: only convex regions composite in order");
+    share.blockCells = a.mpi.blockCells;
+    return share;
+}
+
+// What does not work under mpirun (yet), and the inputs.
+void checkDistributedArgs(const RenderArgs& a, bool root, const dist::ShareOptions& share) {
+    if (allTimeSteps(a.in))
+        throw UsageError("--time all does not work under mpirun yet: render the steps one by one with --time-index K");
+    if (root || share.loading == dist::Loading::Every) checkInputs(a.in);
+    // The automatic scene and the options over a scene need the whole mesh, which only rank 0 may hold.
+    if (a.scene.empty())
+        throw UsageError("--scene is required under mpirun: write the automatic scene first with `ugvr scene " + a.input +
+                         " > scene.json`");
+    if (!a.look.view.empty() || a.look.zoom != 1 || a.look.azimuth != 0 || a.look.elevation != 0 ||
+        !a.look.range.empty() || !a.look.colormap.empty() || !a.look.component.empty())
+        throw UsageError("--view, --zoom, --azimuth, --elevation, --range, --colormap and --component do not work under "
+                         "mpirun yet: bake them into the scene with `ugvr scene --scene SCENE [options] > new.json`");
+    if (a.scene == "-") throw UsageError("--scene -: under mpirun only rank 0 has the standard input; give a scene file");
+    checkInputFile(a.scene, "a scene file (JSON)");
+    if (root) checkRenderOutputs(a);
+}
+
+Scene sceneOnRank(const RenderArgs& a, bool root) {
+    Scene scene = loadScene(a.scene);
+    if (root)
+        for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
+    applySceneOverrides(a, scene);
+    applyNanColorOption(a, scene, false);
+    applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
+    return scene;
+}
+
+// Each rank's own renderer: image-space bands suit the composite strategy (a rank renders its region's image);
+// the segment exchange needs the projector/merger pipeline (other ranks' segments arrive in buffers).
+dist::DistributedOptions rendererOptionsFromArgs(const RenderArgs& a, dist::Strategy strategy) {
+    using dist::Strategy;
+    dist::DistributedOptions options;
+    RenderOptions& opt = options.render;
+    if (a.projectors) {
+        opt.projectors = a.projectors;
+        opt.pipeline.mergers = a.mergers;
+    } else {
+        chooseThreads(a.threads ? a.threads : defaultThreadsPerRank(), opt.projectors, opt.pipeline.mergers);
+        // The segment exchange's mergers also take received buffers: it keeps a merger thread per projector.
+        if (strategy == Strategy::Segments && opt.pipeline.mergers == 0) opt.pipeline.mergers = opt.projectors;
+    }
+    applyPipelineFlags(a, opt);
+    if (strategy == Strategy::Segments && a.parallelism == "image")
+        throw UsageError("--parallelism image works with --mpi-strategy composite; the segment exchange uses the "
+                         "projector/merger pipeline");
+    opt.imageSpace = strategy == Strategy::Composite && chooseImageSpace(a.parallelism, a.projectors || a.pipelineOptionGiven);
+    if (opt.imageSpace) opt.pipeline.mergers = 0;
+    opt.bands.rows = a.bandRows;
+    checkRendererMemory(opt);
+    options.strategy = strategy;
+    options.kdLevels = a.kdLevels;
+    options.receiveBuffers = a.mpi.receiveBuffers;
+    return options;
+}
+
+RankPlan planOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
+    const bool root = comm.rank() == 0;
+    RankPlan plan;
+    dist::collectively(comm, [&] {
         if (a.reference) throw UsageError("--reference is a single-process check: run it without mpirun");
-        share.loading = a.mpi.load == "every" ? Loading::Every : Loading::Root;
-        share.strategy = a.mpi.strategy == "composite" ? Strategy::Composite : Strategy::Segments;
-        if (a.mpi.partition.empty())
-            share.partitioning = share.strategy == Strategy::Composite ? Partitioning::Spatial : Partitioning::RoundRobin;
-        else
-            share.partitioning = a.mpi.partition == "spatial" ? Partitioning::Spatial : Partitioning::RoundRobin;
-        if (share.strategy == Strategy::Composite && share.partitioning != Partitioning::Spatial)
-            throw UsageError("--mpi-strategy composite needs --mpi-partition spatial: only convex regions composite in order");
-        share.blockCells = a.mpi.blockCells;
-
-        if (allTimeSteps(a.in))
-            throw UsageError("--time all does not work under mpirun yet: render the steps one by one with --time-index K");
-        if (root || share.loading == Loading::Every) checkInputs(a.in);
-        // The automatic scene and the options over a scene need the whole mesh, which only rank 0 may hold.
-        if (a.scene.empty())
-            throw UsageError("--scene is required under mpirun: write the automatic scene first with `ugvr scene " + a.input +
-                             " > scene.json`");
-        if (!a.look.view.empty() || a.look.zoom != 1 || a.look.azimuth != 0 || a.look.elevation != 0 ||
-            !a.look.range.empty() || !a.look.colormap.empty() || !a.look.component.empty())
-            throw UsageError("--view, --zoom, --azimuth, --elevation, --range, --colormap and --component do not work under "
-                             "mpirun yet: bake them into the scene with `ugvr scene --scene SCENE [options] > new.json`");
-        if (a.scene == "-") throw UsageError("--scene -: under mpirun only rank 0 has the standard input; give a scene file");
-        checkInputFile(a.scene, "a scene file (JSON)");
-        if (root) {
-            checkRenderOutputs(a);
-        }
-        scene = loadScene(a.scene);
-        if (root)
-            for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
-        applySceneOverrides(a, scene);
-        applyNanColorOption(a, scene, false);
-        applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
-        if (root) annotator = std::make_unique<Annotator>(scene.annotations);
-
-        RenderOptions& opt = options.render;
-        if (a.projectors) {
-            opt.projectors = a.projectors;
-            opt.pipeline.mergers = a.mergers;
-        } else {
-            chooseThreads(a.threads ? a.threads : defaultThreadsPerRank(), opt.projectors, opt.pipeline.mergers);
-            // The segment exchange's mergers also take received buffers: it keeps a merger thread per projector.
-            if (share.strategy == Strategy::Segments && opt.pipeline.mergers == 0) opt.pipeline.mergers = opt.projectors;
-        }
-        applyPipelineFlags(a, opt);
-        // Each rank's own renderer: image-space bands suit the composite strategy (a rank renders its region's
-        // image); the segment exchange needs the projector/merger pipeline (other ranks' segments arrive in buffers).
-        if (share.strategy == Strategy::Segments && a.parallelism == "image")
-            throw UsageError("--parallelism image works with --mpi-strategy composite; the segment exchange uses the "
-                             "projector/merger pipeline");
-        opt.imageSpace =
-            share.strategy == Strategy::Composite && chooseImageSpace(a.parallelism, a.projectors || a.pipelineOptionGiven);
-        if (opt.imageSpace) opt.pipeline.mergers = 0;
-        opt.bands.rows = a.bandRows;
-        checkRendererMemory(opt);
-        pieces = perPieceInput(a);
-        if (!pieces.empty()) checkPerPieceLoading(a, scene, share.strategy == Strategy::Composite);
-        options.strategy = share.strategy;
-        options.kdLevels = a.kdLevels;
-        options.receiveBuffers = a.mpi.receiveBuffers;
+        plan.share = shareOptionsFromArgs(a);
+        checkDistributedArgs(a, root, plan.share);
+        plan.scene = sceneOnRank(a, root);
+        if (root) plan.annotator = std::make_unique<Annotator>(plan.scene.annotations);
+        plan.options = rendererOptionsFromArgs(a, plan.share.strategy);
+        plan.pieces = perPieceInput(a);
+        if (!plan.pieces.empty()) checkPerPieceLoading(a, plan.scene, plan.share.strategy == dist::Strategy::Composite);
     });
+    return plan;
+}
 
+const char* partitionName(const RankPlan& plan) {
+    if (!plan.pieces.empty()) return "pieces";
+    return plan.share.partitioning == dist::Partitioning::Spatial ? "spatial" : "round-robin";
+}
+
+struct LoadedShare {
+    dist::LocalShare local;
+    std::unique_ptr<SurfaceMesh> surfaces;  // every rank's copy of rank 0's, or null
+    double loadMs = 0;
+};
+
+// Reads and shares the mesh: the whole file on rank 0 or on every rank, or each rank its own pieces. The
+// surfaces come from the whole mesh where it is read (walls, boundary; a file's field from the volume if it
+// has none); rank 0's go to every rank.
+LoadedShare loadOnRanks(const dist::Communicator& comm, const RenderArgs& a, const RankPlan& plan) {
+    const bool root = comm.rank() == 0;
+    const Scene& scene = plan.scene;
     const auto tLoad = Clock::now();
-    // The surfaces come from the whole mesh where it is read (walls, boundary; a file's field from the volume if it
-    // has none); rank 0's go to every rank.
+    LoadedShare out;
     std::unique_ptr<SurfaceMesh> surfaceOnRoot;
     auto readWhole = [&] {
         const RawGrid grid = readInput(a.in);
@@ -228,120 +268,152 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         if (root) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
         return mesh;
     };
-    LocalShare local = pieces.empty()
-                           ? distributeMesh(comm, share, readWhole)
-                           : shareOwnParts(comm, [&] { return loadOwnPieces(pieces, comm.rank(), comm.size(), a, scene); });
-    meshBounds = local.globalBounds;
-    const char* partitionName = !pieces.empty()                                  ? "pieces"
-                                : share.partitioning == Partitioning::Spatial ? "spatial"
-                                                                              : "round-robin";
-    std::unique_ptr<SurfaceMesh> surfaces;
+    out.local = plan.pieces.empty()
+                    ? distributeMesh(comm, plan.share, readWhole)
+                    : shareOwnParts(comm, [&] { return loadOwnPieces(plan.pieces, comm.rank(), comm.size(), a, scene); });
     if (scene.surfaces.source != SurfacesSpec::Source::None)
-        surfaces = std::make_unique<SurfaceMesh>(shareSurface(comm, [&] { return std::move(*surfaceOnRoot); }));
-    const double loadMs = msSince(tLoad);
+        out.surfaces = std::make_unique<SurfaceMesh>(shareSurface(comm, [&] { return std::move(*surfaceOnRoot); }));
+    out.loadMs = msSince(tLoad);
     if (root) {
-        for (const std::string& w : local.globalReport.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
-        if (local.globalTets == 0)
+        for (const std::string& w : out.local.globalReport.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
+        if (out.local.globalTets == 0)
             std::fprintf(stderr, "ugvr: warning: %s: no cells left to render; the image is the background\n", a.input.c_str());
     }
+    return out;
+}
 
-    const auto tPre = Clock::now();
-    // The scene's colormap over the whole field's range (every rank's share carries it).
-    // The NaN substitute likewise: the same on every rank (the shares hold no NaN any more).
-    collectively(comm, [&] {
-        resolveColormap(scene, local.mesh.scalarMin, local.mesh.scalarMax);
-        applyNanColor(local.mesh, scene);
-    });
-    const TransferFunction tf(renderedTransferFunction(scene));
-    DistributedRenderer renderer(comm, local, tf, options);
-    collectively(comm, [&] { renderer.setSurfaces(surfaces.get(), scene.surfaces); });
-    const double preprocessMs = msSince(tPre);
+nlohmann::json frameJson(const dist::DistributedFrameStats& st) {
+    nlohmann::json perRank = nlohmann::json::array();
+    for (std::size_t r = 0; r < st.ranks.size(); ++r) perRank.push_back(rankJson(static_cast<int>(r), st.ranks[r]));
+    return {{"ms", st.ms},
+            {"bytes_sent", st.bytesSent},
+            {"project_imbalance", st.projectImbalance},
+            {"segment_imbalance", st.segmentImbalance},
+            {"ranks", perRank}};
+}
 
+// Renders every frame; rank 0 annotates and writes them. Returns rank 0's per-frame statistics.
+nlohmann::json renderFramesOnRanks(const dist::Communicator& comm, const RenderArgs& a, RankPlan& plan,
+                                   dist::DistributedRenderer& renderer, const Bounds& meshBounds,
+                                   const OutputSettings& output, std::vector<double>& frameMs) {
+    const bool root = comm.rank() == 0;
+    const Scene& scene = plan.scene;
     nlohmann::json framesJson = nlohmann::json::array();
-    std::vector<double> frameMs;
-    const int frames = scene.orbit.frames;
-    const OutputSettings output = outputSettings(a, scene);
     std::unique_ptr<FrameWriter> writer;  // rank 0's
-    collectively(comm, [&] {
+    dist::collectively(comm, [&] {
         if (root) writer = std::make_unique<FrameWriter>(makeFrameSink(output, scene.width, scene.height));
     });
     Image image;
-    for (int k = 0; k < frames; ++k) {
+    for (int k = 0; k < scene.orbit.frames; ++k) {
         const View view = makeView(frameCamera(scene, k), scene.width, scene.height);
-        DistributedFrameStats st;
+        dist::DistributedFrameStats st;
         renderer.renderFrame(view, image, &st);
-        collectively(comm, [&] {
+        dist::collectively(comm, [&] {
             if (!root) return;
             Image8 frame = toImage8(image, scene.background, a.alpha);
-            annotator->annotate(frame, scene, view, meshBounds);
+            plan.annotator->annotate(frame, scene, view, meshBounds);
             writer->push(std::move(frame));
         });
         if (!root) continue;
         frameMs.push_back(st.ms);
-        nlohmann::json perRank = nlohmann::json::array();
-        for (std::size_t r = 0; r < st.ranks.size(); ++r) perRank.push_back(rankJson(static_cast<int>(r), st.ranks[r]));
-        framesJson.push_back({{"ms", st.ms},
-                              {"bytes_sent", st.bytesSent},
-                              {"project_imbalance", st.projectImbalance},
-                              {"segment_imbalance", st.segmentImbalance},
-                              {"ranks", perRank}});
+        framesJson.push_back(frameJson(st));
     }
-
-    collectively(comm, [&] {
+    dist::collectively(comm, [&] {
         if (root) writer->finish();
     });
+    return framesJson;
+}
 
-    const double med = median(frameMs);
-    const double tetsPerSecond = med > 0 ? double(local.globalTets) / (med / 1000.0) : 0;
-    collectively(comm, [&] {
-        if (!root || a.stats.empty()) return;
-        const MeshReport& rep = local.globalReport;
-        nlohmann::json j = {
-            {"input", a.input},
-            {"scene", a.scene},
-            {"field", scene.field},
-            {"width", scene.width},
-            {"height", scene.height},
-            {"renderer", "distributed"},
-            {"kernels", isaName(activeIsa())},
-            {"processor_features", cpuFeatures()},
-            {"ranks", comm.size()},
-            {"strategy", a.mpi.strategy},
-            {"partition", partitionName},
-            {"load", a.mpi.load},
-            {"block_cells", share.blockCells},
-            {"tets", local.globalTets},
-            {"points", local.globalPoints},
-            {"cells_in", rep.cellsIn},
-            {"dropped_cells", rep.skippedCells + rep.degenerateDropped},
-            {"tets_per_rank", local.tetsPerRank},
-            {"rank0_blocks", renderer.localBlocks()},
-            {"rank0_kd_levels", renderer.localKdLevels()},
-            {"projectors", renderer.projectors()},
-            {"mergers", renderer.mergers()},
-            {"parallelism", options.render.imageSpace ? "image" : "object"},
-            {"buffer_size", options.render.pipeline.bufferSize},
-            {"segment_bytes", raySegmentBytes()},
-            {"load_ms", loadMs},
-            {"preprocess_ms", preprocessMs},
-            {"frames", framesJson},
-            {"frame_ms_median", med},
-            {"tets_per_second", tetsPerSecond},
-        };
-        writeTextAtomically(a.stats, j.dump(2) + "\n");
+struct RunTimes {
+    double loadMs = 0, preprocessMs = 0, medianFrameMs = 0, tetsPerSecond = 0;
+};
+
+nlohmann::json statsJson(const dist::Communicator& comm, const RenderArgs& a, const RankPlan& plan, const LoadedShare& loaded,
+                         const dist::DistributedRenderer& renderer, const RunTimes& t, nlohmann::json frames) {
+    const dist::LocalShare& local = loaded.local;
+    const MeshReport& rep = local.globalReport;
+    const RenderOptions& render = plan.options.render;
+    return {
+        {"input", a.input},
+        {"scene", a.scene},
+        {"field", plan.scene.field},
+        {"width", plan.scene.width},
+        {"height", plan.scene.height},
+        {"renderer", "distributed"},
+        {"kernels", isaName(activeIsa())},
+        {"processor_features", cpuFeatures()},
+        {"ranks", comm.size()},
+        {"strategy", a.mpi.strategy},
+        {"partition", partitionName(plan)},
+        {"load", a.mpi.load},
+        {"block_cells", plan.share.blockCells},
+        {"tets", local.globalTets},
+        {"points", local.globalPoints},
+        {"cells_in", rep.cellsIn},
+        {"dropped_cells", rep.skippedCells + rep.degenerateDropped},
+        {"tets_per_rank", local.tetsPerRank},
+        {"rank0_blocks", renderer.localBlocks()},
+        {"rank0_kd_levels", renderer.localKdLevels()},
+        {"projectors", renderer.projectors()},
+        {"mergers", renderer.mergers()},
+        {"parallelism", render.imageSpace ? "image" : "object"},
+        {"buffer_size", render.pipeline.bufferSize},
+        {"segment_bytes", raySegmentBytes()},
+        {"load_ms", t.loadMs},
+        {"preprocess_ms", t.preprocessMs},
+        {"frames", std::move(frames)},
+        {"frame_ms_median", t.medianFrameMs},
+        {"tets_per_second", t.tetsPerSecond},
+    };
+}
+
+void printSummary(const dist::Communicator& comm, const RenderArgs& a, const RankPlan& plan, const LoadedShare& loaded,
+                  const dist::DistributedRenderer& renderer, const RunTimes& t, const OutputSettings& output) {
+    const Scene& scene = plan.scene;
+    const int frames = scene.orbit.frames;
+    const std::string threads =
+        plan.options.render.imageSpace
+            ? std::to_string(renderer.projectors()) + " threads on image bands"
+            : std::to_string(renderer.projectors()) + " projectors + " + std::to_string(renderer.mergers()) + " mergers";
+    std::fprintf(output.kind == OutputKind::PngStdout ? stderr : stdout,
+                 "ugvr: %s: %zu tets on %d ranks (%s, %s), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, "
+                 "%s per rank -> %s\n",
+                 a.input.c_str(), loaded.local.globalTets, comm.size(), a.mpi.strategy.c_str(), partitionName(plan),
+                 scene.width, scene.height, frames, frames == 1 ? "" : "s", t.medianFrameMs, t.tetsPerSecond / 1e6,
+                 threads.c_str(), outputDescription(output).c_str());
+}
+
+int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
+    const bool root = comm.rank() == 0;
+    RankPlan plan = planOnRanks(comm, a);
+    LoadedShare loaded = loadOnRanks(comm, a, plan);
+    Scene& scene = plan.scene;
+
+    const auto tPre = Clock::now();
+    // The scene's colormap over the whole field's range (every rank's share carries it), and the NaN substitute
+    // likewise: the same on every rank (the shares hold no NaN any more).
+    dist::collectively(comm, [&] {
+        resolveColormap(scene, loaded.local.mesh.scalarMin, loaded.local.mesh.scalarMax);
+        applyNanColor(loaded.local.mesh, scene);
     });
-    if (root && !a.quiet) {
-        std::fprintf(output.kind == OutputKind::PngStdout ? stderr : stdout, "ugvr: %s: %zu tets on %d ranks (%s, %s), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, "
-                    "%s per rank -> %s\n",
-                    a.input.c_str(), local.globalTets, comm.size(), a.mpi.strategy.c_str(),
-                    partitionName, scene.width, scene.height,
-                    frames, frames == 1 ? "" : "s", med, tetsPerSecond / 1e6,
-                    (options.render.imageSpace
-                         ? std::to_string(renderer.projectors()) + " threads on image bands"
-                         : std::to_string(renderer.projectors()) + " projectors + " + std::to_string(renderer.mergers()) + " mergers")
-                        .c_str(),
-                    outputDescription(output).c_str());
-    }
+    const TransferFunction tf(renderedTransferFunction(scene));
+    dist::DistributedRenderer renderer(comm, loaded.local, tf, plan.options);
+    dist::collectively(comm, [&] { renderer.setSurfaces(loaded.surfaces.get(), scene.surfaces); });
+    RunTimes t;
+    t.loadMs = loaded.loadMs;
+    t.preprocessMs = msSince(tPre);
+
+    const OutputSettings output = outputSettings(a, scene);
+    std::vector<double> frameMs;
+    nlohmann::json framesJson = renderFramesOnRanks(comm, a, plan, renderer, loaded.local.globalBounds, output, frameMs);
+
+    t.medianFrameMs = median(frameMs);
+    t.tetsPerSecond = t.medianFrameMs > 0 ? double(loaded.local.globalTets) / (t.medianFrameMs / 1000.0) : 0;
+    dist::collectively(comm, [&] {
+        if (!root || a.stats.empty()) return;
+        writeTextAtomically(a.stats, statsJson(comm, a, plan, loaded, renderer, t, std::move(framesJson)).dump(2) + "\n");
+    });
+    if (root && !a.quiet) printSummary(comm, a, plan, loaded, renderer, t, output);
     return 0;
 }
 
