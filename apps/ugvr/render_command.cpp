@@ -126,8 +126,8 @@ int runRender(const RenderArgs& a) {
     Progress progress(!a.quiet && stderrIsTerminal());
     const auto tLoad = Clock::now();
     progress.phase("loading " + a.input);
-    const RawGrid grid = readInput(a.in);
-    TetMesh mesh = meshAndScene(a, grid, scene);
+    // The file's arrays (a temporary) are freed as soon as the tetrahedral mesh is built.
+    TetMesh mesh = meshAndScene(a, readInput(a.in), scene);
     const double loadMs = msSince(tLoad);
     progress.done();
     for (const std::string& w : mesh.report.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());

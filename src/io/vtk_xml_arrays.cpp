@@ -657,6 +657,7 @@ void VtkXmlFile::readCellList(const XmlArray& offsets, const XmlArray& connectiv
                       "the cell offsets end at " + std::to_string(nconn) + ", far more connectivity entries than a file of " +
                           std::to_string(file_.size()) + " bytes can hold");
     }
+    std::vector<std::int64_t>().swap(ends);  // not held while the connectivity is read (8 bytes a cell)
     readInt64s(connectivity, nconn, connectivityOut, &connectivityLoc);
     // offsetsOut[i] (i >= 1) is value i - 1 of the file's array.
     offsetsLoc = [endsLoc](std::size_t i) { return endsLoc(i == 0 ? 0 : i - 1); };

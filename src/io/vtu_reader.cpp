@@ -126,16 +126,18 @@ void VtuReader::readCells(pugi::xml_node node, const std::string& where, std::ui
         for (const XmlArray* a : {&ta, &oa, &ca}) {
             if (a->components != 1) throw xml_.errorAtNode(a->node, a->what + " must have 1 component");
         }
-        std::vector<std::int64_t> t64;
-        xml_.readInt64s(ta, nc, t64, &typesLoc);
-        g.types.resize(t64.size());
-        for (std::size_t i = 0; i < t64.size(); ++i) {
-            if (t64[i] < 0 || t64[i] > 255) {
-                throw errorAt(name_, typesLoc(i),
-                              "cell " + std::to_string(i) + " has cell type " + std::to_string(t64[i]) +
-                                  ", which is not a VTK cell type (see vtkCellType.h)");
+        {
+            std::vector<std::int64_t> t64;  // freed before the cell list is read: 8 bytes a cell at the peak
+            xml_.readInt64s(ta, nc, t64, &typesLoc);
+            g.types.resize(t64.size());
+            for (std::size_t i = 0; i < t64.size(); ++i) {
+                if (t64[i] < 0 || t64[i] > 255) {
+                    throw errorAt(name_, typesLoc(i),
+                                  "cell " + std::to_string(i) + " has cell type " + std::to_string(t64[i]) +
+                                      ", which is not a VTK cell type (see vtkCellType.h)");
+                }
+                g.types[i] = static_cast<std::uint8_t>(t64[i]);
             }
-            g.types[i] = static_cast<std::uint8_t>(t64[i]);
         }
         xml_.readCellList(oa, ca, nc, g.offsets, g.connectivity, offsLoc, connLoc);
     } else {

@@ -2,7 +2,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <numeric>
+#include <stdexcept>
 #include <thread>
 
 #include "partition/cell_blocks.h"
@@ -60,6 +65,7 @@ private:
     std::vector<std::vector<OpenFace>> openFaces_;  // per block, collected by makeBlock for linkBlocks
     void collectOpenFaces(const CellBlock& block, const std::vector<std::int32_t>& globalOf, std::vector<OpenFace>& out) const;
     void linkBlocks();
+    void releaseOpenFaces();
     static void boundChunks(CellBlock& block, std::int32_t node);
     // The top tree's median splits, level by level, the ranges of a level split on all cores (they are
     // disjoint); build() then assembles the nodes from them. The same splits as one recursion would make.
@@ -117,6 +123,7 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
         for (std::size_t b; (b = next.fetch_add(1)) < leaves_.size();) {
             // The block's own tree orders its tetrahedra within order_[lo, hi), a range no other worker touches.
             buildBlockTree(leaves_[b].lo, leaves_[b].hi, leaves_[b].lo, blocks[b].tree);
+            blocks[b].tree.shrink_to_fit();  // grown by doubling: up to twice its 28 bytes a node otherwise
             makeBlock(leaves_[b].lo, leaves_[b].hi, blocks[b], scratch, openFaces_[b]);
             boundChunks(blocks[b], 0);
         }
@@ -125,56 +132,76 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
     for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
     work();
     for (auto& t : pool) t.join();
+    std::vector<Centroid>().swap(order_);  // the blocks hold what it ordered: 16 bytes a tetrahedron, not kept
     linkBlocks();
 }
 
 void Builder::linkBlocks() {
     // The faces the blocks left unlinked (their boundaries, collected by makeBlock), joined by their three global
-    // vertex ids in one hash table as linkFaces does inside a block: a face two blocks hold links them
-    // (remoteFaces), one held by more links none.
-    struct Entry {
-        std::int32_t a, b, c;
-        std::int32_t block0 = -1, slot0, block1 = -1, slot1;  // its holders; block1 -2: more than two
+    // vertex ids as linkFaces does inside a block: a face two blocks hold links them (remoteFaces), one held by
+    // more links none. The open faces are numbered across blocks; the hash table holds only those numbers (4 bytes
+    // an entry) and `partner` each face's other holder, so that linking costs about 16 bytes an open face on top of
+    // the faces themselves (a table of whole records cost 60-110).
+    const std::size_t nb = openFaces_.size();
+    std::vector<std::size_t> first(nb + 1, 0);  // open face numbers: block b's are [first[b], first[b + 1])
+    for (std::size_t b = 0; b < nb; ++b) first[b + 1] = first[b] + openFaces_[b].size();
+    const std::size_t open = first[nb];
+    if (nb < 2 || open == 0) return releaseOpenFaces();
+    if (open >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+        throw std::length_error("too many faces between cell blocks");
+    }
+    auto blockOf = [&](std::size_t i) {
+        return static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), i) - first.begin()) - 1;
     };
-    std::size_t open = 0;
-    for (const auto& faces : openFaces_) open += faces.size();
-    if (blocks.size() >= 2 && open > 0) {
-        std::size_t size = 16;
-        while (size < 2 * open) size *= 2;
-        std::vector<Entry> table(size);
-        const std::size_t mask = size - 1;
-        for (std::size_t bi = 0; bi < openFaces_.size(); ++bi)
-            for (const OpenFace& f : openFaces_[bi]) {
-                const std::uint64_t h = (std::uint64_t(std::uint32_t(f.a)) * 0x9E3779B97F4A7C15ull) ^
-                                        (std::uint64_t(std::uint32_t(f.b)) * 0xC2B2AE3D27D4EB4Full) ^
-                                        (std::uint64_t(std::uint32_t(f.c)) * 0x165667B19E3779F9ull);
-                for (std::size_t i = (h ^ (h >> 29)) & mask;; i = (i + 1) & mask) {
-                    Entry& e = table[i];
-                    if (e.block0 < 0) {
-                        e = {f.a, f.b, f.c, static_cast<std::int32_t>(bi), f.slot, -1, 0};
-                        break;
-                    }
-                    if (e.a != f.a || e.b != f.b || e.c != f.c) continue;
-                    if (e.block1 == -1) {
-                        e.block1 = static_cast<std::int32_t>(bi);
-                        e.slot1 = f.slot;
-                    } else {
-                        e.block1 = -2;
-                    }
+    auto face = [&](std::size_t i, std::size_t b) -> const OpenFace& { return openFaces_[b][i - first[b]]; };
+    constexpr std::int32_t kNone = -1, kShared = -2;
+    std::vector<std::int32_t> partner(open, kNone);
+    std::size_t size = 16;
+    while (size < 2 * open) size *= 2;
+    constexpr std::uint32_t kEmpty = ~0u;
+    std::vector<std::uint32_t> table(size, kEmpty);
+    const std::size_t mask = size - 1;
+    for (std::size_t b = 0; b < nb; ++b)
+        for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
+            const OpenFace& f = face(i, b);
+            const std::uint64_t h = (std::uint64_t(std::uint32_t(f.a)) * 0x9E3779B97F4A7C15ull) ^
+                                    (std::uint64_t(std::uint32_t(f.b)) * 0xC2B2AE3D27D4EB4Full) ^
+                                    (std::uint64_t(std::uint32_t(f.c)) * 0x165667B19E3779F9ull);
+            for (std::size_t k = (h ^ (h >> 29)) & mask;; k = (k + 1) & mask) {
+                if (table[k] == kEmpty) {
+                    table[k] = static_cast<std::uint32_t>(i);
                     break;
                 }
+                const std::size_t j = table[k];
+                const OpenFace& g = face(j, blockOf(j));
+                if (g.a != f.a || g.b != f.b || g.c != f.c) continue;
+                const std::int32_t p = partner[j];
+                if (p == kNone) {  // the second holder
+                    partner[j] = static_cast<std::int32_t>(i);
+                    partner[i] = static_cast<std::int32_t>(j);
+                } else {           // a third or more: the face links none
+                    if (p != kShared) partner[static_cast<std::size_t>(p)] = kShared;
+                    partner[j] = partner[i] = kShared;
+                }
+                break;
             }
-        for (const Entry& e : table) {
-            if (e.block0 < 0 || e.block1 < 0 || e.block0 == e.block1) continue;
-            auto link = [&](std::int32_t b, std::int32_t slot, std::int32_t ob, std::int32_t oslot) {
-                CellBlock& block = blocks[static_cast<std::size_t>(b)];
-                block.faceNeighbor[static_cast<std::size_t>(slot)] = -2 - static_cast<std::int32_t>(block.remoteFaces.size());
-                block.remoteFaces.push_back({ob, oslot});
-            };
-            link(e.block0, e.slot0, e.block1, e.slot1);
-            link(e.block1, e.slot1, e.block0, e.slot0);
         }
-    }
+    std::vector<std::uint32_t>().swap(table);
+    for (std::size_t b = 0; b < nb; ++b)
+        for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
+            const std::int32_t p = partner[i];
+            if (p < 0) continue;
+            const std::size_t ob = blockOf(static_cast<std::size_t>(p));
+            if (ob == b) continue;  // two holders in one block: left unlinked there (a third holds it too)
+            CellBlock& block = blocks[b];
+            block.faceNeighbor[static_cast<std::size_t>(face(i, b).slot)] =
+                -2 - static_cast<std::int32_t>(block.remoteFaces.size());
+            block.remoteFaces.push_back({static_cast<std::int32_t>(ob), face(static_cast<std::size_t>(p), ob).slot});
+        }
+    releaseOpenFaces();
+}
+
+void Builder::releaseOpenFaces() {
     openFaces_.clear();
     openFaces_.shrink_to_fit();
 }
@@ -483,6 +510,11 @@ Partition buildPartition(const TetMesh& mesh, int levels) {
         s.vertexDuplicationPct = 100.0 * (double(s.blockVertices) - double(s.uniqueVertices)) / double(s.uniqueVertices);
     if (s.globalBytes)
         s.storageOverheadPct = 100.0 * (double(s.blockBytes) - double(s.globalBytes)) / double(s.globalBytes);
+#ifdef __GLIBC__
+    // The builder's scratch (the centroid order, the faces between blocks) lay between the blocks in the heap:
+    // give its pages back, so that the frame's buffers do not come on top of them.
+    malloc_trim(0);
+#endif
     return p;
 }
 
