@@ -5,6 +5,7 @@
 #include <numeric>
 #include <random>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "merging/integrate.h"
 #include "ugvr/partition.h"
@@ -38,6 +39,57 @@ void finalizeMesh(TetMesh& mesh) {
         mesh.scalarMax = *mx;
     }
     mesh.report.tetsOut = mesh.tets.size();
+}
+
+TetMesh refineTets(const TetMesh& mesh) {
+    TetMesh out;
+    out.x = mesh.x;
+    out.y = mesh.y;
+    out.z = mesh.z;
+    out.association = mesh.association;
+    out.fieldName = mesh.fieldName;
+    const bool point = mesh.association == FieldAssociation::Point;
+    if (point) out.scalars = mesh.scalars;
+    std::unordered_map<std::uint64_t, std::int32_t> midpoint;
+    midpoint.reserve(mesh.tets.size() * 2);
+    auto mid = [&](std::int32_t a, std::int32_t b) {
+        if (a > b) std::swap(a, b);
+        const std::uint64_t key = std::uint64_t(std::uint32_t(a)) << 32 | std::uint32_t(b);
+        const auto [it, added] = midpoint.try_emplace(key, static_cast<std::int32_t>(out.x.size()));
+        if (added) {
+            out.x.push_back(0.5 * (mesh.x[a] + mesh.x[b]));
+            out.y.push_back(0.5 * (mesh.y[a] + mesh.y[b]));
+            out.z.push_back(0.5 * (mesh.z[a] + mesh.z[b]));
+            if (point) out.scalars.push_back(0.5 * (mesh.scalars[a] + mesh.scalars[b]));
+        }
+        return it->second;
+    };
+    // Local vertices 0-3 the corners, 4-9 the midpoints of edges 01 02 03 12 13 23 (refine_tets.py's numbering).
+    static constexpr int kCorner[4][4] = {{0, 4, 5, 6}, {4, 1, 7, 8}, {5, 7, 2, 9}, {6, 8, 9, 3}};
+    static constexpr int kDiagonal[3][2] = {{4, 9}, {5, 8}, {6, 7}};
+    static constexpr int kOcta[3][4][4] = {{{4, 9, 5, 7}, {4, 9, 7, 8}, {4, 9, 8, 6}, {4, 9, 6, 5}},
+                                           {{5, 8, 4, 7}, {5, 8, 7, 9}, {5, 8, 9, 6}, {5, 8, 6, 4}},
+                                           {{6, 7, 4, 5}, {6, 7, 5, 9}, {6, 7, 9, 8}, {6, 7, 8, 4}}};
+    out.tets.reserve(8 * mesh.tets.size());
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+        const auto& c = mesh.tets[t];
+        const std::int32_t v[10] = {c[0], c[1], c[2], c[3], mid(c[0], c[1]), mid(c[0], c[2]), mid(c[0], c[3]),
+                                    mid(c[1], c[2]), mid(c[1], c[3]), mid(c[2], c[3])};
+        auto length2 = [&](int i, int j) {
+            const double dx = out.x[v[i]] - out.x[v[j]], dy = out.y[v[i]] - out.y[v[j]], dz = out.z[v[i]] - out.z[v[j]];
+            return dx * dx + dy * dy + dz * dz;
+        };
+        int best = 0;
+        for (int d = 1; d < 3; ++d)
+            if (length2(kDiagonal[d][0], kDiagonal[d][1]) < length2(kDiagonal[best][0], kDiagonal[best][1])) best = d;
+        for (const auto& k : kCorner) out.tets.push_back({v[k[0]], v[k[1]], v[k[2]], v[k[3]]});
+        for (const auto& k : kOcta[best]) out.tets.push_back({v[k[0]], v[k[1]], v[k[2]], v[k[3]]});
+        if (!point)
+            for (int i = 0; i < 8; ++i) out.scalars.push_back(mesh.scalars[t]);
+    }
+    finalizeMesh(out);
+    out.report.invertedFixed = 0;
+    return out;
 }
 
 TetMesh boxGridMesh(const BoxGridSpec& spec, const std::function<double(double, double, double)>& field) {

@@ -32,6 +32,12 @@ TetMesh boxGridMesh(const BoxGridSpec& spec, const std::function<double(double, 
 // Orients, bounds and counts a mesh built by hand.
 void finalizeMesh(TetMesh& mesh);
 
+// Conforming 1:8 (red) refinement, as ../shared/tools/refine_tets.py does it: every edge gets its midpoint (shared by
+// the tetrahedra around it) with the mean of its ends' point scalars, every tetrahedron becomes its 4 corner
+// tetrahedra and the 4 of its inner octahedron cut along the shortest diagonal. The same geometry and the same
+// piecewise-linear field (point data; cell data is copied to the children) with 8 x the tetrahedra.
+TetMesh refineTets(const TetMesh& mesh);
+
 // Analytic image of a union of axis-aligned boxes (disjoint or touching) holding a scalar linear in
 // position: along each ray the path through each box is integrated in closed form with integrateSegment.
 struct LinearField {
