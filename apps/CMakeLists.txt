@@ -1,6 +1,7 @@
 add_executable(ugvr ugvr/main.cpp ugvr/render_command.cpp ugvr/render_frame.cpp ugvr/series_render.cpp ugvr/series_range.cpp ugvr/info_command.cpp ugvr/bench_command.cpp ugvr/progress.cpp
   ugvr/mpi_render.cpp ugvr/output_files.cpp ugvr/render_args.cpp ugvr/isa_option.cpp ugvr/frame_writer.cpp
-  ugvr/annotation_options.cpp ugvr/scene_setup.cpp ugvr/scene_command.cpp ugvr/input_series.cpp)
+  ugvr/annotation_options.cpp ugvr/scene_setup.cpp ugvr/scene_command.cpp ugvr/input_series.cpp
+  ugvr/memory_budget.cpp)
 target_link_libraries(ugvr PRIVATE ugvr_core CLI11::CLI11)
 target_include_directories(ugvr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD

@@ -32,6 +32,7 @@ struct RenderArgs {
     int threads = 0, projectors = 0, mergers = 0;
     int bufferSize = 4096, mergerQueueSize = 1024;
     int kdLevels = -1;          // -1: from the cell count
+    std::string maxMemory;      // --max-memory SIZE ("": 80 % of the memory available)
     double poolMB = 0;
     bool noPool = false;
     bool noEarlyTermination = false;

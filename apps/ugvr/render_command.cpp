@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "frame_writer.h"
 #include "input_checks.h"
+#include "memory_budget.h"
 #include "output_files.h"
 #include "mpi_render.h"
 #include "progress.h"
@@ -68,6 +69,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
         ->check(CLI::Range(1, 1 << 24));
     cmd->add_option("--kd-levels", a.kdLevels, "k-d tree depth (default: about 4,000 cells per block)")
         ->check(CLI::Range(0, kMaxKdLevels));
+    addMaxMemoryOption(*cmd, a.maxMemory);
     cmd->add_option("--pool-mb", a.poolMB, "segment buffer pool size in MiB (default: 16, or enough for every buffer held)")
         ->check(positiveMiB());
     cmd->add_flag("--no-pool", a.noPool, "allocate every segment buffer with the system allocator (ablation)");
@@ -121,13 +123,14 @@ int runRender(const RenderArgs& a) {
 
     // Before the mesh is read: a configuration that cannot run should fail in a second, not after the load.
     const RenderOptions opt = renderOptionsFromArgs(a);
+    const MemoryLimit memory = memoryLimit(a.maxMemory);
     if (allTimeSteps(a.in)) return renderTimeSeries(a, scene, annotator, opt);
 
     Progress progress(!a.quiet && stderrIsTerminal());
     const auto tLoad = Clock::now();
     progress.phase("loading " + a.input);
     // The file's arrays (a temporary) are freed as soon as the tetrahedral mesh is built.
-    TetMesh mesh = meshAndScene(a, readInput(a.in), scene);
+    TetMesh mesh = meshAndScene(a, readInputWithin(a.in, memory, std::uint64_t(scene.width) * scene.height), scene);
     const double loadMs = msSince(tLoad);
     progress.done();
     for (const std::string& w : mesh.report.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());

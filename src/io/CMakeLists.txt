@@ -3,6 +3,7 @@ target_sources(ugvr_core PRIVATE
   base64.cpp
   block_decompress.cpp
   cell_types.cpp
+  declared_counts.cpp
   file_bytes.cpp
   grid_join.cpp
   io_common.cpp

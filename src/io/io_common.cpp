@@ -197,6 +197,19 @@ std::string quotedToken(std::string_view token) {
     return out + "'";
 }
 
+std::string beyondIndexLimits(std::uint64_t points, std::uint64_t cells) {
+    if (points > kMaxPoints) {
+        return withCommas(points) + " points declared: ugvr numbers points in 32 bits (at most " + withCommas(kMaxPoints) +
+               "); split the mesh into pieces and render them on several MPI ranks, or coarsen it";
+    }
+    if (cells > kMaxCells) {
+        return withCommas(cells) + " cells declared: ugvr numbers cells in 32 bits (at most " + withCommas(kMaxCells) +
+               ", and at most " + withCommas(kMaxTetrahedra) +
+               " tetrahedra after splitting); split the mesh into pieces and render them on several MPI ranks, or coarsen it";
+    }
+    return {};
+}
+
 std::string withCommas(std::uint64_t n) {
     std::string digits = std::to_string(n);
     std::string out;

@@ -114,6 +114,14 @@ bool parseUInt64(std::string_view token, std::uint64_t& out);
     return {};
 }
 
+// ugvr numbers points and tetrahedra in 32 bits (TetMesh, the cell blocks, the walls' face ids 4 x tetrahedron +
+// face): the most a mesh may hold. The readers check a file's declared counts against them before allocating.
+inline constexpr std::uint64_t kMaxPoints = 2147483646;      // INT32_MAX - 1
+inline constexpr std::uint64_t kMaxCells = 2147483647;       // INT32_MAX
+inline constexpr std::uint64_t kMaxTetrahedra = 1073741823;  // 2^30 - 1
+// "" when `points` points and `cells` cells are within those limits, else what is wrong, for an InputError.
+[[nodiscard]] std::string beyondIndexLimits(std::uint64_t points, std::uint64_t cells);
+
 // A token of a text file, for a message: quoted, cut to 40 characters, bytes that are not printable as \xNN.
 [[nodiscard]] std::string quotedToken(std::string_view token);
 

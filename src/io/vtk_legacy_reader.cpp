@@ -389,6 +389,7 @@ void LegacyReader::readPoints() {
     beginBinaryData("POINTS");
     const std::string what = "POINTS (" + std::to_string(n) + " points)";
     checkCount(*count, t.kind == LegacyType::Numeric ? scalarSize(t.type) : 1, what);
+    if (const std::string beyond = beyondIndexLimits(n, 0); !beyond.empty()) throw error("POINTS: " + beyond);
     pointsSeg_ = readValues(t, *count, grid_.points, what);
     havePoints_ = true;
 }
@@ -397,6 +398,7 @@ void LegacyReader::readCells() {
     if (haveCells_) throw error("a second CELLS section");
     const std::uint64_t a = readCount("the number of cells");
     const std::uint64_t b = readCount("the size of the cell list");
+    if (const std::string beyond = beyondIndexLimits(0, a); !beyond.empty()) throw error("CELLS: " + beyond);
     if (upper(peekToken()) == "OFFSETS") {
         // 5.x: CELLS <offsets count> <connectivity count>, then OFFSETS <type> and CONNECTIVITY <type>.
         classicCells_ = false;

@@ -39,12 +39,29 @@ public:
 private:
     static std::string wrongDatasetType(std::string_view type);
     Piece readPiece(pugi::xml_node piece, std::size_t index);
+    void checkDeclaredTotals(pugi::xml_node ug) const;
     // The piece's <Cells> into g.types, g.offsets and g.connectivity, checked against its points.
     void readCells(pugi::xml_node piece, const std::string& where, std::uint64_t cells, RawGrid& g);
 
     VtkXmlFile xml_;
     const std::string& name_;
 };
+
+// The pieces' declared counts together, before any is read (each piece's own are checked as it is read, after
+// the file's size: a header claiming more than the file holds is corrupt before it is too large).
+void VtuReader::checkDeclaredTotals(pugi::xml_node ug) const {
+    std::uint64_t points = 0, cells = 0;
+    for (pugi::xml_node pn : ug.children("Piece")) {
+        std::uint64_t np = 0, nc = 0;
+        if (!parseUInt64(pn.attribute("NumberOfPoints").value(), np) || !parseUInt64(pn.attribute("NumberOfCells").value(), nc))
+            return;  // reported with its position when the piece is read
+        if (!beyondIndexLimits(np, nc).empty()) return;  // the piece's own checks report it as it is read
+        points += np;
+        cells += nc;
+        if (const std::string beyond = beyondIndexLimits(points, cells); !beyond.empty())
+            throw xml_.errorAtNode(pn, "the pieces up to this one together: " + beyond);
+    }
+}
 
 std::string VtuReader::wrongDatasetType(std::string_view type) {
     if (type == "PUnstructuredGrid") {
@@ -77,6 +94,7 @@ Piece VtuReader::readPiece(pugi::xml_node node, std::size_t index) {
                                          " cells, far more than a file of " + std::to_string(xml_.fileSize()) +
                                          " bytes can hold");
     }
+    if (const std::string beyond = beyondIndexLimits(np, nc); !beyond.empty()) throw xml_.errorAtNode(node, "<Piece> " + beyond);
     piece.pointCount = static_cast<std::size_t>(np);
     piece.cellCount = static_cast<std::size_t>(nc);
 
@@ -189,6 +207,7 @@ VtuContent VtuReader::read() {
     content.pointArrays = numericArraySignatures(firstPiece.child("PointData"));
     content.cellArrays = numericArraySignatures(firstPiece.child("CellData"));
 
+    checkDeclaredTotals(ug);
     std::size_t index = 0;
     for (pugi::xml_node pn : ug.children("Piece")) {
         Piece piece = readPiece(pn, index);

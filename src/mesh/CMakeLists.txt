@@ -5,4 +5,5 @@ target_sources(ugvr_core PRIVATE
   cell_split.cpp
   describe_grid.cpp
   field_stats.cpp
+  memory_estimate.cpp
   sample_field.cpp)

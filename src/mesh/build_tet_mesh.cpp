@@ -249,6 +249,11 @@ void Builder::run() {
 
     std::size_t capacity = byType[kVtkTetra] + 2 * byType[kVtkPyramid] + 3 * byType[kVtkWedge] +
                            6 * (byType[kVtkHexahedron] + byType[kVtkVoxel]);
+    if (capacity > io::kMaxTetrahedra) {
+        throw errorInFile(file_, withCommas(nc) + " cells would give " + withCommas(capacity) +
+                                     " tetrahedra: ugvr numbers tetrahedra in 32 bits (at most " + withCommas(io::kMaxTetrahedra) +
+                                     "); split the mesh into pieces and render them on several MPI ranks, or coarsen it");
+    }
     mesh_.tets.reserve(capacity);
     io::adviseHugePages(mesh_.tets.data(), mesh_.tets.capacity() * sizeof(mesh_.tets[0]));
     if (cellField_) {

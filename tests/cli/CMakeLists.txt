@@ -20,3 +20,8 @@ target_link_libraries(ugvr_frame_writer_tests PRIVATE CLI11::CLI11)
 ugvr_add_gtest(ugvr_time_series_cli_tests time_series_cli_test.cpp)
 target_compile_definitions(ugvr_time_series_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
 add_dependencies(ugvr_time_series_cli_tests ugvr)
+# Large meshes through the built binary: peak memory per tetrahedron on a million-tetrahedron box written at test
+# time (maximum resident set size from wait4), the memory model against it, --max-memory, 32-bit index limits.
+ugvr_add_gtest(ugvr_scale_cli_tests scale_cli_test.cpp)
+target_compile_definitions(ugvr_scale_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
+add_dependencies(ugvr_scale_cli_tests ugvr)
