@@ -3,6 +3,7 @@
 // a mesh that will not fit is refused before it is read (--max-memory) rather than part-way through.
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "ugvr/grid.h"
@@ -20,7 +21,7 @@ struct MeshCounts {
 };
 
 // The peak of each stage, in bytes, for one process rendering a `pixels`-pixel image of the full view; `peak` is
-// the largest, with the process's own code and libraries. The order across blocks of close-ups adds about 30 bytes
+// the largest, with the process's own code and libraries. The order across blocks of close-ups adds about 40 bytes
 // a tetrahedron to `render` (not counted).
 struct MemoryEstimate {
     std::uint64_t read = 0, build = 0, preprocess = 0, render = 0, peak = 0;
@@ -34,6 +35,8 @@ std::uint64_t tetrahedraWithin(const MeshCounts& like, std::uint64_t bytes, std:
 // The counts a file declares, from its headers alone (no array is read): .vtu (every <Piece>); nullopt for the
 // other formats, whose counts are known once read (countsOf).
 std::optional<MeshCounts> declaredMeshCounts(const std::string& path);
+// The same on a file's bytes already in memory (the fuzzer calls it).
+std::optional<MeshCounts> declaredMeshCounts(std::span<const std::uint8_t> bytes);
 // The counts of a grid already read, its tetrahedra counted from its cell types as buildTetMesh will make them.
 MeshCounts countsOf(const RawGrid& grid);
 

@@ -69,7 +69,10 @@ std::uint64_t valuesPerTuple(std::string_view xml, std::string_view section) {
 
 std::optional<MeshCounts> declaredMeshCounts(const std::string& path) {
     const io::FileBytes file(path, "a mesh file");
-    const std::span<const std::uint8_t> bytes = file.bytes();
+    return declaredMeshCounts(file.bytes());
+}
+
+std::optional<MeshCounts> declaredMeshCounts(std::span<const std::uint8_t> bytes) {
     if (io::vtkXmlRootType(bytes) != "UnstructuredGrid") return std::nullopt;
     std::string_view xml(reinterpret_cast<const char*>(bytes.data()), bytes.size());
     if (const std::size_t app = xml.find("<AppendedData"); app != std::string_view::npos) xml = xml.substr(0, app);

@@ -101,12 +101,23 @@ private:
 Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels) {
     const std::size_t n = mesh.tetCount();
     order_.resize(n);
-    for (std::size_t t = 0; t < n; ++t) {
-        const auto& v = mesh.tets[t];
-        order_[t] = {{static_cast<float>(0.25 * (mesh.x[v[0]] + mesh.x[v[1]] + mesh.x[v[2]] + mesh.x[v[3]])),
-                      static_cast<float>(0.25 * (mesh.y[v[0]] + mesh.y[v[1]] + mesh.y[v[2]] + mesh.y[v[3]])),
-                      static_cast<float>(0.25 * (mesh.z[v[0]] + mesh.z[v[1]] + mesh.z[v[2]] + mesh.z[v[3]]))},
-                     static_cast<std::int32_t>(t)};
+    // The centroids on all cores, each thread a contiguous range (the same values in any split).
+    const unsigned centroidWorkers =
+        static_cast<unsigned>(std::clamp<std::size_t>(n / 65536, 1, std::max(1u, std::thread::hardware_concurrency())));
+    auto centroids = [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t t = lo; t < hi; ++t) {
+            const auto& v = mesh.tets[t];
+            order_[t] = {{static_cast<float>(0.25 * (mesh.x[v[0]] + mesh.x[v[1]] + mesh.x[v[2]] + mesh.x[v[3]])),
+                          static_cast<float>(0.25 * (mesh.y[v[0]] + mesh.y[v[1]] + mesh.y[v[2]] + mesh.y[v[3]])),
+                          static_cast<float>(0.25 * (mesh.z[v[0]] + mesh.z[v[1]] + mesh.z[v[2]] + mesh.z[v[3]]))},
+                         static_cast<std::int32_t>(t)};
+        }
+    };
+    {
+        std::vector<std::thread> pool;
+        for (unsigned w = 1; w < centroidWorkers; ++w) pool.emplace_back(centroids, n * w / centroidWorkers, n * (w + 1) / centroidWorkers);
+        centroids(0, n / centroidWorkers);
+        for (auto& t : pool) t.join();
     }
     splitLevels();
     build(0, n, 0, 0);
