@@ -8,15 +8,16 @@
 #                                      onera-m6-large.vtu 1 level: 26.3 M, about 6 GB while refine_tets.py runs)
 #
 # Needs python3-vtk9 and numpy for the refinement, /usr/bin/time and the Release build. The refined mesh is
-# written to a temporary folder and removed at the end.
+# written to a temporary folder and removed at the end. UGVR_SHARED names the shared folder (default ../shared).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-mesh=${1:-../shared/data/onera-m6/onera-m6.vtu}
+shared=${UGVR_SHARED:-../shared}
+mesh=${1:-$shared/data/onera-m6/onera-m6.vtu}
 levels=${2:-1}
 ugvr=build/apps/ugvr scene=bench/scenes/onera-full-1024.json
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-/usr/bin/python3 ../shared/tools/refine_tets.py "$mesh" "$work/refined.vtu" --levels "$levels" --raw
+/usr/bin/python3 "$shared/tools/refine_tets.py" "$mesh" "$work/refined.vtu" --levels "$levels" --raw
 echo "<!-- bench/memory.sh $(date -u +%Y-%m-%d), $(git rev-parse --short HEAD), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores -->"
 echo "| mesh | tetrahedra | max RSS | bytes a tetrahedron | load / preprocess s | frame s |"
 echo "|---|---|---|---|---|---|"
@@ -33,7 +34,7 @@ print(f"| {sys.argv[3]} | {tets:,} | {rss / 2**20:.0f} MB | {rss / tets:.1f} | "
       f"{s['load_ms'] / 1000:.2f} / {s['preprocess_ms'] / 1000:.2f} | {s['frame_ms_median'] / 1000:.3f} |")
 PY
 done
-python3 - "$work/$(basename "$mesh").png" "$work/refined.vtu.png" <<'PY'
+/usr/bin/python3 - "$work/$(basename "$mesh").png" "$work/refined.vtu.png" <<'PY'
 import sys
 import numpy as np
 from PIL import Image
