@@ -211,8 +211,8 @@ int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     // has none); rank 0's go to every rank.
     std::unique_ptr<SurfaceMesh> surfaceOnRoot;
     const LocalShare local = distributeMesh(comm, share, [&] {
-        const RawGrid grid = readInput(a.in);
-        TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component});
+        // The file's arrays (a temporary) are freed once the mesh is built, before the walls are found.
+        TetMesh mesh = buildTetMesh(readInput(a.in), FieldSelection{scene.field, scene.component});
         if (root) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
         if (root) meshBounds = mesh.bounds;
         return mesh;
