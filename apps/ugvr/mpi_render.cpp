@@ -258,8 +258,8 @@ LoadedShare loadOnRanks(const dist::Communicator& comm, const RenderArgs& a, con
     LoadedShare out;
     std::unique_ptr<SurfaceMesh> surfaceOnRoot;
     auto readWhole = [&] {
-        const RawGrid grid = readInput(a.in);
-        TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component, scene.nanColor.has_value()});
+        // The file's arrays (a temporary) are freed once the mesh is built, before the walls are found.
+        TetMesh mesh = buildTetMesh(readInput(a.in), FieldSelection{scene.field, scene.component, scene.nanColor.has_value()});
         if (scene.nanColor) {  // NaN cells made homogeneous in the whole mesh, as in one process, before it is shared
             Scene settled = scene;
             resolveColormap(settled, mesh.scalarMin, mesh.scalarMax);

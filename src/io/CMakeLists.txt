@@ -7,6 +7,7 @@ target_sources(ugvr_core PRIVATE
   cgns_element_types.cpp
   cgns_file.cpp
   cgns_reader.cpp
+  declared_counts.cpp
   file_bytes.cpp
   grid_join.cpp
   io_common.cpp

@@ -31,3 +31,8 @@ target_include_directories(ugvr_cgns_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tes
 target_link_libraries(ugvr_cgns_cli_tests PRIVATE CGNS::CGNS)
 target_compile_definitions(ugvr_cgns_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
 add_dependencies(ugvr_cgns_cli_tests ugvr)
+# Large meshes through the built binary: peak memory per tetrahedron on a million-tetrahedron box written at test
+# time (maximum resident set size from wait4), the memory model against it, --max-memory, 32-bit index limits.
+ugvr_add_gtest(ugvr_scale_cli_tests scale_cli_test.cpp)
+target_compile_definitions(ugvr_scale_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
+add_dependencies(ugvr_scale_cli_tests ugvr)
