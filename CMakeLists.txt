@@ -46,6 +46,14 @@ find_package(JPEG REQUIRED)  # libjpeg-turbo: .jpg output
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)  # .mp4 and .webm output
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)     # vtkLZ4DataCompressor blocks in .vtu/.vtp
 pkg_check_modules(LZMA REQUIRED IMPORTED_TARGET liblzma)   # vtkLZMADataCompressor blocks
+# Exodus II input (src/io/exodus_*.cpp). Debian's libexodusii-dev has no pkg-config file; its library brings
+# NetCDF (and HDF5) itself, which ugvr does not call directly.
+find_path(UGVR_EXODUSII_INCLUDE_DIR exodusII.h)
+find_library(UGVR_EXODUSII_LIBRARY exoIIv2c)
+if(NOT UGVR_EXODUSII_INCLUDE_DIR OR NOT UGVR_EXODUSII_LIBRARY)
+  message(FATAL_ERROR "ugvr needs the Exodus II library (exodusII.h and libexoIIv2c) to read .exo files: "
+                      "install Debian's libexodusii-dev (scripts/install-deps.sh)")
+endif()
 
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 # The baseline: x86-64-v2 (SSE4.2, POPCNT: every x86-64 processor since 2009), which gives the non-kernel code
@@ -109,7 +117,7 @@ target_include_directories(ugvr_core
 target_link_libraries(ugvr_core
   PUBLIC Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
   PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG PkgConfig::LIBAV Freetype::Freetype pugixml::pugixml PkgConfig::CERF
-          PkgConfig::LZ4 PkgConfig::LZMA)
+          PkgConfig::LZ4 PkgConfig::LZMA ${UGVR_EXODUSII_LIBRARY})
 
 # Before src/: src/distributed is built only with MPI.
 find_package(MPI COMPONENTS CXX QUIET)

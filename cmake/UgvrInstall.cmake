@@ -14,7 +14,7 @@ target_include_directories(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,INCLUDE_
 target_compile_options(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,COMPILE_OPTIONS>)
 # ugvr_core's dependencies (the top-level CMakeLists and src/distributed).
 set(UGVR_LIBRARY_DEPENDENCIES Threads::Threads nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG JPEG::JPEG Freetype::Freetype
-    pugixml::pugixml PkgConfig::CERF PkgConfig::LIBAV PkgConfig::LZ4 PkgConfig::LZMA)
+    pugixml::pugixml PkgConfig::CERF PkgConfig::LIBAV PkgConfig::LZ4 PkgConfig::LZMA ${UGVR_EXODUSII_LIBRARY})
 if(UGVR_HAVE_MPI)
   list(APPEND UGVR_LIBRARY_DEPENDENCIES MPI::MPI_CXX)
 endif()
@@ -96,7 +96,7 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)  # a shlibs file for libugvr.so, and ldconfig on install
 # Building a program against the installed package needs what ugvr itself is built with (ugvrConfig.cmake finds them).
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "cmake, g++, pkg-config, zlib1g-dev, libpng-dev, libjpeg62-turbo-dev, libavcodec-dev, libavformat-dev, libswscale-dev, libfreetype-dev, libpugixml-dev, libcerf-dev, liblz4-dev, liblzma-dev")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "cmake, g++, pkg-config, zlib1g-dev, libpng-dev, libjpeg62-turbo-dev, libavcodec-dev, libavformat-dev, libswscale-dev, libfreetype-dev, libpugixml-dev, libcerf-dev, liblz4-dev, liblzma-dev, libexodusii-dev")
 if(UGVR_HAVE_MPI)
   string(APPEND CPACK_DEBIAN_PACKAGE_SUGGESTS ", libopenmpi-dev, openmpi-bin")
 endif()

@@ -41,6 +41,10 @@ RawGrid readVtkLegacy(std::span<const std::uint8_t> bytes, const std::string& na
 // Gmsh .msh 2.2 and 4.1, ASCII and binary: tetrahedra, hexahedra, prisms and pyramids (other elements skipped,
 // counted in the warnings), $NodeData / $ElementData of one time step (ReadOptions).
 RawGrid readMsh(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options = {});
+// Exodus II (.exo, .e, ...; through the Exodus library, which reads the file itself): tetrahedra, hexahedra, wedges
+// and pyramids (higher-order blocks by their corners; other blocks skipped, counted in the warnings), nodal and
+// element variables of one time step (ReadOptions; neither given: the first). See docs/mesh-input.md.
+RawGrid readExodus(const std::string& path, const ReadOptions& options = {});
 
 // Splits hexahedra, voxels, wedges and pyramids into tetrahedra conformingly, skips unsupported cells,
 // validates indices and values, drops degenerate tetrahedra, re-orients inverted ones and extracts the

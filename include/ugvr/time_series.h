@@ -15,6 +15,9 @@ namespace ugvr {
 struct TimeStep {
     double time = 0;
     std::vector<std::string> parts;  // the files of this step, joined in this order
+    // A step of a file that holds several (an Exodus file): its index in the file, given to the reader as
+    // ReadOptions::timeIndex.
+    std::optional<std::size_t> fileStep;
 };
 
 struct TimeSeries {
@@ -22,7 +25,7 @@ struct TimeSeries {
     std::vector<TimeStep> steps;  // in increasing time (a .pvd) or in the order of the number in the names
 };
 
-// `inputs`: one .pvd, one pattern (`*` and `?` in the file name), several files, or one file. A file series is
+// `inputs`: one .pvd, one Exodus file of several time steps (a series of its steps), one pattern (`*` and `?` in the file name), several files, or one file. A file series is
 // sorted by the last number in each file name (numerically: flow_9 before flow_10); its times are the step
 // indices 0, 1, ... Throws InputError for a bad .pvd, a pattern that matches nothing, a .pvd among several
 // inputs.

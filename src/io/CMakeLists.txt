@@ -3,11 +3,14 @@ target_sources(ugvr_core PRIVATE
   base64.cpp
   block_decompress.cpp
   cell_types.cpp
+  exodus_file.cpp
+  exodus_reader.cpp
   file_bytes.cpp
   grid_join.cpp
   io_common.cpp
   msh_cursor.cpp
   msh_reader.cpp
+  netcdf_classic_size.cpp
   obj_reader.cpp
   pvtu_reader.cpp
   read_grid.cpp

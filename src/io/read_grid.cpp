@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "io/exodus_reader.h"
 #include "io/file_bytes.h"
 #include "io/grid_join.h"
 #include "io/io_common.h"
@@ -45,6 +46,7 @@ std::string lowerExtension(const std::string& path) {
 } // namespace
 
 RawGrid readGrid(const std::string& path, const ReadOptions& options) {
+    if (io::isExodusFile(path)) return readExodus(path, options);  // the library reads the file itself
     {
         const io::FileBytes file(path, "a mesh file");
         const std::span<const std::uint8_t> bytes = file.bytes();

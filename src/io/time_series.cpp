@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 
+#include "io/exodus_reader.h"
 #include "io/file_bytes.h"
 #include "io/grid_join.h"
 #include "io/io_common.h"
@@ -119,7 +120,7 @@ TimeSeries readPvd(const std::string& path) {
     TimeSeries series;
     series.origin = path;
     for (const Entry& e : entries) {
-        if (series.steps.empty() || series.steps.back().time != e.time) series.steps.push_back({e.time, {}});
+        if (series.steps.empty() || series.steps.back().time != e.time) series.steps.push_back({e.time, {}, std::nullopt});
         series.steps.back().parts.push_back(e.file);
     }
     return series;
@@ -129,7 +130,17 @@ TimeSeries fileSeries(std::vector<std::string> files, const std::string& origin)
     std::stable_sort(files.begin(), files.end(), numericallyBefore);
     TimeSeries series;
     series.origin = origin;
-    for (std::size_t k = 0; k < files.size(); ++k) series.steps.push_back({static_cast<double>(k), {files[k]}});
+    for (std::size_t k = 0; k < files.size(); ++k) series.steps.push_back({static_cast<double>(k), {files[k]}, std::nullopt});
+    return series;
+}
+
+// An Exodus file's steps (one step, or none: the file alone, as any other file).
+TimeSeries exodusSeries(const std::string& path) {
+    const std::vector<double> times = io::exodusTimes(path);
+    if (times.size() < 2) return fileSeries({path}, path);
+    TimeSeries series;
+    series.origin = path;
+    for (std::size_t k = 0; k < times.size(); ++k) series.steps.push_back({times[k], {path}, k});
     return series;
 }
 
@@ -155,6 +166,7 @@ TimeSeries openTimeSeries(const std::vector<std::string>& inputs) {
         const std::string& in = inputs[0];
         if (isPattern(in) && !fs::exists(in)) return fileSeries(matchPattern(in), in);
         if (isCollection(in)) return readPvd(in);
+        if (io::isExodusFile(in)) return exodusSeries(in);
         return fileSeries({in}, in);
     }
     for (const std::string& in : inputs) {
@@ -185,6 +197,7 @@ RawGrid readTimeStep(const TimeSeries& series, std::size_t k, const ReadOptions&
     const TimeStep& step = series.steps.at(k);
     ReadOptions partOptions = options;
     if (series.steps.size() > 1) partOptions.time.reset(), partOptions.timeIndex.reset();
+    if (step.fileStep) partOptions.timeIndex = step.fileStep;
     std::vector<RawGrid> parts;
     for (const std::string& file : step.parts) {
         const std::string where = series.origin + ": step " + std::to_string(k) + ": ";

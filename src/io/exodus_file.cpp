@@ -1,0 +1,92 @@
+// See exodus_file.h.
+#include "io/exodus_file.h"
+
+#include <exodusII.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <system_error>
+
+#include "io/file_bytes.h"
+#include "io/netcdf_classic_size.h"
+#include "ugvr/error.h"
+
+namespace ugvr::io {
+
+namespace {
+
+std::mutex& libraryMutex() {
+    static std::mutex m;
+    return m;
+}
+
+// HDF5's signature: NetCDF-4 files are HDF5 files.
+bool isHdf5(const std::string& path) {
+    unsigned char head[8] = {};
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return false;
+    const std::size_t n = std::fread(head, 1, sizeof head, f);
+    std::fclose(f);
+    static const unsigned char kHdf5[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    return n == 8 && std::equal(head, head + 8, kHdf5);
+}
+
+constexpr std::uint64_t kDeflateMaxRatio = 1032;
+
+} // namespace
+
+ExodusFile::ExodusFile(const std::string& path) : lock_(libraryMutex()), path_(path) {
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(path, ec);
+    if (ec) throw errorInFile(path, "cannot read the file: " + ec.message());
+    size_ = bytes;
+    if (size_ == 0) throw errorInFile(path, "the file is empty");
+    checkNotTruncated();
+    bound_ = isHdf5(path) ? size_ * kDeflateMaxRatio : size_;
+    ex_opts(0);  // no messages on stderr, no exit(): the errors are returned and reported here
+    int computeWordSize = sizeof(double), ioWordSize = 0;
+    float version = 0;
+    id_ = ex_open(path.c_str(), EX_READ, &computeWordSize, &ioWordSize, &version);
+    if (id_ < 0) {
+        throw errorInFile(path, "not a readable Exodus II file (the Exodus/NetCDF library cannot open it: a NetCDF or "
+                                "HDF5 file that is truncated, damaged, or not of the Exodus layout)");
+    }
+    ex_set_int64_status(id_, EX_ALL_INT64_API);
+    ex_set_max_name_length(id_, kNameLength);
+}
+
+ExodusFile::~ExodusFile() {
+    if (id_ >= 0) ex_close(id_);
+}
+
+// The NetCDF library reads the missing end of a truncated classic file as zeros: compare the size its header
+// implies first (classic files only: HDF5 checks its own end of file).
+void ExodusFile::checkNotTruncated() const {
+    const FileBytes file(path_, "an Exodus II file");
+    const auto bytes = file.bytes();
+    const std::optional<std::uint64_t> end = netcdfClassicDataEnd(bytes);
+    // A damaged header is refused here too: the library can spend minutes on one (declared lengths it pads out).
+    if (!end && bytes.size() >= 4 && bytes[0] == 'C' && bytes[1] == 'D' && bytes[2] == 'F') {
+        throw errorInFile(path_, "the NetCDF header is damaged (a list, a name or a count runs past the end of the file, or a "
+                                 "type or dimension id is invalid)");
+    }
+    if (end && *end > size_) {
+        throw errorInFile(path_, "the file is truncated: its NetCDF header places data up to byte " + std::to_string(*end) +
+                                     ", but the file has " + std::to_string(size_) + " bytes");
+    }
+}
+
+void ExodusFile::check(int status, const std::string& what) const {
+    if (status < 0) throw errorInFile(path_, "cannot read " + what + " (the Exodus library's error " + std::to_string(status) + ": the file is damaged or truncated)");
+}
+
+void ExodusFile::checkCount(std::int64_t n, std::uint64_t minBytes, const std::string& what) const {
+    if (n < 0) throw errorInFile(path_, what + ": a negative count (" + std::to_string(n) + ")");
+    if (static_cast<std::uint64_t>(n) > bound_ / minBytes) {
+        throw errorInFile(path_, what + ": " + std::to_string(n) + " declared, more than the file (" + std::to_string(size_) +
+                                     " bytes) can hold");
+    }
+}
+
+} // namespace ugvr::io
