@@ -2,7 +2,8 @@
 """Writes the part of the fuzz seed corpora that is generated: small pieces of the real ONERA M6 file
 (data/onera-m6-small.vtu), written by VTK's own writers in the formats users meet most, and the boundary surface
 of one piece as .vtp, .stl and .obj, and the piece as Gmsh .msh 2.2 and 4.1, ASCII and binary (written by meshio,
-python3-meshio, from the piece's .vtu). The rest of the seeds are copies of tests/fixtures/mesh-io files, of the
+python3-meshio, from the piece's .vtu), and as Exodus II (VTK's Exodus writer: one step, and a small grid of every
+volume cell type with a point and a cell field). The rest of the seeds are copies of tests/fixtures/mesh-io files, of the
 files tests/io/make_surface_files.py writes, and hand-written scenes and surfaces, committed as they are.
 
 Usage: /usr/bin/python3 fuzz/make_seeds.py   (deterministic for a given VTK version; output committed)
@@ -92,6 +93,38 @@ def write_msh(vtu_path, directory):
                 meshio.write(os.path.join(directory, name), mesh, file_format=fmt, binary=binary)
 
 
+def write_exodus(g, path):
+    w = vtk.vtkExodusIIWriter()
+    w.SetFileName(path)
+    w.SetInputData(g)
+    w.WriteAllTimeStepsOff()
+    w.Write()
+
+
+def every_volume_cell():
+    """One unit block of each volume cell type side by side (blocks of their own in Exodus), a cell field."""
+    append = vtk.vtkAppendFilter()
+    for k, cell in enumerate((vtk.VTK_HEXAHEDRON, vtk.VTK_WEDGE, vtk.VTK_PYRAMID, vtk.VTK_TETRA, vtk.VTK_QUADRATIC_TETRA)):
+        src = vtk.vtkCellTypeSource()
+        src.SetCellType(cell)
+        src.SetBlocksDimensions(1, 1, 1)
+        move = vtk.vtkTransformFilter()
+        t = vtk.vtkTransform()
+        t.Translate(1.5 * k, 0, 0)
+        move.SetTransform(t)
+        move.SetInputConnection(src.GetOutputPort())
+        append.AddInputConnection(move.GetOutputPort())
+    append.Update()
+    g = vtk.vtkUnstructuredGrid()
+    g.DeepCopy(append.GetOutput())
+    c = vtk.vtkDoubleArray()
+    c.SetName("c")
+    for i in range(g.GetNumberOfCells()):
+        c.InsertNextValue(i)
+    g.GetCellData().AddArray(c)
+    return g
+
+
 def write_vtk(g, path, binary, version42):
     w = vtk.vtkUnstructuredGridWriter()
     w.SetFileName(path)
@@ -122,3 +155,7 @@ write_surface(onera_piece(1000, 6), surfaces)
 msh = os.path.join(HERE, "corpus", "msh")
 os.makedirs(msh, exist_ok=True)
 write_msh(os.path.join(vtu, "onera-piece-appended-raw-zlib.vtu"), msh)  # fewer cells: an ASCII STL is 20 times the size of the .vtu
+exodus = os.path.join(HERE, "corpus", "exodus")
+os.makedirs(exodus, exist_ok=True)
+write_exodus(onera_piece(1000, 6), os.path.join(exodus, "onera-piece.exo"))
+write_exodus(every_volume_cell(), os.path.join(exodus, "every-volume-cell.exo"))

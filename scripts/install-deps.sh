@@ -8,6 +8,7 @@ packages=(
   libpugixml-dev        # XML (.vtu)
   zlib1g-dev            # inflate (zlib-compressed .vtu)
   liblz4-dev liblzma-dev  # the LZ4 and LZMA compressors of .vtu/.vtp (vtkLZ4DataCompressor, vtkLZMADataCompressor)
+  libexodusii-dev       # Exodus II input (.exo): Sandia's library, the format's reference reader (NetCDF/HDF5 underneath)
   libpng-dev            # PNG output
   libfreetype-dev       # antialiased text of the legend and labels
   fonts-dejavu-core     # DejaVu Sans, the font of the legend and labels (found at run time)

@@ -41,13 +41,13 @@ ReadOptions stepReadOptions(const InputArgs& in) { return readOptions(in); }
 
 void addInputOptions(CLI::App* cmd, InputArgs& in, std::string& first) {
     cmd->add_option("INPUT", in.inputs,
-                    "mesh file (.vtu, .pvtu, .vtk, .msh), a .pvd collection, or several files or a quoted pattern "
+                    "mesh file (.vtu, .pvtu, .vtk, .msh, .exo), a .pvd collection, or several files or a quoted pattern "
                     "(\"flow_*.vtu\") of a time series")
         ->required()
         ->each([&first](const std::string& s) {
             if (first.empty()) first = s;
         });
-    auto* time = cmd->add_option("--time", in.time, "time step of a series (.pvd, several files) or of a .msh's data: the nearest to T; all (ugvr render): one "
+    auto* time = cmd->add_option("--time", in.time, "time step of a series (.pvd, several files, an Exodus file) or of a .msh's data: the nearest to T; all (ugvr render): one "
                                 "frame per step of the series");
     cmd->add_option("--time-index", in.timeIndex, "time step by index (from 0)")->excludes(time);
     cmd->add_flag("--merge-points", in.mergePoints, "merge points of equal coordinates where pieces or parts are joined (.vtu pieces, .pvtu, .pvd)");

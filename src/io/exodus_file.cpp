@@ -72,7 +72,7 @@ void ExodusFile::checkNotTruncated() const {
                                  "type or dimension id is invalid)");
     }
     if (end && *end > size_) {
-        throw errorInFile(path_, "the file is truncated: its NetCDF header places data up to byte " + std::to_string(*end) +
+        throw errorInFile(path_, "the file is truncated (or its header damaged): its NetCDF header places data up to byte " + std::to_string(*end) +
                                      ", but the file has " + std::to_string(size_) + " bytes");
     }
 }

@@ -192,11 +192,13 @@ void ExodusReader::readBlock(Block& b) {
 }
 
 void ExodusReader::readBlocks() {
-    std::vector<std::int64_t> ids(static_cast<std::size_t>(blockCount_));
-    f_.check(ex_get_ids(f_.id(), EX_ELEM_BLOCK, ids.data()), "the element block ids");
-    const std::vector<std::string> names =
-        f_.names(blockCount_, "the element block names", [&](char** p) { return ex_get_names(f_.id(), EX_ELEM_BLOCK, p); });
     grid_.offsets.push_back(0);
+    std::vector<std::int64_t> ids(static_cast<std::size_t>(blockCount_));
+    std::vector<std::string> names;
+    if (blockCount_ > 0) {
+        f_.check(ex_get_ids(f_.id(), EX_ELEM_BLOCK, ids.data()), "the element block ids");
+        names = f_.names(blockCount_, "the element block names", [&](char** p) { return ex_get_names(f_.id(), EX_ELEM_BLOCK, p); });
+    }
     std::int64_t declared = 0;
     std::vector<std::string> higherOrder;
     for (std::size_t i = 0; i < ids.size(); ++i) {

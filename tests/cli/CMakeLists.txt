@@ -20,3 +20,7 @@ target_link_libraries(ugvr_frame_writer_tests PRIVATE CLI11::CLI11)
 ugvr_add_gtest(ugvr_time_series_cli_tests time_series_cli_test.cpp)
 target_compile_definitions(ugvr_time_series_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
 add_dependencies(ugvr_time_series_cli_tests ugvr)
+# An Exodus II file of three time steps (written at test time by VTK): `ugvr info`, --time all, --time, --time-index.
+ugvr_add_gtest(ugvr_exodus_cli_tests exodus_cli_test.cpp)
+target_compile_definitions(ugvr_exodus_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
+add_dependencies(ugvr_exodus_cli_tests ugvr)
