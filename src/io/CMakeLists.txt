@@ -10,7 +10,7 @@ target_sources(ugvr_core PRIVATE
   io_common.cpp
   msh_cursor.cpp
   msh_reader.cpp
-  netcdf_classic_size.cpp
+  netcdf_declared_size.cpp
   obj_reader.cpp
   pvtu_reader.cpp
   read_grid.cpp

@@ -9,7 +9,7 @@
 #include <system_error>
 
 #include "io/file_bytes.h"
-#include "io/netcdf_classic_size.h"
+#include "io/netcdf_declared_size.h"
 #include "ugvr/error.h"
 
 namespace ugvr::io {
@@ -61,7 +61,8 @@ ExodusFile::~ExodusFile() {
 }
 
 // The NetCDF library reads the missing end of a truncated classic file as zeros: compare the size its header
-// implies first (classic files only: HDF5 checks its own end of file).
+// implies first, and a NetCDF-4 file's size with its HDF5 superblock's (the library prints a misleading message
+// of its own on a truncated one).
 void ExodusFile::checkNotTruncated() const {
     const FileBytes file(path_, "an Exodus II file");
     const auto bytes = file.bytes();
@@ -70,6 +71,14 @@ void ExodusFile::checkNotTruncated() const {
     if (!end && bytes.size() >= 4 && bytes[0] == 'C' && bytes[1] == 'D' && bytes[2] == 'F') {
         throw errorInFile(path_, "the NetCDF header is damaged (a list, a name or a count runs past the end of the file, or a "
                                  "type or dimension id is invalid)");
+    }
+    const std::optional<std::uint64_t> hdf5End = hdf5DeclaredEnd(bytes);
+    if (!hdf5End && bytes.size() >= 4 && bytes[0] == 0x89 && bytes[1] == 'H' && bytes[2] == 'D' && bytes[3] == 'F') {
+        throw errorInFile(path_, "the HDF5 superblock (NetCDF-4) is damaged or cut short");
+    }
+    if (hdf5End && *hdf5End > size_) {
+        throw errorInFile(path_, "the file is truncated (or its header damaged): its HDF5 superblock (NetCDF-4) gives its end at byte " +
+                                     std::to_string(*hdf5End) + ", but the file has " + std::to_string(size_) + " bytes");
     }
     if (end && *end > size_) {
         throw errorInFile(path_, "the file is truncated (or its header damaged): its NetCDF header places data up to byte " + std::to_string(*end) +

@@ -20,11 +20,12 @@ FieldHistogram fieldHistogram(std::span<const double> values, int bins, double l
     h.hi = hi;
     if (!(hi > lo)) bins = 1;
     h.weights.assign(static_cast<std::size_t>(std::max(bins, 1)), 0.0);
-    const double scale = hi > lo ? bins / (hi - lo) : 0;
+    // In halves, which are exact: hi - lo overflows to infinity for a span such as -1e308 .. 1e308.
+    const double scale = hi > lo ? bins / (hi / 2 - lo / 2) : 0;
     for (std::size_t i = 0; i < values.size(); ++i) {
         const double v = values[i];
         if (!std::isfinite(v) || v < lo || v > hi) continue;
-        const int k = std::min(static_cast<int>((v - lo) * scale), h.bins() - 1);
+        const int k = std::min(static_cast<int>((v / 2 - lo / 2) * scale), h.bins() - 1);
         const double w = weights.empty() ? 1.0 : weights[i];
         h.weights[static_cast<std::size_t>(k)] += w;
         h.total += w;

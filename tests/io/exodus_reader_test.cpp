@@ -54,6 +54,7 @@ struct ExoSpec {
     std::vector<std::string> nodal{"T", "V_X", "V_Y", "V_Z"}, element{"s"};
     std::vector<int> truth;  // blocks x element variables; empty: all defined
     std::vector<double> times{0, 2.5};
+    bool netcdf4 = false;  // an HDF5-based file (the library's EX_NETCDF4)
 };
 
 // Nodal variable k at step s on node i (0-based): 100 s + 10 k + i; element variable k on element e of block b:
@@ -69,7 +70,7 @@ std::vector<char*> cNames(std::vector<std::string>& names) {
 
 void writeExodus(const std::string& path, ExoSpec spec) {
     int cpu = 8, io = 8;
-    const int id = ex_create(path.c_str(), EX_CLOBBER, &cpu, &io);
+    const int id = ex_create(path.c_str(), EX_CLOBBER | (spec.netcdf4 ? EX_NETCDF4 : 0), &cpu, &io);
     ASSERT_GE(id, 0) << path;
     std::int64_t elements = 0;
     for (const auto& b : spec.blocks) elements += b.elements();
@@ -301,6 +302,26 @@ TEST(ExodusReader, EveryTruncationIsAnErrorNamingTheFile) {
     }
     writeBytes(cut, bytes, bytes.size() - 1);
     EXPECT_NE(errorOf([&] { (void)readGrid(cut); }).find("the file is truncated"), std::string::npos);
+}
+
+TEST(ExodusReader, NetCdf4FilesAreReadAndTheirTruncationsRefused) {
+    const TempDir dir;
+    const std::string classic = (dir / "classic.exo").string(), hdf5 = (dir / "hdf5.exo").string(), cut = (dir / "cut.exo").string();
+    writeExodus(classic, {});
+    ExoSpec spec;
+    spec.netcdf4 = true;
+    writeExodus(hdf5, spec);
+    const std::vector<std::uint8_t> bytes = fileBytes(hdf5);
+    ASSERT_EQ(bytes.at(1), 'H');  // HDF5's signature
+    RawGrid a = readGrid(classic), b = readGrid(hdf5);
+    b.source = a.source;
+    expectGridEquals(b, a, true);
+    EXPECT_EQ(b.warnings.size(), a.warnings.size());
+    for (std::size_t n = 0; n < bytes.size(); n += (n < 64 ? 1 : 97)) {
+        writeBytes(cut, bytes, n);
+        const std::string e = errorOf([&] { (void)readGrid(cut); });
+        EXPECT_EQ(e.rfind(cut + ":", 0), 0u) << "cut at " << n << " of " << bytes.size() << ": " << e;
+    }
 }
 
 TEST(ExodusReader, FlippedBytesGiveAnErrorOrAGridNeverACrash) {

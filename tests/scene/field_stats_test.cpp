@@ -29,6 +29,13 @@ TEST(FieldStats, HistogramCountsEachValueInItsBinAndSkipsNonFinite) {
     EXPECT_EQ(constant.total, 2);
 }
 
+// A span wider than the largest double (hi - lo overflows): every value still in its bin (found by fuzz_exodus).
+TEST(FieldStats, HistogramOfASpanWiderThanTheLargestDouble) {
+    const FieldHistogram h = fieldHistogram(std::vector<double>{-1e308, 0, 1e308, 0.6e308}, 4);
+    EXPECT_EQ(h.weights, (std::vector<double>{1, 0, 1, 2}));
+    EXPECT_EQ(h.total, 4);
+}
+
 TEST(FieldStats, QuantilesAreOrderStatistics) {
     std::vector<double> v;
     for (int i = 100; i >= 1; --i) v.push_back(i);

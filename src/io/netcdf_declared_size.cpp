@@ -1,6 +1,7 @@
-// See netcdf_classic_size.h. The header layout is that of the NetCDF classic format specification (big-endian):
-//   magic numrecs dim_list gatt_list var_list, var := name ndims dimid... vatt_list nc_type vsize begin.
-#include "io/netcdf_classic_size.h"
+// See netcdf_declared_size.h. The classic header's layout is that of the NetCDF classic format specification
+// (big-endian): magic numrecs dim_list gatt_list var_list, var := name ndims dimid... vatt_list nc_type vsize begin.
+// The HDF5 superblock's is that of the HDF5 file format specification (little-endian).
+#include "io/netcdf_declared_size.h"
 
 #include <algorithm>
 #include <vector>
@@ -142,6 +143,26 @@ std::optional<std::uint64_t> netcdfClassicDataEnd(std::span<const std::uint8_t> 
         }
     }
     return end;
+}
+
+std::optional<std::uint64_t> hdf5DeclaredEnd(std::span<const std::uint8_t> bytes) {
+    static const std::uint8_t kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    if (bytes.size() < 16 || !std::equal(kSignature, kSignature + 8, bytes.begin())) return std::nullopt;
+    const int version = bytes[8];
+    // Where the sizes of offsets are, and the end-of-file address (the third address after the fixed fields).
+    std::size_t sizeAt = 0, addresses = 0;
+    if (version == 0 || version == 1) sizeAt = 13, addresses = version == 0 ? 24 : 28;
+    else if (version == 2 || version == 3) sizeAt = 9, addresses = 12;
+    else return std::nullopt;
+    const std::size_t offsetSize = bytes[sizeAt];
+    if (offsetSize != 2 && offsetSize != 4 && offsetSize != 8) return std::nullopt;
+    const std::size_t at = addresses + 2 * offsetSize;  // after the base address and the free-space (v0, v1) or extension (v2, v3) address
+    if (bytes.size() < at + offsetSize) return std::nullopt;
+    std::uint64_t end = 0;
+    for (std::size_t i = 0; i < offsetSize; ++i) end |= std::uint64_t{bytes[at + i]} << (8 * i);
+    std::uint64_t base = 0;
+    for (std::size_t i = 0; i < offsetSize; ++i) base |= std::uint64_t{bytes[addresses + i]} << (8 * i);
+    return checkedAdd(base, end);
 }
 
 } // namespace ugvr::io
