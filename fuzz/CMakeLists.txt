@@ -1,4 +1,4 @@
-# libFuzzer targets (UGVR_FUZZ=ON, clang): the .vtu reader, the legacy .vtk reader, the Gmsh .msh reader, the
+# libFuzzer targets (UGVR_FUZZ=ON, clang): the .vtu reader, the legacy .vtk reader, the Gmsh .msh and Exodus II readers, the
 # scene parser, the ParaView colour-map preset and camera (.pvcc) readers and the surface readers (.vtp, .stl,
 # .obj). The whole build is instrumented for coverage and runs under AddressSanitizer + UndefinedBehaviorSanitizer
 # (see the top-level CMakeLists); only these executables link libFuzzer's main.
@@ -11,7 +11,7 @@
 set(UGVR_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz target runs under CTest")
 set(UGVR_FUZZ_RSS_MB 2048 CACHE STRING "libFuzzer -rss_limit_mb (also the largest single allocation)")
 
-foreach(target vtu vtk scene vtp stl obj colormap pvcc msh)
+foreach(target vtu vtk scene vtp stl obj colormap pvcc msh exodus)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE ugvr_core)
   target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)

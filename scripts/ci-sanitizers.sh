@@ -67,7 +67,7 @@ for run in $runs; do
     cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
       -DUGVR_FUZZ=ON -DUGVR_FUZZ_SECONDS="$fuzz_seconds" -DUGVR_BUILD_TESTS=OFF -DUGVR_BUILD_BENCH=OFF \
       -DUGVR_ENABLE_MPI=OFF >/dev/null
-    cmake --build build-fuzz -j"$jobs" --target fuzz_vtu fuzz_vtk fuzz_scene fuzz_vtp fuzz_stl fuzz_obj fuzz_colormap fuzz_pvcc fuzz_msh
+    cmake --build build-fuzz -j"$jobs" --target fuzz_vtu fuzz_vtk fuzz_scene fuzz_vtp fuzz_stl fuzz_obj fuzz_colormap fuzz_pvcc fuzz_msh fuzz_exodus
     ctest --test-dir build-fuzz --output-on-failure -j"$jobs" -L fuzz
     ;;
   *)

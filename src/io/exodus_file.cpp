@@ -1,6 +1,7 @@
 // See exodus_file.h.
 #include "io/exodus_file.h"
 
+#include <dlfcn.h>
 #include <exodusII.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <system_error>
 
 #include "io/file_bytes.h"
+#include "io/io_common.h"
 #include "io/netcdf_declared_size.h"
 #include "ugvr/error.h"
 
@@ -34,6 +36,30 @@ bool isHdf5(const std::string& path) {
 
 constexpr std::uint64_t kDeflateMaxRatio = 1032;
 
+// NetCDF's inquiry functions, looked up in the NetCDF library the Exodus library itself loaded (Debian's MPI
+// build: linking another NetCDF beside it would give the process two): the Exodus id is the NetCDF id.
+struct NetCdf {
+    int (*varid)(int, const char*, int*) = nullptr;
+    int (*ndims)(int, int, int*) = nullptr;
+    int (*dimids)(int, int, int*) = nullptr;
+    int (*dimlen)(int, int, std::size_t*) = nullptr;
+    int (*attlen)(int, int, const char*, std::size_t*) = nullptr;
+    [[nodiscard]] bool ok() const { return varid && ndims && dimids && dimlen && attlen; }
+};
+
+const NetCdf& netcdf() {
+    static const NetCdf n = [] {
+        NetCdf f;
+        f.varid = reinterpret_cast<int (*)(int, const char*, int*)>(dlsym(RTLD_DEFAULT, "nc_inq_varid"));
+        f.ndims = reinterpret_cast<int (*)(int, int, int*)>(dlsym(RTLD_DEFAULT, "nc_inq_varndims"));
+        f.dimids = reinterpret_cast<int (*)(int, int, int*)>(dlsym(RTLD_DEFAULT, "nc_inq_vardimid"));
+        f.dimlen = reinterpret_cast<int (*)(int, int, std::size_t*)>(dlsym(RTLD_DEFAULT, "nc_inq_dimlen"));
+        f.attlen = reinterpret_cast<int (*)(int, int, const char*, std::size_t*)>(dlsym(RTLD_DEFAULT, "nc_inq_attlen"));
+        return f;
+    }();
+    return n;
+}
+
 } // namespace
 
 ExodusFile::ExodusFile(const std::string& path) : lock_(libraryMutex()), path_(path) {
@@ -54,6 +80,16 @@ ExodusFile::ExodusFile(const std::string& path) : lock_(libraryMutex()), path_(p
     }
     ex_set_int64_status(id_, EX_ALL_INT64_API);
     ex_set_max_name_length(id_, kNameLength);
+    const std::int64_t nameLength = ex_inquire_int(id_, EX_INQ_DB_MAX_ALLOWED_NAME_LENGTH);
+    if (nameLength < 0 || nameLength > 65536) {
+        ex_close(id_);
+        throw errorInFile(path, "the file's name length (len_name) " + std::to_string(nameLength) + " is not valid");
+    }
+    dbNameLength_ = static_cast<int>(nameLength);
+    if (!netcdf().ok()) {
+        ex_close(id_);
+        throw errorInFile(path, "cannot check the file's arrays: the NetCDF library's nc_inq_* functions were not found");
+    }
 }
 
 ExodusFile::~ExodusFile() {
@@ -84,6 +120,37 @@ void ExodusFile::checkNotTruncated() const {
         throw errorInFile(path_, "the file is truncated (or its header damaged): its NetCDF header places data up to byte " + std::to_string(*end) +
                                      ", but the file has " + std::to_string(size_) + " bytes");
     }
+}
+
+void ExodusFile::expectValues(const std::string& variable, std::uint64_t n, const std::string& what) const {
+    const NetCdf& nc = netcdf();
+    int var = -1, ndims = 0;
+    if (nc.varid(id_, variable.c_str(), &var) != 0) return;
+    if (nc.ndims(id_, var, &ndims) != 0 || ndims < 0 || ndims > 8) throw errorInFile(path_, what + ": the array '" + variable + "' is damaged");
+    int dims[8] = {};
+    std::uint64_t values = 1;
+    bool fits = nc.dimids(id_, var, dims) == 0;
+    for (int k = 0; fits && k < ndims; ++k) {
+        std::size_t len = 0;
+        fits = nc.dimlen(id_, dims[k], &len) == 0;
+        const auto v = checkedMul(values, len);
+        fits = fits && v.has_value();
+        values = v.value_or(0);
+    }
+    if (!fits || values != n) {
+        throw errorInFile(path_, what + ": the array '" + variable + "' holds " + (fits ? std::to_string(values) : std::string("too many")) +
+                                     " values, " + std::to_string(n) + " expected");
+    }
+}
+
+std::size_t ExodusFile::attributeLength(const std::string& variable, const std::string& attribute) const {
+    const NetCdf& nc = netcdf();
+    int var = -1;  // NC_GLOBAL
+    if (!variable.empty() && nc.varid(id_, variable.c_str(), &var) != 0) return 0;
+    std::size_t len = 0;
+    if (nc.attlen(id_, var, attribute.c_str(), &len) != 0) return 0;
+    if (len > bound_) throw errorInFile(path_, "the attribute '" + attribute + "' declares " + std::to_string(len) + " characters, more than the file holds");
+    return len;
 }
 
 void ExodusFile::check(int status, const std::string& what) const {

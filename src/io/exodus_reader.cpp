@@ -59,6 +59,7 @@ struct Block {
     std::string name, type;
     std::int64_t elements = 0, nodesPerElement = 0;
     Shape shape;
+    std::size_t index = 0;      // 1-based, in the file's order (its arrays are named by it: connect1, ...)
     std::size_t firstCell = 0;  // of the grid, when read
     [[nodiscard]] std::string label() const {
         return "element block " + std::to_string(id) + (name.empty() ? "" : " ('" + name + "')");
@@ -103,7 +104,10 @@ std::vector<double> readTimes(const ExodusFile& f) {
     if (n < 0) f.check(-1, "the number of time steps");
     f.checkCount(n, 4, "the time steps");
     std::vector<double> times(static_cast<std::size_t>(n));
-    if (n > 0) f.check(ex_get_all_times(f.id(), times.data()), "the times of the steps");
+    if (n > 0) {
+        f.expectValues("time_whole", static_cast<std::uint64_t>(n), "the times of the steps");
+        f.check(ex_get_all_times(f.id(), times.data()), "the times of the steps");
+    }
     for (std::size_t k = 0; k < times.size(); ++k) {
         if (!std::isfinite(times[k])) throw errorInFile(f.path(), "time step " + std::to_string(k) + ": its time is not finite (" + io::formatNumber(times[k]) + ")");
     }
@@ -133,9 +137,9 @@ private:
 };
 
 void ExodusReader::readHeader() {
-    char title[MAX_LINE_LENGTH + 1] = {};
+    std::vector<char> title(std::max<std::size_t>(MAX_LINE_LENGTH, f_.attributeLength("", "title")) + 1, '\0');
     std::int64_t nodeSets = 0, sideSets = 0;
-    f_.check(ex_get_init(f_.id(), title, &dims_, &nodes_, &elements_, &blockCount_, &nodeSets, &sideSets), "the header (ex_get_init)");
+    f_.check(ex_get_init(f_.id(), title.data(), &dims_, &nodes_, &elements_, &blockCount_, &nodeSets, &sideSets), "the header (ex_get_init)");
     if (dims_ != 3) {
         throw errorInFile(f_.path(), "a " + std::to_string(dims_) + "-D mesh (num_dim " + std::to_string(dims_) +
                                          "): ugvr renders volumes of 3-D meshes only");
@@ -150,6 +154,8 @@ void ExodusReader::readHeader() {
 
 void ExodusReader::readPoints() {
     const auto n = static_cast<std::size_t>(nodes_);
+    for (const char* c : {"coordx", "coordy", "coordz"}) f_.expectValues(c, n, "the node coordinates");
+    f_.expectValues("coord", 3 * n, "the node coordinates");  // files before Exodus 4.98: one array
     std::vector<double> x(n), y(n), z(n);
     f_.check(ex_get_coord(f_.id(), x.data(), y.data(), z.data()), "the node coordinates");
     io::resizeLarge(grid_.points, 3 * n);
@@ -173,6 +179,7 @@ void ExodusReader::readBlock(Block& b) {
         throw errorInFile(f_.path(), what + ": " + std::to_string(b.elements) + " elements declared, more than the file (" +
                                          std::to_string(f_.size()) + " bytes) can hold");
     }
+    f_.expectValues("connect" + std::to_string(b.index), *total, "the connectivity of " + b.label());
     std::vector<std::int64_t> conn(*total);
     f_.check(ex_get_conn(f_.id(), EX_ELEM_BLOCK, b.id, conn.data(), nullptr, nullptr), "the connectivity of " + b.label());
     b.firstCell = grid_.cellCount();
@@ -196,6 +203,7 @@ void ExodusReader::readBlocks() {
     std::vector<std::int64_t> ids(static_cast<std::size_t>(blockCount_));
     std::vector<std::string> names;
     if (blockCount_ > 0) {
+        f_.expectValues("eb_prop1", ids.size(), "the element block ids");
         f_.check(ex_get_ids(f_.id(), EX_ELEM_BLOCK, ids.data()), "the element block ids");
         names = f_.names(blockCount_, "the element block names", [&](char** p) { return ex_get_names(f_.id(), EX_ELEM_BLOCK, p); });
     }
@@ -205,11 +213,14 @@ void ExodusReader::readBlocks() {
         Block b;
         b.id = ids[i];
         b.name = names[i];
-        char type[MAX_STR_LENGTH + 1] = {};
+        b.index = i + 1;
+        const std::size_t typeLength = f_.attributeLength("connect" + std::to_string(b.index), "elem_type");
+        std::vector<char> type(std::max<std::size_t>(MAX_STR_LENGTH, typeLength) + 1, '\0');
         std::int64_t edges = 0, faces = 0, attributes = 0;
-        f_.check(ex_get_block(f_.id(), EX_ELEM_BLOCK, b.id, type, &b.elements, &b.nodesPerElement, &edges, &faces, &attributes),
+        f_.check(ex_get_block(f_.id(), EX_ELEM_BLOCK, b.id, type.data(), &b.elements, &b.nodesPerElement, &edges, &faces, &attributes),
                  "the parameters of element block " + std::to_string(b.id));
-        b.type = type;
+        type.back() = '\0';
+        b.type = type.data();
         f_.checkCount(b.elements, 4, b.label() + ": its elements");
         declared += b.elements;
         if (declared > elements_) {
@@ -289,6 +300,7 @@ void ExodusReader::readElementVariables(int step) {
     // Which blocks have which variables (the truth table, one row per block).
     std::vector<int> truth(blocks_.size() * static_cast<std::size_t>(count), 1);
     if (!blocks_.empty()) {
+        f_.expectValues("elem_var_tab", truth.size(), "the element variable truth table");
         f_.check(ex_get_truth_table(f_.id(), EX_ELEM_BLOCK, static_cast<int>(blocks_.size()), count, truth.data()), "the element variable truth table");
     }
     const std::size_t cells = grid_.cellCount();

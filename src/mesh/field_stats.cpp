@@ -20,12 +20,15 @@ FieldHistogram fieldHistogram(std::span<const double> values, int bins, double l
     h.hi = hi;
     if (!(hi > lo)) bins = 1;
     h.weights.assign(static_cast<std::size_t>(std::max(bins, 1)), 0.0);
-    // In halves, which are exact: hi - lo overflows to infinity for a span such as -1e308 .. 1e308.
-    const double scale = hi > lo ? bins / (hi / 2 - lo / 2) : 0;
+    // A span such as -1e308 .. 1e308 overflows: measured in halves (exact) then. The bin index is clamped before
+    // the cast, NaN (a subnormal span) included.
+    const bool halves = !std::isfinite(hi - lo);
+    const double scale = hi > lo ? bins / (halves ? hi / 2 - lo / 2 : hi - lo) : 0;
     for (std::size_t i = 0; i < values.size(); ++i) {
         const double v = values[i];
         if (!std::isfinite(v) || v < lo || v > hi) continue;
-        const int k = std::min(static_cast<int>((v / 2 - lo / 2) * scale), h.bins() - 1);
+        const double t = (halves ? v / 2 - lo / 2 : v - lo) * scale;
+        const int k = t >= h.bins() - 1 ? h.bins() - 1 : t > 0 ? static_cast<int>(t) : 0;
         const double w = weights.empty() ? 1.0 : weights[i];
         h.weights[static_cast<std::size_t>(k)] += w;
         h.total += w;

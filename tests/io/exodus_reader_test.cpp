@@ -361,6 +361,14 @@ TEST(ExodusReader, HugeDeclaredSizesAreRefusedAgainstTheFileSize) {
     }
 }
 
+// The library reads some arrays whole into buffers sized by other dimensions: an array of another shape (found by
+// fuzz_exodus: a connectivity array of 120 values for a block of 30) is refused before it is read.
+TEST(ExodusReader, AnArrayOfAnotherShapeThanItsDimensionsIsRefused) {
+    const std::string path = (testsSourceDir().parent_path() / "fuzz" / "corpus" / "exodus" / "crash-connect-array-shape.exo").string();
+    const std::string e = errorOf([&] { (void)readGrid(path); });
+    EXPECT_NE(e.find("element block 14: the array 'connect4' holds 120 values, 30 expected"), std::string::npos) << e;
+}
+
 TEST(ExodusReader, NotAnExodusFile) {
     const TempDir dir;
     const std::string path = (dir / "text.exo").string();

@@ -34,6 +34,8 @@ TEST(FieldStats, HistogramOfASpanWiderThanTheLargestDouble) {
     const FieldHistogram h = fieldHistogram(std::vector<double>{-1e308, 0, 1e308, 0.6e308}, 4);
     EXPECT_EQ(h.weights, (std::vector<double>{1, 0, 1, 2}));
     EXPECT_EQ(h.total, 4);
+    const FieldHistogram tiny = fieldHistogram(std::vector<double>{0, 5e-324}, 4);  // a subnormal span: bins / span is infinite
+    EXPECT_EQ(tiny.weights, (std::vector<double>{1, 0, 0, 1}));
 }
 
 TEST(FieldStats, QuantilesAreOrderStatistics) {
