@@ -52,6 +52,14 @@ find_package(CGNS)  # .cgns input (cmake/FindCGNS.cmake: Debian's libcgns-dev ha
 if(NOT CGNS_FOUND)
   message(FATAL_ERROR "ugvr needs the CGNS library for .cgns input: install libcgns-dev (Debian; scripts/install-deps.sh)")
 endif()
+# Exodus II input (src/io/exodus_*.cpp). Debian's libexodusii-dev has no pkg-config file; its library brings
+# NetCDF (and HDF5) itself, which ugvr does not call directly.
+find_path(UGVR_EXODUSII_INCLUDE_DIR exodusII.h)
+find_library(UGVR_EXODUSII_LIBRARY exoIIv2c)
+if(NOT UGVR_EXODUSII_INCLUDE_DIR OR NOT UGVR_EXODUSII_LIBRARY)
+  message(FATAL_ERROR "ugvr needs the Exodus II library (exodusII.h and libexoIIv2c) to read .exo files: "
+                      "install Debian's libexodusii-dev (scripts/install-deps.sh)")
+endif()
 
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 # The baseline: x86-64-v2 (SSE4.2, POPCNT: every x86-64 processor since 2009), which gives the non-kernel code
@@ -115,7 +123,7 @@ target_include_directories(ugvr_core
 target_link_libraries(ugvr_core
   PUBLIC Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
   PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG Freetype::Freetype pugixml::pugixml PkgConfig::CERF
-          PkgConfig::LZ4 PkgConfig::LZMA CGNS::CGNS)
+          PkgConfig::LZ4 PkgConfig::LZMA CGNS::CGNS ${UGVR_EXODUSII_LIBRARY})
 
 # Before src/: src/distributed is built only with MPI.
 find_package(MPI COMPONENTS CXX QUIET)

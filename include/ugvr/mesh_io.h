@@ -55,6 +55,10 @@ RawGrid readMsh(std::span<const std::uint8_t> bytes, const std::string& name, co
 // CGNS (HDF5 or ADF, through the CGNS library, which reads files, not bytes): the unstructured zones of one base
 // joined, their volume elements, and the Vertex and CellCenter solutions ReadOptions choose (docs/mesh-input.md).
 RawGrid readCgns(const std::string& path, const ReadOptions& options = {});
+// Exodus II (.exo, .e, ...; through the Exodus library, which reads the file itself): tetrahedra, hexahedra, wedges
+// and pyramids (higher-order blocks by their corners; other blocks skipped, counted in the warnings), nodal and
+// element variables of one time step (ReadOptions; neither given: the first). See docs/mesh-input.md.
+RawGrid readExodus(const std::string& path, const ReadOptions& options = {});
 
 // Splits hexahedra, voxels, wedges and pyramids into tetrahedra conformingly, skips unsupported cells,
 // validates indices and values, drops degenerate tetrahedra, re-orients inverted ones and extracts the

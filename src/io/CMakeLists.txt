@@ -8,11 +8,14 @@ target_sources(ugvr_core PRIVATE
   cgns_file.cpp
   cgns_reader.cpp
   declared_counts.cpp
+  exodus_file.cpp
+  exodus_reader.cpp
   file_bytes.cpp
   grid_join.cpp
   io_common.cpp
   msh_cursor.cpp
   msh_reader.cpp
+  netcdf_declared_size.cpp
   obj_reader.cpp
   pvtu_reader.cpp
   read_grid.cpp

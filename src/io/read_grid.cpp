@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "io/cgns_detect.h"
+#include "io/exodus_reader.h"
 #include "io/file_bytes.h"
 #include "io/grid_join.h"
 #include "io/io_common.h"
@@ -46,6 +47,7 @@ std::string lowerExtension(const std::string& path) {
 } // namespace
 
 RawGrid readGrid(const std::string& path, const ReadOptions& options) {
+    if (io::isExodusFile(path)) return readExodus(path, options);  // the library reads the file itself
     {
         const io::FileBytes file(path, "a mesh file");
         const std::span<const std::uint8_t> bytes = file.bytes();
@@ -67,7 +69,7 @@ RawGrid readGrid(const std::string& path, const ReadOptions& options) {
             if (ext == ".msh") return readMsh(bytes, path, options);
             if (ext == ".cgns") return readCgns(path, options);
             throw errorInFile(path, "unknown file format: expected a VTK XML UnstructuredGrid (.vtu), a parallel index "
-                                    "(.pvtu), a legacy VTK (.vtk), a Gmsh (.msh) or a CGNS (.cgns) file");
+                                    "(.pvtu), a legacy VTK (.vtk), a Gmsh (.msh), a CGNS (.cgns) or an Exodus II (.exo) file");
         }
     }
     return readPvtu(path, options);  // the index's bytes are released first: the pieces may be large

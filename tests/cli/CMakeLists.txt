@@ -36,3 +36,7 @@ add_dependencies(ugvr_cgns_cli_tests ugvr)
 ugvr_add_gtest(ugvr_scale_cli_tests scale_cli_test.cpp)
 target_compile_definitions(ugvr_scale_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
 add_dependencies(ugvr_scale_cli_tests ugvr)
+# An Exodus II file of three time steps (written at test time by VTK): `ugvr info`, --time all, --time, --time-index.
+ugvr_add_gtest(ugvr_exodus_cli_tests exodus_cli_test.cpp)
+target_compile_definitions(ugvr_exodus_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
+add_dependencies(ugvr_exodus_cli_tests ugvr)

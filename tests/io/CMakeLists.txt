@@ -4,6 +4,7 @@
 ugvr_add_gtest(ugvr_io_tests
   cgns_reader_test.cpp
   cgns_writer.cpp
+  exodus_reader_test.cpp
   fixture_read_test.cpp
   format_files_test.cpp
   reader_features_test.cpp
@@ -13,6 +14,7 @@ ugvr_add_gtest(ugvr_io_tests
   surface_readers_test.cpp
   time_series_test.cpp)
 target_link_libraries(ugvr_io_tests PRIVATE ZLIB::ZLIB PkgConfig::LZ4 PkgConfig::LZMA CGNS::CGNS)  # CGNS: the test files' writer
+target_link_libraries(ugvr_io_tests PRIVATE ${UGVR_EXODUSII_LIBRARY})  # exodus_reader_test.cpp writes its files through the library
 
 # The seeds of the CGNS fuzz target, written by the CGNS library (run by hand; its output is committed under
 # fuzz/corpus/cgns, see fuzz/make_seeds.py).

@@ -29,6 +29,15 @@ TEST(FieldStats, HistogramCountsEachValueInItsBinAndSkipsNonFinite) {
     EXPECT_EQ(constant.total, 2);
 }
 
+// A span wider than the largest double (hi - lo overflows): every value still in its bin (found by fuzz_exodus).
+TEST(FieldStats, HistogramOfASpanWiderThanTheLargestDouble) {
+    const FieldHistogram h = fieldHistogram(std::vector<double>{-1e308, 0, 1e308, 0.6e308}, 4);
+    EXPECT_EQ(h.weights, (std::vector<double>{1, 0, 1, 2}));
+    EXPECT_EQ(h.total, 4);
+    const FieldHistogram tiny = fieldHistogram(std::vector<double>{0, 5e-324}, 4);  // a subnormal span: bins / span is infinite
+    EXPECT_EQ(tiny.weights, (std::vector<double>{1, 0, 0, 1}));
+}
+
 TEST(FieldStats, QuantilesAreOrderStatistics) {
     std::vector<double> v;
     for (int i = 100; i >= 1; --i) v.push_back(i);
