@@ -49,6 +49,8 @@ std::vector<unsigned char> encodePng(const Image8& image);
 // Writes an RGB frame as a baseline JPEG through libjpeg-turbo (quality 1..100, 4:2:0 chroma below 90, 4:4:4
 // from 90 on), atomically as writePng. An RGBA frame is refused (JPEG has no alpha). Throws InputError.
 void writeJpeg(const std::string& path, const Image8& image, int quality);
+// The same JPEG bytes in memory (for `ugvr serve`).
+std::vector<unsigned char> encodeJpeg(const Image8& image, int quality);
 
 // Removes the temporary files of the outputs (PNG, JPEG, video) being written now, so that a run stopped by a
 // signal leaves nothing behind: async-signal-safe, for a SIGINT/SIGTERM handler (which then ends the process).

@@ -1,8 +1,9 @@
-// JPEG output through libjpeg-turbo's libjpeg API, into an AtomicFile. libjpeg reports errors through a
+// JPEG output through libjpeg-turbo's libjpeg API, into an AtomicFile or memory. libjpeg reports errors through a
 // callback that must not return: it jumps back here (setjmp/longjmp, as libjpeg's example.c does), and the
 // error becomes an InputError with the temporary file removed.
 #include <csetjmp>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include <jpeglib.h>
@@ -27,8 +28,10 @@ void onJpegError(j_common_ptr info) {
 }
 
 // Everything between setjmp and the last libjpeg call: no C++ object with a destructor lives here, so the
-// longjmp skips nothing. Returns false with `err.message` set on failure.
-bool compress(std::FILE* out, const Image8& image, int quality, JpegError& err) {
+// longjmp skips nothing. Writes to `out`, or without it into a buffer libjpeg allocates (`*memory`, `*memorySize`;
+// the caller frees it, also after a failure). Returns false with `err.message` set on failure.
+bool compress(std::FILE* out, unsigned char** memory, unsigned long* memorySize, const Image8& image, int quality,
+              JpegError& err) {
     jpeg_compress_struct c;
     c.err = jpeg_std_error(&err.mgr);
     err.mgr.error_exit = onJpegError;
@@ -37,7 +40,8 @@ bool compress(std::FILE* out, const Image8& image, int quality, JpegError& err) 
         return false;
     }
     jpeg_create_compress(&c);
-    jpeg_stdio_dest(&c, out);
+    if (out) jpeg_stdio_dest(&c, out);
+    else jpeg_mem_dest(&c, memory, memorySize);
     c.image_width = static_cast<JDIMENSION>(image.width);
     c.image_height = static_cast<JDIMENSION>(image.height);
     c.input_components = 3;
@@ -60,13 +64,33 @@ bool compress(std::FILE* out, const Image8& image, int quality, JpegError& err) 
 
 } // namespace
 
+namespace {
+void checkJpegInput(const std::string& name, const Image8& image, int quality) {
+    if (image.channels != 3) throw InputError(name + ": JPEG holds RGB only (no alpha): write a .png for --alpha");
+    if (quality < 1 || quality > 100) throw InputError(name + ": JPEG quality must lie in 1..100");
+}
+} // namespace
+
 void writeJpeg(const std::string& path, const Image8& image, int quality) {
-    if (image.channels != 3) throw InputError(path + ": JPEG holds RGB only (no alpha): write a .png for --alpha");
-    if (quality < 1 || quality > 100) throw InputError(path + ": JPEG quality must lie in 1..100");
+    checkJpegInput(path, image, quality);
     output::AtomicFile file(path);
     JpegError err{};
-    if (!compress(file.stream(), image, quality, err)) file.fail(std::string("writing the JPEG failed: ") + err.message);
+    if (!compress(file.stream(), nullptr, nullptr, image, quality, err))
+        file.fail(std::string("writing the JPEG failed: ") + err.message);
     file.commit();
+}
+
+std::vector<unsigned char> encodeJpeg(const Image8& image, int quality) {
+    checkJpegInput("JPEG", image, quality);
+    unsigned char* buffer = nullptr;
+    unsigned long size = 0;
+    JpegError err{};
+    const bool ok = compress(nullptr, &buffer, &size, image, quality, err);
+    std::vector<unsigned char> bytes;
+    if (ok) bytes.assign(buffer, buffer + size);
+    std::free(buffer);
+    if (!ok) throw InputError(std::string("JPEG: encoding failed: ") + err.message);
+    return bytes;
 }
 
 } // namespace ugvr
