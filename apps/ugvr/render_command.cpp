@@ -164,9 +164,7 @@ int runRender(const RenderArgs& a) {
         nlohmann::json fj = renderOneFrame(a, renderer.get(), mesh, tf, surfaces.get(), scene.surfaces, view, image, ms);
         frameMs.push_back(ms);
         if (k == 0) warnAboutFrame(image);
-        Image8 frame = toImage8(image, scene.background, a.alpha);
-        annotator.annotate(frame, scene, view, mesh.bounds);
-        writer.push(std::move(frame));
+        writer.push(finishedFrame(image, scene, view, mesh.bounds, annotator, a.alpha));
         framesJson.push_back(fj);
     }
     progress.bar("rendering", frames, frames);

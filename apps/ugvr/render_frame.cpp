@@ -63,4 +63,11 @@ nlohmann::json renderOneFrame(const RenderArgs& a, Renderer* renderer, const Tet
             {"threads", threads}};
 }
 
+Image8 finishedFrame(const Image& image, const Scene& scene, const View& view, const Bounds& meshBounds, Annotator& annotator,
+                     bool alpha) {
+    Image8 frame = toImage8(image, scene.background, alpha);
+    annotator.annotate(frame, scene, view, meshBounds);
+    return frame;
+}
+
 } // namespace ugvr::cli
