@@ -22,6 +22,7 @@ packages=(
   python3-vtk9 python3-numpy  # test fixtures written by VTK's own writers; VTK comparison benchmark
   python3-meshio        # Gmsh .msh test fixtures and fuzz seeds, written by meshio's Gmsh writers
   qemu-user valgrind    # the kernels on a processor without AVX-512, emulated (scripts/ci-other-processors.sh)
+  libcpp-httplib-dev    # ugvr serve's HTTP server (cpp-httplib)
 )
 if [[ "${UGVR_WITH_MPI:-1}" == 1 ]]; then
   packages+=(libopenmpi-dev openmpi-bin)  # distributed renderer

@@ -24,7 +24,7 @@ function(ugvr_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(sub io mesh scene integration projection merging runtime reference output cli stress bench distributed)
+foreach(sub io mesh scene integration projection merging runtime reference output cli stress bench distributed serve)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

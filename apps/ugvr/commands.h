@@ -80,6 +80,15 @@ struct BenchArgs {
 void addBenchCommand(CLI::App& app, BenchArgs& args);
 int runBench(const BenchArgs& args);
 
+// `ugvr serve` (docs/viewer.md): the mesh options, --scene, --field and --threads as `render` takes them.
+struct ServeArgs {
+    RenderArgs render;
+    std::string host = "127.0.0.1";
+    int port = 8080;
+};
+void addServeCommand(CLI::App& app, ServeArgs& args);
+int runServe(const ServeArgs& args);
+
 // --isa NAME on a subcommand, and its effect (setActiveIsa; a name the processor cannot run is a UsageError).
 void addIsaOption(CLI::App& command, std::string& isa);
 void applyIsaOption(const std::string& isa);

@@ -18,10 +18,12 @@ int main(int argc, char** argv) {
     cli::RenderArgs render, scene;
     cli::InfoArgs info;
     cli::BenchArgs bench;
+    cli::ServeArgs serve;
     cli::addRenderCommand(app, render);
     cli::addSceneCommand(app, scene);
     cli::addInfoCommand(app, info);
     cli::addBenchCommand(app, bench);
+    cli::addServeCommand(app, serve);
     // CLI11 reports "ugvr draw" as "A subcommand is required"; name the word instead.
     if (argc > 1 && argv[1][0] != '-') {
         std::string names;
@@ -54,6 +56,7 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("scene")) return cli::runScene(scene);
         if (app.got_subcommand("info")) return cli::runInfo(info);
         if (app.got_subcommand("bench")) return cli::runBench(bench);
+        if (app.got_subcommand("serve")) return cli::runServe(serve);
     } catch (const InputError& e) {
         std::fprintf(stderr, "ugvr: error: %s\n", e.what());
         return 1;
