@@ -9,6 +9,8 @@ cd "$(dirname "$0")"
 sanitizers=${UGVR_SANITIZERS-asan tsan fuzz}
 if [[ -n "$sanitizers" ]]; then export UGVR_WITH_FUZZ=1; fi  # clang and its libFuzzer runtime
 ./scripts/install-deps.sh
+./scripts/install-viewer-test-deps.sh build  # playwright-core for the viewer's browser test, into build/e2e
+export UGVR_REQUIRE_BROWSER_TEST=1           # so that this test runs here: without chromium it fails, not skips
 jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DUGVR_BUILD_TESTS=ON
 cmake --build build -j"$jobs"

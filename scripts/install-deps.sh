@@ -23,7 +23,13 @@ packages=(
   python3-meshio        # Gmsh .msh test fixtures and fuzz seeds, written by meshio's Gmsh writers
   qemu-user valgrind    # the kernels on a processor without AVX-512, emulated (scripts/ci-other-processors.sh)
   libcpp-httplib-dev    # ugvr serve's HTTP server (cpp-httplib)
+  chromium              # tests: the viewer page of ugvr serve end to end, headless (tests/serve/viewer_e2e.cjs)
 )
+# npm installs playwright-core, which drives chromium in that test (scripts/install-viewer-test-deps.sh). A Node.js
+# from elsewhere (NodeSource) brings its own npm, with which Debian's npm package conflicts: only when there is none.
+if ! command -v npm >/dev/null; then
+  packages+=(npm)
+fi
 if [[ "${UGVR_WITH_MPI:-1}" == 1 ]]; then
   packages+=(libopenmpi-dev openmpi-bin)  # distributed renderer
 fi
