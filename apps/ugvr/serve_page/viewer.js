@@ -243,6 +243,11 @@ function setupView() {
     cameraMoved();
   }, { passive: false });
   window.addEventListener('resize', () => changed('full'));
+  // h: hide or show the controls (the whole window for the image).
+  document.addEventListener('keydown', (e) => {
+    if (e.key === 'h' && !e.ctrlKey && !e.metaKey && !e.altKey && !/^(INPUT|SELECT|TEXTAREA)$/.test(e.target.tagName))
+      $('panel').hidden = !$('panel').hidden;
+  });
 }
 
 // ---- fields and colour maps ----
