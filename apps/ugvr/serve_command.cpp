@@ -17,6 +17,7 @@
 #include "scene_setup.h"
 #include "serve_gate.h"
 #include "serve_http.h"
+#include "serve_request.h"
 #include "serve_session.h"
 #include "ugvr/camera_path.h"
 #include "ugvr/error.h"
@@ -112,6 +113,7 @@ int runServe(const ServeArgs& a) {
     scene.camera = frameCamera(scene, 0);
     scene.cameraPath.clear();
     scene.orbit = OrbitSpec{};
+    withoutFiles(scene);
     const std::size_t tets = mesh.tetCount();
     ServeSession session(std::move(grid), std::move(mesh), scene, options, r.kdLevels);
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 
 #include <nlohmann/json.hpp>
 
@@ -81,6 +82,16 @@ Scene parseRequestScene(const std::string& body) {
     if (scene.surfaces.source == SurfacesSpec::Source::File) refuseFile("surfaces", "walls, boundary or none");
     if (scene.colormap && namesPresetFile(scene.colormap->spec)) refuseFile("colormap", "give a built-in colour map");
     return scene;
+}
+
+void withoutFiles(Scene& scene) {
+    if (scene.colormap && namesPresetFile(scene.colormap->spec)) scene.colormap.reset();  // its colours are resolved already
+    if (scene.surfaces.source == SurfacesSpec::Source::File) {
+        std::fprintf(stderr, "ugvr: warning: surfaces %s: the viewer shows the walls instead (a request names no file)\n",
+                     scene.surfaces.file.c_str());
+        scene.surfaces.source = SurfacesSpec::Source::Walls;
+        scene.surfaces.file.clear();
+    }
 }
 
 RenderRequestOptions parseRenderOptions(const std::string& format, const std::string& quality, const std::string& accept,

@@ -13,6 +13,10 @@ namespace ugvr::cli {
 // The scene of a request body; InputError (answered 400) for what `ugvr render --scene` would refuse, and for files.
 Scene parseRequestScene(const std::string& body);
 
+// The starting scene (--scene FILE may name files) made fit to be posted back: a preset file's colours kept as
+// colour points, a surface file replaced by the walls (with a warning on stderr).
+void withoutFiles(Scene& scene);
+
 struct RenderRequestOptions {
     ImageFormat format = ImageFormat::Png;
     int quality = 85;    // JPEG

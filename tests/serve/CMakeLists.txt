@@ -2,7 +2,7 @@
 # they run in parallel, each with a server on a free port of its own), and the viewer page in headless chromium
 # (viewer_e2e.cjs; its screenshot is left in the build folder, serve/e2e/viewer.png).
 set(mesh ${UGVR_TEST_DATA_DIR}/onera-m6-small.vtu)
-foreach(group SameBytesAsTheCommandLine RefusedRequests UnderLoad Stopping)
+foreach(group SameBytesAsTheCommandLine RefusedRequests StartingSceneWithFiles UnderLoad Stopping)
   add_test(NAME ugvr_serve_api.${group}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serve_api_test.py $<TARGET_FILE:ugvr> ${mesh}
                    ${CMAKE_CURRENT_BINARY_DIR}/api-${group} ${group})

@@ -277,6 +277,36 @@ class RefusedRequests(unittest.TestCase):
         self.assertEqual(info["scene"]["field"], "p")
 
 
+class StartingSceneWithFiles(unittest.TestCase):
+    def test_the_page_gets_a_scene_it_may_post(self):
+        # --scene may name files (a preset, a surface); the scene the page gets names none and renders.
+        with open(os.path.join(WORK, "maps.json"), "w") as f:
+            json.dump([{"Name": "Two", "ColorSpace": "RGB", "RGBPoints": [0, 0, 0, 1, 1, 1, 0, 0]}], f)
+        with open(os.path.join(WORK, "wing.stl"), "w") as f:
+            f.write("solid w\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+                    "endloop\nendfacet\nendsolid w\n")
+        probe = Server()
+        start = probe.info()["scene"]
+        probe.stop()
+        scene = dict(start, colormap="maps.json:Two", surfaces="wing.stl")
+        scene["transfer_function"] = {"opacity_points": start["transfer_function"]["opacity_points"]}
+        path = os.path.join(WORK, "with-files.json")
+        with open(path, "w") as f:
+            json.dump(scene, f)
+        server = Server("--scene", path)
+        try:
+            given = server.info()["scene"]
+            self.assertNotIn("colormap", given)
+            self.assertEqual(given["transfer_function"]["color_points"][0][1:], [0, 0, 1])
+            self.assertIn("walls", json.dumps(given["surfaces"]))
+            status, _, body = server.render(dict(given, width=40, height=30))
+            self.assertEqual(status, 200, body[:300])
+        finally:
+            code, err = server.stop()
+        self.assertEqual(code, 0)
+        self.assertIn("the viewer shows the walls instead", err)
+
+
 class UnderLoad(unittest.TestCase):
     def test_eight_clients_of_25_requests_with_random_cameras(self):
         server = Server()
