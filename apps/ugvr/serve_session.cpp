@@ -43,13 +43,14 @@ ServeSession::~ServeSession() = default;
 // Another field (or component): the mesh and the partition built again, as `ugvr render --field` would.
 void ServeSession::useField(const std::string& field, int component) {
     if (mesh_->fieldName == field && component_ == component) return;
+    // Built before the old ones go: a field the grid lacks (InputError) leaves the session as it was.
+    auto mesh = std::make_unique<TetMesh>(buildTetMesh(grid_, FieldSelection{field, component}));
+    auto partition = std::make_unique<Partition>(buildPartition(*mesh, kdLevels_ >= 0 ? kdLevels_ : defaultKdLevels(mesh->tetCount())));
     renderer_.reset();
     surfaces_.reset();
-    partition_.reset();
-    mesh_ = std::make_unique<TetMesh>(buildTetMesh(grid_, FieldSelection{field, component}));
+    partition_ = std::move(partition);
+    mesh_ = std::move(mesh);
     component_ = component;
-    partition_ = std::make_unique<Partition>(
-        buildPartition(*mesh_, kdLevels_ >= 0 ? kdLevels_ : defaultKdLevels(mesh_->tetCount())));
 }
 
 // The renderer is bound to a transfer function: a new one is made when the function or the surfaces change
@@ -57,8 +58,11 @@ void ServeSession::useField(const std::string& field, int component) {
 void ServeSession::useLook(const TransferFunctionSpec& tf, const SurfacesSpec& surfaces) {
     if (renderer_ && sameTransferFunction(tf, tf_) && sameSurfaces(surfaces, look_)) return;
     renderer_.reset();
-    if (!surfaces_ || surfaces.source != look_.source || surfaces.colorByField != look_.colorByField)
+    if (!surfaces_ || surfaces.source != surfacesLoaded_.source || surfaces.colorByField != surfacesLoaded_.colorByField) {
+        surfaces_.reset();
         surfaces_ = loadSurfaces(surfaces, *mesh_, true);
+        surfacesLoaded_ = surfaces;
+    }
     renderer_ = std::make_unique<Renderer>(*partition_, TransferFunction(tf), options_);
     renderer_->setSurfaces(surfaces_.get(), surfaces);
     tf_ = tf;

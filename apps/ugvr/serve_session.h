@@ -49,7 +49,8 @@ private:
     std::unique_ptr<TetMesh> mesh_;
     int component_ = -1;
     std::unique_ptr<Partition> partition_;
-    std::unique_ptr<SurfaceMesh> surfaces_;
+    std::unique_ptr<SurfaceMesh> surfaces_;  // none for Source::None
+    SurfacesSpec surfacesLoaded_;            // what surfaces_ was loaded for
     std::unique_ptr<Renderer> renderer_;  // built for tf_ and look_
     TransferFunctionSpec tf_;
     SurfacesSpec look_;

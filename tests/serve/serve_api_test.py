@@ -204,6 +204,9 @@ class RefusedRequests(unittest.TestCase):
 
     def test_unknown_field(self):
         self.assert_refused(json.dumps(dict(self.start, field="nope")), 400, "nope")
+        self.assert_refused(json.dumps(dict(self.start, field="U", component=7)), 400, "component")
+        status, _, _ = self.server.render(dict(self.start, width=32, height=32))
+        self.assertEqual(status, 200, "the refused field left the server unable to render")
 
     def test_no_file_may_be_named(self):
         self.assert_refused(json.dumps(dict(self.start, surfaces="/etc/passwd")), 400, "key surfaces", "names a file")
