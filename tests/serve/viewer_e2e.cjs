@@ -1,7 +1,9 @@
 // The viewer page end to end in a real browser: Playwright (playwright-core) driving Debian's chromium headless
 // against `ugvr serve`. Opens the page, waits for the first image, drags to orbit (the image changes, and once
 // still the page's full-size image is exactly what /api/render gives for the camera the page reports), drags an
-// opacity node (the image changes again), and saves a screenshot.
+// opacity node (the image changes again), then the colour map, the field, the surfaces and the legend (each a new
+// image, the same as /api/render's), checks "Copy scene JSON" and "Download PNG" against the frame on screen, and
+// saves a screenshot.
 //
 // node viewer_e2e.cjs UGVR_BINARY MESH NODE_MODULES_DIR CHROMIUM OUT_DIR
 'use strict';
@@ -115,10 +117,36 @@ async function main() {
     if (edited.png.equals(orbited.png)) fail('the image did not change after the opacity edit');
     await expectSameAsApi(server.port, edited, 'after the opacity edit');
 
+    // The other controls: each gives a scene the server renders (not a 400) and a new image, the page's own.
+    let last = edited;
+    const control = async (what, act, check) => {
+      await act();
+      const frame = await settledFrame(page, last.frames);
+      if (frame.png.equals(last.png)) fail(`${what}: the image did not change`);
+      if (check) check(JSON.parse(frame.sceneJson));
+      await expectSameAsApi(server.port, frame, what);
+      last = frame;
+    };
+    await control('colour map Viridis', () => page.selectOption('#colormap', 'Viridis'), (s) => {
+      if (s.colormap !== 'Viridis' || s.transfer_function.color_points) fail(`the colour map is not in the scene: ${JSON.stringify(s.colormap)}`);
+    });
+    const viridis = last;
+    await control('surfaces off', () => page.uncheck('#surfaces'), (s) => { if (s.surfaces !== 'none') fail(`surfaces ${s.surfaces}`); });
+    await control('surfaces on again', () => page.check('#surfaces'));
+    if (!last.png.equals(viridis.png)) fail('surfaces off and on again: not the image of before');
+    await control('legend on', () => page.check('#legend'), (s) => { if (!s.legend || s.legend.position !== 'left') fail(`the legend is not on the left: ${JSON.stringify(s.legend)}`); });
+    await page.screenshot({ path: path.join(outDir, 'viewer.png') });
+    await control('field Umag', () => page.selectOption('#field', 'Umag'), (s) => { if (s.field !== 'Umag') fail(`field ${s.field}`); });
+    await page.click('#copy');
+    const copied = await page.locator('#sceneText').inputValue();
+    if (copied !== last.sceneJson) fail('"Copy scene JSON" gave another scene than the one on screen');
+    const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download')]);
+    const downloaded = fs.readFileSync(await download.path());
+    if (!downloaded.equals(last.png)) fail('"Download PNG" gave another image than the one on screen');
+
     const stats = await page.locator('#stats').textContent();
     if (!/ms\/frame .* M tets\/s/.test(stats)) fail(`the frame time and tets/s are not shown: "${stats}"`);
-    await page.screenshot({ path: path.join(outDir, 'viewer.png') });
-    fs.writeFileSync(path.join(outDir, 'viewer-scene.json'), edited.sceneJson);
+    fs.writeFileSync(path.join(outDir, 'viewer-scene.json'), last.sceneJson);
     if (pageErrors.length) fail(`the page reported errors: ${pageErrors.join('; ')}`);
     console.log(`viewer end to end: ok (${previews - previewsBefore} previews while dragging; screenshot ${path.join(outDir, 'viewer.png')})`);
   } finally {

@@ -323,7 +323,9 @@ function setupToggles() {
   });
   legend.checked = Boolean(viewer.scene.legend) && viewer.scene.legend.enabled !== false;
   legend.addEventListener('change', () => {
-    if (legend.checked) viewer.scene.legend = viewer.startScene.legend && viewer.startScene.legend.enabled !== false ? viewer.startScene.legend : true;
+    // The scene's own legend, else one on the left: the controls cover the right of the view.
+    const own = viewer.startScene.legend && viewer.startScene.legend.enabled !== false ? viewer.startScene.legend : null;
+    if (legend.checked) viewer.scene.legend = own || { position: 'left' };
     else delete viewer.scene.legend;
     changed('full');
   });
