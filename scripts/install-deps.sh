@@ -26,7 +26,14 @@ packages=(
   python3-dev pybind11-dev  # the Python module (import ugvr): Python's headers and the C++ bindings
   python3-pytest python3-pil  # the Python module's tests (pytest), reading back the PNGs they compare
   qemu-user valgrind    # the kernels on a processor without AVX-512, emulated (scripts/ci-other-processors.sh)
+  libcpp-httplib-dev    # ugvr serve's HTTP server (cpp-httplib)
+  chromium              # tests: the viewer page of ugvr serve end to end, headless (tests/serve/viewer_e2e.cjs)
 )
+# npm installs playwright-core, which drives chromium in that test (scripts/install-viewer-test-deps.sh). A Node.js
+# from elsewhere (NodeSource) brings its own npm, with which Debian's npm package conflicts: only when there is none.
+if ! command -v npm >/dev/null; then
+  packages+=(npm)
+fi
 if [[ "${UGVR_WITH_MPI:-1}" == 1 ]]; then
   packages+=(libopenmpi-dev openmpi-bin)  # distributed renderer
 fi
