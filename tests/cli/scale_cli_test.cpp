@@ -23,6 +23,20 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Under a sanitizer the resident set holds its shadow memory and quarantine as well (three times the plain
+// build's on these meshes): the byte bounds are the plain build's, so there only the refusals are checked.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kResidentSetIsTheProgramsOwn = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+constexpr bool kResidentSetIsTheProgramsOwn = false;
+#else
+constexpr bool kResidentSetIsTheProgramsOwn = true;
+#endif
+#else
+constexpr bool kResidentSetIsTheProgramsOwn = true;
+#endif
+
 struct Ran {
     int status = -1;
     std::uint64_t maxRssBytes = 0;
@@ -160,6 +174,7 @@ const Boxes& boxes() {
 constexpr double kBytesPerTetrahedron = 100;
 
 TEST(ScaleMemory, PeakPerTetrahedronOfAMillionTetMeshStaysWithinTheBound) {
+    if (!kResidentSetIsTheProgramsOwn) GTEST_SKIP() << "a sanitizer build: its resident set is not the program's";
     const Boxes& b = boxes();
     ASSERT_GT(b.largeTets, 1000000u);
     const Ran tiny = ugvr(renderArgs(b.tiny, b.dir / "tiny.png"), b.dir);
@@ -175,6 +190,7 @@ TEST(ScaleMemory, PeakPerTetrahedronOfAMillionTetMeshStaysWithinTheBound) {
 }
 
 TEST(ScaleMemory, TheModelEstimatesTheMeasuredPeak) {
+    if (!kResidentSetIsTheProgramsOwn) GTEST_SKIP() << "a sanitizer build: its resident set is not the program's";
     const Boxes& b = boxes();
     const std::optional<ugvr::MeshCounts> counts = ugvr::declaredMeshCounts(b.large.string());
     ASSERT_TRUE(counts);
@@ -201,7 +217,9 @@ TEST(ScaleMemory, MaxMemoryRefusesTheMeshBeforeReadingIt) {
     EXPECT_NE(r.err.find("--max-memory 60M"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(b.dir / "refused.png"));
     // Refused from the header: the arrays were never read (the mesh takes over 100 MB).
-    EXPECT_LT(r.maxRssBytes, std::uint64_t{60} << 20);
+    if (kResidentSetIsTheProgramsOwn) {
+        EXPECT_LT(r.maxRssBytes, std::uint64_t{60} << 20);
+    }
     // What the message says fits does fit.
     const Ran fits = ugvr(renderArgs(b.tiny, b.dir / "fits.png", {"--max-memory", "60M"}), b.dir);
     EXPECT_EQ(fits.status, 0) << fits.err;
