@@ -2,7 +2,7 @@
 # Sets up a fresh Debian 12 machine, builds ugvr with its tests (Release) and runs every test, checks the
 # installed library and the Debian package (scripts/check-install.sh); then the
 # sanitizer and fuzzing runs (scripts/ci-sanitizers.sh: ASan+UBSan over every test, TSan over the threaded
-# renderer, 60 s per fuzz target; docs/robustness.md). UGVR_SANITIZERS="" skips those, UGVR_SANITIZERS="asan"
+# renderer, 30 s per fuzz target; docs/robustness.md). UGVR_SANITIZERS="" skips those, UGVR_SANITIZERS="asan"
 # (or "tsan", "fuzz", in any combination) picks some.
 set -euo pipefail
 cd "$(dirname "$0")"

@@ -9,13 +9,13 @@
 #
 # Environment:
 #   UGVR_SANITIZERS   which runs, in order (default "asan tsan fuzz")
-#   UGVR_FUZZ_SECONDS seconds per fuzz target (default 60)
+#   UGVR_FUZZ_SECONDS seconds per fuzz target (default 30: eleven targets; longer runs are done by hand)
 #   UGVR_JOBS         parallel build and test jobs (default: nproc)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${UGVR_SANITIZERS:-asan tsan fuzz}
 jobs=${UGVR_JOBS:-$(nproc)}
-fuzz_seconds=${UGVR_FUZZ_SECONDS:-60}
+fuzz_seconds=${UGVR_FUZZ_SECONDS:-30}
 
 # Reports go to stderr (so ctest --output-on-failure shows them) and stop the process at the first one.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:abort_on_error=0}

@@ -7,6 +7,9 @@ foreach(group SameBytesAsTheCommandLine RefusedRequests StartingSceneWithFiles U
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serve_api_test.py $<TARGET_FILE:ugvr> ${mesh}
                    ${CMAKE_CURRENT_BINARY_DIR}/api-${group} ${group})
   set_tests_properties(ugvr_serve_api.${group} PROPERTIES TIMEOUT 900)
+  if(UGVR_SANITIZE)
+    set_tests_properties(ugvr_serve_api.${group} PROPERTIES ENVIRONMENT UGVR_SANITIZED=1)
+  endif()
 endforeach()
 add_test(NAME ugvr_serve_viewer_e2e
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_e2e.sh $<TARGET_FILE:ugvr> ${mesh} ${PROJECT_BINARY_DIR}

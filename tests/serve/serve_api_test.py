@@ -19,6 +19,9 @@ import time
 import unittest
 
 UGVR, MESH, WORK = sys.argv[1:4]
+# A sanitizer build (tests/serve/CMakeLists.txt says so): frames take ten times as long, and the resident set holds
+# AddressSanitizer's quarantine of freed memory (a leak is LeakSanitizer's finding at exit instead).
+SANITIZED = os.environ.get("UGVR_SANITIZED") == "1"
 THREADS = "2"  # the server and `ugvr render` alike: the same renderer configuration
 
 
@@ -346,7 +349,8 @@ class UnderLoad(unittest.TestCase):
             self.assertEqual(len(results), 200)
             self.assertEqual([r for r in results if r != (200, b"\x89PNG\r\n\x1a\n")], [])
             growth = server.rss_kib() - rss_before
-            self.assertLess(growth, 150 * 1024, "the server's memory grew by %d KiB over 200 requests" % growth)
+            if not SANITIZED:
+                self.assertLess(growth, 150 * 1024, "the server's memory grew by %d KiB over 200 requests" % growth)
             self.assertIsNone(server.proc.poll())
         finally:
             code, err = server.stop()
@@ -362,7 +366,8 @@ class UnderLoad(unittest.TestCase):
                 status, _, _ = server.render(scene, headers={"X-Ugvr-Client": client})
                 answers[name] = (status, time.monotonic())
 
-            big = threading.Thread(target=post, args=("big", dict(start, width=2048, height=2048), "other"))
+            side = 1024 if SANITIZED else 2048  # long enough to queue behind, well within the 30 s a request may wait
+            big = threading.Thread(target=post, args=("big", dict(start, width=side, height=side), "other"))
             big.start()
             time.sleep(0.3)  # the large frame is being rendered: the next requests wait
             small, sent = [], []
