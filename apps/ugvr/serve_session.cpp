@@ -48,6 +48,7 @@ void ServeSession::useField(const std::string& field, int component) {
     auto partition = std::make_unique<Partition>(buildPartition(*mesh, kdLevels_ >= 0 ? kdLevels_ : defaultKdLevels(mesh->tetCount())));
     renderer_.reset();
     surfaces_.reset();
+    checkedTf_.reset();
     partition_ = std::move(partition);
     mesh_ = std::move(mesh);
     component_ = component;
@@ -69,6 +70,14 @@ void ServeSession::useLook(const TransferFunctionSpec& tf, const SurfacesSpec& s
     look_ = surfaces;
 }
 
+const std::vector<std::string>& ServeSession::transferFunctionWarnings(const TransferFunctionSpec& tf) {
+    if (checkedTf_ && sameTransferFunction(tf, *checkedTf_)) return tfWarnings_;
+    tfWarnings_ = checkTransferFunction(*mesh_, tf);
+    for (std::string& w : checkFirstCellOpacity(*mesh_, tf)) tfWarnings_.push_back(std::move(w));
+    checkedTf_ = tf;
+    return tfWarnings_;
+}
+
 RenderedImage ServeSession::render(Scene scene, ImageFormat format, int jpegQuality) {
     if (scene.field.empty()) throw UsageError("no field to render: give the scene's \"field\"");
     if (scene.orbit.frames != 1)
@@ -78,8 +87,7 @@ RenderedImage ServeSession::render(Scene scene, ImageFormat format, int jpegQual
     resolveColormap(scene, mesh_->scalarMin, mesh_->scalarMax);  // the scene's colormap over the field's range
     validateScene(scene, "request");
     RenderedImage out;
-    out.warnings = checkTransferFunction(*mesh_, scene.transferFunction);
-    for (std::string& w : checkFirstCellOpacity(*mesh_, scene.transferFunction)) out.warnings.push_back(std::move(w));
+    out.warnings = transferFunctionWarnings(scene.transferFunction);
     useLook(scene.transferFunction, scene.surfaces);
 
     const View view = makeView(frameCamera(scene, 0), scene.width, scene.height);

@@ -5,6 +5,7 @@
 // thread-safe: the RenderGate lets one request in at a time.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,7 @@ public:
 private:
     void useField(const std::string& field, int component);
     void useLook(const TransferFunctionSpec& tf, const SurfacesSpec& surfaces);
+    const std::vector<std::string>& transferFunctionWarnings(const TransferFunctionSpec& tf);
 
     RawGrid grid_;
     RenderOptions options_;
@@ -54,6 +56,10 @@ private:
     std::unique_ptr<Renderer> renderer_;  // built for tf_ and look_
     TransferFunctionSpec tf_;
     SurfacesSpec look_;
+    // The scene checks scan the whole mesh (as long as a small frame): made again only when the transfer
+    // function or the field changes, not for each camera of a drag.
+    std::optional<TransferFunctionSpec> checkedTf_;
+    std::vector<std::string> tfWarnings_;
     Image image_;  // reused from frame to frame
     std::string info_;
 };
