@@ -22,35 +22,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Ran {
-    int status = -1;
-    std::string out, err;
-};
+using Ran = ugvr::test::ProgramRun;
 
-std::string readFile(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-std::string quoted(const std::string& s) {
-    std::string q = "'";
-    q.append(s);
-    q.push_back('\'');
-    return q;
-}
+std::string readFile(const fs::path& p) { return ugvr::test::fileContents(p); }
 
 Ran ugvr(const std::vector<std::string>& args, const ugvr::test::TempDir& dir) {
-    std::string cmd = quoted(UGVR_BINARY);
-    for (const std::string& a : args) cmd.append(" ").append(quoted(a));
-    cmd.append(" >").append(quoted((dir / "stdout.txt").string())).append(" 2>").append(quoted((dir / "stderr.txt").string()));
-    Ran r;
-    const int s = std::system(cmd.c_str());
-    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-    r.out = readFile(dir / "stdout.txt");
-    r.err = readFile(dir / "stderr.txt");
-    return r;
+    return ugvr::test::runProgram(UGVR_BINARY, args, dir);
 }
 
 const std::vector<std::string> kSmall{"--width", "128", "--height", "96", "--threads", "2", "--quiet"};

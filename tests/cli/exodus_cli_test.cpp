@@ -20,36 +20,13 @@ namespace {
 constexpr int kSteps = 3;
 const std::vector<std::string> kSmall{"--width", "96", "--height", "72", "--threads", "2", "--quiet"};
 
-struct Ran {
-    int status = -1;
-    std::string out, err;
-};
+using Ran = ugvr::test::ProgramRun;
 
-std::string readFile(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-// Appended in place: GCC 12's -Wrestrict mistakes operator+ on a temporary for an overlapping copy.
-std::string quoted(const std::string& s) {
-    std::string q = "'";
-    q.append(s);
-    q.push_back('\'');
-    return q;
-}
+std::string readFile(const fs::path& p) { return ugvr::test::fileContents(p); }
+std::string quoted(const std::string& s) { return ugvr::test::shellQuoted(s); }
 
 Ran ugvr(const std::vector<std::string>& args, const ugvr::test::TempDir& dir) {
-    std::string cmd = quoted(UGVR_BINARY);
-    for (const std::string& a : args) cmd.append(" ").append(quoted(a));
-    cmd.append(" >").append(quoted((dir / "stdout.txt").string())).append(" 2>").append(quoted((dir / "stderr.txt").string()));
-    Ran r;
-    const int s = std::system(cmd.c_str());
-    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-    r.out = readFile(dir / "stdout.txt");
-    r.err = readFile(dir / "stderr.txt");
-    return r;
+    return ugvr::test::runProgram(UGVR_BINARY, args, dir);
 }
 
 // The files, written once; nullptr without python3-vtk9.

@@ -1,6 +1,11 @@
 #include "test_support.h"
 
+#include <sys/wait.h>
+
 #include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <random>
 #include <system_error>
 #include <unistd.h>
@@ -30,6 +35,34 @@ TempDir::TempDir() {
 TempDir::~TempDir() {
     std::error_code ec;
     std::filesystem::remove_all(path_, ec);
+}
+
+std::string fileContents(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// Appended in place: GCC 12's -Wrestrict mistakes operator+ on a temporary for an overlapping copy.
+std::string shellQuoted(const std::string& s) {
+    std::string q = "'";
+    q.append(s);
+    q.push_back('\'');
+    return q;
+}
+
+ProgramRun runProgram(const std::string& binary, const std::vector<std::string>& args, const TempDir& dir) {
+    std::string cmd = shellQuoted(binary);
+    for (const std::string& a : args) cmd.append(" ").append(shellQuoted(a));
+    cmd.append(" >").append(shellQuoted((dir / "stdout.txt").string()));
+    cmd.append(" 2>").append(shellQuoted((dir / "stderr.txt").string()));
+    ProgramRun r;
+    const int s = std::system(cmd.c_str());
+    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+    r.out = fileContents(dir / "stdout.txt");
+    r.err = fileContents(dir / "stderr.txt");
+    return r;
 }
 
 } // namespace ugvr::test
