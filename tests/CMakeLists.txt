@@ -6,7 +6,7 @@ set(UGVR_TEST_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
 set(UGVR_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data)
 set(UGVR_BENCH_SCENES_DIR ${PROJECT_SOURCE_DIR}/bench/scenes)
 
-add_library(ugvr_test_support STATIC support/test_support.cpp support/test_meshes.cpp)
+add_library(ugvr_test_support STATIC support/test_support.cpp support/test_meshes.cpp support/program_run.cpp)
 target_include_directories(ugvr_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ugvr_test_support PUBLIC ugvr_core GTest::gtest)
 target_compile_definitions(ugvr_test_support PUBLIC

@@ -20,7 +20,7 @@ using Ran = ugvr::test::ProgramRun;
 std::string readFile(const fs::path& p) { return ugvr::test::fileContents(p); }
 
 Ran ugvr(const std::vector<std::string>& args, const ugvr::test::TempDir& dir) {
-    return ugvr::test::runProgram(UGVR_BINARY, args, dir);
+    return ugvr::test::runProgram(UGVR_BINARY, args, dir.path());
 }
 
 int warningCount(const std::string& err) {

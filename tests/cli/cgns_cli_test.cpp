@@ -27,7 +27,7 @@ using Ran = ugvr::test::ProgramRun;
 std::string readFile(const fs::path& p) { return ugvr::test::fileContents(p); }
 
 Ran ugvr(const std::vector<std::string>& args, const ugvr::test::TempDir& dir) {
-    return ugvr::test::runProgram(UGVR_BINARY, args, dir);
+    return ugvr::test::runProgram(UGVR_BINARY, args, dir.path());
 }
 
 const std::vector<std::string> kSmall{"--width", "128", "--height", "96", "--threads", "2", "--quiet"};

@@ -3,14 +3,10 @@
 // truncated or replaced; a multi-frame run that fails at frame k keeps frames 0..k-1; odd but legal input renders
 // the background and warns. The cases are data (cases.json over the files of corpus/, made by make_corpus.py);
 // this file runs the built `ugvr` binary on each, as a user would, and checks what it did.
-#include <fcntl.h>
-#include <signal.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,12 +18,12 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "program_run.h"
 #include "ugvr/image.h"
 
 namespace fs = std::filesystem;
@@ -52,53 +48,13 @@ void writeFile(const fs::path& p, const std::string& bytes) {
     out << bytes;
 }
 
-struct RunResult {
-    int status = -1;      // exit status, or -1 when killed by a signal
-    int signal = 0;
-    bool timedOut = false;
-    std::string out, err;
-};
+using RunResult = ugvr::test::ProgramRun;
 
 // Runs the ugvr binary with `args`, stdout and stderr captured, killed after kTimeoutSeconds.
 RunResult runUgvr(const std::vector<std::string>& args, const fs::path& captureDir) {
-    const fs::path outFile = captureDir / "stdout.txt", errFile = captureDir / "stderr.txt";
-    std::vector<std::string> all{UGVR_BINARY};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        const int o = ::open(outFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        const int e = ::open(errFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (o < 0 || e < 0) ::_exit(127);
-        ::dup2(o, 1);
-        ::dup2(e, 2);
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
-    RunResult r;
-    if (pid < 0) return r;
-    const auto t0 = std::chrono::steady_clock::now();
-    int wstatus = 0;
-    for (;;) {
-        const pid_t w = ::waitpid(pid, &wstatus, WNOHANG);
-        if (w == pid) break;
-        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > kTimeoutSeconds) {
-            ::kill(pid, SIGKILL);
-            ::waitpid(pid, &wstatus, 0);
-            r.timedOut = true;
-            break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    if (WIFEXITED(wstatus)) r.status = WEXITSTATUS(wstatus);
-    if (WIFSIGNALED(wstatus)) r.signal = WTERMSIG(wstatus);
-    r.out = readFile(outFile);
-    r.err = readFile(errFile);
-    fs::remove(outFile);
-    fs::remove(errFile);
-    return r;
+    ugvr::test::RunOptions options;
+    options.timeoutSeconds = kTimeoutSeconds;
+    return ugvr::test::runProgram(UGVR_BINARY, args, captureDir, options);
 }
 
 std::vector<std::string> lines(const std::string& text) {

@@ -26,7 +26,7 @@ std::string readFile(const fs::path& p) { return ugvr::test::fileContents(p); }
 std::string quoted(const std::string& s) { return ugvr::test::shellQuoted(s); }
 
 Ran ugvr(const std::vector<std::string>& args, const ugvr::test::TempDir& dir) {
-    return ugvr::test::runProgram(UGVR_BINARY, args, dir);
+    return ugvr::test::runProgram(UGVR_BINARY, args, dir.path());
 }
 
 // The files, written once; nullptr without python3-vtk9.

@@ -23,6 +23,7 @@
 
 #include <gtest/gtest.h>
 
+#include "program_run.h"
 #include "ugvr/image.h"
 
 namespace fs = std::filesystem;
@@ -73,57 +74,12 @@ std::string frameName(const std::string& stem, int k) {
     return buf;
 }
 
-struct Limits {
-    long long fileSize = -1;  // RLIMIT_FSIZE in bytes, -1: none (SIGXFSZ ignored: writes fail with EFBIG)
-    std::vector<std::pair<std::string, std::string>> env;
-    double seconds = 300;  // killed after this long
-};
-
-struct Outcome {
-    int status = -1;
-    bool timedOut = false;
-    double seconds = 0;
-    std::string out, err;
-};
+using Limits = ugvr::test::RunOptions;
+using Outcome = ugvr::test::ProgramRun;
 
 // Runs ugvr `args` under `limits`, stdout and stderr captured beside the output folder.
 Outcome runUgvr(const std::vector<std::string>& args, const Folder& f, const Limits& limits = {}) {
-    const std::string o = (f.dir() / "stdout").string(), e = (f.dir() / "stderr").string();
-    std::vector<std::string> all{UGVR_BINARY};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const auto t0 = std::chrono::steady_clock::now();
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        if (!std::freopen("/dev/null", "r", stdin) || !std::freopen(o.c_str(), "w", stdout) || !std::freopen(e.c_str(), "w", stderr))
-            ::_exit(127);
-        for (const auto& [name, value] : limits.env) ::setenv(name.c_str(), value.c_str(), 1);
-        if (limits.fileSize >= 0) {
-            ::signal(SIGXFSZ, SIG_IGN);
-            const rlimit r{static_cast<rlim_t>(limits.fileSize), static_cast<rlim_t>(limits.fileSize)};
-            if (::setrlimit(RLIMIT_FSIZE, &r) != 0) ::_exit(126);
-        }
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
-    Outcome r;
-    int ws = 0;
-    while (::waitpid(pid, &ws, WNOHANG) != pid) {
-        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > limits.seconds) {
-            ::kill(pid, SIGKILL);
-            ::waitpid(pid, &ws, 0);
-            r.timedOut = true;
-            break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
-    r.out = readFile(o);
-    r.err = readFile(e);
-    return r;
+    return ugvr::test::runProgram(UGVR_BINARY, args, f.dir(), limits);
 }
 
 std::vector<std::string> render(const fs::path& out, const std::vector<std::string>& extra) {
@@ -155,7 +111,7 @@ TEST(OutputPipeline, FailureAtFrameKKeepsEarlierFramesAndStopsTheRenderer) {
     std::vector<std::string> many = size;
     many.insert(many.end(), {"--frames", "100000"});
     Limits limits;
-    limits.seconds = 120;
+    limits.timeoutSeconds = 120;
     const Outcome r = runUgvr(render(f / "f.png", many), f, limits);
     ASSERT_FALSE(r.timedOut) << "the renderer went on after the failing frame";
     EXPECT_EQ(r.status, 1) << r.err;
@@ -189,7 +145,7 @@ TEST(OutputPipeline, DiskFullAtFrameKKeepsEarlierFramesWhole) {
     ASSERT_GT(failAt, 0) << "no frame of the orbit is larger than all before it: pick another orbit";
 
     Limits limits;
-    limits.fileSize = largest;
+    limits.fileSizeLimit = largest;
     const Outcome r = runUgvr(render(f / "f.png", orbit), f, limits);
     EXPECT_FALSE(r.timedOut);
     EXPECT_EQ(r.status, 1) << r.err;
@@ -210,7 +166,7 @@ TEST(OutputPipeline, VideoThatCannotBeWrittenLeavesNoFile) {
         Folder f;
         const fs::path video = f / (std::string("v.") + ext);
         Limits limits;
-        limits.fileSize = 2048;
+        limits.fileSizeLimit = 2048;
         const Outcome r = runUgvr(render(video, {"--orbit", "48", "--width", "128", "--height", "96"}), f, limits);
         EXPECT_FALSE(r.timedOut);
         EXPECT_EQ(r.status, 1) << r.err;

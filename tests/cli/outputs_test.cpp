@@ -25,6 +25,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "program_run.h"
 #include "ugvr/image.h"
 
 namespace fs = std::filesystem;
@@ -92,11 +93,7 @@ pid_t spawn(const std::string& program, const std::vector<std::string>& args, co
     return pid;
 }
 
-struct Outcome {
-    int status = -1;
-    bool timedOut = false;
-    std::string out, err;
-};
+using Outcome = ugvr::test::ProgramRun;
 
 // Waits for `pid` (killed after `seconds`).
 int waitFor(pid_t pid, double seconds, bool& timedOut) {
@@ -114,16 +111,12 @@ int waitFor(pid_t pid, double seconds, bool& timedOut) {
     return WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
 }
 
-// Runs `program args` (stdin from `in`), stdout and stderr captured in `capture`.
+// Runs `program args` (stdin from the file `in`, if given), stdout and stderr captured in `capture`.
 Outcome run(const std::string& program, const std::vector<std::string>& args, const fs::path& capture, const std::string& in = "") {
-    const std::string o = (capture / ".stdout").string(), e = (capture / ".stderr").string();
-    Outcome r;
-    r.status = waitFor(spawn(program, args, in, o, e), 120, r.timedOut);
-    r.out = readFile(o);
-    r.err = readFile(e);
-    fs::remove(o);
-    fs::remove(e);
-    return r;
+    ugvr::test::RunOptions options;
+    options.stdinFile = in;
+    options.timeoutSeconds = 120;
+    return ugvr::test::runProgram(program, args, capture, options);
 }
 
 std::vector<std::string> render(const std::string& out, std::vector<std::string> extra = {}, const std::string& scene = kScene) {

@@ -4,11 +4,6 @@
 // meshes are written at test time (a box of cubes, six tetrahedra each, as raw appended .vtu).
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -37,46 +32,13 @@ constexpr bool kResidentSetIsTheProgramsOwn = true;
 constexpr bool kResidentSetIsTheProgramsOwn = true;
 #endif
 
-struct Ran {
-    int status = -1;
-    std::uint64_t maxRssBytes = 0;
-    std::string err;
-};
+using Ran = ugvr::test::ProgramRun;
 
-std::string readFile(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-// Runs ugvr with `args`, stderr to a file; its own maximum resident set size from wait4 (not the test's, not other
-// children's).
+// Runs ugvr with `args`; Ran::maxRssBytes is its own peak resident set.
 Ran ugvr(const std::vector<std::string>& args, const ugvr::test::TempDir& dir) {
-    const fs::path errPath = dir / "stderr.txt";
-    std::vector<std::string> argv{UGVR_BINARY};
-    argv.insert(argv.end(), args.begin(), args.end());
-    std::vector<char*> cargv;
-    for (std::string& a : argv) cargv.push_back(a.data());
-    cargv.push_back(nullptr);
-    const pid_t pid = fork();
-    if (pid == 0) {
-        const int fd = open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) dup2(fd, 2);
-        const int null = open("/dev/null", O_WRONLY);
-        if (null >= 0) dup2(null, 1);
-        execv(cargv[0], cargv.data());
-        _exit(127);
-    }
-    Ran r;
-    int status = 0;
-    rusage usage{};
-    if (pid > 0 && wait4(pid, &status, 0, &usage) == pid) {
-        r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.maxRssBytes = static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;  // Linux: kilobytes
-    }
-    r.err = readFile(errPath);
-    return r;
+    ugvr::test::RunOptions options;
+    options.timeoutSeconds = 1800;  // the large meshes under a sanitizer take minutes; a hang is still caught
+    return ugvr::test::runProgram(UGVR_BINARY, args, dir.path(), options);
 }
 
 template <class T>

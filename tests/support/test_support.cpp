@@ -52,17 +52,4 @@ std::string shellQuoted(const std::string& s) {
     return q;
 }
 
-ProgramRun runProgram(const std::string& binary, const std::vector<std::string>& args, const TempDir& dir) {
-    std::string cmd = shellQuoted(binary);
-    for (const std::string& a : args) cmd.append(" ").append(shellQuoted(a));
-    cmd.append(" >").append(shellQuoted((dir / "stdout.txt").string()));
-    cmd.append(" 2>").append(shellQuoted((dir / "stderr.txt").string()));
-    ProgramRun r;
-    const int s = std::system(cmd.c_str());
-    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-    r.out = fileContents(dir / "stdout.txt");
-    r.err = fileContents(dir / "stderr.txt");
-    return r;
-}
-
 } // namespace ugvr::test

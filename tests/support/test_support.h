@@ -1,6 +1,8 @@
 #pragma once
 // Small helpers shared by the tests: where the data lives, temporary folders.
 #include <filesystem>
+
+#include "program_run.h"
 #include <string>
 #include <vector>
 
@@ -31,13 +33,5 @@ private:
 std::string fileContents(const std::filesystem::path& p);
 // S in single quotes for the shell (the paths and arguments the tests pass hold no quote).
 std::string shellQuoted(const std::string& s);
-
-// A program run through the shell: its exit status (-1 when it did not exit) and what it wrote.
-struct ProgramRun {
-    int status = -1;
-    std::string out, err;
-};
-// Runs BINARY ARGS..., its standard output and error going to stdout.txt and stderr.txt in DIR.
-ProgramRun runProgram(const std::string& binary, const std::vector<std::string>& args, const TempDir& dir);
 
 } // namespace ugvr::test
