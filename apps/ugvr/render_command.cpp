@@ -113,6 +113,85 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     addDistributedOptions(*cmd, a);
 }
 
+// What one `ugvr render` run built and measured, for its statistics file and its summary line.
+struct RenderedRun {
+    const TetMesh& mesh;
+    const Partition& partition;
+    const RenderOptions& opt;
+    const Renderer* renderer;  // null with --reference
+    const SurfaceMesh* surfaces;
+    double loadMs, readMs, preprocessMs, surfacesMs, medianFrameMs;
+    [[nodiscard]] double tetsPerSecond() const { return medianFrameMs > 0 ? mesh.tetCount() / (medianFrameMs / 1000.0) : 0; }
+};
+
+void writeRenderStats(const RenderArgs& a, const Scene& scene, const RenderedRun& run, nlohmann::json framesJson) {
+    const TetMesh& mesh = run.mesh;
+    const Partition& partition = run.partition;
+    const RenderOptions& opt = run.opt;
+    const Renderer* renderer = run.renderer;
+    const SurfaceMesh* surfaces = run.surfaces;
+    const PartitionStats& ps = partition.stats();
+    nlohmann::json j = {
+        {"input", a.input},
+        {"scene", a.scene},
+        {"field", scene.field},
+        {"width", scene.width},
+        {"height", scene.height},
+        {"renderer", a.reference ? "reference" : "pipeline"},
+        {"kernels", isaName(activeIsa())},
+        {"processor_features", cpuFeatures()},
+        {"tets", mesh.tetCount()},
+        {"points", mesh.pointCount()},
+        {"cells_in", mesh.report.cellsIn},
+        {"dropped_cells", mesh.report.skippedCells + mesh.report.degenerateDropped},
+        {"skipped_cells", mesh.report.skippedCells},
+        {"degenerate_dropped", mesh.report.degenerateDropped},
+        {"inverted_fixed", mesh.report.invertedFixed},
+        {"blocks", ps.blocks},
+        {"kd_levels", partition.levels()},
+        {"storage_overhead_pct", ps.storageOverheadPct},
+        {"vertex_duplication_pct", ps.vertexDuplicationPct},
+        {"projectors", opt.projectors},
+        {"mergers", opt.pipeline.mergers},
+        {"parallelism", opt.imageSpace ? "image" : "object"},
+        {"buffer_size", opt.pipeline.bufferSize},
+        {"merger_queue_size", opt.pipeline.mergerQueueSize},
+        {"pool", opt.pipeline.usePool},
+        {"pool_bytes", renderer ? renderer->poolBytes() : std::size_t{0}},
+        {"queue_order", a.queueOrder},
+        {"cell_order", a.cellOrder},
+        {"early_termination", opt.earlyTermination},
+        {"segment_bytes", raySegmentBytes()},
+        {"load_ms", run.loadMs},
+        {"read_ms", run.readMs},
+        {"preprocess_ms", run.preprocessMs},
+        {"surfaces", surfaces ? surfaces->origin : std::string("none")},
+        {"surface_triangles", surfaces ? surfaces->triangleCount() : std::size_t{0}},
+        {"surfaces_ms", run.surfacesMs},
+        {"frames", framesJson},
+        {"frame_ms_median", run.medianFrameMs},
+        {"tets_per_second", run.tetsPerSecond()},
+    };
+    writeTextAtomically(a.stats, j.dump(2) + "\n");
+}
+
+void printRenderSummary(const RenderArgs& a, const Scene& scene, const RenderedRun& run, const OutputSettings& output) {
+    const RenderOptions& opt = run.opt;
+    std::string how = "reference renderer";
+    if (!a.reference) {
+        how = opt.imageSpace ? std::to_string(opt.projectors) + " threads on image bands"
+                             : std::to_string(opt.projectors) + " projectors + " +
+                                   (opt.pipeline.mergers > 0 ? std::to_string(opt.pipeline.mergers) + " mergers" : std::string("merging"));
+        how += std::string(", ") + isaName(activeIsa()) + " kernels";
+    }
+    const int frames = scene.orbit.frames;
+    std::fprintf(output.kind == OutputKind::PngStdout ? stderr : stdout,
+                 "ugvr: %s: %zu tets, %zu blocks (k-d %d), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, %s -> %s\n",
+                 a.input.c_str(), run.mesh.tetCount(), run.partition.stats().blocks, run.partition.levels(), scene.width,
+                 scene.height, frames, frames == 1 ? "" : "s", run.medianFrameMs, run.tetsPerSecond() / 1e6, how.c_str(),
+                 outputDescription(output).c_str());
+}
+
 int runRender(const RenderArgs& a) {
     applyIsaOption(a.isa);
     if (distributedRender(a)) return runRenderDistributed(a);
@@ -179,65 +258,9 @@ int runRender(const RenderArgs& a) {
     writer.finish();
     progress.finishBar();
 
-    const double med = median(frameMs);
-    const double tetsPerSecond = med > 0 ? mesh.tetCount() / (med / 1000.0) : 0;
-    if (!a.stats.empty()) {
-        const PartitionStats& ps = partition.stats();
-        nlohmann::json j = {
-            {"input", a.input},
-            {"scene", a.scene},
-            {"field", scene.field},
-            {"width", scene.width},
-            {"height", scene.height},
-            {"renderer", a.reference ? "reference" : "pipeline"},
-            {"kernels", isaName(activeIsa())},
-            {"processor_features", cpuFeatures()},
-            {"tets", mesh.tetCount()},
-            {"points", mesh.pointCount()},
-            {"cells_in", mesh.report.cellsIn},
-            {"dropped_cells", mesh.report.skippedCells + mesh.report.degenerateDropped},
-            {"skipped_cells", mesh.report.skippedCells},
-            {"degenerate_dropped", mesh.report.degenerateDropped},
-            {"inverted_fixed", mesh.report.invertedFixed},
-            {"blocks", ps.blocks},
-            {"kd_levels", partition.levels()},
-            {"storage_overhead_pct", ps.storageOverheadPct},
-            {"vertex_duplication_pct", ps.vertexDuplicationPct},
-            {"projectors", opt.projectors},
-            {"mergers", opt.pipeline.mergers},
-            {"parallelism", opt.imageSpace ? "image" : "object"},
-            {"buffer_size", opt.pipeline.bufferSize},
-            {"merger_queue_size", opt.pipeline.mergerQueueSize},
-            {"pool", opt.pipeline.usePool},
-            {"pool_bytes", renderer ? renderer->poolBytes() : std::size_t{0}},
-            {"queue_order", a.queueOrder},
-            {"cell_order", a.cellOrder},
-            {"early_termination", opt.earlyTermination},
-            {"segment_bytes", raySegmentBytes()},
-            {"load_ms", loadMs},
-            {"read_ms", readMs},
-            {"preprocess_ms", preprocessMs},
-            {"surfaces", surfaces ? surfaces->origin : std::string("none")},
-            {"surface_triangles", surfaces ? surfaces->triangleCount() : std::size_t{0}},
-            {"surfaces_ms", surfacesMs},
-            {"frames", framesJson},
-            {"frame_ms_median", med},
-            {"tets_per_second", tetsPerSecond},
-        };
-        writeTextAtomically(a.stats, j.dump(2) + "\n");
-    }
-    if (!a.quiet) {
-        std::fprintf(output.kind == OutputKind::PngStdout ? stderr : stdout, "ugvr: %s: %zu tets, %zu blocks (k-d %d), %dx%d, %d frame%s, %.1f ms/frame median, %.2f M tets/s, %s%s -> %s\n",
-                    a.input.c_str(), mesh.tetCount(), partition.stats().blocks, partition.levels(), scene.width,
-                    scene.height, frames, frames == 1 ? "" : "s", med, tetsPerSecond / 1e6,
-                    a.reference        ? "reference renderer"
-                    : opt.imageSpace ? (std::to_string(opt.projectors) + " threads on image bands").c_str()
-                                     : (std::to_string(opt.projectors) + " projectors + " +
-                                        (opt.pipeline.mergers > 0 ? std::to_string(opt.pipeline.mergers) + " mergers" : std::string("merging")))
-                                           .c_str(),
-                    a.reference ? "" : (std::string(", ") + isaName(activeIsa()) + " kernels").c_str(),
-                    outputDescription(output).c_str());
-    }
+    const RenderedRun run{mesh, partition, opt, renderer.get(), surfaces.get(), loadMs, readMs, preprocessMs, surfacesMs, median(frameMs)};
+    if (!a.stats.empty()) writeRenderStats(a, scene, run, std::move(framesJson));
+    if (!a.quiet) printRenderSummary(a, scene, run, output);
     return 0;
 }
 
