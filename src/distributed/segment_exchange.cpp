@@ -294,7 +294,7 @@ struct SegmentExchange::Impl {
                 if (!culling.visible(jobs[j], setup)) continue;
                 const CellBlock& block = partition.blocks()[static_cast<std::size_t>(jobs[j])];
                 StagedSink<Sink> staged(self.sink, setup.view->width);
-                self.projector.projectBlock(block, setup, staged, cellOrderFor(options.cellOrder, self.projector, block, setup));
+                self.projector.projectBlock(block, setup, staged, cellOrderFor(options.cellOrder, self.projector, culling, jobs[j], block, setup));
             }
             self.sink.flush();
             self.tets = self.projector.counters.tets;

@@ -76,10 +76,37 @@ float nearestRayDepth(const Bounds& box, const View& view) {
     return static_cast<float>(std::max(0.0, d * (1 - kDepthBoundMargin)));
 }
 
-bool visibilityOrderPays(const CellBlock& block, const PixelWindow& footprint) {
-    if (footprint.row0 > footprint.row1 || footprint.col0 > footprint.col1 || block.tetCount() == 0) return false;
+bool visibilityOrderPays(double cellAreaShare, const PixelWindow& footprint) {
+    if (footprint.row0 > footprint.row1 || footprint.col0 > footprint.col1) return false;
     const double pixels = double(footprint.row1 - footprint.row0 + 1) * double(footprint.col1 - footprint.col0 + 1);
-    return pixels > kVisibilityOrderThreshold * std::cbrt(double(block.tetCount()) * double(block.tetCount()));
+    return pixels * cellAreaShare > kVisibilityOrderThreshold;
+}
+
+double blockCellAreaShare(const CellBlock& block) {
+    const double dx = block.bounds.hi[0] - block.bounds.lo[0], dy = block.bounds.hi[1] - block.bounds.lo[1],
+                 dz = block.bounds.hi[2] - block.bounds.lo[2];
+    const double boxArea = 2 * (dx * dy + dy * dz + dz * dx);
+    const std::size_t tets = block.tetCount();
+    if (tets == 0 || !(boxArea > 0)) return 0;
+    // A mean over evenly spaced tetrahedra (at most about kSamples): cheap for any block, and a measure that
+    // needs no more precision than this.
+    constexpr std::size_t kSamples = 512;
+    const std::size_t stride = std::max<std::size_t>(1, tets / kSamples);
+    double area = 0;  // twice the sampled tetrahedra's surface
+    std::size_t sampled = 0;
+    for (std::size_t t = 0; t < tets; t += stride, ++sampled) {
+        std::uint32_t v[4];
+        for (int k = 0; k < 4; ++k)
+            v[k] = block.wideIndices() ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
+        const Vec3 p[4] = {{block.x[v[0]], block.y[v[0]], block.z[v[0]]}, {block.x[v[1]], block.y[v[1]], block.z[v[1]]},
+                           {block.x[v[2]], block.y[v[2]], block.z[v[2]]}, {block.x[v[3]], block.y[v[3]], block.z[v[3]]}};
+        for (int f = 0; f < 4; ++f) {
+            const Vec3& a = p[(f + 1) & 3];
+            const Vec3 e1 = p[(f + 2) & 3] - a, e2 = p[(f + 3) & 3] - a;
+            area += length(cross(e1, e2));
+        }
+    }
+    return area / 2 / double(sampled) / boxArea;
 }
 
 BlockCulling::BlockCulling(const Partition& partition, const TransferFunction& tf, bool skipInvisible)
@@ -91,6 +118,7 @@ BlockCulling::BlockCulling(const Partition& partition, const TransferFunction& t
             all.hi[a] = std::max(all.hi[a], b.bounds.hi[a]);
         }
         maxTau_.push_back(tf.maxTau(b.scalarMin, b.scalarMax));
+        cellAreaShare_.push_back(blockCellAreaShare(b));
     }
     if (!partition.blocks().empty()) {
         const double dx = all.hi[0] - all.lo[0], dy = all.hi[1] - all.lo[1], dz = all.hi[2] - all.lo[2];

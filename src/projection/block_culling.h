@@ -28,23 +28,19 @@ float nearestRayDepth(const Bounds& box, const View& view);
 // Whether sorting a block's tetrahedra into visibility order (VisibilitySorter) is likely to pay for itself
 // this frame, given its footprint. Sorting costs a fixed amount per tetrahedron; it saves merging work per
 // segment that would otherwise arrive out of order, so it pays where tetrahedra cover many pixels (close-ups)
-// and not where they cover few (a whole mesh in view). The measure is footprint pixels / tets^(2/3) (about
-// the segments per tetrahedron for a block as deep as it is wide, over-estimated by its bounding box); the
-// threshold was measured on ONERA M6 (CHANGELOG.md, 0.1.0, "Visibility order"): at 128 the full view sorts almost no block and
-// the close-up almost all.
-inline constexpr double kVisibilityOrderThreshold = 128;
-bool visibilityOrderPays(const CellBlock& block, const PixelWindow& footprint);
-// The choice of RenderOptions::cellOrder for one block this frame.
-inline bool useVisibilityOrder(CellOrder order, const CellBlock& block, const PixelWindow& footprint) {
-    return order == CellOrder::Visibility || (order == CellOrder::Auto && visibilityOrderPays(block, footprint));
-}
-// The order `projector` should project `block` in this frame: its visibility order (sorted by the projector,
-// valid until its next sort) where useVisibilityOrder picks it, else null (the block tree's order).
-inline const std::uint32_t* cellOrderFor(CellOrder order, TetProjector& projector, const CellBlock& block,
-                                         const ProjectionSetup& setup) {
-    return useVisibilityOrder(order, block, boxFootprint(block.bounds, setup)) ? projector.sortBlock(block, *setup.view)
-                                                                                : nullptr;
-}
+// and not where they cover few (a whole mesh in view). The measure is the segments per tetrahedron: footprint
+// pixels x `cellAreaShare` (blockCellAreaShare: by Cauchy's formula a convex body's mean projected area is a
+// quarter of its surface, so a tetrahedron covers about that share of its block's box; over-estimated by the
+// box's screen rectangle). For a box filled with equal, compact cells the share is about tets^(-2/3); graded
+// cells (ONERA M6's, small at the wing and large far from it) cover less than that suggests. The threshold: at
+// 24, ONERA M6's full view sorts about one block in twenty (too few to order across blocks), its close-up and the
+// VTKData grids (Blunt Fin, combustor: blocks of thin cells, out of order in the tree's order) enough to order
+// across blocks (CHANGELOG.md, "Visibility order from the cells' surface").
+inline constexpr double kVisibilityOrderThreshold = 24;
+bool visibilityOrderPays(double cellAreaShare, const PixelWindow& footprint);
+// A block's mean tetrahedron surface area over its bounding box's surface area (visibilityOrderPays); 0 for an
+// empty or flat box.
+double blockCellAreaShare(const CellBlock& block);
 
 class BlockCulling {
 public:
@@ -54,12 +50,28 @@ public:
     [[nodiscard]] bool visible(int index, const ProjectionSetup& setup) const;
     // The diagonal of all blocks' bounds (1 without blocks): the scale of the projection setup's near plane.
     [[nodiscard]] double sceneDiagonal() const { return sceneDiagonal_; }
+    // Block `index`'s blockCellAreaShare, computed once.
+    [[nodiscard]] double cellAreaShare(int index) const { return cellAreaShare_[static_cast<std::size_t>(index)]; }
 
 private:
     const Partition& partition_;
     bool skipInvisible_;
     std::vector<double> maxTau_;  // per block: the largest extinction its scalar range reaches
+    std::vector<double> cellAreaShare_;  // per block: blockCellAreaShare
     double sceneDiagonal_ = 1;
 };
+
+// The choice of RenderOptions::cellOrder for block `index` this frame.
+inline bool useVisibilityOrder(CellOrder order, const BlockCulling& culling, int index, const PixelWindow& footprint) {
+    return order == CellOrder::Visibility ||
+           (order == CellOrder::Auto && visibilityOrderPays(culling.cellAreaShare(index), footprint));
+}
+// The order `projector` should project block `index` in this frame: its visibility order (sorted by the projector,
+// valid until its next sort) where useVisibilityOrder picks it, else null (the block tree's order).
+inline const std::uint32_t* cellOrderFor(CellOrder order, TetProjector& projector, const BlockCulling& culling, int index,
+                                         const CellBlock& block, const ProjectionSetup& setup) {
+    return useVisibilityOrder(order, culling, index, boxFootprint(block.bounds, setup)) ? projector.sortBlock(block, *setup.view)
+                                                                                          : nullptr;
+}
 
 } // namespace ugvr

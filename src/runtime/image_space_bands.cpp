@@ -115,7 +115,7 @@ void ImageSpaceBands::prepareBlocks(const View& view) {
         else
             ++blocksSkipped_;
         visible += blockVisible_[b];
-        taking += blockVisible_[b] && useVisibilityOrder(options_.cellOrder, block, blockFootprint_[b]);
+        taking += blockVisible_[b] && useVisibilityOrder(options_.cellOrder, culling_, static_cast<int>(b), blockFootprint_[b]);
     }
     // The fixed queue's alternating ends keep the blocks' own orders.
     acrossBlocks_ = options_.queueOrder == QueueOrder::View && taking >= 2 &&
@@ -212,7 +212,7 @@ void ImageSpaceBands::prepareBlockOrders(Worker& me) {
             crossOrder_.prepare(partition_, b, view);
             transformBlock(block, setup_, blockVertices_[b]);
             boundTetRows(b);
-        } else if (useVisibilityOrder(options_.cellOrder, block, f)) {
+        } else if (useVisibilityOrder(options_.cellOrder, culling_, b, f)) {
             me.sorter.sort(block, view, blockOrders_[b]);
         } else if (f.row0 / bandRows_ == f.row1 / bandRows_) {  // within one band
             frontToBackOrder(block, view, blockOrders_[b]);

@@ -220,7 +220,7 @@ void ObjectSpacePipeline::projectBlocks(ProjectorThread& me) {
             }
         }
         StagedSink<RoutingSink> staged(me.sink, setup_.view->width);
-        me.projector.projectBlock(block, setup_, staged, cellOrderFor(options_.cellOrder, me.projector, block, setup_));
+        me.projector.projectBlock(block, setup_, staged, cellOrderFor(options_.cellOrder, me.projector, culling_, blockIndex, block, setup_));
     }
 }
 

@@ -2,6 +2,7 @@
 // into segments that meet exactly (bit-identical depths on shared faces), cover the box's depth range with
 // no gap or overlap (watertight), including rays through shared faces, edges and vertices.
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -252,6 +253,44 @@ TEST(BlockChunks, RunsOfTheTreeOrderWhoseFootprintsHoldTheirSegments) {
                 EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(seen.size())) << "each chunk once";
             }
             EXPECT_GT(chunksSeen, 10u);
+        }
+    }
+}
+
+// The cell order's choice (visibilityOrderPays) estimates a block's segments per tetrahedron from its cells' mean
+// surface over its box's (blockCellAreaShare). Kuhn cubes of side h: each tetrahedron's surface is (1 + sqrt 2) h^2.
+TEST(BlockCulling, CellAreaShareIsTheMeanTetrahedronSurfaceOverTheBoxSurface) {
+    test::BoxGridSpec spec;  // 4 x 4 x 4 cubes of side 0.5 in [-1, 1]^3
+    const Partition partition = buildPartition(test::boxGridMesh(spec, [](double x, double, double) { return x; }), 0);
+    ASSERT_EQ(partition.blocks().size(), 1u);
+    const double h = 0.5, expected = (1 + std::sqrt(2.0)) * h * h / (6 * 2.0 * 2.0);
+    EXPECT_NEAR(blockCellAreaShare(partition.blocks()[0]), expected, 1e-12 * expected);
+}
+
+// The estimate, footprint pixels x share, against the segments counted, for compact and for thin cells from several
+// sides: of the same order, between a third of it and one and a half times it (the box's screen rectangle
+// over-estimates its projection, most where it is seen along a diagonal).
+TEST(BlockCulling, CellAreaShareTimesFootprintEstimatesTheSegmentsPerTetrahedron) {
+    for (const double thickness : {2.0, 0.1}) {
+        test::BoxGridSpec spec;
+        spec.nx = spec.ny = 8;
+        spec.nz = 4;
+        spec.lo = {-1, -1, -thickness / 2};
+        spec.hi = {1, 1, thickness / 2};
+        spec.jitter = 0.1;
+        const TetMesh mesh = test::boxGridMesh(spec, [](double x, double y, double) { return x + y; });
+        const Partition partition = buildPartition(mesh, 0);
+        const CellBlock& block = partition.blocks()[0];
+        for (const Vec3 eye : {Vec3{3, -2.5, 4}, Vec3{-4, 1, 2}, Vec3{0.5, 0.3, 5}}) {
+            const View view = makeView(test::lookAt(eye, {0, 0, 0}, {0, 0, 1}, 30), 120, 100);
+            const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
+            const PixelWindow f = boxFootprint(block.bounds, setup);
+            const double estimate = double(f.row1 - f.row0 + 1) * double(f.col1 - f.col0 + 1) * blockCellAreaShare(block);
+            std::size_t segments = 0;
+            for (const auto& [pixel, segs] : projectAll(mesh, view, 0).byPixel) segments += segs.size();
+            const double actual = double(segments) / double(block.tetCount());
+            EXPECT_GT(actual, estimate / 3) << "thickness " << thickness << " eye " << eye.x << "," << eye.y << "," << eye.z;
+            EXPECT_LT(actual, estimate * 1.5) << "thickness " << thickness << " eye " << eye.x << "," << eye.y << "," << eye.z;
         }
     }
 }
