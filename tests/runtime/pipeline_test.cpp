@@ -416,7 +416,9 @@ TEST(PipelineImageSpace, EarlyTerminationLeavesTheImageUnchanged) {
             if (o.imageSpace && view != &inside) {  // hidden tetrahedra are not even projected
                 EXPECT_GT(st.tetsHidden, 0u);
             }
-            if (o.imageSpace && view == &close) {
+            // Whole blocks are skipped where the bands take blocks in their own orders (the tree's order here; in
+            // the order across blocks, which auto picks for this close view, hidden tetrahedra one by one).
+            if (o.imageSpace && view == &close && o.cellOrder == CellOrder::KdTree) {
                 EXPECT_GT(st.blocksOccluded, 0u);
             }
             // The paper's alternating queue: every other frame takes the blocks back to front, so the far side
