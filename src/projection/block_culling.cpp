@@ -88,8 +88,8 @@ double blockCellAreaShare(const CellBlock& block) {
     const double boxArea = 2 * (dx * dy + dy * dz + dz * dx);
     const std::size_t tets = block.tetCount();
     if (tets == 0 || !(boxArea > 0)) return 0;
-    // A mean over evenly spaced tetrahedra (at most about kSamples): cheap for any block, and a measure that
-    // needs no more precision than this.
+    // A mean over evenly spaced tetrahedra (every tets / kSamples-th: fewer than 2 x kSamples): cheap for any
+    // block, and the measure needs no more precision than this.
     constexpr std::size_t kSamples = 512;
     const std::size_t stride = std::max<std::size_t>(1, tets / kSamples);
     double area = 0;  // twice the sampled tetrahedra's surface
