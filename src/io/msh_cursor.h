@@ -61,23 +61,43 @@ public:
     double float64(const std::string& what) { return fixed<double>(what); }
     // Checks that `n` more bytes are there before a block of them is read.
     void need(std::uint64_t n, const std::string& what) const;
+    // A block of `n` bytes read at once (checked with need): its first byte, and the position moves past it. Its
+    // values are read with value<T>.
+    const std::uint8_t* block(std::uint64_t n, const std::string& what) {
+        need(n, what);
+        const std::uint8_t* p = d_.data() + pos_;
+        pos_ += static_cast<std::size_t>(n);
+        return p;
+    }
+    // The value stored at p (in the file's byte order).
+    template <typename T>
+    [[nodiscard]] T value(const std::uint8_t* p) const {
+        T v;
+        std::memcpy(&v, p, sizeof(T));
+        return swap_ ? swapped(v) : v;
+    }
+    // An unsigned value of `bytes` (4 or 8) bytes at p.
+    [[nodiscard]] std::uint64_t sizeValue(const std::uint8_t* p, std::size_t bytes) const {
+        return bytes == 8 ? value<std::uint64_t>(p) : value<std::uint32_t>(p);
+    }
     // Skips to just after the next "$End<section>" line (unknown sections are skipped as Gmsh skips them).
     void skipSection(std::string_view section, std::size_t sectionStart);
 
 private:
     static bool isBlank(std::uint8_t c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
     template <typename T>
+    static T swapped(T v) {
+        std::uint8_t b[sizeof(T)];
+        std::memcpy(b, &v, sizeof(T));
+        for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
+        std::memcpy(&v, b, sizeof(T));
+        return v;
+    }
+    template <typename T>
     T fixed(const std::string& what) {
         need(sizeof(T), what);
-        T v;
-        std::memcpy(&v, d_.data() + pos_, sizeof(T));
+        const T v = value<T>(d_.data() + pos_);
         pos_ += sizeof(T);
-        if (swap_) {
-            std::uint8_t b[sizeof(T)];
-            std::memcpy(b, &v, sizeof(T));
-            for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
-            std::memcpy(&v, b, sizeof(T));
-        }
         return v;
     }
 

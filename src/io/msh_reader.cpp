@@ -76,8 +76,10 @@ private:
     void readPhysicalNames();
     void readNodes();
     void readNodeBlock(int dim, bool parametric, std::uint64_t n);
+    void readBinaryNodeBlock(std::uint64_t values, std::uint64_t n);
     void readElements();
-    void readElement(std::int64_t type, std::uint64_t tag, const std::vector<std::uint64_t>& nodes, std::size_t at);
+    void readBinaryElementBlock(std::int64_t type, const GmshType& t, std::uint64_t n);
+    void readElement(std::int64_t type, std::uint64_t tag, std::span<const std::uint64_t> nodes, std::size_t at);
     void readDataHeader(bool elements, std::size_t header);
     void readDataRecords(const DataSection& s, DataArray& into);
     std::vector<std::size_t> chooseStep(std::string& note) const;
@@ -158,9 +160,53 @@ void MshReader::readPhysicalNames() {
     c_.expect("$EndPhysicalNames");
 }
 
+// Room for at least n values, growing geometrically, the new memory advised as huge pages before it is touched.
+template <typename T>
+void reserveAtLeast(std::vector<T>& v, std::size_t n) {
+    if (n <= v.capacity()) return;
+    v.reserve(std::max(n, 2 * v.capacity()));
+    adviseHugePages(v.data() + v.size(), (v.capacity() - v.size()) * sizeof(T));
+}
+
+// A binary node block: its n tags, then its n records of coordinates (and parametric values), each read straight
+// from the file's bytes (the block's size is checked once, by readNodeBlock).
+void MshReader::readBinaryNodeBlock(std::uint64_t values, std::uint64_t n) {
+    const std::size_t first = grid_.pointCount(), ts = tagSize();
+    const std::size_t tagsAt = c_.pos();
+    const std::uint8_t* tags = c_.block(n * ts, "node tags");
+    for (std::size_t i = 0; i < n; ++i) {
+        if (c_.sizeValue(tags + i * ts, ts) == 0) throw c_.errorAtPos(tagsAt + i * ts, "node tag 0: tags start at 1");
+    }
+    const std::size_t coordsAt = c_.pos();
+    const std::uint8_t* coords = c_.block(n * values * 8, "node coordinates");
+    grid_.points.resize(3 * (first + n));
+    double* out = grid_.points.data() + 3 * first;
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t v = 0; v < 3; ++v) {
+            const std::size_t k = 8 * (i * values + v);
+            const double x = c_.value<double>(coords + k);
+            if (!std::isfinite(x)) {
+                throw c_.errorAtPos(coordsAt + k, "node " + std::to_string(c_.sizeValue(tags + i * ts, ts)) +
+                                                      " has a coordinate that is not finite");
+            }
+            out[3 * i + v] = x;
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint64_t tag = c_.sizeValue(tags + i * ts, ts);
+        if (!nodes_.insert(tag, static_cast<std::int64_t>(first + i))) {
+            throw c_.errorAtPos(tagsAt + i * ts, "node tag " + std::to_string(tag) + " is defined twice");
+        }
+    }
+}
+
 void MshReader::readNodeBlock(int dim, bool parametric, std::uint64_t n) {
     const std::uint64_t values = 3 + (parametric ? static_cast<std::uint64_t>(std::max(dim, 0)) : 0);
     checkCount(n, c_.binary() ? tagSize() + 8 * values : 2 + 2 * values, "nodes in a block");
+    if (c_.binary()) {
+        readBinaryNodeBlock(values, n);
+        return;
+    }
     const std::size_t first = grid_.pointCount();
     std::vector<std::uint64_t> tags(static_cast<std::size_t>(n));
     std::vector<std::size_t> tagAt(static_cast<std::size_t>(n));
@@ -216,6 +262,7 @@ void MshReader::readNodes() {
         checkCount(total, c_.binary() ? sizeT_ + 24 : 8, "nodes");
         checkCount(blocks, c_.binary() ? 12 + sizeT_ : 8, "node blocks");
         grid_.points.reserve(3 * total);
+        nodes_.reserveDense(head[3], total);
         for (std::uint64_t b = 0; b < blocks; ++b) {
             c_.skipSpaceInText();
             const std::size_t at = c_.pos();
@@ -241,7 +288,7 @@ void MshReader::readNodes() {
     c_.expect("$EndNodes");
 }
 
-void MshReader::readElement(std::int64_t type, std::uint64_t tag, const std::vector<std::uint64_t>& nodes, std::size_t at) {
+void MshReader::readElement(std::int64_t type, std::uint64_t tag, std::span<const std::uint64_t> nodes, std::size_t at) {
     const GmshType t = gmshType(type);
     std::int64_t cell = -1;
     if (t.vtk != 0) {
@@ -262,6 +309,31 @@ void MshReader::readElement(std::int64_t type, std::uint64_t tag, const std::vec
         ++skipped_[type];
     }
     if (!elements_.insert(tag, cell)) throw c_.errorAtPos(at, "element tag " + std::to_string(tag) + " is defined twice");
+}
+
+// A binary MSH 4.1 element block: n records of a tag and t.nodes node tags, read straight from the file's bytes
+// (the block's size is checked once by the caller).
+void MshReader::readBinaryElementBlock(std::int64_t type, const GmshType& t, std::uint64_t n) {
+    const std::size_t ts = sizeT_, record = ts * (1 + static_cast<std::size_t>(t.nodes));
+    const std::size_t blockAt = c_.pos();
+    const std::uint8_t* block = c_.block(n * record, "an element block");
+    if (t.vtk != 0) {
+        reserveAtLeast(grid_.connectivity, grid_.connectivity.size() + n * static_cast<std::size_t>(t.nodes));
+        reserveAtLeast(grid_.offsets, grid_.offsets.size() + n);
+        reserveAtLeast(grid_.types, grid_.types.size() + n);
+    }
+    std::vector<std::uint64_t> nodes(static_cast<std::size_t>(t.nodes));
+    for (std::size_t e = 0; e < n; ++e) {
+        const std::uint8_t* r = block + e * record;
+        const std::size_t at = blockAt + e * record;
+        const std::uint64_t tag = c_.sizeValue(r, ts);
+        if (tag == 0) throw c_.errorAtPos(at, "element tag 0: tags start at 1");
+        for (std::size_t k = 0; k < nodes.size(); ++k) {
+            nodes[k] = c_.sizeValue(r + ts * (1 + k), ts);
+            if (nodes[k] == 0) throw c_.errorAtPos(at + ts * (1 + k), "node tag 0: tags start at 1");
+        }
+        readElement(type, tag, nodes, at);
+    }
 }
 
 void MshReader::readElements() {
@@ -323,6 +395,7 @@ void MshReader::readElements() {
         const std::uint64_t blocks = head[0], total = head[1];
         checkCount(total, c_.binary() ? 2 * sizeT_ : 4, "elements");
         checkCount(blocks, c_.binary() ? 12 + sizeT_ : 8, "element blocks");
+        elements_.reserveDense(head[3], total);
         std::uint64_t done = 0;
         for (std::uint64_t b = 0; b < blocks; ++b) {
             c_.skipSpaceInText();
@@ -343,7 +416,12 @@ void MshReader::readElements() {
                 done += n;
                 continue;
             }
-            if (c_.binary()) checkCount(n, sizeT_ * (1 + static_cast<std::uint64_t>(t.nodes)), "elements in a block");
+            if (c_.binary()) {
+                checkCount(n, sizeT_ * (1 + static_cast<std::uint64_t>(t.nodes)), "elements in a block");
+                readBinaryElementBlock(type, t, n);
+                done += n;
+                continue;
+            }
             nodes.resize(static_cast<std::size_t>(t.nodes));
             for (std::uint64_t e = 0; e < n; ++e) {
                 c_.skipSpaceInText();
@@ -416,17 +494,18 @@ void MshReader::readDataRecords(const DataSection& s, DataArray& into) {
     const TagMap& tags = s.elements ? elements_ : nodes_;
     c_.seek(s.records);
     const auto nc = static_cast<std::size_t>(s.components);
+    const std::string tagWhat = kind + " tag", valuesWhat = kind + (c_.binary() ? " values" : " value");  // not per value
     for (std::uint64_t i = 0; i < s.entities; ++i) {
         c_.skipSpaceInText();
         const std::size_t at = c_.pos();
-        const std::uint64_t tag = c_.binary() ? static_cast<std::uint32_t>(c_.int32(kind + " tag")) : c_.count(kind + " tag");
+        const std::uint64_t tag = c_.binary() ? static_cast<std::uint32_t>(c_.int32(tagWhat)) : c_.count(tagWhat);
         const std::int64_t index = tags.find(tag);
         if (index == TagMap::kNone) {
             throw c_.errorAtPos(at, kind + ": " + (s.elements ? "element" : "node") + " tag " + std::to_string(tag) +
                                         " is not defined in " + (s.elements ? "$Elements" : "$Nodes"));
         }
         for (std::size_t k = 0; k < nc; ++k) {
-            const double v = c_.binary() ? c_.float64(kind + " values") : c_.real(kind + " value");
+            const double v = c_.binary() ? c_.float64(valuesWhat) : c_.real(valuesWhat);
             if (index >= 0) into.values[static_cast<std::size_t>(index) * nc + k] = v;
         }
         if (!c_.binary()) {

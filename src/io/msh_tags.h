@@ -12,7 +12,7 @@ class TagMap {
 public:
     // Records tag -> index; false when the tag was already recorded.
     bool insert(std::uint64_t tag, std::int64_t index) {
-        if (map_.empty() && tag < denseLimit()) {
+        if (map_.empty() && (tag < dense_.size() || tag < denseLimit())) {
             if (tag >= dense_.size()) dense_.resize(std::max<std::size_t>(tag + 1, dense_.size() * 2), kNone);
             if (dense_[tag] != kNone) return false;
             dense_[tag] = index;
@@ -31,6 +31,12 @@ public:
         return it == map_.end() ? kNone : it->second;
     }
     static constexpr std::int64_t kNone = INT64_MIN;
+    // Sizes the table for tags up to maxTag at once when `expected` tags make it dense (a header's largest tag
+    // and count: the table then never grows); else nothing.
+    void reserveDense(std::uint64_t maxTag, std::uint64_t expected) {
+        if (!map_.empty() || maxTag >= 4 * expected + 4096 || maxTag < dense_.size()) return;
+        dense_.resize(static_cast<std::size_t>(maxTag) + 1, kNone);
+    }
 
 private:
     [[nodiscard]] std::uint64_t denseLimit() const { return 4 * static_cast<std::uint64_t>(count_) + 4096; }

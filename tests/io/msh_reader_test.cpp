@@ -308,5 +308,42 @@ TEST(GmshReader, HostileBinary) {
     EXPECT_NE(errorOf(unknown).find("unknown element type 77"), std::string::npos);
 }
 
+// The binary 4.1 blocks are read record by record from the file's bytes: each error still names the byte of the
+// value at fault (or of its element's record), and tags beyond the header's declared largest tag are still read.
+TEST(GmshReader, BinaryBlocksNameTheByteOfTheBadValue) {
+    const std::string good = binary41(false);
+    auto with = [&](std::size_t at, std::uint64_t v) {
+        std::string s = good;
+        std::memcpy(s.data() + at, &v, 8);
+        return s;
+    };
+    auto withDouble = [&](std::size_t at, double v) {
+        std::string s = good;
+        std::memcpy(s.data() + at, &v, 8);
+        return s;
+    };
+    const std::size_t nodeTags = good.find("$Nodes\n") + 7 + 32 + 20;  // after the section and block headers
+    const std::size_t coords = nodeTags + 4 * 8;
+    const std::size_t element = good.find("$Elements\n") + 10 + 32 + 20;  // its tag, then its 4 node tags
+    auto expectError = [](const std::string& e, std::size_t byte, const std::string& what) {
+        EXPECT_EQ(e.rfind("t.msh: byte " + std::to_string(byte) + ": " + what, 0), 0u) << e;
+    };
+    expectError(errorOf(with(nodeTags + 8, 0)), nodeTags + 8, "node tag 0: tags start at 1");
+    expectError(errorOf(with(nodeTags + 16, 1)), nodeTags + 16, "node tag 1 is defined twice");
+    expectError(errorOf(withDouble(coords + 4 * 8, std::nan(""))), coords + 4 * 8, "node 2 has a coordinate that is not finite");
+    expectError(errorOf(with(element, 0)), element, "element tag 0: tags start at 1");
+    expectError(errorOf(with(element + 16, 0)), element + 16, "node tag 0: tags start at 1");
+    expectError(errorOf(with(element + 16, 9)), element, "element 1 (tetrahedron) uses node tag 9, which $Nodes does not define");
+    // The header's largest node tag understated (1), and a sparse tag far beyond it (without the $NodeData, whose
+    // record tags are 32-bit): the same grid.
+    std::string sparse = with(good.find("$Nodes\n") + 7 + 24, 1);
+    const std::uint64_t far = std::uint64_t{1} << 40;
+    std::memcpy(sparse.data() + nodeTags + 24, &far, 8);
+    std::memcpy(sparse.data() + element + 32, &far, 8);
+    const RawGrid g = parseMsh(sparse.substr(0, sparse.find("$NodeData")));
+    EXPECT_EQ(g.points, (std::vector<double>{0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}));
+    EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, 3}));
+}
+
 } // namespace
 } // namespace ugvr::test
