@@ -1,8 +1,13 @@
 // See grid_join.h.
 #include "io/grid_join.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <cstring>
+#include <system_error>
+#include <thread>
+#include <tuple>
 #include <unordered_map>
 
 #include "io/io_common.h"
@@ -19,39 +24,86 @@ std::string signatureList(const std::vector<ArraySignature>& arrays) {
     return s;
 }
 
+namespace {
+
+// Where part p's values start in the joined arrays.
+struct PartStart {
+    std::size_t point = 0, conn = 0, cell = 0;
+};
+
+// Copies one part into its place in the joined arrays (sized already), its connectivity offset by the points
+// before it and its offsets by the connectivity before it, then frees the part.
+void copyPart(RawGrid& q, const PartStart& at, RawGrid& g) {
+    std::copy(q.points.begin(), q.points.end(), g.points.begin() + static_cast<std::ptrdiff_t>(3 * at.point));
+    const auto pointBase = static_cast<std::int64_t>(at.point);
+    std::int64_t* conn = g.connectivity.data() + at.conn;
+    for (std::size_t i = 0; i < q.connectivity.size(); ++i) conn[i] = q.connectivity[i] + pointBase;
+    const auto connBase = static_cast<std::int64_t>(at.conn);
+    std::int64_t* offsets = g.offsets.data() + at.cell;
+    for (std::size_t i = 1; i < q.offsets.size(); ++i) offsets[i] = q.offsets[i] + connBase;
+    std::copy(q.types.begin(), q.types.end(), g.types.begin() + static_cast<std::ptrdiff_t>(at.cell));
+    for (std::size_t i = 0; i < g.pointData.size() && i < q.pointData.size(); ++i) {
+        const auto c = static_cast<std::size_t>(g.pointData[i].components);
+        std::copy(q.pointData[i].values.begin(), q.pointData[i].values.end(),
+                  g.pointData[i].values.begin() + static_cast<std::ptrdiff_t>(c * at.point));
+    }
+    for (std::size_t i = 0; i < g.cellData.size() && i < q.cellData.size(); ++i) {
+        const auto c = static_cast<std::size_t>(g.cellData[i].components);
+        std::copy(q.cellData[i].values.begin(), q.cellData[i].values.end(),
+                  g.cellData[i].values.begin() + static_cast<std::ptrdiff_t>(c * at.cell));
+    }
+    q.points = {}, q.connectivity = {}, q.offsets = {}, q.types = {}, q.pointData = {}, q.cellData = {};
+}
+
+} // namespace
+
 RawGrid joinGrids(std::vector<RawGrid>&& parts) {
     if (parts.empty()) return {};
-    RawGrid g = std::move(parts[0]);
-    std::size_t points = g.points.size(), conn = g.connectivity.size(), cells = g.types.size();
-    for (std::size_t p = 1; p < parts.size(); ++p) {
-        points += parts[p].points.size();
-        conn += parts[p].connectivity.size();
-        cells += parts[p].types.size();
+    if (parts.size() == 1) return std::move(parts[0]);
+    std::vector<PartStart> starts(parts.size() + 1);
+    for (std::size_t p = 0; p < parts.size(); ++p) {
+        starts[p + 1] = {starts[p].point + parts[p].pointCount(), starts[p].conn + parts[p].connectivity.size(),
+                         starts[p].cell + parts[p].types.size()};
     }
-    g.points.reserve(points);
-    g.connectivity.reserve(conn);
-    g.offsets.reserve(cells + 1);
-    g.types.reserve(cells);
-    for (std::size_t p = 1; p < parts.size(); ++p) {
-        RawGrid& q = parts[p];
-        const auto pointBase = static_cast<std::int64_t>(g.pointCount());
-        const std::int64_t connBase = g.offsets.back();
-        g.points.insert(g.points.end(), q.points.begin(), q.points.end());
-        for (const std::int64_t v : q.connectivity) g.connectivity.push_back(v + pointBase);
-        for (std::size_t i = 1; i < q.offsets.size(); ++i) g.offsets.push_back(q.offsets[i] + connBase);
-        g.types.insert(g.types.end(), q.types.begin(), q.types.end());
-        for (std::size_t i = 0; i < g.pointData.size() && i < q.pointData.size(); ++i) {
-            auto& v = g.pointData[i].values;
-            v.insert(v.end(), q.pointData[i].values.begin(), q.pointData[i].values.end());
+    const PartStart total = starts.back();
+    RawGrid g;
+    g.source = parts[0].source;
+    g.activePointScalars = parts[0].activePointScalars;
+    g.activeCellScalars = parts[0].activeCellScalars;
+    g.pieces = 0;
+    // Every joined array is sized once (its memory populated on all cores), then the parts are copied into
+    // their places in parallel: no array grows, none is copied twice.
+    resizeLarge(g.points, 3 * total.point);
+    resizeLarge(g.connectivity, total.conn);
+    resizeLarge(g.offsets, total.cell + 1);
+    g.offsets[0] = 0;
+    resizeLarge(g.types, total.cell);
+    for (auto [from, into, count] : {std::tuple{&parts[0].pointData, &g.pointData, total.point},
+                                     std::tuple{&parts[0].cellData, &g.cellData, total.cell}}) {
+        for (const DataArray& a : *from) {
+            into->push_back({a.name, a.components, {}});
+            resizeLarge(into->back().values, static_cast<std::size_t>(a.components) * count);
         }
-        for (std::size_t i = 0; i < g.cellData.size() && i < q.cellData.size(); ++i) {
-            auto& v = g.cellData[i].values;
-            v.insert(v.end(), q.cellData[i].values.begin(), q.cellData[i].values.end());
-        }
+    }
+    for (RawGrid& q : parts) {
         g.pieces += q.pieces;
         for (auto& w : q.warnings) g.warnings.push_back(std::move(w));
-        q = RawGrid{};  // frees the part as soon as it is copied
     }
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+        for (std::size_t p = next++; p < parts.size(); p = next++) copyPart(parts[p], starts[p], g);
+    };
+    const unsigned threads = static_cast<unsigned>(std::min<std::size_t>(parts.size(), std::max(1u, std::thread::hardware_concurrency())));
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) {
+        try {
+            pool.emplace_back(worker);
+        } catch (const std::system_error&) {
+            break;  // the calling thread copies the rest
+        }
+    }
+    worker();
+    for (auto& th : pool) th.join();
     return g;
 }
 

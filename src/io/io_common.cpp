@@ -2,10 +2,15 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <system_error>
+#include <thread>
+#include <vector>
 
 #include "io/cell_types.h"
 
@@ -19,6 +24,37 @@ void adviseHugePages(void* p, std::size_t bytes) {
     if (end > begin + (std::uintptr_t{2} << 20)) {
         (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only: errors ignored
     }
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
+void populateInParallel(void* p, std::size_t bytes) {
+#ifdef MADV_POPULATE_WRITE
+    constexpr std::uintptr_t kSlice = std::uintptr_t{2} << 20;  // whole huge pages
+    const auto begin = (reinterpret_cast<std::uintptr_t>(p) + 4095) & ~std::uintptr_t{4095};
+    const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~std::uintptr_t{4095};
+    const unsigned threads = std::min(8u, std::thread::hardware_concurrency());
+    if (threads < 2 || end < begin + 8 * kSlice) return;
+    const std::uintptr_t slices = (end - begin + kSlice - 1) / kSlice;
+    std::atomic<std::uintptr_t> next{0};
+    auto populate = [&] {
+        for (std::uintptr_t s = next++; s < slices; s = next++) {
+            const std::uintptr_t a = begin + s * kSlice, b = std::min(end, a + kSlice);
+            if (::madvise(reinterpret_cast<void*>(a), b - a, MADV_POPULATE_WRITE) != 0) return;  // resize faults them in
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) {
+        try {
+            pool.emplace_back(populate);
+        } catch (const std::system_error&) {
+            break;  // the calling thread does the rest
+        }
+    }
+    populate();
+    for (auto& th : pool) th.join();
 #else
     (void)p;
     (void)bytes;

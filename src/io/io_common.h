@@ -52,12 +52,20 @@ std::size_t convertToInt64(const std::uint8_t* src, std::size_t count, ScalarTyp
 // cost 10 us, that is most of the time spent reading a file). A no-op elsewhere or for small ranges.
 void adviseHugePages(void* p, std::size_t bytes);
 
-// v.resize(n) for a big output array, with huge pages advised before the memory is first touched.
+// Has the kernel back [p, p + bytes) with zeroed pages now, on several threads (Linux 5.14's
+// MADV_POPULATE_WRITE over slices of the range): the faults and the kernel's zeroing of fresh memory, otherwise
+// taken one after another by the thread that first touches it (std::vector's resize), run on every core.
+// A no-op for small ranges or where the kernel lacks it.
+void populateInParallel(void* p, std::size_t bytes);
+
+// v.resize(n) for a big output array, with huge pages advised and the memory populated on all cores before
+// resize first touches it.
 template <typename T>
 void resizeLarge(std::vector<T>& v, std::size_t n) {
     if (n > v.capacity() && n * sizeof(T) >= (std::size_t{4} << 20)) {
         v.reserve(n);
         adviseHugePages(v.data(), v.capacity() * sizeof(T));
+        populateInParallel(v.data() + v.size(), (n - v.size()) * sizeof(T));
     }
     v.resize(n);
 }

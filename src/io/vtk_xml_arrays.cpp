@@ -554,7 +554,8 @@ void VtkXmlFile::readDoubles(const XmlArray& a, std::uint64_t count, std::vector
     if (where) *where = locatorFor(a, &d);
 }
 
-void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<std::int64_t>& out, Locator* where) {
+void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<std::int64_t>& out, Locator* where,
+                            std::size_t leading) {
     if (!isIntegerType(a.type)) {
         throw errorAtNode(a.node, a.what + " has type " + scalarTypeName(a.type) + ": expected an integer type");
     }
@@ -563,6 +564,7 @@ void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<
         auto [text, len] = textOf(a, &textByte);
         parseAsciiValues<std::int64_t>(text, len, textByte, count, out, name_, a.what,
                                        [](std::string_view t, std::int64_t& v) { return parseInt64(t, v); });
+        out.insert(out.begin(), leading, 0);
         if (where) *where = locatorFor(a, nullptr);
         return;
     }
@@ -571,8 +573,9 @@ void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<
     }
     std::int64_t* dst = nullptr;
     const auto prepare = [&] {
-        resizeLarge(out, static_cast<std::size_t>(count));
-        dst = out.data();
+        resizeLarge(out, leading + static_cast<std::size_t>(count));
+        std::fill_n(out.begin(), leading, 0);
+        dst = out.data() + leading;
     };
     std::mutex badMutex;
     std::size_t bad = static_cast<std::size_t>(count);
@@ -637,27 +640,23 @@ void VtkXmlFile::readPoints(pugi::xml_node piece, std::uint64_t count, const std
 void VtkXmlFile::readCellList(const XmlArray& offsets, const XmlArray& connectivity, std::uint64_t cells,
                               std::vector<std::int64_t>& offsetsOut, std::vector<std::int64_t>& connectivityOut,
                               Locator& offsetsLoc, Locator& connectivityLoc) {
-    std::vector<std::int64_t> ends;
+    // The file's offsets are the cells' ends: read after a leading 0, offsetsOut[i + 1] is the file's value i.
     Locator endsLoc;
-    readInt64s(offsets, cells, ends, &endsLoc);
-    resizeLarge(offsetsOut, ends.size() + 1);
-    offsetsOut[0] = 0;
-    std::copy(ends.begin(), ends.end(), offsetsOut.begin() + 1);
+    readInt64s(offsets, cells, offsetsOut, &endsLoc, 1);
     // Decreasing offsets are reported here, before their last value sizes the connectivity.
-    for (std::size_t i = 0; i < ends.size(); ++i) {
-        if (ends[i] < offsetsOut[i]) {
+    for (std::size_t i = 0; i + 1 < offsetsOut.size(); ++i) {
+        if (offsetsOut[i + 1] < offsetsOut[i]) {
             throw errorAt(name_, endsLoc(i),
                           "cell offsets decrease at cell " + std::to_string(i) + " (" + std::to_string(offsetsOut[i]) +
-                              " then " + std::to_string(ends[i]) + "): expected non-decreasing offsets");
+                              " then " + std::to_string(offsetsOut[i + 1]) + "): expected non-decreasing offsets");
         }
     }
     const auto nconn = static_cast<std::uint64_t>(offsetsOut.back());
     if (nconn > valueBudget()) {
-        throw errorAt(name_, endsLoc(ends.empty() ? 0 : ends.size() - 1),
+        throw errorAt(name_, endsLoc(offsetsOut.size() <= 1 ? 0 : offsetsOut.size() - 2),
                       "the cell offsets end at " + std::to_string(nconn) + ", far more connectivity entries than a file of " +
                           std::to_string(file_.size()) + " bytes can hold");
     }
-    std::vector<std::int64_t>().swap(ends);  // not held while the connectivity is read (8 bytes a cell)
     readInt64s(connectivity, nconn, connectivityOut, &connectivityLoc);
     // offsetsOut[i] (i >= 1) is value i - 1 of the file's array.
     offsetsLoc = [endsLoc](std::size_t i) { return endsLoc(i == 0 ? 0 : i - 1); };

@@ -75,7 +75,9 @@ public:
 
     // Values of an array, `count` of them, into doubles / int64; `where` (if given) is set to the locator of value i.
     void readDoubles(const XmlArray& a, std::uint64_t count, std::vector<double>& out, Locator* where);
-    void readInt64s(const XmlArray& a, std::uint64_t count, std::vector<std::int64_t>& out, Locator* where);
+    // readInt64s leaves `leading` zeros before the values (out[leading + i] is value i).
+    void readInt64s(const XmlArray& a, std::uint64_t count, std::vector<std::int64_t>& out, Locator* where,
+                    std::size_t leading = 0);
 
     // The <Points> of `piece`: `count` points, 3 values each (x y z interleaved), every one finite.
     void readPoints(pugi::xml_node piece, std::uint64_t count, const std::string& where, std::vector<double>& out);

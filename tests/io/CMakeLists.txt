@@ -7,6 +7,7 @@ ugvr_add_gtest(ugvr_io_tests
   exodus_reader_test.cpp
   fixture_read_test.cpp
   format_files_test.cpp
+  grid_join_test.cpp
   reader_features_test.cpp
   hostile_input_test.cpp
   msh_reader_test.cpp
