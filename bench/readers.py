@@ -5,10 +5,13 @@ Writes SOURCE.vtu again in each variant the readers take (with VTK's writers, an
 R rounds, reads each file with VTK's reader in this process (reader.Update(), timed around it) and with
 `ugvr render --stats` (its `read_ms`: the file to the in-memory grid, before tetrahedralisation and the scene),
 alternating the two. Prints a Markdown table of medians: file size, VTK ms, ugvr ms, VTK / ugvr (above 1: ugvr
-faster), and ugvr's `.pvtu` in P pieces against the single `.vtu` of the same encoding.
+faster), and ugvr's `.pvtu` in P pieces against the single `.vtu` of the same encoding. The pieces are a
+domain decomposition (recursive coordinate bisection of the cells, each piece with only its own points, as a
+parallel solver writes them); VTK's vtkExtractUnstructuredGridPiece (ranges of cell ids) is timed as well.
+Appended data are raw (not base64) unless the label says base64.
 
 usage: bench/readers.py UGVR SOURCE.vtu [--rounds R] [--pieces P] [--threads N] [--work DIR] [--keep]
-example: bench/readers.py build/apps/ugvr ../shared/data/onera-m6-large.vtu --rounds 5
+example: bench/readers.py build/apps/ugvr ../shared/data/onera-m6/onera-m6-large.vtu --rounds 5
 """
 import argparse
 import json
@@ -31,23 +34,89 @@ def read_vtu(path):
     return r.GetOutput()
 
 
-def write_xml(grid, path, compressor, mode):
-    w = vtk.vtkXMLUnstructuredGridWriter()
-    w.SetInputData(grid)
-    w.SetFileName(path)
+def set_compressor(w, compressor):
     if compressor == "None":
         w.SetCompressorTypeToNone()
     else:
         getattr(w, "SetCompressorTypeTo" + compressor)()
+
+
+def write_xml(grid, path, compressor, mode, encode=False):
+    """VTK's .vtu writer; appended data raw unless `encode` (base64, VTK's default)."""
+    w = vtk.vtkXMLUnstructuredGridWriter()
+    w.SetInputData(grid)
+    w.SetFileName(path)
+    set_compressor(w, compressor)
     getattr(w, "SetDataModeTo" + mode)()
+    w.SetEncodeAppendedData(encode)
     if w.Write() != 1:
         sys.exit("writing %s failed" % path)
 
 
-def spatially_sorted(grid):
-    """The grid with its cells sorted by their centroids along the longest side of the box, so that the
-    parallel writer's pieces (contiguous ranges of cells) are slabs, as a solver's domain decomposition gives,
-    rather than cells scattered over the whole mesh (each piece would then hold nearly every point)."""
+def extract_piece_pvtu(grid, path, pieces, compressor, encode):
+    """VTK's own parallel writer over vtkExtractUnstructuredGridPiece: the pieces are ranges of cell ids, each with
+    every point its cells use. On a mesh whose cells are not ordered in space (ONERA M6: far-field cells span the
+    domain) each piece holds most of the points; kept to show that case, not what a solver writes."""
+    extract = vtk.vtkExtractUnstructuredGridPiece()
+    extract.SetInputData(grid)
+    w = vtk.vtkXMLPUnstructuredGridWriter()
+    w.SetInputConnection(extract.GetOutputPort())
+    w.SetFileName(path)
+    w.SetNumberOfPieces(pieces)
+    w.SetStartPiece(0)
+    w.SetEndPiece(pieces - 1)
+    set_compressor(w, compressor)
+    w.SetDataModeToAppended()
+    w.SetEncodeAppendedData(encode)
+    if w.Write() != 1:
+        sys.exit("writing %s failed" % path)
+
+
+def bisect_cells(centroids, ids, pieces):
+    """Recursive coordinate bisection: `ids` split into `pieces` groups of (nearly) equal size, each cut across the
+    longest side of its cells' centroids, as a solver's domain decomposition gives compact regions."""
+    import numpy as np
+    if pieces == 1:
+        return [ids]
+    c = centroids[ids]
+    axis = int(np.argmax(c.max(axis=0) - c.min(axis=0)))
+    left = pieces // 2
+    cut = len(ids) * left // pieces
+    order = np.argsort(c[:, axis], kind="stable")
+    return (bisect_cells(centroids, np.sort(ids[order[:cut]]), left) +
+            bisect_cells(centroids, np.sort(ids[order[cut:]]), pieces - left))
+
+
+def piece_grid(grid, conn, offsets, types, cells):
+    """The cells `cells` of the grid with only the points they use (renumbered), every array of the same type."""
+    import numpy as np
+    from vtk.util import numpy_support as ns
+    sizes = offsets[1:][cells] - offsets[:-1][cells]
+    starts = offsets[:-1][cells]
+    gather = np.repeat(starts - np.concatenate(([0], np.cumsum(sizes)[:-1])), sizes) + np.arange(sizes.sum())
+    used, local = np.unique(conn[gather], return_inverse=True)
+    out = vtk.vtkUnstructuredGrid()
+    pts = vtk.vtkPoints()
+    pts.SetData(ns.numpy_to_vtk(np.ascontiguousarray(ns.vtk_to_numpy(grid.GetPoints().GetData())[used]), deep=True))
+    out.SetPoints(pts)
+    ca = vtk.vtkCellArray()
+    ca.SetData(ns.numpy_to_vtk(np.concatenate(([0], np.cumsum(sizes))).astype(offsets.dtype), deep=True),
+               ns.numpy_to_vtk(local.astype(conn.dtype), deep=True))
+    out.SetCells(ns.numpy_to_vtk(types[cells], deep=True, array_type=vtk.VTK_UNSIGNED_CHAR), ca)
+    for data, index in ((grid.GetPointData(), used), (grid.GetCellData(), cells)):
+        target = out.GetPointData() if index is used else out.GetCellData()
+        for i in range(data.GetNumberOfArrays()):
+            a = ns.numpy_to_vtk(np.ascontiguousarray(ns.vtk_to_numpy(data.GetArray(i))[index]), deep=True)
+            a.SetName(data.GetArrayName(i))
+            target.AddArray(a)
+    return out
+
+
+def domain_pvtu(grid, path, pieces, compressor, encode):
+    """A domain decomposition as a parallel solver writes it: the cells cut into `pieces` compact regions
+    (bisect_cells), each written by VTK's .vtu writer with the single file's settings and array types, and the
+    .pvtu index that names them (VTK's format: the pieces' array declarations as PDataArray)."""
+    import re
     import numpy as np
     from vtk.util import numpy_support as ns
     cells = grid.GetCells()
@@ -56,45 +125,29 @@ def spatially_sorted(grid):
     types = ns.vtk_to_numpy(grid.GetCellTypesArray())
     pts = ns.vtk_to_numpy(grid.GetPoints().GetData())
     sizes = np.diff(offsets)
-    first = pts[conn[offsets[:-1]]]
-    axis = int(np.argmax(pts.max(axis=0) - pts.min(axis=0)))
-    order = np.argsort(first[:, axis], kind="stable")
-    starts = offsets[:-1][order]
-    new_sizes = sizes[order]
-    new_offsets = np.concatenate(([0], np.cumsum(new_sizes))).astype(np.int64)
-    gather = np.concatenate([np.arange(s, s + n) for s, n in zip(starts, new_sizes)]) if len(order) else starts
-    ca = vtk.vtkCellArray()
-    ca.SetData(ns.numpy_to_vtkIdTypeArray(new_offsets, deep=True),
-               ns.numpy_to_vtkIdTypeArray(conn[gather].astype(np.int64), deep=True))
-    out = vtk.vtkUnstructuredGrid()
-    out.SetPoints(grid.GetPoints())
-    out.SetCells(ns.numpy_to_vtk(types[order].astype(np.uint8), deep=True, array_type=vtk.VTK_UNSIGNED_CHAR), ca)
-    out.GetPointData().ShallowCopy(grid.GetPointData())
-    cd = grid.GetCellData()
-    for i in range(cd.GetNumberOfArrays()):
-        a = ns.vtk_to_numpy(cd.GetArray(i))[order]
-        arr = ns.numpy_to_vtk(np.ascontiguousarray(a), deep=True)
-        arr.SetName(cd.GetArrayName(i))
-        out.GetCellData().AddArray(arr)
-    return out
+    centroids = np.add.reduceat(pts[conn], offsets[:-1], axis=0) / sizes[:, None]
+    base = os.path.splitext(os.path.basename(path))[0]
+    sources = []
+    for k, ids in enumerate(bisect_cells(centroids, np.arange(len(types)), pieces)):
+        sources.append("%s_%d.vtu" % (base, k))
+        write_xml(piece_grid(grid, conn, offsets, types, ids), os.path.join(os.path.dirname(path), sources[-1]),
+                  compressor, "Appended", encode)
+    with open(os.path.join(os.path.dirname(path), sources[0]), "rb") as f:
+        head = f.read(1 << 16).split(b"<AppendedData")[0].decode()
 
-
-def write_pvtu(grid, path, pieces, compressor):
-    extract = vtk.vtkExtractUnstructuredGridPiece()
-    extract.SetInputData(spatially_sorted(grid))
-    w = vtk.vtkXMLPUnstructuredGridWriter()
-    w.SetInputConnection(extract.GetOutputPort())
-    w.SetFileName(path)
-    w.SetNumberOfPieces(pieces)
-    w.SetStartPiece(0)
-    w.SetEndPiece(pieces - 1)
-    if compressor == "None":
-        w.SetCompressorTypeToNone()
-    else:
-        getattr(w, "SetCompressorTypeTo" + compressor)()
-    w.SetDataModeToAppended()
-    if w.Write() != 1:
-        sys.exit("writing %s failed" % path)
+    def declared(section):
+        m = re.search(r"<%s[^>]*>(.*?)</%s>" % (section, section), head, re.S)
+        return "".join('      <PDataArray %s/>\n' % " ".join(
+            a for a in re.findall(r'\w+="[^"]*"', d) if a.split("=")[0] in ("type", "Name", "NumberOfComponents"))
+            for d in re.findall(r"<DataArray([^>]*)/>", m.group(1) if m else ""))
+    with open(path, "w") as f:
+        f.write('<?xml version="1.0"?>\n<VTKFile type="PUnstructuredGrid" version="1.0" byte_order="LittleEndian" '
+                'header_type="UInt32">\n  <PUnstructuredGrid GhostLevel="0">\n'
+                "    <PPointData>\n%s    </PPointData>\n    <PCellData>\n%s    </PCellData>\n"
+                "    <PPoints>\n%s    </PPoints>\n" % (declared("PointData"), declared("CellData"), declared("Points")))
+        for s in sources:
+            f.write('    <Piece Source="%s"/>\n' % s)
+        f.write("  </PUnstructuredGrid>\n</VTKFile>\n")
 
 
 def write_legacy(grid, path):
@@ -161,13 +214,16 @@ def variants(src, grid, work, pieces):
         out.append((label, path))
 
     add("vtu appended raw", "raw.vtu", lambda p: write_xml(grid, p, "None", "Appended"))
+    add("vtu appended base64 (uncompressed)", "b64raw.vtu", lambda p: write_xml(grid, p, "None", "Appended", True))
     add("vtu appended zlib", "zlib.vtu", lambda p: write_xml(grid, p, "ZLib", "Appended"))
     add("vtu appended lz4", "lz4.vtu", lambda p: write_xml(grid, p, "LZ4", "Appended"))
     add("vtu appended lzma", "lzma.vtu", lambda p: write_xml(grid, p, "LZMA", "Appended"))
     add("vtu inline base64 zlib", "b64.vtu", lambda p: write_xml(grid, p, "ZLib", "Binary"))
     add("legacy vtk binary", "legacy.vtk", lambda p: write_legacy(grid, p))
-    add("pvtu %d pieces raw" % pieces, "raw%d.pvtu" % pieces, lambda p: write_pvtu(grid, p, pieces, "None"))
-    add("pvtu %d pieces zlib" % pieces, "zlib%d.pvtu" % pieces, lambda p: write_pvtu(grid, p, pieces, "ZLib"))
+    add("pvtu %d pieces raw" % pieces, "raw%d.pvtu" % pieces, lambda p: domain_pvtu(grid, p, pieces, "None", False))
+    add("pvtu %d pieces zlib" % pieces, "zlib%d.pvtu" % pieces, lambda p: domain_pvtu(grid, p, pieces, "ZLib", False))
+    add("pvtu %d pieces raw, cell-id ranges (vtkExtractUnstructuredGridPiece)" % pieces, "ranges%d.pvtu" % pieces,
+        lambda p: extract_piece_pvtu(grid, p, pieces, "None", False))
     try:
         import meshio  # noqa: F401
         add("msh 4.1 binary (vs meshio)", "b41.msh", lambda p: write_msh(src, p, "gmsh", True))
@@ -223,6 +279,7 @@ def main():
     print("| file | MB | VTK ms | ugvr ms | VTK / ugvr |")
     print("|---|---|---|---|---|")
     med = {}
+    paths = dict(files)
     for label, path in files:
         v, u = (statistics.median(t) for t in times[label])
         med[label] = u
@@ -230,8 +287,9 @@ def main():
         print("| %s | %.0f | %.0f | %.0f | %.2f |" % (label, mb, v, u, v / u))
     for enc in ("raw", "zlib"):
         single, split = med["vtu appended %s" % enc], med["pvtu %d pieces %s" % (args.pieces, enc)]
-        print("\nugvr, %s: one .vtu %.0f ms, .pvtu in %d pieces %.0f ms: %.2f x" %
-              (enc, single, args.pieces, split, single / split))
+        print("\nugvr, %s: one .vtu %.0f ms (%.0f MB), .pvtu in %d pieces %.0f ms (%.0f MB): %.2f x" %
+              (enc, single, file_bytes(paths["vtu appended %s" % enc]) / 1e6, args.pieces, split,
+               file_bytes(paths["pvtu %d pieces %s" % (args.pieces, enc)]) / 1e6, single / split))
     if not args.keep and args.work is None:
         shutil.rmtree(work)
 
