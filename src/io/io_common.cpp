@@ -274,11 +274,17 @@ void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellL
                       "the offsets array has " + withCommas(off.empty() ? 0 : off.size() - 1) + " entries, expected " +
                           withCommas(cells) + " (one per cell)");
     }
-    for (std::size_t i = 1; i <= cells; ++i) {
-        if (off[i] < off[i - 1]) {
-            throw errorAt(file, where.offsets(i),
-                          "offsets decrease at cell " + std::to_string(i - 1) + " (" + std::to_string(off[i - 1]) +
-                              " then " + std::to_string(off[i]) + "): expected non-decreasing offsets");
+    // The checks run without branches over every cell first (a table of the 256 type ids, no early exit: the
+    // loops vectorize); the first bad cell is looked for, and reported, only when one is there.
+    bool decreasing = false;
+    for (std::size_t i = 1; i <= cells; ++i) decreasing |= off[i] < off[i - 1];
+    if (decreasing) {
+        for (std::size_t i = 1; i <= cells; ++i) {
+            if (off[i] < off[i - 1]) {
+                throw errorAt(file, where.offsets(i),
+                              "offsets decrease at cell " + std::to_string(i - 1) + " (" + std::to_string(off[i - 1]) +
+                                  " then " + std::to_string(off[i]) + "): expected non-decreasing offsets");
+            }
         }
     }
     if (static_cast<std::uint64_t>(off[cells]) != conn.size()) {
@@ -286,7 +292,20 @@ void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellL
                       "the offsets end at " + std::to_string(off[cells]) + " but the connectivity has " +
                           std::to_string(conn.size()) + " entries");
     }
+    // Vertex counts a type allows, [least, most]; an undefined type allows none.
+    std::int64_t least[256], most[256];
+    for (int t = 0; t < 256; ++t) {
+        const auto info = detail::cellTypeInfo(t);
+        least[t] = !info.defined ? 1 : info.fixedVertices >= 0 ? info.fixedVertices : info.minVertices;
+        most[t] = !info.defined ? 0 : info.fixedVertices >= 0 ? info.fixedVertices : INT64_MAX;
+    }
+    bool badCell = false;
     for (std::size_t c = 0; c < cells; ++c) {
+        const std::int64_t n = off[c + 1] - off[c];
+        const std::uint8_t type = grid.types[c];
+        badCell |= (n < least[type]) | (n > most[type]);
+    }
+    for (std::size_t c = 0; badCell && c < cells; ++c) {
         const int type = grid.types[c];
         const auto info = detail::cellTypeInfo(type);
         if (!info.defined) {
