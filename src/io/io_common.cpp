@@ -2,10 +2,15 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <system_error>
+#include <thread>
+#include <vector>
 
 #include "io/cell_types.h"
 
@@ -19,6 +24,37 @@ void adviseHugePages(void* p, std::size_t bytes) {
     if (end > begin + (std::uintptr_t{2} << 20)) {
         (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only: errors ignored
     }
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
+void populateInParallel(void* p, std::size_t bytes) {
+#ifdef MADV_POPULATE_WRITE
+    constexpr std::uintptr_t kSlice = std::uintptr_t{2} << 20;  // whole huge pages
+    const auto begin = (reinterpret_cast<std::uintptr_t>(p) + 4095) & ~std::uintptr_t{4095};
+    const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~std::uintptr_t{4095};
+    const unsigned threads = std::min(8u, std::thread::hardware_concurrency());
+    if (threads < 2 || end < begin + 8 * kSlice) return;
+    const std::uintptr_t slices = (end - begin + kSlice - 1) / kSlice;
+    std::atomic<std::uintptr_t> next{0};
+    auto populate = [&] {
+        for (std::uintptr_t s = next++; s < slices; s = next++) {
+            const std::uintptr_t a = begin + s * kSlice, b = std::min(end, a + kSlice);
+            if (::madvise(reinterpret_cast<void*>(a), b - a, MADV_POPULATE_WRITE) != 0) return;  // resize faults them in
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) {
+        try {
+            pool.emplace_back(populate);
+        } catch (const std::system_error&) {
+            break;  // the calling thread does the rest
+        }
+    }
+    populate();
+    for (auto& th : pool) th.join();
 #else
     (void)p;
     (void)bytes;
@@ -238,11 +274,17 @@ void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellL
                       "the offsets array has " + withCommas(off.empty() ? 0 : off.size() - 1) + " entries, expected " +
                           withCommas(cells) + " (one per cell)");
     }
-    for (std::size_t i = 1; i <= cells; ++i) {
-        if (off[i] < off[i - 1]) {
-            throw errorAt(file, where.offsets(i),
-                          "offsets decrease at cell " + std::to_string(i - 1) + " (" + std::to_string(off[i - 1]) +
-                              " then " + std::to_string(off[i]) + "): expected non-decreasing offsets");
+    // The checks run without branches over every cell first (a table of the 256 type ids, no early exit: the
+    // loops vectorize); the first bad cell is looked for, and reported, only when one is there.
+    bool decreasing = false;
+    for (std::size_t i = 1; i <= cells; ++i) decreasing |= off[i] < off[i - 1];
+    if (decreasing) {
+        for (std::size_t i = 1; i <= cells; ++i) {
+            if (off[i] < off[i - 1]) {
+                throw errorAt(file, where.offsets(i),
+                              "offsets decrease at cell " + std::to_string(i - 1) + " (" + std::to_string(off[i - 1]) +
+                                  " then " + std::to_string(off[i]) + "): expected non-decreasing offsets");
+            }
         }
     }
     if (static_cast<std::uint64_t>(off[cells]) != conn.size()) {
@@ -250,7 +292,20 @@ void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellL
                       "the offsets end at " + std::to_string(off[cells]) + " but the connectivity has " +
                           std::to_string(conn.size()) + " entries");
     }
+    // Vertex counts a type allows, [least, most]; an undefined type allows none.
+    std::int64_t least[256], most[256];
+    for (int t = 0; t < 256; ++t) {
+        const auto info = detail::cellTypeInfo(t);
+        least[t] = !info.defined ? 1 : info.fixedVertices >= 0 ? info.fixedVertices : info.minVertices;
+        most[t] = !info.defined ? 0 : info.fixedVertices >= 0 ? info.fixedVertices : INT64_MAX;
+    }
+    bool badCell = false;
     for (std::size_t c = 0; c < cells; ++c) {
+        const std::int64_t n = off[c + 1] - off[c];
+        const std::uint8_t type = grid.types[c];
+        badCell |= (n < least[type]) | (n > most[type]);
+    }
+    for (std::size_t c = 0; badCell && c < cells; ++c) {
         const int type = grid.types[c];
         const auto info = detail::cellTypeInfo(type);
         if (!info.defined) {
