@@ -45,7 +45,7 @@ public:
     [[nodiscard]] std::vector<int> frontToBack(const View& view) const;
 
 private:
-    friend Partition buildPartition(const TetMesh& mesh, int levels);
+    friend Partition buildPartition(const TetMesh& mesh, int levels, unsigned threads);
     std::vector<KdNode> nodes_;
     std::vector<CellBlock> blocks_;
     int levels_ = 0;
@@ -57,6 +57,7 @@ private:
 int defaultKdLevels(std::size_t tets);
 // The deepest k-d tree buildPartition builds (2^20 blocks).
 inline constexpr int kMaxKdLevels = 20;
-Partition buildPartition(const TetMesh& mesh, int levels);
+// Built on `threads` threads (0: all cores); the partition is the same whatever the count.
+Partition buildPartition(const TetMesh& mesh, int levels, unsigned threads = 0);
 
 } // namespace ugvr

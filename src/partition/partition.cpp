@@ -1,5 +1,6 @@
 // k-d tree over cell centroids and the self-contained cell blocks at its leaves (paper 3.3).
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -39,9 +40,18 @@ int defaultKdLevels(std::size_t tets) {
 
 namespace {
 
+// Runs work(w) for w in [0, workers): worker 0 on the calling thread, the others on their own threads.
+template <class Work>
+void onWorkers(unsigned workers, Work&& work) {
+    std::vector<std::thread> pool;
+    for (unsigned w = 1; w < workers; ++w) pool.emplace_back([&work, w] { work(w); });
+    work(0u);
+    for (auto& t : pool) t.join();
+}
+
 class Builder {
 public:
-    Builder(const TetMesh& mesh, int levels);
+    Builder(const TetMesh& mesh, int levels, unsigned threads);
     std::vector<KdNode> nodes;
     std::vector<CellBlock> blocks;
 
@@ -55,6 +65,7 @@ private:
     struct Scratch {
         std::vector<std::int32_t> localOf;  // global vertex -> local id, -1 elsewhere
         std::vector<std::int32_t> vertices;
+        std::vector<std::array<std::int32_t, 4>> tets;  // the block's tetrahedra's global vertex ids, in order
         std::vector<FaceEntry> faces;
     };
     static void linkFaces(CellBlock& block, Scratch& scratch);
@@ -82,8 +93,14 @@ private:
     int splitRange(std::size_t lo, std::size_t hi, double& split);
     std::int32_t buildBlockTree(std::size_t lo, std::size_t hi, std::size_t base, std::vector<BlockNode>& tree);
 
+    // At most threads_, at least 1 and at most `jobs` workers.
+    [[nodiscard]] unsigned workersFor(std::size_t jobs) const {
+        return static_cast<unsigned>(std::clamp<std::size_t>(jobs, 1, threads_));
+    }
+
     const TetMesh& mesh_;
     int levels_;
+    unsigned threads_;
     // The tetrahedra in tree order, each with its centroid: moved together, so that the splits read memory in
     // sequence (through an index the centroids were read at random: a quarter of the preprocessing of a
     // 3.3 M-tetrahedron mesh).
@@ -98,12 +115,11 @@ private:
     std::vector<Leaf> leaves_;  // one per block, in block order
 };
 
-Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels) {
+Builder::Builder(const TetMesh& mesh, int levels, unsigned threads) : mesh_(mesh), levels_(levels), threads_(threads) {
     const std::size_t n = mesh.tetCount();
     order_.resize(n);
     // The centroids on all cores, each thread a contiguous range (the same values in any split).
-    const unsigned centroidWorkers =
-        static_cast<unsigned>(std::clamp<std::size_t>(n / 65536, 1, std::max(1u, std::thread::hardware_concurrency())));
+    const unsigned centroidWorkers = workersFor(n / 65536);
     auto centroids = [&](std::size_t lo, std::size_t hi) {
         for (std::size_t t = lo; t < hi; ++t) {
             const auto& v = mesh.tets[t];
@@ -113,22 +129,15 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
                          static_cast<std::int32_t>(t)};
         }
     };
-    {
-        std::vector<std::thread> pool;
-        for (unsigned w = 1; w < centroidWorkers; ++w) pool.emplace_back(centroids, n * w / centroidWorkers, n * (w + 1) / centroidWorkers);
-        centroids(0, n / centroidWorkers);
-        for (auto& t : pool) t.join();
-    }
+    onWorkers(centroidWorkers, [&](unsigned w) { centroids(n * w / centroidWorkers, n * (w + 1) / centroidWorkers); });
     splitLevels();
     build(0, n, 0, 0);
 
     // The blocks are independent: build them on all cores, each worker with its own scratch.
     blocks.resize(leaves_.size());
     openFaces_.resize(leaves_.size());
-    const unsigned workers =
-        static_cast<unsigned>(std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), leaves_.size()));
     std::atomic<std::size_t> next{0};
-    auto work = [&] {
+    onWorkers(workersFor(leaves_.size()), [&](unsigned) {
         Scratch scratch;
         scratch.localOf.assign(mesh_.pointCount(), -1);
         for (std::size_t b; (b = next.fetch_add(1)) < leaves_.size();) {
@@ -138,11 +147,7 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
             makeBlock(leaves_[b].lo, leaves_[b].hi, blocks[b], scratch, openFaces_[b]);
             boundChunks(blocks[b], 0);
         }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
+    });
     std::vector<Centroid>().swap(order_);  // the blocks hold what it ordered: 16 bytes a tetrahedron, not kept
     linkBlocks();
 }
@@ -150,7 +155,7 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
 void Builder::linkBlocks() {
     // The faces the blocks left unlinked (their boundaries, collected by makeBlock), joined by their three global
     // vertex ids as linkFaces does inside a block: a face two blocks hold links them (remoteFaces), one held by
-    // more links none. The open faces are numbered across blocks; the hash table holds only those numbers (4 bytes
+    // more links none. The open faces are numbered across blocks; the hash tables hold only those numbers (4 bytes
     // an entry) and `partner` each face's other holder, so that linking costs about 16 bytes an open face on top of
     // the faces themselves (a table of whole records cost 60-110).
     const std::size_t nb = openFaces_.size();
@@ -165,50 +170,63 @@ void Builder::linkBlocks() {
         return static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), i) - first.begin()) - 1;
     };
     auto face = [&](std::size_t i, std::size_t b) -> const OpenFace& { return openFaces_[b][i - first[b]]; };
+    auto hashOf = [](const OpenFace& f) {
+        return (std::uint64_t(std::uint32_t(f.a)) * 0x9E3779B97F4A7C15ull) ^
+               (std::uint64_t(std::uint32_t(f.b)) * 0xC2B2AE3D27D4EB4Full) ^
+               (std::uint64_t(std::uint32_t(f.c)) * 0x165667B19E3779F9ull);
+    };
     constexpr std::int32_t kNone = -1, kShared = -2;
     std::vector<std::int32_t> partner(open, kNone);
-    std::size_t size = 16;
-    while (size < 2 * open) size *= 2;
-    constexpr std::uint32_t kEmpty = ~0u;
-    std::vector<std::uint32_t> table(size, kEmpty);
-    const std::size_t mask = size - 1;
-    for (std::size_t b = 0; b < nb; ++b)
-        for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
-            const OpenFace& f = face(i, b);
-            const std::uint64_t h = (std::uint64_t(std::uint32_t(f.a)) * 0x9E3779B97F4A7C15ull) ^
-                                    (std::uint64_t(std::uint32_t(f.b)) * 0xC2B2AE3D27D4EB4Full) ^
-                                    (std::uint64_t(std::uint32_t(f.c)) * 0x165667B19E3779F9ull);
-            for (std::size_t k = (h ^ (h >> 29)) & mask;; k = (k + 1) & mask) {
-                if (table[k] == kEmpty) {
-                    table[k] = static_cast<std::uint32_t>(i);
+    // The faces are cut into shards by their hash's top bits, a shard a worker, each with its own table: every
+    // holder of a face lands in one shard, met there in increasing number as in one pass over all, so the links
+    // do not depend on the shard count. Each worker reads all faces and takes its shard's.
+    const unsigned shards = workersFor(open / 16384);
+    onWorkers(shards, [&](unsigned shard) {
+        std::size_t size = 16;
+        while (size * shards < 2 * open) size *= 2;
+        constexpr std::uint32_t kEmpty = ~0u;
+        std::vector<std::uint32_t> table(size, kEmpty);
+        const std::size_t mask = size - 1;
+        for (std::size_t b = 0; b < nb; ++b)
+            for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
+                const OpenFace& f = face(i, b);
+                const std::uint64_t h = hashOf(f);
+                if ((h >> 32) * shards >> 32 != shard) continue;
+                for (std::size_t k = (h ^ (h >> 29)) & mask;; k = (k + 1) & mask) {
+                    if (table[k] == kEmpty) {
+                        table[k] = static_cast<std::uint32_t>(i);
+                        break;
+                    }
+                    const std::size_t j = table[k];
+                    const OpenFace& g = face(j, blockOf(j));
+                    if (g.a != f.a || g.b != f.b || g.c != f.c) continue;
+                    const std::int32_t p = partner[j];
+                    if (p == kNone) {  // the second holder
+                        partner[j] = static_cast<std::int32_t>(i);
+                        partner[i] = static_cast<std::int32_t>(j);
+                    } else {           // a third or more: the face links none
+                        if (p != kShared) partner[static_cast<std::size_t>(p)] = kShared;
+                        partner[j] = partner[i] = kShared;
+                    }
                     break;
                 }
-                const std::size_t j = table[k];
-                const OpenFace& g = face(j, blockOf(j));
-                if (g.a != f.a || g.b != f.b || g.c != f.c) continue;
-                const std::int32_t p = partner[j];
-                if (p == kNone) {  // the second holder
-                    partner[j] = static_cast<std::int32_t>(i);
-                    partner[i] = static_cast<std::int32_t>(j);
-                } else {           // a third or more: the face links none
-                    if (p != kShared) partner[static_cast<std::size_t>(p)] = kShared;
-                    partner[j] = partner[i] = kShared;
-                }
-                break;
             }
-        }
-    std::vector<std::uint32_t>().swap(table);
-    for (std::size_t b = 0; b < nb; ++b)
-        for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
-            const std::int32_t p = partner[i];
-            if (p < 0) continue;
-            const std::size_t ob = blockOf(static_cast<std::size_t>(p));
-            if (ob == b) continue;  // two holders in one block: left unlinked there (a third holds it too)
-            CellBlock& block = blocks[b];
-            block.faceNeighbor[static_cast<std::size_t>(face(i, b).slot)] =
-                -2 - static_cast<std::int32_t>(block.remoteFaces.size());
-            block.remoteFaces.push_back({static_cast<std::int32_t>(ob), face(static_cast<std::size_t>(p), ob).slot});
-        }
+    });
+    // Each block writes its own links: the blocks on all workers.
+    std::atomic<std::size_t> next{0};
+    onWorkers(workersFor(nb / 64), [&](unsigned) {
+        for (std::size_t b; (b = next.fetch_add(1)) < nb;)
+            for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
+                const std::int32_t p = partner[i];
+                if (p < 0) continue;
+                const std::size_t ob = blockOf(static_cast<std::size_t>(p));
+                if (ob == b) continue;  // two holders in one block: left unlinked there (a third holds it too)
+                CellBlock& block = blocks[b];
+                block.faceNeighbor[static_cast<std::size_t>(face(i, b).slot)] =
+                    -2 - static_cast<std::int32_t>(block.remoteFaces.size());
+                block.remoteFaces.push_back({static_cast<std::int32_t>(ob), face(static_cast<std::size_t>(p), ob).slot});
+            }
+    });
     releaseOpenFaces();
 }
 
@@ -227,16 +245,10 @@ void Builder::splitLevels() {
         std::vector<Split>& plan = splits_[depth];
         plan.assign(level.size(), Split{});
         std::atomic<std::size_t> nextSlot{0};
-        auto work = [&] {
+        onWorkers(workersFor(level.size()), [&](unsigned) {
             for (std::size_t i; (i = nextSlot.fetch_add(1)) < level.size();)
                 if (level[i].hi - level[i].lo >= 2) plan[i].axis = splitRange(level[i].lo, level[i].hi, plan[i].split);
-        };
-        const unsigned workers = static_cast<unsigned>(
-            std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), level.size()));
-        std::vector<std::thread> pool;
-        for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
-        work();
-        for (auto& t : pool) t.join();
+        });
         next.resize(2 * level.size());
         for (std::size_t i = 0; i < level.size(); ++i) {
             const Range r = level[i];
@@ -350,13 +362,18 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratc
     std::vector<std::int32_t>& localOf = scratch.localOf;
     // Each vertex collected once (marked -2 in localOf until it gets its local id), then sorted: sorting all
     // four per tetrahedron and dropping repeats sorted five times as many.
+    // The tetrahedra are read from the mesh (at random) once, into scratch.tets.
+    std::vector<std::array<std::int32_t, 4>>& tets = scratch.tets;
+    tets.resize(hi - lo);
     verts.clear();
-    for (std::size_t i = lo; i < hi; ++i)
-        for (std::int32_t v : mesh_.tets[order_[i].tet])
+    for (std::size_t i = lo; i < hi; ++i) {
+        tets[i - lo] = mesh_.tets[static_cast<std::size_t>(order_[i].tet)];
+        for (std::int32_t v : tets[i - lo])
             if (localOf[v] == -1) {
                 localOf[v] = -2;
                 verts.push_back(v);
             }
+    }
     std::sort(verts.begin(), verts.end());
     const std::size_t nv = verts.size();
     const bool point = mesh_.association == FieldAssociation::Point;
@@ -394,9 +411,8 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratc
     block.negative.resize(nt);
     if (!point) block.cellScalar.resize(nt);
     for (std::size_t i = 0; i < nt; ++i) {
-        const std::int32_t t = order_[lo + i].tet;
         std::uint32_t v[4];
-        for (int k = 0; k < 4; ++k) v[k] = static_cast<std::uint32_t>(localOf[mesh_.tets[t][k]]);
+        for (int k = 0; k < 4; ++k) v[k] = static_cast<std::uint32_t>(localOf[tets[i][k]]);
         // Sort the four ids, tracking the permutation's parity: the mesh's order is positively oriented.
         bool odd = false;
         for (int i1 = 1; i1 < 4; ++i1)
@@ -412,7 +428,7 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratc
                 block.tetVertices16[4 * i + k] = static_cast<std::uint16_t>(v[k]);
         }
         if (!point) {
-            block.cellScalar[i] = static_cast<float>(mesh_.scalars[t]);
+            block.cellScalar[i] = static_cast<float>(mesh_.scalars[static_cast<std::size_t>(order_[lo + i].tet)]);
             smin = std::min(smin, block.cellScalar[i]);
             smax = std::max(smax, block.cellScalar[i]);
         }
@@ -449,8 +465,10 @@ void Builder::linkFaces(CellBlock& block, Scratch& scratch) {
     // (overlapping cells) links none.
     constexpr std::int32_t kFree = -1, kShared = -2;
     const std::size_t nt = block.tetCount();
+    // More entries than faces (4 x tets, most of them twice: the table about half full); the links do not
+    // depend on its size, and a small table is cleared and probed in cache.
     std::size_t size = 16;
-    while (size < 8 * nt) size *= 2;  // at most half full: 4 x tets faces, about half of them twice
+    while (size <= 4 * nt) size *= 2;
     std::vector<FaceEntry>& table = scratch.faces;
     table.assign(size, FaceEntry{0, 0, 0, kFree});
     const std::size_t mask = size - 1;
@@ -491,12 +509,13 @@ void Builder::linkFaces(CellBlock& block, Scratch& scratch) {
 
 } // namespace
 
-Partition buildPartition(const TetMesh& mesh, int levels) {
+Partition buildPartition(const TetMesh& mesh, int levels, unsigned threads) {
+    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
     Partition p;
     p.levels_ = std::clamp(levels, 0, kMaxKdLevels);
     p.cellData_ = mesh.association == FieldAssociation::Cell;
     if (mesh.tetCount() > 0) {
-        Builder builder(mesh, p.levels_);
+        Builder builder(mesh, p.levels_, threads);
         p.nodes_ = std::move(builder.nodes);
         p.blocks_ = std::move(builder.blocks);
     }
