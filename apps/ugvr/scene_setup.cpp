@@ -149,19 +149,10 @@ Scene sceneBeforeMesh(const RenderArgs& a) {
     return scene;
 }
 
-TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, const std::optional<FieldRange>& fieldRange) {
+FieldSelection meshFieldSelection(const RenderArgs& a, const RawGrid& grid, Scene& scene) {
     if (!a.scene.empty()) {
         applyNanColorOption(a, scene, false);
-        TetMesh mesh = buildTetMesh(grid, FieldSelection{scene.field, scene.component, scene.nanColor.has_value()});
-        const FieldRange range = fieldRange.value_or(FieldRange{mesh.scalarMin, mesh.scalarMax});
-        resolveColormap(scene, range[0], range[1]);  // the scene's colormap over the field's range
-        applyColorOptions(a, range[0], range[1], scene.transferFunction);
-        applyCameraOptions(a, mesh, nullptr, scene);
-        validateScene(scene, a.scene);
-        printWarnings(checkTransferFunction(mesh, scene.transferFunction));
-        printWarnings(checkFirstCellOpacity(mesh, scene.transferFunction));
-        applyNanColor(mesh, scene);
-        return mesh;
+        return FieldSelection{scene.field, scene.component, scene.nanColor.has_value()};
     }
     std::string field = a.field;
     if (field.empty()) {
@@ -170,13 +161,32 @@ TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, con
         if (!a.quiet)
             std::fprintf(stderr, "ugvr: field '%s' (%s); --field NAME renders another\n", field.c_str(), choice.reason.c_str());
     }
-    TetMesh mesh = buildTetMesh(grid, FieldSelection{field, scene.component, !a.look.nanColor.empty()});
-    scene = automaticScene(a, mesh, scene, fieldRange.value_or(FieldRange{mesh.scalarMin, mesh.scalarMax}));
+    return FieldSelection{field, scene.component, !a.look.nanColor.empty()};
+}
+
+void sceneOverMesh(const RenderArgs& a, TetMesh& mesh, Scene& scene, const std::optional<FieldRange>& fieldRange) {
+    const FieldRange range = fieldRange.value_or(FieldRange{mesh.scalarMin, mesh.scalarMax});
+    if (!a.scene.empty()) {
+        resolveColormap(scene, range[0], range[1]);  // the scene's colormap over the field's range
+        applyColorOptions(a, range[0], range[1], scene.transferFunction);
+        applyCameraOptions(a, mesh, nullptr, scene);
+        validateScene(scene, a.scene);
+        printWarnings(checkTransferFunction(mesh, scene.transferFunction));
+        printWarnings(checkFirstCellOpacity(mesh, scene.transferFunction));
+        applyNanColor(mesh, scene);
+        return;
+    }
+    scene = automaticScene(a, mesh, scene, range);
     validateScene(scene, "the automatic scene");
     printWarnings(checkTransferFunction(mesh, scene.transferFunction));
     printWarnings(checkFirstCellOpacity(mesh, scene.transferFunction));
     applyNanColorOption(a, scene, true);
     applyNanColor(mesh, scene);
+}
+
+TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, const std::optional<FieldRange>& fieldRange) {
+    TetMesh mesh = buildTetMesh(grid, meshFieldSelection(a, grid, scene));
+    sceneOverMesh(a, mesh, scene, fieldRange);
     return mesh;
 }
 

@@ -31,6 +31,10 @@ Scene sceneBeforeMesh(const RenderArgs& a);
 // transfer function, a scene's colormap, --colormap): a time series' range over all its steps.
 using FieldRange = std::array<double, 2>;
 TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, const std::optional<FieldRange>& fieldRange = {});
+// meshAndScene in two parts, for a time step whose mesh is kept and only its field replaced: the field the mesh is
+// built with (the automatic scene's choice reported), then the scene settled over the mesh with that field.
+FieldSelection meshFieldSelection(const RenderArgs& a, const RawGrid& grid, Scene& scene);
+void sceneOverMesh(const RenderArgs& a, TetMesh& mesh, Scene& scene, const std::optional<FieldRange>& fieldRange = {});
 // --range MIN,MAX was given (not per-step): it, not the field's range, decides the transfer function.
 bool explicitRange(const RenderArgs& a);
 

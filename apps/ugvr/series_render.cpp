@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <future>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,7 @@
 #include "ugvr/error.h"
 #include "ugvr/nan_color.h"
 #include "ugvr/isa.h"
+#include "ugvr/mesh_io.h"
 #include "ugvr/partition.h"
 #include "ugvr/time_series.h"
 #include "ugvr/transfer_function.h"
@@ -28,10 +30,19 @@
 namespace ugvr::cli {
 namespace {
 
-// One step, ready to render: its mesh, blocks, transfer function and surfaces.
-struct LoadedStep {
-    TetMesh mesh;
+// A step's geometry: its mesh, blocks and renderer, kept for the following steps that repeat its points and cells
+// (a solver's fixed mesh), which only replace the field in the mesh and the blocks.
+struct Geometry {
+    RawGrid grid;  // its points and cells, the arrays left out: what the next step is compared with
+    TetMesh mesh;  // with the field of the step rendered now
     Partition partition;
+    std::unique_ptr<Renderer> renderer;  // made for its first frame
+};
+
+// One step, read (on the look-ahead thread) and made ready to render on the main thread (prepare).
+struct LoadedStep {
+    std::unique_ptr<Geometry> geometry;  // a new geometry; nullptr: the previous step's kept, with `field`
+    std::optional<MeshField> field;
     Scene scene;  // settled on this step: its transfer function and surfaces are used; the camera is the first step's
     std::unique_ptr<TransferFunction> tf;
     std::unique_ptr<SurfaceMesh> surfaces;
@@ -47,21 +58,49 @@ struct StepLoader {
     std::optional<FieldRange> range;
     const TransferFunctionSpec* fixedTf = nullptr;  // the first step's, when the range is fixed
 
-    std::unique_ptr<LoadedStep> load(std::size_t k) const {
+    // Step k; `previous`, the geometry the step before it is rendered on (read only here: it renders meanwhile):
+    // kept when step k has the same points and cells, so that only the field is read out of the grid.
+    std::unique_ptr<LoadedStep> load(std::size_t k, const Geometry* previous) const {
         const auto t0 = Clock::now();
         auto step = std::make_unique<LoadedStep>();
         step->scene = before;
-        {
-            const RawGrid grid = readTimeStep(series, k, stepReadOptions(given.in));
-            step->mesh = meshAndScene(k == 0 ? given : later, grid, step->scene, range);
+        RawGrid grid = readTimeStep(series, k, stepReadOptions(given.in));
+        if (previous && sameGeometry(grid, previous->grid)) {
+            step->field = meshField(previous->mesh, grid, meshFieldSelection(later, grid, step->scene));
+        } else {
+            auto g = std::make_unique<Geometry>();
+            g->mesh = meshAndScene(k == 0 ? given : later, grid, step->scene, range);
+            const int levels = given.kdLevels >= 0 ? given.kdLevels : defaultKdLevels(g->mesh.tetCount());
+            g->partition = buildPartition(g->mesh, levels, true);
+            grid.pointData.clear();
+            grid.cellData.clear();
+            g->grid = std::move(grid);
+            step->geometry = std::move(g);
+            finish(*step, step->geometry->mesh, k);
         }
-        if (fixedTf) step->scene.transferFunction = *fixedTf;
-        const int levels = given.kdLevels >= 0 ? given.kdLevels : defaultKdLevels(step->mesh.tetCount());
-        step->partition = buildPartition(step->mesh, levels);
-        step->tf = std::make_unique<TransferFunction>(renderedTransferFunction(step->scene));
-        step->surfaces = loadSurfaces(step->scene.surfaces, step->mesh, k > 0 || given.quiet);
         step->loadMs = msSince(t0);
         return step;
+    }
+
+    // The main thread, once the step before has rendered: a kept geometry takes the step's field (in the mesh, the
+    // blocks and the renderer) and the scene is settled over it.
+    void prepare(LoadedStep& step, Geometry& geometry, std::size_t k) const {
+        if (!step.field) return;
+        const auto t0 = Clock::now();
+        replaceField(geometry.mesh, std::move(*step.field));
+        step.field.reset();
+        sceneOverMesh(later, geometry.mesh, step.scene, range);
+        geometry.partition.setField(geometry.mesh);
+        finish(step, geometry.mesh, k);
+        if (geometry.renderer) geometry.renderer->setTransferFunction(*step.tf);
+        step.loadMs += msSince(t0);
+    }
+
+private:
+    void finish(LoadedStep& step, const TetMesh& mesh, std::size_t k) const {
+        if (fixedTf) step.scene.transferFunction = *fixedTf;
+        step.tf = std::make_unique<TransferFunction>(renderedTransferFunction(step.scene));
+        step.surfaces = loadSurfaces(step.scene.surfaces, mesh, k > 0 || given.quiet);
     }
 };
 
@@ -92,42 +131,51 @@ void renderSteps(const RenderArgs& a, const StepLoader& loader, std::unique_ptr<
     const TimeSeries& series = loader.series;
     const std::size_t steps = series.steps.size();
     const int frames = first.orbit.frames;
+    std::unique_ptr<Geometry> geometry = std::move(current->geometry);
     Image image;
     for (int k = 0; k < frames; ++k) {
         progress.bar("rendering", k, frames);
         const std::size_t s = static_cast<std::size_t>(k);
+        const bool reused = !current->geometry && k > 0;
+        if (current->geometry) geometry = std::move(current->geometry);  // the previous one is no longer read
+        loader.prepare(*current, *geometry, s);
         // Step k + 1 loads while step k renders.
         std::future<std::unique_ptr<LoadedStep>> next;
-        if (s + 1 < steps) next = std::async(std::launch::async, [&loader, s] { return loader.load(s + 1); });
-        std::unique_ptr<Renderer> renderer;
-        if (!a.reference) {
-            renderer = std::make_unique<Renderer>(current->partition, *current->tf, opt);
-            renderer->setSurfaces(current->surfaces.get(), current->scene.surfaces);
+        const Geometry* shown = geometry.get();
+        if (s + 1 < steps) next = std::async(std::launch::async, [&loader, s, shown] { return loader.load(s + 1, shown); });
+        if (!a.reference && !geometry->renderer) {
+            geometry->renderer = std::make_unique<Renderer>(geometry->partition, *current->tf, opt);
         }
+        if (geometry->renderer) geometry->renderer->setSurfaces(current->surfaces.get(), current->scene.surfaces);
+        const TetMesh& mesh = geometry->mesh;
         const View view = makeView(frameCamera(first, k), first.width, first.height);
         double ms = 0;
-        nlohmann::json fj = renderOneFrame(a, renderer.get(), current->mesh, *current->tf, current->surfaces.get(),
+        nlohmann::json fj = renderOneFrame(a, geometry->renderer.get(), mesh, *current->tf, current->surfaces.get(),
                                            current->scene.surfaces, view, image, ms);
         out.ms.push_back(ms);
         fj["step"] = k;
         fj["time"] = series.steps[s].time;
         fj["files"] = series.steps[s].parts;
-        fj["tets"] = current->mesh.tetCount();
+        fj["tets"] = mesh.tetCount();
         fj["load_ms"] = current->loadMs;
+        fj["geometry_reused"] = reused;
         fj["range"] = {current->scene.transferFunction.color.front().s, current->scene.transferFunction.color.back().s};
         if (k == 0) warnAboutFrame(image);
         Image8 frame = toImage8(image, first.background, a.alpha);
-        Scene shown = first;  // the legend shows this step's transfer function
-        shown.transferFunction = current->scene.transferFunction;
-        annotator.annotate(frame, shown, view, current->mesh.bounds);
+        Scene legend = first;  // the legend shows this step's transfer function
+        legend.transferFunction = current->scene.transferFunction;
+        annotator.annotate(frame, legend, view, mesh.bounds);
         writer.push(std::move(frame));
         out.json.push_back(fj);
-        renderer.reset();
-        current.reset();  // before the next is taken: at most two steps in memory
-        if (next.valid()) {
-            current = next.get();
-            printWarnings(current->mesh);
+        if (!next.valid()) break;
+        std::unique_ptr<LoadedStep> following = next.get();
+        if (following->geometry) {
+            // A new geometry: the old one goes before the step after is read (at most two steps in memory).
+            if (geometry->renderer) geometry->renderer->setSurfaces(nullptr, current->scene.surfaces);
+            geometry.reset();
+            printWarnings(following->geometry->mesh);
         }
+        current = std::move(following);
     }
     progress.bar("rendering", frames, frames);
     writer.finish();
@@ -157,9 +205,9 @@ int renderTimeSeries(const RenderArgs& a, Scene scene, Annotator& annotator, con
         progress.done();
     }
     progress.phase("loading step 0 of " + a.input);
-    std::unique_ptr<LoadedStep> current = loader.load(0);
+    std::unique_ptr<LoadedStep> current = loader.load(0, nullptr);
     progress.done();
-    printWarnings(current->mesh);
+    printWarnings(current->geometry->mesh);
     const Scene first = current->scene;  // camera, orbit, annotations and field for every frame
     validateFrameCameras(first, a.scene.empty() ? "the automatic scene" : sceneName(a.scene));
     loader.later.field = first.field;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "ugvr/grid.h"
 #include "ugvr/tet_mesh.h"
@@ -64,6 +65,25 @@ RawGrid readExodus(const std::string& path, const ReadOptions& options = {});
 // validates indices and values, drops degenerate tetrahedra, re-orients inverted ones and extracts the
 // chosen field. Throws InputError for an unknown field (listing those that exist) or invalid data.
 TetMesh buildTetMesh(const RawGrid& grid, const FieldSelection& field);
+
+// A mesh's field alone: what buildTetMesh puts in the TetMesh's scalars, association, name and range.
+struct MeshField {
+    FieldAssociation association = FieldAssociation::Point;
+    std::string name;
+    std::vector<double> scalars;
+    double min = 0, max = 0;
+};
+// The field of `grid`, a grid with the same points and cells as the one `mesh` was built from (a later time step of
+// a fixed mesh), as buildTetMesh would give it, with the same checks of the values (InputError). Only reads `mesh`'s
+// geometry (tetrahedra, their cells, the added points), so it may run while the mesh is rendered. A grid of other
+// point or cell counts is an std::logic_error: the caller compares the geometry (sameGeometry).
+MeshField meshField(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& field);
+// Puts `field` in the mesh in place of its own; its points, tetrahedra and bounds are kept.
+void replaceField(TetMesh& mesh, MeshField field);
+
+// Whether two grids have the same points and cells, bit for bit (points, connectivity, offsets, types): a time
+// step whose mesh can be kept.
+bool sameGeometry(const RawGrid& a, const RawGrid& b);
 
 // Text for `ugvr info`: counts by cell type, bounds, arrays with their ranges, what would be dropped.
 std::string describeGrid(const RawGrid& grid);

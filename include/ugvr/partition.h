@@ -11,6 +11,7 @@ namespace ugvr {
 
 struct CellBlock;
 struct KdNode;
+struct BlockFieldSource;
 
 struct PartitionStats {
     std::size_t blocks = 0;            // non-empty blocks
@@ -44,12 +45,23 @@ public:
     // Non-empty block indices in front-to-back order of the k-d tree for this view.
     [[nodiscard]] std::vector<int> frontToBack(const View& view) const;
 
+    // Whether setField may be called: built with replaceableField.
+    [[nodiscard]] bool fieldReplaceable() const { return replaceable_; }
+    // Replaces the field everywhere the blocks copy it (per-vertex or per-tetrahedron scalars, the blocks' scalar
+    // ranges) with `mesh`'s: a mesh of the same points and tetrahedra as the one the partition was built from, with
+    // another field (a later time step), of either association. The k-d tree, the blocks' geometry, trees and faces
+    // are kept. Throws std::logic_error for a partition not built with replaceableField or a mesh of other counts.
+    void setField(const TetMesh& mesh);
+
 private:
-    friend Partition buildPartition(const TetMesh& mesh, int levels);
+    friend Partition buildPartition(const TetMesh& mesh, int levels, bool replaceableField);
     std::vector<KdNode> nodes_;
     std::vector<CellBlock> blocks_;
+    std::vector<BlockFieldSource> sources_;  // with replaceableField: per block, where its copies came from
     int levels_ = 0;
     bool cellData_ = false;
+    bool replaceable_ = false;
+    std::size_t meshPoints_ = 0, meshTets_ = 0;  // of the mesh built from, for setField's check
     PartitionStats stats_;
 };
 
@@ -57,6 +69,8 @@ private:
 int defaultKdLevels(std::size_t tets);
 // The deepest k-d tree buildPartition builds (2^20 blocks).
 inline constexpr int kMaxKdLevels = 20;
-Partition buildPartition(const TetMesh& mesh, int levels);
+// With `replaceableField` the partition also keeps, per block, the mesh's index of each vertex and tetrahedron it
+// copied (4 bytes each), so that setField can replace the field without building the blocks again.
+Partition buildPartition(const TetMesh& mesh, int levels, bool replaceableField = false);
 
 } // namespace ugvr

@@ -122,6 +122,12 @@ public:
     // regions' images are composited (compositeOverSurfaces).
     void setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading, bool depthOnly = false);
 
+    // The transfer function from the next frame on; also what to call after the partition's field was replaced
+    // (Partition::setField, a time step on the same mesh), between frames: the blocks' scalar ranges are read
+    // again, so that the blocks skipped as invisible are those of the new field. Surfaces keep being drawn (with
+    // the new function where coloured by the field); give new ones with setSurfaces.
+    void setTransferFunction(const TransferFunction& tf);
+
     [[nodiscard]] const RenderOptions& options() const;
     [[nodiscard]] std::size_t poolBytes() const;
     [[nodiscard]] std::size_t segmentBytes() const { return sizeof(std::uint32_t) + 4 * sizeof(float); }

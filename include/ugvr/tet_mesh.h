@@ -56,6 +56,12 @@ struct TetMesh {
     Bounds bounds;  // of the points used by tetrahedra
     MeshReport report;
 
+    // Where the field's values came from, for replaceField (ugvr/mesh_io.h): the grid's cell of each tetrahedron
+    // (empty while tetrahedron i is cell i, as in a grid of tetrahedra only), and of each added point (a cell
+    // centre, the mean of the cell's corners; point pointsIn + k is added point k).
+    std::vector<std::uint32_t> tetCells;
+    std::vector<std::uint32_t> addedPointCells;
+
     [[nodiscard]] std::size_t pointCount() const { return x.size(); }
     [[nodiscard]] std::size_t tetCount() const { return tets.size(); }
 };

@@ -4,8 +4,13 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <numeric>
+#include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "io/io_common.h"
@@ -131,6 +136,39 @@ Field selectField(const RawGrid& grid, const FieldSelection* selection, const st
                                                    : std::string()));
 }
 
+// Which points the tetrahedra use: the bounds and a point field's range are over those.
+std::vector<std::uint8_t> usedPoints(const TetMesh& mesh) {
+    std::vector<std::uint8_t> used(mesh.x.size(), 0);
+    for (const auto& t : mesh.tets) used[t[0]] = used[t[1]] = used[t[2]] = used[t[3]] = 1;
+    return used;
+}
+
+// The range of `scalars` (the association's, over the points the tetrahedra use) with kept NaN values left out,
+// a point field's values checked; 0, 0 without tetrahedra or finite values.
+std::pair<double, double> scalarRange(FieldAssociation association, const std::vector<double>& scalars, bool anyTets,
+                                      const std::vector<std::uint8_t>& used, const Field& field, const std::string& file) {
+    const double inf = std::numeric_limits<double>::infinity();
+    double lo = inf, hi = -inf;
+    if (association == FieldAssociation::Point) {
+        for (std::size_t i = 0; i < used.size(); ++i) {
+            if (!used[i]) continue;
+            const double v = scalars[i];
+            if (refused(field, v)) nonFinite(file, field, i, v);
+            if (std::isnan(v)) continue;  // kept NaN: not part of the range
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        }
+    } else {
+        for (const double v : scalars) {
+            if (std::isnan(v)) continue;
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        }
+    }
+    if (!anyTets || lo > hi) lo = hi = 0;  // no cells, or no finite value among them
+    return {lo, hi};
+}
+
 constexpr std::size_t kPrefetchCells = 8;
 
 class Builder {
@@ -142,6 +180,17 @@ public:
 
 private:
     void emit(std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d, std::size_t cell);
+    // TetMesh::tetCells for the tetrahedron just added: kept empty while every tetrahedron is its own cell.
+    void recordCell(std::size_t cell) {
+        std::vector<std::uint32_t>& cells = mesh_.tetCells;
+        const std::size_t t = mesh_.tets.size() - 1;
+        if (cells.empty()) {
+            if (cell == t) return;
+            cells.resize(t);
+            std::iota(cells.begin(), cells.end(), 0u);
+        }
+        cells.push_back(static_cast<std::uint32_t>(cell));
+    }
     void split(const SplitRule& rule, const std::int64_t* ids, std::size_t cell);
     [[noreturn]] void badIndex(std::size_t cell, int type, std::size_t vertex, std::int64_t index) const;
 
@@ -208,6 +257,7 @@ inline void Builder::emit(std::int64_t a, std::int64_t b, std::int64_t c, std::i
     }
     mesh_.tets.push_back({static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), static_cast<std::int32_t>(c),
                           static_cast<std::int32_t>(d)});
+    recordCell(cell);
     if (cellField_) {
         const double v = field_.values[cell];
         if (refused(field_, v)) nonFinite(file_, field_, cell, v);
@@ -238,6 +288,7 @@ void Builder::split(const SplitRule& rule, const std::int64_t* ids, std::size_t 
         mesh_.y.push_back(cy * inv);
         mesh_.z.push_back(cz * inv);
         if (!cellField_ && !mesh_.scalars.empty()) mesh_.scalars.push_back(s * inv);
+        mesh_.addedPointCells.push_back(static_cast<std::uint32_t>(cell));
         ++mesh_.report.addedPoints;
     }
     for (int t = 0; t < sc.tetCount; ++t) {
@@ -395,15 +446,10 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
 
     Builder(grid, mesh, field, file).run();
 
-    // Bounds and range over what the tetrahedra use.
-    const std::size_t total = mesh.x.size();
-    std::vector<std::uint8_t> used(total, 0);
-    for (const auto& t : mesh.tets) used[t[0]] = used[t[1]] = used[t[2]] = used[t[3]] = 1;
+    const std::vector<std::uint8_t> used = usedPoints(mesh);
     const double inf = std::numeric_limits<double>::infinity();
     Bounds b{{inf, inf, inf}, {-inf, -inf, -inf}};
-    double lo = inf, hi = -inf;
-    const bool pointField = mesh.association == FieldAssociation::Point;
-    for (std::size_t i = 0; i < total; ++i) {
+    for (std::size_t i = 0; i < used.size(); ++i) {
         if (!used[i]) continue;
         b.lo[0] = std::min(b.lo[0], mesh.x[i]);
         b.hi[0] = std::max(b.hi[0], mesh.x[i]);
@@ -411,28 +457,10 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
         b.hi[1] = std::max(b.hi[1], mesh.y[i]);
         b.lo[2] = std::min(b.lo[2], mesh.z[i]);
         b.hi[2] = std::max(b.hi[2], mesh.z[i]);
-        if (pointField) {
-            const double v = mesh.scalars[i];
-            if (refused(field, v)) nonFinite(file, field, i, v);
-            if (std::isnan(v)) continue;  // kept NaN: not part of the range
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
-        }
     }
-    if (!pointField) {
-        for (const double v : mesh.scalars) {
-            if (std::isnan(v)) continue;
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
-        }
-    }
-    if (mesh.tets.empty() || lo > hi) {  // no cells, or no finite value among them
-        if (mesh.tets.empty()) b = Bounds{};
-        lo = hi = 0;
-    }
+    if (mesh.tets.empty()) b = Bounds{};
     mesh.bounds = b;
-    mesh.scalarMin = lo;
-    mesh.scalarMax = hi;
+    std::tie(mesh.scalarMin, mesh.scalarMax) = scalarRange(mesh.association, mesh.scalars, !mesh.tets.empty(), used, field, file);
 
     // Warnings, one line each.
     if (r.skippedCells > 0) {
@@ -465,7 +493,68 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
     return mesh;
 }
 
+MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& selection) {
+    const std::string file = grid.source.empty() ? std::string("(grid)") : grid.source;
+    const std::size_t np = grid.pointCount(), nc = grid.cellCount();
+    if (np != mesh.report.pointsIn || nc != mesh.report.cellsIn || np + mesh.addedPointCells.size() != mesh.pointCount())
+        throw std::logic_error("meshField: the grid has other points or cells than the mesh's");
+    std::vector<std::string> warnings;
+    Field field = selectField(grid, &selection, file, warnings);
+    MeshField out;
+    out.association = field.association;
+    out.name = field.array ? field.array->name : std::string();
+    std::vector<double>& scalars = out.scalars;
+    if (field.association == FieldAssociation::Cell) {
+        io::resizeLarge(scalars, mesh.tetCount());
+        for (std::size_t t = 0; t < mesh.tetCount(); ++t) {
+            const std::size_t cell = mesh.tetCells.empty() ? t : mesh.tetCells[t];
+            const double v = field.values[cell];
+            if (refused(field, v)) nonFinite(file, field, cell, v);
+            scalars[t] = v;
+        }
+    } else {
+        if (field.array)
+            scalars = std::move(field.values);
+        else
+            scalars.assign(np, 0.0);
+        // Added cell centres: the mean of the corners, summed in the order the builder summed them.
+        for (const std::uint32_t cell : mesh.addedPointCells) {
+            const std::int64_t* ids = grid.connectivity.data() + grid.offsets[cell];
+            const auto n = static_cast<int>(grid.offsets[cell + 1] - grid.offsets[cell]);
+            double s = 0;
+            for (int i = 0; i < n; ++i)
+                s += scalars[static_cast<std::size_t>(ids[grid.types[cell] == kVtkVoxel ? kVoxelToHex[static_cast<std::size_t>(i)] : i])];
+            scalars.push_back(s * (1.0 / n));
+        }
+    }
+    std::tie(out.min, out.max) = scalarRange(out.association, scalars, !mesh.tets.empty(), usedPoints(mesh), field, file);
+    return out;
+}
+
 } // namespace detail
+
+MeshField meshField(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& field) {
+    try {
+        return detail::meshFieldImpl(mesh, grid, field);
+    } catch (const std::bad_alloc&) {
+        throw errorInFile(grid.source.empty() ? std::string("(grid)") : grid.source, "out of memory while reading the field");
+    }
+}
+
+void replaceField(TetMesh& mesh, MeshField field) {
+    mesh.association = field.association;
+    mesh.fieldName = std::move(field.name);
+    mesh.scalars = std::move(field.scalars);
+    mesh.scalarMin = field.min;
+    mesh.scalarMax = field.max;
+}
+
+bool sameGeometry(const RawGrid& a, const RawGrid& b) {
+    auto same = [](const auto& x, const auto& y) {
+        return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+    };
+    return same(a.points, b.points) && same(a.offsets, b.offsets) && same(a.types, b.types) && same(a.connectivity, b.connectivity);
+}
 
 TetMesh buildTetMesh(const RawGrid& grid, const FieldSelection& field) {
     try {

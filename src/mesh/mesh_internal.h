@@ -11,5 +11,7 @@ inline constexpr double kDegenerateRelVolume = 1e-12;
 // buildTetMesh with an optional field: without one (nullptr) the scalars are point scalars, all 0, and no field
 // is looked up; describeGrid uses that to report what the conversion would skip and drop.
 TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* field);
+// meshField without the out-of-memory translation.
+MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& field);
 
 } // namespace ugvr::detail

@@ -60,6 +60,12 @@ struct CellBlock {
     [[nodiscard]] std::size_t bytes() const;
 };
 
+// Where a block's copies of the field came from (Partition::setField): the mesh's index of each of its vertices
+// and of each of its tetrahedra, in the block's order.
+struct BlockFieldSource {
+    std::vector<std::int32_t> vertices, tets;
+};
+
 struct KdNode {
     int axis = -1;        // -1: leaf
     double split = 0;

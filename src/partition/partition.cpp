@@ -41,9 +41,10 @@ namespace {
 
 class Builder {
 public:
-    Builder(const TetMesh& mesh, int levels);
+    Builder(const TetMesh& mesh, int levels, bool keepSources);
     std::vector<KdNode> nodes;
     std::vector<CellBlock> blocks;
+    std::vector<BlockFieldSource> sources;  // with keepSources, per block
 
 private:
     // A face in linkFaces' hash table: its three local vertex ids, ascending, and 4 x tetrahedron + face of the
@@ -76,7 +77,8 @@ private:
         double split = 0;
     };
     std::vector<std::vector<Split>> splits_;  // per level, per slot (slot i's children are 2i and 2i + 1)
-    void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch, std::vector<OpenFace>& open) const;
+    void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch, std::vector<OpenFace>& open,
+                   BlockFieldSource* source) const;
     // Median split of order_[lo, hi) along the longest axis of the centroids' box; returns the axis and
     // the split value, and leaves order_ partitioned at the middle.
     int splitRange(std::size_t lo, std::size_t hi, double& split);
@@ -98,7 +100,7 @@ private:
     std::vector<Leaf> leaves_;  // one per block, in block order
 };
 
-Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels) {
+Builder::Builder(const TetMesh& mesh, int levels, bool keepSources) : mesh_(mesh), levels_(levels) {
     const std::size_t n = mesh.tetCount();
     order_.resize(n);
     // The centroids on all cores, each thread a contiguous range (the same values in any split).
@@ -124,6 +126,7 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
 
     // The blocks are independent: build them on all cores, each worker with its own scratch.
     blocks.resize(leaves_.size());
+    if (keepSources) sources.resize(leaves_.size());
     openFaces_.resize(leaves_.size());
     const unsigned workers =
         static_cast<unsigned>(std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), leaves_.size()));
@@ -135,7 +138,7 @@ Builder::Builder(const TetMesh& mesh, int levels) : mesh_(mesh), levels_(levels)
             // The block's own tree orders its tetrahedra within order_[lo, hi), a range no other worker touches.
             buildBlockTree(leaves_[b].lo, leaves_[b].hi, leaves_[b].lo, blocks[b].tree);
             blocks[b].tree.shrink_to_fit();  // grown by doubling: up to twice its 28 bytes a node otherwise
-            makeBlock(leaves_[b].lo, leaves_[b].hi, blocks[b], scratch, openFaces_[b]);
+            makeBlock(leaves_[b].lo, leaves_[b].hi, blocks[b], scratch, openFaces_[b], keepSources ? &sources[b] : nullptr);
             boundChunks(blocks[b], 0);
         }
     };
@@ -344,7 +347,8 @@ int Builder::splitRange(std::size_t lo, std::size_t hi, double& split) {
     return axis;
 }
 
-void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch, std::vector<OpenFace>& open) const {
+void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch, std::vector<OpenFace>& open,
+                        BlockFieldSource* source) const {
     // Local vertices in increasing global order.
     std::vector<std::int32_t>& verts = scratch.vertices;
     std::vector<std::int32_t>& localOf = scratch.localOf;
@@ -419,6 +423,11 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratc
     }
     block.scalarMin = smin;
     block.scalarMax = smax;
+    if (source) {
+        source->vertices = verts;
+        source->tets.resize(nt);
+        for (std::size_t i = 0; i < nt; ++i) source->tets[i] = order_[lo + i].tet;
+    }
     for (std::int32_t g : verts) localOf[g] = -1;
     linkFaces(block, scratch);
     collectOpenFaces(block, verts, open);
@@ -491,14 +500,18 @@ void Builder::linkFaces(CellBlock& block, Scratch& scratch) {
 
 } // namespace
 
-Partition buildPartition(const TetMesh& mesh, int levels) {
+Partition buildPartition(const TetMesh& mesh, int levels, bool replaceableField) {
     Partition p;
     p.levels_ = std::clamp(levels, 0, kMaxKdLevels);
     p.cellData_ = mesh.association == FieldAssociation::Cell;
+    p.replaceable_ = replaceableField;
+    p.meshPoints_ = mesh.pointCount();
+    p.meshTets_ = mesh.tetCount();
     if (mesh.tetCount() > 0) {
-        Builder builder(mesh, p.levels_);
+        Builder builder(mesh, p.levels_, replaceableField);
         p.nodes_ = std::move(builder.nodes);
         p.blocks_ = std::move(builder.blocks);
+        p.sources_ = std::move(builder.sources);
     }
 
     PartitionStats& s = p.stats_;
@@ -527,6 +540,30 @@ Partition buildPartition(const TetMesh& mesh, int levels) {
     malloc_trim(0);
 #endif
     return p;
+}
+
+void Partition::setField(const TetMesh& mesh) {
+    if (!replaceable_) throw std::logic_error("Partition::setField: the partition was built without replaceableField");
+    if (mesh.pointCount() != meshPoints_ || mesh.tetCount() != meshTets_ || mesh.scalars.size() !=
+        (mesh.association == FieldAssociation::Point ? mesh.pointCount() : mesh.tetCount()))
+        throw std::logic_error("Partition::setField: the mesh has other counts than the one the partition was built from");
+    const bool point = mesh.association == FieldAssociation::Point;
+    cellData_ = !point;
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+        CellBlock& block = blocks_[b];
+        const std::vector<std::int32_t>& from = point ? sources_[b].vertices : sources_[b].tets;
+        std::vector<float>& to = point ? block.pointScalar : block.cellScalar;
+        (point ? block.cellScalar : block.pointScalar).clear();
+        to.resize(from.size());
+        float smin = INFINITY, smax = -INFINITY;
+        for (std::size_t i = 0; i < from.size(); ++i) {
+            to[i] = static_cast<float>(mesh.scalars[static_cast<std::size_t>(from[i])]);
+            smin = std::min(smin, to[i]);
+            smax = std::max(smax, to[i]);
+        }
+        block.scalarMin = smin;
+        block.scalarMax = smax;
+    }
 }
 
 std::vector<int> Partition::frontToBack(const View& view) const {

@@ -90,12 +90,17 @@ BlockCulling::BlockCulling(const Partition& partition, const TransferFunction& t
             all.lo[a] = std::min(all.lo[a], b.bounds.lo[a]);
             all.hi[a] = std::max(all.hi[a], b.bounds.hi[a]);
         }
-        maxTau_.push_back(tf.maxTau(b.scalarMin, b.scalarMax));
     }
+    update(tf);
     if (!partition.blocks().empty()) {
         const double dx = all.hi[0] - all.lo[0], dy = all.hi[1] - all.lo[1], dz = all.hi[2] - all.lo[2];
         sceneDiagonal_ = std::sqrt(dx * dx + dy * dy + dz * dz);
     }
+}
+
+void BlockCulling::update(const TransferFunction& tf) {
+    maxTau_.clear();
+    for (const CellBlock& b : partition_.blocks()) maxTau_.push_back(tf.maxTau(b.scalarMin, b.scalarMax));
 }
 
 bool BlockCulling::visible(int index, const ProjectionSetup& setup) const {

@@ -49,6 +49,8 @@ inline const std::uint32_t* cellOrderFor(CellOrder order, TetProjector& projecto
 class BlockCulling {
 public:
     BlockCulling(const Partition& partition, const TransferFunction& tf, bool skipInvisible);
+    // The blocks' extinction bounds again, for another transfer function or after the partition's field changed.
+    void update(const TransferFunction& tf);
 
     // Whether block `index` may contribute to the frame set up in `setup`.
     [[nodiscard]] bool visible(int index, const ProjectionSetup& setup) const;

@@ -30,6 +30,11 @@ void RenderStrategy::setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& sh
     surfaceRaster_ = mesh ? std::make_unique<SurfaceRaster>(*mesh, shading, tf_) : nullptr;
 }
 
+void RenderStrategy::setTransferFunction(const TransferFunction& tf) {
+    tf_ = tf;
+    culling_.update(tf_);
+}
+
 void RenderStrategy::render(const View& view, Image& out, FrameStats* stats) {
     const auto t0 = Clock::now();
     if (out.width != view.width || out.height != view.height) out = Image(view.width, view.height);

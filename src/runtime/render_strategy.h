@@ -37,6 +37,8 @@ public:
     [[nodiscard]] virtual std::size_t poolBytes() const = 0;
     // Opaque surfaces drawn with the volume from the next frame on (nullptr: none). `mesh` must outlive them.
     void setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading, bool depthOnly);
+    // Renderer::setTransferFunction.
+    void setTransferFunction(const TransferFunction& tf);
 
 protected:
     RenderStrategy(const Partition& partition, const TransferFunction& tf, const RenderOptions& options);
@@ -82,7 +84,7 @@ protected:
     static void addMergerCounters(FrameStats& stats, const MergerCounters& counters);
 
     const Partition& partition_;
-    const TransferFunction tf_;
+    TransferFunction tf_;  // the mergers and the surfaces read it each frame
     RenderOptions options_;
     BlockCulling culling_;
 

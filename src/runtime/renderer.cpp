@@ -43,6 +43,7 @@ Image Renderer::renderFrame(const View& view, FrameStats* stats) {
 void Renderer::setSurfaces(const SurfaceMesh* mesh, const SurfacesSpec& shading, bool depthOnly) {
     impl_->strategy->setSurfaces(mesh, shading, depthOnly);
 }
+void Renderer::setTransferFunction(const TransferFunction& tf) { impl_->strategy->setTransferFunction(tf); }
 const RenderOptions& Renderer::options() const { return impl_->strategy->options(); }
 std::size_t Renderer::poolBytes() const { return impl_->strategy->poolBytes(); }
 
