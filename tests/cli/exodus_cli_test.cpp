@@ -1,6 +1,6 @@
 // One Exodus II file of three time steps (written at test time by VTK's Exodus writer, tests/io/make_exodus_files.py)
 // through the built binary: `ugvr info` lists its steps, `--time all` renders one frame per step, each the same PNG
-// as that step rendered alone with --time-index K, and --time T picks the nearest step.
+// as that step rendered alone with --time-index K (the later steps keeping the first one's mesh), and --time T picks the nearest step.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -10,6 +10,8 @@
 #include <memory>
 #include <set>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "test_support.h"
 
@@ -58,8 +60,12 @@ TEST(ExodusCli, TimeAllRendersEachStepAsItRendersAlone) {
     REQUIRE_FILES();
     const ugvr::test::TempDir dir;
     const fs::path exo = *f / "series.exo";
-    const Ran all = ugvr(renderArgs(exo, {"--time", "all"}, (dir / "f.png").string()), dir);
+    const Ran all = ugvr(renderArgs(exo, {"--time", "all", "--stats", (dir / "stats.json").string()}, (dir / "f.png").string()), dir);
     ASSERT_EQ(all.status, 0) << all.err;
+    // One geometry for all steps: the first step's mesh and blocks are kept, the later steps replace the field.
+    const nlohmann::json stats = nlohmann::json::parse(readFile(dir / "stats.json"));
+    ASSERT_EQ(stats["frames"].size(), static_cast<std::size_t>(kSteps));
+    for (int k = 0; k < kSteps; ++k) EXPECT_EQ(stats["frames"][k]["geometry_reused"], k > 0) << "frame " << k;
     std::set<std::string> names;
     for (const auto& e : fs::directory_iterator(dir.path()))
         if (e.path().filename().string().rfind("f-", 0) == 0) names.insert(e.path().filename().string());

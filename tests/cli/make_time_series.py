@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """Writes a 4-step time series for the `ugvr render --time all` tests: SOURCE.vtu's point field FIELD shifted by
 k x SHIFT at step k, each step written by VTK's own XML writer as step_k.vtu (Float64, so that the values and
-their range are exact), indexed by series.pvd (times 0, 0.5, 1, 1.5), and range.json: the union of the steps'
-ranges of FIELD and each step's own range.
+their range are exact), indexed by series.pvd (times 0, 0.5, 1, ...), and range.json: the union of the steps'
+ranges of FIELD and each step's own range. With MOVE_FROM, the points of steps MOVE_FROM and later are moved (a
+moving mesh: their geometry differs from the steps' before).
 
-usage: make_time_series.py SOURCE.vtu FIELD SHIFT OUTDIR
+usage: make_time_series.py SOURCE.vtu FIELD SHIFT OUTDIR [STEPS [MOVE_FROM]]
 """
 import json
 import os
@@ -14,11 +15,10 @@ import numpy as np
 import vtk
 from vtk.util import numpy_support
 
-STEPS = 4
-
-
 def main():
     source, field, shift, out = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4]
+    steps = int(sys.argv[5]) if len(sys.argv) > 5 else 4
+    move_from = int(sys.argv[6]) if len(sys.argv) > 6 else steps
     reader = vtk.vtkXMLUnstructuredGridReader()
     reader.SetFileName(source)
     reader.Update()
@@ -26,9 +26,13 @@ def main():
     base = numpy_support.vtk_to_numpy(grid.GetPointData().GetArray(field)).astype(np.float64)
     ranges = []
     entries = []
-    for k in range(STEPS):
+    for k in range(steps):
         step = vtk.vtkUnstructuredGrid()
         step.DeepCopy(grid)
+        if k >= move_from:
+            points = numpy_support.vtk_to_numpy(step.GetPoints().GetData())
+            points[:, 0] = points[:, 0] * 1.05 + 0.1
+            step.GetPoints().Modified()
         values = base + k * shift
         array = numpy_support.numpy_to_vtk(values, deep=1, array_type=vtk.VTK_DOUBLE)
         array.SetName(field)

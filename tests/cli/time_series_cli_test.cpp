@@ -2,7 +2,8 @@
 // (make_time_series.py: the bundled mesh's Cp shifted by 0.3 per step): one frame per step, each the same PNG as
 // that step rendered alone with --time-index K and the same range; the range fixed over the steps by default
 // and each step's own with --range per-step; a video of the steps' frame count; a step that cannot be read
-// stopping the run with an error naming it and leaving no frames behind.
+// stopping the run with an error naming it and leaving no frames behind; a step on the mesh of the one before
+// keeps its mesh (geometry_reused), one on another is built anew, both rendered as they are alone.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -156,7 +157,40 @@ TEST(TimeSeriesCli, ExplicitTransferFunctionFramesAreTheStepsOneByOne) {
         EXPECT_EQ(stats["frames"][k]["step"], k);
         EXPECT_DOUBLE_EQ(stats["frames"][k]["time"].get<double>(), 0.5 * k);
         EXPECT_NE(stats["frames"][k]["files"][0].get<std::string>().find("step_" + std::to_string(k) + ".vtu"), std::string::npos);
+        // The steps repeat the first one's points and cells: its mesh and blocks are kept, only the field replaced.
+        EXPECT_EQ(stats["frames"][k]["geometry_reused"], k > 0) << "frame " << k;
     }
+}
+
+// A moving mesh: steps 0 and 1 on one geometry, step 2 on another (its points moved). Step 1 keeps step 0's mesh,
+// step 2 is built anew; every frame is that step rendered alone.
+TEST(TimeSeriesCli, AStepWhoseGeometryChangesIsBuiltAnew) {
+    REQUIRE_SERIES();
+    const ugvr::test::TempDir dir;
+    const std::string cmd = std::string(UGVR_PYTHON) + " " + quoted((ugvr::test::testsSourceDir() / "cli" / "make_time_series.py").string()) +
+                            " " + quoted((ugvr::test::bundledDataDir() / "onera-m6-small.vtu").string()) + " Cp 0.3 " +
+                            quoted(dir.path().string()) + " 3 2";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const std::string pvd = (dir / "series.pvd").string();
+    const std::vector<std::string> scene{"--scene", s->explicitScene.string()};
+    std::vector<std::string> args{"render", pvd, "--time", "all", "-o", (dir / "f.png").string(), "--stats", (dir / "stats.json").string()};
+    args.insert(args.end(), scene.begin(), scene.end());
+    const Ran r = ugvr(args, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json stats = json::parse(readFile(dir / "stats.json"));
+    ASSERT_EQ(stats["frames"].size(), 3u);
+    const bool reused[3] = {false, true, false};
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(stats["frames"][k]["geometry_reused"], reused[k]) << "frame " << k;
+        const std::string alone = (dir / ("alone" + std::to_string(k) + ".png")).string();
+        std::vector<std::string> one{"render", pvd, "--time-index", std::to_string(k), "-o", alone};
+        one.insert(one.end(), scene.begin(), scene.end());
+        ASSERT_EQ(ugvr(one, dir).status, 0);
+        const std::string frame = readFile(dir / frameName("f", k));
+        EXPECT_FALSE(frame.empty());
+        EXPECT_TRUE(frame == readFile(alone)) << "frame " << k;
+    }
+    EXPECT_FALSE(readFile(dir / frameName("f", 1)) == readFile(dir / frameName("f", 2))) << "the moved mesh must show";
 }
 
 TEST(TimeSeriesCli, AColormapIsFixedOverTheUnionOfTheStepsRanges) {
