@@ -3,7 +3,8 @@
 # frames of one step). Writes MESH again as STEPS steps (VTK's writer, appended zlib as solvers' writers give,
 # the field scaled a little per step so that every step is a different file to read) indexed by a .pvd, then
 # alternates, for R rounds, the wall time of
-#   ugvr render series.pvd --time all           (one frame per step, the next step read while one renders)
+#   ugvr render series.pvd --time all           (one frame per step, the next step read while one renders; the
+#                                               steps share the mesh, so all but the first keep it: printed)
 #   ugvr render step-0.vtu --frames STEPS       (the same frames of one step: one read, one preprocessing)
 # both with the same scene and PNG frames written to disk, and prints the median ratio.
 #
@@ -59,10 +60,11 @@ wall() {  # seconds of one command
 series=() single=()
 for ((r = 0; r < rounds; ++r)); do
   rm -rf "$work/out"; mkdir -p "$work/out"
-  series+=("$(wall "$ugvr" render "$work/series.pvd" --time all --frames "$steps" --scene "$scene" --threads "$threads" --quiet -o "$work/out/s.png")")
+  series+=("$(wall "$ugvr" render "$work/series.pvd" --time all --frames "$steps" --scene "$scene" --threads "$threads" --quiet -o "$work/out/s.png" --stats "$work/stats.json")")
+  reused=$(/usr/bin/python3 -c 'import json, sys; print(sum(bool(f.get("geometry_reused")) for f in json.load(open(sys.argv[1]))["frames"]))' "$work/stats.json")
   rm -rf "$work/out"; mkdir -p "$work/out"
   single+=("$(wall "$ugvr" render "$work/step-0.vtu" --frames "$steps" --scene "$scene" --threads "$threads" --quiet -o "$work/out/f.png")")
-  printf 'round %d: series %.2f s, one step %.2f s\n' "$r" "${series[-1]}" "${single[-1]}"
+  printf 'round %d: series %.2f s (%d of %d steps on the kept mesh), one step %.2f s\n' "$r" "${series[-1]}" "$reused" "$steps" "${single[-1]}"
 done
 median() { printf '%s\n' "$@" | sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 ms=$(median "${series[@]}") m1=$(median "${single[@]}")

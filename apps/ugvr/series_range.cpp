@@ -18,11 +18,22 @@ bool needsSeriesRange(const RenderArgs& a, const Scene& scene, const TimeSeries&
 FieldRange seriesFieldRange(const RenderArgs& a, const TimeSeries& series, std::string field, int component) {
     FieldRange range{0, 0};
     bool any = false;
+    // A step on the points and cells of the one before takes only its field onto that step's mesh (no new build);
+    // the kept geometry and the step being read are all that is in memory.
+    RawGrid geometry;
+    TetMesh mesh;
     for (std::size_t k = 0; k < series.steps.size(); ++k) {
-        // The grid goes out of scope before the next step is read.
-        const RawGrid grid = readTimeStep(series, k, stepReadOptions(a.in));
+        RawGrid grid = readTimeStep(series, k, stepReadOptions(a.in));
         if (field.empty()) field = chooseField(grid).name;
-        const TetMesh mesh = buildTetMesh(grid, FieldSelection{field, component});
+        const FieldSelection selection{field, component};
+        if (k > 0 && sameGeometry(grid, geometry)) {
+            replaceField(mesh, meshField(mesh, grid, selection));
+        } else {
+            mesh = buildTetMesh(grid, selection);
+            grid.pointData.clear();
+            grid.cellData.clear();
+            geometry = std::move(grid);
+        }
         if (mesh.tetCount() == 0) continue;
         range = !any ? FieldRange{mesh.scalarMin, mesh.scalarMax}
                        : FieldRange{std::min(range[0], mesh.scalarMin), std::max(range[1], mesh.scalarMax)};

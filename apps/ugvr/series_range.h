@@ -1,7 +1,7 @@
 #pragma once
 // The range a time series' transfer function is fixed over: the union of its steps' field ranges, read one step
 // at a time before any frame is rendered (so at most one step is in memory, and a step that cannot be read
-// stops the run before anything is written).
+// stops the run before anything is written); a step on the mesh of the one before only replaces its field.
 #include <optional>
 #include <string>
 
