@@ -77,14 +77,14 @@ TEST(PartitionThreads, OneAndSeveralThreadsBuildTheSamePartition) {
     // 2 levels: blocks of more than 65535 vertices (32-bit local ids); 10: many small blocks.
     for (int levels : {2, 10}) {
         SCOPED_TRACE("levels " + std::to_string(levels));
-        const Partition one = buildPartition(mesh, levels, 1);
+        const Partition one = buildPartition(mesh, levels, {.threads = 1});
         ASSERT_EQ(one.blockCount(), std::size_t{1} << levels);
         std::size_t remote = 0;
         for (const CellBlock& b : one.blocks()) remote += b.remoteFaces.size();
         EXPECT_GT(remote, 0u);  // faces between blocks, linked both ways
         for (unsigned threads : {2u, 3u}) {
             SCOPED_TRACE("threads " + std::to_string(threads));
-            expectSamePartition(one, buildPartition(mesh, levels, threads));
+            expectSamePartition(one, buildPartition(mesh, levels, {.threads = threads}));
         }
     }
 }
@@ -98,9 +98,9 @@ TEST(PartitionThreads, CellDataBuildsTheSamePartitionOnSeveralThreads) {
     mesh.association = FieldAssociation::Cell;
     mesh.scalars.resize(mesh.tetCount());
     for (std::size_t t = 0; t < mesh.tetCount(); ++t) mesh.scalars[t] = static_cast<double>(t % 97);
-    const Partition one = buildPartition(mesh, 6, 1);
+    const Partition one = buildPartition(mesh, 6, {.threads = 1});
     EXPECT_FALSE(one.blocks().front().cellScalar.empty());
-    expectSamePartition(one, buildPartition(mesh, 6, 2));
+    expectSamePartition(one, buildPartition(mesh, 6, {.threads = 2}));
 }
 
 } // namespace
