@@ -82,6 +82,13 @@ struct PixelWindow {
 // merger's test against them).
 struct OcclusionHint {
     PixelWindow occludable{1, 0, 1, 0};  // empty
+    // Within the window nothing is opaque nearer than `nearestOpaque` (0: anything may be), and a segment's depth
+    // is at most its view depth times `farScale` (the largest ray length per unit view depth there, with
+    // kDepthBoundMargin): a tetrahedron wholly in front of the eye whose farthest vertex times farScale lies
+    // before nearestOpaque can neither be hidden nor reach an opaque depth (a surface's, before the volume turns
+    // any pixel opaque).
+    float nearestOpaque = 0;
+    double farScale = 1;
     bool tetMeets = false;     // the tetrahedron being projected
     bool bufferMeets = false;  // any since the sink last took its buffer
 };

@@ -120,17 +120,23 @@ struct TetSetup {
 // Early ray termination (a sink that can tell): the tetrahedron is hidden where every pixel of its box is already
 // opaque in front of it. A segment's depth is view depth times the pixel's ray length per unit view depth, so the
 // nearest vertex's view depth times the smallest such factor over the box (at the box's point nearest the image
-// centre) bounds them from below (less kDepthBoundMargin). A sink's OcclusionHint learns here whether the box
-// meets the pixels that can be opaque.
+// centre) bounds them from below (less kDepthBoundMargin). A sink's OcclusionHint learns here whether the
+// tetrahedron can reach an opaque depth: its box meets the window where pixels can be opaque and, wholly in front
+// of the eye, it does not lie wholly before the window's nearest opaque depth.
 [[gnu::always_inline]] inline bool hiddenBehindOpaque(const ProjectionInputs& in, const TetSetup& tet, const SinkRef& sink) {
+    const std::uint32_t* vi = tet.vi;
     if (OcclusionHint* hint = sink.occlusionHint()) {
         const PixelWindow& w = hint->occludable;
-        hint->tetMeets = tet.r0 <= w.row1 && tet.r1 >= w.row0 && tet.c0 <= w.col1 && tet.c1 >= w.col0;
-        hint->bufferMeets |= hint->tetMeets;
-        if (!(tet.r0 >= w.row0 && tet.r1 <= w.row1 && tet.c0 >= w.col0 && tet.c1 <= w.col1)) return false;
+        bool meets = tet.r0 <= w.row1 && tet.r1 >= w.row0 && tet.c0 <= w.col1 && tet.c1 >= w.col0;
+        if (meets && tet.inFront == 4 && hint->nearestOpaque > 0) {
+            const double zmax = std::max(std::max(in.depth[vi[0]], in.depth[vi[1]]), std::max(in.depth[vi[2]], in.depth[vi[3]]));
+            meets = !(zmax * hint->farScale < hint->nearestOpaque);
+        }
+        hint->tetMeets = meets;
+        hint->bufferMeets |= meets;
+        if (!meets || !(tet.r0 >= w.row0 && tet.r1 <= w.row1 && tet.c0 >= w.col0 && tet.c1 <= w.col1)) return false;
     }
     if (tet.inFront != 4 || !sink.mayHide()) return false;
-    const std::uint32_t* vi = tet.vi;
     const double zmin = std::min(std::min(in.depth[vi[0]], in.depth[vi[1]]), std::min(in.depth[vi[2]], in.depth[vi[3]]));
     double scale = 1;
     if (!in.parallel) {
@@ -140,7 +146,9 @@ struct TetSetup {
         const double y = std::clamp(0.0, std::min(rowY[tet.r0], rowY[tet.r1]), std::max(rowY[tet.r0], rowY[tet.r1]));
         scale = std::sqrt(1 + x * x + y * y);
     }
-    return sink.hidden(tet.r0, tet.r1, tet.c0, tet.c1, static_cast<float>(std::max(0.0, zmin * scale * (1 - kDepthBoundMargin))));
+    const float bound = static_cast<float>(std::max(0.0, zmin * scale * (1 - kDepthBoundMargin)));
+    if (const OcclusionHint* hint = sink.occlusionHint(); hint && bound < hint->nearestOpaque) return false;
+    return sink.hidden(tet.r0, tet.r1, tet.c0, tet.c1, bound);
 }
 
 // Tetrahedron t's setup: false (counted) where it has no pixel to test: wholly behind the eye or the image plane,

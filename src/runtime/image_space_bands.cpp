@@ -33,7 +33,8 @@ struct ImageSpaceBands::BandSink {
     RaySegment* buffer;
     std::size_t count = 0;
     // Where a pixel can be opaque (the projector reads it per tetrahedron): until the volume turns a pixel
-    // opaque, the rectangle holding the band's surface pixels (empty without surfaces), then the whole band.
+    // opaque, the rectangle holding the band's surface pixels (empty without surfaces) and no nearer than the
+    // nearest of them, then the whole band at any depth.
     OcclusionHint hint;
     OcclusionHint& occlusionHint() { return hint; }
     bool mayHideWindow(int r0, int r1, int c0, int c1) const {
@@ -66,7 +67,10 @@ struct ImageSpaceBands::BandSink {
         merger->addBuffer(buffer, count, hint.bufferMeets);
         count = 0;
         hint.bufferMeets = hint.tetMeets;
-        if (merger->anyVolumeOpaque()) hint.occludable = PixelWindow{row0, row0 + rows - 1, 0, width - 1};
+        if (merger->anyVolumeOpaque()) {  // opaque anywhere in the band, at any depth
+            hint.occludable = PixelWindow{row0, row0 + rows - 1, 0, width - 1};
+            hint.nearestOpaque = 0;
+        }
     }
 };
 
@@ -276,10 +280,8 @@ void ImageSpaceBands::projectBand(Worker& me, int band) {
     IntervalMerger& merger = *bandMergers_[band];
     const std::size_t bandPixels = static_cast<std::size_t>(row1 - row0 + 1) * view.width;
     merger.beginFrame(bandPixels, &tf_, options_.earlyTermination);
-    seedSurfaces(merger, row0, row1);
     BandSink sink{&merger, row0, row1 - row0 + 1, view.width, me.buffer.data(), 0, OcclusionHint{}};
-    if (const SurfaceImage* s = surfaces())
-        sink.hint.occludable = PixelWindow{std::max(row0, s->row0), std::min(row1, s->row1), s->col0, s->col1};
+    seedSurfaces(merger, row0, row1, sink.hint);
     me.projector.window = PixelWindow{row0, row1, 0, view.width - 1};
     if (acrossBlocks_) {
         for (std::size_t i = 0;;) {

@@ -60,16 +60,24 @@ protected:
     // (seedSurfaces) after beginFrame; render() composites the image over their colours.
     [[nodiscard]] const SurfaceImage* surfaces() const { return surfaceRaster_ ? &surfaceImage_ : nullptr; }
     // Every pixel of an image band's merger whose ray meets a surface: the band is rows [row0, row1], its local
-    // pixels row by row.
-    void seedSurfaces(IntervalMerger& merger, int row0, int row1) const {
+    // pixels row by row. Sets `hint`'s window and depth bounds to the band's surface pixels (tet_projector.h).
+    void seedSurfaces(IntervalMerger& merger, int row0, int row1, OcclusionHint& hint) const {
         if (!surfaceRaster_) return;
         const SurfaceImage& s = surfaceImage_;
+        const bool parallel = setup_.view->parallel;
+        float nearest = std::numeric_limits<float>::infinity(), farScale = 1;
         for (int row = std::max(row0, s.row0); row <= std::min(row1, s.row1); ++row)
             for (int col = s.col0; col <= s.col1; ++col) {
-                const float d = s.depth[static_cast<std::size_t>(row) * s.width + col];
-                if (d < std::numeric_limits<float>::infinity())
-                    merger.setSurfaceDepth(static_cast<std::uint32_t>((row - row0) * s.width + col), d);
+                const std::size_t p = static_cast<std::size_t>(row) * s.width + col;
+                const float d = s.depth[p];
+                if (!(d < std::numeric_limits<float>::infinity())) continue;
+                merger.setSurfaceDepth(static_cast<std::uint32_t>((row - row0) * s.width + col), d);
+                nearest = std::min(nearest, d);
+                if (!parallel) farScale = std::max(farScale, setup_.depthScale[p]);
             }
+        hint.occludable = PixelWindow{std::max(row0, s.row0), std::min(row1, s.row1), s.col0, s.col1};
+        hint.nearestOpaque = nearest;
+        hint.farScale = double(farScale) * (1 + kDepthBoundMargin);
     }
 
     // The k-th block in this frame's queue order.
