@@ -11,10 +11,12 @@ namespace ugvr {
 using detail::Edge;
 using detail::makeEdge;
 
-SurfaceRaster::SurfaceRaster(const SurfaceMesh& mesh, const SurfacesSpec& shading, const TransferFunction& tf)
-    : mesh_(mesh), shading_(shading), tf_(tf) {
+SurfaceRaster::SurfaceRaster(const SurfaceMesh& mesh, const SurfacesSpec& shading, const TransferFunction& tf,
+                             std::size_t chunk)
+    : mesh_(mesh), shading_(shading), tf_(tf), chunk_(std::max<std::size_t>(1, chunk)) {
     if (shading_.colorByField && !mesh_.hasField())
         throw InputError(mesh_.origin + ": surfaces.color \"field\": the surface has no field to colour by");
+    candidates_.resize((mesh_.triangleCount() + chunk_ - 1) / chunk_);
     sorted_.reserve(mesh_.triangleCount());
     normals_.reserve(mesh_.triangleCount());
     for (auto tri : mesh_.triangles) {
@@ -29,13 +31,29 @@ SurfaceRaster::SurfaceRaster(const SurfaceMesh& mesh, const SurfacesSpec& shadin
     }
 }
 
-// transformBlock's expressions, point by point (tet_kernel.inl): the same bits for the same coordinates.
-void SurfaceRaster::transformPoints(const ProjectionSetup& setup) {
+void SurfaceRaster::beginFrame(const ProjectionSetup& setup, SurfaceImage& out) {
     const View& view = *setup.view;
+    const std::size_t pixels = static_cast<std::size_t>(view.width) * view.height;
+    if (out.width != view.width || out.height != view.height || hits_.size() != pixels) {
+        out.width = view.width;
+        out.height = view.height;
+        out.depth.assign(pixels, std::numeric_limits<float>::infinity());
+        out.color.assign(pixels, Rgba{});
+        hits_.assign(pixels, Hit{-1, 0});
+        previous_ = SurfaceRows{};
+    } else {  // only the last frame's hits need clearing (renderRows)
+        previous_.row0 = out.row0, previous_.row1 = out.row1, previous_.col0 = out.col0, previous_.col1 = out.col1;
+    }
+    out.row0 = 1, out.row1 = 0, out.col0 = 1, out.col1 = 0;
     const std::size_t n = mesh_.pointCount();
     for (auto* v : {&hx_, &hy_, &hw_, &depth_}) v->resize(n);
     bounds_.resize(n);
     front_.resize(n);
+}
+
+// transformBlock's expressions, point by point (tet_kernel.inl): the same bits for the same coordinates.
+void SurfaceRaster::transformChunk(const ProjectionSetup& setup, std::size_t k) {
+    const View& view = *setup.view;
     const double maxCol = view.width, maxRow = view.height;
     auto toPixels = [&](std::size_t i, double u, double v) {
         bounds_[i] = {static_cast<std::int32_t>(std::ceil(std::clamp(u - kPixelBoxSlack, -1.0, maxCol))),
@@ -45,7 +63,8 @@ void SurfaceRaster::transformPoints(const ProjectionSetup& setup) {
     };
     const double ex = view.eye.x, ey = view.eye.y, ez = view.eye.z;
     const Vec3 r = view.right, up = view.up, f = view.forward;
-    for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t end = std::min(mesh_.pointCount(), (k + 1) * chunk_);
+    for (std::size_t i = k * chunk_; i < end; ++i) {
         const double dx = mesh_.x[i] - ex, dy = mesh_.y[i] - ey, dz = mesh_.z[i] - ez;
         const double cx = (dx * r.x + dy * r.y) + dz * r.z;
         const double cy = (dx * up.x + dy * up.y) + dz * up.z;
@@ -66,55 +85,82 @@ void SurfaceRaster::transformPoints(const ProjectionSetup& setup) {
     }
 }
 
-void SurfaceRaster::render(const ProjectionSetup& setup, SurfaceImage& out) {
+void SurfaceRaster::collectChunk(const ProjectionSetup& setup, std::size_t k) {
     const View& view = *setup.view;
-    const std::size_t pixels = static_cast<std::size_t>(view.width) * view.height;
-    if (out.width != view.width || out.height != view.height || hits_.size() != pixels) {
-        out.width = view.width;
-        out.height = view.height;
-        out.depth.assign(pixels, std::numeric_limits<float>::infinity());
-        out.color.assign(pixels, Rgba{});
-        hits_.assign(pixels, Hit{-1, 0});
-    } else {  // only the last frame's hits need clearing
-        for (int row = out.row0; row <= out.row1; ++row)
-            for (int col = out.col0; col <= out.col1; ++col) {
-                const std::size_t p = static_cast<std::size_t>(row) * view.width + col;
-                out.depth[p] = std::numeric_limits<float>::infinity();
-                out.color[p] = Rgba{};
-                hits_[p] = Hit{-1, 0};
-            }
+    std::vector<Candidate>& list = candidates_[k];
+    list.clear();
+    const std::size_t end = std::min(sorted_.size(), (k + 1) * chunk_);
+    for (std::size_t t = k * chunk_; t < end; ++t) {
+        const auto& id = sorted_[t];
+        const int inFront = front_[id[0]] + front_[id[1]] + front_[id[2]];
+        if (inFront == 0) continue;  // wholly behind the eye
+        if (view.parallel && std::max({depth_[id[0]], depth_[id[1]], depth_[id[2]]}) <= 0) continue;
+        // Pixel bounds: the projected vertices' box where all are in front, else the whole image (a triangle
+        // through the eye's plane, rare; the edge tests decide).
+        Candidate c{static_cast<std::int32_t>(t), 0, view.width - 1, 0, view.height - 1};
+        if (inFront == 3) {
+            const PixelBounds &a = bounds_[id[0]], &b = bounds_[id[1]], &d = bounds_[id[2]];
+            c.c0 = std::max(c.c0, std::min({a.colLo, b.colLo, d.colLo}));
+            c.c1 = std::min(c.c1, std::max({a.colHi, b.colHi, d.colHi}));
+            c.r0 = std::max(c.r0, std::min({a.rowLo, b.rowLo, d.rowLo}));
+            c.r1 = std::min(c.r1, std::max({a.rowHi, b.rowHi, d.rowHi}));
+            if (c.c0 > c.c1 || c.r0 > c.r1) continue;
+        }
+        list.push_back(c);
     }
-    out.fragments = 0;
-    out.row0 = view.height, out.row1 = -1, out.col0 = view.width, out.col1 = -1;
-    transformPoints(setup);
-    for (std::size_t t = 0; t < sorted_.size(); ++t) rasterizeTriangle(t, setup, out);
-    out.pixelsHit = 0;
-    for (int row = out.row0; row <= out.row1; ++row)
-        for (int col = out.col0; col <= out.col1; ++col) {
+}
+
+SurfaceRows SurfaceRaster::renderRows(const ProjectionSetup& setup, SurfaceImage& out, int row0, int row1) {
+    const View& view = *setup.view;
+    for (int row = std::max(row0, previous_.row0); row <= std::min(row1, previous_.row1); ++row)
+        for (int col = previous_.col0; col <= previous_.col1; ++col) {
+            const std::size_t p = static_cast<std::size_t>(row) * view.width + col;
+            out.depth[p] = std::numeric_limits<float>::infinity();
+            out.color[p] = Rgba{};
+            hits_[p] = Hit{-1, 0};
+        }
+    SurfaceRows found;
+    found.row0 = view.height, found.row1 = -1, found.col0 = view.width, found.col1 = -1;
+    for (const auto& list : candidates_)
+        for (const Candidate& c : list)
+            if (c.r0 <= row1 && c.r1 >= row0) rasterizeTriangle(c, row0, row1, setup, out, found);
+    for (int row = found.row0; row <= found.row1; ++row)
+        for (int col = found.col0; col <= found.col1; ++col) {
             const std::size_t p = static_cast<std::size_t>(row) * view.width + col;
             if (hits_[p].triangle < 0) continue;
             out.color[p] = shade(p, col, row, view);
-            ++out.pixelsHit;
+            ++found.pixelsHit;
         }
+    return found;
 }
 
-void SurfaceRaster::rasterizeTriangle(std::size_t t, const ProjectionSetup& setup, SurfaceImage& out) {
-    const View& view = *setup.view;
-    const auto& id = sorted_[t];
-    const int inFront = front_[id[0]] + front_[id[1]] + front_[id[2]];
-    if (inFront == 0) return;  // wholly behind the eye
-    if (view.parallel && std::max({depth_[id[0]], depth_[id[1]], depth_[id[2]]}) <= 0) return;
-    // Pixel bounds: the projected vertices' box where all are in front, else the whole image (a triangle
-    // through the eye's plane, rare; the edge tests decide).
-    int c0 = 0, c1 = view.width - 1, r0 = 0, r1 = view.height - 1;
-    if (inFront == 3) {
-        const PixelBounds &a = bounds_[id[0]], &b = bounds_[id[1]], &c = bounds_[id[2]];
-        c0 = std::max(c0, std::min({a.colLo, b.colLo, c.colLo}));
-        c1 = std::min(c1, std::max({a.colHi, b.colHi, c.colHi}));
-        r0 = std::max(r0, std::min({a.rowLo, b.rowLo, c.rowLo}));
-        r1 = std::min(r1, std::max({a.rowHi, b.rowHi, c.rowHi}));
-        if (c0 > c1 || r0 > r1) return;
+void SurfaceRaster::endFrame(SurfaceImage& out, const SurfaceRows* rows, std::size_t count) {
+    out.pixelsHit = out.fragments = 0;
+    out.row0 = out.height, out.row1 = -1, out.col0 = out.width, out.col1 = -1;
+    for (std::size_t k = 0; k < count; ++k) {
+        const SurfaceRows& r = rows[k];
+        out.pixelsHit += r.pixelsHit;
+        out.fragments += r.fragments;
+        if (r.row0 > r.row1) continue;
+        out.row0 = std::min(out.row0, r.row0), out.row1 = std::max(out.row1, r.row1);
+        out.col0 = std::min(out.col0, r.col0), out.col1 = std::max(out.col1, r.col1);
     }
+}
+
+void SurfaceRaster::render(const ProjectionSetup& setup, SurfaceImage& out) {
+    beginFrame(setup, out);
+    for (std::size_t k = 0; k < pointChunks(); ++k) transformChunk(setup, k);
+    for (std::size_t k = 0; k < triangleChunks(); ++k) collectChunk(setup, k);
+    const SurfaceRows rows = renderRows(setup, out, 0, setup.view->height - 1);
+    endFrame(out, &rows, 1);
+}
+
+void SurfaceRaster::rasterizeTriangle(const Candidate& box, int row0, int row1, const ProjectionSetup& setup,
+                                      SurfaceImage& out, SurfaceRows& found) {
+    const View& view = *setup.view;
+    const std::size_t t = static_cast<std::size_t>(box.triangle);
+    const auto& id = sorted_[t];
+    const int r0 = std::max(box.r0, row0), r1 = std::min(box.r1, row1), c0 = box.c0, c1 = box.c1;
     const int a = id[0], b = id[1], c = id[2];
     // Edges ab, bc, ac of the face, as a tetrahedron's face a < b < c has them.
     const Edge eAB = makeEdge(hx_[a], hy_[a], hw_[a], hx_[b], hy_[b], hw_[b]);
@@ -137,7 +183,7 @@ void SurfaceRaster::rasterizeTriangle(std::size_t t, const ProjectionSetup& setu
             const double inv = 1.0 / ((ebc - eac) + eab);
             const double tHit = ((ebc * za - eac * zb) + eab * zc) * inv;
             if (!(tHit > 0)) continue;  // behind the eye
-            ++out.fragments;
+            ++found.fragments;
             const std::size_t p = static_cast<std::size_t>(row) * view.width + col;
             const double scale = view.parallel ? 1.0 : double(setup.depthScale[p]);
             const float d = static_cast<float>(tHit * scale);
@@ -146,8 +192,8 @@ void SurfaceRaster::rasterizeTriangle(std::size_t t, const ProjectionSetup& setu
             const double s = pointField ? ((ebc * sa - eac * sb) + eab * sc) * inv
                              : mesh_.triangleScalars.empty() ? 0.0 : mesh_.triangleScalars[t];
             hits_[p] = Hit{static_cast<std::int32_t>(t), static_cast<float>(s)};
-            out.row0 = std::min(out.row0, row), out.row1 = std::max(out.row1, row);
-            out.col0 = std::min(out.col0, col), out.col1 = std::max(out.col1, col);
+            found.row0 = std::min(found.row0, row), found.row1 = std::max(found.row1, row);
+            found.col0 = std::min(found.col0, col), found.col1 = std::max(found.col1, col);
         }
     }
 }

@@ -31,28 +31,55 @@ struct SurfaceImage {
     std::uint64_t fragments = 0;  // triangle-ray crossings in front of the eye (the tie rule's test counts them)
 };
 
+// What rasterising some rows of a SurfaceImage found (SurfaceRaster::renderRows).
+struct SurfaceRows {
+    std::uint64_t pixelsHit = 0, fragments = 0;
+    int row0 = 1, row1 = 0, col0 = 1, col1 = 0;  // the rows and columns holding its hits (row0 > row1: none)
+};
+
 // The projector's arithmetic on a surface's points for one view, kept across frames.
 class SurfaceRaster {
 public:
     // `mesh` must outlive the raster. `shading` gives the base colour (or colour by field through `tf`) and the
     // headlight's ambient and diffuse terms.
-    SurfaceRaster(const SurfaceMesh& mesh, const SurfacesSpec& shading, const TransferFunction& tf);
+    // `chunk`: the points or triangles each call of a phase below takes.
+    SurfaceRaster(const SurfaceMesh& mesh, const SurfacesSpec& shading, const TransferFunction& tf,
+                  std::size_t chunk = 4096);
 
-    // Rasterises every triangle for `setup`'s view into `out` (resized as needed).
+    // Rasterises every triangle for `setup`'s view into `out` (resized as needed): the phases below in turn.
     void render(const ProjectionSetup& setup, SurfaceImage& out);
+
+    // The same shared out among threads (image bands), each phase's calls in any order and on any threads once
+    // the one before has returned: beginFrame; transformChunk for every k < pointChunks(); collectChunk for every
+    // k < triangleChunks(); renderRows once for each of some row ranges that together cover the image once; then
+    // endFrame with their results. A pixel's nearest triangle is the same whatever the rows' split: every row
+    // range meets the triangles in the same ascending order.
+    void beginFrame(const ProjectionSetup& setup, SurfaceImage& out);
+    [[nodiscard]] std::size_t pointChunks() const { return (mesh_.pointCount() + chunk_ - 1) / chunk_; }
+    void transformChunk(const ProjectionSetup& setup, std::size_t k);
+    [[nodiscard]] std::size_t triangleChunks() const { return candidates_.size(); }
+    // The chunk's triangles that may cover a pixel centre, with their pixel boxes.
+    void collectChunk(const ProjectionSetup& setup, std::size_t k);
+    // Clears rows [row0, row1] of the previous frame's hits, rasterises the candidates into them and shades them.
+    SurfaceRows renderRows(const ProjectionSetup& setup, SurfaceImage& out, int row0, int row1);
+    void endFrame(SurfaceImage& out, const SurfaceRows* rows, std::size_t count);
 
 private:
     struct Hit {
         std::int32_t triangle;
         float scalar;
     };
-    void transformPoints(const ProjectionSetup& setup);
-    void rasterizeTriangle(std::size_t t, const ProjectionSetup& setup, SurfaceImage& out);
+    struct Candidate {
+        std::int32_t triangle, c0, c1, r0, r1;
+    };
+    void rasterizeTriangle(const Candidate& box, int row0, int row1, const ProjectionSetup& setup, SurfaceImage& out,
+                           SurfaceRows& found);
     [[nodiscard]] Rgba shade(std::size_t pixel, int column, int row, const View& view) const;
 
     const SurfaceMesh& mesh_;
     SurfacesSpec shading_;
     const TransferFunction& tf_;
+    std::size_t chunk_;
     std::vector<std::array<std::int32_t, 3>> sorted_;  // each triangle's vertex ids, ascending
     std::vector<Vec3> normals_;                        // unit, world space (zero for a degenerate triangle)
     // The points in the camera frame (ProjectedVertices' quantities).
@@ -65,6 +92,8 @@ private:
     std::vector<PixelBounds> bounds_;
     std::vector<std::uint8_t> front_;
     std::vector<Hit> hits_;  // per pixel, the nearest triangle so far
+    std::vector<std::vector<Candidate>> candidates_;  // per chunk of triangles, this frame's (collectChunk)
+    SurfaceRows previous_;                            // the last frame's hits, to be cleared (beginFrame)
 };
 
 // Composites the image (premultiplied volume in front of the surfaces) over the surfaces' colours.

@@ -76,7 +76,9 @@ struct ImageSpaceBands::BandSink {
 
 ImageSpaceBands::ImageSpaceBands(const Partition& partition, const TransferFunction& tf, const RenderOptions& options)
     : RenderStrategy(partition, tf, withoutMergers(options)),
-      sortsDone_(std::make_unique<std::barrier<>>(options.projectors)) {
+      sortsDone_(std::make_unique<std::barrier<>>(options.projectors)),
+      surfacePointsDone_(std::make_unique<std::barrier<>>(options.projectors)) {
+    surfacesInFrame_ = true;
     for (int i = 0; i < options_.projectors; ++i) {
         auto w = std::make_unique<Worker>();
         w->buffer.resize(kBandBufferSegments);
@@ -95,6 +97,9 @@ void ImageSpaceBands::prepareFrame(const View& view) {
     orderBands((view.height + bandRows_ - 1) / bandRows_);
     while (static_cast<int>(bandMergers_.size()) < bandCount_) bandMergers_.push_back(std::make_unique<IntervalMerger>());
     if (acrossBlocks_) prepareOrderAcrossBlocks();
+    surfaceRows_.assign(surfaceRaster() ? bandCount_ : 0, SurfaceRows{});
+    nextSurfacePoints_.store(0);
+    nextSurfaceTriangles_.store(0);
     nextBand_.store(0);
 }
 
@@ -167,6 +172,12 @@ void ImageSpaceBands::prepareOrderAcrossBlocks() {
     orderDone_.store(false, std::memory_order_relaxed);
 }
 
+double ImageSpaceBands::surfaceWorkMs() const {
+    double ms = 0;
+    for (const auto& w : workers_) ms += w->surfaceMs;
+    return ms;
+}
+
 void ImageSpaceBands::addStats(FrameStats& st) const {
     for (const auto& w : workers_) addWorkerStats(st, "band worker", w->stats);
     st.tets = visibleTets_;  // counted per block here: a block over several bands is looked at more than once
@@ -184,6 +195,8 @@ void ImageSpaceBands::workerFrame(int index) {
     me.projector.counters = ProjectorCounters{};
     me.stats.blocksOccluded = 0;
     const auto t0 = Clock::now();
+    me.surfaceMs = 0;
+    prepareSurfaces(me);
     prepareBlockOrders(me);
     sortsDone_->arrive_and_wait();
     if (acrossBlocks_ && index == 0) orderAcrossBlocks();
@@ -197,6 +210,21 @@ void ImageSpaceBands::workerFrame(int index) {
     st.segments = me.projector.counters.segments;
     st.anomalies = me.projector.counters.anomalies;
     st.tetsHidden = me.projector.counters.tetsHidden;
+}
+
+// This worker's share of the surfaces' transform and binning (every worker passes pointsDone).
+void ImageSpaceBands::prepareSurfaces(Worker& me) {
+    SurfaceRaster* raster = surfaceRaster();
+    if (!raster) return;
+    const auto t0 = Clock::now();
+    for (std::size_t k; (k = nextSurfacePoints_.fetch_add(1, std::memory_order_relaxed)) < raster->pointChunks();)
+        raster->transformChunk(setup_, k);
+    me.surfaceMs += msSince(t0);
+    surfacePointsDone_->arrive_and_wait();
+    const auto t1 = Clock::now();
+    for (std::size_t k; (k = nextSurfaceTriangles_.fetch_add(1, std::memory_order_relaxed)) < raster->triangleChunks();)
+        raster->collectChunk(setup_, k);
+    me.surfaceMs += msSince(t1);
 }
 
 // Each visible block's order for this frame, once for all the bands it spans: its visibility order, or its
@@ -281,7 +309,12 @@ void ImageSpaceBands::projectBand(Worker& me, int band) {
     const std::size_t bandPixels = static_cast<std::size_t>(row1 - row0 + 1) * view.width;
     merger.beginFrame(bandPixels, &tf_, options_.earlyTermination);
     BandSink sink{&merger, row0, row1 - row0 + 1, view.width, me.buffer.data(), 0, OcclusionHint{}};
-    seedSurfaces(merger, row0, row1, sink.hint);
+    if (SurfaceRaster* raster = surfaceRaster()) {
+        const auto tSurfaces = Clock::now();
+        surfaceRows_[band] = raster->renderRows(setup_, surfaceImage(), row0, row1);
+        seedSurfaces(merger, row0, row1, surfaceRows_[band], sink.hint);
+        me.surfaceMs += msSince(tSurfaces);
+    }
     me.projector.window = PixelWindow{row0, row1, 0, view.width - 1};
     if (acrossBlocks_) {
         for (std::size_t i = 0;;) {

@@ -28,6 +28,7 @@ private:
         ProjectedVertices vertices;  // the block being projected in parts
         std::vector<RaySegment> buffer;
         WorkerStats stats;
+        double surfaceMs = 0;  // this frame's time on the surfaces
     };
     // Where a block in tree order spans several bands: its chunks (partition.h) as runs of that order, with the
     // rows each may cover, so that a band projects only the chunks that reach it. Empty: the whole order.
@@ -46,9 +47,11 @@ private:
     void orderBands(int count);
     void prepareOrderAcrossBlocks();
     void addStats(FrameStats& stats) const override;
+    [[nodiscard]] double surfaceWorkMs() const override;
 
     // The workers' frames.
     void workerFrame(int index);
+    void prepareSurfaces(Worker& me);
     void prepareBlockOrders(Worker& me);
     void boundTetRows(int block);
     void orderAcrossBlocks();
@@ -78,6 +81,11 @@ private:
     std::vector<std::vector<ChunkRows>> blockChunkRows_;
     std::atomic<std::size_t> nextSort_{0};
     std::unique_ptr<std::barrier<>> sortsDone_;
+    // The surfaces (SurfaceRaster's phases): their points transformed and their triangles binned in chunks by
+    // whichever thread takes each before sortsDone (the points all before pointsDone), then each band's rows
+    // rasterised by the thread that projects the band, before its tetrahedra.
+    std::atomic<std::size_t> nextSurfacePoints_{0}, nextSurfaceTriangles_{0};
+    std::unique_ptr<std::barrier<>> surfacePointsDone_;
 
     // The visibility order across blocks (CrossBlockOrder): each visible block prepared (and its vertices
     // transformed, shared by every band) by whichever thread takes it before sortsDone; then the first worker

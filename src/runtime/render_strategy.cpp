@@ -35,9 +35,12 @@ void RenderStrategy::render(const View& view, Image& out, FrameStats* stats) {
     if (out.width != view.width || out.height != view.height) out = Image(view.width, view.height);
     updateProjectionSetup(setup_, view, culling_.sceneDiagonal());
     if (options_.clipToBox) setClipBox(setup_, view, options_.clipBox);
-    // The surfaces are rasterised beside the rest of the frame's set-up, which only reads the view too.
+    // The surfaces are rasterised in the workers' frames, or else beside the rest of the frame's set-up, which
+    // only reads the view too.
     std::future<void> rasterised;
-    if (surfaceRaster_)
+    if (surfaceRaster_ && surfacesInFrame_)
+        surfaceRaster_->beginFrame(setup_, surfaceImage_);
+    else if (surfaceRaster_)
         rasterised = std::async(std::launch::async, [this] {
             const auto tSurfaces = Clock::now();
             surfaceRaster_->render(setup_, surfaceImage_);
@@ -60,6 +63,7 @@ void RenderStrategy::render(const View& view, Image& out, FrameStats* stats) {
     frameGate_.start();
     frameGate_.waitUntilFinished(static_cast<int>(threads_.size()));
     image_ = nullptr;
+    if (surfaceRaster_ && surfacesInFrame_) surfaceRaster_->endFrame(surfaceImage_, surfaceRows_.data(), surfaceRows_.size());
     if (surfaceRaster_ && !surfaceDepthOnly_) compositeOverSurfaces(out, surfaceImage_);
     ++frameNumber_;
     if (stats) {
@@ -68,7 +72,7 @@ void RenderStrategy::render(const View& view, Image& out, FrameStats* stats) {
         addStats(*stats);
         if (surfaceRaster_) {
             stats->surfacePixels = surfaceImage_.pixelsHit;
-            stats->surfaceMs = surfaceMs_;
+            stats->surfaceMs = surfaceWorkMs();
         }
     }
 }

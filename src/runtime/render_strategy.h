@@ -59,15 +59,24 @@ protected:
     // This frame's surfaces (nullptr when there are none): the strategy gives each merger its pixels' depths
     // (seedSurfaces) after beginFrame; render() composites the image over their colours.
     [[nodiscard]] const SurfaceImage* surfaces() const { return surfaceRaster_ ? &surfaceImage_ : nullptr; }
+    // A strategy that sets surfacesInFrame_ rasterises the surfaces in its workers' frames (SurfaceRaster's
+    // phases, from the transform on; render() calls beginFrame before prepareFrame and endFrame with
+    // surfaceRows_ after the workers), and reports the time its threads spent on them in surfaceWorkMs.
+    [[nodiscard]] SurfaceRaster* surfaceRaster() const { return surfaceRaster_.get(); }
+    [[nodiscard]] SurfaceImage& surfaceImage() { return surfaceImage_; }
+    [[nodiscard]] virtual double surfaceWorkMs() const { return surfaceMs_; }
+    bool surfacesInFrame_ = false;
+    std::vector<SurfaceRows> surfaceRows_;
     // Every pixel of an image band's merger whose ray meets a surface: the band is rows [row0, row1], its local
-    // pixels row by row. Sets `hint`'s window and depth bounds to the band's surface pixels (tet_projector.h).
-    void seedSurfaces(IntervalMerger& merger, int row0, int row1, OcclusionHint& hint) const {
+    // pixels row by row, `found` its rows' surface pixels (SurfaceRaster::renderRows). Sets `hint`'s window and
+    // depth bounds to them (tet_projector.h).
+    void seedSurfaces(IntervalMerger& merger, int row0, int row1, const SurfaceRows& found, OcclusionHint& hint) const {
         if (!surfaceRaster_) return;
         const SurfaceImage& s = surfaceImage_;
         const bool parallel = setup_.view->parallel;
         float nearest = std::numeric_limits<float>::infinity(), farScale = 1;
-        for (int row = std::max(row0, s.row0); row <= std::min(row1, s.row1); ++row)
-            for (int col = s.col0; col <= s.col1; ++col) {
+        for (int row = std::max(row0, found.row0); row <= std::min(row1, found.row1); ++row)
+            for (int col = found.col0; col <= found.col1; ++col) {
                 const std::size_t p = static_cast<std::size_t>(row) * s.width + col;
                 const float d = s.depth[p];
                 if (!(d < std::numeric_limits<float>::infinity())) continue;
@@ -75,7 +84,7 @@ protected:
                 nearest = std::min(nearest, d);
                 if (!parallel) farScale = std::max(farScale, setup_.depthScale[p]);
             }
-        hint.occludable = PixelWindow{std::max(row0, s.row0), std::min(row1, s.row1), s.col0, s.col1};
+        hint.occludable = PixelWindow{std::max(row0, found.row0), std::min(row1, found.row1), found.col0, found.col1};
         hint.nearestOpaque = nearest;
         hint.farScale = double(farScale) * (1 + kDepthBoundMargin);
     }

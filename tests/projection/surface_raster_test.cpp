@@ -1,6 +1,8 @@
 // The surface raster's tie rule and depths: watertight along shared edges and through shared vertices, and a
 // wall's depth bit-identical to where the segment of the tetrahedron under it ends.
+#include <bit>
 #include <cmath>
+#include <tuple>
 #include <limits>
 #include <map>
 
@@ -112,6 +114,48 @@ TEST(SurfaceRaster, WallDepthIsWhereTheSegmentUnderItEnds) {
                     ++met;
                 }
             EXPECT_EQ(met, image.pixelsHit);
+        }
+    }
+}
+
+// The phases shared out as the image bands do (chunks of 7 points or triangles, taken in any order, rows in
+// pieces rasterised in any order) give render()'s image to the bit, frame after frame (each clearing the last's
+// hits), for grey and field-coloured walls and every boundary face.
+TEST(SurfaceRaster, RowsInPiecesGiveTheWholeImage) {
+    const TetMesh mesh = cavityMesh(true);
+    const TransferFunction tf(test::rampTransferFunction(-1, 1, 0.2, 0.9, 0.5));
+    for (const BoundaryFaces faces : {BoundaryFaces::Walls, BoundaryFaces::All}) {
+        const SurfaceMesh surface = extractBoundary(mesh, faces);
+        SurfacesSpec shading;
+        shading.colorByField = faces == BoundaryFaces::All;
+        SurfaceRaster whole(surface, shading, tf), pieces(surface, shading, tf, 7);
+        ASSERT_GT(pieces.triangleChunks(), 3u);
+        SurfaceImage expected, image;
+        int frame = 0;
+        for (const CameraSpec& camera : {test::lookAt({2.1, -2.6, 1.9}, {0, 0, 0}, {0, 0, 1}, 40),
+                                        test::lookAt({0.3, 0.2, 0.1}, {1, 0.5, 0}, {0, 0, 1}, 70),
+                                        test::lookAt({-2.4, 1.3, -2.0}, {0.1, 0, 0}, {0, 0, 1}, 40, 1.3)}) {
+            SCOPED_TRACE(frame++);
+            const View view = makeView(camera, 61, 47);
+            const ProjectionSetup setup = makeProjectionSetup(view, 4);
+            whole.render(setup, expected);
+            pieces.beginFrame(setup, image);
+            for (std::size_t k = pieces.pointChunks(); k-- > 0;) pieces.transformChunk(setup, k);
+            for (std::size_t k = pieces.triangleChunks(); k-- > 0;) pieces.collectChunk(setup, k);
+            const int cuts[] = {0, 5, 6, 20, 33, view.height};
+            std::vector<SurfaceRows> rows;
+            for (int k = 4; k >= 0; --k) rows.push_back(pieces.renderRows(setup, image, cuts[k], cuts[k + 1] - 1));
+            pieces.endFrame(image, rows.data(), rows.size());
+            ASSERT_GT(expected.pixelsHit, 100u);
+            EXPECT_EQ(image.pixelsHit, expected.pixelsHit);
+            EXPECT_EQ(image.fragments, expected.fragments);
+            EXPECT_EQ(std::tie(image.row0, image.row1, image.col0, image.col1),
+                      std::tie(expected.row0, expected.row1, expected.col0, expected.col1));
+            for (std::size_t p = 0; p < expected.depth.size(); ++p) {
+                ASSERT_EQ(std::bit_cast<std::uint32_t>(image.depth[p]), std::bit_cast<std::uint32_t>(expected.depth[p])) << p;
+                const Rgba &a = image.color[p], &b = expected.color[p];
+                ASSERT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a) << p;
+            }
         }
     }
 }
