@@ -80,7 +80,10 @@ void SurfaceRaster::transformChunk(const ProjectionSetup& setup, std::size_t k) 
             hw_[i] = cz;
             front_[i] = cz > setup.zNear ? 1 : 0;
             const double inv = 1.0 / cz;
-            if (front_[i]) toPixels(i, (cx * inv) * setup.uScale + setup.uOffset, (cy * inv) * setup.vScale + setup.vOffset);
+            if (front_[i])
+                toPixels(i, (cx * inv) * setup.uScale + setup.uOffset, (cy * inv) * setup.vScale + setup.vOffset);
+            else  // a triangle with a point behind the eye's plane gets the whole image as its box (collectChunk)
+                bounds_[i] = {kAllBelow, kAllAbove, kAllBelow, kAllAbove};
         }
     }
 }
@@ -90,22 +93,20 @@ void SurfaceRaster::collectChunk(const ProjectionSetup& setup, std::size_t k) {
     std::vector<Candidate>& list = candidates_[k];
     list.clear();
     const std::size_t end = std::min(sorted_.size(), (k + 1) * chunk_);
+    const PixelBounds* bounds = bounds_.data();
     for (std::size_t t = k * chunk_; t < end; ++t) {
+        // Pixel bounds: the projected vertices' box (most triangles of a distant view cover no pixel centre: the
+        // common path), the whole image for a triangle through the eye's plane (a point behind it has bounds that
+        // span everything; the edge tests decide).
         const auto& id = sorted_[t];
-        const int inFront = front_[id[0]] + front_[id[1]] + front_[id[2]];
-        if (inFront == 0) continue;  // wholly behind the eye
+        const PixelBounds &a = bounds[id[0]], &b = bounds[id[1]], &d = bounds[id[2]];
+        const Candidate c{static_cast<std::int32_t>(t), std::max(0, std::min(std::min(a.colLo, b.colLo), d.colLo)),
+                          std::min(view.width - 1, std::max(std::max(a.colHi, b.colHi), d.colHi)),
+                          std::max(0, std::min(std::min(a.rowLo, b.rowLo), d.rowLo)),
+                          std::min(view.height - 1, std::max(std::max(a.rowHi, b.rowHi), d.rowHi))};
+        if (c.c0 > c.c1 || c.r0 > c.r1) continue;
+        if (front_[id[0]] + front_[id[1]] + front_[id[2]] == 0) continue;  // wholly behind the eye
         if (view.parallel && std::max({depth_[id[0]], depth_[id[1]], depth_[id[2]]}) <= 0) continue;
-        // Pixel bounds: the projected vertices' box where all are in front, else the whole image (a triangle
-        // through the eye's plane, rare; the edge tests decide).
-        Candidate c{static_cast<std::int32_t>(t), 0, view.width - 1, 0, view.height - 1};
-        if (inFront == 3) {
-            const PixelBounds &a = bounds_[id[0]], &b = bounds_[id[1]], &d = bounds_[id[2]];
-            c.c0 = std::max(c.c0, std::min({a.colLo, b.colLo, d.colLo}));
-            c.c1 = std::min(c.c1, std::max({a.colHi, b.colHi, d.colHi}));
-            c.r0 = std::max(c.r0, std::min({a.rowLo, b.rowLo, d.rowLo}));
-            c.r1 = std::min(c.r1, std::max({a.rowHi, b.rowHi, d.rowHi}));
-            if (c.c0 > c.c1 || c.r0 > c.r1) continue;
-        }
         list.push_back(c);
     }
 }

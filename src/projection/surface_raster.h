@@ -8,6 +8,7 @@
 // face of the mesh's tetrahedra, on the mesh's own points) has the bit-identical depth at which the segment of
 // the tetrahedron under it ends: no gap and no bleed where the volume meets the surface.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "projection/tet_projector.h"
@@ -85,10 +86,14 @@ private:
     // The points in the camera frame (ProjectedVertices' quantities).
     std::vector<double> hx_, hy_, hw_, depth_;
     // Each point's pixel bounds as transformBlock's, together, since a triangle's box reads all four of three
-    // points (most triangles of a distant view cover no pixel centre: that test is the common path).
+    // points (most triangles of a distant view cover no pixel centre: that test is the common path); a point
+    // behind the eye's plane spans everything (kAllBelow to kAllAbove), so that a triangle through that plane
+    // gets the whole image as its box.
     struct PixelBounds {
         std::int32_t colLo, colHi, rowLo, rowHi;
     };
+    static constexpr std::int32_t kAllBelow = std::numeric_limits<std::int32_t>::min() / 2,
+                                  kAllAbove = std::numeric_limits<std::int32_t>::max() / 2;
     std::vector<PixelBounds> bounds_;
     std::vector<std::uint8_t> front_;
     std::vector<Hit> hits_;  // per pixel, the nearest triangle so far
