@@ -39,7 +39,7 @@ print()
 print(f"Wall extraction on onera-m6.vtu ({stats[0]['tets']:,} tetrahedra -> {stats[0]['surface_triangles']:,} wall "
       f"triangles): median {statistics.median(s['surfaces_ms'] for s in stats):.0f} ms of 5 loads; rasterising them "
       f"for the close-up {statistics.median(f['surface_ms'] for s in stats for f in s['frames'][1:]):.1f} ms a frame "
-      f"(median of frames 2-4 of each load; beside the frame's other set-up, on a thread of its own).")
+      f"(median of frames 2-4 of each load; the band threads' time on them together, shared out in the frame).")
 PY
 } > "$out/surfaces.md"
 cat "$out/surfaces.md"
