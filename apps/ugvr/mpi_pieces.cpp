@@ -29,11 +29,12 @@ std::string perPieceInput(const RenderArgs& a) {
 
 void checkPerPieceLoading(const RenderArgs& a, const Scene& scene, bool composite) {
     const std::string what = "--mpi-load every on a .pvtu: every rank reads only its own pieces";
-    if (composite)
-        throw UsageError(what + ", which the composite strategy cannot use yet (its spatial regions would need the cells "
-                                "exchanged between the ranks): use --mpi-strategy segments, or --mpi-load root");
-    if (!a.mpi.partition.empty())
-        throw UsageError(what + " and renders their cells: --mpi-partition does not apply (leave it out, or use --mpi-load root)");
+    // The composite strategy re-partitions the pieces' cells into spatial regions; segments renders them as read.
+    if (!a.mpi.partition.empty() && !(composite && a.mpi.partition == "spatial"))
+        throw UsageError(what + (composite ? " and re-partitions their cells spatially for the composite strategy: "
+                                             "--mpi-partition " + a.mpi.partition + " does not apply"
+                                           : std::string(" and renders their cells: --mpi-partition does not apply (leave it out, "
+                                                         "or use --mpi-load root)")));
     if (a.in.mergePoints)
         throw UsageError(what + ", so no rank sees the points of the others: --merge-points needs --mpi-load root");
     if (scene.surfaces.source != SurfacesSpec::Source::None)

@@ -1,6 +1,6 @@
 #pragma once
 // Per-piece loading under mpirun (docs/distributed.md, "Input"): with --mpi-load every and a .pvtu input, every
-// rank reads only its own pieces and renders their cells (the segments strategy).
+// rank reads only its own pieces and renders their cells (segments) or re-partitions them spatially (composite).
 #include <string>
 
 #include "commands.h"
@@ -13,9 +13,8 @@ namespace ugvr::cli {
 // one .pvtu and --mpi-load every is given; empty otherwise (the whole file is read, as before).
 std::string perPieceInput(const RenderArgs& a);
 
-// Refuses, with a message, what per-piece loading cannot do yet: the composite strategy (its regions would need
-// the cells exchanged), --mpi-partition (the pieces are the shares), --merge-points and surfaces (both need the
-// whole mesh on one rank).
+// Refuses, with a message, what per-piece loading cannot do yet: --mpi-partition (the pieces are the shares, or
+// with composite the spatial regions), --merge-points and surfaces (both need the whole mesh on one rank).
 void checkPerPieceLoading(const RenderArgs& a, const Scene& scene, bool composite);
 
 // This rank's pieces of `pvtu` (piecesOfRank) as its mesh; none: an empty mesh.

@@ -238,7 +238,7 @@ RankPlan planOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
 }
 
 const char* partitionName(const RankPlan& plan) {
-    if (!plan.pieces.empty()) return "pieces";
+    if (!plan.pieces.empty()) return plan.share.strategy == dist::Strategy::Composite ? "pieces, spatial" : "pieces";
     return plan.share.partitioning == dist::Partitioning::Spatial ? "spatial" : "round-robin";
 }
 
@@ -268,9 +268,13 @@ LoadedShare loadOnRanks(const dist::Communicator& comm, const RenderArgs& a, con
         if (root) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
         return mesh;
     };
-    out.local = plan.pieces.empty()
-                    ? distributeMesh(comm, plan.share, readWhole)
-                    : shareOwnParts(comm, [&] { return loadOwnPieces(plan.pieces, comm.rank(), comm.size(), a, scene); });
+    auto readOwn = [&] { return loadOwnPieces(plan.pieces, comm.rank(), comm.size(), a, scene); };
+    if (plan.pieces.empty())
+        out.local = distributeMesh(comm, plan.share, readWhole);
+    else if (plan.share.strategy == dist::Strategy::Composite)
+        out.local = shareOwnPartsInRegions(comm, readOwn);
+    else
+        out.local = shareOwnParts(comm, readOwn);
     if (scene.surfaces.source != SurfacesSpec::Source::None)
         out.surfaces = std::make_unique<SurfaceMesh>(shareSurface(comm, [&] { return std::move(*surfaceOnRoot); }));
     out.loadMs = msSince(tLoad);

@@ -143,6 +143,11 @@ PieceRange piecesOfRank(std::size_t pieces, int ranks, int rank);
 // are agreed on: the field's finite range (the share's scalarMin/Max), bounds, counts, the report (every rank's
 // warnings on rank 0), the cells per rank. The shares are not spatial regions: for the segments strategy.
 LocalShare shareOwnParts(const Communicator& comm, const std::function<TetMesh()>& loadOwn);
+// Collective: as shareOwnParts, then the cells re-partitioned into spatial regions for the composite strategy: the
+// split planes from a sample of the centroids (every rank gets the whole sample, MPI_Allgatherv, and builds the
+// same region tree), then every cell goes, with the points it uses, to each rank whose region its bounding box
+// meets (MPI_Alltoallv). A rank's vertices keep the whole file's order (global point numbers travel).
+LocalShare shareOwnPartsInRegions(const Communicator& comm, const std::function<TetMesh()>& loadOwn);
 
 struct DistributedOptions {
     Strategy strategy = Strategy::Segments;

@@ -25,6 +25,12 @@ Assignment assignRoundRobin(const TetMesh& mesh, int ranks, int blockCells);
 // meets its region (cells on a boundary go to both sides, to be clipped there: the composite strategy);
 // otherwise each cell goes to exactly one region.
 Assignment assignSpatial(const TetMesh& mesh, int ranks, bool overlapping);
+// The spatial split of assignSpatial made from cell centroids alone (a sample of them will do: the planes are
+// its medians), the outer boxes a little outside `meshBounds`. The same input gives the same tree on every rank.
+RegionTree regionsOfCentroids(std::vector<double> x, std::vector<double> y, std::vector<double> z, int ranks,
+                              const Bounds& meshBounds);
+// The ranks whose regions cell `t`'s bounding box meets (closed intervals), into `out`: the overlapping rule.
+void regionsMeetingCell(const RegionTree& tree, const TetMesh& mesh, std::size_t t, std::vector<int>& out);
 // The sub-mesh of the given cells. Vertices keep their global order (so that the projector's canonical
 // vertex order, and with it every shared face's bit-identical numbers, is the same as in the whole mesh);
 // scalar range and field are the whole mesh's.

@@ -14,6 +14,7 @@ namespace {
 
 struct Centroids {
     std::vector<double> c[3];
+    Centroids(std::vector<double> x, std::vector<double> y, std::vector<double> z) : c{std::move(x), std::move(y), std::move(z)} {}
     explicit Centroids(const TetMesh& m) {
         const std::size_t n = m.tetCount();
         for (auto& v : c) v.resize(n);
@@ -63,9 +64,9 @@ void collectBlocks(const Centroids& cen, const std::vector<double>& work, std::v
     collectBlocks(cen, work, order, mid, hi, blockCells, budget, blocks);
 }
 
-Bounds outerBox(const TetMesh& mesh) {
+Bounds outerBox(const Bounds& meshBounds) {
     // A little outside the mesh, so that clipping to a region's outer faces never shaves a boundary segment.
-    Bounds b = mesh.bounds;
+    Bounds b = meshBounds;
     double diag = 0;
     for (int a = 0; a < 3; ++a) diag = std::max(diag, b.hi[a] - b.lo[a]);
     const double pad = 0.01 * diag + 1e-6;
@@ -152,6 +153,43 @@ std::vector<int> RegionTree::frontToBack(const View& view) const {
     return order;
 }
 
+void regionsMeetingCell(const RegionTree& tree, const TetMesh& mesh, std::size_t t, std::vector<int>& out) {
+    out.clear();
+    const double* xyz[3] = {mesh.x.data(), mesh.y.data(), mesh.z.data()};
+    double lo[3], hi[3];
+    for (int ax = 0; ax < 3; ++ax) {
+        lo[ax] = hi[ax] = xyz[ax][mesh.tets[t][0]];
+        for (int k = 1; k < 4; ++k) {
+            lo[ax] = std::min(lo[ax], xyz[ax][mesh.tets[t][k]]);
+            hi[ax] = std::max(hi[ax], xyz[ax][mesh.tets[t][k]]);
+        }
+    }
+    // Closed intervals: a cell touching a plane goes to both sides, where clipping leaves it nothing or its part.
+    std::vector<int> stack{0};
+    while (!stack.empty()) {
+        const RegionNode& n = tree.nodes[static_cast<std::size_t>(stack.back())];
+        stack.pop_back();
+        if (n.axis < 0) {
+            out.push_back(n.rank);
+            continue;
+        }
+        if (lo[n.axis] <= n.split) stack.push_back(n.child[0]);
+        if (hi[n.axis] >= n.split) stack.push_back(n.child[1]);
+    }
+}
+
+RegionTree regionsOfCentroids(std::vector<double> x, std::vector<double> y, std::vector<double> z, int ranks,
+                              const Bounds& meshBounds) {
+    Assignment a;
+    a.tets.resize(static_cast<std::size_t>(ranks));
+    a.regions.boxes.resize(static_cast<std::size_t>(ranks));
+    const Centroids cen(std::move(x), std::move(y), std::move(z));
+    std::vector<std::int32_t> order(cen.c[0].size());
+    std::iota(order.begin(), order.end(), 0);
+    SpatialBuilder{cen, order, a}.build(0, order.size(), 0, ranks, outerBox(meshBounds));
+    return std::move(a.regions);
+}
+
 Assignment assignRoundRobin(const TetMesh& mesh, int ranks, int blockCells) {
     Assignment a;
     a.tets.resize(static_cast<std::size_t>(ranks));
@@ -205,33 +243,14 @@ Assignment assignSpatial(const TetMesh& mesh, int ranks, bool overlapping) {
     const Centroids cen(mesh);
     std::vector<std::int32_t> order(mesh.tetCount());
     std::iota(order.begin(), order.end(), 0);
-    SpatialBuilder{cen, order, a}.build(0, order.size(), 0, ranks, outerBox(mesh));
+    SpatialBuilder{cen, order, a}.build(0, order.size(), 0, ranks, outerBox(mesh.bounds));
     if (overlapping) {
-        // Every cell whose bounding box meets a region (closed intervals: a cell touching a plane goes to
-        // both sides, where clipping leaves it nothing or its part).
+        // Every cell whose bounding box meets a region.
         for (auto& v : a.tets) v.clear();
-        const double* xyz[3] = {mesh.x.data(), mesh.y.data(), mesh.z.data()};
-        std::vector<int> stack;
+        std::vector<int> meets;
         for (std::size_t t = 0; t < mesh.tetCount(); ++t) {
-            double lo[3], hi[3];
-            for (int ax = 0; ax < 3; ++ax) {
-                lo[ax] = hi[ax] = xyz[ax][mesh.tets[t][0]];
-                for (int k = 1; k < 4; ++k) {
-                    lo[ax] = std::min(lo[ax], xyz[ax][mesh.tets[t][k]]);
-                    hi[ax] = std::max(hi[ax], xyz[ax][mesh.tets[t][k]]);
-                }
-            }
-            stack.assign(1, 0);
-            while (!stack.empty()) {
-                const RegionNode& n = a.regions.nodes[stack.back()];
-                stack.pop_back();
-                if (n.axis < 0) {
-                    a.tets[n.rank].push_back(static_cast<std::int32_t>(t));
-                    continue;
-                }
-                if (lo[n.axis] <= n.split) stack.push_back(n.child[0]);
-                if (hi[n.axis] >= n.split) stack.push_back(n.child[1]);
-            }
+            regionsMeetingCell(a.regions, mesh, t, meets);
+            for (const int r : meets) a.tets[static_cast<std::size_t>(r)].push_back(static_cast<std::int32_t>(t));
         }
     }
     sortEach(a);

@@ -145,6 +145,43 @@ TEST(DistributedPartition, RegionOrderIsTheOrderRaysMeetThem) {
     }
 }
 
+// Per-piece loading with the composite strategy builds the regions from centroids alone (every rank the same
+// sample): from all of them it is assignSpatial's split, and from every 7th the regions still tile the mesh,
+// each cell going to every region its bounding box meets.
+TEST(DistributedPartition, RegionsFromCentroidsAreTheSpatialSplit) {
+    const TetMesh mesh = jitteredCube(7);
+    for (const int ranks : {1, 2, 3, 5}) {
+        const dist::Assignment a = dist::assignSpatial(mesh, ranks, true);
+        std::vector<double> c[3], s[3];
+        for (std::size_t t = 0; t < mesh.tetCount(); ++t)
+            for (int ax = 0; ax < 3; ++ax) {
+                c[ax].push_back(centroid(mesh, t)[static_cast<std::size_t>(ax)]);
+                if (t % 7 == 0) s[ax].push_back(c[ax].back());
+            }
+        const dist::RegionTree all = dist::regionsOfCentroids(c[0], c[1], c[2], ranks, mesh.bounds);
+        ASSERT_EQ(all.nodes.size(), a.regions.nodes.size()) << ranks;
+        for (std::size_t n = 0; n < all.nodes.size(); ++n) {
+            EXPECT_EQ(all.nodes[n].axis, a.regions.nodes[n].axis);
+            EXPECT_EQ(all.nodes[n].split, a.regions.nodes[n].split);
+            EXPECT_EQ(all.nodes[n].rank, a.regions.nodes[n].rank);
+        }
+        const dist::RegionTree sampled = dist::regionsOfCentroids(s[0], s[1], s[2], ranks, mesh.bounds);
+        std::vector<int> meets;
+        std::size_t held = 0;
+        for (std::size_t t = 0; t < mesh.tetCount(); ++t) {
+            dist::regionsMeetingCell(sampled, mesh, t, meets);
+            ASSERT_FALSE(meets.empty()) << t;
+            held += meets.size();
+            EXPECT_TRUE(std::any_of(meets.begin(), meets.end(), [&](int r) {
+                return inBox(sampled.boxes[static_cast<std::size_t>(r)], centroid(mesh, t));
+            })) << "cell " << t << " misses the region of its centroid";
+        }
+        if (ranks > 1) {
+            EXPECT_GT(held, mesh.tetCount());  // cells across the planes are held on both sides
+        }
+    }
+}
+
 TEST(DistributedPartition, SubMeshKeepsTheGlobalVertexOrder) {
     const TetMesh mesh = jitteredCube(4);
     const dist::Assignment a = dist::assignRoundRobin(mesh, 3, 20);

@@ -424,6 +424,57 @@ TEST_F(DistributedRender, OnlyTheOwnerOfABrokenPieceFails) {
     EXPECT_FALSE(fs::exists(dir_ / "x.png"));
 }
 
+// --mpi-load every on a .pvtu with the composite strategy: each rank reads its own pieces, then the cells move to
+// the ranks of the spatial regions they meet. Pieces counts that are not multiples of the ranks: more pieces than
+// ranks (7 on 2 and 3, 4 on 3) and fewer (3 on 4: a rank reads none but renders its region).
+TEST_F(DistributedRender, CompositeRegroupsThePvtuPiecesSpatially) {
+    const struct {
+        int pieces;
+        std::vector<int> ranks;
+    } cases[] = {{4, {1, 2, 3, 4}}, {3, {4}}, {7, {2, 3}}};
+    for (const auto& c : cases) {
+        std::vector<long> cells;
+        const Render pvtu{writeCubePvtu(dir_, cube_.mesh, c.pieces, cells), cube_.scene};
+        long total = 0;
+        for (const long n : cells) total += n;
+        for (const int ranks : c.ranks) {
+            nlohmann::json stats;
+            const std::string tag = "comp-pieces" + std::to_string(c.pieces) + "-np" + std::to_string(ranks);
+            expectSameAsSingleProcess(dir_, pvtu, ranks, 1, "--mpi-strategy composite --mpi-load every", tag, &stats);
+            EXPECT_EQ(stats["partition"], "pieces, spatial") << tag;
+            EXPECT_EQ(stats["tets"].get<long>(), total) << tag;
+            long held = 0;
+            for (int r = 0; r < ranks; ++r) {
+                const long mine = stats["tets_per_rank"][r].get<long>();
+                EXPECT_GT(mine, 0) << tag << ", rank " << r << " holds no region";  // a rank without pieces too
+                EXPECT_LT(mine, total / ranks + total / 2) << tag << ", rank " << r;  // a region, not everything
+                held += mine;
+            }
+            EXPECT_GE(held, total) << tag;  // cells across the planes on both sides
+        }
+    }
+    // Two threads per rank, image bands, the explicit (and only) partition.
+    std::vector<long> cells;
+    const Render pvtu{writeCubePvtu(dir_, cube_.mesh, 4, cells), cube_.scene};
+    expectSameAsSingleProcess(dir_, pvtu, 3, 2, "--mpi-strategy composite --mpi-partition spatial --mpi-load every", "comp-pieces-t2");
+}
+
+// A piece missing under the composite strategy: its owner says which, every rank stops before the exchange and
+// the job ends with status 1 (no rank left waiting in a collective).
+TEST_F(DistributedRender, CompositeWithAMissingPieceFailsOnEveryRank) {
+    std::vector<long> cells;
+    const fs::path pvtu = writeCubePvtu(dir_, cube_.mesh, 4, cells);
+    fs::remove(dir_ / "cube4_2.vtu");
+    const Result r = run(mpirun(3) + ugvr() + " render " + quote(pvtu.string()) + " --scene " + quote(cube_.scene.string()) +
+                             " -o " + quote((dir_ / "x.png").string()) + " --threads 1 --mpi-load every --mpi-strategy composite",
+                         dir_ / "missing.log");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("ugvr: error: rank 2: "), std::string::npos) << r.output;  // rank 2 of 3 reads pieces 2 and 3
+    EXPECT_NE(r.output.find("piece 2"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("cube4_2.vtu"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+}
+
 TEST_F(DistributedRender, PerPieceLoadingRefusesWhatItCannotDo) {
     std::vector<long> cells;
     const fs::path pvtu = writeCubePvtu(dir_, cube_.mesh, 2, cells);
@@ -432,8 +483,7 @@ TEST_F(DistributedRender, PerPieceLoadingRefusesWhatItCannotDo) {
     const struct {
         const char* extra;
         const char* expect;
-    } cases[] = {{"--mpi-strategy composite", "the composite strategy cannot use yet"},
-                 {"--mpi-partition spatial", "--mpi-partition does not apply"},
+    } cases[] = {{"--mpi-partition spatial", "--mpi-partition does not apply"},
                  {"--merge-points", "--merge-points needs --mpi-load root"},
                  {"--surfaces walls", "use --mpi-load root with surfaces"}};
     for (const auto& c : cases) {
