@@ -1,12 +1,14 @@
 // Per-piece loading for the composite strategy (docs/distributed.md, "Per-piece loading"): every rank reads its
 // own pieces, then the cells move to the ranks of the spatial regions they meet, as sort-last compositing needs.
 #include <algorithm>
+#include <array>
 #include <climits>
 #include <cmath>
 #include <numeric>
 
 #include "distributed/distribution.h"
 #include "distributed/mpi_comm.h"
+#include "ugvr/error.h"
 
 namespace ugvr::dist {
 
@@ -14,17 +16,6 @@ namespace {
 
 // Centroids that place the split planes (a sample of every stride-th cell in the whole mesh's order).
 constexpr std::size_t kSampleCells = std::size_t{1} << 16;
-
-// A point and a cell as they travel: global point numbers (the rank's offset + its own), so that the receiver
-// orders its vertices as the whole mesh does (the projector's shared faces depend on that order).
-struct PointRecord {
-    std::int64_t id;
-    double x, y, z, s;
-};
-struct CellRecord {
-    std::int64_t v[4];
-    double s;
-};
 
 // The sum of `mine` over the ranks before this one.
 std::int64_t offsetBefore(MPI_Comm comm, int me, std::int64_t mine) {
@@ -67,10 +58,15 @@ Sample gatherSample(MPI_Comm comm, int ranks, const Sample& mine) {
     return all;
 }
 
+// What a rank sends, destination after destination: each destination's points (the ones its cells use, in
+// increasing number) and its cells, their vertices numbered within that list. Each sender's points are a range of
+// the whole file's points below the next rank's, so the receiver's concatenation in rank order is the whole
+// mesh's vertex order (on which the projector's shared faces depend), with no sorting and no global numbers.
 struct Outgoing {
-    std::vector<int> points, cells;  // records per destination rank
-    std::vector<PointRecord> pointData;
-    std::vector<CellRecord> cellData;
+    std::vector<int> points, cells;  // per destination rank
+    std::vector<double> x, y, z, pointScalars;
+    std::vector<std::array<std::int32_t, 4>> tets;
+    std::vector<double> cellScalars;
 };
 
 int checkedCount(std::size_t n, const char* what) {
@@ -80,7 +76,7 @@ int checkedCount(std::size_t n, const char* what) {
 }
 
 // Every cell to each rank whose region its bounding box meets, with the points it uses (once per destination).
-Outgoing pack(const TetMesh& m, const RegionTree& regions, int ranks, std::int64_t firstPoint) {
+Outgoing pack(const TetMesh& m, const RegionTree& regions, int ranks) {
     std::vector<std::vector<std::int32_t>> cellsTo(static_cast<std::size_t>(ranks));
     std::vector<int> meets;
     for (std::size_t t = 0; t < m.tetCount(); ++t) {
@@ -91,6 +87,7 @@ Outgoing pack(const TetMesh& m, const RegionTree& regions, int ranks, std::int64
     Outgoing out;
     out.points.resize(static_cast<std::size_t>(ranks));
     out.cells.resize(static_cast<std::size_t>(ranks));
+    std::vector<std::int32_t> listed(m.pointCount(), -1);  // a point's number in the current destination's list
     std::vector<std::int32_t> used;
     for (int r = 0; r < ranks; ++r) {
         std::vector<std::int32_t>& cells = cellsTo[static_cast<std::size_t>(r)];
@@ -99,21 +96,26 @@ Outgoing pack(const TetMesh& m, const RegionTree& regions, int ranks, std::int64
             for (const std::int32_t v : m.tets[static_cast<std::size_t>(t)]) used.push_back(v);
         std::sort(used.begin(), used.end());
         used.erase(std::unique(used.begin(), used.end()), used.end());
-        for (const std::int32_t v : used) {
-            const auto p = static_cast<std::size_t>(v);
-            out.pointData.push_back({firstPoint + v, m.x[p], m.y[p], m.z[p], pointField ? m.scalars[p] : 0.0});
+        for (std::size_t i = 0; i < used.size(); ++i) {
+            const auto p = static_cast<std::size_t>(used[i]);
+            listed[p] = static_cast<std::int32_t>(i);
+            out.x.push_back(m.x[p]);
+            out.y.push_back(m.y[p]);
+            out.z.push_back(m.z[p]);
+            if (pointField) out.pointScalars.push_back(m.scalars[p]);
         }
         for (const std::int32_t t : cells) {
             const auto& tv = m.tets[static_cast<std::size_t>(t)];
-            out.cellData.push_back({{firstPoint + tv[0], firstPoint + tv[1], firstPoint + tv[2], firstPoint + tv[3]},
-                                    pointField ? 0.0 : m.scalars[static_cast<std::size_t>(t)]});
+            out.tets.push_back({listed[static_cast<std::size_t>(tv[0])], listed[static_cast<std::size_t>(tv[1])],
+                                listed[static_cast<std::size_t>(tv[2])], listed[static_cast<std::size_t>(tv[3])]});
+            if (!pointField) out.cellScalars.push_back(m.scalars[static_cast<std::size_t>(t)]);
         }
         out.points[static_cast<std::size_t>(r)] = checkedCount(used.size(), "points");
         out.cells[static_cast<std::size_t>(r)] = checkedCount(cells.size(), "cells");
         cells = {};
     }
-    checkedCount(out.pointData.size(), "points");
-    checkedCount(out.cellData.size(), "cells");
+    checkedCount(out.x.size(), "points");
+    checkedCount(out.tets.size(), "cells");
     return out;
 }
 
@@ -128,7 +130,8 @@ std::vector<int> displacements(const std::vector<int>& counts) {
     return at;
 }
 
-// Records of type T from every rank to every rank (MPI_Alltoallv in units of one record).
+// Elements of type T from every rank to every rank (MPI_Alltoallv in units of one element), straight into `recv`
+// (already sized).
 template <class T>
 void exchange(MPI_Comm comm, const std::vector<T>& send, const std::vector<int>& sendCounts, std::vector<T>& recv,
               const std::vector<int>& recvCounts) {
@@ -141,51 +144,36 @@ void exchange(MPI_Comm comm, const std::vector<T>& send, const std::vector<int>&
     MPI_Type_free(&type);
 }
 
-// The region's mesh from what arrived: vertices in increasing global number, cells in the senders' order
-// (rank order, then each rank's own: the whole mesh's order).
-TetMesh unpack(std::vector<PointRecord> points, const std::vector<CellRecord>& cells, const TetMesh& like) {
-    auto byId = [](const PointRecord& a, const PointRecord& b) { return a.id < b.id; };
-    if (!std::is_sorted(points.begin(), points.end(), byId)) std::sort(points.begin(), points.end(), byId);
-    points.erase(std::unique(points.begin(), points.end(), [](const PointRecord& a, const PointRecord& b) { return a.id == b.id; }),
-                 points.end());
-    TetMesh m;
-    m.association = like.association;
-    m.fieldName = like.fieldName;
-    m.scalarMin = like.scalarMin;
-    m.scalarMax = like.scalarMax;
-    const bool pointField = m.association == FieldAssociation::Point;
-    const std::size_t np = points.size();
-    m.x.resize(np);
-    m.y.resize(np);
-    m.z.resize(np);
-    if (pointField) m.scalars.resize(np);
+std::size_t sum(const std::vector<int>& v) { return static_cast<std::size_t>(std::accumulate(v.begin(), v.end(), std::int64_t{0})); }
+
+// The region's mesh, sized for what will arrive.
+void allocateRegion(TetMesh& m, std::size_t points, std::size_t cells) {
+    m.x.resize(points);
+    m.y.resize(points);
+    m.z.resize(points);
+    m.tets.resize(cells);
+    m.scalars.resize(m.association == FieldAssociation::Point ? points : cells);
+    m.report.tetsOut = cells;
+}
+
+// The vertex numbers that arrived are within each sender's list: shifted by where that list landed; and bounds.
+void finishRegion(TetMesh& m, const std::vector<int>& inPoints, const std::vector<int>& inCells) {
+    std::size_t t = 0;
+    std::int32_t base = 0;
+    for (std::size_t r = 0; r < inCells.size(); ++r) {
+        for (const std::size_t end = t + static_cast<std::size_t>(inCells[r]); t < end; ++t)
+            for (std::int32_t& v : m.tets[t]) v += base;
+        base += inPoints[r];
+    }
     Bounds b{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
-    for (std::size_t i = 0; i < np; ++i) {
-        const PointRecord& p = points[i];
-        m.x[i] = p.x;
-        m.y[i] = p.y;
-        m.z[i] = p.z;
-        if (pointField) m.scalars[i] = p.s;
-        const double q[3] = {p.x, p.y, p.z};
+    for (std::size_t i = 0; i < m.pointCount(); ++i) {
+        const double q[3] = {m.x[i], m.y[i], m.z[i]};
         for (int a = 0; a < 3; ++a) {
             b.lo[a] = std::min(b.lo[a], q[a]);
             b.hi[a] = std::max(b.hi[a], q[a]);
         }
     }
-    m.bounds = np ? b : Bounds{};
-    m.tets.resize(cells.size());
-    if (!pointField) m.scalars.resize(cells.size());
-    for (std::size_t t = 0; t < cells.size(); ++t) {
-        for (int k = 0; k < 4; ++k) {
-            const auto it = std::lower_bound(points.begin(), points.end(), cells[t].v[k],
-                                             [](const PointRecord& p, std::int64_t id) { return p.id < id; });
-            if (it == points.end() || it->id != cells[t].v[k]) throw std::logic_error("a cell arrived without one of its points");
-            m.tets[t][k] = static_cast<std::int32_t>(it - points.begin());
-        }
-        if (!pointField) m.scalars[t] = cells[t].s;
-    }
-    m.report.tetsOut = m.tets.size();
-    return m;
+    m.bounds = m.pointCount() ? b : Bounds{};
 }
 
 } // namespace
@@ -198,7 +186,6 @@ LocalShare shareOwnPartsInRegions(const Communicator& c, const std::function<Tet
 
     // The split planes from a sample of the centroids, the same on every rank (every rank gets the whole sample).
     const std::int64_t firstCell = offsetBefore(comm, me, static_cast<std::int64_t>(mine.tetCount()));
-    const std::int64_t firstPoint = offsetBefore(comm, me, static_cast<std::int64_t>(mine.pointCount()));
     const auto stride = static_cast<std::int64_t>(std::max<std::size_t>(1, (share.globalTets + kSampleCells - 1) / kSampleCells));
     Sample sample;
     collectively(c, [&] { sample = sampleCentroids(mine, firstCell, stride); });
@@ -208,33 +195,47 @@ LocalShare shareOwnPartsInRegions(const Communicator& c, const std::function<Tet
         share.regions = regionsOfCentroids(std::move(all.c[0]), std::move(all.c[1]), std::move(all.c[2]), ranks, share.globalBounds);
     });
     share.spatial = true;
+    if (ranks == 1) return share;  // the one region is the whole mesh, as read
 
-    // Cells and their points to the regions' ranks.
+    // Every rank must send the same arrays: the field's association agreed on by the ranks with cells.
+    const int cellField = mine.association == FieldAssociation::Cell;
+    int kinds[2] = {mine.tetCount() ? cellField : INT_MAX, mine.tetCount() ? -cellField : INT_MAX};
+    MPI_Allreduce(MPI_IN_PLACE, kinds, 2, MPI_INT, MPI_MIN, comm);
+    collectively(c, [&] {
+        if (kinds[0] != INT_MAX && kinds[0] != -kinds[1])
+            throw InputError("the pieces disagree on the field's association (point data in some, cell data in others)");
+        if (kinds[0] != INT_MAX) mine.association = kinds[0] ? FieldAssociation::Cell : FieldAssociation::Point;
+    });
+
+    // Cells and their points to the regions' ranks, received straight into the region's mesh.
     Outgoing out;
     collectively(c, [&] {
-        out = pack(mine, share.regions, ranks, firstPoint);
-        TetMesh like;  // what the region's mesh keeps of the pieces': the field's description
-        like.association = mine.association;
-        like.fieldName = mine.fieldName;
-        like.scalarMin = mine.scalarMin;
-        like.scalarMax = mine.scalarMax;
-        mine = std::move(like);  // the pieces are in the records now
+        out = pack(mine, share.regions, ranks);
+        TetMesh region;  // the field's description stays, the pieces are in `out` now
+        region.association = mine.association;
+        region.fieldName = mine.fieldName;
+        region.scalarMin = mine.scalarMin;
+        region.scalarMax = mine.scalarMax;
+        mine = std::move(region);
     });
     std::vector<int> inPoints(static_cast<std::size_t>(ranks)), inCells(static_cast<std::size_t>(ranks));
     MPI_Alltoall(out.points.data(), 1, MPI_INT, inPoints.data(), 1, MPI_INT, comm);
     MPI_Alltoall(out.cells.data(), 1, MPI_INT, inCells.data(), 1, MPI_INT, comm);
-    std::vector<PointRecord> points;
-    std::vector<CellRecord> cells;
     collectively(c, [&] {
-        points.resize(static_cast<std::size_t>(std::accumulate(inPoints.begin(), inPoints.end(), std::int64_t{0})));
-        cells.resize(static_cast<std::size_t>(std::accumulate(inCells.begin(), inCells.end(), std::int64_t{0})));
-        displacements(inPoints);
-        displacements(inCells);
+        checkedCount(sum(inPoints), "points");
+        checkedCount(sum(inCells), "cells");
+        allocateRegion(mine, sum(inPoints), sum(inCells));
     });
-    exchange(comm, out.pointData, out.points, points, inPoints);
-    exchange(comm, out.cellData, out.cells, cells, inCells);
+    exchange(comm, out.x, out.points, mine.x, inPoints);
+    exchange(comm, out.y, out.points, mine.y, inPoints);
+    exchange(comm, out.z, out.points, mine.z, inPoints);
+    if (mine.association == FieldAssociation::Point)
+        exchange(comm, out.pointScalars, out.points, mine.scalars, inPoints);
+    else
+        exchange(comm, out.cellScalars, out.cells, mine.scalars, inCells);
+    exchange(comm, out.tets, out.cells, mine.tets, inCells);
     out = Outgoing{};
-    collectively(c, [&] { mine = unpack(std::move(points), cells, mine); });
+    finishRegion(mine, inPoints, inCells);
 
     std::uint64_t held = mine.tetCount();
     MPI_Allgather(&held, 1, MPI_UINT64_T, share.tetsPerRank.data(), 1, MPI_UINT64_T, comm);
