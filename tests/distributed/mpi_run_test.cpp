@@ -511,6 +511,9 @@ TEST_F(DistributedRender, NanCellsMatchSingleProcess) {
     expectSameAsSingleProcess(dir_, r, 3, 1, "--mpi-block-cells 300" + nan, "nan-seg", nullptr, nan);
     expectSameAsSingleProcess(dir_, r, 2, 1, "--mpi-load every" + nan, "nan-seg-every", nullptr, nan);
     expectSameAsSingleProcess(dir_, r, 3, 1, "--mpi-strategy composite" + nan, "nan-comp", nullptr, nan);
+    std::vector<long> cells;  // per-piece loading: each region's NaN cells made homogeneous after the exchange
+    const Render pieces{writeCubePvtu(dir_, vtu, 3, cells), cube_.scene};
+    expectSameAsSingleProcess(dir_, pieces, 2, 1, "--mpi-strategy composite --mpi-load every" + nan, "nan-comp-pieces", nullptr, nan);
 }
 
 class DistributedOnera : public ::testing::Test {
