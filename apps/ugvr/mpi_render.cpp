@@ -77,7 +77,8 @@ void addDistributedOptions(CLI::App& cmd, RenderArgs& a) {
             ->group(group),
         cmd.add_option("--mpi-load", a.mpi.load,
                        "root: rank 0 reads the file and sends every rank its share (default); every: each rank reads "
-                       "the file itself (shared file system) and keeps its share; of a .pvtu only its own pieces (segments)")
+                       "the file itself (shared file system) and keeps its share; of a .pvtu only its own pieces (with composite "
+                       "their cells then move to the ranks of their spatial regions)")
             ->check(CLI::IsMember({"root", "every"}))
             ->group(group),
         cmd.add_option("--mpi-block-cells", a.mpi.blockCells, "most cells per round-robin block (default 64; fewer where the cells are large)")
