@@ -545,5 +545,14 @@ TEST_F(DistributedOnera, CompositeMatchesSingleProcess) {
     expectSameAsSingleProcess(dir_, scene("onera-wing.json", 96), 4, 1, "--mpi-strategy composite", "wing");
 }
 
+// A graded real mesh as VTK's parallel writer cuts it (pieces in the file's cell order, nearly every point in
+// several pieces): the composite strategy's exchange keeps the points the pieces share apart, as one process does.
+TEST_F(DistributedOnera, CompositeOnPvtuPiecesMatchesSingleProcess) {
+    std::vector<long> cells;
+    Render wing = scene("onera-wing.json", 96);
+    wing.mesh = writeCubePvtu(dir_, mesh_, 5, cells);
+    expectSameAsSingleProcess(dir_, wing, 3, 1, "--mpi-strategy composite --mpi-load every", "wing-pieces");
+}
+
 } // namespace
 } // namespace ugvr
