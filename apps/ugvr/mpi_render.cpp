@@ -77,7 +77,8 @@ void addDistributedOptions(CLI::App& cmd, RenderArgs& a) {
             ->group(group),
         cmd.add_option("--mpi-load", a.mpi.load,
                        "root: rank 0 reads the file and sends every rank its share (default); every: each rank reads "
-                       "the file itself (shared file system) and keeps its share; of a .pvtu only its own pieces (segments)")
+                       "the file itself (shared file system) and keeps its share; of a .pvtu only its own pieces (with composite "
+                       "their cells then move to the ranks of their spatial regions)")
             ->check(CLI::IsMember({"root", "every"}))
             ->group(group),
         cmd.add_option("--mpi-block-cells", a.mpi.blockCells, "most cells per round-robin block (default 64; fewer where the cells are large)")
@@ -238,7 +239,7 @@ RankPlan planOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
 }
 
 const char* partitionName(const RankPlan& plan) {
-    if (!plan.pieces.empty()) return "pieces";
+    if (!plan.pieces.empty()) return plan.share.strategy == dist::Strategy::Composite ? "pieces, spatial" : "pieces";
     return plan.share.partitioning == dist::Partitioning::Spatial ? "spatial" : "round-robin";
 }
 
@@ -268,9 +269,13 @@ LoadedShare loadOnRanks(const dist::Communicator& comm, const RenderArgs& a, con
         if (root) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
         return mesh;
     };
-    out.local = plan.pieces.empty()
-                    ? distributeMesh(comm, plan.share, readWhole)
-                    : shareOwnParts(comm, [&] { return loadOwnPieces(plan.pieces, comm.rank(), comm.size(), a, scene); });
+    auto readOwn = [&] { return loadOwnPieces(plan.pieces, comm.rank(), comm.size(), a, scene); };
+    if (plan.pieces.empty())
+        out.local = distributeMesh(comm, plan.share, readWhole);
+    else if (plan.share.strategy == dist::Strategy::Composite)
+        out.local = shareOwnPartsInRegions(comm, readOwn);
+    else
+        out.local = shareOwnParts(comm, readOwn);
     if (scene.surfaces.source != SurfacesSpec::Source::None)
         out.surfaces = std::make_unique<SurfaceMesh>(shareSurface(comm, [&] { return std::move(*surfaceOnRoot); }));
     out.loadMs = msSince(tLoad);
