@@ -106,11 +106,11 @@ void applySurfaceOverrides(const std::string& surfaces, const std::string& surfa
     spec.colorByField = false;
 }
 
-std::unique_ptr<SurfaceMesh> loadSurfaces(const SurfacesSpec& spec, const TetMesh& mesh, bool quiet) {
+std::unique_ptr<SurfaceMesh> loadSurfaces(const SurfacesSpec& spec, const TetMesh& mesh, bool quiet, const SurfaceMesh* boundary) {
     using Source = SurfacesSpec::Source;
     if (spec.source == Source::None) return nullptr;
     const auto t0 = Clock::now();
-    auto surface = std::make_unique<SurfaceMesh>(sceneSurfaces(spec, mesh));
+    auto surface = std::make_unique<SurfaceMesh>(sceneSurfaces(spec, mesh, boundary));
     if (surface->triangleCount() == 0)
         std::fprintf(stderr, "ugvr: warning: surfaces %s: no faces found; nothing is drawn\n", surface->origin.c_str());
     else if (!quiet)

@@ -30,7 +30,8 @@ OutputSettings outputSettings(const RenderArgs& a, const Scene& scene);
 // --surfaces SOURCE and --surface-color R,G,B|field over the scene's "surfaces".
 void applySurfaceOverrides(const std::string& surfaces, const std::string& surfaceColor, SurfacesSpec& spec);
 // The surfaces the scene asks for, from the mesh (walls, boundary) or a file; nullptr for none. Prints the count.
-std::unique_ptr<SurfaceMesh> loadSurfaces(const SurfacesSpec& spec, const TetMesh& mesh, bool quiet);
+std::unique_ptr<SurfaceMesh> loadSurfaces(const SurfacesSpec& spec, const TetMesh& mesh, bool quiet,
+                                          const SurfaceMesh* boundary = nullptr);
 // The pipeline's knobs from their flags: buffer and queue sizes, the pool, early termination, queue and cell
 // order, tile size (not the thread counts or the parallelism, which each command chooses its own way).
 void applyPipelineFlags(const RenderArgs& a, RenderOptions& opt);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <thread>
 
@@ -210,10 +211,11 @@ int runRender(const RenderArgs& a) {
     const auto tLoad = Clock::now();
     progress.phase("loading " + a.input);
     double readMs = 0;
+    std::optional<SurfaceMesh> boundary;  // matched for the scene's checks, kept when the surfaces come from it
     TetMesh mesh = [&] {  // the file's arrays are freed as soon as the tetrahedral mesh is built
         const RawGrid grid = readInputWithin(a.in, memory, std::uint64_t(scene.width) * scene.height);
         readMs = msSince(tLoad);
-        return meshAndScene(a, grid, scene);
+        return meshAndScene(a, grid, scene, {}, &boundary);
     }();
     const double loadMs = msSince(tLoad);
     progress.done();
@@ -229,7 +231,8 @@ int runRender(const RenderArgs& a) {
     const double preprocessMs = msSince(tPre);
     progress.done();
     const auto tSurfaces = Clock::now();
-    const std::unique_ptr<SurfaceMesh> surfaces = loadSurfaces(scene.surfaces, mesh, a.quiet);
+    const std::unique_ptr<SurfaceMesh> surfaces = loadSurfaces(scene.surfaces, mesh, a.quiet, boundary ? &*boundary : nullptr);
+    boundary.reset();
     const double surfacesMs = msSince(tSurfaces);
 
     std::unique_ptr<Renderer> renderer;

@@ -65,12 +65,13 @@ void applyColorOptions(const RenderArgs& a, double lo, double hi, TransferFuncti
 }
 
 // --view, --zoom, --azimuth, --elevation over the camera (in that order, as one would in ParaView).
-void applyCameraOptions(const RenderArgs& a, const TetMesh& mesh, const SurfaceMesh* walls, Scene& scene) {
+void applyCameraOptions(const RenderArgs& a, const TetMesh& mesh, const SurfaceMesh& boundary, const SurfaceMesh* walls,
+                        Scene& scene) {
     if (!a.look.view.empty()) {
         const AxisView view = parseAxisView(a.look.view, "--view");
         std::unique_ptr<SurfaceMesh> own;
         if (!walls) {
-            own = std::make_unique<SurfaceMesh>(extractBoundary(mesh, BoundaryFaces::Walls));
+            own = std::make_unique<SurfaceMesh>(wallsOf(boundary, mesh.bounds));
             walls = own.get();
         }
         const bool parallel = scene.camera.parallel;
@@ -82,8 +83,9 @@ void applyCameraOptions(const RenderArgs& a, const TetMesh& mesh, const SurfaceM
     elevationCamera(scene.camera, a.look.elevation);
 }
 
-Scene automaticScene(const RenderArgs& a, const TetMesh& mesh, const Scene& given, const FieldRange& range) {
-    const SurfaceMesh walls = extractBoundary(mesh, BoundaryFaces::Walls);
+Scene automaticScene(const RenderArgs& a, const TetMesh& mesh, const SurfaceMesh& boundary, const Scene& given,
+                     const FieldRange& range) {
+    const SurfaceMesh walls = wallsOf(boundary, mesh.bounds);
     AutoSceneOptions o;
     if (a.width) o.width = a.width;
     if (a.height) o.height = a.height;
@@ -98,7 +100,7 @@ Scene automaticScene(const RenderArgs& a, const TetMesh& mesh, const Scene& give
     // --surfaces and --surface-color over the automatic choice.
     applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
     if (!a.camera.empty()) scene.camera = loadParaViewCamera(a.camera);
-    applyCameraOptions(a, mesh, &walls, scene);
+    applyCameraOptions(a, mesh, boundary, &walls, scene);
     return scene;
 }
 
@@ -164,29 +166,33 @@ FieldSelection meshFieldSelection(const RenderArgs& a, const RawGrid& grid, Scen
     return FieldSelection{field, scene.component, !a.look.nanColor.empty()};
 }
 
-void sceneOverMesh(const RenderArgs& a, TetMesh& mesh, Scene& scene, const std::optional<FieldRange>& fieldRange) {
+void sceneOverMesh(const RenderArgs& a, TetMesh& mesh, Scene& scene, const std::optional<FieldRange>& fieldRange,
+                   std::optional<SurfaceMesh>* keptBoundary) {
     const FieldRange range = fieldRange.value_or(FieldRange{mesh.scalarMin, mesh.scalarMax});
+    // Matched once: the automatic camera's walls, --view's and the first-cell check all come from it.
+    SurfaceMesh boundary = mesh.tets.empty() ? SurfaceMesh{} : extractBoundary(mesh, BoundaryFaces::All);
     if (!a.scene.empty()) {
         resolveColormap(scene, range[0], range[1]);  // the scene's colormap over the field's range
         applyColorOptions(a, range[0], range[1], scene.transferFunction);
-        applyCameraOptions(a, mesh, nullptr, scene);
+        applyCameraOptions(a, mesh, boundary, nullptr, scene);
         validateScene(scene, a.scene);
-        printWarnings(checkTransferFunction(mesh, scene.transferFunction));
-        printWarnings(checkFirstCellOpacity(mesh, scene.transferFunction));
-        applyNanColor(mesh, scene);
-        return;
+    } else {
+        scene = automaticScene(a, mesh, boundary, scene, range);
+        validateScene(scene, "the automatic scene");
     }
-    scene = automaticScene(a, mesh, scene, range);
-    validateScene(scene, "the automatic scene");
     printWarnings(checkTransferFunction(mesh, scene.transferFunction));
-    printWarnings(checkFirstCellOpacity(mesh, scene.transferFunction));
-    applyNanColorOption(a, scene, true);
-    applyNanColor(mesh, scene);
+    printWarnings(checkFirstCellOpacity(boundary, scene.transferFunction));
+    if (a.scene.empty()) applyNanColorOption(a, scene, true);
+    const bool fieldChanged = applyNanColor(mesh, scene) > 0;  // the boundary's copy of the field is stale then
+    using Source = SurfacesSpec::Source;
+    const bool surfacesFromMesh = scene.surfaces.source == Source::Walls || scene.surfaces.source == Source::Boundary;
+    if (keptBoundary && surfacesFromMesh && !fieldChanged) *keptBoundary = std::move(boundary);
 }
 
-TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, const std::optional<FieldRange>& fieldRange) {
+TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, const std::optional<FieldRange>& fieldRange,
+                     std::optional<SurfaceMesh>* keptBoundary) {
     TetMesh mesh = buildTetMesh(grid, meshFieldSelection(a, grid, scene));
-    sceneOverMesh(a, mesh, scene, fieldRange);
+    sceneOverMesh(a, mesh, scene, fieldRange, keptBoundary);
     return mesh;
 }
 

@@ -12,6 +12,7 @@
 #include "ugvr/grid.h"
 #include "ugvr/image.h"
 #include "ugvr/scene.h"
+#include "ugvr/surface.h"
 #include "ugvr/tet_mesh.h"
 
 namespace ugvr::cli {
@@ -30,11 +31,15 @@ Scene sceneBeforeMesh(const RenderArgs& a);
 // `fieldRange`, when given, stands for the field's range wherever the scene is built over it (the automatic
 // transfer function, a scene's colormap, --colormap): a time series' range over all its steps.
 using FieldRange = std::array<double, 2>;
-TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, const std::optional<FieldRange>& fieldRange = {});
+// `keptBoundary`, when given, receives the mesh's boundary matched for the scene's checks if the scene's surfaces are
+// the walls or the boundary (and no NaN value was replaced since), for loadSurfaces to take them from.
+TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, const std::optional<FieldRange>& fieldRange = {},
+                     std::optional<SurfaceMesh>* keptBoundary = nullptr);
 // meshAndScene in two parts, for a time step whose mesh is kept and only its field replaced: the field the mesh is
 // built with (the automatic scene's choice reported), then the scene settled over the mesh with that field.
 FieldSelection meshFieldSelection(const RenderArgs& a, const RawGrid& grid, Scene& scene);
-void sceneOverMesh(const RenderArgs& a, TetMesh& mesh, Scene& scene, const std::optional<FieldRange>& fieldRange = {});
+void sceneOverMesh(const RenderArgs& a, TetMesh& mesh, Scene& scene, const std::optional<FieldRange>& fieldRange = {},
+                   std::optional<SurfaceMesh>* keptBoundary = nullptr);
 // --range MIN,MAX was given (not per-step): it, not the field's range, decides the transfer function.
 bool explicitRange(const RenderArgs& a);
 

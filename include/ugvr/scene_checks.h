@@ -7,6 +7,7 @@
 
 #include "ugvr/image.h"
 #include "ugvr/scene.h"
+#include "ugvr/surface.h"
 #include "ugvr/tet_mesh.h"
 
 namespace ugvr {
@@ -30,8 +31,11 @@ std::vector<std::string> checkTransferFunction(const TetMesh& mesh, const Transf
 // the mean of its corners') and h the height of a regular tetrahedron on that face. More than
 // kFirstCellOpaqueShare: a warning, since the image then shows only the volume's skin.
 std::vector<std::string> checkFirstCellOpacity(const TetMesh& mesh, const TransferFunctionSpec& tf);
+// The same, given the mesh's boundary (extractBoundary(mesh, BoundaryFaces::All)) when it is at hand already.
+std::vector<std::string> checkFirstCellOpacity(const SurfaceMesh& boundary, const TransferFunctionSpec& tf);
 // The same measure, for tests and the documentation's figures.
 double firstCellOpaqueShare(const TetMesh& mesh, const TransferFunctionSpec& tf);
+double firstCellOpaqueShare(const SurfaceMesh& boundary, const TransferFunctionSpec& tf);
 
 // The rendered frame: more than kBackgroundShare of its pixels background (opacity below half an 8-bit step).
 std::vector<std::string> checkImage(const Image& image);

@@ -37,6 +37,10 @@ enum class BoundaryFaces {
 // Points are the mesh's own coordinates, those the faces use, renumbered in the mesh's order, so that a wall face
 // and the tetrahedron under it give bit-identical depths.
 SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which);
+// The walls among a mesh's boundary (`boundary`: extractBoundary(mesh, BoundaryFaces::All), `meshBounds`: the
+// mesh's bounds): the faces, order, points and field of extractBoundary(mesh, BoundaryFaces::Walls), without
+// matching the mesh's faces again.
+SurfaceMesh wallsOf(const SurfaceMesh& boundary, const Bounds& meshBounds);
 // How many boundary faces and walls the mesh has (`ugvr info`), in one extraction.
 struct BoundaryCounts {
     std::size_t boundary = 0, walls = 0;

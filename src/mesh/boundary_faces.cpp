@@ -185,6 +185,36 @@ SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which) {
     return out;
 }
 
+SurfaceMesh wallsOf(const SurfaceMesh& boundary, const Bounds& meshBounds) {
+    const std::vector<double>* const coord[3] = {&boundary.x, &boundary.y, &boundary.z};
+    SurfaceMesh out;
+    out.origin = "walls";
+    out.fieldName = boundary.fieldName;
+    const bool cellData = !boundary.triangleScalars.empty();
+    for (std::size_t t = 0; t < boundary.triangleCount(); ++t) {
+        if (inBoxPlane(meshBounds, coord, boundary.triangles[t])) continue;
+        out.triangles.push_back(boundary.triangles[t]);
+        if (cellData) out.triangleScalars.push_back(boundary.triangleScalars[t]);
+    }
+    // The points the walls use, in the boundary's order (the mesh's), as extractBoundary numbers them.
+    std::vector<std::int32_t> renumbered(boundary.pointCount(), -1);
+    for (const auto& t : out.triangles)
+        for (const std::int32_t v : t) renumbered[static_cast<std::size_t>(v)] = 0;
+    const bool pointData = !boundary.pointScalars.empty();
+    std::int32_t next = 0;
+    for (std::size_t p = 0; p < renumbered.size(); ++p) {
+        if (renumbered[p] < 0) continue;
+        renumbered[p] = next++;
+        out.x.push_back(boundary.x[p]);
+        out.y.push_back(boundary.y[p]);
+        out.z.push_back(boundary.z[p]);
+        if (pointData) out.pointScalars.push_back(boundary.pointScalars[p]);
+    }
+    for (auto& t : out.triangles)
+        for (std::int32_t& v : t) v = renumbered[static_cast<std::size_t>(v)];
+    return out;
+}
+
 BoundaryCounts countBoundaryFaces(const TetMesh& mesh) {
     const SurfaceMesh boundary = extractBoundary(mesh, BoundaryFaces::All);
     const std::vector<double>* const coord[3] = {&boundary.x, &boundary.y, &boundary.z};

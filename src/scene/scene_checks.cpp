@@ -60,7 +60,11 @@ std::vector<std::string> checkTransferFunction(const TetMesh& mesh, const Transf
 
 double firstCellOpaqueShare(const TetMesh& mesh, const TransferFunctionSpec& spec) {
     if (mesh.tets.empty()) return 0;
-    const SurfaceMesh boundary = extractBoundary(mesh, BoundaryFaces::All);
+    return firstCellOpaqueShare(extractBoundary(mesh, BoundaryFaces::All), spec);
+}
+
+double firstCellOpaqueShare(const SurfaceMesh& boundary, const TransferFunctionSpec& spec) {
+    if (boundary.triangles.empty()) return 0;
     const TransferFunction tf(spec);
     // A regular tetrahedron of face area A stands sqrt(8 A / (3 sqrt 3)) high on it.
     const double heightPerSqrtArea = std::sqrt(8.0 / (3.0 * std::sqrt(3.0)));
@@ -81,7 +85,12 @@ double firstCellOpaqueShare(const TetMesh& mesh, const TransferFunctionSpec& spe
 }
 
 std::vector<std::string> checkFirstCellOpacity(const TetMesh& mesh, const TransferFunctionSpec& tf) {
-    const double share = firstCellOpaqueShare(mesh, tf);
+    if (mesh.tets.empty()) return {};
+    return checkFirstCellOpacity(extractBoundary(mesh, BoundaryFaces::All), tf);
+}
+
+std::vector<std::string> checkFirstCellOpacity(const SurfaceMesh& boundary, const TransferFunctionSpec& tf) {
+    const double share = firstCellOpaqueShare(boundary, tf);
     if (share <= SceneCheckLimits::kFirstCellOpaqueShare) return {};
     return {percent(share) + " of the mesh's boundary is opaque within its first cell, so the image will show only the "
             "volume's outer skin: lower the opacity points there or raise transfer_function.unit_distance (now " +

@@ -3,11 +3,20 @@
 
 namespace ugvr {
 
-SurfaceMesh sceneSurfaces(const SurfacesSpec& spec, const TetMesh& mesh) {
+namespace {
+
+SurfaceMesh meshSurface(const SurfacesSpec& spec, const TetMesh& mesh, const SurfaceMesh* boundary) {
+    const bool walls = spec.source == SurfacesSpec::Source::Walls;
+    if (!boundary) return extractBoundary(mesh, walls ? BoundaryFaces::Walls : BoundaryFaces::All);
+    return walls ? wallsOf(*boundary, mesh.bounds) : *boundary;
+}
+
+} // namespace
+
+SurfaceMesh sceneSurfaces(const SurfacesSpec& spec, const TetMesh& mesh, const SurfaceMesh* boundary) {
     using Source = SurfacesSpec::Source;
-    SurfaceMesh surface = spec.source == Source::File
-                              ? readSurface(spec.file, FieldSelection{mesh.fieldName, -1})
-                              : extractBoundary(mesh, spec.source == Source::Walls ? BoundaryFaces::Walls : BoundaryFaces::All);
+    SurfaceMesh surface = spec.source == Source::File ? readSurface(spec.file, FieldSelection{mesh.fieldName, -1})
+                                                      : meshSurface(spec, mesh, boundary);
     // A file without the field: the volume's, where the surface lies in the mesh.
     if (spec.colorByField && !surface.hasField()) sampleVolumeField(mesh, surface);
     return surface;

@@ -126,5 +126,55 @@ TEST(BoundaryFaces, OneraWallsAreTheWing) {
     }
 }
 
+void expectSameSurface(const SurfaceMesh& a, const SurfaceMesh& b) {
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.y, b.y);
+    EXPECT_EQ(a.z, b.z);
+    EXPECT_EQ(a.triangles, b.triangles);
+    EXPECT_EQ(a.pointScalars, b.pointScalars);
+    EXPECT_EQ(a.triangleScalars, b.triangleScalars);
+    EXPECT_EQ(a.fieldName, b.fieldName);
+    EXPECT_EQ(a.origin, b.origin);
+}
+
+// The walls filtered from the boundary (what the render command does, matching the faces once for the scene's
+// check and the surfaces) are the walls extractBoundary matches itself, to the bit: points, order, field.
+TEST(BoundaryFaces, WallsOfTheBoundaryAreTheWallsExtracted) {
+    {
+        SCOPED_TRACE("cavity and notch, point data, shuffled");
+        test::BoxGridSpec spec;
+        spec.nx = spec.ny = spec.nz = 6;
+        spec.shuffle = true;
+        spec.omitCell = [](int i, int j, int k) {
+            return (i >= 2 && i < 4 && j >= 2 && j < 4 && k >= 2 && k < 4) || (i == 0 && j == 0 && k == 0);
+        };
+        const TetMesh mesh = test::boxGridMesh(spec, someField());
+        const SurfaceMesh walls = wallsOf(extractBoundary(mesh, BoundaryFaces::All), mesh.bounds);
+        ASSERT_EQ(walls.triangleCount(), 2u * (6 * 4 + 3));
+        expectSameSurface(walls, extractBoundary(mesh, BoundaryFaces::Walls));
+    }
+    {
+        SCOPED_TRACE("cell data");
+        test::BoxGridSpec spec;
+        spec.nx = spec.ny = spec.nz = 3;
+        spec.omitCell = [](int i, int j, int k) { return i == 1 && j == 1 && k == 1; };
+        TetMesh mesh = test::boxGridMesh(spec, someField());
+        mesh.association = FieldAssociation::Cell;
+        mesh.scalars.resize(mesh.tetCount());
+        for (std::size_t t = 0; t < mesh.tetCount(); ++t) mesh.scalars[t] = static_cast<double>(t);
+        const SurfaceMesh walls = wallsOf(extractBoundary(mesh, BoundaryFaces::All), mesh.bounds);
+        ASSERT_EQ(walls.triangleScalars.size(), 12u);
+        expectSameSurface(walls, extractBoundary(mesh, BoundaryFaces::Walls));
+    }
+    {
+        SCOPED_TRACE("ONERA M6 (small)");
+        const auto path = test::bundledDataDir() / "onera-m6-small.vtu";
+        const TetMesh mesh = buildTetMesh(readGrid(path.string()), FieldSelection{"Cp", -1});
+        const SurfaceMesh walls = wallsOf(extractBoundary(mesh, BoundaryFaces::All), mesh.bounds);
+        ASSERT_GT(walls.triangleCount(), 1000u);
+        expectSameSurface(walls, extractBoundary(mesh, BoundaryFaces::Walls));
+    }
+}
+
 } // namespace
 } // namespace ugvr
