@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The figures of docs/benchmarks.md, "Opaque surfaces": frames with the wing's walls drawn against the volume
 # alone (ugvr bench, surfaces=none,walls, views interleaved so that the paired ratios cancel the VM's drift), and
-# the walls' extraction time (render --stats' surfaces_ms, median of 5 loads).
+# the walls' time (render --stats' surfaces_ms, median of 5 loads: the walls taken from the boundary that the load
+# matched for the scene's checks; the matching itself is in load_ms).
 #
 #   bench/surfaces.sh [ROUNDS]     (default 3; writes docs/benchmarks/surfaces-{wing,full}.csv and surfaces.md)
 #
@@ -36,8 +37,9 @@ PY
 import json, statistics, sys
 stats = [json.load(open(f"{sys.argv[1]}/s{k}.json")) for k in range(1, 6)]
 print()
-print(f"Wall extraction on onera-m6.vtu ({stats[0]['tets']:,} tetrahedra -> {stats[0]['surface_triangles']:,} wall "
-      f"triangles): median {statistics.median(s['surfaces_ms'] for s in stats):.0f} ms of 5 loads; rasterising them "
+print(f"Walls of onera-m6.vtu ({stats[0]['tets']:,} tetrahedra -> {stats[0]['surface_triangles']:,} wall "
+      f"triangles) from the boundary the load matched: median {statistics.median(s['surfaces_ms'] for s in stats):.1f} ms of 5 loads "
+      f"(the matching is in the load, median {statistics.median(s['load_ms'] for s in stats):.0f} ms); rasterising them "
       f"for the close-up {statistics.median(f['surface_ms'] for s in stats for f in s['frames'][1:]):.1f} ms a frame "
       f"(median of frames 2-4 of each load; the band threads' time on them together, shared out in the frame).")
 PY
