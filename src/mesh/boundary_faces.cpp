@@ -70,20 +70,22 @@ void sortBucket(std::uint64_t* key, std::uint32_t* tetFace, std::size_t n) {
 
 // The mesh's points that the triangles use, renumbered in their order (so that ascending ids stay ascending, as the
 // surface raster's tie rule wants them), with their field values. `scratch`: one entry per mesh point.
-void keepUsedPoints(const TetMesh& mesh, std::vector<std::uint32_t>& scratch, SurfaceMesh& out) {
+// Keeps the points out's triangles use, from the point arrays x, y, z (and `scalars`, if given), in their order,
+// and renumbers the triangles to match; `scratch` holds one entry a source point.
+void keepUsedPoints(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
+                    const std::vector<double>* scalars, std::vector<std::uint32_t>& scratch, SurfaceMesh& out) {
     constexpr std::uint32_t kUnused = ~0u;
     std::fill(scratch.begin(), scratch.end(), kUnused);
     for (const auto& t : out.triangles)
         for (const std::int32_t v : t) scratch[static_cast<std::size_t>(v)] = 0;
-    const bool pointData = mesh.association == FieldAssociation::Point;
     std::uint32_t next = 0;
     for (std::size_t p = 0; p < scratch.size(); ++p) {
         if (scratch[p] == kUnused) continue;
         scratch[p] = next++;
-        out.x.push_back(mesh.x[p]);
-        out.y.push_back(mesh.y[p]);
-        out.z.push_back(mesh.z[p]);
-        if (pointData) out.pointScalars.push_back(mesh.scalars[p]);
+        out.x.push_back(x[p]);
+        out.y.push_back(y[p]);
+        out.z.push_back(z[p]);
+        if (scalars) out.pointScalars.push_back((*scalars)[p]);
     }
     for (auto& t : out.triangles)
         for (std::int32_t& v : t) v = static_cast<std::int32_t>(scratch[static_cast<std::size_t>(v)]);
@@ -181,7 +183,8 @@ SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which) {
         out.triangleScalars.insert(out.triangleScalars.end(), r.triangleScalars.begin(), r.triangleScalars.end());
     }
     start.resize(points);  // scratch for the renumbering: one entry a point
-    keepUsedPoints(mesh, start, out);
+    const bool pointData = mesh.association == FieldAssociation::Point;
+    keepUsedPoints(mesh.x, mesh.y, mesh.z, pointData ? &mesh.scalars : nullptr, start, out);
     return out;
 }
 
@@ -197,21 +200,9 @@ SurfaceMesh wallsOf(const SurfaceMesh& boundary, const Bounds& meshBounds) {
         if (cellData) out.triangleScalars.push_back(boundary.triangleScalars[t]);
     }
     // The points the walls use, in the boundary's order (the mesh's), as extractBoundary numbers them.
-    std::vector<std::int32_t> renumbered(boundary.pointCount(), -1);
-    for (const auto& t : out.triangles)
-        for (const std::int32_t v : t) renumbered[static_cast<std::size_t>(v)] = 0;
+    std::vector<std::uint32_t> scratch(boundary.pointCount());
     const bool pointData = !boundary.pointScalars.empty();
-    std::int32_t next = 0;
-    for (std::size_t p = 0; p < renumbered.size(); ++p) {
-        if (renumbered[p] < 0) continue;
-        renumbered[p] = next++;
-        out.x.push_back(boundary.x[p]);
-        out.y.push_back(boundary.y[p]);
-        out.z.push_back(boundary.z[p]);
-        if (pointData) out.pointScalars.push_back(boundary.pointScalars[p]);
-    }
-    for (auto& t : out.triangles)
-        for (std::int32_t& v : t) v = renumbered[static_cast<std::size_t>(v)];
+    keepUsedPoints(boundary.x, boundary.y, boundary.z, pointData ? &boundary.pointScalars : nullptr, scratch, out);
     return out;
 }
 

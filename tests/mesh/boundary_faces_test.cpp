@@ -20,6 +20,17 @@ test::LinearField someField() {
     return f;
 }
 
+// A 6^3 box of shuffled cells with an enclosed 2 x 2 x 2 cavity and one open corner notch of one cell.
+TetMesh cavityAndNotchMesh() {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 6;
+    spec.shuffle = true;
+    spec.omitCell = [](int i, int j, int k) {
+        return (i >= 2 && i < 4 && j >= 2 && j < 4 && k >= 2 && k < 4) || (i == 0 && j == 0 && k == 0);
+    };
+    return test::boxGridMesh(spec, someField());
+}
+
 TEST(BoundaryFaces, ACubeHasTwoTrianglesPerSquareOfItsSides) {
     for (const bool shuffle : {false, true}) {
         test::BoxGridSpec spec;
@@ -40,14 +51,7 @@ TEST(BoundaryFaces, ACubeHasTwoTrianglesPerSquareOfItsSides) {
 }
 
 TEST(BoundaryFaces, WallsAreTheCavitysAndTheCornerNotchsFaces) {
-    test::BoxGridSpec spec;
-    spec.nx = spec.ny = spec.nz = 6;
-    spec.shuffle = true;
-    // An enclosed 2 x 2 x 2 cavity and one open corner notch of one cell.
-    spec.omitCell = [](int i, int j, int k) {
-        return (i >= 2 && i < 4 && j >= 2 && j < 4 && k >= 2 && k < 4) || (i == 0 && j == 0 && k == 0);
-    };
-    const TetMesh mesh = test::boxGridMesh(spec, someField());
+    const TetMesh mesh = cavityAndNotchMesh();
     const SurfaceMesh walls = extractBoundary(mesh, BoundaryFaces::Walls);
     // Cavity: 6 sides of 2 x 2 squares; notch: its 3 inner squares. Two triangles a square.
     EXPECT_EQ(walls.triangleCount(), 2u * (6 * 4 + 3));
@@ -142,13 +146,7 @@ void expectSameSurface(const SurfaceMesh& a, const SurfaceMesh& b) {
 TEST(BoundaryFaces, WallsOfTheBoundaryAreTheWallsExtracted) {
     {
         SCOPED_TRACE("cavity and notch, point data, shuffled");
-        test::BoxGridSpec spec;
-        spec.nx = spec.ny = spec.nz = 6;
-        spec.shuffle = true;
-        spec.omitCell = [](int i, int j, int k) {
-            return (i >= 2 && i < 4 && j >= 2 && j < 4 && k >= 2 && k < 4) || (i == 0 && j == 0 && k == 0);
-        };
-        const TetMesh mesh = test::boxGridMesh(spec, someField());
+        const TetMesh mesh = cavityAndNotchMesh();
         const SurfaceMesh walls = wallsOf(extractBoundary(mesh, BoundaryFaces::All), mesh.bounds);
         ASSERT_EQ(walls.triangleCount(), 2u * (6 * 4 + 3));
         expectSameSurface(walls, extractBoundary(mesh, BoundaryFaces::Walls));
