@@ -194,7 +194,7 @@ void removeFrameFiles(const OutputSettings& output) {
 
 int renderTimeSeries(const RenderArgs& a, Scene scene, Annotator& annotator, const RenderOptions& opt) {
     Progress progress(!a.quiet && stderrIsTerminal());
-    const TimeSeries series = openTimeSeries(a.in.inputs);
+    const TimeSeries series = withFileTimeSteps(openTimeSeries(a.in.inputs), stepReadOptions(a.in));
     const std::size_t steps = series.steps.size();
     setFrameCount(a, scene, steps);
 

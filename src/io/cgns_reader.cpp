@@ -16,6 +16,7 @@
 
 #include "io/cgns_element_types.h"
 #include "io/cgns_file.h"
+#include "io/file_time_steps.h"
 #include "io/grid_join.h"
 #include "io/io_common.h"
 #include "ugvr/error.h"
@@ -68,6 +69,7 @@ class CgnsReader {
 public:
     CgnsReader(const std::string& path, const ReadOptions& options) : f_(path), options_(options) {}
     RawGrid read();
+    std::vector<double> stepTimes();
 
 private:
     void chooseBase();
@@ -577,6 +579,23 @@ void CgnsReader::noteSkipped(RawGrid& g) const {
     }
 }
 
+// The steps' times when they choose the zones' solutions (FlowSolutionPointers in some zone, no --solution);
+// else none: every step would read the same solution.
+std::vector<double> CgnsReader::stepTimes() {
+    chooseBase();
+    readTimeSteps();
+    if (times_.size() < 2 || !options_.cgnsSolution.empty()) return {};
+    int n = 0;
+    f_.check(cg_nzones(f_.fn(), base_, &n), baseNode_, "reading the number of zones");
+    for (int z = 1; z <= n; ++z) {
+        char name[33] = {};
+        cgsize_t size[9] = {};
+        f_.check(cg_zone_read(f_.fn(), base_, z, name, size), baseNode_, "reading zone " + std::to_string(z - 1));
+        if (stepSolution(z, baseNode_ + "/" + cgnsName(name))) return times_;
+    }
+    return {};
+}
+
 RawGrid CgnsReader::read() {
     chooseBase();
     readTimeSteps();
@@ -590,7 +609,7 @@ RawGrid CgnsReader::read() {
     RawGrid g = joinGrids(std::move(zones));  // pieces: the zones
     g.source = f_.path();
     if (several && options_.mergePoints) mergeEqualPoints(g);
-    if (times_.size() > 1 && stepsUsed_) {
+    if (times_.size() > 1 && stepsUsed_ && !options_.time && !options_.timeIndex) {
         g.warnings.push_back(f_.path() + ": the file has " + std::to_string(times_.size()) + " time steps; read step " + std::to_string(step_) +
                              " (time " + formatNumber(times_[step_]) + "); --time or --time-index choose another");
     }
@@ -602,6 +621,12 @@ RawGrid CgnsReader::read() {
 }
 
 } // namespace
+
+std::vector<double> io::cgnsTimes(const std::string& path, const ReadOptions& options) {
+    const std::lock_guard<std::mutex> lock(cgnsLibraryMutex());
+    CgnsReader reader(path, options);
+    return reader.stepTimes();
+}
 
 RawGrid readCgns(const std::string& path, const ReadOptions& options) {
     return readReportingMemory(path, [&] {

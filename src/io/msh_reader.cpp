@@ -14,6 +14,7 @@
 #include "io/io_common.h"
 #include "io/msh_cursor.h"
 #include "io/msh_tags.h"
+#include "io/file_time_steps.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 
@@ -70,8 +71,11 @@ public:
     MshReader(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options)
         : c_(bytes, name), name_(name), options_(options) {}
     RawGrid read();
+    std::vector<double> stepTimes();
 
 private:
+    void readSections();
+    [[nodiscard]] std::vector<std::pair<std::int64_t, double>> steps() const;
     void readFormat();
     void readPhysicalNames();
     void readNodes();
@@ -517,13 +521,19 @@ void MshReader::readDataRecords(const DataSection& s, DataArray& into) {
     }
 }
 
-// The data sections of the chosen step. `note` says which step was read when there are several.
-std::vector<std::size_t> MshReader::chooseStep(std::string& note) const {
-    std::map<std::int64_t, double> steps;  // step -> time (of its first section)
+// The data's steps, by their integer step tags, with the time of each step's first section.
+std::vector<std::pair<std::int64_t, double>> MshReader::steps() const {
+    std::map<std::int64_t, double> steps;
     for (const auto& s : data_) steps.emplace(s.step, s.time);
+    return {steps.begin(), steps.end()};
+}
+
+// The data sections of the chosen step. `note` says which step was read when there are several and the options
+// chose none.
+std::vector<std::size_t> MshReader::chooseStep(std::string& note) const {
+    const std::vector<std::pair<std::int64_t, double>> list = steps();
     std::vector<std::size_t> chosen;
-    if (steps.empty()) return chosen;
-    std::vector<std::pair<std::int64_t, double>> list(steps.begin(), steps.end());
+    if (list.empty()) return chosen;
     std::size_t k = list.size() - 1;
     if (options_.timeIndex) {
         if (*options_.timeIndex >= list.size()) {
@@ -539,14 +549,15 @@ std::vector<std::size_t> MshReader::chooseStep(std::string& note) const {
     for (std::size_t i = 0; i < data_.size(); ++i) {
         if (data_[i].step == list[k].first) chosen.push_back(i);
     }
-    if (list.size() > 1) {
+    if (list.size() > 1 && !options_.timeIndex && !options_.time) {
         note = name_ + ": the data have " + std::to_string(list.size()) + " time steps; read step " + std::to_string(k) +
                " (time " + formatNumber(list[k].second) + "); --time or --time-index choose another";
     }
     return chosen;
 }
 
-RawGrid MshReader::read() {
+// Every section: the mesh read, the data sections' headers found (their records are read by read()).
+void MshReader::readSections() {
     c_.skipSpace();
     if (c_.atEnd()) throw errorInFile(name_, "the file is empty");
     c_.expect("$MeshFormat");
@@ -571,6 +582,17 @@ RawGrid MshReader::read() {
     if (!haveNodes_ || !haveElements_) {
         throw errorInFile(name_, std::string("the file has no ") + (!haveNodes_ ? "$Nodes" : "$Elements") + " section");
     }
+}
+
+std::vector<double> MshReader::stepTimes() {
+    readSections();
+    std::vector<double> times;
+    for (const auto& [step, time] : steps()) times.push_back(time);
+    return times;
+}
+
+RawGrid MshReader::read() {
+    readSections();
     std::string note;
     for (const std::size_t i : chooseStep(note)) {
         const DataSection& s = data_[i];
@@ -605,6 +627,12 @@ RawGrid MshReader::read() {
 }
 
 } // namespace
+
+std::vector<double> io::mshTimes(std::span<const std::uint8_t> bytes, const std::string& name) {
+    const ReadOptions none;  // the reader keeps a reference
+    MshReader reader(bytes, name, none);
+    return reader.stepTimes();
+}
 
 RawGrid readMsh(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options) {
     return io::readReportingMemory(name, [&] {

@@ -9,6 +9,7 @@
 #include "io/cgns_detect.h"
 #include "io/exodus_reader.h"
 #include "io/file_bytes.h"
+#include "io/file_time_steps.h"
 #include "io/grid_join.h"
 #include "io/io_common.h"
 #include "ugvr/error.h"
@@ -73,6 +74,20 @@ RawGrid readGrid(const std::string& path, const ReadOptions& options) {
         }
     }
     return readPvtu(path, options);  // the index's bytes are released first: the pieces may be large
+}
+
+// Here beside readGrid: the same content tests say which reader's steps to list.
+io::FileTimeSteps io::fileTimeSteps(const std::string& path, const ReadOptions& options) {
+    if (io::isExodusFile(path)) return {};
+    const io::FileBytes file(path, "a mesh file");
+    const std::span<const std::uint8_t> bytes = file.bytes();
+    if (startsWithSkippingSpace(bytes, "$meshformat", true)) {
+        std::vector<double> times = io::mshTimes(bytes, path);
+        const std::size_t last = times.empty() ? 0 : times.size() - 1;
+        return {std::move(times), last};
+    }
+    if (io::looksLikeCgns(bytes, path)) return {io::cgnsTimes(path, options), 0};
+    return {};
 }
 
 } // namespace ugvr

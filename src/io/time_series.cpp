@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "io/exodus_reader.h"
+#include "io/file_time_steps.h"
 #include "io/file_bytes.h"
 #include "io/grid_join.h"
 #include "io/io_common.h"
@@ -175,6 +176,17 @@ TimeSeries openTimeSeries(const std::vector<std::string>& inputs) {
     return fileSeries(inputs, inputs[0]);
 }
 
+TimeSeries withFileTimeSteps(TimeSeries series, const ReadOptions& options) {
+    if (series.steps.size() != 1 || series.steps[0].parts.size() != 1 || series.steps[0].fileStep) return series;
+    const std::string file = series.steps[0].parts[0];
+    const io::FileTimeSteps own = io::fileTimeSteps(file, options);
+    if (own.times.size() < 2) return series;
+    series.steps.clear();
+    for (std::size_t k = 0; k < own.times.size(); ++k) series.steps.push_back({own.times[k], {file}, k});
+    series.defaultStep = own.defaultStep;
+    return series;
+}
+
 std::size_t selectTimeStep(const TimeSeries& series, std::optional<double> time, std::optional<std::size_t> index) {
     const std::size_t n = series.steps.size();
     if (index) {
@@ -184,11 +196,10 @@ std::size_t selectTimeStep(const TimeSeries& series, std::optional<double> time,
         }
         return *index;
     }
+    if (!time) return series.defaultStep < n ? series.defaultStep : 0;
     std::size_t k = 0;
-    if (time) {
-        for (std::size_t i = 1; i < n; ++i) {
-            if (std::abs(series.steps[i].time - *time) < std::abs(series.steps[k].time - *time)) k = i;
-        }
+    for (std::size_t i = 1; i < n; ++i) {
+        if (std::abs(series.steps[i].time - *time) < std::abs(series.steps[k].time - *time)) k = i;
     }
     return k;
 }

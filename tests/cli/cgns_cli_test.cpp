@@ -91,6 +91,43 @@ TEST(CgnsCli, SolutionAndBaseOptions) {
     EXPECT_NE(base.err.find("--base Other: no such base; the file has 'Base' (0)"), std::string::npos) << base.err;
 }
 
+// BaseIterativeData with FlowSolutionPointers: `--time all` renders one frame per step, each the PNG of that step
+// rendered alone; --solution fixes the solution, and the file is one step again.
+TEST(CgnsCli, TimeAllRendersEachStepOfTheFile) {
+    const ugvr::test::TempDir dir;
+    const std::string vtu = (ugvr::test::bundledDataDir() / "onera-m6-small.vtu").string();
+    const std::string cgns = (dir / "steps.cgns").string();
+    ugvr::test::CgnsWriteOptions o;
+    o.times = {0.0, 0.5, 2.0};
+    ugvr::test::writeCgns(ugvr::readGrid(vtu), cgns, o);
+    const std::vector<std::string> scene{"--scene", (ugvr::test::bundledDataDir() / "onera-small-default.json").string()};
+    std::vector<std::string> all = scene;
+    all.insert(all.end(), {"--time", "all", "--stats", (dir / "stats.json").string()});
+    const Ran r = ugvr(render(cgns, (dir / "f.png").string(), all), dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::vector<std::string> frames;
+    for (int k = 0; k < 3; ++k) {
+        char name[32];
+        std::snprintf(name, sizeof name, "f-%04d.png", k);
+        frames.push_back(readFile(dir / name));
+        std::vector<std::string> one = scene;
+        one.insert(one.end(), {"--time-index", std::to_string(k)});
+        const std::string alone = (dir / ("step" + std::to_string(k) + ".png")).string();
+        const Ran a = ugvr(render(cgns, alone, one), dir);
+        ASSERT_EQ(a.status, 0) << a.err;
+        EXPECT_FALSE(frames[k].empty());
+        EXPECT_TRUE(frames[k] == readFile(alone)) << "frame " << k;
+    }
+    EXPECT_FALSE(fs::exists(dir / "f-0003.png"));
+    EXPECT_FALSE(frames[0] == frames[2]) << "the steps' fields differ, so must their frames";
+    std::vector<std::string> fixed = scene;
+    fixed.insert(fixed.end(), {"--time", "all", "--solution", "FlowSolution2"});
+    const Ran one = ugvr(render(cgns, (dir / "s.png").string(), fixed), dir);
+    ASSERT_EQ(one.status, 0) << one.err;
+    EXPECT_TRUE(fs::exists(dir / "s.png"));
+    EXPECT_FALSE(fs::exists(dir / "s-0000.png"));
+}
+
 TEST(CgnsCli, BrokenFilesEndWithStatusOneAndNoOutput) {
     const ugvr::test::TempDir dir;
     const std::string good = (dir / "good.cgns").string();

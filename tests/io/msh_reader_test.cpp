@@ -5,12 +5,17 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "io/file_time_steps.h"
 #include "mesh_fixtures.h"
+#include "test_support.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
+#include "ugvr/time_series.h"
 
 namespace ugvr::test {
 namespace {
@@ -137,6 +142,31 @@ TEST(GmshReader, Version22AsciiWithPrismSkippedElementsAndSteps) {
     ReadOptions beyond;
     beyond.timeIndex = 2;
     EXPECT_NE(errorOf(k22, beyond).find("2 time steps (0 to 1)"), std::string::npos);
+}
+
+// A file's own data steps as a series (for --time all): one step per step tag, each read as --time-index K
+// reads it (without the note that names the step), the last the default as the reader's.
+TEST(GmshReader, DataStepsMakeASeriesOfTheFile) {
+    EXPECT_EQ(io::mshTimes(asBytes(k22), "t.msh"), (std::vector<double>{0.0, 0.5}));
+    const TempDir dir;
+    const std::string path = (dir / "steps.msh").string();
+    std::ofstream(path) << k22;
+    const TimeSeries plain = openTimeSeries({path});
+    ASSERT_EQ(plain.steps.size(), 1u);  // opening lists no steps of a file: that needs a parse
+    const TimeSeries s = withFileTimeSteps(plain, {});
+    ASSERT_EQ(s.steps.size(), 2u);
+    EXPECT_EQ(s.steps[1].time, 0.5);
+    EXPECT_EQ(s.steps[1].fileStep, std::optional<std::size_t>(1));
+    EXPECT_EQ(selectTimeStep(s, std::nullopt, std::nullopt), 1u);
+    for (std::size_t k = 0; k < 2; ++k) {
+        const RawGrid step = readTimeStep(s, k, {});
+        EXPECT_EQ(step.pointData[0].values[6], k == 0 ? 7 : 70);
+        for (const auto& w : step.warnings) EXPECT_EQ(w.find("time steps"), std::string::npos) << w;
+    }
+    // One step of data: no series.
+    const std::string one = (dir / "one.msh").string();
+    std::ofstream(one) << k22.substr(0, k22.find("$NodeData\n1\n\"T\"\n1\n0.5"));
+    EXPECT_EQ(withFileTimeSteps(openTimeSeries({one}), {}).steps.size(), 1u);
 }
 
 // 4.1: entities, blocks with sparse tags, parametric nodes, a block of triangles.
