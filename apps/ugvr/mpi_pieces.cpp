@@ -21,7 +21,7 @@ bool isPvtu(std::string path) {
 } // namespace
 
 std::string perPieceInput(const RenderArgs& a) {
-    if (a.mpi.load != "every") return {};
+    if (a.mpi.load != "every" || allTimeSteps(a.in)) return {};  // a series' steps are read whole
     const SelectedStep s = selectInputStep(a.in);
     const std::vector<std::string>& parts = s.series.steps.at(s.step).parts;
     return parts.size() == 1 && isPvtu(parts[0]) ? parts[0] : std::string();

@@ -20,6 +20,8 @@
 #include "mpi_pieces.h"
 #include "nan_color_option.h"
 #include "output_files.h"
+#include "input_series.h"
+#include "series_range.h"
 #include "render_args.h"
 #include "ugvr/annotate.h"
 #include "ugvr/colormap.h"
@@ -29,6 +31,7 @@
 #include "ugvr/mesh_io.h"
 #include "ugvr/nan_color.h"
 #include "ugvr/scene.h"
+#include "ugvr/time_series.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
 #ifdef UGVR_HAVE_MPI
@@ -168,8 +171,6 @@ dist::ShareOptions shareOptionsFromArgs(const RenderArgs& a) {
 
 // What does not work under mpirun (yet), and the inputs.
 void checkDistributedArgs(const RenderArgs& a, bool root, const dist::ShareOptions& share) {
-    if (allTimeSteps(a.in))
-        throw UsageError("--time all does not work under mpirun yet: render the steps one by one with --time-index K");
     if (root || share.loading == dist::Loading::Every) checkInputs(a.in);
     // The automatic scene and the options over a scene need the whole mesh, which only rank 0 may hold.
     if (a.scene.empty())
@@ -243,6 +244,53 @@ const char* partitionName(const RankPlan& plan) {
     return plan.share.partitioning == dist::Partitioning::Spatial ? "spatial" : "round-robin";
 }
 
+// The steps a run renders: the one the options choose (every frame of the orbit from it) or, with --time all,
+// each step of the series for one frame, the frames' count set to theirs. Rank 0 (every rank with --mpi-load
+// every) opens the series; rank 0 reads every step's field once where the frames need their union range, and
+// shares the count and the range.
+struct StepPlan {
+    SelectedStep input;  // where the files are read; empty with per-piece loading (which reads its .pvtu itself)
+    std::size_t steps = 1;
+    bool series = false;
+    std::optional<FieldRange> range;
+};
+
+StepPlan planSteps(const dist::Communicator& comm, const RenderArgs& a, RankPlan& plan) {
+    StepPlan out;
+    out.series = allTimeSteps(a.in);
+    const bool reads = comm.rank() == 0 || plan.share.loading == dist::Loading::Every;
+    dist::collectively(comm, [&] {
+        if (!reads || !plan.pieces.empty()) return;
+        if (out.series)
+            out.input.series = withFileTimeSteps(openTimeSeries(a.in.inputs), stepReadOptions(a.in));
+        else
+            out.input = selectInputStep(a.in);
+    });
+    const std::vector<double> shared = dist::shareNumbers(comm, [&]() -> std::vector<double> {
+        if (!out.series) return {1};
+        const TimeSeries& series = out.input.series;
+        const double n = static_cast<double>(series.steps.size());
+        if (!needsSeriesRange(a, plan.scene, series)) return {n};
+        const FieldRange r = seriesFieldRange(a, series, plan.scene.field, plan.scene.component);
+        return {n, r[0], r[1]};
+    });
+    out.steps = static_cast<std::size_t>(shared.at(0));
+    if (shared.size() == 3) out.range = FieldRange{shared[1], shared[2]};
+    dist::collectively(comm, [&] {
+        if (out.series) setSeriesFrameCount(a, plan.scene, out.steps);
+    });
+    return out;
+}
+
+// The scene of one step: the colormap over the series' fixed range, else over the whole field's range (every
+// rank's share carries it).
+void resolveStepColormap(Scene& scene, const TetMesh& mesh, const std::optional<FieldRange>& range) {
+    if (range)
+        resolveColormap(scene, (*range)[0], (*range)[1]);
+    else
+        resolveColormap(scene, mesh.scalarMin, mesh.scalarMax);
+}
+
 struct LoadedShare {
     dist::LocalShare local;
     std::unique_ptr<SurfaceMesh> surfaces;  // every rank's copy of rank 0's, or null
@@ -252,7 +300,8 @@ struct LoadedShare {
 // Reads and shares the mesh: the whole file on rank 0 or on every rank, or each rank its own pieces. The
 // surfaces come from the whole mesh where it is read (walls, boundary; a file's field from the volume if it
 // has none); rank 0's go to every rank.
-LoadedShare loadOnRanks(const dist::Communicator& comm, const RenderArgs& a, const RankPlan& plan) {
+LoadedShare loadOnRanks(const dist::Communicator& comm, const RenderArgs& a, const RankPlan& plan, const StepPlan& steps,
+                        std::size_t step) {
     const bool root = comm.rank() == 0;
     const Scene& scene = plan.scene;
     const auto tLoad = Clock::now();
@@ -260,10 +309,11 @@ LoadedShare loadOnRanks(const dist::Communicator& comm, const RenderArgs& a, con
     std::unique_ptr<SurfaceMesh> surfaceOnRoot;
     auto readWhole = [&] {
         // The file's arrays (a temporary) are freed once the mesh is built, before the walls are found.
-        TetMesh mesh = buildTetMesh(readInput(a.in), FieldSelection{scene.field, scene.component, scene.nanColor.has_value()});
+        const SelectedStep chosen{steps.input.series, steps.series ? step : steps.input.step};
+        TetMesh mesh = buildTetMesh(readInput(a.in, chosen), FieldSelection{scene.field, scene.component, scene.nanColor.has_value()});
         if (scene.nanColor) {  // NaN cells made homogeneous in the whole mesh, as in one process, before it is shared
             Scene settled = scene;
-            resolveColormap(settled, mesh.scalarMin, mesh.scalarMax);
+            resolveStepColormap(settled, mesh, steps.range);
             applyNanColor(mesh, settled);
         }
         if (root) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
@@ -297,19 +347,14 @@ nlohmann::json frameJson(const dist::DistributedFrameStats& st) {
             {"ranks", perRank}};
 }
 
-// Renders every frame; rank 0 annotates and writes them. Returns rank 0's per-frame statistics.
-nlohmann::json renderFramesOnRanks(const dist::Communicator& comm, const RenderArgs& a, RankPlan& plan,
-                                   dist::DistributedRenderer& renderer, const Bounds& meshBounds,
-                                   const OutputSettings& output, std::vector<double>& frameMs) {
+// Renders frames [first, end) of the scene; rank 0 annotates them and hands them to its writer. Appends rank 0's
+// per-frame statistics.
+void renderFramesOnRanks(const dist::Communicator& comm, const RenderArgs& a, const RankPlan& plan, const Scene& scene,
+                         dist::DistributedRenderer& renderer, const Bounds& meshBounds, FrameWriter* writer, int first,
+                         int end, std::vector<double>& frameMs, nlohmann::json& framesJson) {
     const bool root = comm.rank() == 0;
-    const Scene& scene = plan.scene;
-    nlohmann::json framesJson = nlohmann::json::array();
-    std::unique_ptr<FrameWriter> writer;  // rank 0's
-    dist::collectively(comm, [&] {
-        if (root) writer = std::make_unique<FrameWriter>(makeFrameSink(output, scene.width, scene.height));
-    });
     Image image;
-    for (int k = 0; k < scene.orbit.frames; ++k) {
+    for (int k = first; k < end; ++k) {
         const View view = makeView(frameCamera(scene, k), scene.width, scene.height);
         dist::DistributedFrameStats st;
         renderer.renderFrame(view, image, &st);
@@ -323,10 +368,6 @@ nlohmann::json renderFramesOnRanks(const dist::Communicator& comm, const RenderA
         frameMs.push_back(st.ms);
         framesJson.push_back(frameJson(st));
     }
-    dist::collectively(comm, [&] {
-        if (root) writer->finish();
-    });
-    return framesJson;
 }
 
 struct RunTimes {
@@ -388,37 +429,67 @@ void printSummary(const dist::Communicator& comm, const RenderArgs& a, const Ran
                  threads.c_str(), outputDescription(output).c_str());
 }
 
+// One step's share made ready and rendered: frame k of a series, or every frame of the orbit.
+// On the heap: the renderer keeps references to the share, its surfaces and the transfer function.
+struct StepRun {
+    std::unique_ptr<LoadedShare> loaded;
+    std::unique_ptr<TransferFunction> tf;
+    std::unique_ptr<dist::DistributedRenderer> renderer;  // destroyed first
+    double preprocessMs = 0;
+};
+
+StepRun renderStepOnRanks(const dist::Communicator& comm, const RenderArgs& a, const RankPlan& plan, const StepPlan& steps,
+                          std::size_t k, FrameWriter* writer, std::vector<double>& frameMs, nlohmann::json& framesJson) {
+    StepRun run;
+    run.loaded = std::make_unique<LoadedShare>(loadOnRanks(comm, a, plan, steps, k));
+    LoadedShare& loaded = *run.loaded;
+    const auto tPre = Clock::now();
+    Scene scene = plan.scene;
+    // The NaN substitute, as the colormap, the same on every rank (the shares hold no NaN any more).
+    dist::collectively(comm, [&] {
+        resolveStepColormap(scene, loaded.local.mesh, steps.range);
+        applyNanColor(loaded.local.mesh, scene);
+    });
+    run.tf = std::make_unique<TransferFunction>(renderedTransferFunction(scene));
+    run.renderer = std::make_unique<dist::DistributedRenderer>(comm, loaded.local, *run.tf, plan.options);
+    dist::collectively(comm, [&] { run.renderer->setSurfaces(loaded.surfaces.get(), scene.surfaces); });
+    run.preprocessMs = msSince(tPre);
+    const int first = steps.series ? static_cast<int>(k) : 0;
+    const int end = steps.series ? first + 1 : scene.orbit.frames;
+    renderFramesOnRanks(comm, a, plan, scene, *run.renderer, loaded.local.globalBounds, writer, first, end, frameMs, framesJson);
+    return run;
+}
+
 int renderOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
     const bool root = comm.rank() == 0;
     RankPlan plan = planOnRanks(comm, a);
-    LoadedShare loaded = loadOnRanks(comm, a, plan);
-    Scene& scene = plan.scene;
-
-    const auto tPre = Clock::now();
-    // The scene's colormap over the whole field's range (every rank's share carries it), and the NaN substitute
-    // likewise: the same on every rank (the shares hold no NaN any more).
+    const StepPlan steps = planSteps(comm, a, plan);
+    const OutputSettings output = outputSettings(a, plan.scene);
+    std::unique_ptr<FrameWriter> writer;  // rank 0's
     dist::collectively(comm, [&] {
-        resolveColormap(scene, loaded.local.mesh.scalarMin, loaded.local.mesh.scalarMax);
-        applyNanColor(loaded.local.mesh, scene);
+        if (root) writer = std::make_unique<FrameWriter>(makeFrameSink(output, plan.scene.width, plan.scene.height));
     });
-    const TransferFunction tf(renderedTransferFunction(scene));
-    dist::DistributedRenderer renderer(comm, loaded.local, tf, plan.options);
-    dist::collectively(comm, [&] { renderer.setSurfaces(loaded.surfaces.get(), scene.surfaces); });
-    RunTimes t;
-    t.loadMs = loaded.loadMs;
-    t.preprocessMs = msSince(tPre);
-
-    const OutputSettings output = outputSettings(a, scene);
     std::vector<double> frameMs;
-    nlohmann::json framesJson = renderFramesOnRanks(comm, a, plan, renderer, loaded.local.globalBounds, output, frameMs);
+    nlohmann::json framesJson = nlohmann::json::array();
+    RunTimes t;
+    StepRun last;
+    for (std::size_t k = 0; k < steps.steps; ++k) {
+        last = {};  // the step before's share and renderer freed before the next is read
+        last = renderStepOnRanks(comm, a, plan, steps, k, writer.get(), frameMs, framesJson);
+        t.loadMs += last.loaded->loadMs;
+        t.preprocessMs += last.preprocessMs;
+    }
+    dist::collectively(comm, [&] {
+        if (root) writer->finish();
+    });
 
     t.medianFrameMs = median(frameMs);
-    t.tetsPerSecond = t.medianFrameMs > 0 ? double(loaded.local.globalTets) / (t.medianFrameMs / 1000.0) : 0;
+    t.tetsPerSecond = t.medianFrameMs > 0 ? double(last.loaded->local.globalTets) / (t.medianFrameMs / 1000.0) : 0;
     dist::collectively(comm, [&] {
         if (!root || a.stats.empty()) return;
-        writeTextAtomically(a.stats, statsJson(comm, a, plan, loaded, renderer, t, std::move(framesJson)).dump(2) + "\n");
+        writeTextAtomically(a.stats, statsJson(comm, a, plan, *last.loaded, *last.renderer, t, std::move(framesJson)).dump(2) + "\n");
     });
-    if (root && !a.quiet) printSummary(comm, a, plan, loaded, renderer, t, output);
+    if (root && !a.quiet) printSummary(comm, a, plan, *last.loaded, *last.renderer, t, output);
     return 0;
 }
 

@@ -3,11 +3,23 @@
 
 #include <algorithm>
 
+#include "render_args.h"
 #include "ugvr/auto_scene.h"
+#include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/tet_mesh.h"
 
 namespace ugvr::cli {
+
+void setSeriesFrameCount(const RenderArgs& a, Scene& scene, std::size_t steps) {
+    const int n = static_cast<int>(steps);
+    if (scene.orbit.frames != 1 && scene.orbit.frames != n)
+        throw UsageError("--time all renders one frame per time step (" + std::to_string(n) + " steps), but " +
+                         std::to_string(scene.orbit.frames) +
+                         " frames were asked for (--frames, --orbit or the scene's orbit): give the step count or leave it out");
+    scene.orbit.frames = n;
+    checkOneFrameForStdout(a, scene);
+}
 
 bool needsSeriesRange(const RenderArgs& a, const Scene& scene, const TimeSeries& series) {
     if (series.steps.size() < 2 || a.look.range == "per-step" || explicitRange(a)) return false;

@@ -104,17 +104,6 @@ private:
     }
 };
 
-// One frame per step: --frames, --orbit or the scene's orbit may only agree.
-void setFrameCount(const RenderArgs& a, Scene& scene, std::size_t steps) {
-    const int n = static_cast<int>(steps);
-    if (scene.orbit.frames != 1 && scene.orbit.frames != n)
-        throw UsageError("--time all renders one frame per time step (" + std::to_string(n) + " steps), but " +
-                         std::to_string(scene.orbit.frames) +
-                         " frames were asked for (--frames, --orbit or the scene's orbit): give the step count or leave it out");
-    scene.orbit.frames = n;
-    checkOneFrameForStdout(a, scene);
-}
-
 void printWarnings(const TetMesh& mesh) {
     for (const std::string& w : mesh.report.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
 }
@@ -196,7 +185,7 @@ int renderTimeSeries(const RenderArgs& a, Scene scene, Annotator& annotator, con
     Progress progress(!a.quiet && stderrIsTerminal());
     const TimeSeries series = withFileTimeSteps(openTimeSeries(a.in.inputs), stepReadOptions(a.in));
     const std::size_t steps = series.steps.size();
-    setFrameCount(a, scene, steps);
+    setSeriesFrameCount(a, scene, steps);
 
     StepLoader loader{a, a, series, scene, std::nullopt, nullptr};
     if (needsSeriesRange(a, scene, series)) {

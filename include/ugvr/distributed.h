@@ -189,6 +189,10 @@ struct DistributedFrameStats {
 // ascending). A failure on rank 0 becomes a RankFailure on all.
 SurfaceMesh shareSurface(const Communicator& comm, const std::function<SurfaceMesh()>& load);
 
+// Collective: `compute` runs on rank 0 only and the numbers it returns reach every rank (a few: a step count, a
+// field range). A failure on rank 0 becomes a RankFailure on all.
+std::vector<double> shareNumbers(const Communicator& comm, const std::function<std::vector<double>()>& compute);
+
 class DistributedRenderer {
 public:
     // Collective (failures agreed on, see collectively). Builds the rank's k-d blocks and threads.

@@ -1,9 +1,11 @@
 // MPI start-up and shut-down, and the agreement on failures that keeps one bad rank from hanging the job.
 #include <algorithm>
 #include <climits>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #include "distributed/mpi_comm.h"
 
@@ -135,6 +137,18 @@ void abortJob(const Communicator& c, const std::string& message) {
     std::fflush(stderr);
     MPI_Abort(mpiComm(c), 1);
     std::abort();  // MPI_Abort does not return; this is for the compiler
+}
+
+std::vector<double> shareNumbers(const Communicator& c, const std::function<std::vector<double>()>& compute) {
+    std::vector<double> v;
+    collectively(c, [&] {
+        if (c.rank() == 0) v = compute();
+    });
+    std::uint64_t n = v.size();
+    MPI_Bcast(&n, 1, MPI_UINT64_T, 0, mpiComm(c));
+    v.resize(n);
+    MPI_Bcast(v.data(), static_cast<int>(n), MPI_DOUBLE, 0, mpiComm(c));
+    return v;
 }
 
 } // namespace ugvr::dist

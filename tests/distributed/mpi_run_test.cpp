@@ -306,15 +306,45 @@ TEST_F(DistributedRender, AutomaticSceneIsRefusedWithTheWayOut) {
     EXPECT_FALSE(fs::exists(dir_ / "x.png"));
 }
 
-TEST_F(DistributedRender, TimeAllIsRefusedWithTheWayOut) {
-    // A time series one frame per step is not distributed yet: a clear error before anything is read.
-    const Result r = run(mpirun(2) + ugvr() + " render " + quote(cube_.mesh.string()) + " --time all --scene " +
-                             quote(cube_.scene.string()) + " -o " + quote((dir_ / "x.png").string()) + " --threads 1",
+// A 3-step .pvd on one mesh, the field shifted at each step: `--time all` under mpirun gives the frames of one
+// process (step k through frame k's camera), with the scene's explicit transfer function and with a colormap
+// over the union of the steps' ranges (rank 0 reads every step's range first); both strategies, both loadings.
+TEST_F(DistributedRender, TimeAllMatchesSingleProcess) {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 8;
+    spec.jitter = 0.15;
+    spec.shuffle = true;
+    std::string pvd = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\"><Collection>\n";
+    for (int k = 0; k < 3; ++k) {
+        const double shift = 0.3 * k;
+        const TetMesh mesh = test::boxGridMesh(spec, [shift](double x, double y, double z) { return 0.4 * x - 0.3 * y + 0.25 * z + shift; });
+        writeCubeVtu(dir_ / ("step" + std::to_string(k) + ".vtu"), mesh);
+        pvd += "<DataSet timestep=\"" + std::to_string(k) + "\" file=\"step" + std::to_string(k) + ".vtu\"/>\n";
+    }
+    std::ofstream(dir_ / "series.pvd") << pvd << "</Collection></VTKFile>\n";
+    Render series{dir_ / "series.pvd", writeScene(dir_, "series.json", 64, 48, Camera{}, 3), 3};
+    {
+        std::ifstream in(series.scene);
+        nlohmann::json j = nlohmann::json::parse(in);
+        j["transfer_function"].erase("color_points");
+        j["colormap"] = "viridis";  // no range: the union of the steps'
+        std::ofstream(dir_ / "series-map.json") << j.dump(1);
+    }
+    Render mapped{series.mesh, dir_ / "series-map.json", 3};
+    nlohmann::json stats;
+    expectSameAsSingleProcess(dir_, series, 2, 1, "--time all", "series-seg", &stats, "--time all");
+    expectSameAsSingleProcess(dir_, series, 3, 1, "--time all --mpi-strategy composite --mpi-partition spatial --mpi-load every",
+                              "series-comp", nullptr, "--time all");
+    expectSameAsSingleProcess(dir_, mapped, 2, 1, "--time all", "series-map", nullptr, "--time all");
+    EXPECT_NE(readPng(framePath(dir_ / "mpi-series-seg.png", 0, 3)).bytes, readPng(framePath(dir_ / "mpi-series-seg.png", 2, 3)).bytes)
+        << "the steps' fields differ, so must their frames";
+    // The frame count is the step count, as in one process.
+    const Result r = run(mpirun(2) + ugvr() + " render " + quote(series.mesh.string()) + " --time all --frames 2 --scene " +
+                             quote(series.scene.string()) + " -o " + quote((dir_ / "x.png").string()) + " --threads 1",
                          dir_ / "time-all.log");
     EXPECT_EQ(r.status, 1) << r.output;
-    EXPECT_NE(r.output.find("--time all does not work under mpirun"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("--time-index K"), std::string::npos) << r.output;
-    EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+    EXPECT_NE(r.output.find("one frame per time step (3 steps)"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "x-0000.png"));
 }
 
 TEST_F(DistributedRender, RankThatCannotReadItsInputEndsTheJob) {
