@@ -15,7 +15,7 @@ void addInfoCommand(CLI::App& app, InfoArgs& args) {
 
 int runInfo(const InfoArgs& args) {
     checkInputs(args.in);
-    const SelectedStep selected = selectInputStep(args.in);
+    const SelectedStep selected = selectInputStep(args.in, true);
     if (selected.series.steps.size() > 1) {
         std::fputs(describeTimeSeries(selected.series).c_str(), stdout);
         std::printf("step         %zu (t = %g)\n", selected.step, selected.series.steps[selected.step].time);

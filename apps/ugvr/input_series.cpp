@@ -70,9 +70,10 @@ void checkInputs(const InputArgs& in) {
     }
 }
 
-SelectedStep selectInputStep(const InputArgs& in) {
+SelectedStep selectInputStep(const InputArgs& in, bool fileSteps) {
     if (allTimeSteps(in)) throw UsageError("--time all: only ugvr render renders every step of a series; pick one with --time T or --time-index K");
     SelectedStep s{openTimeSeries(in.inputs), 0};
+    if (fileSteps) s.series = withFileTimeSteps(std::move(s.series), readOptions(in));
     // One file: its own time steps, if any (a .msh's data), take the options.
     if (s.series.steps.size() > 1) s.step = selectTimeStep(s.series, timeValue(in), in.timeIndex);
     return s;

@@ -31,12 +31,13 @@ bool allTimeSteps(const InputArgs& in);
 ReadOptions stepReadOptions(const InputArgs& in);
 // Each input exists (a pattern must match a file); the time options are valid.
 void checkInputs(const InputArgs& in);
-// The series the inputs make, and the step the options choose.
+// The series the inputs make, and the step the options choose. `fileSteps`: a Gmsh or CGNS file's own time
+// steps make a series too (withFileTimeSteps; a Gmsh file is parsed once more to list them), for `ugvr info`.
 struct SelectedStep {
     TimeSeries series;
     std::size_t step = 0;
 };
-SelectedStep selectInputStep(const InputArgs& in);
+SelectedStep selectInputStep(const InputArgs& in, bool fileSteps = false);
 // Reads the chosen step.
 RawGrid readInput(const InputArgs& in);
 RawGrid readInput(const InputArgs& in, const SelectedStep& selected);

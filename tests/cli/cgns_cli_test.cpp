@@ -92,7 +92,7 @@ TEST(CgnsCli, SolutionAndBaseOptions) {
 }
 
 // BaseIterativeData with FlowSolutionPointers: `--time all` renders one frame per step, each the PNG of that step
-// rendered alone; --solution fixes the solution, and the file is one step again.
+// rendered alone (`ugvr info` lists the steps); --solution fixes the solution, and the file is one step again.
 TEST(CgnsCli, TimeAllRendersEachStepOfTheFile) {
     const ugvr::test::TempDir dir;
     const std::string vtu = (ugvr::test::bundledDataDir() / "onera-m6-small.vtu").string();
@@ -100,6 +100,10 @@ TEST(CgnsCli, TimeAllRendersEachStepOfTheFile) {
     ugvr::test::CgnsWriteOptions o;
     o.times = {0.0, 0.5, 2.0};
     ugvr::test::writeCgns(ugvr::readGrid(vtu), cgns, o);
+    const Ran info = ugvr({"info", cgns, "--time", "0.6"}, dir);
+    ASSERT_EQ(info.status, 0) << info.err;
+    EXPECT_NE(info.out.find("time steps   3"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("step         1 (t = 0.5)"), std::string::npos) << info.out;
     const std::vector<std::string> scene{"--scene", (ugvr::test::bundledDataDir() / "onera-small-default.json").string()};
     std::vector<std::string> all = scene;
     all.insert(all.end(), {"--time", "all", "--stats", (dir / "stats.json").string()});
