@@ -1,7 +1,7 @@
 // libFuzzer target: the Exodus II reader (readExodus, through the Exodus and NetCDF libraries) and the mesh stage
 // behind it. The library reads files, not bytes: the input is written to an anonymous in-memory file (memfd) and
 // read through its /proc/self/fd path. The first byte after the NetCDF magic's version picks the time step
-// option, so that the step selection is fuzzed too.
+// option, so that the step selection is fuzzed too. A file with side sets has each drawn as a surface.
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -30,6 +30,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const ugvr::InputError&) {
     }
     close(fd);
-    if (read) ugvr::fuzz::exerciseGrid(grid);
+    if (!read) return 0;
+    ugvr::fuzz::exerciseGrid(grid);
+    if (grid.sideSets.empty()) return 0;
+    // The side sets as surfaces (surfaces.source "sideset:ID"): InputError, or triangles on the mesh's points.
+    try {
+        const ugvr::TetMesh mesh = ugvr::buildTetMesh(grid, ugvr::FieldSelection{});
+        for (const ugvr::SideSet& s : grid.sideSets) {
+            try {
+                const ugvr::SurfaceMesh surface = ugvr::sideSetSurface(mesh, std::to_string(s.id));
+                for (const auto& t : surface.triangles)
+                    for (const std::int32_t v : t) UGVR_FUZZ_CHECK(v >= 0 && static_cast<std::size_t>(v) < surface.pointCount());
+            } catch (const ugvr::InputError&) {
+            }
+        }
+    } catch (const ugvr::InputError&) {
+    }
     return 0;
 }

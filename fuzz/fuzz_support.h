@@ -47,6 +47,15 @@ inline void checkGrid(const RawGrid& g) {
         UGVR_FUZZ_CHECK(a.components >= 1);
         UGVR_FUZZ_CHECK(a.values.size() == nc * static_cast<std::size_t>(a.components));
     }
+    for (const SideSet& s : g.sideSets) {
+        for (const SideSet::Face& f : s.faces) {
+            UGVR_FUZZ_CHECK(f.cell < nc);
+            for (std::size_t k = 0; k < 4; ++k) {
+                if (k == 3 && f.corners[k] == -1) break;
+                UGVR_FUZZ_CHECK(f.corners[k] >= 0 && static_cast<std::size_t>(f.corners[k]) < np);
+            }
+        }
+    }
 }
 
 inline void checkMesh(const TetMesh& m) {

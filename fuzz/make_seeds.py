@@ -7,6 +7,8 @@ volume cell type with a point and a cell field). The rest of the seeds are copie
 of the files tests/io/make_surface_files.py writes, and hand-written scenes and surfaces, committed as they are.
 The CGNS seeds (fuzz/corpus/cgns) are written by the CGNS library itself, not here:
   build/tests/io/ugvr_make_cgns_seeds data/onera-m6-small.vtu tests/fixtures/mesh-io/mixed-ascii.vtu fuzz/corpus/cgns
+and the Exodus seeds with side sets (VTK's writer writes none) by the Exodus library:
+  build/tests/io/ugvr_make_exodus_seeds fuzz/corpus/exodus
 
 Usage: /usr/bin/python3 fuzz/make_seeds.py   (deterministic for a given VTK version; output committed)
 """

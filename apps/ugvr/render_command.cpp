@@ -104,7 +104,8 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_flag("--reference", a.reference, "render with the simple double-precision reference ray caster instead");
     cmd->add_option("--surfaces", a.surfaces,
                     "opaque surfaces drawn with the volume (over the scene's \"surfaces\"): walls (the mesh's boundary "
-                    "without the faces in its bounding box's planes), boundary, none, or a surface file (.vtp, .stl, .obj)");
+                    "without the faces in its bounding box's planes), boundary, none, sideset:NAME (an Exodus side set's faces; "
+                    "names or ids, comma-separated), or a surface file (.vtp, .stl, .obj)");
     cmd->add_option("--surface-color", a.surfaceColor,
                     "the surfaces' colour: R,G,B in 0..1, or field (the transfer function's colour of the field there); "
                     "implies --surfaces walls when neither the scene nor --surfaces gives any");

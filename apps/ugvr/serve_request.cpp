@@ -42,7 +42,7 @@ void refuseFiles(const nlohmann::json& doc) {
                                                                                               : nullptr;
         if (source && source->is_string()) {
             const std::string s = source->get<std::string>();
-            if (s != "walls" && s != "boundary" && s != "none" && !s.empty())
+            if (s != "walls" && s != "boundary" && s != "none" && !s.empty() && s.rfind("sideset:", 0) != 0)
                 refuseFile(surfaces->is_object() ? "surfaces.source" : "surfaces", "walls, boundary or none");
         }
     }

@@ -1,6 +1,7 @@
 #pragma once
 // The unstructured grid as a file holds it, before any conversion: every cell type, every array. The readers
 // (src/io) produce it; src/mesh turns it into the tetrahedral mesh the renderer works on.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -39,6 +40,21 @@ struct DataArray {
     [[nodiscard]] std::size_t tuples() const { return components > 0 ? values.size() / components : 0; }
 };
 
+// A named set of cell faces the file declares (an Exodus II side set: a wall, an inlet, an interface), drawn as
+// `surfaces: "sideset:NAME"` (ugvr/surface.h).
+struct SideSet {
+    std::int64_t id = 0;
+    std::string name;  // may be empty
+    // One face: the grid's cell and the face's corners as point indices, in the file's order around the face (a
+    // triangle has corners[3] == -1).
+    struct Face {
+        std::uint32_t cell = 0;
+        std::array<std::int32_t, 4> corners{-1, -1, -1, -1};
+    };
+    std::vector<Face> faces;
+    std::size_t skippedFaces = 0;  // faces of elements the grid does not hold (blocks of skipped element types)
+};
+
 struct RawGrid {
     std::string source;                   // file name, for messages
     std::vector<double> points;           // 3 per point, interleaved x y z
@@ -53,6 +69,7 @@ struct RawGrid {
     std::string activeCellScalars;   // the same for cell data
     std::size_t pieces = 1;          // .vtu pieces joined into this grid (their indices offset)
     std::vector<std::string> warnings;  // what the reader skipped (unsupported arrays...), one line each
+    std::vector<SideSet> sideSets;      // Exodus II side sets, in the file's order (other formats: none)
 
     [[nodiscard]] std::size_t pointCount() const { return points.size() / 3; }
     [[nodiscard]] std::size_t cellCount() const { return types.size(); }

@@ -55,9 +55,11 @@ struct CameraKey {
 
 // Opaque surfaces drawn with the volume (docs/scene-format.md, "surfaces"). Without the key: none.
 struct SurfacesSpec {
-    enum class Source { None, Walls, Boundary, File };
+    enum class Source { None, Walls, Boundary, File, SideSet };
     Source source = Source::None;
-    std::string file;  // Source::File: the path, relative paths taken from the scene file's folder
+    // Source::File: the path, relative paths taken from the scene file's folder; Source::SideSet: what follows
+    // "sideset:", the side sets' names or ids separated by commas (sideSetSurface, ugvr/surface.h).
+    std::string file;
     bool colorByField = false;  // the transfer function's colour of the field at the hit point
     std::array<double, 3> color{0.85, 0.85, 0.85};
     double ambient = 0.3, diffuse = 0.7;  // shade = colour x min(1, ambient + diffuse |n . d|)
@@ -116,8 +118,8 @@ Scene loadScene(std::istream& in, const std::string& name);
 // to the view direction, image too large). parseScene calls it; call it again after command-line overrides.
 void validateScene(const Scene& scene, const std::string& name);
 
-// Parses a `surfaces` value as the scene key and --surfaces take it: "walls", "boundary", "none" or a file path
-// (relative paths against `baseFolder`). Throws InputError naming `key`.
+// Parses a `surfaces` value as the scene key and --surfaces take it: "walls", "boundary", "none",
+// "sideset:NAME[,NAME...]" (into `file`) or a file path (relative paths against `baseFolder`). Throws InputError.
 SurfacesSpec::Source parseSurfaceSource(const std::string& value, const std::string& baseFolder, std::string& file);
 
 // The camera of frame k of the orbit: turned by k x azimuth about view_up through the focal point (VTK Azimuth).

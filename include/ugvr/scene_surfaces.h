@@ -6,7 +6,7 @@
 
 namespace ugvr {
 
-// The mesh's walls or boundary, or the surface file (its field the mesh's field, when it has that array); coloured
+// The mesh's walls, boundary or side sets (sideSetSurface), or the surface file (its field the mesh's field, when it has that array); coloured
 // by field, a file without the field takes the volume's (sampleVolumeField). spec.source must not be None.
 // Throws InputError for a surface file that cannot be read or lies outside the mesh. `boundary`, when given, is the
 // mesh's boundary (extractBoundary(mesh, BoundaryFaces::All)) extracted already: walls and boundary are then taken

@@ -1,6 +1,6 @@
 #pragma once
-// Opaque surfaces drawn with the volume (docs/scene-format.md, "surfaces"): the mesh's walls or boundary, or a
-// surface file (.vtp, .stl, .obj). A SurfaceMesh is triangles only; polygons and strips are fanned on reading.
+// Opaque surfaces drawn with the volume (docs/scene-format.md, "surfaces"): the mesh's walls, boundary or side
+// sets, or a surface file (.vtp, .stl, .obj). A SurfaceMesh is triangles only; polygons and strips are fanned on reading.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -21,7 +21,7 @@ struct SurfaceMesh {
     std::vector<double> pointScalars;
     std::vector<double> triangleScalars;
     std::string fieldName;  // of the scalars, when there are any
-    std::string origin;     // "walls", "boundary" or the file's name, for messages and reports
+    std::string origin;     // "walls", "boundary", "sideset:..." or the file's name, for messages and reports
 
     [[nodiscard]] std::size_t pointCount() const { return x.size(); }
     [[nodiscard]] std::size_t triangleCount() const { return triangles.size(); }
@@ -41,6 +41,12 @@ SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which);
 // mesh's bounds): the faces, order, points and field of extractBoundary(mesh, BoundaryFaces::Walls), without
 // matching the mesh's faces again.
 SurfaceMesh wallsOf(const SurfaceMesh& boundary, const Bounds& meshBounds);
+// The faces of the mesh's side sets (TetMesh::sideSets, from an Exodus II file) that `selector` names: side set
+// names or ids, several separated by commas (a name is matched before an id). Each face comes out as the faces of
+// its cell's tetrahedra that lie on it (a quadrilateral split as the cell split it), on the mesh's own points
+// renumbered as extractBoundary does, with the mesh's field: watertight with the volume. Throws InputError when
+// the mesh has no side sets, or names none `selector` gives (listing those it has).
+SurfaceMesh sideSetSurface(const TetMesh& mesh, const std::string& selector);
 // How many boundary faces and walls the mesh has (`ugvr info`), in one extraction.
 struct BoundaryCounts {
     std::size_t boundary = 0, walls = 0;

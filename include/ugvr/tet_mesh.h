@@ -61,6 +61,9 @@ struct TetMesh {
     // centre, the mean of the cell's corners; point pointsIn + k is added point k).
     std::vector<std::uint32_t> tetCells;
     std::vector<std::uint32_t> addedPointCells;
+    // The grid's side sets (RawGrid::sideSets; their cells are the grid's, their corners the first points), for
+    // the surfaces they name (sideSetSurface, ugvr/surface.h).
+    std::vector<SideSet> sideSets;
 
     [[nodiscard]] std::size_t pointCount() const { return x.size(); }
     [[nodiscard]] std::size_t tetCount() const { return tets.size(); }

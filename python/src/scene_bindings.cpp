@@ -48,6 +48,7 @@ std::string surfaceSourceName(const SurfacesSpec& s) {
     case SurfacesSpec::Source::Walls: return "walls";
     case SurfacesSpec::Source::Boundary: return "boundary";
     case SurfacesSpec::Source::File: return s.file;
+    case SurfacesSpec::Source::SideSet: return "sideset:" + s.file;
     }
     return "none";
 }

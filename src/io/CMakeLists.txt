@@ -10,6 +10,7 @@ target_sources(ugvr_core PRIVATE
   declared_counts.cpp
   exodus_file.cpp
   exodus_reader.cpp
+  exodus_sides.cpp
   file_bytes.cpp
   grid_join.cpp
   io_common.cpp

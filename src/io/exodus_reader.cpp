@@ -2,8 +2,10 @@
 // element blocks of tetrahedra, hexahedra, wedges and pyramids (higher-order blocks by their corner nodes; other
 // blocks skipped and counted), the nodal variables as point data and the element variables as cell data, of one
 // time step. Components named NAME_X, NAME_Y[, NAME_Z] (or NAMEX, ...) are joined into one vector NAME, as ParaView joins them.
-// Side sets, node sets, global variables and attributes are not read. Every count the library reports is checked
-// against the file's size before anything is allocated, and every node index against the nodes.
+// The side sets as the faces of their elements (RawGrid::sideSets); node sets, global variables and attributes are
+// not read. Every count the library reports is checked against the file's size before anything is allocated, and
+// every node index against the nodes, every side set's element against the elements and its side against the
+// element's sides.
 #include <exodusII.h>
 
 #include <algorithm>
@@ -19,6 +21,7 @@
 
 #include "io/exodus_file.h"
 #include "io/exodus_reader.h"
+#include "io/exodus_sides.h"
 #include "io/io_common.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
@@ -61,6 +64,7 @@ struct Block {
     Shape shape;
     std::size_t index = 0;      // 1-based, in the file's order (its arrays are named by it: connect1, ...)
     std::size_t firstCell = 0;  // of the grid, when read
+    std::int64_t firstElement = 0;  // 0-based, in the file's element numbering (side sets name elements by it)
     [[nodiscard]] std::string label() const {
         return "element block " + std::to_string(id) + (name.empty() ? "" : " ('" + name + "')");
     }
@@ -124,6 +128,9 @@ private:
     void readPoints();
     void readBlocks();
     void readBlock(Block& b);
+    void readSideSets();
+    void readSideSet(std::size_t index, SideSet& set);
+    [[nodiscard]] const Block& blockOfElement(std::int64_t element) const;
     [[nodiscard]] std::optional<int> chooseStep();
     void readNodalVariables(int step);
     void readElementVariables(int step);
@@ -132,14 +139,14 @@ private:
     ExodusFile f_;
     const ReadOptions& options_;
     RawGrid grid_;
-    std::int64_t dims_ = 0, nodes_ = 0, elements_ = 0, blockCount_ = 0;
+    std::int64_t dims_ = 0, nodes_ = 0, elements_ = 0, blockCount_ = 0, sideSetCount_ = 0;
     std::vector<Block> blocks_;
 };
 
 void ExodusReader::readHeader() {
     std::vector<char> title(std::max<std::size_t>(MAX_LINE_LENGTH, f_.attributeLength("", "title")) + 1, '\0');
-    std::int64_t nodeSets = 0, sideSets = 0;
-    f_.check(ex_get_init(f_.id(), title.data(), &dims_, &nodes_, &elements_, &blockCount_, &nodeSets, &sideSets), "the header (ex_get_init)");
+    std::int64_t nodeSets = 0;
+    f_.check(ex_get_init(f_.id(), title.data(), &dims_, &nodes_, &elements_, &blockCount_, &nodeSets, &sideSetCount_), "the header (ex_get_init)");
     if (dims_ != 3) {
         throw errorInFile(f_.path(), "a " + std::to_string(dims_) + "-D mesh (num_dim " + std::to_string(dims_) +
                                          "): ugvr renders volumes of 3-D meshes only");
@@ -147,6 +154,7 @@ void ExodusReader::readHeader() {
     f_.checkCount(nodes_, 4 * 3, "the nodes (num_nodes)");
     f_.checkCount(elements_, 4, "the elements (num_elem)");
     f_.checkCount(blockCount_, 8, "the element blocks (num_el_blk)");
+    f_.checkCount(sideSetCount_, 8, "the side sets (num_side_sets)");
     if (nodes_ > std::numeric_limits<std::int32_t>::max()) {
         throw errorInFile(f_.path(), "num_nodes " + std::to_string(nodes_) + ": more nodes than the renderer indexes (2^31 - 1)");
     }
@@ -222,6 +230,7 @@ void ExodusReader::readBlocks() {
         type.back() = '\0';
         b.type = type.data();
         f_.checkCount(b.elements, 4, b.label() + ": its elements");
+        b.firstElement = declared;
         declared += b.elements;
         if (declared > elements_) {
             throw errorInFile(f_.path(), "the element blocks hold more elements than the header declares (num_elem " + std::to_string(elements_) + ")");
@@ -241,6 +250,74 @@ void ExodusReader::readBlocks() {
         std::string list;
         for (const auto& s : higherOrder) list += (list.empty() ? "" : ", ") + s;
         grid_.warnings.push_back(f_.path() + ": higher-order element blocks read by their corner nodes only (linear cells): " + list);
+    }
+}
+
+// The block holding `element` (0-based, in [0, elements_)): the blocks' elements follow each other in file order.
+const Block& ExodusReader::blockOfElement(std::int64_t element) const {
+    const auto it = std::upper_bound(blocks_.begin(), blocks_.end(), element,
+                                     [](std::int64_t e, const Block& b) { return e < b.firstElement + b.elements; });
+    return *it;  // readBlocks checked that the blocks hold elements_ elements
+}
+
+void ExodusReader::readSideSet(std::size_t index, SideSet& set) {
+    const std::string label = "side set " + std::to_string(set.id) + (set.name.empty() ? "" : " ('" + set.name + "')");
+    std::int64_t sides = 0, factors = 0;
+    f_.check(ex_get_set_param(f_.id(), EX_SIDE_SET, set.id, &sides, &factors), "the parameters of " + label);
+    f_.checkCount(sides, 8, label + ": its sides");
+    if (sides == 0) return;
+    const auto n = static_cast<std::size_t>(sides);
+    f_.expectValues("elem_ss" + std::to_string(index), n, "the elements of " + label);
+    f_.expectValues("side_ss" + std::to_string(index), n, "the sides of " + label);
+    std::vector<std::int64_t> elems(n), sideNumbers(n);
+    f_.check(ex_get_set(f_.id(), EX_SIDE_SET, set.id, elems.data(), sideNumbers.data()), "the elements and sides of " + label);
+    set.faces.reserve(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::string where = label + ", entry " + std::to_string(k + 1);
+        if (elems[k] < 1 || elems[k] > elements_) {
+            throw errorInFile(f_.path(), where + ": element " + std::to_string(elems[k]) + " out of range (the file has elements 1 to " +
+                                             std::to_string(elements_) + ")");
+        }
+        const Block& b = blockOfElement(elems[k] - 1);
+        if (b.shape.vtk == 0) {
+            ++set.skippedFaces;
+            continue;
+        }
+        const std::optional<io::LocalFace> face = io::exodusSide(b.shape.vtk, sideNumbers[k]);
+        if (!face) {
+            throw errorInFile(f_.path(), where + ": side " + std::to_string(sideNumbers[k]) + " out of range (element " + std::to_string(elems[k]) +
+                                             " of " + b.label() + " is a " + b.type + " with sides 1 to " +
+                                             std::to_string(io::exodusSideCount(b.shape.vtk)) + ")");
+        }
+        SideSet::Face out;
+        out.cell = static_cast<std::uint32_t>(b.firstCell + static_cast<std::size_t>(elems[k] - 1 - b.firstElement));
+        const auto first = static_cast<std::size_t>(grid_.offsets[out.cell]);
+        for (int c = 0; c < face->corners; ++c)
+            out.corners[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(grid_.connectivity[first + static_cast<std::size_t>(face->nodes[static_cast<std::size_t>(c)])]);
+        set.faces.push_back(out);
+    }
+}
+
+void ExodusReader::readSideSets() {
+    if (sideSetCount_ == 0) return;
+    std::vector<std::int64_t> ids(static_cast<std::size_t>(sideSetCount_));
+    f_.expectValues("ss_prop1", ids.size(), "the side set ids");
+    f_.check(ex_get_ids(f_.id(), EX_SIDE_SET, ids.data()), "the side set ids");
+    const auto names = f_.names(sideSetCount_, "the side set names", [&](char** p) { return ex_get_names(f_.id(), EX_SIDE_SET, p); });
+    std::vector<std::string> skipped;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+        SideSet set;
+        set.id = ids[i];
+        set.name = names[i];
+        readSideSet(i + 1, set);
+        if (set.skippedFaces > 0)
+            skipped.push_back(std::to_string(set.id) + (set.name.empty() ? "" : " ('" + set.name + "')") + ": " + withCommas(set.skippedFaces));
+        grid_.sideSets.push_back(std::move(set));
+    }
+    if (!skipped.empty()) {
+        std::string list;
+        for (const auto& s : skipped) list += (list.empty() ? "" : ", ") + s;
+        grid_.warnings.push_back(f_.path() + ": side set faces of skipped element blocks left out (side set: faces): " + list);
     }
 }
 
@@ -347,6 +424,7 @@ RawGrid ExodusReader::read() {
     readHeader();
     readPoints();
     readBlocks();
+    readSideSets();
     if (const std::optional<int> step = chooseStep()) {
         readNodalVariables(*step);
         readElementVariables(*step);

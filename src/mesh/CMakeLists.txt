@@ -6,4 +6,5 @@ target_sources(ugvr_core PRIVATE
   describe_grid.cpp
   field_stats.cpp
   memory_estimate.cpp
-  sample_field.cpp)
+  sample_field.cpp
+  side_set_faces.cpp)

@@ -8,9 +8,30 @@
 #include <cmath>
 #include <thread>
 
+#include "mesh/mesh_internal.h"
 #include "ugvr/surface.h"
 
 namespace ugvr {
+
+void detail::keepUsedPoints(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
+                            const std::vector<double>* scalars, std::vector<std::uint32_t>& scratch, SurfaceMesh& out) {
+    constexpr std::uint32_t kUnused = ~0u;
+    std::fill(scratch.begin(), scratch.end(), kUnused);
+    for (const auto& t : out.triangles)
+        for (const std::int32_t v : t) scratch[static_cast<std::size_t>(v)] = 0;
+    std::uint32_t next = 0;
+    for (std::size_t p = 0; p < scratch.size(); ++p) {
+        if (scratch[p] == kUnused) continue;
+        scratch[p] = next++;
+        out.x.push_back(x[p]);
+        out.y.push_back(y[p]);
+        out.z.push_back(z[p]);
+        if (scalars) out.pointScalars.push_back((*scalars)[p]);
+    }
+    for (auto& t : out.triangles)
+        for (std::int32_t& v : t) v = static_cast<std::int32_t>(scratch[static_cast<std::size_t>(v)]);
+}
+
 namespace {
 
 // The tetrahedron's vertex ids, ascending (a sorting network): its faces are then the sorted triples that leave one
@@ -66,29 +87,6 @@ void sortBucket(std::uint64_t* key, std::uint32_t* tetFace, std::size_t n) {
         key[j] = k;
         tetFace[j] = t;
     }
-}
-
-// The mesh's points that the triangles use, renumbered in their order (so that ascending ids stay ascending, as the
-// surface raster's tie rule wants them), with their field values. `scratch`: one entry per mesh point.
-// Keeps the points out's triangles use, from the point arrays x, y, z (and `scalars`, if given), in their order,
-// and renumbers the triangles to match; `scratch` holds one entry a source point.
-void keepUsedPoints(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
-                    const std::vector<double>* scalars, std::vector<std::uint32_t>& scratch, SurfaceMesh& out) {
-    constexpr std::uint32_t kUnused = ~0u;
-    std::fill(scratch.begin(), scratch.end(), kUnused);
-    for (const auto& t : out.triangles)
-        for (const std::int32_t v : t) scratch[static_cast<std::size_t>(v)] = 0;
-    std::uint32_t next = 0;
-    for (std::size_t p = 0; p < scratch.size(); ++p) {
-        if (scratch[p] == kUnused) continue;
-        scratch[p] = next++;
-        out.x.push_back(x[p]);
-        out.y.push_back(y[p]);
-        out.z.push_back(z[p]);
-        if (scalars) out.pointScalars.push_back((*scalars)[p]);
-    }
-    for (auto& t : out.triangles)
-        for (std::int32_t& v : t) v = static_cast<std::int32_t>(scratch[static_cast<std::size_t>(v)]);
 }
 
 // One thread's share of the buckets, [first, last), and the boundary faces found there.
@@ -184,7 +182,7 @@ SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which) {
     }
     start.resize(points);  // scratch for the renumbering: one entry a point
     const bool pointData = mesh.association == FieldAssociation::Point;
-    keepUsedPoints(mesh.x, mesh.y, mesh.z, pointData ? &mesh.scalars : nullptr, start, out);
+    detail::keepUsedPoints(mesh.x, mesh.y, mesh.z, pointData ? &mesh.scalars : nullptr, start, out);
     return out;
 }
 
@@ -202,7 +200,7 @@ SurfaceMesh wallsOf(const SurfaceMesh& boundary, const Bounds& meshBounds) {
     // The points the walls use, in the boundary's order (the mesh's), as extractBoundary numbers them.
     std::vector<std::uint32_t> scratch(boundary.pointCount());
     const bool pointData = !boundary.pointScalars.empty();
-    keepUsedPoints(boundary.x, boundary.y, boundary.z, pointData ? &boundary.pointScalars : nullptr, scratch, out);
+    detail::keepUsedPoints(boundary.x, boundary.y, boundary.z, pointData ? &boundary.pointScalars : nullptr, scratch, out);
     return out;
 }
 

@@ -379,6 +379,25 @@ void Builder::run() {
     r.tetsOut = mesh_.tets.size();
 }
 
+// The readers check their side sets with file positions; grids built in memory get the same checks here.
+void checkSideSets(const RawGrid& grid, const std::string& file) {
+    const std::size_t np = grid.pointCount(), nc = grid.cellCount();
+    for (const SideSet& s : grid.sideSets) {
+        for (std::size_t f = 0; f < s.faces.size(); ++f) {
+            const SideSet::Face& face = s.faces[f];
+            const std::string where = "side set " + std::to_string(s.id) + ", face " + std::to_string(f);
+            if (face.cell >= nc) throw errorInFile(file, where + ": cell " + std::to_string(face.cell) + " out of range (" + withCommas(nc) + " cells)");
+            for (int k = 0; k < 4; ++k) {
+                const std::int32_t c = face.corners[static_cast<std::size_t>(k)];
+                if (k == 3 && c == -1) break;
+                if (c < 0 || static_cast<std::size_t>(c) >= np)
+                    throw errorInFile(file, where + ": corner " + std::to_string(k) + " (point " + std::to_string(c) + ") out of range (" +
+                                                withCommas(np) + " points)");
+            }
+        }
+    }
+}
+
 } // namespace
 
 TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
@@ -445,6 +464,8 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
     }
 
     Builder(grid, mesh, field, file).run();
+    checkSideSets(grid, file);
+    mesh.sideSets = grid.sideSets;
 
     const std::vector<std::uint8_t> used = usedPoints(mesh);
     const double inf = std::numeric_limits<double>::infinity();

@@ -52,6 +52,19 @@ struct Range {
 };
 
 constexpr std::size_t kLabel = 13;
+
+// One line a side set (what `surfaces: "sideset:NAME"` draws): its name, id and faces.
+void describeSideSets(std::string& out, const std::vector<SideSet>& sets) {
+    std::size_t width = 1;
+    for (const SideSet& s : sets) width = std::max(width, withCommas(s.faces.size()).size());
+    for (std::size_t i = 0; i < sets.size(); ++i) {
+        const SideSet& s = sets[i];
+        out += pad(i == 0 ? "side sets" : "", kLabel) + padLeft(withCommas(s.faces.size()), width) + " faces  " +
+               (s.name.empty() ? std::string("(no name)") : "'" + s.name + "'") + " (id " + std::to_string(s.id) + ")";
+        if (s.skippedFaces > 0) out += ", " + withCommas(s.skippedFaces) + " more on skipped blocks";
+        out += "\n";
+    }
+}
 constexpr int kHistogramBins = 10, kHistogramBar = 40;
 
 // The array's distribution (its only component, or the magnitude): quantiles on one line, then a bar chart.
@@ -147,6 +160,7 @@ std::string describeGrid(const RawGrid& grid) {
     if (!grid.activePointScalars.empty() || !grid.activeCellScalars.empty()) {
         out += pad("", kLabel) + "(* the file's active scalars)\n";
     }
+    describeSideSets(out, grid.sideSets);
 
     // What the conversion to tetrahedra would do.
     try {

@@ -1,6 +1,10 @@
 #pragma once
-// Internals of src/mesh shared between buildTetMesh and describeGrid.
+// Internals of src/mesh shared between buildTetMesh and describeGrid, and between the surfaces taken from a mesh.
+#include <cstdint>
+#include <vector>
+
 #include "ugvr/mesh_io.h"
+#include "ugvr/surface.h"
 
 namespace ugvr::detail {
 
@@ -13,5 +17,11 @@ inline constexpr double kDegenerateRelVolume = 1e-12;
 TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* field);
 // meshField without the out-of-memory translation.
 MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& field);
+
+// The points out's triangles use, from the point arrays x, y, z (and `scalars`, if given), kept in their order (so
+// that ascending ids stay ascending, as the surface raster's tie rule wants them: a face of the mesh then gives the
+// depths of the tetrahedron under it), and the triangles renumbered to match; `scratch` holds one entry a source point.
+void keepUsedPoints(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
+                    const std::vector<double>* scalars, std::vector<std::uint32_t>& scratch, SurfaceMesh& out);
 
 } // namespace ugvr::detail

@@ -212,15 +212,15 @@ void parseSurfaces(const SceneReader& r, const json& v, SurfacesSpec& out, std::
     out.source = SurfacesSpec::Source::Walls;
     const std::string folder = std::filesystem::path(r.name()).parent_path().string();
     if (v.is_string()) {
-        if (v.get<std::string>().empty()) r.fail("surfaces", "expected \"walls\", \"boundary\", \"none\" or a file path");
+        if (v.get<std::string>().empty()) r.fail("surfaces", "expected \"walls\", \"boundary\", \"none\", \"sideset:NAME\" or a file path");
         out.source = parseSurfaceSource(v.get<std::string>(), folder, out.file);
         return;
     }
-    if (!v.is_object()) r.fail("surfaces", "expected an object or a source (\"walls\", \"boundary\", \"none\", a file), found " +
+    if (!v.is_object()) r.fail("surfaces", "expected an object or a source (\"walls\", \"boundary\", \"none\", \"sideset:NAME\", a file), found " +
                                                SceneReader::typeName(v));
     r.checkKeys(v, "surfaces.", {"source", "color", "ambient", "diffuse"}, warnings);
     if (v.contains("source")) {
-        if (!v["source"].is_string() || v["source"].get<std::string>().empty()) r.fail("surfaces.source", "expected \"walls\", \"boundary\", \"none\" or a file path");
+        if (!v["source"].is_string() || v["source"].get<std::string>().empty()) r.fail("surfaces.source", "expected \"walls\", \"boundary\", \"none\", \"sideset:NAME\" or a file path");
         out.source = parseSurfaceSource(v["source"].get<std::string>(), folder, out.file);
     }
     if (v.contains("color")) {
@@ -422,7 +422,13 @@ SurfacesSpec::Source parseSurfaceSource(const std::string& value, const std::str
     if (value == "walls") return SurfacesSpec::Source::Walls;
     if (value == "boundary") return SurfacesSpec::Source::Boundary;
     if (value == "none") return SurfacesSpec::Source::None;
-    if (value.empty()) throw InputError("surfaces: expected \"walls\", \"boundary\", \"none\" or a file path, found an empty string");
+    if (value.rfind("sideset:", 0) == 0) {
+        file = value.substr(8);
+        if (file.find_first_not_of(" \t,") == std::string::npos)
+            throw InputError("surfaces: " + value + ": expected sideset:NAME (a side set's name or id, several separated by commas)");
+        return SurfacesSpec::Source::SideSet;
+    }
+    if (value.empty()) throw InputError("surfaces: expected \"walls\", \"boundary\", \"none\", \"sideset:NAME\" or a file path, found an empty string");
     const std::filesystem::path p(value);
     file = p.is_absolute() || baseFolder.empty() ? p.string() : (std::filesystem::path(baseFolder) / p).string();
     return SurfacesSpec::Source::File;

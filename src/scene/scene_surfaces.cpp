@@ -15,8 +15,9 @@ SurfaceMesh meshSurface(const SurfacesSpec& spec, const TetMesh& mesh, const Sur
 
 SurfaceMesh sceneSurfaces(const SurfacesSpec& spec, const TetMesh& mesh, const SurfaceMesh* boundary) {
     using Source = SurfacesSpec::Source;
-    SurfaceMesh surface = spec.source == Source::File ? readSurface(spec.file, FieldSelection{mesh.fieldName, -1})
-                                                      : meshSurface(spec, mesh, boundary);
+    SurfaceMesh surface = spec.source == Source::File      ? readSurface(spec.file, FieldSelection{mesh.fieldName, -1})
+                          : spec.source == Source::SideSet ? sideSetSurface(mesh, spec.file)
+                                                           : meshSurface(spec, mesh, boundary);
     // A file without the field: the volume's, where the surface lies in the mesh.
     if (spec.colorByField && !surface.hasField()) sampleVolumeField(mesh, surface);
     return surface;

@@ -42,6 +42,7 @@ ordered surfacesJson(const SurfacesSpec& s) {
     j["source"] = s.source == Source::Walls      ? std::string("walls")
                   : s.source == Source::Boundary ? std::string("boundary")
                   : s.source == Source::File     ? std::filesystem::absolute(s.file).lexically_normal().string()
+                  : s.source == Source::SideSet  ? "sideset:" + s.file
                                                  : std::string("none");
     j["color"] = s.colorByField ? ordered("field") : rgb(s.color);
     j["ambient"] = s.ambient;

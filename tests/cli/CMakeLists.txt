@@ -40,3 +40,10 @@ add_dependencies(ugvr_scale_cli_tests ugvr)
 ugvr_add_gtest(ugvr_exodus_cli_tests exodus_cli_test.cpp)
 target_compile_definitions(ugvr_exodus_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
 add_dependencies(ugvr_exodus_cli_tests ugvr)
+# Exodus II side sets as surfaces through the binary, on files the Exodus library writes at test time
+# (tests/io/exodus_cube.cpp): `ugvr info`, --surfaces sideset:NAME against a surface file and --reference, errors.
+ugvr_add_gtest(ugvr_exodus_side_set_cli_tests exodus_side_set_cli_test.cpp ${PROJECT_SOURCE_DIR}/tests/io/exodus_cube.cpp)
+target_include_directories(ugvr_exodus_side_set_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/io)
+target_link_libraries(ugvr_exodus_side_set_cli_tests PRIVATE ${UGVR_EXODUSII_LIBRARY})
+target_compile_definitions(ugvr_exodus_side_set_cli_tests PRIVATE UGVR_BINARY="$<TARGET_FILE:ugvr>")
+add_dependencies(ugvr_exodus_side_set_cli_tests ugvr)

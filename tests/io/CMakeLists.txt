@@ -4,7 +4,9 @@
 ugvr_add_gtest(ugvr_io_tests
   cgns_reader_test.cpp
   cgns_writer.cpp
+  exodus_cube.cpp
   exodus_reader_test.cpp
+  exodus_side_set_test.cpp
   fixture_read_test.cpp
   format_files_test.cpp
   grid_join_test.cpp
@@ -21,3 +23,8 @@ target_link_libraries(ugvr_io_tests PRIVATE ${UGVR_EXODUSII_LIBRARY})  # exodus_
 # fuzz/corpus/cgns, see fuzz/make_seeds.py).
 add_executable(ugvr_make_cgns_seeds make_cgns_seeds.cpp cgns_writer.cpp)
 target_link_libraries(ugvr_make_cgns_seeds PRIVATE ugvr_core CGNS::CGNS)
+# The side set seeds of the Exodus fuzz target, written by the Exodus library (run by hand; committed under
+# fuzz/corpus/exodus).
+add_executable(ugvr_make_exodus_seeds make_exodus_seeds.cpp exodus_cube.cpp)
+target_link_libraries(ugvr_make_exodus_seeds PRIVATE ${UGVR_EXODUSII_LIBRARY})
+target_include_directories(ugvr_make_exodus_seeds PRIVATE ${UGVR_EXODUSII_INCLUDE_DIR})
