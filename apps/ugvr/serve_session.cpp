@@ -59,7 +59,8 @@ void ServeSession::useField(const std::string& field, int component) {
 void ServeSession::useLook(const TransferFunctionSpec& tf, const SurfacesSpec& surfaces) {
     if (renderer_ && sameTransferFunction(tf, tf_) && sameSurfaces(surfaces, look_)) return;
     renderer_.reset();
-    if (!surfaces_ || surfaces.source != surfacesLoaded_.source || surfaces.colorByField != surfacesLoaded_.colorByField) {
+    if (!surfaces_ || surfaces.source != surfacesLoaded_.source || surfaces.file != surfacesLoaded_.file ||
+        surfaces.colorByField != surfacesLoaded_.colorByField) {  // file: also the side sets a "sideset:" source names
         surfaces_.reset();
         surfaces_ = loadSurfaces(surfaces, *mesh_, true);
         surfacesLoaded_ = surfaces;
