@@ -5,6 +5,7 @@
 
 #include "ugvr/auto_scene.h"
 #include "ugvr/mesh_io.h"
+#include "ugvr/series_reader.h"
 #include "ugvr/tet_mesh.h"
 
 namespace ugvr::cli {
@@ -22,11 +23,14 @@ FieldRange seriesFieldRange(const RenderArgs& a, const TimeSeries& series, std::
     // the kept geometry and the step being read are all that is in memory.
     RawGrid geometry;
     TetMesh mesh;
+    SeriesReader reader(series, stepReadOptions(a.in));
     for (std::size_t k = 0; k < series.steps.size(); ++k) {
-        RawGrid grid = readTimeStep(series, k, stepReadOptions(a.in));
+        SeriesReader::Step read = reader.read(k, field.empty() ? std::vector<std::string>{} : std::vector<std::string>{field});
+        RawGrid& grid = read.grid;
+        if (read.geometryAsBefore) takeGeometry(grid, geometry);
         if (field.empty()) field = chooseField(grid).name;
         const FieldSelection selection{field, component};
-        if (k > 0 && sameGeometry(grid, geometry)) {
+        if (k > 0 && (read.geometryAsBefore || sameGeometry(grid, geometry))) {
             replaceField(mesh, meshField(mesh, grid, selection));
         } else {
             mesh = buildTetMesh(grid, selection);

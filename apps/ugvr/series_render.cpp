@@ -23,6 +23,7 @@
 #include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/partition.h"
+#include "ugvr/series_reader.h"
 #include "ugvr/time_series.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
@@ -57,6 +58,13 @@ struct StepLoader {
     Scene before;  // sceneBeforeMesh's scene
     std::optional<FieldRange> range;
     const TransferFunctionSpec* fixedTf = nullptr;  // the first step's, when the range is fixed
+    SeriesReader* reader = nullptr;  // the steps in turn: on the look-ahead thread after step 0, one load at a time
+
+    // The arrays a step on the kept geometry is read for: the field, by its name (none settled: all arrays).
+    std::vector<std::string> fieldArrays(const Scene& scene) const {
+        const std::string& field = given.scene.empty() ? later.field : scene.field;
+        return field.empty() ? std::vector<std::string>{} : std::vector<std::string>{field};
+    }
 
     // Step k; `previous`, the geometry the step before it is rendered on (read only here: it renders meanwhile):
     // kept when step k has the same points and cells, so that only the field is read out of the grid.
@@ -64,8 +72,10 @@ struct StepLoader {
         const auto t0 = Clock::now();
         auto step = std::make_unique<LoadedStep>();
         step->scene = before;
-        RawGrid grid = readTimeStep(series, k, stepReadOptions(given.in));
-        if (previous && sameGeometry(grid, previous->grid)) {
+        SeriesReader::Step read = reader->read(k, previous ? fieldArrays(step->scene) : std::vector<std::string>{});
+        RawGrid& grid = read.grid;
+        if (read.geometryAsBefore) takeGeometry(grid, previous->grid);
+        if (previous && (read.geometryAsBefore || sameGeometry(grid, previous->grid))) {
             step->field = meshField(previous->mesh, grid, meshFieldSelection(later, grid, step->scene));
         } else {
             auto g = std::make_unique<Geometry>();
@@ -198,7 +208,8 @@ int renderTimeSeries(const RenderArgs& a, Scene scene, Annotator& annotator, con
     const std::size_t steps = series.steps.size();
     setFrameCount(a, scene, steps);
 
-    StepLoader loader{a, a, series, scene, std::nullopt, nullptr};
+    SeriesReader reader(series, stepReadOptions(a.in));
+    StepLoader loader{a, a, series, scene, std::nullopt, nullptr, &reader};
     if (needsSeriesRange(a, scene, series)) {
         progress.phase("reading the range of " + std::to_string(steps) + " steps");
         loader.range = seriesFieldRange(a, series, a.scene.empty() ? a.field : scene.field, scene.component);

@@ -20,6 +20,7 @@ target_sources(ugvr_core PRIVATE
   pvtu_reader.cpp
   read_grid.cpp
   read_surface.cpp
+  series_reader.cpp
   stl_reader.cpp
   time_series.cpp
   vtk_legacy_reader.cpp

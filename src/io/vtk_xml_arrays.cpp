@@ -347,6 +347,94 @@ std::uint64_t VtkXmlFile::readWord(ByteSource& src, const std::string& what) {
     return v;
 }
 
+std::optional<std::uint64_t> VtkXmlFile::appendedWord(std::uint64_t at, std::uint64_t k) const {
+    if (at > appEnd_ || k >= (appEnd_ - at) / headerSize_) return std::nullopt;
+    return decodeWord(file_.data() + at + k * headerSize_);
+}
+
+std::optional<std::span<const std::uint8_t>> VtkXmlFile::encodedData(const XmlArray& a) const {
+    if (a.format != ArrayFormat::Appended) {
+        std::uint64_t byte = 0;
+        const auto [text, len] = textOf(a, &byte);
+        return std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text), len);
+    }
+    if (a.offset > appEnd_ - appStart_) return std::nullopt;
+    const std::uint64_t at = appStart_ + a.offset;
+    if (appendedBase64_) return encodedBase64(at);
+    std::uint64_t length = 0;  // of the header and the data it declares
+    if (compressor_ == Compressor::None) {
+        const auto n = appendedWord(at, 0);
+        if (!n) return std::nullopt;
+        length = headerSize_ + *n;
+    } else {
+        const auto nblocks = appendedWord(at, 0);
+        if (!nblocks || *nblocks > (appEnd_ - at) / headerSize_) return std::nullopt;
+        length = (3 + *nblocks) * headerSize_;
+        for (std::uint64_t b = 0; b < *nblocks; ++b) {
+            const auto size = appendedWord(at, 3 + b);
+            const auto sum = size ? checkedAdd(length, *size) : std::nullopt;
+            if (!sum) return std::nullopt;
+            length = *sum;
+        }
+    }
+    if (length < headerSize_ || length > appEnd_ - at) return std::nullopt;
+    return file_.subspan(static_cast<std::size_t>(at), static_cast<std::size_t>(length));
+}
+
+// Base64 data: the header and the data it declares are decoded (not inflated, not converted) to find where their
+// text ends.
+std::optional<std::span<const std::uint8_t>> VtkXmlFile::encodedBase64(std::uint64_t at) const {
+    const char* base = reinterpret_cast<const char*>(file_.data());
+    Base64Reader text(base + at, base + appEnd_, at);
+    const std::string what = "an array";
+    auto word = [&] {
+        std::uint8_t b[8];
+        text.read(b, headerSize_, name_, what);
+        return decodeWord(b);
+    };
+    try {
+        std::uint64_t length = 0;
+        if (compressor_ == Compressor::None) {
+            length = word();
+        } else {
+            const std::uint64_t nblocks = word();
+            (void)word(), (void)word();
+            if (nblocks > text.maxRemaining() / headerSize_) return std::nullopt;
+            for (std::uint64_t b = 0; b < nblocks; ++b) {
+                const auto sum = checkedAdd(length, word());
+                if (!sum) return std::nullopt;
+                length = *sum;
+            }
+        }
+        if (length > text.maxRemaining()) return std::nullopt;
+        std::vector<std::uint8_t> scratch(std::min<std::uint64_t>(length, 1u << 16));
+        for (std::uint64_t done = 0; done < length;) {
+            const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(length - done, scratch.size()));
+            text.read(scratch.data(), n, name_, what);
+            done += n;
+        }
+    } catch (const InputError&) {
+        return std::nullopt;
+    }
+    return file_.subspan(static_cast<std::size_t>(at), static_cast<std::size_t>(text.position() - at));
+}
+
+std::uint64_t VtkXmlFile::decodeWord(const std::uint8_t* p) const {
+    if (headerSize_ == 4) {
+        std::uint32_t v;
+        std::memcpy(&v, p, 4);
+        return swap_ ? __builtin_bswap32(v) : v;
+    }
+    std::uint64_t v;
+    std::memcpy(&v, p, 8);
+    return swap_ ? __builtin_bswap64(v) : v;
+}
+
+std::string VtkXmlFile::storageKey() const {
+    return {static_cast<char>(swap_), static_cast<char>(headerSize_), static_cast<char>(compressor_),
+            static_cast<char>(appendedBase64_)};
+}
+
 DecodedBytes VtkXmlFile::decodeBinary(const XmlArray& a, std::uint64_t count, const std::function<void()>& prepare,
                                       const Sink& sink) {
     const std::size_t valueSize = scalarSize(a.type);
@@ -592,11 +680,12 @@ void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<
 }
 
 std::vector<DataArray> VtkXmlFile::readDataArrays(pugi::xml_node parent, std::uint64_t tuples, const std::string& where,
-                                                 const std::string& kind) {
+                                                 const std::string& kind, const std::vector<std::string>* only) {
     std::vector<DataArray> arrays;
     if (!parent) return arrays;
     for (pugi::xml_node n : parent.children("DataArray")) {
         const std::string arrayName = n.attribute("Name").value();
+        if (only && std::find(only->begin(), only->end(), arrayName) == only->end()) continue;
         std::string reason;
         auto desc = describeOptional(n, kind + " array '" + arrayName + "'", &reason);
         if (!desc) {

@@ -90,9 +90,19 @@ public:
                       Locator& offsetsLoc, Locator& connectivityLoc);
 
     // Every numeric <DataArray> under `parent`, `tuples` tuples each; other arrays are skipped with a warning
-    // naming `where` ("piece 0") and `kind` ("point data").
+    // naming `where` ("piece 0") and `kind` ("point data"). `only` (if given): the names of the arrays to read,
+    // the others left out silently.
     std::vector<DataArray> readDataArrays(pugi::xml_node parent, std::uint64_t tuples, const std::string& where,
-                                          const std::string& kind);
+                                          const std::string& kind, const std::vector<std::string>* only = nullptr);
+
+    // The bytes an array's values are decoded from (its text; appended raw data: its header and the data it
+    // declares), so that two arrays of equal attributes and equal bytes, in files of equal storage attributes,
+    // decode to the same values (appended base64 data: the text its header and data are decoded from, found by
+    // decoding them). nullopt where the header is corrupt (the decoding reports it).
+    [[nodiscard]] std::optional<std::span<const std::uint8_t>> encodedData(const XmlArray& a) const;
+    // The file's attributes that say how every array is stored (byte order, header type, compressor, encoding),
+    // as bytes, for comparing two files' storage.
+    [[nodiscard]] std::string storageKey() const;
     [[nodiscard]] std::vector<std::string> takeWarnings() { return std::move(warnings_); }
 
     [[nodiscard]] std::uint64_t nodeByte(pugi::xml_node n) const {
@@ -118,6 +128,10 @@ private:
     std::pair<const char*, std::size_t> textOf(const XmlArray& a, std::uint64_t* byte) const;
     Locator locatorFor(const XmlArray& a, const DecodedBytes* d) const;
     std::uint64_t readWord(ByteSource& src, const std::string& what);
+    // Header word k of the appended data at absolute byte `at`; nullopt past the end of the appended data.
+    [[nodiscard]] std::optional<std::uint64_t> appendedWord(std::uint64_t at, std::uint64_t k) const;
+    [[nodiscard]] std::uint64_t decodeWord(const std::uint8_t* p) const;  // headerSize_ bytes, in the file's order
+    [[nodiscard]] std::optional<std::span<const std::uint8_t>> encodedBase64(std::uint64_t at) const;
 
     [[nodiscard]] std::uint64_t byteOf(const char* p) const {
         if (p >= xml_.data() && p <= xml_.data() + xml_.size()) return static_cast<std::uint64_t>(p - xml_.data());

@@ -3,7 +3,9 @@
 // (vtk_xml_arrays.h).
 #include <pugixml.hpp>
 
+#include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -34,11 +36,17 @@ class VtuReader {
 public:
     VtuReader(std::span<const std::uint8_t> bytes, const std::string& name)
         : xml_(bytes, name, "UnstructuredGrid", wrongDatasetType), name_(name) {}
-    VtuContent read();
+    // `only` (if given): the names of the point and cell arrays to read, and no points or cells.
+    VtuContent read(const std::vector<std::string>* only = nullptr);
+    // See geometryBytes in vtu_reader.h.
+    std::optional<std::vector<std::uint8_t>> geometryBytes() const;
+    // Whether the first piece has a point or cell array of one of these names.
+    bool hasArrayNamed(const std::vector<std::string>& names) const;
 
 private:
     static std::string wrongDatasetType(std::string_view type);
-    Piece readPiece(pugi::xml_node piece, std::size_t index);
+    Piece readPiece(pugi::xml_node piece, std::size_t index, const std::vector<std::string>* only);
+    bool appendArrayBytes(pugi::xml_node parent, std::vector<std::uint8_t>& out) const;
     void checkDeclaredTotals(pugi::xml_node ug) const;
     // The piece's <Cells> into g.types, g.offsets and g.connectivity, checked against its points.
     void readCells(pugi::xml_node piece, const std::string& where, std::uint64_t cells, RawGrid& g);
@@ -73,7 +81,68 @@ std::string VtuReader::wrongDatasetType(std::string_view type) {
            "vtkAppendFilter or \"Append Datasets\", then save as .vtu)";
 }
 
-Piece VtuReader::readPiece(pugi::xml_node node, std::size_t index) {
+namespace {
+
+void appendSized(std::vector<std::uint8_t>& out, std::span<const std::uint8_t> bytes) {
+    const std::uint64_t n = bytes.size();
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&n);
+    out.insert(out.end(), p, p + sizeof n);
+    out.insert(out.end(), bytes.begin(), bytes.end());
+}
+
+void appendSized(std::vector<std::uint8_t>& out, std::string_view text) {
+    appendSized(out, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+}
+
+} // namespace
+
+// Every <DataArray> under `parent`: its attributes but the offset (where it lies in the appended data, which
+// moves with the arrays before it), then its encoded data.
+bool VtuReader::appendArrayBytes(pugi::xml_node parent, std::vector<std::uint8_t>& out) const {
+    appendSized(out, std::string_view(parent ? "present" : "absent"));
+    for (pugi::xml_node n : parent.children()) {
+        appendSized(out, std::string_view(n.name()));
+        for (pugi::xml_attribute at : n.attributes()) {
+            if (std::string_view(at.name()) == "offset") continue;
+            appendSized(out, std::string_view(at.name()));
+            appendSized(out, std::string_view(at.value()));
+        }
+        if (std::string_view(n.name()) != "DataArray") continue;
+        std::string skip;
+        const auto desc = xml_.describeOptional(n, "an array", &skip);
+        const auto bytes = desc ? xml_.encodedData(*desc) : std::nullopt;
+        if (!bytes) return false;
+        appendSized(out, *bytes);
+    }
+    return true;
+}
+
+std::optional<std::vector<std::uint8_t>> VtuReader::geometryBytes() const {
+    std::vector<std::uint8_t> out;
+    appendSized(out, std::string_view(xml_.storageKey()));
+    try {
+        for (pugi::xml_node pn : xml_.dataset().children("Piece")) {
+            appendSized(out, std::string_view(pn.attribute("NumberOfPoints").value()));
+            appendSized(out, std::string_view(pn.attribute("NumberOfCells").value()));
+            if (!appendArrayBytes(pn.child("Points"), out) || !appendArrayBytes(pn.child("Cells"), out)) return std::nullopt;
+        }
+    } catch (const InputError&) {
+        return std::nullopt;  // a bad array: the decoding reports it
+    }
+    return out;
+}
+
+bool VtuReader::hasArrayNamed(const std::vector<std::string>& names) const {
+    const pugi::xml_node piece = xml_.dataset().child("Piece");
+    for (const char* group : {"PointData", "CellData"}) {
+        for (pugi::xml_node n : piece.child(group).children("DataArray")) {
+            if (std::find(names.begin(), names.end(), n.attribute("Name").value()) != names.end()) return true;
+        }
+    }
+    return false;
+}
+
+Piece VtuReader::readPiece(pugi::xml_node node, std::size_t index, const std::vector<std::string>* only) {
     Piece piece;
     piece.byte = xml_.nodeByte(node);
     const std::string where = "piece " + std::to_string(index);
@@ -100,8 +169,10 @@ Piece VtuReader::readPiece(pugi::xml_node node, std::size_t index) {
 
     RawGrid g;
     g.source = name_;
-    xml_.readPoints(node, np, where, g.points);
-    readCells(node, where, nc, g);
+    if (!only) {
+        xml_.readPoints(node, np, where, g.points);
+        readCells(node, where, nc, g);
+    }
 
     piece.points = std::move(g.points);
     piece.connectivity = std::move(g.connectivity);
@@ -112,8 +183,8 @@ Piece VtuReader::readPiece(pugi::xml_node node, std::size_t index) {
     const pugi::xml_node cd = node.child("CellData");
     piece.pointDataByte = pd ? xml_.nodeByte(pd) : piece.byte;
     piece.cellDataByte = cd ? xml_.nodeByte(cd) : piece.byte;
-    piece.pointData = xml_.readDataArrays(pd, np, where, "point data");
-    piece.cellData = xml_.readDataArrays(cd, nc, where, "cell data");
+    piece.pointData = xml_.readDataArrays(pd, np, where, "point data", only);
+    piece.cellData = xml_.readDataArrays(cd, nc, where, "cell data", only);
     return piece;
 }
 
@@ -195,7 +266,7 @@ void appendArrays(std::vector<DataArray>& into, std::vector<DataArray>& from, bo
     }
 }
 
-VtuContent VtuReader::read() {
+VtuContent VtuReader::read(const std::vector<std::string>* only) {
     const pugi::xml_node ug = xml_.dataset();
     VtuContent content;
     RawGrid& grid = content.grid;
@@ -210,7 +281,7 @@ VtuContent VtuReader::read() {
     checkDeclaredTotals(ug);
     std::size_t index = 0;
     for (pugi::xml_node pn : ug.children("Piece")) {
-        Piece piece = readPiece(pn, index);
+        Piece piece = readPiece(pn, index, only);
         const bool first = index == 0;
         if (first) {
             grid.points = std::move(piece.points);
@@ -219,7 +290,7 @@ VtuContent VtuReader::read() {
             grid.types = std::move(piece.types);
         } else {
             const auto pointBase = static_cast<std::int64_t>(grid.pointCount());
-            const std::int64_t connBase = grid.offsets.back();
+            const std::int64_t connBase = grid.offsets.empty() ? 0 : grid.offsets.back();
             if (grid.pointCount() + piece.pointCount > static_cast<std::size_t>(INT64_MAX / 2)) {
                 throw errorAtByte(name_, piece.byte, "too many points in all pieces together");
             }
@@ -262,6 +333,20 @@ VtuContent readVtuContent(std::span<const std::uint8_t> bytes, const std::string
     return readReportingMemory(name, [&] {
         VtuReader reader(bytes, name);
         return reader.read();
+    });
+}
+
+VtuStep readVtuStep(std::span<const std::uint8_t> bytes, const std::string& name,
+                    const std::vector<std::uint8_t>* previousGeometry, const std::vector<std::string>& arrays) {
+    return readReportingMemory(name, [&] {
+        VtuReader reader(bytes, name);
+        VtuStep step;
+        std::optional<std::vector<std::uint8_t>> geometry = reader.geometryBytes();
+        step.geometryOmitted = geometry && previousGeometry && *geometry == *previousGeometry && !arrays.empty() &&
+                               reader.hasArrayNamed(arrays);
+        step.grid = reader.read(step.geometryOmitted ? &arrays : nullptr).grid;
+        if (geometry) step.geometryBytes = std::move(*geometry);
+        return step;
     });
 }
 

@@ -19,6 +19,19 @@ struct VtuContent {
 };
 [[nodiscard]] VtuContent readVtuContent(std::span<const std::uint8_t> bytes, const std::string& name);
 
+// A time step's .vtu, read knowing the step before's: `geometryBytes` are the bytes its points and cells are
+// decoded from (the storage attributes, each piece's counts, the <Points> and <Cells> arrays' attributes but
+// their offsets, and their encoded data; empty where a header is corrupt). When they equal `previousGeometry` and a point or cell array is named in `arrays`, the points and
+// cells are not decoded (`geometryOmitted`: the grid has none) and only the arrays named are; else the file is
+// read whole.
+struct VtuStep {
+    RawGrid grid;
+    bool geometryOmitted = false;
+    std::vector<std::uint8_t> geometryBytes;
+};
+[[nodiscard]] VtuStep readVtuStep(std::span<const std::uint8_t> bytes, const std::string& name,
+                                  const std::vector<std::uint8_t>* previousGeometry, const std::vector<std::string>& arrays);
+
 // The numeric <DataArray>s (or an index's <PDataArray>s) under `parent` (PointData, PPointData, ...), as the readers keep them: arrays of
 // other types are left out.
 [[nodiscard]] std::vector<ArraySignature> numericArraySignatures(pugi::xml_node parent);

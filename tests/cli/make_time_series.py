@@ -3,9 +3,11 @@
 k x SHIFT at step k, each step written by VTK's own XML writer as step_k.vtu (Float64, so that the values and
 their range are exact), indexed by series.pvd (times 0, 0.5, 1, ...), and range.json: the union of the steps'
 ranges of FIELD and each step's own range. With MOVE_FROM, the points of steps MOVE_FROM and later are moved (a
-moving mesh: their geometry differs from the steps' before).
+moving mesh: their geometry differs from the steps' before). With MODES (a comma list, one a step:
+binary, the writer's default (inline base64, zlib); appended-zlib, appended base64; appended-raw, raw uncompressed; binary-lz4; ascii), each
+step is written so.
 
-usage: make_time_series.py SOURCE.vtu FIELD SHIFT OUTDIR [STEPS [MOVE_FROM]]
+usage: make_time_series.py SOURCE.vtu FIELD SHIFT OUTDIR [STEPS [MOVE_FROM [MODES]]]
 """
 import json
 import os
@@ -15,10 +17,30 @@ import numpy as np
 import vtk
 from vtk.util import numpy_support
 
+def set_mode(writer, mode):
+    if mode == "binary":
+        writer.SetDataModeToBinary()
+    elif mode == "binary-lz4":
+        writer.SetDataModeToBinary()
+        writer.SetCompressorTypeToLZ4()
+    elif mode == "appended-zlib":
+        writer.SetDataModeToAppended()
+        writer.SetCompressorTypeToZLib()
+    elif mode == "appended-raw":
+        writer.SetDataModeToAppended()
+        writer.SetEncodeAppendedData(0)
+        writer.SetCompressorTypeToNone()
+    elif mode == "ascii":
+        writer.SetDataModeToAscii()
+    else:
+        sys.exit("unknown mode " + mode)
+
+
 def main():
     source, field, shift, out = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4]
     steps = int(sys.argv[5]) if len(sys.argv) > 5 else 4
     move_from = int(sys.argv[6]) if len(sys.argv) > 6 else steps
+    modes = sys.argv[7].split(",") if len(sys.argv) > 7 else ["binary"] * steps
     reader = vtk.vtkXMLUnstructuredGridReader()
     reader.SetFileName(source)
     reader.Update()
@@ -42,7 +64,7 @@ def main():
         writer = vtk.vtkXMLUnstructuredGridWriter()
         writer.SetFileName(os.path.join(out, name))
         writer.SetInputData(step)
-        writer.SetDataModeToBinary()
+        set_mode(writer, modes[k])
         if writer.Write() != 1:
             sys.exit("vtkXMLUnstructuredGridWriter failed on " + name)
         ranges.append([float(values.min()), float(values.max())])

@@ -6,8 +6,6 @@
 // keeps its mesh (geometry_reused), one on another is built anew, both rendered as they are alone.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <cstdlib>
 #include <fstream>
 #include <memory>
@@ -16,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "program_run.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -38,25 +37,19 @@ std::string readFile(const fs::path& p) {
     return s.str();
 }
 
-// Appended in place: GCC 12's -Wrestrict mistakes operator+ on a temporary for an overlapping copy.
-std::string quoted(const std::string& s) {
-    std::string q = "'";
-    q.append(s);
-    q.push_back('\'');
-    return q;
+// make_time_series.py's series of `mesh` into `dir` with the other arguments `extra`.
+void makeSeries(const fs::path& dir, const std::vector<std::string>& extra) {
+    std::vector<std::string> args{(ugvr::test::testsSourceDir() / "cli" / "make_time_series.py").string(),
+                                  (ugvr::test::bundledDataDir() / "onera-m6-small.vtu").string(), "Cp", "0.3", dir.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const ugvr::test::ProgramRun run = ugvr::test::runProgram(UGVR_PYTHON, args, dir);
+    if (run.status != 0) throw std::runtime_error("make_time_series.py failed: " + run.err);
 }
 
 Ran ugvr(std::vector<std::string> args, const ugvr::test::TempDir& dir) {
     args.insert(args.end(), kSmall.begin(), kSmall.end());
-    std::string cmd = quoted(UGVR_BINARY);
-    for (const std::string& a : args) cmd.append(" ").append(quoted(a));
-    cmd.append(" >").append(quoted((dir / "stdout.txt").string())).append(" 2>").append(quoted((dir / "stderr.txt").string()));
-    Ran r;
-    const int s = std::system(cmd.c_str());
-    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-    r.out = readFile(dir / "stdout.txt");
-    r.err = readFile(dir / "stderr.txt");
-    return r;
+    const ugvr::test::ProgramRun run = ugvr::test::runProgram(UGVR_BINARY, args, dir.path());
+    return {run.status, run.out, run.err};
 }
 
 // The series and its scenes, written once for all tests; nullptr without python3-vtk9.
@@ -73,12 +66,9 @@ void writeJson(const fs::path& p, const json& j) { std::ofstream(p) << j.dump(1)
 
 const Series* series() {
     static std::unique_ptr<Series> s = []() -> std::unique_ptr<Series> {
-        if (std::system((std::string(UGVR_PYTHON) + " -c 'import vtk, numpy' >/dev/null 2>&1").c_str()) != 0) return nullptr;
         auto out = std::make_unique<Series>();
-        const std::string cmd = std::string(UGVR_PYTHON) + " " + quoted((ugvr::test::testsSourceDir() / "cli" / "make_time_series.py").string()) +
-                                " " + quoted((ugvr::test::bundledDataDir() / "onera-m6-small.vtu").string()) + " Cp 0.3 " +
-                                quoted(out->dir.path().string());
-        if (std::system(cmd.c_str()) != 0) throw std::runtime_error("make_time_series.py failed");
+        if (ugvr::test::runProgram(UGVR_PYTHON, {"-c", "import vtk, numpy"}, out->dir.path()).status != 0) return nullptr;
+        makeSeries(out->dir.path(), {});
         out->pvd = out->dir / "series.pvd";
         const json range = json::parse(readFile(out->dir / "range.json"));
         out->unionLo = range["union"][0];
@@ -167,10 +157,7 @@ TEST(TimeSeriesCli, ExplicitTransferFunctionFramesAreTheStepsOneByOne) {
 TEST(TimeSeriesCli, AStepWhoseGeometryChangesIsBuiltAnew) {
     REQUIRE_SERIES();
     const ugvr::test::TempDir dir;
-    const std::string cmd = std::string(UGVR_PYTHON) + " " + quoted((ugvr::test::testsSourceDir() / "cli" / "make_time_series.py").string()) +
-                            " " + quoted((ugvr::test::bundledDataDir() / "onera-m6-small.vtu").string()) + " Cp 0.3 " +
-                            quoted(dir.path().string()) + " 3 2";
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    makeSeries(dir.path(), {"3", "2"});
     const std::string pvd = (dir / "series.pvd").string();
     const std::vector<std::string> scene{"--scene", s->explicitScene.string()};
     std::vector<std::string> args{"render", pvd, "--time", "all", "-o", (dir / "f.png").string(), "--stats", (dir / "stats.json").string()};
@@ -191,6 +178,29 @@ TEST(TimeSeriesCli, AStepWhoseGeometryChangesIsBuiltAnew) {
         EXPECT_TRUE(frame == readFile(alone)) << "frame " << k;
     }
     EXPECT_FALSE(readFile(dir / frameName("f", 1)) == readFile(dir / frameName("f", 2))) << "the moved mesh must show";
+}
+
+// The steps written in other ways by VTK's writer (appended base64 and zlib, appended raw, inline binary with LZ4,
+// ascii): the geometry's bytes differ from step to step but decode the same, so every step keeps the mesh; each
+// frame is that step rendered alone.
+TEST(TimeSeriesCli, StepsEncodedOtherwiseKeepTheMeshAndRenderAsAlone) {
+    REQUIRE_SERIES();
+    const ugvr::test::TempDir dir;
+    makeSeries(dir.path(), {"4", "4", "appended-zlib,appended-raw,binary-lz4,appended-raw"});
+    const std::string pvd = (dir / "series.pvd").string();
+    const std::vector<std::string> scene{"--scene", s->explicitScene.string()};
+    std::vector<std::string> args{"render", pvd, "--time", "all", "-o", (dir / "f.png").string(), "--stats", (dir / "stats.json").string()};
+    args.insert(args.end(), scene.begin(), scene.end());
+    const Ran r = ugvr(args, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json stats = json::parse(readFile(dir / "stats.json"));
+    ASSERT_EQ(stats["frames"].size(), 4u);
+    for (int k = 0; k < 4; ++k) {
+        EXPECT_EQ(stats["frames"][k]["geometry_reused"], k > 0) << "frame " << k;
+        const std::string frame = readFile(dir / frameName("f", k));
+        EXPECT_FALSE(frame.empty());
+        EXPECT_TRUE(frame == stepAlone(*s, k, scene, dir)) << "frame " << k;
+    }
 }
 
 TEST(TimeSeriesCli, AColormapIsFixedOverTheUnionOfTheStepsRanges) {
@@ -244,10 +254,11 @@ TEST(TimeSeriesCli, AVideoHasOneFramePerStep) {
     const ugvr::test::TempDir dir;
     const Ran r = ugvr({"render", s->pvd.string(), "--time", "all", "--scene", s->explicitScene.string(), "-o", (dir / "v.mp4").string()}, dir);
     ASSERT_EQ(r.status, 0) << r.err;
-    const std::string probe = "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 " +
-                              quoted((dir / "v.mp4").string()) + " >" + quoted((dir / "probe.txt").string());
-    ASSERT_EQ(std::system(probe.c_str()), 0) << "ffprobe (Debian ffmpeg, scripts/install-deps.sh)";
-    EXPECT_EQ(std::stoi(readFile(dir / "probe.txt")), kSteps);
+    const ugvr::test::ProgramRun probe = ugvr::test::runProgram(
+        "ffprobe", {"-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0", (dir / "v.mp4").string()},
+        dir.path());
+    ASSERT_EQ(probe.status, 0) << "ffprobe (Debian ffmpeg, scripts/install-deps.sh): " << probe.err;
+    EXPECT_EQ(std::stoi(probe.out), kSteps);
 }
 
 // A copy of the series with step 2 truncated.
