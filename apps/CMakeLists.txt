@@ -1,4 +1,4 @@
-add_executable(ugvr ugvr/main.cpp ugvr/render_command.cpp ugvr/render_frame.cpp ugvr/series_render.cpp ugvr/series_range.cpp ugvr/info_command.cpp ugvr/bench_command.cpp ugvr/progress.cpp
+add_executable(ugvr ugvr/main.cpp ugvr/render_command.cpp ugvr/render_frame.cpp ugvr/render_stats.cpp ugvr/series_render.cpp ugvr/series_range.cpp ugvr/info_command.cpp ugvr/bench_command.cpp ugvr/progress.cpp
   ugvr/mpi_render.cpp ugvr/output_files.cpp ugvr/render_args.cpp ugvr/isa_option.cpp ugvr/frame_writer.cpp
   ugvr/annotation_options.cpp ugvr/scene_setup.cpp ugvr/scene_command.cpp ugvr/input_series.cpp
   ugvr/nan_color_option.cpp ugvr/mpi_pieces.cpp ugvr/memory_budget.cpp

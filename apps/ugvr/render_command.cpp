@@ -19,6 +19,7 @@
 #include "progress.h"
 #include "render_args.h"
 #include "render_frame.h"
+#include "render_stats.h"
 #include "series_render.h"
 #include "ugvr/annotate.h"
 #include "scene_setup.h"
@@ -125,22 +126,14 @@ struct RenderedRun {
     [[nodiscard]] double tetsPerSecond() const { return medianFrameMs > 0 ? mesh.tetCount() / (medianFrameMs / 1000.0) : 0; }
 };
 
-void writeRenderStats(const RenderArgs& a, const Scene& scene, const RenderedRun& run, nlohmann::json framesJson) {
+void writeStepStats(const RenderArgs& a, const Scene& scene, const RenderedRun& run, nlohmann::json framesJson) {
     const TetMesh& mesh = run.mesh;
     const Partition& partition = run.partition;
     const RenderOptions& opt = run.opt;
     const Renderer* renderer = run.renderer;
     const SurfaceMesh* surfaces = run.surfaces;
     const PartitionStats& ps = partition.stats();
-    nlohmann::json j = {
-        {"input", a.input},
-        {"scene", a.scene},
-        {"field", scene.field},
-        {"width", scene.width},
-        {"height", scene.height},
-        {"renderer", a.reference ? "reference" : "pipeline"},
-        {"kernels", isaName(activeIsa())},
-        {"processor_features", cpuFeatures()},
+    const nlohmann::json j = {
         {"tets", mesh.tetCount()},
         {"points", mesh.pointCount()},
         {"cells_in", mesh.report.cellsIn},
@@ -152,9 +145,6 @@ void writeRenderStats(const RenderArgs& a, const Scene& scene, const RenderedRun
         {"kd_levels", partition.levels()},
         {"storage_overhead_pct", ps.storageOverheadPct},
         {"vertex_duplication_pct", ps.vertexDuplicationPct},
-        {"projectors", opt.projectors},
-        {"mergers", opt.pipeline.mergers},
-        {"parallelism", opt.imageSpace ? "image" : "object"},
         {"buffer_size", opt.pipeline.bufferSize},
         {"merger_queue_size", opt.pipeline.mergerQueueSize},
         {"pool", opt.pipeline.usePool},
@@ -169,11 +159,9 @@ void writeRenderStats(const RenderArgs& a, const Scene& scene, const RenderedRun
         {"surfaces", surfaces ? surfaces->origin : std::string("none")},
         {"surface_triangles", surfaces ? surfaces->triangleCount() : std::size_t{0}},
         {"surfaces_ms", run.surfacesMs},
-        {"frames", framesJson},
-        {"frame_ms_median", run.medianFrameMs},
         {"tets_per_second", run.tetsPerSecond()},
     };
-    writeTextAtomically(a.stats, j.dump(2) + "\n");
+    writeRenderStats(a, scene, opt, j, std::move(framesJson), run.medianFrameMs);
 }
 
 void printRenderSummary(const RenderArgs& a, const Scene& scene, const RenderedRun& run, const OutputSettings& output) {
@@ -262,7 +250,7 @@ int runRender(const RenderArgs& a) {
     progress.finishBar();
 
     const RenderedRun run{mesh, partition, opt, renderer.get(), surfaces.get(), loadMs, readMs, preprocessMs, surfacesMs, median(frameMs)};
-    if (!a.stats.empty()) writeRenderStats(a, scene, run, std::move(framesJson));
+    if (!a.stats.empty()) writeStepStats(a, scene, run, std::move(framesJson));
     if (!a.quiet) printRenderSummary(a, scene, run, output);
     return 0;
 }

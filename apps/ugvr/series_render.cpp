@@ -15,6 +15,7 @@
 #include "progress.h"
 #include "render_args.h"
 #include "render_frame.h"
+#include "render_stats.h"
 #include "scene_setup.h"
 #include "series_range.h"
 #include "ugvr/camera_path.h"
@@ -238,23 +239,8 @@ int renderTimeSeries(const RenderArgs& a, Scene scene, Annotator& annotator, con
     const double med = median(frames.ms);
     const int frameCount = first.orbit.frames;
     if (!a.stats.empty()) {
-        const nlohmann::json j = {
-            {"input", a.input},
-            {"scene", a.scene},
-            {"field", first.field},
-            {"width", first.width},
-            {"height", first.height},
-            {"renderer", a.reference ? "reference" : "pipeline"},
-            {"kernels", isaName(activeIsa())},
-            {"steps", steps},
-            {"range", a.look.range == "per-step" ? "per-step" : "fixed"},
-            {"projectors", opt.projectors},
-            {"mergers", opt.pipeline.mergers},
-            {"parallelism", opt.imageSpace ? "image" : "object"},
-            {"frames", frames.json},
-            {"frame_ms_median", med},
-        };
-        writeTextAtomically(a.stats, j.dump(2) + "\n");
+        const nlohmann::json series = {{"steps", steps}, {"range", a.look.range == "per-step" ? "per-step" : "fixed"}};
+        writeRenderStats(a, first, opt, series, std::move(frames.json), med);
     }
     if (!a.quiet)
         std::fprintf(output.kind == OutputKind::PngStdout ? stderr : stdout, "ugvr: %s: %zu time steps, %dx%d, %d frame%s, %.1f ms/frame median -> %s\n", a.input.c_str(), steps,

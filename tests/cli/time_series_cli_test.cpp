@@ -143,6 +143,14 @@ TEST(TimeSeriesCli, ExplicitTransferFunctionFramesAreTheStepsOneByOne) {
     const json stats = json::parse(readFile(dir / "stats.json"));
     ASSERT_EQ(stats["frames"].size(), static_cast<std::size_t>(kSteps));
     EXPECT_EQ(stats["steps"], kSteps);
+    // The keys every render writes, as a single step's run writes them (one writer for both).
+    const Ran one = ugvr({"render", (s->dir / "step_0.vtu").string(), "--scene", s->explicitScene.string(), "-o",
+                          (dir / "one.png").string(), "--stats", (dir / "one.json").string()}, dir);
+    ASSERT_EQ(one.status, 0) << one.err;
+    const json single = json::parse(readFile(dir / "one.json"));
+    for (const char* key : {"scene", "field", "width", "height", "renderer", "kernels", "processor_features", "projectors", "mergers", "parallelism"})
+        EXPECT_EQ(stats[key], single[key]) << key;
+    EXPECT_GT(stats["frame_ms_median"].get<double>(), 0.0);
     for (int k = 0; k < kSteps; ++k) {
         EXPECT_EQ(stats["frames"][k]["step"], k);
         EXPECT_DOUBLE_EQ(stats["frames"][k]["time"].get<double>(), 0.5 * k);
