@@ -15,6 +15,7 @@
 #include "progress.h"
 #include "render_args.h"
 #include "render_frame.h"
+#include "render_stats.h"
 #include "scene_setup.h"
 #include "series_range.h"
 #include "ugvr/camera_path.h"
@@ -23,6 +24,7 @@
 #include "ugvr/isa.h"
 #include "ugvr/mesh_io.h"
 #include "ugvr/partition.h"
+#include "ugvr/series_reader.h"
 #include "ugvr/time_series.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
@@ -57,6 +59,13 @@ struct StepLoader {
     Scene before;  // sceneBeforeMesh's scene
     std::optional<FieldRange> range;
     const TransferFunctionSpec* fixedTf = nullptr;  // the first step's, when the range is fixed
+    SeriesReader* reader = nullptr;  // the steps in turn: on the look-ahead thread after step 0, one load at a time
+
+    // The arrays a step on the kept geometry is read for: the field, by its name (none settled: all arrays).
+    std::vector<std::string> fieldArrays(const Scene& scene) const {
+        const std::string& field = given.scene.empty() ? later.field : scene.field;
+        return field.empty() ? std::vector<std::string>{} : std::vector<std::string>{field};
+    }
 
     // Step k; `previous`, the geometry the step before it is rendered on (read only here: it renders meanwhile):
     // kept when step k has the same points and cells, so that only the field is read out of the grid.
@@ -64,8 +73,10 @@ struct StepLoader {
         const auto t0 = Clock::now();
         auto step = std::make_unique<LoadedStep>();
         step->scene = before;
-        RawGrid grid = readTimeStep(series, k, stepReadOptions(given.in));
-        if (previous && sameGeometry(grid, previous->grid)) {
+        SeriesReader::Step read = reader->read(k, previous ? fieldArrays(step->scene) : std::vector<std::string>{});
+        RawGrid& grid = read.grid;
+        if (read.geometryAsBefore) takeGeometry(grid, previous->grid);
+        if (previous && (read.geometryAsBefore || sameGeometry(grid, previous->grid))) {
             step->field = meshField(previous->mesh, grid, meshFieldSelection(later, grid, step->scene));
         } else {
             auto g = std::make_unique<Geometry>();
@@ -187,7 +198,8 @@ int renderTimeSeries(const RenderArgs& a, Scene scene, Annotator& annotator, con
     const std::size_t steps = series.steps.size();
     setSeriesFrameCount(a, scene, steps);
 
-    StepLoader loader{a, a, series, scene, std::nullopt, nullptr};
+    SeriesReader reader(series, stepReadOptions(a.in));
+    StepLoader loader{a, a, series, scene, std::nullopt, nullptr, &reader};
     if (needsSeriesRange(a, scene, series)) {
         progress.phase("reading the range of " + std::to_string(steps) + " steps");
         loader.range = seriesFieldRange(a, series, a.scene.empty() ? a.field : scene.field, scene.component);
@@ -216,23 +228,8 @@ int renderTimeSeries(const RenderArgs& a, Scene scene, Annotator& annotator, con
     const double med = median(frames.ms);
     const int frameCount = first.orbit.frames;
     if (!a.stats.empty()) {
-        const nlohmann::json j = {
-            {"input", a.input},
-            {"scene", a.scene},
-            {"field", first.field},
-            {"width", first.width},
-            {"height", first.height},
-            {"renderer", a.reference ? "reference" : "pipeline"},
-            {"kernels", isaName(activeIsa())},
-            {"steps", steps},
-            {"range", a.look.range == "per-step" ? "per-step" : "fixed"},
-            {"projectors", opt.projectors},
-            {"mergers", opt.pipeline.mergers},
-            {"parallelism", opt.imageSpace ? "image" : "object"},
-            {"frames", frames.json},
-            {"frame_ms_median", med},
-        };
-        writeTextAtomically(a.stats, j.dump(2) + "\n");
+        const nlohmann::json series = {{"steps", steps}, {"range", a.look.range == "per-step" ? "per-step" : "fixed"}};
+        writeRenderStats(a, first, opt, series, std::move(frames.json), med);
     }
     if (!a.quiet)
         std::fprintf(output.kind == OutputKind::PngStdout ? stderr : stdout, "ugvr: %s: %zu time steps, %dx%d, %d frame%s, %.1f ms/frame median -> %s\n", a.input.c_str(), steps,
