@@ -17,9 +17,11 @@ using detail::PieceCoefficients;
 
 // Which of a group of segments the vector kernel could not do: `general` marks those for the one-by-one
 // integrator, quadrature[q] those among them that the quadrature kernel can do (one piece, thick, below
-// kQuadPiece, with 1 << q panels).
+// kQuadPiece, with 1 << q panels), crossing those among them that cross a breakpoint (for the crossing pass,
+// integrateAcrossEight or integrateAcrossSixteen, before the one-by-one integrator).
 struct LaneMasks {
     unsigned general, quadrature[3];
+    unsigned crossing = 0;
 };
 
 // Lanes of one register with the scalar operators (no fused multiply-add), so that psiTermsThinOf, the
@@ -189,7 +191,7 @@ inline LaneMasks laneMasksOf(__m256d a, __m256d b, __m256d length, unsigned cros
     const unsigned general = crossing | thick | empty;
     const unsigned quadrature = thick & ~(crossing | empty) & below(kQuadPiece);
     const unsigned onePanel = below(kOnePanelBelow), twoPanels = below(kTwoPanelsBelow);  // quadraturePanels
-    return {general, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
+    return {general, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}, crossing};
 }
 
 // integrateEightWith's arithmetic on four segments: with the piece hint holding all four, each coefficient is
@@ -295,7 +297,8 @@ inline Double4Pair operator*(Double4Pair a, Double4Pair b) { return {_mm256_mul_
 inline LaneMasks pairedMasks(const LaneMasks& lo, const LaneMasks& hi) {
     return {lo.general | hi.general << 4,
             {lo.quadrature[0] | hi.quadrature[0] << 4, lo.quadrature[1] | hi.quadrature[1] << 4,
-             lo.quadrature[2] | hi.quadrature[2] << 4}};
+             lo.quadrature[2] | hi.quadrature[2] << 4},
+            lo.crossing | hi.crossing << 4};
 }
 
 // Eight segments all in piece `piece`, of varying extinction: integrateFourWith<0>'s arithmetic in that case
@@ -404,8 +407,9 @@ inline __m256i pieceOfEight(const PieceCoefficients& tables, __m256 s) {
 // Eight segments, lane j within piece k[j], in single precision: integratePlateauOf on the plateau lanes,
 // integrateRampOf on the others, each with its piece's numbers (looked up), into c. Returns the lanes thin in
 // float (onThinPlateau, onThinRamp): the ones whose result stands.
-inline unsigned integrateThinEight(const PieceCoefficients& tables, __m256i k, Float8 s0, Float8 s1, Float8 length,
-                                   PlateauResult<Float8>& c) {
+// (Always inlined: out of line its eight-lane arguments go through memory.)
+[[gnu::always_inline]] inline unsigned integrateThinEight(const PieceCoefficients& tables, __m256i k, Float8 s0, Float8 s1,
+                                                          Float8 length, PlateauResult<Float8>& c) {
     const unsigned constant =
         static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_sub_epi32(_mm256_setzero_si256(), pieceLookup8(tables.constantExtinction, k)))));
     Float8 f[8];
@@ -439,6 +443,43 @@ inline unsigned integrateThinEight(const PieceCoefficients& tables, __m256i k, F
     }
     return thin;
 }
+#if !UGVR_INTEGRATE_AVX512
+// integrateAcrossPlateaus on eight segments at once (AVX2), each given by its record's index, into result: the same
+// expressions lane by lane (each part through integrateThinEight, as integrateAcrossSixteen's through
+// integrateThinSixteen), the same bits. Returns the lanes it could not do (not one breakpoint crossed, or a part
+// not thin in float), which the caller does one by one.
+inline unsigned integrateAcrossEight(const PieceCoefficients& tables, const RaySegment* seg, const std::uint32_t* index,
+                                     Rgba* result) {
+    constexpr int kFloats = sizeof(RaySegment) / sizeof(float);
+    const __m256i at = _mm256_mullo_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), _mm256_set1_epi32(kFloats));
+    const float* base = reinterpret_cast<const float*>(seg);
+    auto gather = [&](int field) { return gatherAvx2<kBatch * kFloats>(base, _mm256_add_epi32(at, _mm256_set1_epi32(field)), allLanesPs()); };
+    const Float8 sf = gather(3), sb = gather(4), length = gather(2) - gather(1);
+    const __m256i kf = pieceOfEight(tables, sf.v), kb = pieceOfEight(tables, sb.v);
+    const __m256i kd = _mm256_sub_epi32(kf, kb);
+    const unsigned adjacent = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(
+        _mm256_or_si256(_mm256_cmpeq_epi32(kd, _mm256_set1_epi32(1)), _mm256_cmpeq_epi32(kd, _mm256_set1_epi32(-1))))));
+    const Float8 split = pieceLookup8(tables.breakpointFloat, _mm256_min_epi32(kf, kb));
+    const Float8 front = length * Float8(_mm256_div_ps(magnitude(split - sf).v, magnitude(sb - sf).v));
+    const Float8 back = length - front;
+    PlateauResult<Float8> c0, c1;
+    const unsigned thinF = integrateThinEight(tables, kf, sf, split, front, c0);
+    const unsigned thinB = integrateThinEight(tables, kb, split, sb, back, c1);
+    auto constantOf = [&](__m256i k) {
+        return static_cast<unsigned>(_mm256_movemask_ps(
+            _mm256_castsi256_ps(_mm256_sub_epi32(_mm256_setzero_si256(), pieceLookup8(tables.constantExtinction, k)))));
+    };
+    // Both plateaus: thin for the larger extinction over the whole length (onThinPlateau); else each part's own.
+    const unsigned bothPlateaus = constantOf(kf) & constantOf(kb);
+    unsigned plateauThin = 0;
+    if (bothPlateaus)
+        plateauThin = thinLanes(_mm256_max_ps(pieceLookup8(tables.plateauField[0], kf), pieceLookup8(tables.plateauField[0], kb)), length);
+    const unsigned done = adjacent & ((bothPlateaus & plateauThin) | (~bothPlateaus & thinF & thinB));
+    const Float8 t = Float8(1.0f) - c0.a;
+    storeEight(PlateauResult<Float8>{c0.r + t * c1.r, c0.g + t * c1.g, c0.b + t * c1.b, c0.a + t * c1.a}, result);
+    return ~done & 255u;
+}
+#endif
 #if UGVR_INTEGRATE_AVX512
 // integrateFourWith<0> on eight segments at once (AVX-512): the same expressions lane by lane, each lane's piece
 // counted and its numbers looked up as there (pieceLookup), so the same bits; the hint follows lane 7's piece, as
@@ -491,7 +532,8 @@ inline LaneMasks integrateEightWith(const PieceCoefficients& tables, const doubl
     const unsigned empty = laneBits(_mm512_cmp_pd_mask(length.v, zero, _CMP_NGT_UQ));
     const unsigned quadrature = thick & ~(crossing | empty) & below(kQuadPiece);
     const unsigned onePanel = below(kOnePanelBelow), twoPanels = below(kTwoPanelsBelow);
-    LaneMasks masks{crossing | thick | empty, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels}};
+    LaneMasks masks{crossing | thick | empty, {quadrature & onePanel, quadrature & twoPanels & ~onePanel, quadrature & ~twoPanels},
+                    crossing};
     // Lanes on a thin plateau take the single-precision formula (integratePlateauOf), as in integrateFourWith.
     const unsigned constant = laneBits(_mm512_cmp_pd_mask(dtau.v, zero, _CMP_EQ_OQ)) & ~crossing;
     if (constant) {
@@ -522,8 +564,9 @@ inline LaneMasks integrateEightWith(const PieceCoefficients& tables, const doubl
 
 // Eight segments: where all lie on the hint's plateau, integrateEightPlateau. Else each lane's piece is counted and
 // every lane within one piece and thin in float takes the float result (integrateThinEight, plateau or ramp: the
-// one-by-one integrator's choice); where that is all eight the group is done (plateaus next to each other differ
-// in colour only, and a ramp's segments are nearly all thin), else the double kernels do it and those lanes keep
+// one-by-one integrator's choice); where that is all eight, but for lanes across a breakpoint (left to the crossing
+// pass) and lanes of no length, the group is done (plateaus next to each other differ in colour only, and a ramp's
+// segments are nearly all thin), else the double kernels do it and those lanes keep
 // the float result: with AVX-512 integrateEightWith, else both groups of four at once where all lie in the hint's
 // piece, integrateFourWith on each in turn otherwise.
 inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const double* s0, const double* s1,
@@ -540,11 +583,22 @@ inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const doubl
     const __m256i k0 = pieceOfEight(tables, s0f);
     const unsigned inPiece = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(k0, pieceOfEight(tables, s1f)))));
     PlateauResult<Float8> c;
-    const unsigned thin = integrateThinEight(tables, k0, s0f, s1f, narrowEight(length), c) & inPiece;
-    if (thin == 255u) {
+    const Float8 length32 = narrowEight(length);
+    const unsigned thin = integrateThinEight(tables, k0, s0f, s1f, length32, c) & inPiece;
+    // Where the others all cross a breakpoint (the crossing pass takes them) or have no length (nothing), the group
+    // is done without the double kernels.
+    const __m256 empty = _mm256_cmp_ps(length32.v, _mm256_setzero_ps(), _CMP_NGT_UQ);
+    const unsigned emptyLanes = static_cast<unsigned>(_mm256_movemask_ps(empty));
+    const unsigned crossing = ~(inPiece | emptyLanes) & 255u;
+    if ((thin | crossing | emptyLanes) == 255u) {
+        if (emptyLanes) {  // (never thin: that needs some length)
+            const __m256 zero = _mm256_setzero_ps();
+            c = PlateauResult<Float8>{_mm256_blendv_ps(c.r.v, zero, empty), _mm256_blendv_ps(c.g.v, zero, empty),
+                                      _mm256_blendv_ps(c.b.v, zero, empty), _mm256_blendv_ps(c.a.v, zero, empty)};
+        }
         storeEight(c, out);
         hint = _mm256_extract_epi32(k0, 7);
-        return {0, {0, 0, 0}};
+        return {crossing, {0, 0, 0}, crossing};
     }
 #if UGVR_INTEGRATE_AVX512
     LaneMasks m = integrateEightWith(tables, s0, s1, length, out, hint);
@@ -823,11 +877,12 @@ inline unsigned integrateAcrossSixteen(const PieceCoefficients& tables, const Ra
 
 // One batch through a vector kernel of `Lanes` lanes: group(i, out) integrates segments i .. i + Lanes into out and
 // says which it could not do; the thick ones in one piece go to a second pass, quadrature<Panels>(index, count)
-// over up to Lanes of their indices, one list per panel count; the rest are redone one by one. done(i): group i is
-// done already (a pass before this one), not asked.
-template <std::size_t Lanes, class Group, class Quadrature, class Done>
+// over up to Lanes of their indices, one list per panel count; those across a breakpoint to across(index), the
+// caller's crossing pass after this; the rest are redone one by one. done(i): group i is done already (a pass
+// before this one), not asked.
+template <std::size_t Lanes, class Group, class Quadrature, class Across, class Done>
 void integrateBatchLanes(const TransferFunction& tf, double* s0, double* s1, double* length, std::size_t n, Rgba* o,
-                         int& piece, Group group, Quadrature quadratureOf, Done done) {
+                         int& piece, Group group, Quadrature quadratureOf, Across across, Done done) {
     std::uint32_t quadrature[3][kBatch];  // thick segments in one piece by panel count, for the second pass
     std::size_t quadratureCount[3] = {0, 0, 0};
     for (std::size_t i = 0; i < n; i += Lanes) {
@@ -841,6 +896,7 @@ void integrateBatchLanes(const TransferFunction& tf, double* s0, double* s1, dou
             m = group(i, rest);
             const unsigned real = (1u << (n - i)) - 1;
             m.general &= real;
+            m.crossing &= real;
             for (unsigned& q : m.quadrature) q &= real;
             std::copy(rest, rest + (n - i), o + i);
         }
@@ -848,7 +904,9 @@ void integrateBatchLanes(const TransferFunction& tf, double* s0, double* s1, dou
         for (int p = 0; p < 3; ++p)
             for (unsigned q = m.quadrature[p]; q; q &= q - 1)
                 quadrature[p][quadratureCount[p]++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(q)));
-        for (unsigned g = m.general & ~(m.quadrature[0] | m.quadrature[1] | m.quadrature[2]); g; g &= g - 1) {
+        for (unsigned c = m.general & m.crossing; c; c &= c - 1)
+            across(static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(c))));
+        for (unsigned g = m.general & ~(m.quadrature[0] | m.quadrature[1] | m.quadrature[2] | m.crossing); g; g &= g - 1) {
             const std::size_t j = i + static_cast<std::size_t>(__builtin_ctz(g));
             o[j] = integrateSegment(tf, s0[j], s1[j], length[j], piece);
         }
@@ -883,10 +941,11 @@ void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction&
         crossingOf[i / 8] = static_cast<std::uint8_t>(crossing);
         crossingOf[i / 8 + 1] = static_cast<std::uint8_t>(crossing >> 8);
     }
-    // Segments across a breakpoint that the sixteen-record path left, for integrateAcrossSixteen after the batch.
+#endif
+    // Segments across a breakpoint, for the crossing pass after the batch (integrateAcrossSixteen or
+    // integrateAcrossEight), padded to its lanes.
     std::uint32_t across[kBatch + 16];
     std::size_t acrossCount = 0;
-#endif
     integrateBatchLanes<8>(
         tf, s0, s1, length, n, o, piece,
         [&](std::size_t i, Rgba* out) {
@@ -917,6 +976,7 @@ void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction&
                 integrateFourQuadrature<Panels>(tables, s0, s1, length, index + q, std::min<std::size_t>(4, count - q),
                                                 o, hint);
         },
+        [&](std::uint32_t index) { across[acrossCount++] = index; },
         [&](std::size_t i) {
 #if UGVR_INTEGRATE_AVX512
             return i < sixteens && leftOf[i / 8] == 0;
@@ -932,6 +992,19 @@ void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction&
         for (std::size_t j = count; j < 16; ++j) across[q + j] = across[q];
         Rgba result[16];
         const unsigned left = integrateAcrossSixteen(tables, seg, across + q, result);
+        for (std::size_t j = 0; j < count; ++j) {
+            const std::uint32_t g = across[q + j];
+            o[g] = (left >> j) & 1u ? integrateSegment(tf, seg[g].scalarIn, seg[g].scalarOut, seg[g].depthOut - seg[g].depthIn, piece)
+                                    : result[j];
+        }
+    }
+#else
+    // The crossing pass, eight at a time (the last eight padded with its first), the lanes it cannot do one by one.
+    for (std::size_t q = 0; q < acrossCount; q += 8) {
+        const std::size_t count = std::min<std::size_t>(8, acrossCount - q);
+        for (std::size_t j = count; j < 8; ++j) across[q + j] = across[q];
+        Rgba result[8];
+        const unsigned left = integrateAcrossEight(tables, seg, across + q, result);
         for (std::size_t j = 0; j < count; ++j) {
             const std::uint32_t g = across[q + j];
             o[g] = (left >> j) & 1u ? integrateSegment(tf, seg[g].scalarIn, seg[g].scalarOut, seg[g].depthOut - seg[g].depthIn, piece)

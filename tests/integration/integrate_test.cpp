@@ -486,6 +486,23 @@ TEST(IntegrateSegment, BatchedGivesTheSameBitsAsOneByOne) {
                     }
             }
         }
+        // Runs of thin segments across one breakpoint, both ways, and across two, mixed with ones in a piece and thick
+        // ones: the crossing pass (integrateAcrossEight, integrateAcrossSixteen) and its lanes left one by one.
+        for (int k = 0; k < tf.breakpointCount(); ++k) {
+            const double bp = tf.breakpoint(k);
+            const double left = k > 0 ? tf.breakpoint(k - 1) : bp - 1.0;
+            const double right = k + 1 < tf.breakpointCount() ? tf.breakpoint(k + 1) : bp + 1.0;
+            for (int i = 0; i < 48; ++i) {
+                const double u = 0.05 + 0.9 * uniform(), v = 0.05 + 0.9 * uniform();
+                float s0 = static_cast<float>(left + (bp - left) * u), s1 = static_cast<float>(bp + (right - bp) * v);
+                if (i % 2) std::swap(s0, s1);
+                if (i % 11 == 0 && k + 1 < tf.breakpointCount()) s1 = static_cast<float>(tf.breakpoint(k + 1) + 0.01);
+                if (i % 13 == 0) s1 = s0;
+                const float in = static_cast<float>(uniform());
+                const float length = i % 17 == 0 ? 0.7f : (i % 5 == 0 ? 1e-2f : 1e-4f);
+                segments.push_back({0, in, in + length, s0, s1});
+            }
+        }
         // Every kernel the processor can run, through the dispatch table.
         std::vector<std::pair<Isa, std::vector<Rgba>>> batched;
         for (const Isa kernel : supportedIsas()) {
