@@ -580,8 +580,13 @@ inline LaneMasks integrateEightAvx2(const PieceCoefficients& tables, const doubl
     const bool inHintPiece = laneMask(_mm256_and_pd(inHint(s0), inHint(s1))) == 15;
     if (inHintPiece && tables.coefficient[2][hint] == 0) return integrateEightPlateau(tables, hint, s0, s1, length, out);
     const __m256 s0f = narrowEight(s0), s1f = narrowEight(s1);
-    const __m256i k0 = pieceOfEight(tables, s0f);
-    const unsigned inPiece = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(k0, pieceOfEight(tables, s1f)))));
+    // Each lane's piece: the hint's where all eight lie in it (a ramp's runs), else counted.
+    __m256i k0 = _mm256_set1_epi32(hint);
+    unsigned inPiece = 255u;
+    if (!inHintPiece) {
+        k0 = pieceOfEight(tables, s0f);
+        inPiece = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(k0, pieceOfEight(tables, s1f)))));
+    }
     PlateauResult<Float8> c;
     const Float8 length32 = narrowEight(length);
     const unsigned thin = integrateThinEight(tables, k0, s0f, s1f, length32, c) & inPiece;
