@@ -927,7 +927,8 @@ void integrateBatchLanes(const TransferFunction& tf, double* s0, double* s1, dou
 
 // One batch, eight segments at a time: from the records where all eight are thin on the hint's plateau
 // (integratePlateauRecords), else unpacked into the arrays (unpackEightAvx2) for integrateEightAvx2; the
-// quadrature pass four at a time. The last, partial group is in the arrays already.
+// quadrature pass four at a time; then the crossing pass over the segments across a breakpoint, from their
+// records. The last, partial group is in the arrays already.
 void integrateBatchAvx2(const PieceCoefficients& tables, const TransferFunction& tf, const RaySegment* seg,
                         double* s0, double* s1, double* length, std::size_t n, Rgba* o, int& piece) {
     int hint = std::clamp(piece, 0, tables.breakpoints);  // the vector path's piece hint
