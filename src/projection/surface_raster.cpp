@@ -98,13 +98,15 @@ void SurfaceRaster::collectChunk(const ProjectionSetup& setup, std::size_t k) {
         // Pixel bounds: the projected vertices' box (most triangles of a distant view cover no pixel centre: the
         // common path), the whole image for a triangle through the eye's plane (a point behind it has bounds that
         // span everything; the edge tests decide).
+        // The rows first, and out where they hold no pixel centre (boxOfVertices' order).
         const auto& id = sorted_[t];
         const PixelBounds &a = bounds[id[0]], &b = bounds[id[1]], &d = bounds[id[2]];
+        const std::int32_t r0 = std::max(0, std::min(std::min(a.rowLo, b.rowLo), d.rowLo));
+        const std::int32_t r1 = std::min(view.height - 1, std::max(std::max(a.rowHi, b.rowHi), d.rowHi));
+        if (r0 > r1) continue;
         const Candidate c{static_cast<std::int32_t>(t), std::max(0, std::min(std::min(a.colLo, b.colLo), d.colLo)),
-                          std::min(view.width - 1, std::max(std::max(a.colHi, b.colHi), d.colHi)),
-                          std::max(0, std::min(std::min(a.rowLo, b.rowLo), d.rowLo)),
-                          std::min(view.height - 1, std::max(std::max(a.rowHi, b.rowHi), d.rowHi))};
-        if (c.c0 > c.c1 || c.r0 > c.r1) continue;
+                          std::min(view.width - 1, std::max(std::max(a.colHi, b.colHi), d.colHi)), r0, r1};
+        if (c.c0 > c.c1) continue;
         if (front_[id[0]] + front_[id[1]] + front_[id[2]] == 0) continue;  // wholly behind the eye
         if (view.parallel && std::max({depth_[id[0]], depth_[id[1]], depth_[id[2]]}) <= 0) continue;
         list.push_back(c);

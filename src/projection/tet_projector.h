@@ -24,6 +24,7 @@
 
 #include "ugvr/isa.h"
 #include "partition/cell_blocks.h"
+#include "projection/occlusion_tiles.h"
 #include "projection/ray_segment.h"
 #include "ugvr/view.h"
 
@@ -79,7 +80,7 @@ struct PixelWindow {
 // the window of pixels where anything can be opaque now (a tetrahedron whose box is not inside it cannot be
 // hidden, and is not tested), and, kept by the projector, whether the segments in the sink's buffer come from a
 // tetrahedron whose box meets that window (only those can reach an opaque depth, so only such a buffer needs the
-// merger's test against them).
+// merger's test against them). A window that is not empty means that the sink's mayHide() is true.
 struct OcclusionHint {
     PixelWindow occludable{1, 0, 1, 0};  // empty
     // Within the window nothing is opaque nearer than `nearestOpaque` (0: anything may be), and a segment's depth
@@ -89,6 +90,10 @@ struct OcclusionHint {
     // any pixel opaque).
     float nearestOpaque = 0;
     double farScale = 1;
+    // The surfaces' depths (null: none): where nearestOpaque > 0 (only the surfaces are opaque) they alone decide
+    // whether a tetrahedron is hidden; from then on (the volume opaque somewhere) what they hide stays hidden, and
+    // the sink's hidden() decides the rest.
+    const OcclusionTiles* tiles = nullptr;
     bool tetMeets = false;     // the tetrahedron being projected
     bool bufferMeets = false;  // any since the sink last took its buffer
 };

@@ -122,21 +122,30 @@ struct TetSetup {
 // nearest vertex's view depth times the smallest such factor over the box (at the box's point nearest the image
 // centre) bounds them from below (less kDepthBoundMargin). A sink's OcclusionHint learns here whether the
 // tetrahedron can reach an opaque depth: its box meets the window where pixels can be opaque and, wholly in front
-// of the eye, it does not lie wholly before the window's nearest opaque depth.
+// of the eye, it does not lie wholly before the window's nearest opaque depth, nor, while only surfaces are
+// opaque, before every surface over its box. Then the surfaces' depths (OcclusionTiles) decide whether it is
+// hidden, without a call to the sink.
 [[gnu::always_inline]] inline bool hiddenBehindOpaque(const ProjectionInputs& in, const TetSetup& tet, const SinkRef& sink) {
     const std::uint32_t* vi = tet.vi;
-    if (OcclusionHint* hint = sink.occlusionHint()) {
+    OcclusionHint* hint = sink.occlusionHint();
+    if (hint) {
         const PixelWindow& w = hint->occludable;
         bool meets = tet.r0 <= w.row1 && tet.r1 >= w.row0 && tet.c0 <= w.col1 && tet.c1 >= w.col0;
         if (meets && tet.inFront == 4 && hint->nearestOpaque > 0) {
             const double zmax = std::max(std::max(in.depth[vi[0]], in.depth[vi[1]]), std::max(in.depth[vi[2]], in.depth[vi[3]]));
-            meets = !(zmax * hint->farScale < hint->nearestOpaque);
+            const double zfar = zmax * hint->farScale;
+            meets = !(zfar < hint->nearestOpaque);
+            if (meets && hint->tiles) {  // only surfaces opaque: their depths over the box (its first pixel inline)
+                const int r0 = std::max(tet.r0, w.row0), c0 = std::max(tet.c0, w.col0);
+                meets = !(zfar < hint->tiles->depthAt(r0, c0)) ||
+                        hint->tiles->anyAtOrBefore(r0, std::min(tet.r1, w.row1), c0, std::min(tet.c1, w.col1), zfar);
+            }
         }
         hint->tetMeets = meets;
         hint->bufferMeets |= meets;
         if (!meets || !(tet.r0 >= w.row0 && tet.r1 <= w.row1 && tet.c0 >= w.col0 && tet.c1 <= w.col1)) return false;
     }
-    if (tet.inFront != 4 || !sink.mayHide()) return false;
+    if (tet.inFront != 4 || (!hint && !sink.mayHide())) return false;  // (a box inside the hint's window: it may)
     const double zmin = std::min(std::min(in.depth[vi[0]], in.depth[vi[1]]), std::min(in.depth[vi[2]], in.depth[vi[3]]));
     double scale = 1;
     if (!in.parallel) {
@@ -147,7 +156,14 @@ struct TetSetup {
         scale = std::sqrt(1 + x * x + y * y);
     }
     const float bound = static_cast<float>(std::max(0.0, zmin * scale * (1 - kDepthBoundMargin)));
-    if (const OcclusionHint* hint = sink.occlusionHint(); hint && bound < hint->nearestOpaque) return false;
+    if (hint) {
+        if (bound < hint->nearestOpaque) return false;
+        if (hint->tiles) {
+            if (hint->tiles->depthAt(tet.r0, tet.c0) <= bound && hint->tiles->hide(tet.r0, tet.r1, tet.c0, tet.c1, bound))
+                return true;
+            if (hint->nearestOpaque > 0) return false;  // only the surfaces are opaque, and they leave a pixel open
+        }
+    }
     return sink.hidden(tet.r0, tet.r1, tet.c0, tet.c1, bound);
 }
 

@@ -312,7 +312,7 @@ void ImageSpaceBands::projectBand(Worker& me, int band) {
     if (SurfaceRaster* raster = surfaceRaster()) {
         const auto tSurfaces = Clock::now();
         surfaceRows_[band] = raster->renderRows(setup_, surfaceImage(), row0, row1);
-        seedSurfaces(merger, row0, row1, surfaceRows_[band], sink.hint);
+        seedSurfaces(merger, row0, row1, surfaceRows_[band], sink.hint, me.tiles);
         me.surfaceMs += msSince(tSurfaces);
     }
     me.projector.window = PixelWindow{row0, row1, 0, view.width - 1};
@@ -349,6 +349,10 @@ void ImageSpaceBands::projectBlockInBand(Worker& me, BandSink& sink, int b, cons
     // merger's batches short.)
     const int blockRow0 = std::max(row0, f.row0), blockRow1 = std::min(row1, f.row1);
     if (!run && sink.mayHide() && sink.mayHideWindow(blockRow0, blockRow1, f.col0, f.col1)) {
+        if (sink.hint.tiles && sink.hint.tiles->hide(blockRow0, blockRow1, f.col0, f.col1, blockNearDepth_[b])) {
+            ++me.stats.blocksOccluded;  // behind the surfaces
+            return;
+        }
         sink.flush();  // so that the merger's state is current
         if (sink.hidden(blockRow0, blockRow1, f.col0, f.col1, blockNearDepth_[b])) {
             ++me.stats.blocksOccluded;

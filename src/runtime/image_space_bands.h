@@ -27,6 +27,7 @@ private:
         std::vector<OrderChunk> chunks;
         ProjectedVertices vertices;  // the block being projected in parts
         std::vector<RaySegment> buffer;
+        OcclusionTiles tiles;  // the surfaces' depths over the band being projected
         WorkerStats stats;
         double surfaceMs = 0;  // this frame's time on the surfaces
     };

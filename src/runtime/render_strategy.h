@@ -71,8 +71,9 @@ protected:
     std::vector<SurfaceRows> surfaceRows_;
     // Every pixel of an image band's merger whose ray meets a surface: the band is rows [row0, row1], its local
     // pixels row by row, `found` its rows' surface pixels (SurfaceRaster::renderRows). Sets `hint`'s window and
-    // depth bounds to them (tet_projector.h).
-    void seedSurfaces(IntervalMerger& merger, int row0, int row1, const SurfaceRows& found, OcclusionHint& hint) const {
+    // depth bounds to them (tet_projector.h), its tiles built in `tiles`.
+    void seedSurfaces(IntervalMerger& merger, int row0, int row1, const SurfaceRows& found, OcclusionHint& hint,
+                      OcclusionTiles& tiles) const {
         if (!surfaceRaster_) return;
         const SurfaceImage& s = surfaceImage_;
         const bool parallel = setup_.view->parallel;
@@ -89,6 +90,8 @@ protected:
         hint.occludable = PixelWindow{std::max(row0, found.row0), std::min(row1, found.row1), found.col0, found.col1};
         hint.nearestOpaque = nearest;
         hint.farScale = double(farScale) * (1 + kDepthBoundMargin);
+        tiles.build(row0, row1, s.width, s.depth.data(), found.row0, found.row1, found.col0, found.col1);
+        hint.tiles = &tiles;
     }
 
     // The k-th block in this frame's queue order.
