@@ -17,6 +17,7 @@ target_sources(ugvr_core PRIVATE
   msh_reader.cpp
   netcdf_declared_size.cpp
   obj_reader.cpp
+  piece_slices.cpp
   pvtu_reader.cpp
   read_grid.cpp
   read_surface.cpp

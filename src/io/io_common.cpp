@@ -265,31 +265,47 @@ std::string formatNumber(double v) {
 }
 
 void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where) {
-    const std::string& file = grid.source;
     const std::size_t cells = grid.types.size();
     const auto& off = grid.offsets;
-    const auto& conn = grid.connectivity;
     if (off.size() != cells + 1) {
-        throw errorAt(file, where.offsets(off.empty() ? 0 : off.size() - 1),
+        throw errorAt(grid.source, where.offsets(off.empty() ? 0 : off.size() - 1),
                       "the offsets array has " + withCommas(off.empty() ? 0 : off.size() - 1) + " entries, expected " +
                           withCommas(cells) + " (one per cell)");
     }
+    checkCellSlice(grid.source, {grid.types, off[0], std::span(off).subspan(1), grid.connectivity, 0}, pointCount, where);
+}
+
+namespace {
+
+// v - base as the file held it (the slices add their bases with wrap-around, so that no hostile value overflows).
+inline std::int64_t lessBase(std::int64_t v, std::int64_t base) {
+    return static_cast<std::int64_t>(static_cast<std::uint64_t>(v) - static_cast<std::uint64_t>(base));
+}
+
+} // namespace
+
+void checkCellSlice(const std::string& file, const CellSlice& s, std::size_t pointCount, const CellLocators& where) {
+    const std::size_t cells = s.types.size();
+    const std::int64_t* ends = s.ends.data();
+    const auto& conn = s.connectivity;
+    // off(i): the file's offset value i (i = 0: the cells' start), as the checks of a single file see it.
+    auto off = [&](std::size_t i) { return i == 0 ? 0 : lessBase(ends[i - 1], s.start); };
     // The checks run without branches over every cell first (a table of the 256 type ids, no early exit: the
     // loops vectorize); the first bad cell is looked for, and reported, only when one is there.
-    bool decreasing = false;
-    for (std::size_t i = 1; i <= cells; ++i) decreasing |= off[i] < off[i - 1];
+    bool decreasing = cells > 0 && off(1) < 0;
+    for (std::size_t c = 1; c < cells; ++c) decreasing |= lessBase(ends[c], s.start) < lessBase(ends[c - 1], s.start);
     if (decreasing) {
         for (std::size_t i = 1; i <= cells; ++i) {
-            if (off[i] < off[i - 1]) {
+            if (off(i) < off(i - 1)) {
                 throw errorAt(file, where.offsets(i),
-                              "offsets decrease at cell " + std::to_string(i - 1) + " (" + std::to_string(off[i - 1]) +
-                                  " then " + std::to_string(off[i]) + "): expected non-decreasing offsets");
+                              "offsets decrease at cell " + std::to_string(i - 1) + " (" + std::to_string(off(i - 1)) +
+                                  " then " + std::to_string(off(i)) + "): expected non-decreasing offsets");
             }
         }
     }
-    if (static_cast<std::uint64_t>(off[cells]) != conn.size()) {
+    if (static_cast<std::uint64_t>(off(cells)) != conn.size()) {
         throw errorAt(file, where.offsets(cells),
-                      "the offsets end at " + std::to_string(off[cells]) + " but the connectivity has " +
+                      "the offsets end at " + std::to_string(off(cells)) + " but the connectivity has " +
                           std::to_string(conn.size()) + " entries");
     }
     // Vertex counts a type allows, [least, most]; an undefined type allows none.
@@ -299,21 +315,21 @@ void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellL
         least[t] = !info.defined ? 1 : info.fixedVertices >= 0 ? info.fixedVertices : info.minVertices;
         most[t] = !info.defined ? 0 : info.fixedVertices >= 0 ? info.fixedVertices : INT64_MAX;
     }
-    bool badCell = false;
-    for (std::size_t c = 0; c < cells; ++c) {
-        const std::int64_t n = off[c + 1] - off[c];
-        const std::uint8_t type = grid.types[c];
+    bool badCell = cells > 0 && (off(1) < least[s.types[0]]) | (off(1) > most[s.types[0]]);
+    for (std::size_t c = 1; c < cells; ++c) {
+        const std::int64_t n = ends[c] - ends[c - 1];  // non-decreasing: no overflow
+        const std::uint8_t type = s.types[c];
         badCell |= (n < least[type]) | (n > most[type]);
     }
     for (std::size_t c = 0; badCell && c < cells; ++c) {
-        const int type = grid.types[c];
+        const int type = s.types[c];
         const auto info = detail::cellTypeInfo(type);
         if (!info.defined) {
             throw errorAt(file, where.types(c),
                           "cell " + std::to_string(c) + " has cell type " + std::to_string(type) +
                               ", which is not a VTK cell type (see vtkCellType.h)");
         }
-        const std::int64_t n = off[c + 1] - off[c];
+        const std::int64_t n = off(c + 1) - off(c);
         if (info.fixedVertices >= 0 ? n != info.fixedVertices : n < info.minVertices) {
             throw errorAt(file, where.offsets(c + 1),
                           "cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " + std::to_string(n) +
@@ -321,45 +337,41 @@ void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellL
                               std::to_string(info.fixedVertices >= 0 ? info.fixedVertices : info.minVertices));
         }
     }
-    const auto np = static_cast<std::int64_t>(pointCount);
-    std::int64_t lo = 0, hi = -1;
-    if (!conn.empty()) {
-        lo = hi = conn[0];
-        for (const std::int64_t v : conn) {
-            lo = v < lo ? v : lo;
-            hi = v > hi ? v : hi;
-        }
-    }
-    if (!conn.empty() && (lo < 0 || hi >= np)) {
-        for (std::size_t i = 0; i < conn.size(); ++i) {
-            if (conn[i] >= 0 && conn[i] < np) continue;
-            // The cell holding connectivity entry i.
-            std::size_t c = 0;
-            {
-                std::size_t a = 0, b = cells;  // first cell whose end is > i
-                while (a < b) {
-                    const std::size_t m = (a + b) / 2;
-                    if (static_cast<std::uint64_t>(off[m + 1]) > i) b = m; else a = m + 1;
-                }
-                c = a;
+    // Vertex numbers relative to the piece's first point, unsigned: one comparison finds those below and above.
+    const auto np = static_cast<std::uint64_t>(pointCount);
+    const auto base = static_cast<std::uint64_t>(s.pointBase);
+    bool outside = false;
+    for (const std::int64_t v : conn) outside |= static_cast<std::uint64_t>(v) - base >= np;
+    if (!outside) return;
+    for (std::size_t i = 0; i < conn.size(); ++i) {
+        if (static_cast<std::uint64_t>(conn[i]) - base < np) continue;
+        // The cell holding connectivity entry i.
+        std::size_t c = 0;
+        {
+            std::size_t a = 0, b = cells;  // first cell whose end is > i
+            while (a < b) {
+                const std::size_t m = (a + b) / 2;
+                if (static_cast<std::uint64_t>(off(m + 1)) > i) b = m; else a = m + 1;
             }
-            throw errorAt(file, where.connectivity(i),
-                          "connectivity index " + std::to_string(conn[i]) + " is out of range (" + withCommas(pointCount) +
-                              " points) in cell " + std::to_string(c) + " (" +
-                              cellTypeName(c < cells ? grid.types[c] : -1) + ")");
+            c = a;
         }
+        throw errorAt(file, where.connectivity(i),
+                      "connectivity index " + std::to_string(lessBase(conn[i], s.pointBase)) + " is out of range (" +
+                          withCommas(pointCount) + " points) in cell " + std::to_string(c) + " (" +
+                          cellTypeName(c < cells ? s.types[c] : -1) + ")");
     }
 }
 
-void checkFinitePoints(const RawGrid& grid, const Locator& where) {
-    const auto& p = grid.points;
+void checkFinitePoints(const RawGrid& grid, const Locator& where) { checkFinitePoints(grid.source, grid.points, where); }
+
+void checkFinitePoints(const std::string& file, std::span<const double> p, const Locator& where) {
     bool ok = true;
     for (const double v : p) ok &= std::isfinite(v);
     if (ok) return;
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (!std::isfinite(p[i])) {
             static const char* kAxis[] = {"x", "y", "z"};
-            throw errorAt(grid.source, where(i),
+            throw errorAt(file, where(i),
                           "point " + std::to_string(i / 3) + " has a non-finite " + kAxis[i % 3] + " coordinate (" +
                               formatNumber(p[i]) + "): coordinates must be finite numbers");
         }

@@ -152,8 +152,21 @@ struct CellLocators {
 };
 void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where);
 
+// The same checks over one piece's slice of a joined grid, whose offsets and connectivity are already rebased:
+// cell c runs from (c ? ends[c - 1] : start) to ends[c], and its vertices are numbered from `pointBase`.
+// Messages give the values as the piece's file holds them (less `start`, less `pointBase`).
+struct CellSlice {
+    std::span<const std::uint8_t> types;
+    std::int64_t start = 0;
+    std::span<const std::int64_t> ends;
+    std::span<const std::int64_t> connectivity;
+    std::int64_t pointBase = 0;
+};
+void checkCellSlice(const std::string& file, const CellSlice& cells, std::size_t pointCount, const CellLocators& where);
+
 // Checks that every coordinate is finite; `where` gives the position of coordinate value i (3 per point).
 void checkFinitePoints(const RawGrid& grid, const Locator& where);
+void checkFinitePoints(const std::string& file, std::span<const double> coordinates, const Locator& where);
 
 // Runs a reader, turning running out of memory into an InputError that names the file.
 template <class Read>

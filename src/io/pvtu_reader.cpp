@@ -1,20 +1,18 @@
 // VTK XML parallel UnstructuredGrid index (.pvtu): the <Piece Source="..."> files it names, resolved relative
-// to the index as ParaView does (an absolute path is taken as it is), read on parallel threads and joined into
-// one grid. Every piece must hold the arrays the index declares (name, components, type).
+// to the index as ParaView does (an absolute path is taken as it is), read on parallel threads straight into
+// one grid (piece_slices.h). Every piece must hold the arrays the index declares (name, components, type).
 #include <pugixml.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdint>
-#include <exception>
 #include <filesystem>
 #include <string>
-#include <system_error>
-#include <thread>
 #include <vector>
 
 #include "io/file_bytes.h"
+#include "io/io_common.h"
 #include "io/grid_join.h"
+#include "io/piece_slices.h"
 #include "io/vtk_xml_arrays.h"
 #include "io/vtu_reader.h"
 #include "ugvr/error.h"
@@ -64,56 +62,6 @@ PvtuIndex parseIndex(std::span<const std::uint8_t> bytes, const std::string& pat
     return index;
 }
 
-io::VtuContent readPiece(const PieceRef& piece) {
-    const io::FileBytes file(piece.path, "a .vtu piece");
-    return io::readVtuContent(file.bytes(), piece.path);
-}
-
-// Reads every piece, one thread per piece up to the hardware's threads. The error of the lowest piece that
-// failed is reported, so that messages do not depend on timing.
-std::vector<io::VtuContent> readPieces(const std::vector<PieceRef>& refs, const std::string& indexPath, std::size_t first) {
-    std::vector<io::VtuContent> pieces(refs.size());
-    std::vector<std::exception_ptr> errors(refs.size());
-    std::atomic<std::size_t> next{0};
-    auto worker = [&] {
-        for (std::size_t k = next++; k < refs.size(); k = next++) {
-            try {
-                pieces[k] = readPiece(refs[k]);
-            } catch (...) {
-                errors[k] = std::current_exception();
-            }
-        }
-    };
-    const std::size_t threads = std::min<std::size_t>(refs.size(), std::max(1u, std::thread::hardware_concurrency()));
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t) {
-        try {
-            pool.emplace_back(worker);
-        } catch (const std::system_error&) {
-            break;  // no more threads: the others share the work
-        }
-    }
-    worker();
-    for (auto& th : pool) th.join();
-    for (std::size_t k = 0; k < refs.size(); ++k) {
-        if (!errors[k]) continue;
-        try {
-            std::rethrow_exception(errors[k]);
-        } catch (const InputError& e) {
-            throw errorInFile(indexPath, "piece " + std::to_string(first + k) + " (\"" + refs[k].source + "\"): " + e.what());
-        }
-    }
-    return pieces;
-}
-
-void checkArrays(const std::vector<io::ArraySignature>& got, const std::vector<io::ArraySignature>& declared,
-                 const std::string& kind, std::size_t k, const PieceRef& ref, const std::string& indexPath) {
-    if (got == declared) return;
-    throw errorInFile(indexPath, "piece " + std::to_string(k) + " (\"" + ref.source + "\") has the " + kind + " arrays " +
-                                     io::signatureList(got) + ", but the index declares " + io::signatureList(declared) +
-                                     ": every piece must hold the arrays of the index (name, components, type)");
-}
-
 } // namespace
 
 std::size_t pvtuPieceCount(const std::string& path) {
@@ -131,18 +79,13 @@ RawGrid readPvtuPieces(const std::string& path, const ReadOptions& options, std:
     }
     end = std::min(end, index.pieces.size());
     first = std::min(first, end);
-    const std::vector<PieceRef> refs(index.pieces.begin() + static_cast<std::ptrdiff_t>(first),
-                                     index.pieces.begin() + static_cast<std::ptrdiff_t>(end));
-    std::vector<io::VtuContent> pieces = readPieces(refs, path, first);
-    std::vector<RawGrid> grids;
-    grids.reserve(pieces.size());
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-        checkArrays(pieces[k].pointArrays, index.pointArrays, "point data", first + k, refs[k], path);
-        checkArrays(pieces[k].cellArrays, index.cellArrays, "cell data", first + k, refs[k], path);
-        grids.push_back(std::move(pieces[k].grid));
+    std::vector<io::PieceFile> files;
+    for (std::size_t k = first; k < end; ++k) {
+        files.push_back({index.pieces[k].path, "piece " + std::to_string(k) + " (\"" + index.pieces[k].source + "\")"});
     }
-    pieces.clear();
-    RawGrid grid = grids.empty() ? RawGrid{} : io::readReportingMemory(path, [&] { return io::joinGrids(std::move(grids)); });
+    RawGrid grid = files.empty() ? RawGrid{} : io::readReportingMemory(path, [&] {
+        return io::readPiecesJoined(files, index.pointArrays, index.cellArrays, path);
+    });
     grid.source = path;
     grid.activePointScalars = index.activePointScalars;
     grid.activeCellScalars = index.activeCellScalars;

@@ -171,7 +171,7 @@ std::string datasetDescription(std::string_view type) {
 
 VtkXmlFile::VtkXmlFile(std::span<const std::uint8_t> bytes, const std::string& name, std::string_view datasetType,
                        const std::function<std::string(std::string_view type)>& wrongType)
-    : file_(bytes), name_(name) {
+    : file_(bytes), name_(name), threads_(workerCount()) {
     parseXml();
     const pugi::xml_node root = doc_.document_element();
     if (std::string_view(root.name()) != "VTKFile") {
@@ -347,32 +347,68 @@ std::uint64_t VtkXmlFile::readWord(ByteSource& src, const std::string& what) {
     return v;
 }
 
+ByteSource VtkXmlFile::sourceOf(const XmlArray& a) const {
+    if (a.format == ArrayFormat::Binary) {
+        std::uint64_t textByte = 0;
+        auto [text, len] = textOf(a, &textByte);
+        return ByteSource(Base64Reader(text, text + len, textByte));
+    }
+    const std::uint64_t abs = appStart_ + a.offset;
+    if (a.offset > appEnd_ - appStart_) {
+        throw errorAtNode(a.node, a.what + ": appended data offset " + std::to_string(a.offset) +
+                                      " is past the end of the appended data (" + std::to_string(appEnd_ - appStart_) +
+                                      " bytes; is the file truncated?)");
+    }
+    if (appendedBase64_) {
+        const char* base = reinterpret_cast<const char*>(file_.data());
+        return ByteSource(Base64Reader(base + abs, base + appEnd_, abs));
+    }
+    return ByteSource(file_.data() + abs, appEnd_ - abs, abs);
+}
+
+std::uint64_t VtkXmlFile::declaredValueCount(const XmlArray& a) {
+    if (a.format == ArrayFormat::Ascii) {
+        std::uint64_t textByte = 0;
+        auto [text, len] = textOf(a, &textByte);
+        std::uint64_t tokens = 0;
+        for (std::size_t p = 0; p < len; ++p) {
+            tokens += !isSpace(static_cast<unsigned char>(text[p])) &&
+                      (p == 0 || isSpace(static_cast<unsigned char>(text[p - 1])));
+        }
+        return tokens;
+    }
+    ByteSource s = sourceOf(a);
+    const std::uint64_t arrayStart = s.position();
+    std::optional<std::uint64_t> bytes;
+    if (compressor_ == Compressor::None) {
+        bytes = readWord(s, a.what);
+    } else {
+        const std::uint64_t nblocks = readWord(s, a.what);
+        const std::uint64_t blockSize = readWord(s, a.what);
+        const std::uint64_t lastSize = readWord(s, a.what);
+        bytes = 0;
+        if (nblocks > 0) {
+            const auto full = checkedMul(nblocks - 1, blockSize);
+            bytes = full ? checkedAdd(*full, lastSize == 0 ? blockSize : lastSize) : std::nullopt;
+        }
+    }
+    const std::size_t valueSize = scalarSize(a.type);
+    if (!bytes || *bytes % valueSize != 0 || *bytes / valueSize > valueBudget()) {
+        throw errorAtByte(name_, arrayStart,
+                          a.what + ": corrupt data header: it declares " + (bytes ? std::to_string(*bytes) : "too many") +
+                              " bytes, which is not a whole number of " + scalarTypeName(a.type) +
+                              " values a file of " + std::to_string(file_.size()) + " bytes can hold");
+    }
+    return *bytes / valueSize;
+}
+
 DecodedBytes VtkXmlFile::decodeBinary(const XmlArray& a, std::uint64_t count, const std::function<void()>& prepare,
                                       const Sink& sink) {
     const std::size_t valueSize = scalarSize(a.type);
     const auto expected = checkedMul(count, valueSize);
     if (!expected) throw errorAtNode(a.node, a.what + ": the declared size overflows");
     const std::uint64_t expectedBytes = *expected;
-    std::optional<ByteSource> src;
-    if (a.format == ArrayFormat::Binary) {
-        std::uint64_t textByte = 0;
-        auto [text, len] = textOf(a, &textByte);
-        src.emplace(Base64Reader(text, text + len, textByte));
-    } else {
-        const std::uint64_t abs = appStart_ + a.offset;
-        if (a.offset > appEnd_ - appStart_) {
-            throw errorAtNode(a.node, a.what + ": appended data offset " + std::to_string(a.offset) +
-                                          " is past the end of the appended data (" +
-                                          std::to_string(appEnd_ - appStart_) + " bytes; is the file truncated?)");
-        }
-        if (appendedBase64_) {
-            const char* base = reinterpret_cast<const char*>(file_.data());
-            src.emplace(Base64Reader(base + abs, base + appEnd_, abs));
-        } else {
-            src.emplace(file_.data() + abs, appEnd_ - abs, abs);
-        }
-    }
-    ByteSource& s = *src;
+    ByteSource s = sourceOf(a);
     if (compressor_ != Compressor::None) return decodeCompressed(a, count, s, prepare, sink);
     const std::uint64_t arrayStart = s.position();
     const std::string valuesText = " (" + std::to_string(count) + " values of " + scalarTypeName(a.type) + ")";
@@ -393,8 +429,8 @@ DecodedBytes VtkXmlFile::decodeBinary(const XmlArray& a, std::uint64_t count, co
     const auto data = s.take(static_cast<std::size_t>(n), d.storage, name_, a.what);
     prepare();
     // Large raw arrays are converted on all cores.
-    const std::uint64_t chunks = count >= (1u << 18) ? workerCount() : 1;
-    parallelRanges(chunks, workerCount(), [&](std::uint64_t c0, std::uint64_t c1, unsigned) {
+    const std::uint64_t chunks = count >= (1u << 18) ? threads_ : 1;
+    parallelRanges(chunks, threads_, [&](std::uint64_t c0, std::uint64_t c1, unsigned) {
         const std::uint64_t v0 = count * c0 / chunks, v1 = count * c1 / chunks;
         sink(data.data() + v0 * valueSize, static_cast<std::size_t>(v0), static_cast<std::size_t>(v1 - v0));
     });
@@ -469,7 +505,7 @@ DecodedBytes VtkXmlFile::decodeCompressed(const XmlArray& a, std::uint64_t count
     const bool aligned = blockSize % valueSize == 0;
     std::vector<std::uint8_t> whole;
     if (!aligned) whole.resize(static_cast<std::size_t>(totalOut));
-    const unsigned threads = nblocks >= 16 ? workerCount() : 1;
+    const unsigned threads = nblocks >= 16 ? threads_ : 1;
     parallelRanges(nblocks, threads, [&](std::uint64_t b0, std::uint64_t b1, unsigned) {
         BlockDecompressor decompressor(compressor_);
         std::vector<std::uint8_t> scratch;
@@ -540,18 +576,33 @@ void VtkXmlFile::readDoubles(const XmlArray& a, std::uint64_t count, std::vector
         if (where) *where = locatorFor(a, nullptr);
         return;
     }
+    const Locator loc = decodeDoubles(a, count, [&] {
+        resizeLarge(out, static_cast<std::size_t>(count));
+        return out.data();
+    });
+    if (where) *where = loc;
+}
+
+void VtkXmlFile::readDoublesInto(const XmlArray& a, std::uint64_t count, double* out, Locator* where) {
+    if (a.format == ArrayFormat::Ascii) {
+        std::vector<double> values;
+        readDoubles(a, count, values, where);
+        std::copy(values.begin(), values.end(), out);
+        return;
+    }
+    const Locator loc = decodeDoubles(a, count, [out] { return out; });
+    if (where) *where = loc;
+}
+
+Locator VtkXmlFile::decodeDoubles(const XmlArray& a, std::uint64_t count, const std::function<double*()>& prepare) {
     if (count > valueBudget()) {
         throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
     }
     double* dst = nullptr;
-    const auto prepare = [&] {
-        resizeLarge(out, static_cast<std::size_t>(count));
-        dst = out.data();
-    };
-    const DecodedBytes d = decodeBinary(a, count, prepare, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
+    const DecodedBytes d = decodeBinary(a, count, [&] { dst = prepare(); }, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
         convertToDouble(p, n, a.type, swap_, dst + first);
     });
-    if (where) *where = locatorFor(a, &d);
+    return locatorFor(a, &d);
 }
 
 void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<std::int64_t>& out, Locator* where,
@@ -568,32 +619,128 @@ void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<
         if (where) *where = locatorFor(a, nullptr);
         return;
     }
+    const Locator loc = decodeInt64s(a, count, [&] {
+        resizeLarge(out, leading + static_cast<std::size_t>(count));
+        std::fill_n(out.begin(), leading, 0);
+        return out.data() + leading;
+    }, 0);
+    if (where) *where = loc;
+}
+
+namespace {
+
+inline std::int64_t plusWrapping(std::int64_t v, std::int64_t add) {
+    return static_cast<std::int64_t>(static_cast<std::uint64_t>(v) + static_cast<std::uint64_t>(add));
+}
+
+} // namespace
+
+void VtkXmlFile::readInt64sInto(const XmlArray& a, std::uint64_t count, std::int64_t* out, std::int64_t add, Locator* where) {
+    if (a.format == ArrayFormat::Ascii) {
+        std::vector<std::int64_t> values;
+        readInt64s(a, count, values, where);
+        for (std::size_t i = 0; i < values.size(); ++i) out[i] = plusWrapping(values[i], add);
+        return;
+    }
+    if (!isIntegerType(a.type)) {
+        throw errorAtNode(a.node, a.what + " has type " + scalarTypeName(a.type) + ": expected an integer type");
+    }
+    const Locator loc = decodeInt64s(a, count, [out] { return out; }, add);
+    if (where) *where = loc;
+}
+
+Locator VtkXmlFile::decodeInt64s(const XmlArray& a, std::uint64_t count, const std::function<std::int64_t*()>& prepare,
+                                 std::int64_t add) {
     if (count > valueBudget()) {
         throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
     }
     std::int64_t* dst = nullptr;
-    const auto prepare = [&] {
-        resizeLarge(out, leading + static_cast<std::size_t>(count));
-        std::fill_n(out.begin(), leading, 0);
-        dst = out.data() + leading;
-    };
     std::mutex badMutex;
     std::size_t bad = static_cast<std::size_t>(count);
-    const DecodedBytes d = decodeBinary(a, count, prepare, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
-        const std::size_t r = convertToInt64(p, n, a.type, swap_, dst + first);
-        if (r != n) {
-            const std::lock_guard<std::mutex> lock(badMutex);
-            bad = std::min(bad, first + r);
+    const std::size_t valueSize = scalarSize(a.type);
+    const DecodedBytes d = decodeBinary(a, count, [&] { dst = prepare(); }, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
+        // Converted and rebased a cache-sized run at a time: one pass over the output.
+        constexpr std::size_t kRun = 8192;
+        for (std::size_t r0 = 0; r0 < n; r0 += kRun) {
+            const std::size_t m = std::min(kRun, n - r0);
+            std::int64_t* o = dst + first + r0;
+            const std::size_t r = convertToInt64(p + r0 * valueSize, m, a.type, swap_, o);
+            if (r != m) {
+                const std::lock_guard<std::mutex> lock(badMutex);
+                bad = std::min(bad, first + r0 + r);
+                return;
+            }
+            if (add != 0) {
+                for (std::size_t i = 0; i < m; ++i) o[i] = plusWrapping(o[i], add);
+            }
         }
     });
     const Locator loc = locatorFor(a, &d);
     if (bad != count) throw errorAt(name_, loc(bad), a.what + ": value " + std::to_string(bad) + " is too large");
+    return loc;
+}
+
+void VtkXmlFile::readCellTypes(const XmlArray& a, std::uint64_t count, std::uint8_t* out, Locator* where) {
+    // Read through int64 a run at a time (any integer type a file may use), then narrowed and checked.
+    auto narrow = [&](const std::int64_t* v, std::size_t first, std::size_t n, std::size_t& bad) {
+        for (std::size_t i = 0; i < n; ++i) {
+            if (v[i] < 0 || v[i] > 255) {
+                bad = std::min(bad, first + i);
+                return;
+            }
+            out[first + i] = static_cast<std::uint8_t>(v[i]);
+        }
+    };
+    std::size_t bad = static_cast<std::size_t>(count);
+    Locator loc;
+    std::int64_t badValue = 0;
+    if (a.format == ArrayFormat::Ascii || !isIntegerType(a.type)) {
+        std::vector<std::int64_t> values;
+        readInt64s(a, count, values, &loc);
+        narrow(values.data(), 0, values.size(), bad);
+        if (bad != count) badValue = values[bad];
+    } else {
+        if (count > valueBudget()) {
+            throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
+        }
+        std::mutex badMutex;
+        std::size_t tooLarge = static_cast<std::size_t>(count);
+        const std::size_t valueSize = scalarSize(a.type);
+        const DecodedBytes d = decodeBinary(a, count, [] {}, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
+            constexpr std::size_t kRun = 4096;
+            std::int64_t run[kRun];
+            std::size_t myBad = SIZE_MAX, myTooLarge = SIZE_MAX;
+            for (std::size_t r0 = 0; r0 < n && myTooLarge == SIZE_MAX; r0 += kRun) {
+                const std::size_t m = std::min(kRun, n - r0);
+                const std::size_t r = convertToInt64(p + r0 * valueSize, m, a.type, swap_, run);
+                if (r != m) myTooLarge = first + r0 + r;
+                narrow(run, first + r0, r, myBad);
+            }
+            if (myBad != SIZE_MAX || myTooLarge != SIZE_MAX) {
+                const std::lock_guard<std::mutex> lock(badMutex);
+                bad = std::min(bad, myBad);
+                tooLarge = std::min(tooLarge, myTooLarge);
+            }
+        });
+        loc = locatorFor(a, &d);
+        if (tooLarge != count) throw errorAt(name_, loc(tooLarge), a.what + ": value " + std::to_string(tooLarge) + " is too large");
+        if (bad != count) {
+            // The one bad value again, for the message.
+            std::vector<std::int64_t> one;
+            readInt64s(a, count, one, nullptr);
+            badValue = one[bad];
+        }
+    }
+    if (bad != count) {
+        throw errorAt(name_, loc(bad),
+                      "cell " + std::to_string(bad) + " has cell type " + std::to_string(badValue) +
+                          ", which is not a VTK cell type (see vtkCellType.h)");
+    }
     if (where) *where = loc;
 }
 
-std::vector<DataArray> VtkXmlFile::readDataArrays(pugi::xml_node parent, std::uint64_t tuples, const std::string& where,
-                                                 const std::string& kind) {
-    std::vector<DataArray> arrays;
+std::vector<XmlArray> VtkXmlFile::numericDataArrays(pugi::xml_node parent, const std::string& where, const std::string& kind) {
+    std::vector<XmlArray> arrays;
     if (!parent) return arrays;
     for (pugi::xml_node n : parent.children("DataArray")) {
         const std::string arrayName = n.attribute("Name").value();
@@ -603,21 +750,27 @@ std::vector<DataArray> VtkXmlFile::readDataArrays(pugi::xml_node parent, std::ui
             warnings_.push_back(name_ + ": skipped " + kind + " array '" + arrayName + "' (" + where + "): " + reason);
             continue;
         }
-        const auto count = checkedMul(tuples, desc->components);
-        if (!count) throw errorAtNode(n, desc->what + ": the declared size overflows");
+        arrays.push_back(std::move(*desc));
+    }
+    return arrays;
+}
+
+std::vector<DataArray> VtkXmlFile::readDataArrays(pugi::xml_node parent, std::uint64_t tuples, const std::string& where,
+                                                 const std::string& kind) {
+    std::vector<DataArray> arrays;
+    for (const XmlArray& desc : numericDataArrays(parent, where, kind)) {
+        const auto count = checkedMul(tuples, desc.components);
+        if (!count) throw errorAtNode(desc.node, desc.what + ": the declared size overflows");
         DataArray arr;
-        arr.name = arrayName;
-        arr.components = static_cast<int>(desc->components);
-        readDoubles(*desc, *count, arr.values, nullptr);
+        arr.name = desc.name;
+        arr.components = static_cast<int>(desc.components);
+        readDoubles(desc, *count, arr.values, nullptr);
         arrays.push_back(std::move(arr));
     }
     return arrays;
 }
 
-void VtkXmlFile::readPoints(pugi::xml_node piece, std::uint64_t count, const std::string& where, std::vector<double>& out) {
-    RawGrid g;
-    g.source = name_;
-    Locator loc = [b = nodeByte(piece)](std::size_t) { return Position::byte(b); };
+std::optional<XmlArray> VtkXmlFile::describePoints(pugi::xml_node piece, std::uint64_t count, const std::string& where) const {
     const pugi::xml_node pointsNode = piece.child("Points");
     const pugi::xml_node pointsArray = pointsNode.child("DataArray");
     if (!pointsArray) {
@@ -625,16 +778,27 @@ void VtkXmlFile::readPoints(pugi::xml_node piece, std::uint64_t count, const std
             throw errorAtNode(pointsNode ? pointsNode : piece,
                               where + " has " + std::to_string(count) + " points but no <Points> data array");
         }
-    } else {
-        const XmlArray a = describe(pointsArray, "the points array");
-        if (a.components != 3) {
-            throw errorAtNode(pointsArray, "the points array has " + std::to_string(a.components) +
-                                               " components, expected 3 (x, y, z)");
-        }
-        readDoubles(a, count * 3, g.points, &loc);
+        return std::nullopt;
     }
-    checkFinitePoints(g, loc);
-    out = std::move(g.points);
+    XmlArray a = describe(pointsArray, "the points array");
+    if (a.components != 3) {
+        throw errorAtNode(pointsArray, "the points array has " + std::to_string(a.components) + " components, expected 3 (x, y, z)");
+    }
+    return a;
+}
+
+void VtkXmlFile::readPoints(pugi::xml_node piece, std::uint64_t count, const std::string& where, std::vector<double>& out) {
+    Locator loc = [b = nodeByte(piece)](std::size_t) { return Position::byte(b); };
+    out.clear();
+    if (const auto a = describePoints(piece, count, where)) readDoubles(*a, count * 3, out, &loc);
+    checkFinitePoints(name_, out, loc);
+}
+
+void VtkXmlFile::readPointsInto(const std::optional<XmlArray>& points, std::uint64_t count, double* out) {
+    if (!points) return;  // count is 0
+    Locator loc;
+    readDoublesInto(*points, count * 3, out, &loc);
+    checkFinitePoints(name_, {out, static_cast<std::size_t>(count * 3)}, loc);
 }
 
 void VtkXmlFile::readCellList(const XmlArray& offsets, const XmlArray& connectivity, std::uint64_t cells,

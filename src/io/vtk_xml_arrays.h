@@ -79,8 +79,22 @@ public:
     void readInt64s(const XmlArray& a, std::uint64_t count, std::vector<std::int64_t>& out, Locator* where,
                     std::size_t leading = 0);
 
+    // The same into memory the caller has sized for `count` values (a slice of a joined array); readInt64sInto
+    // adds `add` to every value as it converts them (with wrap-around: a hostile value cannot overflow).
+    void readDoublesInto(const XmlArray& a, std::uint64_t count, double* out, Locator* where);
+    void readInt64sInto(const XmlArray& a, std::uint64_t count, std::int64_t* out, std::int64_t add, Locator* where);
+    // `count` VTK cell type ids (integers 0..255) into out[0, count).
+    void readCellTypes(const XmlArray& a, std::uint64_t count, std::uint8_t* out, Locator* where);
+    // How many values an array holds by its own header (the data's byte count, or the compression header's),
+    // before any is decoded; checked against the file's size.
+    [[nodiscard]] std::uint64_t declaredValueCount(const XmlArray& a);
+
     // The <Points> of `piece`: `count` points, 3 values each (x y z interleaved), every one finite.
     void readPoints(pugi::xml_node piece, std::uint64_t count, const std::string& where, std::vector<double>& out);
+    // The points array of `piece`, checked (3 components); nullopt when there is none and `count` is 0.
+    [[nodiscard]] std::optional<XmlArray> describePoints(pugi::xml_node piece, std::uint64_t count, const std::string& where) const;
+    // Its `count` points into out[0, 3 count), checked finite.
+    void readPointsInto(const std::optional<XmlArray>& points, std::uint64_t count, double* out);
 
     // A VTK cell list of `cells` cells: the `offsets` array (each cell's end) and the `connectivity` it calls for.
     // `offsetsOut` gets cells + 1 entries from 0; the locators give the position of offsetsOut[i] (i >= 1) and of
@@ -93,6 +107,11 @@ public:
     // naming `where` ("piece 0") and `kind` ("point data").
     std::vector<DataArray> readDataArrays(pugi::xml_node parent, std::uint64_t tuples, const std::string& where,
                                           const std::string& kind);
+    // The arrays readDataArrays reads, described (the skipped ones warned about), none read yet.
+    std::vector<XmlArray> numericDataArrays(pugi::xml_node parent, const std::string& where, const std::string& kind);
+    // Threads one large array is decoded on (default: the machine's, at most 8); 1 when the caller runs several
+    // arrays at once on its own threads.
+    void setThreads(unsigned threads) { threads_ = std::max(1u, threads); }
     [[nodiscard]] std::vector<std::string> takeWarnings() { return std::move(warnings_); }
 
     [[nodiscard]] std::uint64_t nodeByte(pugi::xml_node n) const {
@@ -113,6 +132,12 @@ private:
     // the caller allocates its output there, never on the word of an unchecked header.
     using Sink = std::function<void(const std::uint8_t*, std::size_t, std::size_t)>;
     DecodedBytes decodeBinary(const XmlArray& a, std::uint64_t count, const std::function<void()>& prepare, const Sink& sink);
+    ByteSource sourceOf(const XmlArray& a) const;
+    // The binary paths of readDoubles / readInt64s(Into): `prepare` (run once the headers are checked) gives the
+    // memory for the `count` values.
+    Locator decodeDoubles(const XmlArray& a, std::uint64_t count, const std::function<double*()>& prepare);
+    Locator decodeInt64s(const XmlArray& a, std::uint64_t count, const std::function<std::int64_t*()>& prepare,
+                         std::int64_t add);
     DecodedBytes decodeCompressed(const XmlArray& a, std::uint64_t count, ByteSource& src,
                                   const std::function<void()>& prepare, const Sink& sink);
     std::pair<const char*, std::size_t> textOf(const XmlArray& a, std::uint64_t* byte) const;
@@ -136,6 +161,7 @@ private:
     bool appendedBase64_ = false;
     std::size_t appStart_ = 0, appEnd_ = 0;  // [start, end): the bytes after '_' up to </AppendedData>
     std::vector<std::string> warnings_;
+    unsigned threads_;
 };
 
 } // namespace ugvr::io

@@ -33,11 +33,10 @@ struct Piece {
 class VtuReader {
 public:
     VtuReader(std::span<const std::uint8_t> bytes, const std::string& name)
-        : xml_(bytes, name, "UnstructuredGrid", wrongDatasetType), name_(name) {}
+        : xml_(bytes, name, "UnstructuredGrid", wrongVtuDatasetType), name_(name) {}
     VtuContent read();
 
 private:
-    static std::string wrongDatasetType(std::string_view type);
     Piece readPiece(pugi::xml_node piece, std::size_t index);
     void checkDeclaredTotals(pugi::xml_node ug) const;
     // The piece's <Cells> into g.types, g.offsets and g.connectivity, checked against its points.
@@ -63,7 +62,9 @@ void VtuReader::checkDeclaredTotals(pugi::xml_node ug) const {
     }
 }
 
-std::string VtuReader::wrongDatasetType(std::string_view type) {
+} // namespace
+
+std::string io::wrongVtuDatasetType(std::string_view type) {
     if (type == "PUnstructuredGrid") {
         return "this is a parallel .pvtu index (type=\"PUnstructuredGrid\"), not an UnstructuredGrid: its pieces are "
                "read through its path (readGrid, readPvtu)";
@@ -73,28 +74,61 @@ std::string VtuReader::wrongDatasetType(std::string_view type) {
            "vtkAppendFilter or \"Append Datasets\", then save as .vtu)";
 }
 
+io::PieceCounts io::pieceCounts(const VtkXmlFile& xml, pugi::xml_node node) {
+    std::uint64_t np = 0, nc = 0;
+    if (!parseUInt64(node.attribute("NumberOfPoints").value(), np)) {
+        throw xml.errorAtNode(node, "<Piece> needs a NumberOfPoints attribute (a non-negative integer), got \"" +
+                                        std::string(node.attribute("NumberOfPoints").value()) + "\"");
+    }
+    if (!parseUInt64(node.attribute("NumberOfCells").value(), nc)) {
+        throw xml.errorAtNode(node, "<Piece> needs a NumberOfCells attribute (a non-negative integer), got \"" +
+                                        std::string(node.attribute("NumberOfCells").value()) + "\"");
+    }
+    // Every point needs at least 3 bytes of data somewhere (compressed or not) and every cell a type byte: a header
+    // that claims more than the file could hold is rejected before anything is allocated.
+    const std::uint64_t budget = xml.valueBudget();
+    if (np > budget / 3 || nc > budget) {
+        throw xml.errorAtNode(node, "<Piece> declares " + std::to_string(np) + " points and " + std::to_string(nc) +
+                                        " cells, far more than a file of " + std::to_string(xml.fileSize()) +
+                                        " bytes can hold");
+    }
+    if (const std::string beyond = beyondIndexLimits(np, nc); !beyond.empty()) throw xml.errorAtNode(node, "<Piece> " + beyond);
+    return {np, nc};
+}
+
+std::optional<io::CellArrays> io::describeCells(const VtkXmlFile& xml, pugi::xml_node node, const std::string& where,
+                                                std::uint64_t nc) {
+    const pugi::xml_node cellsNode = node.child("Cells");
+    pugi::xml_node conn, offs, types;
+    for (pugi::xml_node n : cellsNode.children("DataArray")) {
+        const std::string_view nm = n.attribute("Name").value();
+        if (nm == "connectivity") conn = n;
+        else if (nm == "offsets") offs = n;
+        else if (nm == "types") types = n;
+        // faces / faceoffsets (polyhedra) are not needed: polyhedron cells are skipped later.
+    }
+    if (nc == 0 && !conn && !offs && !types) return std::nullopt;
+    if (!conn || !offs || !types) {
+        throw xml.errorAtNode(cellsNode ? cellsNode : node,
+                              where + ": <Cells> needs the DataArrays connectivity, offsets and types (missing: " +
+                                  std::string(!conn ? "connectivity " : "") + (!offs ? "offsets " : "") +
+                                  (!types ? "types" : "") + ")");
+    }
+    CellArrays cells{xml.describe(types, "the cell types array"), xml.describe(offs, "the cell offsets array"),
+                     xml.describe(conn, "the connectivity array")};
+    for (const XmlArray* a : {&cells.types, &cells.offsets, &cells.connectivity}) {
+        if (a->components != 1) throw xml.errorAtNode(a->node, a->what + " must have 1 component");
+    }
+    return cells;
+}
+
+namespace {
+
 Piece VtuReader::readPiece(pugi::xml_node node, std::size_t index) {
     Piece piece;
     piece.byte = xml_.nodeByte(node);
     const std::string where = "piece " + std::to_string(index);
-    std::uint64_t np = 0, nc = 0;
-    if (!parseUInt64(node.attribute("NumberOfPoints").value(), np)) {
-        throw xml_.errorAtNode(node, "<Piece> needs a NumberOfPoints attribute (a non-negative integer), got \"" +
-                                         std::string(node.attribute("NumberOfPoints").value()) + "\"");
-    }
-    if (!parseUInt64(node.attribute("NumberOfCells").value(), nc)) {
-        throw xml_.errorAtNode(node, "<Piece> needs a NumberOfCells attribute (a non-negative integer), got \"" +
-                                         std::string(node.attribute("NumberOfCells").value()) + "\"");
-    }
-    // Every point needs at least 3 bytes of data somewhere (compressed or not) and every cell a type byte: a header
-    // that claims more than the file could hold is rejected before anything is allocated.
-    const std::uint64_t budget = xml_.valueBudget();
-    if (np > budget / 3 || nc > budget) {
-        throw xml_.errorAtNode(node, "<Piece> declares " + std::to_string(np) + " points and " + std::to_string(nc) +
-                                         " cells, far more than a file of " + std::to_string(xml_.fileSize()) +
-                                         " bytes can hold");
-    }
-    if (const std::string beyond = beyondIndexLimits(np, nc); !beyond.empty()) throw xml_.errorAtNode(node, "<Piece> " + beyond);
+    const auto [np, nc] = pieceCounts(xml_, node);
     piece.pointCount = static_cast<std::size_t>(np);
     piece.cellCount = static_cast<std::size_t>(nc);
 
@@ -120,44 +154,12 @@ Piece VtuReader::readPiece(pugi::xml_node node, std::size_t index) {
 // Cells: types, then offsets, then the connectivity the offsets call for.
 void VtuReader::readCells(pugi::xml_node node, const std::string& where, std::uint64_t nc, RawGrid& g) {
     const std::uint64_t pieceByte = xml_.nodeByte(node);
-    const pugi::xml_node cellsNode = node.child("Cells");
-    pugi::xml_node conn, offs, types;
-    for (pugi::xml_node n : cellsNode.children("DataArray")) {
-        const std::string_view nm = n.attribute("Name").value();
-        if (nm == "connectivity") conn = n;
-        else if (nm == "offsets") offs = n;
-        else if (nm == "types") types = n;
-        // faces / faceoffsets (polyhedra) are not needed: polyhedron cells are skipped later.
-    }
     Locator typesLoc = [pieceByte](std::size_t) { return Position::byte(pieceByte); };
     Locator offsLoc = typesLoc, connLoc = typesLoc;
-    if (nc > 0 || conn || offs || types) {
-        if (!conn || !offs || !types) {
-            throw xml_.errorAtNode(cellsNode ? cellsNode : node,
-                                   where + ": <Cells> needs the DataArrays connectivity, offsets and types (missing: " +
-                                       std::string(!conn ? "connectivity " : "") + (!offs ? "offsets " : "") +
-                                       (!types ? "types" : "") + ")");
-        }
-        const XmlArray ta = xml_.describe(types, "the cell types array");
-        const XmlArray oa = xml_.describe(offs, "the cell offsets array");
-        const XmlArray ca = xml_.describe(conn, "the connectivity array");
-        for (const XmlArray* a : {&ta, &oa, &ca}) {
-            if (a->components != 1) throw xml_.errorAtNode(a->node, a->what + " must have 1 component");
-        }
-        {
-            std::vector<std::int64_t> t64;  // freed before the cell list is read: 8 bytes a cell at the peak
-            xml_.readInt64s(ta, nc, t64, &typesLoc);
-            g.types.resize(t64.size());
-            for (std::size_t i = 0; i < t64.size(); ++i) {
-                if (t64[i] < 0 || t64[i] > 255) {
-                    throw errorAt(name_, typesLoc(i),
-                                  "cell " + std::to_string(i) + " has cell type " + std::to_string(t64[i]) +
-                                      ", which is not a VTK cell type (see vtkCellType.h)");
-                }
-                g.types[i] = static_cast<std::uint8_t>(t64[i]);
-            }
-        }
-        xml_.readCellList(oa, ca, nc, g.offsets, g.connectivity, offsLoc, connLoc);
+    if (const auto cells = describeCells(xml_, node, where, nc)) {
+        resizeLarge(g.types, static_cast<std::size_t>(nc));
+        xml_.readCellTypes(cells->types, nc, g.types.data(), &typesLoc);
+        xml_.readCellList(cells->offsets, cells->connectivity, nc, g.offsets, g.connectivity, offsLoc, connLoc);
     } else {
         g.offsets.assign(1, 0);
     }

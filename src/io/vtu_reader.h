@@ -4,11 +4,14 @@
 #include <pugixml.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "io/grid_join.h"
+#include "io/vtk_xml_arrays.h"
 #include "ugvr/grid.h"
 
 namespace ugvr::io {
@@ -18,6 +21,21 @@ struct VtuContent {
     std::vector<ArraySignature> pointArrays, cellArrays;  // of the first piece, in the order of grid's arrays
 };
 [[nodiscard]] VtuContent readVtuContent(std::span<const std::uint8_t> bytes, const std::string& name);
+
+// The .vtu reader's checks of one <Piece>, for a reader that decodes its arrays elsewhere (a .pvtu's pieces,
+// straight into the joined grid).
+[[nodiscard]] std::string wrongVtuDatasetType(std::string_view type);
+struct PieceCounts {
+    std::uint64_t points = 0, cells = 0;
+};
+// NumberOfPoints and NumberOfCells, checked against the file's size and ugvr's limits.
+[[nodiscard]] PieceCounts pieceCounts(const VtkXmlFile& xml, pugi::xml_node piece);
+struct CellArrays {
+    XmlArray types, offsets, connectivity;
+};
+// The <Cells> arrays of a piece of `cells` cells, checked; nullopt when it has no cells and no <Cells> arrays.
+[[nodiscard]] std::optional<CellArrays> describeCells(const VtkXmlFile& xml, pugi::xml_node piece, const std::string& where,
+                                                      std::uint64_t cells);
 
 // The numeric <DataArray>s (or an index's <PDataArray>s) under `parent` (PointData, PPointData, ...), as the readers keep them: arrays of
 // other types are left out.
