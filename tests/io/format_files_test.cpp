@@ -8,7 +8,12 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <utility>
+#include <stdexcept>
+#include <vector>
+#include <functional>
 
+#include "io/grid_join.h"
 #include "mesh_fixtures.h"
 #include "test_support.h"
 #include "ugvr/error.h"
@@ -285,6 +290,75 @@ TEST(ParallelVtu, MergePointsJoinsTheSharedPointsOfVtuPieces) {
     ASSERT_EQ(g.pointCount(), 5u);
     EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, 3, 4, 2, 1, 0}));
     EXPECT_EQ(g.pointData.at(0).values, (std::vector<double>{1, 2, 3, 4, 9}));
+}
+
+// Each piece decoded straight into its slice of the grid gives what reading the pieces one by one and joining
+// them gives, to the bit.
+TEST(ParallelVtu, PiecesReadIntoTheGridEqualThePiecesReadAloneAndJoined) {
+    REQUIRE_FORMAT_FILES();
+    for (int n : {3, 7}) {
+        SCOPED_TRACE(n);
+        const std::string stem = "pieces" + std::to_string(n);
+        std::vector<RawGrid> parts;
+        for (int k = 0; k < n; ++k) parts.push_back(readGrid((*files / (stem + "_" + std::to_string(k) + ".vtu")).string()));
+        const RawGrid joined = io::joinGrids(std::move(parts));
+        const RawGrid g = readGrid((*files / (stem + ".pvtu")).string());
+        EXPECT_EQ(g.points, joined.points);
+        EXPECT_EQ(g.connectivity, joined.connectivity);
+        EXPECT_EQ(g.offsets, joined.offsets);
+        EXPECT_EQ(g.types, joined.types);
+        EXPECT_EQ(g.pieces, joined.pieces);
+        EXPECT_EQ(g.warnings, joined.warnings);
+        for (auto [got, want] : {std::pair{&g.pointData, &joined.pointData}, std::pair{&g.cellData, &joined.cellData}}) {
+            ASSERT_EQ(got->size(), want->size());
+            for (std::size_t i = 0; i < got->size(); ++i) {
+                EXPECT_EQ((*got)[i].name, (*want)[i].name);
+                EXPECT_EQ((*got)[i].components, (*want)[i].components);
+                EXPECT_EQ((*got)[i].values, (*want)[i].values) << (*got)[i].name;
+            }
+        }
+    }
+}
+
+// `attribute="N"` of the first <Piece> with N + 1.
+std::string countPlusOne(const std::string& text, const std::string& attribute) {
+    const std::string key = attribute + "=\"";
+    const auto p = text.find(key);
+    if (p == std::string::npos) throw std::runtime_error("no " + attribute);
+    const auto q = text.find('"', p + key.size());
+    const long long n = std::stoll(text.substr(p + key.size(), q - p - key.size()));
+    return text.substr(0, p + key.size()) + std::to_string(n + 1) + text.substr(q);
+}
+
+// A piece whose own counts or arrays disagree (with its data, or with the other pieces and the index): an error
+// naming the index, the piece and its file, whichever thread decoded it.
+TEST(ParallelVtu, HostilePiecesAreErrorsNamingThePiece) {
+    REQUIRE_FORMAT_FILES();
+    struct Case {
+        int piece;
+        std::function<std::string(const std::string&)> edit;
+        std::string expect;
+    };
+    const Case cases[] = {
+        {1, [](const std::string& t) { return countPlusOne(t, "NumberOfPoints"); }, "the points array"},
+        {2, [](const std::string& t) { return countPlusOne(t, "NumberOfCells"); }, "the cell types array"},
+        {2, [](const std::string& t) { return replacedOnce(t, "Name=\"Umag\"", "Name=\"Umog\""); }, "has the point data arrays"},
+        {1, [](const std::string& t) { return replacedOnce(t, "type=\"Float32\" Name=\"Umag\"", "type=\"Float64\" Name=\"Umag\""); },
+         "'Umag' (1 x Float64)"},
+        {0, [](const std::string& t) { return replacedOnce(t, "Name=\"connectivity\"", "Name=\"connectivities\""); },
+         "needs the DataArrays connectivity"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.expect);
+        const TempDir dir;
+        const auto index = copyPieces(*files, dir);
+        const std::string name = "pieces3_" + std::to_string(c.piece) + ".vtu";
+        writeText(dir / name, c.edit(readText(dir / name)));
+        const std::string e = errorOf([&] { (void)readGrid(index.string()); });
+        EXPECT_NE(e.find(index.string()), std::string::npos) << e;
+        EXPECT_NE(e.find("piece " + std::to_string(c.piece) + " (\"" + name + "\")"), std::string::npos) << e;
+        EXPECT_NE(e.find(c.expect), std::string::npos) << e;
+    }
 }
 
 TEST(ParallelVtu, HostileIndexes) {
