@@ -48,15 +48,15 @@ for run in $runs; do
     section "ThreadSanitizer: threaded renderer tests"
     cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DCMAKE_C_FLAGS_DEBUG="-g -O1" \
       -DUGVR_SANITIZE=thread -DUGVR_BUILD_TESTS=ON -DUGVR_BUILD_BENCH=OFF >/dev/null
-    targets=(ugvr_runtime_tests ugvr_stress_tests ugvr_io_tests)
+    targets=(ugvr_runtime_tests ugvr_stress_tests ugvr_io_tests ugvr_mesh_tests)
     # (Not `| grep -q`: grep's early exit fails the pipeline under pipefail.)
     if [[ "$(cmake --build build-tsan --target help)" == *ugvr_distributed_tests* ]]; then  # built with MPI
       targets+=(ugvr ugvr_distributed_tests)
     fi
     cmake --build build-tsan -j"$jobs" --target "${targets[@]}"
     # Several projector/merger counts, tiny buffers, queues and pool (the stress test draws 200 of them), and the
-    # .vtu reader's parallel inflate/convert on the bundled ONERA file.
-    ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 1800 -R '^(Pipeline|PipelineImageSpace|Stress|FrameGate)\.|^IoOnera\.SmallBundledCopy$'
+    # .vtu reader's parallel inflate/convert on the bundled ONERA file, and the boundary face matching's workers.
+    ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 1800 -R '^(Pipeline|PipelineImageSpace|Stress|FrameGate|FaceMatching)\.|^IoOnera\.SmallBundledCopy$'
     # The MPI renderer's projector threads hand buffers to the communicating main thread. Open MPI is not
     # instrumented: its own lock order inside its transports is suppressed (tests/distributed/tsan-openmpi.supp).
     TSAN_OPTIONS="$TSAN_OPTIONS:suppressions=$PWD/tests/distributed/tsan-openmpi.supp" \

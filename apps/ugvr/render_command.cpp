@@ -215,8 +215,9 @@ int runRender(const RenderArgs& a) {
     TetMesh mesh = [&] {  // the file's arrays are freed as soon as the tetrahedral mesh is built
         const RawGrid grid = readInputWithin(a.in, memory, std::uint64_t(scene.width) * scene.height);
         readMs = msSince(tLoad);
-        return meshAndScene(a, grid, scene, {}, &boundary);
+        return buildTetMesh(grid, meshFieldSelection(a, grid, scene));
     }();
+    sceneOverMesh(a, mesh, scene, {}, &boundary);  // its face matching's scratch where the file's arrays were
     const double loadMs = msSince(tLoad);
     progress.done();
     for (const std::string& w : mesh.report.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());

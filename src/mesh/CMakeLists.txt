@@ -1,6 +1,7 @@
 # Mesh conversion: cell splitting, validation, field extraction, describeGrid.
 target_sources(ugvr_core PRIVATE
   boundary_faces.cpp
+  face_matching.cpp
   build_tet_mesh.cpp
   cell_split.cpp
   describe_grid.cpp
