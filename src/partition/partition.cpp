@@ -12,6 +12,9 @@
 #include <thread>
 
 #include "partition/cell_blocks.h"
+#include "partition/default_init_allocator.h"
+#include "partition/median_split.h"
+#include "partition/on_workers.h"
 #include "ugvr/partition.h"
 
 namespace ugvr {
@@ -40,13 +43,9 @@ int defaultKdLevels(std::size_t tets) {
 
 namespace {
 
-// Runs work(w) for w in [0, workers): worker 0 on the calling thread, the others on their own threads.
-template <class Work>
-void onWorkers(unsigned workers, Work&& work) {
-    std::vector<std::thread> pool;
-    for (unsigned w = 1; w < workers; ++w) pool.emplace_back([&work, w] { work(w); });
-    work(0u);
-    for (auto& t : pool) t.join();
+// The nodes of a block tree over n tetrahedra (Builder::buildBlockTree's halving).
+std::size_t blockTreeNodes(std::size_t n) {
+    return n <= kBlockLeafTets ? 1 : 1 + blockTreeNodes(n / 2) + blockTreeNodes(n - n / 2);
 }
 
 class Builder {
@@ -90,9 +89,9 @@ private:
     std::vector<std::vector<Split>> splits_;  // per level, per slot (slot i's children are 2i and 2i + 1)
     void makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch, std::vector<OpenFace>& open,
                    BlockFieldSource* source) const;
-    // Median split of order_[lo, hi) along the longest axis of the centroids' box; returns the axis and
-    // the split value, and leaves order_ partitioned at the middle.
-    int splitRange(std::size_t lo, std::size_t hi, double& split);
+    // Median split of order_[lo, hi) along the longest axis of the centroids' box (medianSplit, on `workers`);
+    // returns the axis and the split value, and leaves order_ partitioned at the middle.
+    int splitRange(std::size_t lo, std::size_t hi, double& split, unsigned workers = 1);
     std::int32_t buildBlockTree(std::size_t lo, std::size_t hi, std::size_t base, std::vector<BlockNode>& tree);
 
     // At most threads_, at least 1 and at most `jobs` workers.
@@ -103,14 +102,9 @@ private:
     const TetMesh& mesh_;
     int levels_;
     unsigned threads_;
-    // The tetrahedra in tree order, each with its centroid: moved together, so that the splits read memory in
-    // sequence (through an index the centroids were read at random: a quarter of the preprocessing of a
-    // 3.3 M-tetrahedron mesh).
-    struct Centroid {
-        float c[3];
-        std::int32_t tet;
-    };
-    std::vector<Centroid> order_;
+    // The tetrahedra in tree order, each with its centroid (through an index the centroids were read at random:
+    // a quarter of the preprocessing of a 3.3 M-tetrahedron mesh).
+    std::vector<Centroid, DefaultInitAllocator<Centroid>> order_;  // first written by the centroids' workers
     struct Leaf {
         std::size_t lo, hi;
     };
@@ -146,13 +140,13 @@ Builder::Builder(const TetMesh& mesh, int levels, unsigned threads, bool keepSou
         scratch.localOf.assign(mesh_.pointCount(), -1);
         for (std::size_t b; (b = next.fetch_add(1)) < leaves_.size();) {
             // The block's own tree orders its tetrahedra within order_[lo, hi), a range no other worker touches.
+            blocks[b].tree.reserve(blockTreeNodes(leaves_[b].hi - leaves_[b].lo));  // not grown by doubling
             buildBlockTree(leaves_[b].lo, leaves_[b].hi, leaves_[b].lo, blocks[b].tree);
-            blocks[b].tree.shrink_to_fit();  // grown by doubling: up to twice its 28 bytes a node otherwise
             makeBlock(leaves_[b].lo, leaves_[b].hi, blocks[b], scratch, openFaces_[b], keepSources ? &sources[b] : nullptr);
             boundChunks(blocks[b], 0);
         }
     });
-    std::vector<Centroid>().swap(order_);  // the blocks hold what it ordered: 16 bytes a tetrahedron, not kept
+    decltype(order_)().swap(order_);  // the blocks hold what it ordered: 16 bytes a tetrahedron, not kept
     linkBlocks();
 }
 
@@ -248,11 +242,16 @@ void Builder::splitLevels() {
     for (int depth = 0; depth < levels_; ++depth) {
         std::vector<Split>& plan = splits_[depth];
         plan.assign(level.size(), Split{});
-        std::atomic<std::size_t> nextSlot{0};
-        onWorkers(workersFor(level.size()), [&](unsigned) {
-            for (std::size_t i; (i = nextSlot.fetch_add(1)) < level.size();)
-                if (level[i].hi - level[i].lo >= 2) plan[i].axis = splitRange(level[i].lo, level[i].hi, plan[i].split);
-        });
+        if (level.size() < 2 * threads_) {  // few ranges: each split on all cores in turn
+            for (std::size_t i = 0; i < level.size(); ++i)
+                if (level[i].hi - level[i].lo >= 2) plan[i].axis = splitRange(level[i].lo, level[i].hi, plan[i].split, threads_);
+        } else {                            // many: a range a worker
+            std::atomic<std::size_t> nextSlot{0};
+            onWorkers(workersFor(level.size()), [&](unsigned) {
+                for (std::size_t i; (i = nextSlot.fetch_add(1)) < level.size();)
+                    if (level[i].hi - level[i].lo >= 2) plan[i].axis = splitRange(level[i].lo, level[i].hi, plan[i].split);
+            });
+        }
         next.resize(2 * level.size());
         for (std::size_t i = 0; i < level.size(); ++i) {
             const Range r = level[i];
@@ -339,25 +338,10 @@ void Builder::boundChunks(CellBlock& block, std::int32_t node) {
     mark(mark, node);
 }
 
-int Builder::splitRange(std::size_t lo, std::size_t hi, double& split) {
-    float lo3[3] = {INFINITY, INFINITY, INFINITY}, hi3[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (std::size_t i = lo; i < hi; ++i) {
-        const float* c = order_[i].c;
-        for (int a = 0; a < 3; ++a) {
-            lo3[a] = std::min(lo3[a], c[a]);
-            hi3[a] = std::max(hi3[a], c[a]);
-        }
-    }
-    int axis = 0;
-    for (int a = 1; a < 3; ++a)
-        if (hi3[a] - lo3[a] > hi3[axis] - lo3[axis]) axis = a;
-    const std::size_t mid = lo + (hi - lo) / 2;
-    std::nth_element(order_.begin() + lo, order_.begin() + mid, order_.begin() + hi,
-                     [axis](const Centroid& a, const Centroid& b) {
-                         return a.c[axis] < b.c[axis] || (a.c[axis] == b.c[axis] && a.tet < b.tet);
-                     });
-    split = order_[mid].c[axis];
-    return axis;
+int Builder::splitRange(std::size_t lo, std::size_t hi, double& split, unsigned workers) {
+    const MedianSplit s = medianSplit(order_.data() + lo, hi - lo, workers);
+    split = s.split;
+    return s.axis;
 }
 
 void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratch& scratch, std::vector<OpenFace>& open,
@@ -453,6 +437,7 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratc
 void Builder::collectOpenFaces(const CellBlock& block, const std::vector<std::int32_t>& globalOf,
                                std::vector<OpenFace>& out) const {
     out.clear();
+    out.reserve(static_cast<std::size_t>(std::count(block.faceNeighbor.begin(), block.faceNeighbor.end(), -1)));
     for (std::size_t t = 0; t < block.tetCount(); ++t)
         for (int f = 0; f < 4; ++f) {
             const std::size_t slot = 4 * t + static_cast<std::size_t>(f);

@@ -82,7 +82,7 @@ TEST(PartitionThreads, OneAndSeveralThreadsBuildTheSamePartition) {
         std::size_t remote = 0;
         for (const CellBlock& b : one.blocks()) remote += b.remoteFaces.size();
         EXPECT_GT(remote, 0u);  // faces between blocks, linked both ways
-        for (unsigned threads : {2u, 3u}) {
+        for (unsigned threads : {2u, 3u, 7u}) {
             SCOPED_TRACE("threads " + std::to_string(threads));
             expectSamePartition(one, buildPartition(mesh, levels, {.threads = threads}));
         }
