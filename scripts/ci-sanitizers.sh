@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Sanitizer and fuzzing runs (docs/robustness.md); test.sh calls this after the normal build and tests.
 #   asan: the whole test suite built with AddressSanitizer + UndefinedBehaviorSanitizer (GCC), every test run;
-#   tsan: the threaded-renderer tests (pipeline, stress, MPI renderer) and the parallel .vtu reader built with
-#         ThreadSanitizer (GCC);
+#   tsan: the threaded-renderer tests (pipeline, stress, MPI renderer), the parallel .vtu reader and the
+#         partition's builder, built with ThreadSanitizer (GCC);
 #   fuzz: the libFuzzer targets (clang, ASan + UBSan), each fuzzing for UGVR_FUZZ_SECONDS from its seed corpus,
 #         after a pass over every committed seed (crashers found earlier included).
 # Any sanitizer report fails the run (halt_on_error, -fno-sanitize-recover), as does any crash the fuzzers find.
@@ -48,15 +48,16 @@ for run in $runs; do
     section "ThreadSanitizer: threaded renderer tests"
     cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DCMAKE_C_FLAGS_DEBUG="-g -O1" \
       -DUGVR_SANITIZE=thread -DUGVR_BUILD_TESTS=ON -DUGVR_BUILD_BENCH=OFF >/dev/null
-    targets=(ugvr_runtime_tests ugvr_stress_tests ugvr_io_tests)
+    targets=(ugvr_runtime_tests ugvr_stress_tests ugvr_io_tests ugvr_projection_tests)
     # (Not `| grep -q`: grep's early exit fails the pipeline under pipefail.)
     if [[ "$(cmake --build build-tsan --target help)" == *ugvr_distributed_tests* ]]; then  # built with MPI
       targets+=(ugvr ugvr_distributed_tests)
     fi
     cmake --build build-tsan -j"$jobs" --target "${targets[@]}"
     # Several projector/merger counts, tiny buffers, queues and pool (the stress test draws 200 of them), and the
-    # .vtu reader's parallel inflate/convert on the bundled ONERA file.
-    ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 1800 -R '^(Pipeline|PipelineImageSpace|Stress|FrameGate)\.|^IoOnera\.SmallBundledCopy$'
+    # .vtu reader's parallel inflate/convert on the bundled ONERA file, and the partition built on several threads.
+    ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 1800 \
+      -R '^(Pipeline|PipelineImageSpace|Stress|FrameGate|PartitionThreads|MedianSplit)\.|^IoOnera\.SmallBundledCopy$'
     # The MPI renderer's projector threads hand buffers to the communicating main thread. Open MPI is not
     # instrumented: its own lock order inside its transports is suppressed (tests/distributed/tsan-openmpi.supp).
     TSAN_OPTIONS="$TSAN_OPTIONS:suppressions=$PWD/tests/distributed/tsan-openmpi.supp" \
