@@ -217,11 +217,12 @@ void partitionAround(Centroid* items, std::size_t n, std::size_t k, std::uint64_
         }
         return std::pair{first, j};
     };
-    const auto [firstRight, wrong] = firstOf(wrongRight);
-    const auto [firstLeft, wrongToo] = firstOf(wrongLeft);
-    if (wrong == 0 || wrong != wrongToo) return;  // equal by the pivot's rank
+    // Not structured bindings: a lambda may not capture those before C++20 (clang refuses).
+    const std::pair<std::vector<std::size_t>, std::size_t> right = firstOf(wrongRight), left = firstOf(wrongLeft);
+    const std::size_t wrong = right.second;
+    if (wrong == 0 || wrong != left.second) return;  // equal by the pivot's rank
     forChunks(wrong, workers, [&](std::size_t from, std::size_t to, unsigned) {
-        swapRuns(items, wrongRight, firstRight, wrongLeft, firstLeft, from, to);
+        swapRuns(items, wrongRight, right.first, wrongLeft, left.first, from, to);
     });
 }
 
