@@ -1,6 +1,7 @@
 // Boundary face matching, radix-partitioned by vertex range (face_matching.h).
 #include "mesh/face_matching.h"
 
+#include "common/on_workers.h"
 #include "io/io_common.h"
 
 #include <algorithm>
@@ -28,15 +29,6 @@ std::array<std::uint32_t, 4> sortedIds(const std::array<std::int32_t, 4>& t) {
     };
     order(0, 1), order(2, 3), order(0, 2), order(1, 3), order(1, 2);
     return v;
-}
-
-// Runs work(w) for w in [0, workers): worker 0 on the calling thread, the others on their own threads.
-template <class Work>
-void onWorkers(unsigned workers, Work&& work) {
-    std::vector<std::thread> pool;
-    for (unsigned w = 1; w < workers; ++w) pool.emplace_back([&work, w] { work(w); });
-    work(0u);
-    for (auto& t : pool) t.join();
 }
 
 // A face in its smallest vertex's bucket: the other two vertices, (b << 32) | c, and its tetrahedron.

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <vector>
 
-#include "partition/on_workers.h"
+#include "common/on_workers.h"
 
 namespace ugvr {
 namespace {

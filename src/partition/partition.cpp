@@ -14,7 +14,7 @@
 #include "partition/cell_blocks.h"
 #include "partition/default_init_allocator.h"
 #include "partition/median_split.h"
-#include "partition/on_workers.h"
+#include "common/on_workers.h"
 #include "ugvr/partition.h"
 
 namespace ugvr {

@@ -1,5 +1,6 @@
 #pragma once
-// Work split across threads for the partition's stages.
+// Work split across plain threads, for the stages before the renderer's runtime (the mesh's face matching, the
+// partition's splits and blocks).
 #include <thread>
 #include <vector>
 
