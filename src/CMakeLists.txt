@@ -1,5 +1,6 @@
 # One folder per stage of the data's way: mesh input -> partition -> projection -> merging/compositing ->
-# image output, plus the parallel runtime that runs the stages and the reference renderer that checks them.
+# image output, plus the parallel runtime that runs the stages and the reference renderer that checks them;
+# src/common holds headers several stages share (header-only: no folder of its own here).
 add_subdirectory(isa)
 add_subdirectory(io)
 add_subdirectory(mesh)

@@ -34,12 +34,7 @@ std::vector<std::string> render(const std::string& in, const std::string& out, s
     return a;
 }
 
-int maxDifference(const ugvr::Image8& a, const ugvr::Image8& b) {
-    if (a.width != b.width || a.height != b.height || a.channels != b.channels) return 256;
-    int m = 0;
-    for (std::size_t i = 0; i < a.bytes.size(); ++i) m = std::max(m, std::abs(int(a.bytes[i]) - int(b.bytes[i])));
-    return m;
-}
+using ugvr::test::maxDifference;
 
 // The cube of hexahedra with side set "top" (id 7) on z = 2.
 std::string writeCube(const ugvr::test::TempDir& dir) {

@@ -160,6 +160,16 @@ TEST(TimeSeriesCli, ExplicitTransferFunctionFramesAreTheStepsOneByOne) {
     }
 }
 
+// `ugvr render PVD --time all` with `scene` into dir/f-K.png: its --stats (an empty object when the run failed).
+json renderEveryStep(const std::string& pvd, const std::vector<std::string>& scene, const ugvr::test::TempDir& dir) {
+    std::vector<std::string> args{"render", pvd, "--time", "all", "-o", (dir / "f.png").string(), "--stats", (dir / "stats.json").string()};
+    args.insert(args.end(), scene.begin(), scene.end());
+    const Ran r = ugvr(args, dir);
+    EXPECT_EQ(r.status, 0) << r.err;
+    if (r.status != 0) return json::object();
+    return json::parse(readFile(dir / "stats.json"));
+}
+
 // A moving mesh: steps 0 and 1 on one geometry, step 2 on another (its points moved). Step 1 keeps step 0's mesh,
 // step 2 is built anew; every frame is that step rendered alone.
 TEST(TimeSeriesCli, AStepWhoseGeometryChangesIsBuiltAnew) {
@@ -168,12 +178,8 @@ TEST(TimeSeriesCli, AStepWhoseGeometryChangesIsBuiltAnew) {
     makeSeries(dir.path(), {"3", "2"});
     const std::string pvd = (dir / "series.pvd").string();
     const std::vector<std::string> scene{"--scene", s->explicitScene.string()};
-    std::vector<std::string> args{"render", pvd, "--time", "all", "-o", (dir / "f.png").string(), "--stats", (dir / "stats.json").string()};
-    args.insert(args.end(), scene.begin(), scene.end());
-    const Ran r = ugvr(args, dir);
-    ASSERT_EQ(r.status, 0) << r.err;
-    const json stats = json::parse(readFile(dir / "stats.json"));
-    ASSERT_EQ(stats["frames"].size(), 3u);
+    const json stats = renderEveryStep(pvd, scene, dir);
+    ASSERT_EQ(stats.value("frames", json::array()).size(), 3u);
     const bool reused[3] = {false, true, false};
     for (int k = 0; k < 3; ++k) {
         EXPECT_EQ(stats["frames"][k]["geometry_reused"], reused[k]) << "frame " << k;
@@ -195,14 +201,9 @@ TEST(TimeSeriesCli, StepsEncodedOtherwiseKeepTheMeshAndRenderAsAlone) {
     REQUIRE_SERIES();
     const ugvr::test::TempDir dir;
     makeSeries(dir.path(), {"4", "4", "appended-zlib,appended-raw,binary-lz4,appended-raw"});
-    const std::string pvd = (dir / "series.pvd").string();
     const std::vector<std::string> scene{"--scene", s->explicitScene.string()};
-    std::vector<std::string> args{"render", pvd, "--time", "all", "-o", (dir / "f.png").string(), "--stats", (dir / "stats.json").string()};
-    args.insert(args.end(), scene.begin(), scene.end());
-    const Ran r = ugvr(args, dir);
-    ASSERT_EQ(r.status, 0) << r.err;
-    const json stats = json::parse(readFile(dir / "stats.json"));
-    ASSERT_EQ(stats["frames"].size(), 4u);
+    const json stats = renderEveryStep((dir / "series.pvd").string(), scene, dir);
+    ASSERT_EQ(stats.value("frames", json::array()).size(), 4u);
     for (int k = 0; k < 4; ++k) {
         EXPECT_EQ(stats["frames"][k]["geometry_reused"], k > 0) << "frame " << k;
         const std::string frame = readFile(dir / frameName("f", k));

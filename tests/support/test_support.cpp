@@ -2,8 +2,10 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 #include <random>
@@ -50,6 +52,13 @@ std::string shellQuoted(const std::string& s) {
     q.append(s);
     q.push_back('\'');
     return q;
+}
+
+int maxDifference(const Image8& a, const Image8& b) {
+    if (a.width != b.width || a.height != b.height || a.channels != b.channels) return 256;
+    int m = 0;
+    for (std::size_t i = 0; i < a.bytes.size(); ++i) m = std::max(m, std::abs(int(a.bytes[i]) - int(b.bytes[i])));
+    return m;
 }
 
 } // namespace ugvr::test

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "ugvr/image.h"
+
 namespace ugvr::test {
 
 // The bundled default dataset folder (data/ in the repository).
@@ -31,6 +33,8 @@ private:
 
 // A whole file's bytes ("" when it cannot be read).
 std::string fileContents(const std::filesystem::path& p);
+// The largest difference of two 8-bit images, channel by channel (256 when their sizes or channels differ).
+int maxDifference(const Image8& a, const Image8& b);
 // S in single quotes for the shell (the paths and arguments the tests pass hold no quote).
 std::string shellQuoted(const std::string& s);
 
