@@ -20,11 +20,21 @@ bool isPvtu(std::string path) {
 
 } // namespace
 
-std::string perPieceInput(const RenderArgs& a) {
-    if (a.mpi.load != "every" || allTimeSteps(a.in)) return {};  // a series' steps are read whole
-    const SelectedStep s = selectInputStep(a.in);
-    const std::vector<std::string>& parts = s.series.steps.at(s.step).parts;
-    return parts.size() == 1 && isPvtu(parts[0]) ? parts[0] : std::string();
+std::vector<std::string> perPieceInputs(const RenderArgs& a) {
+    if (a.mpi.load != "every") return {};
+    auto onePvtu = [](const TimeStep& step) { return step.parts.size() == 1 && isPvtu(step.parts[0]); };
+    if (!allTimeSteps(a.in)) {
+        const SelectedStep s = selectInputStep(a.in);
+        const TimeStep& chosen = s.series.steps.at(s.step);
+        return onePvtu(chosen) ? std::vector<std::string>{chosen.parts[0]} : std::vector<std::string>{};
+    }
+    const TimeSeries series = withFileTimeSteps(openTimeSeries(a.in.inputs), stepReadOptions(a.in));
+    std::vector<std::string> files;
+    for (const TimeStep& step : series.steps) {
+        if (!onePvtu(step)) return {};  // a series mixing formats is read whole, step by step
+        files.push_back(step.parts[0]);
+    }
+    return files;
 }
 
 void checkPerPieceLoading(const RenderArgs& a, const Scene& scene, bool composite) {

@@ -151,7 +151,8 @@ struct RankPlan {
     std::unique_ptr<Annotator> annotator;  // rank 0's, which writes the images
     dist::ShareOptions share;
     dist::DistributedOptions options;
-    std::string pieces;  // the .pvtu each rank reads its own pieces of (per-piece loading), or empty
+    std::vector<std::string> pieces;  // per-piece loading: the .pvtu (one per step of --time all) each rank reads its
+                                      // own pieces of; empty: files are read whole
 };
 
 dist::ShareOptions shareOptionsFromArgs(const RenderArgs& a) {
@@ -233,7 +234,7 @@ RankPlan planOnRanks(const dist::Communicator& comm, const RenderArgs& a) {
         plan.scene = sceneOnRank(a, root);
         if (root) plan.annotator = std::make_unique<Annotator>(plan.scene.annotations);
         plan.options = rendererOptionsFromArgs(a, plan.share.strategy);
-        plan.pieces = perPieceInput(a);
+        plan.pieces = perPieceInputs(a);
         if (!plan.pieces.empty()) checkPerPieceLoading(a, plan.scene, plan.share.strategy == dist::Strategy::Composite);
     });
     return plan;
@@ -249,7 +250,7 @@ const char* partitionName(const RankPlan& plan) {
 // every) opens the series; rank 0 reads every step's field once where the frames need their union range, and
 // shares the count and the range.
 struct StepPlan {
-    SelectedStep input;  // where the files are read; empty with per-piece loading (which reads its .pvtu itself)
+    SelectedStep input;  // where the files are read; empty with one .pvtu read per piece (each rank reads its own)
     std::size_t steps = 1;
     bool series = false;
     std::optional<FieldRange> range;
@@ -260,7 +261,7 @@ StepPlan planSteps(const dist::Communicator& comm, const RenderArgs& a, RankPlan
     out.series = allTimeSteps(a.in);
     const bool reads = comm.rank() == 0 || plan.share.loading == dist::Loading::Every;
     dist::collectively(comm, [&] {
-        if (!reads || !plan.pieces.empty()) return;
+        if (!reads || (!out.series && !plan.pieces.empty())) return;  // one .pvtu's pieces are read by each rank
         if (out.series)
             out.input.series = withFileTimeSteps(openTimeSeries(a.in.inputs), stepReadOptions(a.in));
         else
@@ -319,7 +320,7 @@ LoadedShare loadOnRanks(const dist::Communicator& comm, const RenderArgs& a, con
         if (root) surfaceOnRoot = loadSurfaces(scene.surfaces, mesh, a.quiet);
         return mesh;
     };
-    auto readOwn = [&] { return loadOwnPieces(plan.pieces, comm.rank(), comm.size(), a, scene); };
+    auto readOwn = [&] { return loadOwnPieces(plan.pieces.at(steps.series ? step : 0), comm.rank(), comm.size(), a, scene); };
     if (plan.pieces.empty())
         out.local = distributeMesh(comm, plan.share, readWhole);
     else if (plan.share.strategy == dist::Strategy::Composite)

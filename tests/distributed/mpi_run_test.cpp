@@ -439,6 +439,35 @@ TEST_F(DistributedRender, EachRankRendersItsOwnPvtuPieces) {
     expectSameAsSingleProcess(dir_, pvtu, 2, 2, "--mpi-load every --buffer-size 16 --pool-mb 0.01", "pieces2t2");
 }
 
+// A .pvd of three .pvtu steps (4 pieces each, the field shifted per step) with --time all and --mpi-load every:
+// each step is read per piece in its turn (the partition says so), and the frames are those of one process.
+TEST_F(DistributedRender, TimeAllReadsEachPvtuStepPerPiece) {
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 8;
+    spec.jitter = 0.15;
+    std::string pvd = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\"><Collection>\n";
+    for (int k = 0; k < 3; ++k) {
+        const double shift = 0.3 * k;
+        const TetMesh mesh = test::boxGridMesh(spec, [shift](double x, double y, double z) { return 0.4 * x - 0.3 * y + 0.25 * z + shift; });
+        const std::string step = "step" + std::to_string(k);
+        writeCubeVtu(dir_ / (step + ".vtu"), mesh);
+        const std::string cmd = std::string(UGVR_PYTHON) + " " + quote((test::testsSourceDir() / "distributed" / "make_pvtu.py").string()) +
+                                " " + quote((dir_ / (step + ".vtu")).string()) + " " + quote((dir_ / (step + ".pvtu")).string()) + " 4";
+        ASSERT_EQ(std::system(cmd.c_str()), 0) << "make_pvtu.py failed";
+        pvd += "<DataSet timestep=\"" + std::to_string(k) + "\" file=\"" + step + ".pvtu\"/>\n";
+    }
+    std::ofstream(dir_ / "pieces.pvd") << pvd << "</Collection></VTKFile>\n";
+    const Render series{dir_ / "pieces.pvd", writeScene(dir_, "pieces.json", 64, 48, Camera{}, 3), 3};
+    nlohmann::json stats;
+    expectSameAsSingleProcess(dir_, series, 2, 1, "--time all --mpi-load every", "series-pieces", &stats, "--time all");
+    EXPECT_EQ(stats["partition"], "pieces");
+    expectSameAsSingleProcess(dir_, series, 3, 1, "--time all --mpi-strategy composite --mpi-load every", "series-pieces-comp", &stats,
+                              "--time all");
+    EXPECT_EQ(stats["partition"], "pieces, spatial");
+    EXPECT_NE(readPng(framePath(dir_ / "mpi-series-pieces.png", 0, 3)).bytes, readPng(framePath(dir_ / "mpi-series-pieces.png", 2, 3)).bytes)
+        << "the steps' fields differ, so must their frames";
+}
+
 // No rank reads another's pieces: with piece 3 broken, only the rank that owns it fails, and says which piece.
 TEST_F(DistributedRender, OnlyTheOwnerOfABrokenPieceFails) {
     std::vector<long> cells;
