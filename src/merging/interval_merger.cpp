@@ -56,19 +56,26 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count, bo
             batch = kept;
         }
         integrateSegments(*tables_, batch, n, colors, pieceHint_);
-        counters.segments += n;
+        std::size_t late = 0;  // behind an opacity that this batch itself reached: dropped as they come
         const std::uint64_t slowBefore = slowArrivals_;
         // insertIntegrated's first case (99 % of the segments on a close-up in visibility order) spelled out, through
         // a local base of the records: at the loop's head, where the other cases' calls join it, the member's
         // pointer was loaded again for every segment. The depths compared as bits (one integer comparison where
         // the float one took two branches, for the unordered case): equal bits are equal depths, and what only
         // compares equal as floats (+0 and -0) goes on to insertIntegrated, which compares them as floats.
+        // Whether a segment is dropped (early ray termination) is decided on the state just before it, as add()
+        // does, not on the state at the batch's start: so the image does not depend on where buffers and batches
+        // begin (a pipeline's buffers are cut where a projector found the pool dry).
         Hot* const hot = hot_.data();
         auto merge = [&](std::size_t i) {
             const RaySegment& g = batch[i];
             Hot& h = hot[g.pixel];
-            if (std::bit_cast<std::uint32_t>(h.out1) == std::bit_cast<std::uint32_t>(g.depthIn)) [[likely]] {
+            if (std::bit_cast<std::uint32_t>(h.out1) == std::bit_cast<std::uint32_t>(g.depthIn) && g.depthIn < h.opaqueFrom) [[likely]] {
                 continueDeepest(g.pixel, h, g.depthOut, colors[i]);
+                return;
+            }
+            if (g.depthIn >= h.opaqueFrom) {
+                ++late;
                 return;
             }
             insertIntegrated(g.pixel, g.depthIn, g.depthOut, colors[i]);
@@ -83,7 +90,9 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count, bo
             merge(i);
         }
         for (; i < n; ++i) merge(i);
-        counters.mergedOnArrival += n - (slowArrivals_ - slowBefore);
+        counters.segments += n - late;
+        counters.terminated += late;
+        counters.mergedOnArrival += n - late - (slowArrivals_ - slowBefore);
     }
 }
 

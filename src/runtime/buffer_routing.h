@@ -66,11 +66,12 @@ void push(BoundedQueue<Item>& queue, const Item& item, OpenBuffers& own, HelpMer
     own.waitMs += msSince(t0);
 }
 
-// A buffer from the pool. When it is dry: hands in `own`'s partly filled buffers (submit(destination,
-// buffer)), then merges (helpMerge(round) -> bool) while waiting for one.
-template <class Submit, class HelpMerge>
-SegmentBuffer* acquire(SegmentPool& pool, OpenBuffers& own, Submit&& submit, HelpMerge&& helpMerge) {
-    if (SegmentBuffer* b = pool.tryAcquire()) return b;
+// A buffer from the pool, taken only while more than keep() buffers are free. When there is none: hands in
+// `own`'s partly filled buffers (submit(destination, buffer)), then merges (helpMerge(round) -> bool) while
+// waiting for one.
+template <class Submit, class HelpMerge, class Keep>
+SegmentBuffer* acquire(SegmentPool& pool, OpenBuffers& own, Submit&& submit, HelpMerge&& helpMerge, Keep&& keep) {
+    if (SegmentBuffer* b = pool.tryAcquire(keep())) return b;
     ++own.poolWaits;
     const auto t0 = Clock::now();
     for (std::size_t d = 0; d < own.current.size(); ++d)
@@ -81,12 +82,16 @@ SegmentBuffer* acquire(SegmentPool& pool, OpenBuffers& own, Submit&& submit, Hel
         }
     SegmentBuffer* b = nullptr;
     int round = 0;
-    while (!(b = pool.tryAcquire())) {
+    while (!(b = pool.tryAcquire(keep()))) {
         if (helpMerge(round++)) continue;
-        if ((b = pool.acquireFor(kRoutingWaitSliceUs))) break;
+        if ((b = pool.acquireFor(kRoutingWaitSliceUs, keep()))) break;
     }
     own.waitMs += msSince(t0);
     return b;
+}
+template <class Submit, class HelpMerge>
+SegmentBuffer* acquire(SegmentPool& pool, OpenBuffers& own, Submit&& submit, HelpMerge&& helpMerge) {
+    return acquire(pool, own, submit, helpMerge, [] { return std::size_t{0}; });
 }
 
 // At the end of a projector's blocks: submits its partly filled buffers, gives back the empty ones.

@@ -19,6 +19,9 @@ std::size_t defaultPoolBytes(const RenderOptions& o) {
 
 namespace {
 
+// The pending lists' order: latest first, so that the next due is at the back.
+bool laterInOrder(const SegmentBuffer* a, const SegmentBuffer* b) { return a->job != b->job ? a->job > b->job : a->seq > b->seq; }
+
 std::unique_ptr<SegmentPool> makePool(const RenderOptions& o) {
     const std::size_t poolBytes = o.pipeline.poolMB > 0 ? static_cast<std::size_t>(o.pipeline.poolMB * 1024 * 1024) : defaultPoolBytes(o);
     const std::size_t bufferSegments = static_cast<std::size_t>(o.pipeline.bufferSize);
@@ -41,6 +44,7 @@ ObjectSpacePipeline::ObjectSpacePipeline(const Partition& partition, const Trans
         auto s = std::make_unique<ProjectorThread>();
         s->sink.pipeline = this;
         s->sink.current.assign(static_cast<std::size_t>(areas_), nullptr);
+        s->sink.sent.assign(static_cast<std::size_t>(areas_), 0);
         projectorState_.push_back(std::move(s));
     }
     for (int i = 0; i < options_.projectors; ++i) addWorker([this, i] { projectorFrame(i); });
@@ -62,6 +66,9 @@ void ObjectSpacePipeline::prepareFrame(const View& view) {
         MergerState& state = *mergers_[m];
         state.merger.beginFrame(tiles_.localPixels(m), &tf_, options_.earlyTermination);
         state.queue->reset();
+        state.pending.clear();
+        state.nextJob = 0;
+        state.nextSeq = 0;
         if (options_.earlyTermination) {
             const std::size_t pixels = tiles_.localPixels(m);
             if (state.opaqueDepthSize != pixels) {
@@ -73,6 +80,14 @@ void ObjectSpacePipeline::prepareFrame(const View& view) {
             state.merger.publishOpacity(state.opaqueDepth.get(), &anyOpaquePublished_);
         }
     }
+    const std::size_t jobs = queuedBlocks();
+    if (jobCapacity_ < jobs) {
+        jobDone_ = std::make_unique<std::atomic<bool>[]>(jobs);
+        jobCapacity_ = jobs;
+    }
+    for (std::size_t j = 0; j < jobs; ++j) jobDone_[j].store(false, std::memory_order_relaxed);
+    jobBuffers_.assign(jobs * static_cast<std::size_t>(areas_), 0);
+    firstOpenJob_.store(0);
     pool_->resetPeak();
     nextJob_.store(0);
     nextArea_.store(0);
@@ -112,35 +127,90 @@ void ObjectSpacePipeline::RoutingSink::flush() {
     routing::flush(*pipeline->pool_, *this, [&](int m, SegmentBuffer* b) { pipeline->submit(m, b, *this); });
 }
 
-// Merges one queued buffer of any area whose state is free; true if it did.
+// Takes area m's queue into its pending list and merges what is due, in the merge order (`s.mutex` held);
+// true if it took or merged anything.
+bool ObjectSpacePipeline::mergeInOrder(MergerState& s, int m) {
+    bool progress = false;
+    SegmentBuffer* b = nullptr;
+    while (s.queue->tryPop(b)) {
+        progress = true;
+        if (b) s.pending.insert(std::upper_bound(s.pending.begin(), s.pending.end(), b, laterInOrder), b);
+    }
+    const std::size_t jobs = queuedBlocks();
+    for (;;) {
+        if (!s.pending.empty() && s.pending.back()->job == s.nextJob && s.pending.back()->seq == s.nextSeq) {
+            SegmentBuffer* next = s.pending.back();
+            s.pending.pop_back();
+            s.merger.addBuffer(next->segments, next->count);
+            pool_->release(next);
+            ++s.nextSeq;
+            progress = true;
+        } else if (s.nextJob < jobs && jobDone_[s.nextJob].load(std::memory_order_acquire) &&
+                   jobBuffers_[s.nextJob * static_cast<std::size_t>(areas_) + static_cast<std::size_t>(m)] == s.nextSeq) {
+            ++s.nextJob;
+            s.nextSeq = 0;
+        } else {
+            return progress;
+        }
+    }
+}
+
+// Merges what is due in any area whose state is free, looking first at `preferred`; true if it did anything.
 bool ObjectSpacePipeline::helpMerge(int preferred) {
-    return routing::helpMerge(
-        mergers_, preferred, [](int, MergerState& s, SegmentBuffer* b) { s.merger.addBuffer(b->segments, b->count); },
-        [this](SegmentBuffer* b) { pool_->release(b); });
+    for (int k = 0; k < areas_; ++k) {
+        const int m = (preferred + k) % areas_;
+        MergerState& s = *mergers_[m];
+        if (s.queue->empty() || !s.mutex.try_lock()) continue;
+        const bool progress = mergeInOrder(s, m);
+        s.mutex.unlock();
+        if (progress) return true;
+    }
+    return false;
 }
 
 SegmentBuffer* ObjectSpacePipeline::acquireBuffer(RoutingSink& sink) {
+    // The pool's last areas_ buffers are for the earliest unfinished job, whose buffers the mergers take next.
+    const auto keep = [&] { return sink.job == firstOpenJob_.load() ? std::size_t{0} : static_cast<std::size_t>(areas_); };
     return routing::acquire(
-        *pool_, sink, [&](int m, SegmentBuffer* b) { submit(m, b, sink); }, [this](int round) { return helpMerge(round); });
+        *pool_, sink, [&](int m, SegmentBuffer* b) { submit(m, b, sink); }, [this](int round) { return helpMerge(round); }, keep);
 }
 
 void ObjectSpacePipeline::submit(int m, SegmentBuffer* b, RoutingSink& sink) {
+    b->job = static_cast<std::uint32_t>(sink.job);
+    b->seq = sink.sent[static_cast<std::size_t>(m)]++;
     if (!mergerThreads_ && mergeNow(m, b)) return;
     routing::push(*mergers_[m]->queue, b, sink, [&] { return helpMerge(m); });
 }
 
-// No merger threads: merge a full buffer at once if its area is free, with what was queued for it
-// while another projector held it; false if the area is busy (the buffer is then queued).
+// The end of a job: its partly filled buffers handed in, how many went to each area recorded, the job marked
+// done, and a tick queued for each area (a full queue needs none), so that whoever merges there looks again.
+void ObjectSpacePipeline::finishJob(RoutingSink& sink) {
+    for (std::size_t m = 0; m < sink.current.size(); ++m)
+        if (SegmentBuffer*& b = sink.current[m]; b && b->count > 0) {
+            SegmentBuffer* full = b;
+            b = nullptr;
+            submit(static_cast<int>(m), full, sink);
+        }
+    for (std::size_t m = 0; m < sink.sent.size(); ++m) {
+        jobBuffers_[sink.job * static_cast<std::size_t>(areas_) + m] = sink.sent[m];
+        sink.sent[m] = 0;
+    }
+    jobDone_[sink.job].store(true);  // sequentially consistent with the loads below: see the loop's comment
+    // Advance the earliest open job over the done ones. Two projectors finishing jobs j and j + 1 at once: each
+    // stores its flag before it reads the other's, so at least one of them sees both.
+    std::size_t first = firstOpenJob_.load();
+    while (first < queuedBlocks() && jobDone_[first].load())
+        if (firstOpenJob_.compare_exchange_weak(first, first + 1)) ++first;
+    for (auto& area : mergers_) (void)area->queue->tryPush(nullptr);
+}
+
+// No merger threads: merge a full buffer at once if its area is free (with what was queued for it while
+// another projector held it, in the merge order); false if the area is busy (the buffer is then queued).
 bool ObjectSpacePipeline::mergeNow(int m, SegmentBuffer* b) {
     MergerState& s = *mergers_[m];
     if (!s.mutex.try_lock()) return false;
-    s.merger.addBuffer(b->segments, b->count);
-    pool_->release(b);
-    SegmentBuffer* queued = nullptr;
-    while (s.queue->tryPop(queued)) {
-        s.merger.addBuffer(queued->segments, queued->count);
-        pool_->release(queued);
-    }
+    s.pending.insert(std::upper_bound(s.pending.begin(), s.pending.end(), b, laterInOrder), b);
+    mergeInOrder(s, m);
     s.mutex.unlock();
     return true;
 }
@@ -155,11 +225,7 @@ void ObjectSpacePipeline::compositeAreas() {
         if (m >= areas_) break;
         MergerState& s = *mergers_[m];
         std::lock_guard lock(s.mutex);
-        SegmentBuffer* b = nullptr;
-        while (s.queue->tryPop(b)) {
-            s.merger.addBuffer(b->segments, b->count);
-            pool_->release(b);
-        }
+        mergeInOrder(s, m);  // every job done: all that is left is due
         compositeArea(m);
     }
 }
@@ -205,23 +271,28 @@ void ObjectSpacePipeline::projectBlocks(ProjectorThread& me) {
     for (;;) {
         const std::size_t j = nextJob_.fetch_add(1, std::memory_order_relaxed);
         if (j >= n) break;
-        const int blockIndex = queuedBlock(j);
-        if (!culling_.visible(blockIndex, setup_)) {
-            ++me.stats.blocksSkipped;
-            continue;
-        }
-        const CellBlock& block = partition_.blocks()[blockIndex];
-        if (me.sink.mayHide()) {  // early ray termination: skip a block whose footprint is opaque in front of it
-            const PixelWindow f = boxFootprint(block.bounds, setup_);  // clamped to the image, or empty
-            if (f.row0 <= f.row1 && f.col0 <= f.col1 &&
-                me.sink.hidden(f.row0, f.row1, f.col0, f.col1, nearestRayDepth(block.bounds, *setup_.view))) {
-                ++me.stats.blocksOccluded;
-                continue;
-            }
-        }
-        StagedSink<RoutingSink> staged(me.sink, setup_.view->width);
-        me.projector.projectBlock(block, setup_, staged, cellOrderFor(options_.cellOrder, me.projector, culling_, blockIndex, block, setup_));
+        me.sink.job = j;
+        projectJob(me, queuedBlock(j));
+        finishJob(me.sink);
     }
+}
+
+void ObjectSpacePipeline::projectJob(ProjectorThread& me, int blockIndex) {
+    if (!culling_.visible(blockIndex, setup_)) {
+        ++me.stats.blocksSkipped;
+        return;
+    }
+    const CellBlock& block = partition_.blocks()[blockIndex];
+    if (me.sink.mayHide()) {  // early ray termination: skip a block whose footprint is opaque in front of it
+        const PixelWindow f = boxFootprint(block.bounds, setup_);  // clamped to the image, or empty
+        if (f.row0 <= f.row1 && f.col0 <= f.col1 &&
+            me.sink.hidden(f.row0, f.row1, f.col0, f.col1, nearestRayDepth(block.bounds, *setup_.view))) {
+            ++me.stats.blocksOccluded;
+            return;
+        }
+    }
+    StagedSink<RoutingSink> staged(me.sink, setup_.view->width);
+    me.projector.projectBlock(block, setup_, staged, cellOrderFor(options_.cellOrder, me.projector, culling_, blockIndex, block, setup_));
 }
 
 void ObjectSpacePipeline::mergerFrame(int m) {
@@ -237,14 +308,15 @@ void ObjectSpacePipeline::mergerFrame(int m) {
         const auto tb = Clock::now();
         {
             std::lock_guard lock(s.mutex);
-            s.merger.addBuffer(b->segments, b->count);
+            if (b) s.pending.insert(std::upper_bound(s.pending.begin(), s.pending.end(), b, laterInOrder), b);
+            mergeInOrder(s, m);
         }
-        pool_->release(b);
         me.busyMs += msSince(tb);
     }
     const auto tc = Clock::now();
     {
         std::lock_guard lock(s.mutex);
+        mergeInOrder(s, m);  // every job done: all that is left is due
         compositeArea(m);
     }
     me.busyMs += msSince(tc);

@@ -23,9 +23,9 @@ SegmentPool::~SegmentPool() {
         for (auto& b : buffers_) delete[] b.segments;
 }
 
-SegmentBuffer* SegmentPool::popLocked() {
+SegmentBuffer* SegmentPool::popLocked(std::size_t keep) {
     SegmentBuffer* b = free_;
-    if (!b) return nullptr;
+    if (!b || buffers_.size() - inUse_ <= keep) return nullptr;
     free_ = b->nextFree;
     b->nextFree = nullptr;
     b->count = 0;
@@ -33,22 +33,22 @@ SegmentBuffer* SegmentPool::popLocked() {
     return b;
 }
 
-SegmentBuffer* SegmentPool::tryAcquire() {
+SegmentBuffer* SegmentPool::tryAcquire(std::size_t keep) {
     SegmentBuffer* b;
     {
         std::lock_guard lock(mutex_);
-        b = popLocked();
+        b = popLocked(keep);
     }
     if (b && !usePool_) b->segments = new RaySegment[bufferSegments_];
     return b;
 }
 
-SegmentBuffer* SegmentPool::acquireFor(long timeoutUs) {
+SegmentBuffer* SegmentPool::acquireFor(long timeoutUs, std::size_t keep) {
     SegmentBuffer* b;
     {
         std::unique_lock lock(mutex_);
-        available_.wait_for(lock, std::chrono::microseconds(timeoutUs), [&] { return free_ != nullptr; });
-        b = popLocked();
+        available_.wait_for(lock, std::chrono::microseconds(timeoutUs), [&] { return buffers_.size() - inUse_ > keep; });
+        b = popLocked(keep);
     }
     if (b && !usePool_) b->segments = new RaySegment[bufferSegments_];
     return b;

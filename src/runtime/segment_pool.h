@@ -16,6 +16,9 @@ namespace ugvr {
 struct SegmentBuffer {
     RaySegment* segments = nullptr;
     std::uint32_t count = 0;
+    // Where the buffer stands in its merger's order (the pipeline merges in the order of the frame's jobs, then of
+    // the job's buffers): the job it was filled in and its number among that job's buffers for that merger.
+    std::uint32_t job = 0, seq = 0;
     SegmentBuffer* nextFree = nullptr;
 };
 
@@ -26,10 +29,11 @@ public:
     SegmentPool(const SegmentPool&) = delete;
     SegmentPool& operator=(const SegmentPool&) = delete;
 
-    // A free buffer, or nullptr when all are in use.
-    SegmentBuffer* tryAcquire();
-    // Waits up to `timeoutUs` for a buffer; nullptr on timeout.
-    SegmentBuffer* acquireFor(long timeoutUs);
+    // A free buffer, or nullptr when all are in use or no more than `keep` are free (kept for a caller that asks
+    // with a smaller `keep`).
+    SegmentBuffer* tryAcquire(std::size_t keep = 0);
+    // Waits up to `timeoutUs` for a buffer (more than `keep` free); nullptr on timeout.
+    SegmentBuffer* acquireFor(long timeoutUs, std::size_t keep = 0);
     void release(SegmentBuffer* buffer);
 
     [[nodiscard]] std::size_t bufferSegments() const { return bufferSegments_; }
@@ -40,7 +44,7 @@ public:
     void resetPeak();
 
 private:
-    SegmentBuffer* popLocked();
+    SegmentBuffer* popLocked(std::size_t keep);
 
     std::size_t bufferSegments_;
     bool usePool_;

@@ -1,1 +1,1 @@
-ugvr_add_gtest(ugvr_runtime_tests pipeline_test.cpp frame_gate_test.cpp refined_mesh_test.cpp)
+ugvr_add_gtest(ugvr_runtime_tests pipeline_test.cpp frame_gate_test.cpp refined_mesh_test.cpp determinism_test.cpp)
