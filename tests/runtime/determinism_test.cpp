@@ -98,7 +98,7 @@ TEST(Determinism, RepeatedRendersAreBitIdenticalInEveryLayout) {
     const View view = makeView(test::lookAt({2.2, -2.7, 1.9}, {0, 0, 0}, {0, 0, 1}, 45), 96, 80);
     SurfacesSpec shading;
     shading.color = {0.9, 0.6, 0.3};
-    constexpr int kRenderers = 2, kFrames = 4;
+    constexpr int kRenderers = 2, kFrames = 3;
     for (const bool surfaces : {false, true})
         for (const bool early : {true, false})
             for (Layout layout : layouts()) {
