@@ -166,11 +166,9 @@ FieldSelection meshFieldSelection(const RenderArgs& a, const RawGrid& grid, Scen
     return FieldSelection{field, scene.component, !a.look.nanColor.empty()};
 }
 
-void sceneOverMesh(const RenderArgs& a, TetMesh& mesh, Scene& scene, const std::optional<FieldRange>& fieldRange,
-                   std::optional<SurfaceMesh>* keptBoundary) {
+bool sceneOverBoundary(const RenderArgs& a, TetMesh& mesh, const SurfaceMesh& boundary, Scene& scene,
+                       const std::optional<FieldRange>& fieldRange) {
     const FieldRange range = fieldRange.value_or(FieldRange{mesh.scalarMin, mesh.scalarMax});
-    // Matched once: the automatic camera's walls, --view's and the first-cell check all come from it.
-    SurfaceMesh boundary = mesh.tets.empty() ? SurfaceMesh{} : extractBoundary(mesh, BoundaryFaces::All);
     if (!a.scene.empty()) {
         resolveColormap(scene, range[0], range[1]);  // the scene's colormap over the field's range
         applyColorOptions(a, range[0], range[1], scene.transferFunction);
@@ -183,7 +181,14 @@ void sceneOverMesh(const RenderArgs& a, TetMesh& mesh, Scene& scene, const std::
     printWarnings(checkTransferFunction(mesh, scene.transferFunction));
     printWarnings(checkFirstCellOpacity(boundary, scene.transferFunction));
     if (a.scene.empty()) applyNanColorOption(a, scene, true);
-    const bool fieldChanged = applyNanColor(mesh, scene) > 0;  // the boundary's copy of the field is stale then
+    return applyNanColor(mesh, scene) > 0;
+}
+
+void sceneOverMesh(const RenderArgs& a, TetMesh& mesh, Scene& scene, const std::optional<FieldRange>& fieldRange,
+                   std::optional<SurfaceMesh>* keptBoundary) {
+    // Matched once: the automatic camera's walls, --view's and the first-cell check all come from it.
+    SurfaceMesh boundary = mesh.tets.empty() ? SurfaceMesh{} : extractBoundary(mesh, BoundaryFaces::All);
+    const bool fieldChanged = sceneOverBoundary(a, mesh, boundary, scene, fieldRange);  // the boundary's field is stale then
     using Source = SurfacesSpec::Source;
     const bool surfacesFromMesh = scene.surfaces.source == Source::Walls || scene.surfaces.source == Source::Boundary;
     if (keptBoundary && surfacesFromMesh && !fieldChanged) *keptBoundary = std::move(boundary);

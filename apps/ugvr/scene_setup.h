@@ -40,6 +40,11 @@ TetMesh meshAndScene(const RenderArgs& a, const RawGrid& grid, Scene& scene, con
 FieldSelection meshFieldSelection(const RenderArgs& a, const RawGrid& grid, Scene& scene);
 void sceneOverMesh(const RenderArgs& a, TetMesh& mesh, Scene& scene, const std::optional<FieldRange>& fieldRange = {},
                    std::optional<SurfaceMesh>* keptBoundary = nullptr);
+// sceneOverMesh on a boundary matched already (extractBoundary(mesh, BoundaryFaces::All) with the mesh's field;
+// an empty one for a mesh without tetrahedra), as a time step on a kept mesh has it. Returns whether NaN values of
+// the field were replaced (applyNanColor): the boundary's field is stale then.
+bool sceneOverBoundary(const RenderArgs& a, TetMesh& mesh, const SurfaceMesh& boundary, Scene& scene,
+                       const std::optional<FieldRange>& fieldRange = {});
 // --range MIN,MAX was given (not per-step): it, not the field's range, decides the transfer function.
 bool explicitRange(const RenderArgs& a);
 

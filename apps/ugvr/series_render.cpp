@@ -25,6 +25,7 @@
 #include "ugvr/mesh_io.h"
 #include "ugvr/partition.h"
 #include "ugvr/series_reader.h"
+#include "ugvr/surface.h"
 #include "ugvr/time_series.h"
 #include "ugvr/transfer_function.h"
 #include "ugvr/view.h"
@@ -32,13 +33,18 @@
 namespace ugvr::cli {
 namespace {
 
-// A step's geometry: its mesh, blocks and renderer, kept for the following steps that repeat its points and cells
-// (a solver's fixed mesh), which only replace the field in the mesh and the blocks.
+// A step's geometry: its mesh, boundary, blocks and renderer, kept for the following steps that repeat its points
+// and cells (a solver's fixed mesh), which only replace the field in the mesh, the boundary and the blocks.
 struct Geometry {
     RawGrid grid;  // its points and cells, the arrays left out: what the next step is compared with
     TetMesh mesh;  // with the field of the step rendered now
+    SurfaceMesh boundary;  // the mesh's boundary faces (none without tetrahedra), with the field of the step rendered now
+    BoundaryFieldSource boundarySource;
     Partition partition;
     std::unique_ptr<Renderer> renderer;  // made for its first frame
+
+    // The boundary's field from the mesh's, after the mesh's field was replaced.
+    void refreshBoundary() { refreshBoundaryField(boundary, boundarySource, mesh); }
 };
 
 // One step, read (on the look-ahead thread) and made ready to render on the main thread (prepare).
@@ -80,14 +86,18 @@ struct StepLoader {
             step->field = meshField(previous->mesh, grid, meshFieldSelection(later, grid, step->scene));
         } else {
             auto g = std::make_unique<Geometry>();
-            g->mesh = meshAndScene(k == 0 ? given : later, grid, step->scene, range);
+            const RenderArgs& args = k == 0 ? given : later;
+            g->mesh = buildTetMesh(grid, meshFieldSelection(args, grid, step->scene));
+            // Matched once for the geometry: each later step on it only refreshes the boundary's field.
+            if (!g->mesh.tets.empty()) g->boundary = extractBoundary(g->mesh, BoundaryFaces::All, g->boundarySource);
+            if (sceneOverBoundary(args, g->mesh, g->boundary, step->scene, range)) g->refreshBoundary();
             const int levels = given.kdLevels >= 0 ? given.kdLevels : defaultKdLevels(g->mesh.tetCount());
             g->partition = buildPartition(g->mesh, levels, {.replaceableField = true});
             grid.pointData.clear();
             grid.cellData.clear();
             g->grid = std::move(grid);
             step->geometry = std::move(g);
-            finish(*step, step->geometry->mesh, k);
+            finish(*step, *step->geometry, k);
         }
         step->loadMs = msSince(t0);
         return step;
@@ -100,18 +110,21 @@ struct StepLoader {
         const auto t0 = Clock::now();
         replaceField(geometry.mesh, std::move(*step.field));
         step.field.reset();
-        sceneOverMesh(later, geometry.mesh, step.scene, range);
+        geometry.refreshBoundary();
+        if (sceneOverBoundary(later, geometry.mesh, geometry.boundary, step.scene, range)) geometry.refreshBoundary();
         geometry.partition.setField(geometry.mesh);
-        finish(step, geometry.mesh, k);
+        finish(step, geometry, k);
         if (geometry.renderer) geometry.renderer->setTransferFunction(*step.tf);
         step.loadMs += msSince(t0);
     }
 
 private:
-    void finish(LoadedStep& step, const TetMesh& mesh, std::size_t k) const {
+    // The walls and the boundary come from the geometry's boundary, with the step's field.
+    void finish(LoadedStep& step, const Geometry& geometry, std::size_t k) const {
         if (fixedTf) step.scene.transferFunction = *fixedTf;
         step.tf = std::make_unique<TransferFunction>(renderedTransferFunction(step.scene));
-        step.surfaces = loadSurfaces(step.scene.surfaces, mesh, k > 0 || given.quiet);
+        const SurfaceMesh* boundary = geometry.mesh.tets.empty() ? nullptr : &geometry.boundary;
+        step.surfaces = loadSurfaces(step.scene.surfaces, geometry.mesh, k > 0 || given.quiet, boundary);
     }
 };
 

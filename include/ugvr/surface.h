@@ -37,6 +37,16 @@ enum class BoundaryFaces {
 // Points are the mesh's own coordinates, those the faces use, renumbered in the mesh's order, so that a wall face
 // and the tetrahedron under it give bit-identical depths.
 SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which);
+// Where a boundary's field comes from: each point's index among the mesh's points, each triangle's tetrahedron.
+struct BoundaryFieldSource {
+    std::vector<std::uint32_t> points, tets;
+};
+// extractBoundary, with where its field came from, for refreshBoundaryField.
+SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which, BoundaryFieldSource& source);
+// The field of `mesh` in place of the boundary's, as extractBoundary would give it: `mesh` has the points and
+// tetrahedra the boundary was extracted from (a time step on a kept mesh) and perhaps another field. Only the
+// field is read, so no face is matched again. A source of other counts is an std::logic_error.
+void refreshBoundaryField(SurfaceMesh& boundary, const BoundaryFieldSource& source, const TetMesh& mesh);
 // The walls among a mesh's boundary (`boundary`: extractBoundary(mesh, BoundaryFaces::All), `meshBounds`: the
 // mesh's bounds): the faces, order, points and field of extractBoundary(mesh, BoundaryFaces::Walls), without
 // matching the mesh's faces again.

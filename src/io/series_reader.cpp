@@ -18,7 +18,7 @@ SeriesReader::Step SeriesReader::read(std::size_t k, const std::vector<std::stri
             const io::FileBytes bytes(file, "a mesh file");
             if (io::vtkXmlRootType(bytes.bytes()) == "UnstructuredGrid") {
                 io::VtuStep vtu = io::readVtuStep(bytes.bytes(), file, previousGeometry_.empty() ? nullptr : &previousGeometry_, arrays);
-                previousGeometry_ = std::move(vtu.geometryBytes);
+                if (!vtu.geometryAsPrevious) previousGeometry_ = std::move(vtu.geometryBytes);
                 return {std::move(vtu.grid), vtu.geometryOmitted};
             }
         } catch (const InputError& e) {

@@ -381,6 +381,12 @@ std::optional<std::span<const std::uint8_t>> VtkXmlFile::encodedData(const XmlAr
     return file_.subspan(static_cast<std::size_t>(at), static_cast<std::size_t>(length));
 }
 
+std::optional<std::span<const std::uint8_t>> VtkXmlFile::appendedFrom(const XmlArray& a) const {
+    if (a.format != ArrayFormat::Appended || a.offset > appEnd_ - appStart_) return std::nullopt;
+    const std::uint64_t at = appStart_ + a.offset;
+    return file_.subspan(static_cast<std::size_t>(at), static_cast<std::size_t>(appEnd_ - at));
+}
+
 // Base64 data: the header and the data it declares are decoded (not inflated, not converted) to find where their
 // text ends.
 std::optional<std::span<const std::uint8_t>> VtkXmlFile::encodedBase64(std::uint64_t at) const {

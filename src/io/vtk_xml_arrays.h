@@ -114,6 +114,11 @@ public:
     // decode to the same values (appended base64 data: the text its header and data are decoded from, found by
     // decoding them). nullopt where the header is corrupt (the decoding reports it).
     [[nodiscard]] std::optional<std::span<const std::uint8_t>> encodedData(const XmlArray& a) const;
+    // An appended array's bytes from its start to the end of the appended data, without finding where its own
+    // end: a file whose bytes there begin with another file's encodedData of an array of equal attributes (and
+    // equal storage attributes) decodes that array to the same values, since decoding reads only those bytes.
+    // nullopt for an array that is not appended, or an offset beyond the appended data.
+    [[nodiscard]] std::optional<std::span<const std::uint8_t>> appendedFrom(const XmlArray& a) const;
     // The file's attributes that say how every array is stored (byte order, header type, compressor, encoding),
     // as bytes, for comparing two files' storage.
     [[nodiscard]] std::string storageKey() const;

@@ -4,6 +4,7 @@
 #include <pugixml.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -23,6 +24,8 @@ namespace {
 
 using namespace io;
 
+class GeometryKey;
+
 struct Piece {
     std::size_t pointCount = 0, cellCount = 0;
     std::vector<double> points;
@@ -40,12 +43,15 @@ public:
     VtuContent read(const std::vector<std::string>* only = nullptr);
     // See geometryBytes in vtu_reader.h.
     std::optional<std::vector<std::uint8_t>> geometryBytes() const;
+    // Whether the file's geometry bytes are `previous` (another file's geometryBytes), found without decoding.
+    bool geometryAsIn(const std::vector<std::uint8_t>& previous) const;
     // Whether the first piece has a point or cell array of one of these names.
     bool hasArrayNamed(const std::vector<std::string>& names) const;
 
 private:
     Piece readPiece(pugi::xml_node piece, std::size_t index, const std::vector<std::string>* only);
-    bool appendArrayBytes(pugi::xml_node parent, std::vector<std::uint8_t>& out) const;
+    bool walkGeometry(GeometryKey& key) const;
+    bool appendArrayBytes(pugi::xml_node parent, GeometryKey& key) const;
     void checkDeclaredTotals(pugi::xml_node ug) const;
     // The piece's <Cells> into g.types, g.offsets and g.connectivity, checked against its points.
     void readCells(pugi::xml_node piece, const std::string& where, std::uint64_t cells, RawGrid& g);
@@ -84,53 +90,107 @@ std::string io::wrongVtuDatasetType(std::string_view type) {
 
 namespace {
 
-void appendSized(std::vector<std::uint8_t>& out, std::span<const std::uint8_t> bytes) {
-    const std::uint64_t n = bytes.size();
-    const auto* p = reinterpret_cast<const std::uint8_t*>(&n);
-    out.insert(out.end(), p, p + sizeof n);
-    out.insert(out.end(), bytes.begin(), bytes.end());
-}
+// The geometry's bytes (VtuStep::geometryBytes) as a file's geometry is walked: each item written with its size,
+// or matched against a previous file's items. An appended array's item is matched as a prefix of the bytes from
+// the array's start (VtkXmlFile::appendedFrom), so that a step on the same geometry finds it without decoding
+// anything to learn where the array ends.
+class GeometryKey {
+public:
+    // `previous`: the items to match; nullptr: write them.
+    explicit GeometryKey(const std::vector<std::uint8_t>* previous) : previous_(previous) {}
 
-void appendSized(std::vector<std::uint8_t>& out, std::string_view text) {
-    appendSized(out, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
-}
+    void text(std::string_view t) { exact(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(t.data()), t.size())); }
+    // False where the array's header is corrupt (the decoding reports it).
+    bool array(const VtkXmlFile& xml, const XmlArray& a) {
+        if (previous_) {
+            if (const auto from = xml.appendedFrom(a)) return prefix(*from), true;
+        }
+        const auto bytes = xml.encodedData(a);
+        if (!bytes) return false;
+        exact(*bytes);
+        return true;
+    }
+    [[nodiscard]] bool matched() const { return matching_ && at_ == previous_->size(); }
+    std::vector<std::uint8_t> written() { return std::move(out_); }
+
+private:
+    void exact(std::span<const std::uint8_t> bytes) {
+        if (!previous_) {
+            const std::uint64_t n = bytes.size();
+            const auto* p = reinterpret_cast<const std::uint8_t*>(&n);
+            out_.insert(out_.end(), p, p + sizeof n);
+            out_.insert(out_.end(), bytes.begin(), bytes.end());
+            return;
+        }
+        const auto n = nextSize();
+        matching_ = matching_ && n && *n == bytes.size() && std::memcmp(previous_->data() + at_, bytes.data(), bytes.size()) == 0;
+        if (matching_) at_ += bytes.size();
+    }
+    void prefix(std::span<const std::uint8_t> from) {
+        const auto n = nextSize();
+        matching_ = matching_ && n && *n <= from.size() && std::memcmp(previous_->data() + at_, from.data(), *n) == 0;
+        if (matching_) at_ += *n;
+    }
+    // The size of the previous file's next item, checked to lie in it.
+    std::optional<std::uint64_t> nextSize() {
+        if (!matching_ || previous_->size() - at_ < sizeof(std::uint64_t)) return std::nullopt;
+        std::uint64_t n = 0;
+        std::memcpy(&n, previous_->data() + at_, sizeof n);
+        at_ += sizeof n;
+        if (n > previous_->size() - at_) return std::nullopt;
+        return n;
+    }
+
+    const std::vector<std::uint8_t>* previous_;
+    std::vector<std::uint8_t> out_;
+    std::size_t at_ = 0;
+    bool matching_ = true;
+};
 
 } // namespace
 
 // Every <DataArray> under `parent`: its attributes but the offset (where it lies in the appended data, which
 // moves with the arrays before it), then its encoded data.
-bool VtuReader::appendArrayBytes(pugi::xml_node parent, std::vector<std::uint8_t>& out) const {
-    appendSized(out, std::string_view(parent ? "present" : "absent"));
+bool VtuReader::appendArrayBytes(pugi::xml_node parent, GeometryKey& key) const {
+    key.text(parent ? "present" : "absent");
     for (pugi::xml_node n : parent.children()) {
-        appendSized(out, std::string_view(n.name()));
+        key.text(n.name());
         for (pugi::xml_attribute at : n.attributes()) {
             if (std::string_view(at.name()) == "offset") continue;
-            appendSized(out, std::string_view(at.name()));
-            appendSized(out, std::string_view(at.value()));
+            key.text(at.name());
+            key.text(at.value());
         }
         if (std::string_view(n.name()) != "DataArray") continue;
         std::string skip;
         const auto desc = xml_.describeOptional(n, "an array", &skip);
-        const auto bytes = desc ? xml_.encodedData(*desc) : std::nullopt;
-        if (!bytes) return false;
-        appendSized(out, *bytes);
+        if (!desc || !key.array(xml_, *desc)) return false;
+    }
+    return true;
+}
+
+bool VtuReader::walkGeometry(GeometryKey& key) const {
+    key.text(xml_.storageKey());
+    try {
+        for (pugi::xml_node pn : xml_.dataset().children("Piece")) {
+            key.text(pn.attribute("NumberOfPoints").value());
+            key.text(pn.attribute("NumberOfCells").value());
+            if (!appendArrayBytes(pn.child("Points"), key) || !appendArrayBytes(pn.child("Cells"), key)) return false;
+        }
+    } catch (const InputError&) {
+        return false;  // a bad array: the decoding reports it
     }
     return true;
 }
 
 std::optional<std::vector<std::uint8_t>> VtuReader::geometryBytes() const {
-    std::vector<std::uint8_t> out;
-    appendSized(out, std::string_view(xml_.storageKey()));
-    try {
-        for (pugi::xml_node pn : xml_.dataset().children("Piece")) {
-            appendSized(out, std::string_view(pn.attribute("NumberOfPoints").value()));
-            appendSized(out, std::string_view(pn.attribute("NumberOfCells").value()));
-            if (!appendArrayBytes(pn.child("Points"), out) || !appendArrayBytes(pn.child("Cells"), out)) return std::nullopt;
-        }
-    } catch (const InputError&) {
-        return std::nullopt;  // a bad array: the decoding reports it
-    }
-    return out;
+    GeometryKey key(nullptr);
+    if (!walkGeometry(key)) return std::nullopt;
+    return key.written();
+}
+
+bool VtuReader::geometryAsIn(const std::vector<std::uint8_t>& previous) const {
+    GeometryKey key(&previous);
+    return walkGeometry(key) && key.matched();
 }
 
 bool VtuReader::hasArrayNamed(const std::vector<std::string>& names) const {
@@ -343,11 +403,11 @@ VtuStep readVtuStep(std::span<const std::uint8_t> bytes, const std::string& name
     return readReportingMemory(name, [&] {
         VtuReader reader(bytes, name);
         VtuStep step;
-        std::optional<std::vector<std::uint8_t>> geometry = reader.geometryBytes();
-        step.geometryOmitted = geometry && previousGeometry && *geometry == *previousGeometry && !arrays.empty() &&
-                               reader.hasArrayNamed(arrays);
+        const bool asBefore = previousGeometry && reader.geometryAsIn(*previousGeometry);
+        step.geometryOmitted = asBefore && !arrays.empty() && reader.hasArrayNamed(arrays);
         step.grid = reader.read(step.geometryOmitted ? &arrays : nullptr).grid;
-        if (geometry) step.geometryBytes = std::move(*geometry);
+        step.geometryAsPrevious = asBefore;
+        if (!asBefore) step.geometryBytes = reader.geometryBytes().value_or(std::vector<std::uint8_t>{});
         return step;
     });
 }

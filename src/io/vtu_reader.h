@@ -24,12 +24,14 @@ struct VtuContent {
 
 // A time step's .vtu, read knowing the step before's: `geometryBytes` are the bytes its points and cells are
 // decoded from (the storage attributes, each piece's counts, the <Points> and <Cells> arrays' attributes but
-// their offsets, and their encoded data; empty where a header is corrupt). When they equal `previousGeometry` and a point or cell array is named in `arrays`, the points and
-// cells are not decoded (`geometryOmitted`: the grid has none) and only the arrays named are; else the file is
-// read whole.
+// their offsets, and their encoded data; empty where a header is corrupt). When the file's are `previousGeometry`
+// (found without decoding anything: `geometryAsPrevious`, and `geometryBytes` is left empty) and a point or cell
+// array is named in `arrays`, the points and cells are not decoded (`geometryOmitted`: the grid has none) and only
+// the arrays named are; else the file is read whole.
 struct VtuStep {
     RawGrid grid;
     bool geometryOmitted = false;
+    bool geometryAsPrevious = false;
     std::vector<std::uint8_t> geometryBytes;
 };
 [[nodiscard]] VtuStep readVtuStep(std::span<const std::uint8_t> bytes, const std::string& name,

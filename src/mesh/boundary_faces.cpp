@@ -3,6 +3,7 @@
 // ascending order of their vertex triples, each triangle's vertices ascending.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "mesh/face_matching.h"
 #include "mesh/mesh_internal.h"
@@ -28,7 +29,8 @@ bool inBoxPlane(const Bounds& b, const std::vector<double>* const coord[3], cons
 } // namespace
 
 void detail::keepUsedPoints(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
-                            const std::vector<double>* scalars, std::vector<std::uint32_t>& scratch, SurfaceMesh& out) {
+                            const std::vector<double>* scalars, std::vector<std::uint32_t>& scratch, SurfaceMesh& out,
+                            std::vector<std::uint32_t>* kept) {
     constexpr std::uint32_t kUnused = ~0u;
     std::fill(scratch.begin(), scratch.end(), kUnused);
     for (const auto& t : out.triangles)
@@ -37,6 +39,7 @@ void detail::keepUsedPoints(const std::vector<double>& x, const std::vector<doub
     for (std::size_t p = 0; p < scratch.size(); ++p) {
         if (scratch[p] == kUnused) continue;
         scratch[p] = next++;
+        if (kept) kept->push_back(static_cast<std::uint32_t>(p));
         out.x.push_back(x[p]);
         out.y.push_back(y[p]);
         out.z.push_back(z[p]);
@@ -47,24 +50,50 @@ void detail::keepUsedPoints(const std::vector<double>& x, const std::vector<doub
 }
 
 
-SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which) {
+SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which, BoundaryFieldSource& source) {
     SurfaceMesh out;
     out.origin = which == BoundaryFaces::Walls ? "walls" : "boundary";
     out.fieldName = mesh.fieldName;
     const bool cellData = mesh.association == FieldAssociation::Cell;
     const std::vector<double>* const coord[3] = {&mesh.x, &mesh.y, &mesh.z};
+    source = {};
     {
         const std::vector<detail::MatchedFace> faces = detail::matchBoundaryFaces(mesh);
         out.triangles.reserve(faces.size());
+        source.tets.reserve(faces.size());
         for (const detail::MatchedFace& f : faces) {
             if (which == BoundaryFaces::Walls && inBoxPlane(mesh.bounds, coord, f.v)) continue;
             out.triangles.push_back(f.v);
+            source.tets.push_back(static_cast<std::uint32_t>(f.tet));
             if (cellData) out.triangleScalars.push_back(mesh.scalars[f.tet]);
         }
     }
     std::vector<std::uint32_t> scratch(mesh.pointCount());  // for the renumbering: one entry a point
-    detail::keepUsedPoints(mesh.x, mesh.y, mesh.z, cellData ? nullptr : &mesh.scalars, scratch, out);
+    detail::keepUsedPoints(mesh.x, mesh.y, mesh.z, cellData ? nullptr : &mesh.scalars, scratch, out, &source.points);
     return out;
+}
+
+SurfaceMesh extractBoundary(const TetMesh& mesh, BoundaryFaces which) {
+    BoundaryFieldSource source;
+    return extractBoundary(mesh, which, source);
+}
+
+void refreshBoundaryField(SurfaceMesh& boundary, const BoundaryFieldSource& source, const TetMesh& mesh) {
+    if (source.points.size() != boundary.pointCount() || source.tets.size() != boundary.triangleCount())
+        throw std::logic_error("refreshBoundaryField: the source is not this boundary's");
+    const bool cellData = mesh.association == FieldAssociation::Cell;
+    const std::size_t count = cellData ? mesh.tetCount() : mesh.pointCount();
+    if (mesh.scalars.size() != count) throw std::logic_error("refreshBoundaryField: the mesh's field has other counts");
+    boundary.fieldName = mesh.fieldName;
+    boundary.pointScalars.clear();
+    boundary.triangleScalars.clear();
+    std::vector<double>& out = cellData ? boundary.triangleScalars : boundary.pointScalars;
+    const std::vector<std::uint32_t>& from = cellData ? source.tets : source.points;
+    out.resize(from.size());
+    for (std::size_t i = 0; i < from.size(); ++i) {
+        if (from[i] >= count) throw std::logic_error("refreshBoundaryField: the mesh is not the boundary's");
+        out[i] = mesh.scalars[from[i]];
+    }
 }
 
 SurfaceMesh wallsOf(const SurfaceMesh& boundary, const Bounds& meshBounds) {

@@ -21,7 +21,9 @@ MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const FieldSel
 // The points out's triangles use, from the point arrays x, y, z (and `scalars`, if given), kept in their order (so
 // that ascending ids stay ascending, as the surface raster's tie rule wants them: a face of the mesh then gives the
 // depths of the tetrahedron under it), and the triangles renumbered to match; `scratch` holds one entry a source point.
+// `kept`, if given, receives each kept point's source index.
 void keepUsedPoints(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
-                    const std::vector<double>* scalars, std::vector<std::uint32_t>& scratch, SurfaceMesh& out);
+                    const std::vector<double>* scalars, std::vector<std::uint32_t>& scratch, SurfaceMesh& out,
+                    std::vector<std::uint32_t>* kept = nullptr);
 
 } // namespace ugvr::detail

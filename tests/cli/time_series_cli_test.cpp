@@ -212,6 +212,29 @@ TEST(TimeSeriesCli, StepsEncodedOtherwiseKeepTheMeshAndRenderAsAlone) {
     }
 }
 
+// Walls coloured by the field, and in one colour, on the kept mesh: the boundary is matched once for the geometry
+// and only its field refreshed per step; each frame is that step rendered alone (matched afresh).
+TEST(TimeSeriesCli, SurfacesOnTheKeptMeshRenderAsAlone) {
+    REQUIRE_SERIES();
+    for (const std::vector<std::string>& surfaces : {std::vector<std::string>{"--surfaces", "walls", "--surface-color", "field"},
+                                                     std::vector<std::string>{"--surfaces", "walls", "--surface-color", "0.8,0.8,0.8"}}) {
+        const ugvr::test::TempDir dir;
+        std::vector<std::string> scene{"--scene", s->explicitScene.string()};
+        scene.insert(scene.end(), surfaces.begin(), surfaces.end());
+        const json stats = renderEveryStep(s->pvd.string(), scene, dir);
+        ASSERT_EQ(stats.value("frames", json::array()).size(), static_cast<std::size_t>(kSteps)) << surfaces[3];
+        for (int k = 0; k < kSteps; ++k) {
+            EXPECT_EQ(stats["frames"][k]["geometry_reused"], k > 0) << surfaces[3] << ", frame " << k;
+            const std::string frame = readFile(dir / frameName("f", k));
+            EXPECT_FALSE(frame.empty());
+            EXPECT_TRUE(frame == stepAlone(*s, k, scene, dir)) << surfaces[3] << ", frame " << k;
+        }
+        EXPECT_FALSE(readFile(dir / frameName("f", 0)) == readFile(dir / frameName("f", kSteps - 1))) << surfaces[3];
+        EXPECT_FALSE(readFile(dir / frameName("f", 1)) == stepAlone(*s, 1, {"--scene", s->explicitScene.string(), "--surfaces", "none"}, dir))
+            << surfaces[3] << ": the walls must show";
+    }
+}
+
 TEST(TimeSeriesCli, AColormapIsFixedOverTheUnionOfTheStepsRanges) {
     REQUIRE_SERIES();
     const ugvr::test::TempDir dir;

@@ -6,6 +6,7 @@ tetrahedral grid (a 4 x 3 x 3 point block split into tetrahedra) with point arra
   r3.vtu          r2 with two vertices of cell 0 swapped: other connectivity bytes, the same sizes
   i4.vtu          inline binary LZ4 of a1's grid, i5.vtu the same with other p values
   x6.vtu, x7.vtu  ascii, field-only change
+  a8.vtu          appended base64 zlib of r3's grid: other connectivity bytes than a1's, the same sizes
 usage: make_series_steps.py OUTDIR
 """
 import os
@@ -73,6 +74,7 @@ def main():
     ids[0], ids[1] = ids[1], ids[0]
     swapped.GetCells().Modified()
     write(swapped, os.path.join(out, "r3.vtu"), "appended-raw")
+    write(swapped, os.path.join(out, "a8.vtu"), "appended-zlib")
     write(g1, os.path.join(out, "i4.vtu"), "binary-lz4")
     write(with_fields(base, 3.0), os.path.join(out, "i5.vtu"), "binary-lz4")
     write(with_fields(base, 1.0), os.path.join(out, "x6.vtu"), "ascii")

@@ -119,6 +119,45 @@ TEST(SeriesReader, OtherConnectivityBytesOfTheSameSizeAreReadWhole) {
     EXPECT_FALSE(reader.read(2, {"p"}).geometryAsBefore);
 }
 
+// Appended base64 (VTK's default): a1, then r3's grid in the same encoding, then a1 with one character of its
+// connectivity's text changed (the last array before the offsets): each is read whole, as it decodes.
+TEST(SeriesReader, OtherGeometryTextInAppendedBase64IsReadWhole) {
+    REQUIRE_STEPS();
+    const TempDir out;
+    std::string bytes = fileContents(*dir / "a1.vtu");
+    const std::size_t data = bytes.find("<AppendedData encoding=\"base64\"");
+    ASSERT_NE(data, std::string::npos);
+    const std::size_t offsetsAt = bytes.find("Name=\"offsets\"");
+    ASSERT_NE(offsetsAt, std::string::npos);
+    const std::size_t offset = std::stoul(bytes.substr(bytes.find("offset=\"", offsetsAt) + 8));
+    const std::size_t at = bytes.find('_', data) + 1 + offset - 6;  // inside the connectivity's compressed data
+    bytes[at] = bytes[at] == 'A' ? 'B' : 'A';
+    std::ofstream(out / "a1x.vtu", std::ios::binary) << bytes;
+    for (const char* name : {"a1.vtu", "a8.vtu"}) fs::copy_file(*dir / name, out / name);
+    const TimeSeries s = seriesOf(out, {"a1.vtu", "a8.vtu", "a1.vtu", "a1x.vtu"});
+    SeriesReader reader(s, {});
+    const RawGrid geometry = reader.read(0, {"p"}).grid;
+    SeriesReader::Step s1 = reader.read(1, {"p"});
+    EXPECT_FALSE(s1.geometryAsBefore);
+    EXPECT_FALSE(sameGeometry(s1.grid, geometry));
+    expectAsWhole(s, 1, std::move(s1), geometry, {"p"});
+    EXPECT_FALSE(reader.read(2, {"p"}).geometryAsBefore) << "compared with a8, the step read last";
+    std::string error = "(no error)", whole = "(no error)";
+    bool asBefore = false;
+    try {
+        asBefore = reader.read(3, {"p"}).geometryAsBefore;
+    } catch (const InputError& e) {
+        error = e.what();
+    }
+    try {
+        (void)readTimeStep(s, 3);
+    } catch (const InputError& e) {
+        whole = e.what();
+    }
+    EXPECT_FALSE(asBefore) << "one character of the connectivity differs";
+    EXPECT_EQ(error, whole);
+}
+
 TEST(SeriesReader, ArraysTheStepLacksReadItWhole) {
     REQUIRE_STEPS();
     const TimeSeries s = seriesOf(*dir, {"a0.vtu", "a1.vtu", "a1.vtu"});

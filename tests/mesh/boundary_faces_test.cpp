@@ -1,6 +1,8 @@
 // Boundary and wall extraction: the faces of exactly one tetrahedron, and of those the ones not lying in a plane of
 // the bounding box (docs/scene-format.md, "surfaces").
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 #include <map>
 #include <set>
 
@@ -172,6 +174,48 @@ TEST(BoundaryFaces, WallsOfTheBoundaryAreTheWallsExtracted) {
         ASSERT_GT(walls.triangleCount(), 1000u);
         expectSameSurface(walls, extractBoundary(mesh, BoundaryFaces::Walls));
     }
+}
+
+// A time step on a kept mesh: the boundary's field refreshed from another field (point data, then cell data) is
+// the boundary extracted from the mesh with that field, and the same faces and points.
+TEST(BoundaryFaces, ARefreshedFieldIsTheBoundaryExtractedWithIt) {
+    TetMesh mesh = cavityAndNotchMesh();
+    BoundaryFieldSource source;
+    SurfaceMesh boundary = extractBoundary(mesh, BoundaryFaces::All, source);
+    const std::vector<double> before = boundary.pointScalars;
+    for (std::size_t p = 0; p < mesh.pointCount(); ++p) mesh.scalars[p] = std::sin(static_cast<double>(p)) * 7;
+    mesh.fieldName = "other";
+    refreshBoundaryField(boundary, source, mesh);
+    SurfaceMesh expected = extractBoundary(mesh, BoundaryFaces::All);
+    EXPECT_NE(boundary.pointScalars, before) << "the field changed";
+    EXPECT_EQ(boundary.pointScalars, expected.pointScalars);
+    EXPECT_TRUE(boundary.triangleScalars.empty());
+    EXPECT_EQ(boundary.triangles, expected.triangles);
+    EXPECT_EQ(boundary.x, expected.x);
+    EXPECT_EQ(boundary.fieldName, "other");
+    mesh.association = FieldAssociation::Cell;
+    mesh.scalars.resize(mesh.tetCount());
+    for (std::size_t t = 0; t < mesh.tetCount(); ++t) mesh.scalars[t] = static_cast<double>(t % 17);
+    refreshBoundaryField(boundary, source, mesh);
+    expected = extractBoundary(mesh, BoundaryFaces::All);
+    EXPECT_EQ(boundary.triangleScalars, expected.triangleScalars);
+    EXPECT_TRUE(boundary.pointScalars.empty());
+    // The walls taken from the refreshed boundary are the walls extracted.
+    EXPECT_EQ(wallsOf(boundary, mesh.bounds).triangleScalars, extractBoundary(mesh, BoundaryFaces::Walls).triangleScalars);
+}
+
+TEST(BoundaryFaces, ARefreshFromAnotherMeshIsALogicError) {
+    const TetMesh mesh = cavityAndNotchMesh();
+    BoundaryFieldSource source;
+    SurfaceMesh boundary = extractBoundary(mesh, BoundaryFaces::All, source);
+    source.points.pop_back();
+    EXPECT_THROW(refreshBoundaryField(boundary, source, mesh), std::logic_error);
+    test::BoxGridSpec spec;
+    spec.nx = spec.ny = spec.nz = 2;
+    const TetMesh small = test::boxGridMesh(spec, someField());
+    BoundaryFieldSource fine;
+    SurfaceMesh b = extractBoundary(mesh, BoundaryFaces::All, fine);
+    EXPECT_THROW(refreshBoundaryField(b, fine, small), std::logic_error);
 }
 
 } // namespace
