@@ -1,6 +1,7 @@
 # One folder per stage of the data's way: mesh input -> partition -> projection -> merging/compositing ->
 # image output, plus the parallel runtime that runs the stages and the reference renderer that checks them;
-# src/common holds headers several stages share (header-only: no folder of its own here).
+# src/common holds what several stages share (headers, and the huge-page allocator).
+add_subdirectory(common)
 add_subdirectory(isa)
 add_subdirectory(io)
 add_subdirectory(mesh)

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/huge_page_allocator.h"
 #include "ugvr/isa.h"
 #include "ugvr/partition.h"
 #include "ugvr/tet_mesh.h"
@@ -27,30 +28,32 @@ struct BlockNode {
     std::int32_t chunk = -1;  // the chunk (see kChunkTets) this node lies in: its index in CellBlock::chunkBounds
 };
 
+// Their arrays are on huge pages (common/huge_page_allocator.h): a 26 M-tetrahedron mesh's blocks hold 1.2 GB
+// in 8192 blocks, built on all threads, which would otherwise be faulted in 4 KB at a time.
 struct CellBlock {
     // Vertices, in increasing order of their global id: so comparing local ids compares global ids, and every
     // block orders a shared face's vertices the same way (the projector's canonical order relies on it).
-    std::vector<double> x, y, z;
-    std::vector<float> pointScalar;  // one per vertex (point data), empty for cell data
+    HugePageVector<double> x, y, z;
+    HugePageVector<float> pointScalar;  // one per vertex (point data), empty for cell data
     // Tetrahedra: four local vertex ids each, sorted ascending. 16-bit where the block has < 65536 vertices.
-    std::vector<std::uint16_t> tetVertices16;
-    std::vector<std::uint32_t> tetVertices32;
+    HugePageVector<std::uint16_t> tetVertices16;
+    HugePageVector<std::uint32_t> tetVertices32;
     // 1 where the sorted order is negatively oriented (det(v1 - v0, v2 - v0, v3 - v0) < 0).
-    std::vector<std::uint8_t> negative;
-    std::vector<float> cellScalar;   // one per tetrahedron (cell data), empty for point data
+    HugePageVector<std::uint8_t> negative;
+    HugePageVector<float> cellScalar;   // one per tetrahedron (cell data), empty for point data
     // Face adjacency, for the per-view visibility order (VisibilitySorter, CrossBlockOrder): per tetrahedron
     // and face f (the face opposite its vertex f), 4 x the neighbour's index + the neighbour's face inside the
     // block; -2 - k where the neighbour is another block's, remoteFaces[k]; -1 on the mesh's boundary (or where
     // more than two tetrahedra hold the face).
-    std::vector<std::int32_t> faceNeighbor;
+    HugePageVector<std::int32_t> faceNeighbor;
     struct RemoteFace {
         std::int32_t block, slot;  // the other block, and 4 x its tetrahedron + face
     };
-    std::vector<RemoteFace> remoteFaces;
-    std::vector<BlockNode> tree;     // tree[0] is the root
+    HugePageVector<RemoteFace> remoteFaces;
+    HugePageVector<BlockNode> tree;     // tree[0] is the root
     // Per chunk of the tree (a largest subtree of at most kChunkTets tetrahedra), its tetrahedra's bounds: what
     // image-space bands use to skip the parts of a block outside their rows.
-    std::vector<Bounds> chunkBounds;
+    HugePageVector<Bounds> chunkBounds;
     Bounds bounds;
     float scalarMin = 0, scalarMax = 0;
 
@@ -198,10 +201,11 @@ private:
     std::vector<BlockState> state_;
     std::vector<std::uint8_t> emitted_;  // per block not taking part: its run is out
     std::vector<std::uint32_t> first_;   // per block its first global index (and one past the last)
-    std::vector<std::uint32_t> blockOf_; // per global index its block
-    std::vector<std::int32_t> neighbors_;  // per global index and face: the neighbour's global index, -1 for none
-    std::vector<std::uint8_t> successors_; // per global index: bit f set when the neighbour across f comes after
-    std::vector<std::int8_t> pending_;     // <= 0 once queued
+    // Laid out once per partition, 22 bytes a tetrahedron: on huge pages (common/huge_page_allocator.h).
+    HugePageVector<std::uint32_t> blockOf_; // per global index its block
+    HugePageVector<std::int32_t> neighbors_;  // per global index and face: the neighbour's global index, -1 for none
+    HugePageVector<std::uint8_t> successors_; // per global index: bit f set when the neighbour across f comes after
+    HugePageVector<std::int8_t> pending_;     // <= 0 once queued
     std::vector<std::uint64_t> withWork_;  // order's: bit j set while jobs[j] has work
     std::vector<std::uint32_t> jobOf_;     // order's: per block its position in the jobs
 };

@@ -12,8 +12,8 @@
 #include <thread>
 
 #include "partition/cell_blocks.h"
-#include "partition/default_init_allocator.h"
 #include "partition/median_split.h"
+#include "common/huge_page_allocator.h"
 #include "common/on_workers.h"
 #include "ugvr/partition.h"
 
@@ -92,7 +92,7 @@ private:
     // Median split of order_[lo, hi) along the longest axis of the centroids' box (medianSplit, on `workers`);
     // returns the axis and the split value, and leaves order_ partitioned at the middle.
     int splitRange(std::size_t lo, std::size_t hi, double& split, unsigned workers = 1);
-    std::int32_t buildBlockTree(std::size_t lo, std::size_t hi, std::size_t base, std::vector<BlockNode>& tree);
+    std::int32_t buildBlockTree(std::size_t lo, std::size_t hi, std::size_t base, HugePageVector<BlockNode>& tree);
 
     // At most threads_, at least 1 and at most `jobs` workers.
     [[nodiscard]] unsigned workersFor(std::size_t jobs) const {
@@ -104,7 +104,7 @@ private:
     unsigned threads_;
     // The tetrahedra in tree order, each with its centroid (through an index the centroids were read at random:
     // a quarter of the preprocessing of a 3.3 M-tetrahedron mesh).
-    std::vector<Centroid, DefaultInitAllocator<Centroid>> order_;  // first written by the centroids' workers
+    HugePageVector<Centroid> order_;  // first written by the centroids' workers
     struct Leaf {
         std::size_t lo, hi;
     };
@@ -174,7 +174,7 @@ void Builder::linkBlocks() {
                (std::uint64_t(std::uint32_t(f.c)) * 0x165667B19E3779F9ull);
     };
     constexpr std::int32_t kNone = -1, kShared = -2;
-    std::vector<std::int32_t> partner(open, kNone);
+    HugePageVector<std::int32_t> partner(open, kNone);
     // The faces are cut into shards by their hash's top bits, a shard a worker, each with its own table: every
     // holder of a face lands in one shard, met there in increasing number as in one pass over all, so the links
     // do not depend on the shard count. Each worker reads all faces and takes its shard's.
@@ -183,7 +183,7 @@ void Builder::linkBlocks() {
         std::size_t size = 16;
         while (size * shards < 2 * open) size *= 2;
         constexpr std::uint32_t kEmpty = ~0u;
-        std::vector<std::uint32_t> table(size, kEmpty);
+        HugePageVector<std::uint32_t> table(size, kEmpty);
         const std::size_t mask = size - 1;
         for (std::size_t b = 0; b < nb; ++b)
             for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
@@ -213,7 +213,11 @@ void Builder::linkBlocks() {
     // Each block writes its own links: the blocks on all workers.
     std::atomic<std::size_t> next{0};
     onWorkers(workersFor(nb / 64), [&](unsigned) {
-        for (std::size_t b; (b = next.fetch_add(1)) < nb;)
+        for (std::size_t b; (b = next.fetch_add(1)) < nb;) {
+            // Sized once (at most, for the rare pair inside one block): a vector grown by doubling would leave
+            // its old buffers as holes in the blocks' chunks.
+            blocks[b].remoteFaces.reserve(static_cast<std::size_t>(
+                std::count_if(partner.begin() + first[b], partner.begin() + first[b + 1], [](std::int32_t p) { return p >= 0; })));
             for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
                 const std::int32_t p = partner[i];
                 if (p < 0) continue;
@@ -224,6 +228,7 @@ void Builder::linkBlocks() {
                     -2 - static_cast<std::int32_t>(block.remoteFaces.size());
                 block.remoteFaces.push_back({static_cast<std::int32_t>(ob), face(static_cast<std::size_t>(p), ob).slot});
             }
+        }
     });
     releaseOpenFaces();
 }
@@ -285,7 +290,7 @@ int Builder::build(std::size_t lo, std::size_t hi, int depth, std::size_t slot) 
     return index;
 }
 
-std::int32_t Builder::buildBlockTree(std::size_t lo, std::size_t hi, std::size_t base, std::vector<BlockNode>& tree) {
+std::int32_t Builder::buildBlockTree(std::size_t lo, std::size_t hi, std::size_t base, HugePageVector<BlockNode>& tree) {
     const auto index = static_cast<std::int32_t>(tree.size());
     tree.emplace_back();
     tree[index].begin = static_cast<std::uint32_t>(lo - base);
@@ -558,7 +563,7 @@ void Partition::setField(const TetMesh& mesh) {
     for (std::size_t b = 0; b < blocks_.size(); ++b) {
         CellBlock& block = blocks_[b];
         const std::vector<std::int32_t>& from = point ? sources_[b].vertices : sources_[b].tets;
-        std::vector<float>& to = point ? block.pointScalar : block.cellScalar;
+        HugePageVector<float>& to = point ? block.pointScalar : block.cellScalar;
         (point ? block.cellScalar : block.pointScalar).clear();
         to.resize(from.size());
         float smin = INFINITY, smax = -INFINITY;

@@ -140,8 +140,8 @@ void CrossBlockOrder::beginFrame(const Partition& partition, const std::vector<s
                 neighbors_[4 * std::size_t{first_[b]} + slot] = global;
             }
         }
-        successors_.resize(first_[blocks]);
-        pending_.resize(first_[blocks]);
+        successors_.assign(first_[blocks], 0);  // the allocator default-initialises: zeroed as before
+        pending_.assign(first_[blocks], 0);
     }
 }
 

@@ -1,2 +1,2 @@
 ugvr_add_gtest(ugvr_projection_tests projector_test.cpp surface_raster_test.cpp occlusion_tiles_test.cpp kernel_paths_test.cpp visibility_order_test.cpp
-  partition_threads_test.cpp median_split_test.cpp)
+  partition_threads_test.cpp median_split_test.cpp huge_page_allocator_test.cpp)

@@ -1,0 +1,1 @@
+target_sources(ugvr_core PRIVATE huge_page_allocator.cpp)
