@@ -69,8 +69,9 @@ struct CurrentChunk {
     CurrentChunk() = default;
     CurrentChunk(const CurrentChunk&) = delete;
     CurrentChunk& operator=(const CurrentChunk&) = delete;
-    ~CurrentChunk() {
+    ~CurrentChunk() {  // the thread ends: its chunk lives on while arrays in it do
         if (chunk) dropReference(chunk);
+        chunk = nullptr;
     }
 };
 thread_local CurrentChunk current;
