@@ -11,10 +11,13 @@ namespace ugvr::UGVR_ISA_NAMESPACE {
 struct FaceValues {
     __m256d za, zb, zc, sa, sb, sc;
 };
+// From the four vertices' values in one vector each, by lane permutes: vertices (1, 0, 0, 0), (2, 2, 1, 1) and
+// (3, 3, 3, 2).
 [[gnu::always_inline]] inline FaceValues faceValues(const double vz[4], const double vs[4]) {
-    return {_mm256_setr_pd(vz[1], vz[0], vz[0], vz[0]), _mm256_setr_pd(vz[2], vz[2], vz[1], vz[1]),
-            _mm256_setr_pd(vz[3], vz[3], vz[3], vz[2]), _mm256_setr_pd(vs[1], vs[0], vs[0], vs[0]),
-            _mm256_setr_pd(vs[2], vs[2], vs[1], vs[1]), _mm256_setr_pd(vs[3], vs[3], vs[3], vs[2])};
+    const __m256d z4 = _mm256_loadu_pd(vz), s4 = _mm256_loadu_pd(vs);
+    constexpr int kA = _MM_SHUFFLE(0, 0, 0, 1), kB = _MM_SHUFFLE(1, 1, 2, 2), kC = _MM_SHUFFLE(2, 3, 3, 3);
+    return {_mm256_permute4x64_pd(z4, kA), _mm256_permute4x64_pd(z4, kB), _mm256_permute4x64_pd(z4, kC),
+            _mm256_permute4x64_pd(s4, kA), _mm256_permute4x64_pd(s4, kB), _mm256_permute4x64_pd(s4, kC)};
 }
 
 // Every face's depth and scalar where the ray meets its plane, from its edge functions ab, bc and ac (lane f): the
@@ -43,14 +46,13 @@ struct PixelSequence {
 };
 
 // The sequence in the projector's scratch, grown to hold `rowDoubles` row parts and `pixels` pixels.
+// Its capacities and pointers are read from the scratch's own fields (ProjectorScratch::Sequence): fewer
+// instructions a tetrahedron than four vectors' sizes and data.
 [[gnu::always_inline]] inline PixelSequence pixelSequence(ProjectorScratch& scratch, std::size_t rowDoubles, std::size_t pixels) {
-    if (scratch.rowParts.size() < rowDoubles) scratch.rowParts.resize(rowDoubles);
-    if (scratch.sequenceColumn.size() < pixels) {
-        scratch.sequenceColumn.resize(pixels);
-        scratch.sequencePart.resize(pixels);
-        scratch.sequencePixel.resize(pixels);
-    }
-    return {scratch.rowParts.data(), scratch.sequenceColumn.data(), scratch.sequencePart.data(), scratch.sequencePixel.data()};
+    ProjectorScratch::Sequence& s = scratch.sequence;
+    if (rowDoubles > s.rowPartCapacity || pixels > s.pixelCapacity) [[unlikely]]
+        scratch.grow(rowDoubles, pixels);
+    return {s.rowParts, s.column, s.part, s.pixel};
 }
 
 } // namespace ugvr::UGVR_ISA_NAMESPACE

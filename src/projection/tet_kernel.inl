@@ -42,16 +42,14 @@ void transformBlock(const CellBlock& block, const ProjectionSetup& setup, Projec
     out.u.resize(n);
     out.v.resize(n);
     out.front.resize(n);
-    out.colLo.resize(n);
-    out.colHi.resize(n);
-    out.rowLo.resize(n);
-    out.rowHi.resize(n);
+    out.bounds.resize(n);
     const double maxCol = view.width, maxRow = view.height;
     auto toPixels = [&](std::size_t i) {
-        out.colLo[i] = static_cast<std::int32_t>(std::ceil(std::clamp(out.u[i] - kPixelBoxSlack, -1.0, maxCol)));
-        out.colHi[i] = static_cast<std::int32_t>(std::floor(std::clamp(out.u[i] + kPixelBoxSlack, -1.0, maxCol)));
-        out.rowLo[i] = static_cast<std::int32_t>(std::ceil(std::clamp(out.v[i] - kPixelBoxSlack, -1.0, maxRow)));
-        out.rowHi[i] = static_cast<std::int32_t>(std::floor(std::clamp(out.v[i] + kPixelBoxSlack, -1.0, maxRow)));
+        VertexPixelBounds& b = out.bounds[i];
+        b.colLo = static_cast<std::int32_t>(std::ceil(std::clamp(out.u[i] - kPixelBoxSlack, -1.0, maxCol)));
+        b.negColHi = -static_cast<std::int32_t>(std::floor(std::clamp(out.u[i] + kPixelBoxSlack, -1.0, maxCol)));
+        b.rowLo = static_cast<std::int32_t>(std::ceil(std::clamp(out.v[i] - kPixelBoxSlack, -1.0, maxRow)));
+        b.negRowHi = -static_cast<std::int32_t>(std::floor(std::clamp(out.v[i] + kPixelBoxSlack, -1.0, maxRow)));
     };
     const double ex = view.eye.x, ey = view.eye.y, ez = view.eye.z;
     const Vec3 r = view.right, up = view.up, f = view.forward;

@@ -20,6 +20,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "ugvr/isa.h"
@@ -194,12 +195,19 @@ private:
     RaySegment staged_[kStaged];
 };
 
+// A vertex's pixel bounds: ceil(v - slack), floor(v + slack) for its row, likewise for its column from u, clamped to
+// [-1, size]; the upper ones negated, so that a tetrahedron's box is one minimum over its four vertices' records,
+// four lanes at once (boxOfVertices).
+struct alignas(16) VertexPixelBounds {
+    std::int32_t rowLo, negRowHi, colLo, negColHi;
+};
+
 // A block's vertices in the camera frame of one view, structure-of-arrays (transformBlock).
 struct ProjectedVertices {
     std::vector<double> hx, hy, hw, depth, u, v;
     std::vector<std::uint8_t> front;  // perspective: depth > zNear; parallel: depth > 0
-    // Per vertex in front: ceil(u - slack), floor(u + slack), likewise for v, clamped to [-1, size].
-    std::vector<std::int32_t> colLo, colHi, rowLo, rowHi;
+    // Per vertex in front: its pixel bounds (VertexPixelBounds).
+    std::vector<VertexPixelBounds> bounds;
 };
 void transformBlock(const CellBlock& block, const ProjectionSetup& setup, ProjectedVertices& out);
 // The same compiled for `isa` (transformBlock takes activeIsa()'s).
@@ -222,6 +230,51 @@ struct ProjectorScratch {
     // in rowParts and its pixel index (PixelSequence, pixel_loop_vector.inl).
     std::vector<std::int32_t> sequenceColumn;
     std::vector<std::uint32_t> sequencePart, sequencePixel;
+    // The vectors' data and sizes, as the kernels read them per tetrahedron.
+    struct Sequence {
+        double* rowParts = nullptr;
+        std::int32_t* column = nullptr;
+        std::uint32_t *part = nullptr, *pixel = nullptr;
+        std::size_t rowPartCapacity = 0, pixelCapacity = 0;
+    } sequence;
+
+    ProjectorScratch() = default;
+    // A copy or a move points `sequence` at its own vectors (and the moved-from one at its emptied ones).
+    ProjectorScratch(const ProjectorScratch& o)
+        : rowParts(o.rowParts), sequenceColumn(o.sequenceColumn), sequencePart(o.sequencePart), sequencePixel(o.sequencePixel) {
+        refresh();
+    }
+    ProjectorScratch(ProjectorScratch&& o) noexcept
+        : rowParts(std::move(o.rowParts)), sequenceColumn(std::move(o.sequenceColumn)),
+          sequencePart(std::move(o.sequencePart)), sequencePixel(std::move(o.sequencePixel)) {
+        refresh();
+        o.refresh();
+    }
+    ProjectorScratch& operator=(ProjectorScratch o) noexcept {
+        std::swap(rowParts, o.rowParts);
+        std::swap(sequenceColumn, o.sequenceColumn);
+        std::swap(sequencePart, o.sequencePart);
+        std::swap(sequencePixel, o.sequencePixel);
+        refresh();
+        return *this;
+    }
+
+    // At least `rowDoubles` row parts and `pixels` pixels (never shrinks).
+    void grow(std::size_t rowDoubles, std::size_t pixels) {
+        if (rowParts.size() < rowDoubles) rowParts.resize(rowDoubles);
+        if (sequenceColumn.size() < pixels) {
+            sequenceColumn.resize(pixels);
+            sequencePart.resize(pixels);
+            sequencePixel.resize(pixels);
+        }
+        refresh();
+    }
+
+private:
+    void refresh() {
+        sequence = {rowParts.data(), sequenceColumn.data(), sequencePart.data(), sequencePixel.data(), rowParts.size(),
+                    sequenceColumn.size()};
+    }
 };
 
 class TetProjector {

@@ -24,7 +24,8 @@ struct ProjectionInputs {
     const float* depthScale;
     const double *hx, *hy, *hw, *depth, *u, *v;
     const std::uint8_t* front;
-    const std::int32_t *colLo, *colHi, *rowLo, *rowHi;
+    const VertexPixelBounds* bounds;
+    VertexPixelBounds window;  // the window's bounds as a vertex's: rowMin, -rowMax, colMin, -colMax
 };
 
 template <bool General>
@@ -54,10 +55,9 @@ template <bool General>
             .u = vertices.u.data(),
             .v = vertices.v.data(),
             .front = vertices.front.data(),
-            .colLo = vertices.colLo.data(),
-            .colHi = vertices.colHi.data(),
-            .rowLo = vertices.rowLo.data(),
-            .rowHi = vertices.rowHi.data()};
+            .bounds = vertices.bounds.data(),
+            .window = {std::max(0, window.row0), -std::min(view.height - 1, window.row1), std::max(0, window.col0),
+                       -std::min(view.width - 1, window.col1)}};
 }
 
 // A tetrahedron whose pixel box holds pixel centres to test (setUpTet).
@@ -79,14 +79,37 @@ struct TetSetup {
 
 // The pixel box of a tetrahedron wholly in front of the eye: most tetrahedra hold no pixel centre, so this test is
 // the common path. The rounding to pixel indices is done per vertex (transformBlock): ceil and floor commute with
-// min and max. False where the box is empty.
+// min and max. With the upper bounds negated, the box is a lane-wise minimum of the four vertices' records and a
+// maximum with the window's: one 4-lane integer vector in the vector sets. False where the box is empty.
+#if UGVR_ISA_AVX2
+[[gnu::always_inline]] inline __m128i boundsVector(const VertexPixelBounds& b) {
+    return _mm_load_si128(reinterpret_cast<const __m128i*>(&b));
+}
+#endif
 [[gnu::always_inline]] inline bool boxOfVertices(const ProjectionInputs& in, const std::uint32_t vi[4], TetSetup& tet) {
-    tet.r0 = std::max(in.rowMin, std::min(std::min(in.rowLo[vi[0]], in.rowLo[vi[1]]), std::min(in.rowLo[vi[2]], in.rowLo[vi[3]])));
-    tet.r1 = std::min(in.rowMax, std::max(std::max(in.rowHi[vi[0]], in.rowHi[vi[1]]), std::max(in.rowHi[vi[2]], in.rowHi[vi[3]])));
+#if UGVR_ISA_AVX2
+    const VertexPixelBounds* b = in.bounds;
+    const __m128i box = _mm_max_epi32(_mm_min_epi32(_mm_min_epi32(boundsVector(b[vi[0]]), boundsVector(b[vi[1]])),
+                                                    _mm_min_epi32(boundsVector(b[vi[2]]), boundsVector(b[vi[3]]))),
+                                      boundsVector(in.window));
+    // (r0, -r1, c0, -c1): empty where r0 - r1 > 0 or c0 - c1 > 0
+    const __m128i width = _mm_add_epi32(box, _mm_shuffle_epi32(box, _MM_SHUFFLE(2, 3, 0, 1)));
+    if ((_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(width, _mm_setzero_si128()))) & 0b0101) != 0) return false;
+    tet.r0 = _mm_cvtsi128_si32(box);
+    tet.r1 = -_mm_extract_epi32(box, 1);
+    tet.c0 = _mm_extract_epi32(box, 2);
+    tet.c1 = -_mm_extract_epi32(box, 3);
+    return true;
+#else
+    const VertexPixelBounds &a = in.bounds[vi[0]], &b = in.bounds[vi[1]], &c = in.bounds[vi[2]], &d = in.bounds[vi[3]];
+    const VertexPixelBounds& w = in.window;
+    tet.r0 = std::max(w.rowLo, std::min(std::min(a.rowLo, b.rowLo), std::min(c.rowLo, d.rowLo)));
+    tet.r1 = -std::max(w.negRowHi, std::min(std::min(a.negRowHi, b.negRowHi), std::min(c.negRowHi, d.negRowHi)));
     if (tet.r0 > tet.r1) return false;
-    tet.c0 = std::max(in.colMin, std::min(std::min(in.colLo[vi[0]], in.colLo[vi[1]]), std::min(in.colLo[vi[2]], in.colLo[vi[3]])));
-    tet.c1 = std::min(in.colMax, std::max(std::max(in.colHi[vi[0]], in.colHi[vi[1]]), std::max(in.colHi[vi[2]], in.colHi[vi[3]])));
+    tet.c0 = std::max(w.colLo, std::min(std::min(a.colLo, b.colLo), std::min(c.colLo, d.colLo)));
+    tet.c1 = -std::max(w.negColHi, std::min(std::min(a.negColHi, b.negColHi), std::min(c.negColHi, d.negColHi)));
     return tet.c0 <= tet.c1;
+#endif
 }
 
 // The pixel box of a tetrahedron that straddles the near plane (perspective only): the box of the part in front of

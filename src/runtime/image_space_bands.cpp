@@ -270,8 +270,8 @@ void ImageSpaceBands::boundTetRows(int b) {
         for (int k = 0; k < 4; ++k) {
             const std::size_t v = wide ? block.tetVertices32[4 * t + k] : block.tetVertices16[4 * t + k];
             inFront = inFront && pv.front[v];
-            r.row0 = std::min(r.row0, pv.rowLo[v]);
-            r.row1 = std::max(r.row1, pv.rowHi[v]);
+            r.row0 = std::min(r.row0, pv.bounds[v].rowLo);
+            r.row1 = std::max(r.row1, -pv.bounds[v].negRowHi);
         }
         rows[t] = inFront ? r : RowSpan{std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()};
     }
