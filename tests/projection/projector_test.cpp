@@ -295,5 +295,37 @@ TEST(BlockCulling, CellAreaShareTimesFootprintEstimatesTheSegmentsPerTetrahedron
     }
 }
 
+// The kernels read the pixel sequence's buffers through ProjectorScratch::sequence: a copy or a move of the
+// scratch (a projector copied, a vector of projectors grown) must point it at the scratch's own vectors.
+TEST(ProjectorScratch, SequencePointsAtItsOwnVectorsAfterCopyAndMove) {
+    auto pointsAtOwn = [](const ProjectorScratch& s) {
+        return s.sequence.rowParts == s.rowParts.data() && s.sequence.column == s.sequenceColumn.data() &&
+               s.sequence.part == s.sequencePart.data() && s.sequence.pixel == s.sequencePixel.data() &&
+               s.sequence.rowPartCapacity == s.rowParts.size() && s.sequence.pixelCapacity == s.sequenceColumn.size();
+    };
+    ProjectorScratch a;
+    a.grow(24, 40);
+    ASSERT_GE(a.sequence.rowPartCapacity, 24u);
+    ASSERT_GE(a.sequence.pixelCapacity, 40u);
+    EXPECT_TRUE(pointsAtOwn(a));
+    ProjectorScratch copy(a);
+    EXPECT_TRUE(pointsAtOwn(copy));
+    EXPECT_NE(copy.sequence.rowParts, a.sequence.rowParts);
+    ProjectorScratch moved(std::move(copy));
+    EXPECT_TRUE(pointsAtOwn(moved));
+    EXPECT_TRUE(pointsAtOwn(copy));  // emptied: capacity 0, so the next tetrahedron grows it
+    EXPECT_EQ(copy.sequence.pixelCapacity, 0u);
+    ProjectorScratch assigned;
+    assigned = a;
+    EXPECT_TRUE(pointsAtOwn(assigned));
+    a.grow(4000, 9000);  // reallocates: the record follows
+    EXPECT_TRUE(pointsAtOwn(a));
+    std::vector<TetProjector> projectors(1);
+    projectors[0].scratch.grow(12, 16);
+    projectors.resize(9);  // moves the first
+    EXPECT_TRUE(pointsAtOwn(projectors[0].scratch));
+    EXPECT_GE(projectors[0].scratch.sequence.pixelCapacity, 16u);
+}
+
 } // namespace
 } // namespace ugvr
