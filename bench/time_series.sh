@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A time series against one step (issue 28's target: a 10-step .pvd renders in at most 1.3 x the time of 10
 # frames of one step). Writes MESH again as STEPS steps (VTK's writer, appended zlib as solvers' writers give,
-# the field scaled a little per step so that every step is a different file to read) indexed by a .pvd, then
+# every point field scaled a little per step so that every step is a different file to read) indexed by a .pvd, then
 # alternates, for R rounds, the wall time of
 #   ugvr render series.pvd --time all           (one frame per step, the next step read while one renders; the
 #                                               steps share the mesh, so all but the first keep it: printed)
@@ -34,15 +34,19 @@ src, work, steps = sys.argv[1], sys.argv[2], int(sys.argv[3])
 r = vtk.vtkXMLUnstructuredGridReader(); r.SetFileName(src); r.Update()
 grid = r.GetOutput()
 pd = grid.GetPointData()
-name = pd.GetScalars().GetName() if pd.GetScalars() else pd.GetArrayName(0)
-base = vtk.vtkDoubleArray(); base.DeepCopy(pd.GetArray(name))
+# Every point array scaled (whichever one the scene renders), one-component ones only.
+names = [pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays()) if pd.GetArray(i).GetNumberOfComponents() == 1]
+bases = {}
+for name in names:
+    bases[name] = vtk.vtkDoubleArray(); bases[name].DeepCopy(pd.GetArray(name))
 with open(f"{work}/series.pvd", "w") as pvd:
     pvd.write('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n<Collection>\n')
     for k in range(steps):
-        a = pd.GetArray(name)
-        for i in range(a.GetNumberOfTuples()):
-            a.SetTuple1(i, base.GetTuple1(i) * (1 + 0.01 * k))
-        a.Modified()
+        for name in names:
+            a, base = pd.GetArray(name), bases[name]
+            for i in range(a.GetNumberOfTuples()):
+                a.SetTuple1(i, base.GetTuple1(i) * (1 + 0.01 * k))
+            a.Modified()
         w = vtk.vtkXMLUnstructuredGridWriter(); w.SetInputData(grid); w.SetFileName(f"{work}/step-{k}.vtu")
         w.SetCompressorTypeToZLib(); w.SetDataModeToAppended()
         if w.Write() != 1: sys.exit("writing failed")
