@@ -135,10 +135,12 @@ struct TetSetup {
             const double zmax = std::max(std::max(in.depth[vi[0]], in.depth[vi[1]]), std::max(in.depth[vi[2]], in.depth[vi[3]]));
             const double zfar = zmax * hint->farScale;
             meets = !(zfar < hint->nearestOpaque);
-            if (meets && hint->tiles) {  // only surfaces opaque: their depths over the box (its first pixel inline)
+            // Only surfaces opaque: their depths over the box (its first pixel inline, alone for a box of one).
+            if (meets && hint->tiles) {
                 const int r0 = std::max(tet.r0, w.row0), c0 = std::max(tet.c0, w.col0);
+                const int r1 = std::min(tet.r1, w.row1), c1 = std::min(tet.c1, w.col1);
                 meets = !(zfar < hint->tiles->depthAt(r0, c0)) ||
-                        hint->tiles->anyAtOrBefore(r0, std::min(tet.r1, w.row1), c0, std::min(tet.c1, w.col1), zfar);
+                        ((r0 != r1 || c0 != c1) && hint->tiles->anyAtOrBefore(r0, r1, c0, c1, zfar));
             }
         }
         hint->tetMeets = meets;
@@ -159,8 +161,9 @@ struct TetSetup {
     if (hint) {
         if (bound < hint->nearestOpaque) return false;
         if (hint->tiles) {
-            if (hint->tiles->depthAt(tet.r0, tet.c0) <= bound && hint->tiles->hide(tet.r0, tet.r1, tet.c0, tet.c1, bound))
-                return true;
+            if (hint->tiles->depthAt(tet.r0, tet.c0) <= bound &&
+                ((tet.r0 == tet.r1 && tet.c0 == tet.c1) || hint->tiles->hide(tet.r0, tet.r1, tet.c0, tet.c1, bound)))
+                return true;  // (a box of one pixel: that pixel decides)
             if (hint->nearestOpaque > 0) return false;  // only the surfaces are opaque, and they leave a pixel open
         }
     }
