@@ -76,6 +76,15 @@ float nearestRayDepth(const Bounds& box, const View& view) {
     return static_cast<float>(std::max(0.0, d * (1 - kDepthBoundMargin)));
 }
 
+float farthestRayDepth(const Bounds& box, const View& view) {
+    double d = -INFINITY;
+    for (int corner = 0; corner < 8; ++corner) {
+        const Vec3 p{corner & 1 ? box.hi[0] : box.lo[0], corner & 2 ? box.hi[1] : box.lo[1], corner & 4 ? box.hi[2] : box.lo[2]};
+        d = std::max(d, view.parallel ? view.toCamera(p).z : length(p - view.eye));
+    }
+    return static_cast<float>(d + std::abs(d) * kDepthBoundMargin);
+}
+
 bool visibilityOrderPays(double cellAreaShare, const PixelWindow& footprint) {
     if (footprint.row0 > footprint.row1 || footprint.col0 > footprint.col1) return false;
     const double pixels = double(footprint.row1 - footprint.row0 + 1) * double(footprint.col1 - footprint.col0 + 1);

@@ -24,6 +24,10 @@ PixelWindow boxFootprint(const Bounds& box, const ProjectionSetup& setup);
 // projection; 0 when the eye (or image plane) is inside. Early ray termination skips a block whose footprint
 // is opaque in front of it.
 float nearestRayDepth(const Bounds& box, const View& view);
+// An upper bound on the depth at which any pixel's ray can leave a box (nearestRayDepth's measure): the distance
+// from the eye to its farthest corner in perspective, the farthest corner's view depth in parallel projection.
+// A block that ends before every surface over its footprint cannot meet one.
+float farthestRayDepth(const Bounds& box, const View& view);
 
 // Whether sorting a block's tetrahedra into visibility order (VisibilitySorter) is likely to pay for itself
 // this frame, given its footprint. Sorting costs a fixed amount per tetrahedron; it saves merging work per

@@ -53,6 +53,25 @@ struct ImageSpaceBands::BandSink {
     }
     void closeCursor(RaySegment* next) { count = static_cast<std::size_t>(next - buffer); }
     bool mayHide() const { return merger->anyOpaque(); }
+    // While only the surfaces are opaque: whether a block whose rays end by `farDepth` meets no surface pixel of
+    // rows r0..r1, columns c0..c1 (its footprint in the band) at or before that depth. Then none of its
+    // tetrahedra can reach one, and they are projected with the occludable window empty (no tests per
+    // tetrahedron or segment: offSurfaces .. backOnSurfaces).
+    bool beforeSurfaces(int r0, int r1, int c0, int c1, float farDepth) const {
+        if (!hint.tiles || !(hint.nearestOpaque > 0)) return false;
+        const PixelWindow& w = hint.occludable;
+        r0 = std::max(r0, w.row0), r1 = std::min(r1, w.row1), c0 = std::max(c0, w.col0), c1 = std::min(c1, w.col1);
+        return r0 > r1 || c0 > c1 || farDepth < hint.nearestOpaque || !hint.tiles->anyAtOrBefore(r0, r1, c0, c1, farDepth);
+    }
+    void offSurfaces() {
+        surfaceWindow = hint.occludable;
+        hint.occludable = PixelWindow{1, 0, 1, 0};
+    }
+    // Unless the volume turned opaque meanwhile (flush: then the whole band is occludable).
+    void backOnSurfaces() {
+        if (hint.nearestOpaque > 0) hint.occludable = surfaceWindow;
+    }
+    PixelWindow surfaceWindow{1, 0, 1, 0};
     // Whether every pixel of rows r0..r1, columns c0..c1 (inside the band) is opaque in front of `depth`.
     bool hidden(int r0, int r1, int c0, int c1, float depth) const {
         if (!mayHideWindow(r0, r1, c0, c1)) return false;
@@ -109,6 +128,7 @@ void ImageSpaceBands::prepareBlocks(const View& view) {
     blockVisible_.assign(blocks, 0);
     blockFootprint_.resize(blocks);
     blockNearDepth_.resize(blocks);
+    blockFarDepth_.resize(blocks);
     blockOrders_.resize(blocks);
     blockChunkRows_.resize(blocks);
     nextSort_.store(0);
@@ -119,6 +139,7 @@ void ImageSpaceBands::prepareBlocks(const View& view) {
         blockVisible_[b] = culling_.visible(static_cast<int>(b), setup_);
         blockFootprint_[b] = boxFootprint(block.bounds, setup_);
         blockNearDepth_[b] = nearestRayDepth(block.bounds, view);
+        blockFarDepth_[b] = farthestRayDepth(block.bounds, view);
         if (blockVisible_[b])
             visibleTets_ += block.tetCount();
         else
@@ -365,6 +386,17 @@ void ImageSpaceBands::projectBlockInBand(Worker& me, BandSink& sink, int b, cons
                                  run->end - run->begin, setup_, sink);
         return;
     }
+    // (Not per run either: a test of the footprint for a few dozen tetrahedra costs more than it saves.)
+    const bool clear = sink.beforeSurfaces(blockRow0, blockRow1, f.col0, f.col1, blockFarDepth_[b]);
+    if (clear) sink.offSurfaces();
+    projectBlockInOwnOrder(me, sink, b);
+    if (clear) sink.backOnSurfaces();
+}
+
+// The block in its own order (its visibility order or the tree's, whole or the chunks that reach the band).
+void ImageSpaceBands::projectBlockInOwnOrder(Worker& me, BandSink& sink, int b) {
+    const int row0 = me.projector.window.row0, row1 = me.projector.window.row1;
+    const CellBlock& block = partition_.blocks()[b];
     const std::vector<ChunkRows>& rows = blockChunkRows_[b];
     if (rows.empty()) {
         me.projector.projectBlock(block, setup_, sink, blockOrders_[b].data());

@@ -59,6 +59,7 @@ private:
     [[nodiscard]] RowSpan rowsOf(const OrderRun& run) const;
     void projectBand(Worker& me, int band);
     void projectBlockInBand(Worker& me, BandSink& sink, int block, const OrderRun* run);
+    void projectBlockInOwnOrder(Worker& me, BandSink& sink, int block);
 
     std::vector<std::unique_ptr<Worker>> workers_;
 
@@ -75,6 +76,7 @@ private:
     std::vector<std::uint8_t> blockVisible_;
     std::vector<PixelWindow> blockFootprint_;
     std::vector<float> blockNearDepth_;  // early ray termination: nearestRayDepth of each block's bounds
+    std::vector<float> blockFarDepth_;   // farthestRayDepth: a block ending before the surfaces cannot meet them
     std::uint64_t visibleTets_ = 0, blocksSkipped_ = 0;
     // Per visible block this frame's order of its tetrahedra (visibility order where useVisibilityOrder picks it,
     // else the block tree's), found once by whichever thread takes the block before any band is projected.

@@ -86,15 +86,16 @@ TEST(TetProjector, SegmentsChainExactlyThroughAJitteredBox) {
 
 // Early ray termination rests on two lower bounds of segment depth: the projector's per tetrahedron (asked
 // through Sink::hidden just before the tetrahedron's pixels) and nearestRayDepth per block. Every segment must
-// lie at or beyond both, and inside the window the projector asked about.
+// lie at or beyond both, and inside the window the projector asked about; and end by farthestRayDepth of its
+// block (the image bands skip the surface tests of a block ending before every surface over it).
 // Consumed through a StagedSink of one segment, so that every segment arrives before the next tetrahedron's question.
 struct BoundCheckingSink {
     int width;
     mutable PixelWindow window{0, -1, 0, -1};
     mutable float tetBound = 0;
-    float blockBound = 0;
+    float blockBound = 0, blockFarBound = 0;
     mutable int asked = 0;
-    int segments = 0, belowTet = 0, belowBlock = 0, outsideWindow = 0;
+    int segments = 0, belowTet = 0, belowBlock = 0, beyondBlock = 0, outsideWindow = 0;
     double slackSum = 0;  // how far the first segment of each tetrahedron lies behind its bound (tightness)
     mutable bool firstOfTet = false;
     bool mayHide() const { return true; }
@@ -110,6 +111,7 @@ struct BoundCheckingSink {
         ++segments;
         belowTet += dIn < tetBound;
         belowBlock += dIn < blockBound;
+        beyondBlock += s.depthOut > blockFarBound;
         outsideWindow += row < window.row0 || row > window.row1 || col < window.col0 || col > window.col1;
         if (firstOfTet) slackSum += (dIn - tetBound) / dIn;
         firstOfTet = false;
@@ -128,12 +130,14 @@ TEST(TetProjector, SegmentsLieBehindTheEarlyTerminationBounds) {
         StagedSink<BoundCheckingSink, 1> staged(sink, view.width);
         for (const CellBlock& b : partition.blocks()) {
             sink.blockBound = nearestRayDepth(b.bounds, view);
+            sink.blockFarBound = farthestRayDepth(b.bounds, view);
             projector.projectBlock(b, setup, staged);
         }
         EXPECT_GT(sink.segments, 1000);
         EXPECT_EQ(projector.counters.tetsHidden, 0u);
         EXPECT_EQ(sink.belowTet, 0);
         EXPECT_EQ(sink.belowBlock, 0);
+        EXPECT_EQ(sink.beyondBlock, 0);
         EXPECT_EQ(sink.outsideWindow, 0);
         EXPECT_EQ(static_cast<std::uint64_t>(sink.asked), projector.counters.tetsWithPixels + projector.counters.tetsHidden);
         EXPECT_LT(sink.slackSum / sink.asked, 0.25) << "a bound far in front of the tetrahedra would hide nothing";
@@ -142,6 +146,8 @@ TEST(TetProjector, SegmentsLieBehindTheEarlyTerminationBounds) {
     const View inside = makeView(test::lookAt({0, 0, 0}, {1, 0, 0}, {0, 0, 1}, 60), 8, 8);
     EXPECT_EQ(nearestRayDepth(Bounds{{-1, -1, -1}, {1, 1, 1}}, inside), 0.0f);
     EXPECT_NEAR(nearestRayDepth(Bounds{{3, -1, -1}, {4, 1, 1}}, inside), 3.0f, 1e-4);
+    EXPECT_NEAR(farthestRayDepth(Bounds{{3, -1, -1}, {4, 1, 1}}, inside), std::sqrt(18.0), 1e-4);
+    EXPECT_GE(farthestRayDepth(Bounds{{3, -1, -1}, {4, 1, 1}}, inside), std::sqrt(18.0));
 }
 
 TEST(TetProjector, PixelCentresOnSharedFacesEdgesAndVerticesAreCountedOnce) {
