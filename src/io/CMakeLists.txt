@@ -23,6 +23,7 @@ target_sources(ugvr_core PRIVATE
   read_grid.cpp
   read_surface.cpp
   series_reader.cpp
+  sized_together.cpp
   stl_reader.cpp
   time_series.cpp
   vtk_legacy_reader.cpp

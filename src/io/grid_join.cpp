@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "io/io_common.h"
+#include "io/sized_together.h"
 
 namespace ugvr::io {
 
@@ -73,18 +74,21 @@ RawGrid joinGrids(std::vector<RawGrid>&& parts) {
     g.pieces = 0;
     // Every joined array is sized once (its memory populated on all cores), then the parts are copied into
     // their places in parallel: no array grows, none is copied twice.
-    resizeLarge(g.points, 3 * total.point);
-    resizeLarge(g.connectivity, total.conn);
-    resizeLarge(g.offsets, total.cell + 1);
-    g.offsets[0] = 0;
-    resizeLarge(g.types, total.cell);
+    SizedTogether sized;
+    sized.add(g.points, 3 * total.point);
+    sized.add(g.connectivity, total.conn);
+    sized.add(g.offsets, total.cell + 1);
+    sized.add(g.types, total.cell);
     for (auto [from, into, count] : {std::tuple{&parts[0].pointData, &g.pointData, total.point},
                                      std::tuple{&parts[0].cellData, &g.cellData, total.cell}}) {
+        into->reserve(from->size());  // no reallocation: `sized` holds references to the arrays' vectors
         for (const DataArray& a : *from) {
             into->push_back({a.name, a.components, {}});
-            resizeLarge(into->back().values, static_cast<std::size_t>(a.components) * count);
+            sized.add(into->back().values, static_cast<std::size_t>(a.components) * count);
         }
     }
+    sized.sizeAll(std::max(1u, std::thread::hardware_concurrency()));
+    g.offsets[0] = 0;
     for (RawGrid& q : parts) {
         g.pieces += q.pieces;
         for (auto& w : q.warnings) g.warnings.push_back(std::move(w));

@@ -30,6 +30,18 @@ void adviseHugePages(void* p, std::size_t bytes) {
 #endif
 }
 
+bool populateNow(void* p, std::size_t bytes) {
+#ifdef MADV_POPULATE_WRITE
+    const auto begin = (reinterpret_cast<std::uintptr_t>(p) + 4095) & ~std::uintptr_t{4095};
+    const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~std::uintptr_t{4095};
+    return end <= begin || ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE) == 0;
+#else
+    (void)p;
+    (void)bytes;
+    return false;
+#endif
+}
+
 void populateInParallel(void* p, std::size_t bytes) {
 #ifdef MADV_POPULATE_WRITE
     constexpr std::uintptr_t kSlice = std::uintptr_t{2} << 20;  // whole huge pages

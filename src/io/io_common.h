@@ -57,6 +57,8 @@ void adviseHugePages(void* p, std::size_t bytes);
 // taken one after another by the thread that first touches it (std::vector's resize), run on every core.
 // A no-op for small ranges or where the kernel lacks it.
 void populateInParallel(void* p, std::size_t bytes);
+// The same for the whole pages in [p, p + bytes), on the calling thread; false where the kernel lacks it.
+bool populateNow(void* p, std::size_t bytes);
 
 // v.resize(n) for a big output array, with huge pages advised and the memory populated on all cores before
 // resize first touches it.

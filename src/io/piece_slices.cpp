@@ -18,6 +18,7 @@
 
 #include "io/file_bytes.h"
 #include "io/io_common.h"
+#include "io/sized_together.h"
 #include "io/vtk_xml_arrays.h"
 #include "io/vtu_reader.h"
 #include "ugvr/error.h"
@@ -193,17 +194,20 @@ RawGrid PieceJoin::sizeJoined(const std::vector<ArraySignature>& pointArrays, co
     }
     RawGrid g;
     g.pieces = slices_.size();
-    resizeLarge(g.points, static_cast<std::size_t>(3 * points));
-    resizeLarge(g.types, static_cast<std::size_t>(cells));
-    resizeLarge(g.offsets, static_cast<std::size_t>(cells + 1));
-    g.offsets[0] = 0;
-    resizeLarge(g.connectivity, static_cast<std::size_t>(conn));
+    SizedTogether sized;
+    sized.add(g.points, static_cast<std::size_t>(3 * points));
+    sized.add(g.types, static_cast<std::size_t>(cells));
+    sized.add(g.offsets, static_cast<std::size_t>(cells + 1));
+    sized.add(g.connectivity, static_cast<std::size_t>(conn));
     for (auto [declared, into, tuples] : {std::tuple{&pointArrays, &g.pointData, points}, std::tuple{&cellArrays, &g.cellData, cells}}) {
+        into->reserve(declared->size());  // no reallocation: `sized` holds references to the arrays' vectors
         for (const ArraySignature& a : *declared) {
             into->push_back({a.name, a.components, {}});
-            resizeLarge(into->back().values, static_cast<std::size_t>(a.components) * static_cast<std::size_t>(tuples));
+            sized.add(into->back().values, static_cast<std::size_t>(a.components) * static_cast<std::size_t>(tuples));
         }
     }
+    sized.sizeAll(threads_);
+    g.offsets[0] = 0;
     for (OpenFile& f : open_) {
         for (auto& w : f.warnings) g.warnings.push_back(std::move(w));
     }

@@ -296,13 +296,16 @@ TEST(ParallelVtu, MergePointsJoinsTheSharedPointsOfVtuPieces) {
 // them gives, to the bit.
 TEST(ParallelVtu, PiecesReadIntoTheGridEqualThePiecesReadAloneAndJoined) {
     REQUIRE_FORMAT_FILES();
-    for (int n : {3, 7}) {
-        SCOPED_TRACE(n);
-        const std::string stem = "pieces" + std::to_string(n);
+    // large3: big enough for the joined arrays to be populated on every thread.
+    for (auto [stem, n] : {std::pair{std::string("pieces3"), 3}, std::pair{std::string("pieces7"), 7}, std::pair{std::string("large3"), 3}}) {
+        SCOPED_TRACE(stem);
         std::vector<RawGrid> parts;
         for (int k = 0; k < n; ++k) parts.push_back(readGrid((*files / (stem + "_" + std::to_string(k) + ".vtu")).string()));
         const RawGrid joined = io::joinGrids(std::move(parts));
         const RawGrid g = readGrid((*files / (stem + ".pvtu")).string());
+        if (stem == "large3") {
+            EXPECT_GT(g.connectivity.size() * sizeof(std::int64_t), std::size_t{16} << 20);
+        }
         EXPECT_EQ(g.points, joined.points);
         EXPECT_EQ(g.connectivity, joined.connectivity);
         EXPECT_EQ(g.offsets, joined.offsets);

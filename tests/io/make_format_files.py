@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Writes, with third-party writers, the same grid in the formats the readers take beside .vtu, for the format
-tests: VTK's parallel writer (.pvtu with 1, 3 and 7 pieces), VTK's writer with its LZ4 and LZMA compressors, and
-meshio's Gmsh writers (.msh 2.2 and 4.1, ASCII and binary; only when python3-meshio is installed) for the same
-grid and for a small grid of every volume cell type (mixed.vtu, written by VTK).
+tests: VTK's parallel writer (.pvtu with 1, 3 and 7 pieces, and a larger grid in 3), VTK's writer with its LZ4 and
+LZMA compressors, and meshio's Gmsh writers (.msh 2.2 and 4.1, ASCII and binary; only when python3-meshio is
+installed) for the same grid and for a small grid of every volume cell type (mixed.vtu, written by VTK).
 
 usage: make_format_files.py SOURCE.vtu OUT_DIR
 """
@@ -31,6 +31,18 @@ def write_pvtu(grid, path, pieces):
     w.SetEndPiece(pieces - 1)
     if w.Write() != 1:
         sys.exit("writing %s failed" % path)
+
+
+def large_grid():
+    """663,552 tetrahedra (48^3 blocks) with point fields: a joined grid of over 16 MB, whose arrays are populated on
+    every core (src/io/sized_together.h), where the other grids here take the small path."""
+    src = vtk.vtkCellTypeSource()
+    src.SetCellType(vtk.VTK_TETRA)
+    src.SetBlocksDimensions(48, 48, 48)
+    elevation = vtk.vtkElevationFilter()
+    elevation.SetInputConnection(src.GetOutputPort())
+    elevation.Update()
+    return elevation.GetOutput()
 
 
 def write_compressed(grid, path, compressor, mode):
@@ -112,6 +124,7 @@ def main():
     grid = read_vtu(source)
     for n in (1, 3, 7):
         write_pvtu(grid, os.path.join(out, "pieces%d.pvtu" % n), n)
+    write_pvtu(large_grid(), os.path.join(out, "large3.pvtu"), 3)
     for compressor in ("LZ4", "LZMA"):
         for mode in ("Appended", "Binary"):
             write_compressed(grid, os.path.join(out, "%s-%s.vtu" % (compressor.lower(), mode.lower())), compressor, mode)
