@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <limits>
+#include <type_traits>
 
 namespace ugvr {
 
@@ -65,16 +66,19 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count, bo
         // compares equal as floats (+0 and -0) goes on to insertIntegrated, which compares them as floats.
         // Whether a segment is dropped (early ray termination) is decided on the state just before it, as add()
         // does, not on the state at the batch's start: so the image does not depend on where buffers and batches
-        // begin (a pipeline's buffers are cut where a projector found the pool dry).
+        // begin (a pipeline's buffers are cut where a projector found the pool dry). A caller that says no segment
+        // can meet an opaque pixel (`mayMeetOpaque` false: image bands, whose buffers end at fixed points) is not
+        // tested.
         Hot* const hot = hot_.data();
-        auto merge = [&](std::size_t i) {
+        auto merge = [&](std::size_t i, auto testOpaque) {
             const RaySegment& g = batch[i];
             Hot& h = hot[g.pixel];
-            if (std::bit_cast<std::uint32_t>(h.out1) == std::bit_cast<std::uint32_t>(g.depthIn) && g.depthIn < h.opaqueFrom) [[likely]] {
+            if (std::bit_cast<std::uint32_t>(h.out1) == std::bit_cast<std::uint32_t>(g.depthIn) &&
+                (!testOpaque || g.depthIn < h.opaqueFrom)) [[likely]] {
                 continueDeepest(g.pixel, h, g.depthOut, colors[i]);
                 return;
             }
-            if (g.depthIn >= h.opaqueFrom) {
+            if (testOpaque && g.depthIn >= h.opaqueFrom) {
                 ++late;
                 return;
             }
@@ -83,13 +87,19 @@ void IntervalMerger::addBuffer(const RaySegment* segments, std::size_t count, bo
         // A band of a large image holds megabytes of per-pixel state: ask for the record a few segments ahead
         // (onera-m6-large's close-up at 1024 x 1024 about 3 % faster, 400 x 400 unchanged); the batch's last
         // ones in a loop of their own, so that the others test nothing for it.
-        const std::size_t ahead = n > kPrefetchAhead ? n - kPrefetchAhead : 0;
-        std::size_t i = 0;
-        for (; i < ahead; ++i) {
-            __builtin_prefetch(&hot[batch[i + kPrefetchAhead].pixel], 1);
-            merge(i);
-        }
-        for (; i < n; ++i) merge(i);
+        auto mergeAll = [&](auto testOpaque) {
+            const std::size_t ahead = n > kPrefetchAhead ? n - kPrefetchAhead : 0;
+            std::size_t i = 0;
+            for (; i < ahead; ++i) {
+                __builtin_prefetch(&hot[batch[i + kPrefetchAhead].pixel], 1);
+                merge(i, testOpaque);
+            }
+            for (; i < n; ++i) merge(i, testOpaque);
+        };
+        if (mayMeetOpaque)
+            mergeAll(std::true_type{});
+        else
+            mergeAll(std::false_type{});
         counters.segments += n - late;
         counters.terminated += late;
         counters.mergedOnArrival += n - late - (slowArrivals_ - slowBefore);
