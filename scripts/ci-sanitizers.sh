@@ -55,10 +55,11 @@ for run in $runs; do
     fi
     cmake --build build-tsan -j"$jobs" --target "${targets[@]}"
     # Several projector/merger counts, tiny buffers, queues and pool (the stress test draws 200 of them), and the
-    # .vtu reader's parallel inflate/convert on the bundled ONERA file, the boundary face matching's workers and the
-    # partition built on several threads.
+    # .vtu reader's parallel inflate/convert on the bundled ONERA file, the boundary face matching's workers, the
+    # partition built on several threads, the pipeline's merge order over repeated renders, the huge-page arrays
+    # freed on other threads and the joined grid's arrays sized on every thread.
     ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 1800 \
-      -R '^(Pipeline|PipelineImageSpace|Stress|FrameGate|FaceMatching|PartitionThreads|MedianSplit)\.|^IoOnera\.SmallBundledCopy$'
+      -R '^(Pipeline|PipelineImageSpace|Stress|FrameGate|FaceMatching|PartitionThreads|MedianSplit|Determinism|HugePageAllocator|GridJoin)\.|^IoOnera\.SmallBundledCopy$'
     # The MPI renderer's projector threads hand buffers to the communicating main thread. Open MPI is not
     # instrumented: its own lock order inside its transports is suppressed (tests/distributed/tsan-openmpi.supp).
     TSAN_OPTIONS="$TSAN_OPTIONS:suppressions=$PWD/tests/distributed/tsan-openmpi.supp" \
