@@ -5,11 +5,11 @@
 #include <atomic>
 #include <cstdint>
 #include <cstring>
-#include <system_error>
 #include <thread>
 #include <tuple>
 #include <unordered_map>
 
+#include "common/on_workers.h"
 #include "io/io_common.h"
 #include "io/sized_together.h"
 
@@ -98,16 +98,7 @@ RawGrid joinGrids(std::vector<RawGrid>&& parts) {
         for (std::size_t p = next++; p < parts.size(); p = next++) copyPart(parts[p], starts[p], g);
     };
     const unsigned threads = static_cast<unsigned>(std::min<std::size_t>(parts.size(), std::max(1u, std::thread::hardware_concurrency())));
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) {
-        try {
-            pool.emplace_back(worker);
-        } catch (const std::system_error&) {
-            break;  // the calling thread copies the rest
-        }
-    }
-    worker();
-    for (auto& th : pool) th.join();
+    onAvailableThreads(threads, worker);
     return g;
 }
 

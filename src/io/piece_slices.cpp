@@ -11,11 +11,11 @@
 #include <memory>
 #include <numeric>
 #include <optional>
-#include <system_error>
 #include <span>
 #include <thread>
 #include <tuple>
 
+#include "common/on_workers.h"
 #include "io/file_bytes.h"
 #include "io/io_common.h"
 #include "io/sized_together.h"
@@ -64,16 +64,7 @@ std::vector<std::exception_ptr> runAll(const std::vector<std::size_t>& order, un
         }
     };
     threads = static_cast<unsigned>(std::min<std::size_t>(threads, order.size()));
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) {
-        try {
-            pool.emplace_back(worker);
-        } catch (const std::system_error&) {
-            break;  // no more threads: the others share the work
-        }
-    }
-    worker();
-    for (auto& th : pool) th.join();
+    onAvailableThreads(threads, worker);
     return errors;
 }
 

@@ -5,8 +5,8 @@
 #include <atomic>
 #include <cstdint>
 #include <numeric>
-#include <system_error>
-#include <thread>
+
+#include "common/on_workers.h"
 
 namespace ugvr::io {
 
@@ -49,16 +49,7 @@ void SizedTogether::sizeAll(unsigned threads) {
             }
         }
     };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) {
-        try {
-            pool.emplace_back(worker);
-        } catch (const std::system_error&) {
-            break;  // no more threads: the others share the work
-        }
-    }
-    worker();
-    for (auto& th : pool) th.join();
+    onAvailableThreads(threads, worker);
     arrays_.clear();
 }
 

@@ -73,6 +73,17 @@ void expectAsWhole(const TimeSeries& s, std::size_t k, SeriesReader::Step step, 
     EXPECT_EQ(step.grid.activePointScalars, whole.activePointScalars);
 }
 
+// What read() throws as an InputError, or "(no error)".
+template <class Read>
+std::string inputErrorOf(Read&& read) {
+    try {
+        read();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
 TEST(SeriesReader, AFieldOnlyChangeReadsOnlyTheArraysAskedFor) {
     REQUIRE_STEPS();
     for (const auto& [first, second] : {std::pair{"a0.vtu", "a1.vtu"}, std::pair{"i4.vtu", "i5.vtu"}, std::pair{"x6.vtu", "x7.vtu"}}) {
@@ -142,18 +153,9 @@ TEST(SeriesReader, OtherGeometryTextInAppendedBase64IsReadWhole) {
     EXPECT_FALSE(sameGeometry(s1.grid, geometry));
     expectAsWhole(s, 1, std::move(s1), geometry, {"p"});
     EXPECT_FALSE(reader.read(2, {"p"}).geometryAsBefore) << "compared with a8, the step read last";
-    std::string error = "(no error)", whole = "(no error)";
     bool asBefore = false;
-    try {
-        asBefore = reader.read(3, {"p"}).geometryAsBefore;
-    } catch (const InputError& e) {
-        error = e.what();
-    }
-    try {
-        (void)readTimeStep(s, 3);
-    } catch (const InputError& e) {
-        whole = e.what();
-    }
+    const std::string error = inputErrorOf([&] { asBefore = reader.read(3, {"p"}).geometryAsBefore; });
+    const std::string whole = inputErrorOf([&] { (void)readTimeStep(s, 3); });
     EXPECT_FALSE(asBefore) << "one character of the connectivity differs";
     EXPECT_EQ(error, whole);
 }
@@ -185,17 +187,8 @@ TEST(SeriesReader, ACorruptStepIsTheErrorOfReadingItWhole) {
     const TimeSeries s = seriesOf(out, {"r2.vtu", "bad.vtu"});
     SeriesReader reader(s, {});
     (void)reader.read(0, {"p"});
-    std::string error = "(no error)", whole = "(no error)";
-    try {
-        (void)reader.read(1, {"p"});
-    } catch (const InputError& e) {
-        error = e.what();
-    }
-    try {
-        (void)readTimeStep(s, 1);
-    } catch (const InputError& e) {
-        whole = e.what();
-    }
+    const std::string error = inputErrorOf([&] { (void)reader.read(1, {"p"}); });
+    const std::string whole = inputErrorOf([&] { (void)readTimeStep(s, 1); });
     EXPECT_NE(whole, "(no error)");
     EXPECT_EQ(error, whole);
     EXPECT_NE(error.find("bad.vtu"), std::string::npos) << error;
