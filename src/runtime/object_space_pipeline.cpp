@@ -19,8 +19,11 @@ std::size_t defaultPoolBytes(const RenderOptions& o) {
 
 namespace {
 
-// The pending lists' order: latest first, so that the next due is at the back.
-bool laterInOrder(const SegmentBuffer* a, const SegmentBuffer* b) { return a->job != b->job ? a->job > b->job : a->seq > b->seq; }
+// A buffer held back until it is due, in the pending list's order: latest first, so that the next due is at the back.
+void holdBack(std::vector<SegmentBuffer*>& pending, SegmentBuffer* b) {
+    const auto later = [](const SegmentBuffer* x, const SegmentBuffer* y) { return x->job != y->job ? x->job > y->job : x->seq > y->seq; };
+    pending.insert(std::upper_bound(pending.begin(), pending.end(), b, later), b);
+}
 
 std::unique_ptr<SegmentPool> makePool(const RenderOptions& o) {
     const std::size_t poolBytes = o.pipeline.poolMB > 0 ? static_cast<std::size_t>(o.pipeline.poolMB * 1024 * 1024) : defaultPoolBytes(o);
@@ -134,7 +137,7 @@ bool ObjectSpacePipeline::mergeInOrder(MergerState& s, int m) {
     SegmentBuffer* b = nullptr;
     while (s.queue->tryPop(b)) {
         progress = true;
-        if (b) s.pending.insert(std::upper_bound(s.pending.begin(), s.pending.end(), b, laterInOrder), b);
+        if (b) holdBack(s.pending, b);
     }
     const std::size_t jobs = queuedBlocks();
     for (;;) {
@@ -209,7 +212,7 @@ void ObjectSpacePipeline::finishJob(RoutingSink& sink) {
 bool ObjectSpacePipeline::mergeNow(int m, SegmentBuffer* b) {
     MergerState& s = *mergers_[m];
     if (!s.mutex.try_lock()) return false;
-    s.pending.insert(std::upper_bound(s.pending.begin(), s.pending.end(), b, laterInOrder), b);
+    holdBack(s.pending, b);
     mergeInOrder(s, m);
     s.mutex.unlock();
     return true;
@@ -308,7 +311,7 @@ void ObjectSpacePipeline::mergerFrame(int m) {
         const auto tb = Clock::now();
         {
             std::lock_guard lock(s.mutex);
-            if (b) s.pending.insert(std::upper_bound(s.pending.begin(), s.pending.end(), b, laterInOrder), b);
+            if (b) holdBack(s.pending, b);
             mergeInOrder(s, m);
         }
         me.busyMs += msSince(tb);
