@@ -127,6 +127,7 @@ private:
     void readHeader();
     void readPoints();
     void readBlocks();
+    void refuseLongElementTypes(const std::vector<std::int64_t>& ids) const;
     void readBlock(Block& b);
     void readSideSets();
     void readSideSet(std::size_t index, SideSet& set);
@@ -206,6 +207,21 @@ void ExodusReader::readBlock(Block& b) {
     }
 }
 
+// The library reads a block's element type whole into a buffer of its own of MAX_STR_LENGTH + 1 characters on
+// the stack, whatever the file declares; it finds the array by the block's id, so that with repeated ids it may be
+// any block's: every block's type is checked before the first is read.
+void ExodusReader::refuseLongElementTypes(const std::vector<std::int64_t>& ids) const {
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+        const std::string connect = "connect" + std::to_string(i + 1);
+        const std::size_t length = f_.attributeLength(connect, "elem_type");
+        if (length > MAX_STR_LENGTH) {
+            throw errorInFile(f_.path(), "element block " + std::to_string(ids[i]) + ": its element type (the attribute 'elem_type' of '" + connect +
+                                             "') has " + std::to_string(length) + " characters, more than the Exodus library reads (" +
+                                             std::to_string(MAX_STR_LENGTH) + ")");
+        }
+    }
+}
+
 void ExodusReader::readBlocks() {
     grid_.offsets.push_back(0);
     std::vector<std::int64_t> ids(static_cast<std::size_t>(blockCount_));
@@ -215,6 +231,7 @@ void ExodusReader::readBlocks() {
         f_.check(ex_get_ids(f_.id(), EX_ELEM_BLOCK, ids.data()), "the element block ids");
         names = f_.names(blockCount_, "the element block names", [&](char** p) { return ex_get_names(f_.id(), EX_ELEM_BLOCK, p); });
     }
+    refuseLongElementTypes(ids);
     std::int64_t declared = 0;
     std::vector<std::string> higherOrder;
     for (std::size_t i = 0; i < ids.size(); ++i) {

@@ -2,6 +2,7 @@
 // with a truth table, time steps, and the broken files: 2-D, indices out of range, counts that do not match,
 // truncation, flipped bytes, huge declared sizes), and files written by VTK's Exodus writer at test time
 // (make_exodus_files.py), which must give the image of the same grid read from its .vtu.
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <exodusII.h>
@@ -367,6 +368,47 @@ TEST(ExodusReader, AnArrayOfAnotherShapeThanItsDimensionsIsRefused) {
     const std::string path = (testsSourceDir().parent_path() / "fuzz" / "corpus" / "exodus" / "crash-connect-array-shape.exo").string();
     const std::string e = errorOf([&] { (void)readGrid(path); });
     EXPECT_NE(e.find("element block 14: the array 'connect4' holds 120 values, 30 expected"), std::string::npos) << e;
+}
+
+// The Exodus library writes no longer element type or title than it reads: a longer one is put straight through
+// NetCDF (the library's own, as the reader looks it up); VARIABLE "" is the file's global attributes.
+void setAttributeText(const std::string& path, const std::string& variable, const std::string& attribute, const std::string& text) {
+    using VarId = int (*)(int, const char*, int*);
+    using PutText = int (*)(int, int, const char*, std::size_t, const char*);
+    using Define = int (*)(int);
+    const auto varid = reinterpret_cast<VarId>(dlsym(RTLD_DEFAULT, "nc_inq_varid"));
+    const auto putText = reinterpret_cast<PutText>(dlsym(RTLD_DEFAULT, "nc_put_att_text"));
+    const auto redef = reinterpret_cast<Define>(dlsym(RTLD_DEFAULT, "nc_redef"));
+    const auto enddef = reinterpret_cast<Define>(dlsym(RTLD_DEFAULT, "nc_enddef"));
+    ASSERT_TRUE(varid && putText && redef && enddef);
+    int cpu = 8, io = 0;
+    float version = 0;
+    const int id = ex_open(path.c_str(), EX_WRITE, &cpu, &io, &version);
+    ASSERT_GE(id, 0) << path;
+    int var = -1;  // NC_GLOBAL
+    if (!variable.empty()) ASSERT_EQ(varid(id, variable.c_str(), &var), 0) << variable;
+    ASSERT_EQ(redef(id), 0);
+    ASSERT_EQ(putText(id, var, attribute.c_str(), text.size() + 1, text.c_str()), 0);
+    ASSERT_EQ(enddef(id), 0);
+    ASSERT_GE(ex_close(id), 0);
+}
+
+// The library copies a block's element type and a name into buffers of its own on the stack (33 characters):
+// a longer one in the file (found by fuzz_exodus) is refused before the library reads it.
+TEST(ExodusReader, AnElementTypeLongerThanTheLibraryReadsIsRefused) {
+    const TempDir dir;
+    const std::string path = (dir / "long-type.exo").string();
+    writeExodus(path, {});
+    setAttributeText(path, "connect3", "elem_type", "TETRA" + std::string(200, 'X'));
+    const std::string e = errorOf([&] { (void)readGrid(path); });
+    EXPECT_NE(e.find("long-type.exo: element block 30: its element type (the attribute 'elem_type' of 'connect3') has 206 characters"),
+              std::string::npos) << e;
+
+    // A title longer than the library's 80 characters is no reason to refuse the mesh.
+    const std::string titled = (dir / "long-title.exo").string();
+    writeExodus(titled, {});
+    setAttributeText(titled, "", "title", std::string(5000, 'T'));
+    EXPECT_EQ(readGrid(titled).types.size(), 3u);  // the shell block is not a volume
 }
 
 TEST(ExodusReader, NotAnExodusFile) {
