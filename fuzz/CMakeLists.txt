@@ -10,6 +10,8 @@
 #   build-fuzz/fuzz/fuzz_<target> path/to/crash-file
 # and, once fixed, add the input to fuzz/corpus/<target>/ (and to a regression test).
 set(UGVR_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz target runs under CTest")
+# 0: libFuzzer picks a new seed each run (runs by hand); CI fixes one, so that a commit's CI result repeats.
+set(UGVR_FUZZ_SEED 0 CACHE STRING "libFuzzer -seed for the CTest fuzzing entries (0: a random one)")
 set(UGVR_FUZZ_RSS_MB 2048 CACHE STRING "libFuzzer -rss_limit_mb (also the largest single allocation)")
 
 foreach(target vtu vtk scene vtp stl obj colormap pvcc msh cgns exodus)
@@ -27,7 +29,7 @@ foreach(target vtu vtk scene vtp stl obj colormap pvcc msh cgns exodus)
     set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${target}.dict)
   endif()
   add_test(NAME fuzz_${target}
-           COMMAND fuzz_${target} -max_total_time=${UGVR_FUZZ_SECONDS} -timeout=20 -rss_limit_mb=${UGVR_FUZZ_RSS_MB}
+           COMMAND fuzz_${target} -max_total_time=${UGVR_FUZZ_SECONDS} -seed=${UGVR_FUZZ_SEED} -timeout=20 -rss_limit_mb=${UGVR_FUZZ_RSS_MB}
                    -print_final_stats=1 -artifact_prefix=${artifacts} ${dict}
                    ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
   # The whole seed corpus must pass first (a regression run over every committed input, crashers included).

@@ -10,12 +10,14 @@
 # Environment:
 #   UGVR_SANITIZERS   which runs, in order (default "asan tsan fuzz")
 #   UGVR_FUZZ_SECONDS seconds per fuzz target (default 30: eleven targets; longer runs are done by hand)
+#   UGVR_FUZZ_SEED    libFuzzer's seed (default 1: a commit's result repeats; 0: a new one each run)
 #   UGVR_JOBS         parallel build and test jobs (default: nproc)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${UGVR_SANITIZERS:-asan tsan fuzz}
 jobs=${UGVR_JOBS:-$(nproc)}
 fuzz_seconds=${UGVR_FUZZ_SECONDS:-30}
+fuzz_seed=${UGVR_FUZZ_SEED:-1}
 
 # Reports go to stderr (so ctest --output-on-failure shows them) and stop the process at the first one.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:abort_on_error=0}
@@ -68,7 +70,7 @@ for run in $runs; do
   fuzz)
     section "libFuzzer: ${fuzz_seconds} s per target"
     cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-      -DUGVR_FUZZ=ON -DUGVR_FUZZ_SECONDS="$fuzz_seconds" -DUGVR_BUILD_TESTS=OFF -DUGVR_BUILD_BENCH=OFF \
+      -DUGVR_FUZZ=ON -DUGVR_FUZZ_SECONDS="$fuzz_seconds" -DUGVR_FUZZ_SEED="$fuzz_seed" -DUGVR_BUILD_TESTS=OFF -DUGVR_BUILD_BENCH=OFF \
       -DUGVR_ENABLE_MPI=OFF >/dev/null
     cmake --build build-fuzz -j"$jobs" --target fuzz_vtu fuzz_vtk fuzz_scene fuzz_vtp fuzz_stl fuzz_obj fuzz_colormap fuzz_pvcc fuzz_msh fuzz_cgns fuzz_exodus
     ctest --test-dir build-fuzz --output-on-failure -j"$jobs" -L fuzz
