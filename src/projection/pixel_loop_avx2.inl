@@ -270,6 +270,26 @@ struct HullCrossings {
     tally.anomalies += anomalies;
 }
 
+// A box of one pixel centre, wholly in front of the eye (the common case of a mesh whose cells are about a pixel):
+// sequenceLoop's expressions for that pixel, without listing it.
+[[gnu::always_inline]] inline void onePixel(const ProjectionInputs& in, const TetEdges& edges, int r, int c,
+                                            SegmentOutput& out, ProjectorCounters& tally) {
+    ++tally.pixelTests;
+    __m256d eab, ebc, eac;
+    const unsigned code = faceCode(edges, rowEdges(edges, in.rowY[r]), in.colX[c], eab, ebc, eac);
+    if ((code & 0x80u) == 0) {  // a miss or an anomaly
+        tally.anomalies += code == FaceTable::kAnomaly ? 1u : 0u;
+        return;
+    }
+    const auto pixel = static_cast<std::uint32_t>(r * in.width + c);
+    const __m128 floats = segmentFloats(faceEnds(eab, ebc, eac, edges.faces, code), in.depthScale[pixel]);
+    if (!(_mm_cvtss_f32(_mm_movehdup_ps(floats)) > _mm_cvtss_f32(floats))) return;  // thinner than float resolution
+    RaySegment* const segment = out.cursor.next++;
+    segment->pixel = pixel - out.cursor.pixelBase;
+    _mm_storeu_ps(reinterpret_cast<float*>(reinterpret_cast<char*>(segment) + offsetof(RaySegment, depthIn)), floats);
+    out.handOnIfFull();
+}
+
 // Every other tetrahedron (the General kernel's, or one with a vertex behind the eye): row by row, each pixel's
 // ends through the shared tail (emitSegment).
 [[gnu::always_inline]] inline void rowLoop(const ProjectionInputs& in, const TetSetup& tet, const TetEdges& edges,
@@ -303,6 +323,12 @@ template <bool General>
 [[gnu::always_inline]] inline void projectTetPixels(const ProjectionInputs& in, const TetSetup& tet, ProjectorScratch& scratch,
                                                     SegmentOutput& out, ProjectorCounters& tally) {
     const TetEdges edges = tetEdges(in, tet);
+    if constexpr (!General) {
+        if (!tet.eyeChecks && tet.r0 == tet.r1 && tet.c0 == tet.c1) {
+            onePixel(in, edges, tet.r0, tet.c0, out, tally);
+            return;
+        }
+    }
     HullCrossings hull;
     if (tet.spans) hullCrossings(in, tet, hull);
     if constexpr (!General) {

@@ -262,14 +262,43 @@ struct HullCrossings {
     return _mm256_permutex2var_pd(hits.depth, _mm256_load_si256(reinterpret_cast<const __m256i*>(kEndLanes.twoVectors[code & 15])), hits.scalar);
 }
 
+// Each face's edges ab, bc and ac (kFaceEdge), lane f face f, from a pixel's six edge functions.
+struct FaceEdgeFunctions {
+    __m256d ab, bc, ac;
+};
+[[gnu::always_inline]] inline FaceEdgeFunctions faceEdgeFunctions(__m512d e8) {
+    return {_mm512_castpd512_pd256(_mm512_permutexvar_pd(_mm512_setr_epi64(3, 1, 0, 0, 0, 0, 0, 0), e8)),
+            _mm512_castpd512_pd256(_mm512_permutexvar_pd(_mm512_setr_epi64(5, 5, 4, 3, 0, 0, 0, 0), e8)),
+            _mm512_castpd512_pd256(_mm512_permutexvar_pd(_mm512_setr_epi64(4, 2, 2, 1, 0, 0, 0, 0), e8))};
+}
+
+// A box of one pixel centre, wholly in front of the eye (the common case of a mesh whose cells are about a pixel):
+// pairLoop's expressions for that pixel (as one lane of its pair), without listing it.
+[[gnu::always_inline]] inline void onePixel(const ProjectionInputs& in, const TetEdges& edges, int r, int c,
+                                            SegmentOutput& out, ProjectorCounters& tally) {
+    ++tally.pixelTests;
+    const __m512d e8 = _mm512_add_pd(rowEdges(edges, in.rowY[r]), _mm512_mul_pd(edges.wx, _mm512_set1_pd(in.colX[c])));
+    const unsigned code = faceCode(edges, e8);
+    if ((code & 0x80u) == 0) {  // a miss or an anomaly
+        tally.anomalies += code == FaceTable::kAnomaly ? 1u : 0u;
+        return;
+    }
+    const auto pixel = static_cast<std::uint32_t>(r * in.width + c);
+    const FaceEdgeFunctions e = faceEdgeFunctions(e8);
+    // (dIn, dOut) scaled to the pixel's depth, the scalars times 1 (exact), as the pair's lanes.
+    const __m256d scale = _mm256_blend_pd(_mm256_set1_pd(1.0), _mm256_set1_pd(double(in.depthScale[pixel])), 0b0011);
+    const __m128 floats = _mm256_cvtpd_ps(_mm256_mul_pd(faceEnds(e.ab, e.bc, e.ac, edges.faces, code), scale));
+    if (!(_mm_cvtss_f32(_mm_movehdup_ps(floats)) > _mm_cvtss_f32(floats))) return;  // thinner than float resolution
+    RaySegment* const segment = out.cursor.next++;
+    segment->pixel = pixel - out.cursor.pixelBase;
+    _mm_storeu_ps(reinterpret_cast<float*>(reinterpret_cast<char*>(segment) + offsetof(RaySegment, depthIn)), floats);
+    out.handOnIfFull();
+}
+
 // Every other tetrahedron (the General kernel's, or one with a vertex behind the eye): row by row, each pixel's six
 // edge functions in one vector, its faces' hits in another, its ends through the shared tail (emitSegment).
 [[gnu::always_inline]] inline void rowLoop(const ProjectionInputs& in, const TetSetup& tet, const TetEdges& edges,
                                            const HullCrossings& hull, SegmentOutput& out, ProjectorCounters& tally) {
-    // Each face's edges ab, bc and ac (kFaceEdge), lane f face f.
-    const __m512i faceEdgeAB = _mm512_setr_epi64(3, 1, 0, 0, 0, 0, 0, 0);
-    const __m512i faceEdgeBC = _mm512_setr_epi64(5, 5, 4, 3, 0, 0, 0, 0);
-    const __m512i faceEdgeAC = _mm512_setr_epi64(4, 2, 2, 1, 0, 0, 0, 0);
     for (int r = tet.r0; r <= tet.r1; ++r) {
         const __m512d rowV = rowEdges(edges, in.rowY[r]);
         int cFirst, cLast;
@@ -283,11 +312,9 @@ struct HullCrossings {
                 ++tally.anomalies;
                 continue;
             }
-            const __m256d eab = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeAB, e8));
-            const __m256d ebc = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeBC, e8));
-            const __m256d eac = _mm512_castpd512_pd256(_mm512_permutexvar_pd(faceEdgeAC, e8));
+            const FaceEdgeFunctions e = faceEdgeFunctions(e8);
             alignas(32) double ends[4];  // tIn, tOut, sIn, sOut
-            _mm256_store_pd(ends, faceEnds(eab, ebc, eac, edges.faces, code));
+            _mm256_store_pd(ends, faceEnds(e.ab, e.bc, e.ac, edges.faces, code));
             emitSegment(in, tet, r, c, ends[0], ends[1], ends[2], ends[3], out);
         }
     }
@@ -297,6 +324,12 @@ template <bool General>
 [[gnu::always_inline]] inline void projectTetPixels(const ProjectionInputs& in, const TetSetup& tet, ProjectorScratch& scratch,
                                                     SegmentOutput& out, ProjectorCounters& tally) {
     const TetEdges edges = tetEdges(in, tet);
+    if constexpr (!General) {
+        if (!tet.eyeChecks && tet.r0 == tet.r1 && tet.c0 == tet.c1) {
+            onePixel(in, edges, tet.r0, tet.c0, out, tally);
+            return;
+        }
+    }
     const HullCrossings hull = hullCrossings(in, tet);
     if constexpr (!General) {
         if (!tet.eyeChecks) {

@@ -57,6 +57,8 @@ TEST(ProjectorKernels, VectorKernelGivesTheScalarKernelsBits) {
     const TetMesh box = boxGridMesh(spec, [](double x, double y, double z) { return x + 2 * y - z; });
     expectSameSegments(box, makeView(lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 96, 80), "outside");
     expectSameSegments(box, makeView(lookAt({0.13, -0.21, 0.07}, {1, 0.3, 0.2}, {0, 0, 1}, 60), 64, 48), "eye inside");
+    // Tetrahedra of about a pixel: most boxes hold one pixel centre or none (the vector kernels' one-pixel path).
+    expectSameSegments(box, makeView(lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 28, 24), "about a pixel");
     // A sort-last region's box cuts segments at both ends (the eye outside and inside it).
     Bounds region;
     region.lo = {-0.35, -1.0, -0.2};
