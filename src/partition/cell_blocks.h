@@ -101,15 +101,27 @@ void visitFrontToBack(const CellBlock& block, const View& view, Visit&& visit) {
         stack[top++] = n.child[lowerFirst ? 0 : 1];
     }
 }
+// A leaf's tetrahedra listed at `out`, which has room for kBlockLeafTets more: a leaf of the block tree holds at most
+// that many (Builder::buildBlockTree), and as many stores are made whatever its count, so that no loop exit depends
+// on it (a mispredicted branch a leaf, for leaves of 6 or 7). Returns the list's new end.
+inline std::uint32_t* listLeaf(std::uint32_t* out, const BlockNode& leaf) {
+    const std::uint32_t count = leaf.end - leaf.begin;
+    if (count > kBlockLeafTets) [[unlikely]] {
+        for (std::uint32_t t = leaf.begin; t < leaf.end; ++t) *out++ = t;
+        return out;
+    }
+    for (std::uint32_t k = 0; k < kBlockLeafTets; ++k) out[k] = leaf.begin + k;
+    return out + count;
+}
 // The same order as a list of the block's tetrahedron indices, into `order` (resized to the block's count).
 inline void frontToBackOrder(const CellBlock& block, const View& view, std::vector<std::uint32_t>& order) {
     // Written through a pointer, not push_back: per tetrahedron a capacity check and a store of the size
     // cost more than the store itself (5 ns a tetrahedron, 4 % of a full-view frame).
-    order.resize(block.tree.empty() ? 0 : block.tetCount());
+    const std::size_t n = block.tree.empty() ? 0 : block.tetCount();
+    order.resize(n + kBlockLeafTets);  // listLeaf's room after the last leaf
     std::uint32_t* out = order.data();
-    visitFrontToBack(block, view, [&](const BlockNode& leaf) {
-        for (std::uint32_t t = leaf.begin; t < leaf.end; ++t) *out++ = t;
-    });
+    visitFrontToBack(block, view, [&](const BlockNode& leaf) { out = listLeaf(out, leaf); });
+    order.resize(n);
 }
 // Where each chunk lies in that order: order[begin, end) are the tetrahedra of chunkBounds[chunk].
 struct OrderChunk {

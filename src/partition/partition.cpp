@@ -606,7 +606,8 @@ std::vector<int> Partition::frontToBack(const View& view) const {
 
 void frontToBackChunks(const CellBlock& block, const View& view, std::vector<std::uint32_t>& order,
                        std::vector<OrderChunk>& chunks) {
-    order.resize(block.tree.empty() ? 0 : block.tetCount());
+    const std::size_t n = block.tree.empty() ? 0 : block.tetCount();
+    order.resize(n + kBlockLeafTets);  // listLeaf's room after the last leaf
     chunks.clear();
     // The leaves of a chunk follow one another in the walk: a chunk begins where the leaves' chunk changes.
     std::uint32_t* const first = order.data();
@@ -619,8 +620,9 @@ void frontToBackChunks(const CellBlock& block, const View& view, std::vector<std
             chunks.push_back({at, 0, leaf.chunk});
         }
         unchunked |= leaf.chunk < 0;
-        for (std::uint32_t t = leaf.begin; t < leaf.end; ++t) *out++ = t;
+        out = listLeaf(out, leaf);
     });
+    order.resize(n);
     if (unchunked) chunks.clear();
     if (!chunks.empty()) chunks.back().end = static_cast<std::uint32_t>(out - first);
 }

@@ -202,6 +202,42 @@ TEST(TetProjector, EyeInsideTheMeshStartsSegmentsAtTheEye) {
     }
 }
 
+// The block tree's front-to-back order, listed (frontToBackOrder, frontToBackChunks), is the tree's definition
+// walked by recursion: at every split the child on the eye's side first (perspective) or the side the view comes
+// from (parallel), a leaf's tetrahedra in their stored order; and the list is exactly the block's length.
+TEST(BlockOrder, ListsTheTreesLeavesNearestFirst) {
+    const TetMesh mesh = jitteredShuffledBox(9, [](double x, double y, double z) { return x + y + z; });
+    const Partition partition = buildPartition(mesh, 2);
+    for (const View& view : {makeView(test::lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 96, 80),
+                             makeView(test::lookAt({-3, 2, 1.5}, {0, 0, 0}, {0, 0, 1}, 30, 1.6), 90, 70),
+                             makeView(test::lookAt({0.1, -0.2, 0.05}, {1, 0.5, 0.2}, {0, 0, 1}, 70), 80, 64)}) {
+        for (const CellBlock& b : partition.blocks()) {
+            ASSERT_FALSE(b.tree.empty());
+            std::vector<std::uint32_t> expected;
+            auto walk = [&](auto&& self, std::int32_t i) -> void {
+                const BlockNode& n = b.tree[static_cast<std::size_t>(i)];
+                if (n.axis < 0) {
+                    for (std::uint32_t t = n.begin; t < n.end; ++t) expected.push_back(t);
+                    return;
+                }
+                const bool lowerFirst = view.parallel ? view.forward[n.axis] > 0 : view.eye[n.axis] < n.split;
+                self(self, n.child[lowerFirst ? 0 : 1]);
+                self(self, n.child[lowerFirst ? 1 : 0]);
+            };
+            walk(walk, 0);
+            ASSERT_EQ(expected.size(), b.tetCount());
+            std::vector<std::uint32_t> order(3, 7), chunked;  // (a list that was longer or shorter before)
+            std::vector<OrderChunk> chunks;
+            frontToBackOrder(b, view, order);
+            EXPECT_EQ(order, expected);
+            frontToBackOrder(b, view, order);  // again into the same list
+            EXPECT_EQ(order, expected);
+            frontToBackChunks(b, view, chunked, chunks);
+            EXPECT_EQ(chunked, expected);
+        }
+    }
+}
+
 // Image-space bands skip the chunks of a block that cannot reach their rows (runtime/image_space_bands.cpp), so a
 // chunk must list exactly a run of the block's tree order, and its footprint must hold every segment its
 // tetrahedra emit.
