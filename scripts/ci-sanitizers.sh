@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Sanitizer and fuzzing runs (docs/robustness.md); test.sh calls this after the normal build and tests.
 #   asan: the whole test suite built with AddressSanitizer + UndefinedBehaviorSanitizer (GCC), every test run;
-#   tsan: the threaded-renderer tests (pipeline, stress, MPI renderer), the parallel .vtu reader and the
-#         partition's builder, built with ThreadSanitizer (GCC);
+#   tsan: the threaded-renderer tests (pipeline, stress, MPI renderer), the parallel .vtu reader, the
+#         tetrahedral mesh's and the partition's builders, built with ThreadSanitizer (GCC);
 #   fuzz: the libFuzzer targets (clang, ASan + UBSan), each fuzzing for UGVR_FUZZ_SECONDS from its seed corpus,
 #         after a pass over every committed seed (crashers found earlier included).
 # Any sanitizer report fails the run (halt_on_error, -fno-sanitize-recover), as does any crash the fuzzers find.
@@ -56,10 +56,10 @@ for run in $runs; do
     cmake --build build-tsan -j"$jobs" --target "${targets[@]}"
     # Several projector/merger counts, tiny buffers, queues and pool (the stress test draws 200 of them), and the
     # .vtu reader's parallel inflate/convert on the bundled ONERA file, the boundary face matching's workers, the
-    # partition built on several threads, the pipeline's merge order over repeated renders, the huge-page arrays
+    # tetrahedral mesh built on several threads, the partition built on several threads, the pipeline's merge order over repeated renders, the huge-page arrays
     # freed on other threads and the joined grid's arrays sized on every thread.
     ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 1800 \
-      -R '^(Pipeline|PipelineImageSpace|Stress|FrameGate|FaceMatching|PartitionThreads|MedianSplit|Determinism|HugePageAllocator|GridJoin)\.|^IoOnera\.SmallBundledCopy$'
+      -R '^(Pipeline|PipelineImageSpace|Stress|FrameGate|FaceMatching|MeshBuildThreads|PartitionThreads|MedianSplit|Determinism|HugePageAllocator|GridJoin)\.|^IoOnera\.SmallBundledCopy$'
     # The MPI renderer's projector threads hand buffers to the communicating main thread. Open MPI is not
     # instrumented: its own lock order inside its transports is suppressed (tests/distributed/tsan-openmpi.supp).
     TSAN_OPTIONS="$TSAN_OPTIONS:suppressions=$PWD/tests/distributed/tsan-openmpi.supp" \

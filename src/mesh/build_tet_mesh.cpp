@@ -1,6 +1,9 @@
 // buildTetMesh: RawGrid -> TetMesh. Splits cells conformingly (mesh/cell_split.h), validates indices, values and
-// coordinates, drops degenerate tetrahedra, re-orients inverted ones and extracts the chosen field.
+// coordinates, drops degenerate tetrahedra, re-orients inverted ones and extracts the chosen field; the points and
+// the cells a range at a time on all threads, into the places the one-thread build would give them.
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -9,10 +12,12 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <utility>
 #include <vector>
 
+#include "common/on_workers.h"
 #include "io/io_common.h"
 #include "mesh/cell_split.h"
 #include "io/cell_types.h"
@@ -136,10 +141,24 @@ Field selectField(const RawGrid& grid, const FieldSelection* selection, const st
                                                    : std::string()));
 }
 
-// Which points the tetrahedra use: the bounds and a point field's range are over those.
-std::vector<std::uint8_t> usedPoints(const TetMesh& mesh) {
+unsigned threadsFor(unsigned threads) { return threads ? threads : std::max(1u, std::thread::hardware_concurrency()); }
+
+// Which points the tetrahedra use: the bounds and a point field's range are over those. The tetrahedra a range
+// at a time on each thread, the marks stored as relaxed atomics (threads mark the same points).
+std::vector<std::uint8_t> usedPoints(const TetMesh& mesh, unsigned threads = 0) {
     std::vector<std::uint8_t> used(mesh.x.size(), 0);
-    for (const auto& t : mesh.tets) used[t[0]] = used[t[1]] = used[t[2]] = used[t[3]] = 1;
+    const std::size_t width = std::size_t{1} << 16, ranges = (mesh.tets.size() + width - 1) / width;
+    std::atomic<std::size_t> next{0};
+    onAvailableThreads(static_cast<unsigned>(std::clamp<std::size_t>(ranges, 1, threadsFor(threads))), [&] {
+        const std::array<std::int32_t, 4>* tets = mesh.tets.data();
+        std::uint8_t* marks = used.data();
+        for (std::size_t r; (r = next.fetch_add(1, std::memory_order_relaxed)) < ranges;) {
+            const std::size_t end = std::min(mesh.tets.size(), (r + 1) * width);
+            for (std::size_t t = r * width; t < end; ++t) {
+                for (const std::int32_t v : tets[t]) std::atomic_ref(marks[v]).store(1, std::memory_order_relaxed);
+            }
+        }
+    });
     return used;
 }
 
@@ -169,37 +188,60 @@ std::pair<double, double> scalarRange(FieldAssociation association, const std::v
     return {lo, hi};
 }
 
+unsigned threadsFor(const BuildOptions& options) { return threadsFor(options.threads); }
+
 constexpr std::size_t kPrefetchCells = 8;
+constexpr std::size_t kCellsPerRange = std::size_t{1} << 15;
+
+// The cells are split in ranges on all threads, in two passes that give the one-pass result whatever the thread
+// count: the first checks each range's cells and counts its tetrahedra with four distinct vertices (its slots)
+// and its cell centres, prefix sums place each range's output, and the second splits the cells into place. A
+// tetrahedron the volume test drops leaves a hole, closed afterwards in order. Of the errors, the one of the
+// lowest cell is thrown, as one pass in file order would: the second pass stops at the first pass's first bad cell.
+struct CellRange {
+    std::size_t begin = 0, end = 0;  // cells
+    std::array<std::size_t, 256> byType{};
+    std::array<const SplitRule*, 3> rules{};  // by SplitKind, those the range's cells need
+    std::size_t slots = 0, centres = 0, repeated = 0;  // first pass; repeated: tetrahedra with a repeated vertex
+    bool oneEach = true;                               // every cell gives one slot
+    std::size_t slotBase = 0, centreBase = 0;
+    std::size_t flat = 0, inverted = 0;  // second pass: dropped by the volume test, re-oriented
+    std::size_t errorCell = 0;  // first pass: the first bad cell, where it has one
+    std::exception_ptr error;  // the range's first error, in cell order
+};
+
+// A slot the volume test emptied (a real tetrahedron's first vertex is >= 0).
+constexpr std::int32_t kHole = -1;
 
 class Builder {
 public:
-    Builder(const RawGrid& grid, TetMesh& mesh, const Field& field, const std::string& file)
-        : grid_(grid), mesh_(mesh), field_(field), file_(file), cellField_(field.association == FieldAssociation::Cell && field.array) {}
+    Builder(const RawGrid& grid, TetMesh& mesh, const Field& field, const std::string& file, const BuildOptions& options)
+        : grid_(grid), mesh_(mesh), field_(field), file_(file), options_(options),
+          cellField_(field.association == FieldAssociation::Cell && field.array) {}
 
     void run();
 
 private:
-    void emit(std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d, std::size_t cell);
-    // TetMesh::tetCells for the tetrahedron just added: kept empty while every tetrahedron is its own cell.
-    void recordCell(std::size_t cell) {
-        std::vector<std::uint32_t>& cells = mesh_.tetCells;
-        const std::size_t t = mesh_.tets.size() - 1;
-        if (cells.empty()) {
-            if (cell == t) return;
-            cells.resize(t);
-            std::iota(cells.begin(), cells.end(), 0u);
-        }
-        cells.push_back(static_cast<std::uint32_t>(cell));
-    }
-    void split(const SplitRule& rule, const std::int64_t* ids, std::size_t cell);
+    template <class Work>
+    void eachRange(Work&& work);
+    void count(CellRange& range) const;
+    void checkShape(std::size_t cell, int type, std::int64_t vertices) const;
+    void write(CellRange& range);
+    void emit(CellRange& range, std::size_t& slot, std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d,
+              std::size_t cell);
+    void split(CellRange& range, std::size_t& slot, std::size_t& centre, const SplitRule& rule, const std::int64_t* ids,
+               std::size_t cell);
+    void closeHoles(bool oneEach);
     [[noreturn]] void badIndex(std::size_t cell, int type, std::size_t vertex, std::int64_t index) const;
 
     const RawGrid& grid_;
     TetMesh& mesh_;
     const Field& field_;
     const std::string& file_;
+    const BuildOptions& options_;
     const bool cellField_;
-    std::size_t degenerate_ = 0, inverted_ = 0;
+    std::vector<CellRange> ranges_;
+    bool writeCells_ = false;  // the second pass writes TetMesh::tetCells (not while slot s is cell s)
 };
 
 void Builder::badIndex(std::size_t cell, int type, std::size_t vertex, std::int64_t index) const {
@@ -210,11 +252,118 @@ void Builder::badIndex(std::size_t cell, int type, std::size_t vertex, std::int6
                                  withCommas(grid_.pointCount()) + " points)");
 }
 
-inline void Builder::emit(std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d, std::size_t cell) {
-    if (a == b || a == c || a == d || b == c || b == d || c == d) {
-        ++degenerate_;
-        return;
+template <class Work>
+void Builder::eachRange(Work&& work) {
+    const unsigned threads = static_cast<unsigned>(std::min<std::size_t>(threadsFor(options_), ranges_.size()));
+    std::atomic<std::size_t> next{0};
+    onAvailableThreads(std::max(1u, threads), [&] {
+        for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < ranges_.size();) {
+            try {
+                work(ranges_[i]);
+            } catch (...) {
+                ranges_[i].error = std::current_exception();
+            }
+        }
+    });
+}
+
+bool distinct(std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d) {
+    return !(a == b || a == c || a == d || b == c || b == d || c == d);
+}
+
+// The cell's vertex ids as its split rule numbers them (voxels re-ordered to hexahedra) in h.
+const std::int64_t* ruleOrder(int type, const std::int64_t* ids, std::int64_t (&h)[8]) {
+    if (type != kVtkVoxel) return ids;
+    for (int i = 0; i < 8; ++i) h[i] = ids[kVoxelToHex[static_cast<std::size_t>(i)]];
+    return h;
+}
+
+int splitKind(int type) {
+    switch (type) {
+    case kVtkPyramid: return static_cast<int>(SplitKind::Pyramid);
+    case kVtkWedge: return static_cast<int>(SplitKind::Wedge);
+    case kVtkHexahedron:
+    case kVtkVoxel: return static_cast<int>(SplitKind::Hexahedron);
+    default: return -1;
     }
+}
+
+void Builder::checkShape(std::size_t c, int type, std::int64_t n) const {
+    const CellTypeInfo info = cellTypeInfo(type);
+    if (!info.defined) {
+        throw errorInFile(file_, "cell " + std::to_string(c) + " has cell type " + std::to_string(type) +
+                                     ", which is not a VTK cell type (see vtkCellType.h)");
+    }
+    if (info.fixedVertices >= 0 ? n != info.fixedVertices : n < info.minVertices) {
+        throw errorInFile(file_, "cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " + std::to_string(n) +
+                                     " vertices, expected " + (info.fixedVertices >= 0 ? "" : "at least ") +
+                                     std::to_string(info.fixedVertices >= 0 ? info.fixedVertices : info.minVertices));
+    }
+}
+
+void Builder::count(CellRange& range) const {
+    const std::uint8_t* types = grid_.types.data();
+    const std::int64_t* off = grid_.offsets.data();
+    const std::int64_t* conn = grid_.connectivity.data();
+    const auto np = static_cast<std::uint64_t>(grid_.pointCount());
+    for (std::size_t c = range.begin; c < range.end; ++c) ++range.byType[types[c]];
+    for (int t = 0; t < 256; ++t) {
+        const int kind = splitKind(t);
+        if (kind >= 0 && range.byType[static_cast<std::size_t>(t)]) range.rules[static_cast<std::size_t>(kind)] = &splitRule(static_cast<SplitKind>(kind));
+    }
+    // In locals: the stores into the range would otherwise be re-read after every byte-typed load.
+    std::size_t slots = 0, centres = 0, repeated = 0;
+    bool oneEach = true;
+    std::size_t c = range.begin;
+    range.errorCell = c;
+    auto keep = [&] {
+        range.slots = slots;
+        range.centres = centres;
+        range.repeated = repeated;
+        range.oneEach = oneEach;
+    };
+    try {
+        for (; c < range.end; ++c) {
+            const int type = types[c];
+            const std::int64_t n = off[c + 1] - off[c];
+            const std::int64_t* ids = conn + off[c];
+            if (type != kVtkTetra || n != 4) checkShape(c, type, n);
+            for (std::int64_t k = 0; k < n; ++k) {
+                if (static_cast<std::uint64_t>(ids[k]) >= np) badIndex(c, type, static_cast<std::size_t>(k), ids[k]);
+            }
+            std::size_t cellSlots = 0;
+            if (type == kVtkTetra) {
+                cellSlots = distinct(ids[0], ids[1], ids[2], ids[3]) ? 1 : 0;
+                repeated += 1 - cellSlots;
+            } else if (const int kind = splitKind(type); kind >= 0) {
+                const SplitRule& rule = *range.rules[static_cast<std::size_t>(kind)];
+                std::int64_t h[8];
+                const std::int64_t* v = ruleOrder(type, ids, h);
+                const SplitCase& sc = rule.cases[splitPattern(rule, v)];
+                std::int64_t local[9];
+                std::copy(v, v + rule.vertices, local);
+                local[rule.vertices] = -1;  // the centre: distinct from every vertex
+                for (int t = 0; t < sc.tetCount; ++t) {
+                    const auto& tt = sc.tets[static_cast<std::size_t>(t)];
+                    if (distinct(local[tt[0]], local[tt[1]], local[tt[2]], local[tt[3]])) ++cellSlots;
+                    else ++repeated;
+                }
+                centres += sc.needsCentre ? 1 : 0;
+            }
+            slots += cellSlots;
+            oneEach = oneEach && cellSlots == 1;
+        }
+    } catch (...) {
+        keep();  // the cells before the bad one
+        range.errorCell = c;
+        throw;
+    }
+    keep();
+}
+
+inline void Builder::emit(CellRange& range, std::size_t& slot, std::int64_t a, std::int64_t b, std::int64_t c,
+                          std::int64_t d, std::size_t cell) {
+    if (!distinct(a, b, c, d)) return;  // counted by the first pass, given no slot
     // Coordinates from the grid's interleaved points (one cache line per vertex, where the mesh's x, y, z arrays
     // would need three), or from the mesh for added cell centres.
     const auto np = static_cast<std::int64_t>(grid_.pointCount());
@@ -247,135 +396,192 @@ inline void Builder::emit(std::int64_t a, std::int64_t b, std::int64_t c, std::i
     const double e3 = px * px + py * py + pz * pz, e4 = qx * qx + qy * qy + qz * qz, e5 = rx * rx + ry * ry + rz * rz;
     const double l2 = std::max({e0, e1, e2, e3, e4, e5});
     const double threshold = kDegenerateRelVolume * l2 * std::sqrt(l2);
+    const std::size_t s = slot++;
     if (!(std::abs(det) > threshold)) {  // also catches NaN from overflowing coordinates
-        ++degenerate_;
+        ++range.flat;
+        mesh_.tets[s][0] = kHole;
         return;
     }
     if (det < 0) {
         std::swap(b, c);
-        ++inverted_;
+        ++range.inverted;
     }
-    mesh_.tets.push_back({static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), static_cast<std::int32_t>(c),
-                          static_cast<std::int32_t>(d)});
-    recordCell(cell);
+    mesh_.tets[s] = {static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), static_cast<std::int32_t>(c),
+                     static_cast<std::int32_t>(d)};
+    if (writeCells_) mesh_.tetCells[s] = static_cast<std::uint32_t>(cell);
     if (cellField_) {
         const double v = field_.values[cell];
         if (refused(field_, v)) nonFinite(file_, field_, cell, v);
-        mesh_.scalars.push_back(v);
+        mesh_.scalars[s] = v;
     }
 }
 
-void Builder::split(const SplitRule& rule, const std::int64_t* ids, std::size_t cell) {
+void Builder::split(CellRange& range, std::size_t& slot, std::size_t& centre, const SplitRule& rule,
+                    const std::int64_t* ids, std::size_t cell) {
     const SplitCase& sc = rule.cases[splitPattern(rule, ids)];
     std::int64_t local[9];
     std::copy(ids, ids + rule.vertices, local);
     if (sc.needsCentre) {
         // Only cells with repeated vertices get here (the min-vertex rule never produces a pattern that needs a
         // Steiner point otherwise): add the centre, with the mean of the corners' values.
+        const bool pointField = !cellField_ && !mesh_.scalars.empty();
         double cx = 0, cy = 0, cz = 0, s = 0;
         for (int i = 0; i < rule.vertices; ++i) {
             cx += mesh_.x[ids[i]];
             cy += mesh_.y[ids[i]];
             cz += mesh_.z[ids[i]];
-            if (!cellField_ && !mesh_.scalars.empty()) s += mesh_.scalars[ids[i]];
+            if (pointField) s += mesh_.scalars[ids[i]];
         }
         const double inv = 1.0 / rule.vertices;
-        if (mesh_.x.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+        const std::size_t p = grid_.pointCount() + centre;
+        if (p >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
             throw errorInFile(file_, "too many points for 32-bit indices after adding cell centres");
         }
-        local[rule.vertices] = static_cast<std::int64_t>(mesh_.x.size());
-        mesh_.x.push_back(cx * inv);
-        mesh_.y.push_back(cy * inv);
-        mesh_.z.push_back(cz * inv);
-        if (!cellField_ && !mesh_.scalars.empty()) mesh_.scalars.push_back(s * inv);
-        mesh_.addedPointCells.push_back(static_cast<std::uint32_t>(cell));
-        ++mesh_.report.addedPoints;
+        local[rule.vertices] = static_cast<std::int64_t>(p);
+        mesh_.x[p] = cx * inv;
+        mesh_.y[p] = cy * inv;
+        mesh_.z[p] = cz * inv;
+        if (pointField) mesh_.scalars[p] = s * inv;
+        mesh_.addedPointCells[centre++] = static_cast<std::uint32_t>(cell);
     }
     for (int t = 0; t < sc.tetCount; ++t) {
-        const auto& tt = sc.tets[t];
-        emit(local[tt[0]], local[tt[1]], local[tt[2]], local[tt[3]], cell);
+        const auto& tt = sc.tets[static_cast<std::size_t>(t)];
+        emit(range, slot, local[tt[0]], local[tt[1]], local[tt[2]], local[tt[3]], cell);
     }
+}
+
+void Builder::write(CellRange& range) {
+    const std::size_t nc = grid_.cellCount();
+    const auto& off = grid_.offsets;
+    const auto& conn = grid_.connectivity;
+    std::size_t slot = range.slotBase, centre = range.centreBase;
+    for (std::size_t c = range.begin; c < range.end; ++c) {
+        const int type = grid_.types[c];
+        const std::int64_t* ids = conn.data() + off[c];
+        if (c + kPrefetchCells < nc) {
+            // The coordinates of a cell a few ahead: the loads of emit() are random accesses into the points.
+            const std::int64_t* ahead = conn.data() + off[c + kPrefetchCells];
+            const std::int64_t m = std::min<std::int64_t>(off[c + kPrefetchCells + 1] - off[c + kPrefetchCells], 8);
+            const auto np = static_cast<std::int64_t>(grid_.pointCount());
+            for (std::int64_t k = 0; k < m; ++k) {
+                if (ahead[k] >= 0 && ahead[k] < np) __builtin_prefetch(grid_.points.data() + 3 * ahead[k]);
+            }
+        }
+        if (type == kVtkTetra) {
+            emit(range, slot, ids[0], ids[1], ids[2], ids[3], c);
+        } else if (const int kind = splitKind(type); kind >= 0) {
+            std::int64_t h[8];
+            split(range, slot, centre, *range.rules[static_cast<std::size_t>(kind)], ruleOrder(type, ids, h), c);
+        }
+    }
+}
+
+// Moves the tetrahedra (and their cells and values) over the holes, in order, from the first range with one.
+void Builder::closeHoles(bool oneEach) {
+    std::size_t from = 0;
+    while (from < ranges_.size() && ranges_[from].flat == 0) ++from;
+    if (from == ranges_.size()) return;
+    auto& tets = mesh_.tets;
+    auto& cells = mesh_.tetCells;
+    if (oneEach) cells.resize(tets.size());  // slot s was cell s: now they move apart
+    std::size_t out = ranges_[from].slotBase;
+    for (std::size_t s = out; s < tets.size(); ++s) {
+        if (tets[s][0] == kHole) continue;
+        tets[out] = tets[s];
+        if (oneEach) cells[out] = static_cast<std::uint32_t>(s);
+        else if (!cells.empty()) cells[out] = cells[s];
+        if (cellField_) mesh_.scalars[out] = mesh_.scalars[s];
+        ++out;
+    }
+    if (oneEach) std::iota(cells.begin(), cells.begin() + static_cast<std::ptrdiff_t>(ranges_[from].slotBase), 0u);
+    tets.resize(out);
+    if (!cells.empty()) cells.resize(out);
+    if (cellField_) mesh_.scalars.resize(out);
 }
 
 void Builder::run() {
     const std::size_t nc = grid_.cellCount();
-    const auto np = static_cast<std::int64_t>(grid_.pointCount());
-    const auto& off = grid_.offsets;
-    const auto& conn = grid_.connectivity;
-    std::array<std::size_t, 256> byType{};
-    for (std::size_t c = 0; c < nc; ++c) ++byType[grid_.types[c]];
+    const std::size_t width = options_.cellsPerRange ? options_.cellsPerRange : kCellsPerRange;
+    for (std::size_t c = 0; c < nc; c += width) {
+        ranges_.emplace_back();
+        ranges_.back().begin = c;
+        ranges_.back().end = std::min(nc, c + width);
+    }
+    eachRange([&](CellRange& range) { count(range); });
 
-    std::size_t capacity = byType[kVtkTetra] + 2 * byType[kVtkPyramid] + 3 * byType[kVtkWedge] +
-                           6 * (byType[kVtkHexahedron] + byType[kVtkVoxel]);
+    std::array<std::size_t, 256> byType{};
+    for (const CellRange& range : ranges_) {
+        for (int t = 0; t < 256; ++t) byType[static_cast<std::size_t>(t)] += range.byType[static_cast<std::size_t>(t)];
+    }
+    const std::size_t capacity = byType[kVtkTetra] + 2 * byType[kVtkPyramid] + 3 * byType[kVtkWedge] +
+                                 6 * (byType[kVtkHexahedron] + byType[kVtkVoxel]);
     if (capacity > io::kMaxTetrahedra) {
         throw errorInFile(file_, withCommas(nc) + " cells would give " + withCommas(capacity) +
                                      " tetrahedra: ugvr numbers tetrahedra in 32 bits (at most " + withCommas(io::kMaxTetrahedra) +
                                      "); split the mesh into pieces and render them on several MPI ranks, or coarsen it");
     }
-    mesh_.tets.reserve(capacity);
-    io::adviseHugePages(mesh_.tets.data(), mesh_.tets.capacity() * sizeof(mesh_.tets[0]));
-    if (cellField_) {
-        mesh_.scalars.reserve(capacity);
-        io::adviseHugePages(mesh_.scalars.data(), mesh_.scalars.capacity() * sizeof(double));
-    }
 
-    const SplitRule* pyramid = byType[kVtkPyramid] ? &splitRule(SplitKind::Pyramid) : nullptr;
-    const SplitRule* wedge = byType[kVtkWedge] ? &splitRule(SplitKind::Wedge) : nullptr;
-    const SplitRule* hex = (byType[kVtkHexahedron] || byType[kVtkVoxel]) ? &splitRule(SplitKind::Hexahedron) : nullptr;
-
-    std::array<std::size_t, 256> skipped{};
-    for (std::size_t c = 0; c < nc; ++c) {
-        const int type = grid_.types[c];
-        const std::int64_t begin = off[c];
-        const std::int64_t n = off[c + 1] - begin;
-        const std::int64_t* ids = conn.data() + begin;
-        if (c + kPrefetchCells < nc) {
-            // The coordinates of a cell a few ahead: the loads of emit() are random accesses into the points.
-            const std::int64_t* ahead = conn.data() + off[c + kPrefetchCells];
-            const std::int64_t m = std::min<std::int64_t>(off[c + kPrefetchCells + 1] - off[c + kPrefetchCells], 8);
-            for (std::int64_t k = 0; k < m; ++k) {
-                if (ahead[k] >= 0 && ahead[k] < np) __builtin_prefetch(grid_.points.data() + 3 * ahead[k]);
-            }
-        }
-        const CellTypeInfo info = cellTypeInfo(type);
-        if (!info.defined) {
-            throw errorInFile(file_, "cell " + std::to_string(c) + " has cell type " + std::to_string(type) +
-                                         ", which is not a VTK cell type (see vtkCellType.h)");
-        }
-        if (info.fixedVertices >= 0 ? n != info.fixedVertices : n < info.minVertices) {
-            throw errorInFile(file_, "cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " +
-                                         std::to_string(n) + " vertices, expected " +
-                                         (info.fixedVertices >= 0 ? "" : "at least ") +
-                                         std::to_string(info.fixedVertices >= 0 ? info.fixedVertices : info.minVertices));
-        }
-        for (std::int64_t k = 0; k < n; ++k) {
-            if (ids[k] < 0 || ids[k] >= np) badIndex(c, type, static_cast<std::size_t>(k), ids[k]);
-        }
-        switch (type) {
-        case kVtkTetra: emit(ids[0], ids[1], ids[2], ids[3], c); break;
-        case kVtkPyramid: split(*pyramid, ids, c); break;
-        case kVtkWedge: split(*wedge, ids, c); break;
-        case kVtkHexahedron: split(*hex, ids, c); break;
-        case kVtkVoxel: {
-            std::int64_t h[8];
-            for (int i = 0; i < 8; ++i) h[i] = ids[kVoxelToHex[i]];
-            split(*hex, h, c);
-            break;
-        }
-        default: ++skipped[type]; break;
-        }
+    // The second pass stops before the first bad cell; its own errors (a cell's value, too many centres) come
+    // from cells before it and win.
+    std::exception_ptr firstBad;
+    for (std::size_t i = 0; i < ranges_.size(); ++i) {
+        if (!ranges_[i].error) continue;
+        firstBad = ranges_[i].error;
+        ranges_[i].error = nullptr;
+        ranges_[i].end = ranges_[i].errorCell;
+        ranges_.resize(i + 1);
+        break;
     }
+    std::size_t slots = 0, centres = 0, repeated = 0;
+    bool oneEach = true;
+    for (CellRange& range : ranges_) {
+        range.slotBase = slots;
+        range.centreBase = centres;
+        slots += range.slots;
+        centres += range.centres;
+        repeated += range.repeated;
+        oneEach = oneEach && range.oneEach;
+    }
+    io::resizeLarge(mesh_.tets, slots);
+    writeCells_ = !oneEach;
+    if (writeCells_) io::resizeLarge(mesh_.tetCells, slots);
+    if (cellField_) io::resizeLarge(mesh_.scalars, slots);
+    const std::size_t points = grid_.pointCount() + centres;
+    mesh_.x.resize(points);
+    mesh_.y.resize(points);
+    mesh_.z.resize(points);
+    if (!cellField_ && !mesh_.scalars.empty()) mesh_.scalars.resize(points);
+    mesh_.addedPointCells.resize(centres);
+    eachRange([&](CellRange& range) { write(range); });
+    for (const CellRange& range : ranges_) {
+        if (range.error) std::rethrow_exception(range.error);
+    }
+    if (firstBad) std::rethrow_exception(firstBad);
+
+    closeHoles(oneEach);
+    // TetMesh::tetCells stays empty while every tetrahedron is its own cell.
+    auto& cells = mesh_.tetCells;
+    std::size_t same = 0;
+    while (same < cells.size() && cells[same] == same) ++same;
+    if (same == cells.size()) std::vector<std::uint32_t>().swap(cells);
 
     MeshReport& r = mesh_.report;
+    std::size_t flat = 0, inverted = 0;
+    for (const CellRange& range : ranges_) {
+        flat += range.flat;
+        inverted += range.inverted;
+    }
     for (int t = 0; t < 256; ++t) {
-        if (byType[t]) r.cellsByType[t] = byType[t];
-        if (skipped[t]) {
-            r.skippedByType[t] = skipped[t];
-            r.skippedCells += skipped[t];
+        if (!byType[static_cast<std::size_t>(t)]) continue;
+        r.cellsByType[t] = byType[static_cast<std::size_t>(t)];
+        if (splitKind(t) < 0 && t != kVtkTetra) {
+            r.skippedByType[t] = byType[static_cast<std::size_t>(t)];
+            r.skippedCells += byType[static_cast<std::size_t>(t)];
         }
     }
-    r.degenerateDropped = degenerate_;
-    r.invertedFixed = inverted_;
+    r.addedPoints = centres;
+    r.degenerateDropped = repeated + flat;
+    r.invertedFixed = inverted;
     r.tetsOut = mesh_.tets.size();
 }
 
@@ -398,9 +604,42 @@ void checkSideSets(const RawGrid& grid, const std::string& file) {
     }
 }
 
+// The grid's interleaved points into the mesh's x, y, z arrays, a range of points at a time on each thread; a
+// non-finite coordinate is an error, the lowest point's.
+void copyPoints(const RawGrid& grid, TetMesh& mesh, const std::string& file, unsigned threads) {
+    const std::size_t np = grid.pointCount(), width = std::size_t{1} << 16;
+    io::resizeLarge(mesh.x, np);
+    io::resizeLarge(mesh.y, np);
+    io::resizeLarge(mesh.z, np);
+    const std::size_t ranges = (np + width - 1) / width;
+    std::vector<std::size_t> bad(ranges, np);  // per range, its first bad point
+    std::atomic<std::size_t> next{0};
+    onAvailableThreads(static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(ranges, 1))), [&] {
+        for (std::size_t r; (r = next.fetch_add(1, std::memory_order_relaxed)) < ranges;) {
+            for (std::size_t i = r * width; i < std::min(np, (r + 1) * width); ++i) {
+                const double px = grid.points[3 * i], py = grid.points[3 * i + 1], pz = grid.points[3 * i + 2];
+                if (!std::isfinite(px) || !std::isfinite(py) || !std::isfinite(pz)) {
+                    bad[r] = i;
+                    break;
+                }
+                mesh.x[i] = px;
+                mesh.y[i] = py;
+                mesh.z[i] = pz;
+            }
+        }
+    });
+    for (const std::size_t i : bad) {
+        if (i == np) continue;
+        const double px = grid.points[3 * i], py = grid.points[3 * i + 1], pz = grid.points[3 * i + 2];
+        const double v = !std::isfinite(px) ? px : !std::isfinite(py) ? py : pz;
+        throw errorInFile(file, "point " + std::to_string(i) + " has a non-finite coordinate (" + io::formatNumber(v) +
+                                    "): coordinates must be finite numbers");
+    }
+}
+
 } // namespace
 
-TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
+TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection, const BuildOptions& options) {
     const std::string file = grid.source.empty() ? std::string("(grid)") : grid.source;
     TetMesh mesh;
     MeshReport& r = mesh.report;
@@ -437,20 +676,7 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
     r.pointsIn = np;
     r.cellsIn = nc;
 
-    io::resizeLarge(mesh.x, np);
-    io::resizeLarge(mesh.y, np);
-    io::resizeLarge(mesh.z, np);
-    for (std::size_t i = 0; i < np; ++i) {
-        const double px = grid.points[3 * i], py = grid.points[3 * i + 1], pz = grid.points[3 * i + 2];
-        if (!std::isfinite(px) || !std::isfinite(py) || !std::isfinite(pz)) {
-            const double bad = !std::isfinite(px) ? px : !std::isfinite(py) ? py : pz;
-            throw errorInFile(file, "point " + std::to_string(i) + " has a non-finite coordinate (" +
-                                        io::formatNumber(bad) + "): coordinates must be finite numbers");
-        }
-        mesh.x[i] = px;
-        mesh.y[i] = py;
-        mesh.z[i] = pz;
-    }
+    copyPoints(grid, mesh, file, threadsFor(options));
 
     Field field = selectField(grid, selection, file, r.warnings);
     mesh.association = field.association;
@@ -463,11 +689,11 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
         }
     }
 
-    Builder(grid, mesh, field, file).run();
+    Builder(grid, mesh, field, file, options).run();
     checkSideSets(grid, file);
     mesh.sideSets = grid.sideSets;
 
-    const std::vector<std::uint8_t> used = usedPoints(mesh);
+    const std::vector<std::uint8_t> used = usedPoints(mesh, options.threads);
     const double inf = std::numeric_limits<double>::infinity();
     Bounds b{{inf, inf, inf}, {-inf, -inf, -inf}};
     for (std::size_t i = 0; i < used.size(); ++i) {

@@ -1,5 +1,6 @@
 #pragma once
 // Internals of src/mesh shared between buildTetMesh and describeGrid, and between the surfaces taken from a mesh.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -12,9 +13,15 @@ namespace ugvr::detail {
 // tetrahedron has 6V = 0.707 L^3; the legitimate slivers of real meshes are many orders of magnitude above this.
 inline constexpr double kDegenerateRelVolume = 1e-12;
 
+// How buildTetMesh shares its work: the same mesh (and the same error) whatever these are.
+struct BuildOptions {
+    unsigned threads = 0;           // 0: all cores
+    std::size_t cellsPerRange = 0;  // cells a thread takes at a time; 0: 32768
+};
+
 // buildTetMesh with an optional field: without one (nullptr) the scalars are point scalars, all 0, and no field
 // is looked up; describeGrid uses that to report what the conversion would skip and drop.
-TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* field);
+TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* field, const BuildOptions& options = {});
 // meshField without the out-of-memory translation.
 MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& field);
 

@@ -3,6 +3,7 @@
 ugvr_add_gtest(ugvr_mesh_tests
   split_test.cpp
   build_tet_mesh_test.cpp
+  build_threads_test.cpp
   boundary_faces_test.cpp
   face_matching_test.cpp
   replace_field_test.cpp)
