@@ -1,7 +1,9 @@
 #pragma once
 // Internals of src/mesh shared between buildTetMesh and describeGrid, and between the surfaces taken from a mesh.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <thread>
 #include <vector>
 
 #include "ugvr/mesh_io.h"
@@ -18,6 +20,9 @@ struct BuildOptions {
     unsigned threads = 0;           // 0: all cores
     std::size_t cellsPerRange = 0;  // cells a thread takes at a time; 0: 32768
 };
+
+// The threads a build uses for `threads` (BuildOptions::threads).
+inline unsigned buildThreads(unsigned threads) { return threads ? threads : std::max(1u, std::thread::hardware_concurrency()); }
 
 // buildTetMesh with an optional field: without one (nullptr) the scalars are point scalars, all 0, and no field
 // is looked up; describeGrid uses that to report what the conversion would skip and drop.
