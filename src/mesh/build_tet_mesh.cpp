@@ -1,22 +1,25 @@
-// buildTetMesh: RawGrid -> TetMesh. Splits cells conformingly (mesh/cell_split.h), validates indices, values and
-// coordinates, drops degenerate tetrahedra, re-orients inverted ones and extracts the chosen field.
+// buildTetMesh: RawGrid -> TetMesh. Checks the grid's structure and coordinates, takes the chosen field
+// (mesh/selected_field.h), splits the cells into tetrahedra on all threads (mesh/cell_tets.h: conformingly,
+// degenerate ones dropped, inverted ones re-oriented), then the bounds, the field's range and the warnings.
 #include <algorithm>
-#include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <tuple>
 #include <utility>
 #include <vector>
 
+#include "common/on_workers.h"
+#include "io/cell_types.h"
 #include "io/io_common.h"
 #include "mesh/cell_split.h"
-#include "io/cell_types.h"
+#include "mesh/cell_tets.h"
 #include "mesh/mesh_internal.h"
+#include "mesh/selected_field.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 
@@ -28,125 +31,29 @@ namespace {
 
 using io::withCommas;
 
-std::string arraysListing(const RawGrid& grid) {
-    auto list = [](const std::vector<DataArray>& arrays) {
-        std::string s;
-        for (const auto& a : arrays) {
-            if (!s.empty()) s += ", ";
-            s += "'" + a.name + "'";
-            if (a.components != 1) s += " (" + std::to_string(a.components) + " components)";
-        }
-        return s.empty() ? std::string("none") : s;
-    };
-    return "point data: " + list(grid.pointData) + "; cell data: " + list(grid.cellData);
-}
-
-const DataArray* findArray(const std::vector<DataArray>& arrays, const std::string& name) {
-    for (const auto& a : arrays) {
-        if (a.name == name) return &a;
-    }
-    return nullptr;
-}
-
-struct Field {
-    const DataArray* array = nullptr;
-    FieldAssociation association = FieldAssociation::Point;
-    int component = -1;
-    bool keepNaN = false;        // NaN values stay (FieldSelection::keepNaN); infinities are still errors
-    std::vector<double> values;  // one per point or per cell
-};
-
-// Whether a value of the field is refused: non-finite, but for NaN when NaN values are kept.
-bool refused(const Field& f, double v) { return !std::isfinite(v) && !(f.keepNaN && std::isnan(v)); }
-
-Field selectField(const RawGrid& grid, const FieldSelection* selection, const std::string& file,
-                  std::vector<std::string>& warnings) {
-    Field f;
-    if (!selection) return f;
-    if (selection->name.empty()) {
-        // No name: the file's active point scalars, else its first point array, else the same for cell data.
-        if (!grid.activePointScalars.empty()) f.array = findArray(grid.pointData, grid.activePointScalars);
-        if (!f.array && !grid.pointData.empty()) f.array = &grid.pointData.front();
-        if (f.array) {
-            f.association = FieldAssociation::Point;
-        } else {
-            if (!grid.activeCellScalars.empty()) f.array = findArray(grid.cellData, grid.activeCellScalars);
-            if (!f.array && !grid.cellData.empty()) f.array = &grid.cellData.front();
-            f.association = FieldAssociation::Cell;
-        }
-        if (!f.array) {
-            warnings.push_back(file + ": the grid has no point or cell data arrays: the scalar field is 0 everywhere");
-            f.association = FieldAssociation::Point;
-            return f;
-        }
-    } else {
-        f.array = findArray(grid.pointData, selection->name);
-        f.association = FieldAssociation::Point;
-        if (!f.array) {
-            f.array = findArray(grid.cellData, selection->name);
-            f.association = FieldAssociation::Cell;
-        }
-        if (!f.array) {
-            throw errorInFile(file, "no point or cell data array named '" + selection->name + "'; the file has " +
-                                        arraysListing(grid));
-        }
-    }
-    const DataArray& a = *f.array;
-    const bool point = f.association == FieldAssociation::Point;
-    const std::size_t tuples = point ? grid.pointCount() : grid.cellCount();
-    const std::string what = std::string(point ? "point" : "cell") + " data array '" + a.name + "'";
-    if (a.components < 1 || a.values.size() != tuples * static_cast<std::size_t>(a.components)) {
-        throw errorInFile(file, what + " has " + std::to_string(a.values.size()) + " values, expected " +
-                                    std::to_string(tuples) + " " + (point ? "points" : "cells") + " x " +
-                                    std::to_string(a.components) + " components");
-    }
-    f.component = selection->component;
-    f.keepNaN = selection->keepNaN;
-    if (f.component >= a.components) {
-        throw errorInFile(file, what + " has " + std::to_string(a.components) + " component" +
-                                    (a.components == 1 ? "" : "s") + " (0.." + std::to_string(a.components - 1) +
-                                    "): component " + std::to_string(f.component) + " is out of range");
-    }
-    const auto c = static_cast<std::size_t>(a.components);
-    io::resizeLarge(f.values, tuples);
-    if (f.component >= 0) {
-        for (std::size_t i = 0; i < tuples; ++i) f.values[i] = a.values[i * c + static_cast<std::size_t>(f.component)];
-    } else if (c == 1) {
-        std::copy(a.values.begin(), a.values.end(), f.values.begin());
-    } else {
-        for (std::size_t i = 0; i < tuples; ++i) {
-            double s = 0;
-            for (std::size_t k = 0; k < c; ++k) s += a.values[i * c + k] * a.values[i * c + k];
-            f.values[i] = std::sqrt(s);
-        }
-    }
-    return f;
-}
-
-[[noreturn]] void nonFinite(const std::string& file, const Field& f, std::size_t tuple, double value) {
-    const bool point = f.association == FieldAssociation::Point;
-    std::string what = std::string(point ? "point" : "cell") + " data array '" + f.array->name + "'";
-    std::string comp;
-    if (f.component >= 0) comp = " component " + std::to_string(f.component);
-    else if (f.array->components > 1) comp = " (magnitude)";
-    throw errorInFile(file, what + ": tuple " + std::to_string(tuple) + " (" + (point ? "point " : "cell ") +
-                                std::to_string(tuple) + ")" + comp + " is " + io::formatNumber(value) +
-                                ": the rendered field must be finite" +
-                                (std::isnan(value) ? std::string(" (--nan-color R,G,B or the scene's \"nan_color\" renders NaN cells in a colour)")
-                                                   : std::string()));
-}
-
-// Which points the tetrahedra use: the bounds and a point field's range are over those.
-std::vector<std::uint8_t> usedPoints(const TetMesh& mesh) {
+// Which points the tetrahedra use: the bounds and a point field's range are over those. The tetrahedra a range
+// at a time on each thread, the marks stored as relaxed atomics (threads mark the same points).
+std::vector<std::uint8_t> usedPoints(const TetMesh& mesh, unsigned threads = 0) {
     std::vector<std::uint8_t> used(mesh.x.size(), 0);
-    for (const auto& t : mesh.tets) used[t[0]] = used[t[1]] = used[t[2]] = used[t[3]] = 1;
+    const std::size_t width = std::size_t{1} << 16, ranges = (mesh.tets.size() + width - 1) / width;
+    std::atomic<std::size_t> next{0};
+    onAvailableThreads(static_cast<unsigned>(std::clamp<std::size_t>(ranges, 1, buildThreads(threads))), [&] {
+        const std::array<std::int32_t, 4>* tets = mesh.tets.data();
+        std::uint8_t* marks = used.data();
+        for (std::size_t r; (r = next.fetch_add(1, std::memory_order_relaxed)) < ranges;) {
+            const std::size_t end = std::min(mesh.tets.size(), (r + 1) * width);
+            for (std::size_t t = r * width; t < end; ++t) {
+                for (const std::int32_t v : tets[t]) std::atomic_ref(marks[v]).store(1, std::memory_order_relaxed);
+            }
+        }
+    });
     return used;
 }
 
 // The range of `scalars` (the association's, over the points the tetrahedra use) with kept NaN values left out,
 // a point field's values checked; 0, 0 without tetrahedra or finite values.
 std::pair<double, double> scalarRange(FieldAssociation association, const std::vector<double>& scalars, bool anyTets,
-                                      const std::vector<std::uint8_t>& used, const Field& field, const std::string& file) {
+                                      const std::vector<std::uint8_t>& used, const SelectedField& field, const std::string& file) {
     const double inf = std::numeric_limits<double>::infinity();
     double lo = inf, hi = -inf;
     if (association == FieldAssociation::Point) {
@@ -169,216 +76,6 @@ std::pair<double, double> scalarRange(FieldAssociation association, const std::v
     return {lo, hi};
 }
 
-constexpr std::size_t kPrefetchCells = 8;
-
-class Builder {
-public:
-    Builder(const RawGrid& grid, TetMesh& mesh, const Field& field, const std::string& file)
-        : grid_(grid), mesh_(mesh), field_(field), file_(file), cellField_(field.association == FieldAssociation::Cell && field.array) {}
-
-    void run();
-
-private:
-    void emit(std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d, std::size_t cell);
-    // TetMesh::tetCells for the tetrahedron just added: kept empty while every tetrahedron is its own cell.
-    void recordCell(std::size_t cell) {
-        std::vector<std::uint32_t>& cells = mesh_.tetCells;
-        const std::size_t t = mesh_.tets.size() - 1;
-        if (cells.empty()) {
-            if (cell == t) return;
-            cells.resize(t);
-            std::iota(cells.begin(), cells.end(), 0u);
-        }
-        cells.push_back(static_cast<std::uint32_t>(cell));
-    }
-    void split(const SplitRule& rule, const std::int64_t* ids, std::size_t cell);
-    [[noreturn]] void badIndex(std::size_t cell, int type, std::size_t vertex, std::int64_t index) const;
-
-    const RawGrid& grid_;
-    TetMesh& mesh_;
-    const Field& field_;
-    const std::string& file_;
-    const bool cellField_;
-    std::size_t degenerate_ = 0, inverted_ = 0;
-};
-
-void Builder::badIndex(std::size_t cell, int type, std::size_t vertex, std::int64_t index) const {
-    throw errorInFile(file_, "cell " + std::to_string(cell) + " (" + cellTypeName(type) + "), vertex " +
-                                 std::to_string(vertex) + " (connectivity entry " +
-                                 std::to_string(grid_.offsets[cell] + static_cast<std::int64_t>(vertex)) +
-                                 "): index " + std::to_string(index) + " is out of range (" +
-                                 withCommas(grid_.pointCount()) + " points)");
-}
-
-inline void Builder::emit(std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d, std::size_t cell) {
-    if (a == b || a == c || a == d || b == c || b == d || c == d) {
-        ++degenerate_;
-        return;
-    }
-    // Coordinates from the grid's interleaved points (one cache line per vertex, where the mesh's x, y, z arrays
-    // would need three), or from the mesh for added cell centres.
-    const auto np = static_cast<std::int64_t>(grid_.pointCount());
-    const double* P = grid_.points.data();
-    auto load = [&](std::int64_t i, double& px, double& py, double& pz) {
-        if (i < np) {
-            px = P[3 * i];
-            py = P[3 * i + 1];
-            pz = P[3 * i + 2];
-        } else {
-            px = mesh_.x[static_cast<std::size_t>(i)];
-            py = mesh_.y[static_cast<std::size_t>(i)];
-            pz = mesh_.z[static_cast<std::size_t>(i)];
-        }
-    };
-    double ax, ay, az, bx, by, bz, cx, cy, cz, dx, dy, dz;
-    load(a, ax, ay, az);
-    load(b, bx, by, bz);
-    load(c, cx, cy, cz);
-    load(d, dx, dy, dz);
-    const double ux = bx - ax, uy = by - ay, uz = bz - az;
-    const double vx = cx - ax, vy = cy - ay, vz = cz - az;
-    const double wx = dx - ax, wy = dy - ay, wz = dz - az;
-    const double det = ux * (vy * wz - vz * wy) - uy * (vx * wz - vz * wx) + uz * (vx * wy - vy * wx);
-    // Scale-aware degeneracy: |6V| <= 1e-12 L^3 with L the longest edge (a regular tetrahedron has 6V = 0.71 L^3).
-    const double e0 = ux * ux + uy * uy + uz * uz, e1 = vx * vx + vy * vy + vz * vz, e2 = wx * wx + wy * wy + wz * wz;
-    const double px = cx - bx, py = cy - by, pz = cz - bz;
-    const double qx = dx - bx, qy = dy - by, qz = dz - bz;
-    const double rx = dx - cx, ry = dy - cy, rz = dz - cz;
-    const double e3 = px * px + py * py + pz * pz, e4 = qx * qx + qy * qy + qz * qz, e5 = rx * rx + ry * ry + rz * rz;
-    const double l2 = std::max({e0, e1, e2, e3, e4, e5});
-    const double threshold = kDegenerateRelVolume * l2 * std::sqrt(l2);
-    if (!(std::abs(det) > threshold)) {  // also catches NaN from overflowing coordinates
-        ++degenerate_;
-        return;
-    }
-    if (det < 0) {
-        std::swap(b, c);
-        ++inverted_;
-    }
-    mesh_.tets.push_back({static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), static_cast<std::int32_t>(c),
-                          static_cast<std::int32_t>(d)});
-    recordCell(cell);
-    if (cellField_) {
-        const double v = field_.values[cell];
-        if (refused(field_, v)) nonFinite(file_, field_, cell, v);
-        mesh_.scalars.push_back(v);
-    }
-}
-
-void Builder::split(const SplitRule& rule, const std::int64_t* ids, std::size_t cell) {
-    const SplitCase& sc = rule.cases[splitPattern(rule, ids)];
-    std::int64_t local[9];
-    std::copy(ids, ids + rule.vertices, local);
-    if (sc.needsCentre) {
-        // Only cells with repeated vertices get here (the min-vertex rule never produces a pattern that needs a
-        // Steiner point otherwise): add the centre, with the mean of the corners' values.
-        double cx = 0, cy = 0, cz = 0, s = 0;
-        for (int i = 0; i < rule.vertices; ++i) {
-            cx += mesh_.x[ids[i]];
-            cy += mesh_.y[ids[i]];
-            cz += mesh_.z[ids[i]];
-            if (!cellField_ && !mesh_.scalars.empty()) s += mesh_.scalars[ids[i]];
-        }
-        const double inv = 1.0 / rule.vertices;
-        if (mesh_.x.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
-            throw errorInFile(file_, "too many points for 32-bit indices after adding cell centres");
-        }
-        local[rule.vertices] = static_cast<std::int64_t>(mesh_.x.size());
-        mesh_.x.push_back(cx * inv);
-        mesh_.y.push_back(cy * inv);
-        mesh_.z.push_back(cz * inv);
-        if (!cellField_ && !mesh_.scalars.empty()) mesh_.scalars.push_back(s * inv);
-        mesh_.addedPointCells.push_back(static_cast<std::uint32_t>(cell));
-        ++mesh_.report.addedPoints;
-    }
-    for (int t = 0; t < sc.tetCount; ++t) {
-        const auto& tt = sc.tets[t];
-        emit(local[tt[0]], local[tt[1]], local[tt[2]], local[tt[3]], cell);
-    }
-}
-
-void Builder::run() {
-    const std::size_t nc = grid_.cellCount();
-    const auto np = static_cast<std::int64_t>(grid_.pointCount());
-    const auto& off = grid_.offsets;
-    const auto& conn = grid_.connectivity;
-    std::array<std::size_t, 256> byType{};
-    for (std::size_t c = 0; c < nc; ++c) ++byType[grid_.types[c]];
-
-    std::size_t capacity = byType[kVtkTetra] + 2 * byType[kVtkPyramid] + 3 * byType[kVtkWedge] +
-                           6 * (byType[kVtkHexahedron] + byType[kVtkVoxel]);
-    if (capacity > io::kMaxTetrahedra) {
-        throw errorInFile(file_, withCommas(nc) + " cells would give " + withCommas(capacity) +
-                                     " tetrahedra: ugvr numbers tetrahedra in 32 bits (at most " + withCommas(io::kMaxTetrahedra) +
-                                     "); split the mesh into pieces and render them on several MPI ranks, or coarsen it");
-    }
-    mesh_.tets.reserve(capacity);
-    io::adviseHugePages(mesh_.tets.data(), mesh_.tets.capacity() * sizeof(mesh_.tets[0]));
-    if (cellField_) {
-        mesh_.scalars.reserve(capacity);
-        io::adviseHugePages(mesh_.scalars.data(), mesh_.scalars.capacity() * sizeof(double));
-    }
-
-    const SplitRule* pyramid = byType[kVtkPyramid] ? &splitRule(SplitKind::Pyramid) : nullptr;
-    const SplitRule* wedge = byType[kVtkWedge] ? &splitRule(SplitKind::Wedge) : nullptr;
-    const SplitRule* hex = (byType[kVtkHexahedron] || byType[kVtkVoxel]) ? &splitRule(SplitKind::Hexahedron) : nullptr;
-
-    std::array<std::size_t, 256> skipped{};
-    for (std::size_t c = 0; c < nc; ++c) {
-        const int type = grid_.types[c];
-        const std::int64_t begin = off[c];
-        const std::int64_t n = off[c + 1] - begin;
-        const std::int64_t* ids = conn.data() + begin;
-        if (c + kPrefetchCells < nc) {
-            // The coordinates of a cell a few ahead: the loads of emit() are random accesses into the points.
-            const std::int64_t* ahead = conn.data() + off[c + kPrefetchCells];
-            const std::int64_t m = std::min<std::int64_t>(off[c + kPrefetchCells + 1] - off[c + kPrefetchCells], 8);
-            for (std::int64_t k = 0; k < m; ++k) {
-                if (ahead[k] >= 0 && ahead[k] < np) __builtin_prefetch(grid_.points.data() + 3 * ahead[k]);
-            }
-        }
-        const CellTypeInfo info = cellTypeInfo(type);
-        if (!info.defined) {
-            throw errorInFile(file_, "cell " + std::to_string(c) + " has cell type " + std::to_string(type) +
-                                         ", which is not a VTK cell type (see vtkCellType.h)");
-        }
-        if (info.fixedVertices >= 0 ? n != info.fixedVertices : n < info.minVertices) {
-            throw errorInFile(file_, "cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " +
-                                         std::to_string(n) + " vertices, expected " +
-                                         (info.fixedVertices >= 0 ? "" : "at least ") +
-                                         std::to_string(info.fixedVertices >= 0 ? info.fixedVertices : info.minVertices));
-        }
-        for (std::int64_t k = 0; k < n; ++k) {
-            if (ids[k] < 0 || ids[k] >= np) badIndex(c, type, static_cast<std::size_t>(k), ids[k]);
-        }
-        switch (type) {
-        case kVtkTetra: emit(ids[0], ids[1], ids[2], ids[3], c); break;
-        case kVtkPyramid: split(*pyramid, ids, c); break;
-        case kVtkWedge: split(*wedge, ids, c); break;
-        case kVtkHexahedron: split(*hex, ids, c); break;
-        case kVtkVoxel: {
-            std::int64_t h[8];
-            for (int i = 0; i < 8; ++i) h[i] = ids[kVoxelToHex[i]];
-            split(*hex, h, c);
-            break;
-        }
-        default: ++skipped[type]; break;
-        }
-    }
-
-    MeshReport& r = mesh_.report;
-    for (int t = 0; t < 256; ++t) {
-        if (byType[t]) r.cellsByType[t] = byType[t];
-        if (skipped[t]) {
-            r.skippedByType[t] = skipped[t];
-            r.skippedCells += skipped[t];
-        }
-    }
-    r.degenerateDropped = degenerate_;
-    r.invertedFixed = inverted_;
-    r.tetsOut = mesh_.tets.size();
-}
-
 // The readers check their side sets with file positions; grids built in memory get the same checks here.
 void checkSideSets(const RawGrid& grid, const std::string& file) {
     const std::size_t np = grid.pointCount(), nc = grid.cellCount();
@@ -398,9 +95,42 @@ void checkSideSets(const RawGrid& grid, const std::string& file) {
     }
 }
 
+// The grid's interleaved points into the mesh's x, y, z arrays, a range of points at a time on each thread; a
+// non-finite coordinate is an error, the lowest point's.
+void copyPoints(const RawGrid& grid, TetMesh& mesh, const std::string& file, unsigned threads) {
+    const std::size_t np = grid.pointCount(), width = std::size_t{1} << 16;
+    io::resizeLarge(mesh.x, np);
+    io::resizeLarge(mesh.y, np);
+    io::resizeLarge(mesh.z, np);
+    const std::size_t ranges = (np + width - 1) / width;
+    std::vector<std::size_t> bad(ranges, np);  // per range, its first bad point
+    std::atomic<std::size_t> next{0};
+    onAvailableThreads(static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(ranges, 1))), [&] {
+        for (std::size_t r; (r = next.fetch_add(1, std::memory_order_relaxed)) < ranges;) {
+            for (std::size_t i = r * width; i < std::min(np, (r + 1) * width); ++i) {
+                const double px = grid.points[3 * i], py = grid.points[3 * i + 1], pz = grid.points[3 * i + 2];
+                if (!std::isfinite(px) || !std::isfinite(py) || !std::isfinite(pz)) {
+                    bad[r] = i;
+                    break;
+                }
+                mesh.x[i] = px;
+                mesh.y[i] = py;
+                mesh.z[i] = pz;
+            }
+        }
+    });
+    for (const std::size_t i : bad) {
+        if (i == np) continue;
+        const double px = grid.points[3 * i], py = grid.points[3 * i + 1], pz = grid.points[3 * i + 2];
+        const double v = !std::isfinite(px) ? px : !std::isfinite(py) ? py : pz;
+        throw errorInFile(file, "point " + std::to_string(i) + " has a non-finite coordinate (" + io::formatNumber(v) +
+                                    "): coordinates must be finite numbers");
+    }
+}
+
 } // namespace
 
-TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
+TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection, const BuildOptions& options) {
     const std::string file = grid.source.empty() ? std::string("(grid)") : grid.source;
     TetMesh mesh;
     MeshReport& r = mesh.report;
@@ -437,22 +167,9 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
     r.pointsIn = np;
     r.cellsIn = nc;
 
-    io::resizeLarge(mesh.x, np);
-    io::resizeLarge(mesh.y, np);
-    io::resizeLarge(mesh.z, np);
-    for (std::size_t i = 0; i < np; ++i) {
-        const double px = grid.points[3 * i], py = grid.points[3 * i + 1], pz = grid.points[3 * i + 2];
-        if (!std::isfinite(px) || !std::isfinite(py) || !std::isfinite(pz)) {
-            const double bad = !std::isfinite(px) ? px : !std::isfinite(py) ? py : pz;
-            throw errorInFile(file, "point " + std::to_string(i) + " has a non-finite coordinate (" +
-                                        io::formatNumber(bad) + "): coordinates must be finite numbers");
-        }
-        mesh.x[i] = px;
-        mesh.y[i] = py;
-        mesh.z[i] = pz;
-    }
+    copyPoints(grid, mesh, file, buildThreads(options.threads));
 
-    Field field = selectField(grid, selection, file, r.warnings);
+    SelectedField field = selectField(grid, selection, file, r.warnings);
     mesh.association = field.association;
     mesh.fieldName = field.array ? field.array->name : std::string();
     if (field.association == FieldAssociation::Point) {
@@ -463,11 +180,11 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
         }
     }
 
-    Builder(grid, mesh, field, file).run();
+    splitCells(grid, mesh, field, file, options);
     checkSideSets(grid, file);
     mesh.sideSets = grid.sideSets;
 
-    const std::vector<std::uint8_t> used = usedPoints(mesh);
+    const std::vector<std::uint8_t> used = usedPoints(mesh, options.threads);
     const double inf = std::numeric_limits<double>::infinity();
     Bounds b{{inf, inf, inf}, {-inf, -inf, -inf}};
     for (std::size_t i = 0; i < used.size(); ++i) {
@@ -520,7 +237,7 @@ MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const FieldSel
     if (np != mesh.report.pointsIn || nc != mesh.report.cellsIn || np + mesh.addedPointCells.size() != mesh.pointCount())
         throw std::logic_error("meshField: the grid has other points or cells than the mesh's");
     std::vector<std::string> warnings;
-    Field field = selectField(grid, &selection, file, warnings);
+    SelectedField field = selectField(grid, &selection, file, warnings);
     MeshField out;
     out.association = field.association;
     out.name = field.array ? field.array->name : std::string();
