@@ -37,11 +37,11 @@ void exerciseStep(std::span<const std::uint8_t> bytes) {
         for (const ugvr::DataArray& a : *arrays) names.push_back(a.name);
     ugvr::io::VtuStep again;
     try {
-        again = ugvr::io::readVtuStep(bytes, "fuzz.vtu", &whole.geometryBytes, names);
+        again = ugvr::io::readVtuStep(bytes, "fuzz.vtu", &whole.geometry, names);
     } catch (const ugvr::InputError&) {
         __builtin_trap();  // it read whole a moment ago
     }
-    if (again.geometryOmitted != (!whole.geometryBytes.empty() && !names.empty())) __builtin_trap();
+    if (again.geometryOmitted != (!whole.geometry.empty() && !names.empty())) __builtin_trap();
     if (again.geometryOmitted && !again.grid.points.empty()) __builtin_trap();
     if (!sameArrays(again.grid.pointData, whole.grid.pointData) || !sameArrays(again.grid.cellData, whole.grid.cellData))
         __builtin_trap();

@@ -39,11 +39,10 @@ FieldRange seriesFieldRange(const RenderArgs& a, const TimeSeries& series, std::
     for (std::size_t k = 0; k < series.steps.size(); ++k) {
         SeriesReader::Step read = reader.read(k, field.empty() ? std::vector<std::string>{} : std::vector<std::string>{field});
         RawGrid& grid = read.grid;
-        if (read.geometryAsBefore) takeGeometry(grid, geometry);
         if (field.empty()) field = chooseField(grid).name;
         const FieldSelection selection{field, component};
         if (k > 0 && (read.geometryAsBefore || sameGeometry(grid, geometry))) {
-            replaceField(mesh, meshField(mesh, grid, selection));
+            replaceField(mesh, meshField(mesh, read.geometryAsBefore ? geometry : grid, grid, selection));
         } else {
             mesh = buildTetMesh(grid, selection);
             grid.pointData.clear();

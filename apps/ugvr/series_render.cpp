@@ -81,9 +81,10 @@ struct StepLoader {
         step->scene = before;
         SeriesReader::Step read = reader->read(k, previous ? fieldArrays(step->scene) : std::vector<std::string>{});
         RawGrid& grid = read.grid;
-        if (read.geometryAsBefore) takeGeometry(grid, previous->grid);
         if (previous && (read.geometryAsBefore || sameGeometry(grid, previous->grid))) {
-            step->field = meshField(previous->mesh, grid, meshFieldSelection(later, grid, step->scene));
+            // Read without its points and cells, the step's arrays go with the kept ones (read, never copied).
+            const RawGrid& geometry = read.geometryAsBefore ? previous->grid : grid;
+            step->field = meshField(previous->mesh, geometry, grid, meshFieldSelection(later, grid, step->scene));
         } else {
             auto g = std::make_unique<Geometry>();
             const RenderArgs& args = k == 0 ? given : later;

@@ -78,6 +78,10 @@ struct MeshField {
 // geometry (tetrahedra, their cells, the added points), so it may run while the mesh is rendered. A grid of other
 // point or cell counts is an std::logic_error: the caller compares the geometry (sameGeometry).
 MeshField meshField(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& field);
+// The same for a step read without its points and cells (SeriesReader's geometryAsBefore): its point and cell arrays
+// in `arrays`, and the points and cells they belong to in `geometry` (the grid the mesh was built from, read only,
+// not copied: it may be read by another thread meanwhile). Messages name `arrays`' source.
+MeshField meshField(const TetMesh& mesh, const RawGrid& geometry, const RawGrid& arrays, const FieldSelection& field);
 // Puts `field` in the mesh in place of its own; its points, tetrahedra and bounds are kept.
 void replaceField(TetMesh& mesh, MeshField field);
 

@@ -6,7 +6,7 @@
 // compressor); other steps (a .pvtu, several parts, other formats, merged points) are read whole, and so are
 // steps whose geometry is stored in other bytes (the caller can still compare the decoded geometry: sameGeometry).
 #include <cstddef>
-#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,12 +18,16 @@ namespace ugvr {
 
 class SeriesReader {
 public:
-    SeriesReader(const TimeSeries& series, ReadOptions options) : series_(series), options_(std::move(options)) {}
+    SeriesReader(const TimeSeries& series, ReadOptions options);
+    ~SeriesReader();
+    SeriesReader(const SeriesReader&) = delete;
+    SeriesReader& operator=(const SeriesReader&) = delete;
 
     struct Step {
         RawGrid grid;
         // The grid holds no points and no cells, and only the arrays asked for: its file stores its points and
-        // cells in the same bytes as the step read before did, and they are that step's.
+        // cells in the same bytes as the step read before did, and they are that step's (its field is made with
+        // them, not with a copy: meshField(mesh, geometry, arrays, field)).
         bool geometryAsBefore = false;
     };
     // Step k, as readTimeStep reads it. `arrays`: the point or cell arrays the caller needs when the geometry is
@@ -33,10 +37,10 @@ public:
 private:
     const TimeSeries& series_;
     ReadOptions options_;
-    std::vector<std::uint8_t> previousGeometry_;  // the encoded geometry of the step read last; empty: not known
+    // The step read last: its file's bytes (kept mapped, not copied) and where its geometry lies in them; none: not
+    // known.
+    struct Previous;
+    std::unique_ptr<Previous> previous_;
 };
-
-// `grid` (a step read with geometryAsBefore) given the points and cells of `geometry`, the step before's.
-void takeGeometry(RawGrid& grid, const RawGrid& geometry);
 
 } // namespace ugvr

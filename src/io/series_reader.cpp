@@ -8,6 +8,15 @@
 
 namespace ugvr {
 
+struct SeriesReader::Previous {
+    std::unique_ptr<io::FileBytes> file;
+    io::GeometryRecord geometry;  // of `file`'s bytes
+};
+
+SeriesReader::SeriesReader(const TimeSeries& series, ReadOptions options) : series_(series), options_(std::move(options)) {}
+
+SeriesReader::~SeriesReader() = default;
+
 SeriesReader::Step SeriesReader::read(std::size_t k, const std::vector<std::string>& arrays) {
     const TimeStep& step = series_.steps.at(k);
     // Merged points renumber the point arrays with the points: such steps are read whole.
@@ -15,10 +24,14 @@ SeriesReader::Step SeriesReader::read(std::size_t k, const std::vector<std::stri
     if (single) {
         const std::string& file = step.parts[0];
         try {
-            const io::FileBytes bytes(file, "a mesh file");
-            if (io::vtkXmlRootType(bytes.bytes()) == "UnstructuredGrid") {
-                io::VtuStep vtu = io::readVtuStep(bytes.bytes(), file, previousGeometry_.empty() ? nullptr : &previousGeometry_, arrays);
-                if (!vtu.geometryAsPrevious) previousGeometry_ = std::move(vtu.geometryBytes);
+            auto bytes = std::make_unique<io::FileBytes>(file, "a mesh file");
+            if (io::vtkXmlRootType(bytes->bytes()) == "UnstructuredGrid") {
+                io::VtuStep vtu = io::readVtuStep(bytes->bytes(), file, previous_ ? &previous_->geometry : nullptr, arrays);
+                // Geometry as before: the record of the file it was first read from stays (its bytes are the same).
+                if (!vtu.geometryAsPrevious) {
+                    previous_.reset();  // the older file is let go before this one is kept
+                    if (!vtu.geometry.empty()) previous_ = std::make_unique<Previous>(Previous{std::move(bytes), std::move(vtu.geometry)});
+                }
                 return {std::move(vtu.grid), vtu.geometryOmitted};
             }
         } catch (const InputError& e) {
@@ -26,15 +39,8 @@ SeriesReader::Step SeriesReader::read(std::size_t k, const std::vector<std::stri
             throw InputError(series_.origin + ": step " + std::to_string(k) + ": " + e.what());
         }
     }
-    previousGeometry_.clear();
+    previous_.reset();
     return {readTimeStep(series_, k, options_), false};
-}
-
-void takeGeometry(RawGrid& grid, const RawGrid& geometry) {
-    grid.points = geometry.points;
-    grid.connectivity = geometry.connectivity;
-    grid.offsets = geometry.offsets;
-    grid.types = geometry.types;
 }
 
 } // namespace ugvr

@@ -360,7 +360,14 @@ std::optional<std::span<const std::uint8_t>> VtkXmlFile::encodedData(const XmlAr
     }
     if (a.offset > appEnd_ - appStart_) return std::nullopt;
     const std::uint64_t at = appStart_ + a.offset;
-    if (appendedBase64_) return encodedBase64(at);
+    if (appendedBase64_) {
+        {
+            const std::lock_guard lock(endsMutex_);
+            for (const auto& [offset, end] : encodedEnds_)
+                if (offset == a.offset) return file_.subspan(static_cast<std::size_t>(at), static_cast<std::size_t>(end - at));
+        }
+        return encodedBase64(at);
+    }
     std::uint64_t length = 0;  // of the header and the data it declares
     if (compressor_ == Compressor::None) {
         const auto n = appendedWord(at, 0);
@@ -423,6 +430,12 @@ std::optional<std::span<const std::uint8_t>> VtkXmlFile::encodedBase64(std::uint
         return std::nullopt;
     }
     return file_.subspan(static_cast<std::size_t>(at), static_cast<std::size_t>(text.position() - at));
+}
+
+void VtkXmlFile::noteEncodedEnd(const XmlArray& a, const ByteSource& s) {
+    if (a.format != ArrayFormat::Appended || !appendedBase64_) return;
+    const std::lock_guard lock(endsMutex_);
+    encodedEnds_.emplace_back(a.offset, s.position());
 }
 
 std::uint64_t VtkXmlFile::decodeWord(const std::uint8_t* p) const {
@@ -521,6 +534,7 @@ DecodedBytes VtkXmlFile::decodeBinary(const XmlArray& a, std::uint64_t count, co
     d.exact = s.isRaw();
     d.firstByte = s.position();
     const auto data = s.take(static_cast<std::size_t>(n), d.storage, name_, a.what);
+    noteEncodedEnd(a, s);
     prepare();
     // Large raw arrays are converted on all cores.
     const std::uint64_t chunks = count >= (1u << 18) ? threads_ : 1;
@@ -592,6 +606,7 @@ DecodedBytes VtkXmlFile::decodeCompressed(const XmlArray& a, std::uint64_t count
     std::vector<std::uint8_t> inStorage;
     const std::uint64_t inByte = s.position();
     const auto in = s.take(static_cast<std::size_t>(totalIn), inStorage, name_, a.what);
+    noteEncodedEnd(a, s);
     const bool raw = s.isRaw();
     prepare();
     // Blocks that hold whole values are inflated into a small buffer and converted at once (cache-warm, no

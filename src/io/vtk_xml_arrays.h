@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
@@ -182,6 +183,11 @@ private:
     std::size_t appStart_ = 0, appEnd_ = 0;  // [start, end): the bytes after '_' up to </AppendedData>
     std::vector<std::string> warnings_;
     unsigned threads_;
+    // The appended base64 arrays decoded so far: their offset and where their text ends, so that encodedData
+    // need not decode them again to find it (arrays may be decoded on several threads at once).
+    void noteEncodedEnd(const XmlArray& a, const ByteSource& s);
+    mutable std::mutex endsMutex_;
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> encodedEnds_;
 };
 
 } // namespace ugvr::io

@@ -41,10 +41,11 @@ public:
         : xml_(bytes, name, "UnstructuredGrid", wrongVtuDatasetType), name_(name) {}
     // `only` (if given): the names of the point and cell arrays to read, and no points or cells.
     VtuContent read(const std::vector<std::string>* only = nullptr);
-    // See geometryBytes in vtu_reader.h.
-    std::optional<std::vector<std::uint8_t>> geometryBytes() const;
-    // Whether the file's geometry bytes are `previous` (another file's geometryBytes), found without decoding.
-    bool geometryAsIn(const std::vector<std::uint8_t>& previous) const;
+    // The file's GeometryRecord (vtu_reader.h); `bytes`, the file's. Its arrays' ends are those found while they
+    // were decoded, where they were read.
+    std::optional<GeometryRecord> geometryRecord(std::span<const std::uint8_t> bytes) const;
+    // Whether the file's geometry is `previous` (another file's record), found without decoding.
+    bool geometryAsIn(std::span<const std::uint8_t> bytes, const GeometryRecord& previous) const;
     // Whether the first piece has a point or cell array of one of these names.
     bool hasArrayNamed(const std::vector<std::string>& names) const;
 
@@ -90,60 +91,68 @@ std::string io::wrongVtuDatasetType(std::string_view type) {
 
 namespace {
 
-// The geometry's bytes (VtuStep::geometryBytes) as a file's geometry is walked: each item written with its size,
-// or matched against a previous file's items. An appended array's item is matched as a prefix of the bytes from
-// the array's start (VtkXmlFile::appendedFrom), so that a step on the same geometry finds it without decoding
-// anything to learn where the array ends.
+// A file's GeometryRecord as its geometry is walked: each item written, or matched against a previous file's
+// record. An appended array is matched as a prefix of the bytes from the array's start (VtkXmlFile::appendedFrom),
+// so that a step on the same geometry finds it without decoding anything to learn where the array ends; it is
+// recorded as its place in the file (its end found as the array was decoded), not copied.
 class GeometryKey {
 public:
-    // `previous`: the items to match; nullptr: write them.
-    explicit GeometryKey(const std::vector<std::uint8_t>* previous) : previous_(previous) {}
+    // `previous`: the record to match; nullptr: write one of `file`.
+    GeometryKey(std::span<const std::uint8_t> file, const GeometryRecord* previous) : previous_(previous) { out_.file = file; }
 
     void text(std::string_view t) { exact(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(t.data()), t.size())); }
     // False where the array's header is corrupt (the decoding reports it).
     bool array(const VtkXmlFile& xml, const XmlArray& a) {
-        if (previous_) {
-            if (const auto from = xml.appendedFrom(a)) return prefix(*from), true;
-        }
+        const auto from = xml.appendedFrom(a);
+        if (from && previous_) return prefix(*from), true;
         const auto bytes = xml.encodedData(a);
         if (!bytes) return false;
-        exact(*bytes);
+        if (from) {
+            out_.appended.push_back({static_cast<std::uint64_t>(bytes->data() - out_.file.data()), bytes->size()});
+        } else {
+            exact(*bytes);
+        }
         return true;
     }
-    [[nodiscard]] bool matched() const { return matching_ && at_ == previous_->size(); }
-    std::vector<std::uint8_t> written() { return std::move(out_); }
+    [[nodiscard]] bool matched() const {
+        return matching_ && at_ == previous_->text.size() && nextAppended_ == previous_->appended.size();
+    }
+    GeometryRecord written() { return std::move(out_); }
 
 private:
     void exact(std::span<const std::uint8_t> bytes) {
         if (!previous_) {
             const std::uint64_t n = bytes.size();
             const auto* p = reinterpret_cast<const std::uint8_t*>(&n);
-            out_.insert(out_.end(), p, p + sizeof n);
-            out_.insert(out_.end(), bytes.begin(), bytes.end());
+            out_.text.insert(out_.text.end(), p, p + sizeof n);
+            out_.text.insert(out_.text.end(), bytes.begin(), bytes.end());
             return;
         }
         const auto n = nextSize();
-        matching_ = matching_ && n && *n == bytes.size() && std::memcmp(previous_->data() + at_, bytes.data(), bytes.size()) == 0;
+        matching_ = matching_ && n && *n == bytes.size() && std::memcmp(previous_->text.data() + at_, bytes.data(), bytes.size()) == 0;
         if (matching_) at_ += bytes.size();
     }
     void prefix(std::span<const std::uint8_t> from) {
-        const auto n = nextSize();
-        matching_ = matching_ && n && *n <= from.size() && std::memcmp(previous_->data() + at_, from.data(), *n) == 0;
-        if (matching_) at_ += *n;
+        matching_ = matching_ && nextAppended_ < previous_->appended.size();
+        if (!matching_) return;
+        const GeometryRecord::Range r = previous_->appended[nextAppended_++];
+        matching_ = r.offset <= previous_->file.size() && r.size <= previous_->file.size() - r.offset && r.size <= from.size() &&
+                    std::memcmp(previous_->file.data() + r.offset, from.data(), r.size) == 0;
     }
-    // The size of the previous file's next item, checked to lie in it.
+    // The size of the previous file's next text item, checked to lie in it.
     std::optional<std::uint64_t> nextSize() {
-        if (!matching_ || previous_->size() - at_ < sizeof(std::uint64_t)) return std::nullopt;
+        const std::vector<std::uint8_t>& text = previous_->text;
+        if (!matching_ || text.size() - at_ < sizeof(std::uint64_t)) return std::nullopt;
         std::uint64_t n = 0;
-        std::memcpy(&n, previous_->data() + at_, sizeof n);
+        std::memcpy(&n, text.data() + at_, sizeof n);
         at_ += sizeof n;
-        if (n > previous_->size() - at_) return std::nullopt;
+        if (n > text.size() - at_) return std::nullopt;
         return n;
     }
 
-    const std::vector<std::uint8_t>* previous_;
-    std::vector<std::uint8_t> out_;
-    std::size_t at_ = 0;
+    const GeometryRecord* previous_;
+    GeometryRecord out_;
+    std::size_t at_ = 0, nextAppended_ = 0;
     bool matching_ = true;
 };
 
@@ -182,14 +191,14 @@ bool VtuReader::walkGeometry(GeometryKey& key) const {
     return true;
 }
 
-std::optional<std::vector<std::uint8_t>> VtuReader::geometryBytes() const {
-    GeometryKey key(nullptr);
+std::optional<GeometryRecord> VtuReader::geometryRecord(std::span<const std::uint8_t> bytes) const {
+    GeometryKey key(bytes, nullptr);
     if (!walkGeometry(key)) return std::nullopt;
     return key.written();
 }
 
-bool VtuReader::geometryAsIn(const std::vector<std::uint8_t>& previous) const {
-    GeometryKey key(&previous);
+bool VtuReader::geometryAsIn(std::span<const std::uint8_t> bytes, const GeometryRecord& previous) const {
+    GeometryKey key(bytes, &previous);
     return walkGeometry(key) && key.matched();
 }
 
@@ -399,15 +408,15 @@ VtuContent readVtuContent(std::span<const std::uint8_t> bytes, const std::string
 }
 
 VtuStep readVtuStep(std::span<const std::uint8_t> bytes, const std::string& name,
-                    const std::vector<std::uint8_t>* previousGeometry, const std::vector<std::string>& arrays) {
+                    const GeometryRecord* previousGeometry, const std::vector<std::string>& arrays) {
     return readReportingMemory(name, [&] {
         VtuReader reader(bytes, name);
         VtuStep step;
-        const bool asBefore = previousGeometry && reader.geometryAsIn(*previousGeometry);
+        const bool asBefore = previousGeometry && reader.geometryAsIn(bytes, *previousGeometry);
         step.geometryOmitted = asBefore && !arrays.empty() && reader.hasArrayNamed(arrays);
         step.grid = reader.read(step.geometryOmitted ? &arrays : nullptr).grid;
         step.geometryAsPrevious = asBefore;
-        if (!asBefore) step.geometryBytes = reader.geometryBytes().value_or(std::vector<std::uint8_t>{});
+        if (!asBefore) step.geometry = reader.geometryRecord(bytes).value_or(GeometryRecord{});
         return step;
     });
 }

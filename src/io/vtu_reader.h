@@ -22,20 +22,33 @@ struct VtuContent {
 };
 [[nodiscard]] VtuContent readVtuContent(std::span<const std::uint8_t> bytes, const std::string& name);
 
-// A time step's .vtu, read knowing the step before's: `geometryBytes` are the bytes its points and cells are
-// decoded from (the storage attributes, each piece's counts, the <Points> and <Cells> arrays' attributes but
-// their offsets, and their encoded data; empty where a header is corrupt). When the file's are `previousGeometry`
-// (found without decoding anything: `geometryAsPrevious`, and `geometryBytes` is left empty) and a point or cell
-// array is named in `arrays`, the points and cells are not decoded (`geometryOmitted`: the grid has none) and only
-// the arrays named are; else the file is read whole.
+// What a time step's geometry is compared with: the bytes its points and cells are decoded from. `text` holds,
+// each with its size, the storage attributes, each piece's counts, the <Points> and <Cells> arrays' attributes but
+// their offsets, and the data of the arrays that are not appended; `appended`, each appended array's encoded data
+// as its place in `file`, the step's bytes, which whoever holds the record keeps (they are not copied).
+struct GeometryRecord {
+    struct Range {
+        std::uint64_t offset = 0, size = 0;
+    };
+    std::span<const std::uint8_t> file;
+    std::vector<std::uint8_t> text;
+    std::vector<Range> appended;
+    [[nodiscard]] bool empty() const { return text.empty(); }
+};
+
+// A time step's .vtu, read knowing the step before's: `geometry` is its record (empty where a header is corrupt),
+// of `bytes`. When the file's geometry is `previousGeometry`'s (found without decoding anything:
+// `geometryAsPrevious`, and `geometry` is left empty) and a point or cell array is named in `arrays`, the points and
+// cells are not decoded (`geometryOmitted`: the grid has none) and only the arrays named are; else the file is
+// read whole.
 struct VtuStep {
     RawGrid grid;
     bool geometryOmitted = false;
     bool geometryAsPrevious = false;
-    std::vector<std::uint8_t> geometryBytes;
+    GeometryRecord geometry;
 };
 [[nodiscard]] VtuStep readVtuStep(std::span<const std::uint8_t> bytes, const std::string& name,
-                                  const std::vector<std::uint8_t>* previousGeometry, const std::vector<std::string>& arrays);
+                                  const GeometryRecord* previousGeometry, const std::vector<std::string>& arrays);
 
 // The .vtu reader's checks of one <Piece>, for a reader that decodes its arrays elsewhere (a .pvtu's pieces,
 // straight into the joined grid).

@@ -59,7 +59,9 @@ struct Field {
 // Whether a value of the field is refused: non-finite, but for NaN when NaN values are kept.
 bool refused(const Field& f, double v) { return !std::isfinite(v) && !(f.keepNaN && std::isnan(v)); }
 
-Field selectField(const RawGrid& grid, const FieldSelection* selection, const std::string& file,
+// `grid`'s arrays, checked against `geometry`'s point and cell counts (the same grid, or the points and cells of a
+// step read without them).
+Field selectField(const RawGrid& grid, const RawGrid& geometry, const FieldSelection* selection, const std::string& file,
                   std::vector<std::string>& warnings) {
     Field f;
     if (!selection) return f;
@@ -93,7 +95,7 @@ Field selectField(const RawGrid& grid, const FieldSelection* selection, const st
     }
     const DataArray& a = *f.array;
     const bool point = f.association == FieldAssociation::Point;
-    const std::size_t tuples = point ? grid.pointCount() : grid.cellCount();
+    const std::size_t tuples = point ? geometry.pointCount() : geometry.cellCount();
     const std::string what = std::string(point ? "point" : "cell") + " data array '" + a.name + "'";
     if (a.components < 1 || a.values.size() != tuples * static_cast<std::size_t>(a.components)) {
         throw errorInFile(file, what + " has " + std::to_string(a.values.size()) + " values, expected " +
@@ -452,7 +454,7 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
         mesh.z[i] = pz;
     }
 
-    Field field = selectField(grid, selection, file, r.warnings);
+    Field field = selectField(grid, grid, selection, file, r.warnings);
     mesh.association = field.association;
     mesh.fieldName = field.array ? field.array->name : std::string();
     if (field.association == FieldAssociation::Point) {
@@ -514,13 +516,13 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection) {
     return mesh;
 }
 
-MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& selection) {
-    const std::string file = grid.source.empty() ? std::string("(grid)") : grid.source;
+MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const RawGrid& arrays, const FieldSelection& selection) {
+    const std::string file = arrays.source.empty() ? std::string("(grid)") : arrays.source;
     const std::size_t np = grid.pointCount(), nc = grid.cellCount();
     if (np != mesh.report.pointsIn || nc != mesh.report.cellsIn || np + mesh.addedPointCells.size() != mesh.pointCount())
         throw std::logic_error("meshField: the grid has other points or cells than the mesh's");
     std::vector<std::string> warnings;
-    Field field = selectField(grid, &selection, file, warnings);
+    Field field = selectField(arrays, grid, &selection, file, warnings);
     MeshField out;
     out.association = field.association;
     out.name = field.array ? field.array->name : std::string();
@@ -555,10 +557,14 @@ MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const FieldSel
 } // namespace detail
 
 MeshField meshField(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& field) {
+    return meshField(mesh, grid, grid, field);
+}
+
+MeshField meshField(const TetMesh& mesh, const RawGrid& geometry, const RawGrid& arrays, const FieldSelection& field) {
     try {
-        return detail::meshFieldImpl(mesh, grid, field);
+        return detail::meshFieldImpl(mesh, geometry, arrays, field);
     } catch (const std::bad_alloc&) {
-        throw errorInFile(grid.source.empty() ? std::string("(grid)") : grid.source, "out of memory while reading the field");
+        throw errorInFile(arrays.source.empty() ? std::string("(grid)") : arrays.source, "out of memory while reading the field");
     }
 }
 

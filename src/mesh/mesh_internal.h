@@ -16,7 +16,7 @@ inline constexpr double kDegenerateRelVolume = 1e-12;
 // is looked up; describeGrid uses that to report what the conversion would skip and drop.
 TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* field);
 // meshField without the out-of-memory translation.
-MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& field);
+MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const RawGrid& arrays, const FieldSelection& field);
 
 // The points out's triangles use, from the point arrays x, y, z (and `scalars`, if given), kept in their order (so
 // that ascending ids stay ascending, as the surface raster's tie rule wants them: a face of the mesh then gives the

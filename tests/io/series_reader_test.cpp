@@ -53,16 +53,17 @@ const DataArray* arrayNamed(const std::vector<DataArray>& arrays, const std::str
     return nullptr;
 }
 
-// Step k of `s` read by `reader` (its geometry taken from `geometry` when as before) equals the step read whole
+// Step k of `s` read by `reader` (its geometry `geometry`, the step before's, when as before) equals the step read whole
 // in its points, cells and the arrays asked for.
 void expectAsWhole(const TimeSeries& s, std::size_t k, SeriesReader::Step step, const RawGrid& geometry,
                    const std::vector<std::string>& arrays) {
     const RawGrid whole = readTimeStep(s, k);
     if (step.geometryAsBefore) {
         EXPECT_TRUE(step.grid.points.empty() && step.grid.types.empty()) << "step " << k << ": no geometry decoded";
-        takeGeometry(step.grid, geometry);
+        EXPECT_TRUE(sameGeometry(geometry, whole)) << "step " << k << ": the step before's geometry is this one's";
+    } else {
+        EXPECT_TRUE(sameGeometry(step.grid, whole)) << "step " << k;
     }
-    EXPECT_TRUE(sameGeometry(step.grid, whole)) << "step " << k;
     for (const std::string& name : arrays) {
         const DataArray* expected = arrayNamed(whole.pointData, name);
         const DataArray* got = arrayNamed(step.grid.pointData, name);

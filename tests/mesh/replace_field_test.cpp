@@ -94,6 +94,33 @@ TEST(ReplaceField, TheBuildersFieldOnAKeptMesh) {
         }
 }
 
+// A step read without its points and cells (a series reader's kept geometry): its arrays alone, with the points
+// and cells of the grid the mesh was built from, give the same field as the step's whole grid.
+TEST(ReplaceField, ArraysWithoutTheirGeometryTakeTheKeptOnes) {
+    const RawGrid first = mixedGrid(1), later = mixedGrid(2);
+    RawGrid arrays;
+    arrays.source = "later.vtu";
+    arrays.pointData = later.pointData;
+    arrays.cellData = later.cellData;
+    for (const char* name : {"p", "c"}) {
+        TetMesh mesh = buildTetMesh(first, FieldSelection{"p"});
+        const TetMesh built = buildTetMesh(later, FieldSelection{name});
+        replaceField(mesh, meshField(mesh, first, arrays, FieldSelection{name}));
+        SCOPED_TRACE(name);
+        expectSameField(mesh, built);
+    }
+    // The arrays are checked against the kept geometry's counts, and messages name the arrays' file.
+    const TetMesh mesh = buildTetMesh(first, FieldSelection{"p"});
+    RawGrid shorter = arrays;
+    shorter.pointData[0].values.pop_back();
+    try {
+        (void)meshField(mesh, first, shorter, FieldSelection{"p"});
+        ADD_FAILURE() << "a point array one value short must be refused";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("later.vtu"), std::string::npos) << e.what();
+    }
+}
+
 TEST(ReplaceField, ValuesAreCheckedAsTheBuilderChecksThem) {
     const RawGrid first = mixedGrid(1);
     RawGrid later = mixedGrid(2);
