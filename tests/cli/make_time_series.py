@@ -5,9 +5,10 @@ their range are exact), indexed by series.pvd (times 0, 0.5, 1, ...), and range.
 ranges of FIELD and each step's own range. With MOVE_FROM, the points of steps MOVE_FROM and later are moved (a
 moving mesh: their geometry differs from the steps' before). With MODES (a comma list, one a step:
 binary, the writer's default (inline base64, zlib); appended-zlib, appended base64; appended-raw, raw uncompressed; binary-lz4; ascii), each
-step is written so.
+step is written so. With MOVE "one-point", the moved steps' points are those before but for one point, nudged by
+a millionth of the mesh's size (the default, "all": every point moved as above).
 
-usage: make_time_series.py SOURCE.vtu FIELD SHIFT OUTDIR [STEPS [MOVE_FROM [MODES]]]
+usage: make_time_series.py SOURCE.vtu FIELD SHIFT OUTDIR [STEPS [MOVE_FROM [MODES [MOVE]]]]
 """
 import json
 import os
@@ -41,6 +42,7 @@ def main():
     steps = int(sys.argv[5]) if len(sys.argv) > 5 else 4
     move_from = int(sys.argv[6]) if len(sys.argv) > 6 else steps
     modes = sys.argv[7].split(",") if len(sys.argv) > 7 else ["binary"] * steps
+    move = sys.argv[8] if len(sys.argv) > 8 else "all"
     reader = vtk.vtkXMLUnstructuredGridReader()
     reader.SetFileName(source)
     reader.Update()
@@ -53,7 +55,10 @@ def main():
         step.DeepCopy(grid)
         if k >= move_from:
             points = numpy_support.vtk_to_numpy(step.GetPoints().GetData())
-            points[:, 0] = points[:, 0] * 1.05 + 0.1
+            if move == "one-point":
+                points[len(points) // 2, 0] += 1e-6 * (points[:, 0].max() - points[:, 0].min())
+            else:
+                points[:, 0] = points[:, 0] * 1.05 + 0.1
             step.GetPoints().Modified()
         values = base + k * shift
         array = numpy_support.numpy_to_vtk(values, deep=1, array_type=vtk.VTK_DOUBLE)

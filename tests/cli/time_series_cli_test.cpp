@@ -3,7 +3,8 @@
 // that step rendered alone with --time-index K and the same range; the range fixed over the steps by default
 // and each step's own with --range per-step; a video of the steps' frame count; a step that cannot be read
 // stopping the run with an error naming it and leaving no frames behind; a step on the mesh of the one before
-// keeps its mesh (geometry_reused), one on another is built anew, both rendered as they are alone.
+// keeps its mesh (geometry_reused), one on another (all points moved, or one point nudged) is built anew, all
+// rendered as they are alone.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -192,6 +193,29 @@ TEST(TimeSeriesCli, AStepWhoseGeometryChangesIsBuiltAnew) {
         EXPECT_TRUE(frame == readFile(alone)) << "frame " << k;
     }
     EXPECT_FALSE(readFile(dir / frameName("f", 1)) == readFile(dir / frameName("f", 2))) << "the moved mesh must show";
+}
+
+// Steps as solvers write them (appended base64 zlib, VTK's writer): steps 0 and 1 on one geometry, step 2 on the same
+// but for one point nudged by a millionth of the mesh's size. Step 1 keeps step 0's mesh, read without its points
+// and cells; step 2 is not taken for the kept geometry. Every frame is that step's file rendered alone.
+TEST(TimeSeriesCli, AKeptStepRendersAsItsFileAloneAndOnePointMovedIsNotKept) {
+    REQUIRE_SERIES();
+    const ugvr::test::TempDir dir;
+    makeSeries(dir.path(), {"3", "2", "appended-zlib,appended-zlib,appended-zlib", "one-point"});
+    const std::vector<std::string> scene{"--scene", s->explicitScene.string()};
+    const json stats = renderEveryStep((dir / "series.pvd").string(), scene, dir);
+    ASSERT_EQ(stats.value("frames", json::array()).size(), 3u);
+    const bool reused[3] = {false, true, false};
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(stats["frames"][k]["geometry_reused"], reused[k]) << "frame " << k;
+        const std::string alone = (dir / ("alone" + std::to_string(k) + ".png")).string();
+        std::vector<std::string> one{"render", (dir / ("step_" + std::to_string(k) + ".vtu")).string(), "-o", alone};
+        one.insert(one.end(), scene.begin(), scene.end());
+        ASSERT_EQ(ugvr(one, dir).status, 0);
+        const std::string frame = readFile(dir / frameName("f", k));
+        EXPECT_FALSE(frame.empty());
+        EXPECT_TRUE(frame == readFile(alone)) << "frame " << k;
+    }
 }
 
 // The steps written in other ways by VTK's writer (appended base64 and zlib, appended raw, inline binary with LZ4,
