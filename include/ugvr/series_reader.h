@@ -5,6 +5,8 @@
 // and with only the arrays it is asked for. Such steps are single-file .vtu steps (any format, encoding and
 // compressor); other steps (a .pvtu, several parts, other formats, merged points) are read whole, and so are
 // steps whose geometry is stored in other bytes (the caller can still compare the decoded geometry: sameGeometry).
+// The file of the step last read whole stays mapped while the reader lives, for the comparison (its geometry is
+// not copied): its steps' files must not be truncated meanwhile (as no file may be while it is read).
 #include <cstddef>
 #include <memory>
 #include <string>
