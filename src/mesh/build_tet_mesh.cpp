@@ -169,7 +169,7 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection, c
 
     copyPoints(grid, mesh, file, buildThreads(options.threads));
 
-    SelectedField field = selectField(grid, selection, file, r.warnings);
+    SelectedField field = selectField(grid, grid, selection, file, r.warnings);
     mesh.association = field.association;
     mesh.fieldName = field.array ? field.array->name : std::string();
     if (field.association == FieldAssociation::Point) {
@@ -231,13 +231,13 @@ TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* selection, c
     return mesh;
 }
 
-MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& selection) {
-    const std::string file = grid.source.empty() ? std::string("(grid)") : grid.source;
+MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const RawGrid& arrays, const FieldSelection& selection) {
+    const std::string file = arrays.source.empty() ? std::string("(grid)") : arrays.source;
     const std::size_t np = grid.pointCount(), nc = grid.cellCount();
     if (np != mesh.report.pointsIn || nc != mesh.report.cellsIn || np + mesh.addedPointCells.size() != mesh.pointCount())
         throw std::logic_error("meshField: the grid has other points or cells than the mesh's");
     std::vector<std::string> warnings;
-    SelectedField field = selectField(grid, &selection, file, warnings);
+    SelectedField field = selectField(arrays, grid, &selection, file, warnings);
     MeshField out;
     out.association = field.association;
     out.name = field.array ? field.array->name : std::string();
@@ -272,10 +272,14 @@ MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const FieldSel
 } // namespace detail
 
 MeshField meshField(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& field) {
+    return meshField(mesh, grid, grid, field);
+}
+
+MeshField meshField(const TetMesh& mesh, const RawGrid& geometry, const RawGrid& arrays, const FieldSelection& field) {
     try {
-        return detail::meshFieldImpl(mesh, grid, field);
+        return detail::meshFieldImpl(mesh, geometry, arrays, field);
     } catch (const std::bad_alloc&) {
-        throw errorInFile(grid.source.empty() ? std::string("(grid)") : grid.source, "out of memory while reading the field");
+        throw errorInFile(arrays.source.empty() ? std::string("(grid)") : arrays.source, "out of memory while reading the field");
     }
 }
 

@@ -28,7 +28,7 @@ inline unsigned buildThreads(unsigned threads) { return threads ? threads : std:
 // is looked up; describeGrid uses that to report what the conversion would skip and drop.
 TetMesh buildTetMeshImpl(const RawGrid& grid, const FieldSelection* field, const BuildOptions& options = {});
 // meshField without the out-of-memory translation.
-MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const FieldSelection& field);
+MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const RawGrid& arrays, const FieldSelection& field);
 
 // The points out's triangles use, from the point arrays x, y, z (and `scalars`, if given), kept in their order (so
 // that ascending ids stay ascending, as the surface raster's tie rule wants them: a face of the mesh then gives the

@@ -33,8 +33,8 @@ const DataArray* findArray(const std::vector<DataArray>& arrays, const std::stri
 
 } // namespace
 
-SelectedField selectField(const RawGrid& grid, const FieldSelection* selection, const std::string& file,
-                  std::vector<std::string>& warnings) {
+SelectedField selectField(const RawGrid& grid, const RawGrid& geometry, const FieldSelection* selection, const std::string& file,
+                          std::vector<std::string>& warnings) {
     SelectedField f;
     if (!selection) return f;
     if (selection->name.empty()) {
@@ -67,7 +67,7 @@ SelectedField selectField(const RawGrid& grid, const FieldSelection* selection, 
     }
     const DataArray& a = *f.array;
     const bool point = f.association == FieldAssociation::Point;
-    const std::size_t tuples = point ? grid.pointCount() : grid.cellCount();
+    const std::size_t tuples = point ? geometry.pointCount() : geometry.cellCount();
     const std::string what = std::string(point ? "point" : "cell") + " data array '" + a.name + "'";
     if (a.components < 1 || a.values.size() != tuples * static_cast<std::size_t>(a.components)) {
         throw errorInFile(file, what + " has " + std::to_string(a.values.size()) + " values, expected " +

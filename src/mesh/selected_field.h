@@ -23,10 +23,11 @@ struct SelectedField {
 // Whether a value of the field is refused: non-finite, but for NaN when NaN values are kept.
 inline bool refused(const SelectedField& f, double v) { return !std::isfinite(v) && !(f.keepNaN && std::isnan(v)); }
 
-// The array `selection` names, checked (its size, the component), with its values; no selection: no array, point
-// scalars. A grid without arrays gives a warning in `warnings`.
-SelectedField selectField(const RawGrid& grid, const FieldSelection* selection, const std::string& file,
-                  std::vector<std::string>& warnings);
+// The array of `grid` that `selection` names, checked (its size against `geometry`'s point and cell counts: the
+// same grid, or the points and cells of a step read without them; the component), with its values; no selection:
+// no array, point scalars. A grid without arrays gives a warning in `warnings`.
+SelectedField selectField(const RawGrid& grid, const RawGrid& geometry, const FieldSelection* selection, const std::string& file,
+                          std::vector<std::string>& warnings);
 
 // The error for a refused value of the field: which array, tuple and component, and how to render NaN.
 [[noreturn]] void nonFinite(const std::string& file, const SelectedField& f, std::size_t tuple, double value);
