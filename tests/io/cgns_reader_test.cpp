@@ -55,15 +55,6 @@ void expectOneraImage(const RawGrid& grid) {
     EXPECT_LE(d.maxAbs, 2.0) << grid.source;
 }
 
-std::string errorOf(const std::function<void()>& read) {
-    try {
-        read();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
-
 bool hasWarning(const RawGrid& g, const std::string& text) {
     return std::any_of(g.warnings.begin(), g.warnings.end(), [&](const std::string& w) { return w.find(text) != std::string::npos; });
 }
@@ -245,7 +236,7 @@ TEST(Cgns, SolutionsTheFirstByDefaultOrTheOneChosen) {
     }
     ReadOptions r;
     r.cgnsSolution = "Nope";
-    const std::string e = errorOf([&] { (void)readGrid(path, r); });
+    const std::string e = inputErrorOf([&] { (void)readGrid(path, r); });
     EXPECT_NE(e.find(path + ": /Base/Zone1: --solution Nope: no such FlowSolution_t; the zone has 'FlowSolution' (0), "
                             "'FlowSolutionCC' (1), 'Doubled' (2)"), std::string::npos) << e;
 }
@@ -269,7 +260,7 @@ TEST(Cgns, IterativeDataMakeTimeSteps) {
     r.timeIndex = 1;
     EXPECT_EQ(first(r), t0 + 0.5);
     r.timeIndex = 3;
-    const std::string e = errorOf([&] { (void)readGrid(path, r); });
+    const std::string e = inputErrorOf([&] { (void)readGrid(path, r); });
     EXPECT_NE(e.find("--time-index 3: the file has 3 time steps (0 to 2)"), std::string::npos) << e;
     r.timeIndex.reset();
     r.cgnsSolution = "FlowSolution3";  // a solution by name, whatever the steps
@@ -286,7 +277,7 @@ TEST(Cgns, RefusedFilesNameTheNode) {
         ASSERT_EQ(cg_open(path.c_str(), CG_MODE_WRITE, &fn), CG_OK) << cg_get_error();
         write(fn);
         ASSERT_EQ(cg_close(fn), CG_OK);
-        const std::string e = errorOf([&] { (void)readGrid(path); });
+        const std::string e = inputErrorOf([&] { (void)readGrid(path); });
         EXPECT_NE(e.find(path + ": "), std::string::npos) << e;
         EXPECT_NE(e.find(expect), std::string::npos) << e;
     };

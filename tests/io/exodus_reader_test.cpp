@@ -112,15 +112,6 @@ void writeExodus(const std::string& path, ExoSpec spec) {
     ASSERT_GE(ex_close(id), 0);
 }
 
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
-
 double tetVolume(const TetMesh& m) {
     double v = 0;
     for (const auto& t : m.tets) {
@@ -180,7 +171,7 @@ TEST(ExodusReader, VolumeBlocksVariablesAndTheChosenStep) {
     EXPECT_EQ(array(readGrid(path, near).pointData, "T")->values[3], nodalValue(1, 0, 3));
     ReadOptions beyond;
     beyond.timeIndex = 2;
-    const std::string e = errorOf([&] { (void)readGrid(path, beyond); });
+    const std::string e = inputErrorOf([&] { (void)readGrid(path, beyond); });
     EXPECT_NE(e.find("--time-index 2: the file has 2 time steps (0 to 1)"), std::string::npos) << e;
 }
 
@@ -234,7 +225,7 @@ TEST(ExodusReader, AVariableMissingInABlockIsNanThereWithAWarning) {
     EXPECT_TRUE(std::isnan(q->values[1]));
     EXPECT_EQ(q->values[2], elementValue(0, 1, 2, 0));
     EXPECT_TRUE(contains(g.warnings, "'q' is not defined on element block 20")) << ::testing::PrintToString(g.warnings);
-    const std::string e = errorOf([&] { (void)buildTetMesh(g, FieldSelection{"q", -1}); });
+    const std::string e = inputErrorOf([&] { (void)buildTetMesh(g, FieldSelection{"q", -1}); });
     EXPECT_NE(e.find("finite"), std::string::npos) << e;
     EXPECT_EQ(buildTetMesh(g, FieldSelection{"s", -1}).tetCount(), buildTetMesh(g, FieldSelection{"T", -1}).tetCount());
 }
@@ -244,7 +235,7 @@ TEST(ExodusReader, BrokenStructureIsAnErrorNamingFileBlockAndElement) {
     const std::string path = (dir / "bad.exo").string();
     auto error = [&](const ExoSpec& spec) {
         writeExodus(path, spec);
-        return errorOf([&] { (void)buildTetMesh(readGrid(path), FieldSelection{"T", -1}); });
+        return inputErrorOf([&] { (void)buildTetMesh(readGrid(path), FieldSelection{"T", -1}); });
     };
     ExoSpec flat;
     flat.dims = 2;
@@ -298,11 +289,11 @@ TEST(ExodusReader, EveryTruncationIsAnErrorNamingTheFile) {
     const std::vector<std::uint8_t> bytes = fileBytes(good);
     for (std::size_t n = 0; n < bytes.size(); n += (n < 64 ? 1 : 13)) {
         writeBytes(cut, bytes, n);
-        const std::string e = errorOf([&] { (void)readGrid(cut); });
+        const std::string e = inputErrorOf([&] { (void)readGrid(cut); });
         EXPECT_EQ(e.rfind(cut + ":", 0), 0u) << "cut at " << n << " of " << bytes.size() << ": " << e;
     }
     writeBytes(cut, bytes, bytes.size() - 1);
-    EXPECT_NE(errorOf([&] { (void)readGrid(cut); }).find("the file is truncated"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { (void)readGrid(cut); }).find("the file is truncated"), std::string::npos);
 }
 
 TEST(ExodusReader, NetCdf4FilesAreReadAndTheirTruncationsRefused) {
@@ -320,7 +311,7 @@ TEST(ExodusReader, NetCdf4FilesAreReadAndTheirTruncationsRefused) {
     EXPECT_EQ(b.warnings.size(), a.warnings.size());
     for (std::size_t n = 0; n < bytes.size(); n += (n < 64 ? 1 : 97)) {
         writeBytes(cut, bytes, n);
-        const std::string e = errorOf([&] { (void)readGrid(cut); });
+        const std::string e = inputErrorOf([&] { (void)readGrid(cut); });
         EXPECT_EQ(e.rfind(cut + ":", 0), 0u) << "cut at " << n << " of " << bytes.size() << ": " << e;
     }
 }
@@ -357,7 +348,7 @@ TEST(ExodusReader, HugeDeclaredSizesAreRefusedAgainstTheFileSize) {
         ASSERT_GT(at, 0u) << dim;
         b[at] = 0x7f, b[at + 1] = 0xff, b[at + 2] = 0xff, b[at + 3] = 0xf0;
         writeBytes(bad, b, b.size());
-        const std::string e = errorOf([&] { (void)readGrid(bad); });
+        const std::string e = inputErrorOf([&] { (void)readGrid(bad); });
         EXPECT_EQ(e.rfind(bad + ":", 0), 0u) << dim << ": " << e;
     }
 }
@@ -366,7 +357,7 @@ TEST(ExodusReader, HugeDeclaredSizesAreRefusedAgainstTheFileSize) {
 // fuzz_exodus: a connectivity array of 120 values for a block of 30) is refused before it is read.
 TEST(ExodusReader, AnArrayOfAnotherShapeThanItsDimensionsIsRefused) {
     const std::string path = (testsSourceDir().parent_path() / "fuzz" / "corpus" / "exodus" / "crash-connect-array-shape.exo").string();
-    const std::string e = errorOf([&] { (void)readGrid(path); });
+    const std::string e = inputErrorOf([&] { (void)readGrid(path); });
     EXPECT_NE(e.find("element block 14: the array 'connect4' holds 120 values, 30 expected"), std::string::npos) << e;
 }
 
@@ -400,7 +391,7 @@ TEST(ExodusReader, AnElementTypeLongerThanTheLibraryReadsIsRefused) {
     const std::string path = (dir / "long-type.exo").string();
     writeExodus(path, {});
     setAttributeText(path, "connect3", "elem_type", "TETRA" + std::string(200, 'X'));
-    const std::string e = errorOf([&] { (void)readGrid(path); });
+    const std::string e = inputErrorOf([&] { (void)readGrid(path); });
     EXPECT_NE(e.find("long-type.exo: element block 30: its element type (the attribute 'elem_type' of 'connect3') has 206 characters"),
               std::string::npos) << e;
 
@@ -415,9 +406,9 @@ TEST(ExodusReader, NotAnExodusFile) {
     const TempDir dir;
     const std::string path = (dir / "text.exo").string();
     std::ofstream(path) << "hello\n";
-    EXPECT_NE(errorOf([&] { (void)readGrid(path); }).find("not a readable Exodus II file"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { (void)readGrid(path); }).find("not a readable Exodus II file"), std::string::npos);
     std::ofstream(path, std::ios::trunc).close();
-    EXPECT_NE(errorOf([&] { (void)readGrid(path); }).find("the file is empty"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { (void)readGrid(path); }).find("the file is empty"), std::string::npos);
 }
 
 // ---- Files written by VTK's Exodus writer ----

@@ -32,15 +32,6 @@
 namespace ugvr::test {
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
-
 bool onTop(double, double, double z) { return z == 2; }
 bool onXMin(double x, double, double) { return x == 0; }
 
@@ -242,18 +233,18 @@ TEST(ExodusSideSets, RenderAsTheBoundaryOnThoseFacesAndAsTheReference) {
 TEST(ExodusSideSets, AMissingNameListsTheSideSetsAndAGridWithoutThemSaysSo) {
     const TempDir dir;
     const TetMesh mesh = cubeMesh(dir, false);
-    std::string e = errorOf([&] { (void)sideSetSurface(mesh, "wall"); });
+    std::string e = inputErrorOf([&] { (void)sideSetSurface(mesh, "wall"); });
     EXPECT_NE(e.find("surfaces sideset:wall: no side set named or numbered 'wall'; the mesh has 'top' (id 7, 4 faces), 'xmin' (id 3, 4 faces)"),
               std::string::npos)
         << e;
-    e = errorOf([&] { (void)sideSetSurface(mesh, "top,,xmin"); });
+    e = inputErrorOf([&] { (void)sideSetSurface(mesh, "top,,xmin"); });
     EXPECT_NE(e.find("expected side set names or ids separated by commas"), std::string::npos) << e;
     RawGrid vtuLike = readGrid((dir / "hexes.exo").string());
     vtuLike.sideSets.clear();
-    e = errorOf([&] { (void)sideSetSurface(buildTetMesh(vtuLike, FieldSelection{"T", -1}), "top"); });
+    e = inputErrorOf([&] { (void)sideSetSurface(buildTetMesh(vtuLike, FieldSelection{"T", -1}), "top"); });
     EXPECT_NE(e.find("the mesh has no side sets (side sets are read from Exodus II files"), std::string::npos) << e;
     std::string file;
-    e = errorOf([&] { (void)parseSurfaceSource("sideset:", "", file); });
+    e = inputErrorOf([&] { (void)parseSurfaceSource("sideset:", "", file); });
     EXPECT_NE(e.find("expected sideset:NAME"), std::string::npos) << e;
     EXPECT_EQ(parseSurfaceSource("sideset:top,3", "scenes", file), SurfacesSpec::Source::SideSet);
     EXPECT_EQ(file, "top,3");
@@ -269,7 +260,7 @@ TEST(ExodusSideSets, HostileSideSetsAreErrorsNamingFileSetAndEntry) {
     const std::string path = (dir / "bad.exo").string();
     auto error = [&](const ExoModel& m) {
         writeExoModel(path, m);
-        return errorOf([&] { (void)readGrid(path); });
+        return inputErrorOf([&] { (void)readGrid(path); });
     };
     ExoModel m = cubeWithSets(false);
     m.sideSets[1].elements[2] = 9;
@@ -292,7 +283,7 @@ TEST(ExodusSideSets, HostileSideSetsAreErrorsNamingFileSetAndEntry) {
     const std::size_t len = at + 12;  // the name's 12 characters, padded to 4
     b[len] = 0x7f, b[len + 1] = 0xff, b[len + 2] = 0xff, b[len + 3] = 0xf0;
     writeBytes(path, b);
-    e = errorOf([&] { (void)readGrid(path); });
+    e = inputErrorOf([&] { (void)readGrid(path); });
     EXPECT_EQ(e.rfind(path + ":", 0), 0u) << e;
 }
 

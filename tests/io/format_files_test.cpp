@@ -78,15 +78,6 @@ std::size_t cellsOfType(const RawGrid& g, std::uint8_t type) {
     return n;
 }
 
-std::string errorOf(const std::function<void()>& read) {
-    try {
-        read();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
-
 TEST(ParallelVtu, PiecesWrittenByVtkGiveTheGridAndImageOfTheVtu) {
     REQUIRE_FORMAT_FILES();
     const RawGrid whole = readGrid(sourceGrid().string());
@@ -202,7 +193,7 @@ TEST(ParallelVtu, AMissingOrBrokenPieceIsAnErrorNamingItAndTheIndex) {
         const TempDir dir;
         const auto index = copyPieces(*files, dir);
         std::filesystem::remove(dir / "pieces3_1.vtu");
-        const std::string e = errorOf([&] { (void)readGrid(index.string()); });
+        const std::string e = inputErrorOf([&] { (void)readGrid(index.string()); });
         EXPECT_NE(e.find(index.string()), std::string::npos) << e;
         EXPECT_NE(e.find("piece 1"), std::string::npos) << e;
         EXPECT_NE(e.find("pieces3_1.vtu"), std::string::npos) << e;
@@ -214,7 +205,7 @@ TEST(ParallelVtu, AMissingOrBrokenPieceIsAnErrorNamingItAndTheIndex) {
         std::string piece = readText(dir / "pieces3_2.vtu");
         piece.resize(piece.size() / 2);
         writeText(dir / "pieces3_2.vtu", piece);
-        const std::string e = errorOf([&] { (void)readGrid(index.string()); });
+        const std::string e = inputErrorOf([&] { (void)readGrid(index.string()); });
         EXPECT_NE(e.find("piece 2"), std::string::npos) << e;
         EXPECT_NE(e.find("truncated"), std::string::npos) << e;
     }
@@ -247,7 +238,7 @@ TEST(ParallelVtu, PiecesMustHoldTheIndexArrays) {
     const auto index = copyPieces(*files, dir);
     const std::string text = readText(index);
     writeText(index, replacedOnce(text, "type=\"Float32\" Name=\"Umag\"", "type=\"Float64\" Name=\"Umag\""));
-    const std::string e = errorOf([&] { (void)readGrid(index.string()); });
+    const std::string e = inputErrorOf([&] { (void)readGrid(index.string()); });
     EXPECT_NE(e.find(index.string()), std::string::npos) << e;
     EXPECT_NE(e.find("piece 0 (\"pieces3_0.vtu\")"), std::string::npos) << e;
     EXPECT_NE(e.find("'Umag' (1 x Float64)"), std::string::npos) << e;
@@ -357,7 +348,7 @@ TEST(ParallelVtu, HostilePiecesAreErrorsNamingThePiece) {
         const auto index = copyPieces(*files, dir);
         const std::string name = "pieces3_" + std::to_string(c.piece) + ".vtu";
         writeText(dir / name, c.edit(readText(dir / name)));
-        const std::string e = errorOf([&] { (void)readGrid(index.string()); });
+        const std::string e = inputErrorOf([&] { (void)readGrid(index.string()); });
         EXPECT_NE(e.find(index.string()), std::string::npos) << e;
         EXPECT_NE(e.find("piece " + std::to_string(c.piece) + " (\"" + name + "\")"), std::string::npos) << e;
         EXPECT_NE(e.find(c.expect), std::string::npos) << e;
@@ -381,7 +372,7 @@ TEST(ParallelVtu, HostileIndexes) {
     };
     for (const Case& c : cases) {
         writeText(dir / "bad.pvtu", c.text);
-        const std::string e = errorOf([&] { (void)readGrid((dir / "bad.pvtu").string()); });
+        const std::string e = inputErrorOf([&] { (void)readGrid((dir / "bad.pvtu").string()); });
         EXPECT_NE(e.find("bad.pvtu"), std::string::npos) << e;
         EXPECT_NE(e.find(c.expect), std::string::npos) << c.text << "\n" << e;
     }

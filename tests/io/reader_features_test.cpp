@@ -7,21 +7,13 @@
 #include <fstream>
 #include <string>
 
+#include "test_support.h"
 #include "mesh_fixtures.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 
 namespace ugvr::test {
 namespace {
-
-std::string errorOf(auto&& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
 
 RawGrid vtuText(const std::string& text, const std::string& name = "t.vtu") { return readVtu(asBytes(text), name); }
 RawGrid vtkText(const std::string& text, const std::string& name = "t.vtk") { return readVtkLegacy(asBytes(text), name); }
@@ -243,17 +235,17 @@ TEST(IoLegacy, NoCellsAtAll) {
 
 TEST(IoReadGrid, FileErrors) {
     TempDir dir;
-    EXPECT_NE(errorOf([&] { readGrid((dir / "missing.vtu").string()); }).find("cannot open"), std::string::npos);
-    EXPECT_NE(errorOf([&] { readGrid(dir.path().string()); }).find("directory"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { readGrid((dir / "missing.vtu").string()); }).find("cannot open"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { readGrid(dir.path().string()); }).find("directory"), std::string::npos);
     {
         std::ofstream((dir / "empty.vtu").string());
     }
-    const std::string empty = errorOf([&] { readGrid((dir / "empty.vtu").string()); });
+    const std::string empty = inputErrorOf([&] { readGrid((dir / "empty.vtu").string()); });
     EXPECT_NE(empty.find("empty.vtu"), std::string::npos) << empty;
     {
         std::ofstream((dir / "junk.dat").string()) << "hello world";
     }
-    EXPECT_NE(errorOf([&] { readGrid((dir / "junk.dat").string()); }).find("unknown file format"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { readGrid((dir / "junk.dat").string()); }).find("unknown file format"), std::string::npos);
 }
 
 TEST(IoReadGrid, SniffsTheContentWhateverTheExtension) {

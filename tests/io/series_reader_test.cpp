@@ -74,17 +74,6 @@ void expectAsWhole(const TimeSeries& s, std::size_t k, SeriesReader::Step step, 
     EXPECT_EQ(step.grid.activePointScalars, whole.activePointScalars);
 }
 
-// What read() throws as an InputError, or "(no error)".
-template <class Read>
-std::string inputErrorOf(Read&& read) {
-    try {
-        read();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
-
 TEST(SeriesReader, AFieldOnlyChangeReadsOnlyTheArraysAskedFor) {
     REQUIRE_STEPS();
     for (const auto& [first, second] : {std::pair{"a0.vtu", "a1.vtu"}, std::pair{"i4.vtu", "i5.vtu"}, std::pair{"x6.vtu", "x7.vtu"}}) {

@@ -25,15 +25,6 @@ namespace {
 
 using Triangles = std::vector<std::array<std::int32_t, 3>>;
 
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
-
 SurfaceMesh stlText(const std::string& s) { return readStl(asBytes(s), "t.stl"); }
 SurfaceMesh objText(const std::string& s) { return readObj(asBytes(s), "t.obj"); }
 SurfaceMesh vtpText(const std::string& s, const FieldSelection& f = {}) { return readVtp(asBytes(s), "t.vtp", f); }
@@ -219,8 +210,8 @@ TEST(SurfaceVtp, PointField) {
         const SurfaceMesh absent = vtpText(file, {"nothing", -1});
         EXPECT_FALSE(absent.hasField());
         EXPECT_TRUE(absent.fieldName.empty());
-        EXPECT_NE(errorOf([&] { vtpText(file, {"U", 3}); }).find("component 3 is out of range"), std::string::npos);
-        EXPECT_NE(errorOf([&] { vtpText(file, {"s", 1}); }).find("has 1 component (0..0)"), std::string::npos);
+        EXPECT_NE(inputErrorOf([&] { vtpText(file, {"U", 3}); }).find("component 3 is out of range"), std::string::npos);
+        EXPECT_NE(inputErrorOf([&] { vtpText(file, {"s", 1}); }).find("has 1 component (0..0)"), std::string::npos);
     }
 }
 
@@ -235,7 +226,7 @@ TEST(SurfaceVtp, CellFieldGoesToEachCellsTriangles) {
         // Point data of the name comes first, as the smoother of the two.
         EXPECT_EQ(vtpText(file, {"s", -1}).pointScalars.size(), 7u);
         EXPECT_TRUE(vtpText(file, {"s", -1}).triangleScalars.empty());
-        EXPECT_NE(errorOf([&] { vtpText(file, {"c", 1}); }).find("cell data array 'c' has 1 component"), std::string::npos);
+        EXPECT_NE(inputErrorOf([&] { vtpText(file, {"c", 1}); }).find("cell data array 'c' has 1 component"), std::string::npos);
     }
     // A NaN on a cell that draws triangles is an error naming the cell; on the vertex, which draws none, it is not.
     const std::string ascii = polyVtp(VtpStorage::Ascii);
@@ -244,7 +235,7 @@ TEST(SurfaceVtp, CellFieldGoesToEachCellsTriangles) {
         f.replace(f.find(value), value.size(), by);
         return f;
     };
-    const std::string message = errorOf([&] { vtpText(withValue("104.000000", "nan"), {"c", -1}); });
+    const std::string message = inputErrorOf([&] { vtpText(withValue("104.000000", "nan"), {"c", -1}); });
     EXPECT_NE(message.find("cell 4 of piece 0 is nan"), std::string::npos) << message;
     EXPECT_EQ(vtpText(withValue("100.000000", "nan"), {"c", -1}).triangleScalars, kTriangleC);
 }
@@ -288,14 +279,14 @@ TEST(SurfaceFiles, ByExtension) {
     EXPECT_EQ(vtp.fieldName, "s");
 
     const std::string ply = write("t.ply", "ply\n");
-    const std::string e = errorOf([&] { readSurface(ply); });
+    const std::string e = inputErrorOf([&] { readSurface(ply); });
     EXPECT_EQ(e.rfind(ply + ": ", 0), 0u) << e;
     for (const char* k : {"\".ply\"", ".vtp", ".stl", ".obj"}) EXPECT_NE(e.find(k), std::string::npos) << e;
     const std::string missing = (dir / "missing.stl").string();
-    EXPECT_NE(errorOf([&] { readSurface(missing); }).find(missing + ": cannot open the file"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { readSurface(missing); }).find(missing + ": cannot open the file"), std::string::npos);
     std::filesystem::create_directory(dir / "folder.obj");
-    EXPECT_NE(errorOf([&] { readSurface((dir / "folder.obj").string()); }).find("is a directory, not a surface file"), std::string::npos);
-    EXPECT_NE(errorOf([&] { readSurface(write("empty.stl", "")); }).find("empty.stl: the file is empty"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { readSurface((dir / "folder.obj").string()); }).find("is a directory, not a surface file"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { readSurface(write("empty.stl", "")); }).find("empty.stl: the file is empty"), std::string::npos);
 }
 
 // ------------------------------------------------------------------ hostile input

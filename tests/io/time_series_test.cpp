@@ -41,15 +41,6 @@ std::string pvd(const std::string& datasets) {
 
 double firstScalar(const RawGrid& g) { return g.pointData.at(0).values.at(0); }
 
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
-
 TEST(TimeSeries, PvdStepsInTimeOrderWithParts) {
     const TempDir dir;
     std::filesystem::create_directory(dir / "data");
@@ -77,7 +68,7 @@ TEST(TimeSeries, PvdStepsInTimeOrderWithParts) {
     EXPECT_EQ(selectTimeStep(s, 0.15, std::nullopt), 1u);  // as near to 0.1 as to 0.2: the earlier
     EXPECT_EQ(selectTimeStep(s, -5.0, std::nullopt), 0u);
     EXPECT_EQ(selectTimeStep(s, std::nullopt, 2), 2u);
-    EXPECT_NE(errorOf([&] { (void)selectTimeStep(s, std::nullopt, 4); }).find("4 time steps (0 to 3)"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { (void)selectTimeStep(s, std::nullopt, 4); }).find("4 time steps (0 to 3)"), std::string::npos);
     // readGrid on the .pvd: the step the options choose, else the first.
     EXPECT_EQ(firstScalar(readGrid(path)), 0.0);
     ReadOptions o;
@@ -107,7 +98,7 @@ TEST(TimeSeries, FileSeriesSortNumericallyByTheLastNumber) {
                                               (dir / "flow_100.vtu").string(), (dir / "flow_9.vtu").string()});
     ASSERT_EQ(byList.steps.size(), 4u);
     for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(byList.steps[k].parts, byPattern.steps[k].parts);
-    EXPECT_NE(errorOf([&] { (void)openTimeSeries({(dir / "nothing_*.vtu").string()}); }).find("no file matches"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { (void)openTimeSeries({(dir / "nothing_*.vtu").string()}); }).find("no file matches"), std::string::npos);
     // One file is a series of one step.
     EXPECT_EQ(openTimeSeries({(dir / "other.vtu").string()}).steps.size(), 1u);
 }
@@ -133,7 +124,7 @@ TEST(TimeSeries, HostileCollections) {
     };
     for (const Case& c : cases) {
         writeFile(dir / "bad.pvd", c.text);
-        const std::string e = errorOf([&] { (void)readGrid((dir / "bad.pvd").string()); });
+        const std::string e = inputErrorOf([&] { (void)readGrid((dir / "bad.pvd").string()); });
         EXPECT_NE(e.find("bad.pvd"), std::string::npos) << e;
         EXPECT_NE(e.find(c.expect), std::string::npos) << c.expect << "\n" << e;
     }
@@ -142,7 +133,7 @@ TEST(TimeSeries, HostileCollections) {
     writeFile(dir / "lines.pvd", "<VTKFile header_type=\"UInt64\"\n  type=\"Collection\">\n<Collection>\n<DataSet file=\"a.vtu\"/>\n"
                                  "</Collection>\n</VTKFile>\n");
     EXPECT_EQ(firstScalar(readGrid((dir / "lines.pvd").string())), 1.0);
-    EXPECT_NE(errorOf([&] { (void)openTimeSeries({(dir / "ok.pvd").string(), (dir / "a.vtu").string()}); }).find("give it alone"),
+    EXPECT_NE(inputErrorOf([&] { (void)openTimeSeries({(dir / "ok.pvd").string(), (dir / "a.vtu").string()}); }).find("give it alone"),
               std::string::npos);
 }
 

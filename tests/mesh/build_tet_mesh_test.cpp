@@ -6,20 +6,12 @@
 #include <limits>
 #include <string>
 
+#include "test_support.h"
 #include "ugvr/error.h"
 #include "ugvr/mesh_io.h"
 
 namespace ugvr::test {
 namespace {
-
-std::string errorOf(auto&& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
 
 // Points: the unit tetrahedron's corners, then `extra`.
 RawGrid tets(const std::vector<std::array<std::int64_t, 4>>& cells, std::vector<double> extra = {}) {
@@ -87,43 +79,43 @@ TEST(MeshBuild, EmptyMeshIsLegalWithAWarning) {
 }
 
 TEST(MeshBuild, IndexErrorsNameCellVertexAndRange) {
-    const std::string e = errorOf([] { buildTetMesh(tets({{0, 1, 2, 3}, {0, 1, 2, 9}}), {}); });
+    const std::string e = inputErrorOf([] { buildTetMesh(tets({{0, 1, 2, 3}, {0, 1, 2, 9}}), {}); });
     EXPECT_EQ(e, "mem.vtu: cell 1 (tetra), vertex 3 (connectivity entry 7): index 9 is out of range (4 points)");
-    EXPECT_NE(errorOf([] { buildTetMesh(tets({{0, -1, 2, 3}}), {}); }).find("index -1 is out of range"), std::string::npos);
+    EXPECT_NE(inputErrorOf([] { buildTetMesh(tets({{0, -1, 2, 3}}), {}); }).find("index -1 is out of range"), std::string::npos);
 }
 
 TEST(MeshBuild, StructureErrors) {
     RawGrid g = tets({{0, 1, 2, 3}});
     g.types[0] = 99;
-    EXPECT_NE(errorOf([&] { buildTetMesh(g, {}); }).find("cell type 99"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { buildTetMesh(g, {}); }).find("cell type 99"), std::string::npos);
     g.types[0] = kVtkHexahedron;
-    EXPECT_NE(errorOf([&] { buildTetMesh(g, {}); }).find("(hexahedron) has 4 vertices, expected 8"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { buildTetMesh(g, {}); }).find("(hexahedron) has 4 vertices, expected 8"), std::string::npos);
     g = tets({{0, 1, 2, 3}, {0, 1, 2, 3}});
     g.offsets[1] = 9;
-    EXPECT_NE(errorOf([&] { buildTetMesh(g, {}); }).find("offsets decrease"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { buildTetMesh(g, {}); }).find("offsets decrease"), std::string::npos);
     g = tets({{0, 1, 2, 3}});
     g.offsets.pop_back();
-    EXPECT_NE(errorOf([&] { buildTetMesh(g, {}); }).find("offsets array has 1 entries, expected 2"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { buildTetMesh(g, {}); }).find("offsets array has 1 entries, expected 2"), std::string::npos);
     g = tets({{0, 1, 2, 3}});
     g.points.push_back(1);
-    EXPECT_NE(errorOf([&] { buildTetMesh(g, {}); }).find("not a multiple of 3"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { buildTetMesh(g, {}); }).find("not a multiple of 3"), std::string::npos);
 }
 
 TEST(MeshBuild, NonFiniteValues) {
     RawGrid g = tets({{0, 1, 2, 3}}, {7, 7, 7});
     g.points[7] = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_NE(errorOf([&] { buildTetMesh(g, {}); }).find("point 2 has a non-finite coordinate (nan)"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { buildTetMesh(g, {}); }).find("point 2 has a non-finite coordinate (nan)"), std::string::npos);
     g = tets({{0, 1, 2, 3}}, {7, 7, 7});
     g.pointData.push_back({"s", 1, {0, 1, std::numeric_limits<double>::infinity(), 3, 4}});
     g.pointData.push_back({"t", 1, {0, 1, 2, 3, std::numeric_limits<double>::quiet_NaN()}});
     g.pointData.push_back({"u", 1, {0, std::numeric_limits<double>::quiet_NaN(), 2, 3, 4}});
-    EXPECT_EQ(errorOf([&] { buildTetMesh(g, {"s", -1}); }),
+    EXPECT_EQ(inputErrorOf([&] { buildTetMesh(g, {"s", -1}); }),
               "mem.vtu: point data array 's': tuple 2 (point 2) is inf: the rendered field must be finite");
     // A NaN on a point no tetrahedron uses, or in another array, does not matter.
     EXPECT_EQ(buildTetMesh(g, {"t", -1}).scalarMax, 3);
-    EXPECT_NE(errorOf([&] { buildTetMesh(g, {"u", -1}); }).find("tuple 1"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { buildTetMesh(g, {"u", -1}); }).find("tuple 1"), std::string::npos);
     g.cellData.push_back({"c", 1, {std::numeric_limits<double>::quiet_NaN()}});
-    EXPECT_NE(errorOf([&] { buildTetMesh(g, {"c", -1}); }).find("cell data array 'c': tuple 0 (cell 0) is nan"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { buildTetMesh(g, {"c", -1}); }).find("cell data array 'c': tuple 0 (cell 0) is nan"), std::string::npos);
 }
 
 TEST(MeshBuild, NanValuesKeptWhenAsked) {
@@ -133,7 +125,7 @@ TEST(MeshBuild, NanValuesKeptWhenAsked) {
     g.pointData.push_back({"i", 1, {1, 2, std::numeric_limits<double>::infinity(), 4, 5}});
     g.cellData.push_back({"c", 1, {nan, 20}});
     // By default an error naming the file, the array and the first NaN, with the way out.
-    const std::string e = errorOf([&] { buildTetMesh(g, {"s", -1}); });
+    const std::string e = inputErrorOf([&] { buildTetMesh(g, {"s", -1}); });
     EXPECT_NE(e.find("mem.vtu: point data array 's': tuple 1 (point 1) is nan"), std::string::npos) << e;
     EXPECT_NE(e.find("--nan-color"), std::string::npos) << e;
     // Kept: the NaN stays, the range is the finite values'.
@@ -146,7 +138,7 @@ TEST(MeshBuild, NanValuesKeptWhenAsked) {
     EXPECT_EQ(c.scalarMin, 20);
     EXPECT_EQ(c.scalarMax, 20);
     // Infinities stay errors, and a field of NaN only has the range [0, 0].
-    EXPECT_NE(errorOf([&] { buildTetMesh(g, {"i", -1, true}); }).find("is inf"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { buildTetMesh(g, {"i", -1, true}); }).find("is inf"), std::string::npos);
     g.cellData[0].values = {nan, nan};
     const TetMesh allNan = buildTetMesh(g, {"c", -1, true});
     EXPECT_EQ(allNan.scalarMin, 0);
@@ -166,7 +158,7 @@ RawGrid withArrays() {
 }
 
 TEST(MeshBuild, UnknownFieldListsTheArrays) {
-    EXPECT_EQ(errorOf([] { buildTetMesh(withArrays(), {"q", -1}); }),
+    EXPECT_EQ(inputErrorOf([] { buildTetMesh(withArrays(), {"q", -1}); }),
               "mem.vtu: no point or cell data array named 'q'; the file has point data: 's', 'v' (3 components), 'both'; "
               "cell data: 'c', 'both', 'cv' (2 components)");
 }
@@ -182,9 +174,9 @@ TEST(MeshBuild, ComponentsAndMagnitude) {
     m = buildTetMesh(g, {"v", 1});
     EXPECT_EQ(m.scalars, (std::vector<double>{4, 0, 2, 0, 8}));
     EXPECT_EQ(buildTetMesh(g, {"s", 0}).scalars, (std::vector<double>{1, 2, 3, 4, 5}));
-    EXPECT_NE(errorOf([&] { buildTetMesh(g, {"v", 3}); }).find("'v' has 3 components (0..2): component 3 is out of range"),
+    EXPECT_NE(inputErrorOf([&] { buildTetMesh(g, {"v", 3}); }).find("'v' has 3 components (0..2): component 3 is out of range"),
               std::string::npos);
-    EXPECT_NE(errorOf([&] { buildTetMesh(g, {"s", 1}); }).find("component 1 is out of range"), std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { buildTetMesh(g, {"s", 1}); }).find("component 1 is out of range"), std::string::npos);
 }
 
 TEST(MeshBuild, CellDataStaysPerTetrahedron) {
@@ -243,7 +235,7 @@ TEST(MeshBuild, DefaultFieldIsTheActiveScalars) {
 TEST(MeshBuild, ArrayLengthMustMatch) {
     RawGrid g = tets({{0, 1, 2, 3}});
     g.pointData.push_back({"s", 1, {1, 2, 3}});
-    EXPECT_NE(errorOf([&] { buildTetMesh(g, {"s", -1}); }).find("has 3 values, expected 4 points x 1 components"),
+    EXPECT_NE(inputErrorOf([&] { buildTetMesh(g, {"s", -1}); }).find("has 3 values, expected 4 points x 1 components"),
               std::string::npos);
 }
 

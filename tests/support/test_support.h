@@ -6,9 +6,21 @@
 #include <string>
 #include <vector>
 
+#include "ugvr/error.h"
 #include "ugvr/image.h"
 
 namespace ugvr::test {
+
+// What `read` throws as an InputError, or "(no error)".
+template <class Read>
+std::string inputErrorOf(Read&& read) {
+    try {
+        read();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
 
 // The bundled default dataset folder (data/ in the repository).
 std::filesystem::path bundledDataDir();
