@@ -239,8 +239,7 @@ void ExodusReader::readBlocks() {
         b.id = ids[i];
         b.name = names[i];
         b.index = i + 1;
-        const std::size_t typeLength = f_.attributeLength("connect" + std::to_string(b.index), "elem_type");
-        std::vector<char> type(std::max<std::size_t>(MAX_STR_LENGTH, typeLength) + 1, '\0');
+        std::vector<char> type(MAX_STR_LENGTH + 1, '\0');  // every block's type fits (refuseLongElementTypes)
         std::int64_t edges = 0, faces = 0, attributes = 0;
         f_.check(ex_get_block(f_.id(), EX_ELEM_BLOCK, b.id, type.data(), &b.elements, &b.nodesPerElement, &edges, &faces, &attributes),
                  "the parameters of element block " + std::to_string(b.id));
