@@ -45,47 +45,14 @@ void SurfaceRaster::beginFrame(const ProjectionSetup& setup, SurfaceImage& out) 
         previous_.row0 = out.row0, previous_.row1 = out.row1, previous_.col0 = out.col0, previous_.col1 = out.col1;
     }
     out.row0 = 1, out.row1 = 0, out.col0 = 1, out.col1 = 0;
-    const std::size_t n = mesh_.pointCount();
-    for (auto* v : {&hx_, &hy_, &hw_, &depth_}) v->resize(n);
-    bounds_.resize(n);
-    front_.resize(n);
+    points_.resize(mesh_.pointCount());
 }
 
-// transformBlock's expressions, point by point (tet_kernel.inl): the same bits for the same coordinates.
+// The tetrahedra's vertex transform, so that a wall's points have the bits of the same points of the blocks.
 void SurfaceRaster::transformChunk(const ProjectionSetup& setup, std::size_t k) {
-    const View& view = *setup.view;
-    const double maxCol = view.width, maxRow = view.height;
-    auto toPixels = [&](std::size_t i, double u, double v) {
-        bounds_[i] = {static_cast<std::int32_t>(std::ceil(std::clamp(u - kPixelBoxSlack, -1.0, maxCol))),
-                      static_cast<std::int32_t>(std::floor(std::clamp(u + kPixelBoxSlack, -1.0, maxCol))),
-                      static_cast<std::int32_t>(std::ceil(std::clamp(v - kPixelBoxSlack, -1.0, maxRow))),
-                      static_cast<std::int32_t>(std::floor(std::clamp(v + kPixelBoxSlack, -1.0, maxRow)))};
-    };
-    const double ex = view.eye.x, ey = view.eye.y, ez = view.eye.z;
-    const Vec3 r = view.right, up = view.up, f = view.forward;
-    const std::size_t end = std::min(mesh_.pointCount(), (k + 1) * chunk_);
-    for (std::size_t i = k * chunk_; i < end; ++i) {
-        const double dx = mesh_.x[i] - ex, dy = mesh_.y[i] - ey, dz = mesh_.z[i] - ez;
-        const double cx = (dx * r.x + dy * r.y) + dz * r.z;
-        const double cy = (dx * up.x + dy * up.y) + dz * up.z;
-        const double cz = (dx * f.x + dy * f.y) + dz * f.z;
-        hx_[i] = cx;
-        hy_[i] = cy;
-        depth_[i] = cz;
-        if (view.parallel) {
-            hw_[i] = 1.0;
-            front_[i] = 1;
-            toPixels(i, cx * setup.uScale + setup.uOffset, cy * setup.vScale + setup.vOffset);
-        } else {
-            hw_[i] = cz;
-            front_[i] = cz > setup.zNear ? 1 : 0;
-            const double inv = 1.0 / cz;
-            if (front_[i])
-                toPixels(i, (cx * inv) * setup.uScale + setup.uOffset, (cy * inv) * setup.vScale + setup.vOffset);
-            else  // a triangle with a point behind the eye's plane gets the whole image as its box (collectChunk)
-                bounds_[i] = {kAllBelow, kAllAbove, kAllBelow, kAllAbove};
-        }
-    }
+    const std::size_t first = k * chunk_, end = std::min(mesh_.pointCount(), first + chunk_);
+    transformPoints(mesh_.x.data() + first, mesh_.y.data() + first, mesh_.z.data() + first, end - first, setup,
+                    points_.from(first));
 }
 
 void SurfaceRaster::collectChunk(const ProjectionSetup& setup, std::size_t k) {
@@ -93,22 +60,27 @@ void SurfaceRaster::collectChunk(const ProjectionSetup& setup, std::size_t k) {
     std::vector<Candidate>& list = candidates_[k];
     list.clear();
     const std::size_t end = std::min(sorted_.size(), (k + 1) * chunk_);
-    const PixelBounds* bounds = bounds_.data();
+    const VertexPixelBounds* bounds = points_.bounds.data();
+    const std::uint8_t* front = points_.front.data();
+    const double* depth = points_.depth.data();
     for (std::size_t t = k * chunk_; t < end; ++t) {
         // Pixel bounds: the projected vertices' box (most triangles of a distant view cover no pixel centre: the
-        // common path), the whole image for a triangle through the eye's plane (a point behind it has bounds that
-        // span everything; the edge tests decide).
+        // common path), the whole image for a triangle through the eye's plane (the edge tests decide).
         // The rows first, and out where they hold no pixel centre (boxOfVertices' order).
         const auto& id = sorted_[t];
-        const PixelBounds &a = bounds[id[0]], &b = bounds[id[1]], &d = bounds[id[2]];
-        const std::int32_t r0 = std::max(0, std::min(std::min(a.rowLo, b.rowLo), d.rowLo));
-        const std::int32_t r1 = std::min(view.height - 1, std::max(std::max(a.rowHi, b.rowHi), d.rowHi));
-        if (r0 > r1) continue;
-        const Candidate c{static_cast<std::int32_t>(t), std::max(0, std::min(std::min(a.colLo, b.colLo), d.colLo)),
-                          std::min(view.width - 1, std::max(std::max(a.colHi, b.colHi), d.colHi)), r0, r1};
-        if (c.c0 > c.c1) continue;
-        if (front_[id[0]] + front_[id[1]] + front_[id[2]] == 0) continue;  // wholly behind the eye
-        if (view.parallel && std::max({depth_[id[0]], depth_[id[1]], depth_[id[2]]}) <= 0) continue;
+        const int inFront = front[id[0]] + front[id[1]] + front[id[2]];
+        if (inFront == 0) continue;  // wholly behind the eye
+        Candidate c{static_cast<std::int32_t>(t), 0, view.width - 1, 0, view.height - 1};
+        if (inFront == 3) {
+            const VertexPixelBounds &a = bounds[id[0]], &b = bounds[id[1]], &d = bounds[id[2]];
+            c.r0 = std::max(0, std::min(std::min(a.rowLo, b.rowLo), d.rowLo));
+            c.r1 = std::min(view.height - 1, -std::min(std::min(a.negRowHi, b.negRowHi), d.negRowHi));
+            if (c.r0 > c.r1) continue;
+            c.c0 = std::max(0, std::min(std::min(a.colLo, b.colLo), d.colLo));
+            c.c1 = std::min(view.width - 1, -std::min(std::min(a.negColHi, b.negColHi), d.negColHi));
+            if (c.c0 > c.c1) continue;
+        }
+        if (view.parallel && std::max({depth[id[0]], depth[id[1]], depth[id[2]]}) <= 0) continue;
         list.push_back(c);
     }
 }
@@ -166,13 +138,14 @@ void SurfaceRaster::rasterizeTriangle(const Candidate& box, int row0, int row1, 
     const int r0 = std::max(box.r0, row0), r1 = std::min(box.r1, row1), c0 = box.c0, c1 = box.c1;
     const int a = id[0], b = id[1], c = id[2];
     // Edges ab, bc, ac of the face, as a tetrahedron's face a < b < c has them.
-    const Edge eAB = makeEdge(hx_[a], hy_[a], hw_[a], hx_[b], hy_[b], hw_[b]);
-    const Edge eBC = makeEdge(hx_[b], hy_[b], hw_[b], hx_[c], hy_[c], hw_[c]);
-    const Edge eAC = makeEdge(hx_[a], hy_[a], hw_[a], hx_[c], hy_[c], hw_[c]);
+    const double *hx = points_.hx.data(), *hy = points_.hy.data(), *hw = points_.hw.data();
+    const Edge eAB = makeEdge(hx[a], hy[a], hw[a], hx[b], hy[b], hw[b]);
+    const Edge eBC = makeEdge(hx[b], hy[b], hw[b], hx[c], hy[c], hw[c]);
+    const Edge eAC = makeEdge(hx[a], hy[a], hw[a], hx[c], hy[c], hw[c]);
     const bool pointField = !mesh_.pointScalars.empty();
     const double sa = pointField ? mesh_.pointScalars[a] : 0, sb = pointField ? mesh_.pointScalars[b] : 0,
                  sc = pointField ? mesh_.pointScalars[c] : 0;
-    const double za = depth_[a], zb = depth_[b], zc = depth_[c];
+    const double za = points_.depth[a], zb = points_.depth[b], zc = points_.depth[c];
     auto side = [](double e, const Edge& edge) { return e > 0 || (e == 0 && edge.tiePositive); };
     for (int row = r0; row <= r1; ++row) {
         const double Y = view.rowY[row];

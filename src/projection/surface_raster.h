@@ -8,7 +8,6 @@
 // face of the mesh's tetrahedra, on the mesh's own points) has the bit-identical depth at which the segment of
 // the tetrahedron under it ends: no gap and no bleed where the volume meets the surface.
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 #include "projection/tet_projector.h"
@@ -83,19 +82,8 @@ private:
     std::size_t chunk_;
     std::vector<std::array<std::int32_t, 3>> sorted_;  // each triangle's vertex ids, ascending
     std::vector<Vec3> normals_;                        // unit, world space (zero for a degenerate triangle)
-    // The points in the camera frame (ProjectedVertices' quantities).
-    std::vector<double> hx_, hy_, hw_, depth_;
-    // Each point's pixel bounds as transformBlock's, together, since a triangle's box reads all four of three
-    // points (most triangles of a distant view cover no pixel centre: that test is the common path); a point
-    // behind the eye's plane spans everything (kAllBelow to kAllAbove), so that a triangle through that plane
-    // gets the whole image as its box.
-    struct PixelBounds {
-        std::int32_t colLo, colHi, rowLo, rowHi;
-    };
-    static constexpr std::int32_t kAllBelow = std::numeric_limits<std::int32_t>::min() / 2,
-                                  kAllAbove = std::numeric_limits<std::int32_t>::max() / 2;
-    std::vector<PixelBounds> bounds_;
-    std::vector<std::uint8_t> front_;
+    // The points in the camera frame, by the transform of the tetrahedra's vertices (transformPoints).
+    ProjectedVertices points_;
     std::vector<Hit> hits_;  // per pixel, the nearest triangle so far
     std::vector<std::vector<Candidate>> candidates_;  // per chunk of triangles, this frame's (collectChunk)
     SurfaceRows previous_;                            // the last frame's hits, to be cleared (beginFrame)

@@ -1,4 +1,4 @@
-// The projector's dispatch point: each instruction set's kernel (tet_kernel_*.cpp).
+// The projector's dispatch point: each instruction set's kernels (tet_kernel_*.cpp, point_transform_*.cpp).
 #include "projection/tet_projector.h"
 
 #include <cstddef>
@@ -12,7 +12,8 @@ namespace ugvr {
     namespace ns {                                                                                                     \
     void projectTets(TetProjector&, const CellBlock&, const ProjectedVertices&, const std::uint32_t*, std::size_t,   \
                      const ProjectionSetup&, SinkRef&);                                                                \
-    void transformBlock(const CellBlock&, const ProjectionSetup&, ProjectedVertices&);                                 \
+    void transformPoints(const double*, const double*, const double*, std::size_t, const ProjectionSetup&,            \
+                         const PointsInView&);                                                                         \
     }
 UGVR_DECLARE_PROJECT_TETS(scalar)
 #if UGVR_KERNELS_AVX2
@@ -37,18 +38,18 @@ ProjectTetsKernel projectTetsKernel(Isa isa) {
     throw std::logic_error(std::string("projector kernel for ") + isaName(isa) + " not compiled in");
 }
 
-TransformBlockKernel transformBlockKernel(Isa isa) {
+TransformPointsKernel transformPointsKernel(Isa isa) {
     switch (isa) {
-    case Isa::Scalar: return scalar::transformBlock;
+    case Isa::Scalar: return scalar::transformPoints;
 #if UGVR_KERNELS_AVX2
-    case Isa::Avx2: return avx2::transformBlock;
+    case Isa::Avx2: return avx2::transformPoints;
 #endif
 #if UGVR_KERNELS_AVX512
-    case Isa::Avx512: return avx512::transformBlock;
+    case Isa::Avx512: return avx512::transformPoints;
 #endif
     default: break;
     }
-    throw std::logic_error(std::string("block transform for ") + isaName(isa) + " not compiled in");
+    throw std::logic_error(std::string("point transform for ") + isaName(isa) + " not compiled in");
 }
 
 } // namespace ugvr

@@ -63,8 +63,28 @@ void setClipBox(ProjectionSetup& s, const View& view, const Bounds& box) {
         }
 }
 
-void transformBlock(const CellBlock& block, const ProjectionSetup& setup, ProjectedVertices& out) {
-    transformBlockKernel(activeIsa())(block, setup, out);
+void ProjectedVertices::resize(std::size_t n) {
+    for (auto* a : {&hx, &hy, &hw, &depth, &u, &v}) a->resize(n);
+    front.resize(n);
+    bounds.resize(n);
+}
+
+PointsInView ProjectedVertices::from(std::size_t first) {
+    return {hx.data() + first, hy.data() + first, hw.data() + first, depth.data() + first,
+            u.data() + first,  v.data() + first,  front.data() + first, bounds.data() + first};
+}
+
+void transformPoints(const double* x, const double* y, const double* z, std::size_t count,
+                     const ProjectionSetup& setup, const PointsInView& out) {
+    transformPointsKernel(activeIsa())(x, y, z, count, setup, out);
+}
+
+void transformBlock(const CellBlock& block, const ProjectionSetup& setup, ProjectedVertices& out,
+                    TransformPointsKernel kernel) {
+    const std::size_t n = block.vertexCount();
+    out.resize(n);
+    (kernel ? kernel : transformPointsKernel(activeIsa()))(block.x.data(), block.y.data(), block.z.data(), n, setup,
+                                                           out.from(0));
 }
 
 } // namespace ugvr

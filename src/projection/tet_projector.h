@@ -202,17 +202,35 @@ struct alignas(16) VertexPixelBounds {
     std::int32_t rowLo, negRowHi, colLo, negColHi;
 };
 
+// Where transformPoints writes a run of points in the camera frame, one array per quantity.
+struct PointsInView {
+    double *hx, *hy, *hw, *depth, *u, *v;
+    std::uint8_t* front;
+    VertexPixelBounds* bounds;
+};
+
 // A block's vertices in the camera frame of one view, structure-of-arrays (transformBlock).
 struct ProjectedVertices {
     std::vector<double> hx, hy, hw, depth, u, v;
-    std::vector<std::uint8_t> front;  // perspective: depth > zNear; parallel: depth > 0
-    // Per vertex in front: its pixel bounds (VertexPixelBounds).
+    std::vector<std::uint8_t> front;  // perspective: depth > zNear; parallel: every point
+    // Per vertex in front: its pixel bounds (VertexPixelBounds); of no use behind the near plane.
     std::vector<VertexPixelBounds> bounds;
+
+    void resize(std::size_t n);
+    [[nodiscard]] PointsInView from(std::size_t first);
 };
-void transformBlock(const CellBlock& block, const ProjectionSetup& setup, ProjectedVertices& out);
-// The same compiled for `isa` (transformBlock takes activeIsa()'s).
-using TransformBlockKernel = void (*)(const CellBlock& block, const ProjectionSetup& setup, ProjectedVertices& out);
-TransformBlockKernel transformBlockKernel(Isa isa);
+
+// Points (x, y, z)[0, count) into the camera frame of `setup`'s view and their pixel bounds, written to `out`.
+// Every instruction set gives the same bits (the loop is the compiler's vectorisation of one expression order).
+using TransformPointsKernel = void (*)(const double* x, const double* y, const double* z, std::size_t count,
+                                       const ProjectionSetup& setup, const PointsInView& out);
+TransformPointsKernel transformPointsKernel(Isa isa);
+// activeIsa()'s.
+void transformPoints(const double* x, const double* y, const double* z, std::size_t count,
+                     const ProjectionSetup& setup, const PointsInView& out);
+// A block's vertices, through `kernel` (activeIsa()'s unless given).
+void transformBlock(const CellBlock& block, const ProjectionSetup& setup, ProjectedVertices& out,
+                    TransformPointsKernel kernel = nullptr);
 
 class TetProjector;
 // One instruction set's projector kernel: projects the tetrahedra list[0, count) of a block whose vertices are
@@ -284,7 +302,7 @@ public:
     template <SegmentSink Sink>
     void projectBlock(const CellBlock& block, const ProjectionSetup& setup, Sink& sink,
                       const std::uint32_t* order = nullptr) {
-        transform_(block, setup, vertices_);
+        transformBlock(block, setup, vertices_, transform_);
         if (!order) {  // nearest tetrahedra first, so that along each ray segments arrive roughly in depth order
             // Listed first, then projected in one call: a call per leaf of 8 tetrahedra cost more than the list.
             frontToBackOrder(block, *setup.view, order_);
@@ -312,7 +330,7 @@ public:
     void setIsa(Isa isa) {
         isa_ = isa;
         kernel_ = projectTetsKernel(isa);
-        transform_ = transformBlockKernel(isa);
+        transform_ = transformPointsKernel(isa);
     }
     [[nodiscard]] Isa isa() const { return isa_; }
 
@@ -323,7 +341,7 @@ public:
 private:
     Isa isa_ = activeIsa();
     ProjectTetsKernel kernel_ = projectTetsKernel(isa_);
-    TransformBlockKernel transform_ = transformBlockKernel(isa_);
+    TransformPointsKernel transform_ = transformPointsKernel(isa_);
     ProjectedVertices vertices_;  // projectBlock's transform of the current block
     VisibilitySorter sorter_;
     std::vector<std::uint32_t> order_;

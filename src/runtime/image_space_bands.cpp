@@ -95,8 +95,7 @@ struct ImageSpaceBands::BandSink {
 
 ImageSpaceBands::ImageSpaceBands(const Partition& partition, const TransferFunction& tf, const RenderOptions& options)
     : RenderStrategy(partition, tf, withoutMergers(options)),
-      sortsDone_(std::make_unique<std::barrier<>>(options.projectors)),
-      surfacePointsDone_(std::make_unique<std::barrier<>>(options.projectors)) {
+      sortsDone_(std::make_unique<std::barrier<>>(options.projectors)) {
     surfacesInFrame_ = true;
     for (int i = 0; i < options_.projectors; ++i) {
         auto w = std::make_unique<Worker>();
@@ -118,6 +117,7 @@ void ImageSpaceBands::prepareFrame(const View& view) {
     if (acrossBlocks_) prepareOrderAcrossBlocks();
     surfaceRows_.assign(surfaceRaster() ? bandCount_ : 0, SurfaceRows{});
     nextSurfacePoints_.store(0);
+    surfacePointsDone_.store(0);
     nextSurfaceTriangles_.store(0);
     nextBand_.store(0);
 }
@@ -217,8 +217,9 @@ void ImageSpaceBands::workerFrame(int index) {
     me.stats.blocksOccluded = 0;
     const auto t0 = Clock::now();
     me.surfaceMs = 0;
-    prepareSurfaces(me);
+    transformSurfaces(me);
     prepareBlockOrders(me);
+    collectSurfaces(me);
     sortsDone_->arrive_and_wait();
     if (acrossBlocks_ && index == 0) orderAcrossBlocks();
     for (;;) {
@@ -233,19 +234,28 @@ void ImageSpaceBands::workerFrame(int index) {
     st.tetsHidden = me.projector.counters.tetsHidden;
 }
 
-// This worker's share of the surfaces' transform and binning (every worker passes pointsDone).
-void ImageSpaceBands::prepareSurfaces(Worker& me) {
+// This worker's share of the surfaces' point transform. The binning (collectSurfaces) waits for all of it, but
+// only after the block orders, by when the other workers' chunks are long done: no barrier between the two.
+void ImageSpaceBands::transformSurfaces(Worker& me) {
     SurfaceRaster* raster = surfaceRaster();
     if (!raster) return;
     const auto t0 = Clock::now();
-    for (std::size_t k; (k = nextSurfacePoints_.fetch_add(1, std::memory_order_relaxed)) < raster->pointChunks();)
+    for (std::size_t k; (k = nextSurfacePoints_.fetch_add(1, std::memory_order_relaxed)) < raster->pointChunks();) {
         raster->transformChunk(setup_, k);
+        surfacePointsDone_.fetch_add(1, std::memory_order_release);
+    }
     me.surfaceMs += msSince(t0);
-    surfacePointsDone_->arrive_and_wait();
-    const auto t1 = Clock::now();
+}
+
+// This worker's share of the surfaces' binning, once every point is transformed.
+void ImageSpaceBands::collectSurfaces(Worker& me) {
+    SurfaceRaster* raster = surfaceRaster();
+    if (!raster) return;
+    while (surfacePointsDone_.load(std::memory_order_acquire) < raster->pointChunks()) std::this_thread::yield();
+    const auto t0 = Clock::now();
     for (std::size_t k; (k = nextSurfaceTriangles_.fetch_add(1, std::memory_order_relaxed)) < raster->triangleChunks();)
         raster->collectChunk(setup_, k);
-    me.surfaceMs += msSince(t1);
+    me.surfaceMs += msSince(t0);
 }
 
 // Each visible block's order for this frame, once for all the bands it spans: its visibility order, or its

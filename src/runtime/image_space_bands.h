@@ -52,7 +52,8 @@ private:
 
     // The workers' frames.
     void workerFrame(int index);
-    void prepareSurfaces(Worker& me);
+    void transformSurfaces(Worker& me);
+    void collectSurfaces(Worker& me);
     void prepareBlockOrders(Worker& me);
     void boundTetRows(int block);
     void orderAcrossBlocks();
@@ -85,10 +86,10 @@ private:
     std::atomic<std::size_t> nextSort_{0};
     std::unique_ptr<std::barrier<>> sortsDone_;
     // The surfaces (SurfaceRaster's phases): their points transformed and their triangles binned in chunks by
-    // whichever thread takes each before sortsDone (the points all before pointsDone), then each band's rows
-    // rasterised by the thread that projects the band, before its tetrahedra.
-    std::atomic<std::size_t> nextSurfacePoints_{0}, nextSurfaceTriangles_{0};
-    std::unique_ptr<std::barrier<>> surfacePointsDone_;
+    // whichever thread takes each before sortsDone (every point chunk finished before any binning), then each
+    // band's rows rasterised by the thread that projects the band, before its tetrahedra. Counted here: the point
+    // chunks taken and finished, the triangle chunks taken.
+    std::atomic<std::size_t> nextSurfacePoints_{0}, surfacePointsDone_{0}, nextSurfaceTriangles_{0};
 
     // The visibility order across blocks (CrossBlockOrder): each visible block prepared (and its vertices
     // transformed, shared by every band) by whichever thread takes it before sortsDone; then the first worker

@@ -3,7 +3,9 @@
 // vanish in the rounding to float; this catches wrong lanes, faces, masks and tie rules.)
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -152,6 +154,56 @@ TEST(VisibilityKernels, EyeSidesGiveTheScalarKernelsBits) {
                 }
             }
             EXPECT_GT(mixed, 0) << "every face seen from one side: the test tests nothing";
+        }
+    }
+}
+
+// The point transform (the blocks' vertices and the walls' points): every kernel gives the scalar one's bits, for
+// points in front of the eye, behind it and at the eye itself (a projection of 0 / 0), perspective and parallel, on runs of every length
+// (the vector loops' remainders).
+TEST(PointTransformKernels, GiveTheScalarKernelsBits) {
+    std::vector<double> x, y, z;
+    for (int i = 0; i < 203; ++i) {
+        x.push_back(std::sin(0.37 * i) * 3.0);
+        y.push_back(std::cos(0.91 * i) * 2.0);
+        z.push_back(0.01 * (i % 17) - 0.05);
+    }
+    const View onPoints = makeView(lookAt({0.1, -0.2, 0.3}, {1, 0.3, 0.2}, {0, 0, 1}, 60), 64, 48);
+    for (const View& view : {onPoints, makeView(lookAt({3.1, -2.2, 4.3}, {0.05, 0.1, 0}, {0, 0, 1}, 40), 64, 48),
+                             makeView(lookAt({0.5, 0.5, 5}, {0.5, 0.5, 0}, {0, 1, 0}, 30, 1.0), 32, 32)}) {
+        const ProjectionSetup setup = makeProjectionSetup(view, 10.0);
+        std::vector<double> px = x, py = y, pz = z;
+        px.push_back(view.eye.x), py.push_back(view.eye.y), pz.push_back(view.eye.z);
+        for (const std::size_t count : {px.size(), std::size_t{1}, std::size_t{7}, std::size_t{13}}) {
+            ProjectedVertices scalar, other;
+            scalar.resize(count);
+            transformPointsKernel(Isa::Scalar)(px.data(), py.data(), pz.data(), count, setup, scalar.from(0));
+            int front = 0;
+            for (std::size_t i = 0; i < count; ++i) front += scalar.front[i];
+            if (count == px.size() && !view.parallel) {
+                EXPECT_GT(front, 0);
+                EXPECT_LT(front, static_cast<int>(count)) << "every point in front: the test tests nothing";
+                EXPECT_EQ(scalar.front.back(), 0) << "the eye itself is not in front of the near plane";
+            }
+            for (const Isa isa : supportedIsas()) {
+                other.resize(count);
+                transformPointsKernel(isa)(px.data(), py.data(), pz.data(), count, setup, other.from(0));
+                EXPECT_EQ(other.front, scalar.front) << isaName(isa);
+                for (std::size_t i = 0; i < count; ++i) {
+                    EXPECT_EQ(std::bit_cast<std::uint64_t>(other.hx[i]), std::bit_cast<std::uint64_t>(scalar.hx[i]));
+                    EXPECT_EQ(std::bit_cast<std::uint64_t>(other.hy[i]), std::bit_cast<std::uint64_t>(scalar.hy[i]));
+                    EXPECT_EQ(std::bit_cast<std::uint64_t>(other.hw[i]), std::bit_cast<std::uint64_t>(scalar.hw[i]));
+                    EXPECT_EQ(std::bit_cast<std::uint64_t>(other.depth[i]),
+                              std::bit_cast<std::uint64_t>(scalar.depth[i]));
+                    if (!scalar.front[i]) continue;  // the projection and bounds matter only in front
+                    EXPECT_EQ(std::bit_cast<std::uint64_t>(other.u[i]), std::bit_cast<std::uint64_t>(scalar.u[i]));
+                    EXPECT_EQ(std::bit_cast<std::uint64_t>(other.v[i]), std::bit_cast<std::uint64_t>(scalar.v[i]));
+                    const VertexPixelBounds &a = other.bounds[i], &b = scalar.bounds[i];
+                    EXPECT_TRUE(a.rowLo == b.rowLo && a.negRowHi == b.negRowHi && a.colLo == b.colLo &&
+                                a.negColHi == b.negColHi)
+                        << isaName(isa) << " point " << i;
+                }
+            }
         }
     }
 }
