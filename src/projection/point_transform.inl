@@ -65,8 +65,10 @@ template <bool Parallel>
             const double pu = (cx * inv) * uScale + uOffset, pv = (cy * inv) * vScale + vOffset;
             u[i] = pu;
             v[i] = pv;
-            // Behind the near plane the projection is meaningless (possibly not a number): bounds of the origin.
-            bounds[i] = pixelBounds(inFront ? pu : 0.0, inFront ? pv : 0.0, maxCol, maxRow);
+            // Behind the near plane the projection is meaningless (possibly not a number): the bounds of the whole
+            // plane, computed from a stand-in.
+            const VertexPixelBounds b = pixelBounds(inFront ? pu : 0.0, inFront ? pv : 0.0, maxCol, maxRow);
+            bounds[i] = inFront ? b : kBoundsOfAll;
         }
     }
 }

@@ -65,21 +65,18 @@ void SurfaceRaster::collectChunk(const ProjectionSetup& setup, std::size_t k) {
     const double* depth = points_.depth.data();
     for (std::size_t t = k * chunk_; t < end; ++t) {
         // Pixel bounds: the projected vertices' box (most triangles of a distant view cover no pixel centre: the
-        // common path), the whole image for a triangle through the eye's plane (the edge tests decide).
-        // The rows first, and out where they hold no pixel centre (boxOfVertices' order).
+        // common path), the whole image for a triangle through the eye's plane (a point behind it has the bounds
+        // of everything; the edge tests decide). The rows first, and out where they hold no pixel centre
+        // (boxOfVertices' order).
         const auto& id = sorted_[t];
-        const int inFront = front[id[0]] + front[id[1]] + front[id[2]];
-        if (inFront == 0) continue;  // wholly behind the eye
-        Candidate c{static_cast<std::int32_t>(t), 0, view.width - 1, 0, view.height - 1};
-        if (inFront == 3) {
-            const VertexPixelBounds &a = bounds[id[0]], &b = bounds[id[1]], &d = bounds[id[2]];
-            c.r0 = std::max(0, std::min(std::min(a.rowLo, b.rowLo), d.rowLo));
-            c.r1 = std::min(view.height - 1, -std::min(std::min(a.negRowHi, b.negRowHi), d.negRowHi));
-            if (c.r0 > c.r1) continue;
-            c.c0 = std::max(0, std::min(std::min(a.colLo, b.colLo), d.colLo));
-            c.c1 = std::min(view.width - 1, -std::min(std::min(a.negColHi, b.negColHi), d.negColHi));
-            if (c.c0 > c.c1) continue;
-        }
+        const VertexPixelBounds &a = bounds[id[0]], &b = bounds[id[1]], &d = bounds[id[2]];
+        const std::int32_t r0 = std::max(0, std::min(std::min(a.rowLo, b.rowLo), d.rowLo));
+        const std::int32_t r1 = std::min(view.height - 1, -std::min(std::min(a.negRowHi, b.negRowHi), d.negRowHi));
+        if (r0 > r1) continue;
+        const Candidate c{static_cast<std::int32_t>(t), std::max(0, std::min(std::min(a.colLo, b.colLo), d.colLo)),
+                          std::min(view.width - 1, -std::min(std::min(a.negColHi, b.negColHi), d.negColHi)), r0, r1};
+        if (c.c0 > c.c1) continue;
+        if (front[id[0]] + front[id[1]] + front[id[2]] == 0) continue;  // wholly behind the eye
         if (view.parallel && std::max({depth[id[0]], depth[id[1]], depth[id[2]]}) <= 0) continue;
         list.push_back(c);
     }

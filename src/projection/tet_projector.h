@@ -201,6 +201,10 @@ private:
 struct alignas(16) VertexPixelBounds {
     std::int32_t rowLo, negRowHi, colLo, negColHi;
 };
+// A point behind the near plane: bounds of the whole plane (far beyond any image, and far from overflowing), so
+// that the box of a triangle or tetrahedron with such a point is the whole image.
+inline constexpr std::int32_t kBelowAll = -(1 << 30);
+inline constexpr VertexPixelBounds kBoundsOfAll{kBelowAll, kBelowAll, kBelowAll, kBelowAll};
 
 // Where transformPoints writes a run of points in the camera frame, one array per quantity.
 struct PointsInView {
@@ -213,7 +217,7 @@ struct PointsInView {
 struct ProjectedVertices {
     std::vector<double> hx, hy, hw, depth, u, v;
     std::vector<std::uint8_t> front;  // perspective: depth > zNear; parallel: every point
-    // Per vertex in front: its pixel bounds (VertexPixelBounds); of no use behind the near plane.
+    // Per vertex: its pixel bounds (VertexPixelBounds); behind the near plane kBoundsOfAll.
     std::vector<VertexPixelBounds> bounds;
 
     void resize(std::size_t n);
