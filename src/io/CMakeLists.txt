@@ -6,6 +6,7 @@ target_sources(ugvr_core PRIVATE
   cgns_detect.cpp
   cgns_element_types.cpp
   cgns_file.cpp
+  cgns_node_tree.cpp
   cgns_reader.cpp
   declared_counts.cpp
   exodus_file.cpp

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "io/cgns_node_tree.h"
 #include "io/io_common.h"
 #include "ugvr/error.h"
 
@@ -46,6 +47,7 @@ CgnsFile::CgnsFile(const std::string& path) : path_(path) {
     size_ = std::filesystem::file_size(path, ec);
     if (ec) throw errorInFile(path, "cannot read the file's size: " + ec.message());
     if (size_ == 0) throw errorInFile(path, "the file is empty");
+    checkCgnsNodeTree(path, size_);
     caughtWarnings().clear();
     cg_error_handler(catchMessage);
     if (cg_open(path.c_str(), CG_MODE_READ, &fn_) != CG_OK) {

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cgns_writer.h"
@@ -139,6 +140,21 @@ TEST(CgnsCli, BrokenFilesEndWithStatusOneAndNoOutput) {
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_NE(r.err.find(cut + ": "), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(png));
+}
+
+// Files whose node tree declares more than they hold (fuzz_cgns's finds): the CGNS library would exit the
+// process inside cg_open (status 1, no message) or allocate gigabytes; ugvr names the file and the node.
+TEST(CgnsCli, ImpossibleNodeCountsEndWithStatusOneAndTheNode) {
+    const ugvr::test::TempDir dir;
+    const fs::path corpus = ugvr::test::testsSourceDir().parent_path() / "fuzz" / "corpus" / "cgns";
+    for (const auto& [file, node] : {std::pair<std::string, std::string>{"oom-zone-children-2pow29.cgns", ": node /Base/Zone1: 536,870,912 children declared"},
+                                     {"oom-zonetype-dimension-2pow31.cgns", ": node /Base/Zone1/ZoneType: data of 2147483647 values"}}) {
+        const std::string in = (corpus / file).string(), png = (dir / "out.png").string();
+        const Ran r = ugvr(render(in, png), dir);
+        EXPECT_EQ(r.status, 1) << r.err;
+        EXPECT_NE(r.err.find("ugvr: error: " + in + node), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(png));
+    }
 }
 
 } // namespace

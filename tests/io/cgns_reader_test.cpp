@@ -3,9 +3,14 @@
 // refusals and hostile files.
 #include <gtest/gtest.h>
 
+#include <cgns_io.h>
 #include <cgnslib.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +20,7 @@
 #include <vector>
 
 #include "cgns_writer.h"
+#include "io/cgns_node_tree.h"
 #include "mesh_fixtures.h"
 #include "test_support.h"
 #include "ugvr/error.h"
@@ -375,6 +381,133 @@ TEST(Cgns, ZonesKeepTheArraysTheyShare) {
     EXPECT_EQ(g.pointData[0].values[3], 2.0);
     EXPECT_EQ(g.pointData[1].name, "Density");
     EXPECT_TRUE(hasWarning(g, "point data not in every zone, not read: 'OnlyHere'"));
+}
+
+// Under a sanitizer the address space holds the shadow memory: the cap below cannot be set there.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kAddressSpaceCanBeCapped = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+constexpr bool kAddressSpaceCanBeCapped = false;
+#else
+constexpr bool kAddressSpaceCanBeCapped = true;
+#endif
+#else
+constexpr bool kAddressSpaceCanBeCapped = true;
+#endif
+
+// The InputError of reading `path` in a child process whose address space may grow by 512 MiB at most, or
+// what went wrong instead ("exited with 1, no message": the CGNS library exits when an allocation fails).
+std::string inputErrorWithCappedMemory(const std::string& path) {
+    int pipeFds[2] = {};
+    if (::pipe(pipeFds) != 0) return "(no pipe)";
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        ::close(pipeFds[0]);
+        const long pages = [] {
+            long size = 0;
+            std::ifstream("/proc/self/statm") >> size;
+            return size;
+        }();
+        const rlim_t cap = static_cast<rlim_t>(pages) * static_cast<rlim_t>(::sysconf(_SC_PAGESIZE)) + (rlim_t{512} << 20);
+        const rlimit limit{cap, cap};
+        if (kAddressSpaceCanBeCapped && ::setrlimit(RLIMIT_AS, &limit) != 0) ::_exit(3);
+        const std::string e = inputErrorOf([&] { (void)readGrid(path); });
+        const bool written = ::write(pipeFds[1], e.data(), e.size()) == static_cast<ssize_t>(e.size());
+        ::_exit(written ? 0 : 4);
+    }
+    ::close(pipeFds[1]);
+    std::string message;
+    char buffer[4096];
+    for (ssize_t n = 0; (n = ::read(pipeFds[0], buffer, sizeof buffer)) > 0;) message.append(buffer, static_cast<std::size_t>(n));
+    ::close(pipeFds[0]);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        return "exited with " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ", message '" + message + "'";
+    }
+    return message;
+}
+
+// An ADF file whose zone declares 2^29 children (its header's "00000005" made "20000000", as fuzz_cgns found):
+// the CGNS library would allocate 4 GiB for their ids inside cg_open (and exit the process when that fails).
+// It is refused, naming the node, before the library opens it: quickly, within a capped address space.
+TEST(Cgns, ImpossibleChildCountIsRefusedBeforeTheLibraryAllocatesForIt) {
+    const std::string path = (testsSourceDir().parent_path() / "fuzz" / "corpus" / "cgns" / "oom-zone-children-2pow29.cgns").string();
+    const auto start = std::chrono::steady_clock::now();
+    const std::string e = inputErrorWithCappedMemory(path);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_NE(e.find(path + ": node /Base/Zone1: 536,870,912 children declared, more than a file of 16,384 bytes holds"),
+              std::string::npos) << e;
+    EXPECT_LT(seconds, 5.0);
+}
+
+// The same for a node's data: the library reads ZoneType whole when it opens the file, allocating first for
+// its declared size (here 2^31 - 1 characters; it exits the process when that fails). In ADF a damaged header
+// (fuzz/corpus/cgns/oom-zonetype-dimension-2pow31.cgns); in HDF5 a valid file whose dataset was given those
+// dimensions and never written (HDF5 allocates its storage when it is written).
+TEST(Cgns, ImpossibleDataSizeIsRefusedBeforeTheLibraryAllocatesForIt) {
+    const std::string adf = (testsSourceDir().parent_path() / "fuzz" / "corpus" / "cgns" / "oom-zonetype-dimension-2pow31.cgns").string();
+    std::string e = inputErrorWithCappedMemory(adf);
+    EXPECT_NE(e.find(adf + ": node /Base/Zone1/ZoneType: data of 2147483647 values of type C1 declared, more than a file of 16,384 bytes holds"),
+              std::string::npos) << e;
+
+    const TempDir dir;
+    const std::string hdf5 = (dir / "zonetype.cgns").string();
+    CgnsWriteOptions o;
+    o.mixed = true;
+    writeCgns(readGrid(mixedVtu()), hdf5, o);
+    int fn = 0, cgio = 0;
+    double root = 0, id = 0;
+    ASSERT_EQ(cg_open(hdf5.c_str(), CG_MODE_MODIFY, &fn), CG_OK) << cg_get_error();
+    ASSERT_EQ(cg_get_cgio(fn, &cgio), CG_OK);
+    ASSERT_EQ(cg_root_id(fn, &root), CG_OK);
+    ASSERT_EQ(cgio_get_node_id(cgio, root, "/Base/Zone1/ZoneType", &id), CGIO_ERR_NONE);
+    const cgsize_t characters = 2147483647;
+    ASSERT_EQ(cgio_set_dimensions(cgio, id, "C1", 1, &characters), CGIO_ERR_NONE);
+    ASSERT_EQ(cg_close(fn), CG_OK);
+    e = inputErrorWithCappedMemory(hdf5);
+    EXPECT_NE(e.find(hdf5 + ": node /Base/Zone1/ZoneType: data of 2147483647 values of type C1 declared, more than a file of "),
+              std::string::npos) << e;
+    EXPECT_NE(e.find(" bytes holds even compressed (1032:1)"), std::string::npos) << e;
+}
+
+// A node whose data type field holds more than its 2 characters (the libraries copy the whole 32-character
+// field; found by fuzz_cgns in the walk's first version, which gave it 3 bytes): an error, not an overrun.
+TEST(Cgns, LongDataTypeFieldIsRead) {
+    const std::string path = (testsSourceDir().parent_path() / "fuzz" / "corpus" / "cgns" / "crash-data-type-longer-than-2.cgns").string();
+    EXPECT_NE(inputErrorOf([&] { (void)readGrid(path); }).find(path + ": "), std::string::npos);
+}
+
+// A node tree deeper than any the library addresses is refused by its depth (as a cycle would be); the
+// budget of nodes is the file's size over 64 bytes, at least 65,536.
+TEST(Cgns, NodeTreeDepthAndBudget) {
+    const TempDir dir;
+    const std::string path = (dir / "deep.cgns").string();
+    for (const int type : {CG_FILE_HDF5, CG_FILE_ADF}) {
+        SCOPED_TRACE(type);
+        int fn = 0, B = 0;
+        ASSERT_EQ(cg_set_file_type(type), CG_OK);
+        ASSERT_EQ(cg_open(path.c_str(), CG_MODE_WRITE, &fn), CG_OK) << cg_get_error();
+        ASSERT_EQ(cg_base_write(fn, "Base", 3, 3, &B), CG_OK);
+        int cgio = 0;
+        double parent = 0;
+        ASSERT_EQ(cg_get_cgio(fn, &cgio), CG_OK);
+        ASSERT_EQ(cg_root_id(fn, &parent), CG_OK);
+        for (int level = 0; level < 70; ++level) {
+            double child = 0;
+            char name[16];
+            std::snprintf(name, sizeof name, "L%d", level);
+            ASSERT_EQ(cgio_create_node(cgio, parent, name, &child), CGIO_ERR_NONE);
+            parent = child;
+        }
+        ASSERT_EQ(cg_close(fn), CG_OK);
+        const std::string e = inputErrorOf([&] { (void)readGrid(path); });
+        EXPECT_NE(e.find(path + ": node /L0/L1/"), std::string::npos) << e;
+        EXPECT_NE(e.find("/L63: the node tree is deeper than 64 levels"), std::string::npos) << e;
+    }
+    EXPECT_EQ(io::cgnsNodeBudget(1000), 65536u);
+    EXPECT_EQ(io::cgnsNodeBudget(std::uint64_t{64} << 20), 1u << 20);
 }
 
 // A small file of each kind, cut at every length and with bytes flipped: an InputError or a consistent grid,
