@@ -46,7 +46,8 @@ std::string printableName(const char* name) {
 // The file opened for the walk, with every node id it still holds (HDF5 ids are open objects).
 class NodeWalk {
 public:
-    NodeWalk(const std::string& path, std::uint64_t fileBytes) : path_(path), fileBytes_(fileBytes), budget_(cgnsNodeBudget(fileBytes)), dataBytes_(fileBytes) {
+    NodeWalk(const std::string& path, std::uint64_t fileBytes)
+        : path_(path), fileBytes_(fileBytes), budget_(cgnsNodeBudget(fileBytes)), dataBytes_(fileBytes) {
         if (cgio_open_file(path.c_str(), CGIO_MODE_READ, CGIO_FILE_NONE, &cgio_) != CGIO_ERR_NONE) cgio_ = -1;
     }
     NodeWalk(const NodeWalk&) = delete;
@@ -61,13 +62,20 @@ public:
         double root = 0;
         if (cgio_ < 0 || cgio_get_root_id(cgio_, &root) != CGIO_ERR_NONE) return;  // cg_open says why
         int type = CGIO_FILE_NONE;
-        if (cgio_get_file_type(cgio_, &type) == CGIO_ERR_NONE && type == CGIO_FILE_HDF5) dataBytes_ = checkedMul(fileBytes_, kMaxInflation).value_or(UINT64_MAX);
+        if (cgio_get_file_type(cgio_, &type) == CGIO_ERR_NONE && type == CGIO_FILE_HDF5) {
+            dataBytes_ = checkedMul(fileBytes_, kMaxInflation).value_or(UINT64_MAX);
+        }
         pending_.push_back({root, "", 0});
         visited_ = 1;
         while (!pending_.empty()) {
             PendingNode n = std::move(pending_.back());
             pending_.pop_back();
-            visit(n);
+            try {
+                visit(n);
+            } catch (...) {
+                if (n.id != root) cgio_release_id(cgio_, n.id);
+                throw;
+            }
             if (n.id != root) cgio_release_id(cgio_, n.id);
         }
     }
