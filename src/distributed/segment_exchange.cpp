@@ -15,6 +15,14 @@
 // Termination (per frame): when a rank's projectors are done and every buffer is posted for sending, it tells
 // every other rank how many buffers it sent it ("done" message, a count). A rank's exchange is over when it
 // has every rank's count, has received that many buffers from each, and its own sends have completed.
+//
+// Determinism: float compositing groups differently in different orders, so each owner merges in one fixed
+// order whatever the order of arrival: by the senders' jobs (a job is one block of the sender's front-to-back
+// queue), within a job by source rank, within that in the order the job filled the buffers. Projectors hand in
+// their partly filled buffers at the end of each job; the communicating thread sends each rank's buffers in job
+// order (a buffer carries its job in a trailing record), receives each source into its own posted buffers (so
+// messages from one source are taken in the order sent and the next due is always the oldest), and queues own
+// and received buffers to the mergers in the merge order; the mergers merge their queues first in, first out.
 #include "distributed/segment_exchange.h"
 
 #include "projection/surface_raster.h"
@@ -27,6 +35,7 @@
 #include <deque>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "distributed/mpi_comm.h"
@@ -58,6 +67,17 @@ struct WorkItem {
 // A bounded FIFO to one merger.
 using WorkQueue = BoundedQueue<WorkItem>;
 
+// From a projector to the communicating thread: a buffer for a destination (another rank, or ranks + a merger
+// of this rank), or, with no buffer, the end of a job (every buffer of the job has been handed in before it).
+struct OutboxEntry {
+    int dest = 0;
+    SegmentBuffer* buffer = nullptr;
+    std::uint32_t job = 0;
+};
+
+// A buffer leaves with one record after its segments that names the job that filled it.
+RaySegment jobRecord(std::uint32_t job) { return RaySegment{job, 0, 0, 0, 0}; }
+
 } // namespace
 
 struct SegmentExchange::Impl {
@@ -68,21 +88,34 @@ struct SegmentExchange::Impl {
         double mergeMs = 0, compositeMs = 0;
     };
 
-    // A posted receive buffer. Only the communicating thread touches `posted`, `queuedTo` and `request`;
-    // `pending` is how many mergers have yet to read the buffer.
+    // A posted receive buffer, one of those of its source rank. Only the communicating thread touches it, but
+    // for `pending`: how many mergers have yet to read it.
     struct ReceiveSlot {
         std::unique_ptr<RaySegment[]> data;
-        std::uint32_t count = 0;
+        int source = 0;
+        std::uint32_t count = 0, job = 0;
         std::atomic<int> pending{0};
         bool posted = false;
-        bool inUse = false;  // received, being merged
-        int queuedTo = 0;    // mergers it has been queued to so far
+        bool arrived = false;  // received, not yet queued to the mergers
+        bool inUse = false;    // queued to the mergers, being read
     };
+
+    // Where the merge order stands: every buffer of the jobs before `job`, and of `job` from the sources before
+    // `source`, has been queued. `item` is being queued to mergers [nextMerger, endMerger).
+    struct MergePosition {
+        std::uint32_t job = 0;
+        int source = 0;
+        bool finished = false;  // every source has no more
+        WorkItem item;
+        int nextMerger = 0, endMerger = 0;
+    };
+    enum class Due { Buffer, SourceDone, Wait };
 
     // Routes a projector's segments into one buffer per destination: another rank, or a merger of this rank.
     // Its open buffers: [0, ranks) for the ranks (its own entry unused), then this rank's mergers.
     struct Sink : NoOcclusion, OpenBuffers {
         Impl* impl = nullptr;
+        std::uint32_t job = 0;  // the job being projected
 
         // A projector's segment (through StagedSink).
         void take(int row, int col, const RaySegment& s) {
@@ -101,6 +134,16 @@ struct SegmentExchange::Impl {
                 x.submit(dest, b, *this);
                 b = nullptr;
             }
+        }
+        // The end of a job: its partly filled buffers handed in, then the job's end.
+        void endJob() {
+            for (std::size_t d = 0; d < current.size(); ++d)
+                if (SegmentBuffer*& b = current[d]; b && b->count > 0) {
+                    SegmentBuffer* partial = b;
+                    b = nullptr;
+                    impl->submit(static_cast<int>(d), partial, *this);
+                }
+            impl->handIn(OutboxEntry{0, nullptr, job});
         }
         void flush() {
             routing::flush(*impl->pool, *this, [&](int d, SegmentBuffer* b) { impl->submit(d, b, *this); });
@@ -124,11 +167,12 @@ struct SegmentExchange::Impl {
     std::uint32_t tileMask = 0;
     BlockCulling culling;
 
-    std::unique_ptr<SegmentPool> pool;
+    std::unique_ptr<SegmentPool> pool;  // buffers of bufferSize segments and room for the job record
+    std::size_t poolReserve = 0;        // the pool's last buffers, for the earliest open job
     std::vector<std::unique_ptr<MergerState>> mergers;
     std::vector<std::unique_ptr<ProjectorThread>> projectorState;
-    std::unique_ptr<ReceiveSlot[]> slots;
-    int slotCount = 0;
+    std::unique_ptr<ReceiveSlot[]> slots;  // slotsPerSource for each other rank
+    int slotCount = 0, slotsPerSource = 0;
     std::vector<MPI_Request> slotRequests;
     std::vector<std::thread> threads;
 
@@ -136,9 +180,11 @@ struct SegmentExchange::Impl {
     std::mutex outboxMutex;
     std::condition_variable outboxSignal;
     bool signalled = false;
-    std::deque<std::pair<int, SegmentBuffer*>> outbox;
+    std::deque<OutboxEntry> outbox;
     int projectorsDone = 0;
     Clock::time_point projectionEnd;
+    std::atomic<std::uint32_t> firstOpenJob{0};  // as the communicating thread last saw it
+    std::atomic<bool> waitingForRoom{false};     // the communicating thread found a merger's queue full
 
     FrameGate frameGate;  // frame hand-off between the communicating thread and the workers
 
@@ -155,11 +201,19 @@ struct SegmentExchange::Impl {
     std::uint64_t frameNumber = 0;
 
     // The communicating thread's per-frame bookkeeping.
+    double mpiMs = 0;  // in MPI calls
     std::vector<MPI_Request> sendRequests, doneSendRequests, doneRecvRequests;
     std::vector<SegmentBuffer*> sendBuffers;
-    std::vector<std::int64_t> sentTo, receivedFrom, doneIn, doneOut;
+    std::vector<std::int64_t> sentTo, receivedFrom, doneIn, announced, doneOut;  // announced: -1 until known
     std::vector<int> indices;
     std::vector<MPI_Status> statuses;
+    std::vector<OutboxEntry> batch;
+    std::vector<char> jobEnded;                      // this rank's jobs whose buffers have all been handed in
+    std::uint32_t firstOpen = 0;                     // this rank's earliest job not ended
+    std::vector<std::deque<SegmentBuffer*>> toSend;  // per rank, in job order
+    std::deque<OutboxEntry> toMerge;                 // this rank's own buffers, in job order
+    std::vector<std::deque<int>> postedFrom;         // per source rank: its slots in the order posted
+    MergePosition order;
 
     // Within a rank, tile slot s (the s-th tile the rank owns) belongs to merger s mod mergers.
     [[nodiscard]] int mergerOf(std::uint32_t local) const {
@@ -180,26 +234,12 @@ struct SegmentExchange::Impl {
         while ((1 << shift) < options.pipeline.tileSize) ++shift;
         tileBits = 2 * shift;
         tileMask = (1u << tileBits) - 1;
-
-        // The pool as the threaded pipeline sizes it, counting every destination (other ranks and own mergers).
-        RenderOptions sizing = options;
-        sizing.projectors = projectorCount;
-        sizing.pipeline.mergers = ranks - 1 + mergerCount;
-        const std::size_t poolBytes =
-            options.pipeline.poolMB > 0 ? static_cast<std::size_t>(options.pipeline.poolMB * 1024 * 1024) : defaultPoolBytes(sizing);
-        const std::size_t bufferBytes = bufferSize * sizeof(RaySegment);
-        pool = std::make_unique<SegmentPool>(bufferSize, std::max<std::size_t>(2, poolBytes / bufferBytes), options.pipeline.usePool);
+        makeBuffers(receiveBuffers);
         for (int m = 0; m < mergerCount; ++m) {
             auto s = std::make_unique<MergerState>();
             s->queue = std::make_unique<WorkQueue>(static_cast<std::size_t>(options.pipeline.mergerQueueSize));
             mergers.push_back(std::move(s));
         }
-        if (ranks > 1) slotCount = receiveBuffers > 0 ? receiveBuffers : std::clamp(2 * (ranks - 1), 4, 32);
-        slots = std::make_unique<ReceiveSlot[]>(static_cast<std::size_t>(slotCount));
-        for (int i = 0; i < slotCount; ++i) slots[i].data = std::make_unique<RaySegment[]>(bufferSize);
-        slotRequests.assign(static_cast<std::size_t>(slotCount), MPI_REQUEST_NULL);
-        indices.resize(static_cast<std::size_t>(std::max({slotCount, ranks, 1})));
-        statuses.resize(indices.size());
         for (int i = 0; i < projectorCount; ++i) {
             auto s = std::make_unique<ProjectorThread>();
             s->sink.impl = this;
@@ -213,6 +253,32 @@ struct SegmentExchange::Impl {
             stopThreads();
             throw;
         }
+    }
+
+    // The segment pool and the receive buffers: `receiveBuffers` per other rank (0: 2, and at least 4 in all).
+    void makeBuffers(int receiveBuffers) {
+        // The pool as the threaded pipeline sizes it, counting every destination (other ranks and own mergers).
+        RenderOptions sizing = options;
+        sizing.projectors = projectorCount;
+        sizing.pipeline.mergers = ranks - 1 + mergerCount;
+        const std::size_t poolBytes =
+            options.pipeline.poolMB > 0 ? static_cast<std::size_t>(options.pipeline.poolMB * 1024 * 1024) : defaultPoolBytes(sizing);
+        const std::size_t bufferBytes = bufferSize * sizeof(RaySegment);
+        pool = std::make_unique<SegmentPool>(bufferSize + 1, std::max<std::size_t>(2, poolBytes / bufferBytes), options.pipeline.usePool);
+        poolReserve = static_cast<std::size_t>(ranks - 1 + mergerCount);
+        if (ranks > 1) slotsPerSource = receiveBuffers > 0 ? receiveBuffers : std::max(2, (4 + ranks - 2) / (ranks - 1));
+        slotCount = slotsPerSource * (ranks - 1);
+        slots = std::make_unique<ReceiveSlot[]>(static_cast<std::size_t>(slotCount));
+        for (int i = 0; i < slotCount; ++i) {
+            const int other = i / slotsPerSource;
+            slots[i].source = other < me ? other : other + 1;
+            slots[i].data = std::make_unique<RaySegment[]>(bufferSize + 1);
+        }
+        slotRequests.assign(static_cast<std::size_t>(slotCount), MPI_REQUEST_NULL);
+        indices.resize(static_cast<std::size_t>(std::max({slotCount, ranks, 1})));
+        statuses.resize(indices.size());
+        toSend.resize(static_cast<std::size_t>(ranks));
+        postedFrom.resize(static_cast<std::size_t>(ranks));
     }
 
     ~Impl() { stopThreads(); }
@@ -248,6 +314,7 @@ struct SegmentExchange::Impl {
     }
 
     void done(const WorkItem& w) {
+        if (waitingForRoom.exchange(false, std::memory_order_acq_rel)) signalComm();
         if (w.slot < 0)
             pool->release(w.buffer);
         else if (slots[w.slot].pending.fetch_sub(1, std::memory_order_acq_rel) == 1)
@@ -261,22 +328,28 @@ struct SegmentExchange::Impl {
     }
 
     SegmentBuffer* acquireBuffer(Sink& sink) {
+        // Buffers of later jobs wait for the earliest open job's, so the pool's last buffers are kept for it
+        // (one projector always works on the earliest).
+        const auto keep = [&] {
+            return projectorCount == 1 || sink.job <= firstOpenJob.load(std::memory_order_relaxed) ? std::size_t{0} : poolReserve;
+        };
         return routing::acquire(
-            *pool, sink, [&](int d, SegmentBuffer* b) { submit(d, b, sink); }, [this](int round) { return helpMerge(round); });
+            *pool, sink, [&](int d, SegmentBuffer* b) { submit(d, b, sink); }, [this](int round) { return helpMerge(round); }, keep);
     }
 
-    void submit(int dest, SegmentBuffer* b, Sink& sink) {
-        if (dest < ranks) {
-            {
-                std::lock_guard lock(outboxMutex);
-                outbox.emplace_back(dest, b);
-                signalled = true;
-            }
-            outboxSignal.notify_one();
-            return;
+    // Every buffer, for another rank or for a merger of this rank, goes to the communicating thread, which sends
+    // or queues it in the merge order.
+    void submit(int dest, SegmentBuffer* b, const Sink& sink) {
+        b->job = sink.job;
+        handIn(OutboxEntry{dest, b, sink.job});
+    }
+    void handIn(const OutboxEntry& entry) {
+        {
+            std::lock_guard lock(outboxMutex);
+            outbox.push_back(entry);
+            signalled = true;
         }
-        const int m = dest - ranks;
-        routing::push(*mergers[m]->queue, WorkItem{b, -1}, sink, [&] { return helpMerge(m); });
+        outboxSignal.notify_one();
     }
 
     // ---- worker threads --------------------------------------------------------------------------------
@@ -291,10 +364,14 @@ struct SegmentExchange::Impl {
             for (;;) {
                 const std::size_t j = nextJob.fetch_add(1, std::memory_order_relaxed);
                 if (j >= n) break;
-                if (!culling.visible(jobs[j], setup)) continue;
-                const CellBlock& block = partition.blocks()[static_cast<std::size_t>(jobs[j])];
-                StagedSink<Sink> staged(self.sink, setup.view->width);
-                self.projector.projectBlock(block, setup, staged, cellOrderFor(options.cellOrder, self.projector, culling, jobs[j], block, setup));
+                self.sink.job = static_cast<std::uint32_t>(j);
+                if (culling.visible(jobs[j], setup)) {
+                    const CellBlock& block = partition.blocks()[static_cast<std::size_t>(jobs[j])];
+                    StagedSink<Sink> staged(self.sink, setup.view->width);
+                    self.projector.projectBlock(block, setup, staged,
+                                                cellOrderFor(options.cellOrder, self.projector, culling, jobs[j], block, setup));
+                }
+                self.sink.endJob();
             }
             self.sink.flush();
             self.tets = self.projector.counters.tets;
@@ -318,14 +395,14 @@ struct SegmentExchange::Impl {
             s.mergeMs = s.compositeMs = 0;
             WorkItem w;
             for (;;) {
+                // Taken and merged under the lock, so that no helping projector merges a later item first.
+                std::unique_lock lock(s.mutex);
                 if (!s.queue->pop(w)) break;
                 const auto t0 = Clock::now();
-                {
-                    std::lock_guard lock(s.mutex);
-                    merge(m, s, w);
-                }
-                done(w);
+                merge(m, s, w);
                 s.mergeMs += msSince(t0);
+                lock.unlock();
+                done(w);
             }
             const auto t0 = Clock::now();
             {
@@ -345,181 +422,319 @@ struct SegmentExchange::Impl {
 
     // ---- the communicating thread ----------------------------------------------------------------------
 
-    void post(int i, int tag, double& mpiMs) {
+    template <class F>
+    void timed(F&& f) {
         const auto t0 = Clock::now();
-        MPI_Irecv(slots[i].data.get(), static_cast<int>(bufferSize * sizeof(RaySegment)), MPI_BYTE, MPI_ANY_SOURCE, tag,
-                  comm, &slotRequests[static_cast<std::size_t>(i)]);
-        slots[i].posted = true;
+        f();
         mpiMs += msSince(t0);
     }
 
-    [[nodiscard]] bool allArrived(int doneReceived) const {
-        if (doneReceived < ranks - 1) return false;
-        for (int r = 0; r < ranks; ++r)
-            if (r != me && receivedFrom[static_cast<std::size_t>(r)] != doneIn[static_cast<std::size_t>(r)]) return false;
-        return true;
+    void post(int i, int tag) {
+        ReceiveSlot& s = slots[i];
+        timed([&] {
+            MPI_Irecv(s.data.get(), static_cast<int>((bufferSize + 1) * sizeof(RaySegment)), MPI_BYTE, s.source, tag, comm,
+                      &slotRequests[static_cast<std::size_t>(i)]);
+        });
+        s.posted = true;
+        postedFrom[static_cast<std::size_t>(s.source)].push_back(i);
     }
 
-    // Runs while the projectors work; returns when this rank has sent and received everything of the frame.
-    void exchange(RankFrameStats& st, double& mpiMs, Clock::time_point& projectedAt) {
-        const int parity = static_cast<int>(frameNumber & 1);
-        const int tagSegments = kTagSegments + parity, tagDone = kTagDone + parity;
+    // Source r has sent its count, and that many buffers have arrived.
+    [[nodiscard]] bool sourceFinished(int r) const {
+        const auto k = static_cast<std::size_t>(r);
+        return announced[k] >= 0 && receivedFrom[k] == announced[k];
+    }
+
+    void beginExchange(int tagSegments, int tagDone) {
         const auto nr = static_cast<std::size_t>(ranks);
         sentTo.assign(nr, 0);
         receivedFrom.assign(nr, 0);
         doneIn.assign(nr, -1);
+        announced.assign(nr, -1);
         doneOut.assign(nr, 0);
         doneSendRequests.assign(nr, MPI_REQUEST_NULL);
         doneRecvRequests.assign(nr, MPI_REQUEST_NULL);
         sendRequests.clear();
         sendBuffers.clear();
-        int doneReceived = 0;
-        bool doneSent = false;
-        auto timed = [&](auto&& f) {
-            const auto t0 = Clock::now();
-            f();
-            mpiMs += msSince(t0);
-        };
-
+        jobEnded.assign(jobs.size(), 0);
+        firstOpen = 0;
+        order = MergePosition{};
+        for (auto& p : postedFrom) p.clear();
         // The last frame's buffers have all been read (its workers have finished).
-        for (int i = 0; i < slotCount; ++i) {
-            slots[i].inUse = false;
-            slots[i].queuedTo = 0;
-        }
-        if (ranks > 1) {
-            timed([&] {
-                for (int r = 0; r < ranks; ++r)
-                    if (r != me) MPI_Irecv(&doneIn[static_cast<std::size_t>(r)], 1, MPI_INT64_T, r, tagDone, comm, &doneRecvRequests[static_cast<std::size_t>(r)]);
-            });
-            for (int i = 0; i < slotCount; ++i) post(i, tagSegments, mpiMs);
-        }
+        for (int i = 0; i < slotCount; ++i) slots[i].arrived = slots[i].inUse = false;
+        if (ranks == 1) return;
+        timed([&] {
+            for (int r = 0; r < ranks; ++r)
+                if (r != me) MPI_Irecv(&doneIn[static_cast<std::size_t>(r)], 1, MPI_INT64_T, r, tagDone, comm, &doneRecvRequests[static_cast<std::size_t>(r)]);
+        });
+        for (int i = 0; i < slotCount; ++i) post(i, tagSegments);
+    }
 
-        std::vector<std::pair<int, SegmentBuffer*>> batch;
-        long nap = kIdleNapMinUs;
-        for (;;) {
-            bool progress = false, projectionOver;
-            {
-                std::lock_guard lock(outboxMutex);
-                batch.assign(outbox.begin(), outbox.end());
-                outbox.clear();
-                projectionOver = projectorsDone == projectorCount;  // and with that, `batch` holds the last buffers
-                if (projectionOver) projectedAt = projectionEnd;
-                signalled = false;
-            }
-            // The projectors' full buffers for other ranks go out at once; synchronous mode so that a send only
-            // completes once the receiver has taken it (no unbounded buffering at the receiver).
-            for (const auto& item : batch) {
-                // Named copies, not structured bindings: lambdas may not capture bindings before C++20 in clang.
-                const int dest = item.first;
-                SegmentBuffer* const b = item.second;
+    // Inserts after every entry of the same or an earlier job: job order, and within a job the order handed in.
+    template <class T, class JobOf>
+    static void insertInJobOrder(std::deque<T>& list, const T& entry, JobOf jobOf) {
+        const auto later = std::upper_bound(list.begin(), list.end(), entry, [&](const T& a, const T& b) { return jobOf(a) < jobOf(b); });
+        list.insert(later, entry);
+    }
+
+    void endJob(std::uint32_t job) {
+        jobEnded[job] = 1;
+        while (firstOpen < jobEnded.size() && jobEnded[firstOpen]) ++firstOpen;
+        firstOpenJob.store(firstOpen, std::memory_order_relaxed);
+    }
+
+    // Takes what the projectors handed in: buffers for other ranks into their send lists, own buffers into the
+    // merge list, job ends into `jobEnded`. True if there was anything.
+    bool takeOutbox(bool& projectionOver, Clock::time_point& projectedAt) {
+        {
+            std::lock_guard lock(outboxMutex);
+            batch.assign(outbox.begin(), outbox.end());
+            outbox.clear();
+            projectionOver = projectorsDone == projectorCount;  // and with that, `batch` holds the last entries
+            if (projectionOver) projectedAt = projectionEnd;
+            signalled = false;
+        }
+        for (const OutboxEntry& e : batch) {
+            if (!e.buffer)
+                endJob(e.job);
+            else if (e.dest < ranks)
+                insertInJobOrder(toSend[static_cast<std::size_t>(e.dest)], e.buffer, [](const SegmentBuffer* b) { return b->job; });
+            else
+                insertInJobOrder(toMerge, e, [](const OutboxEntry& x) { return x.job; });
+        }
+        return !batch.empty();
+    }
+
+    // Sends each rank its buffers of the ended jobs and of the earliest open one (whose buffers all come from one
+    // projector, in order): a later job's buffer waits, so that every rank receives a source's buffers in job order.
+    // Synchronous mode, so that a send only completes once the receiver has taken it (no unbounded buffering there).
+    bool sendDue(int tag, RankFrameStats& st) {
+        bool progress = false;
+        for (int r = 0; r < ranks; ++r) {
+            auto& list = toSend[static_cast<std::size_t>(r)];
+            for (; !list.empty() && list.front()->job <= firstOpen; list.pop_front()) {
+                SegmentBuffer* const b = list.front();
+                b->segments[b->count] = jobRecord(b->job);
+                const int bytes = static_cast<int>((b->count + 1) * sizeof(RaySegment));
                 MPI_Request request;
-                const int bytes = static_cast<int>(b->count * sizeof(RaySegment));
-                timed([&] { MPI_Issend(b->segments, bytes, MPI_BYTE, dest, tagSegments, comm, &request); });
+                timed([&] { MPI_Issend(b->segments, bytes, MPI_BYTE, r, tag, comm, &request); });
                 sendRequests.push_back(request);
                 sendBuffers.push_back(b);
-                ++sentTo[static_cast<std::size_t>(dest)];
+                ++sentTo[static_cast<std::size_t>(r)];
                 st.bytesSent += static_cast<std::uint64_t>(bytes);
                 st.segmentsSent += b->count;
                 ++st.messagesSent;
                 progress = true;
             }
-            // Completed sends give their buffers back to the pool.
-            if (!sendRequests.empty()) {
-                int outcount = 0;
-                if (indices.size() < sendRequests.size()) indices.resize(sendRequests.size());
-                timed([&] {
-                    MPI_Testsome(static_cast<int>(sendRequests.size()), sendRequests.data(), &outcount, indices.data(),
-                                 MPI_STATUSES_IGNORE);
-                });
-                if (outcount > 0 && outcount != MPI_UNDEFINED) {
-                    for (int k = 0; k < outcount; ++k) pool->release(sendBuffers[static_cast<std::size_t>(indices[static_cast<std::size_t>(k)])]);
-                    std::size_t keep = 0;
-                    for (std::size_t i = 0; i < sendRequests.size(); ++i)
-                        if (sendRequests[i] != MPI_REQUEST_NULL) {
-                            sendRequests[keep] = sendRequests[i];
-                            sendBuffers[keep] = sendBuffers[i];
-                            ++keep;
-                        }
-                    sendRequests.resize(keep);
-                    sendBuffers.resize(keep);
-                    progress = true;
-                }
+        }
+        return progress;
+    }
+
+    // Completed sends give their buffers back to the pool.
+    bool reapSends() {
+        if (sendRequests.empty()) return false;
+        int outcount = 0;
+        if (indices.size() < sendRequests.size()) indices.resize(sendRequests.size());
+        timed([&] { MPI_Testsome(static_cast<int>(sendRequests.size()), sendRequests.data(), &outcount, indices.data(), MPI_STATUSES_IGNORE); });
+        if (outcount <= 0 || outcount == MPI_UNDEFINED) return false;
+        for (int k = 0; k < outcount; ++k) pool->release(sendBuffers[static_cast<std::size_t>(indices[static_cast<std::size_t>(k)])]);
+        std::size_t keep = 0;
+        for (std::size_t i = 0; i < sendRequests.size(); ++i)
+            if (sendRequests[i] != MPI_REQUEST_NULL) {
+                sendRequests[keep] = sendRequests[i];
+                sendBuffers[keep] = sendBuffers[i];
+                ++keep;
             }
-            // Arrived buffers go to every merger of this rank.
-            if (slotCount > 0) {
-                int outcount = 0;
-                timed([&] { MPI_Testsome(slotCount, slotRequests.data(), &outcount, indices.data(), statuses.data()); });
-                if (outcount != MPI_UNDEFINED)
-                    for (int k = 0; k < outcount; ++k) {
-                        ReceiveSlot& s = slots[indices[static_cast<std::size_t>(k)]];
-                        int bytes = 0;
-                        MPI_Get_count(&statuses[static_cast<std::size_t>(k)], MPI_BYTE, &bytes);
-                        s.count = static_cast<std::uint32_t>(bytes / static_cast<int>(sizeof(RaySegment)));
-                        s.posted = false;
-                        s.inUse = true;
-                        s.queuedTo = 0;
-                        s.pending.store(mergerCount, std::memory_order_relaxed);  // published by the queue's lock
-                        ++receivedFrom[static_cast<std::size_t>(statuses[static_cast<std::size_t>(k)].MPI_SOURCE)];
-                        st.segmentsReceived += s.count;
-                        progress = true;
-                    }
+        sendRequests.resize(keep);
+        sendBuffers.resize(keep);
+        return true;
+    }
+
+    // Arrived buffers wait in their source's list of posted buffers for their turn in the merge order.
+    bool takeArrivals(RankFrameStats& st) {
+        if (slotCount == 0) return false;
+        int outcount = 0;
+        timed([&] { MPI_Testsome(slotCount, slotRequests.data(), &outcount, indices.data(), statuses.data()); });
+        if (outcount <= 0 || outcount == MPI_UNDEFINED) return false;
+        for (int k = 0; k < outcount; ++k) {
+            ReceiveSlot& s = slots[indices[static_cast<std::size_t>(k)]];
+            int bytes = 0;
+            MPI_Get_count(&statuses[static_cast<std::size_t>(k)], MPI_BYTE, &bytes);
+            if (bytes < static_cast<int>(sizeof(RaySegment)) || bytes % static_cast<int>(sizeof(RaySegment)) != 0)
+                throw std::logic_error("segment exchange: a message of " + std::to_string(bytes) + " bytes, not segments and a job record");
+            s.count = static_cast<std::uint32_t>(bytes / static_cast<int>(sizeof(RaySegment))) - 1;
+            s.job = s.data[s.count].pixel;
+            s.posted = false;
+            s.arrived = true;
+            ++receivedFrom[static_cast<std::size_t>(s.source)];
+            st.segmentsReceived += s.count;
+        }
+        return true;
+    }
+
+    // Posts again the received buffers that every merger has read, while more may come from their source.
+    bool repostRead(int tag) {
+        bool progress = false;
+        for (int i = 0; i < slotCount; ++i) {
+            ReceiveSlot& s = slots[i];
+            if (!s.inUse || s.pending.load(std::memory_order_acquire) != 0) continue;
+            s.inUse = false;
+            if (!sourceFinished(s.source)) post(i, tag);
+            progress = true;
+        }
+        return progress;
+    }
+
+    // ---- the merge order: by job, then by source rank, then as the job filled the buffers ----------------
+
+    void startQueuing(const WorkItem& item, int firstMerger, int endMerger) {
+        order.item = item;
+        order.nextMerger = firstMerger;
+        order.endMerger = endMerger;
+    }
+
+    // This rank's next buffer of the current job.
+    Due nextOwn() {
+        if (!toMerge.empty() && toMerge.front().job == order.job) {
+            const OutboxEntry e = toMerge.front();
+            toMerge.pop_front();
+            startQueuing(WorkItem{e.buffer, -1}, e.dest - ranks, e.dest - ranks + 1);
+            return Due::Buffer;
+        }
+        return order.job >= jobEnded.size() || jobEnded[order.job] ? Due::SourceDone : Due::Wait;
+    }
+
+    // Source r's next buffer of the current job: the oldest of its posted buffers, once arrived (a source's
+    // messages fill its posted buffers in the order sent, and it sends in job order).
+    Due nextReceived(int r) {
+        std::deque<int>& posted = postedFrom[static_cast<std::size_t>(r)];
+        if (posted.empty() || !slots[posted.front()].arrived) return sourceFinished(r) ? Due::SourceDone : Due::Wait;
+        const int i = posted.front();
+        ReceiveSlot& s = slots[i];
+        if (s.job < order.job) throw std::logic_error("segment exchange: rank " + std::to_string(r) + " sent a buffer out of job order");
+        if (s.job > order.job) return Due::SourceDone;
+        posted.pop_front();
+        s.arrived = false;
+        s.inUse = true;
+        s.pending.store(mergerCount, std::memory_order_relaxed);  // published by the queue's lock
+        startQueuing(WorkItem{nullptr, i}, 0, mergerCount);
+        return Due::Buffer;
+    }
+
+    // No source has anything left for the current job or any later one.
+    [[nodiscard]] bool everySourceDrained() const {
+        for (int r = 0; r < ranks; ++r) {
+            if (r == me) {
+                if (order.job < jobEnded.size() || !toMerge.empty()) return false;
+            } else {
+                const std::deque<int>& posted = postedFrom[static_cast<std::size_t>(r)];
+                if (!sourceFinished(r) || (!posted.empty() && slots[posted.front()].arrived)) return false;
             }
-            for (int i = 0; i < slotCount; ++i) {
-                ReceiveSlot& s = slots[i];
-                if (!s.inUse) continue;
-                while (s.queuedTo < mergerCount && mergers[static_cast<std::size_t>(s.queuedTo)]->queue->tryPush(WorkItem{nullptr, i})) {
-                    ++s.queuedTo;
-                    progress = true;
+        }
+        return true;
+    }
+
+    void nextPosition() {
+        if (++order.source < ranks) return;
+        order.source = 0;
+        ++order.job;
+        order.finished = everySourceDrained();
+    }
+
+    // Queues own and received buffers to the mergers in the merge order, as far as they are due and the queues
+    // have room. True if it queued anything or moved on.
+    bool advanceMergeOrder() {
+        bool progress = false;
+        while (!order.finished) {
+            if (order.nextMerger < order.endMerger) {
+                if (!mergers[static_cast<std::size_t>(order.nextMerger)]->queue->tryPush(order.item)) {
+                    waitingForRoom.store(true, std::memory_order_release);
+                    return progress;
                 }
-                if (s.queuedTo == mergerCount && s.pending.load(std::memory_order_acquire) == 0) {
-                    s.inUse = false;
-                    if (!allArrived(doneReceived)) post(i, tagSegments, mpiMs);
-                    progress = true;
-                }
-            }
-            // Counts announced by the other ranks.
-            if (doneReceived < ranks - 1) {
-                int outcount = 0;
-                timed([&] { MPI_Testsome(ranks, doneRecvRequests.data(), &outcount, indices.data(), MPI_STATUSES_IGNORE); });
-                if (outcount > 0 && outcount != MPI_UNDEFINED) {
-                    doneReceived += outcount;
-                    progress = true;
-                }
-            }
-            // Everything of ours is on its way: announce the counts.
-            if (!doneSent && projectionOver) {
-                timed([&] {
-                    for (int r = 0; r < ranks; ++r) {
-                        if (r == me) continue;
-                        doneOut[static_cast<std::size_t>(r)] = sentTo[static_cast<std::size_t>(r)];
-                        MPI_Isend(&doneOut[static_cast<std::size_t>(r)], 1, MPI_INT64_T, r, tagDone, comm,
-                                  &doneSendRequests[static_cast<std::size_t>(r)]);
-                        st.bytesSent += sizeof(std::int64_t);
-                        ++st.messagesSent;
-                    }
-                });
-                doneSent = true;
+                ++order.nextMerger;
                 progress = true;
+                continue;
             }
-            if (doneSent && sendRequests.empty() && allArrived(doneReceived)) {
-                bool queued = true;
-                for (int i = 0; i < slotCount; ++i) queued = queued && (!slots[i].inUse || slots[i].queuedTo == mergerCount);
+            const Due due = order.source == me ? nextOwn() : nextReceived(order.source);
+            if (due == Due::Wait) return progress;
+            if (due == Due::SourceDone) nextPosition();
+            progress = true;
+        }
+        return progress;
+    }
+
+    // ---- counts and the frame's loop ----------------------------------------------------------------------
+
+    // Counts announced by the other ranks.
+    bool takeCounts() {
+        int outcount = 0;
+        timed([&] { MPI_Testsome(ranks, doneRecvRequests.data(), &outcount, indices.data(), MPI_STATUSES_IGNORE); });
+        if (outcount <= 0 || outcount == MPI_UNDEFINED) return false;
+        for (int k = 0; k < outcount; ++k) {
+            const auto r = static_cast<std::size_t>(indices[static_cast<std::size_t>(k)]);
+            announced[r] = doneIn[r];
+        }
+        return true;
+    }
+
+    // Everything of ours is on its way: tells every other rank how many buffers it gets from us.
+    void announceCounts(RankFrameStats& st, int tagDone) {
+        timed([&] {
+            for (int r = 0; r < ranks; ++r) {
+                if (r == me) continue;
+                doneOut[static_cast<std::size_t>(r)] = sentTo[static_cast<std::size_t>(r)];
+                MPI_Isend(&doneOut[static_cast<std::size_t>(r)], 1, MPI_INT64_T, r, tagDone, comm, &doneSendRequests[static_cast<std::size_t>(r)]);
+                st.bytesSent += sizeof(std::int64_t);
+                ++st.messagesSent;
+            }
+        });
+    }
+
+    [[nodiscard]] bool allSent() const {
+        for (const auto& list : toSend)
+            if (!list.empty()) return false;
+        return true;
+    }
+
+    // Runs while the projectors work; returns when this rank has sent and received everything of the frame and
+    // queued all of it to its mergers.
+    void exchange(RankFrameStats& st, Clock::time_point& projectedAt) {
+        const int parity = static_cast<int>(frameNumber & 1);
+        const int tagSegments = kTagSegments + parity, tagDone = kTagDone + parity;
+        beginExchange(tagSegments, tagDone);
+        bool countsSent = false;
+        long nap = kIdleNapMinUs;
+        for (;;) {
+            bool projectionOver = false;
+            bool progress = takeOutbox(projectionOver, projectedAt);
+            progress |= sendDue(tagSegments, st);
+            progress |= reapSends();
+            progress |= takeArrivals(st);
+            progress |= ranks > 1 && takeCounts();
+            progress |= advanceMergeOrder();
+            progress |= repostRead(tagSegments);
+            if (!countsSent && projectionOver && allSent()) {
+                announceCounts(st, tagDone);
+                countsSent = progress = true;
+            }
+            if (countsSent && sendRequests.empty() && order.finished) {
                 int sent = 1;
-                if (queued && ranks > 1) timed([&] { MPI_Testall(ranks, doneSendRequests.data(), &sent, MPI_STATUSES_IGNORE); });
-                if (queued && sent) break;
+                if (ranks > 1) timed([&] { MPI_Testall(ranks, doneSendRequests.data(), &sent, MPI_STATUSES_IGNORE); });
+                if (sent) break;
             }
             if (progress) {
                 nap = kIdleNapMinUs;
             } else {
                 std::unique_lock lock(outboxMutex);
-                if (ranks == 1)  // nothing to poll: only the workers can move things
-                    outboxSignal.wait(lock, [&] { return signalled; });
-                else
-                    outboxSignal.wait_for(lock, std::chrono::microseconds(nap), [&] { return signalled; });
+                outboxSignal.wait_for(lock, std::chrono::microseconds(nap), [&] { return signalled; });
                 nap = std::min(2 * nap, kIdleNapMaxUs);
             }
         }
-        // Every buffer of this frame has arrived, so what is still posted can only be cancelled.
+        cancelReceives();
+    }
+
+    // Every buffer of this frame has arrived, so what is still posted can only be cancelled.
+    void cancelReceives() {
         timed([&] {
             for (int i = 0; i < slotCount; ++i) {
                 if (!slots[i].posted) continue;
@@ -534,7 +749,7 @@ struct SegmentExchange::Impl {
         });
     }
 
-    void gather(Image& out, RankFrameStats& st, double& mpiMs) {
+    void gather(Image& out, RankFrameStats& st) {
         const auto t0 = Clock::now();
         const int mine = static_cast<int>(tiles.localPixels(me) * sizeof(Rgba));
         std::vector<int> counts, displs;
@@ -592,6 +807,7 @@ struct SegmentExchange::Impl {
             });
         }
         nextJob.store(0);
+        firstOpenJob.store(0);
         {
             std::lock_guard lock(outboxMutex);
             projectorsDone = 0;
@@ -599,13 +815,13 @@ struct SegmentExchange::Impl {
         }
         frameGate.start();
 
-        double mpiMs = 0;
+        mpiMs = 0;
         Clock::time_point projectedAt = t0;
-        exchange(st, mpiMs, projectedAt);
+        exchange(st, projectedAt);
         const auto exchanged = Clock::now();
         for (auto& m : mergers) m->queue->close();
         frameGate.waitUntilFinished(projectorCount + mergerCount);
-        gather(out, st, mpiMs);
+        gather(out, st);
         if (surfaceRaster && me == 0) compositeOverSurfaces(out, surfaceImage);
         ++frameNumber;
 
