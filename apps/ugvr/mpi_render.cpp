@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -88,7 +90,7 @@ void addDistributedOptions(CLI::App& cmd, RenderArgs& a) {
             ->check(CLI::Range(1, 1 << 30))
             ->group(group),
         cmd.add_option("--mpi-recv-buffers", a.mpi.receiveBuffers,
-                       "segments: receive buffers posted per rank (default 2 per other rank, 4 to 32)")
+                       "segments: receive buffers posted for each other rank (default 2, 4 with 2 ranks)")
             ->check(CLI::Range(1, 4096))
             ->group(group),
     };
@@ -338,10 +340,28 @@ LoadedShare loadOnRanks(const dist::Communicator& comm, const RenderArgs& a, con
     return out;
 }
 
-nlohmann::json frameJson(const dist::DistributedFrameStats& st) {
+// A 64-bit FNV-1a-style hash of the frame's float pixels (8 bytes a step), as 16 hex digits: two frames with
+// the same digest are, but for a hash collision, the same bit for bit, which the 8-bit PNGs cannot show.
+std::string pixelDigest(const Image& image) {
+    std::uint64_t h = 14695981039346656037ull;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(image.pixels.data());
+    const std::size_t n = image.pixels.size() * sizeof(Rgba);
+    static_assert(sizeof(Rgba) % sizeof(std::uint64_t) == 0);
+    for (std::size_t i = 0; i < n; i += sizeof(std::uint64_t)) {
+        std::uint64_t word;
+        std::memcpy(&word, bytes + i, sizeof word);
+        h = (h ^ word) * 1099511628211ull;
+    }
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+    return hex;
+}
+
+nlohmann::json frameJson(const dist::DistributedFrameStats& st, const Image& image) {
     nlohmann::json perRank = nlohmann::json::array();
     for (std::size_t r = 0; r < st.ranks.size(); ++r) perRank.push_back(rankJson(static_cast<int>(r), st.ranks[r]));
     return {{"ms", st.ms},
+            {"image_digest", pixelDigest(image)},
             {"bytes_sent", st.bytesSent},
             {"project_imbalance", st.projectImbalance},
             {"segment_imbalance", st.segmentImbalance},
@@ -367,7 +387,7 @@ void renderFramesOnRanks(const dist::Communicator& comm, const RenderArgs& a, co
         });
         if (!root) continue;
         frameMs.push_back(st.ms);
-        framesJson.push_back(frameJson(st));
+        framesJson.push_back(frameJson(st, image));
     }
 }
 

@@ -153,7 +153,7 @@ struct DistributedOptions {
     Strategy strategy = Strategy::Segments;
     RenderOptions render;     // per rank: projectors, mergers, buffer size, pool, tile size
     int kdLevels = -1;        // of each rank's own k-d tree; -1: from its cell count
-    int receiveBuffers = 0;   // segments: receive buffers posted per rank; 0: default
+    int receiveBuffers = 0;   // segments: receive buffers posted for each other rank; 0: default
 };
 
 struct RankFrameStats {
