@@ -613,5 +613,72 @@ TEST_F(DistributedOnera, CompositeOnPvtuPiecesMatchesSingleProcess) {
     expectSameAsSingleProcess(dir_, wing, 3, 1, "--mpi-strategy composite --mpi-load every", "wing-pieces");
 }
 
+// The same frame rendered again and again under mpirun must come out bit for bit the same: the owner of a pixel
+// merges its segments in a fixed order whatever order they arrive in (segments), and radix-k composites in
+// visibility order (composite). Each run renders one view `frames` times; the runs are compared by the float
+// image's digest in the statistics (the 8-bit PNGs hide most float differences) and by the PNGs' pixels.
+class DistributedDeterminism : public ::testing::Test {
+protected:
+    // The bundled wing mesh and its scene without the walls, the camera standing still for `frames` frames.
+    fs::path stillScene(int frames) {
+        std::ifstream in(test::bundledDataDir() / "onera-small-default.json");
+        nlohmann::json j = nlohmann::json::parse(in);
+        j.erase("surfaces");
+        j["width"] = 96;
+        j["height"] = 72;
+        j["orbit"] = {{"frames", frames}, {"azimuth_deg", 0}};
+        const fs::path p = dir_ / "still.json";
+        std::ofstream(p) << j.dump();
+        return p;
+    }
+    struct Frames {
+        std::vector<std::string> digests;
+        std::vector<std::vector<std::uint8_t>> pixels;
+    };
+    // Every frame of `runs` runs of `ranks` ranks.
+    Frames renderRepeatedly(int runs, int ranks, int frames, const std::string& extra) {
+        const fs::path scene = stillScene(frames);
+        const fs::path mesh = test::bundledDataDir() / "onera-m6-small.vtu";
+        Frames all;
+        for (int attempt = 0; attempt < runs; ++attempt) {
+            const std::string name = "run" + std::to_string(attempt);
+            const fs::path out = dir_ / (name + ".png"), stats = dir_ / (name + ".json");
+            const Result r = run(mpirun(ranks) + ugvr() + " render " + quote(mesh.string()) + " --scene " + quote(scene.string()) +
+                                     " -o " + quote(out.string()) + " --stats " + quote(stats.string()) + " --quiet " + extra,
+                                 dir_ / (name + ".log"));
+            EXPECT_EQ(r.status, 0) << r.output;
+            if (r.status != 0) return {};
+            std::ifstream in(stats);
+            const nlohmann::json j = nlohmann::json::parse(in);
+            for (int k = 0; k < frames; ++k) {
+                all.digests.push_back(j["frames"][static_cast<std::size_t>(k)]["image_digest"].get<std::string>());
+                all.pixels.push_back(readPng(framePath(out, k, frames)).bytes);
+            }
+        }
+        return all;
+    }
+    static void expectAllEqual(const Frames& frames) {
+        ASSERT_FALSE(frames.digests.empty());
+        int digests = 0, pngs = 0;
+        for (std::size_t i = 0; i < frames.digests.size(); ++i) {
+            digests += frames.digests[i] != frames.digests.front();
+            pngs += frames.pixels[i] != frames.pixels.front();
+        }
+        EXPECT_EQ(digests, 0) << digests << " of " << frames.digests.size() << " renders of the same frame differ from the first in their float pixels";
+        EXPECT_EQ(pngs, 0) << pngs << " of " << frames.pixels.size() << " renders of the same frame differ from the first in their PNG";
+    }
+    test::TempDir dir_;
+};
+
+// Small buffers, so that many messages arrive from the other ranks while each rank's own projectors fill its
+// mergers' queues: the order of arrival varies from frame to frame.
+TEST_F(DistributedDeterminism, SegmentsRepeatBitForBit) {
+    expectAllEqual(renderRepeatedly(2, 2, 4, "--threads 2 --buffer-size 64"));
+}
+
+TEST_F(DistributedDeterminism, CompositeRepeatsBitForBit) {
+    expectAllEqual(renderRepeatedly(1, 3, 3, "--threads 2 --mpi-strategy composite"));
+}
+
 } // namespace
 } // namespace ugvr
