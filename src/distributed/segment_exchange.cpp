@@ -73,10 +73,12 @@ struct OutboxEntry {
     int dest = 0;
     SegmentBuffer* buffer = nullptr;
     std::uint32_t job = 0;
+    bool endsJob = false;  // the job's last buffer for `dest` (its partly filled one at the job's end)
 };
 
-// A buffer leaves with one record after its segments that names the job that filled it.
-RaySegment jobRecord(std::uint32_t job) { return RaySegment{job, 0, 0, 0, 0}; }
+// A buffer leaves with one record after its segments that names the job that filled it, and whether it is the
+// job's last for the receiver (depthIn 1), so that the receiver need not wait for the next one to know.
+RaySegment jobRecord(std::uint32_t job, bool endsJob) { return RaySegment{job, endsJob ? 1.0f : 0.0f, 0, 0, 0}; }
 
 } // namespace
 
@@ -94,6 +96,7 @@ struct SegmentExchange::Impl {
         std::unique_ptr<RaySegment[]> data;
         int source = 0;
         std::uint32_t count = 0, job = 0;
+        bool endsJob = false;
         std::atomic<int> pending{0};
         bool posted = false;
         bool arrived = false;  // received, not yet queued to the mergers
@@ -141,7 +144,7 @@ struct SegmentExchange::Impl {
                 if (SegmentBuffer*& b = current[d]; b && b->count > 0) {
                     SegmentBuffer* partial = b;
                     b = nullptr;
-                    impl->submit(static_cast<int>(d), partial, *this);
+                    impl->submit(static_cast<int>(d), partial, *this, true);
                 }
             impl->handIn(OutboxEntry{0, nullptr, job});
         }
@@ -210,7 +213,8 @@ struct SegmentExchange::Impl {
     std::vector<OutboxEntry> batch;
     std::vector<char> jobEnded;                      // this rank's jobs whose buffers have all been handed in
     std::uint32_t firstOpen = 0;                     // this rank's earliest job not ended
-    std::vector<std::deque<SegmentBuffer*>> toSend;  // per rank, in job order
+    std::vector<std::deque<OutboxEntry>> toSend;     // per rank, in job order
+    std::vector<std::uint32_t> jobsEndedFrom;        // per source rank: its jobs before this one have all arrived
     std::deque<OutboxEntry> toMerge;                 // this rank's own buffers, in job order
     std::vector<std::deque<int>> postedFrom;         // per source rank: its slots in the order posted
     MergePosition order;
@@ -339,9 +343,9 @@ struct SegmentExchange::Impl {
 
     // Every buffer, for another rank or for a merger of this rank, goes to the communicating thread, which sends
     // or queues it in the merge order.
-    void submit(int dest, SegmentBuffer* b, const Sink& sink) {
+    void submit(int dest, SegmentBuffer* b, const Sink& sink, bool endsJob = false) {
         b->job = sink.job;
-        handIn(OutboxEntry{dest, b, sink.job});
+        handIn(OutboxEntry{dest, b, sink.job, endsJob});
     }
     void handIn(const OutboxEntry& entry) {
         {
@@ -394,10 +398,10 @@ struct SegmentExchange::Impl {
         while (frameGate.next(seen)) {
             s.mergeMs = s.compositeMs = 0;
             WorkItem w;
-            for (;;) {
+            while (s.queue->waitForItem()) {
                 // Taken and merged under the lock, so that no helping projector merges a later item first.
                 std::unique_lock lock(s.mutex);
-                if (!s.queue->pop(w)) break;
+                if (!s.queue->tryPop(w)) continue;  // a helping projector took it
                 const auto t0 = Clock::now();
                 merge(m, s, w);
                 s.mergeMs += msSince(t0);
@@ -456,6 +460,7 @@ struct SegmentExchange::Impl {
         doneRecvRequests.assign(nr, MPI_REQUEST_NULL);
         sendRequests.clear();
         sendBuffers.clear();
+        jobsEndedFrom.assign(nr, 0);
         jobEnded.assign(jobs.size(), 0);
         firstOpen = 0;
         order = MergePosition{};
@@ -471,9 +476,9 @@ struct SegmentExchange::Impl {
     }
 
     // Inserts after every entry of the same or an earlier job: job order, and within a job the order handed in.
-    template <class T, class JobOf>
-    static void insertInJobOrder(std::deque<T>& list, const T& entry, JobOf jobOf) {
-        const auto later = std::upper_bound(list.begin(), list.end(), entry, [&](const T& a, const T& b) { return jobOf(a) < jobOf(b); });
+    static void insertInJobOrder(std::deque<OutboxEntry>& list, const OutboxEntry& entry) {
+        const auto later =
+            std::upper_bound(list.begin(), list.end(), entry, [](const OutboxEntry& a, const OutboxEntry& b) { return a.job < b.job; });
         list.insert(later, entry);
     }
 
@@ -497,10 +502,8 @@ struct SegmentExchange::Impl {
         for (const OutboxEntry& e : batch) {
             if (!e.buffer)
                 endJob(e.job);
-            else if (e.dest < ranks)
-                insertInJobOrder(toSend[static_cast<std::size_t>(e.dest)], e.buffer, [](const SegmentBuffer* b) { return b->job; });
             else
-                insertInJobOrder(toMerge, e, [](const OutboxEntry& x) { return x.job; });
+                insertInJobOrder(e.dest < ranks ? toSend[static_cast<std::size_t>(e.dest)] : toMerge, e);
         }
         return !batch.empty();
     }
@@ -512,9 +515,9 @@ struct SegmentExchange::Impl {
         bool progress = false;
         for (int r = 0; r < ranks; ++r) {
             auto& list = toSend[static_cast<std::size_t>(r)];
-            for (; !list.empty() && list.front()->job <= firstOpen; list.pop_front()) {
-                SegmentBuffer* const b = list.front();
-                b->segments[b->count] = jobRecord(b->job);
+            for (; !list.empty() && list.front().job <= firstOpen; list.pop_front()) {
+                SegmentBuffer* const b = list.front().buffer;
+                b->segments[b->count] = jobRecord(b->job, list.front().endsJob);
                 const int bytes = static_cast<int>((b->count + 1) * sizeof(RaySegment));
                 MPI_Request request;
                 timed([&] { MPI_Issend(b->segments, bytes, MPI_BYTE, r, tag, comm, &request); });
@@ -564,6 +567,7 @@ struct SegmentExchange::Impl {
                 throw std::logic_error("segment exchange: a message of " + std::to_string(bytes) + " bytes, not segments and a job record");
             s.count = static_cast<std::uint32_t>(bytes / static_cast<int>(sizeof(RaySegment))) - 1;
             s.job = s.data[s.count].pixel;
+            s.endsJob = s.data[s.count].depthIn != 0;
             s.posted = false;
             s.arrived = true;
             ++receivedFrom[static_cast<std::size_t>(s.source)];
@@ -608,12 +612,14 @@ struct SegmentExchange::Impl {
     // messages fill its posted buffers in the order sent, and it sends in job order).
     Due nextReceived(int r) {
         std::deque<int>& posted = postedFrom[static_cast<std::size_t>(r)];
-        if (posted.empty() || !slots[posted.front()].arrived) return sourceFinished(r) ? Due::SourceDone : Due::Wait;
+        if (posted.empty() || !slots[posted.front()].arrived)
+            return sourceFinished(r) || order.job < jobsEndedFrom[static_cast<std::size_t>(r)] ? Due::SourceDone : Due::Wait;
         const int i = posted.front();
         ReceiveSlot& s = slots[i];
         if (s.job < order.job) throw std::logic_error("segment exchange: rank " + std::to_string(r) + " sent a buffer out of job order");
         if (s.job > order.job) return Due::SourceDone;
         posted.pop_front();
+        if (s.endsJob) jobsEndedFrom[static_cast<std::size_t>(r)] = s.job + 1;
         s.arrived = false;
         s.inUse = true;
         s.pending.store(mergerCount, std::memory_order_relaxed);  // published by the queue's lock

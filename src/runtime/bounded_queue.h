@@ -59,6 +59,13 @@ public:
         notFull_.notify_one();
         return true;
     }
+    // Waits while the queue is empty and open; false once closed and drained. For a consumer that takes its
+    // items with tryPop under a lock of its own.
+    bool waitForItem() {
+        std::unique_lock lock(mutex_);
+        notEmpty_.wait(lock, [&] { return size_ > 0 || closed_; });
+        return size_ > 0;
+    }
     bool tryPop(T& item) {
         {
             std::lock_guard lock(mutex_);
