@@ -20,17 +20,7 @@ namespace {
 
 // Under a sanitizer the resident set holds its shadow memory and quarantine as well (three times the plain
 // build's on these meshes): the byte bounds are the plain build's, so there only the refusals are checked.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kResidentSetIsTheProgramsOwn = false;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
-constexpr bool kResidentSetIsTheProgramsOwn = false;
-#else
-constexpr bool kResidentSetIsTheProgramsOwn = true;
-#endif
-#else
-constexpr bool kResidentSetIsTheProgramsOwn = true;
-#endif
+constexpr bool kResidentSetIsTheProgramsOwn = !ugvr::test::kBuiltWithSanitizer;
 
 using Ran = ugvr::test::ProgramRun;
 

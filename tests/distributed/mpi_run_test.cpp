@@ -364,9 +364,7 @@ TEST_F(DistributedRender, RankThatCannotReadItsInputEndsTheJob) {
 }
 
 TEST_F(DistributedRender, RankOutOfMemoryEndsTheJob) {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-    GTEST_SKIP() << "sanitizers reserve address space; a ulimit -v of their own breaks them";
-#endif
+    if (test::kBuiltWithSanitizer) GTEST_SKIP() << "sanitizers reserve address space; a ulimit -v of their own breaks them";
     // Rank 1 runs under an address-space limit smaller than the segment pool it is asked for.
     const std::string common = quote(cube_.mesh.string()) + " --scene " + quote(cube_.scene.string()) + " -o " +
                                quote((dir_ / "x.png").string()) + " --threads 1";

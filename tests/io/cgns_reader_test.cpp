@@ -384,17 +384,7 @@ TEST(Cgns, ZonesKeepTheArraysTheyShare) {
 }
 
 // Under a sanitizer the address space holds the shadow memory: the cap below cannot be set there.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kAddressSpaceCanBeCapped = false;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
-constexpr bool kAddressSpaceCanBeCapped = false;
-#else
-constexpr bool kAddressSpaceCanBeCapped = true;
-#endif
-#else
-constexpr bool kAddressSpaceCanBeCapped = true;
-#endif
+constexpr bool kAddressSpaceCanBeCapped = !kBuiltWithSanitizer;
 
 // The InputError of reading `path` in a child process whose address space may grow by 512 MiB at most, or
 // what went wrong instead ("exited with 1, no message": the CGNS library exits when an allocation fails).

@@ -377,7 +377,9 @@ void setAttributeText(const std::string& path, const std::string& variable, cons
     const int id = ex_open(path.c_str(), EX_WRITE, &cpu, &io, &version);
     ASSERT_GE(id, 0) << path;
     int var = -1;  // NC_GLOBAL
-    if (!variable.empty()) ASSERT_EQ(varid(id, variable.c_str(), &var), 0) << variable;
+    if (!variable.empty()) {
+        ASSERT_EQ(varid(id, variable.c_str(), &var), 0) << variable;
+    }
     ASSERT_EQ(redef(id), 0);
     ASSERT_EQ(putText(id, var, attribute.c_str(), text.size() + 1, text.c_str()), 0);
     ASSERT_EQ(enddef(id), 0);

@@ -11,6 +11,20 @@
 
 namespace ugvr::test {
 
+// Whether this test binary is built with AddressSanitizer, ThreadSanitizer or MemorySanitizer (GCC's macros,
+// clang's __has_feature): their shadow memory changes what the process's memory figures and limits mean.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kBuiltWithSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+inline constexpr bool kBuiltWithSanitizer = true;
+#else
+inline constexpr bool kBuiltWithSanitizer = false;
+#endif
+#else
+inline constexpr bool kBuiltWithSanitizer = false;
+#endif
+
 // What `read` throws as an InputError, or "(no error)".
 template <class Read>
 std::string inputErrorOf(Read&& read) {
