@@ -15,6 +15,7 @@ target_sources(ugvr_core PRIVATE
   file_bytes.cpp
   grid_join.cpp
   io_common.cpp
+  mapping_guard.cpp
   msh_cursor.cpp
   msh_reader.cpp
   netcdf_declared_size.cpp

@@ -69,7 +69,7 @@ std::uint64_t valuesPerTuple(std::string_view xml, std::string_view section) {
 
 std::optional<MeshCounts> declaredMeshCounts(const std::string& path) {
     const io::FileBytes file(path, "a mesh file");
-    return declaredMeshCounts(file.bytes());
+    return file.parse([](std::span<const std::uint8_t> bytes) { return declaredMeshCounts(bytes); });
 }
 
 std::optional<MeshCounts> declaredMeshCounts(std::span<const std::uint8_t> bytes) {

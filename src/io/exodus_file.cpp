@@ -101,7 +101,13 @@ ExodusFile::~ExodusFile() {
 // of its own on a truncated one).
 void ExodusFile::checkNotTruncated() const {
     const FileBytes file(path_, "an Exodus II file");
-    const auto bytes = file.bytes();
+    file.parse([&](std::span<const std::uint8_t> bytes) {
+        checkHeaderEnds(bytes);
+        return 0;
+    });
+}
+
+void ExodusFile::checkHeaderEnds(std::span<const std::uint8_t> bytes) const {
     const std::optional<std::uint64_t> end = netcdfClassicDataEnd(bytes);
     // A damaged header is refused here too: the library can spend minutes on one (declared lengths it pads out).
     if (!end && bytes.size() >= 4 && bytes[0] == 'C' && bytes[1] == 'D' && bytes[2] == 'F') {

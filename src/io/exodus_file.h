@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <mutex>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,7 @@ public:
 
 private:
     void checkNotTruncated() const;
+    void checkHeaderEnds(std::span<const std::uint8_t> bytes) const;  // checkNotTruncated on the file's bytes
 
     std::unique_lock<std::mutex> lock_;
     std::string path_;

@@ -11,6 +11,7 @@
 #include <new>
 #include <string>
 
+#include "io/mapping_guard.h"
 #include "ugvr/error.h"
 
 namespace ugvr::io {
@@ -25,7 +26,7 @@ struct FdCloser {
 
 } // namespace
 
-FileBytes::FileBytes(const std::string& path, const std::string& kind) {
+FileBytes::FileBytes(const std::string& path, const std::string& kind) : path_(path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) throw errorInFile(path, "is a directory, not " + kind);
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -35,9 +36,13 @@ FileBytes::FileBytes(const std::string& path, const std::string& kind) {
     if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
         void* p = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
         if (p != MAP_FAILED) {
-            map_ = p;
-            size_ = static_cast<std::size_t>(st.st_size);
-            return;
+            guardSlot_ = guardMapping(p, static_cast<std::size_t>(st.st_size));
+            if (guardSlot_ >= 0) {
+                map_ = p;
+                size_ = static_cast<std::size_t>(st.st_size);
+                return;
+            }
+            ::munmap(p, static_cast<std::size_t>(st.st_size));  // no slot left: read it instead
         }
     }
     try {
@@ -49,7 +54,18 @@ FileBytes::FileBytes(const std::string& path, const std::string& kind) {
 }
 
 FileBytes::~FileBytes() {
-    if (map_) ::munmap(map_, size_);
+    if (!map_) return;
+    unguardMapping(guardSlot_);
+    ::munmap(map_, size_);
+}
+
+bool FileBytes::truncated() const { return mappingTruncated(guardSlot_); }
+
+void FileBytes::throwIfTruncated() const {
+    if (truncated()) {
+        throw errorInFile(path_, "the file was cut short while ugvr read it (another program truncated or rewrote it in "
+                                 "place); read it again once it is written");
+    }
 }
 
 void FileBytes::readStream(int fd, const std::string& path, const std::string& kind) {

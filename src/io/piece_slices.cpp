@@ -98,6 +98,7 @@ public:
     RawGrid sizeJoined(const std::vector<ArraySignature>& pointArrays, const std::vector<ArraySignature>& cellArrays);
     void decodeAll(RawGrid& g);
     void checkCells(const RawGrid& g);
+    void throwIfTruncated() const;
 
 private:
     void openFile(std::size_t k);
@@ -266,6 +267,16 @@ void PieceJoin::decodeAll(RawGrid& g) {
                  [&](std::size_t t) -> const PieceFile& { return files_[fileOfTask[t]]; }, indexPath_);
 }
 
+void PieceJoin::throwIfTruncated() const {
+    for (std::size_t k = 0; k < open_.size(); ++k) {
+        try {
+            if (open_[k].bytes) open_[k].bytes->throwIfTruncated();
+        } catch (const InputError& e) {
+            throw errorInFile(indexPath_, files_[k].label + ": " + e.what());
+        }
+    }
+}
+
 // The checks a single file's reader makes of its cells, over each slice (its vertices numbered from its first point).
 void PieceJoin::checkCells(const RawGrid& g) {
     rethrowFirst(runAll(inOrder(slices_.size()), threads_, [&](std::size_t k) {
@@ -286,12 +297,18 @@ void PieceJoin::checkCells(const RawGrid& g) {
 RawGrid readPiecesJoined(const std::vector<PieceFile>& files, const std::vector<ArraySignature>& pointArrays,
                          const std::vector<ArraySignature>& cellArrays, const std::string& indexPath) {
     PieceJoin join(files, indexPath);
-    join.openAll();
-    join.checkArrays(pointArrays, cellArrays);
-    RawGrid g = join.sizeJoined(pointArrays, cellArrays);
-    join.decodeAll(g);
-    join.checkCells(g);
-    return g;
+    try {
+        join.openAll();
+        join.checkArrays(pointArrays, cellArrays);
+        RawGrid g = join.sizeJoined(pointArrays, cellArrays);
+        join.decodeAll(g);
+        join.checkCells(g);
+        join.throwIfTruncated();
+        return g;
+    } catch (...) {
+        join.throwIfTruncated();  // a piece cut short while it was read: that is the error, not what its zeros gave
+        throw;
+    }
 }
 
 } // namespace ugvr::io

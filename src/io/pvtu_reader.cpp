@@ -66,7 +66,7 @@ PvtuIndex parseIndex(std::span<const std::uint8_t> bytes, const std::string& pat
 
 std::size_t pvtuPieceCount(const std::string& path) {
     const io::FileBytes file(path, "a .pvtu index");
-    return parseIndex(file.bytes(), path).pieces.size();
+    return file.parse([&](std::span<const std::uint8_t> bytes) { return parseIndex(bytes, path).pieces.size(); });
 }
 
 RawGrid readPvtu(const std::string& path, const ReadOptions& options) { return readPvtuPieces(path, options, 0, SIZE_MAX); }
@@ -75,7 +75,7 @@ RawGrid readPvtuPieces(const std::string& path, const ReadOptions& options, std:
     PvtuIndex index;
     {
         const io::FileBytes file(path, "a .pvtu index");
-        index = parseIndex(file.bytes(), path);
+        index = file.parse([&](std::span<const std::uint8_t> bytes) { return parseIndex(bytes, path); });
     }
     end = std::min(end, index.pieces.size());
     first = std::min(first, end);

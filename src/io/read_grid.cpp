@@ -2,6 +2,7 @@
 // calls for.
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -45,33 +46,38 @@ std::string lowerExtension(const std::string& path) {
     return ext;
 }
 
+// The grid of a mesh file's bytes; none for a .pvtu index (read piece by piece).
+std::optional<RawGrid> readGridBytes(std::span<const std::uint8_t> bytes, const std::string& path, const ReadOptions& options) {
+    if (startsWithSkippingSpace(bytes, "# vtk datafile", true)) return readVtkLegacy(bytes, path);
+    if (startsWithSkippingSpace(bytes, "$meshformat", true)) return readMsh(bytes, path, options);
+    if (io::looksLikeCgns(bytes, path)) return readCgns(path, options);
+    if (startsWithSkippingSpace(bytes, "<", false)) {
+        const std::string_view type = io::vtkXmlRootType(bytes);
+        if (type == "Collection") {
+            const TimeSeries series = openTimeSeries({path});
+            return readTimeStep(series, selectTimeStep(series, options.time, options.timeIndex), options);
+        }
+        if (type == "PUnstructuredGrid") return std::nullopt;
+        return withMergedPieces(readVtu(bytes, path), options);
+    }
+    const std::string ext = lowerExtension(path);
+    if (bytes.empty()) throw errorInFile(path, "the file is empty");
+    if (ext == ".vtu") return withMergedPieces(readVtu(bytes, path), options);
+    if (ext == ".vtk") return readVtkLegacy(bytes, path);
+    if (ext == ".msh") return readMsh(bytes, path, options);
+    if (ext == ".cgns") return readCgns(path, options);
+    throw errorInFile(path, "unknown file format: expected a VTK XML UnstructuredGrid (.vtu), a parallel index "
+                            "(.pvtu), a legacy VTK (.vtk), a Gmsh (.msh), a CGNS (.cgns) or an Exodus II (.exo) file");
+}
+
 } // namespace
 
 RawGrid readGrid(const std::string& path, const ReadOptions& options) {
     if (io::isExodusFile(path)) return readExodus(path, options);  // the library reads the file itself
     {
         const io::FileBytes file(path, "a mesh file");
-        const std::span<const std::uint8_t> bytes = file.bytes();
-        if (startsWithSkippingSpace(bytes, "# vtk datafile", true)) return readVtkLegacy(bytes, path);
-        if (startsWithSkippingSpace(bytes, "$meshformat", true)) return readMsh(bytes, path, options);
-        if (io::looksLikeCgns(bytes, path)) return readCgns(path, options);
-        if (startsWithSkippingSpace(bytes, "<", false)) {
-            const std::string_view type = io::vtkXmlRootType(bytes);
-            if (type == "Collection") {
-                const TimeSeries series = openTimeSeries({path});
-                return readTimeStep(series, selectTimeStep(series, options.time, options.timeIndex), options);
-            }
-            if (type != "PUnstructuredGrid") return withMergedPieces(readVtu(bytes, path), options);
-        } else {
-            const std::string ext = lowerExtension(path);
-            if (bytes.empty()) throw errorInFile(path, "the file is empty");
-            if (ext == ".vtu") return withMergedPieces(readVtu(bytes, path), options);
-            if (ext == ".vtk") return readVtkLegacy(bytes, path);
-            if (ext == ".msh") return readMsh(bytes, path, options);
-            if (ext == ".cgns") return readCgns(path, options);
-            throw errorInFile(path, "unknown file format: expected a VTK XML UnstructuredGrid (.vtu), a parallel index "
-                                    "(.pvtu), a legacy VTK (.vtk), a Gmsh (.msh), a CGNS (.cgns) or an Exodus II (.exo) file");
-        }
+        std::optional<RawGrid> grid = file.parse([&](std::span<const std::uint8_t> bytes) { return readGridBytes(bytes, path, options); });
+        if (grid) return std::move(*grid);
     }
     return readPvtu(path, options);  // the index's bytes are released first: the pieces may be large
 }
@@ -80,14 +86,15 @@ RawGrid readGrid(const std::string& path, const ReadOptions& options) {
 io::FileTimeSteps io::fileTimeSteps(const std::string& path, const ReadOptions& options) {
     if (io::isExodusFile(path)) return {};
     const io::FileBytes file(path, "a mesh file");
-    const std::span<const std::uint8_t> bytes = file.bytes();
-    if (startsWithSkippingSpace(bytes, "$meshformat", true)) {
-        std::vector<double> times = io::mshTimes(bytes, path);
-        const std::size_t last = times.empty() ? 0 : times.size() - 1;
-        return {std::move(times), last};
-    }
-    if (io::looksLikeCgns(bytes, path)) return {io::cgnsTimes(path, options), 0};
-    return {};
+    return file.parse([&](std::span<const std::uint8_t> bytes) -> io::FileTimeSteps {
+        if (startsWithSkippingSpace(bytes, "$meshformat", true)) {
+            std::vector<double> times = io::mshTimes(bytes, path);
+            const std::size_t last = times.empty() ? 0 : times.size() - 1;
+            return {std::move(times), last};
+        }
+        if (io::looksLikeCgns(bytes, path)) return {io::cgnsTimes(path, options), 0};
+        return {};
+    });
 }
 
 } // namespace ugvr

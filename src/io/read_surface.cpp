@@ -18,9 +18,9 @@ SurfaceMesh readSurface(const std::string& path, const FieldSelection& field) {
     }
     const io::FileBytes file(path, "a surface file");
     if (file.bytes().empty()) throw errorInFile(path, "the file is empty");
-    SurfaceMesh mesh = ext == ".vtp"   ? readVtp(file.bytes(), path, field)
-                       : ext == ".stl" ? readStl(file.bytes(), path)
-                                       : readObj(file.bytes(), path);
+    SurfaceMesh mesh = file.parse([&](std::span<const std::uint8_t> bytes) {
+        return ext == ".vtp" ? readVtp(bytes, path, field) : ext == ".stl" ? readStl(bytes, path) : readObj(bytes, path);
+    });
     mesh.origin = path;
     return mesh;
 }

@@ -1,6 +1,9 @@
 // See ugvr/series_reader.h.
 #include "ugvr/series_reader.h"
 
+#include <optional>
+#include <span>
+
 #include "io/file_bytes.h"
 #include "io/io_common.h"
 #include "io/vtu_reader.h"
@@ -25,8 +28,19 @@ SeriesReader::Step SeriesReader::read(std::size_t k, const std::vector<std::stri
         const std::string& file = step.parts[0];
         try {
             auto bytes = std::make_unique<io::FileBytes>(file, "a mesh file");
-            if (io::vtkXmlRootType(bytes->bytes()) == "UnstructuredGrid") {
-                io::VtuStep vtu = io::readVtuStep(bytes->bytes(), file, previous_ ? &previous_->geometry : nullptr, arrays);
+            // The kept file cut short by another program (its end reads as zeros): nothing to compare with.
+            if (previous_ && previous_->file->truncated()) previous_.reset();
+            std::optional<io::VtuStep> step = bytes->parse([&](std::span<const std::uint8_t> b) -> std::optional<io::VtuStep> {
+                if (io::vtkXmlRootType(b) != "UnstructuredGrid") return std::nullopt;
+                io::VtuStep s = io::readVtuStep(b, file, previous_ ? &previous_->geometry : nullptr, arrays);
+                if (previous_ && previous_->file->truncated()) {  // cut short during the comparison: read it whole
+                    previous_.reset();
+                    s = io::readVtuStep(b, file, nullptr, arrays);
+                }
+                return s;
+            });
+            if (step) {
+                io::VtuStep& vtu = *step;
                 // Geometry as before: the record of the file it was first read from stays (its bytes are the same).
                 if (!vtu.geometryAsPrevious) {
                     previous_.reset();  // the older file is let go before this one is kept

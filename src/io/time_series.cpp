@@ -74,14 +74,14 @@ std::vector<std::string> matchPattern(const std::string& pattern) {
 
 bool isCollection(const std::string& path) {
     const io::FileBytes file(path, "a mesh file");
-    return io::vtkXmlRootType(file.bytes()) == "Collection";
+    return file.parse([](std::span<const std::uint8_t> bytes) { return io::vtkXmlRootType(bytes) == "Collection"; });
 }
 
 TimeSeries readPvd(const std::string& path) {
     const io::FileBytes file(path, "a .pvd collection");
-    const auto bytes = file.bytes();
-    pugi::xml_document doc;
-    const pugi::xml_parse_result r = doc.load_buffer(bytes.data(), bytes.size());
+    pugi::xml_document doc;  // (a copy of the bytes)
+    const pugi::xml_parse_result r =
+        file.parse([&](std::span<const std::uint8_t> bytes) { return doc.load_buffer(bytes.data(), bytes.size()); });
     if (!r) throw errorAtByte(path, static_cast<std::uint64_t>(r.offset), std::string("malformed XML: ") + r.description());
     const pugi::xml_node root = doc.document_element();
     auto at = [&](pugi::xml_node n, const std::string& what) {
