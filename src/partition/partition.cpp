@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #ifdef __GLIBC__
@@ -67,8 +68,10 @@ private:
         std::vector<std::int32_t> vertices;
         std::vector<std::array<std::int32_t, 4>> tets;  // the block's tetrahedra's global vertex ids, in order
         std::vector<FaceEntry> faces;
+        std::vector<std::uint64_t> keys, sorted;  // linkFacesBySort's
     };
     static void linkFaces(CellBlock& block, Scratch& scratch);
+    static bool linkFacesBySort(CellBlock& block, Scratch& scratch);
     // A face a block left unlinked: its three global vertex ids, ascending, and its slot in the block.
     struct OpenFace {
         std::int32_t a, b, c, slot;
@@ -360,8 +363,18 @@ void Builder::makeBlock(std::size_t lo, std::size_t hi, CellBlock& block, Scratc
     std::vector<std::array<std::int32_t, 4>>& tets = scratch.tets;
     tets.resize(hi - lo);
     verts.clear();
+    // The mesh's tetrahedra and the vertices' marks are read at random: fetched some tetrahedra ahead.
+    constexpr std::size_t kAheadTets = 16, kAheadVertices = 8;
+    auto meshTet = [&](std::size_t i) -> const std::array<std::int32_t, 4>& { return mesh_.tets[static_cast<std::size_t>(order_[i].tet)]; };
+    for (std::size_t i = lo; i < std::min(hi, lo + kAheadTets); ++i) __builtin_prefetch(&meshTet(i));
+    for (std::size_t i = lo; i < std::min(hi, lo + kAheadVertices); ++i) tets[i - lo] = meshTet(i);
     for (std::size_t i = lo; i < hi; ++i) {
-        tets[i - lo] = mesh_.tets[static_cast<std::size_t>(order_[i].tet)];
+        if (i + kAheadTets < hi) __builtin_prefetch(&meshTet(i + kAheadTets));
+        if (i + kAheadVertices < hi) {
+            std::array<std::int32_t, 4>& ahead = tets[i + kAheadVertices - lo];
+            ahead = meshTet(i + kAheadVertices);
+            for (std::int32_t v : ahead) __builtin_prefetch(&localOf[static_cast<std::size_t>(v)], 1);
+        }
         for (std::int32_t v : tets[i - lo])
             if (localOf[v] == -1) {
                 localOf[v] = -2;
@@ -458,11 +471,71 @@ void Builder::collectOpenFaces(const CellBlock& block, const std::vector<std::in
         }
 }
 
+// Every face as one integer (its three local vertex ids, ascending, in `bits` bits each, then its slot),
+// radix-sorted: a face's holders are then neighbours, and a face two hold links them. The same links as the
+// hash table's (none for a face held by more than two), without its unpredictable probes. False (nothing done)
+// when the integer would not fit in 64 bits (blocks of wide indices).
+bool Builder::linkFacesBySort(CellBlock& block, Scratch& scratch) {
+    const std::size_t nt = block.tetCount(), faces = 4 * nt, nv = block.vertexCount();
+    if (block.wideIndices() || nt == 0) return false;
+    const int bits = std::max(1, static_cast<int>(std::bit_width(nv - 1)));
+    const int slotBits = std::max(1, static_cast<int>(std::bit_width(faces - 1)));
+    const int total = 3 * bits + slotBits;
+    if (total > 64) return false;
+    std::vector<std::uint64_t>& keys = scratch.keys;
+    std::vector<std::uint64_t>& sorted = scratch.sorted;
+    keys.resize(faces);
+    sorted.resize(faces);
+    const std::uint16_t* tv = block.tetVertices16.data();
+    for (std::size_t t = 0; t < nt; ++t) {
+        const std::uint64_t v0 = tv[4 * t], v1 = tv[4 * t + 1], v2 = tv[4 * t + 2], v3 = tv[4 * t + 3];
+        const std::uint64_t slot = 4 * t;
+        // Face f is the one opposite vertex f; the ids stay ascending.
+        keys[4 * t] = ((((v1 << bits | v2) << bits) | v3) << slotBits) | slot;
+        keys[4 * t + 1] = ((((v0 << bits | v2) << bits) | v3) << slotBits) | (slot + 1);
+        keys[4 * t + 2] = ((((v0 << bits | v1) << bits) | v3) << slotBits) | (slot + 2);
+        keys[4 * t + 3] = ((((v0 << bits | v1) << bits) | v2) << slotBits) | (slot + 3);
+    }
+    // Least significant digit first over the face's bits; the slot's bits need no sorting (each face's slots
+    // are distinct and only their grouping matters), so the digits start above them.
+    constexpr int kDigit = 11;
+    const int digits = (3 * bits + kDigit - 1) / kDigit;
+    std::array<std::uint32_t, std::size_t{1} << kDigit> count;
+    for (int d = 0; d < digits; ++d) {
+        const int shift = slotBits + d * kDigit;
+        count.fill(0);
+        for (std::uint64_t k : keys) ++count[(k >> shift) & ((1u << kDigit) - 1)];
+        std::uint32_t at = 0;
+        for (std::uint32_t& c : count) {
+            const std::uint32_t n = c;
+            c = at;
+            at += n;
+        }
+        for (std::uint64_t k : keys) sorted[count[(k >> shift) & ((1u << kDigit) - 1)]++] = k;
+        keys.swap(sorted);
+    }
+    block.faceNeighbor.assign(faces, -1);
+    const std::uint64_t slotMask = (std::uint64_t{1} << slotBits) - 1;
+    for (std::size_t i = 0; i + 1 < faces;) {
+        const std::uint64_t face = keys[i] >> slotBits;
+        std::size_t j = i + 1;
+        while (j < faces && keys[j] >> slotBits == face) ++j;
+        if (j - i == 2) {
+            const auto a = static_cast<std::int32_t>(keys[i] & slotMask), b = static_cast<std::int32_t>(keys[i + 1] & slotMask);
+            block.faceNeighbor[static_cast<std::size_t>(a)] = b;
+            block.faceNeighbor[static_cast<std::size_t>(b)] = a;
+        }
+        i = j;
+    }
+    return true;
+}
+
 void Builder::linkFaces(CellBlock& block, Scratch& scratch) {
-    // Two tetrahedra share a face when they have the same three (sorted, local) vertex ids: each face is looked
-    // up in an open-addressing hash table, where the first holder leaves it and the second links to it. (One
-    // sort of all 4 x tets faces took 11 % of preprocessing the 3.3 M-tet mesh.) A face held by more than two
-    // (overlapping cells) links none.
+    if (linkFacesBySort(block, scratch)) return;
+    // Two tetrahedra share a face when they have the same three (sorted, local) vertex ids. Where the sort
+    // cannot take them (a face does not fit 64 bits), each face is looked up in an open-addressing hash table,
+    // where the first holder leaves it and the second links to it. A face held by more than two (overlapping
+    // cells) links none.
     constexpr std::int32_t kFree = -1, kShared = -2;
     const std::size_t nt = block.tetCount();
     // More entries than faces (4 x tets, most of them twice: the table about half full); the links do not

@@ -22,39 +22,49 @@ TetMesh jitteredBox(int n, std::function<bool(int, int, int)> omit = {}) {
     return test::boxGridMesh(spec, [](double x, double y, double z) { return x - y + 0.5 * z; });
 }
 
+// Blocks of 16-bit local indices (their faces linked through a sort) and, for n = 41 in one block, of 32-bit ones
+// (through a hash table).
 TEST(BlockAdjacency, LinksEverySharedFaceBothWays) {
-    const int n = 5;
-    const TetMesh mesh = jitteredBox(n);
-    for (int levels : {0, 3}) {
-        const Partition partition = buildPartition(mesh, levels);
-        std::size_t boundary = 0;
-        for (const CellBlock& b : partition.blocks()) {
-            ASSERT_EQ(b.faceNeighbor.size(), 4 * b.tetCount());
-            auto vertex = [&](std::size_t t, int k) { return b.tetVertices16[4 * t + static_cast<std::size_t>(k)]; };
-            for (std::size_t slot = 0; slot < b.faceNeighbor.size(); ++slot) {
-                const std::int32_t across = b.faceNeighbor[slot];
-                if (across < 0) {
-                    ++boundary;
-                    continue;
-                }
-                ASSERT_EQ(b.faceNeighbor[static_cast<std::size_t>(across)], static_cast<std::int32_t>(slot));
-                const std::size_t t = slot / 4, u = static_cast<std::size_t>(across) / 4;
-                const int f = static_cast<int>(slot % 4), g = across % 4;
-                ASSERT_NE(t, u);
-                std::vector<int> a, c;
-                for (int k = 0; k < 4; ++k) {
-                    if (k != f) a.push_back(vertex(t, k));
-                    if (k != g) c.push_back(vertex(u, k));
-                }
-                EXPECT_EQ(a, c) << "slot " << slot;  // the same three vertices, in the same (ascending) order
+    for (const int n : {5, 41}) {
+        const TetMesh mesh = jitteredBox(n);
+        for (int levels : {0, 3}) {
+            if (n == 41 && levels > 0) continue;
+            const Partition partition = buildPartition(mesh, levels);
+            if (n == 41) {
+                ASSERT_TRUE(partition.blocks().at(0).wideIndices());
             }
+            std::size_t boundary = 0;
+            for (const CellBlock& b : partition.blocks()) {
+                ASSERT_EQ(b.faceNeighbor.size(), 4 * b.tetCount());
+                auto vertex = [&](std::size_t t, int k) -> std::uint32_t {
+                    const std::size_t i = 4 * t + static_cast<std::size_t>(k);
+                    return b.wideIndices() ? b.tetVertices32[i] : b.tetVertices16[i];
+                };
+                for (std::size_t slot = 0; slot < b.faceNeighbor.size(); ++slot) {
+                    const std::int32_t across = b.faceNeighbor[slot];
+                    if (across < 0) {
+                        ++boundary;
+                        continue;
+                    }
+                    ASSERT_EQ(b.faceNeighbor[static_cast<std::size_t>(across)], static_cast<std::int32_t>(slot));
+                    const std::size_t t = slot / 4, u = static_cast<std::size_t>(across) / 4;
+                    const int f = static_cast<int>(slot % 4), g = across % 4;
+                    ASSERT_NE(t, u);
+                    std::vector<std::uint32_t> a, c;
+                    for (int k = 0; k < 4; ++k) {
+                        if (k != f) a.push_back(vertex(t, k));
+                        if (k != g) c.push_back(vertex(u, k));
+                    }
+                    EXPECT_EQ(a, c) << "slot " << slot;  // the same three vertices, in the same (ascending) order
+                }
+            }
+            // One block: only the box's 6 n^2 squares, two triangles each, lie on the boundary. More blocks: more
+            // (the faces between blocks, linked as remote faces).
+            if (levels == 0)
+                EXPECT_EQ(boundary, static_cast<std::size_t>(12 * n * n));
+            else
+                EXPECT_GT(boundary, static_cast<std::size_t>(12 * n * n));
         }
-        // One block: only the box's 6 n^2 squares, two triangles each, lie on the boundary. More blocks: more
-        // (the faces between blocks, linked as remote faces).
-        if (levels == 0)
-            EXPECT_EQ(boundary, static_cast<std::size_t>(12 * n * n));
-        else
-            EXPECT_GT(boundary, static_cast<std::size_t>(12 * n * n));
     }
 }
 
