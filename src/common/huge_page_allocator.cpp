@@ -3,6 +3,9 @@
 
 #include <atomic>
 #include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <string_view>
 
 #if defined(__SANITIZE_ADDRESS__)
 #define UGVR_HUGE_PAGES_PLAIN_NEW 1
@@ -20,6 +23,27 @@
 #endif
 
 namespace ugvr {
+
+long freePageReportingOrder() {
+    // Linux: -1 (as unsigned) until a device that reports free pages registers.
+    std::ifstream in("/sys/module/page_reporting/parameters/page_reporting_order");
+    long long order = -1;
+    if (!(in >> order) || order < 0 || order > 64) return -1;
+    return static_cast<long>(order);
+}
+
+bool hugePagesWantedFor(const char* setting, long reportingOrder, bool streamed) {
+    if (setting && std::string_view(setting) == "on") return true;
+    if (setting && std::string_view(setting) == "off") return false;
+    constexpr long kLargestBuddyOrder = 10;  // 4 MB: reporting beyond it never happens
+    return !streamed || !(reportingOrder >= 0 && reportingOrder <= kLargestBuddyOrder);
+}
+
+bool hugePagesWanted(bool streamed) {
+    static const char* setting = std::getenv("UGVR_HUGE_PAGES");
+    static const long order = freePageReportingOrder();
+    return hugePagesWantedFor(setting, order, streamed);
+}
 
 #ifdef UGVR_HUGE_PAGES_PLAIN_NEW
 
@@ -51,7 +75,8 @@ char* mapAligned(std::size_t bytes, std::size_t alignment) {
     const std::uintptr_t tail = base + bytes + alignment - (start + bytes);
     if (tail > 0) ::munmap(reinterpret_cast<void*>(start + bytes), tail);
 #ifdef MADV_HUGEPAGE
-    (void)::madvise(reinterpret_cast<void*>(start), bytes, MADV_HUGEPAGE);  // advice: without THP, ordinary pages
+    // Advice: without THP, ordinary pages.
+    (void)::madvise(reinterpret_cast<void*>(start), bytes, hugePagesWanted(false) ? MADV_HUGEPAGE : MADV_NOHUGEPAGE);
 #endif
     return reinterpret_cast<char*>(start);
 }

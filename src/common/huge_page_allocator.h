@@ -22,6 +22,19 @@ namespace ugvr {
 
 inline constexpr std::size_t kHugePageOwnMapping = std::size_t{4} << 20;
 
+// Whether big arrays ask for huge pages: the environment's UGVR_HUGE_PAGES ("on" or "off") if set, else yes for
+// the arrays read again and again at random (this allocator's: the cell blocks, read every frame, where huge pages
+// spare the TLB), and for the arrays written once and read through once (`streamed`: the readers') yes unless the
+// kernel reports free memory to a hypervisor at huge-page size or finer (free page reporting:
+// page_reporting_order <= 10). Freed huge pages are then handed back to the host within seconds, and each one
+// taken again is supplied anew by the host on its first touch, at several times what small pages cost there
+// (docs/architecture.md, "Memory"). Decided once per process.
+[[nodiscard]] bool hugePagesWanted(bool streamed);
+// The decision, from the variable's value (null: unset) and the reporting order (negative: no reporting).
+[[nodiscard]] bool hugePagesWantedFor(const char* setting, long reportingOrder, bool streamed);
+// The kernel's free page reporting order, or -1 when it reports none (or does not say).
+[[nodiscard]] long freePageReportingOrder();
+
 // The allocator's two ends: bytes aligned to `alignment` (at most 4096), and their release (the same bytes).
 [[nodiscard]] void* allocateHugePaged(std::size_t bytes, std::size_t alignment);
 void releaseHugePaged(void* p, std::size_t bytes, std::size_t alignment) noexcept;

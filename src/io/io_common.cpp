@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/huge_page_allocator.h"
 #include "io/cell_types.h"
 
 namespace ugvr::io {
@@ -22,7 +23,8 @@ void adviseHugePages(void* p, std::size_t bytes) {
     const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kPage - 1) & ~(kPage - 1);
     const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kPage - 1);
     if (end > begin + (std::uintptr_t{2} << 20)) {
-        (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only: errors ignored
+        // Advice only: errors ignored.
+        (void)::madvise(reinterpret_cast<void*>(begin), end - begin, hugePagesWanted(true) ? MADV_HUGEPAGE : MADV_NOHUGEPAGE);
     }
 #else
     (void)p;

@@ -49,7 +49,8 @@ std::size_t convertToInt64(const std::uint8_t* src, std::size_t count, ScalarTyp
 
 // Asks the kernel to back [p, p + bytes) with transparent huge pages (Linux, THP in "madvise" mode): the first
 // touch of a big fresh array then costs one fault per 2 MB instead of one per 4 KB (in a VM, where a fault can
-// cost 10 us, that is most of the time spent reading a file). A no-op elsewhere or for small ranges.
+// cost 10 us, that is most of the time spent reading a file). Where huge pages do not pay (hugePagesWanted),
+// asks for small pages instead. A no-op elsewhere or for small ranges.
 void adviseHugePages(void* p, std::size_t bytes);
 
 // Has the kernel back [p, p + bytes) with zeroed pages now, on several threads (Linux 5.14's

@@ -1,6 +1,7 @@
 // HugePageAllocator: the memory of the partition's cell blocks. Arrays carved from shared chunks must not overlap,
 // keep their alignment and their contents whichever thread allocated or frees them (a chunk outlives the thread
 // that carved it while anything in it is alive), and large arrays (own mappings) behave as ordinary vectors.
+// Whether big arrays ask for huge pages at all is decided by UGVR_HUGE_PAGES or the kernel's free page reporting.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -76,6 +77,26 @@ TEST(HugePageAllocator, ArraysOutliveTheThreadThatCarvedThemAndAreFreedOnAnother
     for (int t = 0; t < kThreads; ++t) threads.emplace_back([&made, t] { made[(t + 1) % kThreads].clear(); });
     for (auto& th : threads) th.join();
     for (const auto& m : made) EXPECT_TRUE(m.empty());
+}
+
+// The choice of huge pages: the variable decides when set; unset, huge pages for the arrays read at random
+// (the cell blocks), and for the streamed ones (the readers') unless free memory is reported to a hypervisor in
+// pieces of at most 4 MB (order 10), where each huge page is memory the host supplies anew.
+TEST(HugePagePolicy, TheVariableDecidesElseFreePageReporting) {
+    for (const bool streamed : {false, true}) {
+        EXPECT_TRUE(hugePagesWantedFor("on", 9, streamed));
+        EXPECT_FALSE(hugePagesWantedFor("off", -1, streamed));
+        EXPECT_TRUE(hugePagesWantedFor(nullptr, -1, streamed)) << "no reporting";
+        EXPECT_TRUE(hugePagesWantedFor(nullptr, 11, streamed)) << "beyond the largest free block: nothing is reported";
+        EXPECT_TRUE(hugePagesWantedFor("", -1, streamed)) << "an empty or unknown value: the default";
+    }
+    EXPECT_FALSE(hugePagesWantedFor(nullptr, 9, true)) << "huge pages reported as they are freed";
+    EXPECT_FALSE(hugePagesWantedFor(nullptr, 0, true));
+    EXPECT_FALSE(hugePagesWantedFor(nullptr, 10, true));
+    EXPECT_FALSE(hugePagesWantedFor("maybe", 9, true));
+    EXPECT_TRUE(hugePagesWantedFor(nullptr, 9, false)) << "the cell blocks: the frames' TLB";
+    const long order = freePageReportingOrder();
+    EXPECT_TRUE(order == -1 || (order >= 0 && order <= 64)) << order;
 }
 
 } // namespace
