@@ -2,7 +2,7 @@
 """Reading speed of ugvr against VTK's own readers, the same files, interleaved in one run.
 
 Writes SOURCE.vtu again in each variant the readers take (with VTK's writers, and meshio's for Gmsh), then, for
-R rounds, reads each file with VTK's reader in this process (reader.Update(), timed around it) and with
+R rounds, reads each file with VTK's reader in a process of its own (reader.Update(), timed around it) and with
 `ugvr render --stats` (its `read_ms`: the file to the in-memory grid, before tetrahedralisation and the scene),
 alternating the two. Prints a Markdown table of medians: file size, VTK ms, ugvr ms, VTK / ugvr (above 1: ugvr
 faster), and ugvr's `.pvtu` in P pieces against the single `.vtu` of the same encoding. The pieces are a
