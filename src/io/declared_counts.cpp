@@ -68,7 +68,7 @@ std::uint64_t valuesPerTuple(std::string_view xml, std::string_view section) {
 } // namespace
 
 std::optional<MeshCounts> declaredMeshCounts(const std::string& path) {
-    const io::FileBytes file(path, "a mesh file");
+    const io::FileBytes file(path, "a mesh file", io::FileBytes::Reading::part);
     return file.parse([](std::span<const std::uint8_t> bytes) { return declaredMeshCounts(bytes); });
 }
 

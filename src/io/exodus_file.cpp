@@ -100,7 +100,7 @@ ExodusFile::~ExodusFile() {
 // implies first, and a NetCDF-4 file's size with its HDF5 superblock's (the library prints a misleading message
 // of its own on a truncated one).
 void ExodusFile::checkNotTruncated() const {
-    const FileBytes file(path_, "an Exodus II file");
+    const FileBytes file(path_, "an Exodus II file", FileBytes::Reading::part);
     file.parse([&](std::span<const std::uint8_t> bytes) {
         checkHeaderEnds(bytes);
         return 0;

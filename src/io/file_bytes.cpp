@@ -5,12 +5,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <new>
 #include <string>
 
+#include "common/on_workers.h"
 #include "io/mapping_guard.h"
 #include "ugvr/error.h"
 
@@ -24,9 +27,31 @@ struct FdCloser {
     ~FdCloser() { ::close(fd); }
 };
 
+// The mapping's pages entered into the page table ahead of the reader, in 2 MiB slices shared by every core (the
+// kernel's walk of the page cache is most of the cost of mapping a cached file). Where MADV_POPULATE_READ is
+// missing (Linux before 5.14) the reader faults them in as it goes.
+void populateMapping(const void* map, std::size_t bytes) {
+#ifdef MADV_POPULATE_READ
+    constexpr std::size_t kSlice = std::size_t{2} << 20;
+    const std::size_t slices = (bytes + kSlice - 1) / kSlice;
+    auto* begin = static_cast<std::uint8_t*>(const_cast<void*>(map));
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> supported{true};
+    onAvailableThreads(std::min(8u, std::max(1u, std::thread::hardware_concurrency())), [&] {
+        for (std::size_t s = next++; s < slices && supported; s = next++) {
+            const std::size_t n = std::min(kSlice, bytes - s * kSlice);
+            if (::madvise(begin + s * kSlice, n, MADV_POPULATE_READ) != 0) supported = false;
+        }
+    });
+#else
+    (void)map;
+    (void)bytes;
+#endif
+}
+
 } // namespace
 
-FileBytes::FileBytes(const std::string& path, const std::string& kind) : path_(path) {
+FileBytes::FileBytes(const std::string& path, const std::string& kind, Reading reading) : path_(path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) throw errorInFile(path, "is a directory, not " + kind);
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -34,12 +59,16 @@ FileBytes::FileBytes(const std::string& path, const std::string& kind) : path_(p
     const FdCloser closer{fd};
     struct stat st {};
     if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-        void* p = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+        const auto size = static_cast<std::size_t>(st.st_size);
+        constexpr std::size_t kShared = std::size_t{16} << 20;  // below it one thread populates the mapping
+        const bool populateNow = reading == Reading::whole && size < kShared;
+        void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | (populateNow ? MAP_POPULATE : 0), fd, 0);
         if (p != MAP_FAILED) {
-            guardSlot_ = guardMapping(p, static_cast<std::size_t>(st.st_size));
+            guardSlot_ = guardMapping(p, size);
             if (guardSlot_ >= 0) {
                 map_ = p;
-                size_ = static_cast<std::size_t>(st.st_size);
+                size_ = size;
+                if (reading == Reading::whole && !populateNow) populateMapping(p, size);
                 return;
             }
             ::munmap(p, static_cast<std::size_t>(st.st_size));  // no slot left: read it instead

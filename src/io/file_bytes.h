@@ -14,8 +14,13 @@ namespace ugvr::io {
 
 class FileBytes {
 public:
+    // How much of the file the caller reads. A reader that goes through the whole file has its pages mapped
+    // before it starts (on every core for a large file: a page-table entry for each 4 KiB of it); a caller that
+    // reads only the start or a few parts (a format's sniff, a header's counts) maps them as it touches them.
+    enum class Reading { whole, part };
+
     // `kind` names what the file should be, for messages: "a mesh file".
-    FileBytes(const std::string& path, const std::string& kind);
+    FileBytes(const std::string& path, const std::string& kind, Reading reading = Reading::whole);
     FileBytes(const FileBytes&) = delete;
     FileBytes& operator=(const FileBytes&) = delete;
     ~FileBytes();

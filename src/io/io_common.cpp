@@ -50,7 +50,7 @@ void populateInParallel(void* p, std::size_t bytes) {
     const auto begin = (reinterpret_cast<std::uintptr_t>(p) + 4095) & ~std::uintptr_t{4095};
     const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~std::uintptr_t{4095};
     const unsigned threads = std::min(8u, std::thread::hardware_concurrency());
-    if (threads < 2 || end < begin + 8 * kSlice) return;
+    if (threads < 2 || end < begin + 2 * kSlice) return;
     const std::uintptr_t slices = (end - begin + kSlice - 1) / kSlice;
     std::atomic<std::uintptr_t> next{0};
     auto populate = [&] {

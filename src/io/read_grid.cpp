@@ -85,7 +85,7 @@ RawGrid readGrid(const std::string& path, const ReadOptions& options) {
 // Here beside readGrid: the same content tests say which reader's steps to list.
 io::FileTimeSteps io::fileTimeSteps(const std::string& path, const ReadOptions& options) {
     if (io::isExodusFile(path)) return {};
-    const io::FileBytes file(path, "a mesh file");
+    const io::FileBytes file(path, "a mesh file", io::FileBytes::Reading::part);
     return file.parse([&](std::span<const std::uint8_t> bytes) -> io::FileTimeSteps {
         if (startsWithSkippingSpace(bytes, "$meshformat", true)) {
             std::vector<double> times = io::mshTimes(bytes, path);

@@ -73,7 +73,7 @@ std::vector<std::string> matchPattern(const std::string& pattern) {
 }
 
 bool isCollection(const std::string& path) {
-    const io::FileBytes file(path, "a mesh file");
+    const io::FileBytes file(path, "a mesh file", io::FileBytes::Reading::part);
     return file.parse([](std::span<const std::uint8_t> bytes) { return io::vtkXmlRootType(bytes) == "Collection"; });
 }
 
