@@ -278,7 +278,7 @@ std::string formatNumber(double v) {
     return std::string(buf, p);
 }
 
-void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where) {
+void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where, bool verticesInRange) {
     const std::size_t cells = grid.types.size();
     const auto& off = grid.offsets;
     if (off.size() != cells + 1) {
@@ -286,7 +286,8 @@ void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellL
                       "the offsets array has " + withCommas(off.empty() ? 0 : off.size() - 1) + " entries, expected " +
                           withCommas(cells) + " (one per cell)");
     }
-    checkCellSlice(grid.source, {grid.types, off[0], std::span(off).subspan(1), grid.connectivity, 0}, pointCount, where);
+    checkCellSlice(grid.source, {grid.types, off[0], std::span(off).subspan(1), grid.connectivity, 0, verticesInRange},
+                   pointCount, where);
 }
 
 namespace {
@@ -355,7 +356,9 @@ void checkCellSlice(const std::string& file, const CellSlice& s, std::size_t poi
     const auto np = static_cast<std::uint64_t>(pointCount);
     const auto base = static_cast<std::uint64_t>(s.pointBase);
     bool outside = false;
-    for (const std::int64_t v : conn) outside |= static_cast<std::uint64_t>(v) - base >= np;
+    if (!s.verticesInRange) {
+        for (const std::int64_t v : conn) outside |= static_cast<std::uint64_t>(v) - base >= np;
+    }
     if (!outside) return;
     for (std::size_t i = 0; i < conn.size(); ++i) {
         if (static_cast<std::uint64_t>(conn[i]) - base < np) continue;

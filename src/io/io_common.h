@@ -153,7 +153,19 @@ struct CellLocators {
     Locator types;         // position of types[i]
     Locator connectivity;  // position of connectivity[i]
 };
-void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where);
+// Vertex numbers checked as a reader converts them (in cache, not in a second pass over memory): each must lie in
+// [first, first + count). The reader sets `checked` when it looked at every value and `inRange` when all lay in
+// it; checkCellSlice then skips its own scan (else it makes it, and reports the first one outside).
+struct VertexBound {
+    std::int64_t first = 0;
+    std::uint64_t count = 0;
+    bool checked = false;
+    bool inRange = false;
+    [[nodiscard]] bool known() const { return checked && inRange; }
+};
+
+// `verticesInRange`: the connectivity was found in [0, pointCount) as it was read (VertexBound::known).
+void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where, bool verticesInRange = false);
 
 // The same checks over one piece's slice of a joined grid, whose offsets and connectivity are already rebased:
 // cell c runs from (c ? ends[c - 1] : start) to ends[c], and its vertices are numbered from `pointBase`.
@@ -164,6 +176,7 @@ struct CellSlice {
     std::span<const std::int64_t> ends;
     std::span<const std::int64_t> connectivity;
     std::int64_t pointBase = 0;
+    bool verticesInRange = false;  // the connectivity was checked in [pointBase, pointBase + points) as it was read
 };
 void checkCellSlice(const std::string& file, const CellSlice& cells, std::size_t pointCount, const CellLocators& where);
 

@@ -3,6 +3,7 @@
 #include "io/vtk_xml_arrays.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cstring>
 #include <exception>
@@ -715,7 +716,7 @@ Locator VtkXmlFile::decodeDoubles(const XmlArray& a, std::uint64_t count, const 
 }
 
 void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<std::int64_t>& out, Locator* where,
-                            std::size_t leading) {
+                            std::size_t leading, VertexBound* vertices) {
     if (!isIntegerType(a.type)) {
         throw errorAtNode(a.node, a.what + " has type " + scalarTypeName(a.type) + ": expected an integer type");
     }
@@ -732,7 +733,7 @@ void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<
         resizeLarge(out, leading + static_cast<std::size_t>(count));
         std::fill_n(out.begin(), leading, 0);
         return out.data() + leading;
-    }, 0);
+    }, 0, vertices);
     if (where) *where = loc;
 }
 
@@ -744,7 +745,8 @@ inline std::int64_t plusWrapping(std::int64_t v, std::int64_t add) {
 
 } // namespace
 
-void VtkXmlFile::readInt64sInto(const XmlArray& a, std::uint64_t count, std::int64_t* out, std::int64_t add, Locator* where) {
+void VtkXmlFile::readInt64sInto(const XmlArray& a, std::uint64_t count, std::int64_t* out, std::int64_t add, Locator* where,
+                                VertexBound* vertices) {
     if (a.format == ArrayFormat::Ascii) {
         std::vector<std::int64_t> values;
         readInt64s(a, count, values, where);
@@ -754,12 +756,12 @@ void VtkXmlFile::readInt64sInto(const XmlArray& a, std::uint64_t count, std::int
     if (!isIntegerType(a.type)) {
         throw errorAtNode(a.node, a.what + " has type " + scalarTypeName(a.type) + ": expected an integer type");
     }
-    const Locator loc = decodeInt64s(a, count, [out] { return out; }, add);
+    const Locator loc = decodeInt64s(a, count, [out] { return out; }, add, vertices);
     if (where) *where = loc;
 }
 
 Locator VtkXmlFile::decodeInt64s(const XmlArray& a, std::uint64_t count, const std::function<std::int64_t*()>& prepare,
-                                 std::int64_t add) {
+                                 std::int64_t add, VertexBound* vertices) {
     if (count > valueBudget()) {
         throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
     }
@@ -767,6 +769,9 @@ Locator VtkXmlFile::decodeInt64s(const XmlArray& a, std::uint64_t count, const s
     std::mutex badMutex;
     std::size_t bad = static_cast<std::size_t>(count);
     const std::size_t valueSize = scalarSize(a.type);
+    std::atomic<bool> outside{false};
+    const auto lowest = static_cast<std::uint64_t>(vertices ? vertices->first : 0);
+    const std::uint64_t points = vertices ? vertices->count : 0;
     const DecodedBytes d = decodeBinary(a, count, [&] { dst = prepare(); }, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
         // Converted and rebased a cache-sized run at a time: one pass over the output.
         constexpr std::size_t kRun = 8192;
@@ -782,8 +787,17 @@ Locator VtkXmlFile::decodeInt64s(const XmlArray& a, std::uint64_t count, const s
             if (add != 0) {
                 for (std::size_t i = 0; i < m; ++i) o[i] = plusWrapping(o[i], add);
             }
+            if (vertices) {
+                bool out = false;
+                for (std::size_t i = 0; i < m; ++i) out |= static_cast<std::uint64_t>(o[i]) - lowest >= points;
+                if (out) outside.store(true, std::memory_order_relaxed);
+            }
         }
     });
+    if (vertices) {
+        vertices->checked = true;
+        vertices->inRange = !outside.load();
+    }
     const Locator loc = locatorFor(a, &d);
     if (bad != count) throw errorAt(name_, loc(bad), a.what + ": value " + std::to_string(bad) + " is too large");
     return loc;
@@ -914,7 +928,7 @@ void VtkXmlFile::readPointsInto(const std::optional<XmlArray>& points, std::uint
 
 void VtkXmlFile::readCellList(const XmlArray& offsets, const XmlArray& connectivity, std::uint64_t cells,
                               std::vector<std::int64_t>& offsetsOut, std::vector<std::int64_t>& connectivityOut,
-                              Locator& offsetsLoc, Locator& connectivityLoc) {
+                              Locator& offsetsLoc, Locator& connectivityLoc, VertexBound* vertices) {
     // The file's offsets are the cells' ends: read after a leading 0, offsetsOut[i + 1] is the file's value i.
     Locator endsLoc;
     readInt64s(offsets, cells, offsetsOut, &endsLoc, 1);
@@ -932,7 +946,7 @@ void VtkXmlFile::readCellList(const XmlArray& offsets, const XmlArray& connectiv
                       "the cell offsets end at " + std::to_string(nconn) + ", far more connectivity entries than a file of " +
                           std::to_string(file_.size()) + " bytes can hold");
     }
-    readInt64s(connectivity, nconn, connectivityOut, &connectivityLoc);
+    readInt64s(connectivity, nconn, connectivityOut, &connectivityLoc, 0, vertices);
     // offsetsOut[i] (i >= 1) is value i - 1 of the file's array.
     offsetsLoc = [endsLoc](std::size_t i) { return endsLoc(i == 0 ? 0 : i - 1); };
 }

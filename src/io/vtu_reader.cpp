@@ -296,14 +296,15 @@ void VtuReader::readCells(pugi::xml_node node, const std::string& where, std::ui
     const std::uint64_t pieceByte = xml_.nodeByte(node);
     Locator typesLoc = [pieceByte](std::size_t) { return Position::byte(pieceByte); };
     Locator offsLoc = typesLoc, connLoc = typesLoc;
+    VertexBound vertices{0, g.pointCount()};
     if (const auto cells = describeCells(xml_, node, where, nc)) {
         resizeLarge(g.types, static_cast<std::size_t>(nc));
         xml_.readCellTypes(cells->types, nc, g.types.data(), &typesLoc);
-        xml_.readCellList(cells->offsets, cells->connectivity, nc, g.offsets, g.connectivity, offsLoc, connLoc);
+        xml_.readCellList(cells->offsets, cells->connectivity, nc, g.offsets, g.connectivity, offsLoc, connLoc, &vertices);
     } else {
         g.offsets.assign(1, 0);
     }
-    checkCellStructure(g, g.pointCount(), {offsLoc, typesLoc, connLoc});
+    checkCellStructure(g, g.pointCount(), {offsLoc, typesLoc, connLoc}, vertices.known());
 }
 
 std::string arrayList(const std::vector<DataArray>& arrays) {

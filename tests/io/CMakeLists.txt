@@ -17,6 +17,7 @@ ugvr_add_gtest(ugvr_io_tests
   surface_readers_test.cpp
   series_reader_test.cpp
   time_series_test.cpp
+  connectivity_check_test.cpp
   truncated_file_test.cpp)
 target_link_libraries(ugvr_io_tests PRIVATE ZLIB::ZLIB PkgConfig::LZ4 PkgConfig::LZMA CGNS::CGNS)  # CGNS: the test files' writer
 target_link_libraries(ugvr_io_tests PRIVATE ${UGVR_EXODUSII_LIBRARY})  # exodus_reader_test.cpp writes its files through the library
