@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/huge_page_allocator.h"
+#include "common/on_workers.h"
 #include "io/cell_types.h"
 
 namespace ugvr::io {
@@ -192,6 +193,51 @@ std::size_t convertToInt64(const std::uint8_t* src, std::size_t count, ScalarTyp
     case ScalarType::Float64: return 0;
     }
     return count;
+}
+
+namespace {
+
+// Runs work(begin, end) over contiguous ranges of [0, count) on every core (one range below a size where threads
+// do not pay).
+template <class Work>
+void onCoresInRanges(std::size_t count, Work&& work) {
+    const unsigned threads = count >= (std::size_t{1} << 18) ? std::max(1u, std::min(8u, std::thread::hardware_concurrency())) : 1u;
+    std::atomic<unsigned> next{0};
+    onAvailableThreads(threads, [&] {
+        for (unsigned t = next++; t < threads; t = next++) work(count * t / threads, count * (t + 1) / threads);
+    });
+}
+
+} // namespace
+
+void convertToDoubleOnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, double* out) {
+    const std::size_t size = scalarSize(type);
+    onCoresInRanges(count, [&](std::size_t a, std::size_t b) { convertToDouble(src + a * size, b - a, type, swap, out + a); });
+}
+
+std::size_t convertToInt64OnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, std::int64_t* out,
+                                  VertexBound* vertices) {
+    const std::size_t size = scalarSize(type);
+    std::atomic<std::size_t> firstBad{count};
+    std::atomic<bool> outside{false};
+    onCoresInRanges(count, [&](std::size_t a, std::size_t b) {
+        constexpr std::size_t kRun = 8192;
+        for (std::size_t r0 = a; r0 < b; r0 += kRun) {
+            const std::size_t m = std::min(kRun, b - r0);
+            const std::size_t r = convertToInt64(src + r0 * size, m, type, swap, out + r0);
+            if (r != m) {
+                std::size_t seen = firstBad.load();
+                while (r0 + r < seen && !firstBad.compare_exchange_weak(seen, r0 + r)) {}
+                return;
+            }
+            if (vertices && anyOutside(out + r0, m, *vertices)) outside.store(true, std::memory_order_relaxed);
+        }
+    });
+    if (vertices) {
+        vertices->checked = true;
+        vertices->inRange = !outside.load();
+    }
+    return firstBad.load();
 }
 
 bool parseDouble(std::string_view token, double& out) {

@@ -164,6 +164,21 @@ struct VertexBound {
     [[nodiscard]] bool known() const { return checked && inRange; }
 };
 
+// Whether one of `n` vertex numbers lies outside `b` (a loop without branches, over values still in cache).
+[[nodiscard]] inline bool anyOutside(const std::int64_t* v, std::size_t n, const VertexBound& b) {
+    const auto first = static_cast<std::uint64_t>(b.first);
+    bool out = false;
+    for (std::size_t i = 0; i < n; ++i) out |= static_cast<std::uint64_t>(v[i]) - first >= b.count;
+    return out;
+}
+
+// convertToDouble / convertToInt64 of a large array on every core (contiguous ranges, a cache-sized run at a
+// time). The int64 form returns the index of the first value that does not fit, or `count`, and checks the
+// values against `vertices` if given (setting its `checked` and `inRange`).
+void convertToDoubleOnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, double* out);
+std::size_t convertToInt64OnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, std::int64_t* out,
+                                  VertexBound* vertices = nullptr);
+
 // `verticesInRange`: the connectivity was found in [0, pointCount) as it was read (VertexBound::known).
 void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where, bool verticesInRange = false);
 

@@ -115,7 +115,9 @@ private:
     // Values.
     LegacyType readType(const std::string& what);
     Segment readValues(const LegacyType& t, std::uint64_t count, std::vector<double>& out, const std::string& what);
-    Segment readInts(const LegacyType& t, std::uint64_t count, std::vector<std::int64_t>& out, const std::string& what);
+    // `vertices`: checked against as they are converted (binary files).
+    Segment readInts(const LegacyType& t, std::uint64_t count, std::vector<std::int64_t>& out, const std::string& what,
+                     VertexBound* vertices = nullptr);
     // ASCII: `count` whitespace-separated values, each through `parse` (a `noun` in messages), into `out`.
     template <class T, class Parse>
     void readAscii(std::uint64_t count, std::vector<T>& out, const std::string& what, Segment& seg, Parse parse,
@@ -161,6 +163,7 @@ private:
     bool binary_ = false;
     RawGrid grid_;
     bool havePoints_ = false, haveCells_ = false, haveTypes_ = false;
+    VertexBound connVertices_;  // the 5.x CONNECTIVITY checked against the points read before it
     std::size_t cellCount_ = 0;       // from CELLS
     bool classicCells_ = true;
     Segment pointsSeg_, cellsSeg_, offsetsSeg_, connSeg_, typesSeg_;
@@ -280,7 +283,7 @@ Segment LegacyReader::readValues(const LegacyType& t, std::uint64_t count, std::
         seg.pos = pos_;
         seg.valueSize = size;
         resizeLarge(out, static_cast<std::size_t>(count));
-        convertToDouble(file_.data() + pos_, out.size(), t.type, std::endian::native == std::endian::little, out.data());
+        convertToDoubleOnCores(file_.data() + pos_, out.size(), t.type, std::endian::native == std::endian::little, out.data());
         pos_ += out.size() * size;
         return seg;
     }
@@ -288,7 +291,8 @@ Segment LegacyReader::readValues(const LegacyType& t, std::uint64_t count, std::
     return seg;
 }
 
-Segment LegacyReader::readInts(const LegacyType& t, std::uint64_t count, std::vector<std::int64_t>& out, const std::string& what) {
+Segment LegacyReader::readInts(const LegacyType& t, std::uint64_t count, std::vector<std::int64_t>& out, const std::string& what,
+                               VertexBound* vertices) {
     Segment seg;
     if (t.kind != LegacyType::Numeric || !isIntegerType(t.type)) {
         throw error(what + " must have an integer type (int, vtktypeint64...)");
@@ -299,8 +303,8 @@ Segment LegacyReader::readInts(const LegacyType& t, std::uint64_t count, std::ve
         seg.pos = pos_;
         seg.valueSize = size;
         resizeLarge(out, static_cast<std::size_t>(count));
-        const std::size_t bad =
-            convertToInt64(file_.data() + pos_, out.size(), t.type, std::endian::native == std::endian::little, out.data());
+        const std::size_t bad = convertToInt64OnCores(file_.data() + pos_, out.size(), t.type,
+                                                      std::endian::native == std::endian::little, out.data(), vertices);
         if (bad != out.size()) {
             throw errorAt(name_, Position::byte(pos_ + bad * size), what + ": value " + std::to_string(bad) + " is too large");
         }
@@ -416,7 +420,8 @@ void LegacyReader::readCells() {
         }
         const LegacyType ct = readType("CONNECTIVITY");
         beginBinaryData("CONNECTIVITY");
-        connSeg_ = readInts(ct, b, grid_.connectivity, "CONNECTIVITY");
+        if (havePoints_) connVertices_ = {0, grid_.pointCount()};
+        connSeg_ = readInts(ct, b, grid_.connectivity, "CONNECTIVITY", havePoints_ ? &connVertices_ : nullptr);
         if (offsets.empty()) offsets.push_back(0);
         if (offsets[0] != 0) {
             throw errorAt(name_, locator(offsetsSeg_)(0),
@@ -725,7 +730,7 @@ RawGrid LegacyReader::read() {
         offsetsLoc = locator(offsetsSeg_);
         connLoc = locator(connSeg_);
     }
-    checkCellStructure(grid_, grid_.pointCount(), {offsetsLoc, locator(typesSeg_), connLoc});
+    checkCellStructure(grid_, grid_.pointCount(), {offsetsLoc, locator(typesSeg_), connLoc}, connVertices_.known());
     return std::move(grid_);
 }
 

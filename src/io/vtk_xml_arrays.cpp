@@ -770,8 +770,6 @@ Locator VtkXmlFile::decodeInt64s(const XmlArray& a, std::uint64_t count, const s
     std::size_t bad = static_cast<std::size_t>(count);
     const std::size_t valueSize = scalarSize(a.type);
     std::atomic<bool> outside{false};
-    const auto lowest = static_cast<std::uint64_t>(vertices ? vertices->first : 0);
-    const std::uint64_t points = vertices ? vertices->count : 0;
     const DecodedBytes d = decodeBinary(a, count, [&] { dst = prepare(); }, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
         // Converted and rebased a cache-sized run at a time: one pass over the output.
         constexpr std::size_t kRun = 8192;
@@ -787,11 +785,7 @@ Locator VtkXmlFile::decodeInt64s(const XmlArray& a, std::uint64_t count, const s
             if (add != 0) {
                 for (std::size_t i = 0; i < m; ++i) o[i] = plusWrapping(o[i], add);
             }
-            if (vertices) {
-                bool out = false;
-                for (std::size_t i = 0; i < m; ++i) out |= static_cast<std::uint64_t>(o[i]) - lowest >= points;
-                if (out) outside.store(true, std::memory_order_relaxed);
-            }
+            if (vertices && anyOutside(o, m, *vertices)) outside.store(true, std::memory_order_relaxed);
         }
     });
     if (vertices) {

@@ -1,6 +1,7 @@
 // The connectivity's vertex numbers are checked against the points as the binary readers convert them (and the
 // cells' check then skips its own pass): a number outside is still found and reported at its exact position,
-// the first one of the file, in a single .vtu and in any piece of a .pvtu, and good files read as before.
+// the first one of the file, in a single .vtu, in any piece of a .pvtu and in a binary legacy .vtk, and good files
+// read as before.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -72,6 +73,36 @@ std::string pvtu(const std::vector<std::string>& pieces) {
     return s + "</PUnstructuredGrid>\n</VTKFile>\n";
 }
 
+template <typename T>
+void putBigEndian(std::string& out, const std::vector<T>& values) {
+    for (const T v : values) {
+        char b[sizeof(T)];
+        std::memcpy(b, &v, sizeof(T));
+        for (std::size_t k = sizeof(T); k-- > 0;) out += b[k];
+    }
+}
+
+// A binary legacy .vtk (version 5.1: OFFSETS and CONNECTIVITY as vtktypeint64). Sets *connectivityByte to the
+// file position of the connectivity's value 0.
+std::string legacyVtk(std::size_t points, const std::vector<std::int64_t>& connectivity, std::uint64_t* connectivityByte) {
+    std::vector<double> xyz(3 * points);
+    for (std::size_t i = 0; i < xyz.size(); ++i) xyz[i] = static_cast<double>((i * 7919) % 101) / 10.0;
+    const std::size_t tets = connectivity.size() / 4;
+    std::vector<std::int64_t> offsets(tets + 1);
+    for (std::size_t c = 0; c <= tets; ++c) offsets[c] = static_cast<std::int64_t>(4 * c);
+    std::string f = "# vtk DataFile Version 5.1\nconnectivity check\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS " +
+                    std::to_string(points) + " double\n";
+    putBigEndian(f, xyz);
+    f += "\nCELLS " + std::to_string(tets + 1) + " " + std::to_string(connectivity.size()) + "\nOFFSETS vtktypeint64\n";
+    putBigEndian(f, offsets);
+    f += "\nCONNECTIVITY vtktypeint64\n";
+    *connectivityByte = f.size();
+    putBigEndian(f, connectivity);
+    f += "\nCELL_TYPES " + std::to_string(tets) + "\n";
+    putBigEndian(f, std::vector<std::int32_t>(tets, 10));
+    return f + "\n";
+}
+
 constexpr std::size_t kPoints = 50, kTets = 40000;
 
 TEST(ConnectivityCheck, GoodFilesReadWithTheirConnectivity) {
@@ -82,6 +113,9 @@ TEST(ConnectivityCheck, GoodFilesReadWithTheirConnectivity) {
     writeText(dir / "ab.pvtu", pvtu({"a.vtu", "b.vtu"}));
     const RawGrid one = readGrid((dir / "a.vtu").string());
     EXPECT_EQ(one.connectivity, conn);
+    std::uint64_t unused = 0;
+    writeText(dir / "a.vtk", legacyVtk(kPoints, conn, &unused));
+    EXPECT_EQ(readGrid((dir / "a.vtk").string()).connectivity, conn);
     const RawGrid both = readGrid((dir / "ab.pvtu").string());
     ASSERT_EQ(both.connectivity.size(), 2 * conn.size());
     for (std::size_t i = 0; i < conn.size(); ++i) {
@@ -103,6 +137,12 @@ TEST(ConnectivityCheck, AVertexOutsideIsReportedWhereTheFileHoldsIt) {
         EXPECT_NE(e.find("byte " + std::to_string(connByte + 8 * at) + ":"), std::string::npos) << e;
         EXPECT_NE(e.find("connectivity index " + std::to_string(bad) + " is out of range (50 points) in cell 30001 (tetra)"),
                   std::string::npos) << e;
+
+        writeText(dir / "bad.vtk", legacyVtk(kPoints, conn, &connByte));
+        const std::string l = inputErrorOf([&] { (void)readGrid((dir / "bad.vtk").string()); });
+        EXPECT_NE(l.find("byte " + std::to_string(connByte + 8 * at) + ":"), std::string::npos) << l;
+        EXPECT_NE(l.find("connectivity index " + std::to_string(bad) + " is out of range (50 points) in cell 30001 (tetra)"),
+                  std::string::npos) << l;
 
         writeText(dir / "good.vtu", rawVtu(kPoints, goodConnectivity(kTets, kPoints)));
         writeText(dir / "two.pvtu", pvtu({"good.vtu", "bad.vtu"}));
