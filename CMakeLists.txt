@@ -45,6 +45,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CERF REQUIRED IMPORTED_TARGET libcerf)
 find_package(JPEG REQUIRED)  # libjpeg-turbo: .jpg output
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)  # .mp4 and .webm output (libugvr_video.so only)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # vtkZLibDataCompressor blocks (whole-buffer inflate)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)     # vtkLZ4DataCompressor blocks in .vtu/.vtp
 pkg_check_modules(LZMA REQUIRED IMPORTED_TARGET liblzma)   # vtkLZMADataCompressor blocks
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -123,7 +124,7 @@ target_include_directories(ugvr_core
 target_link_libraries(ugvr_core
   PUBLIC Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
   PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG Freetype::Freetype pugixml::pugixml PkgConfig::CERF
-          PkgConfig::LZ4 PkgConfig::LZMA CGNS::CGNS ${UGVR_EXODUSII_LIBRARY})
+          PkgConfig::LIBDEFLATE PkgConfig::LZ4 PkgConfig::LZMA CGNS::CGNS ${UGVR_EXODUSII_LIBRARY})
 
 # Before src/: src/distributed is built only with MPI.
 find_package(MPI COMPONENTS CXX QUIET)

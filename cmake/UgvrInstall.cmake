@@ -14,7 +14,7 @@ target_include_directories(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,INCLUDE_
 target_compile_options(ugvr_pic PRIVATE $<TARGET_PROPERTY:ugvr_core,COMPILE_OPTIONS>)
 # ugvr_core's dependencies (the top-level CMakeLists and src/distributed).
 set(UGVR_LIBRARY_DEPENDENCIES Threads::Threads nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG JPEG::JPEG Freetype::Freetype
-    pugixml::pugixml PkgConfig::CERF PkgConfig::LZ4 PkgConfig::LZMA CGNS::CGNS ${UGVR_EXODUSII_LIBRARY} ${CMAKE_DL_LIBS})
+    pugixml::pugixml PkgConfig::CERF PkgConfig::LIBDEFLATE PkgConfig::LZ4 PkgConfig::LZMA CGNS::CGNS ${UGVR_EXODUSII_LIBRARY} ${CMAKE_DL_LIBS})
 if(UGVR_HAVE_MPI)
   list(APPEND UGVR_LIBRARY_DEPENDENCIES MPI::MPI_CXX)
 endif()

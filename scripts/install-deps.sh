@@ -6,7 +6,8 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libpugixml-dev        # XML (.vtu)
-  zlib1g-dev            # inflate (zlib-compressed .vtu)
+  zlib1g-dev            # deflate (the tests' compressed fixtures), PNG's and the formats' own zlib use
+  libdeflate-dev        # inflating vtkZLibDataCompressor blocks of .vtu/.vtp: whole-buffer, twice zlib's speed
   liblz4-dev liblzma-dev  # the LZ4 and LZMA compressors of .vtu/.vtp (vtkLZ4DataCompressor, vtkLZMADataCompressor)
   libcgns-dev           # CGNS input (.cgns, HDF5 and ADF files) through the CGNS library; it writes the test files too
   libexodusii-dev       # Exodus II input (.exo): Sandia's library, the format's reference reader (NetCDF/HDF5 underneath)

@@ -3,6 +3,7 @@
 
 #include <lz4.h>
 #include <lzma.h>
+#include <libdeflate.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -40,9 +41,10 @@ private:
     bool init_ = false;
 };
 
-// Inflates one vtkZLibDataCompressor block, which must fill `out` exactly.
-void inflateBlock(ZStreamHolder& stream, const std::uint8_t* in, std::size_t inLen, std::uint8_t* out, std::size_t outLen,
-                  const std::string& file, std::uint64_t inByte, std::uint64_t blockIndex, const std::string& what) {
+// zlib's streaming inflate of a block libdeflate refused, for the message: it tells where the stream ends early
+// and what zlib found corrupt. Throws the error.
+void diagnoseZlibBlock(ZStreamHolder& stream, const std::uint8_t* in, std::size_t inLen, std::uint8_t* out, std::size_t outLen,
+                       const std::string& file, std::uint64_t inByte, std::uint64_t blockIndex, const std::string& what) {
     z_stream& zs = stream.get();
     zs.next_in = const_cast<Bytef*>(in);
     zs.next_out = out;
@@ -83,6 +85,18 @@ void inflateBlock(ZStreamHolder& stream, const std::uint8_t* in, std::size_t inL
     }
 }
 
+
+// Inflates one vtkZLibDataCompressor block (a zlib stream), which must fill `out` exactly. libdeflate's
+// whole-buffer decompressor (each block's sizes are known) inflates faster than zlib's streaming inflate, which
+// only says what is wrong with a block libdeflate refused.
+void inflateBlock(libdeflate_decompressor* d, const std::uint8_t* in, std::size_t inLen, std::uint8_t* out, std::size_t outLen,
+                  const std::string& file, std::uint64_t inByte, std::uint64_t blockIndex, const std::string& what) {
+    std::size_t produced = 0;
+    if (libdeflate_zlib_decompress(d, in, inLen, out, outLen, &produced) == LIBDEFLATE_SUCCESS && produced == outLen) return;
+    ZStreamHolder stream;
+    diagnoseZlibBlock(stream, in, inLen, out, outLen, file, inByte, blockIndex, what);
+    throw errorAtByte(file, inByte, "corrupt zlib data in zlib block " + std::to_string(blockIndex) + " of " + what);
+}
 
 void lz4Block(const std::uint8_t* in, std::size_t inLen, std::uint8_t* out, std::size_t outLen, const std::string& file,
               std::uint64_t inByte, const std::string& block) {
@@ -139,12 +153,13 @@ const char* compressorName(Compressor c) {
     return "none";
 }
 
-struct BlockDecompressor::ZStream {
-    ZStreamHolder holder;
-};
+void BlockDecompressor::FreeInflater::operator()(::libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
 
 BlockDecompressor::BlockDecompressor(Compressor c) : compressor_(c) {
-    if (c == Compressor::ZLib) zlib_ = std::make_unique<ZStream>();
+    if (c == Compressor::ZLib) {
+        inflater_.reset(libdeflate_alloc_decompressor());
+        if (!inflater_) throw std::bad_alloc();
+    }
 }
 
 BlockDecompressor::~BlockDecompressor() = default;
@@ -154,7 +169,7 @@ void BlockDecompressor::decompress(const std::uint8_t* in, std::size_t inLen, st
                                    const std::string& what) {
     const std::string block = std::string(compressorName(compressor_)) + " block " + std::to_string(blockIndex) + " of " + what;
     switch (compressor_) {
-    case Compressor::ZLib: inflateBlock(zlib_->holder, in, inLen, out, outLen, file, inByte, blockIndex, what); return;
+    case Compressor::ZLib: inflateBlock(inflater_.get(), in, inLen, out, outLen, file, inByte, blockIndex, what); return;
     case Compressor::LZ4: lz4Block(in, inLen, out, outLen, file, inByte, block); return;
     case Compressor::LZMA: lzmaBlock(in, inLen, out, outLen, file, inByte, block); return;
     case Compressor::None: break;

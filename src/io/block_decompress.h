@@ -7,6 +7,8 @@
 #include <memory>
 #include <string>
 
+struct libdeflate_decompressor;  // libdeflate.h
+
 namespace ugvr::io {
 
 enum class Compressor { None, ZLib, LZ4, LZMA };
@@ -26,7 +28,7 @@ enum class Compressor { None, ZLib, LZ4, LZMA };
     return 1;
 }
 
-// One per thread: holds the decompressor's state between blocks (zlib's z_stream).
+// One per thread: holds the decompressor's state between blocks (libdeflate's, for zlib blocks).
 class BlockDecompressor {
 public:
     explicit BlockDecompressor(Compressor c);
@@ -40,9 +42,11 @@ public:
                     const std::string& file, std::uint64_t inByte, std::uint64_t blockIndex, const std::string& what);
 
 private:
-    struct ZStream;
+    struct FreeInflater {
+        void operator()(::libdeflate_decompressor* d) const;
+    };
     Compressor compressor_;
-    std::unique_ptr<ZStream> zlib_;
+    std::unique_ptr<::libdeflate_decompressor, FreeInflater> inflater_;
 };
 
 } // namespace ugvr::io
