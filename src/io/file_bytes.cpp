@@ -5,15 +5,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <new>
 #include <string>
 
-#include "common/on_workers.h"
+#include "io/io_common.h"
 #include "io/mapping_guard.h"
 #include "ugvr/error.h"
 
@@ -26,28 +24,6 @@ struct FdCloser {
     int fd;
     ~FdCloser() { ::close(fd); }
 };
-
-// The mapping's pages entered into the page table ahead of the reader, in 2 MiB slices shared by every core (the
-// kernel's walk of the page cache is most of the cost of mapping a cached file). Where MADV_POPULATE_READ is
-// missing (Linux before 5.14) the reader faults them in as it goes.
-void populateMapping(const void* map, std::size_t bytes) {
-#ifdef MADV_POPULATE_READ
-    constexpr std::size_t kSlice = std::size_t{2} << 20;
-    const std::size_t slices = (bytes + kSlice - 1) / kSlice;
-    auto* begin = static_cast<std::uint8_t*>(const_cast<void*>(map));
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> supported{true};
-    onAvailableThreads(std::min(8u, std::max(1u, std::thread::hardware_concurrency())), [&] {
-        for (std::size_t s = next++; s < slices && supported; s = next++) {
-            const std::size_t n = std::min(kSlice, bytes - s * kSlice);
-            if (::madvise(begin + s * kSlice, n, MADV_POPULATE_READ) != 0) supported = false;
-        }
-    });
-#else
-    (void)map;
-    (void)bytes;
-#endif
-}
 
 } // namespace
 
@@ -68,7 +44,8 @@ FileBytes::FileBytes(const std::string& path, const std::string& kind, Reading r
             if (guardSlot_ >= 0) {
                 map_ = p;
                 size_ = size;
-                if (reading == Reading::whole && !populateNow) populateMapping(p, size);
+                // The kernel's walk of the page cache, for every page, on every core.
+                if (reading == Reading::whole && !populateNow) populateInParallel(p, size, Populate::forReading);
                 return;
             }
             ::munmap(p, static_cast<std::size_t>(st.st_size));  // no slot left: read it instead

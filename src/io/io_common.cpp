@@ -45,35 +45,33 @@ bool populateNow(void* p, std::size_t bytes) {
 #endif
 }
 
-void populateInParallel(void* p, std::size_t bytes) {
-#ifdef MADV_POPULATE_WRITE
+void populateInParallel(void* p, std::size_t bytes, Populate how) {
+#if defined(MADV_POPULATE_WRITE) && defined(MADV_POPULATE_READ)
     constexpr std::uintptr_t kSlice = std::uintptr_t{2} << 20;  // whole huge pages
     const auto begin = (reinterpret_cast<std::uintptr_t>(p) + 4095) & ~std::uintptr_t{4095};
     const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~std::uintptr_t{4095};
-    const unsigned threads = std::min(8u, std::thread::hardware_concurrency());
+    const unsigned threads = workerCount();
     if (threads < 2 || end < begin + 2 * kSlice) return;
     const std::uintptr_t slices = (end - begin + kSlice - 1) / kSlice;
+    const int advice = how == Populate::forWriting ? MADV_POPULATE_WRITE : MADV_POPULATE_READ;
     std::atomic<std::uintptr_t> next{0};
-    auto populate = [&] {
-        for (std::uintptr_t s = next++; s < slices; s = next++) {
+    std::atomic<bool> supported{true};
+    onAvailableThreads(threads, [&] {
+        for (std::uintptr_t s = next++; s < slices && supported; s = next++) {
             const std::uintptr_t a = begin + s * kSlice, b = std::min(end, a + kSlice);
-            if (::madvise(reinterpret_cast<void*>(a), b - a, MADV_POPULATE_WRITE) != 0) return;  // resize faults them in
+            if (::madvise(reinterpret_cast<void*>(a), b - a, advice) != 0) supported = false;  // the first touches fault them in
         }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) {
-        try {
-            pool.emplace_back(populate);
-        } catch (const std::system_error&) {
-            break;  // the calling thread does the rest
-        }
-    }
-    populate();
-    for (auto& th : pool) th.join();
+    });
 #else
     (void)p;
     (void)bytes;
+    (void)how;
 #endif
+}
+
+unsigned workerCount() {
+    static const unsigned n = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+    return n;
 }
 
 const char* scalarTypeName(ScalarType t) {
@@ -195,24 +193,35 @@ std::size_t convertToInt64(const std::uint8_t* src, std::size_t count, ScalarTyp
     return count;
 }
 
+std::size_t convertIndices(const std::uint8_t* src, std::size_t n, ScalarType type, bool swap, std::int64_t* out,
+                           std::int64_t add, const VertexBound* bound, std::atomic<bool>& outside) {
+    constexpr std::size_t kRun = 8192;
+    const std::size_t size = scalarSize(type);
+    for (std::size_t r0 = 0; r0 < n; r0 += kRun) {
+        const std::size_t m = std::min(kRun, n - r0);
+        std::int64_t* o = out + r0;
+        const std::size_t r = convertToInt64(src + r0 * size, m, type, swap, o);
+        if (r != m) return r0 + r;
+        if (add != 0) {
+            for (std::size_t i = 0; i < m; ++i) o[i] = plusWrapping(o[i], add);
+        }
+        if (bound && anyOutside(o, m, *bound)) outside.store(true, std::memory_order_relaxed);
+    }
+    return n;
+}
+
 namespace {
 
-// Runs work(begin, end) over contiguous ranges of [0, count) on every core (one range below a size where threads
-// do not pay).
-template <class Work>
-void onCoresInRanges(std::size_t count, Work&& work) {
-    const unsigned threads = count >= (std::size_t{1} << 18) ? std::max(1u, std::min(8u, std::thread::hardware_concurrency())) : 1u;
-    std::atomic<unsigned> next{0};
-    onAvailableThreads(threads, [&] {
-        for (unsigned t = next++; t < threads; t = next++) work(count * t / threads, count * (t + 1) / threads);
-    });
-}
+// Large arrays are converted on all cores.
+unsigned threadsFor(std::size_t count) { return count >= (std::size_t{1} << 18) ? workerCount() : 1u; }
 
 } // namespace
 
 void convertToDoubleOnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, double* out) {
     const std::size_t size = scalarSize(type);
-    onCoresInRanges(count, [&](std::size_t a, std::size_t b) { convertToDouble(src + a * size, b - a, type, swap, out + a); });
+    parallelRanges(count, threadsFor(count), [&](std::uint64_t a, std::uint64_t b, unsigned) {
+        convertToDouble(src + a * size, static_cast<std::size_t>(b - a), type, swap, out + a);
+    });
 }
 
 std::size_t convertToInt64OnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, std::int64_t* out,
@@ -220,23 +229,13 @@ std::size_t convertToInt64OnCores(const std::uint8_t* src, std::size_t count, Sc
     const std::size_t size = scalarSize(type);
     std::atomic<std::size_t> firstBad{count};
     std::atomic<bool> outside{false};
-    onCoresInRanges(count, [&](std::size_t a, std::size_t b) {
-        constexpr std::size_t kRun = 8192;
-        for (std::size_t r0 = a; r0 < b; r0 += kRun) {
-            const std::size_t m = std::min(kRun, b - r0);
-            const std::size_t r = convertToInt64(src + r0 * size, m, type, swap, out + r0);
-            if (r != m) {
-                std::size_t seen = firstBad.load();
-                while (r0 + r < seen && !firstBad.compare_exchange_weak(seen, r0 + r)) {}
-                return;
-            }
-            if (vertices && anyOutside(out + r0, m, *vertices)) outside.store(true, std::memory_order_relaxed);
-        }
+    parallelRanges(count, threadsFor(count), [&](std::uint64_t a, std::uint64_t b, unsigned) {
+        const auto n = static_cast<std::size_t>(b - a);
+        const std::size_t r = convertIndices(src + a * size, n, type, swap, out + a, 0, vertices, outside);
+        std::size_t seen = firstBad.load();
+        while (r != n && a + r < seen && !firstBad.compare_exchange_weak(seen, a + r)) {}
     });
-    if (vertices) {
-        vertices->checked = true;
-        vertices->inRange = !outside.load();
-    }
+    if (vertices) vertices->inRange = !outside.load();
     return firstBad.load();
 }
 

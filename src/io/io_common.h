@@ -4,7 +4,9 @@
 // the check of a grid's cell structure (offsets, types, vertex counts, index ranges).
 #include <algorithm>
 #include <cstddef>
+#include <atomic>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <new>
 #include <optional>
@@ -12,6 +14,8 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include "ugvr/error.h"
@@ -41,6 +45,48 @@ enum class ScalarType : std::uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32
 // VTK XML type names ("Int32", "Float64"; also the old "Int" aliases are not accepted).
 [[nodiscard]] std::optional<ScalarType> scalarTypeFromXml(std::string_view name);
 
+// The readers' threads: the hardware's, at most 8.
+[[nodiscard]] unsigned workerCount();
+
+// Runs work(begin, end, worker) over [0, n) on up to `threads` threads (contiguous ranges; worker 0 is the calling
+// thread). The exception of the lowest range wins, so messages do not depend on timing.
+template <typename Work>
+void parallelRanges(std::uint64_t n, unsigned threads, Work&& work) {
+    if (threads <= 1 || n < 2) {
+        work(0, n, 0u);
+        return;
+    }
+    threads = static_cast<unsigned>(std::min<std::uint64_t>(threads, n));
+    std::vector<std::exception_ptr> errors(threads);
+    std::vector<std::thread> pool;
+    pool.reserve(threads - 1);
+    auto range = [&](unsigned t) {
+        try {
+            work(n * t / threads, n * (t + 1) / threads, t);
+        } catch (...) {
+            errors[t] = std::current_exception();
+        }
+    };
+    for (unsigned t = 1; t < threads; ++t) {
+        try {
+            pool.emplace_back(range, t);
+        } catch (const std::system_error&) {
+            range(t);  // no thread available: do it here
+        }
+    }
+    range(0);
+    for (auto& th : pool) th.join();
+    for (const auto& e : errors) {
+        if (e) std::rethrow_exception(e);
+    }
+}
+
+
+// v + add with wrap-around (a hostile value cannot overflow).
+[[nodiscard]] inline std::int64_t plusWrapping(std::int64_t v, std::int64_t add) {
+    return static_cast<std::int64_t>(static_cast<std::uint64_t>(v) + static_cast<std::uint64_t>(add));
+}
+
 // Converts `count` values stored at `src` (swapped byte order when `swap`) to doubles.
 void convertToDouble(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, double* out);
 // Converts to int64. Floating-point sources are not accepted (the caller checks); returns the index of the first
@@ -57,7 +103,8 @@ void adviseHugePages(void* p, std::size_t bytes);
 // MADV_POPULATE_WRITE over slices of the range): the faults and the kernel's zeroing of fresh memory, otherwise
 // taken one after another by the thread that first touches it (std::vector's resize), run on every core.
 // A no-op for small ranges or where the kernel lacks it.
-void populateInParallel(void* p, std::size_t bytes);
+enum class Populate { forWriting, forReading };  // MADV_POPULATE_WRITE (fresh memory), MADV_POPULATE_READ (a file mapping)
+void populateInParallel(void* p, std::size_t bytes, Populate how = Populate::forWriting);
 // The same for the whole pages in [p, p + bytes), on the calling thread; false where the kernel lacks it.
 bool populateNow(void* p, std::size_t bytes);
 
@@ -154,14 +201,12 @@ struct CellLocators {
     Locator connectivity;  // position of connectivity[i]
 };
 // Vertex numbers checked as a reader converts them (in cache, not in a second pass over memory): each must lie in
-// [first, first + count). The reader sets `checked` when it looked at every value and `inRange` when all lay in
-// it; checkCellSlice then skips its own scan (else it makes it, and reports the first one outside).
+// [first, first + count). The reader sets `inRange` when it looked at every value and all lay in it;
+// checkCellSlice then skips its own scan (else it makes it, and reports the first one outside).
 struct VertexBound {
     std::int64_t first = 0;
     std::uint64_t count = 0;
-    bool checked = false;
     bool inRange = false;
-    [[nodiscard]] bool known() const { return checked && inRange; }
 };
 
 // Whether one of `n` vertex numbers lies outside `b` (a loop without branches, over values still in cache).
@@ -172,14 +217,20 @@ struct VertexBound {
     return out;
 }
 
+// convertToInt64 of `n` vertex numbers a cache-sized run at a time, plusWrapping `add` to each and, if `bound`,
+// checked against it while in cache (`outside` set when one is not in it). Returns the index of the first value
+// that does not fit, or `n`.
+std::size_t convertIndices(const std::uint8_t* src, std::size_t n, ScalarType type, bool swap, std::int64_t* out,
+                           std::int64_t add, const VertexBound* bound, std::atomic<bool>& outside);
+
 // convertToDouble / convertToInt64 of a large array on every core (contiguous ranges, a cache-sized run at a
 // time). The int64 form returns the index of the first value that does not fit, or `count`, and checks the
-// values against `vertices` if given (setting its `checked` and `inRange`).
+// values against `vertices` if given (setting its `inRange`).
 void convertToDoubleOnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, double* out);
 std::size_t convertToInt64OnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, std::int64_t* out,
                                   VertexBound* vertices = nullptr);
 
-// `verticesInRange`: the connectivity was found in [0, pointCount) as it was read (VertexBound::known).
+// `verticesInRange`: the connectivity was found in [0, pointCount) as it was read (VertexBound::inRange).
 void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where, bool verticesInRange = false);
 
 // The same checks over one piece's slice of a joined grid, whose offsets and connectivity are already rebased:

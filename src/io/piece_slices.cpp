@@ -287,7 +287,7 @@ void PieceJoin::checkCells(const RawGrid& g) {
                      const CellSlice cells{std::span(g.types).subspan(s.cell, nc), static_cast<std::int64_t>(s.conn),
                                            std::span(g.offsets).subspan(s.cell + 1, nc),
                                            std::span(g.connectivity).subspan(s.conn, static_cast<std::size_t>(s.connectivity)),
-                                           static_cast<std::int64_t>(s.point), s.vertices.known()};
+                                           static_cast<std::int64_t>(s.point), s.vertices.inRange};
                      checkCellSlice(files_[s.file].path, cells, static_cast<std::size_t>(s.counts.points),
                                     {s.offsetsLoc, s.typesLoc, s.connLoc});
                  }),

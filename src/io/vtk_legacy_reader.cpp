@@ -730,7 +730,7 @@ RawGrid LegacyReader::read() {
         offsetsLoc = locator(offsetsSeg_);
         connLoc = locator(connSeg_);
     }
-    checkCellStructure(grid_, grid_.pointCount(), {offsetsLoc, locator(typesSeg_), connLoc}, connVertices_.known());
+    checkCellStructure(grid_, grid_.pointCount(), {offsetsLoc, locator(typesSeg_), connLoc}, connVertices_.inRange);
     return std::move(grid_);
 }
 

@@ -91,44 +91,6 @@ private:
 
 namespace {
 
-// Runs work(begin, end, worker) over [0, n) on up to `threads` threads (contiguous ranges; worker 0 is the calling
-// thread). The exception of the lowest range wins, so messages do not depend on timing.
-template <typename Work>
-void parallelRanges(std::uint64_t n, unsigned threads, Work&& work) {
-    if (threads <= 1 || n < 2) {
-        work(0, n, 0u);
-        return;
-    }
-    threads = static_cast<unsigned>(std::min<std::uint64_t>(threads, n));
-    std::vector<std::exception_ptr> errors(threads);
-    std::vector<std::thread> pool;
-    pool.reserve(threads - 1);
-    auto range = [&](unsigned t) {
-        try {
-            work(n * t / threads, n * (t + 1) / threads, t);
-        } catch (...) {
-            errors[t] = std::current_exception();
-        }
-    };
-    for (unsigned t = 1; t < threads; ++t) {
-        try {
-            pool.emplace_back(range, t);
-        } catch (const std::system_error&) {
-            range(t);  // no thread available: do it here
-        }
-    }
-    range(0);
-    for (auto& th : pool) th.join();
-    for (const auto& e : errors) {
-        if (e) std::rethrow_exception(e);
-    }
-}
-
-unsigned workerCount() {
-    static const unsigned n = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-    return n;
-}
-
 template <typename T, typename Parse>
 void parseAsciiValues(const char* text, std::size_t len, std::uint64_t textByte, std::uint64_t count, std::vector<T>& out,
                       const std::string& file, const std::string& what, Parse parse) {
@@ -737,14 +699,6 @@ void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<
     if (where) *where = loc;
 }
 
-namespace {
-
-inline std::int64_t plusWrapping(std::int64_t v, std::int64_t add) {
-    return static_cast<std::int64_t>(static_cast<std::uint64_t>(v) + static_cast<std::uint64_t>(add));
-}
-
-} // namespace
-
 void VtkXmlFile::readInt64sInto(const XmlArray& a, std::uint64_t count, std::int64_t* out, std::int64_t add, Locator* where,
                                 VertexBound* vertices) {
     if (a.format == ArrayFormat::Ascii) {
@@ -768,30 +722,15 @@ Locator VtkXmlFile::decodeInt64s(const XmlArray& a, std::uint64_t count, const s
     std::int64_t* dst = nullptr;
     std::mutex badMutex;
     std::size_t bad = static_cast<std::size_t>(count);
-    const std::size_t valueSize = scalarSize(a.type);
     std::atomic<bool> outside{false};
     const DecodedBytes d = decodeBinary(a, count, [&] { dst = prepare(); }, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
-        // Converted and rebased a cache-sized run at a time: one pass over the output.
-        constexpr std::size_t kRun = 8192;
-        for (std::size_t r0 = 0; r0 < n; r0 += kRun) {
-            const std::size_t m = std::min(kRun, n - r0);
-            std::int64_t* o = dst + first + r0;
-            const std::size_t r = convertToInt64(p + r0 * valueSize, m, a.type, swap_, o);
-            if (r != m) {
-                const std::lock_guard<std::mutex> lock(badMutex);
-                bad = std::min(bad, first + r0 + r);
-                return;
-            }
-            if (add != 0) {
-                for (std::size_t i = 0; i < m; ++i) o[i] = plusWrapping(o[i], add);
-            }
-            if (vertices && anyOutside(o, m, *vertices)) outside.store(true, std::memory_order_relaxed);
+        const std::size_t r = convertIndices(p, n, a.type, swap_, dst + first, add, vertices, outside);
+        if (r != n) {
+            const std::lock_guard<std::mutex> lock(badMutex);
+            bad = std::min(bad, first + r);
         }
     });
-    if (vertices) {
-        vertices->checked = true;
-        vertices->inRange = !outside.load();
-    }
+    if (vertices) vertices->inRange = !outside.load();
     const Locator loc = locatorFor(a, &d);
     if (bad != count) throw errorAt(name_, loc(bad), a.what + ": value " + std::to_string(bad) + " is too large");
     return loc;

@@ -304,7 +304,7 @@ void VtuReader::readCells(pugi::xml_node node, const std::string& where, std::ui
     } else {
         g.offsets.assign(1, 0);
     }
-    checkCellStructure(g, g.pointCount(), {offsLoc, typesLoc, connLoc}, vertices.known());
+    checkCellStructure(g, g.pointCount(), {offsLoc, typesLoc, connLoc}, vertices.inRange);
 }
 
 std::string arrayList(const std::vector<DataArray>& arrays) {
