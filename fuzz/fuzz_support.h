@@ -38,7 +38,7 @@ inline void checkGrid(const RawGrid& g) {
     } else {
         UGVR_FUZZ_CHECK(g.offsets.size() <= 1);
     }
-    for (std::int64_t i : g.connectivity) UGVR_FUZZ_CHECK(i >= 0 && static_cast<std::uint64_t>(i) < np);
+    for (const VertexIndex i : g.connectivity) UGVR_FUZZ_CHECK(i >= 0 && static_cast<std::uint64_t>(i) < np);
     for (const DataArray& a : g.pointData) {
         UGVR_FUZZ_CHECK(a.components >= 1);
         UGVR_FUZZ_CHECK(a.values.size() == np * static_cast<std::size_t>(a.components));

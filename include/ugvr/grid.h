@@ -55,10 +55,15 @@ struct SideSet {
     std::size_t skippedFaces = 0;  // faces of elements the grid does not hold (blocks of skipped element types)
 };
 
+// A point's number in a cell's vertex list. ugvr numbers points in 32 bits (at most 2^31 - 2 of them, as TetMesh
+// does), so the file's 64-bit vertex numbers are held in half the memory; the readers check each against the
+// points as they convert it.
+using VertexIndex = std::int32_t;
+
 struct RawGrid {
     std::string source;                   // file name, for messages
     std::vector<double> points;           // 3 per point, interleaved x y z
-    std::vector<std::int64_t> connectivity;
+    std::vector<VertexIndex> connectivity;  // each in [0, pointCount())
     std::vector<std::int64_t> offsets;    // cells + 1 entries, offsets[0] == 0, the end of cell i is offsets[i + 1]
     std::vector<std::uint8_t> types;      // one VTK cell type per cell
     std::vector<DataArray> pointData;

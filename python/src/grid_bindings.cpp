@@ -1,6 +1,7 @@
 // Grids: read from files, built from arrays, described; the tetrahedral mesh of one of their fields.
 #include <cstring>
 #include <optional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,18 @@ std::vector<DataArray> dataArrays(const std::vector<std::pair<std::string, Doubl
     return out;
 }
 
+// Point indices, checked in Python to lie in [0, points), narrowed to the grid's 32 bits; a mesh with more points
+// than ugvr numbers is refused here.
+std::vector<VertexIndex> vertexIndices(const py::array_t<std::int64_t, py::array::c_style>& connectivity, std::size_t points) {
+    if (points > static_cast<std::size_t>(std::numeric_limits<VertexIndex>::max()) - 1) {
+        throw py::value_error(std::to_string(points) + " points: ugvr numbers points in 32 bits (at most 2,147,483,646)");
+    }
+    const std::int64_t* v = connectivity.data();
+    std::vector<VertexIndex> out(static_cast<std::size_t>(connectivity.size()));
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = static_cast<VertexIndex>(v[i]);
+    return out;
+}
+
 // The arrays were validated in Python (shapes, dtypes, finite values, indices); the cells are checked again by
 // buildTetMesh, as a file's are.
 GridHandle gridFromArrays(const std::string& name, const DoubleArray& points,
@@ -56,7 +69,7 @@ GridHandle gridFromArrays(const std::string& name, const DoubleArray& points,
     auto grid = std::make_shared<RawGrid>();
     grid->source = name;
     grid->points = copyOf(points);
-    grid->connectivity = copyOf(connectivity);
+    grid->connectivity = vertexIndices(connectivity, grid->pointCount());
     grid->offsets = copyOf(offsets);
     grid->types = copyOf(types);
     grid->pointData = dataArrays(pointData);

@@ -269,7 +269,7 @@ void CgnsReader::addElement(int type, const cgsize_t* nodes, cgsize_t vertices, 
                                              " nodes (numbered from 1)");
         }
     }
-    for (int k = 0; k < kind.corners; ++k) g.connectivity.push_back(nodes[kind.vtk == kVtkWedge ? kPentaToWedge[k] : k] - 1);
+    for (int k = 0; k < kind.corners; ++k) g.connectivity.push_back(static_cast<VertexIndex>(nodes[kind.vtk == kVtkWedge ? kPentaToWedge[k] : k] - 1));
     g.offsets.push_back(static_cast<std::int64_t>(g.connectivity.size()));
     g.types.push_back(kind.vtk);
     cells.slot.push_back(static_cast<std::size_t>(slot));
@@ -514,6 +514,9 @@ RawGrid CgnsReader::readZone(int z) {
     const cgsize_t vertices = size[0];
     if (vertices < 1) throw errorInFile(f_.path(), node + ": the zone has " + std::to_string(vertices) + " vertices");
     f_.checkCount(static_cast<std::uint64_t>(vertices), 3 * 4, node, "vertices");
+    if (const std::string beyond = beyondIndexLimits(static_cast<std::uint64_t>(vertices), 0); !beyond.empty()) {
+        throw errorInFile(f_.path(), node + ": " + beyond);
+    }
     RawGrid g;
     g.source = f_.path();
     readCoordinates(z, node, vertices, g);

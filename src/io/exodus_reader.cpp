@@ -200,7 +200,7 @@ void ExodusReader::readBlock(Block& b) {
                 throw errorInFile(f_.path(), b.label() + ", element " + std::to_string(e + 1) + ": node " + std::to_string(node) +
                                                  " out of range (the file has nodes 1 to " + std::to_string(nodes_) + ")");
             }
-            grid_.connectivity.push_back(node - 1);
+            grid_.connectivity.push_back(static_cast<VertexIndex>(node - 1));  // nodes_ <= INT32_MAX
         }
         grid_.offsets.push_back(static_cast<std::int64_t>(grid_.connectivity.size()));
         grid_.types.push_back(b.shape.vtk);

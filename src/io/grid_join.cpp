@@ -37,8 +37,8 @@ struct PartStart {
 void copyPart(RawGrid& q, const PartStart& at, RawGrid& g) {
     std::copy(q.points.begin(), q.points.end(), g.points.begin() + static_cast<std::ptrdiff_t>(3 * at.point));
     const auto pointBase = static_cast<std::int64_t>(at.point);
-    std::int64_t* conn = g.connectivity.data() + at.conn;
-    for (std::size_t i = 0; i < q.connectivity.size(); ++i) conn[i] = q.connectivity[i] + pointBase;
+    VertexIndex* conn = g.connectivity.data() + at.conn;  // the joined points are within kMaxPoints: no overflow
+    for (std::size_t i = 0; i < q.connectivity.size(); ++i) conn[i] = static_cast<VertexIndex>(q.connectivity[i] + pointBase);
     const auto connBase = static_cast<std::int64_t>(at.conn);
     std::int64_t* offsets = g.offsets.data() + at.cell;
     for (std::size_t i = 1; i < q.offsets.size(); ++i) offsets[i] = q.offsets[i] + connBase;
@@ -67,6 +67,9 @@ RawGrid joinGrids(std::vector<RawGrid>&& parts) {
                          starts[p].cell + parts[p].types.size()};
     }
     const PartStart total = starts.back();
+    if (const std::string beyond = beyondIndexLimits(total.point, total.cell); !beyond.empty()) {
+        throw errorInFile(parts[0].source, "the " + std::to_string(parts.size()) + " grids together: " + beyond);
+    }
     RawGrid g;
     g.source = parts[0].source;
     g.activePointScalars = parts[0].activePointScalars;
@@ -140,8 +143,8 @@ std::size_t mergeEqualPoints(RawGrid& grid) {
         newIndex[i] = it->second;
     }
     if (kept.size() == n) return 0;
-    for (std::int64_t& v : grid.connectivity) {
-        if (v >= 0 && static_cast<std::size_t>(v) < n) v = newIndex[static_cast<std::size_t>(v)];
+    for (VertexIndex& v : grid.connectivity) {
+        if (v >= 0 && static_cast<std::size_t>(v) < n) v = static_cast<VertexIndex>(newIndex[static_cast<std::size_t>(v)]);
     }
     std::vector<double> points(3 * kept.size());
     for (std::size_t k = 0; k < kept.size(); ++k) std::memcpy(&points[3 * k], &grid.points[3 * kept[k]], 3 * sizeof(double));

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <system_error>
 #include <thread>
 #include <vector>
@@ -193,9 +194,14 @@ std::size_t convertToInt64(const std::uint8_t* src, std::size_t count, ScalarTyp
     return count;
 }
 
+namespace {
+
+constexpr std::size_t kRun = 4096;  // values converted at a time: the run stays in the first-level cache
+
+} // namespace
+
 std::size_t convertIndices(const std::uint8_t* src, std::size_t n, ScalarType type, bool swap, std::int64_t* out,
-                           std::int64_t add, const VertexBound* bound, std::atomic<bool>& outside) {
-    constexpr std::size_t kRun = 8192;
+                           std::int64_t add) {
     const std::size_t size = scalarSize(type);
     for (std::size_t r0 = 0; r0 < n; r0 += kRun) {
         const std::size_t m = std::min(kRun, n - r0);
@@ -205,7 +211,39 @@ std::size_t convertIndices(const std::uint8_t* src, std::size_t n, ScalarType ty
         if (add != 0) {
             for (std::size_t i = 0; i < m; ++i) o[i] = plusWrapping(o[i], add);
         }
-        if (bound && anyOutside(o, m, *bound)) outside.store(true, std::memory_order_relaxed);
+    }
+    return n;
+}
+
+std::size_t convertVertices(const std::uint8_t* src, std::size_t n, ScalarType type, bool swap, VertexIndex* out,
+                            std::int64_t add, VertexCheck& check, std::size_t at) {
+    const std::size_t size = scalarSize(type);
+    const auto first = static_cast<std::uint64_t>(check.first);
+    const std::uint64_t count = check.count;
+    std::int64_t run[kRun];
+    for (std::size_t r0 = 0; r0 < n; r0 += kRun) {
+        const std::size_t m = std::min(kRun, n - r0);
+        const std::size_t r = convertToInt64(src + r0 * size, m, type, swap, run);
+        if (r != m) return r0 + r;
+        // Without branches (the loop vectorizes): values outside become -1; the first of them is looked for only
+        // when there is one.
+        bool outside = false;
+        VertexIndex* o = out + r0;
+        for (std::size_t i = 0; i < m; ++i) {
+            const std::int64_t v = plusWrapping(run[i], add);
+            const bool in = static_cast<std::uint64_t>(v) - first < count;
+            outside |= !in;
+            o[i] = in ? static_cast<VertexIndex>(v) : -1;
+        }
+        if (outside) {
+            for (std::size_t i = 0; i < m; ++i) {
+                const std::int64_t v = plusWrapping(run[i], add);
+                if (!check.inside(v)) {
+                    check.noteOutside(at + r0 + i, v);
+                    break;
+                }
+            }
+        }
     }
     return n;
 }
@@ -224,19 +262,49 @@ void convertToDoubleOnCores(const std::uint8_t* src, std::size_t count, ScalarTy
     });
 }
 
-std::size_t convertToInt64OnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, std::int64_t* out,
-                                  VertexBound* vertices) {
+namespace {
+
+// The index of the first value that did not fit, the lowest of all ranges'.
+class FirstMisfit {
+public:
+    explicit FirstMisfit(std::size_t none) : first_(none) {}
+    void offer(std::size_t at) {
+        std::size_t seen = first_.load();
+        while (at < seen && !first_.compare_exchange_weak(seen, at)) {}
+    }
+    [[nodiscard]] std::size_t get() const { return first_.load(); }
+
+private:
+    std::atomic<std::size_t> first_;
+};
+
+} // namespace
+
+std::size_t convertToInt64OnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, std::int64_t* out) {
     const std::size_t size = scalarSize(type);
-    std::atomic<std::size_t> firstBad{count};
-    std::atomic<bool> outside{false};
+    FirstMisfit misfit(count);
     parallelRanges(count, threadsFor(count), [&](std::uint64_t a, std::uint64_t b, unsigned) {
         const auto n = static_cast<std::size_t>(b - a);
-        const std::size_t r = convertIndices(src + a * size, n, type, swap, out + a, 0, vertices, outside);
-        std::size_t seen = firstBad.load();
-        while (r != n && a + r < seen && !firstBad.compare_exchange_weak(seen, a + r)) {}
+        const std::size_t r = convertIndices(src + a * size, n, type, swap, out + a, 0);
+        if (r != n) misfit.offer(a + r);
     });
-    if (vertices) vertices->inRange = !outside.load();
-    return firstBad.load();
+    return misfit.get();
+}
+
+std::size_t convertVerticesOnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, VertexIndex* out,
+                                   VertexCheck& check) {
+    const std::size_t size = scalarSize(type);
+    FirstMisfit misfit(count);
+    std::mutex checkMutex;
+    parallelRanges(count, threadsFor(count), [&](std::uint64_t a, std::uint64_t b, unsigned) {
+        const auto n = static_cast<std::size_t>(b - a);
+        VertexCheck mine = check;
+        const std::size_t r = convertVertices(src + a * size, n, type, swap, out + a, 0, mine, a);
+        if (r != n) misfit.offer(a + r);
+        const std::lock_guard<std::mutex> lock(checkMutex);
+        check.merge(mine);
+    });
+    return misfit.get();
 }
 
 bool parseDouble(std::string_view token, double& out) {
@@ -323,7 +391,7 @@ std::string formatNumber(double v) {
     return std::string(buf, p);
 }
 
-void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where, bool verticesInRange) {
+void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where, const VertexCheck& vertices) {
     const std::size_t cells = grid.types.size();
     const auto& off = grid.offsets;
     if (off.size() != cells + 1) {
@@ -331,7 +399,7 @@ void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellL
                       "the offsets array has " + withCommas(off.empty() ? 0 : off.size() - 1) + " entries, expected " +
                           withCommas(cells) + " (one per cell)");
     }
-    checkCellSlice(grid.source, {grid.types, off[0], std::span(off).subspan(1), grid.connectivity, 0, verticesInRange},
+    checkCellSlice(grid.source, {grid.types, off[0], std::span(off).subspan(1), grid.connectivity, 0, vertices},
                    pointCount, where);
 }
 
@@ -350,11 +418,32 @@ void checkCellSlice(const std::string& file, const CellSlice& s, std::size_t poi
     const auto& conn = s.connectivity;
     // off(i): the file's offset value i (i = 0: the cells' start), as the checks of a single file see it.
     auto off = [&](std::size_t i) { return i == 0 ? 0 : lessBase(ends[i - 1], s.start); };
-    // The checks run without branches over every cell first (a table of the 256 type ids, no early exit: the
-    // loops vectorize); the first bad cell is looked for, and reported, only when one is there.
-    bool decreasing = cells > 0 && off(1) < 0;
-    for (std::size_t c = 1; c < cells; ++c) decreasing |= lessBase(ends[c], s.start) < lessBase(ends[c - 1], s.start);
-    if (decreasing) {
+    // Vertex counts a type allows, [least, most]; an undefined type allows none.
+    std::int64_t least[256], most[256];
+    for (int t = 0; t < 256; ++t) {
+        const auto info = detail::cellTypeInfo(t);
+        least[t] = !info.defined ? 1 : info.fixedVertices >= 0 ? info.fixedVertices : info.minVertices;
+        most[t] = !info.defined ? 0 : info.fixedVertices >= 0 ? info.fixedVertices : INT64_MAX;
+    }
+    // One pass over every cell first, on every core, without branches (a table of the 256 type ids, no early
+    // exit): whether the offsets decrease somewhere, whether a cell's vertex count does not suit its type. The
+    // first bad cell is looked for, and reported, only when there is one.
+    std::atomic<bool> anyDecreasing{false}, anyBadCell{false};
+    parallelRanges(cells, cells >= (std::size_t{1} << 20) ? workerCount() : 1u, [&](std::uint64_t a, std::uint64_t b, unsigned) {
+        bool decreasing = false, badCell = false;
+        std::int64_t previous = off(a);
+        for (auto c = static_cast<std::size_t>(a); c < b; ++c) {
+            const std::int64_t end = lessBase(ends[c], s.start);
+            const auto n = static_cast<std::int64_t>(static_cast<std::uint64_t>(end) - static_cast<std::uint64_t>(previous));
+            const std::uint8_t type = s.types[c];
+            decreasing |= end < previous;
+            badCell |= (n < least[type]) | (n > most[type]);  // exact where the offsets do not decrease
+            previous = end;
+        }
+        if (decreasing) anyDecreasing = true;
+        if (badCell) anyBadCell = true;
+    });
+    if (anyDecreasing) {
         for (std::size_t i = 1; i <= cells; ++i) {
             if (off(i) < off(i - 1)) {
                 throw errorAt(file, where.offsets(i),
@@ -368,19 +457,7 @@ void checkCellSlice(const std::string& file, const CellSlice& s, std::size_t poi
                       "the offsets end at " + std::to_string(off(cells)) + " but the connectivity has " +
                           std::to_string(conn.size()) + " entries");
     }
-    // Vertex counts a type allows, [least, most]; an undefined type allows none.
-    std::int64_t least[256], most[256];
-    for (int t = 0; t < 256; ++t) {
-        const auto info = detail::cellTypeInfo(t);
-        least[t] = !info.defined ? 1 : info.fixedVertices >= 0 ? info.fixedVertices : info.minVertices;
-        most[t] = !info.defined ? 0 : info.fixedVertices >= 0 ? info.fixedVertices : INT64_MAX;
-    }
-    bool badCell = cells > 0 && (off(1) < least[s.types[0]]) | (off(1) > most[s.types[0]]);
-    for (std::size_t c = 1; c < cells; ++c) {
-        const std::int64_t n = ends[c] - ends[c - 1];  // non-decreasing: no overflow
-        const std::uint8_t type = s.types[c];
-        badCell |= (n < least[type]) | (n > most[type]);
-    }
+    const bool badCell = anyBadCell;
     for (std::size_t c = 0; badCell && c < cells; ++c) {
         const int type = s.types[c];
         const auto info = detail::cellTypeInfo(type);
@@ -401,12 +478,14 @@ void checkCellSlice(const std::string& file, const CellSlice& s, std::size_t poi
     const auto np = static_cast<std::uint64_t>(pointCount);
     const auto base = static_cast<std::uint64_t>(s.pointBase);
     bool outside = false;
-    if (!s.verticesInRange) {
-        for (const std::int64_t v : conn) outside |= static_cast<std::uint64_t>(v) - base >= np;
+    if (!s.vertices.allInside()) {
+        for (const VertexIndex v : conn) outside |= static_cast<std::uint64_t>(std::int64_t{v}) - base >= np;
     }
     if (!outside) return;
     for (std::size_t i = 0; i < conn.size(); ++i) {
-        if (static_cast<std::uint64_t>(conn[i]) - base < np) continue;
+        if (static_cast<std::uint64_t>(std::int64_t{conn[i]}) - base < np) continue;
+        // A value outside the range it was converted with is held as -1; its own value was kept.
+        const std::int64_t value = i == s.vertices.outsideAt ? s.vertices.outsideValue : std::int64_t{conn[i]};
         // The cell holding connectivity entry i.
         std::size_t c = 0;
         {
@@ -418,7 +497,7 @@ void checkCellSlice(const std::string& file, const CellSlice& s, std::size_t poi
             c = a;
         }
         throw errorAt(file, where.connectivity(i),
-                      "connectivity index " + std::to_string(lessBase(conn[i], s.pointBase)) + " is out of range (" +
+                      "connectivity index " + std::to_string(lessBase(value, s.pointBase)) + " is out of range (" +
                           withCommas(pointCount) + " points) in cell " + std::to_string(c) + " (" +
                           cellTypeName(c < cells ? s.types[c] : -1) + ")");
     }

@@ -200,38 +200,51 @@ struct CellLocators {
     Locator types;         // position of types[i]
     Locator connectivity;  // position of connectivity[i]
 };
-// Vertex numbers checked as a reader converts them (in cache, not in a second pass over memory): each must lie in
-// [first, first + count). The reader sets `inRange` when it looked at every value and all lay in it;
-// checkCellSlice then skips its own scan (else it makes it, and reports the first one outside).
-struct VertexBound {
+// A connectivity array's vertex numbers, checked as a reader converts them to VertexIndex (in cache, not in a
+// second pass over memory) against the points they may name, [first, first + count): the piece's points where
+// they are known, else any point ugvr can number. A value outside is stored as -1, the first of them (the lowest
+// index) kept for the message, which checkCellSlice gives once the cells' structure has been checked.
+struct VertexCheck {
     std::int64_t first = 0;
-    std::uint64_t count = 0;
-    bool inRange = false;
+    std::uint64_t count = kMaxPoints;
+    bool exact = false;                // [first, first + count) are the points: values inside need no other check
+    std::size_t outsideAt = SIZE_MAX;  // index of the first value outside, or SIZE_MAX
+    std::int64_t outsideValue = 0;     // its value as converted
+
+    [[nodiscard]] static VertexCheck of(std::int64_t first, std::uint64_t points) { return {first, points, true}; }
+    [[nodiscard]] bool inside(std::int64_t v) const { return static_cast<std::uint64_t>(v) - static_cast<std::uint64_t>(first) < count; }
+    void noteOutside(std::size_t at, std::int64_t v) {
+        if (at < outsideAt) outsideAt = at, outsideValue = v;
+    }
+    void merge(const VertexCheck& part) { noteOutside(part.outsideAt, part.outsideValue); }
+    // Every value was checked against the points and lay among them.
+    [[nodiscard]] bool allInside() const { return exact && outsideAt == SIZE_MAX; }
+    // One value into its slot `at`: itself if inside, else -1 (and noted).
+    [[nodiscard]] VertexIndex narrow(std::int64_t v, std::size_t at) {
+        if (inside(v)) return static_cast<VertexIndex>(v);
+        noteOutside(at, v);
+        return -1;
+    }
 };
 
-// Whether one of `n` vertex numbers lies outside `b` (a loop without branches, over values still in cache).
-[[nodiscard]] inline bool anyOutside(const std::int64_t* v, std::size_t n, const VertexBound& b) {
-    const auto first = static_cast<std::uint64_t>(b.first);
-    bool out = false;
-    for (std::size_t i = 0; i < n; ++i) out |= static_cast<std::uint64_t>(v[i]) - first >= b.count;
-    return out;
-}
-
-// convertToInt64 of `n` vertex numbers a cache-sized run at a time, plusWrapping `add` to each and, if `bound`,
-// checked against it while in cache (`outside` set when one is not in it). Returns the index of the first value
-// that does not fit, or `n`.
+// `n` vertex numbers converted (convertToInt64) a cache-sized run at a time, `add` plusWrapping'd to each, and
+// narrowed by `check` into out[0, n): the value at out[i] is the array's value `at + i` (for `check`'s note).
+// Returns the index of the first value that does not fit in 64 bits, or `n`.
+std::size_t convertVertices(const std::uint8_t* src, std::size_t n, ScalarType type, bool swap, VertexIndex* out,
+                            std::int64_t add, VertexCheck& check, std::size_t at);
+// convertToInt64 of `n` values a cache-sized run at a time, `add` plusWrapping'd to each (a piece's offsets).
 std::size_t convertIndices(const std::uint8_t* src, std::size_t n, ScalarType type, bool swap, std::int64_t* out,
-                           std::int64_t add, const VertexBound* bound, std::atomic<bool>& outside);
+                           std::int64_t add);
 
-// convertToDouble / convertToInt64 of a large array on every core (contiguous ranges, a cache-sized run at a
-// time). The int64 form returns the index of the first value that does not fit, or `count`, and checks the
-// values against `vertices` if given (setting its `inRange`).
+// convertToDouble / convertToInt64 / convertVertices of a large array on every core (contiguous ranges, a
+// cache-sized run at a time). The integer forms return the index of the first value that does not fit, or `count`.
 void convertToDoubleOnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, double* out);
-std::size_t convertToInt64OnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, std::int64_t* out,
-                                  VertexBound* vertices = nullptr);
+std::size_t convertToInt64OnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, std::int64_t* out);
+std::size_t convertVerticesOnCores(const std::uint8_t* src, std::size_t count, ScalarType type, bool swap, VertexIndex* out,
+                                   VertexCheck& check);
 
-// `verticesInRange`: the connectivity was found in [0, pointCount) as it was read (VertexBound::inRange).
-void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where, bool verticesInRange = false);
+// `vertices`: how the connectivity was checked as it was read.
+void checkCellStructure(const RawGrid& grid, std::size_t pointCount, const CellLocators& where, const VertexCheck& vertices = {});
 
 // The same checks over one piece's slice of a joined grid, whose offsets and connectivity are already rebased:
 // cell c runs from (c ? ends[c - 1] : start) to ends[c], and its vertices are numbered from `pointBase`.
@@ -240,9 +253,9 @@ struct CellSlice {
     std::span<const std::uint8_t> types;
     std::int64_t start = 0;
     std::span<const std::int64_t> ends;
-    std::span<const std::int64_t> connectivity;
+    std::span<const VertexIndex> connectivity;
     std::int64_t pointBase = 0;
-    bool verticesInRange = false;  // the connectivity was checked in [pointBase, pointBase + points) as it was read
+    VertexCheck vertices;  // how the connectivity was checked as it was read (its indices relative to the slice)
 };
 void checkCellSlice(const std::string& file, const CellSlice& cells, std::size_t pointCount, const CellLocators& where);
 

@@ -245,6 +245,7 @@ void MshReader::readNodes() {
         const std::uint64_t n = c_.count("the number of nodes");
         (void)c_.restOfLine();
         checkCount(n, c_.binary() ? 28 : 8, "nodes");
+        if (const std::string beyond = beyondIndexLimits(n, 0); !beyond.empty()) throw c_.error("$Nodes: " + beyond);
         grid_.points.resize(3 * n);
         for (std::uint64_t i = 0; i < n; ++i) {
             c_.skipSpaceInText();
@@ -264,6 +265,7 @@ void MshReader::readNodes() {
         for (auto& h : head) h = c_.binary() ? c_.size(sizeT_, "the $Nodes header") : c_.count("the $Nodes header");
         const std::uint64_t blocks = head[0], total = head[1];  // then the smallest and largest tag
         checkCount(total, c_.binary() ? sizeT_ + 24 : 8, "nodes");
+        if (const std::string beyond = beyondIndexLimits(total, 0); !beyond.empty()) throw c_.error("$Nodes: " + beyond);
         checkCount(blocks, c_.binary() ? 12 + sizeT_ : 8, "node blocks");
         grid_.points.reserve(3 * total);
         nodes_.reserveDense(head[3], total);
@@ -306,7 +308,7 @@ void MshReader::readElement(std::int64_t type, std::uint64_t tag, std::span<cons
             }
             ids[k] = id;
         }
-        for (std::size_t k = 0; k < nodes.size(); ++k) grid_.connectivity.push_back(ids[t.vtk == kVtkWedge ? kPrismToWedge[k] : k]);
+        for (std::size_t k = 0; k < nodes.size(); ++k) grid_.connectivity.push_back(static_cast<VertexIndex>(ids[t.vtk == kVtkWedge ? kPrismToWedge[k] : k]));
         grid_.offsets.push_back(static_cast<std::int64_t>(grid_.connectivity.size()));
         grid_.types.push_back(t.vtk);
     } else {

@@ -39,7 +39,7 @@ struct Slice {
     std::vector<XmlArray> pointData, cellData;
     std::size_t point = 0, cell = 0, conn = 0;  // its first point, cell and connectivity entry in the joined grid
     Locator typesLoc, offsetsLoc, connLoc;
-    VertexBound vertices;  // the connectivity checked against its points as it is read
+    VertexCheck vertices;  // the connectivity checked against its points as it is read
 };
 
 struct OpenFile {
@@ -232,10 +232,10 @@ std::vector<std::pair<std::uint64_t, std::function<void()>>> PieceJoin::decodeTa
                 xml.readInt64sInto(s.cells->offsets, nc, g.offsets.data() + s.cell + 1, static_cast<std::int64_t>(s.conn), &ends);
                 s.offsetsLoc = [ends](std::size_t i) { return ends(i == 0 ? 0 : i - 1); };
             });
-            tasks.emplace_back(bytes(s.cells->connectivity, s.connectivity, 8), [&xml, &s, &g, np] {
-                s.vertices = {static_cast<std::int64_t>(s.point), np};
-                xml.readInt64sInto(s.cells->connectivity, s.connectivity, g.connectivity.data() + s.conn,
-                                   static_cast<std::int64_t>(s.point), &s.connLoc, &s.vertices);
+            tasks.emplace_back(bytes(s.cells->connectivity, s.connectivity, sizeof(VertexIndex)), [&xml, &s, &g, np] {
+                s.vertices = VertexCheck::of(static_cast<std::int64_t>(s.point), np);
+                xml.readVerticesInto(s.cells->connectivity, s.connectivity, g.connectivity.data() + s.conn,
+                                     static_cast<std::int64_t>(s.point), &s.connLoc, s.vertices);
             });
         }
         for (auto [arrays, joined, tuples, first] : {std::tuple{&s.pointData, &g.pointData, np, s.point},
@@ -287,7 +287,7 @@ void PieceJoin::checkCells(const RawGrid& g) {
                      const CellSlice cells{std::span(g.types).subspan(s.cell, nc), static_cast<std::int64_t>(s.conn),
                                            std::span(g.offsets).subspan(s.cell + 1, nc),
                                            std::span(g.connectivity).subspan(s.conn, static_cast<std::size_t>(s.connectivity)),
-                                           static_cast<std::int64_t>(s.point), s.vertices.inRange};
+                                           static_cast<std::int64_t>(s.point), s.vertices};
                      checkCellSlice(files_[s.file].path, cells, static_cast<std::size_t>(s.counts.points),
                                     {s.offsetsLoc, s.typesLoc, s.connLoc});
                  }),

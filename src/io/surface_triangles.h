@@ -21,13 +21,15 @@ inline void addTriangle(SurfaceMesh& mesh, std::int64_t a, std::int64_t b, std::
 }
 
 // A polygon v0 .. v(n-1) (n >= 3, ids + `base` valid point ids) as the fan (v0, vi, vi+1).
-inline void addPolygonFan(SurfaceMesh& mesh, const std::int64_t* ids, std::size_t n, std::int64_t base) {
+template <class Index>
+void addPolygonFan(SurfaceMesh& mesh, const Index* ids, std::size_t n, std::int64_t base) {
     for (std::size_t i = 1; i + 1 < n; ++i) addTriangle(mesh, base + ids[0], base + ids[i], base + ids[i + 1]);
 }
 
 // A triangle strip v0 .. v(n-1) (n >= 3) as vtkTriangleStrip::DecomposeStrip does it: triangle i is
 // (vi, vi+1, vi+2), the first two swapped for odd i, so that every triangle keeps the strip's orientation.
-inline void addTriangleStrip(SurfaceMesh& mesh, const std::int64_t* ids, std::size_t n, std::int64_t base) {
+template <class Index>
+void addTriangleStrip(SurfaceMesh& mesh, const Index* ids, std::size_t n, std::int64_t base) {
     for (std::size_t i = 0; i + 2 < n; ++i) {
         if (i % 2 == 0) addTriangle(mesh, base + ids[i], base + ids[i + 1], base + ids[i + 2]);
         else addTriangle(mesh, base + ids[i + 1], base + ids[i], base + ids[i + 2]);

@@ -115,9 +115,10 @@ private:
     // Values.
     LegacyType readType(const std::string& what);
     Segment readValues(const LegacyType& t, std::uint64_t count, std::vector<double>& out, const std::string& what);
-    // `vertices`: checked against as they are converted (binary files).
-    Segment readInts(const LegacyType& t, std::uint64_t count, std::vector<std::int64_t>& out, const std::string& what,
-                     VertexBound* vertices = nullptr);
+    Segment readInts(const LegacyType& t, std::uint64_t count, std::vector<std::int64_t>& out, const std::string& what);
+    // Vertex numbers, narrowed by `check` as they are converted.
+    Segment readVertices(const LegacyType& t, std::uint64_t count, std::vector<VertexIndex>& out, const std::string& what,
+                         VertexCheck& check);
     // ASCII: `count` whitespace-separated values, each through `parse` (a `noun` in messages), into `out`.
     template <class T, class Parse>
     void readAscii(std::uint64_t count, std::vector<T>& out, const std::string& what, Segment& seg, Parse parse,
@@ -163,7 +164,7 @@ private:
     bool binary_ = false;
     RawGrid grid_;
     bool havePoints_ = false, haveCells_ = false, haveTypes_ = false;
-    VertexBound connVertices_;  // the 5.x CONNECTIVITY checked against the points read before it
+    VertexCheck connVertices_;  // how the cells' vertex numbers were checked (against the points, if read before)
     std::size_t cellCount_ = 0;       // from CELLS
     bool classicCells_ = true;
     Segment pointsSeg_, cellsSeg_, offsetsSeg_, connSeg_, typesSeg_;
@@ -291,8 +292,7 @@ Segment LegacyReader::readValues(const LegacyType& t, std::uint64_t count, std::
     return seg;
 }
 
-Segment LegacyReader::readInts(const LegacyType& t, std::uint64_t count, std::vector<std::int64_t>& out, const std::string& what,
-                               VertexBound* vertices) {
+Segment LegacyReader::readInts(const LegacyType& t, std::uint64_t count, std::vector<std::int64_t>& out, const std::string& what) {
     Segment seg;
     if (t.kind != LegacyType::Numeric || !isIntegerType(t.type)) {
         throw error(what + " must have an integer type (int, vtktypeint64...)");
@@ -304,7 +304,7 @@ Segment LegacyReader::readInts(const LegacyType& t, std::uint64_t count, std::ve
         seg.valueSize = size;
         resizeLarge(out, static_cast<std::size_t>(count));
         const std::size_t bad = convertToInt64OnCores(file_.data() + pos_, out.size(), t.type,
-                                                      std::endian::native == std::endian::little, out.data(), vertices);
+                                                      std::endian::native == std::endian::little, out.data());
         if (bad != out.size()) {
             throw errorAt(name_, Position::byte(pos_ + bad * size), what + ": value " + std::to_string(bad) + " is too large");
         }
@@ -312,6 +312,31 @@ Segment LegacyReader::readInts(const LegacyType& t, std::uint64_t count, std::ve
         return seg;
     }
     readAscii(count, out, what, seg, parseInt64, "integer");
+    return seg;
+}
+
+Segment LegacyReader::readVertices(const LegacyType& t, std::uint64_t count, std::vector<VertexIndex>& out,
+                                   const std::string& what, VertexCheck& check) {
+    if (t.kind != LegacyType::Numeric || !isIntegerType(t.type)) {
+        throw error(what + " must have an integer type (int, vtktypeint64...)");
+    }
+    if (!binary_) {
+        std::vector<std::int64_t> values;
+        const Segment seg = readInts(t, count, values, what);
+        resizeLarge(out, values.size());
+        for (std::size_t i = 0; i < values.size(); ++i) out[i] = check.narrow(values[i], i);
+        return seg;
+    }
+    const std::size_t size = scalarSize(t.type);
+    checkCount(count, size, what);
+    const Segment seg{pos_, line_, size};
+    resizeLarge(out, static_cast<std::size_t>(count));
+    const std::size_t bad = convertVerticesOnCores(file_.data() + pos_, out.size(), t.type,
+                                                   std::endian::native == std::endian::little, out.data(), check);
+    if (bad != out.size()) {
+        throw errorAt(name_, Position::byte(pos_ + bad * size), what + ": value " + std::to_string(bad) + " is too large");
+    }
+    pos_ += out.size() * size;
     return seg;
 }
 
@@ -420,8 +445,8 @@ void LegacyReader::readCells() {
         }
         const LegacyType ct = readType("CONNECTIVITY");
         beginBinaryData("CONNECTIVITY");
-        if (havePoints_) connVertices_ = {0, grid_.pointCount()};
-        connSeg_ = readInts(ct, b, grid_.connectivity, "CONNECTIVITY", havePoints_ ? &connVertices_ : nullptr);
+        if (havePoints_) connVertices_ = VertexCheck::of(0, grid_.pointCount());
+        connSeg_ = readVertices(ct, b, grid_.connectivity, "CONNECTIVITY", connVertices_);
         if (offsets.empty()) offsets.push_back(0);
         if (offsets[0] != 0) {
             throw errorAt(name_, locator(offsetsSeg_)(0),
@@ -469,7 +494,8 @@ void LegacyReader::readCells() {
     };
     std::uint64_t flat = 0;
     std::size_t out = 0;
-    std::int64_t* conn = grid_.connectivity.data();
+    VertexIndex* conn = grid_.connectivity.data();
+    if (havePoints_) connVertices_ = VertexCheck::of(0, grid_.pointCount());
     for (std::size_t c = 0; c < a; ++c) {
         if (flat >= b) {
             throw errorAt(name_, last,
@@ -482,7 +508,7 @@ void LegacyReader::readCells() {
                           "CELLS: cell " + std::to_string(c) + " declares " + std::to_string(k) +
                               " vertices, more than the list of " + std::to_string(b) + " integers holds");
         }
-        for (std::int64_t j = 0; j < k; ++j) conn[out++] = next(flat++);
+        for (std::int64_t j = 0; j < k; ++j, ++out) conn[out] = connVertices_.narrow(next(flat++), out);
         grid_.offsets[c + 1] = static_cast<std::int64_t>(out);
     }
     if (flat != b) {
@@ -730,7 +756,7 @@ RawGrid LegacyReader::read() {
         offsetsLoc = locator(offsetsSeg_);
         connLoc = locator(connSeg_);
     }
-    checkCellStructure(grid_, grid_.pointCount(), {offsetsLoc, locator(typesSeg_), connLoc}, connVertices_.inRange);
+    checkCellStructure(grid_, grid_.pointCount(), {offsetsLoc, locator(typesSeg_), connLoc}, connVertices_);
     return std::move(grid_);
 }
 

@@ -678,7 +678,7 @@ Locator VtkXmlFile::decodeDoubles(const XmlArray& a, std::uint64_t count, const 
 }
 
 void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<std::int64_t>& out, Locator* where,
-                            std::size_t leading, VertexBound* vertices) {
+                            std::size_t leading) {
     if (!isIntegerType(a.type)) {
         throw errorAtNode(a.node, a.what + " has type " + scalarTypeName(a.type) + ": expected an integer type");
     }
@@ -695,12 +695,11 @@ void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<
         resizeLarge(out, leading + static_cast<std::size_t>(count));
         std::fill_n(out.begin(), leading, 0);
         return out.data() + leading;
-    }, 0, vertices);
+    }, 0);
     if (where) *where = loc;
 }
 
-void VtkXmlFile::readInt64sInto(const XmlArray& a, std::uint64_t count, std::int64_t* out, std::int64_t add, Locator* where,
-                                VertexBound* vertices) {
+void VtkXmlFile::readInt64sInto(const XmlArray& a, std::uint64_t count, std::int64_t* out, std::int64_t add, Locator* where) {
     if (a.format == ArrayFormat::Ascii) {
         std::vector<std::int64_t> values;
         readInt64s(a, count, values, where);
@@ -710,27 +709,68 @@ void VtkXmlFile::readInt64sInto(const XmlArray& a, std::uint64_t count, std::int
     if (!isIntegerType(a.type)) {
         throw errorAtNode(a.node, a.what + " has type " + scalarTypeName(a.type) + ": expected an integer type");
     }
-    const Locator loc = decodeInt64s(a, count, [out] { return out; }, add, vertices);
+    const Locator loc = decodeInt64s(a, count, [out] { return out; }, add);
+    if (where) *where = loc;
+}
+
+void VtkXmlFile::readVertices(const XmlArray& a, std::uint64_t count, std::vector<VertexIndex>& out, Locator* where,
+                              VertexCheck& check) {
+    readVerticesInto(a, count, nullptr, 0, where, check, &out);
+}
+
+void VtkXmlFile::readVerticesInto(const XmlArray& a, std::uint64_t count, VertexIndex* out, std::int64_t add, Locator* where,
+                                  VertexCheck& check, std::vector<VertexIndex>* sized) {
+    if (!isIntegerType(a.type)) {
+        throw errorAtNode(a.node, a.what + " has type " + scalarTypeName(a.type) + ": expected an integer type");
+    }
+    if (a.format == ArrayFormat::Ascii) {
+        std::vector<std::int64_t> values;
+        readInt64s(a, count, values, where);
+        if (sized) {
+            resizeLarge(*sized, values.size());
+            out = sized->data();
+        }
+        for (std::size_t i = 0; i < values.size(); ++i) out[i] = check.narrow(plusWrapping(values[i], add), i);
+        return;
+    }
+    if (count > valueBudget()) {
+        throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
+    }
+    VertexIndex* dst = out;
+    std::mutex mutex;
+    std::size_t bad = static_cast<std::size_t>(count);
+    const DecodedBytes d = decodeBinary(a, count, [&] {
+        if (sized) {
+            resizeLarge(*sized, static_cast<std::size_t>(count));
+            dst = sized->data();
+        }
+    }, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
+        VertexCheck mine = check;
+        const std::size_t r = convertVertices(p, n, a.type, swap_, dst + first, add, mine, first);
+        const std::lock_guard<std::mutex> lock(mutex);
+        check.merge(mine);
+        if (r != n) bad = std::min(bad, first + r);
+    });
+    const Locator loc = locatorFor(a, &d);
+    if (bad != count) throw errorAt(name_, loc(bad), a.what + ": value " + std::to_string(bad) + " is too large");
     if (where) *where = loc;
 }
 
 Locator VtkXmlFile::decodeInt64s(const XmlArray& a, std::uint64_t count, const std::function<std::int64_t*()>& prepare,
-                                 std::int64_t add, VertexBound* vertices) {
+                                 std::int64_t add) {
     if (count > valueBudget()) {
         throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
     }
     std::int64_t* dst = nullptr;
     std::mutex badMutex;
     std::size_t bad = static_cast<std::size_t>(count);
-    std::atomic<bool> outside{false};
     const DecodedBytes d = decodeBinary(a, count, [&] { dst = prepare(); }, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
-        const std::size_t r = convertIndices(p, n, a.type, swap_, dst + first, add, vertices, outside);
+        const std::size_t r = convertIndices(p, n, a.type, swap_, dst + first, add);
         if (r != n) {
             const std::lock_guard<std::mutex> lock(badMutex);
             bad = std::min(bad, first + r);
         }
     });
-    if (vertices) vertices->inRange = !outside.load();
     const Locator loc = locatorFor(a, &d);
     if (bad != count) throw errorAt(name_, loc(bad), a.what + ": value " + std::to_string(bad) + " is too large");
     return loc;
@@ -860,13 +900,16 @@ void VtkXmlFile::readPointsInto(const std::optional<XmlArray>& points, std::uint
 }
 
 void VtkXmlFile::readCellList(const XmlArray& offsets, const XmlArray& connectivity, std::uint64_t cells,
-                              std::vector<std::int64_t>& offsetsOut, std::vector<std::int64_t>& connectivityOut,
-                              Locator& offsetsLoc, Locator& connectivityLoc, VertexBound* vertices) {
+                              std::vector<std::int64_t>& offsetsOut, std::vector<VertexIndex>& connectivityOut,
+                              Locator& offsetsLoc, Locator& connectivityLoc, VertexCheck& vertices) {
     // The file's offsets are the cells' ends: read after a leading 0, offsetsOut[i + 1] is the file's value i.
     Locator endsLoc;
     readInt64s(offsets, cells, offsetsOut, &endsLoc, 1);
-    // Decreasing offsets are reported here, before their last value sizes the connectivity.
-    for (std::size_t i = 0; i + 1 < offsetsOut.size(); ++i) {
+    // Decreasing offsets are reported here, before their last value sizes the connectivity (looked for without
+    // branches first).
+    bool decreasing = false;
+    for (std::size_t i = 0; i + 1 < offsetsOut.size(); ++i) decreasing |= offsetsOut[i + 1] < offsetsOut[i];
+    for (std::size_t i = 0; decreasing && i + 1 < offsetsOut.size(); ++i) {
         if (offsetsOut[i + 1] < offsetsOut[i]) {
             throw errorAt(name_, endsLoc(i),
                           "cell offsets decrease at cell " + std::to_string(i) + " (" + std::to_string(offsetsOut[i]) +
@@ -879,7 +922,7 @@ void VtkXmlFile::readCellList(const XmlArray& offsets, const XmlArray& connectiv
                       "the cell offsets end at " + std::to_string(nconn) + ", far more connectivity entries than a file of " +
                           std::to_string(file_.size()) + " bytes can hold");
     }
-    readInt64s(connectivity, nconn, connectivityOut, &connectivityLoc, 0, vertices);
+    readVertices(connectivity, nconn, connectivityOut, &connectivityLoc, vertices);
     // offsetsOut[i] (i >= 1) is value i - 1 of the file's array.
     offsetsLoc = [endsLoc](std::size_t i) { return endsLoc(i == 0 ? 0 : i - 1); };
 }

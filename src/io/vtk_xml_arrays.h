@@ -77,15 +77,19 @@ public:
     // Values of an array, `count` of them, into doubles / int64; `where` (if given) is set to the locator of value i.
     void readDoubles(const XmlArray& a, std::uint64_t count, std::vector<double>& out, Locator* where);
     // readInt64s leaves `leading` zeros before the values (out[leading + i] is value i).
-    // `vertices` (if given): the values are checked against it as they are converted (binary arrays only).
     void readInt64s(const XmlArray& a, std::uint64_t count, std::vector<std::int64_t>& out, Locator* where,
-                    std::size_t leading = 0, VertexBound* vertices = nullptr);
+                    std::size_t leading = 0);
+    // A connectivity array's vertex numbers, narrowed by `check` as they are converted.
+    void readVertices(const XmlArray& a, std::uint64_t count, std::vector<VertexIndex>& out, Locator* where, VertexCheck& check);
 
     // The same into memory the caller has sized for `count` values (a slice of a joined array); readInt64sInto
     // adds `add` to every value as it converts them (with wrap-around: a hostile value cannot overflow).
     void readDoublesInto(const XmlArray& a, std::uint64_t count, double* out, Locator* where);
-    void readInt64sInto(const XmlArray& a, std::uint64_t count, std::int64_t* out, std::int64_t add, Locator* where,
-                        VertexBound* vertices = nullptr);
+    void readInt64sInto(const XmlArray& a, std::uint64_t count, std::int64_t* out, std::int64_t add, Locator* where);
+    // readVertices into sized memory, `add` added to each before `check` narrows it. (`sized`: instead of `out`,
+    // a vector sized once the headers are checked.)
+    void readVerticesInto(const XmlArray& a, std::uint64_t count, VertexIndex* out, std::int64_t add, Locator* where,
+                          VertexCheck& check, std::vector<VertexIndex>* sized = nullptr);
     // `count` VTK cell type ids (integers 0..255) into out[0, count).
     void readCellTypes(const XmlArray& a, std::uint64_t count, std::uint8_t* out, Locator* where);
     // How many values an array holds by its own header (the data's byte count, or the compression header's),
@@ -101,10 +105,10 @@ public:
 
     // A VTK cell list of `cells` cells: the `offsets` array (each cell's end) and the `connectivity` it calls for.
     // `offsetsOut` gets cells + 1 entries from 0; the locators give the position of offsetsOut[i] (i >= 1) and of
-    // connectivity entry i, for checkCellStructure; `vertices` as readInt64s's, for the connectivity.
+    // connectivity entry i, for checkCellStructure; `vertices` narrows the connectivity (readVertices).
     void readCellList(const XmlArray& offsets, const XmlArray& connectivity, std::uint64_t cells,
-                      std::vector<std::int64_t>& offsetsOut, std::vector<std::int64_t>& connectivityOut,
-                      Locator& offsetsLoc, Locator& connectivityLoc, VertexBound* vertices = nullptr);
+                      std::vector<std::int64_t>& offsetsOut, std::vector<VertexIndex>& connectivityOut,
+                      Locator& offsetsLoc, Locator& connectivityLoc, VertexCheck& vertices);
 
     // Every numeric <DataArray> under `parent`, `tuples` tuples each; other arrays are skipped with a warning
     // naming `where` ("piece 0") and `kind` ("point data"). `only` (if given): the names of the arrays to read,
@@ -156,7 +160,7 @@ private:
     // memory for the `count` values.
     Locator decodeDoubles(const XmlArray& a, std::uint64_t count, const std::function<double*()>& prepare);
     Locator decodeInt64s(const XmlArray& a, std::uint64_t count, const std::function<std::int64_t*()>& prepare,
-                         std::int64_t add, VertexBound* vertices);
+                         std::int64_t add);
     DecodedBytes decodeCompressed(const XmlArray& a, std::uint64_t count, ByteSource& src,
                                   const std::function<void()>& prepare, const Sink& sink);
     std::pair<const char*, std::size_t> textOf(const XmlArray& a, std::uint64_t* byte) const;

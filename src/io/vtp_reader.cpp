@@ -180,14 +180,15 @@ void VtpReader::readCells(pugi::xml_node piece, const char* element, std::uint64
     RawGrid g;
     g.source = name_;
     Locator offsLoc, connLoc;
-    xml_.readCellList(oa, ca, cells, g.offsets, g.connectivity, offsLoc, connLoc);
+    VertexCheck vertices = VertexCheck::of(0, mesh_.pointCount() - firstPoint);
+    xml_.readCellList(oa, ca, cells, g.offsets, g.connectivity, offsLoc, connLoc, vertices);
     g.types.assign(static_cast<std::size_t>(cells), cellType);
     const Locator typesLoc = [b = xml_.nodeByte(cellsNode)](std::size_t) { return Position::byte(b); };
-    checkCellStructure(g, mesh_.pointCount() - firstPoint, {offsLoc, typesLoc, connLoc});
+    checkCellStructure(g, mesh_.pointCount() - firstPoint, {offsLoc, typesLoc, connLoc}, vertices);
 
     const auto base = static_cast<std::int64_t>(firstPoint);
     for (std::size_t c = 0; c < cells; ++c) {
-        const std::int64_t* ids = g.connectivity.data() + g.offsets[c];
+        const VertexIndex* ids = g.connectivity.data() + g.offsets[c];
         const auto n = static_cast<std::size_t>(g.offsets[c + 1] - g.offsets[c]);
         const std::size_t before = mesh_.triangleCount();
         if (cellType == kVtkPolygon) addPolygonFan(mesh_, ids, n, base);

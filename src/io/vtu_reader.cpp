@@ -29,7 +29,8 @@ class GeometryKey;
 struct Piece {
     std::size_t pointCount = 0, cellCount = 0;
     std::vector<double> points;
-    std::vector<std::int64_t> connectivity, offsets;
+    std::vector<VertexIndex> connectivity;
+    std::vector<std::int64_t> offsets;
     std::vector<std::uint8_t> types;
     std::vector<DataArray> pointData, cellData;
     std::uint64_t pointDataByte = 0, cellDataByte = 0, byte = 0;
@@ -296,15 +297,15 @@ void VtuReader::readCells(pugi::xml_node node, const std::string& where, std::ui
     const std::uint64_t pieceByte = xml_.nodeByte(node);
     Locator typesLoc = [pieceByte](std::size_t) { return Position::byte(pieceByte); };
     Locator offsLoc = typesLoc, connLoc = typesLoc;
-    VertexBound vertices{0, g.pointCount()};
+    VertexCheck vertices = VertexCheck::of(0, g.pointCount());
     if (const auto cells = describeCells(xml_, node, where, nc)) {
         resizeLarge(g.types, static_cast<std::size_t>(nc));
         xml_.readCellTypes(cells->types, nc, g.types.data(), &typesLoc);
-        xml_.readCellList(cells->offsets, cells->connectivity, nc, g.offsets, g.connectivity, offsLoc, connLoc, &vertices);
+        xml_.readCellList(cells->offsets, cells->connectivity, nc, g.offsets, g.connectivity, offsLoc, connLoc, vertices);
     } else {
         g.offsets.assign(1, 0);
     }
-    checkCellStructure(g, g.pointCount(), {offsLoc, typesLoc, connLoc}, vertices.inRange);
+    checkCellStructure(g, g.pointCount(), {offsLoc, typesLoc, connLoc}, vertices);
 }
 
 std::string arrayList(const std::vector<DataArray>& arrays) {
@@ -368,7 +369,7 @@ VtuContent VtuReader::read(const std::vector<std::string>* only) {
             }
             grid.points.insert(grid.points.end(), piece.points.begin(), piece.points.end());
             grid.connectivity.reserve(grid.connectivity.size() + piece.connectivity.size());
-            for (const std::int64_t v : piece.connectivity) grid.connectivity.push_back(v + pointBase);
+            for (const VertexIndex v : piece.connectivity) grid.connectivity.push_back(static_cast<VertexIndex>(v + pointBase));
             for (std::size_t i = 1; i < piece.offsets.size(); ++i) grid.offsets.push_back(piece.offsets[i] + connBase);
             grid.types.insert(grid.types.end(), piece.types.begin(), piece.types.end());
         }

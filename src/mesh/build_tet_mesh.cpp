@@ -257,7 +257,7 @@ MeshField meshFieldImpl(const TetMesh& mesh, const RawGrid& grid, const RawGrid&
             scalars.assign(np, 0.0);
         // Added cell centres: the mean of the corners, summed in the order the builder summed them.
         for (const std::uint32_t cell : mesh.addedPointCells) {
-            const std::int64_t* ids = grid.connectivity.data() + grid.offsets[cell];
+            const VertexIndex* ids = grid.connectivity.data() + grid.offsets[cell];
             const auto n = static_cast<int>(grid.offsets[cell + 1] - grid.offsets[cell]);
             double s = 0;
             for (int i = 0; i < n; ++i)

@@ -98,10 +98,13 @@ bool distinct(std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d) {
     return !(a == b || a == c || a == d || b == c || b == d || c == d);
 }
 
-// The cell's vertex ids as its split rule numbers them (voxels re-ordered to hexahedra) in h.
-const std::int64_t* ruleOrder(int type, const std::int64_t* ids, std::int64_t (&h)[8]) {
-    if (type != kVtkVoxel) return ids;
-    for (int i = 0; i < 8; ++i) h[i] = ids[kVoxelToHex[static_cast<std::size_t>(i)]];
+// The cell's `n` (at most 8) vertex ids as its split rule numbers them (voxels re-ordered to hexahedra) in h.
+const std::int64_t* ruleOrder(int type, const VertexIndex* ids, std::int64_t n, std::int64_t (&h)[8]) {
+    if (type == kVtkVoxel) {
+        for (int i = 0; i < 8; ++i) h[i] = ids[kVoxelToHex[static_cast<std::size_t>(i)]];
+    } else {
+        std::copy(ids, ids + std::min<std::int64_t>(n, 8), h);
+    }
     return h;
 }
 
@@ -131,7 +134,7 @@ void Builder::checkShape(std::size_t c, int type, std::int64_t n) const {
 void Builder::count(CellRange& range) const {
     const std::uint8_t* types = grid_.types.data();
     const std::int64_t* off = grid_.offsets.data();
-    const std::int64_t* conn = grid_.connectivity.data();
+    const VertexIndex* conn = grid_.connectivity.data();
     const auto np = static_cast<std::uint64_t>(grid_.pointCount());
     for (std::size_t c = range.begin; c < range.end; ++c) ++range.byType[types[c]];
     for (int t = 0; t < 256; ++t) {
@@ -153,10 +156,10 @@ void Builder::count(CellRange& range) const {
         for (; c < range.end; ++c) {
             const int type = types[c];
             const std::int64_t n = off[c + 1] - off[c];
-            const std::int64_t* ids = conn + off[c];
+            const VertexIndex* ids = conn + off[c];
             if (type != kVtkTetra || n != 4) checkShape(c, type, n);
             for (std::int64_t k = 0; k < n; ++k) {
-                if (static_cast<std::uint64_t>(ids[k]) >= np) badIndex(c, type, static_cast<std::size_t>(k), ids[k]);
+                if (static_cast<std::uint64_t>(std::int64_t{ids[k]}) >= np) badIndex(c, type, static_cast<std::size_t>(k), ids[k]);
             }
             std::size_t cellSlots = 0;
             if (type == kVtkTetra) {
@@ -165,7 +168,7 @@ void Builder::count(CellRange& range) const {
             } else if (const int kind = splitKind(type); kind >= 0) {
                 const SplitRule& rule = *range.rules[static_cast<std::size_t>(kind)];
                 std::int64_t h[8];
-                const std::int64_t* v = ruleOrder(type, ids, h);
+                const std::int64_t* v = ruleOrder(type, ids, n, h);
                 const SplitCase& sc = rule.cases[splitPattern(rule, v)];
                 std::int64_t local[9];
                 std::copy(v, v + rule.vertices, local);
@@ -284,10 +287,10 @@ void Builder::write(CellRange& range) {
     std::size_t slot = range.slotBase, centre = range.centreBase;
     for (std::size_t c = range.begin; c < range.end; ++c) {
         const int type = grid_.types[c];
-        const std::int64_t* ids = conn.data() + off[c];
+        const VertexIndex* ids = conn.data() + off[c];
         if (c + kPrefetchCells < nc) {
             // The coordinates of a cell a few ahead: the loads of emit() are random accesses into the points.
-            const std::int64_t* ahead = conn.data() + off[c + kPrefetchCells];
+            const VertexIndex* ahead = conn.data() + off[c + kPrefetchCells];
             const std::int64_t m = std::min<std::int64_t>(off[c + kPrefetchCells + 1] - off[c + kPrefetchCells], 8);
             const auto np = static_cast<std::int64_t>(grid_.pointCount());
             for (std::int64_t k = 0; k < m; ++k) {
@@ -298,7 +301,7 @@ void Builder::write(CellRange& range) {
             emit(range, slot, ids[0], ids[1], ids[2], ids[3], c);
         } else if (const int kind = splitKind(type); kind >= 0) {
             std::int64_t h[8];
-            split(range, slot, centre, *range.rules[static_cast<std::size_t>(kind)], ruleOrder(type, ids, h), c);
+            split(range, slot, centre, *range.rules[static_cast<std::size_t>(kind)], ruleOrder(type, ids, off[c + 1] - off[c], h), c);
         }
     }
 }

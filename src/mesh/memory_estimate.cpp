@@ -23,8 +23,8 @@ constexpr std::uint64_t kBlockBytesPerTet = 40, kBlockBytesPerPoint = 45;
 
 MemoryEstimate estimateMemory(const MeshCounts& c, std::uint64_t pixels) {
     const std::uint64_t P = c.points, T = c.tetrahedra, C = c.cells;
-    // The file's arrays as RawGrid holds them: doubles, 64-bit connectivity and offsets, a type byte a cell.
-    const std::uint64_t grid = 24 * P + 8 * c.pointValues * P + 8 * c.cellValues * C + 8 * c.connectivity + 9 * C + 8;
+    // The file's arrays as RawGrid holds them: doubles, 32-bit connectivity, 64-bit offsets, a type byte a cell.
+    const std::uint64_t grid = 24 * P + 8 * c.pointValues * P + 8 * c.cellValues * C + 4 * c.connectivity + 9 * C + 8;
     // TetMesh: coordinates in double, 4 x 32-bit vertex ids a tetrahedron, the field in double.
     const bool cellField = c.pointValues == 0 && c.cellValues > 0;
     const std::uint64_t mesh = 24 * P + 16 * T + 8 * (cellField ? T : P);

@@ -374,7 +374,7 @@ TEST(Cgns, ZonesKeepTheArraysTheyShare) {
     ASSERT_EQ(cg_close(fn), CG_OK);
     const RawGrid g = readGrid(path);
     EXPECT_EQ(g.pointCount(), 8u);
-    EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, 3, 4, 5, 6, 7}));
+    EXPECT_EQ(g.connectivity, (std::vector<VertexIndex>{0, 1, 2, 3, 4, 5, 6, 7}));
     ASSERT_EQ(g.pointData.size(), 2u);
     EXPECT_EQ(g.pointData[0].name, "Momentum");
     EXPECT_EQ(g.pointData[0].components, 3);

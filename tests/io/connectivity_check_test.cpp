@@ -1,7 +1,8 @@
-// The connectivity's vertex numbers are checked against the points as the binary readers convert them (and the
-// cells' check then skips its own pass): a number outside is still found and reported at its exact position,
-// the first one of the file, in a single .vtu, in any piece of a .pvtu and in a binary legacy .vtk, and good files
-// read as before.
+// The connectivity's vertex numbers are checked against the points as the binary readers convert them to 32 bits
+// (and the cells' check then skips its own pass): a number outside, even one that 32 bits cannot hold, is still
+// found and reported with its own value at its exact position, the first one of the file, in a single .vtu, in
+// any piece of a .pvtu and in a binary legacy .vtk (its points before or after the cells), and good files read as
+// before.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -82,25 +83,30 @@ void putBigEndian(std::string& out, const std::vector<T>& values) {
     }
 }
 
-// A binary legacy .vtk (version 5.1: OFFSETS and CONNECTIVITY as vtktypeint64). Sets *connectivityByte to the
-// file position of the connectivity's value 0.
-std::string legacyVtk(std::size_t points, const std::vector<std::int64_t>& connectivity, std::uint64_t* connectivityByte) {
+// A binary legacy .vtk (version 5.1: OFFSETS and CONNECTIVITY as vtktypeint64), its POINTS first or, with
+// `pointsLast`, after the cells (whose vertex numbers are then converted before the points are known). Sets
+// *connectivityByte to the file position of the connectivity's value 0.
+std::string legacyVtk(std::size_t points, const std::vector<std::int64_t>& connectivity, std::uint64_t* connectivityByte,
+                      bool pointsLast = false) {
     std::vector<double> xyz(3 * points);
     for (std::size_t i = 0; i < xyz.size(); ++i) xyz[i] = static_cast<double>((i * 7919) % 101) / 10.0;
+    std::string pointsSection = "POINTS " + std::to_string(points) + " double\n";
+    putBigEndian(pointsSection, xyz);
+    pointsSection += "\n";
     const std::size_t tets = connectivity.size() / 4;
     std::vector<std::int64_t> offsets(tets + 1);
     for (std::size_t c = 0; c <= tets; ++c) offsets[c] = static_cast<std::int64_t>(4 * c);
-    std::string f = "# vtk DataFile Version 5.1\nconnectivity check\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS " +
-                    std::to_string(points) + " double\n";
-    putBigEndian(f, xyz);
-    f += "\nCELLS " + std::to_string(tets + 1) + " " + std::to_string(connectivity.size()) + "\nOFFSETS vtktypeint64\n";
+    std::string f = "# vtk DataFile Version 5.1\nconnectivity check\nBINARY\nDATASET UNSTRUCTURED_GRID\n";
+    if (!pointsLast) f += pointsSection;
+    f += "CELLS " + std::to_string(tets + 1) + " " + std::to_string(connectivity.size()) + "\nOFFSETS vtktypeint64\n";
     putBigEndian(f, offsets);
     f += "\nCONNECTIVITY vtktypeint64\n";
     *connectivityByte = f.size();
     putBigEndian(f, connectivity);
     f += "\nCELL_TYPES " + std::to_string(tets) + "\n";
     putBigEndian(f, std::vector<std::int32_t>(tets, 10));
-    return f + "\n";
+    f += "\n";
+    return pointsLast ? f + pointsSection : f;
 }
 
 constexpr std::size_t kPoints = 50, kTets = 40000;
@@ -112,10 +118,13 @@ TEST(ConnectivityCheck, GoodFilesReadWithTheirConnectivity) {
     writeText(dir / "b.vtu", rawVtu(kPoints, conn));
     writeText(dir / "ab.pvtu", pvtu({"a.vtu", "b.vtu"}));
     const RawGrid one = readGrid((dir / "a.vtu").string());
-    EXPECT_EQ(one.connectivity, conn);
+    EXPECT_EQ(std::vector<std::int64_t>(one.connectivity.begin(), one.connectivity.end()), conn);
     std::uint64_t unused = 0;
-    writeText(dir / "a.vtk", legacyVtk(kPoints, conn, &unused));
-    EXPECT_EQ(readGrid((dir / "a.vtk").string()).connectivity, conn);
+    for (const bool pointsLast : {false, true}) {
+        writeText(dir / "a.vtk", legacyVtk(kPoints, conn, &unused, pointsLast));
+        const RawGrid legacy = readGrid((dir / "a.vtk").string());
+        EXPECT_EQ(std::vector<std::int64_t>(legacy.connectivity.begin(), legacy.connectivity.end()), conn) << pointsLast;
+    }
     const RawGrid both = readGrid((dir / "ab.pvtu").string());
     ASSERT_EQ(both.connectivity.size(), 2 * conn.size());
     for (std::size_t i = 0; i < conn.size(); ++i) {
@@ -138,11 +147,13 @@ TEST(ConnectivityCheck, AVertexOutsideIsReportedWhereTheFileHoldsIt) {
         EXPECT_NE(e.find("connectivity index " + std::to_string(bad) + " is out of range (50 points) in cell 30001 (tetra)"),
                   std::string::npos) << e;
 
-        writeText(dir / "bad.vtk", legacyVtk(kPoints, conn, &connByte));
-        const std::string l = inputErrorOf([&] { (void)readGrid((dir / "bad.vtk").string()); });
-        EXPECT_NE(l.find("byte " + std::to_string(connByte + 8 * at) + ":"), std::string::npos) << l;
-        EXPECT_NE(l.find("connectivity index " + std::to_string(bad) + " is out of range (50 points) in cell 30001 (tetra)"),
-                  std::string::npos) << l;
+        for (const bool pointsLast : {false, true}) {
+            writeText(dir / "bad.vtk", legacyVtk(kPoints, conn, &connByte, pointsLast));
+            const std::string l = inputErrorOf([&] { (void)readGrid((dir / "bad.vtk").string()); });
+            EXPECT_NE(l.find("byte " + std::to_string(connByte + 8 * at) + ":"), std::string::npos) << l;
+            EXPECT_NE(l.find("connectivity index " + std::to_string(bad) + " is out of range (50 points) in cell 30001 (tetra)"),
+                      std::string::npos) << pointsLast << " " << l;
+        }
 
         writeText(dir / "good.vtu", rawVtu(kPoints, goodConnectivity(kTets, kPoints)));
         writeText(dir / "two.pvtu", pvtu({"good.vtu", "bad.vtu"}));

@@ -144,7 +144,7 @@ TEST(ExodusReader, VolumeBlocksVariablesAndTheChosenStep) {
     const RawGrid g = readGrid(path, second);
     ASSERT_EQ(g.cellCount(), 3u);  // the shell is skipped
     EXPECT_EQ(g.types, (std::vector<std::uint8_t>{kVtkHexahedron, kVtkPyramid, kVtkTetra}));
-    EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, 3, 4, 5, 6, 7, 4, 5, 6, 7, 8, 0, 1, 3, 9}));
+    EXPECT_EQ(g.connectivity, (std::vector<VertexIndex>{0, 1, 2, 3, 4, 5, 6, 7, 4, 5, 6, 7, 8, 0, 1, 3, 9}));
     EXPECT_EQ(g.points[3 * 8 + 2], 2.0);
     EXPECT_TRUE(contains(g.warnings, "skipped 1 elements")) << ::testing::PrintToString(g.warnings);
     EXPECT_TRUE(contains(g.warnings, "SHELL4: 1"));
@@ -206,7 +206,7 @@ TEST(ExodusReader, HigherOrderBlocksAreReadByTheirCorners) {
     spec.element = {};
     writeExodus(path, spec);
     const RawGrid g = readGrid(path);
-    EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, 3, 4, 5, 6, 7}));
+    EXPECT_EQ(g.connectivity, (std::vector<VertexIndex>{0, 1, 2, 3, 4, 5, 6, 7}));
     EXPECT_TRUE(contains(g.warnings, "higher-order element blocks read by their corner nodes only")) << ::testing::PrintToString(g.warnings);
     EXPECT_NEAR(tetVolume(buildTetMesh(g, FieldSelection{"T", -1})), 1.0, 1e-12);
 }

@@ -279,7 +279,7 @@ TEST(ParallelVtu, MergePointsJoinsTheSharedPointsOfVtuPieces) {
     merge.mergePoints = true;
     const RawGrid g = readGrid((dir / "two.vtu").string(), merge);
     ASSERT_EQ(g.pointCount(), 5u);
-    EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, 3, 4, 2, 1, 0}));
+    EXPECT_EQ(g.connectivity, (std::vector<VertexIndex>{0, 1, 2, 3, 4, 2, 1, 0}));
     EXPECT_EQ(g.pointData.at(0).values, (std::vector<double>{1, 2, 3, 4, 9}));
 }
 

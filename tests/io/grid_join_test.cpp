@@ -97,11 +97,11 @@ TEST(GridJoin, LargePartsJoinWhole) {
         if (g.points[i] != static_cast<double>(i)) FAIL() << "coordinate " << i << " is " << g.points[i];
     }
     const std::size_t n0 = std::size_t{3} << 20;
-    EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, static_cast<std::int64_t>(n0 - 1),
-                                                         static_cast<std::int64_t>(n0), static_cast<std::int64_t>(n0 + 1),
-                                                         static_cast<std::int64_t>(n0 + 2), static_cast<std::int64_t>(2 * n0),
-                                                         static_cast<std::int64_t>(2 * n0 + 1), static_cast<std::int64_t>(2 * n0 + 2),
-                                                         static_cast<std::int64_t>(2 * n0 + 3), static_cast<std::int64_t>(3 * n0 + 2)}));
+    EXPECT_EQ(g.connectivity, (std::vector<VertexIndex>{0, 1, 2, static_cast<VertexIndex>(n0 - 1),
+                                                         static_cast<VertexIndex>(n0), static_cast<VertexIndex>(n0 + 1),
+                                                         static_cast<VertexIndex>(n0 + 2), static_cast<VertexIndex>(2 * n0),
+                                                         static_cast<VertexIndex>(2 * n0 + 1), static_cast<VertexIndex>(2 * n0 + 2),
+                                                         static_cast<VertexIndex>(2 * n0 + 3), static_cast<VertexIndex>(3 * n0 + 2)}));
     EXPECT_EQ(g.offsets, (std::vector<std::int64_t>{0, 4, 8, 12}));
 }
 

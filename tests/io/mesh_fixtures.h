@@ -49,7 +49,7 @@ inline const nlohmann::json& expectedJson(const std::filesystem::path& dir = mes
 inline RawGrid gridFromJson(const nlohmann::json& m) {
     RawGrid g;
     g.points = m.at("points").get<std::vector<double>>();
-    g.connectivity = m.at("connectivity").get<std::vector<std::int64_t>>();
+    g.connectivity = m.at("connectivity").get<std::vector<VertexIndex>>();
     g.offsets = m.at("offsets").get<std::vector<std::int64_t>>();
     for (int t : m.at("types")) g.types.push_back(static_cast<std::uint8_t>(t));
     for (const auto& a : m.at("pointData")) {

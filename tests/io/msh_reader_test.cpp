@@ -111,7 +111,7 @@ TEST(GmshReader, Version22AsciiWithPrismSkippedElementsAndSteps) {
     const RawGrid g = parseMsh(k22);
     ASSERT_EQ(g.cellCount(), 2u);
     EXPECT_EQ(g.types, (std::vector<std::uint8_t>{kVtkWedge, kVtkTetra}));
-    EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 2, 1, 3, 5, 4, 3, 4, 5, 6}));
+    EXPECT_EQ(g.connectivity, (std::vector<VertexIndex>{0, 2, 1, 3, 5, 4, 3, 4, 5, 6}));
     ASSERT_EQ(g.pointData.size(), 1u);
     EXPECT_EQ(g.pointData[0].name, "T");
     EXPECT_EQ(g.pointData[0].values[6], 70);  // the last step by default
@@ -211,7 +211,7 @@ TEST(GmshReader, Version41AsciiBlocksSparseTagsParametric) {
     EXPECT_EQ(g.pointCount(), 5u);
     EXPECT_EQ(g.points[3 * 2 + 1], 1);
     EXPECT_EQ(g.points[3 * 4 + 0], 1);
-    EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, 3, 1, 2, 3, 4}));
+    EXPECT_EQ(g.connectivity, (std::vector<VertexIndex>{0, 1, 2, 3, 1, 2, 3, 4}));
     EXPECT_EQ(g.types, (std::vector<std::uint8_t>{kVtkTetra, kVtkTetra}));
 }
 
@@ -248,7 +248,7 @@ TEST(GmshReader, Version41BinaryBothByteOrders) {
         const std::string text = binary41(big);
         const RawGrid g = parseMsh(text);
         EXPECT_EQ(g.points, (std::vector<double>{0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}));
-        EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, 3}));
+        EXPECT_EQ(g.connectivity, (std::vector<VertexIndex>{0, 1, 2, 3}));
         ASSERT_EQ(g.pointData.size(), 1u);
         EXPECT_EQ(g.pointData[0].values, (std::vector<double>{1.5, 3, 4.5, 6}));
         // Every truncation is an error naming a byte, never a crash.
@@ -372,7 +372,7 @@ TEST(GmshReader, BinaryBlocksNameTheByteOfTheBadValue) {
     std::memcpy(sparse.data() + element + 32, &far, 8);
     const RawGrid g = parseMsh(sparse.substr(0, sparse.find("$NodeData")));
     EXPECT_EQ(g.points, (std::vector<double>{0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}));
-    EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, 3}));
+    EXPECT_EQ(g.connectivity, (std::vector<VertexIndex>{0, 1, 2, 3}));
 }
 
 } // namespace

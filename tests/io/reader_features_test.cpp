@@ -206,7 +206,7 @@ TEST(IoLegacy, HandWrittenBinaryColorScalarsAndBits) {
     s += "\n";
     const RawGrid g = vtkText(s);
     EXPECT_EQ(g.points[3], 10);
-    EXPECT_EQ(g.connectivity, (std::vector<std::int64_t>{0, 1, 2, 3}));
+    EXPECT_EQ(g.connectivity, (std::vector<VertexIndex>{0, 1, 2, 3}));
     const auto& c = arrayNamed(g.pointData, "c");
     EXPECT_EQ(c.components, 2);
     EXPECT_DOUBLE_EQ(c.values[1], 1.0);

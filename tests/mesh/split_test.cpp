@@ -137,7 +137,7 @@ TEST(MeshSplit, QuadFacesAreCutThroughTheirSmallestId) {
         for (int v = 0; v < n; ++v) {
             for (int k = 0; k < 3; ++k) g.points[3 * static_cast<std::size_t>(ids[v]) + k] = (hex ? cube : prism)[3 * v + k];
         }
-        g.connectivity = ids;
+        g.connectivity.assign(ids.begin(), ids.end());
         g.offsets = {0, n};
         g.types = {static_cast<std::uint8_t>(hex ? kVtkHexahedron : kVtkWedge)};
         const TetMesh m = buildTetMesh(g, {});
