@@ -62,7 +62,7 @@ FileBytes::FileBytes(const std::string& path, const std::string& kind, Reading r
 FileBytes::~FileBytes() {
     if (!map_) return;
     unguardMapping(guardSlot_);
-    ::munmap(map_, size_);
+    unmapInParallel(map_, size_);
 }
 
 bool FileBytes::truncated() const { return mappingTruncated(guardSlot_); }

@@ -46,28 +46,44 @@ bool populateNow(void* p, std::size_t bytes) {
 #endif
 }
 
-void populateInParallel(void* p, std::size_t bytes, Populate how) {
-#if defined(MADV_POPULATE_WRITE) && defined(MADV_POPULATE_READ)
+namespace {
+
+// madvise(advice) over the whole pages of [p, p + bytes) in 2 MiB slices on every core (the calls take the
+// address space's lock shared, so they run side by side). A no-op for ranges under two slices or one core.
+void adviseInSlices(void* p, std::size_t bytes, int advice) {
     constexpr std::uintptr_t kSlice = std::uintptr_t{2} << 20;  // whole huge pages
     const auto begin = (reinterpret_cast<std::uintptr_t>(p) + 4095) & ~std::uintptr_t{4095};
     const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~std::uintptr_t{4095};
     const unsigned threads = workerCount();
     if (threads < 2 || end < begin + 2 * kSlice) return;
     const std::uintptr_t slices = (end - begin + kSlice - 1) / kSlice;
-    const int advice = how == Populate::forWriting ? MADV_POPULATE_WRITE : MADV_POPULATE_READ;
     std::atomic<std::uintptr_t> next{0};
     std::atomic<bool> supported{true};
     onAvailableThreads(threads, [&] {
         for (std::uintptr_t s = next++; s < slices && supported; s = next++) {
             const std::uintptr_t a = begin + s * kSlice, b = std::min(end, a + kSlice);
-            if (::madvise(reinterpret_cast<void*>(a), b - a, advice) != 0) supported = false;  // the first touches fault them in
+            if (::madvise(reinterpret_cast<void*>(a), b - a, advice) != 0) supported = false;  // left to the kernel
         }
     });
+}
+
+} // namespace
+
+void populateInParallel(void* p, std::size_t bytes, Populate how) {
+#if defined(MADV_POPULATE_WRITE) && defined(MADV_POPULATE_READ)
+    adviseInSlices(p, bytes, how == Populate::forWriting ? MADV_POPULATE_WRITE : MADV_POPULATE_READ);
 #else
     (void)p;
     (void)bytes;
     (void)how;
 #endif
+}
+
+void unmapInParallel(void* p, std::size_t bytes) {
+    // munmap takes the lock exclusively and drops every page-table entry on one thread; MADV_DONTNEED drops them
+    // on every core first (a private read-only file mapping: the page cache keeps the pages).
+    if (bytes >= (std::size_t{16} << 20)) adviseInSlices(p, bytes, MADV_DONTNEED);
+    ::munmap(p, bytes);
 }
 
 unsigned workerCount() {

@@ -107,6 +107,8 @@ enum class Populate { forWriting, forReading };  // MADV_POPULATE_WRITE (fresh m
 void populateInParallel(void* p, std::size_t bytes, Populate how = Populate::forWriting);
 // The same for the whole pages in [p, p + bytes), on the calling thread; false where the kernel lacks it.
 bool populateNow(void* p, std::size_t bytes);
+// Unmaps a populated read-only file mapping, its page-table entries dropped on every core first.
+void unmapInParallel(void* p, std::size_t bytes);
 
 // v.resize(n) for a big output array, with huge pages advised and the memory populated on all cores before
 // resize first touches it.
