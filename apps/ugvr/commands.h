@@ -50,6 +50,7 @@ struct RenderArgs {
     bool quiet = false, reference = false, alpha = false;
     std::string isa;  // --isa: forces the kernels (else UGVR_ISA, else the best the processor runs)
     std::string surfaces, surfaceColor;  // --surfaces, --surface-color: over the scene's surfaces
+    bool surfaceEdges = false;           // --surface-edges
     AnnotationArgs annotation;           // --legend, --title, --axes, --font
     std::string camera;  // --camera FILE.pvcc: ParaView's camera over the scene's
     std::string pvcc;    // ugvr scene --pvcc FILE.pvcc: the camera written for ParaView

@@ -194,7 +194,7 @@ Scene sceneOnRank(const RenderArgs& a, bool root) {
         for (const std::string& w : scene.warnings) std::fprintf(stderr, "ugvr: warning: %s\n", w.c_str());
     applySceneOverrides(a, scene);
     applyNanColorOption(a, scene, false);
-    applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
+    applySurfaceOverrides(a.surfaces, a.surfaceColor, a.surfaceEdges, scene.surfaces);
     return scene;
 }
 

@@ -84,12 +84,16 @@ OutputSettings outputSettings(const RenderArgs& a, const Scene& scene) {
     return out;
 }
 
-void applySurfaceOverrides(const std::string& surfaces, const std::string& surfaceColor, SurfacesSpec& spec) {
+void applySurfaceOverrides(const std::string& surfaces, const std::string& surfaceColor, bool edges, SurfacesSpec& spec) {
     if (!surfaces.empty()) {
         // A file on the command line is taken from the working folder, as every other path there.
         spec.source = parseSurfaceSource(surfaces, "", spec.file);
         if (spec.source == SurfacesSpec::Source::File && !std::filesystem::exists(spec.file))
             throw UsageError("--surfaces " + surfaces + ": no such file (expected walls, boundary, none or a surface file)");
+    }
+    if (edges) {
+        if (spec.source == SurfacesSpec::Source::None && surfaces.empty()) spec.source = SurfacesSpec::Source::Walls;
+        spec.edges = true;
     }
     if (surfaceColor.empty()) return;
     if (spec.source == SurfacesSpec::Source::None && surfaces.empty()) spec.source = SurfacesSpec::Source::Walls;

@@ -27,8 +27,8 @@ void applyCameraPathOverrides(const RenderArgs& a, Scene& scene);
 void checkOneFrameForStdout(const RenderArgs& a, const Scene& scene);
 // Where and how the frames are written (-o, --quality, --fps, --crf), for makeFrameSink.
 OutputSettings outputSettings(const RenderArgs& a, const Scene& scene);
-// --surfaces SOURCE and --surface-color R,G,B|field over the scene's "surfaces".
-void applySurfaceOverrides(const std::string& surfaces, const std::string& surfaceColor, SurfacesSpec& spec);
+// --surfaces SOURCE, --surface-color R,G,B|field and --surface-edges over the scene's "surfaces".
+void applySurfaceOverrides(const std::string& surfaces, const std::string& surfaceColor, bool edges, SurfacesSpec& spec);
 // The surfaces the scene asks for, from the mesh (walls, boundary) or a file; nullptr for none. Prints the count.
 std::unique_ptr<SurfaceMesh> loadSurfaces(const SurfacesSpec& spec, const TetMesh& mesh, bool quiet,
                                           const SurfaceMesh* boundary = nullptr);

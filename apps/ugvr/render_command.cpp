@@ -110,6 +110,9 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_option("--surface-color", a.surfaceColor,
                     "the surfaces' colour: R,G,B in 0..1, or field (the transfer function's colour of the field there); "
                     "implies --surfaces walls when neither the scene nor --surfaces gives any");
+    cmd->add_flag("--surface-edges", a.surfaceEdges,
+                  "draw the surfaces' triangle edges over them (a mesh view; the scene's surfaces.edges for colour and "
+                  "width); implies --surfaces walls as --surface-color does");
     cmd->add_flag("--alpha", a.alpha, "write RGBA (A = 1 - transmittance, colour un-premultiplied)");
     addAnnotationOptions(*cmd, a.annotation);
     addSceneOptions(*cmd, a);

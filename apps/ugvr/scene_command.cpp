@@ -24,6 +24,7 @@ void addSceneCommand(CLI::App& app, RenderArgs& a) {
     cmd->add_option("--frames", a.frames, "frames of the orbit")->check(CLI::Range(1, 100000));
     cmd->add_option("--surfaces", a.surfaces, "opaque surfaces: walls, boundary, none, sideset:NAME, or a surface file (.vtp, .stl, .obj)");
     cmd->add_option("--surface-color", a.surfaceColor, "the surfaces' colour: R,G,B in 0..1, or field");
+    cmd->add_flag("--surface-edges", a.surfaceEdges, "draw the surfaces' triangle edges over them");
     cmd->add_option("--orbit", a.orbit, "a full turn of the camera about view_up in N frames")->check(CLI::Range(1, 100000));
     cmd->add_option("--pvcc", a.pvcc, "also write the camera as a ParaView camera file (.pvcc: Load Camera in ParaView's camera dialog)");
     cmd->add_flag("--quiet", a.quiet, "do not report the field chosen");

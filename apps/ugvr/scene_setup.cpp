@@ -98,7 +98,7 @@ Scene automaticScene(const RenderArgs& a, const TetMesh& mesh, const SurfaceMesh
     scene.orbit = given.orbit;
     scene.annotations = given.annotations;
     // --surfaces and --surface-color over the automatic choice.
-    applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
+    applySurfaceOverrides(a.surfaces, a.surfaceColor, a.surfaceEdges, scene.surfaces);
     if (!a.camera.empty()) scene.camera = loadParaViewCamera(a.camera);
     applyCameraOptions(a, mesh, boundary, &walls, scene);
     return scene;
@@ -132,7 +132,7 @@ Scene sceneBeforeMesh(const RenderArgs& a) {
         scene = loadSceneArgument(a.scene);
         printWarnings(scene.warnings);
         applySceneOverrides(a, scene);
-        applySurfaceOverrides(a.surfaces, a.surfaceColor, scene.surfaces);
+        applySurfaceOverrides(a.surfaces, a.surfaceColor, a.surfaceEdges, scene.surfaces);
     } else {
         scene.field = a.field;
         applyAnnotationOptions(a.annotation, scene);

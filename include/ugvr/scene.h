@@ -63,7 +63,18 @@ struct SurfacesSpec {
     bool colorByField = false;  // the transfer function's colour of the field at the hit point
     std::array<double, 3> color{0.85, 0.85, 0.85};
     double ambient = 0.3, diffuse = 0.7;  // shade = colour x min(1, ambient + diffuse |n . d|)
+    // "edges": the triangles' edges drawn over the shading, `edgeWidth` pixels wide, antialiased (surfaceEdgeCover).
+    bool edges = false;
+    std::array<double, 3> edgeColor{0.1, 0.1, 0.1};
+    double edgeWidth = 1.0;
 };
+
+// How much of a surface pixel the edges cover, from `distance`: the pixel centre's distance in pixels, in the image
+// plane, from the nearest edge of the triangle it sees. 1 within half the width, falling to 0 over the next pixel.
+[[nodiscard]] inline double surfaceEdgeCover(double distance, double width) {
+    const double k = 0.5 * width + 0.5 - distance;
+    return k < 0 ? 0 : k > 1 ? 1 : k;
+}
 
 // The "colormap" key (docs/scene-format.md): a built-in colour map or a ParaView preset, moved onto `range`
 // (else the field's range) by resolveColormap (ugvr/colormap.h) once the mesh is read.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "ugvr/error.h"
 
@@ -184,7 +185,31 @@ Rgba SurfaceRaster::shade(std::size_t pixel, int column, int row, const View& vi
     view.pixelRay(column, row, o, d);
     const double cosine = std::abs(dot(normals_[static_cast<std::size_t>(h.triangle)], normalize(d)));
     const double light = std::min(1.0, shading_.ambient + shading_.diffuse * cosine);
-    return {static_cast<float>(base[0] * light), static_cast<float>(base[1] * light), static_cast<float>(base[2] * light), 1.0f};
+    std::array<double, 3> rgb{base[0] * light, base[1] * light, base[2] * light};
+    if (shading_.edges) {
+        const double k = surfaceEdgeCover(edgeDistance(static_cast<std::size_t>(h.triangle), column, row, view), shading_.edgeWidth);
+        for (int i = 0; i < 3; ++i) rgb[i] = (1 - k) * rgb[i] + k * shading_.edgeColor[i];
+    }
+    return {static_cast<float>(rgb[0]), static_cast<float>(rgb[1]), static_cast<float>(rgb[2]), 1.0f};
+}
+
+// Each edge's homogeneous edge function is a linear function of the image-plane point (X, Y), zero on the
+// edge's projection: its value over its gradient in pixel units is the distance in pixels. Inside the triangle
+// the nearest of the three lines is the nearest edge. A triangle with a corner behind the eye draws none.
+double SurfaceRaster::edgeDistance(std::size_t t, int column, int row, const View& view) const {
+    const auto& id = sorted_[t];
+    const int a = id[0], b = id[1], c = id[2];
+    if (!points_.front[a] || !points_.front[b] || !points_.front[c]) return INFINITY;
+    const double *hx = points_.hx.data(), *hy = points_.hy.data(), *hw = points_.hw.data();
+    const double pitchX = 2 * view.tanX / view.width, pitchY = 2 * view.tanY / view.height;
+    const double X = view.columnX[column], Y = view.rowY[row];
+    double nearest = INFINITY;
+    for (const auto [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{a, c}}) {
+        const Edge e = makeEdge(hx[p], hy[p], hw[p], hx[q], hy[q], hw[q]);
+        const double gradient = std::hypot(e.wx * pitchX, e.wy * pitchY);
+        if (gradient > 0) nearest = std::min(nearest, std::abs(e.wx * X + e.wy * Y + e.wz) / gradient);
+    }
+    return nearest;
 }
 
 void compositeOverSurfaces(Image& image, const SurfaceImage& surfaces) {

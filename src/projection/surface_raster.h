@@ -75,6 +75,8 @@ private:
     void rasterizeTriangle(const Candidate& box, int row0, int row1, const ProjectionSetup& setup, SurfaceImage& out,
                            SurfaceRows& found);
     [[nodiscard]] Rgba shade(std::size_t pixel, int column, int row, const View& view) const;
+    // The pixel centre's distance in pixels from the nearest edge of triangle t, in the image plane.
+    [[nodiscard]] double edgeDistance(std::size_t t, int column, int row, const View& view) const;
 
     const SurfaceMesh& mesh_;
     SurfacesSpec shading_;

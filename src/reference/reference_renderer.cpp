@@ -125,6 +125,28 @@ std::array<double, 3> shadeSurface(const TriangleGeometry& g, double u, double v
     return {base[0] * light, base[1] * light, base[2] * light};
 }
 
+// The pixel centre's distance in pixels, in the image plane, from the nearest edge of the triangle's projection
+// (its corners projected one by one; none drawn where a corner is not in front of the eye).
+double edgeDistance(const TriangleGeometry& g, const View& view, int column, int row) {
+    const double pitchX = 2 * view.tanX / view.width, pitchY = 2 * view.tanY / view.height;
+    double u[3], v[3];
+    const Vec3 corners[3] = {g.a, g.b, g.c};
+    for (int k = 0; k < 3; ++k) {
+        const Vec3 c = view.toCamera(corners[k]);
+        if (!view.parallel && !(c.z > 0)) return INFINITY;
+        u[k] = (view.parallel ? c.x : c.x / c.z) / pitchX;
+        v[k] = (view.parallel ? c.y : c.y / c.z) / pitchY;
+    }
+    const double pu = view.columnX[column] / pitchX, pv = view.rowY[row] / pitchY;
+    double nearest = INFINITY;
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3;
+        const double dx = u[j] - u[i], dy = v[j] - v[i], len = std::hypot(dx, dy);
+        if (len > 0) nearest = std::min(nearest, std::abs(dx * (pv - v[i]) - dy * (pu - u[i])) / len);
+    }
+    return nearest;
+}
+
 struct TetGeometry {
     Vec3 normal[4];
     double offset[4];  // plane: dot(normal, x) = offset; inside where dot(normal, x) <= offset
@@ -216,7 +238,12 @@ Image renderReference(const TetMesh& mesh, const TransferFunction& tf, const Vie
                         double u = 0, v = 0;
                         const double t = intersect(g, o, d, u, v);
                         SurfaceHit& h = hits[static_cast<std::size_t>(r - r0) * W + col];
-                        if (t > 0 && t < h.t) h = {t, shadeSurface(g, u, v, d, tf, *shading)};
+                        if (!(t > 0 && t < h.t)) continue;
+                        h = {t, shadeSurface(g, u, v, d, tf, *shading)};
+                        if (shading->edges) {
+                            const double k = surfaceEdgeCover(edgeDistance(g, view, col, r), shading->edgeWidth);
+                            for (int i = 0; i < 3; ++i) h.rgb[i] = (1 - k) * h.rgb[i] + k * shading->edgeColor[i];
+                        }
                     }
             }
             std::uint64_t local = 0;

@@ -207,6 +207,27 @@ void parseTransferFunction(const SceneReader& r, const json& tf, TransferFunctio
     }
 }
 
+// "surfaces.edges": true/false, or an object (enabled by its presence) with "color" and "width".
+void parseSurfaceEdges(const SceneReader& r, const json& v, SurfacesSpec& out, std::vector<std::string>& warnings) {
+    if (v.is_boolean()) {
+        out.edges = v.get<bool>();
+        return;
+    }
+    if (!v.is_object()) r.fail("surfaces.edges", "expected true, false or an object, found " + SceneReader::typeName(v));
+    r.checkKeys(v, "surfaces.edges.", {"color", "width"}, warnings);
+    out.edges = true;
+    if (v.contains("color")) {
+        const Vec3 rgb = r.vec3(v["color"], "surfaces.edges.color");
+        out.edgeColor = {rgb.x, rgb.y, rgb.z};
+        for (double k : out.edgeColor)
+            if (k < 0 || k > 1) r.fail("surfaces.edges.color", "colour components must lie in [0, 1]");
+    }
+    if (v.contains("width")) {
+        out.edgeWidth = r.number(v["width"], "surfaces.edges.width");
+        if (!(out.edgeWidth > 0) || out.edgeWidth > 16) r.fail("surfaces.edges.width", "expected a width in pixels in (0, 16]");
+    }
+}
+
 // "surfaces": an object, or only its source as a string ("walls").
 void parseSurfaces(const SceneReader& r, const json& v, SurfacesSpec& out, std::vector<std::string>& warnings) {
     out.source = SurfacesSpec::Source::Walls;
@@ -218,7 +239,7 @@ void parseSurfaces(const SceneReader& r, const json& v, SurfacesSpec& out, std::
     }
     if (!v.is_object()) r.fail("surfaces", "expected an object or a source (\"walls\", \"boundary\", \"none\", \"sideset:NAME\", a file), found " +
                                                SceneReader::typeName(v));
-    r.checkKeys(v, "surfaces.", {"source", "color", "ambient", "diffuse"}, warnings);
+    r.checkKeys(v, "surfaces.", {"source", "color", "ambient", "diffuse", "edges"}, warnings);
     if (v.contains("source")) {
         if (!v["source"].is_string() || v["source"].get<std::string>().empty()) r.fail("surfaces.source", "expected \"walls\", \"boundary\", \"none\", \"sideset:NAME\" or a file path");
         out.source = parseSurfaceSource(v["source"].get<std::string>(), folder, out.file);
@@ -242,6 +263,7 @@ void parseSurfaces(const SceneReader& r, const json& v, SurfacesSpec& out, std::
         if (k < 0) r.fail(path, "must be >= 0");
         (std::string(key) == "ambient" ? out.ambient : out.diffuse) = k;
     }
+    if (v.contains("edges")) parseSurfaceEdges(r, v["edges"], out, warnings);
 }
 
 // "legend": true/false, or an object (enabled by its presence); "title": a string; "axes": true/false. Into

@@ -47,6 +47,10 @@ ordered surfacesJson(const SurfacesSpec& s) {
     j["color"] = s.colorByField ? ordered("field") : rgb(s.color);
     j["ambient"] = s.ambient;
     j["diffuse"] = s.diffuse;
+    if (s.edges) {
+        j["edges"]["color"] = rgb(s.edgeColor);
+        j["edges"]["width"] = s.edgeWidth;
+    }
     return j;
 }
 

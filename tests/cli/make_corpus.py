@@ -383,6 +383,8 @@ scenes = {
     "surfaces-color-word.json": setp("surfaces", {"source": "walls", "color": "red"}),
     "surfaces-color-out-of-range.json": setp("surfaces", {"color": [0.5, 1.5, 0.5]}),
     "surfaces-negative-diffuse.json": setp("surfaces", {"diffuse": -0.5}),
+    "surfaces-edges-word.json": setp("surfaces", {"edges": "thin"}),
+    "surfaces-edges-zero-width.json": setp("surfaces", {"edges": {"width": 0}}),
     "surfaces-missing-file.json": setp("surfaces", {"source": "no-such-wing.stl"}),
     "surfaces-unknown-type.json": setp("surfaces", {"source": "tiny.json"}),
     "colormap-unknown.json": lambda s: (setp("colormap", "no-such-map")(s), delp("transfer_function.color_points")(s)),

@@ -64,6 +64,74 @@ TEST(SurfaceRaster, GridAlignedRaysMeetEachWallExactlyOnce) {
     }
 }
 
+// The distance in world units from (x, y) to the nearest edge of the top wall's triangle (z = 0.5) that holds it,
+// found in the plane from the wall mesh's own corners; infinite where none holds it.
+double topWallEdgeDistance(const SurfaceMesh& walls, double x, double y) {
+    for (const auto& t : walls.triangles) {
+        double px[3], py[3];
+        bool top = true;
+        for (int k = 0; k < 3; ++k) {
+            px[k] = walls.x[t[k]], py[k] = walls.y[t[k]];
+            top = top && walls.z[t[k]] == 0.5;
+        }
+        if (!top) continue;
+        double nearest = INFINITY, sign = 0;
+        bool inside = true;
+        for (int k = 0; k < 3; ++k) {
+            const int l = (k + 1) % 3;
+            const double ex = px[l] - px[k], ey = py[l] - py[k];
+            const double cross = ex * (y - py[k]) - ey * (x - px[k]);
+            if (sign == 0) sign = cross > 0 ? 1 : -1;
+            inside = inside && cross * sign >= -1e-12;
+            nearest = std::min(nearest, std::abs(cross) / std::hypot(ex, ey));
+        }
+        if (inside) return nearest;
+    }
+    return INFINITY;
+}
+
+// Edges drawn over the walls: looking down z in parallel projection at the cavity's top wall, each pixel's colour
+// is the shading mixed with the edge colour by surfaceEdgeCover of its centre's distance to the nearest edge of its
+// triangle, measured here in the wall's plane (pixels 1.2 / 64 world units wide).
+TEST(SurfaceRaster, EdgesCoverThePixelsNearTheTrianglesEdges) {
+    const TetMesh mesh = cavityMesh(true);
+    const SurfaceMesh walls = extractBoundary(mesh, BoundaryFaces::Walls);
+    const TransferFunction tf(test::rampTransferFunction(-1, 1, 0.2, 0.9, 0.5));
+    for (const double width : {1.0, 2.5}) {
+        SurfacesSpec shading;
+        shading.edges = true;
+        shading.edgeWidth = width;
+        shading.edgeColor = {0.05, 0.2, 0.6};
+        SurfaceRaster raster(walls, shading, tf);
+        const View view = makeView(test::lookAt({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 30, 0.6), 64, 64);
+        SurfaceImage image;
+        raster.render(makeProjectionSetup(view, 4), image);
+        const double pixel = 1.2 / 64;
+        int onEdges = 0, clear = 0;
+        for (int j = 0; j < view.height; ++j)
+            for (int i = 0; i < view.width; ++i) {
+                Vec3 o, d;
+                view.pixelRay(i, j, o, d);
+                if (std::abs(o.x) > 0.5 - 1e-9 || std::abs(o.y) > 0.5 - 1e-9) continue;
+                const double distance = topWallEdgeDistance(walls, o.x, o.y) / pixel;
+                ASSERT_TRUE(std::isfinite(distance)) << "pixel " << i << "," << j;
+                const double k = surfaceEdgeCover(distance, width);
+                const Rgba& got = image.color[static_cast<std::size_t>(j) * view.width + i];
+                // Lit head-on: the shading is the colour itself.
+                const double want[3] = {(1 - k) * 0.85 + k * 0.05, (1 - k) * 0.85 + k * 0.2, (1 - k) * 0.85 + k * 0.6};
+                EXPECT_NEAR(got.r, want[0], 1e-5) << "pixel " << i << "," << j << " distance " << distance;
+                EXPECT_NEAR(got.g, want[1], 1e-5) << "pixel " << i << "," << j;
+                EXPECT_NEAR(got.b, want[2], 1e-5) << "pixel " << i << "," << j;
+                EXPECT_EQ(got.a, 1.0f);
+                onEdges += k > 0.5;
+                clear += k == 0;
+            }
+        // Both kinds of pixel are there: on the lines and inside the triangles.
+        EXPECT_GT(onEdges, 100) << width;
+        EXPECT_GT(clear, 100) << width;
+    }
+}
+
 // In perspective, the centre ray runs through a vertex that six triangles share (and rays near it through
 // their edges): each ray meets the top wall once and the bottom once, whatever the numbering.
 TEST(SurfaceRaster, RaysThroughASharedVertexMeetOneTriangle) {

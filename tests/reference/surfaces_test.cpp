@@ -127,7 +127,7 @@ TEST(Surfaces, EveryRendererMatchesTheAnalyticSolidWithCavity) {
 
 // The ONERA M6 wing drawn with the flow around it: the fast renderer against the reference, grey and coloured by
 // Cp, and every strategy and thread layout within 1/255 of each other.
-void expectWingMatchesReference(const char* file, const char* sceneName, int size) {
+void expectWingMatchesReference(const char* file, const char* sceneName, int size, bool edges = false) {
     const auto meshPath = test::sharedDataDir() / file;
     auto scenePath = test::benchScenesDir() / sceneName;
     if (!std::filesystem::exists(scenePath)) scenePath = test::bundledDataDir() / sceneName;
@@ -144,6 +144,7 @@ void expectWingMatchesReference(const char* file, const char* sceneName, int siz
         SurfacesSpec shading;
         shading.source = SurfacesSpec::Source::Walls;
         shading.colorByField = byField;
+        shading.edges = edges;
         const Image ref = renderReference(tets, tf, view, 2, nullptr, &walls, &shading);
         Image first;
         struct Layout {
@@ -160,8 +161,8 @@ void expectWingMatchesReference(const char* file, const char* sceneName, int siz
             FrameStats stats;
             const Image fast = renderer.renderFrame(view, &stats);
             const ImageDifference d = compareImages(fast, ref, scene.background);
-            std::printf("%s %s walls %s, %s %d+%d: PSNR %.1f dB, max %.2f/255, %llu surface pixels\n", file, sceneName,
-                        byField ? "by field" : "grey", l.imageSpace ? "bands" : "pipeline", l.projectors, l.mergers, d.psnr,
+            std::printf("%s %s walls %s%s, %s %d+%d: PSNR %.1f dB, max %.2f/255, %llu surface pixels\n", file, sceneName,
+                        byField ? "by field" : "grey", edges ? " with edges" : "", l.imageSpace ? "bands" : "pipeline", l.projectors, l.mergers, d.psnr,
                         d.maxAbs, static_cast<unsigned long long>(stats.surfacePixels));
             EXPECT_GE(d.psnr, 50.0);
             EXPECT_GT(stats.surfacePixels, 0u);
@@ -175,6 +176,11 @@ void expectWingMatchesReference(const char* file, const char* sceneName, int siz
 
 TEST(Surfaces, OneraSmallWingMatchesTheReference) {
     expectWingMatchesReference("onera-m6-small/onera-m6-small.vtu", "onera-small-default.json", 320);
+}
+// The triangles' edges drawn over the walls (surfaces.edges): the reference projects each triangle's corners and
+// measures the distance in the image plane, the fast renderer takes it from its homogeneous edge functions.
+TEST(Surfaces, OneraSmallWingWithEdgesMatchesTheReference) {
+    expectWingMatchesReference("onera-m6-small/onera-m6-small.vtu", "onera-small-default.json", 320, true);
 }
 TEST(Surfaces, OneraWingCloseUpMatchesTheReference) { expectWingMatchesReference("onera-m6/onera-m6.vtu", "onera-wing.json", 160); }
 TEST(Surfaces, OneraFullViewMatchesTheReference) { expectWingMatchesReference("onera-m6/onera-m6.vtu", "onera-full.json", 200); }

@@ -225,6 +225,9 @@ TEST(AutoScene, WrittenSceneReadsBackBitForBit) {
     s.orbit = {12, 30};
     s.surfaces.source = SurfacesSpec::Source::Boundary;
     s.surfaces.color = {0.1, 0.2, 0.3};
+    s.surfaces.edges = true;
+    s.surfaces.edgeColor = {0.5, 0.25, 0.125};
+    s.surfaces.edgeWidth = 1.75;
     const Scene r = parseScene(sceneToJson(s), "written.json");
     EXPECT_TRUE(r.warnings.empty());
     EXPECT_EQ(r.field, s.field);
@@ -252,6 +255,35 @@ TEST(AutoScene, WrittenSceneReadsBackBitForBit) {
     EXPECT_EQ(r.orbit.azimuthDeg, 30);
     EXPECT_EQ(r.surfaces.source, SurfacesSpec::Source::Boundary);
     EXPECT_EQ(r.surfaces.color, s.surfaces.color);
+    EXPECT_TRUE(r.surfaces.edges);
+    EXPECT_EQ(r.surfaces.edgeColor, s.surfaces.edgeColor);
+    EXPECT_EQ(r.surfaces.edgeWidth, 1.75);
+}
+
+// "edges": true with the defaults, an object turns them on, false or absent leaves them off; an unknown key of the
+// object is a warning naming it.
+TEST(AutoScene, SurfaceEdgesAreReadAsDocumented) {
+    auto surfaces = [](const std::string& value) {
+        return parseScene(R"({"field": "s", "camera": {"position": [0, 0, 5], "focal_point": [0, 0, 0], "view_up": [0, 1, 0]},
+                             "transfer_function": {"color_points": [[0, 1, 1, 1], [1, 1, 1, 1]], "opacity_points": [[0, 1], [1, 1]]},
+                             "surfaces": )" + value + "}",
+                          "edges.json");
+    };
+    EXPECT_FALSE(surfaces(R"({"source": "walls"})").surfaces.edges);
+    EXPECT_FALSE(surfaces(R"({"edges": false})").surfaces.edges);
+    const Scene on = surfaces(R"({"edges": true})");
+    EXPECT_TRUE(on.surfaces.edges);
+    EXPECT_EQ(on.surfaces.edgeWidth, 1.0);
+    EXPECT_EQ(on.surfaces.edgeColor, (std::array<double, 3>{0.1, 0.1, 0.1}));
+    const Scene styled = surfaces(R"({"edges": {"color": [1, 0, 0], "width": 3}})");
+    EXPECT_TRUE(styled.surfaces.edges);
+    EXPECT_EQ(styled.surfaces.edgeWidth, 3.0);
+    EXPECT_EQ(styled.surfaces.edgeColor, (std::array<double, 3>{1, 0, 0}));
+    const Scene misspelt = surfaces(R"({"edges": {"colour": [1, 0, 0]}})");
+    ASSERT_EQ(misspelt.warnings.size(), 1u);
+    EXPECT_NE(misspelt.warnings[0].find("surfaces.edges.colour"), std::string::npos) << misspelt.warnings[0];
+    EXPECT_THROW(surfaces(R"({"edges": {"width": 17}})"), InputError);
+    EXPECT_THROW(surfaces(R"({"edges": {"color": [0, 0, 2]}})"), InputError);
 }
 
 } // namespace
