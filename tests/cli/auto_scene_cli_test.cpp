@@ -80,6 +80,20 @@ TEST(AutoSceneCli, PrintedSceneKeepsTheAnnotationsAndTheOrbit) {
     EXPECT_NE(printed.out.find("\"frames\": 12"), std::string::npos) << printed.out;
 }
 
+// --surface-edges: the printed scene keeps the edges (and renders the same bytes), and they show.
+TEST(AutoSceneCli, SurfaceEdgesArePrintedAndDrawn) {
+    expectSceneRoundTrip({"--surface-edges"});
+    const ugvr::test::TempDir dir;
+    const Ran printed = ugvr({"scene", kMesh.string(), "--surface-edges"}, dir);
+    ASSERT_EQ(printed.status, 0) << printed.err;
+    EXPECT_NE(printed.out.find("\"edges\": {"), std::string::npos) << printed.out;
+    const Ran plain = ugvr({"render", kMesh.string(), "-o", (dir / "plain.png").string(), "--quiet"}, dir);
+    const Ran edges = ugvr({"render", kMesh.string(), "-o", (dir / "edges.png").string(), "--quiet", "--surface-edges"}, dir);
+    ASSERT_EQ(plain.status, 0) << plain.err;
+    ASSERT_EQ(edges.status, 0) << edges.err;
+    EXPECT_NE(readFile(dir / "plain.png"), readFile(dir / "edges.png"));
+}
+
 // `ugvr scene --pvcc` writes the camera for ParaView; `render --camera` of that file renders the same image.
 TEST(AutoSceneCli, WrittenParaViewCameraRendersTheSameImage) {
     const ugvr::test::TempDir dir;
