@@ -116,6 +116,9 @@ private:
     LegacyType readType(const std::string& what);
     Segment readValues(const LegacyType& t, std::uint64_t count, std::vector<double>& out, const std::string& what);
     Segment readInts(const LegacyType& t, std::uint64_t count, std::vector<std::int64_t>& out, const std::string& what);
+    template <class T, class ConvertOnCores>
+    Segment readBinaryIntegers(const LegacyType& t, std::uint64_t count, std::vector<T>& out, const std::string& what,
+                               const ConvertOnCores& convertOnCores);
     // Vertex numbers, narrowed by `check` as they are converted.
     Segment readVertices(const LegacyType& t, std::uint64_t count, std::vector<VertexIndex>& out, const std::string& what,
                          VertexCheck& check);
@@ -292,34 +295,41 @@ Segment LegacyReader::readValues(const LegacyType& t, std::uint64_t count, std::
     return seg;
 }
 
-Segment LegacyReader::readInts(const LegacyType& t, std::uint64_t count, std::vector<std::int64_t>& out, const std::string& what) {
+// A binary integer array of `count` values into `out`, converted on every core by
+// convertOnCores(bytes, count, out) (the index of the first value that does not fit, or count).
+template <class T, class ConvertOnCores>
+Segment LegacyReader::readBinaryIntegers(const LegacyType& t, std::uint64_t count, std::vector<T>& out, const std::string& what,
+                                         const ConvertOnCores& convertOnCores) {
+    const std::size_t size = scalarSize(t.type);
+    checkCount(count, size, what);
     Segment seg;
+    seg.pos = pos_;
+    seg.valueSize = size;
+    resizeLarge(out, static_cast<std::size_t>(count));
+    const std::size_t bad = convertOnCores(file_.data() + pos_, out.size(), out.data());
+    if (bad != out.size()) {
+        throw errorAt(name_, Position::byte(pos_ + bad * size), what + ": value " + std::to_string(bad) + " is too large");
+    }
+    pos_ += out.size() * size;
+    return seg;
+}
+
+Segment LegacyReader::readInts(const LegacyType& t, std::uint64_t count, std::vector<std::int64_t>& out, const std::string& what) {
     if (t.kind != LegacyType::Numeric || !isIntegerType(t.type)) {
         throw error(what + " must have an integer type (int, vtktypeint64...)");
     }
     if (binary_) {
-        const std::size_t size = scalarSize(t.type);
-        checkCount(count, size, what);
-        seg.pos = pos_;
-        seg.valueSize = size;
-        resizeLarge(out, static_cast<std::size_t>(count));
-        const std::size_t bad = convertToInt64OnCores(file_.data() + pos_, out.size(), t.type,
-                                                      std::endian::native == std::endian::little, out.data());
-        if (bad != out.size()) {
-            throw errorAt(name_, Position::byte(pos_ + bad * size), what + ": value " + std::to_string(bad) + " is too large");
-        }
-        pos_ += out.size() * size;
-        return seg;
+        return readBinaryIntegers(t, count, out, what, [&](const std::uint8_t* src, std::size_t n, std::int64_t* dst) {
+            return convertToInt64OnCores(src, n, t.type, std::endian::native == std::endian::little, dst);
+        });
     }
+    Segment seg;
     readAscii(count, out, what, seg, parseInt64, "integer");
     return seg;
 }
 
 Segment LegacyReader::readVertices(const LegacyType& t, std::uint64_t count, std::vector<VertexIndex>& out,
                                    const std::string& what, VertexCheck& check) {
-    if (t.kind != LegacyType::Numeric || !isIntegerType(t.type)) {
-        throw error(what + " must have an integer type (int, vtktypeint64...)");
-    }
     if (!binary_) {
         std::vector<std::int64_t> values;
         const Segment seg = readInts(t, count, values, what);
@@ -327,17 +337,12 @@ Segment LegacyReader::readVertices(const LegacyType& t, std::uint64_t count, std
         for (std::size_t i = 0; i < values.size(); ++i) out[i] = check.narrow(values[i], i);
         return seg;
     }
-    const std::size_t size = scalarSize(t.type);
-    checkCount(count, size, what);
-    const Segment seg{pos_, line_, size};
-    resizeLarge(out, static_cast<std::size_t>(count));
-    const std::size_t bad = convertVerticesOnCores(file_.data() + pos_, out.size(), t.type,
-                                                   std::endian::native == std::endian::little, out.data(), check);
-    if (bad != out.size()) {
-        throw errorAt(name_, Position::byte(pos_ + bad * size), what + ": value " + std::to_string(bad) + " is too large");
+    if (t.kind != LegacyType::Numeric || !isIntegerType(t.type)) {
+        throw error(what + " must have an integer type (int, vtktypeint64...)");
     }
-    pos_ += out.size() * size;
-    return seg;
+    return readBinaryIntegers(t, count, out, what, [&](const std::uint8_t* src, std::size_t n, VertexIndex* dst) {
+        return convertVerticesOnCores(src, n, t.type, std::endian::native == std::endian::little, dst, check);
+    });
 }
 
 void LegacyReader::skipStrings(std::uint64_t count, const std::string& what) {

@@ -677,6 +677,37 @@ Locator VtkXmlFile::decodeDoubles(const XmlArray& a, std::uint64_t count, const 
     return locatorFor(a, &d);
 }
 
+// The binary paths of readInt64s(Into) and readVertices(Into): `prepare` (run once the headers are checked) gives
+// the memory for the `count` values; convert(bytes, first, n, out) converts a run on any thread and returns the
+// index in it of the first value that does not fit, or n.
+template <class T, class Convert>
+Locator VtkXmlFile::decodeIntegers(const XmlArray& a, std::uint64_t count, const std::function<T*()>& prepare,
+                                   const Convert& convert) {
+    if (count > valueBudget()) {
+        throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
+    }
+    T* dst = nullptr;
+    std::mutex badMutex;
+    std::size_t bad = static_cast<std::size_t>(count);
+    const DecodedBytes d = decodeBinary(a, count, [&] { dst = prepare(); }, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
+        const std::size_t r = convert(p, first, n, dst + first);
+        if (r != n) {
+            const std::lock_guard<std::mutex> lock(badMutex);
+            bad = std::min(bad, first + r);
+        }
+    });
+    const Locator loc = locatorFor(a, &d);
+    if (bad != count) throw errorAt(name_, loc(bad), a.what + ": value " + std::to_string(bad) + " is too large");
+    return loc;
+}
+
+Locator VtkXmlFile::decodeInt64s(const XmlArray& a, std::uint64_t count, const std::function<std::int64_t*()>& prepare,
+                                 std::int64_t add) {
+    return decodeIntegers<std::int64_t>(a, count, prepare, [&](const std::uint8_t* p, std::size_t, std::size_t n, std::int64_t* out) {
+        return convertIndices(p, n, a.type, swap_, out, add);
+    });
+}
+
 void VtkXmlFile::readInt64s(const XmlArray& a, std::uint64_t count, std::vector<std::int64_t>& out, Locator* where,
                             std::size_t leading) {
     if (!isIntegerType(a.type)) {
@@ -720,60 +751,30 @@ void VtkXmlFile::readVertices(const XmlArray& a, std::uint64_t count, std::vecto
 
 void VtkXmlFile::readVerticesInto(const XmlArray& a, std::uint64_t count, VertexIndex* out, std::int64_t add, Locator* where,
                                   VertexCheck& check, std::vector<VertexIndex>* sized) {
-    if (!isIntegerType(a.type)) {
-        throw errorAtNode(a.node, a.what + " has type " + scalarTypeName(a.type) + ": expected an integer type");
-    }
+    auto memory = [&](std::size_t n) {
+        if (sized) resizeLarge(*sized, n);
+        return sized ? sized->data() : out;
+    };
     if (a.format == ArrayFormat::Ascii) {
         std::vector<std::int64_t> values;
         readInt64s(a, count, values, where);
-        if (sized) {
-            resizeLarge(*sized, values.size());
-            out = sized->data();
-        }
-        for (std::size_t i = 0; i < values.size(); ++i) out[i] = check.narrow(plusWrapping(values[i], add), i);
+        VertexIndex* dst = memory(values.size());
+        for (std::size_t i = 0; i < values.size(); ++i) dst[i] = check.narrow(plusWrapping(values[i], add), i);
         return;
     }
-    if (count > valueBudget()) {
-        throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
+    if (!isIntegerType(a.type)) {
+        throw errorAtNode(a.node, a.what + " has type " + scalarTypeName(a.type) + ": expected an integer type");
     }
-    VertexIndex* dst = out;
-    std::mutex mutex;
-    std::size_t bad = static_cast<std::size_t>(count);
-    const DecodedBytes d = decodeBinary(a, count, [&] {
-        if (sized) {
-            resizeLarge(*sized, static_cast<std::size_t>(count));
-            dst = sized->data();
-        }
-    }, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
+    std::mutex checkMutex;
+    const Locator loc = decodeIntegers<VertexIndex>(a, count, [&] { return memory(static_cast<std::size_t>(count)); },
+                                                   [&](const std::uint8_t* p, std::size_t first, std::size_t n, VertexIndex* dst) {
         VertexCheck mine = check;
-        const std::size_t r = convertVertices(p, n, a.type, swap_, dst + first, add, mine, first);
-        const std::lock_guard<std::mutex> lock(mutex);
+        const std::size_t r = convertVertices(p, n, a.type, swap_, dst, add, mine, first);
+        const std::lock_guard<std::mutex> lock(checkMutex);
         check.merge(mine);
-        if (r != n) bad = std::min(bad, first + r);
+        return r;
     });
-    const Locator loc = locatorFor(a, &d);
-    if (bad != count) throw errorAt(name_, loc(bad), a.what + ": value " + std::to_string(bad) + " is too large");
     if (where) *where = loc;
-}
-
-Locator VtkXmlFile::decodeInt64s(const XmlArray& a, std::uint64_t count, const std::function<std::int64_t*()>& prepare,
-                                 std::int64_t add) {
-    if (count > valueBudget()) {
-        throw errorAtNode(a.node, a.what + ": " + std::to_string(count) + " values expected, far more than the file can hold");
-    }
-    std::int64_t* dst = nullptr;
-    std::mutex badMutex;
-    std::size_t bad = static_cast<std::size_t>(count);
-    const DecodedBytes d = decodeBinary(a, count, [&] { dst = prepare(); }, [&](const std::uint8_t* p, std::size_t first, std::size_t n) {
-        const std::size_t r = convertIndices(p, n, a.type, swap_, dst + first, add);
-        if (r != n) {
-            const std::lock_guard<std::mutex> lock(badMutex);
-            bad = std::min(bad, first + r);
-        }
-    });
-    const Locator loc = locatorFor(a, &d);
-    if (bad != count) throw errorAt(name_, loc(bad), a.what + ": value " + std::to_string(bad) + " is too large");
-    return loc;
 }
 
 void VtkXmlFile::readCellTypes(const XmlArray& a, std::uint64_t count, std::uint8_t* out, Locator* where) {

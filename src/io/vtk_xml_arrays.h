@@ -161,6 +161,9 @@ private:
     Locator decodeDoubles(const XmlArray& a, std::uint64_t count, const std::function<double*()>& prepare);
     Locator decodeInt64s(const XmlArray& a, std::uint64_t count, const std::function<std::int64_t*()>& prepare,
                          std::int64_t add);
+    // Their integer core, shared with readVertices(Into): convert(bytes, first, n, out) converts a run of values.
+    template <class T, class Convert>
+    Locator decodeIntegers(const XmlArray& a, std::uint64_t count, const std::function<T*()>& prepare, const Convert& convert);
     DecodedBytes decodeCompressed(const XmlArray& a, std::uint64_t count, ByteSource& src,
                                   const std::function<void()>& prepare, const Sink& sink);
     std::pair<const char*, std::size_t> textOf(const XmlArray& a, std::uint64_t* byte) const;
